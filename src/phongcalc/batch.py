@@ -13,6 +13,7 @@ import numpy as np
 
 from .arith import FloatArith, arith_for
 from .engine import shade_points
+from .kernel import Kernel
 from .errors import PhongError
 from .plan import plan_scene
 from .problem import Problem
@@ -55,7 +56,7 @@ def shade_image(
     Ls,
     distances=None,
     lit_masks=None,
-    chunk: int = CHUNK,
+    chunk: int | None = None,
     unclamped: bool = False,
 ):
     """I (clamped, or ``I_unclamped``) of shape (..., 3) for every point, chunk by chunk.
@@ -88,26 +89,49 @@ def shade_image(
     shape = N.shape[:-1]
     count = int(np.prod(shape))
     Np = planes(N, ar.dtype, count)
-    Vp = planes(V, ar.dtype, count)
+    Vp = None if V is None else planes(V, ar.dtype, count)
     Lps = [None if L is None else planes(L, ar.dtype, count) for L in Ls]
     flat = [None if a is None else np.asarray(a).reshape(count) for a in (distances or [])]
     masks = [None if m is None else np.asarray(m, bool).reshape(count) for m in (lit_masks or [])]
-    out = np.empty((3, count), dtype=ar.dtype)  # stored as planes, like the inputs
+    # Stored as planes, like the inputs; zeros, so that a channel the plan leaves out costs
+    # nothing (fresh pages are zero already).
+    out = np.zeros((3, count), dtype=ar.dtype)
     plan = plan_scene(problem, point=False)  # once, not per chunk
-    for start in range(0, count, max(1, chunk)):
+    # float16 stays with the engine: numpy emulates it, so speed is not what it is for.
+    kernel = None
+    if ar.name != "float16" and count:
+        kernel = Kernel(problem, ar, plan, Vp, Lps, unclamped)
+        chunk = kernel.chunk_size() if chunk is None else chunk
+    chunk = max(1, CHUNK if chunk is None else chunk)
+    nones = [None] * len(Lps)
+    dists = flat if distances is not None else nones
+    shadows = masks if lit_masks is not None else nones
+    pick = [i for i, lp in enumerate(plan.lights) if lp.included]  # the kernel's lights
+    for start in range(0, count, chunk):
         part = slice(start, start + chunk)
 
         def take(p, part=part):
-            return p if p is None or p.ndim == 1 else p[:, part].T
+            return p if p is None or p.ndim == 1 else p[:, part]
 
+        Ls = [take(L) for L in Lps]
+        ds = [None if d is None else d[part] for d in dists]
+        ms = [None if m is None else m[part] for m in shadows]
+        if kernel is not None:
+            with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+                done = kernel.shade(
+                    take(Np), take(Vp), [Ls[i] for i in pick], [ds[i] for i in pick],
+                    [ms[i] for i in pick], out[:, part],
+                )  # its range checks see any overflow; it refuses such a chunk
+            if done:
+                continue
         shading = shade_points(
             problem,
             ar,
-            take(Np),
-            take(Vp),
-            [take(L) for L in Lps],
-            [None if d is None else d[part] for d in flat] if distances is not None else None,
-            [None if m is None else m[part] for m in masks] if lit_masks is not None else None,
+            take(Np).T,
+            None if Vp is None else take(Vp).T,
+            [None if L is None else L.T for L in Ls],
+            ds if distances is not None else None,
+            ms if lit_masks is not None else None,
             plan=plan,
         )
         out[:, part] = (shading.I_unclamped if unclamped else shading.I).T

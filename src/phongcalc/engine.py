@@ -203,22 +203,10 @@ def shade_vectors(
         # Light reaching the point: I_L · attenuation · spot factor.
         scale = None
         if lp.attenuation:
-            a, b, c = (ar.scalar(x, "an attenuation coefficient") for x in light.attenuation)
             rec.distance = d
-            rec.attenuation = ar.check_finite(1 / (a + b * d + c * d * d), "the attenuation")
-            scale = rec.attenuation
+            rec.attenuation = scale = attenuation(ar, light, d)
         if lp.spotlight:
-            D = ar.vector(light.spot_direction)
-            rec.spot_cos = ar.cosine(negated(L), D)
-            inside = (
-                rec.spot_cos >= ar.cos_degrees(light.spot_cutoff)
-                if facts is None
-                else facts.inside_cone
-            )
-            cos, e = rec.spot_cos, light.spot_exponent
-            rec.spot = choose(
-                inside, lambda c=cos, e=e: ar.power(ar.max0(c), e), lambda c=cos: ar.zero(c)
-            )
+            rec.spot_cos, rec.spot = spot(ar, light, L, facts)
             scale = rec.spot if scale is None else scale * rec.spot
         if lp.diffuse:
             # Diffuse: I_L·k_d·max(0, N̂·L̂).
@@ -244,6 +232,21 @@ def shade_vectors(
     return Shading(
         problem, ar, plan, N_hat, V_hat, ambient, records, diffuse_sum, specular_sum, I_unclamped, I
     )
+
+
+def attenuation(ar, light, d):
+    """1/(a + b·d + c·d²) of a light at distance d (a point or an array of them)."""
+    a, b, c = (ar.scalar(x, "an attenuation coefficient") for x in light.attenuation)
+    return ar.check_finite(1 / (a + b * d + c * d * d), "the attenuation")
+
+
+def spot(ar, light, L, facts=None):
+    """(cos∠(−L, D), the spot factor): max(0, cos)^e inside the cone, 0 outside (OpenGL)."""
+    D = ar.vector(light.spot_direction)
+    cos = ar.cosine(negated(L), D)
+    inside = cos >= ar.cos_degrees(light.spot_cutoff) if facts is None else facts.inside_cone
+    e = light.spot_exponent
+    return cos, choose(inside, lambda: ar.power(ar.max0(cos), e), lambda: ar.zero(cos))
 
 
 def negated(v):

@@ -1,0 +1,409 @@
+"""The batch path's fused kernel: the engine's model for a chunk of points, colour only.
+
+:func:`~phongcalc.engine.shade_points` records every value of every step, which costs about 130
+numpy passes per point. An image needs the colour alone. This kernel computes the same model
+with the same numerical decisions in 30 to 40 passes over buffers that stay in the CPU cache:
+
+- N̂ is never formed: N̂·L̂ = (N·L̂)/‖N‖, and 2(N̂·L̂)N̂ = 2t·N with t = (N·L̂)/‖N‖², from
+  1/‖N‖² in one rounding (as accurate as the engine's 2(N̂·L̂)N̂; 1/‖N‖ twice is not, at n = 1e5).
+- 1 − R̂·V̂ = ‖R − V̂‖²/2 with R − V̂ = 2(t·N − S), S = (L̂ + V̂)/2: the engine's
+  ``one_minus_dot``, free of cancellation near the mirror direction. R is not renormalized; its
+  length is 1 + O(u), which moves 1 − R̂·V̂ by a relative O(u). S is one constant for a
+  directional light and a distant eye.
+- N̂·L̂ is a plain dot product, within 8u of the engine's compensated one. Its sign decides the
+  gate; where it is in doubt (|N̂·L̂| < 8u) those points take the engine's cosine. When L̂ and V̂
+  are constants with L̂·V̂ > 0, no highlight is visible near N̂·L̂ = 0 (R̂·V̂ ≈ −L̂·V̂ < 0 there),
+  so no decision there can change the colour, and the check is skipped.
+- (1 − d)^n = exp(n·log1p(−d)), the engine's ``power_one_minus``. Where d ≥ 1 the factor is 0:
+  for n large enough that (u/2)^n underflows (n ≥ 7 in float32, n ≥ 21 in float64), d is
+  clamped to 1 − u/2 and exp gives exactly 0; for smaller n a 0/1 mask multiplies. The gate is
+  folded into t where it can be (t = max(0, N·L̂)/‖N‖² makes d = 2‖S‖² ≥ 1 on the dark side).
+  No −∞ or NaN reaches log1p or exp, whose fast numpy loops would give way to slow ones.
+- A light that reaches no point of a chunk, or whose highlight no point of it sees, costs that
+  chunk nothing more; channels with the same coefficients are computed once and copied.
+
+A chunk that needs what the kernel does not do (a sum of squares outside the range where the
+engine's prescaling changes nothing, a zero vector, a half vector L̂ + V̂ = 0) is refused, and
+the caller shades it with the engine. Attenuation and the spot factor are the engine's own
+functions, called on the chunk. tests/test_batch.py checks the kernel against the engine.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .arith import FloatArith
+from .engine import attenuation, spot
+from .plan import LightPlan, Plan
+from .problem import Light, Problem
+
+BUFFER_BYTES = 1 << 21  # the working set of one chunk: about the L2 cache of one core
+
+
+def column(v):
+    """A constant vector (3,) as (3, 1), so that it broadcasts against planes (3, k)."""
+    return v[:, None] if v.ndim == 1 else v
+
+
+@dataclass
+class LightTerm:
+    """One included light: its constants, and its factors for the current chunk."""
+
+    plan: LightPlan
+    light: Light
+    L_hat: np.ndarray | None  # L̂ where one L serves every point, else None
+    S: np.ndarray | None  # (L̂ + V̂)/2 (Phong) or Ĥ (Blinn-Phong) where both are constants
+    kd: np.ndarray  # I_L ⊙ k_d per channel, in the working dtype (the engine's products)
+    ks: np.ndarray
+    gate_in_t: bool = False  # the gate is folded into t (Phong, S constant, 2‖S‖² ≥ 1)
+    G: np.ndarray | None = None  # rows L̂ and 2V̂ (Phong) or Ĥ (Blinn-Phong): the short gap
+    K: object = None  # the constant of the short gap: 2‖S‖² (Phong) or (1 + ‖Ĥ‖²)/2
+    sign_matters: bool = True  # the sign of N̂·L̂ near 0 can change the colour
+    diffuse: np.ndarray | None = None  # this chunk's max(0, N̂·L̂)·scale, or None: all 0
+    specular: np.ndarray | None = None  # this chunk's specular factor·scale, or None: all 0
+
+
+class Kernel:
+    """The model of one scene in one float arithmetic, ready for chunks of points as planes.
+
+    Built once per image from the effect plan: a term the plan leaves out has no buffer and no
+    pass. ``V`` and each of ``Ls`` are a constant vector (3,), planes (3, count) or None.
+    """
+
+    def __init__(self, problem: Problem, ar: FloatArith, plan: Plan, V, Ls, unclamped=False):
+        self.problem, self.ar, self.plan, self.unclamped = problem, ar, plan, unclamped
+        dt = self.dt = ar.dtype.type
+        self.bound = dt(8 * ar.eps)  # |plain cosine − careful cosine| stays below this
+        self.n = float(problem.n)
+        self.phong = problem.model == "phong"
+        self.gate = problem.gate_specular
+        # Below 1 − u/2 the factor's argument d < 1 is unchanged; at it, (u/2)^n underflows
+        # to exactly 0 for large n, which then needs no mask.
+        self.d_max = dt(1) - dt(ar.eps / 2)
+        with np.errstate(under="ignore"):
+            self.clamp_is_zero = bool(
+                self.n > 0 and np.exp(dt(self.n) * np.log1p(-self.d_max)) == 0
+            )
+        if plan.needs_V:
+            ar.scalar(problem.n, "the exponent n")  # a precision that cannot hold n says so
+        self.V_hat = ar.normalize(V) if plan.needs_V and V.ndim == 1 else None
+        self.near = self.near_mirror(self.n)
+        channels = plan.channels
+        self.ambient = (
+            ar.color_product(ar.color(problem.I_a), ar.color(problem.k_a, "k_a"), channels)
+            if plan.ambient
+            else np.zeros(3, ar.dtype)
+        )
+        k_d, k_s = ar.color(problem.k_d, "k_d"), ar.color(problem.k_s, "k_s")
+        zero = np.zeros(3, ar.dtype)
+        self.terms: list[LightTerm] = []
+        for lp, light, L in zip(plan.lights, problem.lights, Ls, strict=True):
+            if not lp.included:
+                continue
+            I_L = ar.color(light.I_L, "I_L")
+            kd = ar.color_product(I_L, k_d, channels) if lp.diffuse else zero
+            ks = ar.color_product(I_L, k_s, channels) if lp.specular else zero
+            term = LightTerm(lp, light, ar.normalize(L) if L.ndim == 1 else None, None, kd, ks)
+            term.sign_matters = lp.specular and self.gate
+            if lp.specular and term.L_hat is not None and self.V_hat is not None:
+                if self.phong:
+                    term.S = (term.L_hat + self.V_hat) * dt(0.5)
+                    # d where t = 0, computed as gap() computes it: ≥ 1 means "no highlight".
+                    d0 = dt(2) * np.sum(np.square(term.S), dtype=ar.dtype)
+                    far = self.n > 0 and bool(d0 >= 1 + 4 * self.bound)
+                    term.gate_in_t = self.gate and self.n > 0 and bool(d0 >= 1)
+                    term.sign_matters = self.gate and not far
+                    term.G, term.K = np.stack([term.L_hat, dt(2) * self.V_hat]), d0
+                else:
+                    term.S = ar.half_vector(term.L_hat, self.V_hat)  # zero where L̂ = −V̂
+                    K = (dt(1) + np.sum(np.square(term.S), dtype=ar.dtype)) * dt(0.5)
+                    term.G, term.K = np.stack([term.L_hat, term.S]), K
+                if self.near is None:
+                    term.G = None  # n too small for the short gap to pay
+            self.terms.append(term)
+        self.layout = self.channel_layout(channels)
+        # Every factor is at most 1 without attenuation, so the colour is bounded and cannot
+        # overflow; with attenuation each chunk's colour is checked.
+        bound = float(np.max(self.ambient, initial=0)) + sum(
+            float(np.max(t.kd, initial=0)) + float(np.max(t.ks, initial=0)) for t in self.terms
+        )
+        self.check_colour = any(t.plan.attenuation for t in self.terms) or bound > ar.max / 4
+        self.negative = bool((self.ambient < 0).any()) or any(
+            (t.kd < 0).any() or (t.ks < 0).any() for t in self.terms
+        )
+        self.size = 0
+
+    def near_mirror(self, n: float):
+        """−d above which the short gap is not accurate enough (None: use the long one).
+
+        The short gap 1 + L̂·V̂ − 2(N̂·L̂)(N̂·V̂) is off by δ ≈ 20u from cancellation; the factor
+        (1 − d)^n then moves by n·δ·(1 − d)^(n−1), which is below δ/16 where d ≥ 1 − (16n)^(−1/(n−1)).
+        Nearer the mirror the long gap ‖R − V̂‖²/2 is computed instead, for those points only.
+        """
+        if not n >= 2:
+            return None
+        d = -math.expm1(-math.log(16 * n) / (n - 1))
+        return None if d > 0.25 else self.dt(-d)
+
+    def channel_layout(self, channels):
+        """Per channel: ("zero",), ("copy", an earlier channel) or ("compute",)."""
+        seen, layout = {}, []
+        for ch in range(3):
+            if not channels[ch]:
+                layout.append(("zero",))
+                continue
+            key = (self.ambient[ch],) + tuple((t.kd[ch], t.ks[ch]) for t in self.terms)
+            layout.append(("copy", seen[key]) if key in seen else ("compute",))
+            seen.setdefault(key, ch)
+        return layout
+
+    def chunk_size(self) -> int:
+        """Points per chunk: the largest power of two (4096 to 32768) whose buffers fit."""
+        per_point = (16 + 2 * len(self.terms)) * self.ar.dtype.itemsize
+        size = 1 << max(12, (BUFFER_BYTES // per_point).bit_length() - 1)
+        return min(size, 1 << 15)
+
+    def allocate(self, size: int):
+        if size <= self.size:
+            return
+        self.size = size
+        dtype = self.ar.dtype
+        self.inv, self.inv2, self.t, self.tmp, self.c, self.e, self.mask, self.lit = np.empty(
+            (8, size), dtype
+        )
+        self.doubt = np.empty(size, bool)
+        self.V3, self.L3, self.S3 = np.empty((3, 3, size), dtype)
+        self.P = np.empty((2, size), dtype)
+        self.is_near = np.empty(size, bool)
+        self.diffuse_buffers = [np.empty(size, dtype) for _ in self.terms]
+        self.specular_buffers = [np.empty(size, dtype) for _ in self.terms]
+
+    # The passes ---------------------------------------------------------------------------
+    def inverse_square(self, v, out):
+        """1/‖v‖² per point into ``out``, or None where the engine's prescaling would matter."""
+        tmp = self.tmp[: out.shape[0]]
+        np.square(v[0], out=out)
+        np.square(v[1], out=tmp)
+        out += tmp
+        np.square(v[2], out=tmp)
+        out += tmp
+        if not self.ar.safe_squares(out):
+            return None
+        return np.divide(self.dt(1), out, out=out)
+
+    def unit(self, v, out3, scratch):
+        """v̂ = v·(1/‖v‖) into ``out3``, or None (see :meth:`inverse_square`)."""
+        inv = self.inverse_square(v, scratch)
+        if inv is None:
+            return None
+        np.sqrt(inv, out=inv)
+        return np.multiply(v, inv, out=out3)
+
+    def dot(self, N, L_hat, out):
+        """N·L̂ (N of any length) into ``out``."""
+        if L_hat.ndim == 1:  # one L̂ for all: a matrix-vector product, one pass
+            return np.matmul(L_hat, N, out=out)
+        tmp = self.tmp[: out.shape[0]]
+        np.multiply(N[0], L_hat[0], out=out)
+        np.multiply(N[1], L_hat[1], out=tmp)
+        out += tmp
+        np.multiply(N[2], L_hat[2], out=tmp)
+        out += tmp
+        return out
+
+    def settle_signs(self, N, inv, L, N_dot_L):
+        """Where |N̂·L̂| < 8u its computed sign is in doubt: take the engine's cosine there."""
+        k = N_dot_L.shape[0]
+        tmp = np.multiply(N_dot_L, inv, out=self.tmp[:k])
+        np.abs(tmp, out=tmp)
+        doubt = np.less(tmp, self.bound, out=self.doubt[:k])
+        if doubt.any():
+            at = np.flatnonzero(doubt)
+            cos = self.ar.cosine(N[:, at].T, L if L.ndim == 1 else L[:, at].T)
+            N_dot_L[at] = cos / inv[at]  # N·L̂ = cos·‖N‖, the careful sign
+
+    def gap(self, N, inv, t, S, out, term=None, b=None):
+        """−d = −(1 − R̂·V̂) (Phong) or −(1 − N̂·Ĥ) (Blinn-Phong) into ``out``.
+
+        With ``term.G`` the short gap from b = 2N·V̂ (or N·Ĥ), and the long one where it is
+        near the mirror; else the long one everywhere.
+        """
+        if term is None or term.G is None:
+            return self.long_gap(N, inv, t, S, out)
+        k = out.shape[0]
+        if self.phong:  # 2(N̂·L̂)(N̂·V̂) = (N·L̂)(2N·V̂)/‖N‖² = t·b
+            np.multiply(t, b, out=out)
+        else:  # N̂·Ĥ = (N·Ĥ)/‖N‖
+            np.multiply(inv, b, out=out)
+        out -= term.K
+        near = np.greater(out, self.near, out=self.is_near[:k])
+        first = int(near.argmax())
+        if near[first]:  # the long gap over the span of points near the mirror (a view)
+            end = k - int(near[::-1].argmax())
+            span = slice(first, end)
+            self.long_gap(N[:, span], inv[span], None if t is None else t[span], S, out[span])
+        return out
+
+    def long_gap(self, N, inv, t, S, out):
+        """−d from ‖R − V̂‖²/2 = 2‖t·N − S‖² (Phong, S = (L̂ + V̂)/2) or ‖N̂ − Ĥ‖²/2."""
+        e = self.e[: out.shape[0]]
+        if self.phong:
+            scale = self.dt(-2)  # R − V̂ = 2(t·N − S)
+        else:
+            t, scale = inv, self.dt(-0.5)  # N̂ − Ĥ = N/‖N‖ − Ĥ
+        for i in range(3):
+            target = out if i == 0 else e
+            np.multiply(N[i], t, out=target)
+            target -= S[i]
+            target *= target
+            if i:
+                out += e
+        out *= scale
+        return out
+
+    def specular(self, N, inv, t, S, lit, shadow, out, term=None, b=None):
+        """max(0, R̂·V̂)^n (or N̂·Ĥ), gated and shadowed, into ``out``; None where all 0."""
+        k = out.shape[0]
+        if self.n == 0:  # 0^0 = 1, as in the engine: the factor is 1 wherever light arrives
+            out.fill(1)
+        else:
+            self.gap(N, inv, t, S, out, term, b)
+            if self.clamp_is_zero:
+                if out.max() <= -self.d_max:
+                    return None  # no point of this chunk sees the highlight
+                np.maximum(out, -self.d_max, out=out)  # d ≥ 1 → (u/2)^n = 0 exactly
+                mask = None
+            else:
+                mask = np.greater(out, self.dt(-1), out=self.mask[:k])  # d < 1
+                out *= mask  # d → 0 where the factor is 0: no −∞ in log1p, no NaN
+            np.log1p(out, out=out)
+            out *= self.n
+            np.exp(out, out=out)
+            if mask is not None:
+                out *= mask
+        if lit is not None:
+            out *= lit
+        if shadow is not None:
+            out *= shadow
+        return out
+
+    def shade(self, N, V, Ls, distances, shadows, out) -> bool:
+        """The colour of one chunk into ``out`` (3, k); False where the engine must do it.
+
+        N is planes (3, k); V and each L a constant (3,) or planes (3, k); distances and
+        shadows per included light an array (k,) or None. ``out`` starts as zeros.
+        """
+        ar, dt = self.ar, self.dt
+        k = N.shape[1]
+        self.allocate(k)
+        inv2 = self.inverse_square(N, self.inv2[:k])
+        if inv2 is None:
+            return False
+        inv = np.sqrt(inv2, out=self.inv[:k])
+        V_hat = self.V_hat
+        if self.plan.needs_V and V_hat is None:
+            V_hat = self.unit(V, self.V3[:, :k], self.mask[:k])
+            if V_hat is None:
+                return False
+        for i, (term, L, d, shadow) in enumerate(
+            zip(self.terms, Ls, distances, shadows, strict=True)
+        ):
+            lp = term.plan
+            term.diffuse = term.specular = None
+            L_hat = term.L_hat
+            if L_hat is None:
+                L_hat = self.unit(L, self.L3[:, :k], self.mask[:k])
+                if L_hat is None:
+                    return False
+            b = None
+            if term.G is not None:  # N·L̂ and 2N·V̂ (or N·Ĥ) in one matrix product
+                N_dot_L, b = np.matmul(term.G, N, out=self.P[:, :k])
+            else:
+                N_dot_L = self.dot(N, L_hat, self.c[:k])
+            if term.sign_matters:
+                self.settle_signs(N, inv, L, N_dot_L)
+            lit = N_dot_L.max() > 0
+            if not lit and (self.gate or not lp.specular):
+                continue  # this light reaches no point of the chunk (or only unseen ones)
+            scale = None
+            if lp.attenuation:
+                scale = attenuation(ar, term.light, d)
+            if lp.spotlight:
+                s = spot(ar, term.light, L if L.ndim == 1 else L.T, None)[1]
+                scale = s if scale is None else scale * s
+            if lp.specular:
+                S, t = term.S, self.t[:k]
+                if S is None:
+                    S = self.S3[:, :k]
+                    np.add(column(L_hat), column(V_hat), out=S)
+                    if self.phong:
+                        S *= dt(0.5)
+                    elif self.unit(S, S, self.e[:k]) is None:
+                        return False  # L̂ + V̂ = 0 somewhere (Ĥ undefined) or out of range
+                elif not S.any():
+                    return False  # Ĥ undefined at every point: the engine says what it means
+                gate = None
+                if self.phong and not term.gate_in_t:
+                    np.multiply(N_dot_L, inv2, out=t)
+                if self.gate and not term.gate_in_t:
+                    gate = np.greater(N_dot_L, 0, out=self.lit[:k])
+            if lit:
+                np.maximum(N_dot_L, 0, out=N_dot_L)  # max(0, N·L̂), for diffuse and gated t
+            if lp.specular:
+                if term.gate_in_t:  # t = 0 where N·L̂ ≤ 0, so d = 2‖S‖² ≥ 1 there
+                    np.multiply(N_dot_L, inv2, out=t)
+                term.specular = self.specular(
+                    N, inv, t, S, gate, shadow, self.specular_buffers[i][:k], term, b
+                )
+                if term.specular is not None and scale is not None:
+                    np.multiply(term.specular, scale, out=term.specular)
+            if lp.diffuse and lit:
+                fd = np.multiply(N_dot_L, inv, out=self.diffuse_buffers[i][:k])
+                if shadow is not None:
+                    fd *= shadow
+                if scale is not None:
+                    np.multiply(fd, scale, out=fd)
+                term.diffuse = fd
+        self.colour(out, k)
+        return True
+
+    def colour(self, out, k):
+        """I = I_a·k_a + Σ diffuse + Σ specular per channel, clamped unless asked not to."""
+        tmp, spare = self.tmp[:k], self.e[:k]
+        for ch, how in enumerate(self.layout):
+            o = out[ch]
+            if how[0] == "zero":
+                continue  # out starts as zeros
+            if how[0] == "copy":
+                np.copyto(o, out[how[1]])
+                continue
+            if not self.sum_terms([(t.diffuse, t.kd[ch]) for t in self.terms], o, tmp):
+                o.fill(0)
+            if self.ambient[ch] != 0:
+                o += self.ambient[ch]
+            if self.sum_terms([(t.specular, t.ks[ch]) for t in self.terms], spare, tmp):
+                o += spare
+            if self.check_colour:
+                self.ar.check_finite(o, "the colour")
+            if not self.unclamped:
+                np.minimum(o, 1, out=o)
+                if self.negative:
+                    np.maximum(o, 0, out=o)
+
+    @staticmethod
+    def sum_terms(terms, out, tmp) -> bool:
+        """out = Σ factor·coefficient over the nonzero terms; False (out untouched) if none."""
+        first = True
+        for factor, coefficient in terms:
+            if factor is None or coefficient == 0:
+                continue
+            if first:
+                np.multiply(factor, coefficient, out=out)
+                first = False
+            else:
+                np.multiply(factor, coefficient, out=tmp)
+                out += tmp
+        return not first
