@@ -124,16 +124,17 @@ class Kernel:
                 if self.near is None:
                     term.G = None  # n too small for the short gap to pay
             self.terms.append(term)
-        self.layout = self.channel_layout(channels)
+        # The colour is one matrix product: rows r, g, b (the planned span) of
+        # C = [I_a·k_a, I_L·k_d, I_L·k_s, ...] times F = [1, diffuse, specular, ...] per point.
+        planned = [ch for ch in range(3) if channels[ch]]
+        self.rows = slice(planned[0], planned[-1] + 1) if planned else None
+        columns = [self.ambient] + [x for t in self.terms for x in (t.kd, t.ks)]
+        self.C = np.stack(columns, axis=1)[self.rows] if planned else None
         # Every factor is at most 1 without attenuation, so the colour is bounded and cannot
         # overflow; with attenuation each chunk's colour is checked.
-        bound = float(np.max(self.ambient, initial=0)) + sum(
-            float(np.max(t.kd, initial=0)) + float(np.max(t.ks, initial=0)) for t in self.terms
-        )
+        bound = float(np.abs(self.C).sum(axis=1).max()) if planned else 0.0
         self.check_colour = any(t.plan.attenuation for t in self.terms) or bound > ar.max / 4
-        self.negative = bool((self.ambient < 0).any()) or any(
-            (t.kd < 0).any() or (t.ks < 0).any() for t in self.terms
-        )
+        self.negative = bool(planned) and bool((self.C < 0).any())
         self.size = 0
 
     def near_mirror(self, n: float):
@@ -147,18 +148,6 @@ class Kernel:
             return None
         d = -math.expm1(-math.log(16 * n) / (n - 1))
         return None if d > 0.25 else self.dt(-d)
-
-    def channel_layout(self, channels):
-        """Per channel: ("zero",), ("copy", an earlier channel) or ("compute",)."""
-        seen, layout = {}, []
-        for ch in range(3):
-            if not channels[ch]:
-                layout.append(("zero",))
-                continue
-            key = (self.ambient[ch],) + tuple((t.kd[ch], t.ks[ch]) for t in self.terms)
-            layout.append(("copy", seen[key]) if key in seen else ("compute",))
-            seen.setdefault(key, ch)
-        return layout
 
     def chunk_size(self) -> int:
         """Points per chunk: the largest power of two (4096 to 32768) whose buffers fit."""
@@ -178,8 +167,8 @@ class Kernel:
         self.V3, self.L3, self.S3 = np.empty((3, 3, size), dtype)
         self.P = np.empty((2, size), dtype)
         self.is_near = np.empty(size, bool)
-        self.diffuse_buffers = [np.empty(size, dtype) for _ in self.terms]
-        self.specular_buffers = [np.empty(size, dtype) for _ in self.terms]
+        self.F = np.empty((1 + 2 * len(self.terms), size), dtype)  # 1, then per light fd, fs
+        self.F[0] = 1
 
     # The passes ---------------------------------------------------------------------------
     def inverse_square(self, v, out):
@@ -356,12 +345,12 @@ class Kernel:
                 if term.gate_in_t:  # t = 0 where N·L̂ ≤ 0, so d = 2‖S‖² ≥ 1 there
                     np.multiply(N_dot_L, inv2, out=t)
                 term.specular = self.specular(
-                    N, inv, t, S, gate, shadow, self.specular_buffers[i][:k], term, b
+                    N, inv, t, S, gate, shadow, self.F[2 + 2 * i, :k], term, b
                 )
                 if term.specular is not None and scale is not None:
                     np.multiply(term.specular, scale, out=term.specular)
             if lp.diffuse and lit:
-                fd = np.multiply(N_dot_L, inv, out=self.diffuse_buffers[i][:k])
+                fd = np.multiply(N_dot_L, inv, out=self.F[1 + 2 * i, :k])
                 if shadow is not None:
                     fd *= shadow
                 if scale is not None:
@@ -372,38 +361,19 @@ class Kernel:
 
     def colour(self, out, k):
         """I = I_a·k_a + Σ diffuse + Σ specular per channel, clamped unless asked not to."""
-        tmp, spare = self.tmp[:k], self.e[:k]
-        for ch, how in enumerate(self.layout):
-            o = out[ch]
-            if how[0] == "zero":
-                continue  # out starts as zeros
-            if how[0] == "copy":
-                np.copyto(o, out[how[1]])
-                continue
-            if not self.sum_terms([(t.diffuse, t.kd[ch]) for t in self.terms], o, tmp):
-                o.fill(0)
-            if self.ambient[ch] != 0:
-                o += self.ambient[ch]
-            if self.sum_terms([(t.specular, t.ks[ch]) for t in self.terms], spare, tmp):
-                o += spare
-            if self.check_colour:
-                self.ar.check_finite(o, "the colour")
-            if not self.unclamped:
+        if self.rows is None:
+            return  # no channel is planned: out stays zero
+        F = self.F[:, :k]
+        for i, term in enumerate(self.terms):  # a factor this chunk skipped is 0
+            if term.diffuse is None:
+                F[1 + 2 * i].fill(0)
+            if term.specular is None:
+                F[2 + 2 * i].fill(0)
+        o = np.matmul(self.C, F, out=out[self.rows])
+        if self.check_colour:
+            self.ar.check_finite(o, "the colour")
+        if not self.unclamped:
+            if o.max() > 1:
                 np.minimum(o, 1, out=o)
-                if self.negative:
-                    np.maximum(o, 0, out=o)
-
-    @staticmethod
-    def sum_terms(terms, out, tmp) -> bool:
-        """out = Σ factor·coefficient over the nonzero terms; False (out untouched) if none."""
-        first = True
-        for factor, coefficient in terms:
-            if factor is None or coefficient == 0:
-                continue
-            if first:
-                np.multiply(factor, coefficient, out=out)
-                first = False
-            else:
-                np.multiply(factor, coefficient, out=tmp)
-                out += tmp
-        return not first
+            if self.negative:
+                np.maximum(o, 0, out=o)
