@@ -101,38 +101,49 @@ def shade_image(
     kernel = None
     if ar.name != "float16" and count:
         kernel = Kernel(problem, ar, plan, Vp, Lps, unclamped)
-        chunk = kernel.chunk_size() if chunk is None else chunk
+        varying = any(v is not None and v.ndim == 2 for v in [Vp, *Lps])
+        chunk = kernel.chunk_size(varying) if chunk is None else chunk
     chunk = max(1, CHUNK if chunk is None else chunk)
     nones = [None] * len(Lps)
     dists = flat if distances is not None else nones
     shadows = masks if lit_masks is not None else nones
     pick = [i for i, lp in enumerate(plan.lights) if lp.included]  # the kernel's lights
-    for start in range(0, count, chunk):
-        part = slice(start, start + chunk)
+    per_light = [(Lps[i], dists[i], shadows[i]) for i in pick]
 
-        def take(p, part=part):
-            return p if p is None or p.ndim == 1 else p[:, part]
+    def take(a, part):  # a vector for every point (planes), or one for all
+        return a if a is None or a.ndim == 1 else a[:, part]
 
-        Ls = [take(L) for L in Lps]
-        ds = [None if d is None else d[part] for d in dists]
-        ms = [None if m is None else m[part] for m in shadows]
-        if kernel is not None:
-            with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
-                done = kernel.shade(
-                    take(Np), take(Vp), [Ls[i] for i in pick], [ds[i] for i in pick],
-                    [ms[i] for i in pick], out[:, part],
-                )  # its range checks see any overflow; it refuses such a chunk
-            if done:
+    # The kernel's range checks see any overflow or underflow that matters and refuse such a
+    # chunk, so numpy need not warn of them; the engine keeps its own error state.
+    state = np.seterr(over="ignore", under="ignore", invalid="ignore", divide="ignore")
+    try:
+        for start in range(0, count, chunk):
+            part = slice(start, start + chunk)
+            if kernel is not None and kernel.shade(
+                Np[:, part],
+                take(Vp, part),
+                [take(L, part) for L, _, _ in per_light],
+                [None if d is None else d[part] for _, d, _ in per_light],
+                [None if m is None else m[part] for _, _, m in per_light],
+                out[:, part],
+            ):
                 continue
-        shading = shade_points(
-            problem,
-            ar,
-            take(Np).T,
-            None if Vp is None else take(Vp).T,
-            [None if L is None else L.T for L in Ls],
-            ds if distances is not None else None,
-            ms if lit_masks is not None else None,
-            plan=plan,
-        )
-        out[:, part] = (shading.I_unclamped if unclamped else shading.I).T
+            with np.errstate(**state):
+                shading = shade_points(
+                    problem,
+                    ar,
+                    Np[:, part].T,
+                    None if Vp is None else take(Vp, part).T,
+                    [None if L is None else take(L, part).T for L in Lps],
+                    [None if d is None else d[part] for d in dists]
+                    if distances is not None
+                    else None,
+                    [None if m is None else m[part] for m in shadows]
+                    if lit_masks is not None
+                    else None,
+                    plan=plan,
+                )
+            out[:, part] = (shading.I_unclamped if unclamped else shading.I).T
+    finally:
+        np.seterr(**state)
     return np.moveaxis(out.reshape((3,) + shape), 0, -1)

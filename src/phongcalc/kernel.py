@@ -149,9 +149,14 @@ class Kernel:
         d = -math.expm1(-math.log(16 * n) / (n - 1))
         return None if d > 0.25 else self.dt(-d)
 
-    def chunk_size(self) -> int:
-        """Points per chunk: the largest power of two (4096 to 32768) whose buffers fit."""
-        per_point = (16 + 2 * len(self.terms)) * self.ar.dtype.itemsize
+    def chunk_size(self, per_point_vectors: bool = False) -> int:
+        """Points per chunk: the largest power of two (4096 to 32768) whose working set fits.
+
+        Per point: N and the colour (3 + 3 numbers), 7 scratch numbers, F (1 + 2 per light)
+        and, where V or L differs from point to point, 9 more for V̂, L̂ and S.
+        """
+        rows = 14 + 2 * len(self.terms) + (9 if per_point_vectors else 0)
+        per_point = rows * self.ar.dtype.itemsize
         size = 1 << max(12, (BUFFER_BYTES // per_point).bit_length() - 1)
         return min(size, 1 << 15)
 
