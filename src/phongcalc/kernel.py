@@ -161,11 +161,9 @@ class Kernel:
         return min(size, 1 << 15)
 
     def allocate(self, size: int):
-        if size <= self.size:
-            return
         self.size = size
         dtype = self.ar.dtype
-        self.inv, self.inv2, self.t, self.tmp, self.c, self.e, self.mask, self.lit = np.empty(
+        self.inv, self.ss, self.t, self.tmp, self.c, self.e, self.mask, self.lit = np.empty(
             (8, size), dtype
         )
         self.doubt = np.empty(size, bool)
@@ -176,25 +174,32 @@ class Kernel:
         self.F[0] = 1
 
     # The passes ---------------------------------------------------------------------------
-    def inverse_square(self, v, out):
-        """1/‖v‖² per point into ``out``, or None where the engine's prescaling would matter."""
+    def squares(self, v, out):
+        """‖v‖² per point into ``out``, or None where the engine's prescaling would matter."""
         tmp = self.tmp[: out.shape[0]]
         np.square(v[0], out=out)
         np.square(v[1], out=tmp)
         out += tmp
         np.square(v[2], out=tmp)
         out += tmp
-        if not self.ar.safe_squares(out):
+        # The engine's prescaling changes nothing where every sum lies in [safe_lo², safe_hi²]
+        # (NaN fails the test too). The ufuncs' own reductions: ndarray.min() costs more.
+        ar = self.ar
+        if not (ar.safe_lo2 <= np.minimum.reduce(out) and np.maximum.reduce(out) <= ar.safe_hi2):
             return None
+        return out
+
+    def inverse_length(self, ss, out):
+        """1/‖v‖ = 1/√(‖v‖²) into ``out``."""
+        np.sqrt(ss, out=out)
         return np.divide(self.dt(1), out, out=out)
 
     def unit(self, v, out3, scratch):
-        """v̂ = v·(1/‖v‖) into ``out3``, or None (see :meth:`inverse_square`)."""
-        inv = self.inverse_square(v, scratch)
-        if inv is None:
+        """v̂ = v·(1/‖v‖) into ``out3``, or None (see :meth:`squares`)."""
+        ss = self.squares(v, scratch)
+        if ss is None:
             return None
-        np.sqrt(inv, out=inv)
-        return np.multiply(v, inv, out=out3)
+        return np.multiply(v, self.inverse_length(ss, ss), out=out3)
 
     def dot(self, N, L_hat, out):
         """N·L̂ (N of any length) into ``out``."""
@@ -219,26 +224,33 @@ class Kernel:
             cos = self.ar.cosine(N[:, at].T, L if L.ndim == 1 else L[:, at].T)
             N_dot_L[at] = cos / inv[at]  # N·L̂ = cos·‖N‖, the careful sign
 
-    def gap(self, N, inv, t, S, out, term=None, b=None):
+    def gap(self, N, inv, ss, a, t, S, out, term=None, b=None):
         """−d = −(1 − R̂·V̂) (Phong) or −(1 − N̂·Ĥ) (Blinn-Phong) into ``out``.
 
-        With ``term.G`` the short gap from b = 2N·V̂ (or N·Ĥ), and the long one where it is
-        near the mirror; else the long one everywhere.
+        a is N·L̂ (gated where the gate is folded in), ss = ‖N‖², t = a/ss or None. With
+        ``term.G`` the short gap from b = 2N·V̂ (or N·Ĥ), and the long one over the span of
+        points near the mirror; else the long one everywhere.
         """
         if term is None or term.G is None:
             return self.long_gap(N, inv, t, S, out)
         k = out.shape[0]
-        if self.phong:  # 2(N̂·L̂)(N̂·V̂) = (N·L̂)(2N·V̂)/‖N‖² = t·b
-            np.multiply(t, b, out=out)
-        else:  # N̂·Ĥ = (N·Ĥ)/‖N‖
+        if not self.phong:  # N̂·Ĥ = (N·Ĥ)/‖N‖
             np.multiply(inv, b, out=out)
+        elif t is not None:  # 2(N̂·L̂)(N̂·V̂) = (N·L̂)(2N·V̂)/‖N‖² = t·b
+            np.multiply(t, b, out=out)
+        else:  # = a·(b/‖N‖²): b/‖N‖² in one rounding, as t would be
+            np.multiply(a, np.divide(b, ss, out=b), out=out)
         out -= term.K
         near = np.greater(out, self.near, out=self.is_near[:k])
         first = int(near.argmax())
         if near[first]:  # the long gap over the span of points near the mirror (a view)
             end = k - int(near[::-1].argmax())
             span = slice(first, end)
-            self.long_gap(N[:, span], inv[span], None if t is None else t[span], S, out[span])
+            if self.phong and t is None:
+                t_span = a[span] / ss[span]
+            else:
+                t_span = None if t is None else t[span]
+            self.long_gap(N[:, span], inv[span], t_span, S, out[span])
         return out
 
     def long_gap(self, N, inv, t, S, out):
@@ -258,15 +270,15 @@ class Kernel:
         out *= scale
         return out
 
-    def specular(self, N, inv, t, S, lit, shadow, out, term=None, b=None):
+    def specular(self, N, inv, ss, a, t, S, lit, shadow, out, term=None, b=None):
         """max(0, R̂·V̂)^n (or N̂·Ĥ), gated and shadowed, into ``out``; None where all 0."""
         k = out.shape[0]
         if self.n == 0:  # 0^0 = 1, as in the engine: the factor is 1 wherever light arrives
             out.fill(1)
         else:
-            self.gap(N, inv, t, S, out, term, b)
+            self.gap(N, inv, ss, a, t, S, out, term, b)
             if self.clamp_is_zero:
-                if out.max() <= -self.d_max:
+                if np.maximum.reduce(out) <= -self.d_max:
                     return None  # no point of this chunk sees the highlight
                 np.maximum(out, -self.d_max, out=out)  # d ≥ 1 → (u/2)^n = 0 exactly
                 mask = None
@@ -292,11 +304,12 @@ class Kernel:
         """
         ar, dt = self.ar, self.dt
         k = N.shape[1]
-        self.allocate(k)
-        inv2 = self.inverse_square(N, self.inv2[:k])
-        if inv2 is None:
+        if k > self.size:
+            self.allocate(k)
+        ss = self.squares(N, self.ss[:k])
+        if ss is None:
             return False
-        inv = np.sqrt(inv2, out=self.inv[:k])
+        inv = self.inverse_length(ss, self.inv[:k])
         V_hat = self.V_hat
         if self.plan.needs_V and V_hat is None:
             V_hat = self.unit(V, self.V3[:, :k], self.mask[:k])
@@ -319,7 +332,7 @@ class Kernel:
                 N_dot_L = self.dot(N, L_hat, self.c[:k])
             if term.sign_matters:
                 self.settle_signs(N, inv, L, N_dot_L)
-            lit = N_dot_L.max() > 0
+            lit = np.maximum.reduce(N_dot_L) > 0
             if not lit and (self.gate or not lp.specular):
                 continue  # this light reaches no point of the chunk (or only unseen ones)
             scale = None
@@ -329,7 +342,7 @@ class Kernel:
                 s = spot(ar, term.light, L if L.ndim == 1 else L.T, None)[1]
                 scale = s if scale is None else scale * s
             if lp.specular:
-                S, t = term.S, self.t[:k]
+                S, t = term.S, None
                 if S is None:
                     S = self.S3[:, :k]
                     np.add(column(L_hat), column(V_hat), out=S)
@@ -340,17 +353,18 @@ class Kernel:
                 elif not S.any():
                     return False  # Ĥ undefined at every point: the engine says what it means
                 gate = None
-                if self.phong and not term.gate_in_t:
-                    np.multiply(N_dot_L, inv2, out=t)
+                if self.phong and (term.G is None or not term.gate_in_t):
+                    t = np.divide(N_dot_L, ss, out=self.t[:k])  # before max(0, ·) below
                 if self.gate and not term.gate_in_t:
                     gate = np.greater(N_dot_L, 0, out=self.lit[:k])
             if lit:
                 np.maximum(N_dot_L, 0, out=N_dot_L)  # max(0, N·L̂), for diffuse and gated t
             if lp.specular:
-                if term.gate_in_t:  # t = 0 where N·L̂ ≤ 0, so d = 2‖S‖² ≥ 1 there
-                    np.multiply(N_dot_L, inv2, out=t)
+                # Folded gate: max(0, N·L̂) makes t = 0 on the dark side, so d = 2‖S‖² ≥ 1.
+                if term.gate_in_t and t is not None:
+                    np.maximum(t, 0, out=t)
                 term.specular = self.specular(
-                    N, inv, t, S, gate, shadow, self.F[2 + 2 * i, :k], term, b
+                    N, inv, ss, N_dot_L, t, S, gate, shadow, self.F[2 + 2 * i, :k], term, b
                 )
                 if term.specular is not None and scale is not None:
                     np.multiply(term.specular, scale, out=term.specular)
@@ -378,7 +392,7 @@ class Kernel:
         if self.check_colour:
             self.ar.check_finite(o, "the colour")
         if not self.unclamped:
-            if o.max() > 1:
+            if np.maximum.reduce(o, axis=None) > 1:
                 np.minimum(o, 1, out=o)
             if self.negative:
                 np.maximum(o, 0, out=o)
