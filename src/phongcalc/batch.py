@@ -13,8 +13,8 @@ import numpy as np
 
 from .arith import FloatArith, arith_for
 from .engine import shade_points
-from .kernel import Kernel
 from .errors import PhongError
+from .kernel import Kernel
 from .plan import plan_scene
 from .problem import Problem
 

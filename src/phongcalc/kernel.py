@@ -135,14 +135,16 @@ class Kernel:
         bound = float(np.abs(self.C).sum(axis=1).max()) if planned else 0.0
         self.check_colour = any(t.plan.attenuation for t in self.terms) or bound > ar.max / 4
         self.negative = bool(planned) and bool((self.C < 0).any())
-        self.size = 0
+        self.size = self.length = 0
 
     def near_mirror(self, n: float):
         """−d above which the short gap is not accurate enough (None: use the long one).
 
-        The short gap 1 + L̂·V̂ − 2(N̂·L̂)(N̂·V̂) is off by δ ≈ 20u from cancellation; the factor
-        (1 − d)^n then moves by n·δ·(1 − d)^(n−1), which is below δ/16 where d ≥ 1 − (16n)^(−1/(n−1)).
-        Nearer the mirror the long gap ‖R − V̂‖²/2 is computed instead, for those points only.
+        The short gap 1 + L̂·V̂ − 2(N̂·L̂)(N̂·V̂) carries an absolute error δ of a few u from
+        cancellation; the factor (1 − d)^n then moves by n·δ·(1 − d)^(n−1), which is below δ/16
+        where d ≥ 1 − (16n)^(−1/(n−1)). Nearer the mirror the long gap ‖R − V̂‖²/2 is computed,
+        over the span of such points. (Measured on a 96² sphere, n = 50 and 1000: the kernel's
+        error stays the engine's with half this threshold and grows 5–15-fold at a quarter.)
         """
         if not n >= 2:
             return None
@@ -161,22 +163,32 @@ class Kernel:
         return min(size, 1 << 15)
 
     def allocate(self, size: int):
+        """Buffers for chunks of up to ``size`` points."""
+        dtype, rows = self.ar.dtype, 1 + 2 * len(self.terms)
+        scratch = ("inv", "ss", "t", "tmp", "c", "e", "mask", "lit")
+        self.full = {
+            **dict(zip(scratch, np.empty((len(scratch), size), dtype), strict=True)),
+            **dict(zip(("V3", "L3", "S3"), np.empty((3, 3, size), dtype), strict=True)),
+            "doubt": np.empty(size, bool),
+            "is_near": np.empty(size, bool),
+            "P": np.empty((2, size), dtype),  # N·L̂ and 2N·V̂ (or N·Ĥ)
+            "F": np.empty((rows, size), dtype),  # 1, then per light fd, fs: the colour's factors
+        }
+        self.full["F"][0] = 1
         self.size = size
-        dtype = self.ar.dtype
-        self.inv, self.ss, self.t, self.tmp, self.c, self.e, self.mask, self.lit = np.empty(
-            (8, size), dtype
-        )
-        self.doubt = np.empty(size, bool)
-        self.V3, self.L3, self.S3 = np.empty((3, 3, size), dtype)
-        self.P = np.empty((2, size), dtype)
-        self.is_near = np.empty(size, bool)
-        self.F = np.empty((1 + 2 * len(self.terms), size), dtype)  # 1, then per light fd, fs
-        self.F[0] = 1
+
+    def set_length(self, k: int):
+        """Make the buffers views of length k (once per chunk length, not per chunk)."""
+        if k > self.size:
+            self.allocate(k)
+        for name, a in self.full.items():
+            setattr(self, name, a[..., :k])
+        self.length = k
 
     # The passes ---------------------------------------------------------------------------
     def squares(self, v, out):
         """‖v‖² per point into ``out``, or None where the engine's prescaling would matter."""
-        tmp = self.tmp[: out.shape[0]]
+        tmp = self.tmp
         np.square(v[0], out=out)
         np.square(v[1], out=tmp)
         out += tmp
@@ -205,7 +217,7 @@ class Kernel:
         """N·L̂ (N of any length) into ``out``."""
         if L_hat.ndim == 1:  # one L̂ for all: a matrix-vector product, one pass
             return np.matmul(L_hat, N, out=out)
-        tmp = self.tmp[: out.shape[0]]
+        tmp = self.tmp
         np.multiply(N[0], L_hat[0], out=out)
         np.multiply(N[1], L_hat[1], out=tmp)
         out += tmp
@@ -215,10 +227,9 @@ class Kernel:
 
     def settle_signs(self, N, inv, L, N_dot_L):
         """Where |N̂·L̂| < 8u its computed sign is in doubt: take the engine's cosine there."""
-        k = N_dot_L.shape[0]
-        tmp = np.multiply(N_dot_L, inv, out=self.tmp[:k])
+        tmp = np.multiply(N_dot_L, inv, out=self.tmp)
         np.abs(tmp, out=tmp)
-        doubt = np.less(tmp, self.bound, out=self.doubt[:k])
+        doubt = np.less(tmp, self.bound, out=self.doubt)
         if doubt.any():
             at = np.flatnonzero(doubt)
             cos = self.ar.cosine(N[:, at].T, L if L.ndim == 1 else L[:, at].T)
@@ -241,7 +252,7 @@ class Kernel:
         else:  # = a·(b/‖N‖²): b/‖N‖² in one rounding, as t would be
             np.multiply(a, np.divide(b, ss, out=b), out=out)
         out -= term.K
-        near = np.greater(out, self.near, out=self.is_near[:k])
+        near = np.greater(out, self.near, out=self.is_near)
         first = int(near.argmax())
         if near[first]:  # the long gap over the span of points near the mirror (a view)
             end = k - int(near[::-1].argmax())
@@ -255,7 +266,7 @@ class Kernel:
 
     def long_gap(self, N, inv, t, S, out):
         """−d from ‖R − V̂‖²/2 = 2‖t·N − S‖² (Phong, S = (L̂ + V̂)/2) or ‖N̂ − Ĥ‖²/2."""
-        e = self.e[: out.shape[0]]
+        e = self.e[: out.shape[0]]  # a span may be shorter than the chunk
         if self.phong:
             scale = self.dt(-2)  # R − V̂ = 2(t·N − S)
         else:
@@ -272,7 +283,6 @@ class Kernel:
 
     def specular(self, N, inv, ss, a, t, S, lit, shadow, out, term=None, b=None):
         """max(0, R̂·V̂)^n (or N̂·Ĥ), gated and shadowed, into ``out``; None where all 0."""
-        k = out.shape[0]
         if self.n == 0:  # 0^0 = 1, as in the engine: the factor is 1 wherever light arrives
             out.fill(1)
         else:
@@ -283,7 +293,7 @@ class Kernel:
                 np.maximum(out, -self.d_max, out=out)  # d ≥ 1 → (u/2)^n = 0 exactly
                 mask = None
             else:
-                mask = np.greater(out, self.dt(-1), out=self.mask[:k])  # d < 1
+                mask = np.greater(out, self.dt(-1), out=self.mask)  # d < 1
                 out *= mask  # d → 0 where the factor is 0: no −∞ in log1p, no NaN
             np.log1p(out, out=out)
             out *= self.n
@@ -304,15 +314,15 @@ class Kernel:
         """
         ar, dt = self.ar, self.dt
         k = N.shape[1]
-        if k > self.size:
-            self.allocate(k)
-        ss = self.squares(N, self.ss[:k])
+        if k != self.length:
+            self.set_length(k)
+        ss = self.squares(N, self.ss)
         if ss is None:
             return False
-        inv = self.inverse_length(ss, self.inv[:k])
+        inv = self.inverse_length(ss, self.inv)
         V_hat = self.V_hat
         if self.plan.needs_V and V_hat is None:
-            V_hat = self.unit(V, self.V3[:, :k], self.mask[:k])
+            V_hat = self.unit(V, self.V3, self.mask)
             if V_hat is None:
                 return False
         for i, (term, L, d, shadow) in enumerate(
@@ -322,14 +332,14 @@ class Kernel:
             term.diffuse = term.specular = None
             L_hat = term.L_hat
             if L_hat is None:
-                L_hat = self.unit(L, self.L3[:, :k], self.mask[:k])
+                L_hat = self.unit(L, self.L3, self.mask)
                 if L_hat is None:
                     return False
             b = None
             if term.G is not None:  # N·L̂ and 2N·V̂ (or N·Ĥ) in one matrix product
-                N_dot_L, b = np.matmul(term.G, N, out=self.P[:, :k])
+                N_dot_L, b = np.matmul(term.G, N, out=self.P)
             else:
-                N_dot_L = self.dot(N, L_hat, self.c[:k])
+                N_dot_L = self.dot(N, L_hat, self.c)
             if term.sign_matters:
                 self.settle_signs(N, inv, L, N_dot_L)
             lit = np.maximum.reduce(N_dot_L) > 0
@@ -344,19 +354,19 @@ class Kernel:
             if lp.specular:
                 S, t = term.S, None
                 if S is None:
-                    S = self.S3[:, :k]
+                    S = self.S3
                     np.add(column(L_hat), column(V_hat), out=S)
                     if self.phong:
                         S *= dt(0.5)
-                    elif self.unit(S, S, self.e[:k]) is None:
+                    elif self.unit(S, S, self.e) is None:
                         return False  # L̂ + V̂ = 0 somewhere (Ĥ undefined) or out of range
                 elif not S.any():
                     return False  # Ĥ undefined at every point: the engine says what it means
                 gate = None
                 if self.phong and (term.G is None or not term.gate_in_t):
-                    t = np.divide(N_dot_L, ss, out=self.t[:k])  # before max(0, ·) below
+                    t = np.divide(N_dot_L, ss, out=self.t)  # before max(0, ·) below
                 if self.gate and not term.gate_in_t:
-                    gate = np.greater(N_dot_L, 0, out=self.lit[:k])
+                    gate = np.greater(N_dot_L, 0, out=self.lit)
             if lit:
                 np.maximum(N_dot_L, 0, out=N_dot_L)  # max(0, N·L̂), for diffuse and gated t
             if lp.specular:
@@ -364,12 +374,12 @@ class Kernel:
                 if term.gate_in_t and t is not None:
                     np.maximum(t, 0, out=t)
                 term.specular = self.specular(
-                    N, inv, ss, N_dot_L, t, S, gate, shadow, self.F[2 + 2 * i, :k], term, b
+                    N, inv, ss, N_dot_L, t, S, gate, shadow, self.F[2 + 2 * i], term, b
                 )
                 if term.specular is not None and scale is not None:
                     np.multiply(term.specular, scale, out=term.specular)
             if lp.diffuse and lit:
-                fd = np.multiply(N_dot_L, inv, out=self.F[1 + 2 * i, :k])
+                fd = np.multiply(N_dot_L, inv, out=self.F[1 + 2 * i])
                 if shadow is not None:
                     fd *= shadow
                 if scale is not None:
@@ -382,7 +392,7 @@ class Kernel:
         """I = I_a·k_a + Σ diffuse + Σ specular per channel, clamped unless asked not to."""
         if self.rows is None:
             return  # no channel is planned: out stays zero
-        F = self.F[:, :k]
+        F = self.F
         for i, term in enumerate(self.terms):  # a factor this chunk skipped is 0
             if term.diffuse is None:
                 F[1 + 2 * i].fill(0)
