@@ -252,16 +252,16 @@ class Kernel:
         else:  # = a·(b/‖N‖²): b/‖N‖² in one rounding, as t would be
             np.multiply(a, np.divide(b, ss, out=b), out=out)
         out -= term.K
+        if np.maximum.reduce(out) <= self.near:
+            return out  # no point of the chunk is near the mirror
         near = np.greater(out, self.near, out=self.is_near)
         first = int(near.argmax())
-        if near[first]:  # the long gap over the span of points near the mirror (a view)
-            end = k - int(near[::-1].argmax())
-            span = slice(first, end)
-            if self.phong and t is None:
-                t_span = a[span] / ss[span]
-            else:
-                t_span = None if t is None else t[span]
-            self.long_gap(N[:, span], inv[span], t_span, S, out[span])
+        span = slice(first, k - int(near[::-1].argmax()))  # the points near it (a view)
+        if self.phong and t is None:
+            t = np.divide(a[span], ss[span], out=self.t[span])
+        else:
+            t = None if t is None else t[span]
+        self.long_gap(N[:, span], inv[span], t, S, out[span])
         return out
 
     def long_gap(self, N, inv, t, S, out):
