@@ -100,7 +100,8 @@ def shade_image(
     # float16 stays with the engine: numpy emulates it, so speed is not what it is for.
     kernel = None
     if ar.name != "float16" and count:
-        kernel = Kernel(problem, ar, plan, Vp, Lps, unclamped)
+        with np.errstate(over="ignore", invalid="ignore"):  # as the engine: checks report
+            kernel = Kernel(problem, ar, plan, Vp, Lps, unclamped)
         varying = any(v is not None and v.ndim == 2 for v in [Vp, *Lps])
         chunk = kernel.chunk_size(varying) if chunk is None else chunk
     chunk = max(1, CHUNK if chunk is None else chunk)

@@ -82,13 +82,17 @@ class Kernel:
         self.gate = problem.gate_specular
         # Below 1 − u/2 the factor's argument d < 1 is unchanged; at it, (u/2)^n underflows
         # to exactly 0 for large n, which then needs no mask.
+        if plan.needs_V:
+            ar.scalar(problem.n, "the exponent n")  # a precision that cannot hold n says so
         self.d_max = dt(1) - dt(ar.eps / 2)
         with np.errstate(under="ignore"):
             self.clamp_is_zero = bool(
                 self.n > 0 and np.exp(dt(self.n) * np.log1p(-self.d_max)) == 0
             )
-        if plan.needs_V:
-            ar.scalar(problem.n, "the exponent n")  # a precision that cannot hold n says so
+        # A constant vector that is zero or not finite is the engine's to report: every chunk
+        # goes there (shade() refuses).
+        constants = [v for v in (V if plan.needs_V else None, *Ls) if v is not None and v.ndim == 1]
+        self.usable = all(np.isfinite(v).all() and v.any() for v in constants)
         self.V_hat = ar.normalize(V) if plan.needs_V and V.ndim == 1 else None
         self.near = self.near_mirror(self.n)
         channels = plan.channels
@@ -312,6 +316,8 @@ class Kernel:
         N is planes (3, k); V and each L a constant (3,) or planes (3, k); distances and
         shadows per included light an array (k,) or None. ``out`` starts as zeros.
         """
+        if not self.usable:
+            return False
         ar, dt = self.ar, self.dt
         k = N.shape[1]
         if k != self.length:

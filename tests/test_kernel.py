@@ -1,0 +1,203 @@
+"""The batch path's fused kernel (phongcalc.kernel) against the 60-digit reference and the engine.
+
+The kernel computes the engine's model in fewer passes. It must meet the engine's error model
+(tests/test_stability.py's reference: K·u per term, plus the factor's sensitivity near the
+mirror direction) at every pixel, decide max(0, ·) and the gate as the engine does, hand the
+chunks it does not do to the engine, and compute only what the effect plan calls for.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+import phongcalc.batch as batch
+from phongcalc.batch import shade_image
+from phongcalc.bench import sphere_normals
+from phongcalc.engine import shade_points
+from phongcalc.errors import PrecisionError
+from phongcalc.kernel import Kernel
+from phongcalc.problem import Light
+from test_stability import UNIT_ROUNDOFF, batch_cases, floats, floor, reference, scene
+
+EPS = {"float64": 2.0**-52, "float32": 2.0**-23}
+WHITE = (1, 1, 1)
+FRONT = (-1, 1, 1)  # L̂·V̂ > 0: the gate is folded into t, the sign check is skipped
+BEHIND = (-1, 0.5, -0.3)  # L̂·V̂ < 0: a highlight can sit at the terminator; signs are checked
+
+
+def engine_refused(monkeypatch):
+    """Make any chunk that reaches the engine fail the test: the kernel must do them all."""
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a chunk went to the engine")
+
+    monkeypatch.setattr(batch, "shade_points", refuse)
+
+
+def pixel_problem(p, N, V, L):
+    """The problem at one pixel, with the pixel's float inputs as exact fractions."""
+    exact = [tuple(Fraction(float(x)) for x in v) for v in (N, V, L)]
+    return replace(p, N=exact[0], V=exact[1], lights=(replace(p.lights[0], L=exact[2]),))
+
+
+def assert_meets_the_error_model(p, precision, N, V, L, got):
+    u = UNIT_ROUNDOFF[precision]
+    for i in range(len(N)):
+        ref = reference(pixel_problem(p, N[i], V, L), u)
+        want, tol = floats(ref["I"]), floats(ref["tol"]) + floor(precision)
+        err = np.abs(got[i].astype(np.float64) - want)
+        assert np.all(err <= tol), (i, N[i], got[i], want, err / tol)
+
+
+SPHERE_CASES = [
+    # (n, model, gate, light): every path the kernel takes for one light and a distant eye
+    ("1", "phong", True, FRONT),  # short gap never used (n < 2), mask for d ≥ 1
+    ("7", "phong", True, FRONT),  # clamp gives exactly 0 from here on
+    ("50", "phong", True, FRONT),  # short gap with the long one near the mirror
+    ("1000", "phong", True, FRONT),
+    ("1e5", "phong", True, FRONT),
+    ("50", "phong", False, FRONT),  # no gate: t from the raw N·L̂
+    ("50", "phong", True, BEHIND),  # signs near N̂·L̂ = 0 settled by the engine's cosine
+    ("0", "phong", True, BEHIND),  # 0^0 = 1: the factor is the gate itself
+    ("50", "blinn-phong", True, FRONT),
+    ("1000", "blinn-phong", False, BEHIND),
+]
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+@pytest.mark.parametrize(("n", "model", "gate", "light"), SPHERE_CASES)
+def test_kernel_meets_the_engine_error_model_on_a_sphere(
+    monkeypatch, precision, n, model, gate, light
+):
+    engine_refused(monkeypatch)
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, light)], n=n, model=model, gate=gate)
+    N, _ = sphere_normals(20, precision)
+    N = np.asarray(N)
+    V, L = np.array([0, 0, 1], precision), np.array(light, precision)
+    got = shade_image(p, precision, N, V, [L], unclamped=True, chunk=64)
+    assert_meets_the_error_model(p, precision, N, V, L, got)
+
+
+def near_mirror_normals(n: float, count: int = 120):
+    """Normals at angles 0 to 4/√n from the half vector of FRONT and V = z: R̂ near V̂."""
+    H = np.array(FRONT) / np.sqrt(3) + [0, 0, 1]
+    H /= np.linalg.norm(H)
+    w = np.cross(H, [1.0, 0, 0])
+    w /= np.linalg.norm(w)
+    angles = np.linspace(0, 4 / np.sqrt(n), count)
+    return np.cos(angles)[:, None] * H + np.sin(angles)[:, None] * w
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+@pytest.mark.parametrize("n", ["50", "1000", "1e5"])
+def test_kernel_meets_the_error_model_near_the_mirror(monkeypatch, precision, n):
+    engine_refused(monkeypatch)
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n=n)
+    N = near_mirror_normals(float(n)).astype(precision)
+    V, L = np.array([0, 0, 1], precision), np.array(FRONT, precision)
+    got = shade_image(p, precision, N, V, [L], unclamped=True)
+    assert_meets_the_error_model(p, precision, N, V, L, got)
+
+
+def test_near_the_mirror_the_short_gap_alone_fails_the_error_model(monkeypatch):
+    # The long gap over the points near the mirror is what keeps the kernel accurate there:
+    # without it (no point counted as near) the highlight's pixels miss the error model.
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n="1e5")
+    N = near_mirror_normals(1e5).astype("float32")
+    V, L = np.array([0, 0, 1], "float32"), np.array(FRONT, "float32")
+    monkeypatch.setattr(Kernel, "near_mirror", lambda self, n: self.dt(-1e-30))
+    got = shade_image(p, "float32", N, V, [L], unclamped=True)
+    with pytest.raises(AssertionError):
+        assert_meets_the_error_model(p, "float32", N, V, L, got)
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_kernel_hard_cases_match_the_reference(precision):
+    # Huge, tiny and subnormal vectors go to the engine; N ⟂ L, grazing light, the mirror and
+    # (anti)parallel vectors stay in the kernel, with the engine's sign decisions.
+    for name, (problem, N, V, L) in batch_cases(precision).items():
+        got = shade_image(problem, precision, N, V[0], [L[0]], unclamped=True)[0]
+        ref = reference(problem, UNIT_ROUNDOFF[precision])
+        want, tol = floats(ref["I"]), floats(ref["tol"]) + floor(precision)
+        err = np.abs(got.astype(np.float64) - want)
+        assert np.all(err <= tol), (name, got, want, err / tol)
+
+
+def scene_with_every_effect(model="phong", gate=True):
+    """Two point lights (one attenuated, one a spotlight), coloured channels, n = 20."""
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, [0, 0, 1])], n="20", model=model, gate=gate)
+    f = Fraction
+    lamp = Light(
+        I_L=(f(9, 10), f(1, 2), f(1, 5)),
+        L=(f(0), f(0), f(1)),
+        position=(f(2), f(3), f(4)),
+        attenuation=(f(1), f(1, 10), f(1, 100)),
+    )
+    spot = Light(
+        I_L=(f(1, 5), f(3, 5), f(1)),
+        L=(f(0), f(0), f(1)),
+        position=(f(-3), f(1), f(5)),
+        spot_direction=(f(3), f(-1), f(-5)),
+        spot_cutoff=f(40),
+        spot_exponent=f(3),
+    )
+    return replace(
+        p, lights=(lamp, spot), k_d=(f(3, 5), f(2, 5), f(1, 5)), k_s=(f(1, 2), f(1, 4), f(3, 4))
+    )
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+@pytest.mark.parametrize(
+    ("model", "gate"), [("phong", True), ("phong", False), ("blinn-phong", True)]
+)
+def test_kernel_equals_the_engine_with_every_effect(monkeypatch, precision, model, gate):
+    # Per-point V (a perspective eye) and L (point lights), distances, a shadow mask and
+    # three different channels: each pixel as shade_points gives it, within rounding.
+    p = scene_with_every_effect(model, gate)
+    rng = np.random.default_rng(7)
+    P = rng.uniform(-1, 1, size=(500, 3)) * [1, 1, 0.2]
+    N = rng.normal(size=(500, 3)) + [0, 0, 1.5]
+    eye = np.array([0.0, 0.0, 6.0])
+    V = eye - P
+    Ls = [np.array([float(x) for x in light.position]) - P for light in p.lights]
+    distances = [np.linalg.norm(L, axis=1) for L in Ls]
+    shadows = [rng.random(500) > 0.2, rng.random(500) > 0.2]
+    cast = [a.astype(precision) for a in (N, V, *Ls)]
+    engine = shade_points(p, precision, cast[0], cast[1], cast[2:], distances, shadows).I_unclamped
+    engine_refused(monkeypatch)
+    got = shade_image(
+        p, precision, *cast[:2], cast[2:], distances, shadows, unclamped=True, chunk=128
+    )
+    np.testing.assert_allclose(got, engine, rtol=0, atol=64 * EPS[precision])
+    assert np.ptp(got, axis=0).min() > 0.1  # the scene is lit and coloured, not all zero
+
+
+def test_kernel_follows_the_effect_plan(monkeypatch):
+    # No specular: the kernel never computes a gap or a power; with specular it does.
+    calls = {"gap": 0, "specular": 0}
+    for name in calls:
+        real = getattr(Kernel, name)
+
+        def spy(self, *args, _real=real, _name=name, **kwargs):
+            calls[_name] += 1
+            return _real(self, *args, **kwargs)
+
+        monkeypatch.setattr(Kernel, name, spy)
+    N, _ = sphere_normals(32, "float32")
+    V, L = np.array([0, 0, 1], "float32"), np.array(FRONT, "float32")
+    matte = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], k_s="0")
+    shade_image(matte, "float32", N, V, [L])
+    assert calls == {"gap": 0, "specular": 0}
+    shade_image(scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)]), "float32", N, V, [L])
+    assert calls["gap"] > 0 and calls["specular"] > 0
+
+
+def test_kernel_refuses_an_exponent_its_precision_cannot_hold():
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n="1e39")
+    N, _ = sphere_normals(8, "float32")
+    with pytest.raises(PrecisionError, match="float32 cannot represent the exponent n"):
+        shade_image(p, "float32", N, np.array([0, 0, 1], "f4"), [np.array(FRONT, "f4")])
