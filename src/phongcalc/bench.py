@@ -276,6 +276,8 @@ class Throughput:
     seconds: float  # best of the repeats
     median: float
     repeats: int
+    cores: float = 1.0  # CPU time over wall time of the repeats: 1.0 is one core
+    times_obvious: float | None = None  # the faster obvious float64 layout's best / this best
 
     @property
     def mpx_per_s(self) -> float:
@@ -320,6 +322,7 @@ def throughput(sizes=SIZES, repeats: int = 5, modes=BATCH_MODES) -> list[Through
                 p, m, N, V, [L]
             )
         times: dict[str, list[float]] = {name: [] for name in runs}
+        cpu: dict[str, float] = {name: 0.0 for name in runs}
         for run in runs.values():
             run()  # warm up
         for r in range(repeats):
@@ -327,11 +330,19 @@ def throughput(sizes=SIZES, repeats: int = 5, modes=BATCH_MODES) -> list[Through
                 slow = "float16" in name or "points" in name
                 if slow and r >= max(1, repeats // 3):
                     continue
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.process_time()
                 run()
                 times[name].append(time.perf_counter() - start)
+                cpu[name] += time.process_time() - start_cpu
+        obvious = min(min(ts) for name, ts in times.items() if name.startswith("obvious"))
         for name, ts in times.items():
-            out.append(Throughput(name, size, min(ts), statistics.median(ts), len(ts)))
+            out.append(
+                Throughput(
+                    name, size, min(ts), statistics.median(ts), len(ts),
+                    cores=round(cpu[name] / sum(ts), 2),
+                    times_obvious=round(obvious / min(ts), 2),
+                )
+            )
     return out
 
 
@@ -462,7 +473,7 @@ def run_bench(
         machine(),
         [f"{c.group}: {c.name}" for c in cases],
         summaries,
-        throughput(sizes, repeats=max(3, repeats // 4)) if sizes else [],
+        throughput(sizes, repeats=max(5, repeats // 3)) if sizes else [],
         stability(repeats=repeats),
     )
 

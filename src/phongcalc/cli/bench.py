@@ -144,13 +144,14 @@ def markdown_report(report) -> str:
     if report.throughput:
         lines += [
             "",
-            "| batch path | image | best | median | Mpx/s (best) |",
-            "|---|---|---|---|---|",
+            "| batch path | image | best | median | Mpx/s (best) | × obvious | cores |",
+            "|---|---|---|---|---|---|---|",
         ]
         for t in report.throughput:
             lines.append(
                 f"| {t.path} | {t.size}² | {seconds_text(t.seconds)} | "
-                f"{seconds_text(t.median)} | {t.mpx_per_s:.1f} |"
+                f"{seconds_text(t.median)} | {t.mpx_per_s:.1f} | {t.times_obvious:.1f} | "
+                f"{t.cores:.2f} |"
             )
     lines += [
         "",
@@ -217,8 +218,11 @@ def print_report(report) -> None:
             "best",
             "median",
             "Mpx/s (best)",
+            "× obvious",
+            "cores",
             title="Batch throughput: a whole sphere image",
-            caption="every pixel of size² counts; 78.5 % lie on the sphere",
+            caption="every pixel of size² counts; 78.5 % lie on the sphere. × obvious: the "
+            "faster obvious float64 layout's best time over this one's. cores: CPU time / wall.",
         )
         for t in report.throughput:
             table.add_row(
@@ -227,6 +231,8 @@ def print_report(report) -> None:
                 seconds_text(t.seconds),
                 seconds_text(t.median),
                 f"{t.mpx_per_s:.1f}",
+                f"{t.times_obvious:.1f}",
+                f"{t.cores:.2f}",
             )
         console.print(table)
     table = Table(
