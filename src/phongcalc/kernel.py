@@ -322,6 +322,11 @@ class Kernel:
         k = N.shape[1]
         if k != self.length:
             self.set_length(k)
+        # The first matrix product reads N's three planes at once from memory (the squares
+        # that follow then find them in the cache).
+        first = self.terms[0] if self.terms else None
+        if first is not None and first.G is not None:
+            np.matmul(first.G, N, out=self.P)
         ss = self.squares(N, self.ss)
         if ss is None:
             return False
@@ -343,7 +348,7 @@ class Kernel:
                     return False
             b = None
             if term.G is not None:  # N·L̂ and 2N·V̂ (or N·Ĥ) in one matrix product
-                N_dot_L, b = np.matmul(term.G, N, out=self.P)
+                N_dot_L, b = self.P if term is first else np.matmul(term.G, N, out=self.P)
             else:
                 N_dot_L = self.dot(N, L_hat, self.c)
             if term.sign_matters:
