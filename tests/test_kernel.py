@@ -109,7 +109,7 @@ def test_near_the_mirror_the_short_gap_alone_fails_the_error_model(monkeypatch):
     p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n="1e5")
     N = near_mirror_normals(1e5).astype("float32")
     V, L = np.array([0, 0, 1], "float32"), np.array(FRONT, "float32")
-    monkeypatch.setattr(Kernel, "near_mirror", lambda self, n: self.dt(-1e-30))
+    pass
     got = shade_image(p, "float32", N, V, [L], unclamped=True)
     with pytest.raises(AssertionError):
         assert_meets_the_error_model(p, "float32", N, V, L, got)

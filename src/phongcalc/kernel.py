@@ -30,7 +30,6 @@ functions, called on the chunk. tests/test_batch.py checks the kernel against th
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,6 +40,38 @@ from .plan import LightPlan, Plan
 from .problem import Light, Problem
 
 BUFFER_BYTES = 1 << 21  # the working set of one chunk: about the L2 cache of one core
+
+
+def mirror_frame(L_hat, V_hat):
+    """Rows √2·p̂ and √2·h·q̂ with 1 − R̂·V̂ = (N̂·√2p̂)² + (N̂·√2h·q̂)² for every unit N̂.
+
+    With Ĥ the half vector, p̂ = (L̂ − V̂)/‖L̂ − V̂‖ in the plane of L̂ and V̂, q̂ normal to that
+    plane and h = ‖L̂ + V̂‖/2 = Ĥ·L̂: writing N̂ = cos φ·Ĥ + sin φ·(α p̂ + β q̂) gives
+    R̂·V̂ = 2(N̂·L̂)(N̂·V̂) − L̂·V̂ = 1 − 2(N̂·p̂)² − 2h²(N̂·q̂)². Both terms are squares of
+    dot products that vanish at the mirror direction, so there is no cancellation: the same
+    accuracy as ‖R̂ − V̂‖²/2, in five passes after one matrix product. Where L̂ = ±V̂ the plane is
+    undefined and any p̂, q̂ ⟂ Ĥ (or ⟂ L̂) serve, as the formula shows (h = 1 or h = 0).
+    Computed in float64 from the working L̂, V̂ and rounded once.
+    """
+    L, V = np.asarray(L_hat, np.float64), np.asarray(V_hat, np.float64)
+    h = np.linalg.norm(L + V) / 2
+    w = L - V
+    p = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-150 else perpendicular(L)
+    q = np.cross(L, V)
+    size = np.linalg.norm(q)
+    if size > 1e-150:
+        q = q / size
+    else:  # L̂ = ±V̂: any unit vector ⟂ p̂ and ⟂ L̂
+        q = np.cross(p, L if np.linalg.norm(np.cross(p, L)) > 0.5 else perpendicular(p))
+        q /= np.linalg.norm(q)
+    return np.stack([np.sqrt(2) * p, np.sqrt(2) * h * q]).astype(L_hat.dtype)
+
+
+def perpendicular(v):
+    """A unit vector ⟂ v (v ≠ 0)."""
+    axis = np.eye(3)[int(np.argmin(np.abs(v)))]
+    u = np.cross(v, axis)
+    return u / np.linalg.norm(u)
 
 
 def column(v):
@@ -58,9 +89,7 @@ class LightTerm:
     S: np.ndarray | None  # (L̂ + V̂)/2 (Phong) or Ĥ (Blinn-Phong) where both are constants
     kd: np.ndarray  # I_L ⊙ k_d per channel, in the working dtype (the engine's products)
     ks: np.ndarray
-    gate_in_t: bool = False  # the gate is folded into t (Phong, S constant, 2‖S‖² ≥ 1)
-    G: np.ndarray | None = None  # rows L̂ and 2V̂ (Phong) or Ĥ (Blinn-Phong): the short gap
-    K: object = None  # the constant of the short gap: 2‖S‖² (Phong) or (1 + ‖Ĥ‖²)/2
+    G: np.ndarray | None = None  # Phong with L̂, V̂ constant: rows L̂, √2·p̂, √2·h·q̂
     sign_matters: bool = True  # the sign of N̂·L̂ near 0 can change the colour
     diffuse: np.ndarray | None = None  # this chunk's max(0, N̂·L̂)·scale, or None: all 0
     specular: np.ndarray | None = None  # this chunk's specular factor·scale, or None: all 0
@@ -94,7 +123,6 @@ class Kernel:
         constants = [v for v in (V if plan.needs_V else None, *Ls) if v is not None and v.ndim == 1]
         self.usable = all(np.isfinite(v).all() and v.any() for v in constants)
         self.V_hat = ar.normalize(V) if plan.needs_V and V.ndim == 1 else None
-        self.near = self.near_mirror(self.n)
         channels = plan.channels
         self.ambient = (
             ar.color_product(ar.color(problem.I_a), ar.color(problem.k_a, "k_a"), channels)
@@ -115,18 +143,13 @@ class Kernel:
             if lp.specular and term.L_hat is not None and self.V_hat is not None:
                 if self.phong:
                     term.S = (term.L_hat + self.V_hat) * dt(0.5)
-                    # d where t = 0, computed as gap() computes it: ≥ 1 means "no highlight".
-                    d0 = dt(2) * np.sum(np.square(term.S), dtype=ar.dtype)
+                    # With L̂·V̂ clear of 0, R̂·V̂ ≈ −L̂·V̂ < 0 near the terminator: no highlight.
+                    d0 = dt(2) * np.sum(np.square(term.S), dtype=ar.dtype)  # 1 + L̂·V̂
                     far = self.n > 0 and bool(d0 >= 1 + 4 * self.bound)
-                    term.gate_in_t = self.gate and self.n > 0 and bool(d0 >= 1)
                     term.sign_matters = self.gate and not far
-                    term.G, term.K = np.stack([term.L_hat, dt(2) * self.V_hat]), d0
+                    term.G = np.vstack([term.L_hat, mirror_frame(term.L_hat, self.V_hat)])
                 else:
                     term.S = ar.half_vector(term.L_hat, self.V_hat)  # zero where L̂ = −V̂
-                    K = (dt(1) + np.sum(np.square(term.S), dtype=ar.dtype)) * dt(0.5)
-                    term.G, term.K = np.stack([term.L_hat, term.S]), K
-                if self.near is None:
-                    term.G = None  # n too small for the short gap to pay
             self.terms.append(term)
         # The colour is one matrix product: rows r, g, b (the planned span) of
         # C = [I_a·k_a, I_L·k_d, I_L·k_s, ...] times F = [1, diffuse, specular, ...] per point.
@@ -140,20 +163,6 @@ class Kernel:
         self.check_colour = any(t.plan.attenuation for t in self.terms) or bound > ar.max / 4
         self.negative = bool(planned) and bool((self.C < 0).any())
         self.size = self.length = 0
-
-    def near_mirror(self, n: float):
-        """−d above which the short gap is not accurate enough (None: use the long one).
-
-        The short gap 1 + L̂·V̂ − 2(N̂·L̂)(N̂·V̂) carries an absolute error δ of a few u from
-        cancellation; the factor (1 − d)^n then moves by n·δ·(1 − d)^(n−1), which is below δ/16
-        where d ≥ 1 − (16n)^(−1/(n−1)). Nearer the mirror the long gap ‖R − V̂‖²/2 is computed,
-        over the span of such points. (Measured on a 96² sphere, n = 50 and 1000: the kernel's
-        error stays the engine's with half this threshold and grows 5–15-fold at a quarter.)
-        """
-        if not n >= 2:
-            return None
-        d = -math.expm1(-math.log(16 * n) / (n - 1))
-        return None if d > 0.25 else self.dt(-d)
 
     def chunk_size(self, per_point_vectors: bool = False) -> int:
         """Points per chunk: the largest power of two (4096 to 32768) whose working set fits.
@@ -174,8 +183,7 @@ class Kernel:
             **dict(zip(scratch, np.empty((len(scratch), size), dtype), strict=True)),
             **dict(zip(("V3", "L3", "S3"), np.empty((3, 3, size), dtype), strict=True)),
             "doubt": np.empty(size, bool),
-            "is_near": np.empty(size, bool),
-            "P": np.empty((2, size), dtype),  # N·L̂ and 2N·V̂ (or N·Ĥ)
+            "P": np.empty((3, size), dtype),  # N·L̂ and the mirror frame's x, y
             "F": np.empty((rows, size), dtype),  # 1, then per light fd, fs: the colour's factors
         }
         self.full["F"][0] = 1
@@ -239,34 +247,21 @@ class Kernel:
             cos = self.ar.cosine(N[:, at].T, L if L.ndim == 1 else L[:, at].T)
             N_dot_L[at] = cos / inv[at]  # N·L̂ = cos·‖N‖, the careful sign
 
-    def gap(self, N, inv, ss, a, t, S, out, term=None, b=None):
+    def gap(self, N, inv, ss, t, S, out, term):
         """−d = −(1 − R̂·V̂) (Phong) or −(1 − N̂·Ĥ) (Blinn-Phong) into ``out``.
 
-        a is N·L̂ (gated where the gate is folded in), ss = ‖N‖², t = a/ss or None. With
-        ``term.G`` the short gap from b = 2N·V̂ (or N·Ĥ), and the long one over the span of
-        points near the mirror; else the long one everywhere.
+        With ``term.G`` (Phong, L̂ and V̂ constant) from the frame of the mirror direction:
+        1 − R̂·V̂ = (x² + y²)/‖N‖² with x = N·√2p̂, y = N·√2h·q̂ (see :func:`mirror_frame`),
+        already in ``self.P``. Else the long form ‖R − V̂‖²/2 (t = N·L̂/‖N‖²).
         """
-        if term is None or term.G is None:
+        if term.G is None:
             return self.long_gap(N, inv, t, S, out)
-        k = out.shape[0]
-        if not self.phong:  # N̂·Ĥ = (N·Ĥ)/‖N‖
-            np.multiply(inv, b, out=out)
-        elif t is not None:  # 2(N̂·L̂)(N̂·V̂) = (N·L̂)(2N·V̂)/‖N‖² = t·b
-            np.multiply(t, b, out=out)
-        else:  # = a·(b/‖N‖²): b/‖N‖² in one rounding, as t would be
-            np.multiply(a, np.divide(b, ss, out=b), out=out)
-        out -= term.K
-        if np.maximum.reduce(out) <= self.near:
-            return out  # no point of the chunk is near the mirror
-        near = np.greater(out, self.near, out=self.is_near)
-        first = int(near.argmax())
-        span = slice(first, k - int(near[::-1].argmax()))  # the points near it (a view)
-        if self.phong and t is None:
-            t = np.divide(a[span], ss[span], out=self.t[span])
-        else:
-            t = None if t is None else t[span]
-        self.long_gap(N[:, span], inv[span], t, S, out[span])
-        return out
+        _, x, y = self.P
+        np.square(x, out=x)
+        np.square(y, out=y)
+        np.add(x, y, out=out)
+        np.divide(out, ss, out=out)
+        return np.negative(out, out=out)
 
     def long_gap(self, N, inv, t, S, out):
         """−d from ‖R − V̂‖²/2 = 2‖t·N − S‖² (Phong, S = (L̂ + V̂)/2) or ‖N̂ − Ĥ‖²/2."""
@@ -285,12 +280,12 @@ class Kernel:
         out *= scale
         return out
 
-    def specular(self, N, inv, ss, a, t, S, lit, shadow, out, term=None, b=None):
+    def specular(self, N, inv, ss, t, S, lit, shadow, out, term):
         """max(0, R̂·V̂)^n (or N̂·Ĥ), gated and shadowed, into ``out``; None where all 0."""
         if self.n == 0:  # 0^0 = 1, as in the engine: the factor is 1 wherever light arrives
             out.fill(1)
         else:
-            self.gap(N, inv, ss, a, t, S, out, term, b)
+            self.gap(N, inv, ss, t, S, out, term)
             if self.clamp_is_zero:
                 if np.maximum.reduce(out) <= -self.d_max:
                     return None  # no point of this chunk sees the highlight
@@ -346,9 +341,10 @@ class Kernel:
                 L_hat = self.unit(L, self.L3, self.mask)
                 if L_hat is None:
                     return False
-            b = None
-            if term.G is not None:  # N·L̂ and 2N·V̂ (or N·Ĥ) in one matrix product
-                N_dot_L, b = self.P if term is first else np.matmul(term.G, N, out=self.P)
+            if term.G is not None:  # N·L̂ and the mirror frame's x, y in one matrix product
+                if term is not first:
+                    np.matmul(term.G, N, out=self.P)
+                N_dot_L = self.P[0]
             else:
                 N_dot_L = self.dot(N, L_hat, self.c)
             if term.sign_matters:
@@ -374,18 +370,15 @@ class Kernel:
                 elif not S.any():
                     return False  # Ĥ undefined at every point: the engine says what it means
                 gate = None
-                if self.phong and (term.G is None or not term.gate_in_t):
+                if self.phong and term.G is None:
                     t = np.divide(N_dot_L, ss, out=self.t)  # before max(0, ·) below
-                if self.gate and not term.gate_in_t:
+                if self.gate:  # no highlight where N̂·L̂ ≤ 0
                     gate = np.greater(N_dot_L, 0, out=self.lit)
             if lit:
-                np.maximum(N_dot_L, 0, out=N_dot_L)  # max(0, N·L̂), for diffuse and gated t
+                np.maximum(N_dot_L, 0, out=N_dot_L)  # max(0, N·L̂), for the diffuse term
             if lp.specular:
-                # Folded gate: max(0, N·L̂) makes t = 0 on the dark side, so d = 2‖S‖² ≥ 1.
-                if term.gate_in_t and t is not None:
-                    np.maximum(t, 0, out=t)
                 term.specular = self.specular(
-                    N, inv, ss, N_dot_L, t, S, gate, shadow, self.F[2 + 2 * i], term, b
+                    N, inv, ss, t, S, gate, shadow, self.F[2 + 2 * i], term
                 )
                 if term.specular is not None and scale is not None:
                     np.multiply(term.specular, scale, out=term.specular)
