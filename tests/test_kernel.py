@@ -19,7 +19,7 @@ from phongcalc.batch import shade_image
 from phongcalc.bench import sphere_normals
 from phongcalc.engine import shade_points
 from phongcalc.errors import PrecisionError
-from phongcalc.kernel import Kernel
+from phongcalc.kernel import Kernel, mirror_frame
 from phongcalc.problem import Light
 from test_stability import UNIT_ROUNDOFF, batch_cases, floats, floor, reference, scene
 
@@ -103,16 +103,41 @@ def test_kernel_meets_the_error_model_near_the_mirror(monkeypatch, precision, n)
     assert_meets_the_error_model(p, precision, N, V, L, got)
 
 
-def test_near_the_mirror_the_short_gap_alone_fails_the_error_model(monkeypatch):
-    # The long gap over the points near the mirror is what keeps the kernel accurate there:
-    # without it (no point counted as near) the highlight's pixels miss the error model.
+def test_near_the_mirror_the_dot_form_fails_the_error_model():
+    # Why the kernel uses the mirror frame: 1 − R̂·V̂ = 1 + L̂·V̂ − 2(N̂·L̂)(N̂·V̂) from the same
+    # float32 dot products cancels near the mirror and misses the error model there.
     p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n="1e5")
     N = near_mirror_normals(1e5).astype("float32")
     V, L = np.array([0, 0, 1], "float32"), np.array(FRONT, "float32")
-    pass
-    got = shade_image(p, "float32", N, V, [L], unclamped=True)
+    L_hat = L / np.linalg.norm(L)
+    length = np.linalg.norm(N, axis=1)
+    a, e = (N @ L_hat) / length, (N @ V) / length
+    d = np.float32(1) + L_hat @ V - np.float32(2) * a * e
+    factor = np.exp(np.float32(1e5) * np.log1p(-np.clip(d, 0, 1)))
+    red = np.float32(0.12) + np.float32(0.6) * a + np.float32(0.5) * factor
+    got = np.stack([red, red, np.zeros_like(red)], axis=1)
     with pytest.raises(AssertionError):
         assert_meets_the_error_model(p, "float32", N, V, L, got)
+
+
+@pytest.mark.parametrize(
+    ("L", "V"),
+    [
+        ((-1, 1, 1), (0, 0, 1)),
+        ((0.3, -0.2, 0.9), (0.3, -0.2, 0.9)),  # L̂ = V̂: the plane of L̂ and V̂ is undefined
+        ((0.3, -0.2, 0.9), (-0.3, 0.2, -0.9)),  # L̂ = −V̂
+        ((1, 1e-9, 0), (1, 0, 0)),  # nearly parallel
+        ((2, -1, 0.5), (-1, 3, 2)),
+    ],
+)
+def test_mirror_frame_gives_one_minus_R_dot_V(L, V):
+    L_hat, V_hat = (np.array(v, float) / np.linalg.norm(v) for v in (L, V))
+    x, y = mirror_frame(L_hat, V_hat)
+    N = np.random.default_rng(3).normal(size=(200, 3))
+    N /= np.linalg.norm(N, axis=1, keepdims=True)
+    c = N @ L_hat
+    R = 2 * c[:, None] * N - L_hat
+    np.testing.assert_allclose((N @ x) ** 2 + (N @ y) ** 2, 1 - R @ V_hat, rtol=0, atol=1e-13)
 
 
 @pytest.mark.parametrize("precision", ["float32", "float64"])

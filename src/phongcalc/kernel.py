@@ -45,26 +45,28 @@ BUFFER_BYTES = 1 << 21  # the working set of one chunk: about the L2 cache of on
 def mirror_frame(L_hat, V_hat):
     """Rows √2·p̂ and √2·h·q̂ with 1 − R̂·V̂ = (N̂·√2p̂)² + (N̂·√2h·q̂)² for every unit N̂.
 
-    With Ĥ the half vector, p̂ = (L̂ − V̂)/‖L̂ − V̂‖ in the plane of L̂ and V̂, q̂ normal to that
-    plane and h = ‖L̂ + V̂‖/2 = Ĥ·L̂: writing N̂ = cos φ·Ĥ + sin φ·(α p̂ + β q̂) gives
-    R̂·V̂ = 2(N̂·L̂)(N̂·V̂) − L̂·V̂ = 1 − 2(N̂·p̂)² − 2h²(N̂·q̂)². Both terms are squares of
-    dot products that vanish at the mirror direction, so there is no cancellation: the same
-    accuracy as ‖R̂ − V̂‖²/2, in five passes after one matrix product. Where L̂ = ±V̂ the plane is
-    undefined and any p̂, q̂ ⟂ Ĥ (or ⟂ L̂) serve, as the formula shows (h = 1 or h = 0).
-    Computed in float64 from the working L̂, V̂ and rounded once.
+    With Ĥ the half vector, p̂ ⟂ Ĥ in the plane of L̂ and V̂, q̂ = Ĥ × p̂ normal to it and
+    h = ‖L̂ + V̂‖/2 = Ĥ·L̂: writing N̂ = cos φ·Ĥ + sin φ·(α p̂ + β q̂) gives
+    R̂·V̂ = 2(N̂·L̂)(N̂·V̂) − L̂·V̂ = 1 − 2(N̂·p̂)² − 2h²(N̂·q̂)². Both terms are squares of dot
+    products that vanish at the mirror direction, so there is no cancellation: the accuracy of
+    ‖R̂ − V̂‖²/2, in five passes after one matrix product. Where L̂ = ±V̂ the plane is undefined
+    and any p̂ ⟂ Ĥ serves (h = 1), or p̂ = L̂ (h = 0). The frame is built in float64 from L̂ and V̂
+    made unit there, orthonormal by construction (p̂ is L̂ − V̂ made ⟂ Ĥ: rounded L̂, V̂ of
+    slightly different lengths would otherwise tilt it by u/∠(L̂, V̂)), and rounded once.
     """
-    L, V = np.asarray(L_hat, np.float64), np.asarray(V_hat, np.float64)
-    h = np.linalg.norm(L + V) / 2
-    w = L - V
-    p = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-150 else perpendicular(L)
-    q = np.cross(L, V)
-    size = np.linalg.norm(q)
-    if size > 1e-150:
-        q = q / size
-    else:  # L̂ = ±V̂: any unit vector ⟂ p̂ and ⟂ L̂
-        q = np.cross(p, L if np.linalg.norm(np.cross(p, L)) > 0.5 else perpendicular(p))
-        q /= np.linalg.norm(q)
-    return np.stack([np.sqrt(2) * p, np.sqrt(2) * h * q]).astype(L_hat.dtype)
+    L, V = (np.asarray(v, np.float64) / np.linalg.norm(np.asarray(v, np.float64))
+            for v in (L_hat, V_hat))
+    S = L + V
+    h = np.linalg.norm(S) / 2
+    if h > 1e-150:
+        H = S / (2 * h)
+        w = L - V
+        w = w - (w @ H) * H
+        p = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-150 else perpendicular(H)
+    else:  # L̂ = −V̂: Ĥ undefined, 1 − R̂·V̂ = 2(N̂·L̂)²
+        H, p = perpendicular(L), L
+    q = np.cross(H, p)
+    return np.stack([np.sqrt(2) * p, np.sqrt(2) * h * q]).astype(np.asarray(L_hat).dtype)
 
 
 def perpendicular(v):
@@ -89,7 +91,8 @@ class LightTerm:
     S: np.ndarray | None  # (L̂ + V̂)/2 (Phong) or Ĥ (Blinn-Phong) where both are constants
     kd: np.ndarray  # I_L ⊙ k_d per channel, in the working dtype (the engine's products)
     ks: np.ndarray
-    G: np.ndarray | None = None  # Phong with L̂, V̂ constant: rows L̂, √2·p̂, √2·h·q̂
+    G: np.ndarray | None = None  # Phong with L̂, V̂ constant: rows L̂, √2·p̂, √2·h·q̂, V̂
+    front_gate: bool = False  # the gate is idle where every point faces the eye (L̂·V̂ > 0)
     sign_matters: bool = True  # the sign of N̂·L̂ near 0 can change the colour
     diffuse: np.ndarray | None = None  # this chunk's max(0, N̂·L̂)·scale, or None: all 0
     specular: np.ndarray | None = None  # this chunk's specular factor·scale, or None: all 0
@@ -147,7 +150,9 @@ class Kernel:
                     d0 = dt(2) * np.sum(np.square(term.S), dtype=ar.dtype)  # 1 + L̂·V̂
                     far = self.n > 0 and bool(d0 >= 1 + 4 * self.bound)
                     term.sign_matters = self.gate and not far
-                    term.G = np.vstack([term.L_hat, mirror_frame(term.L_hat, self.V_hat)])
+                    frame = mirror_frame(term.L_hat, self.V_hat)
+                    term.G = np.vstack([term.L_hat, frame, self.V_hat])
+                    term.front_gate = self.gate and far
                 else:
                     term.S = ar.half_vector(term.L_hat, self.V_hat)  # zero where L̂ = −V̂
             self.terms.append(term)
@@ -183,7 +188,7 @@ class Kernel:
             **dict(zip(scratch, np.empty((len(scratch), size), dtype), strict=True)),
             **dict(zip(("V3", "L3", "S3"), np.empty((3, 3, size), dtype), strict=True)),
             "doubt": np.empty(size, bool),
-            "P": np.empty((3, size), dtype),  # N·L̂ and the mirror frame's x, y
+            "P": np.empty((4, size), dtype),  # N·L̂, the mirror frame's x, y, and N·V̂
             "F": np.empty((rows, size), dtype),  # 1, then per light fd, fs: the colour's factors
         }
         self.full["F"][0] = 1
@@ -256,7 +261,7 @@ class Kernel:
         """
         if term.G is None:
             return self.long_gap(N, inv, t, S, out)
-        _, x, y = self.P
+        _, x, y, _ = self.P
         np.square(x, out=x)
         np.square(y, out=y)
         np.add(x, y, out=out)
@@ -372,7 +377,10 @@ class Kernel:
                 gate = None
                 if self.phong and term.G is None:
                     t = np.divide(N_dot_L, ss, out=self.t)  # before max(0, ·) below
-                if self.gate:  # no highlight where N̂·L̂ ≤ 0
+                # The gate: no highlight where N̂·L̂ ≤ 0. Where every point faces the eye and
+                # L̂·V̂ > 0, R̂·V̂ = 2(N̂·L̂)(N̂·V̂) − L̂·V̂ < 0 wherever N̂·L̂ ≤ 0: the factor is 0
+                # there already and the gate changes nothing.
+                if self.gate and not (term.front_gate and np.minimum.reduce(self.P[3]) >= 0):
                     gate = np.greater(N_dot_L, 0, out=self.lit)
             if lit:
                 np.maximum(N_dot_L, 0, out=N_dot_L)  # max(0, N·L̂), for the diffuse term
