@@ -1,10 +1,12 @@
-"""The fast batch path: :func:`~phongcalc.engine.shade_points` over cache-sized chunks.
+"""The fast batch path: images and sweeps shaded chunk by chunk, in the cache.
 
 A whole 2048×2048 image through numpy at once makes every temporary a 50 MB array that lives in
 main memory; the same operations on chunks of a few thousand points stay in the CPU cache. The
-inputs are laid out channel by channel (x plane, y plane, z plane) so each operation of
-:class:`~phongcalc.arith.FloatArith` runs over contiguous memory. Nothing of the model is written
-here: each chunk is one call of the one batch engine.
+inputs are laid out channel by channel (x plane, y plane, z plane) so each operation runs over
+contiguous memory. In float64 and float32 each chunk goes through the fused kernel
+(:mod:`phongcalc.kernel`: the engine's model and decisions, colour only, ~20 passes per point);
+a chunk the kernel refuses, and every float16 chunk, through the batch engine
+:func:`~phongcalc.engine.shade_points`.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from .kernel import Kernel
 from .plan import plan_scene
 from .problem import Problem
 
-CHUNK = 32768  # points per call: a float32 plane is 128 kB, the temporaries of a call fit in L2
+CHUNK = 32768  # points per engine call (float16); the kernel sizes its chunks to its working set
 
 
 def directions_as(a, dtype) -> np.ndarray:
@@ -69,9 +71,10 @@ def shade_image(
     V : array (..., 3) or one vector (3,), toward the eye.
     Ls : per light, an array (..., 3), one vector (3,), or None for a light the plan drops.
     distances, lit_masks : per light, arrays (...) or None, as for ``shade_points``.
+    chunk : points per chunk; by default the kernel's choice (its working set fits in L2).
 
     The result equals ``shade_points(problem, precision, N, V, Ls, ...).I`` within float
-    rounding (tests/test_batch.py checks it pixel by pixel).
+    rounding and meets the same error model (tests/test_batch.py, tests/test_kernel.py).
 
     >>> from phongcalc.load import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")

@@ -1,31 +1,34 @@
 """The batch path's fused kernel: the engine's model for a chunk of points, colour only.
 
 :func:`~phongcalc.engine.shade_points` records every value of every step, which costs about 130
-numpy passes per point. An image needs the colour alone. This kernel computes the same model
-with the same numerical decisions in 30 to 40 passes over buffers that stay in the CPU cache:
+numpy passes per point. An image needs the colour alone. This kernel computes the same model,
+from the same effect plan, in about 20 passes over buffers that stay in the CPU cache:
 
-- N̂ is never formed: N̂·L̂ = (N·L̂)/‖N‖, and 2(N̂·L̂)N̂ = 2t·N with t = (N·L̂)/‖N‖², from
-  1/‖N‖² in one rounding (as accurate as the engine's 2(N̂·L̂)N̂; 1/‖N‖ twice is not, at n = 1e5).
-- 1 − R̂·V̂ = ‖R − V̂‖²/2 with R − V̂ = 2(t·N − S), S = (L̂ + V̂)/2: the engine's
-  ``one_minus_dot``, free of cancellation near the mirror direction. R is not renormalized; its
-  length is 1 + O(u), which moves 1 − R̂·V̂ by a relative O(u). S is one constant for a
-  directional light and a distant eye.
+- N̂ is never formed: N̂·L̂ = (N·L̂)/‖N‖.
+- 1 − R̂·V̂ without cancellation. With L̂ and V̂ constants (a directional light, a distant eye)
+  it is (N·√2p̂)² + (N·√2h·q̂)² over ‖N‖², in the frame of the mirror direction
+  (:func:`mirror_frame`); one matrix product gives N·L̂, those two and N·V̂. Otherwise it is
+  the engine's ‖R − V̂‖²/2 = 2‖t·N − S‖², t = (N·L̂)/‖N‖² (one rounding), S = (L̂ + V̂)/2; R is
+  not renormalized (its length is 1 + O(u), which moves 1 − R̂·V̂ by a relative O(u)). Blinn-
+  Phong: ‖N̂ − Ĥ‖²/2.
 - N̂·L̂ is a plain dot product, within 8u of the engine's compensated one. Its sign decides the
   gate; where it is in doubt (|N̂·L̂| < 8u) those points take the engine's cosine. When L̂ and V̂
   are constants with L̂·V̂ > 0, no highlight is visible near N̂·L̂ = 0 (R̂·V̂ ≈ −L̂·V̂ < 0 there),
-  so no decision there can change the colour, and the check is skipped.
+  so no decision there can change the colour and the check is skipped; and where every point
+  of a chunk faces the eye, R̂·V̂ < 0 wherever N̂·L̂ ≤ 0, so the gate itself is idle.
 - (1 − d)^n = exp(n·log1p(−d)), the engine's ``power_one_minus``. Where d ≥ 1 the factor is 0:
   for n large enough that (u/2)^n underflows (n ≥ 7 in float32, n ≥ 21 in float64), d is
-  clamped to 1 − u/2 and exp gives exactly 0; for smaller n a 0/1 mask multiplies. The gate is
-  folded into t where it can be (t = max(0, N·L̂)/‖N‖² makes d = 2‖S‖² ≥ 1 on the dark side).
-  No −∞ or NaN reaches log1p or exp, whose fast numpy loops would give way to slow ones.
-- A light that reaches no point of a chunk, or whose highlight no point of it sees, costs that
-  chunk nothing more; channels with the same coefficients are computed once and copied.
+  clamped to 1 − u/2 and exp gives exactly 0; for smaller n a 0/1 mask multiplies. No −∞ or
+  NaN reaches log1p or exp, whose fast numpy loops would give way to slow ones.
+- The colour is one matrix product C·[1, diffuse, specular, ...] into the output planes. A light
+  that reaches no point of a chunk, or whose highlight no point of it sees, costs that chunk
+  nothing more.
 
 A chunk that needs what the kernel does not do (a sum of squares outside the range where the
-engine's prescaling changes nothing, a zero vector, a half vector L̂ + V̂ = 0) is refused, and
-the caller shades it with the engine. Attenuation and the spot factor are the engine's own
-functions, called on the chunk. tests/test_batch.py checks the kernel against the engine.
+engine's prescaling changes nothing, a zero vector, a half vector L̂ + V̂ = 0, a constant vector
+that is zero or not finite) is refused, and the caller shades it with the engine. Attenuation
+and the spot factor are the engine's own functions, called on the chunk. tests/test_kernel.py
+checks the kernel against the 60-digit reference's error model and against the engine.
 """
 
 from __future__ import annotations
