@@ -226,3 +226,38 @@ def test_kernel_refuses_an_exponent_its_precision_cannot_hold():
     N, _ = sphere_normals(8, "float32")
     with pytest.raises(PrecisionError, match="float32 cannot represent the exponent n"):
         shade_image(p, "float32", N, np.array([0, 0, 1], "f4"), [np.array(FRONT, "f4")])
+
+
+def test_ambient_only_and_absorbed_lights_cost_nothing_and_equal_the_engine(monkeypatch):
+    base = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)])
+    blue = Light(I_L=(Fraction(0), Fraction(0), Fraction(1)), L=base.lights[0].L)
+    absorbed = replace(base, lights=(blue,))  # k = [0.6, 0.6, 0]: nothing of blue is kept
+    N = np.random.default_rng(2).normal(size=(300, 3))
+    V, L = np.array([0, 0, 1.0]), np.array(FRONT, float)
+    calls = {"squares": 0}
+    real = Kernel.squares
+
+    def spy(self, *args):
+        calls["squares"] += 1
+        return real(self, *args)
+
+    monkeypatch.setattr(Kernel, "squares", spy)
+    for p in (replace(base, lights=()), absorbed):
+        Ls = [L] * len(p.lights)
+        cast = [np.broadcast_to(x, N.shape).astype("f4") for x in Ls]
+        want = shade_points(p, "float32", N.astype("f4"), V.astype("f4"), cast).I
+        got = shade_image(p, "float32", N, V, Ls)
+        np.testing.assert_array_equal(got, want)  # 0.12 in red and green: I_a·k_a, clamped
+    assert calls["squares"] == 0  # N is not even normalized
+
+
+def test_float64_rows_too_long_for_float32_are_shortened_chunk_by_chunk():
+    # Rows of float64 beyond float32's range go into float32 a chunk at a time, each shortened
+    # by a power of two (a direction does not change), never cast to infinity.
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)])
+    N = np.random.default_rng(4).normal(size=(1000, 3)) + [0, 0, 1.5]
+    V, L = np.array([0, 0, 1.0]), np.array(FRONT, float)
+    plain = shade_image(p, "float32", N, V, [L], chunk=128)
+    huge = shade_image(p, "float32", N * 1e300, V * 1e300, [L * 1e300], chunk=128)
+    np.testing.assert_allclose(huge, plain, rtol=0, atol=8 * EPS["float32"])
+    assert np.isfinite(huge).all() and plain.max() > 0.5

@@ -39,15 +39,37 @@ def directions_as(a, dtype) -> np.ndarray:
     return np.asarray(a, dtype=dtype)
 
 
-def planes(a, dtype, count: int):
-    """An array of vectors (..., 3) as planes of shape (3, count), or one vector (3,) as is.
+class PointVectors:
+    """Vectors given for every point, handed out chunk by chunk as planes (3, k) in ``dtype``.
 
-    Vectors already stored as planes (``planes_array.T``) are used without a copy.
+    Planes already in that dtype (``planes_array.T``) are sliced without a copy. Anything else
+    (rows of x, y, z; float64 for a float32 run) is converted one chunk at a time into one
+    buffer that stays in the cache, not into a second whole array: for a 2048² render that
+    saves two passes over 80 MB.
     """
-    a = directions_as(a, dtype)
-    if a.ndim == 1:
-        return a
-    return np.ascontiguousarray(np.moveaxis(a.reshape(count, 3), -1, 0))
+
+    ndim = 2  # as planes are
+
+    def __init__(self, a, dtype, count: int):
+        self.dtype = np.dtype(dtype)
+        self.rows = np.asarray(a).reshape(count, 3)
+        ready = self.rows.T
+        self.ready = ready if ready.dtype == self.dtype and ready.flags.c_contiguous else None
+        self.buffer = None
+
+    def chunk(self, part: slice) -> np.ndarray:
+        if self.ready is not None:
+            return self.ready[:, part]
+        rows = self.rows[part]
+        k = rows.shape[0]
+        if self.buffer is None or self.buffer.shape[1] < k:
+            self.buffer = np.empty((3, k), self.dtype)
+        out = self.buffer[:, :k]
+        narrowing = rows.dtype.kind == "f" and rows.dtype.itemsize > self.dtype.itemsize
+        if narrowing or rows.dtype.kind != "f":
+            rows = directions_as(rows, self.dtype)  # too long for the dtype: shortened first
+        np.copyto(out, rows.T, casting="unsafe")
+        return out
 
 
 def shade_image(
@@ -91,9 +113,15 @@ def shade_image(
     N = np.asarray(N)
     shape = N.shape[:-1]
     count = int(np.prod(shape))
-    Np = planes(N, ar.dtype, count)
-    Vp = None if V is None else planes(V, ar.dtype, count)
-    Lps = [None if L is None else planes(L, ar.dtype, count) for L in Ls]
+    def vectors(a):  # one vector for all points as is; one per point converted by chunks
+        if a is None:
+            return None
+        a = np.asarray(a)
+        return directions_as(a, ar.dtype) if a.ndim == 1 else PointVectors(a, ar.dtype, count)
+
+    Np = PointVectors(N, ar.dtype, count)
+    Vp = vectors(V)
+    Lps = [vectors(L) for L in Ls]
     flat = [None if a is None else np.asarray(a).reshape(count) for a in (distances or [])]
     masks = [None if m is None else np.asarray(m, bool).reshape(count) for m in (lit_masks or [])]
     # Stored as planes, like the inputs; zeros, so that a channel the plan leaves out costs
@@ -114,8 +142,8 @@ def shade_image(
     pick = [i for i, lp in enumerate(plan.lights) if lp.included]  # the kernel's lights
     per_light = [(Lps[i], dists[i], shadows[i]) for i in pick]
 
-    def take(a, part):  # a vector for every point (planes), or one for all
-        return a if a is None or a.ndim == 1 else a[:, part]
+    def take(a, part):  # one vector for all points, or those of the chunk as planes
+        return a if a is None or a.ndim == 1 else a.chunk(part)
 
     # The kernel's range checks see any overflow or underflow that matters and refuse such a
     # chunk, so numpy need not warn of them; the engine keeps its own error state.
@@ -124,7 +152,7 @@ def shade_image(
         for start in range(0, count, chunk):
             part = slice(start, start + chunk)
             if kernel is not None and kernel.shade(
-                Np[:, part],
+                Np.chunk(part),
                 take(Vp, part),
                 [take(L, part) for L, _, _ in per_light],
                 [None if d is None else d[part] for _, d, _ in per_light],
@@ -136,7 +164,7 @@ def shade_image(
                 shading = shade_points(
                     problem,
                     ar,
-                    Np[:, part].T,
+                    Np.chunk(part).T,
                     None if Vp is None else take(Vp, part).T,
                     [None if L is None else take(L, part).T for L in Lps],
                     [None if d is None else d[part] for d in dists]
