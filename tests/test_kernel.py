@@ -261,3 +261,27 @@ def test_float64_rows_too_long_for_float32_are_shortened_chunk_by_chunk():
     huge = shade_image(p, "float32", N * 1e300, V * 1e300, [L * 1e300], chunk=128)
     np.testing.assert_allclose(huge, plain, rtol=0, atol=8 * EPS["float32"])
     assert np.isfinite(huge).all() and plain.max() > 0.5
+
+
+def test_unit_normals_skip_the_division_and_keep_the_error_model(monkeypatch):
+    # Normals of unit length to within 4u are used as they are (OpenGL without GL_NORMALIZE);
+    # the same normals times 4 (the same directions, exactly) are divided by their length. Both
+    # meet the error model, and only the second computes 1/‖N‖.
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n="1000")
+    V, L = np.array([0, 0, 1], "float32"), np.array(FRONT, "float32")
+    calls = {"inverse_length": 0}
+    real = Kernel.inverse_length
+
+    def spy(self, *args):
+        calls["inverse_length"] += 1
+        return real(self, *args)
+
+    monkeypatch.setattr(Kernel, "inverse_length", spy)
+    N = np.concatenate([np.asarray(sphere_normals(16, "float32")[0]),
+                        near_mirror_normals(1000.0).astype("float32")])
+    got = shade_image(p, "float32", N, V, [L], unclamped=True)
+    assert calls["inverse_length"] == 0
+    assert_meets_the_error_model(p, "float32", N, V, L, got)
+    longer = shade_image(p, "float32", N * np.float32(4), V, [L], unclamped=True)
+    assert calls["inverse_length"] > 0
+    assert_meets_the_error_model(p, "float32", N, V, L, longer)

@@ -4,7 +4,9 @@
 numpy passes per point. An image needs the colour alone. This kernel computes the same model,
 from the same effect plan, in about 20 passes over buffers that stay in the CPU cache:
 
-- N̂ is never formed: N̂·L̂ = (N·L̂)/‖N‖.
+- N̂ is never formed: N̂·L̂ = (N·L̂)/‖N‖; a normal of unit length to within 4u (a sphere's, a
+  mesh's normalized ones) is not divided at all, as OpenGL without GL_NORMALIZE: that moves
+  N̂·L̂ by at most 2u and 1 − R̂·V̂ by a relative 4u, inside the engine's error model.
 - 1 − R̂·V̂ without cancellation. With L̂ and V̂ constants (a directional light, a distant eye)
   it is (N·√2p̂)² + (N·√2h·q̂)² over ‖N‖², in the frame of the mirror direction
   (:func:`mirror_frame`); one matrix product gives N·L̂, those two and N·V̂. Otherwise it is
@@ -112,6 +114,8 @@ class Kernel:
         self.problem, self.ar, self.plan, self.unclamped = problem, ar, plan, unclamped
         dt = self.dt = ar.dtype.type
         self.bound = dt(8 * ar.eps)  # |plain cosine − careful cosine| stays below this
+        self.one_low, self.one_high = dt(1 - 2 * ar.eps), dt(1 + 2 * ar.eps)  # ‖N‖² = 1 ± 4u
+        self.unit_length = False
         self.n = float(problem.n)
         self.phong = problem.model == "phong"
         self.gate = problem.gate_specular
@@ -158,7 +162,14 @@ class Kernel:
                     term.front_gate = self.gate and far
                 else:
                     term.S = ar.half_vector(term.L_hat, self.V_hat)  # zero where L̂ = −V̂
+                    if not term.S.any():  # Ĥ undefined at every point: the engine says so
+                        self.usable = False
             self.terms.append(term)
+        # 1/‖N‖ is needed even for unit normals where a sign is settled by the engine's cosine
+        # and for Blinn-Phong's ‖N̂ − Ĥ‖²/2.
+        self.needs_inv = any(t.sign_matters for t in self.terms) or (
+            not self.phong and any(t.plan.specular for t in self.terms)
+        )
         # The colour is one matrix product: rows r, g, b (the planned span) of
         # C = [I_a·k_a, I_L·k_d, I_L·k_s, ...] times F = [1, diffuse, specular, ...] per point.
         planned = [ch for ch in range(3) if channels[ch]]
@@ -217,8 +228,13 @@ class Kernel:
         # The engine's prescaling changes nothing where every sum lies in [safe_lo², safe_hi²]
         # (NaN fails the test too). The ufuncs' own reductions: ndarray.min() costs more.
         ar = self.ar
-        if not (ar.safe_lo2 <= np.minimum.reduce(out) and np.maximum.reduce(out) <= ar.safe_hi2):
+        lo, hi = np.minimum.reduce(out), np.maximum.reduce(out)
+        if not (ar.safe_lo2 <= lo and hi <= ar.safe_hi2):
             return None
+        # Normals of unit length to within 4u (a sphere's, a mesh's normalized ones) are used
+        # as they are, as OpenGL does without GL_NORMALIZE: dividing by ‖N‖ would move N̂·L̂ by
+        # at most 2u and 1 − R̂·V̂ by a relative 4u, inside the engine's error model.
+        self.unit_length = bool(self.one_low <= lo and hi <= self.one_high)
         return out
 
     def inverse_length(self, ss, out):
@@ -268,7 +284,8 @@ class Kernel:
         np.square(x, out=x)
         np.square(y, out=y)
         np.add(x, y, out=out)
-        np.divide(out, ss, out=out)
+        if not self.unit_length:
+            np.divide(out, ss, out=out)
         return np.negative(out, out=out)
 
     def long_gap(self, N, inv, t, S, out):
@@ -338,7 +355,11 @@ class Kernel:
         ss = self.squares(N, self.ss)
         if ss is None:
             return False
-        inv = self.inverse_length(ss, self.inv)
+        # 1/‖N‖, for the diffuse factor and the careful paths; not needed for unit normals
+        # where no sign is in doubt and the gap takes the mirror frame.
+        inv = None
+        if not self.unit_length or self.needs_inv:
+            inv = self.inverse_length(ss, self.inv)
         V_hat = self.V_hat
         if self.plan.needs_V and V_hat is None:
             V_hat = self.unit(V, self.V3, self.mask)
@@ -380,8 +401,6 @@ class Kernel:
                         S *= dt(0.5)
                     elif self.unit(S, S, self.e) is None:
                         return False  # L̂ + V̂ = 0 somewhere (Ĥ undefined) or out of range
-                elif not S.any():
-                    return False  # Ĥ undefined at every point: the engine says what it means
                 gate = None
                 if self.phong and term.G is None:
                     t = np.divide(N_dot_L, ss, out=self.t)  # before max(0, ·) below
@@ -390,8 +409,6 @@ class Kernel:
                 # there already and the gate changes nothing.
                 if self.gate and not (term.front_gate and np.minimum.reduce(self.P[3]) >= 0):
                     gate = np.greater(N_dot_L, 0, out=self.lit)
-            if lit:
-                np.maximum(N_dot_L, 0, out=N_dot_L)  # max(0, N·L̂), for the diffuse term
             if lp.specular:
                 term.specular = self.specular(
                     N, inv, ss, t, S, gate, shadow, self.F[2 + 2 * i], term
@@ -399,7 +416,9 @@ class Kernel:
                 if term.specular is not None and scale is not None:
                     np.multiply(term.specular, scale, out=term.specular)
             if lp.diffuse and lit:
-                fd = np.multiply(N_dot_L, inv, out=self.F[1 + 2 * i])
+                fd = np.maximum(N_dot_L, 0, out=self.F[1 + 2 * i])  # max(0, N·L̂)
+                if inv is not None:  # ... /‖N‖ (a unit normal needs no division)
+                    fd *= inv
                 if shadow is not None:
                     fd *= shadow
                 if scale is not None:
