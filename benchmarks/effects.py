@@ -1,6 +1,6 @@
 """What skipped work costs: the effect plan in the batch path, measured in one run.
 
-    .venv/bin/python benchmarks/effects.py [--size 1024] [--repeats 7] [--precision float32]
+    .venv/bin/python benchmarks/effects.py [--size 1024] [--repeats 21] [--precision float32]
 
 Shades the lecture's yellow sphere (``problems/s03-sphere-darkest.toml``: orthographic, one
 white light) with the batch path (``batch.shade_image``) under four scenes that differ only in
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import platform
+import statistics
 from dataclasses import replace
 from fractions import Fraction
 
@@ -31,7 +32,7 @@ def median_time(fn, repeats: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=1024)
-    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--repeats", type=int, default=21)
     ap.add_argument("--precision", default="float32")
     args = ap.parse_args()
 
@@ -50,13 +51,20 @@ def main() -> None:
     N = N.astype(args.precision)
     V = V[0].astype(args.precision)  # orthographic: one direction for every pixel
     L = Ls[0][0].astype(args.precision)  # a directional light: one direction too
-    times = {}
-    for name, problem in scenes.items():
+    def shader(problem):
         lights = [L] * len(problem.lights)
-        times[name] = median_time(
-            lambda p=problem, lights=lights: shade_image(p, args.precision, N, V, lights),
-            args.repeats,
-        )
+        return lambda: shade_image(problem, args.precision, N, V, lights)
+
+    runs = {name: shader(problem) for name, problem in scenes.items()}
+    # Rounds interleaved (each scene once per round), so a busy moment of the shared machine
+    # slows all four alike; the median round of each is reported.
+    samples: dict[str, list[float]] = {name: [] for name in runs}
+    for run in runs.values():
+        run()  # warm up
+    for _ in range(args.repeats):
+        for name, run in runs.items():
+            samples[name].append(median_time(run, 1))
+    times = {name: statistics.median(ts) for name, ts in samples.items()}
     full = times["ambient + diffuse + specular"]
     diffuse = times["ambient + diffuse (k_s = 0)"]
     print(f"{len(N):,} pixels (the visible part of a {args.size}² sphere), {args.precision}, "
