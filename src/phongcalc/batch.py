@@ -152,7 +152,7 @@ def shade_image(
         for start in range(0, count, chunk):
             part = slice(start, start + chunk)
             if kernel is not None and kernel.shade(
-                Np.chunk(part),
+                Np.chunk(part) if kernel.terms else None,  # no light: the normals are unused
                 take(Vp, part),
                 [take(L, part) for L, _, _ in per_light],
                 [None if d is None else d[part] for _, d, _ in per_light],

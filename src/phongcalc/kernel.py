@@ -338,13 +338,13 @@ class Kernel:
         """
         if not self.usable:
             return False
-        ar, dt = self.ar, self.dt
-        k = N.shape[1]
-        if not self.terms:  # ambient only: N, V and L do not enter the colour
+        if not self.terms:  # ambient only: N, V and L do not enter the colour (N may be None)
             if self.rows is not None:
                 ambient = self.C[:, :1]
                 np.copyto(out[self.rows], ambient if self.unclamped else np.clip(ambient, 0, 1))
             return True
+        ar, dt = self.ar, self.dt
+        k = N.shape[1]
         if k != self.length:
             self.set_length(k)
         # The first matrix product reads N's three planes at once from memory (the squares
