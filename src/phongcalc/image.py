@@ -19,7 +19,7 @@ right = forward × ŷ and up = right × forward, with forward = −V̂ or normal
 straight along ±y, −ẑ takes ŷ's place. With V = ⟨0, 0, 1⟩ (or the eye on the +z axis), right is +x
 and up is +y, as in view coordinates. N = P − C; L = light position − P (or the light's L).
 Every pixel inside the silhouette is shaded by the batch path
-(:func:`phongcalc.engine.shade_points`). ``[[occluders]]`` are drawn too (each pixel sees the
+(:func:`phongcalc.batch.shade_image`). ``[[occluders]]`` are drawn too (each pixel sees the
 nearest sphere) and cast shadows through ``lit_masks`` (:func:`phongcalc.scene.shadow_masks`).
 """
 

@@ -19,8 +19,10 @@ A problem file asks for one of them with a section of its own (read strictly her
 
 Lights may be directions (``L``) or positions; the eye a position (``[geometry] eye``, so V
 changes along the sweep or over the sphere) or a direction (``[geometry] V``: orthographic).
-Every sample is shaded by :func:`phongcalc.engine.shade_points`, the batch path, under the
-scene's effect plan; nothing here computes a term of the model.
+Samples are shaded under the scene's effect plan by :func:`phongcalc.engine.shade_points` (the
+batch engine, every value kept: sweeps, the sphere's key pixels) or, for a picture, by
+:func:`phongcalc.batch.shade_image` (the fused kernel, colour only); nothing here computes a
+term of the model.
 
 The file still stands for one point, so ``shade`` and the derivation work on it: the sweep's
 first point, or the sphere's point nearest the eye (its centre pixel).
@@ -281,7 +283,7 @@ def shade_colours(
 ) -> np.ndarray:
     """The clamped colours I (k, 3) only, through the chunked driver of the batch path.
 
-    ``phongcalc.batch.shade_image`` calls ``shade_points`` chunk by chunk (fast, in cache); it
+    ``phongcalc.batch.shade_image`` runs the fused kernel chunk by chunk (fast, in cache); it
     is the same model, so an image equals :func:`shade_batch`'s ``I`` within float rounding.
     """
     from .batch import shade_image
