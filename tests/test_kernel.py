@@ -38,6 +38,20 @@ def engine_refused(monkeypatch):
     monkeypatch.setattr(batch, "shade_points", refuse)
 
 
+def count_calls(monkeypatch, *names):
+    """Count the calls of these Kernel methods (a dict that fills as the test runs)."""
+    calls = dict.fromkeys(names, 0)
+    for name in names:
+        real = getattr(Kernel, name)
+
+        def spy(self, *args, _real=real, _name=name, **kwargs):
+            calls[_name] += 1
+            return _real(self, *args, **kwargs)
+
+        monkeypatch.setattr(Kernel, name, spy)
+    return calls
+
+
 def pixel_problem(p, N, V, L):
     """The problem at one pixel, with the pixel's float inputs as exact fractions."""
     exact = [tuple(Fraction(float(x)) for x in v) for v in (N, V, L)]
@@ -203,15 +217,7 @@ def test_kernel_equals_the_engine_with_every_effect(monkeypatch, precision, mode
 
 def test_kernel_follows_the_effect_plan(monkeypatch):
     # No specular: the kernel never computes a gap or a power; with specular it does.
-    calls = {"gap": 0, "specular": 0}
-    for name in calls:
-        real = getattr(Kernel, name)
-
-        def spy(self, *args, _real=real, _name=name, **kwargs):
-            calls[_name] += 1
-            return _real(self, *args, **kwargs)
-
-        monkeypatch.setattr(Kernel, name, spy)
+    calls = count_calls(monkeypatch, "gap", "specular")
     N, _ = sphere_normals(32, "float32")
     V, L = np.array([0, 0, 1], "float32"), np.array(FRONT, "float32")
     matte = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], k_s="0")
@@ -234,14 +240,7 @@ def test_ambient_only_and_absorbed_lights_cost_nothing_and_equal_the_engine(monk
     absorbed = replace(base, lights=(blue,))  # k = [0.6, 0.6, 0]: nothing of blue is kept
     N = np.random.default_rng(2).normal(size=(300, 3))
     V, L = np.array([0, 0, 1.0]), np.array(FRONT, float)
-    calls = {"squares": 0}
-    real = Kernel.squares
-
-    def spy(self, *args):
-        calls["squares"] += 1
-        return real(self, *args)
-
-    monkeypatch.setattr(Kernel, "squares", spy)
+    calls = count_calls(monkeypatch, "squares")
     for p in (replace(base, lights=()), absorbed):
         Ls = [L] * len(p.lights)
         cast = [np.broadcast_to(x, N.shape).astype("f4") for x in Ls]
@@ -269,14 +268,7 @@ def test_unit_normals_skip_the_division_and_keep_the_error_model(monkeypatch):
     # meet the error model, and only the second computes 1/‖N‖.
     p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n="1000")
     V, L = np.array([0, 0, 1], "float32"), np.array(FRONT, "float32")
-    calls = {"inverse_length": 0}
-    real = Kernel.inverse_length
-
-    def spy(self, *args):
-        calls["inverse_length"] += 1
-        return real(self, *args)
-
-    monkeypatch.setattr(Kernel, "inverse_length", spy)
+    calls = count_calls(monkeypatch, "inverse_length")
     N = np.concatenate([np.asarray(sphere_normals(16, "float32")[0]),
                         near_mirror_normals(1000.0).astype("float32")])
     got = shade_image(p, "float32", N, V, [L], unclamped=True)
