@@ -277,3 +277,20 @@ def test_unit_normals_skip_the_division_and_keep_the_error_model(monkeypatch):
     longer = shade_image(p, "float32", N * np.float32(4), V, [L], unclamped=True)
     assert calls["inverse_length"] > 0
     assert_meets_the_error_model(p, "float32", N, V, L, longer)
+
+
+def test_only_the_normals_length_decides_the_unit_shortcut():
+    # A first light given per point with unit-length L, a second one constant: the second's
+    # 1 − R̂·V̂ must still be divided by ‖N‖² when N is not of unit length (a regression: the
+    # flag once came from the last vector squared, here L₁).
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, BEHIND), (WHITE, FRONT)], n="50")
+    rng = np.random.default_rng(8)
+    N = (rng.normal(size=(400, 3)) + [0, 0, 2]) * 3
+    L1 = rng.normal(size=(400, 3))
+    L1 /= np.linalg.norm(L1, axis=1, keepdims=True)
+    V, L2 = np.array([0, 0, 1.0]), np.array(FRONT, float)
+    every = [np.broadcast_to(x, N.shape) for x in (L2, V)]
+    cast = [a.astype("float32") for a in (N, L1, *every)]
+    want = shade_points(p, "float32", cast[0], cast[3], cast[1:3]).I_unclamped
+    got = shade_image(p, "float32", N, V, [L1, L2], unclamped=True)
+    np.testing.assert_allclose(got, want, rtol=0, atol=64 * EPS["float32"])

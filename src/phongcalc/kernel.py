@@ -115,7 +115,7 @@ class Kernel:
         dt = self.dt = ar.dtype.type
         self.bound = dt(8 * ar.eps)  # |plain cosine − careful cosine| stays below this
         self.one_low, self.one_high = dt(1 - 2 * ar.eps), dt(1 + 2 * ar.eps)  # ‖N‖² = 1 ± 4u
-        self.unit_length = False
+        self.unit_length = self.unit_squares = False
         self.n = float(problem.n)
         self.phong = problem.model == "phong"
         self.gate = problem.gate_specular
@@ -234,7 +234,7 @@ class Kernel:
         # Normals of unit length to within 4u (a sphere's, a mesh's normalized ones) are used
         # as they are, as OpenGL does without GL_NORMALIZE: dividing by ‖N‖ would move N̂·L̂ by
         # at most 2u and 1 − R̂·V̂ by a relative 4u, inside the engine's error model.
-        self.unit_length = bool(self.one_low <= lo and hi <= self.one_high)
+        self.unit_squares = bool(self.one_low <= lo and hi <= self.one_high)
         return out
 
     def inverse_length(self, ss, out):
@@ -355,6 +355,7 @@ class Kernel:
         ss = self.squares(N, self.ss)
         if ss is None:
             return False
+        self.unit_length = self.unit_squares  # of N (unit() below may square V and L too)
         # 1/‖N‖, for the diffuse factor and the careful paths; not needed for unit normals
         # where no sign is in doubt and the gap takes the mirror frame.
         inv = None
