@@ -99,6 +99,8 @@ class LightTerm:
     G: np.ndarray | None = None  # Phong with L̂, V̂ constant: rows L̂, √2·p̂, √2·h·q̂, V̂
     front_gate: bool = False  # the gate is idle where every point faces the eye (L̂·V̂ > 0)
     sign_matters: bool = True  # the sign of N̂·L̂ near 0 can change the colour
+    diffuse_row: int | None = None  # its rows of F (None: the plan computes no such factor)
+    specular_row: int | None = None
     diffuse: np.ndarray | None = None  # this chunk's max(0, N̂·L̂)·scale, or None: all 0
     specular: np.ndarray | None = None  # this chunk's specular factor·scale, or None: all 0
 
@@ -172,9 +174,18 @@ class Kernel:
         )
         # The colour is one matrix product: rows r, g, b (the planned span) of
         # C = [I_a·k_a, I_L·k_d, I_L·k_s, ...] times F = [1, diffuse, specular, ...] per point.
+        # Only the factors the plan computes have a row of F and a column of C.
         planned = [ch for ch in range(3) if channels[ch]]
         self.rows = slice(planned[0], planned[-1] + 1) if planned else None
-        columns = [self.ambient] + [x for t in self.terms for x in (t.kd, t.ks)]
+        columns = [self.ambient]
+        for t in self.terms:
+            if t.plan.diffuse:
+                t.diffuse_row = len(columns)
+                columns.append(t.kd)
+            if t.plan.specular:
+                t.specular_row = len(columns)
+                columns.append(t.ks)
+        self.factors = len(columns)
         self.C = np.stack(columns, axis=1)[self.rows] if planned else None
         # Every factor is at most 1 without attenuation, so the colour is bounded and cannot
         # overflow; with attenuation each chunk's colour is checked.
@@ -186,24 +197,24 @@ class Kernel:
     def chunk_size(self, per_point_vectors: bool = False) -> int:
         """Points per chunk: the largest power of two (4096 to 32768) whose working set fits.
 
-        Per point: N and the colour (3 + 3 numbers), 7 scratch numbers, F (1 + 2 per light)
+        Per point: N and the colour (3 + 3 numbers), 7 scratch numbers, F (1 + the factors)
         and, where V or L differs from point to point, 9 more for V̂, L̂ and S.
         """
-        rows = 14 + 2 * len(self.terms) + (9 if per_point_vectors else 0)
+        rows = 13 + self.factors + (9 if per_point_vectors else 0)
         per_point = rows * self.ar.dtype.itemsize
         size = 1 << max(12, (BUFFER_BYTES // per_point).bit_length() - 1)
         return min(size, 1 << 15)
 
     def allocate(self, size: int):
         """Buffers for chunks of up to ``size`` points."""
-        dtype, rows = self.ar.dtype, 1 + 2 * len(self.terms)
+        dtype, rows = self.ar.dtype, self.factors
         scratch = ("inv", "ss", "t", "tmp", "c", "e", "mask", "lit")
         self.full = {
             **dict(zip(scratch, np.empty((len(scratch), size), dtype), strict=True)),
             **dict(zip(("V3", "L3", "S3"), np.empty((3, 3, size), dtype), strict=True)),
             "doubt": np.empty(size, bool),
             "P": np.empty((4, size), dtype),  # N·L̂, the mirror frame's x, y, and N·V̂
-            "F": np.empty((rows, size), dtype),  # 1, then per light fd, fs: the colour's factors
+            "F": np.empty((rows, size), dtype),  # 1, then the lights' factors: the colour's
         }
         self.full["F"][0] = 1
         self.size = size
@@ -290,7 +301,7 @@ class Kernel:
 
     def long_gap(self, N, inv, t, S, out):
         """−d from ‖R − V̂‖²/2 = 2‖t·N − S‖² (Phong, S = (L̂ + V̂)/2) or ‖N̂ − Ĥ‖²/2."""
-        e = self.e[: out.shape[0]]  # a span may be shorter than the chunk
+        e = self.e
         if self.phong:
             scale = self.dt(-2)  # R − V̂ = 2(t·N − S)
         else:
@@ -366,9 +377,7 @@ class Kernel:
             V_hat = self.unit(V, self.V3, self.mask)
             if V_hat is None:
                 return False
-        for i, (term, L, d, shadow) in enumerate(
-            zip(self.terms, Ls, distances, shadows, strict=True)
-        ):
+        for term, L, d, shadow in zip(self.terms, Ls, distances, shadows, strict=True):
             lp = term.plan
             term.diffuse = term.specular = None
             L_hat = term.L_hat
@@ -412,12 +421,12 @@ class Kernel:
                     gate = np.greater(N_dot_L, 0, out=self.lit)
             if lp.specular:
                 term.specular = self.specular(
-                    N, inv, ss, t, S, gate, shadow, self.F[2 + 2 * i], term
+                    N, inv, ss, t, S, gate, shadow, self.F[term.specular_row], term
                 )
                 if term.specular is not None and scale is not None:
                     np.multiply(term.specular, scale, out=term.specular)
             if lp.diffuse and lit:
-                fd = np.maximum(N_dot_L, 0, out=self.F[1 + 2 * i])  # max(0, N·L̂)
+                fd = np.maximum(N_dot_L, 0, out=self.F[term.diffuse_row])  # max(0, N·L̂)
                 if inv is not None:  # ... /‖N‖ (a unit normal needs no division)
                     fd *= inv
                 if shadow is not None:
@@ -433,11 +442,11 @@ class Kernel:
         if self.rows is None:
             return  # no channel is planned: out stays zero
         F = self.F
-        for i, term in enumerate(self.terms):  # a factor this chunk skipped is 0
-            if term.diffuse is None:
-                F[1 + 2 * i].fill(0)
-            if term.specular is None:
-                F[2 + 2 * i].fill(0)
+        for term in self.terms:  # a factor this chunk skipped is 0
+            if term.diffuse is None and term.diffuse_row is not None:
+                F[term.diffuse_row].fill(0)
+            if term.specular is None and term.specular_row is not None:
+                F[term.specular_row].fill(0)
         o = np.matmul(self.C, F, out=out[self.rows])
         if self.check_colour:
             self.ar.check_finite(o, "the colour")
