@@ -294,3 +294,51 @@ def test_only_the_normals_length_decides_the_unit_shortcut():
     want = shade_points(p, "float32", cast[0], cast[3], cast[1:3]).I_unclamped
     got = shade_image(p, "float32", N, V, [L1, L2], unclamped=True)
     np.testing.assert_allclose(got, want, rtol=0, atol=64 * EPS["float32"])
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+@pytest.mark.parametrize("angle", [0.0, 1e-12, 1e-9, 1e-5, 1e-2])
+@pytest.mark.parametrize("lengths", [(1, 1), (-3, 1), (-1, 2)])
+def test_a_rim_light_nearly_opposite_the_eye(precision, angle, lengths):
+    # L̂ ≈ −V̂ (h → 0): a mirror frame built in floats had Ĥ off by u/h, so float64 colours
+    # were off by 1/h ulps (a review found 6.5e8 ulp at 1e-9 rad). Built from the given
+    # directions in decimal arithmetic it is exact, down to exactly opposite vectors of
+    # different lengths. The gate is off, so the highlight at the rim shows.
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)], n="20", gate=False)
+    d = np.array([0.2, -0.3, 1.0])
+    turn = np.array([1.0, 0.4, 0.0]) * angle
+    V, L = (lengths[0] * d).astype(precision), (-(lengths[1] * d) + turn).astype(precision)
+    N = np.random.default_rng(6).normal(size=(400, 3)).astype(precision)
+    got = shade_image(p, precision, N, V, [L], unclamped=True)
+    every = [np.broadcast_to(x, N.shape) for x in (V, L)]
+    want = shade_points(p, precision, N, every[0], [every[1]]).I_unclamped
+    np.testing.assert_allclose(got, want, rtol=0, atol=64 * EPS[precision])
+    assert got.max() > 0.5  # the rim's highlight is there
+
+
+def test_an_exponent_beyond_float64_is_refused_in_one_line_and_ignored_without_specular():
+    p = replace(scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)]), n=Fraction(10**350))
+    N, V, L = np.array([[0, 0.6, 0.8]]), np.array([0, 0, 1.0]), np.array(FRONT, float)
+    with pytest.raises(PrecisionError, match="float64 cannot represent the exponent n"):
+        shade_image(p, "float64", N, V, [L])
+    matte = replace(p, k_s=(Fraction(0),) * 3)
+    engine = shade_points(matte, "float64", N, V[None], [L[None]]).I
+    np.testing.assert_allclose(shade_image(matte, "float64", N, V, [L]), engine, atol=1e-15)
+
+
+def test_attenuation_is_checked_and_clamped_as_the_engine_does():
+    # API input the loader refuses (a negative coefficient; a zero distance with a = 0) must
+    # still give the engine's answers: a clamped colour never below 0, and the engine's error
+    # for an attenuation it cannot compute even where the light reaches no point.
+    f = Fraction
+    lamp = Light(I_L=(f(1),) * 3, L=(f(0), f(0), f(1)), attenuation=(f(1), f(-1), f(0)))
+    p = replace(scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)]), lights=(lamp,))
+    N, V, L = np.array([[0, 0, 1.0]]), np.array([0, 0, 1.0]), np.array([0.3, 0.2, 1.0])
+    got = shade_image(p, "float64", N, V, [L], [np.array([3.0])])
+    assert got.min() >= 0
+    engine = shade_points(p, "float64", N, V[None], [L[None]], [np.array([3.0])]).I
+    np.testing.assert_allclose(got, engine, atol=1e-15)
+    unusable = Light(I_L=(f(1),) * 3, L=(f(0), f(0), f(1)), attenuation=(f(0), f(1), f(0)))
+    dark = replace(p, lights=(unusable,))
+    with pytest.raises(PrecisionError, match="overflowed computing the attenuation"):
+        shade_image(dark, "float64", N, V, [-L], [np.array([0.0])])  # behind N: unlit

@@ -36,6 +36,7 @@ checks the kernel against the 60-digit reference's error model and against the e
 from __future__ import annotations
 
 from dataclasses import dataclass
+from decimal import Decimal, localcontext
 
 import numpy as np
 
@@ -47,38 +48,55 @@ from .problem import Light, Problem
 BUFFER_BYTES = 1 << 21  # the working set of one chunk: about the L2 cache of one core
 
 
-def mirror_frame(L_hat, V_hat):
+def mirror_frame(L, V):
     """Rows √2·p̂ and √2·h·q̂ with 1 − R̂·V̂ = (N̂·√2p̂)² + (N̂·√2h·q̂)² for every unit N̂.
 
     With Ĥ the half vector, p̂ ⟂ Ĥ in the plane of L̂ and V̂, q̂ = Ĥ × p̂ normal to it and
     h = ‖L̂ + V̂‖/2 = Ĥ·L̂: writing N̂ = cos φ·Ĥ + sin φ·(α p̂ + β q̂) gives
     R̂·V̂ = 2(N̂·L̂)(N̂·V̂) − L̂·V̂ = 1 − 2(N̂·p̂)² − 2h²(N̂·q̂)². Both terms are squares of dot
     products that vanish at the mirror direction, so there is no cancellation: the accuracy of
-    ‖R̂ − V̂‖²/2, in five passes after one matrix product. Where L̂ = ±V̂ the plane is undefined
-    and any p̂ ⟂ Ĥ serves (h = 1), or p̂ = L̂ (h = 0). The frame is built in float64 from L̂ and V̂
-    made unit there, orthonormal by construction (p̂ is L̂ − V̂ made ⟂ Ĥ: rounded L̂, V̂ of
-    slightly different lengths would otherwise tilt it by u/∠(L̂, V̂)), and rounded once.
+    ‖R̂ − V̂‖²/2, in five passes after one matrix product. Where L̂ = V̂ any p̂ ⟂ Ĥ serves (h = 1);
+    where L̂ = −V̂, p̂ = L̂ (h = 0).
+
+    The frame comes from the directions of L and V (float arrays, any length) in 60-digit decimal
+    arithmetic, then rounded once: in floats Ĥ = (L̂ + V̂)/‖L̂ + V̂‖ is off by u/h, which tilts p̂
+    and costs 1/h ulps where L̂ is nearly −V̂ (a rim light); exact vectors have no such error.
     """
-    L, V = (np.asarray(v, np.float64) / np.linalg.norm(np.asarray(v, np.float64))
-            for v in (L_hat, V_hat))
-    S = L + V
-    h = np.linalg.norm(S) / 2
-    if h > 1e-150:
-        H = S / (2 * h)
-        w = L - V
-        w = w - (w @ H) * H
-        p = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-150 else perpendicular(H)
-    else:  # L̂ = −V̂: Ĥ undefined, 1 − R̂·V̂ = 2(N̂·L̂)²
-        H, p = perpendicular(L), L
-    q = np.cross(H, p)
-    return np.stack([np.sqrt(2) * p, np.sqrt(2) * h * q]).astype(np.asarray(L_hat).dtype)
+    with localcontext() as ctx:
+        ctx.prec = 60
 
+        def unit(v):
+            norm = sum(x * x for x in v).sqrt()
+            return [x / norm for x in v]
 
-def perpendicular(v):
-    """A unit vector ⟂ v (v ≠ 0)."""
-    axis = np.eye(3)[int(np.argmin(np.abs(v)))]
-    u = np.cross(v, axis)
-    return u / np.linalg.norm(u)
+        def dot(a, b):
+            return sum(x * y for x, y in zip(a, b, strict=True))
+
+        def cross(a, b):
+            return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+        def perpendicular(v):  # a unit vector ⟂ v
+            axis = [Decimal(0)] * 3
+            axis[min(range(3), key=lambda i: abs(v[i]))] = Decimal(1)
+            return unit(cross(v, axis))
+
+        L_hat, V_hat = (unit([Decimal(float(x)) for x in v]) for v in (L, V))
+        S = [a + b for a, b in zip(L_hat, V_hat, strict=True)]
+        h = dot(S, S).sqrt() / 2
+        # Below 1e-40 h is the decimals' own rounding of exactly opposite directions (or a true
+        # angle too small to move d by more than h): take L̂ = −V̂ exactly.
+        if h > Decimal("1e-40"):
+            H = [x / (2 * h) for x in S]
+            w = [a - b for a, b in zip(L_hat, V_hat, strict=True)]
+            along = dot(w, H)
+            w = [a - along * b for a, b in zip(w, H, strict=True)]
+            p = unit(w) if any(w) else perpendicular(H)
+        else:  # L̂ = −V̂: Ĥ undefined, 1 − R̂·V̂ = 2(N̂·L̂)²
+            H, p = perpendicular(L_hat), L_hat
+        q = cross(H, p)
+        root2 = Decimal(2).sqrt()
+        rows = [[root2 * x for x in p], [root2 * h * x for x in q]]
+        return np.array([[float(x) for x in row] for row in rows]).astype(np.asarray(L).dtype)
 
 
 def column(v):
@@ -118,13 +136,13 @@ class Kernel:
         self.bound = dt(8 * ar.eps)  # |plain cosine − careful cosine| stays below this
         self.one_low, self.one_high = dt(1 - 2 * ar.eps), dt(1 + 2 * ar.eps)  # ‖N‖² = 1 ± 4u
         self.unit_length = self.unit_squares = False
-        self.n = float(problem.n)
         self.phong = problem.model == "phong"
         self.gate = problem.gate_specular
         # Below 1 − u/2 the factor's argument d < 1 is unchanged; at it, (u/2)^n underflows
         # to exactly 0 for large n, which then needs no mask.
         if plan.needs_V:
             ar.scalar(problem.n, "the exponent n")  # a precision that cannot hold n says so
+        self.n = float(problem.n) if plan.needs_V else 0.0  # (only specular uses it)
         self.d_max = dt(1) - dt(ar.eps / 2)
         with np.errstate(under="ignore"):
             self.clamp_is_zero = bool(
@@ -159,7 +177,7 @@ class Kernel:
                     d0 = dt(2) * np.sum(np.square(term.S), dtype=ar.dtype)  # 1 + L̂·V̂
                     far = self.n > 0 and bool(d0 >= 1 + 4 * self.bound)
                     term.sign_matters = self.gate and not far
-                    frame = mirror_frame(term.L_hat, self.V_hat)
+                    frame = mirror_frame(L, V)  # from the given directions, exactly
                     term.G = np.vstack([term.L_hat, frame, self.V_hat])
                     term.front_gate = self.gate and far
                 else:
@@ -191,7 +209,11 @@ class Kernel:
         # overflow; with attenuation each chunk's colour is checked.
         bound = float(np.abs(self.C).sum(axis=1).max()) if planned else 0.0
         self.check_colour = any(t.plan.attenuation for t in self.terms) or bound > ar.max / 4
-        self.negative = bool(planned) and bool((self.C < 0).any())
+        # Below 0 only from a negative coefficient or a negative attenuation (API input the
+        # loader refuses): then the clamp has a lower end too.
+        self.negative = bool(planned) and (
+            bool((self.C < 0).any()) or any(t.plan.attenuation for t in self.terms)
+        )
         self.size = self.length = 0
 
     def chunk_size(self, per_point_vectors: bool = False) -> int:
@@ -393,12 +415,12 @@ class Kernel:
                 N_dot_L = self.dot(N, L_hat, self.c)
             if term.sign_matters:
                 self.settle_signs(N, inv, L, N_dot_L)
+            scale = None
+            if lp.attenuation:  # first: it reports distances it cannot use, lit or not
+                scale = attenuation(ar, term.light, d)
             lit = np.maximum.reduce(N_dot_L) > 0
             if not lit and (self.gate or not lp.specular):
                 continue  # this light reaches no point of the chunk (or only unseen ones)
-            scale = None
-            if lp.attenuation:
-                scale = attenuation(ar, term.light, d)
             if lp.spotlight:
                 s = spot(ar, term.light, L if L.ndim == 1 else L.T, None)[1]
                 scale = s if scale is None else scale * s
