@@ -10,7 +10,10 @@ seen orthographically, normals given as float32 planes. Prints three things in M
 2. ``shade_image`` float32 on the same image (best of the repeats);
 3. each numpy call of ``phongcalc.kernel`` by source line, its share of one image, measured by
    wrapping every numpy function the module calls (in-place operators such as ``x *= y`` are not
-   wrapped; they and Python's own work make up the rest).
+   wrapped; they and Python's own work make up the rest);
+4. what the kernel avoids or skips: numpy's slow paths (log1p(−1) = −∞, exp into subnormals)
+   against the fast ones, the fixed cost of one chunk (chunks of 64 points), and the image with
+   normals 4 times longer (the same directions, divided by their length) against unit ones.
 
 The README's breakdown of the 2048² image ("where the time goes") comes from this script.
 """
@@ -121,6 +124,24 @@ def main() -> None:
     listed = sum(timed.seconds.values()) / args.repeats
     print(f"| (the rest: in-place operators, reductions, Python) | | "
           f"{(whole - listed) * 1e3:.2f} | {(whole - listed) / whole:.0%} |")
+
+    print()
+    print("| what | time |")
+    print("|---|---|")
+    x = np.empty(32768, "float32")
+    for label, value, f in [("log1p(−0.5)", -0.5, np.log1p), ("log1p(−1) = −∞", -1.0, np.log1p),
+                            ("exp(−5)", -5.0, np.exp), ("exp(−100), a subnormal", -100.0, np.exp)]:
+        a = np.full(32768, value, "float32")
+        with np.errstate(all="ignore"):
+            seconds = best(lambda a=a, f=f: [f(a, out=x) for _ in range(20)], args.repeats) / 20
+        print(f"| float32 {label} | {seconds / a.size * 1e9:.2f} ns per element |")
+    few = np.ascontiguousarray(planes[: 64 * 500])
+    per_chunk = best(lambda: shade_image(p, "float32", few, V, [L], chunk=64), args.repeats) / 500
+    print(f"| one chunk's fixed cost (chunks of 64 points) | {per_chunk * 1e6:.1f} µs |")
+    four = planes * np.float32(4)  # the same directions, exactly (a power of two)
+    longer = best(lambda: shade_image(p, "float32", four, V, [L]), args.repeats)
+    print(f"| the image, normals of length 4 (divided) | {longer * 1e3:.1f} ms, "
+          f"{longer / whole - 1:+.0%} against unit normals |")
 
 
 if __name__ == "__main__":

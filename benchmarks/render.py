@@ -1,11 +1,11 @@
 """What a picture costs: render time of a sphere problem at 512² and 2048², per stage.
 
     .venv/bin/python benchmarks/render.py [--problem problems/s03-sphere-darkest.toml]
-                                          [--sizes 512 2048] [--repeats 5]
+                                          [--sizes 512 2048] [--repeats 11]
 
 Times, as medians of repeats: the pixel geometry (``image.sphere_geometry``), the shading of the
-visible pixels by the batch path (``scene.shade_colours``, i.e. ``batch.shade_image`` over
-``engine.shade_points``), and the whole ``image.render_sphere``; with the batch path's
+visible pixels by the batch path (``scene.shade_colours``, i.e. ``batch.shade_image`` and its
+fused kernel), and the whole ``image.render_sphere``; with the batch path's
 throughput in Mpx/s of shaded (visible) pixels. Prints a Markdown table; the README's table
 comes from this script.
 """
@@ -32,7 +32,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--problem", default="problems/s03-sphere-darkest.toml")
     parser.add_argument("--sizes", type=int, nargs="+", default=[512, 2048])
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=11)
     args = parser.parse_args()
     problem = load_problem(args.problem)
     print(

@@ -25,7 +25,7 @@ from test_stability import UNIT_ROUNDOFF, batch_cases, floats, floor, reference,
 
 EPS = {"float64": 2.0**-52, "float32": 2.0**-23}
 WHITE = (1, 1, 1)
-FRONT = (-1, 1, 1)  # L̂·V̂ > 0: the gate is folded into t, the sign check is skipped
+FRONT = (-1, 1, 1)  # L̂·V̂ > 0: the sign check is skipped, the gate idle where N̂·V̂ ≥ 0
 BEHIND = (-1, 0.5, -0.3)  # L̂·V̂ < 0: a highlight can sit at the terminator; signs are checked
 
 
@@ -69,12 +69,12 @@ def assert_meets_the_error_model(p, precision, N, V, L, got):
 
 SPHERE_CASES = [
     # (n, model, gate, light): every path the kernel takes for one light and a distant eye
-    ("1", "phong", True, FRONT),  # short gap never used (n < 2), mask for d ≥ 1
+    ("1", "phong", True, FRONT),  # u^n does not underflow: a mask for d ≥ 1
     ("7", "phong", True, FRONT),  # clamp gives exactly 0 from here on
-    ("50", "phong", True, FRONT),  # short gap with the long one near the mirror
+    ("50", "phong", True, FRONT),  # the mirror frame, unit normals, the gate idle
     ("1000", "phong", True, FRONT),
     ("1e5", "phong", True, FRONT),
-    ("50", "phong", False, FRONT),  # no gate: t from the raw N·L̂
+    ("50", "phong", False, FRONT),  # no gate at all
     ("50", "phong", True, BEHIND),  # signs near N̂·L̂ = 0 settled by the engine's cosine
     ("0", "phong", True, BEHIND),  # 0^0 = 1: the factor is the gate itself
     ("50", "blinn-phong", True, FRONT),

@@ -1,4 +1,4 @@
-"""The fast batch path: images and sweeps shaded chunk by chunk, in the cache.
+"""The fast batch path: images shaded chunk by chunk, in the cache.
 
 A whole 2048×2048 image through numpy at once makes every temporary a 50 MB array that lives in
 main memory; the same operations on chunks of a few thousand points stay in the CPU cache. The

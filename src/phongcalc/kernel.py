@@ -13,15 +13,17 @@ from the same effect plan, in about 20 passes over buffers that stay in the CPU 
   the engine's ‖R − V̂‖²/2 = 2‖t·N − S‖², t = (N·L̂)/‖N‖² (one rounding), S = (L̂ + V̂)/2; R is
   not renormalized (its length is 1 + O(u), which moves 1 − R̂·V̂ by a relative O(u)). Blinn-
   Phong: ‖N̂ − Ĥ‖²/2.
-- N̂·L̂ is a plain dot product, within 8u of the engine's compensated one. Its sign decides the
-  gate; where it is in doubt (|N̂·L̂| < 8u) those points take the engine's cosine. When L̂ and V̂
-  are constants with L̂·V̂ > 0, no highlight is visible near N̂·L̂ = 0 (R̂·V̂ ≈ −L̂·V̂ < 0 there),
-  so no decision there can change the colour and the check is skipped; and where every point
-  of a chunk faces the eye, R̂·V̂ < 0 wherever N̂·L̂ ≤ 0, so the gate itself is idle.
+- N̂·L̂ is a plain dot product, within 16u (u the unit roundoff) of the engine's compensated
+  one. Its sign decides the gate; where it is in doubt (|N̂·L̂| < 16u) those points take the
+  engine's cosine. When L̂ and V̂ are constants with L̂·V̂ ≥ 64u, no highlight is visible near
+  N̂·L̂ = 0 (R̂·V̂ ≈ −L̂·V̂ < 0 there), so no decision there can change the colour and the check
+  is skipped; and where every point of a chunk faces the eye, R̂·V̂ < 0 wherever N̂·L̂ ≤ 0, so
+  the gate itself is idle.
 - (1 − d)^n = exp(n·log1p(−d)), the engine's ``power_one_minus``. Where d ≥ 1 the factor is 0:
-  for n large enough that (u/2)^n underflows (n ≥ 7 in float32, n ≥ 21 in float64), d is
-  clamped to 1 − u/2 and exp gives exactly 0; for smaller n a 0/1 mask multiplies. No −∞ or
-  NaN reaches log1p or exp, whose fast numpy loops would give way to slow ones.
+  for n large enough that u^n underflows (n ≥ 7 in float32, n ≥ 21 in float64), d is clamped
+  to 1 − u (the largest float below 1) and exp gives exactly 0; for smaller n a 0/1 mask
+  multiplies. No −∞ or NaN reaches log1p or exp, whose fast numpy loops would give way to slow
+  ones.
 - The colour is one matrix product C·[1, diffuse, specular, ...] into the output planes. A light
   that reaches no point of a chunk, or whose highlight no point of it sees, costs that chunk
   nothing more.
@@ -133,12 +135,12 @@ class Kernel:
     def __init__(self, problem: Problem, ar: FloatArith, plan: Plan, V, Ls, unclamped=False):
         self.problem, self.ar, self.plan, self.unclamped = problem, ar, plan, unclamped
         dt = self.dt = ar.dtype.type
-        self.bound = dt(8 * ar.eps)  # |plain cosine − careful cosine| stays below this
+        self.bound = dt(8 * ar.eps)  # 16u: |plain cosine − careful cosine| stays below this
         self.one_low, self.one_high = dt(1 - 2 * ar.eps), dt(1 + 2 * ar.eps)  # ‖N‖² = 1 ± 4u
         self.unit_length = self.unit_squares = False
         self.phong = problem.model == "phong"
         self.gate = problem.gate_specular
-        # Below 1 − u/2 the factor's argument d < 1 is unchanged; at it, (u/2)^n underflows
+        # Below 1 − u (the largest float under 1) every d < 1 is unchanged; at it, u^n underflows
         # to exactly 0 for large n, which then needs no mask.
         if plan.needs_V:
             ar.scalar(problem.n, "the exponent n")  # a precision that cannot hold n says so
@@ -295,7 +297,7 @@ class Kernel:
         return out
 
     def settle_signs(self, N, inv, L, N_dot_L):
-        """Where |N̂·L̂| < 8u its computed sign is in doubt: take the engine's cosine there."""
+        """Where |N̂·L̂| < 16u its computed sign is in doubt: take the engine's cosine there."""
         tmp = np.multiply(N_dot_L, inv, out=self.tmp)
         np.abs(tmp, out=tmp)
         doubt = np.less(tmp, self.bound, out=self.doubt)
@@ -347,7 +349,7 @@ class Kernel:
             if self.clamp_is_zero:
                 if np.maximum.reduce(out) <= -self.d_max:
                     return None  # no point of this chunk sees the highlight
-                np.maximum(out, -self.d_max, out=out)  # d ≥ 1 → (u/2)^n = 0 exactly
+                np.maximum(out, -self.d_max, out=out)  # d ≥ 1 → u^n = 0 exactly
                 mask = None
             else:
                 mask = np.greater(out, self.dt(-1), out=self.mask)  # d < 1
