@@ -45,7 +45,7 @@ import numpy as np
 from .arith import FloatArith
 from .engine import attenuation, spot
 from .plan import LightPlan, Plan
-from .problem import Light, Problem
+from .problem import Light, Problem, cross, dot
 
 BUFFER_BYTES = 1 << 21  # the working set of one chunk: about the L2 cache of one core
 
@@ -68,14 +68,8 @@ def mirror_frame(L, V):
         ctx.prec = 60
 
         def unit(v):
-            norm = sum(x * x for x in v).sqrt()
+            norm = dot(v, v).sqrt()
             return [x / norm for x in v]
-
-        def dot(a, b):
-            return sum(x * y for x, y in zip(a, b, strict=True))
-
-        def cross(a, b):
-            return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
         def perpendicular(v):  # a unit vector ⟂ v
             axis = [Decimal(0)] * 3
