@@ -8,6 +8,7 @@ chunks it does not do to the engine, and compute only what the effect plan calls
 
 from __future__ import annotations
 
+import re
 from dataclasses import replace
 from fractions import Fraction
 
@@ -342,3 +343,25 @@ def test_attenuation_is_checked_and_clamped_as_the_engine_does():
     dark = replace(p, lights=(unusable,))
     with pytest.raises(PrecisionError, match="overflowed computing the attenuation"):
         shade_image(dark, "float64", N, V, [-L], [np.array([0.0])])  # behind N: unlit
+
+
+@pytest.mark.parametrize(
+    ("L", "V"),
+    [([0, 0, 0], [0, 0, 1]), ([np.nan, 0, 1], [0, 0, 1]), ([np.inf, 0, 1], [0, 0, 1]),
+     ([-1, 1, 1], [0, 0, 0]), ([-1, 1, 1], [np.nan, 0, 1])],
+)
+def test_a_zero_or_non_finite_constant_vector_gets_the_engines_answer(L, V):
+    # The kernel hands such a scene to the engine, which answers in one line (a regression:
+    # building the mirror frame of a zero or NaN vector raised decimal.InvalidOperation).
+    p = scene([0, 0, 1], [0, 0, 1], [(WHITE, FRONT)])
+    N = np.asarray(sphere_normals(8, "float32")[0])
+    L, V = np.array(L, "float32"), np.array(V, "float32")
+    every = [np.broadcast_to(x, N.shape) for x in (V, L)]
+    with np.errstate(all="ignore"):
+        try:
+            want = shade_points(p, "float32", N, every[0], [every[1]]).I
+        except PrecisionError as error:
+            with pytest.raises(PrecisionError, match=re.escape(str(error))):
+                shade_image(p, "float32", N, V, [L])
+            return
+    np.testing.assert_array_equal(shade_image(p, "float32", N, V, [L]), want)

@@ -173,9 +173,10 @@ class Kernel:
                     d0 = dt(2) * np.sum(np.square(term.S), dtype=ar.dtype)  # 1 + L̂·V̂
                     far = self.n > 0 and bool(d0 >= 1 + 4 * self.bound)
                     term.sign_matters = self.gate and not far
-                    frame = mirror_frame(L, V)  # from the given directions, exactly
-                    term.G = np.vstack([term.L_hat, frame, self.V_hat])
-                    term.front_gate = self.gate and far
+                    if self.usable:  # (a zero or non-finite vector has no frame)
+                        frame = mirror_frame(L, V)  # from the given directions, exactly
+                        term.G = np.vstack([term.L_hat, frame, self.V_hat])
+                        term.front_gate = self.gate and far
                 else:
                     term.S = ar.half_vector(term.L_hat, self.V_hat)  # zero where L̂ = −V̂
                     if not term.S.any():  # Ĥ undefined at every point: the engine says so
