@@ -12,6 +12,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from .numbers import DIGITS, join, latex_number, rounds, short
 from .steps import Derivation, Step, Value
 
 
@@ -26,25 +27,34 @@ class Failure:
 Outcome = Derivation | Failure
 
 
-def decimal_text(value: Value, digits: int = 4) -> str:
-    def one(x: float) -> str:
-        return f"{x:.{digits}g}" if x != 0 else "0"
+def decimal_text(value: Value, digits: int = DIGITS) -> str:
+    """The value's decimal to ``digits`` significant digits (no ≈)."""
+    xs = [value.decimal] if value.kind == "scalar" else value.decimal
+    return join([short(x, digits) for x in xs], value.kind)
 
-    if value.kind == "scalar":
-        return one(value.decimal)
-    inner = ", ".join(one(x) for x in value.decimal)
-    return f"⟨{inner}⟩" if value.kind == "vector" else f"[{inner}]"
+
+def approx_text(value: Value, digits: int = DIGITS) -> str:
+    """The decimal, with ≈ before it when the digits shown round the value."""
+    xs = [value.decimal] if value.kind == "scalar" else value.decimal
+    text = decimal_text(value, digits)
+    return f"≈ {text}" if rounds(xs, digits) else f"= {text}"
 
 
 def shown(value: Value) -> str:
-    """``exact ≈ decimal`` when the two read differently, else the value once."""
+    """``exact ≈ decimal`` when the two read differently, ``≈ decimal`` for a rounded value."""
     if value.exact is None:
         err = f"   (error {value.error:.2g})" if value.error else ""
-        return value.text + err
-    if value.text != value.exact:  # the exact form is too long to show: text is its decimal
-        return value.text
-    approx = decimal_text(value)
-    return value.text if approx == value.text else f"{value.text} ≈ {approx}"
+        return ("≈ " if value.rounded else "") + value.text + err
+    if value.rounded:  # the exact form is too long to show: text is its rounded decimal
+        return f"≈ {value.text}"
+    approx = approx_text(value)
+    return value.text if approx == f"= {value.text}" else f"{value.text} {approx}"
+
+
+def relation(value: Value) -> str:
+    """``= value`` or ``≈ value``: what follows a formula."""
+    text = shown(value)
+    return text if text.startswith("≈ ") else "= " + text
 
 
 def swatch_rgb(value: Value) -> tuple[int, int, int]:
@@ -52,6 +62,9 @@ def swatch_rgb(value: Value) -> tuple[int, int, int]:
 
 
 # Terminal text ------------------------------------------------------------------------------
+INDENT = 4  # a step's lines hang under its title
+
+
 def render_text(outcomes: list[Outcome]):
     from rich.console import Group
     from rich.text import Text
@@ -66,19 +79,50 @@ def render_text(outcomes: list[Outcome]):
         if hasattr(out, "rich_text"):  # a sweep or a sphere answer renders itself (scene.py)
             parts.append(out.rich_text())
             continue
-        parts.append(Text(f"{out.title}", style="bold underline"))
-        meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
-        if out.source:
-            meta.insert(1, out.source)
-        parts.append(Text("  ·  ".join(meta), style="dim"))
-        if out.reading:
-            parts.append(Text(f"Reading: {out.reading}", style="italic"))
-        for sentence in out.plan:
-            parts.append(Text(sentence, style="cyan"))
-        for number, step in enumerate(out.steps, start=1):
-            parts.extend(step_text(number, step))
-        parts.extend(answer_text(out))
+        parts.extend(derivation_text(out))
     return Group(*parts)
+
+
+def derivation_text(out: Derivation) -> list:
+    from rich.text import Text
+
+    parts = [Text(f"{out.title}", style="bold underline")]
+    meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
+    if out.source:
+        meta.insert(1, out.source)
+    parts.append(Text("  ·  ".join(meta), style="dim"))
+    if out.reading:
+        parts.append(Text(f"Reading: {out.reading}", style="italic"))
+    for sentence in out.plan:
+        parts.append(Text(sentence, style="cyan"))
+    for message in out.warnings:
+        parts.append(Text(f"Warning: {message}", style="yellow"))
+    for number, step in enumerate(out.steps, start=1):
+        parts.extend(step_text(number, step))
+    parts.extend(answer_text(out))
+    return parts
+
+
+class Hanging:
+    """Lines that wrap under their own first character, ``indent`` columns in."""
+
+    def __init__(self, lines, indent: int = INDENT):
+        self.lines, self.indent = lines, indent
+
+    def __rich_console__(self, console, options):
+        from rich.text import Text
+
+        width = max(20, options.max_width - self.indent)
+        for line in self.lines:
+            for part in line.wrap(console, width):
+                part.rstrip()
+                out = Text(" " * self.indent)
+                out.append_text(part)
+                yield out
+
+
+def hanging(*lines, indent: int = INDENT) -> Hanging:
+    return Hanging(lines, indent)
 
 
 def step_text(number: int, step: Step):
@@ -87,15 +131,14 @@ def step_text(number: int, step: Step):
     head = Text(f"{number:>2}. {step.title}", style="bold")
     if step.skipped is not None:
         head.append(f": skipped, since {step.skipped}.", style="dim")
-        return [head]
-    line = Text("    " + step.formula)
+        return [hanging(head, indent=0)]
+    line = Text(step.formula)
     if step.inputs:
         line.append(" = " + step.inputs)
-    line.append(" = ")
-    line.append(shown(step.value), style="bold green")
-    out = [head, line]
-    out += [Text(f"    → {note}", style="yellow") for note in step.notes]
-    return out
+    line.append(" ")
+    line.append(relation(step.value), style="bold green")
+    lines = [line] + [Text(f"→ {note}", style="yellow") for note in step.notes]
+    return [head, hanging(*lines)]
 
 
 def answer_text(out: Derivation):
@@ -105,7 +148,7 @@ def answer_text(out: Derivation):
     r, g, b = swatch_rgb(final)
     line = Text("Colour on screen: ")
     line.append("      ", style=f"on rgb({r},{g},{b})")
-    line.append(f"  I = {shown(final)}  (#{r:02x}{g:02x}{b:02x})", style="bold")
+    line.append(f"  I {relation(final)}  (#{r:02x}{g:02x}{b:02x})", style="bold")
     lines = [Text(""), line]
     for key, ok in out.checks.items():
         want = "[" + ", ".join(f"{x:g}" for x in out.expected[key]) + "]"
@@ -114,16 +157,41 @@ def answer_text(out: Derivation):
     return lines
 
 
+def plain_text(outcomes: list[Outcome], width: int = 100) -> str:
+    """The terminal text without colour, for print() and files."""
+    from io import StringIO
+
+    from rich.console import Console
+
+    buffer = StringIO()
+    Console(file=buffer, width=width, color_system=None, highlight=False).print(
+        render_text(outcomes)
+    )
+    return buffer.getvalue()
+
+
 # Markdown -------------------------------------------------------------------------------------
-def math_of(step: Step) -> str:
-    v = step.value
-    exact_shown = v.exact_latex is not None and v.text == v.exact
-    value = v.exact_latex if exact_shown else v.latex
-    rhs = f"{step.formula_latex} = {value}"
-    if exact_shown and decimal_text(v) != v.text:
-        approx = decimal_text(v).replace("⟨", "\\langle ").replace("⟩", " \\rangle")
-        rhs += r" \approx " + approx
-    return rhs
+def decimal_latex(value: Value, digits: int = DIGITS) -> str:
+    """The value's decimal in LaTeX: 8.083e-12 as 8.083 \\times 10^{-12}."""
+    xs = [value.decimal] if value.kind == "scalar" else value.decimal
+    return join([latex_number(short(x, digits)) for x in xs], value.kind, latex=True)
+
+
+def value_latex(value: Value) -> str:
+    """``= exact \\approx decimal``, ``= value`` or ``\\approx decimal``, as LaTeX."""
+    if value.exact_latex is not None and not value.rounded:
+        xs = [value.decimal] if value.kind == "scalar" else value.decimal
+        if decimal_text(value) == value.text:
+            return f"= {value.exact_latex}"
+        rel = r"\approx" if rounds(xs) else "="
+        return f"= {value.exact_latex} {rel} {decimal_latex(value)}"
+    return (r"\approx " if value.rounded else "= ") + value.latex
+
+
+def math_of(step: Step, inputs: bool = True) -> str:
+    """The step as one formula: its symbols, the numbers put in, and its value."""
+    numbers = f" = {step.inputs_latex}" if inputs and step.inputs_latex else ""
+    return f"{step.formula_latex}{numbers} {value_latex(step.value)}"
 
 
 def render_markdown(outcomes: list[Outcome]) -> str:
@@ -148,11 +216,9 @@ def render_markdown(outcomes: list[Outcome]) -> str:
                 continue
             lines.append(f"{number}. **{step.title}.** ${math_of(step)}$")
             pad = " " * len(f"{number}. ")  # a nested list under the item, not a lazy line
-            if step.inputs:
-                lines.append(f"{pad}- Numbers in: {step.inputs}.")
             lines += [f"{pad}- *{note}*" for note in step.notes]
         final = out.value("I")
-        lines += ["", f"**Answer.** I = {shown(final)}, shown as `#{hexcode(final)}`.", ""]
+        lines += ["", f"**Answer.** I {relation(final)}, shown as `#{hexcode(final)}`.", ""]
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -234,15 +300,15 @@ def render_latex(outcomes: list[Outcome]) -> str:
                 )
                 continue
             body.append(rf"\item \textbf{{{latex_text(step.title)}.}}")
-            body.append(r"\[ " + math_of(step) + r" \]")
-            if step.inputs:
-                numbers = f"${step.inputs_latex}$" if step.inputs_latex else latex_text(step.inputs)
-                body.append(r"{\small Numbers in: " + numbers + r".}\par")
+            body.append(r"\begin{align*}")
+            numbers = f"&= {step.inputs_latex} \\\\\n" if step.inputs_latex else ""
+            body.append(f"{step.formula_latex} {numbers}&{value_latex(step.value)}")
+            body.append(r"\end{align*}")
             for note in step.notes:
                 body.append(r"\textit{" + latex_text(note) + "}")
         body.append(r"\end{enumerate}")
         final = out.value("I")
-        body.append(r"\noindent\textbf{Answer.} $I = " + (final.exact_latex or final.latex) + "$.")
+        body.append(r"\noindent\textbf{Answer.} $I " + value_latex(final) + "$.")
     return "\n".join(
         [
             r"\documentclass{article}",
@@ -255,6 +321,16 @@ def render_latex(outcomes: list[Outcome]) -> str:
             "",
         ]
     )
+
+
+def latex_fragment(out: Derivation) -> str:
+    """The steps as one display-math block (Jupyter's ``_repr_latex_``, MathJax)."""
+    rows = [
+        rf"&\text{{{i}. }} {math_of(step, inputs=False)}"
+        for i, step in enumerate(out.steps, start=1)
+        if step.skipped is None
+    ]
+    return "$$\\begin{aligned}\n" + " \\\\\n".join(rows) + "\n\\end{aligned}$$"
 
 
 # JSON -----------------------------------------------------------------------------------------
@@ -355,12 +431,18 @@ def step_object(step: Step) -> dict:
         obj["skipped"] = step.skipped
         return obj
     obj["inputs"] = step.inputs
+    obj["args"] = {
+        a.name: {"symbol": a.symbol, "value": a.value.decimal, "text": a.value.text}
+        | ({"exact": a.value.exact_code} if a.value.exact_code is not None else {})
+        for a in step.args
+    }
     obj["value"] = step.value.decimal
     obj["text"] = step.value.text
     if step.value.exact is not None:
         obj["exact"] = step.value.exact
     if step.value.error is not None:
         obj["error"] = step.value.error
+    obj["rounded"] = step.value.rounded
     obj["notes"] = list(step.notes)
     return obj
 

@@ -7,19 +7,25 @@ same steps into text, Markdown, LaTeX or JSON.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from fractions import Fraction
-from math import isqrt
 
 import numpy as np
 
 from .engine import LightShading, Shading
 from .errors import PrecisionError
+from .numbers import (
+    EXACT_TEXT_LIMIT,
+    exact_text,
+    float_text,
+    fraction_text,
+    join,
+    latex_number,
+    root_decimal,
+    root_text,
+)
 from .plan import CHANNELS
 from .problem import dot
-
-EXACT_TEXT_LIMIT = 60  # longer exact forms are shown as decimals in text (JSON keeps them)
 
 
 @dataclass(frozen=True)
@@ -34,6 +40,7 @@ class Value:
     error: float | None = None  # |value − exact|, worst component, for approximate precisions
     kind: str = "scalar"  # "scalar" | "vector" | "colour"
     exact_code: str | tuple[str, ...] | None = None  # sympy syntax, one string per component
+    rounded: bool = False  # the text is a rounded decimal of the value (shown with ≈)
 
 
 @dataclass(frozen=True)
@@ -50,6 +57,7 @@ class Step:
     notes: tuple[str, ...] = ()
     light: int | None = None  # index of the light this step belongs to
     skipped: str | None = None  # why the step was not computed
+    args: tuple[Arg, ...] = ()  # the numbers put in, by name: the value follows from them
 
 
 @dataclass(frozen=True)
@@ -76,52 +84,30 @@ class Derivation:
                 return step.value
         return None
 
+    # Jupyter and print(): the same printers as the command line.
+    def _repr_markdown_(self) -> str:
+        from .render import render_markdown
 
-# Formatting of values -------------------------------------------------------------------------
-def exact_text(expr) -> str:
-    """sympy's str with √ and ·: ``3*sqrt(2)/10 + 31/50`` → ``3√2/10 + 31/50``."""
-    s = str(expr)
-    s = re.sub(r"sqrt\((\d+)\)", r"√\1", s)
-    s = re.sub(r"(\d)\*√", r"\1√", s)
-    return s.replace("**", "^").replace("*", "·")
+        return render_markdown([self])
 
+    def _repr_latex_(self) -> str:
+        from .render import latex_fragment
 
-def float_text(x, dtype) -> str:
-    """The shortest decimal that reads back as the same ``dtype`` value."""
-    x = dtype.type(x)
-    if x == 0:
-        return "0"
-    if not 1e-4 <= abs(float(x)) < 1e6:
-        return np.format_float_scientific(x, unique=True, trim="-")
-    return np.format_float_positional(x, unique=True, trim="-")
+        return latex_fragment(self)
+
+    def __str__(self) -> str:
+        from .render import plain_text
+
+        return plain_text([self])
 
 
-def latex_number(text: str) -> str:
-    m = re.fullmatch(r"(-?[\d.]+)e([+-]?\d+)", text)
-    if m:
-        return rf"{m.group(1)} \times 10^{{{int(m.group(2))}}}"
-    return text
+@dataclass(frozen=True)
+class Arg:
+    """A number a step puts in: its name (a JSON key), its symbol as shown, and its value."""
 
-
-def fraction_text(q: Fraction) -> str:
-    if q.denominator == 1 and abs(q.numerator) < 10**300:
-        return str(q.numerator)
-    if q and not 1e-300 < abs(q) < 1e300:  # beyond float: ‖N‖² of N = [1e300, 0, 1e300]
-        from decimal import Decimal
-
-        mantissa, exponent = f"{Decimal(q.numerator) / q.denominator:.5e}".split("e")
-        return f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent):+03d}"
-    return f"{float(q):g}"
-
-
-def root_text(q: Fraction) -> tuple[str, str]:
-    """√q as text and LaTeX, simplified when q is a perfect square."""
-    num, den = q.numerator, q.denominator
-    if isqrt(num) ** 2 == num and isqrt(den) ** 2 == den:
-        r = Fraction(isqrt(num), isqrt(den))
-        return fraction_text(r), fraction_text(r)
-    t = fraction_text(q)
-    return f"√{t}", rf"\sqrt{{{t}}}"
+    name: str
+    symbol: str
+    value: Value
 
 
 class Formatter:
@@ -135,6 +121,7 @@ class Formatter:
     def value(self, x, kind: str, ref=None) -> Value:
         decimal = self.ar.to_float(x)
         error = None  # |value − reference|, for approximate precisions with a reference
+        rounded = False
         parts = list(x) if kind != "scalar" else [x]
         if self.ar.exact:
             try:
@@ -149,8 +136,9 @@ class Formatter:
             latexes = [sympy.latex(p) for p in parts]
             exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
             if len(exact) > EXACT_TEXT_LIMIT:
-                texts = [f"{float(sympy.N(p, 17)):.6g}" for p in parts]
-                latexes = texts
+                texts = [exact_decimal(p) for p in parts]
+                latexes = [latex_number(t) for t in texts]
+                rounded = True
             code = tuple(str(p) for p in parts)
             code = code[0] if kind == "scalar" else code
         else:
@@ -158,7 +146,9 @@ class Formatter:
             if self.dtype is not None:
                 texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
             else:
-                texts = [self.ar.mp.nstr(p, min(self.ar.digits, 20)) for p in parts]
+                shown_digits = min(self.ar.digits, 20)
+                texts = [self.ar.mp.nstr(p, shown_digits) for p in parts]
+                rounded = self.ar.digits > shown_digits
             latexes = [latex_number(t) for t in texts]
             if ref is not None:
                 ref_f = self.reference.arith.to_float(ref)
@@ -173,84 +163,108 @@ class Formatter:
             error,
             kind,
             code,
+            rounded,
+        )
+
+    def given(self, q, kind: str) -> Value:
+        """A number of the problem itself (a fraction, or a triple of them), as given."""
+        parts = list(q) if kind != "scalar" else [q]
+        texts = [fraction_text(p) for p in parts]
+        code = tuple(str(p) for p in parts)
+        dec = tuple(float(p) for p in parts) if kind != "scalar" else float(q)
+        text = join(texts, kind)
+        exact = text if self.ar.exact else None
+        return Value(
+            dec,
+            text,
+            join([latex_number(t) for t in texts], kind, latex=True),
+            exact,
+            join([latex_number(t) for t in texts], kind, latex=True) if exact else None,
+            kind=kind,
+            exact_code=code[0] if kind == "scalar" else code,
+            rounded=any(fraction_text(p) != fraction_text(p, 10**6) for p in parts),
+        )
+
+    def root(self, q: Fraction) -> Value:
+        """√q, a length given by the problem: ‖N‖ = √(N·N)."""
+        text, latex = root_text(q)
+        exact = text if self.ar.exact else None
+        return Value(
+            root_decimal(q),
+            text,
+            latex,
+            exact,
+            latex if exact else None,
+            exact_code=f"sqrt({q})",
+            rounded="√" not in text and fraction_text(q) != fraction_text(q, 10**6),
         )
 
 
-def join(parts: list[str], kind: str, latex: bool = False) -> str:
-    if kind == "scalar":
-        return parts[0]
-    inner = ", ".join(parts)
-    if kind == "vector":
-        return rf"\langle {inner} \rangle" if latex else f"⟨{inner}⟩"
-    return rf"\left[ {inner} \right]" if latex else f"[{inner}]"
+def exact_decimal(expr, digits: int = 6) -> str:
+    """A long exact form's decimal, to ``digits`` significant digits."""
+    import sympy
 
-
-def vec_text(v) -> str:
-    return "⟨" + ", ".join(fraction_text(x) for x in v) + "⟩"
-
-
-def vec_latex(v) -> str:
-    return r"\langle " + ", ".join(fraction_text(x) for x in v) + r" \rangle"
-
-
-def col_text(c) -> str:
-    return "[" + ", ".join(fraction_text(x) for x in c) + "]"
-
-
-def col_latex(c) -> str:
-    return r"\left[ " + ", ".join(fraction_text(x) for x in c) + r" \right]"
+    value = sympy.N(expr, digits + 15)
+    if value == 0:
+        return "0"
+    return f"{float(value):.{digits}g}" if abs(value) > 1e-300 else sympy.sstr(
+        sympy.N(expr, digits)
+    )
 
 
 # The derivation ---------------------------------------------------------------------------------
+class Builder:
+    """Collects the steps: each with its inputs as data and the formula filled with them."""
+
+    def __init__(self, shading: Shading, reference: Shading | None):
+        self.shading, self.reference = shading, reference
+        self.fmt = Formatter(shading, reference)
+        self.steps: list[Step] = []
+
+    def add(self, key, title, formula, formula_latex, x, kind, ref_x=None, args=(), fill="",
+            fill_latex=None, notes=(), light=None) -> Value:
+        """A computed step; ``fill`` is the formula with ``{name}`` for each of ``args``."""
+        value = x if isinstance(x, Value) else self.fmt.value(x, kind, ref_x)
+        texts = {a.name: a.value.text for a in args}
+        latexes = {a.name: a.value.latex for a in args}
+        inputs = fill.format(**texts) if fill else ""
+        inputs_latex = (fill_latex or fill).format(**latexes) if fill else ""
+        self.steps.append(
+            Step(key, title, formula, formula_latex, inputs, inputs_latex, value, tuple(notes),
+                 light, args=tuple(args))
+        )
+        return value
+
+    def skip(self, key, title, formula, formula_latex, why, light=None):
+        self.steps.append(Step(key, title, formula, formula_latex, light=light, skipped=why))
+
+    def value(self, key: str, light: int | None = None) -> Value:
+        for step in reversed(self.steps):
+            if step.key == key and step.light == light and step.value is not None:
+                return step.value
+        raise KeyError(key)
+
+
 def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
     """The steps of ``shading``, in the order the lecture takes them.
 
     ``reference`` (an exact or high-precision shading of the same problem) adds each value's
-    error for an approximate precision.
+    error for an approximate precision. Every step keeps the numbers it puts in
+    (:attr:`Step.args`), so its value can be recomputed from what it shows.
 
     >>> from phongcalc.load import load_problem
     >>> from phongcalc.engine import shade
     >>> d = derive(shade(load_problem("problems/q08-point-p.toml")))
     >>> d.value("N_dot_L", light=0).exact, d.value("I_unclamped").exact
     ('√2/2', '[3√2/10 + 31/50, 3√2/10 + 31/50, 0]')
+    >>> [a.name for a in d.steps[5].args]
+    ['I_L', 'k_d', 'N_dot_L']
     """
     p, plan = shading.problem, shading.plan
-    fmt = Formatter(shading, reference)
-    ref = reference
-    steps: list[Step] = []
+    b = Builder(shading, reference)
+    fmt, ref = b.fmt, reference
 
-    def add(
-        key,
-        title,
-        formula,
-        formula_latex,
-        x,
-        kind,
-        ref_x=None,
-        inputs="",
-        inputs_latex="",
-        notes=(),
-        light=None,
-    ):
-        steps.append(
-            Step(
-                key,
-                title,
-                formula,
-                formula_latex,
-                inputs,
-                inputs_latex,
-                fmt.value(x, kind, ref_x),
-                tuple(notes),
-                light,
-            )
-        )
-
-    def skip(key, title, formula, formula_latex, why, light=None):
-        steps.append(Step(key, title, formula, formula_latex, light=light, skipped=why))
-
-    rt, rl = root_text(dot(p.N, p.N))
-    add(
+    b.add(
         "N_hat",
         "Normalize the surface normal",
         "N̂ = N / ‖N‖",
@@ -258,12 +272,11 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         shading.N_hat,
         "vector",
         ref and ref.N_hat,
-        f"{vec_text(p.N)} / {rt}",
-        rf"{vec_latex(p.N)} / {rl}",
+        (Arg("N", "N", fmt.given(p.N, "vector")), Arg("norm_N", "‖N‖", fmt.root(dot(p.N, p.N)))),
+        "{N} / {norm_N}",
     )
     if shading.V_hat is not None:
-        rt, rl = root_text(dot(p.V, p.V))
-        add(
+        b.add(
             "V_hat",
             "Normalize the direction toward the eye",
             "V̂ = V / ‖V‖",
@@ -271,11 +284,14 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
             shading.V_hat,
             "vector",
             ref and ref.V_hat,
-            f"{vec_text(p.V)} / {rt}",
-            rf"{vec_latex(p.V)} / {rl}",
+            (
+                Arg("V", "V", fmt.given(p.V, "vector")),
+                Arg("norm_V", "‖V‖", fmt.root(dot(p.V, p.V))),
+            ),
+            "{V} / {norm_V}",
         )
     if plan.ambient:
-        add(
+        b.add(
             "ambient",
             "Ambient term",
             "I_a·k_a",
@@ -283,20 +299,24 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
             shading.ambient,
             "colour",
             ref and ref.ambient,
-            f"{col_text(p.I_a)} ⊙ {col_text(p.k_a)}",
-            rf"{col_latex(p.I_a)} \odot {col_latex(p.k_a)}",
+            (Arg("I_a", "I_a", fmt.given(p.I_a, "colour")),
+             Arg("k_a", "k_a", fmt.given(p.k_a, "colour"))),
+            "{I_a} ⊙ {k_a}",
+            r"{I_a} \odot {k_a}",
         )
     else:
-        skip("ambient", "Ambient term", "I_a·k_a", r"I_a k_a", plan.skipped["ambient"])
+        b.skip("ambient", "Ambient term", "I_a·k_a", r"I_a k_a", plan.skipped["ambient"])
 
     for i, rec in enumerate(shading.lights):
-        light_steps(steps, add, skip, shading, rec, ref.lights[i] if ref else None)
+        light_steps(b, shading, rec, ref.lights[i] if ref else None)
 
-    terms = [text_of(steps, "ambient")] if plan.ambient else []
-    terms += [
-        st.value.text for st in steps if st.key in ("diffuse", "specular") and st.value is not None
-    ]
-    add(
+    terms = []
+    if plan.ambient:
+        terms.append(Arg("ambient", "I_a·k_a", b.value("ambient")))
+    for st in list(b.steps):
+        if st.key in ("diffuse", "specular") and st.value is not None:
+            terms.append(Arg(f"{st.key}_{st.light + 1}", f"{st.key} {st.light + 1}", st.value))
+    b.add(
         "I_unclamped",
         "Sum the terms",
         "I = ambient + Σ diffuse + Σ specular",
@@ -304,16 +324,17 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         shading.I_unclamped,
         "colour",
         ref and ref.I_unclamped,
-        " + ".join(terms) or "nothing",
+        tuple(terms),
+        " + ".join("{" + a.name + "}" for a in terms) or "0",
     )
     decimal = np.ravel(shading.arith.to_float(shading.I_unclamped))
     clamped = [CHANNELS[c] for c in range(3) if decimal[c] > 1]
     notes = (
-        [f"The clamp changed channel {', '.join(clamped)}: a display shows at most 1."]
+        [f"The clamp changed {channels_phrase(clamped)}: a display shows at most 1."]
         if clamped
         else ["No channel exceeds 1: the clamp changes nothing."]
     )
-    add(
+    b.add(
         "I",
         "Clamp to [0, 1] for display",
         "I = min(1, I)",
@@ -321,6 +342,9 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         shading.I,
         "colour",
         ref and ref.I,
+        (Arg("I_unclamped", "I", b.value("I_unclamped")),),
+        "min(1, {I_unclamped})",
+        r"\min(1, {I_unclamped})",
         notes=notes,
     )
 
@@ -338,7 +362,7 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         title=p.title,
         model=p.model,
         precision=shading.precision,
-        steps=tuple(steps),
+        steps=tuple(b.steps),
         plan=plan.sentences,
         effects=plan.effects,
         skipped=dict(plan.skipped),
@@ -350,28 +374,39 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
     )
 
 
-def text_of(steps, key: str, light: int | None = None) -> str:
-    """The text of an earlier step's value (the numbers a later step puts in)."""
-    for step in reversed(steps):
-        if step.key == key and step.light == light and step.value is not None:
-            return step.value.text
-    return "0"
+def channels_phrase(names: list[str]) -> str:
+    """``channel r`` or ``channels r and g``."""
+    if len(names) == 1:
+        return f"channel {names[0]}"
+    return "channels " + ", ".join(names[:-1]) + " and " + names[-1]
 
 
-def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: LightShading | None):
-    p = shading.problem
+def light_steps(b: Builder, shading: Shading, rec: LightShading, ref: LightShading | None):
+    p, fmt = shading.problem, b.fmt
     lp, i = rec.plan, rec.index
     light = p.lights[i]
     tag = f" (light {i + 1})" if len(p.lights) > 1 else ""
     if not lp.included:
-        skip("light", f"Light {i + 1}", "—", "—", lp.reason, light=i)
+        b.skip("light", f"Light {i + 1}", "—", "—", lp.reason, light=i)
         return
     L = p.light_vector(light)
-    rt, rl = root_text(dot(L, L))
-    how = ""
     if light.position is not None:
-        how = f"L = position − P = {vec_text(light.position)} − {vec_text(p.P)}; "
-    add(
+        # L = position − P is exact whatever the precision: both are numbers of the problem.
+        b.add(
+            "L",
+            f"Direction toward the light{tag}",
+            "L = position − P",
+            r"L = \text{position} - P",
+            fmt.given(L, "vector"),
+            "vector",
+            args=(Arg("position", "position", fmt.given(light.position, "vector")),
+                  Arg("P", "P", fmt.given(p.P, "vector"))),
+            fill="{position} − {P}",
+            fill_latex="{position} - {P}",
+            light=i,
+        )
+    L_given = b.value("L", i) if light.position is not None else fmt.given(L, "vector")
+    L_hat = b.add(
         "L_hat",
         f"Normalize the direction toward the light{tag}",
         "L̂ = L / ‖L‖",
@@ -379,8 +414,8 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
         rec.L_hat,
         "vector",
         ref and ref.L_hat,
-        f"{how}{vec_text(L)} / {rt}",
-        rf"{vec_latex(L)} / {rl}",
+        (Arg("L", "L", L_given), Arg("norm_L", "‖L‖", fmt.root(dot(L, L)))),
+        "{L} / {norm_L}",
         light=i,
     )
     notes = []
@@ -388,7 +423,8 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
     if sign is not None and sign <= 0:
         where = "grazes the surface" if sign == 0 else "is behind the surface"
         notes.append(f"max(0, N̂·L̂) = 0: the light {where}, so it gives no diffuse light.")
-    add(
+    N_hat = b.value("N_hat")
+    cos = b.add(
         "N_dot_L",
         f"Cosine of the angle of incidence{tag}",
         "N̂·L̂",
@@ -396,42 +432,96 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
         rec.N_dot_L_raw,
         "scalar",
         ref and ref.N_dot_L_raw,
-        f"{text_of(steps, 'N_hat')} · {text_of(steps, 'L_hat', i)}",
+        (Arg("N_hat", "N̂", N_hat), Arg("L_hat", "L̂", L_hat)),
+        "{N_hat} · {L_hat}",
+        r"{N_hat} \cdot {L_hat}",
         notes=notes,
         light=i,
     )
-    cos = text_of(steps, "N_dot_L", i)
+    factors: list[Arg] = []  # f_att, f_spot: they scale the diffuse and the specular term
     extra, extra_latex = "", ""
     if lp.attenuation:
-        a, b, c = light.attenuation
-        add(
+        a, bb, c = light.attenuation
+        f_att = b.add(
             "attenuation",
             f"Distance attenuation{tag}",
             "f_att = 1/(a + b·d + c·d²), d = ‖L‖",
-            r"f_{att} = 1/(a + b d + c d^2)",
+            r"f_{att} = 1/(a + b d + c d^2), \quad d = \lVert L \rVert",
             rec.attenuation,
             "scalar",
             ref and ref.attenuation,
-            f"a, b, c = {fraction_text(a)}, {fraction_text(b)}, {fraction_text(c)}; d = {rt}",
+            (
+                Arg("a", "a", fmt.given(a, "scalar")),
+                Arg("b", "b", fmt.given(bb, "scalar")),
+                Arg("c", "c", fmt.given(c, "scalar")),
+                Arg("d", "d", fmt.root(dot(L, L))),
+            ),
+            "1/({a} + {b}·{d} + {c}·({d})²)",
+            r"1/({a} + {b} \cdot {d} + {c} \cdot ({d})^2)",
             light=i,
         )
+        factors.append(Arg("f_att", "f_att", f_att))
         extra, extra_latex = "·f_att", r" f_{att}"
     if lp.spotlight:
-        add(
+        D = light.spot_direction
+        spot_cos = b.add(
+            "spot_cos",
+            f"Angle from the spotlight's axis{tag}",
+            "−L̂·D̂ = −L̂·D / ‖D‖",
+            r"-\hat{L} \cdot \hat{D} = -\hat{L} \cdot D / \lVert D \rVert",
+            rec.spot_cos,
+            "scalar",
+            ref and ref.spot_cos,
+            (
+                Arg("L_hat", "L̂", L_hat),
+                Arg("D", "D", fmt.given(D, "vector")),
+                Arg("norm_D", "‖D‖", fmt.root(dot(D, D))),
+            ),
+            "−{L_hat} · {D} / {norm_D}",
+            r"-{L_hat} \cdot {D} / {norm_D}",
+            light=i,
+        )
+        cutoff = light.spot_cutoff
+        cos_cut = b.fmt.value(shading.arith.cos_degrees(cutoff), "scalar")
+        inside = lp.facts.inside_cone if lp.facts else None
+        e = fmt.given(light.spot_exponent, "scalar")
+        spot_args = (
+            Arg("spot_cos", "−L̂·D̂", spot_cos),
+            Arg("cos_cutoff", f"cos {fraction_text(cutoff)}°", cos_cut),
+            Arg("e", "e", e),
+        )
+        if inside is False:
+            note = (f"−L̂·D̂ = {spot_cos.text} < cos {fraction_text(cutoff)}° = {cos_cut.text}: "
+                    "the point is outside the cone, so the spotlight gives it no light.")
+            fill, fill_latex = "0 (outside: {spot_cos} < {cos_cutoff})", (
+                r"0 \ (\text{outside: } {spot_cos} < {cos_cutoff})"
+            )
+        else:
+            note = (f"−L̂·D̂ = {spot_cos.text} ≥ cos {fraction_text(cutoff)}° = {cos_cut.text}: "
+                    "the point is inside the cone.")
+            fill, fill_latex = "max(0, {spot_cos})^{e}", r"\max(0, {spot_cos})^{{{e}}}"
+        f_spot = b.add(
             "spot",
             f"Spotlight factor{tag}",
-            "f_spot = max(0, −L̂·D̂)^e inside the cone (−L̂·D̂ ≥ cos cutoff), else 0",
-            r"f_{spot} = \max(0, -\hat{L} \cdot \hat{D})^{e}",
+            "f_spot = max(0, −L̂·D̂)^e if −L̂·D̂ ≥ cos(cutoff), else 0",
+            r"f_{spot} = \max(0, -\hat{L} \cdot \hat{D})^{e} \text{ if } -\hat{L} \cdot \hat{D}"
+            r" \ge \cos(\text{cutoff}) \text{, else } 0",
             rec.spot,
             "scalar",
             ref and ref.spot,
-            f"D = {vec_text(light.spot_direction)}, cutoff = {fraction_text(light.spot_cutoff)}°, "
-            f"e = {fraction_text(light.spot_exponent)}",
+            spot_args,
+            fill,
+            fill_latex,
+            notes=(note,),
             light=i,
         )
+        factors.append(Arg("f_spot", "f_spot", f_spot))
         extra, extra_latex = extra + "·f_spot", extra_latex + r" f_{spot}"
+    I_L = Arg("I_L", "I_L", fmt.given(light.I_L, "colour"))
+    scale = "".join(" · {" + f.name + "}" for f in factors)
+    scale_latex = "".join(r" \cdot {" + f.name + "}" for f in factors)
     if lp.diffuse:
-        add(
+        b.add(
             "diffuse",
             f"Diffuse term{tag}",
             f"I_L·k_d·max(0, N̂·L̂){extra}",
@@ -439,11 +529,14 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
             rec.diffuse,
             "colour",
             ref and ref.diffuse,
-            f"{col_text(light.I_L)} ⊙ {col_text(p.k_d)} · max(0, {cos})",
+            (I_L, Arg("k_d", "k_d", fmt.given(p.k_d, "colour")), Arg("N_dot_L", "N̂·L̂", cos),
+             *factors),
+            "{I_L} ⊙ {k_d} · max(0, {N_dot_L})" + scale,
+            r"{I_L} \odot {k_d} \cdot \max(0, {N_dot_L})" + scale_latex,
             light=i,
         )
     else:
-        skip(
+        b.skip(
             "diffuse",
             f"Diffuse term{tag}",
             "I_L·k_d·max(0, N̂·L̂)",
@@ -458,7 +551,7 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
                 "; this changes the answer: the bare lecture formula (gate_specular = false) "
                 "would give a highlight here"
             )
-        skip(
+        b.skip(
             "specular",
             f"Specular term{tag}",
             "I_L·k_s·max(0, R̂·V̂)^n",
@@ -469,7 +562,7 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
         return
     facts = lp.facts
     if p.model == "phong":
-        add(
+        R_hat = b.add(
             "R_hat",
             f"Reflect L̂ about N̂{tag}",
             "R̂ = 2N̂(N̂·L̂) − L̂",
@@ -477,17 +570,20 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
             rec.R_hat,
             "vector",
             ref and ref.R_hat,
-            f"2·{text_of(steps, 'N_hat')}·({cos}) − {text_of(steps, 'L_hat', i)}",
+            (Arg("N_hat", "N̂", N_hat), Arg("N_dot_L", "N̂·L̂", cos), Arg("L_hat", "L̂", L_hat)),
+            "2·{N_hat}·({N_dot_L}) − {L_hat}",
+            r"2 \cdot {N_hat} \cdot ({N_dot_L}) - {L_hat}",
             light=i,
         )
         key, sym, sym_latex = "R_dot_V", "R̂·V̂", r"\hat{R} \cdot \hat{V}"
+        pair = (Arg("R_hat", "R̂", R_hat), Arg("V_hat", "V̂", b.value("V_hat")))
     else:
         notes = []
         if facts and facts.half_undefined:
             notes.append(
                 "L̂ = −V̂, so L̂ + V̂ = 0 and Ĥ is undefined; phongcalc takes N̂·Ĥ = 0 (no highlight)."
             )
-        add(
+        H_hat = b.add(
             "H_hat",
             f"Half vector between L̂ and V̂{tag}",
             "Ĥ = (L̂ + V̂) / ‖L̂ + V̂‖",
@@ -495,22 +591,20 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
             rec.H_hat,
             "vector",
             ref and ref.H_hat,
-            f"({text_of(steps, 'L_hat', i)} + {text_of(steps, 'V_hat')}) / ‖L̂ + V̂‖",
+            (Arg("L_hat", "L̂", L_hat), Arg("V_hat", "V̂", b.value("V_hat"))),
+            "({L_hat} + {V_hat}) / ‖{L_hat} + {V_hat}‖",
+            r"({L_hat} + {V_hat}) / \lVert {L_hat} + {V_hat} \rVert",
             notes=notes,
             light=i,
         )
         key, sym, sym_latex = "N_dot_H", "N̂·Ĥ", r"\hat{N} \cdot \hat{H}"
+        pair = (Arg("N_hat", "N̂", N_hat), Arg("H_hat", "Ĥ", H_hat))
     notes = []
     if facts and facts.mirror:
         notes.append(f"{sym} = 1 exactly: the eye looks straight along the mirror direction.")
     elif facts and (facts.spec_sign or 0) <= 0:
         notes.append(f"max(0, {sym}) = 0: the eye is outside the highlight's half-space.")
-    pair = (
-        (text_of(steps, "R_hat", i), text_of(steps, "V_hat"))
-        if p.model == "phong"
-        else (text_of(steps, "N_hat"), text_of(steps, "H_hat", i))
-    )
-    add(
+    spec_cos = b.add(
         key,
         ("Cosine of the angle to the mirror direction" if p.model == "phong"
          else "Cosine of the angle between N̂ and the half vector") + tag,
@@ -519,12 +613,12 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
         rec.spec_dot_raw,
         "scalar",
         ref and ref.spec_dot_raw,
-        f"{pair[0]} · {pair[1]}",
+        pair,
+        "{" + pair[0].name + "} · {" + pair[1].name + "}",
+        "{" + pair[0].name + r"} \cdot {" + pair[1].name + "}",
         notes=notes,
         light=i,
     )
-    mirror_cos = text_of(steps, key, i)
-    n = fraction_text(p.n)
     notes = []
     if lp.zero_power_zero:
         notes.append(
@@ -538,7 +632,7 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
             "gate_specular = false: the bare lecture formula gives a highlight even though "
             "the light is behind the surface."
         )
-    add(
+    factor = b.add(
         "spec_factor",
         f"Raise to the shininess n{tag}",
         f"max(0, {sym})^n",
@@ -546,11 +640,13 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
         rec.spec_factor,
         "scalar",
         ref and ref.spec_factor,
-        f"max(0, {mirror_cos})^{n}",
+        (Arg(key, sym, spec_cos), Arg("n", "n", fmt.given(p.n, "scalar"))),
+        "max(0, {" + key + "})^{n}",
+        r"\max(0, {" + key + "})^{{{n}}}",
         notes=notes,
         light=i,
     )
-    add(
+    b.add(
         "specular",
         f"Specular term{tag}",
         f"I_L·k_s·max(0, {sym})^n{extra}",
@@ -558,6 +654,9 @@ def light_steps(steps, add, skip, shading: Shading, rec: LightShading, ref: Ligh
         rec.specular,
         "colour",
         ref and ref.specular,
-        f"{col_text(light.I_L)} ⊙ {col_text(p.k_s)} · {text_of(steps, 'spec_factor', i)}",
+        (I_L, Arg("k_s", "k_s", fmt.given(p.k_s, "colour")),
+         Arg("spec_factor", f"max(0, {sym})^n", factor), *factors),
+        "{I_L} ⊙ {k_s} · {spec_factor}" + scale,
+        r"{I_L} \odot {k_s} \cdot {spec_factor}" + scale_latex,
         light=i,
     )
