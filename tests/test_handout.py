@@ -6,9 +6,11 @@ indented to the item's width (so item 10 and later keep them), and the answer. T
 checked for its structure and, where ``pdflatex`` is installed, compiled.
 """
 
+import os
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -49,13 +51,16 @@ def test_markdown_structure(path):
             assert line.startswith(" " * width + "- "), repr(line)
             assert not line.startswith(" " * (width + 1))
     assert numbers == list(range(1, len(numbers) + 1)) and len(numbers) >= 3
-    assert re.search(r"^\*\*Answer\.\*\* I = .+, shown as `#[0-9a-f]{6}`\.$", md, re.M)
+    assert re.search(r"^\*\*Answer\.\*\* I [=≈] .+, shown as `#[0-9a-f]{6}`\.$", md, re.M)
+    # Each computed step shows its numbers inside its math: formula = numbers = value.
+    assert re.search(r"^\d+\. \*\*Normalize the surface normal\.\*\* \$.+ = .+ / .+ = ", md, re.M)
 
 
-def test_markdown_keeps_notes_and_numbers_under_items_from_10_on():
+def test_markdown_keeps_notes_under_items_from_10_on():
     md = solve("problems/hw-two-lights.toml", "markdown")
-    assert "\n10. **Specular term (light 1).**" in md
-    assert "\n    - Numbers in: [2, 2, 2] ⊙ [0.5, 0.5, 0.5]" in md
+    assert "\n10. **Specular term (light 1).** $" in md
+    assert r"\left[ 2, 2, 2 \right] \odot \left[ 0.5, 0.5, 0.5 \right]" in md
+    assert "\n    - *" in md  # a note nested under an item numbered 10 or more
 
 
 @pytest.mark.parametrize("path", ONE_POINT, ids=lambda p: p.stem)
@@ -66,7 +71,7 @@ def test_latex_structure(path):
     assert tex.count("{") - tex.count(r"\{") == tex.count("}") - tex.count(r"\}")
     for line in tex.splitlines():
         assert unescaped_dollars(line) % 2 == 0, line
-    assert "Numbers in:" in tex and r"\textbf{Answer.}" in tex
+    assert r"\begin{align*}" in tex and r"\textbf{Answer.}" in tex
     assert r"$\sqrt{}$" not in tex  # an empty root sign before its number
 
 
@@ -76,15 +81,67 @@ def test_latex_prints_angle_brackets_as_themselves():
     assert r"\textless{}-2, 0, -2\textgreater{}" in tex
 
 
-@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="no pdflatex installed")
-@pytest.mark.parametrize("name", ["q08-point-p", "hw-two-lights"])
-def test_latex_compiles(tmp_path, name):
-    tex = tmp_path / f"{name}.tex"
-    tex.write_text(solve(f"problems/{name}.toml", "latex"), encoding="utf-8")
+def pdflatex() -> str | None:
+    """pdflatex, or None (a skip) unless PHONGCALC_REQUIRE_LATEX says it must be there (CI)."""
+    found = shutil.which("pdflatex")
+    if found is None and os.environ.get("PHONGCALC_REQUIRE_LATEX"):
+        pytest.fail("PHONGCALC_REQUIRE_LATEX is set but pdflatex is not installed")
+    return found
+
+
+def compile_latex(tex: Path) -> str:
     proc = subprocess.run(
-        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex.name],
-        cwd=tmp_path, capture_output=True, text=True, timeout=120, check=False,
+        [pdflatex(), "-interaction=nonstopmode", "-halt-on-error", tex.name],
+        cwd=tex.parent, capture_output=True, text=True, timeout=120, check=False,
     )
     assert proc.returncode == 0, proc.stdout[-2000:]
-    assert (tmp_path / f"{name}.pdf").stat().st_size > 0
-    assert "Overfull" not in proc.stdout
+    assert tex.with_suffix(".pdf").stat().st_size > 0
+    return proc.stdout
+
+
+def test_every_problem_compiles_as_one_handout(tmp_path):
+    """Every problem file, points, sweeps and spheres with their figures, in one document."""
+    if pdflatex() is None:
+        pytest.skip("no pdflatex installed")
+    tex = tmp_path / "all.tex"
+    result = runner.invoke(app, ["solve", *map(str, PROBLEMS), "-f", "latex", "--out", str(tex)])
+    assert result.exit_code == 0, result.output
+    log = compile_latex(tex)
+    assert "Overfull" not in log
+    figures = sorted(tmp_path.glob("all-*.png"))
+    pictures = [p for p in PROBLEMS if p.stem.startswith("s") or "sweep" in p.stem]
+    assert len(figures) == len(pictures)
+    for figure in figures:  # PNGs that a reader reads back
+        assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert f"includegraphics[width=0.8\\linewidth]{{{figure.name}}}" in tex.read_text()
+
+
+@pytest.mark.parametrize(
+    "name", ["q09-grey-world-sweep", "s03-sphere-darkest", "s08-sphere-shadow"]
+)
+def test_sweep_and_sphere_handouts_are_complete(tmp_path, name):
+    """Reading, scene, plan, figure and the full derivation at each key point."""
+    out = tmp_path / f"{name}.md"
+    args = ["solve", f"problems/{name}.toml", "-f", "markdown", "-o", str(out)]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    md = out.read_text(encoding="utf-8")
+    for part in ("> **Reading.**", "**Scene.**", "**Plan.**", "![", f"]({name}-1.png)"):
+        assert part in md, part
+    assert (tmp_path / f"{name}-1.png").exists()
+    sections = re.findall(r"^### At (.+)$", md, re.M)
+    if "sweep" in name:
+        assert [s.split(" (")[0] for s in sections] == ["the diffuse peak", "the mirror point"]
+    else:
+        assert [s.split(" (")[0] for s in sections] == ["the darkest pixel", "the brightest pixel"]
+    # Each key point's derivation ends in its answer, with the steps numbered from 1.
+    assert md.count("**Answer.** I ") == len(sections)
+    assert md.count("1. **Normalize the surface normal.**") == len(sections)
+
+
+def test_sweep_handout_derives_the_lecture_mirror_point_exactly():
+    """Q9 at the mirror point x = 0: I = 0.8 + 0.35√2 (the file's reading), exact in the handout."""
+    md = solve("problems/q09-grey-world-sweep.toml", "markdown")
+    mirror = md.split("### At the mirror point")[1]
+    assert r"\frac{7 \sqrt{2}}{20} + \frac{4}{5}" in mirror
+    assert r"\approx \left[ 1.295, 1.295, 1.295 \right]" in mirror

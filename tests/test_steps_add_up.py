@@ -114,6 +114,8 @@ def assert_adds_up(derivation, label: str) -> int:
             continue
         args = {a.name: a.value.decimal for a in step.args}
         assert args or step.key == "I_unclamped", f"{label}: step {step.key} shows no numbers"
+        if any(v is None or (isinstance(v, tuple) and None in v) for v in args.values()):
+            continue  # a number beyond float64 (the exact form is in JSON "exact")
         want = recompute(step.key, args)
         if want is None:
             continue
@@ -136,7 +138,7 @@ def assert_shown_everywhere(derivation, label: str) -> None:
     Console(file=buffer, width=10_000, color_system=None).print(render_text([derivation]))
     text = buffer.getvalue()
     markdown = render_markdown([derivation])
-    latex = render_latex([derivation])
+    latex = render_latex([derivation]).replace(" \\\\\n&\\quad ", " ")  # long lines rejoined
     (obj,) = json.loads(render_json([derivation]))
     computed = [s for s in derivation.steps if s.skipped is None]
     assert len(obj["steps"]) == len(derivation.steps)

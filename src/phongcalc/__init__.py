@@ -12,7 +12,7 @@ _EXPORTS = {
     "Light": "problem", "Problem": "problem",
     "PhongError": "errors", "PrecisionError": "errors", "ProblemError": "errors",
     "Shading": "engine", "Variation": "engine", "shade": "engine", "shade_points": "engine",
-    "load_problem": "load", "derive": "steps",
+    "load_problem": "load", "derive": "steps", "solve": "api",
 }
 __all__ = sorted(_EXPORTS)
 __version__ = "0.1.0"

@@ -12,7 +12,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from .numbers import DIGITS, join, latex_number, rounds, short
+from .numerals import DIGITS, join, latex_number, rounds, short
 from .steps import Derivation, Step, Value
 
 
@@ -164,7 +164,9 @@ def plain_text(outcomes: list[Outcome], width: int = 100) -> str:
     from rich.console import Console
 
     buffer = StringIO()
-    Console(file=buffer, width=width, color_system=None, highlight=False).print(
+    Console(
+        file=buffer, width=width, color_system=None, highlight=False, force_jupyter=False
+    ).print(
         render_text(outcomes)
     )
     return buffer.getvalue()
@@ -194,31 +196,56 @@ def math_of(step: Step, inputs: bool = True) -> str:
     return f"{step.formula_latex}{numbers} {value_latex(step.value)}"
 
 
-def render_markdown(outcomes: list[Outcome]) -> str:
+def markdown_text(text: str) -> str:
+    """User text in Markdown: no raw HTML gets through."""
+    import html
+
+    return html.escape(text, quote=False)
+
+
+def derivation_markdown(out: Derivation, heading: bool = True) -> str:
+    """One derivation as Markdown; without ``heading`` only its plan, steps and answer."""
     lines = []
-    for out in outcomes:
-        if isinstance(out, Failure):
-            lines += [f"> **Error:** {out.error}", ""]
-            continue
-        if hasattr(out, "markdown"):  # a sweep or a sphere answer (scene.py)
-            lines += [out.markdown()]
-            continue
-        lines += [f"## {out.title}", ""]
-        meta = [f"`{out.file}`"] + ([out.source] if out.source else [])
+    if heading:
+        lines += [f"## {markdown_text(out.title)}", ""]
+        meta = [f"`{markdown_text(out.file)}`"]
+        meta += [markdown_text(out.source)] if out.source else []
         meta += [f"model: {out.model}", f"precision: {out.precision}"]
         lines += [" · ".join(meta), ""]
         if out.reading:
-            lines += [f"> **Reading.** {out.reading}", ""]
-        lines += ["**Plan.** " + " ".join(out.plan), ""]
-        for number, step in enumerate(out.steps, start=1):
-            if step.skipped is not None:
-                lines.append(f"{number}. **{step.title}:** skipped, since {step.skipped}.")
-                continue
-            lines.append(f"{number}. **{step.title}.** ${math_of(step)}$")
-            pad = " " * len(f"{number}. ")  # a nested list under the item, not a lazy line
-            lines += [f"{pad}- *{note}*" for note in step.notes]
-        final = out.value("I")
-        lines += ["", f"**Answer.** I {relation(final)}, shown as `#{hexcode(final)}`.", ""]
+            lines += [f"> **Reading.** {markdown_text(out.reading)}", ""]
+    else:
+        lines += [f"At {out_point(out)} · precision: {out.precision}", ""]
+    lines += ["**Plan.** " + " ".join(out.plan), ""]
+    for message in out.warnings:
+        lines += [f"> **Warning.** {markdown_text(message)}", ""]
+    for number, step in enumerate(out.steps, start=1):
+        if step.skipped is not None:
+            lines.append(f"{number}. **{step.title}:** skipped, since {step.skipped}.")
+            continue
+        lines.append(f"{number}. **{step.title}.** ${math_of(step)}$")
+        pad = " " * len(f"{number}. ")  # a nested list under the item, not a lazy line
+        lines += [f"{pad}- *{note}*" for note in step.notes]
+    final = out.value("I")
+    lines += ["", f"**Answer.** I {relation(final)}, shown as `#{hexcode(final)}`.", ""]
+    return "\n".join(lines)
+
+
+def out_point(out: Derivation) -> str:
+    """The point a derivation is at, from its title (a sweep's sample, a sphere's pixel)."""
+    return out.title.rsplit(", at ", 1)[-1] if ", at " in out.title else "the file's point"
+
+
+def render_markdown(outcomes: list[Outcome], figures: dict | None = None) -> str:
+    lines = []
+    for out in outcomes:
+        if isinstance(out, Failure):
+            lines += [f"> **Error:** {markdown_text(out.error)}", ""]
+            continue
+        if hasattr(out, "markdown"):  # a sweep or a sphere answer (scene.py)
+            lines += [out.markdown((figures or {}).get(id(out)))]
+            continue
+        lines += [derivation_markdown(out)]
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -273,15 +300,60 @@ def latex_text(text: str) -> str:
     return out
 
 
-def render_latex(outcomes: list[Outcome]) -> str:
+def latex_path(path: str) -> str:
+    """A figure's file name for \\includegraphics (no specials: the handout names it)."""
+    return "".join(ch for ch in path if ch.isalnum() or ch in "-_./")
+
+
+LINE = 64  # characters of visible math that fit a line of the handout
+
+
+def visible(tex: str) -> int:
+    """Roughly how many characters ``tex`` prints: commands and braces print nothing."""
+    tex = re.sub(r"\\frac\{([^{}]*)\}\{([^{}]*)\}", lambda m: max(m.groups(), key=len), tex)
+    return len(re.sub(r"\\[a-zA-Z]+|[{}]", "", tex).replace("  ", " "))
+
+
+def operands(tex: str) -> list[str]:
+    """``tex`` cut before each top-level operator (+, −, ⊙, ·, ≈, =), kept with what follows."""
+    parts, depth, start, i = [], 0, 0, 0
+    ops = (" + ", " - ", r" \odot ", r" \cdot ", r" \approx ", " = ")
+    while i < len(tex):
+        if tex.startswith((r"\left", r"\langle"), i):
+            depth += 1
+        elif tex.startswith((r"\right", r"\rangle"), i):
+            depth -= 1
+        elif tex[i] in "{(":
+            depth += 1
+        elif tex[i] in "})":
+            depth -= 1
+        elif depth == 0 and i > start and any(tex.startswith(op, i) for op in ops):
+            parts.append(tex[start:i])
+            start = i + 1
+        i += 1
+    parts.append(tex[start:])
+    return parts
+
+
+def broken(tex: str, limit: int = LINE) -> str:
+    """Long math cut into lines of at most ``limit`` visible characters, at its operators."""
+    if visible(tex) <= limit:
+        return tex
+    lines, line = [], ""
+    for part in operands(tex):
+        if line and visible(line) + visible(part) > limit:
+            lines.append(line)
+            line = part
+        else:
+            line = f"{line} {part}" if line else part
+    lines.append(line)
+    return " \\\\\n&\\quad ".join(lines)
+
+
+def derivation_latex(out: Derivation, heading: bool = True) -> str:
+    """One derivation as LaTeX body text; without ``heading`` only its plan, steps and answer."""
     body = []
-    for out in outcomes:
-        if isinstance(out, Failure):
-            body.append(rf"\paragraph{{Error.}} {latex_text(out.error)}")
-            continue
-        if hasattr(out, "latex"):  # a sweep or a sphere answer (scene.py)
-            body.append(out.latex())
-            continue
+    if heading:
         body.append(rf"\section*{{{latex_text(out.title)}}}")
         meta = [out.file] + ([out.source] if out.source else []) + [f"model: {out.model}"]
         body.append(r"\noindent " + latex_text(" · ".join(meta)) + r"\par")
@@ -289,31 +361,50 @@ def render_latex(outcomes: list[Outcome]) -> str:
             body.append(
                 r"\begin{quote}\textit{Reading.} " + latex_text(out.reading) + r"\end{quote}"
             )
-        body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(out.plan)))
-        body.append(r"\begin{enumerate}")
-        for step in out.steps:
-            if step.skipped is not None:
-                body.append(
-                    rf"\item \textbf{{{latex_text(step.title)}}}: skipped, since "
-                    + latex_text(step.skipped)
-                    + "."
-                )
-                continue
-            body.append(rf"\item \textbf{{{latex_text(step.title)}.}}")
-            body.append(r"\begin{align*}")
-            numbers = f"&= {step.inputs_latex} \\\\\n" if step.inputs_latex else ""
-            body.append(f"{step.formula_latex} {numbers}&{value_latex(step.value)}")
-            body.append(r"\end{align*}")
-            for note in step.notes:
-                body.append(r"\textit{" + latex_text(note) + "}")
-        body.append(r"\end{enumerate}")
-        final = out.value("I")
-        body.append(r"\noindent\textbf{Answer.} $I " + value_latex(final) + "$.")
+    else:
+        body.append(r"\noindent " + latex_text(f"At {out_point(out)}, precision "
+                                               f"{out.precision}.") + r"\par")
+    body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(out.plan)))
+    for message in out.warnings:
+        body.append(r"\par\noindent\textbf{Warning.} " + latex_text(message))
+    body.append(r"\begin{enumerate}")
+    for step in out.steps:
+        if step.skipped is not None:
+            body.append(
+                rf"\item \textbf{{{latex_text(step.title)}}}: skipped, since "
+                + latex_text(step.skipped)
+                + "."
+            )
+            continue
+        body.append(rf"\item \textbf{{{latex_text(step.title)}.}}")
+        body.append(r"\begin{align*}")
+        numbers = f"&= {broken(step.inputs_latex)} \\\\\n" if step.inputs_latex else ""
+        body.append(f"{step.formula_latex} {numbers}&{broken(value_latex(step.value))}")
+        body.append(r"\end{align*}")
+        for note in step.notes:
+            body.append(r"\textit{" + latex_text(note) + "}")
+    body.append(r"\end{enumerate}")
+    final = out.value("I")
+    body.append(r"\noindent\textbf{Answer.} $I " + value_latex(final) + "$.")
+    return "\n".join(body)
+
+
+def render_latex(outcomes: list[Outcome], figures: dict | None = None) -> str:
+    body = []
+    for out in outcomes:
+        if isinstance(out, Failure):
+            body.append(rf"\paragraph{{Error.}} {latex_text(out.error)}")
+            continue
+        if hasattr(out, "latex"):  # a sweep or a sphere answer (scene.py)
+            body.append(out.latex((figures or {}).get(id(out))))
+            continue
+        body.append(derivation_latex(out))
     return "\n".join(
         [
             r"\documentclass{article}",
             r"\usepackage[utf8]{inputenc}",
             r"\usepackage{amsmath}",
+            r"\usepackage{graphicx}",
             r"\usepackage[margin=2cm]{geometry}",
             r"\begin{document}",
             *body,

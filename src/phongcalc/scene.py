@@ -545,15 +545,39 @@ def colour_list(c) -> list[float]:
 
 
 def colour_text(c) -> str:
-    return "[" + ", ".join(f"{float(x):.4g}" if x else "0" for x in c) + "]"
+    """A triple as shown: given fractions exactly, computed floats to 4 digits."""
+    from .numerals import floats_text, fraction_text
+
+    if all(isinstance(x, Fraction) for x in c):
+        return "[" + ", ".join(fraction_text(x) for x in c) + "]"
+    return floats_text(c)
+
+
+def equals(c) -> str:
+    """``= [0.12, 0.12, 0]``, or ``≈ [1.153, …]`` when the four digits round."""
+    from .numerals import rounds
+
+    return ("≈ " if rounds(c) else "= ") + colour_text(c)
 
 
 def matches(got, want, tolerance) -> bool:
     return bool(np.all(np.abs(np.asarray(got, float) - np.asarray(want, float)) <= tolerance))
 
 
+class Shows:
+    """Jupyter and print() for a sweep's or a sphere's answer: the command line's printers."""
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown()
+
+    def __str__(self) -> str:
+        from .render import plain_text
+
+        return plain_text([self])
+
+
 @dataclass
-class SweepAnswer:
+class SweepAnswer(Shows):
     """``solve`` on a sweep: the samples, their key points and the point derivation."""
 
     run: SweepSamples
@@ -601,6 +625,7 @@ class SweepAnswer:
                 "I": colour_list(clamped),
             },
         }
+        obj["derivations"] = [{"at": label, **json_object(d)} for label, d in self.derivations()]
         return with_checks(obj, self.checks, self.expected)
 
     def rich_text(self):
@@ -640,35 +665,189 @@ class SweepAnswer:
         parts.extend(check_lines(self.checks, self.expected))
         return Group(*parts)
 
-    def markdown(self) -> str:
-        axis = self.run.axis or "s"
-        lines = [f"## {self.problem.title}", "", f"`{self.problem.path}`", ""]
-        lines += [f"| key point | {axis} | value | note |", "|---|---|---|---|"]
-        for p in self.points:
-            where = f"{p.x:.4g}" + (f" … {p.until:.4g}" if p.until is not None else "")
-            value = "" if p.value is None else f"{p.value:.4g}"
-            lines.append(f"| {p.name} | {where} | {value} | {p.text} |")
-        return "\n".join(lines) + "\n"
+    def sample_points(self) -> list[tuple[str, int]]:
+        """(label, sample) of the places a handout derives in full: the diffuse peak and each
+        light's mirror point (the sample nearest it)."""
+        run, out = self.run, []
+        size = run.diffuse.max(axis=-1)
+        if size.max() > 0:
+            k = int(np.argmax(size))
+            out.append((f"the diffuse peak ({run.axis or 's'} = {run.x[k]:.4g})", k))
+        for i, dots in enumerate(run.R_dot_V):
+            if dots is None:
+                continue
+            k = int(np.argmax(dots))
+            which = f", light {i + 1}" if len(run.R_dot_V) > 1 else ""
+            label = f"the mirror point{which} ({run.axis or 's'} = {run.x[k]:.4g})"
+            if all(k != j for _, j in out):
+                out.append((label, k))
+        return out
 
-    def latex(self) -> str:
-        from .render import latex_text
-
-        axis = self.run.axis or "s"
-        rows = [
-            rf"{latex_text(p.name)} & {p.x:.4g}"
-            + (f" -- {p.until:.4g}" if p.until is not None else "")
-            + (rf" & {p.value:.4g} \\" if p.value is not None else r" & \\")
-            for p in self.points
+    def derivations(self):
+        """(label, Derivation) at each of :meth:`sample_points`, in the asked precision."""
+        return [
+            (label, point_derivation(sweep_sample(self.problem, k), self.precision_asked))
+            for label, k in self.sample_points()
         ]
-        return "\n".join(
-            [
-                rf"\section*{{{latex_text(self.problem.title)}}}",
-                r"\begin{tabular}{lll}",
-                rf"key point & ${axis}$ & value \\ \hline",
-                *rows,
-                r"\end{tabular}",
-            ]
+
+    def scene_lines(self) -> list[str]:
+        p, sweep = self.problem, self.problem.extra["sweep"]
+        lines = [
+            f"The point moves from {colour_text(sweep.start)} to {colour_text(sweep.stop)} in "
+            f"{sweep.steps} samples; N = {colour_text(p.N)} stays fixed."
+        ]
+        return lines + scene_description(p)
+
+    def markdown(self, figure: str | None = None) -> str:
+        from .render import derivation_markdown, markdown_text
+
+        p, axis = self.problem, self.run.axis or "s"
+        lines = [f"## {markdown_text(p.title)}", ""]
+        lines += [handout_meta(p, f"{self.run.precision} (the batch path)"), ""]
+        if p.reading:
+            lines += [f"> **Reading.** {markdown_text(p.reading)}", ""]
+        lines += ["**Scene.** " + markdown_text(" ".join(self.scene_lines())), ""]
+        lines += ["**Plan.** " + markdown_text(" ".join(plan_sentences(p))), ""]
+        if figure:
+            lines += [f"![{markdown_text(p.title)}]({figure})", ""]
+        lines += [f"| key point | {axis} | value | note |", "|---|---|---|---|"]
+        for kp in self.points:
+            where = f"{kp.x:.4g}" + (f" … {kp.until:.4g}" if kp.until is not None else "")
+            value = "" if kp.value is None else f"{kp.value:.4g}"
+            lines.append(f"| {kp.name} | {where} | {value} | {markdown_text(kp.text)} |")
+        lines.append("")
+        for label, d in self.derivations():
+            lines += [f"### At {markdown_text(label)}", ""]
+            lines += [derivation_markdown(d, heading=False)]
+        lines += check_markdown(self.checks, self.expected)
+        return "\n".join(lines).rstrip() + "\n"
+
+    def latex(self, figure: str | None = None) -> str:
+        from .render import derivation_latex, latex_text
+
+        p, axis = self.problem, self.run.axis or "s"
+        rows = [
+            rf"{latex_text(kp.name)} & {kp.x:.4g}"
+            + (f" -- {kp.until:.4g}" if kp.until is not None else "")
+            + (rf" & {kp.value:.4g} \\" if kp.value is not None else r" & \\")
+            for kp in self.points
+        ]
+        body = [rf"\section*{{{latex_text(p.title)}}}"]
+        body.append(r"\noindent " + latex_text(handout_meta(p, self.run.precision, md=False))
+                    + r"\par")
+        if p.reading:
+            body.append(r"\begin{quote}\textit{Reading.} " + latex_text(p.reading)
+                        + r"\end{quote}")
+        body.append(r"\noindent\textbf{Scene.} " + latex_text(" ".join(self.scene_lines()))
+                    + r"\par")
+        body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(plan_sentences(p)))
+                    + r"\par")
+        if figure:
+            body.append(latex_figure(figure))
+        body += [
+            r"\begin{tabular}{lll}",
+            rf"key point & ${axis}$ & value \\ \hline",
+            *rows,
+            r"\end{tabular}",
+        ]
+        for label, d in self.derivations():
+            body.append(rf"\subsection*{{At {latex_text(label)}}}")
+            body.append(derivation_latex(d, heading=False))
+        body += check_latex(self.checks, self.expected)
+        return "\n".join(body)
+
+
+def sweep_sample(problem: Problem, k: int) -> Problem:
+    """The point problem at sample k of a sweep, exactly: P = from + (to − from)·k/(steps − 1)."""
+    sweep: Sweep = problem.extra["sweep"]
+    t = Fraction(k, sweep.steps - 1)
+    P = tuple(a + (b - a) * t for a, b in zip(sweep.start, sweep.stop, strict=True))
+    V = sub(problem.eye, P) if problem.eye is not None else problem.V
+    title = f"{problem.title}, at P = {colour_text(P)}"
+    return replace(problem, P=P, V=V, title=title, extra={}, expected=None)
+
+
+def scene_description(p: Problem) -> list[str]:
+    """The lights and the eye, in words, for a handout."""
+    lines = []
+    for i, light in enumerate(p.lights):
+        where = (
+            f"toward L = {colour_text(light.L)}"
+            if light.position is None
+            else f"at {colour_text(light.position)}"
         )
+        extra = []
+        if light.attenuation is not None:
+            extra.append("attenuation (a, b, c) = " + colour_text(light.attenuation))
+        if light.spot_direction is not None:
+            extra.append(
+                f"a spotlight along D = {colour_text(light.spot_direction)}, cutoff "
+                f"{float(light.spot_cutoff):g}°, exponent {float(light.spot_exponent):g}"
+            )
+        if light.in_shadow:
+            extra.append("in shadow")
+        tail = f" ({'; '.join(extra)})" if extra else ""
+        lines.append(f"Light {i + 1}: I_L = {colour_text(light.I_L)} {where}{tail}.")
+    if p.eye is not None:
+        lines.append(f"The eye is at {colour_text(p.eye)}.")
+    else:
+        lines.append(f"The eye looks along −V, V = {colour_text(p.V)} (orthographic).")
+    lines.append(
+        f"Material: k_a = {colour_text(p.k_a)}, k_d = {colour_text(p.k_d)}, "
+        f"k_s = {colour_text(p.k_s)}, n = {float(p.n):g}; I_a = {colour_text(p.I_a)}; "
+        f"model {p.model}."
+    )
+    return lines
+
+
+def plan_sentences(p: Problem) -> tuple[str, ...]:
+    """The scene's effect plan (for every point, not the one the file stands for)."""
+    from .plan import plan_scene
+
+    sentences = plan_scene(p, point=False).sentences
+    if p.extra.get("occluders"):
+        sentences += (f"{len(p.extra['occluders'])} occluder(s) cast shadows.",)
+    return sentences
+
+
+def handout_meta(p: Problem, precision: str, md: bool = True) -> str:
+    from .render import markdown_text
+
+    meta = [f"`{markdown_text(p.path)}`" if md else p.path]
+    meta += [markdown_text(p.source) if md else p.source] if p.source else []
+    return " · ".join(meta + [f"model: {p.model}", f"precision: {precision}"])
+
+
+def latex_figure(figure: str) -> str:
+    from .render import latex_path
+
+    return "\n".join(
+        [
+            r"\begin{center}",
+            rf"\includegraphics[width=0.8\linewidth]{{{latex_path(figure)}}}",
+            r"\end{center}",
+        ]
+    )
+
+
+def check_markdown(checks: dict, expected: dict) -> list[str]:
+    out = [""] if checks else []
+    for key, ok in checks.items():
+        mark = "✓ matches" if ok else "✗ differs from"
+        out.append(f"- {mark} the expected {key} = {colour_text(expected[key])}")
+    return out
+
+
+def check_latex(checks: dict, expected: dict) -> list[str]:
+    from .render import latex_text
+
+    return [
+        r"\noindent "
+        + latex_text(f"{'matches' if ok else 'differs from'} the expected {key} = "
+                     f"{colour_text(expected[key])}")
+        + r"\par"
+        for key, ok in checks.items()
+    ]
 
 
 def with_shadows(obj: dict, problem: Problem) -> dict:
@@ -758,7 +937,7 @@ class Analytic:
 
 
 @dataclass
-class SphereAnswer:
+class SphereAnswer(Shows):
     """``solve`` on a sphere: the darkest and brightest pixel beside the analytic answers."""
 
     problem: Problem
@@ -798,6 +977,7 @@ class SphereAnswer:
             }
             for name, _, a in self.rows()
         }
+        obj["derivations"] = [{"at": label, **json_object(d)} for label, d in self.derivations()]
         return with_checks(obj, self.checks, self.expected)
 
     def rows(self):
@@ -837,7 +1017,7 @@ class SphereAnswer:
             r, g, b = (round(255 * x) for x in px.I)
             line = Text(f"{name.capitalize():<10} ", style="bold")
             line.append("    ", style=f"on rgb({r},{g},{b})")
-            line.append(f" I = {colour_text(px.I_unclamped)}", style="bold")
+            line.append(f" I {equals(px.I_unclamped)}", style="bold")
             if px.I_unclamped != px.I:
                 line.append(f" → {colour_text(px.I)}", style="bold")
             line.append(f"  at {self.pixel_text(px)}")
@@ -853,8 +1033,36 @@ class SphereAnswer:
         parts.extend(check_lines(self.checks, self.expected))
         return Group(*parts)
 
-    def markdown(self) -> str:
-        lines = [f"## {self.problem.title}", "", f"`{self.problem.path}`", ""]
+    def derivations(self):
+        """(label, Derivation) at the darkest and the brightest pixel, from the pixel's point."""
+        out = []
+        for name, px, _ in self.rows():
+            label = f"the {name} pixel (row {px.row}, col {px.col})"
+            precision = "float64" if self.precision_asked == "exact" else self.precision_asked
+            out.append((label, point_derivation(pixel_problem(self.problem, px), precision)))
+        return out
+
+    def scene_lines(self) -> list[str]:
+        p, sphere = self.problem, self.problem.extra["sphere"]
+        view = "orthographic along −V" if p.eye is None else "perspective from the eye"
+        lines = [
+            f"A sphere of radius {float(sphere.radius):g} around {colour_text(sphere.center)}, "
+            f"rendered {self.size}×{self.size}, {view}; row 0 is the top."
+        ]
+        return lines + scene_description(p)
+
+    def markdown(self, figure: str | None = None) -> str:
+        from .render import derivation_markdown, markdown_text
+
+        p = self.problem
+        lines = [f"## {markdown_text(p.title)}", ""]
+        lines += [handout_meta(p, f"{self.precision} (the batch path)"), ""]
+        if p.reading:
+            lines += [f"> **Reading.** {markdown_text(p.reading)}", ""]
+        lines += ["**Scene.** " + markdown_text(" ".join(self.scene_lines())), ""]
+        lines += ["**Plan.** " + markdown_text(" ".join(plan_sentences(p))), ""]
+        if figure:
+            lines += [f"![{markdown_text(p.title)}]({figure})", ""]
         lines += ["| pixel | I | where | analytic |", "|---|---|---|---|"]
         for name, px, a in self.rows():
             lines.append(
@@ -862,21 +1070,60 @@ class SphereAnswer:
                 f"{colour_text(a.I_unclamped)} ({a.verdict}: "
                 f"{a.why}) |"
             )
-        return "\n".join(lines) + "\n"
+        lines.append("")
+        for label, d in self.derivations():
+            lines += [f"### At {markdown_text(label)}", ""]
+            lines += [derivation_markdown(d, heading=False)]
+        lines += check_markdown(self.checks, self.expected)
+        return "\n".join(lines).rstrip() + "\n"
 
-    def latex(self) -> str:
-        from .render import latex_text
+    def latex(self, figure: str | None = None) -> str:
+        from .render import derivation_latex, latex_text
 
-        body = [rf"\section*{{{latex_text(self.problem.title)}}}", r"\begin{itemize}"]
+        p = self.problem
+        body = [rf"\section*{{{latex_text(p.title)}}}"]
+        body.append(r"\noindent " + latex_text(handout_meta(p, self.precision, md=False))
+                    + r"\par")
+        if p.reading:
+            body.append(r"\begin{quote}\textit{Reading.} " + latex_text(p.reading)
+                        + r"\end{quote}")
+        body.append(r"\noindent\textbf{Scene.} " + latex_text(" ".join(self.scene_lines()))
+                    + r"\par")
+        body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(plan_sentences(p)))
+                    + r"\par")
+        if figure:
+            body.append(latex_figure(figure))
+        body.append(r"\begin{itemize}")
         for name, px, a in self.rows():
             body.append(
-                rf"\item {name}: $I = {colour_text(px.I_unclamped)}$ at "
-                + latex_text(self.pixel_text(px))
+                rf"\item {name}: "
+                + latex_text(f"I = {colour_text(px.I_unclamped)} at {self.pixel_text(px)}")
                 + "; analytic "
                 + latex_text(f"{colour_text(a.I_unclamped)}, {a.why}.")
             )
         body.append(r"\end{itemize}")
+        for label, d in self.derivations():
+            body.append(rf"\subsection*{{At {latex_text(label)}}}")
+            body.append(derivation_latex(d, heading=False))
+        body += check_latex(self.checks, self.expected)
         return "\n".join(body)
+
+
+def pixel_problem(problem: Problem, px: Pixel) -> Problem:
+    """The point problem a pixel shows: its float64 point P and the normal N̂ of the sphere it
+    sees there (the main one or an occluder), each light in shadow there marked so."""
+    P = tuple(Fraction(x) for x in px.P)
+    V = sub(problem.eye, P) if problem.eye is not None else problem.V
+    Pa = np.array([px.P])
+    Ls, _ = light_arrays(problem, Pa)
+    lit = shadow_masks(problem, Pa, Ls)
+    lights = tuple(
+        replace(light, in_shadow=True) if lit is not None and not lit[i][0] else light
+        for i, light in enumerate(problem.lights)
+    )
+    title = f"{problem.title}, at pixel (row {px.row}, col {px.col})"
+    N = tuple(Fraction(x) for x in px.N_hat)
+    return replace(problem, P=P, N=N, V=V, lights=lights, title=title, extra={}, expected=None)
 
 
 def sphere_pixel(k: int, mask, P, shading) -> Pixel:

@@ -14,15 +14,18 @@ import numpy as np
 
 from .engine import LightShading, Shading
 from .errors import PrecisionError
-from .numbers import (
+from .numerals import (
     EXACT_TEXT_LIMIT,
     exact_text,
     float_text,
     fraction_text,
+    given_float,
     join,
     latex_number,
     root_decimal,
     root_text,
+    short_repr,
+    shows_exactly,
 )
 from .plan import CHANNELS
 from .problem import dot
@@ -171,7 +174,7 @@ class Formatter:
         parts = list(q) if kind != "scalar" else [q]
         texts = [fraction_text(p) for p in parts]
         code = tuple(str(p) for p in parts)
-        dec = tuple(float(p) for p in parts) if kind != "scalar" else float(q)
+        dec = tuple(given_float(p) for p in parts) if kind != "scalar" else given_float(q)
         text = join(texts, kind)
         exact = text if self.ar.exact else None
         return Value(
@@ -182,21 +185,26 @@ class Formatter:
             join([latex_number(t) for t in texts], kind, latex=True) if exact else None,
             kind=kind,
             exact_code=code[0] if kind == "scalar" else code,
-            rounded=any(fraction_text(p) != fraction_text(p, 10**6) for p in parts),
+            rounded=not all(shows_exactly(p) for p in parts),
         )
 
     def root(self, q: Fraction) -> Value:
         """√q, a length given by the problem: ‖N‖ = √(N·N)."""
-        text, latex = root_text(q)
-        exact = text if self.ar.exact else None
+        if shows_exactly(q):  # q shows exactly: √q as such
+            text, latex = root_text(q)
+            rounded = False
+        else:  # q itself would show rounded (a float64 point's N·N): show √q's decimal
+            text = latex = short_repr(root_decimal(q))
+            rounded = True
+        exact = text if self.ar.exact and not rounded else None
         return Value(
             root_decimal(q),
             text,
-            latex,
+            latex_number(latex),
             exact,
             latex if exact else None,
             exact_code=f"sqrt({q})",
-            rounded="√" not in text and fraction_text(q) != fraction_text(q, 10**6),
+            rounded=rounded,
         )
 
 

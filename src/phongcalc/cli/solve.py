@@ -46,28 +46,39 @@ def solve_problem(problem, precision: str):
     """Shade and derive one problem; approximate precisions get errors against mp:50."""
     for message in problem.warnings:  # k above 1: allowed, but said (stdout stays clean)
         warn(message)
-    if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
-        from ..scene import solve_extension
+    from ..api import solve_problem as answer
 
-        return solve_extension(problem, precision)
-    from ..engine import shade
-    from ..steps import derive
-
-    shading = shade(problem, precision)
-    reference = None if precision == "exact" else shade(problem, "mp:50")
-    return derive(shading, reference)
+    return answer(problem, precision)
 
 
-def emit(outcomes, fmt: Format) -> None:
-    from ..render import RENDERERS
+def emit(outcomes, fmt: Format, out: Path | None = None) -> None:
+    """Print the outcomes in ``fmt``, or write them to ``out`` (figures of a handout beside it)."""
+    from ..render import RENDERERS, plain_text
 
-    rendered = RENDERERS[fmt.value](outcomes)
-    if isinstance(rendered, str):
-        sys.stdout.write(rendered)
+    if out is None:
+        rendered = RENDERERS[fmt.value](outcomes)
+        if isinstance(rendered, str):
+            sys.stdout.write(rendered)
+        else:
+            from rich.console import Console
+
+            Console(highlight=False).print(rendered)
+        return
+    figures = {}
+    if fmt in (Format.markdown, Format.latex):
+        from ..handout import write_figures
+
+        figures = write_figures(outcomes, out)
+    if fmt is Format.text:
+        rendered = plain_text(outcomes)
+    elif fmt in (Format.markdown, Format.latex):
+        rendered = RENDERERS[fmt.value](outcomes, figures=figures)
     else:
-        from rich.console import Console
+        rendered = RENDERERS[fmt.value](outcomes)
+    from ..handout import write_text
 
-        Console(highlight=False).print(rendered)
+    write_text(out, rendered)
+    print(f"wrote {out}" + "".join(f", {name}" for name in figures.values()), file=sys.stderr)
 
 
 def check_precision(precision: str) -> None:
@@ -94,6 +105,15 @@ def solve(
         Path | None,
         typer.Option("--csv", help="Sweep problems: write the samples as CSV here."),
     ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Write the output to this file instead of the terminal; a Markdown or LaTeX "
+            "handout of a sweep or a sphere gets its figure (PNG) beside it.",
+        ),
+    ] = None,
 ) -> None:
     """Solve problem files step by step, as the lecture does."""
     from ..load import load_problem
@@ -119,8 +139,13 @@ def solve(
         if format is not Format.text
         else [o for o in outcomes if not isinstance(o, Failure)]
     )
+    if out is not None and any(out.resolve() == Path(f).resolve() for f in files):
+        raise fail(f'--out "{out}" is one of the problem files read; choose another file.')
     if shown:
-        emit(shown, format)
+        try:
+            emit(shown, format, out)
+        except PhongError as exc:
+            raise fail(str(exc)) from None
     if plot or csv:  # a sweep's figure and numbers (cli/render.py)
         from .render import write_sweep_outputs
 

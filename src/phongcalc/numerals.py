@@ -8,6 +8,7 @@ never format a number themselves. A shown decimal that is not the value itself i
 
 from __future__ import annotations
 
+import math
 import re
 from decimal import Decimal, localcontext
 from fractions import Fraction
@@ -68,7 +69,15 @@ def fraction_text(q: Fraction, digits: int = 17) -> str:
             text = format(Decimal(q.numerator) / q.denominator, "f")
         if len(text.replace("-", "").replace(".", "").lstrip("0")) <= digits:
             return text
+    if 1e-300 < abs(q) < 1e300 and Fraction(float(q)) == q:  # a float64 value: its shortest
+        return short_repr(float(q))  # decimal that reads back as it
     return decimal_of_fraction(q, 6)
+
+
+def short_repr(x: float) -> str:
+    """Python's shortest round-trip decimal, without a trailing ``.0``."""
+    text = repr(x)
+    return text[:-2] if text.endswith(".0") else text
 
 
 def decimal_of_fraction(q: Fraction, digits: int) -> str:
@@ -85,9 +94,17 @@ def decimal_of_fraction(q: Fraction, digits: int) -> str:
     return f"{mantissa}e{int(exponent):+03d}"
 
 
-def is_rounded_fraction(q: Fraction) -> bool:
-    """Whether :func:`fraction_text` shows q rounded."""
-    return fraction_text(q) != fraction_text(q, digits=10**6) or not terminating(q)
+def shows_exactly(q: Fraction) -> bool:
+    """Whether :func:`fraction_text` shows q itself, not a rounded decimal of it.
+
+    >>> shows_exactly(Fraction(3, 5)), shows_exactly(Fraction(1, 3)), shows_exactly(Fraction(0.1))
+    (True, False, False)
+    """
+    if q.denominator == 1:
+        return abs(q.numerator) < 10**21 or fraction_text(q) == decimal_of_fraction(q, 60)
+    return terminating(q) and fraction_text(q) == fraction_text(q, digits=10**6) and (
+        "e" not in fraction_text(q)
+    )
 
 
 def root_text(q: Fraction) -> tuple[str, str]:
@@ -100,11 +117,20 @@ def root_text(q: Fraction) -> tuple[str, str]:
     return f"√{t}", rf"\sqrt{{{t}}}"
 
 
-def root_decimal(q: Fraction) -> float:
-    """√q as the nearest float64, without overflowing for q beyond float64's range."""
+def root_decimal(q: Fraction) -> float | None:
+    """√q as the nearest float64 (None beyond float64's range), without overflow on the way."""
     with localcontext() as ctx:
         ctx.prec = 40
-        return float((Decimal(q.numerator) / Decimal(q.denominator)).sqrt())
+        x = float((Decimal(q.numerator) / Decimal(q.denominator)).sqrt())
+    return x if math.isfinite(x) else None
+
+
+def given_float(q: Fraction) -> float | None:
+    """A given number as the nearest float64, or None beyond float64's range."""
+    try:
+        return float(q)
+    except OverflowError:
+        return None
 
 
 def short(x: float, digits: int = DIGITS) -> str:

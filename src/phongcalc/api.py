@@ -1,0 +1,50 @@
+"""The library's front door: one call from a problem (a file or a mapping) to its record.
+
+>>> from phongcalc import solve
+>>> d = solve("problems/q08-point-p.toml")
+>>> d.value("I").decimal, d.value("I_unclamped").exact
+((1.0, 1.0, 0.0), '[3√2/10 + 31/50, 3√2/10 + 31/50, 0]')
+
+The record shows itself in Jupyter (``_repr_markdown_``, ``_repr_latex_``), and ``print()``
+gives the terminal's text.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+from .problem import Problem
+
+
+def load(source: str | Path | Mapping | Problem) -> Problem:
+    """A Problem from a file path, a TOML-shaped mapping or a Problem."""
+    if isinstance(source, Problem):
+        return source
+    from .load import Where, load_problem, problem_from_mapping
+
+    if isinstance(source, Mapping):
+        return problem_from_mapping(source, Where("<mapping>"))
+    return load_problem(source)
+
+
+def solve_problem(problem: Problem, precision: str = "exact"):
+    """The answer ``phongcalc solve`` prints: a Derivation, or a sweep's or a sphere's answer.
+
+    Approximate precisions carry each value's error against a 50-digit reference.
+    """
+    if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
+        from .scene import solve_extension
+
+        return solve_extension(problem, precision)
+    from .engine import shade
+    from .steps import derive
+
+    shading = shade(problem, precision)
+    reference = None if precision == "exact" else shade(problem, "mp:50")
+    return derive(shading, reference)
+
+
+def solve(source: str | Path | Mapping | Problem, precision: str = "exact"):
+    """Solve a problem file (or mapping) step by step; the record of ``phongcalc solve``."""
+    return solve_problem(load(source), precision)
