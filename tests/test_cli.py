@@ -140,7 +140,8 @@ def test_installed_console_script_refuses_a_typo_in_one_line():
                           capture_output=True, text=True, cwd=ROOT, check=False)
     assert proc.returncode == 2
     [line] = proc.stderr.strip().splitlines()
-    assert line.startswith("phongcalc solve: No such option: --formt (Possible options: --format")
+    assert line.startswith("phongcalc solve: No such option: --formt (Possible options: ")
+    assert "--format" in line.split("(", 1)[1]  # beside --force, which solve also has
     assert line.endswith("; see phongcalc solve --help.")
 
 

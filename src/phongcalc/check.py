@@ -573,11 +573,12 @@ def batch_json(file: str, graded: list[Graded], errors) -> str:
 
 def batch_csv(graded: list[Graded], errors) -> str:
     """A row per student: id, line, right, answer, right value, first wrong step, mistakes."""
-    import csv
     import io
 
+    from .escape import csv_writer
+
     out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
+    writer = csv_writer(out, lineterminator="\n")  # "=1+1" as an id is no formula (OWASP)
     writer.writerow(
         ["id", "line", "right", "answer", "right_value", "first_wrong_step", "mistakes"]
     )

@@ -13,6 +13,7 @@ the same files.
 from __future__ import annotations
 
 import random
+import re
 from dataclasses import replace
 from decimal import Decimal
 from fractions import Fraction
@@ -179,95 +180,160 @@ def variant(problem: Problem, seed: int, k: int) -> Problem:
 
 
 # Writing problem files --------------------------------------------------------------------------
-def number(q: Fraction) -> str:
-    """A Fraction with a finite decimal expansion as TOML: 0.6, 50, -2."""
+def number(q: Fraction) -> int | Decimal:
+    """A Fraction with a finite decimal expansion as a TOML number: 0.6, 50, -2."""
     if q.denominator == 1:
-        return str(q.numerator)
+        return int(q.numerator)
     d = Decimal(q.numerator) / Decimal(q.denominator)
-    return format(d.normalize(), "f")
+    return Decimal(format(d.normalize(), "f"))
 
 
-def triple(v) -> str:
-    return "[" + ", ".join(number(x) for x in v) + "]"
+def triple(v) -> list:
+    return [number(x) for x in v]
 
 
-def colour(c) -> str:
+def colour(c):
     return number(c[0]) if c[0] == c[1] == c[2] else triple(c)
 
 
-def toml_string(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+def key_number(x) -> Decimal:
+    return Decimal(f"{float(x):.4f}".rstrip("0").rstrip("."))
+
+
+# tomli-w puts every array on lines of its own; a vector reads better on one. Its strings never
+# hold a raw newline, so only an array of numbers can match.
+NUMBER_ARRAY = re.compile(r"\[\n((?: +[-+0-9.eE]+,\n)+)\]")
+
+
+def compact_arrays(text: str) -> str:
+    return NUMBER_ARRAY.sub(lambda m: "[" + " ".join(m.group(1).split()).rstrip(",") + "]", text)
 
 
 def problem_toml(problem: Problem, source: str) -> str:
-    """The problem as a problem file, with its answer key under ``[expected]``."""
+    r"""The problem as a problem file, with its answer key under ``[expected]``.
+
+    Written with tomli-w, so any title (quotes, backslashes, newlines, control characters)
+    becomes a TOML string that reads back as the same text.
+
+    >>> import tomllib
+    >>> from phongcalc.load import load_problem
+    >>> p = load_problem("problems/q08-point-p.toml")
+    >>> text = problem_toml(replace(p, title='a "b" \\ c\nd'), "s")
+    >>> tomllib.loads(text)["problem"]["title"] == 'a "b" \\ c\nd'
+    True
+    """
+    import tomli_w
+
     from .engine import shade
 
-    lines = ["[problem]", f"title = {toml_string(problem.title)}"]
-    lines.append(f"source = {toml_string(source)}")
+    head: dict = {"title": problem.title, "source": source}
     if problem.model != "phong":
-        lines.append(f'model = "{problem.model}"')
+        head["model"] = problem.model
     if not problem.gate_specular:
-        lines.append("gate_specular = false")
-    lines += ["", "[ambient]", f"I_a = {colour(problem.I_a)}", "", "[material]"]
-    lines += [f"k_a = {colour(problem.k_a)}", f"k_d = {colour(problem.k_d)}"]
-    lines += [f"k_s = {colour(problem.k_s)}", f"n = {number(problem.n)}"]
+        head["gate_specular"] = False
+    doc: dict = {"problem": head, "ambient": {"I_a": colour(problem.I_a)}}
+    doc["material"] = {
+        "k_a": colour(problem.k_a),
+        "k_d": colour(problem.k_d),
+        "k_s": colour(problem.k_s),
+        "n": number(problem.n),
+    }
+    lights = []
     for light in problem.lights:
-        lines += ["", "[[lights]]", f"I_L = {colour(light.I_L)}"]
+        entry: dict = {"I_L": colour(light.I_L)}
         if light.position is not None:
-            lines.append(f"position = {triple(light.position)}")
+            entry["position"] = triple(light.position)
         else:
-            lines.append(f"L = {triple(light.L)}")
+            entry["L"] = triple(light.L)
         if light.attenuation is not None:
-            lines.append(f"attenuation = {triple(light.attenuation)}")
+            entry["attenuation"] = triple(light.attenuation)
         if light.spot_direction is not None:
-            lines.append(f"spot_direction = {triple(light.spot_direction)}")
-            lines.append(f"spot_cutoff = {number(light.spot_cutoff)}")
-            lines.append(f"spot_exponent = {number(light.spot_exponent)}")
+            entry["spot_direction"] = triple(light.spot_direction)
+            entry["spot_cutoff"] = number(light.spot_cutoff)
+            entry["spot_exponent"] = number(light.spot_exponent)
         if light.in_shadow:
-            lines.append("in_shadow = true")
-    lines += ["", "[geometry]", f"N = {triple(problem.N)}"]
+            entry["in_shadow"] = True
+        lights.append(entry)
+    doc["lights"] = lights
+    geometry: dict = {"N": triple(problem.N)}
     if problem.eye is not None:
-        lines += [f"P = {triple(problem.P)}", f"eye = {triple(problem.eye)}"]
+        geometry |= {"P": triple(problem.P), "eye": triple(problem.eye)}
     else:
         if problem.P is not None:
-            lines.append(f"P = {triple(problem.P)}")
-        lines.append(f"V = {triple(problem.V)}")
+            geometry["P"] = triple(problem.P)
+        geometry["V"] = triple(problem.V)
+    doc["geometry"] = geometry
     s = shade(problem, "mp:30")
-    key = [f"{float(x):.4f}".rstrip("0").rstrip(".") for x in s.arith.to_float(s.I)]
-    unclamped = [f"{float(x):.4f}".rstrip("0").rstrip(".") for x in s.arith.to_float(s.I_unclamped)]
-    lines += ["", "[expected]                             # the answer key, to 4 decimals"]
-    lines += [f"I = [{', '.join(key)}]", f"I_unclamped = [{', '.join(unclamped)}]"]
-    lines += ["tolerance = 0.005", ""]
-    return "\n".join(lines)
+    doc["expected"] = {  # the answer key, to 4 decimals
+        "I": [key_number(x) for x in s.arith.to_float(s.I)],
+        "I_unclamped": [key_number(x) for x in s.arith.to_float(s.I_unclamped)],
+        "tolerance": Decimal("0.005"),
+    }
+    comment = "# Written by phongcalc generate; [expected] is the answer key, to 4 decimals.\n"
+    return comment + compact_arrays(tomli_w.dumps(doc))
 
 
-def write_variants(problem: Problem, count: int, seed: int, out: str | Path) -> list[Path]:
+def same_problem(a: Problem, b: Problem) -> bool:
+    """The fields a variant file carries, equal in both (the read-back check)."""
+    fields = ("title", "I_a", "k_a", "k_d", "k_s", "n", "N", "V", "P", "eye", "lights")
+    fields += ("model", "gate_specular")
+    return all(getattr(a, f) == getattr(b, f) for f in fields)
+
+
+def write_variants(
+    problem: Problem, count: int, seed: int, out: str | Path, outputs=None
+) -> list[Path]:
     """Write variants 1..count of ``problem`` into ``out``: ``STEM-vK.toml`` and ``STEM-vK.md``.
 
-    Each file is loaded back and solved exactly, so a variant that does not load or solve is
-    never handed out.
+    Every file goes through the output policy (:mod:`phongcalc.output`): all names are checked
+    before the first is written (no existing file is replaced without ``--force``, no link is
+    followed out of ``out``), and each is written atomically. Each problem file is read back
+    before it is kept, by tomllib and by phongcalc's loader, and solved exactly: a variant
+    that does not read back as the same problem, or whose key does not replay, is never kept.
     """
+    import tomllib
+
     from .engine import shade
     from .load import load_problem
+    from .output import current
     from .render import render_markdown
     from .steps import derive
 
+    outputs = outputs or current()
     out = Path(out)
     variant(problem, seed, 1)  # a problem that cannot be varied fails before the folder is made
-    out.mkdir(parents=True, exist_ok=True)
     stem = Path(problem.path).stem if problem.path != "<flags>" else "problem"
+    names = [f"{stem}-v{k:02d}{ext}" for k in range(1, count + 1) for ext in (".toml", ".md")]
+    outputs.folder(out)
+    outputs.plan([out / name for name in names], folder=out)  # all refused before any is written
     written = []
     for k in range(1, count + 1):
         v = variant(problem, seed, k)
         v = replace(v, title=f"{problem.title} (variant {k})")
         source = f"phongcalc generate {Path(problem.path).name} --seed {seed}: variant {k}"
         toml_path = out / f"{stem}-v{k:02d}.toml"
-        toml_path.write_text(problem_toml(v, source), encoding="utf-8")
-        solved = derive(shade(load_problem(toml_path), "exact"))
-        if not all(solved.checks.values()):  # pragma: no cover - the key is the engine's own
-            raise ProblemError(f"{toml_path}: the answer key does not replay; report this bug.")
+        text = problem_toml(v, source)
+        solved = []
+
+        def read_back(tmp: Path, v=v, text=text, solved=solved) -> None:
+            tmp.write_text(text, encoding="utf-8")
+            try:
+                tomllib.loads(tmp.read_text(encoding="utf-8"))
+                loaded = load_problem(tmp)
+            except (tomllib.TOMLDecodeError, ProblemError) as exc:  # pragma: no cover - a bug
+                raise ProblemError(
+                    f"{tmp}: phongcalc wrote a problem file it cannot read back ({exc}); "
+                    "not kept; report this bug."
+                ) from None
+            if not same_problem(loaded, v):  # pragma: no cover - a bug
+                raise ProblemError(f"{tmp}: reads back as another problem; not kept; report it.")
+            solved.append(derive(shade(loaded, "exact")))
+            if not all(solved[0].checks.values()):  # pragma: no cover - the key is the engine's
+                raise ProblemError(f"{tmp}: the answer key does not replay; report this bug.")
+
+        outputs.write_with(toml_path, read_back, folder=out)
+        written.append(toml_path)
         md_path = out / f"{stem}-v{k:02d}.md"
-        md_path.write_text(render_markdown([solved]), encoding="utf-8")
-        written += [toml_path, md_path]
+        md = render_markdown([replace(solved[0], file=str(toml_path))])
+        written.append(outputs.write_text(md_path, md, folder=out))
     return written

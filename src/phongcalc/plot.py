@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import PhongError
+from .escape import csv_row
 from .scene import SweepSamples, key_points
 
 TERMS = ("ambient", "diffuse", "specular", "total")
@@ -50,6 +51,8 @@ def plot_sweep(run: SweepSamples, path, title: str | None = None) -> None:
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
+    from .escape import matplotlib_text
+
     lines = lines_sweep(run)
     figure = Figure(figsize=(8, 4.5), dpi=100, layout="constrained")
     axes = figure.subplots()
@@ -78,7 +81,7 @@ def plot_sweep(run: SweepSamples, path, title: str | None = None) -> None:
         )
     axes.set_xlabel(lines["xlabel"])
     axes.set_ylabel("intensity (largest channel)")
-    axes.set_title(title or run.problem.title)
+    axes.set_title(matplotlib_text(title or run.problem.title))  # a "$" starts no mathtext
     axes.set_xlim(float(lines["x"][0]), float(lines["x"][-1]))
     axes.set_ylim(bottom=0)
     axes.grid(alpha=0.3)
@@ -110,11 +113,11 @@ def write_csv(run: SweepSamples, path) -> None:
                 header.append(f"light{i + 1}_{name}")
                 columns.append(values)
     try:
-        with Path(path).open("w", newline="") as handle:
+        with Path(path).open("w", newline="", encoding="utf-8") as handle:
             writer = csv.writer(handle)
-            writer.writerow(header)
+            writer.writerow(csv_row(header))  # no cell a spreadsheet reads as a formula
             for row in np.column_stack(columns):
-                writer.writerow([repr(float(v)) for v in row])
+                writer.writerow(csv_row(repr(float(v)) for v in row))
     except OSError as exc:
         raise PhongError(f"{path}: cannot be written ({exc.strerror}); check the folder.") from None
 

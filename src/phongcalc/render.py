@@ -8,10 +8,10 @@ solved) and returns a string, or a rich renderable for the terminal.
 from __future__ import annotations
 
 import json
-import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from .escape import json_text, latex, markdown, markdown_code, terminal
 from .steps import Derivation, Step, Value
 
 
@@ -61,18 +61,18 @@ def render_text(outcomes: list[Outcome]):
         if k:
             parts.append(Text(""))
         if isinstance(out, Failure):
-            parts.append(Text(f"{out.error}", style="bold red"))
+            parts.append(Text(terminal(out.error), style="bold red"))
             continue
         if hasattr(out, "rich_text"):  # a sweep or a sphere answer renders itself (scene.py)
             parts.append(out.rich_text())
             continue
-        parts.append(Text(f"{out.title}", style="bold underline"))
+        parts.append(Text(terminal(out.title), style="bold underline"))
         meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
         if out.source:
             meta.insert(1, out.source)
-        parts.append(Text("  ·  ".join(meta), style="dim"))
+        parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
         if out.reading:
-            parts.append(Text(f"Reading: {out.reading}", style="italic"))
+            parts.append(Text(f"Reading: {terminal(out.reading)}", style="italic"))
         for sentence in out.plan:
             parts.append(Text(sentence, style="cyan"))
         for number, step in enumerate(out.steps, start=1):
@@ -130,17 +130,17 @@ def render_markdown(outcomes: list[Outcome]) -> str:
     lines = []
     for out in outcomes:
         if isinstance(out, Failure):
-            lines += [f"> **Error:** {out.error}", ""]
+            lines += [f"> **Error:** {markdown(out.error)}", ""]
             continue
         if hasattr(out, "markdown"):  # a sweep or a sphere answer (scene.py)
             lines += [out.markdown()]
             continue
-        lines += [f"## {out.title}", ""]
-        meta = [f"`{out.file}`"] + ([out.source] if out.source else [])
+        lines += [f"## {markdown(out.title)}", ""]
+        meta = [markdown_code(out.file)] + ([markdown(out.source)] if out.source else [])
         meta += [f"model: {out.model}", f"precision: {out.precision}"]
         lines += [" · ".join(meta), ""]
         if out.reading:
-            lines += [f"> **Reading.** {out.reading}", ""]
+            lines += [f"> **Reading.** {markdown(out.reading)}", ""]
         lines += ["**Plan.** " + " ".join(out.plan), ""]
         for number, step in enumerate(out.steps, start=1):
             if step.skipped is not None:
@@ -161,50 +161,9 @@ def hexcode(value: Value) -> str:
 
 
 # LaTeX ----------------------------------------------------------------------------------------
-LATEX_ESCAPES = {
-    "&": r"\&",
-    "%": r"\%",
-    "$": r"\$",
-    "#": r"\#",
-    "_": r"\_",
-    "{": r"\{",
-    "}": r"\}",
-    "~": r"\textasciitilde{}",
-    "^": r"\textasciicircum{}",
-    "<": r"\textless{}",  # OT1 text fonts print a bare < and > as ¡ and ¿
-    ">": r"\textgreater{}",
-}
-UNICODE_MATH = {
-    "√": r"$\sqrt{}$",
-    "·": r"$\cdot$",
-    "⊙": r"$\odot$",
-    "≤": r"$\le$",
-    "≥": r"$\ge$",
-    "≈": r"$\approx$",
-    "−": "-",
-    "‖": r"$\|$",
-    "⟨": r"$\langle$",
-    "⟩": r"$\rangle$",
-    "→": r"$\to$",
-    "…": r"\dots{}",
-    "×": r"$\times$",
-    "N̂": r"$\hat N$",
-    "L̂": r"$\hat L$",
-    "V̂": r"$\hat V$",
-    "R̂": r"$\hat R$",
-    "Ĥ": r"$\hat H$",
-    "²": r"$^2$",
-    "°": r"$^\circ$",
-    "Σ": r"$\Sigma$",
-}
-
-
 def latex_text(text: str) -> str:
-    out = "".join(LATEX_ESCAPES.get(ch, ch) for ch in text)
-    out = re.sub(r"√(\d+(?:\.\d+)?)", r"$\\sqrt{\1}$", out)  # √2 → $\sqrt{2}$, not an empty root
-    for u, tex in UNICODE_MATH.items():
-        out = out.replace(u, tex)
-    return out
+    """Text (user text included) as LaTeX that prints it: :func:`phongcalc.escape.latex`."""
+    return latex(text)
 
 
 def render_latex(outcomes: list[Outcome]) -> str:
@@ -366,7 +325,8 @@ def step_object(step: Step) -> dict:
 
 
 def render_json(outcomes: list[Outcome]) -> str:
-    return json.dumps([json_object(o) for o in outcomes], indent=2, ensure_ascii=False) + "\n"
+    text = json.dumps([json_object(o) for o in outcomes], indent=2, ensure_ascii=False)
+    return json_text(text) + "\n"
 
 
 RENDERERS: dict[str, Callable[[list[Outcome]], object]] = {

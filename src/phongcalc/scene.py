@@ -607,15 +607,16 @@ class SweepAnswer:
         from rich.console import Group
         from rich.text import Text
 
+        from .escape import terminal
         from .plot import chart_sweep
 
         p, run = self.problem, self.run
-        parts = [Text(p.title, style="bold underline")]
+        parts = [Text(terminal(p.title), style="bold underline")]
         meta = [p.path] + ([p.source] if p.source else [])
         meta += [f"model: {p.model}", f"precision: {run.precision} (the batch path)"]
-        parts.append(Text("  ·  ".join(meta), style="dim"))
+        parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
         if p.reading:
-            parts.append(Text(f"Reading: {p.reading}", style="italic"))
+            parts.append(Text(f"Reading: {terminal(p.reading)}", style="italic"))
         sweep: Sweep = p.extra["sweep"]
         parts.append(
             Text(
@@ -641,8 +642,10 @@ class SweepAnswer:
         return Group(*parts)
 
     def markdown(self) -> str:
+        from .escape import markdown, markdown_code
+
         axis = self.run.axis or "s"
-        lines = [f"## {self.problem.title}", "", f"`{self.problem.path}`", ""]
+        lines = [f"## {markdown(self.problem.title)}", "", markdown_code(self.problem.path), ""]
         lines += [f"| key point | {axis} | value | note |", "|---|---|---|---|"]
         for p in self.points:
             where = f"{p.x:.4g}" + (f" … {p.until:.4g}" if p.until is not None else "")
@@ -822,14 +825,16 @@ class SphereAnswer:
         from rich.console import Group
         from rich.text import Text
 
+        from .escape import terminal
+
         p = self.problem
-        parts = [Text(p.title, style="bold underline")]
+        parts = [Text(terminal(p.title), style="bold underline")]
         view = "orthographic along −V" if p.eye is None else "perspective from the eye"
         meta = [p.path] + ([p.source] if p.source else [])
         meta += [f"model: {p.model}", f"precision: {self.precision} (the batch path)"]
-        parts.append(Text("  ·  ".join(meta), style="dim"))
+        parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
         if p.reading:
-            parts.append(Text(f"Reading: {p.reading}", style="italic"))
+            parts.append(Text(f"Reading: {terminal(p.reading)}", style="italic"))
         parts.append(
             Text(f"Rendered {self.size}×{self.size}, {view}; row 0 is the top.", style="cyan")
         )
@@ -854,7 +859,9 @@ class SphereAnswer:
         return Group(*parts)
 
     def markdown(self) -> str:
-        lines = [f"## {self.problem.title}", "", f"`{self.problem.path}`", ""]
+        from .escape import markdown, markdown_code
+
+        lines = [f"## {markdown(self.problem.title)}", "", markdown_code(self.problem.path), ""]
         lines += ["| pixel | I | where | analytic |", "|---|---|---|---|"]
         for name, px, a in self.rows():
             lines.append(

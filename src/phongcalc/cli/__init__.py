@@ -21,7 +21,20 @@ except ImportError:  # pragma: no cover - older typer on top of click
 class OneLineErrors(TyperGroup):
     """A typo in a flag or command gets one line on stderr, not a usage box."""
 
+    def invoke(self, ctx):
+        """Ctrl-C: one line saying what was written and what was not, exit 130."""
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            from ..output import interrupted_line
+
+            typer.echo(interrupted_line(), err=True)
+            raise typer.Exit(130) from None
+
     def main(self, args=None, prog_name=None, **extra):
+        from ..output import reset
+
+        reset()  # a new command: nothing written yet
         try:
             rv = super().main(
                 args=args, prog_name=prog_name or "phongcalc", standalone_mode=False, **extra
@@ -55,7 +68,10 @@ def fail(message: str, code: int = 2) -> typer.Exit:
     """Print a one-line error in red on stderr; return the Exit to raise."""
     from rich.console import Console
 
-    Console(stderr=True, highlight=False, soft_wrap=True).print(message, style="red", markup=False)
+    from ..escape import terminal
+
+    console = Console(stderr=True, highlight=False, soft_wrap=True)
+    console.print(terminal(message), style="red", markup=False)  # no ESC or markup from input
     return typer.Exit(code)
 
 

@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
+from ..escape import terminal
 from . import app, fail
 
 
@@ -76,6 +77,9 @@ def check(
     out: Annotated[
         Path | None, opt("--out", "With --answers: write the report (.csv or .json).")
     ] = None,
+    force: Annotated[bool, opt("--force", "Replace an existing --out report (never an input).")] = (
+        False
+    ),
 ) -> None:
     """Check homework answers; name the first wrong step and the mistake that explains it.
 
@@ -95,7 +99,12 @@ def check(
     if out is not None and out.suffix.lower() not in (".csv", ".json"):
         raise fail(f'--out "{out}": choose a file ending in .csv or .json.')
     key = "I_unclamped" if unclamped else "I"
+    from ..output import begin
+
+    outputs = begin(force, reads=[file, answers])
     try:
+        if out is not None:
+            outputs.plan([out])  # refused before grading, not after (never over --answers)
         problem = load_problem(file)
         if light > max(1, len(problem.lights)):
             raise fail(f"--light {light}: {file} has {len(problem.lights)} light(s); choose one.")
@@ -146,7 +155,8 @@ def show_report(report, file: str) -> None:
 
     ref = report.reference
     con = console()
-    con.print(Text(f"{ref.title}", style="bold underline"), Text(f"  {file}", style="dim"))
+    head = Text(terminal(ref.title), style="bold underline")
+    con.print(head, Text(f"  {terminal(file)}", style="dim"))
     table = Table("step", "your answer", "right value", "")
     for v in report.verdicts:
         right = ref.value(v.given.key, v.given.light)
@@ -155,7 +165,7 @@ def show_report(report, file: str) -> None:
             mark = Text(f"not checked: {v.why_missing}", style="yellow")
         else:
             mark = Text("✓", style="green") if v.ok else Text("✗", style="bold red")
-        table.add_row(v.given.label, v.given.text, right_text, mark)
+        table.add_row(Text(v.given.label), Text(terminal(v.given.text)), Text(right_text), mark)
     con.print(table)
     if report.ok:
         con.print(Text("Right.", style="bold green"))
@@ -208,19 +218,20 @@ def grade_file(problem, answers: Path, key: str, tolerance, out: Path | None) ->
             names = "none matched"
         from ..check import numbers_text
 
-        table.add_row(
-            g.row.id,
-            final.given.text,
-            numbers_text(final.right),
+        table.add_row(  # Text cells: an id like "[/]" or "[link=…]" is not rich markup
+            Text(terminal(g.row.id)),
+            Text(terminal(final.given.text)),
+            Text(numbers_text(final.right)),
             mark,
-            "" if first is None else first.given.label,
-            names,
+            Text("" if first is None else first.given.label),
+            Text(names),
         )
     con.print(table)
     s = summary(graded, errors)
     con.print(Text(f"{s['right']} of {s['students']} right.", style="bold"))
     if s["mistakes"]:
-        con.print("Mistakes: " + ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items()) + ".")
+        counts = ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items())
+        con.print(Text(f"Mistakes: {counts}."))
     if s["unexplained"]:
         con.print(f"{s['unexplained']} wrong answers match no catalogued mistake.")
     for _, msg in errors:
@@ -231,11 +242,13 @@ def grade_file(problem, answers: Path, key: str, tolerance, out: Path | None) ->
             if out.suffix.lower() == ".json"
             else (batch_csv(graded, errors))
         )
+        from ..output import current
+
         try:
-            out.write_text(body, encoding="utf-8")
-        except OSError as exc:
-            raise fail(f"{out}: cannot write it ({exc.strerror}); choose another path.") from None
-        con.print(Text(f"Wrote {out}.", style="dim"))
+            current().write_text(out, body)
+        except PhongError as exc:
+            raise fail(str(exc)) from None
+        con.print(Text(f"Wrote {terminal(str(out))}.", style="dim"))
     raise typer.Exit(1 if errors else 0)
 
 
@@ -248,6 +261,9 @@ def generate(
     count: Annotated[int, opt("--count", "How many variants.")] = 1,
     seed: Annotated[int, opt("--seed", "Random seed: the same seed gives the same files.")] = 0,
     out: Annotated[Path, opt("--out", "Folder to write the variants into.")] = Path("variants"),
+    force: Annotated[bool, opt("--force", "Replace existing variant files of the same names.")] = (
+        False
+    ),
 ) -> None:
     """Write COUNT variants of a problem with other, pleasant numbers, each with its answer
     key ([expected]) and worked solution (Markdown)."""
@@ -258,11 +274,14 @@ def generate(
         raise fail(f"--count {count} must be 1 or more; give how many variants to write.")
     if count > MAX_VARIANTS:  # each is solved exactly: 10⁵ would run for hours
         raise fail(f"--count {count} is too many; give at most {MAX_VARIANTS} variants.")
+    from ..output import begin
+
+    outputs = begin(force, reads=[file])
     try:
-        written = write_variants(load_problem(file), count, seed, out)
+        written = write_variants(load_problem(file), count, seed, out, outputs)
     except PhongError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:
         raise fail(f"{out}: cannot write there ({exc.strerror}); choose another folder.") from None
     for path in written:
-        sys.stdout.write(f"{path}\n")
+        sys.stdout.write(f"{terminal(str(path))}\n")

@@ -11,7 +11,10 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
+from ..escape import terminal
 from . import app, fail
+
+FORCE_HELP = "Replace an existing output file (never one the command reads)."
 
 
 class Precision(StrEnum):
@@ -52,10 +55,12 @@ def render(
             show_default=False,
         ),
     ] = None,
+    force: Annotated[bool, typer.Option("--force", help=FORCE_HELP)] = False,
 ) -> None:
     """Render a sphere problem: every pixel shaded by the same engine as solve."""
     from ..image import preview, render_sphere, write_png
     from ..load import load_problem
+    from ..output import begin
     from ..scene import MAX_SIZE
 
     size = size or (512 if out else 48)
@@ -67,7 +72,10 @@ def render(
         raise fail(str(exc)) from None
     if size > MAX_SIZE:
         raise fail(f"--size {size} is too large; give at most {MAX_SIZE} pixels a side.")
+    outputs = begin(force, reads=[file, mesh])
     try:
+        if out is not None:
+            outputs.plan([out])  # refused before the render, not after it
         problem = load_problem(file)
         if "sphere" not in problem.extra:
             raise PhongError(
@@ -83,7 +91,7 @@ def render(
         else:
             rgb = render_sphere(problem, size, precision.value, back)
         if out is not None:
-            write_png(rgb, out)
+            outputs.write_with(out, lambda tmp: write_png(rgb, tmp))
     except PhongError as exc:
         raise fail(str(exc)) from None
     if out is None:
@@ -93,7 +101,7 @@ def render(
         system = "truecolor" if sys.stdout.isatty() else "auto"
         Console(highlight=False, color_system=system).print(preview(rgb))
     else:
-        print(f"wrote {out} ({size}×{size})", file=sys.stderr)
+        print(f"wrote {terminal(str(out))} ({size}×{size})", file=sys.stderr)
 
 
 def parse_background(text: str) -> tuple[float, float, float]:
@@ -106,11 +114,13 @@ def parse_background(text: str) -> tuple[float, float, float]:
     return tuple(float(c) for c in colour)
 
 
-def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None) -> None:
+def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:
     """``solve --plot/--csv``: the figure and the numbers of the one sweep among the outcomes."""
+    from ..output import current
     from ..plot import plot_sweep, write_csv
     from ..scene import SweepAnswer
 
+    outputs = outputs or current()
     sweeps = [o for o in outcomes if isinstance(o, SweepAnswer)]
     flag = "--plot" if plot else "--csv"
     if len(sweeps) != 1:
@@ -119,8 +129,8 @@ def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None) -> None:
     if plot:
         if plot.suffix.lower() != ".png":  # matplotlib would fail on an unknown suffix
             raise PhongError(f'--plot "{plot}": the figure is a PNG; choose a file ending in .png.')
-        plot_sweep(sweeps[0].run, plot)
-        print(f"wrote {plot}", file=sys.stderr)
+        outputs.write_with(plot, lambda tmp: plot_sweep(sweeps[0].run, tmp))
+        print(f"wrote {terminal(str(plot))}", file=sys.stderr)
     if csv:
-        write_csv(sweeps[0].run, csv)
-        print(f"wrote {csv}", file=sys.stderr)
+        outputs.write_with(csv, lambda tmp: write_csv(sweeps[0].run, tmp))
+        print(f"wrote {terminal(str(csv))}", file=sys.stderr)

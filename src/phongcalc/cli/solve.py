@@ -94,12 +94,21 @@ def solve(
         Path | None,
         typer.Option("--csv", help="Sweep problems: write the samples as CSV here."),
     ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing --plot/--csv file (not an input).")
+    ] = False,
 ) -> None:
     """Solve problem files step by step, as the lecture does."""
     from ..load import load_problem
+    from ..output import begin
     from ..render import Failure
 
     check_precision(precision)
+    outputs = begin(force, reads=files)
+    try:
+        outputs.plan([p for p in (plot, csv) if p is not None])  # refused before solving
+    except PhongError as exc:
+        raise fail(str(exc)) from None
     if precision == "all":  # one table of every precision (cli/bench.py)
         from .bench import show_all_precisions
 
@@ -125,7 +134,7 @@ def solve(
         from .render import write_sweep_outputs
 
         try:
-            write_sweep_outputs(outcomes, plot, csv)
+            write_sweep_outputs(outcomes, plot, csv, outputs)
         except PhongError as exc:
             raise fail(str(exc)) from None
     for out in outcomes:

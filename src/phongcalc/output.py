@@ -1,0 +1,249 @@
+"""The output policy: the one way every phongcalc command writes a file.
+
+phongcalc writes into folders that hold people's own work (a class's answers, hand-edited
+variants), so every file a command writes goes through :class:`Outputs`, which
+
+1. never writes over a file the same command reads (``solve s.toml --csv s.toml``,
+   ``check --answers a.csv --out a.csv``), with or without ``--force``;
+2. refuses to replace an existing file (or link) unless the command was given ``--force``;
+3. writes atomically: the text goes into a temporary file in the same folder, which is then
+   renamed over the target (:func:`os.replace`; without ``--force`` a hard link, which fails
+   if the name was taken meanwhile), so an error or Ctrl-C leaves the old file or the new one,
+   never half of one;
+4. never follows a symbolic link out of the folder given: a link at the target's name is
+   replaced (with ``--force``), not written through, and a name whose real folder lies outside
+   the folder given is refused;
+5. keeps a list of what it wrote, so an interrupted command can say in one line what was written
+   and what was not (:func:`interrupted_line`).
+
+Domain code receives an :class:`Outputs` (or calls :func:`current`); the CLI makes one per
+command with :func:`begin`. The policy is described for users in ``docs/outputs.md``.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+from .errors import PhongError
+
+
+class OutputError(PhongError):
+    """A write the output policy refuses, or one the system refused; one line, path first."""
+
+
+def umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def real(path: Path) -> str:
+    return os.path.realpath(os.path.abspath(path))
+
+
+class Outputs:
+    """The files one command reads and writes, and the policy for writing them.
+
+    Parameters
+    ----------
+    force : bool
+        Replace existing files (``--force``); inputs are never replaced.
+    reads : iterable of path
+        The files the command reads: none of them is ever written.
+    """
+
+    def __init__(self, force: bool = False, reads: Iterable = ()):
+        self.force = force
+        self.reads: list[Path] = []
+        self.written: list[Path] = []
+        self.planned: list[Path] = []
+        self.read(*reads)
+
+    # What the command reads and means to write ----------------------------------------------
+    def read(self, *paths) -> None:
+        """Add files the command reads (``None`` is skipped)."""
+        self.reads += [Path(p) for p in paths if p is not None]
+
+    def plan(self, paths: Iterable, folder=None) -> list[Path]:
+        """Check every file the command will write before it writes any; remember the list.
+
+        A command that writes many files (``generate``) refuses at once, not half way through.
+        """
+        paths = [self.check(p, folder) for p in paths]
+        seen = set()
+        for p in paths:
+            if real(p) in seen:
+                raise OutputError(f"{p}: would be written twice; give distinct names.")
+            seen.add(real(p))
+        self.planned = paths
+        return paths
+
+    def folder(self, path) -> Path:
+        """Make the folder ``path`` (and its parents) to write into."""
+        path = Path(path)
+        if os.path.lexists(path) and not path.is_dir():
+            raise OutputError(f"{path}: exists and is not a folder; choose a folder to write into.")
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise OutputError(
+                f"{path}: cannot make the folder ({exc.strerror}); choose another folder."
+            ) from None
+        return path
+
+    # The policy -------------------------------------------------------------------------------
+    def check(self, path, folder=None) -> Path:
+        """``path`` if the policy lets this command write it, else an :class:`OutputError`.
+
+        ``folder`` is the folder the user gave (``--out DIR``); without it, the file's own folder.
+        """
+        path = Path(path)
+        base = Path(folder) if folder is not None else path.parent
+        if path.name in ("", ".", ".."):
+            raise OutputError(f"{path}: is not a file name; give a file to write.")
+        for source in self.reads:
+            if real(path) == real(source) or (
+                path.exists() and source.exists() and os.path.samefile(path, source)
+            ):
+                raise OutputError(
+                    f"{path}: is also an input of this command ({source}); write the output "
+                    "to another file."
+                )
+        if folder is not None and os.path.isdir(base):
+            inside = real(path.parent)
+            top = real(base)
+            if os.path.commonpath([inside, top]) != top:
+                raise OutputError(
+                    f"{path}: a link leads out of {base} (to {inside}); phongcalc writes only "
+                    "inside the folder given; remove the link or choose another folder."
+                )
+        if os.path.isdir(path) and not os.path.islink(path):
+            raise OutputError(f"{path}: is a folder; give a file name to write.")
+        if os.path.lexists(path) and not self.force:
+            what = "is a symbolic link" if os.path.islink(path) else "exists"
+            raise OutputError(
+                f"{path}: {what}; phongcalc does not replace files: give --force to replace it, "
+                "or choose another name."
+            )
+        return path
+
+    # Writing ----------------------------------------------------------------------------------
+    def write_text(self, path, text: str, folder=None) -> Path:
+        """Write ``text`` (UTF-8) to ``path`` under the policy."""
+        return self.write_bytes(path, text.encode("utf-8"), folder)
+
+    def write_bytes(self, path, data: bytes, folder=None) -> Path:
+        """Write ``data`` to ``path`` under the policy."""
+
+        def save(tmp: Path) -> None:
+            with open(tmp, "wb") as handle:
+                handle.write(data)
+
+        return self.write_with(path, save, folder)
+
+    def write_with(self, path, save: Callable[[Path], None], folder=None) -> Path:
+        """Let ``save(tmp)`` write a temporary file beside ``path``, then put it in its place.
+
+        The temporary file keeps the target's suffix (matplotlib reads the format from it) and
+        starts with a dot; it is removed on any error or interrupt.
+        """
+        target = self.check(path, folder)
+        parent = target.parent
+        if not parent.is_dir():
+            raise OutputError(f"{target}: its folder does not exist; make it or choose another.")
+        try:
+            fd, name = tempfile.mkstemp(
+                dir=parent, prefix=f".{target.stem}.", suffix=target.suffix or ".tmp"
+            )
+        except OSError as exc:
+            raise OutputError(
+                f"{target}: cannot be written ({exc.strerror}); choose another folder."
+            ) from None
+        os.close(fd)
+        tmp = Path(name)
+        try:
+            try:
+                save(tmp)
+            except PhongError as exc:  # say the target's name, not the temporary one
+                raise type(exc)(str(exc).replace(str(tmp), str(target))) from None
+            os.chmod(tmp, 0o666 & ~umask())
+            self.put(tmp, target)
+        except OSError as exc:
+            raise OutputError(
+                f"{target}: cannot be written ({exc.strerror}); check the folder."
+            ) from None
+        finally:
+            if os.path.lexists(tmp):
+                os.unlink(tmp)
+        self.written.append(target)
+        return target
+
+    def put(self, tmp: Path, target: Path) -> None:
+        """Rename ``tmp`` to ``target``: over an old file with --force, else only to a free name."""
+        if self.force:
+            os.replace(tmp, target)  # replaces a link itself, never the file it points to
+            return
+        try:
+            os.link(tmp, target)  # fails if the name was taken since check(): no clobbering
+        except FileExistsError:
+            raise OutputError(
+                f"{target}: appeared while phongcalc was writing; give --force to replace it, "
+                "or choose another name."
+            ) from None
+        except OSError:  # a file system without hard links: check, then rename
+            if os.path.lexists(target):
+                raise OutputError(
+                    f"{target}: exists; give --force to replace it, or choose another name."
+                ) from None
+            os.replace(tmp, target)
+
+    # Reporting --------------------------------------------------------------------------------
+    def summary(self) -> str:
+        """What was written and what was not, for the line of an interrupted command."""
+        from .escape import terminal
+
+        def names(paths: list[Path]) -> str:
+            if len(paths) <= 3:
+                return ", ".join(terminal(str(p)) for p in paths)
+            return f"{terminal(str(paths[0]))} … {terminal(str(paths[-1]))}"
+
+        def files(n: int) -> str:
+            return "file" if n == 1 else "files"
+
+        done = set(map(str, self.written))
+        missing = [p for p in self.planned if str(p) not in done]
+        n = len(self.written)
+        said = f"wrote {n} {files(n)} ({names(self.written)})" if n else "wrote no file"
+        if missing:
+            m = len(missing)
+            said += f"; not written: {m} planned {files(m)} ({names(missing)})"
+        return said + "; no partial file is left"
+
+
+CURRENT: Outputs | None = None
+
+
+def begin(force: bool = False, reads: Iterable = ()) -> Outputs:
+    """The :class:`Outputs` of the command now running (the one an interrupt reports on)."""
+    global CURRENT
+    CURRENT = Outputs(force, reads)
+    return CURRENT
+
+
+def current() -> Outputs:
+    """The running command's :class:`Outputs`, or a fresh one (library use: no --force)."""
+    return CURRENT if CURRENT is not None else begin()
+
+
+def reset() -> None:
+    global CURRENT
+    CURRENT = None
+
+
+def interrupted_line() -> str:
+    """The one line an interrupted command ends with."""
+    summary = CURRENT.summary() if CURRENT is not None else "wrote no file"
+    return f"phongcalc: interrupted; {summary}."
