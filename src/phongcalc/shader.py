@@ -131,7 +131,12 @@ def equation(problem: Problem, plan) -> str:
 
 
 def title_line(problem: Problem) -> str:
-    return " ".join(problem.title.split())
+    from .escape import one_line
+
+    text = " ".join(one_line(problem.title).split())  # no ESC, bidi control or newline
+    # A backslash at the end of a // comment line continues the comment onto the next line of
+    # code (GLSL ES 3.00 §3.2): show it as the look-alike "∖".
+    return re.sub(r"\\+$", lambda m: "∖" * len(m.group(0)), text)
 
 
 def shader_program(problem: Problem, effect: str = "model") -> ShaderProgram:
@@ -532,16 +537,58 @@ def demo_page(problem: Problem, three_url: str) -> str:
     return re.sub("|".join(fill), lambda m: fill[m.group(0)], template.read_text(encoding="utf-8"))
 
 
-def write_demo(problem: Problem, out: Path, three_dir: Path | None = None) -> Path:
-    """Write ``out/index.html``; the import map points at ``three_dir`` relative to ``out``."""
+# The three.js files the page imports (three.module.js imports three.core.js), copied beside it
+# so that one server of the output folder, and nothing else, serves the demo.
+THREE_FILES = (
+    "build/three.module.js",
+    "build/three.core.js",
+    "examples/jsm/geometries/TeapotGeometry.js",
+)
+
+
+def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outputs=None) -> Path:
+    """Write ``out/index.html`` and the three.js files it imports under ``out/three/``.
+
+    Every file goes through the output policy (:mod:`phongcalc.output`): an existing
+    ``index.html`` is not replaced without ``--force``, no link is followed out of ``out``.
+    Without three.js installed (``npm ci`` in demo/) only the page is written.
+    """
+    from .output import current
+
+    outputs = outputs or current()
     three_dir = three_dir or DEMO_DIR / "node_modules" / "three"
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        rel = Path(os.path.relpath(three_dir.resolve(), out.resolve())).as_posix()
-        page = out / "index.html"
-        page.write_text(demo_page(problem, rel), encoding="utf-8")
-    except OSError as exc:
-        raise PhongError(
-            f"{out}: cannot write the demo ({exc.strerror}); check the folder."
-        ) from None
-    return page
+    page_text = demo_page(problem, "./three")
+    files = [name for name in THREE_FILES if (three_dir / name).is_file()]
+    out = outputs.folder(out)
+    page = out / "index.html"
+    outputs.plan([page] + [out / "three" / name for name in files], folder=out)
+    for name in files:
+        target = out / "three" / name
+        outputs.folder(target.parent)
+        outputs.write_bytes(target, (three_dir / name).read_bytes(), folder=out)
+    return outputs.write_text(page, page_text, folder=out)
+
+
+def demo_server(folder: Path, port: int = 8000):
+    """An HTTP server on 127.0.0.1 (this machine only) that serves ``folder`` and nothing else.
+
+    A path that leads out of the folder (``..``, a symbolic link) is answered 404. Call
+    ``serve_forever()`` on the result; ``port`` 0 takes a free port (``server_address[1]``).
+    """
+    import functools
+    import http.server
+
+    root = os.path.realpath(folder)
+
+    class Handler(http.server.SimpleHTTPRequestHandler):
+        def translate_path(self, path):
+            local = os.path.realpath(super().translate_path(path))
+            if os.path.commonpath([local, root]) != root:
+                return os.path.join(root, "\0outside")  # no such file: 404
+            return local
+
+        def log_message(self, *args):
+            pass
+
+    handler = functools.partial(Handler, directory=root)
+    return http.server.ThreadingHTTPServer(("127.0.0.1", port), handler)

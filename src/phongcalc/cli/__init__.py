@@ -44,7 +44,9 @@ class OneLineErrors(TyperGroup):
                 typer.echo(exc.format_message())
                 sys.exit(0)
             where = exc.ctx.command_path if getattr(exc, "ctx", None) else "phongcalc"
-            message = " ".join(exc.format_message().split()).rstrip(".")
+            from ..escape import terminal
+
+            message = terminal(" ".join(exc.format_message().split()).rstrip("."))
             joint = " " if message.endswith("?") else "; "  # "Did you mean 'solve'? see …"
             typer.echo(f"{where}: {message}{joint}see {where} --help.", err=True)
             sys.exit(exc.exit_code)

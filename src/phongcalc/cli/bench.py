@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 
+from ..errors import PhongError
 from . import app, fail
 
 
@@ -27,8 +28,10 @@ def show_all_precisions(problems, fmt: str) -> None:
     """One table per problem: mode, colour, worst error against exact, time of one evaluation."""
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text
 
     from ..bench import compare_modes, error_text, seconds_text
+    from ..escape import json_text, terminal
 
     results = [(p, compare_modes(p)) for p in problems]
     if fmt == "json":
@@ -36,7 +39,7 @@ def show_all_precisions(problems, fmt: str) -> None:
             {"file": p.path, "title": p.title, "modes": [vars(r) for r in rows]}
             for p, rows in results
         ]
-        sys.stdout.write(json.dumps(out, indent=2, ensure_ascii=False) + "\n")
+        sys.stdout.write(json_text(json.dumps(out, indent=2, ensure_ascii=False)) + "\n")
         return
     console = Console(highlight=False)
     for p, rows in results:
@@ -46,13 +49,13 @@ def show_all_precisions(problems, fmt: str) -> None:
             "I",
             "worst error vs exact",
             "time of one evaluation",
-            title=f"{p.title} ({p.path}): every precision",
+            title=Text(terminal(f"{p.title} ({p.path}): every precision")),  # not markup
             caption="error: worst channel of |I_unclamped − exact|; time: median of repeated "
             "shade() calls, sympy's cache cleared for exact",
         )
         for r in rows:
             if r.failure:
-                table.add_row(r.mode, f"[red]{r.failure}[/red]", "", "", "")
+                table.add_row(r.mode, Text(terminal(r.failure), style="red"), "", "", "")
             else:
                 table.add_row(
                     r.mode,
@@ -95,6 +98,9 @@ def bench(
         int, typer.Option("--random", min=0, help="Seeded random points in the suite.")
     ] = 8,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the random points.")] = 4,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing --plot file.")
+    ] = False,
 ) -> None:
     """Every precision on a fixed, seeded suite: error against exact, time, batch Mpx/s."""
     from ..bench import as_json, run_bench
@@ -106,16 +112,22 @@ def bench(
         raise fail(f'--plot "{plot}": the plot is a PNG; choose a file ending in .png.')
     if plot is not None and not plot.absolute().parent.is_dir():
         raise fail(f"{plot}: its folder does not exist; choose another path.")
+    from ..output import begin
+
+    outputs = begin(force, reads=sorted(problems.glob("*.toml")))
+    try:
+        if plot is not None:
+            outputs.plan([plot])  # refused before the long run, not after
+    except PhongError as exc:
+        raise fail(str(exc)) from None
     report = run_bench(problems, repeats, size_list, random_points, seed)
     if plot is not None:
-        try:
-            from ..bench import plot as draw
+        from ..bench import plot as draw
 
-            draw(report, plot)
-        except OSError as exc:
-            raise fail(
-                f"{plot}: cannot write the plot ({exc.strerror}); choose another path."
-            ) from None
+        try:
+            outputs.write_with(plot, lambda tmp: draw(report, tmp))
+        except PhongError as exc:
+            raise fail(str(exc)) from None
     if format is BenchFormat.json:
         sys.stdout.write(json.dumps(as_json(report), indent=2, ensure_ascii=False) + "\n")
         return

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-import os
+import shlex
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -12,6 +12,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
+from ..escape import json_text, terminal
 from . import app, fail
 
 FileArgument = Annotated[Path, typer.Argument(help="A problem file (TOML).", show_default=False)]
@@ -61,7 +62,7 @@ def shader(
     except PhongError as exc:
         raise fail(str(exc)) from None
     if format is ShaderFormat.json:
-        sys.stdout.write(program.to_json() + "\n")
+        sys.stdout.write(json_text(program.to_json()) + "\n")
         return
     values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
     sys.stdout.write(
@@ -77,31 +78,55 @@ def shader(
 def demo(
     file: FileArgument,
     out: Annotated[Path, typer.Option("--out", "-o", help="Folder for index.html.")],
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing index.html and three.js copy.")
+    ] = False,
+    serve: Annotated[
+        bool, typer.Option("--serve", help="Then serve the folder on 127.0.0.1 until Ctrl-C.")
+    ] = False,
+    port: Annotated[int, typer.Option("--port", help="Port of --serve (0: any free one).")] = 8000,
 ) -> None:
     """Write a browser page that renders the problem's shader on a sphere and a teapot."""
-    from ..shader import DEMO_DIR, write_demo
+    from ..output import begin
+    from ..shader import DEMO_DIR, demo_server, write_demo
 
     problem = load(file)
     three = DEMO_DIR / "node_modules" / "three"
+    outputs = begin(force, reads=[file])
     try:
-        page = write_demo(problem, out, three)
+        page = write_demo(problem, out, three, outputs)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    root = Path(os.path.commonpath([out.resolve(), DEMO_DIR.resolve()]))
-    url = page.resolve().relative_to(root).as_posix()
-    typer.echo(f"wrote {page}")
+    shown = terminal(shlex.quote(str(out)))
+    beside = " and the three.js it imports beside it" if len(outputs.written) > 1 else ""
+    typer.echo(f"wrote {terminal(str(page))}{beside}")
     if not (three / "build" / "three.module.js").is_file():
-        typer.echo(f"three.js is not installed yet: run  npm ci --prefix {DEMO_DIR}")
-    if root == Path(root.anchor):
-        repo = DEMO_DIR.parent
         typer.echo(
-            f"note: the page and {DEMO_DIR} share no folder below {root}; one server must hold "
-            f"both, so write the demo inside {repo} (for example --out {repo / 'out' / out.name})."
+            f"three.js is not installed yet: run  npm ci --prefix {terminal(str(DEMO_DIR))}  "
+            "and write the demo again (with --force)"
+        )
+    if not serve:
+        typer.echo(
+            f"serve it:  python3 -m http.server --bind 127.0.0.1 --directory {shown} {port}   "
+            f"then open  http://127.0.0.1:{port}/index.html"
         )
         return
+    try:
+        server = demo_server(out, port)
+    except OSError as exc:
+        raise fail(
+            f"--port {port}: cannot serve on 127.0.0.1 ({exc.strerror}); give another port, or 0."
+        ) from None
     typer.echo(
-        f"serve it:  python3 -m http.server -d {root} 8000   then open  http://localhost:8000/{url}"
+        f"serving {shown} at  http://127.0.0.1:{server.server_address[1]}/index.html  "
+        "(this machine only; Ctrl-C stops it)"
     )
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        typer.echo("stopped the server.")
+    finally:
+        server.server_close()
 
 
 @app.command()
@@ -126,6 +151,6 @@ def compare(
             "title": problem.title,
             "conventions": [r.to_dict() for r in rows],
         }
-        sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+        sys.stdout.write(json_text(json.dumps(data, indent=2, ensure_ascii=False)) + "\n")
     else:
-        sys.stdout.write(compare_text(problem, rows))
+        sys.stdout.write(terminal(compare_text(problem, rows)))

@@ -37,8 +37,10 @@ def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console
 
+    from ..escape import terminal
+
     Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {message}", style="yellow", markup=False
+        f"warning: {terminal(message)}", style="yellow", markup=False
     )
 
 
@@ -222,6 +224,7 @@ def list_(
     from rich.text import Text
 
     from ..engine import shade
+    from ..escape import terminal
     from ..load import load_problem
 
     if not directory.is_dir():
@@ -245,7 +248,7 @@ def list_(
             want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"
             # Text cells: a title like "a [b]" is not read as rich markup.
             cells = (path.name, problem.title, problem.source or "", want_text, colour)
-            table.add_row(*(Text(c) for c in cells))
+            table.add_row(*(Text(terminal(c)) for c in cells))
         except PhongError as exc:
             errors.append(str(exc))
             table.add_row(Text(path.name), Text("(error: below)", style="red"), "", "", "")
