@@ -90,6 +90,7 @@ LATEX_SPECIALS = {
     "<": r"\textless{}",  # OT1 text fonts print a bare < and > as ¡ and ¿
     ">": r"\textgreater{}",
     "|": r"\textbar{}",  # and | as —
+    "`": r"\textasciigrave{}",  # and ` as ‘
 }
 # Characters of the lecture's notation, as pdflatex prints them.
 LATEX_UNICODE = {
@@ -210,13 +211,15 @@ PLAIN_NUMBER = re.compile(r"[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf|nan)")
 def csv_cell(value) -> str:
     """A CSV cell a spreadsheet shows as text: a formula-like cell gets a leading ``'``.
 
+    Control characters are shown as ``\\x1b`` too (a tab or CR first makes it formula-like).
+
     >>> [csv_cell(x) for x in ("=1+1", "@SUM(A1:A9)", "-2+3", "-0.25", "s1", 3)]
     ["'=1+1", "'@SUM(A1:A9)", "'-2+3", '-0.25', 's1', '3']
     """
     text = str(value)
-    if text.startswith(FORMULA_START) and not PLAIN_NUMBER.fullmatch(text):
-        return "'" + text
-    return text
+    formula = text.startswith(FORMULA_START) and not PLAIN_NUMBER.fullmatch(text)
+    text = visible(text)  # an ESC in a cell would act on the terminal that shows the file
+    return "'" + text if formula else text
 
 
 def csv_row(cells) -> list[str]:

@@ -526,8 +526,9 @@ def demo_page(problem: Problem, three_url: str) -> str:
         "layout": layout,
         "notes": notes,
     }
-    # "</" would end the <script> element early; JSON allows the escape "<\/".
-    scene = json.dumps(data, ensure_ascii=False).replace("</", "<\\/")
+    # "</" would end the <script> element early, "<!--" change how it is parsed: every "<" as
+    # the JSON escape \u003c (JSON.parse reads the same text).
+    scene = json.dumps(data, ensure_ascii=False).replace("<", "\\u003c")
     fill = {
         "__IMPORTMAP__": json.dumps(importmap),
         "__SCENE__": scene,
@@ -581,11 +582,12 @@ def demo_server(folder: Path, port: int = 8000):
     root = os.path.realpath(folder)
 
     class Handler(http.server.SimpleHTTPRequestHandler):
-        def translate_path(self, path):
-            local = os.path.realpath(super().translate_path(path))
-            if os.path.commonpath([local, root]) != root:
-                return os.path.join(root, "\0outside")  # no such file: 404
-            return local
+        def send_head(self):
+            local = os.path.realpath(self.translate_path(self.path))
+            if os.path.commonpath([local, root]) != root:  # "..", or a link out of the folder
+                self.send_error(404, "File not found")
+                return None
+            return super().send_head()
 
         def log_message(self, *args):
             pass

@@ -1,0 +1,644 @@
+"""What phongcalc writes is safe (issue 14): hostile titles, readings, ids and names through every
+command and format, and the output policy of :mod:`phongcalc.output`.
+
+Every case asserts what must not happen (a traceback, markup interpreted, a formula cell, a
+file outside the folder given, an input overwritten) and reads every file written back with the
+tool that would read it: TOML with tomllib and ``phongcalc solve``, JSON with json, CSV with
+csv, PNG with Pillow, Markdown with markdown-it (CommonMark; rich depends on it), LaTeX with
+pdflatex (skipped only when pdflatex is absent and PHONGCALC_REQUIRE_LATEX is unset), the demo
+page with headless Chromium (as tests/test_browser.py, when Chromium and three.js are there).
+
+The values checked are the lecture's: point P (question 8) is I = [1, 1, 0] (its key
+I_unclamped = 0.62 + 3√2/10 ≈ 1.0443 in r and g).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import re
+import shutil
+import subprocess
+import threading
+import tomllib
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+import tomli_w
+from typer.testing import CliRunner
+
+from conftest import ROOT
+from phongcalc import output
+from phongcalc.cli import app
+from phongcalc.escape import (
+    csv_cell,
+    is_control,
+    json_text,
+    latex,
+    markdown,
+    markdown_code,
+    one_line,
+    terminal,
+    visible,
+)
+from phongcalc.output import OutputError, Outputs
+
+runner = CliRunner()
+
+POINT_P = ROOT / "problems" / "q08-point-p.toml"
+SWEEP = ROOT / "problems" / "q09-grey-world-sweep.toml"
+SPHERE = ROOT / "problems" / "s03-sphere-darkest.toml"
+
+# The issue's inputs, and the class each stands for.
+HOSTILE = [
+    "\\input secret.txt ",  # TeX primitive: would read a file into the handout
+    "\\catcode`\\[=1 \\catcode`\\]=2 \\input[secret.txt]",  # catcodes redefined
+    "ends in a backslash \\",  # "\}" would eat the closing brace
+    "\\\\ \\par \\def\\x{y} \\write18{rm -rf x}",
+    "<img src=x onerror=alert(1)>",  # raw HTML into Markdown
+    "<script>alert(1)</script> &amp; &lt;",
+    "\x1b]0;pwned\x07 window title",  # OSC sequence
+    "\x1b[31mred\x1b[0m \x1b[2J",  # CSI colour, clear screen
+    "\x9b31m C1 CSI \x85 next line",  # 8-bit controls
+    "\u202eevil\u202c bidi override",  # "Trojan Source"
+    "[/]",  # rich markup that crashed grading
+    "x[/bold]",
+    "[link=https://e.vil]y[/link]",  # would become a live link
+    "[bold red]loud[/]",
+    "=1+1",  # spreadsheet formulas
+    "@SUM(A1:A9)",
+    "-2+3",
+    "+1",
+    '=HYPERLINK("https://e.vil","click")',
+    "line one\nline two",  # newline in a title
+    "tab\there, cr\rthere, nul-free \x0b\x0c \x7f",
+    "$x^2$ 50% #1 _a_ ~b {c} &d | e",  # the ten LaTeX specials
+    "`code` *em* __strong__ [t](javascript:alert(1)) ## not a heading",
+    "unicode θ 中文 😀 é",  # pdflatex has no glyph for some
+    "__SCENE__ </script>",
+]
+IDS = ["[/]", "x[/bold]", "[link=https://e.vil]y[/link]", "=1+1", "@SUM(A1:A9)", "-2+3",
+       '=HYPERLINK("https://e.vil","x")', "\x1b]0;pwned\x07", "\ttab", "s 1"]
+
+
+def run(*args):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def with_problem(tmp_path: Path, base: Path, name: str, **head) -> Path:
+    """``base`` with its [problem] table replaced by ``head`` (written by tomli-w)."""
+    text = base.read_text(encoding="utf-8")
+    problem = tomllib.loads(text)["problem"] | head
+    start = text.index("[problem]")
+    end = text.index("\n\n", start)
+    path = tmp_path / name
+    path.write_text(
+        text[:start] + tomli_w.dumps({"problem": problem}) + text[end:], encoding="utf-8"
+    )
+    return path
+
+
+def no_traceback(result, code=0):
+    assert result.exception is None or isinstance(result.exception, SystemExit), result.exception
+    assert result.exit_code == code, (result.stdout, result.stderr)
+    assert "Traceback" not in result.stdout + result.stderr
+
+
+def no_control(text: str):
+    """No character a terminal would act on (newlines and tabs are text)."""
+    bad = sorted({hex(ord(c)) for c in text if is_control(c) and c not in "\n\t"})
+    assert not bad, bad
+
+
+def formula_cells(rows) -> list[str]:
+    return [
+        cell
+        for row in rows
+        for cell in row
+        if cell[:1] in ("=", "+", "-", "@", "\t", "\r")
+        and not re.fullmatch(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|[+-]?(inf|nan)", cell)
+    ]
+
+
+def snapshot(folder: Path) -> dict:
+    return {p: p.read_bytes() for p in folder.rglob("*") if p.is_file() and not p.is_symlink()}
+
+
+# Escaping, one function per format ------------------------------------------------------------
+@pytest.mark.parametrize("text", HOSTILE)
+def test_markdown_of_hostile_text_reads_back_as_the_text(text):
+    """CommonMark reads the escaped text as exactly the text: no HTML, link, code or emphasis."""
+    from markdown_it import MarkdownIt
+
+    md = MarkdownIt("commonmark")
+    tokens = md.parse(f"## {markdown(text)}\n\nbefore {markdown(text)} after\n")
+    inline = [t for t in tokens if t.type == "inline"]
+    for t in inline:
+        kinds = {c.type for c in t.children}
+        assert kinds <= {"text", "softbreak"}, kinds
+    assert "".join(c.content for c in inline[0].children) == one_line(text).strip()
+    assert "<img" not in md.render(markdown(text)) and "<script" not in md.render(markdown(text))
+
+
+@pytest.mark.parametrize("text", ["a`b", "``x``", "`", "ok.toml"])
+def test_markdown_code_span_holds_any_name(text):
+    from markdown_it import MarkdownIt
+
+    [para] = [t for t in MarkdownIt("commonmark").parse(markdown_code(text)) if t.type == "inline"]
+    assert [c.type for c in para.children] == ["code_inline"]
+    assert para.children[0].content == text
+
+
+@pytest.mark.parametrize("text", HOSTILE)
+def test_terminal_text_has_no_control_characters(text):
+    shown = terminal(text)
+    no_control(shown)
+    # Each control character becomes its visible escape, in order; other text is unchanged.
+    assert re.sub(r"\\x[0-9a-f]{2}|\\u[0-9a-f]{4}", "", shown) == "".join(
+        c for c in text if not (is_control(c) and c not in "\n\t")
+    )
+
+
+@pytest.mark.parametrize(
+    "cell, shown",
+    [
+        ("=1+1", "'=1+1"),
+        ("@SUM(A1:A9)", "'@SUM(A1:A9)"),
+        ("-2+3", "'-2+3"),
+        ("+1+1", "'+1+1"),
+        ('=HYPERLINK("https://e.vil","x")', "'=HYPERLINK(\"https://e.vil\",\"x\")"),
+        ("\t=1", "'\\x09=1"),
+        ("\r=1", "'\\x0d=1"),
+        ("-0.25", "-0.25"),  # a number stays a number
+        ("1e-05", "1e-05"),
+        ("-inf", "-inf"),
+        ("s1", "s1"),
+        ("", ""),
+    ],
+)
+def test_csv_cells_are_never_formulas(cell, shown):
+    """OWASP, CSV Injection: a leading = + - @ tab or CR gets a "'"; plain numbers are kept."""
+    assert csv_cell(cell) == shown
+
+
+def test_json_text_escapes_what_json_dumps_leaves():
+    raw = json.dumps({"t": "a\x9bb\u202ec\x7f\x1b"}, ensure_ascii=False)
+    safe = json_text(raw)
+    no_control(safe)
+    assert json.loads(safe) == {"t": "a\x9bb\u202ec\x7f\x1b"}
+
+
+def test_latex_escapes_every_special_character():
+    """The ten specials and < > | ` each print as themselves, and never open a group or a macro."""
+    out = latex("\\{}$&#^_~%<>|`")
+    assert out == (
+        r"\textbackslash{}\{\}\$\&\#\textasciicircum{}\_\textasciitilde{}\%"
+        r"\textless{}\textgreater{}\textbar{}\textasciigrave{}"
+    )
+    assert latex("a\x1bb\nc") == r"a\textbackslash{}x1bb c"
+    assert latex("中") == "(U+4E2D)"
+
+
+# solve: every format -----------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def hostile_files(tmp_path_factory):
+    """A point problem per hostile title (with the text also as reading and source), a sweep and
+    a file with a hostile name."""
+    folder = tmp_path_factory.mktemp("hostile")
+    files = [
+        with_problem(folder, POINT_P, f"h{k:02d}.toml", title=t, reading=t, source=t)
+        for k, t in enumerate(HOSTILE)
+    ]
+    files.append(with_problem(folder, SWEEP, "sweep.toml", title=HOSTILE[0], reading=HOSTILE[4]))
+    odd = folder / "we[ir]d $x `b` \x1b[31m.toml"
+    shutil.copy(POINT_P, odd)
+    files.append(odd)
+    return files
+
+
+def test_solve_text_shows_hostile_titles_as_text(hostile_files):
+    result = run("solve", *hostile_files)
+    no_traceback(result)
+    no_control(result.stdout)
+    for t in HOSTILE:
+        if "\n" not in t and "\t" not in t and len(t) < 40:  # rich expands tabs
+            assert terminal(t).strip() in result.stdout  # markup shown, not interpreted
+    assert "[link=https://e.vil]y[/link]" in result.stdout
+    assert "\\x1b]0;pwned\\x07" in result.stdout
+
+
+def test_solve_json_keeps_the_titles_and_no_terminal_controls(hostile_files):
+    result = run("solve", *hostile_files, "--format", "json")
+    no_traceback(result)
+    no_control(result.stdout)
+    data = json.loads(result.stdout)
+    assert [d["title"] for d in data[: len(HOSTILE)]] == HOSTILE  # the data is unchanged
+    assert [d["I"] for d in data[: len(HOSTILE)]] == [[1.0, 1.0, 0.0]] * len(HOSTILE)  # Q8
+
+
+def test_solve_markdown_has_no_html_from_user_text(hostile_files):
+    from markdown_it import MarkdownIt
+
+    result = run("solve", *hostile_files, "--format", "markdown")
+    no_traceback(result)
+    no_control(result.stdout)
+    tokens = MarkdownIt("commonmark").parse(result.stdout)
+    kinds = {t.type for t in tokens} | {c.type for t in tokens for c in t.children or []}
+    assert not kinds & {"html_block", "html_inline", "link_open", "image"}, kinds
+    headings = [
+        "".join(c.content for c in tokens[i + 1].children)
+        for i, t in enumerate(tokens)
+        if t.type == "heading_open"
+    ]
+    assert headings[: len(HOSTILE)] == [one_line(t).strip() for t in HOSTILE]
+
+
+def pdflatex() -> str:
+    exe = shutil.which("pdflatex")
+    if exe is None:
+        reason = "pdflatex is not installed (apt-get install texlive-latex-base)"
+        if os.environ.get("PHONGCALC_REQUIRE_LATEX"):
+            pytest.fail(reason)
+        pytest.skip(reason)
+    return exe
+
+
+def test_solve_latex_compiles_and_reads_no_file(hostile_files, tmp_path):
+    """The handout of every hostile title compiles; \\input and catcodes stay text."""
+    result = run("solve", *hostile_files, "--format", "latex")
+    no_traceback(result)
+    no_control(result.stdout)
+    assert "\\section*{\\textbackslash{}input secret.txt }" in result.stdout
+    exe = pdflatex()
+    (tmp_path / "secret.txt").write_text("SECRET\n", encoding="utf-8")
+    (tmp_path / "h.tex").write_text(result.stdout, encoding="utf-8")
+    proc = subprocess.run(
+        [exe, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", "h.tex"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    log = (tmp_path / "h.log").read_text(encoding="latin-1")
+    assert proc.returncode == 0, log[-3000:]
+    assert "secret.txt)" not in log and "(./secret.txt" not in log  # never \input
+    assert (tmp_path / "h.pdf").read_bytes().startswith(b"%PDF")
+    if shutil.which("pdftotext"):
+        text = subprocess.run(
+            ["pdftotext", "h.pdf", "-"], cwd=tmp_path, capture_output=True, text=True
+        ).stdout
+        assert "\\input secret.txt" in text and "SECRET" not in text
+        assert "ends in a backslash \\" in text
+
+
+def test_eval_title_and_compare_and_shader_and_list(tmp_path):
+    """The other printers: eval --title, compare (text, json), shader (glsl, json), list."""
+    for t in HOSTILE:
+        args = ["--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.5", "--n", "50"]
+        args += ["--N", "-2,0,2", "--V", "0,0,10", "--light", "I_L=1 L=-10,0,0", "--title", t]
+        result = run("eval", *args)
+        no_traceback(result)
+        no_control(result.stdout)
+    path = with_problem(tmp_path, POINT_P, "p.toml", title="[/] \x1b]0;x\x07 a\\", reading="r")
+    for command in (["compare"], ["compare", "-f", "json"], ["shader"], ["shader", "-f", "json"]):
+        result = run(*command, path)
+        no_traceback(result)
+        no_control(result.stdout)
+    glsl = run("shader", path).stdout
+    # No line of GLSL code follows a comment that ends in a backslash (line continuation).
+    assert not [line for line in glsl.splitlines() if line.startswith("//") and line.endswith("\\")]
+    result = run("list", tmp_path)
+    no_traceback(result)
+    no_control(result.stdout)
+    assert "[/]" in result.stdout
+
+
+def test_error_messages_show_control_characters_visibly(tmp_path):
+    bad = tmp_path / "bad\x1b]0;x\x07.toml"
+    bad.write_text("[problem]\ntitle = 'x'\n", encoding="utf-8")
+    result = run("solve", bad)
+    assert result.exit_code == 2
+    no_control(result.stderr)
+    assert "\\x1b]0;x\\x07" in result.stderr
+
+
+# check: a class with hostile ids -----------------------------------------------------------------
+@pytest.fixture
+def class_csv(tmp_path):
+    path = tmp_path / "class.csv"
+    out = io.StringIO()
+    writer = csv.writer(out)
+    writer.writerow(["id", "answer"])
+    for k, student in enumerate(IDS):
+        writer.writerow([student, "1,1,0" if k % 2 else "1.04"])
+    path.write_text(out.getvalue(), encoding="utf-8")
+    return path
+
+
+def test_check_grades_a_class_of_hostile_ids(class_csv, tmp_path):
+    """No markup error, no formula cell; every id reads back; right = [1, 1, 0] (lecture Q8)."""
+    report = tmp_path / "report.csv"
+    args = ["check", POINT_P, "--answers", class_csv, "--out", report]
+    result = runner.invoke(app, [str(a) for a in args], env={"COLUMNS": "200"})  # no "…"
+    no_traceback(result)
+    no_control(result.stdout + result.stderr)
+    assert "[/]" in result.stdout and "[link=https://e.vil]y[/link]" in result.stdout
+    rows = list(csv.reader(report.read_text(encoding="utf-8").splitlines()))
+    assert rows[0][0] == "id" and len(rows) == len(IDS) + 1
+    assert formula_cells(rows) == []
+    ids = [s.strip() for s in IDS]  # the reader strips the spaces and tabs around an id
+    assert [r[0] for r in rows[1:]] == [csv_cell(s) for s in ids]
+    assert [r[0].lstrip("'") for r in rows[1:]] == [visible(s) for s in ids]
+    # 1,1,0 is right; 1.04 is the unclamped sum, wrong (the no_clamp mistake)
+    assert [r[2] for r in rows[1:]] == ["no", "yes"] * (len(IDS) // 2)
+    js = tmp_path / "report.json"
+    no_traceback(run("check", POINT_P, "--answers", class_csv, "--out", js))
+    data = json.loads(js.read_text(encoding="utf-8"))
+    assert IDS[0] in json.dumps(data, ensure_ascii=False)
+
+
+def test_check_markup_crash_repro(tmp_path):
+    """/work/shared/repro/markup_crash.csv: a student id "[/]" crashed the whole class."""
+    answers = tmp_path / "markup_crash.csv"
+    answers.write_text("id,answer\n[/],1.04\n", encoding="utf-8")
+    out = tmp_path / "r.csv"
+    result = run("check", POINT_P, "--answers", answers, "--out", out)
+    no_traceback(result)
+    assert list(csv.reader(out.open(encoding="utf-8")))[1][:3] == ["[/]", "2", "no"]
+
+
+def test_check_never_writes_over_its_answers(class_csv):
+    before = class_csv.read_bytes()
+    for force in ([], ["--force"]):
+        result = run("check", POINT_P, "--answers", class_csv, "--out", class_csv, *force)
+        assert result.exit_code == 2 and "is also an input" in result.stderr
+    alias = class_csv.parent / "alias.csv"
+    alias.symlink_to(class_csv.name)
+    result = run("check", POINT_P, "--answers", class_csv, "--out", alias, "--force")
+    assert result.exit_code == 2 and "is also an input" in result.stderr
+    assert class_csv.read_bytes() == before
+
+
+def test_check_refuses_to_replace_a_report_without_force(class_csv, tmp_path):
+    out = tmp_path / "r.csv"
+    out.write_text("hand-made\n", encoding="utf-8")
+    result = run("check", POINT_P, "--answers", class_csv, "--out", out)
+    assert result.exit_code == 2 and "--force" in result.stderr
+    assert out.read_text(encoding="utf-8") == "hand-made\n"
+    no_traceback(run("check", POINT_P, "--answers", class_csv, "--out", out, "--force"))
+    assert out.read_text(encoding="utf-8").startswith("id,line,right")
+
+
+# solve --csv / --plot, render --out: single files ------------------------------------------------
+def test_solve_refuses_to_write_over_the_problem_file(tmp_path):
+    sweep = tmp_path / "sweep.toml"
+    shutil.copy(SWEEP, sweep)
+    before = sweep.read_bytes()
+    for flag in ("--csv", "--plot"):
+        target = sweep if flag == "--csv" else tmp_path / "sweep.png"
+        if flag == "--plot":
+            os.link(sweep, target)  # another name for the same file
+        result = run("solve", sweep, flag, target, "--force")
+        assert result.exit_code == 2 and "is also an input" in result.stderr, result.stderr
+        assert sweep.read_bytes() == before
+
+
+def test_solve_csv_and_plot_read_back(tmp_path):
+    from PIL import Image
+
+    sweep = with_problem(tmp_path, SWEEP, "s.toml", title="=1+1 $\\alpha$ [/] \x1b[31m")
+    out_csv, out_png = tmp_path / "s.csv", tmp_path / "s.png"
+    result = run("solve", sweep, "--csv", out_csv, "--plot", out_png)
+    no_traceback(result)
+    rows = list(csv.reader(out_csv.open(encoding="utf-8", newline="")))
+    assert formula_cells(rows) == [] and len(rows) > 2
+    values = [[float(x) for x in row] for row in rows[1:]]
+    i = rows[0].index("I_r")
+    assert max(v[i] for v in values) == 1.0  # lecture Q9: the mirror point clamps to 1
+    with Image.open(out_png) as image:
+        image.verify()
+        assert image.format == "PNG" and image.size == (800, 450)
+    # again: refused (the files exist), and nothing changes
+    before = snapshot(tmp_path)
+    result = run("solve", sweep, "--csv", out_csv)
+    assert result.exit_code == 2 and "--force" in result.stderr
+    assert snapshot(tmp_path) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv", "s.png", "s.toml"]  # no temp
+
+
+def test_render_does_not_write_through_a_link(tmp_path):
+    from PIL import Image
+
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    victim = outside / "victim.png"
+    victim.write_bytes(b"precious")
+    work = tmp_path / "work"
+    work.mkdir()
+    link = work / "out.png"
+    link.symlink_to(victim)
+    result = run("render", SPHERE, "--out", link, "--size", "8")
+    assert result.exit_code == 2 and "symbolic link" in result.stderr
+    result = run("render", SPHERE, "--out", link, "--size", "8", "--force")
+    no_traceback(result)
+    assert victim.read_bytes() == b"precious"  # the link was replaced, not followed
+    assert not link.is_symlink()
+    with Image.open(link) as image:
+        assert image.format == "PNG" and image.size == (8, 8)
+    result = run("render", SPHERE, "--out", work / "m.png", "--size", "8", "--mesh", SPHERE)
+    assert result.exit_code == 2  # not an OBJ, but above all: never written over
+
+
+# generate: many files into a folder ---------------------------------------------------------------
+def test_generate_hostile_titles_read_back(tmp_path):
+    """Every TOML reads back by tomllib and by phongcalc solve, with the title unchanged."""
+    names = []
+    for k, t in enumerate(HOSTILE):
+        names.append(with_problem(tmp_path, POINT_P, f"g{k:02d}.toml", title=t, reading=t))
+    out = tmp_path / "variants"
+    for path in names:
+        no_traceback(run("generate", path, "--out", out))
+    tomls = sorted(out.glob("*.toml"))
+    assert len(tomls) == len(HOSTILE)
+    titles = [tomllib.loads(p.read_text(encoding="utf-8"))["problem"]["title"] for p in tomls]
+    assert titles == [f"{t} (variant 1)" for t in HOSTILE]
+    result = run("solve", *tomls, "--format", "json")
+    no_traceback(result)
+    assert all(d["matches_expected"] for d in json.loads(result.stdout))
+    from markdown_it import MarkdownIt
+
+    for md in out.glob("*.md"):
+        tokens = MarkdownIt("commonmark").parse(md.read_text(encoding="utf-8"))
+        kinds = {t.type for t in tokens} | {c.type for t in tokens for c in t.children or []}
+        assert not kinds & {"html_block", "html_inline", "link_open", "image"}
+
+
+def test_generate_newline_title_repro(tmp_path):
+    """/work/shared/repro/nl.toml: a title with a newline gave a file generate could not read."""
+    nl = Path("/work/shared/repro/nl.toml")
+    source = nl if nl.is_file() else with_problem(tmp_path, POINT_P, "nl.toml", title="a\nb")
+    out = tmp_path / "v"
+    result = run("generate", source, "--count", "2", "--out", out)
+    no_traceback(result)
+    for p in out.glob("*.toml"):
+        assert "\n" in tomllib.loads(p.read_text(encoding="utf-8"))["problem"]["title"]
+    no_traceback(run("solve", *out.glob("*.toml")))
+
+
+def test_generate_keeps_hand_edits_and_refuses_planted_links(tmp_path):
+    out = tmp_path / "v"
+    no_traceback(run("generate", POINT_P, "--count", "2", "--out", out))
+    edited = out / "q08-point-p-v01.md"
+    edited.write_text("my hand edits\n", encoding="utf-8")
+    before = snapshot(out)
+    result = run("generate", POINT_P, "--count", "3", "--out", out)
+    assert result.exit_code == 2 and "--force" in result.stderr
+    assert snapshot(out) == before and not (out / "q08-point-p-v03.toml").exists()  # none
+    # A link planted at a variant's name, to a file outside: never followed.
+    outside = tmp_path / "outside.txt"
+    outside.write_text("outside\n", encoding="utf-8")
+    (out / "q08-point-p-v03.toml").symlink_to(outside)
+    result = run("generate", POINT_P, "--count", "3", "--out", out)
+    assert result.exit_code == 2
+    result = run("generate", POINT_P, "--count", "3", "--out", out, "--force")
+    no_traceback(result)
+    assert outside.read_text(encoding="utf-8") == "outside\n"
+    assert not (out / "q08-point-p-v03.toml").is_symlink()
+    assert edited.read_text(encoding="utf-8").startswith("## Colour of point P (variant 1)")
+    assert sorted(p.name for p in out.iterdir() if p.name.startswith(".")) == []  # no temp
+
+
+def test_a_link_out_of_the_folder_is_refused(tmp_path):
+    """A sub-folder that is a link to elsewhere: the file would land outside the folder given."""
+    outside = tmp_path / "elsewhere"
+    outside.mkdir()
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "three").symlink_to(outside, target_is_directory=True)
+    policy = Outputs()
+    with pytest.raises(OutputError, match="leads out of"):
+        policy.write_text(out / "three" / "x.js", "x", folder=out)
+    assert list(outside.iterdir()) == []
+
+
+def test_ctrl_c_says_what_was_written_and_exits_130(tmp_path, monkeypatch):
+    """An interrupt after two variants: one line, the files written, the files not; no partial."""
+    import phongcalc.generate as generate
+
+    real = generate.problem_toml
+    calls = []
+
+    def interrupted(problem, source):
+        calls.append(source)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(problem, source)
+
+    monkeypatch.setattr(generate, "problem_toml", interrupted)
+    out = tmp_path / "v"
+    result = run("generate", POINT_P, "--count", "4", "--out", out)
+    assert result.exit_code == 130
+    [line] = result.stderr.splitlines()
+    assert line.startswith("phongcalc: interrupted; wrote 4 files (")
+    assert "not written: 4 planned files" in line and "q08-point-p-v03.toml" in line
+    assert sorted(p.name for p in out.iterdir()) == [
+        "q08-point-p-v01.md",
+        "q08-point-p-v01.toml",
+        "q08-point-p-v02.md",
+        "q08-point-p-v02.toml",
+    ]
+
+
+def test_an_interrupted_write_leaves_the_old_file(tmp_path):
+    """Atomic: the old file or the new one, never half, and no temporary file left behind."""
+    target = tmp_path / "a.txt"
+    target.write_text("old\n", encoding="utf-8")
+    policy = Outputs(force=True)
+
+    def half(tmp):
+        tmp.write_text("half", encoding="utf-8")
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        policy.write_with(target, half)
+    assert target.read_text(encoding="utf-8") == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]
+    assert policy.written == []
+    policy.write_text(target, "new\n")
+    assert target.read_text(encoding="utf-8") == "new\n" and policy.written == [target]
+    mode = target.stat().st_mode & 0o777
+    assert mode == 0o666 & ~output.umask()  # not mkstemp's 0600
+
+
+# demo: the page, and a server of the output folder only ------------------------------------------
+def test_demo_refuses_to_replace_its_page_and_hints_at_a_local_server(tmp_path):
+    out = tmp_path / "demo"
+    result = run("demo", POINT_P, "--out", out)
+    no_traceback(result)
+    assert f"python3 -m http.server --bind 127.0.0.1 --directory {out} 8000" in result.stdout
+    page = (out / "index.html").read_text(encoding="utf-8")
+    importmap = json.loads(re.search(r'type="importmap">(.*?)</script>', page).group(1))
+    assert importmap["imports"]["three"] == "./three/build/three.module.js"
+    before = snapshot(out)
+    result = run("demo", POINT_P, "--out", out)
+    assert result.exit_code == 2 and "--force" in result.stderr
+    assert snapshot(out) == before
+    no_traceback(run("demo", POINT_P, "--out", out, "--force"))
+
+
+def test_demo_page_escapes_a_hostile_title(tmp_path):
+    path = with_problem(tmp_path, POINT_P, "p.toml", title="</script><img src=x onerror=alert(1)>")
+    out = tmp_path / "d"
+    no_traceback(run("demo", path, "--out", out))
+    page = (out / "index.html").read_text(encoding="utf-8")
+    assert "<img src=x" not in page and "</script><img" not in page
+
+
+def test_demo_server_binds_127_0_0_1_and_serves_only_the_folder(tmp_path):
+    from phongcalc.shader import demo_server
+
+    out = tmp_path / "site"
+    no_traceback(run("demo", POINT_P, "--out", out))
+    (tmp_path / "secret.txt").write_text("SECRET", encoding="utf-8")
+    (out / "leak.txt").symlink_to(tmp_path / "secret.txt")
+    server = demo_server(out, 0)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        host, port = server.server_address[:2]
+        assert host == "127.0.0.1"
+        base = f"http://127.0.0.1:{port}"
+        with urllib.request.urlopen(f"{base}/index.html", timeout=10) as r:
+            assert r.read().decode("utf-8") == (out / "index.html").read_text(encoding="utf-8")
+        for path in ("/leak.txt", "/../secret.txt", "/%2e%2e/secret.txt"):
+            with pytest.raises(urllib.error.HTTPError) as err:
+                urllib.request.urlopen(base + path, timeout=10)
+            assert err.value.code == 404
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=10)
+    assert not thread.is_alive()
+
+
+def test_demo_folder_runs_in_the_browser(tmp_path):
+    """The written folder, served alone, draws in headless Chromium (HTML read back)."""
+    from phongcalc.shader import demo_server
+    from test_browser import dump_dom, require_browser
+
+    require_browser()
+    out = tmp_path / "site"
+    no_traceback(run("demo", POINT_P, "--out", out))
+    server = demo_server(out, 0)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        dom = dump_dom(f"http://127.0.0.1:{server.server_address[1]}/index.html", tmp_path)
+    finally:
+        server.shutdown()
+        server.server_close()
+    assert '<output id="status">ok</output>' in dom, dom[-1500:]
