@@ -6,22 +6,19 @@ part (headless Chromium); here the text and the values are checked.
 
 import json
 import math
-import os
 import re
-import shutil
 from dataclasses import replace
 from fractions import Fraction
-from pathlib import Path
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import PROBLEMS, ROOT
+from conftest import PROBLEMS
 from phongcalc.cli import app
 from phongcalc.errors import PhongError
 from phongcalc.load import load_problem
-from phongcalc.shader import demo_page, shader_program
+from phongcalc.shader import DEMO_DIR, demo_page, shader_program
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -258,24 +255,17 @@ def test_demo_of_a_view_coordinate_problem_keeps_the_uniforms():
     assert scene["program"]["uniforms"] == shader_program(load_problem(POINT_P)).uniforms
 
 
-def test_cli_demo_writes_the_page_and_says_how_to_serve_it():
-    out = ROOT / "out" / "test-demo-q08"  # out/ is git-ignored
+def test_cli_demo_writes_the_page_and_says_how_to_serve_it(tmp_path):
+    """The page and the three.js it imports in one folder; the hint serves that folder only,
+    on 127.0.0.1 (issue 14: it served a common parent on every interface)."""
+    out = tmp_path / "q08"
     result = runner.invoke(app, ["demo", POINT_P, "--out", str(out)])
     assert result.exit_code == 0, result.output
     page = (out / "index.html").read_text(encoding="utf-8")
-    shutil.rmtree(out)
-    assert '"three": "../../demo/node_modules/three/build/three.module.js"' in page
-    assert f"python3 -m http.server -d {ROOT} 8000" in result.output
-    assert "http://localhost:8000/out/test-demo-q08/index.html" in result.output
-
-
-def test_cli_demo_outside_the_repository_says_where_to_write_it(tmp_path):
-    result = runner.invoke(app, ["demo", POINT_P, "--out", str(tmp_path / "q08")])
-    assert result.exit_code == 0, result.output
-    assert (tmp_path / "q08" / "index.html").is_file()
-    shared = Path(os.path.commonpath([tmp_path.resolve(), ROOT.resolve()]))
-    if shared != Path(shared.anchor):  # e.g. a checkout under /tmp: one server can hold both
-        assert f"python3 -m http.server -d {shared} 8000" in result.output
-        return
-    assert "write the demo inside" in result.output
-    assert "http.server" not in result.output
+    assert '"three": "./three/build/three.module.js"' in page
+    assert f"python3 -m http.server --bind 127.0.0.1 --directory {out} 8000" in result.output
+    assert "http://127.0.0.1:8000/index.html" in result.output
+    three = DEMO_DIR / "node_modules" / "three"
+    for name in ("build/three.module.js", "build/three.core.js"):
+        if (three / name).is_file():  # copied byte for byte
+            assert (out / "three" / name).read_bytes() == (three / name).read_bytes()
