@@ -1,56 +1,46 @@
-"""Handout files: the text of a derivation written to a file, with its figures beside it.
+"""Handout figures: a sweep's plot and a sphere's picture, written beside the handout.
 
 A Markdown or LaTeX handout of a sweep or a sphere references a figure by its file name; the
 figure is written into the handout's folder, named after the handout (``week3.md`` →
-``week3-1.png``), so the folder can be moved or published as it is.
+``week3-1.png``), so the folder can be moved or published as it is. Every file goes through the
+output policy (:mod:`phongcalc.output`).
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
-
-from .errors import PhongError
 
 FIGURE_SIZE = 256  # pixels a side of a sphere's figure
 
 
-def write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, renamed."""
-    write_bytes(path, text.encode("utf-8"))
-
-
-def write_bytes(path: Path, data: bytes) -> None:
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise PhongError(f"{path}: the folder {folder} does not exist; create it first.")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.replace(tmp, path)
-    except OSError as exc:
-        raise PhongError(f"{path}: cannot be written ({exc.strerror}); check the folder.") from None
-
-
-def write_figures(outcomes, out: Path) -> dict[int, str]:
-    """Each sweep's plot and each sphere's picture beside ``out``; id(outcome) → file name."""
+def figure_names(outcomes, out: Path) -> dict[int, Path]:
+    """id(outcome) → the figure's path beside ``out``, for each sweep and sphere."""
     from .scene import SphereAnswer, SweepAnswer
 
-    figures: dict[int, str] = {}
+    pictures = [o for o in outcomes if isinstance(o, (SweepAnswer, SphereAnswer))]
+    return {id(o): out.parent / f"{out.stem}-{k}.png" for k, o in enumerate(pictures, start=1)}
+
+
+def write_figures(outcomes, out: Path, outputs) -> dict[int, str]:
+    """Each sweep's plot and each sphere's picture beside ``out``; id(outcome) → file name."""
+    from .scene import SweepAnswer
+
+    paths = figure_names(outcomes, out)
+    outputs.plan([*outputs.planned, *paths.values()])
     for outcome in outcomes:
-        if not isinstance(outcome, (SweepAnswer, SphereAnswer)):
+        path = paths.get(id(outcome))
+        if path is None:
             continue
-        name = f"{out.stem}-{len(figures) + 1}.png"
-        path = out.parent / name
         if isinstance(outcome, SweepAnswer):
             from .plot import plot_sweep
 
-            plot_sweep(outcome.run, path, title=outcome.problem.title)
+            def save(tmp, run=outcome.run, title=outcome.problem.title):
+                plot_sweep(run, tmp, title=title)
         else:
             from .image import render_sphere, write_png
 
-            write_png(render_sphere(outcome.problem, FIGURE_SIZE, "float32"), path)
-        figures[id(outcome)] = name
-    return figures
+            def save(tmp, problem=outcome.problem):
+                write_png(render_sphere(problem, FIGURE_SIZE, "float32"), tmp)
+
+        outputs.write_with(path, save)
+    return {key: path.name for key, path in paths.items()}

@@ -12,6 +12,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from .escape import json_text, latex, markdown, markdown_code, terminal
 from .numerals import DIGITS, join, latex_number, rounds, short
 from .steps import Derivation, Step, Value
 
@@ -74,7 +75,7 @@ def render_text(outcomes: list[Outcome]):
         if k:
             parts.append(Text(""))
         if isinstance(out, Failure):
-            parts.append(Text(f"{out.error}", style="bold red"))
+            parts.append(Text(terminal(out.error), style="bold red"))
             continue
         if hasattr(out, "rich_text"):  # a sweep or a sphere answer renders itself (scene.py)
             parts.append(out.rich_text())
@@ -86,17 +87,17 @@ def render_text(outcomes: list[Outcome]):
 def derivation_text(out: Derivation) -> list:
     from rich.text import Text
 
-    parts = [Text(f"{out.title}", style="bold underline")]
+    parts = [Text(terminal(out.title), style="bold underline")]
     meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
     if out.source:
         meta.insert(1, out.source)
-    parts.append(Text("  ·  ".join(meta), style="dim"))
+    parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
     if out.reading:
-        parts.append(Text(f"Reading: {out.reading}", style="italic"))
+        parts.append(Text(f"Reading: {terminal(out.reading)}", style="italic"))
     for sentence in out.plan:
         parts.append(Text(sentence, style="cyan"))
     for message in out.warnings:
-        parts.append(Text(f"Warning: {message}", style="yellow"))
+        parts.append(Text(f"Warning: {terminal(message)}", style="yellow"))
     for number, step in enumerate(out.steps, start=1):
         parts.extend(step_text(number, step))
     parts.extend(answer_text(out))
@@ -197,10 +198,8 @@ def math_of(step: Step, inputs: bool = True) -> str:
 
 
 def markdown_text(text: str) -> str:
-    """User text in Markdown: no raw HTML gets through."""
-    import html
-
-    return html.escape(text, quote=False)
+    """User text in Markdown: no raw HTML, no markup of its own (:func:`escape.markdown`)."""
+    return markdown(text)
 
 
 def derivation_markdown(out: Derivation, heading: bool = True) -> str:
@@ -208,7 +207,7 @@ def derivation_markdown(out: Derivation, heading: bool = True) -> str:
     lines = []
     if heading:
         lines += [f"## {markdown_text(out.title)}", ""]
-        meta = [f"`{markdown_text(out.file)}`"]
+        meta = [markdown_code(out.file)]
         meta += [markdown_text(out.source)] if out.source else []
         meta += [f"model: {out.model}", f"precision: {out.precision}"]
         lines += [" · ".join(meta), ""]
@@ -254,50 +253,9 @@ def hexcode(value: Value) -> str:
 
 
 # LaTeX ----------------------------------------------------------------------------------------
-LATEX_ESCAPES = {
-    "&": r"\&",
-    "%": r"\%",
-    "$": r"\$",
-    "#": r"\#",
-    "_": r"\_",
-    "{": r"\{",
-    "}": r"\}",
-    "~": r"\textasciitilde{}",
-    "^": r"\textasciicircum{}",
-    "<": r"\textless{}",  # OT1 text fonts print a bare < and > as ¡ and ¿
-    ">": r"\textgreater{}",
-}
-UNICODE_MATH = {
-    "√": r"$\sqrt{}$",
-    "·": r"$\cdot$",
-    "⊙": r"$\odot$",
-    "≤": r"$\le$",
-    "≥": r"$\ge$",
-    "≈": r"$\approx$",
-    "−": "-",
-    "‖": r"$\|$",
-    "⟨": r"$\langle$",
-    "⟩": r"$\rangle$",
-    "→": r"$\to$",
-    "…": r"\dots{}",
-    "×": r"$\times$",
-    "N̂": r"$\hat N$",
-    "L̂": r"$\hat L$",
-    "V̂": r"$\hat V$",
-    "R̂": r"$\hat R$",
-    "Ĥ": r"$\hat H$",
-    "²": r"$^2$",
-    "°": r"$^\circ$",
-    "Σ": r"$\Sigma$",
-}
-
-
 def latex_text(text: str) -> str:
-    out = "".join(LATEX_ESCAPES.get(ch, ch) for ch in text)
-    out = re.sub(r"√(\d+(?:\.\d+)?)", r"$\\sqrt{\1}$", out)  # √2 → $\sqrt{2}$, not an empty root
-    for u, tex in UNICODE_MATH.items():
-        out = out.replace(u, tex)
-    return out
+    """Text (user text included) as LaTeX that prints it: :func:`phongcalc.escape.latex`."""
+    return latex(text)
 
 
 def latex_path(path: str) -> str:
@@ -539,7 +497,8 @@ def step_object(step: Step) -> dict:
 
 
 def render_json(outcomes: list[Outcome]) -> str:
-    return json.dumps([json_object(o) for o in outcomes], indent=2, ensure_ascii=False) + "\n"
+    text = json.dumps([json_object(o) for o in outcomes], indent=2, ensure_ascii=False)
+    return json_text(text) + "\n"
 
 
 RENDERERS: dict[str, Callable[[list[Outcome]], object]] = {

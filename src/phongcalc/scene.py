@@ -632,15 +632,16 @@ class SweepAnswer(Shows):
         from rich.console import Group
         from rich.text import Text
 
+        from .escape import terminal
         from .plot import chart_sweep
 
         p, run = self.problem, self.run
-        parts = [Text(p.title, style="bold underline")]
+        parts = [Text(terminal(p.title), style="bold underline")]
         meta = [p.path] + ([p.source] if p.source else [])
         meta += [f"model: {p.model}", f"precision: {run.precision} (the batch path)"]
-        parts.append(Text("  ·  ".join(meta), style="dim"))
+        parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
         if p.reading:
-            parts.append(Text(f"Reading: {p.reading}", style="italic"))
+            parts.append(Text(f"Reading: {terminal(p.reading)}", style="italic"))
         sweep: Sweep = p.extra["sweep"]
         parts.append(
             Text(
@@ -811,9 +812,10 @@ def plan_sentences(p: Problem) -> tuple[str, ...]:
 
 
 def handout_meta(p: Problem, precision: str, md: bool = True) -> str:
+    from .escape import markdown_code
     from .render import markdown_text
 
-    meta = [f"`{markdown_text(p.path)}`" if md else p.path]
+    meta = [markdown_code(p.path) if md else p.path]
     meta += [markdown_text(p.source) if md else p.source] if p.source else []
     return " · ".join(meta + [f"model: {p.model}", f"precision: {precision}"])
 
@@ -1002,14 +1004,16 @@ class SphereAnswer(Shows):
         from rich.console import Group
         from rich.text import Text
 
+        from .escape import terminal
+
         p = self.problem
-        parts = [Text(p.title, style="bold underline")]
+        parts = [Text(terminal(p.title), style="bold underline")]
         view = "orthographic along −V" if p.eye is None else "perspective from the eye"
         meta = [p.path] + ([p.source] if p.source else [])
         meta += [f"model: {p.model}", f"precision: {self.precision} (the batch path)"]
-        parts.append(Text("  ·  ".join(meta), style="dim"))
+        parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
         if p.reading:
-            parts.append(Text(f"Reading: {p.reading}", style="italic"))
+            parts.append(Text(f"Reading: {terminal(p.reading)}", style="italic"))
         parts.append(
             Text(f"Rendered {self.size}×{self.size}, {view}; row 0 is the top.", style="cyan")
         )

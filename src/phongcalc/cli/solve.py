@@ -37,8 +37,10 @@ def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console
 
+    from ..escape import terminal
+
     Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {message}", style="yellow", markup=False
+        f"warning: {terminal(message)}", style="yellow", markup=False
     )
 
 
@@ -51,7 +53,7 @@ def solve_problem(problem, precision: str):
     return answer(problem, precision)
 
 
-def emit(outcomes, fmt: Format, out: Path | None = None) -> None:
+def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
     """Print the outcomes in ``fmt``, or write them to ``out`` (figures of a handout beside it)."""
     from ..render import RENDERERS, plain_text
 
@@ -68,16 +70,14 @@ def emit(outcomes, fmt: Format, out: Path | None = None) -> None:
     if fmt in (Format.markdown, Format.latex):
         from ..handout import write_figures
 
-        figures = write_figures(outcomes, out)
+        figures = write_figures(outcomes, out, outputs)
     if fmt is Format.text:
         rendered = plain_text(outcomes)
     elif fmt in (Format.markdown, Format.latex):
         rendered = RENDERERS[fmt.value](outcomes, figures=figures)
     else:
         rendered = RENDERERS[fmt.value](outcomes)
-    from ..handout import write_text
-
-    write_text(out, rendered)
+    outputs.write_text(out, rendered)
     print(f"wrote {out}" + "".join(f", {name}" for name in figures.values()), file=sys.stderr)
 
 
@@ -114,12 +114,22 @@ def solve(
             "handout of a sweep or a sphere gets its figure (PNG) beside it.",
         ),
     ] = None,
+    force: Annotated[
+        bool,
+        typer.Option("--force", help="Replace an existing --out/--plot/--csv file (not an input)."),
+    ] = False,
 ) -> None:
     """Solve problem files step by step, as the lecture does."""
     from ..load import load_problem
+    from ..output import begin
     from ..render import Failure
 
     check_precision(precision)
+    outputs = begin(force, reads=files)
+    try:
+        outputs.plan([p for p in (out, plot, csv) if p is not None])  # refused before solving
+    except PhongError as exc:
+        raise fail(str(exc)) from None
     if precision == "all":  # one table of every precision (cli/bench.py)
         from .bench import show_all_precisions
 
@@ -139,23 +149,21 @@ def solve(
         if format is not Format.text
         else [o for o in outcomes if not isinstance(o, Failure)]
     )
-    if out is not None and any(out.resolve() == Path(f).resolve() for f in files):
-        raise fail(f'--out "{out}" is one of the problem files read; choose another file.')
     if shown:
         try:
-            emit(shown, format, out)
+            emit(shown, format, out, outputs)
         except PhongError as exc:
             raise fail(str(exc)) from None
     if plot or csv:  # a sweep's figure and numbers (cli/render.py)
         from .render import write_sweep_outputs
 
         try:
-            write_sweep_outputs(outcomes, plot, csv)
+            write_sweep_outputs(outcomes, plot, csv, outputs)
         except PhongError as exc:
             raise fail(str(exc)) from None
-    for out in outcomes:
-        if isinstance(out, Failure):
-            fail(out.error)
+    for outcome in outcomes:
+        if isinstance(outcome, Failure):
+            fail(outcome.error)
     if failed:
         raise typer.Exit(2)
 
@@ -238,6 +246,7 @@ def list_(
     from rich.text import Text
 
     from ..engine import shade
+    from ..escape import terminal
     from ..load import load_problem
 
     if not directory.is_dir():
@@ -261,7 +270,7 @@ def list_(
             want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"
             # Text cells: a title like "a [b]" is not read as rich markup.
             cells = (path.name, problem.title, problem.source or "", want_text, colour)
-            table.add_row(*(Text(c) for c in cells))
+            table.add_row(*(Text(terminal(c)) for c in cells))
         except PhongError as exc:
             errors.append(str(exc))
             table.add_row(Text(path.name), Text("(error: below)", style="red"), "", "", "")
