@@ -7,6 +7,7 @@ values of the wrong kind are errors whose one-line message names the place and t
 from __future__ import annotations
 
 import datetime
+import sys
 import tomllib
 from collections.abc import Callable, Mapping
 from decimal import Decimal, InvalidOperation
@@ -165,11 +166,17 @@ def check_keys(table: object, section: str, where: Where, index: int | None = No
     return table
 
 
+STDIN = "<stdin>"  # how errors name a problem read from standard input (the file "-")
+
+
 def read_toml(path: str | Path) -> dict:
-    """The raw TOML of ``path``, numbers as Decimal; errors name the file and line."""
+    """The raw TOML of ``path`` (``-``: standard input), numbers as Decimal; errors name the file
+    and line."""
     p = Path(path)
+    if str(path) == "-":
+        path = STDIN
     try:
-        raw = p.read_bytes()
+        raw = sys.stdin.buffer.read() if path == STDIN else p.read_bytes()
     except FileNotFoundError:
         raise ProblemError(f"{path}: no such file; check the path.") from None
     except IsADirectoryError:
@@ -199,7 +206,8 @@ def load_problem(path: str | Path) -> Problem:
     >>> p.N, p.k_d[0]
     ((Fraction(-2, 1), Fraction(0, 1), Fraction(2, 1)), Fraction(3, 5))
     """
-    return problem_from_mapping(read_toml(path), Where(str(path)))
+    origin = STDIN if str(path) == "-" else str(path)
+    return problem_from_mapping(read_toml(path), Where(origin))
 
 
 def problem_from_mapping(data: Mapping, where: Where) -> Problem:

@@ -7,6 +7,8 @@ Heavy modules (sympy, matplotlib) are imported inside the commands that need the
 from __future__ import annotations
 
 import sys
+from pathlib import Path
+from typing import Annotated
 
 import typer
 from typer import Abort
@@ -18,10 +20,33 @@ except ImportError:  # pragma: no cover - older typer on top of click
     from click.exceptions import ClickException
 
 
+# The commands in the order a student meets them; any other command follows, as registered.
+ORDER = (
+    *("solve", "eval", "list", "check", "generate"),
+    *("render", "demo", "shader", "compare", "bench"),
+)
+
+
 class OneLineErrors(TyperGroup):
     """A typo in a flag or command gets one line on stderr, not a usage box."""
 
+    def list_commands(self, ctx) -> list[str]:
+        names = super().list_commands(ctx)
+        return [n for n in ORDER if n in names] + [n for n in names if n not in ORDER]
+
+    def format_commands(self, ctx, formatter) -> None:
+        """The command list, each with its one-line description whole (wrapped, never cut)."""
+        rows = []
+        for name in self.list_commands(ctx):
+            cmd = self.get_command(ctx, name)
+            if cmd is not None and not cmd.hidden:
+                rows.append((name, cmd.get_short_help_str(limit=10**6)))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
     def main(self, args=None, prog_name=None, **extra):
+        readable_arguments(self)
         try:
             rv = super().main(
                 args=args, prog_name=prog_name or "phongcalc", standalone_mode=False, **extra
@@ -41,14 +66,74 @@ class OneLineErrors(TyperGroup):
         sys.exit(rv if isinstance(rv, int) else 0)
 
 
+def readable_arguments(group) -> None:
+    """An argument with a metavar shows it alone (``FILE...``), not ``{files}... <list[Path]>``."""
+    for command in group.commands.values():
+        for param in command.params:
+            if param.param_type_name == "argument" and param.metavar:
+                param.get_usage_pieces = lambda ctx, p=param: [p.metavar]
+                param.get_help_record = lambda ctx, p=param, record=param.get_help_record: (
+                    p.metavar,
+                    record(ctx)[1],
+                )
+
+
 app = typer.Typer(
     cls=OneLineErrors,
-    help="phongcalc: the Phong lighting model, solved step by step.",
+    help="phongcalc: the Phong lighting model, solved step by step.\n\n"
+    "A FILE is a problem file (TOML), - for standard input, or the name of one of the "
+    "lecture's problems that ship with phongcalc (see phongcalc list).",
+    epilog="Examples:\n\n\b\n"
+    "  phongcalc list\n"
+    "  phongcalc solve q08-point-p\n"
+    "  phongcalc solve my-problem.toml --format markdown\n"
+    "  phongcalc solve q08-point-p --help",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,  # --install-completion, --show-completion (bash, zsh, fish, PowerShell)
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
 )
+
+
+def show_version(value: bool) -> None:
+    if value:
+        from .. import __version__  # pyproject.toml reads its version from there too
+
+        typer.echo(f"phongcalc {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version",
+            "-V",
+            callback=show_version,
+            is_eager=True,
+            help="Show phongcalc's version and exit.",
+        ),
+    ] = False,
+) -> None:
+    """phongcalc: the Phong lighting model, solved step by step."""
+
+
+def problem_argument(value):
+    """A FILE argument's callback: a bare name that is no file names a bundled problem."""
+    from ..bundled import problem_file
+
+    if isinstance(value, list | tuple):
+        return [problem_file(v) for v in value]
+    return None if value is None else problem_file(value)
+
+
+def mesh_option(value: Path | None) -> Path | None:
+    """``--mesh``'s callback: a bare name that is no file names a bundled mesh."""
+    from ..bundled import mesh_file
+
+    return None if value is None else mesh_file(value)
 
 
 def fail(message: str, code: int = 2) -> typer.Exit:

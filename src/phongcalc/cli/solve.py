@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from . import app, fail, problem_argument
 
 
 class Format(StrEnum):
@@ -26,6 +26,7 @@ PrecisionOption = Annotated[
     typer.Option(
         "--precision",
         "-p",
+        metavar="PRECISION",
         help="Arithmetic: exact (sympy), mp:DIGITS (mpmath), float64, float32 or float16. "
         "Approximate precisions show each value's error against mp:50. "
         "all: every precision in one table, with its error against exact and its time.",
@@ -83,19 +84,42 @@ def check_precision(precision: str) -> None:
 
 @app.command()
 def solve(
-    files: Annotated[list[Path], typer.Argument(help="Problem files (TOML).", show_default=False)],
+    files: Annotated[
+        list[Path],
+        typer.Argument(
+            help="Problem files (TOML); - reads one from standard input; a name that is no file "
+            "(q08-point-p) is the bundled lecture problem (phongcalc list shows them).",
+            metavar="FILE...",
+            show_default=False,
+            callback=problem_argument,
+        ),
+    ],
     format: FormatOption = Format.text,
     precision: PrecisionOption = "exact",
     plot: Annotated[
         Path | None,
-        typer.Option("--plot", help="Sweep problems: write a labelled figure (PNG) here."),
+        typer.Option(
+            "--plot", metavar="FILE.png", help="Sweep problems: write a labelled figure (PNG) here."
+        ),
     ] = None,
     csv: Annotated[
         Path | None,
-        typer.Option("--csv", help="Sweep problems: write the samples as CSV here."),
+        typer.Option(
+            "--csv", metavar="FILE.csv", help="Sweep problems: write the samples as CSV here."
+        ),
     ] = None,
 ) -> None:
-    """Solve problem files step by step, as the lecture does."""
+    """Solve problem files step by step, as the lecture does.
+
+    Examples:
+
+    \b
+      phongcalc solve q08-point-p                      # a bundled lecture problem
+      phongcalc solve my-problem.toml -f markdown      # a handout
+      phongcalc solve - < my-problem.toml              # from standard input
+      phongcalc solve q08-point-p -p float64           # with each value's rounding error
+      phongcalc solve q09-grey-world-sweep --plot q9.png --csv q9.csv
+    """
     from ..load import load_problem
     from ..render import Failure
 
@@ -135,8 +159,8 @@ def solve(
         raise typer.Exit(2)
 
 
-def option(flag: str, help: str):
-    return typer.Option(flag, help=help, show_default=False)
+def option(flag: str, help: str, metavar: str = "R,G,B"):
+    return typer.Option(flag, help=help, metavar=metavar)
 
 
 @app.command("eval")
@@ -145,11 +169,15 @@ def eval_(
     k_a: Annotated[str, option("--k-a", "Ambient coefficient k_a: r,g,b or one number.")],
     k_d: Annotated[str, option("--k-d", "Diffuse coefficient k_d: r,g,b or one number.")],
     k_s: Annotated[str, option("--k-s", "Specular coefficient k_s: r,g,b or one number.")],
-    n: Annotated[str, option("--n", "Shininess exponent n ≥ 0.")],
-    N: Annotated[str, option("--N", "Surface normal x,y,z (any nonzero length).")],
-    V: Annotated[str | None, option("--V", "Direction toward the eye x,y,z.")] = None,
-    P: Annotated[str | None, option("--P", "Surface point x,y,z (with --eye, position=).")] = None,
-    eye: Annotated[str | None, option("--eye", "Eye position x,y,z (V = eye − P).")] = None,
+    n: Annotated[str, option("--n", "Shininess exponent n ≥ 0.", "N")],
+    N: Annotated[str, option("--N", "Surface normal x,y,z (any nonzero length).", "X,Y,Z")],
+    V: Annotated[str | None, option("--V", "Direction toward the eye x,y,z.", "X,Y,Z")] = None,
+    P: Annotated[
+        str | None, option("--P", "Surface point x,y,z (with --eye, position=).", "X,Y,Z")
+    ] = None,
+    eye: Annotated[
+        str | None, option("--eye", "Eye position x,y,z (V = eye − P).", "X,Y,Z")
+    ] = None,
     light: Annotated[
         list[str] | None,
         option(
@@ -157,20 +185,30 @@ def eval_(
             'A light, repeatable: "I_L=r,g,b L=x,y,z" or "I_L=… position=x,y,z"; '
             "also attenuation=a,b,c, spot_direction=…, spot_cutoff=…, spot_exponent=…, "
             "in_shadow=true.",
+            "LIGHT",
         ),
     ] = None,
-    model: Annotated[str, option("--model", "phong or blinn-phong.")] = "phong",
+    model: Annotated[str, option("--model", "phong or blinn-phong.", "MODEL")] = "phong",
     gate_specular: Annotated[
         bool,
         typer.Option(
-            "--gate-specular/--no-gate-specular", help="No specular where N̂·L̂ ≤ 0 (default on)."
+            "--gate-specular/--no-gate-specular", help="No specular where N̂·L̂ ≤ 0."
         ),
     ] = True,
-    title: Annotated[str | None, option("--title", "A title for the output.")] = None,
+    title: Annotated[str | None, option("--title", "A title for the output.", "TEXT")] = None,
     format: FormatOption = Format.text,
     precision: PrecisionOption = "exact",
 ) -> None:
-    """Solve one point given entirely as flags (the same keys as a problem file)."""
+    """Solve one point given entirely as flags (the same keys as a problem file).
+
+    Examples:
+
+    \b
+      phongcalc eval --I-a 0.2 --k-a 1 --k-d 0.6 --k-s 0.4 --n 10 --N 0,0,1 --V 0,0,1 \\
+          --light "I_L=1 L=0,1,1"
+      phongcalc eval --I-a 0 --k-a 0 --k-d 1 --k-s 0 --n 1 --N 0,1,0 --P 0,0,0 --eye 0,2,2 \\
+          --light "I_L=1,0.5,0 position=1,3,0" -f json
+    """
     from ..load import problem_from_flags
 
     check_precision(precision)
@@ -205,23 +243,51 @@ def eval_(
 
 @app.command("list")
 def list_(
-    directory: Annotated[Path, typer.Argument(help="Folder of problem files.")] = Path("problems"),
+    directory: Annotated[
+        Path,
+        typer.Argument(
+            help="Folder of problem files; without it, ./problems if there is one, else the "
+            "lecture's problems that ship with phongcalc.",
+            metavar="[FOLDER]",
+            show_default=False,
+        ),
+    ] = Path("problems"),
 ) -> None:
-    """A table of the problems in a folder: title, source and answer."""
+    """A table of the problems in a folder: title, source and answer.
+
+    Examples:
+
+    \b
+      phongcalc list                   # the lecture's problems (or ./problems)
+      phongcalc list my-problems/
+      phongcalc solve q08-point-p      # solve one by the name shown
+    """
     from rich.console import Console
-    from rich.table import Table
+    from rich.table import Column, Table
     from rich.text import Text
 
     from ..engine import shade
     from ..load import load_problem
 
+    bundled = directory == Path("problems") and not directory.exists()
+    if bundled:  # run outside a checkout: the problems that ship in the package
+        from ..bundled import package_folder
+
+        directory = package_folder("problems")
     if not directory.is_dir():
         what = "is not a folder" if directory.exists() else "no such folder"
         raise fail(f"{directory}: {what}; give a folder of .toml problem files.")
     paths = sorted(directory.glob("*.toml"))
     if not paths:
         raise fail(f"{directory}: holds no .toml problem files; give the folder that has them.")
-    table = Table("file", "title", "source", "expected I", "phongcalc I (float64)")
+    # The file column is never cut: its names are what one types (rich wraps the others).
+    table = Table(
+        Column("file", no_wrap=True, min_width=max(len(p.name) for p in paths)),
+        "title",
+        "source",
+        "expected I",
+        "phongcalc I (float64)",
+    )
     errors = []
     for path in paths:
         try:
@@ -240,7 +306,10 @@ def list_(
         except PhongError as exc:
             errors.append(str(exc))
             table.add_row(Text(path.name), Text("(error: below)", style="red"), "", "", "")
-    Console().print(table)
+    console = Console()
+    if bundled:
+        console.print(Text(f"The lecture's problems, shipped with phongcalc ({directory}):"))
+    console.print(table)
     for message in errors:  # one line each on stderr, as every command reports a bad input
         fail(message)
     if errors:
