@@ -38,12 +38,14 @@ import numpy as np
 import pytest
 
 from conftest import PROBLEMS, ROOT
+from phongcalc.bundled import template_text
 from phongcalc.image import render_sphere, sphere_geometry
 from phongcalc.load import load_problem
 from phongcalc.problem import Light
-from phongcalc.shader import DEMO_DIR, demo_page, shader_program
+from phongcalc.shader import shader_program
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+DEMO_DIR = ROOT / "demo"  # package.json and, after npm ci, node_modules
 THREE = DEMO_DIR / "node_modules" / "three"
 FLAGS = [
     "--headless",
@@ -148,7 +150,7 @@ def case(name: str, problem, mesh_of=None, effect: str = "model"):
 
 def read_back(server, tmp_path, cases) -> dict:
     root, base = server
-    page = (DEMO_DIR / "check.html").read_text(encoding="utf-8")
+    page = template_text("check.html")  # the packaged template, as an installed phongcalc has it
     payload = json.dumps({"size": SIZE, "cases": cases}).replace("</", "<\\/")
     name = f"check-{tmp_path.name}.html"
     (root / name).write_text(
@@ -305,10 +307,16 @@ def test_lecture_brightest_pixel_on_the_gpu(cross_check):
 
 
 def test_demo_page_runs(server, tmp_path):
-    """The demo page compiles its shader for the sphere and the teapot and draws."""
+    """``phongcalc demo --three`` (offline): the page compiles its shader for the sphere and the
+    teapot and draws, from nothing but its own folder."""
+    from typer.testing import CliRunner
+
+    from phongcalc.cli import app
+
     root, base = server
-    for path in ("q08-point-p.toml", "q09-grey-world-point.toml"):
-        page = demo_page(load_problem(ROOT / "problems" / path), "/node_modules/three")
-        (root / f"demo-{path}.html").write_text(page, encoding="utf-8")
-        dom = dump_dom(f"{base}/demo-{path}.html", tmp_path)
+    for name in ("q08-point-p", "q09-grey-world-point"):
+        out = root / f"demo-{name}"
+        result = CliRunner().invoke(app, ["demo", name, "--out", str(out), "--three", str(THREE)])
+        assert result.exit_code == 0, result.output
+        dom = dump_dom(f"{base}/demo-{name}/index.html", tmp_path)
         assert '<output id="status">ok</output>' in dom, dom[-1500:]

@@ -6,22 +6,19 @@ part (headless Chromium); here the text and the values are checked.
 
 import json
 import math
-import os
 import re
-import shutil
 from dataclasses import replace
 from fractions import Fraction
-from pathlib import Path
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import PROBLEMS, ROOT
+from conftest import PROBLEMS
 from phongcalc.cli import app
 from phongcalc.errors import PhongError
 from phongcalc.load import load_problem
-from phongcalc.shader import demo_page, shader_program
+from phongcalc.shader import THREE_FILES, THREE_VERSION, demo_page, shader_program
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -258,24 +255,50 @@ def test_demo_of_a_view_coordinate_problem_keeps_the_uniforms():
     assert scene["program"]["uniforms"] == shader_program(load_problem(POINT_P)).uniforms
 
 
-def test_cli_demo_writes_the_page_and_says_how_to_serve_it():
-    out = ROOT / "out" / "test-demo-q08"  # out/ is git-ignored
+def importmap_of(page: str) -> dict:
+    return json.loads(re.search(r'<script type="importmap">(.*?)</script>', page).group(1))
+
+
+def test_cli_demo_loads_a_pinned_three_with_integrity_and_says_how_to_serve_it(tmp_path):
+    """Without --three the page imports the pinned CDN version, every module with its hash."""
+    out = tmp_path / "q08"
     result = runner.invoke(app, ["demo", POINT_P, "--out", str(out)])
     assert result.exit_code == 0, result.output
-    page = (out / "index.html").read_text(encoding="utf-8")
-    shutil.rmtree(out)
-    assert '"three": "../../demo/node_modules/three/build/three.module.js"' in page
-    assert f"python3 -m http.server -d {ROOT} 8000" in result.output
-    assert "http://localhost:8000/out/test-demo-q08/index.html" in result.output
+    importmap = importmap_of((out / "index.html").read_text(encoding="utf-8"))
+    base = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}/"
+    assert importmap["imports"] == {
+        "three": base + "build/three.module.js",
+        "three/addons/": base + "examples/jsm/",
+    }
+    assert importmap["integrity"] == {base + name: sri for name, sri in THREE_FILES.items()}
+    assert all(re.fullmatch(r"sha384-[A-Za-z0-9+/]{64}", sri) for sri in THREE_FILES.values())
+    # The page is all a server needs: serve the output folder alone, on this machine only.
+    assert f"python3 -m http.server -d {out} -b 127.0.0.1 8000" in result.output
+    assert list(out.iterdir()) == [out / "index.html"]
 
 
-def test_cli_demo_outside_the_repository_says_where_to_write_it(tmp_path):
-    result = runner.invoke(app, ["demo", POINT_P, "--out", str(tmp_path / "q08")])
+def test_cli_demo_with_a_local_three_copies_the_modules_the_page_imports(tmp_path):
+    three = tmp_path / "three"
+    for k, name in enumerate(THREE_FILES):
+        (three / name).parent.mkdir(parents=True, exist_ok=True)
+        (three / name).write_text(f"// module {k}\n", encoding="utf-8")
+    out = tmp_path / "page"
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(three)])
     assert result.exit_code == 0, result.output
-    assert (tmp_path / "q08" / "index.html").is_file()
-    shared = Path(os.path.commonpath([tmp_path.resolve(), ROOT.resolve()]))
-    if shared != Path(shared.anchor):  # e.g. a checkout under /tmp: one server can hold both
-        assert f"python3 -m http.server -d {shared} 8000" in result.output
-        return
-    assert "write the demo inside" in result.output
-    assert "http.server" not in result.output
+    for name in THREE_FILES:
+        assert (out / "three" / name).read_bytes() == (three / name).read_bytes()
+    importmap = importmap_of((out / "index.html").read_text(encoding="utf-8"))
+    assert importmap == {
+        "imports": {
+            "three": "./three/build/three.module.js",
+            "three/addons/": "./three/examples/jsm/",
+        }
+    }
+
+
+def test_cli_demo_with_a_folder_that_is_not_three_is_one_line(tmp_path):
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(tmp_path / "p"), "--three", "."])
+    assert result.exit_code == 2
+    assert "has no build/three.module.js" in result.output
+    assert len(result.output.strip().splitlines()) == 1
+    assert not (tmp_path / "p").exists()

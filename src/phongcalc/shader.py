@@ -28,7 +28,6 @@ from __future__ import annotations
 import html
 import json
 import math
-import os
 import re
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -418,7 +417,46 @@ def light_lines(problem: Problem, lp, light: Light, i: int) -> list[str]:
 
 
 # The browser demo ------------------------------------------------------------------------------
-DEMO_DIR = Path(__file__).resolve().parents[2] / "demo"
+DEMO_DIR = Path(__file__).resolve().parents[2] / "demo"  # in a checkout: package.json, node_modules
+
+# three.js as its docs load it: an import map to a pinned version on a public CDN. Each module the
+# page loads carries its Subresource Integrity hash, the sha384 of that file of the npm package
+# (demo/package-lock.json pins the same version; tests/test_install.py recomputes the hashes from
+# demo/node_modules). jsDelivr serves the npm package's files unchanged.
+THREE_VERSION = "0.187.0"
+THREE_CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
+THREE_FILES = {
+    "build/three.module.js": (
+        "sha384-T/E3B9AvPtLn5PKD7aTSFqizQcA4kHDfU0lub7u0fvM4w9BMGcSb3yI7r5LqMAMn"
+    ),
+    "build/three.core.js": (
+        "sha384-drH6BueSlcvoXCwAqWkNJvXwu2Ax3mnGOmZnIXaomedIw+uXSP9Bf/XIUINgLUW+"
+    ),
+    "examples/jsm/geometries/TeapotGeometry.js": (
+        "sha384-wDksznkASOaU8cFi5W5CQfr7pM2td5SAD4NFiAqm6M45FhCECrt4tAGNmX/JDJVG"
+    ),
+}
+
+
+def three_importmap(three_url: str | None = None) -> dict:
+    """The page's import map: three.js from ``three_url`` (a local copy), or the pinned CDN one.
+
+    >>> m = three_importmap()
+    >>> m["imports"]["three"] == THREE_CDN + "/build/three.module.js" and len(m["integrity"])
+    3
+    >>> three_importmap("./three")["imports"]["three/addons/"]
+    './three/examples/jsm/'
+    """
+    base = (three_url or THREE_CDN).rstrip("/") + "/"
+    importmap = {
+        "imports": {
+            "three": base + "build/three.module.js",
+            "three/addons/": base + "examples/jsm/",
+        }
+    }
+    if three_url is None:  # a local copy may be another version: no hashes for it
+        importmap["integrity"] = {base + name: sri for name, sri in THREE_FILES.items()}
+    return importmap
 
 
 def look_frame(forward: np.ndarray) -> np.ndarray:
@@ -498,23 +536,15 @@ def view_uniforms(uniforms: dict, R: np.ndarray, E: np.ndarray) -> dict:
     return moved
 
 
-def demo_page(problem: Problem, three_url: str) -> str:
-    """The demo page for ``problem``; ``three_url`` is where ``node_modules/three`` is served."""
-    template = DEMO_DIR / "page.html"
-    if not template.is_file():
-        raise PhongError(
-            f"{template}: the demo's page template is missing; restore demo/page.html."
-        )
+def demo_page(problem: Problem, three_url: str | None = None) -> str:
+    """The demo page for ``problem``; ``three_url`` is where a copy of the three package is
+    served (its ``build/`` and ``examples/``), or None for the pinned CDN version."""
+    from .bundled import template_text
+
     program = shader_program(problem)
     layout, R, E, notes = demo_layout(problem)
     uniforms = view_uniforms(program.uniforms, R, E)
-    base = three_url.rstrip("/") + "/"
-    importmap = {
-        "imports": {
-            "three": base + "build/three.module.js",
-            "three/addons/": base + "examples/jsm/",
-        }
-    }
+    importmap = three_importmap(three_url)
     data = {
         "title": title_line(problem),
         "program": {"vertex": program.vertex, "fragment": program.fragment, "uniforms": uniforms},
@@ -529,17 +559,29 @@ def demo_page(problem: Problem, three_url: str) -> str:
         "__TITLE__": html.escape(title_line(problem)),
     }
     # One pass, so a title that reads "__SCENE__" stays a title.
-    return re.sub("|".join(fill), lambda m: fill[m.group(0)], template.read_text(encoding="utf-8"))
+    return re.sub("|".join(fill), lambda m: fill[m.group(0)], template_text("page.html"))
 
 
 def write_demo(problem: Problem, out: Path, three_dir: Path | None = None) -> Path:
-    """Write ``out/index.html``; the import map points at ``three_dir`` relative to ``out``."""
-    three_dir = three_dir or DEMO_DIR / "node_modules" / "three"
+    """Write ``out/index.html``: three.js from the pinned CDN version, or, with ``three_dir`` (a
+    three package folder, as ``node_modules/three``), from a copy of the modules the page loads
+    in ``out/three/``, so that the folder works offline and is all a server needs."""
+    if three_dir is not None and not (three_dir / "build" / "three.module.js").is_file():
+        raise PhongError(
+            f"--three {three_dir}: has no build/three.module.js; give the three package's folder "
+            "(npm ci --prefix demo puts it in demo/node_modules/three)."
+        )
     try:
         out.mkdir(parents=True, exist_ok=True)
-        rel = Path(os.path.relpath(three_dir.resolve(), out.resolve())).as_posix()
+        if three_dir is not None:
+            for name in THREE_FILES:
+                source = three_dir / name
+                if source.is_file():  # three.core.js: only since three.js r170
+                    target = out / "three" / name
+                    target.parent.mkdir(parents=True, exist_ok=True)
+                    target.write_bytes(source.read_bytes())
         page = out / "index.html"
-        page.write_text(demo_page(problem, rel), encoding="utf-8")
+        page.write_text(demo_page(problem, "./three" if three_dir else None), encoding="utf-8")
     except OSError as exc:
         raise PhongError(
             f"{out}: cannot write the demo ({exc.strerror}); check the folder."

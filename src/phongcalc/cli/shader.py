@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -12,9 +11,17 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from . import app, fail, problem_argument
 
-FileArgument = Annotated[Path, typer.Argument(help="A problem file (TOML).", show_default=False)]
+FileArgument = Annotated[
+    Path,
+    typer.Argument(
+        help="A problem file (TOML), - for standard input, or a bundled problem's name.",
+        metavar="FILE",
+        show_default=False,
+        callback=problem_argument,
+    ),
+]
 
 
 class Effect(StrEnum):
@@ -45,14 +52,23 @@ def load(path: Path):
 def shader(
     file: FileArgument,
     effect: Annotated[
-        Effect, typer.Option("--effect", "-e", help="model: the problem's; n-dot-l: the grey N·L.")
+        Effect,
+        typer.Option("--effect", "-e", help="model: the problem's; n-dot-l: the grey N·L."),
     ] = Effect.model,
     format: Annotated[
         ShaderFormat,
         typer.Option("--format", "-f", help="glsl: both shaders; json: with uniforms."),
     ] = ShaderFormat.glsl,
 ) -> None:
-    """Print a GLSL ES 3.00 vertex and fragment shader (three.js conventions) for a problem."""
+    """Print a GLSL ES 3.00 vertex and fragment shader (three.js conventions) for a problem.
+
+    Examples:
+
+    \b
+      phongcalc shader q08-point-p
+      phongcalc shader q08-point-p --format json      # with the uniforms' values
+      phongcalc shader q08-point-p --effect n-dot-l   # the lecture's grey N·L shader
+    """
     from ..shader import shader_program
 
     problem = load(file)
@@ -76,31 +92,44 @@ def shader(
 @app.command()
 def demo(
     file: FileArgument,
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for index.html.")],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", metavar="FOLDER", help="Folder for index.html.")
+    ],
+    three: Annotated[
+        Path | None,
+        typer.Option(
+            "--three",
+            metavar="DIR",
+            help="A local copy of the three package (as demo/node_modules/three): its modules "
+            "are copied next to the page, which then works offline. Without it, three.js "
+            "loads from a CDN, pinned and integrity-checked.",
+        ),
+    ] = None,
 ) -> None:
-    """Write a browser page that renders the problem's shader on a sphere and a teapot."""
-    from ..shader import DEMO_DIR, write_demo
+    """Write a browser page that renders the problem's shader on a sphere and a teapot.
+
+    Examples:
+
+    \b
+      phongcalc demo q08-point-p --out q08
+      python3 -m http.server -d q08 -b 127.0.0.1 8000    # then open http://localhost:8000/
+      phongcalc demo q08-point-p --out q08 --three demo/node_modules/three   # offline
+    """
+    from ..shader import THREE_VERSION, write_demo
 
     problem = load(file)
-    three = DEMO_DIR / "node_modules" / "three"
     try:
         page = write_demo(problem, out, three)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    root = Path(os.path.commonpath([out.resolve(), DEMO_DIR.resolve()]))
-    url = page.resolve().relative_to(root).as_posix()
     typer.echo(f"wrote {page}")
-    if not (three / "build" / "three.module.js").is_file():
-        typer.echo(f"three.js is not installed yet: run  npm ci --prefix {DEMO_DIR}")
-    if root == Path(root.anchor):
-        repo = DEMO_DIR.parent
-        typer.echo(
-            f"note: the page and {DEMO_DIR} share no folder below {root}; one server must hold "
-            f"both, so write the demo inside {repo} (for example --out {repo / 'out' / out.name})."
-        )
-        return
+    if three is None:
+        typer.echo(f"three.js {THREE_VERSION}: from its CDN (online); --three DIR for offline")
+    else:
+        typer.echo(f"three.js: copied from {three} into {out / 'three'} (works offline)")
     typer.echo(
-        f"serve it:  python3 -m http.server -d {root} 8000   then open  http://localhost:8000/{url}"
+        f"serve it:  python3 -m http.server -d {out} -b 127.0.0.1 8000   "
+        "then open  http://localhost:8000/"
     )
 
 
@@ -111,7 +140,14 @@ def compare(
         CompareFormat.text
     ),
 ) -> None:
-    """Show the point under Phong, Blinn-Phong (4n), OpenGL and three.js conventions."""
+    """Show the point under Phong, Blinn-Phong (4n), OpenGL and three.js conventions.
+
+    Examples:
+
+    \b
+      phongcalc compare q08-point-p
+      phongcalc compare q08-point-p --format json
+    """
     from ..compare import compare as compare_conventions
     from ..compare import compare_text
 
