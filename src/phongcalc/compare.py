@@ -254,8 +254,12 @@ def compare(problem: Problem) -> list[Convention]:
     ]
 
 
-def compare_text(problem: Problem, rows: list[Convention]) -> str:
-    """The table, plain text: one row per convention, r g b per column."""
+def compare_text(problem: Problem, rows: list[Convention], width: int | None = None) -> str:
+    """The table, plain text: one row per convention, r g b per column.
+
+    Where the table is wider than ``width`` (a terminal's columns), each convention is a block of
+    its own instead, one value per line, and the formulas and notes are wrapped to ``width``.
+    """
 
     def rgb(c) -> str:
         return " ".join(f"{x:6.4f}" if abs(x) < 1e6 else f"{x:.3e}" for x in c)  # 1e308: short
@@ -275,10 +279,31 @@ def compare_text(problem: Problem, rows: list[Convention]) -> str:
     ]
     widths = [max(len(row[i]) for row in [head, *body]) for i in range(len(head))]
     lines = [f"{problem.title}: one point under four conventions (float64, r g b)", ""]
-    for row in [head, *body]:
-        lines.append("  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)).rstrip())
+    if width is None or sum(widths) + 2 * (len(widths) - 1) <= width:
+        for row in [head, *body]:
+            cells = zip(row, widths, strict=True)
+            lines.append("  ".join(cell.ljust(w) for cell, w in cells).rstrip())
+    else:  # stacked: a block per convention, a line per column
+        label = max(len(h) for h in head[1:])
+        for row in body:
+            lines.append(row[0])
+            pairs = zip(head[1:], row[1:], strict=True)
+            lines += [f"  {h.ljust(label)}  {cell}" for h, cell in pairs]
+            lines.append("")
+        lines.pop()
     lines.append("")
+
+    def wrapped(text: str, indent: str) -> list[str]:
+        if width is None:
+            return [indent + text]
+        import textwrap
+
+        return textwrap.wrap(
+            text, max(width, 20), initial_indent=indent, subsequent_indent=indent + "    "
+        )
+
     for r in rows:
-        lines.append(f"{r.name}: {r.formula}  [{r.source}]")
-        lines += [f"  - {note}" for note in r.notes]
+        lines += wrapped(f"{r.name}: {r.formula}  [{r.source}]", "")
+        for note in r.notes:
+            lines += wrapped(f"- {note}", "  ")
     return "\n".join(lines) + "\n"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -164,4 +165,13 @@ def compare(
         }
         sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
     else:
-        sys.stdout.write(compare_text(problem, rows))
+        sys.stdout.write(compare_text(problem, rows, terminal_width()))
+
+
+def terminal_width() -> int | None:
+    """The columns to fit: the terminal's (or $COLUMNS); None on a pipe, which gets whole rows."""
+    if not sys.stdout.isatty() and "COLUMNS" not in os.environ:
+        return None
+    import shutil
+
+    return shutil.get_terminal_size().columns
