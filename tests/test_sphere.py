@@ -183,7 +183,9 @@ def test_render_writes_a_png_of_the_requested_size(tmp_path):
 
 
 def test_render_without_out_draws_half_blocks():
-    result = CliRunner().invoke(app, ["render", S04, "--size", "8"])
+    # FORCE_COLOR: a terminal, as rich decides it (elsewhere render asks for --out).
+    env = {"FORCE_COLOR": "1", "NO_COLOR": None, "TTY_COMPATIBLE": None}
+    result = CliRunner().invoke(app, ["render", S04, "--size", "8"], env=env)
     assert result.exit_code == 0, result.output
     assert result.output.count("▀") == 32
 

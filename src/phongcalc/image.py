@@ -255,3 +255,24 @@ def preview(rgb: np.ndarray):
         if r + 2 < rows:
             text.append("\n")
     return text
+
+
+RAMP = " .:-=+*#%@"  # dark to bright, for terminals without colour (NO_COLOR, TERM=dumb)
+
+
+def preview_ramp(rgb: np.ndarray) -> str:
+    """A colourless terminal preview: one character per pixel column and two pixel rows.
+
+    Each character is the luminance Y = 0.2126 R + 0.7152 G + 0.0722 B (ITU-R BT.709) of the
+    mean of its two pixels, clamped to [0, 1], on the ramp :data:`RAMP`.
+
+    >>> preview_ramp(np.array([[[0, 0, 0], [1, 1, 1]], [[0, 0, 0], [1, 1, 1]]]))
+    ' @'
+    """
+    rows = rgb.shape[0] + rgb.shape[0] % 2
+    padded = np.zeros((rows,) + rgb.shape[1:])
+    padded[: rgb.shape[0]] = np.clip(rgb, 0, 1)
+    pairs = (padded[0::2] + padded[1::2]) / 2
+    Y = pairs @ np.array([0.2126, 0.7152, 0.0722])
+    index = np.clip(np.rint(Y * (len(RAMP) - 1)).astype(int), 0, len(RAMP) - 1)
+    return "\n".join("".join(RAMP[k] for k in row) for row in index)

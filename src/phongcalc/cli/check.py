@@ -10,11 +10,23 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from . import app, fail, problem_argument
+
+# What each option's value looks like, for the help (an option not named here reads TEXT).
+METAVARS = {
+    **dict.fromkeys(["--N-hat", "--V-hat", "--L-hat", "--R-hat", "--H-hat"], "X,Y,Z"),
+    **dict.fromkeys(["--answer", "--ambient", "--diffuse", "--specular"], "R,G,B"),
+    **dict.fromkeys(["--N-dot-L", "--R-dot-V", "--N-dot-H", "--spec-factor"], "NUMBER"),
+    **{"--tolerance": "NUMBER", "--light": "K", "--answers": "FILE.csv", "--out": "FILE"},
+    **{"--count": "COUNT", "--seed": "SEED"},
+}
 
 
 def opt(flag: str, help: str):
-    return typer.Option(flag, help=help, show_default=False)
+    return typer.Option(flag, help=help, metavar=METAVARS.get(flag))
+
+
+FILE_ARGUMENT = dict(metavar="FILE", show_default=False, callback=problem_argument)
 
 
 # Options for intermediate answers: flag -> step key (the JSON names).
@@ -42,7 +54,13 @@ def console():
 
 @app.command()
 def check(
-    file: Annotated[Path, typer.Argument(help="The problem file (TOML).", show_default=False)],
+    file: Annotated[
+        Path,
+        typer.Argument(
+            help="The problem file (TOML), - for standard input, or a bundled problem's name.",
+            **FILE_ARGUMENT,
+        ),
+    ],
     answer: Annotated[
         str | None, opt("--answer", "The final colour I: r,g,b, or one number (every lit channel).")
     ] = None,
@@ -80,6 +98,14 @@ def check(
     """Check homework answers; name the first wrong step and the mistake that explains it.
 
     Exit status: 0 when right, 1 when wrong (with --answers: 1 when a row is malformed).
+
+    Examples:
+
+    \b
+      phongcalc check q08-point-p --answer 1,1,0
+      phongcalc check q08-point-p --N-dot-L 0.7 --answer 0.98,0.98,0
+      phongcalc check q08-point-p --answer 1.04 --unclamped
+      phongcalc check q08-point-p --answers class.csv --out report.csv
     """
     from ..check import given
     from ..load import load_problem
@@ -244,13 +270,25 @@ MAX_VARIANTS = 1000
 
 @app.command()
 def generate(
-    file: Annotated[Path, typer.Argument(help="The problem file to vary.", show_default=False)],
+    file: Annotated[
+        Path,
+        typer.Argument(help="The problem file to vary, or a bundled one's name.", **FILE_ARGUMENT),
+    ],
     count: Annotated[int, opt("--count", "How many variants.")] = 1,
     seed: Annotated[int, opt("--seed", "Random seed: the same seed gives the same files.")] = 0,
-    out: Annotated[Path, opt("--out", "Folder to write the variants into.")] = Path("variants"),
+    out: Annotated[
+        Path, typer.Option("--out", metavar="FOLDER", help="Folder to write the variants into.")
+    ] = Path("variants"),
 ) -> None:
     """Write COUNT variants of a problem with other, pleasant numbers, each with its answer
-    key ([expected]) and worked solution (Markdown)."""
+    key ([expected]) and worked solution (Markdown).
+
+    Examples:
+
+    \b
+      phongcalc generate q08-point-p --count 5 --seed 1 --out week3
+      phongcalc solve week3/q08-point-p-v01.toml
+    """
     from ..generate import write_variants
     from ..load import load_problem
 

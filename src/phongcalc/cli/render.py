@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from . import app, fail, mesh_option, problem_argument
 
 
 class Precision(StrEnum):
@@ -22,27 +22,54 @@ class Precision(StrEnum):
 
 @app.command()
 def render(
-    file: Annotated[Path, typer.Argument(help="A sphere problem file (TOML).", show_default=False)],
+    file: Annotated[
+        Path,
+        typer.Argument(
+            help="A sphere problem file (TOML), - for standard input, or a bundled problem's name.",
+            metavar="FILE",
+            show_default=False,
+            callback=problem_argument,
+        ),
+    ],
     out: Annotated[
         Path | None,
-        typer.Option("--out", "-o", help="Write a PNG here; without it, a terminal preview."),
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="FILE.png",
+            help="Write a PNG here; without it, a preview in the terminal (characters with "
+            "NO_COLOR).",
+        ),
     ] = None,
     size: Annotated[
         int | None,
         typer.Option(
-            "--size", help="Pixels a side (default 512 for --out, 48 for the preview).", min=1
+            "--size",
+            metavar="PIXELS",
+            help="Pixels a side (default 512 for --out, 48 for the preview).",
+            min=1,
         ),
     ] = None,
     mesh: Annotated[
         Path | None,
-        typer.Option("--mesh", help="A Wavefront OBJ to shade in the sphere's place."),
+        typer.Option(
+            "--mesh",
+            metavar="FILE.obj",
+            help="A Wavefront OBJ to shade in the sphere's place, or a bundled mesh's name: "
+            "teapot (Newell's Utah teapot) or torus.",
+            callback=mesh_option,
+        ),
     ] = None,
     precision: Annotated[
         Precision, typer.Option("--precision", "-p", help="Arithmetic of the batch path.")
     ] = Precision.float32,
     background: Annotated[
         str,
-        typer.Option("--background", help="Colour outside the sphere: r,g,b or one grey, 0 to 1."),
+        typer.Option(
+            "--background",
+            metavar="R,G,B",
+            help="Colour outside the sphere: r,g,b or one grey, 0 to 1.",
+        ),
     ] = "0",
     gate_specular: Annotated[
         bool | None,
@@ -53,7 +80,15 @@ def render(
         ),
     ] = None,
 ) -> None:
-    """Render a sphere problem: every pixel shaded by the same engine as solve."""
+    """Render a sphere problem: every pixel shaded by the same engine as solve.
+
+    Examples:
+
+    \b
+      phongcalc render s03-sphere-darkest                    # a preview in the terminal
+      phongcalc render s03-sphere-darkest --out s03.png --size 256
+      phongcalc render s03-sphere-darkest --mesh teapot.obj --out teapot.png
+    """
     from ..image import preview, render_sphere, write_png
     from ..load import load_problem
     from ..scene import MAX_SIZE
@@ -89,9 +124,16 @@ def render(
     if out is None:
         from rich.console import Console
 
-        # True colour in a terminal (rich would fall back to 256 colours without COLORTERM).
-        system = "truecolor" if sys.stdout.isatty() else "auto"
-        Console(highlight=False, color_system=system).print(preview(rgb))
+        console = Console(highlight=False)
+        if not console.is_terminal:  # a pipe or a file: no picture of escape codes
+            raise fail("render: no terminal to draw a preview on; give --out FILE.png.")
+        if console.no_color or console.color_system is None:  # NO_COLOR, TERM=dumb
+            from ..image import preview_ramp
+
+            console.print(preview_ramp(rgb), markup=False)
+        else:
+            # True colour in a terminal (rich would fall back to 256 colours without COLORTERM).
+            Console(highlight=False, color_system="truecolor").print(preview(rgb))
     else:
         print(f"wrote {out} ({size}×{size})", file=sys.stderr)
 
