@@ -82,23 +82,48 @@ def bench(
         BenchFormat.text
     ),
     plot: Annotated[
-        Path | None, typer.Option("--plot", help="Also draw error against time (PNG).")
+        Path | None,
+        typer.Option("--plot", metavar="FILE.png", help="Also draw error against time (PNG)."),
     ] = None,
-    repeats: Annotated[int, typer.Option("--repeats", min=1, help="Timed repeats.")] = 21,
+    repeats: Annotated[
+        int, typer.Option("--repeats", metavar="COUNT", min=1, help="Timed repeats.")
+    ] = 21,
     sizes: Annotated[
-        str, typer.Option("--sizes", help="Image sizes for the batch throughput; 0 for none.")
+        str,
+        typer.Option(
+            "--sizes", metavar="N,N,…", help="Image sizes for the batch throughput; 0 for none."
+        ),
     ] = "256,1024,2048",
     problems: Annotated[
-        Path, typer.Option("--problems", help="Folder of the lecture's problem files.")
+        Path,
+        typer.Option(
+            "--problems",
+            metavar="FOLDER",
+            help="Folder of the lecture's problem files; without ./problems, the bundled ones.",
+        ),
     ] = Path("problems"),
     random_points: Annotated[
-        int, typer.Option("--random", min=0, help="Seeded random points in the suite.")
+        int,
+        typer.Option("--random", metavar="COUNT", min=0, help="Seeded random points in the suite."),
     ] = 8,
-    seed: Annotated[int, typer.Option("--seed", help="Seed of the random points.")] = 4,
+    seed: Annotated[
+        int, typer.Option("--seed", metavar="SEED", help="Seed of the random points.")
+    ] = 4,
 ) -> None:
-    """Every precision on a fixed, seeded suite: error against exact, time, batch Mpx/s."""
+    """Every precision on a fixed, seeded suite: error against exact, time, batch Mpx/s.
+
+    Examples:
+
+    \b
+      phongcalc bench --sizes 0 --repeats 5        # a quick run: no image throughput
+      phongcalc bench --format markdown --plot bench.png
+    """
     from ..bench import as_json, run_bench
 
+    if problems == Path("problems") and not problems.exists():  # outside a checkout
+        from ..bundled import package_folder
+
+        problems = package_folder("problems")
     size_list = () if sizes.strip() == "0" else parse_sizes(sizes)
     if not problems.is_dir():
         raise fail(f"--problems {problems}: no such folder; give the folder of the q*.toml files.")

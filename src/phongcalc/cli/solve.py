@@ -283,10 +283,8 @@ def list_(
     # The file column is never cut: its names are what one types (rich wraps the others).
     table = Table(
         Column("file", no_wrap=True, min_width=max(len(p.name) for p in paths)),
-        "title",
-        "source",
-        "expected I",
-        "phongcalc I (float64)",
+        *(Column(h, overflow="fold") for h in ("title", "source")),
+        *(Column(h, overflow="fold") for h in ("expected I", "phongcalc I (float64)")),
     )
     errors = []
     for path in paths:
