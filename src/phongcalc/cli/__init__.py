@@ -80,6 +80,7 @@ def readable_arguments(group) -> None:
 
 app = typer.Typer(
     cls=OneLineErrors,
+    name="phongcalc",
     help="phongcalc: the Phong lighting model, solved step by step.\n\n"
     "A FILE is a problem file (TOML), - for standard input, or the name of one of the "
     "lecture's problems that ship with phongcalc (see phongcalc list).",
