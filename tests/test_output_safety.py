@@ -582,7 +582,7 @@ def test_demo_refuses_to_replace_its_page_and_hints_at_a_local_server(tmp_path):
     assert f"python3 -m http.server --bind 127.0.0.1 --directory {out} 8000" in result.stdout
     page = (out / "index.html").read_text(encoding="utf-8")
     importmap = json.loads(re.search(r'type="importmap">(.*?)</script>', page).group(1))
-    assert importmap["imports"]["three"] == "./three/build/three.module.js"
+    assert importmap["imports"]["three"].endswith("/build/three.module.js")  # pinned on its CDN
     before = snapshot(out)
     result = run("demo", POINT_P, "--out", out)
     assert result.exit_code == 2 and "--force" in result.stderr
@@ -632,7 +632,8 @@ def test_demo_folder_runs_in_the_browser(tmp_path):
 
     require_browser()
     out = tmp_path / "site"
-    no_traceback(run("demo", POINT_P, "--out", out))
+    three = Path(__file__).resolve().parents[1] / "demo" / "node_modules" / "three"
+    no_traceback(run("demo", POINT_P, "--out", out, "--three", three))  # offline: a local copy
     server = demo_server(out, 0)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
