@@ -245,21 +245,51 @@ MAX_VARIANTS = 1000
 @app.command()
 def generate(
     file: Annotated[Path, typer.Argument(help="The problem file to vary.", show_default=False)],
-    count: Annotated[int, opt("--count", "How many variants.")] = 1,
+    count: Annotated[int | None, opt("--count", "How many variants (default 1, or one per "
+                                     "student of --roster).")] = None,
     seed: Annotated[int, opt("--seed", "Random seed: the same seed gives the same files.")] = 0,
     out: Annotated[Path, opt("--out", "Folder to write the variants into.")] = Path("variants"),
+    roster: Annotated[
+        Path | None,
+        opt("--roster", "Student ids, one a line: student i gets variant (i mod count) + 1, "
+            "and the answer key names them."),
+    ] = None,
+    pdf: Annotated[
+        bool, opt("--pdf", "Also compile each question sheet to PDF (needs pdflatex).")
+    ] = False,
 ) -> None:
-    """Write COUNT variants of a problem with other, pleasant numbers, each with its answer
-    key ([expected]) and worked solution (Markdown)."""
-    from ..generate import write_variants
+    """Write COUNT variants of a problem with other, pleasant numbers: per variant a problem
+    file with its answer key ([expected]), a question sheet without the answer (Markdown and
+    LaTeX) and the worked solution (Markdown); for the class STEM-key.csv and STEM-key.json,
+    which `check STEM-key.csv --answers class.csv` grades against."""
+    from ..generate import read_roster, write_variants
     from ..load import load_problem
 
+    try:
+        ids = read_roster(roster) if roster is not None else None
+    except OSError as exc:
+        raise fail(f"{roster}: cannot read it ({exc.strerror}); give a file of ids.") from None
+    except UnicodeDecodeError:
+        raise fail(f"{roster}: not UTF-8 text; save the roster as UTF-8.") from None
+    except PhongError as exc:
+        raise fail(str(exc)) from None
+    if count is None:
+        count = len(ids) if ids else 1
     if count < 1:
         raise fail(f"--count {count} must be 1 or more; give how many variants to write.")
     if count > MAX_VARIANTS:  # each is solved exactly: 10⁵ would run for hours
         raise fail(f"--count {count} is too many; give at most {MAX_VARIANTS} variants.")
+    if pdf:
+        import shutil
+
+        if shutil.which("pdflatex") is None:
+            raise fail("--pdf needs pdflatex, which is not on PATH; install it or drop --pdf.")
     try:
-        written = write_variants(load_problem(file), count, seed, out)
+        written = write_variants(load_problem(file), count, seed, out, ids)
+        if pdf:
+            from ..generate import compile_pdf
+
+            written += [compile_pdf(p) for p in written if p.name.endswith("-question.tex")]
     except PhongError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:
