@@ -353,7 +353,7 @@ def test_batch_csv_report_and_headerless_rows(tmp_path):
     answers.write_text("s1,1,1,0\ns2,0.8\n", encoding="utf-8")
     out = tmp_path / "r.csv"
     result = run("check", POINT_P, "--answers", answers, "--out", out)
-    assert result.exit_code == 0, result.output
+    assert result.exit_code == 1, result.output  # s2 is wrong: 1, as docs/grading.md says
     rows = list(csv.DictReader(io.StringIO(out.read_text(encoding="utf-8"))))
     assert [(r["id"], r["right"]) for r in rows] == [("s1", "yes"), ("s2", "no")]
 

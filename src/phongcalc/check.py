@@ -348,6 +348,289 @@ def reference_derivation(problem: Problem) -> Derivation:
     return derive(shade(problem, "exact"))
 
 
+MODEL_STEPS = {
+    "phong": ("H_hat", "N_dot_H", "Phong", "R̂ and R̂·V̂"),
+    "blinn-phong": ("R_hat", "R_dot_V", "Blinn-Phong", "Ĥ and N̂·Ĥ"),
+}
+
+
+def model_step_error(problem: Problem, key: str, place: str) -> str | None:
+    """A step the problem's model does not have (Ĥ in a Phong problem): a usage error, not a
+    wrong answer."""
+    *other, name, own = MODEL_STEPS[problem.model]
+    if key not in other:
+        return None
+    return (
+        f"{place}: {problem.path} uses the {name} model, which has no {SYMBOLS[key]}; give "
+        f"{own} instead, or set model = "
+        f'"{"blinn-phong" if problem.model == "phong" else "phong"}" in the file.'
+    )
+
+
+class Steps:
+    """A derivation's step values by (key, light), looked up once each."""
+
+    def __init__(self, derivation: Derivation):
+        self.derivation = derivation
+        self.cache: dict = {}
+
+    def get(self, key: str, light: int | None):
+        k = (key, light)
+        if k not in self.cache:
+            self.cache[k] = step_value(self.derivation, key, light)
+        return self.cache[k]
+
+
+def matches_steps(steps: Steps, found: list[Verdict]) -> bool:
+    """:func:`matches` on a looked-up derivation."""
+    for v in found:
+        g = v.given
+        got = steps.get(g.key, g.light)[0]
+        if got is None or len(got) != len(g.value) or not close(g.value, got, g.rounding):
+            return False
+        if not v.ok and v.right is not None:
+            if distance(got, v.right) <= g.tolerance:
+                return False
+            if distance(got, g.value) > distance(v.right, g.value) / 2:
+                return False
+    return True
+
+
+class Grader:
+    """The right steps and the catalogue of one problem (or variant), computed once; then any
+    number of students' answers, compared as arrays.
+
+    Students with the same answers share one report; students with the same kind of answers
+    (the same steps given) are compared with the right steps and with every mistake's steps in
+    one numpy expression each.
+    """
+
+    def __init__(self, problem: Problem, reference=None, evaluated=None):
+        self.problem = problem
+        self.reference = reference or reference_derivation(problem)
+        self.steps = Steps(self.reference)
+        self.lit = lit_channels(self.reference)
+        self._evaluated = evaluated
+        self._carried: dict = {}
+
+    @property
+    def evaluated(self) -> list[tuple[Mistake, Steps]]:
+        if self._evaluated is None:
+            self._evaluated = evaluate(self.problem, CATALOGUE)
+        if self._evaluated and not isinstance(self._evaluated[0][1], Steps):
+            self._evaluated = [(m, Steps(d)) for m, d in self._evaluated]
+        return self._evaluated
+
+    def verdict(self, g: Given) -> Verdict:
+        right, text, order, why = self.steps.get(g.key, g.light)
+        ok = right is not None and close(g.value, right, g.tolerance)
+        return Verdict(g, right, ok, order, text, why)
+
+    def report(self, givens: list[Given]) -> Report:
+        return self.reports([givens])[0]
+
+    def reports(self, rows: list[list[Given]]) -> list[Report]:
+        """A report per row of givens, in order."""
+        import numpy as np
+
+        unique: dict = {}
+        index = []
+        for givens in rows:
+            spread_ = tuple(spread(g, self.lit) for g in givens)
+            k = tuple((g.key, g.light, g.value, g.tolerance, g.rounding) for g in spread_)
+            if k not in unique:
+                unique[k] = (len(unique), spread_, givens)
+            index.append(unique[k][0])
+        shapes: dict = {}
+        for u, spread_, _ in unique.values():
+            shape = tuple((g.key, g.light, len(g.value)) for g in spread_)
+            shapes.setdefault(shape, []).append(u)
+        items = list(unique.values())
+        done: list = [None] * len(items)
+        for shape, members in shapes.items():
+            group = [items[u][1] for u in members]
+            rights = [self.steps.get(key, light) for key, light, _ in shape]
+            G = [np.array([row[j].value for row in group]) for j in range(len(shape))]
+            TOL = [np.array([row[j].tolerance for row in group]) for j in range(len(shape))]
+            RND = [np.array([row[j].rounding for row in group]) for j in range(len(shape))]
+            ok = []
+            for j, (right, *_rest) in enumerate(rights):
+                if right is None or len(right) != shape[j][2]:
+                    ok.append(np.zeros(len(group), bool))
+                else:
+                    err = np.abs(G[j] - np.asarray(right, float))
+                    ok.append(np.all(err <= TOL[j][:, None] + 1e-12, axis=1))
+            all_ok = np.logical_and.reduce(ok) if ok else np.ones(len(group), bool)
+            has_right = [
+                r[0] is not None and len(r[0]) == shape[j][2] for j, r in enumerate(rights)
+            ]
+            wrong_any = np.zeros(len(group), bool)
+            for j in range(len(shape)):
+                if has_right[j]:
+                    wrong_any |= ~ok[j]
+            hits: list[list[Match]] = [[] for _ in group]
+            if np.any(wrong_any):
+                for mistake, steps in self.evaluated:
+                    mask = self.mistake_mask(steps, shape, rights, has_right, G, TOL, RND, ok)
+                    if mask is None:
+                        continue
+                    for i in np.flatnonzero(mask & wrong_any & ~all_ok):
+                        hits[i].append(Match(mistake.name, mistake.explanation))
+            for i, u in enumerate(members):
+                row = group[i]
+                found = [
+                    Verdict(g, r[0], bool(ok[j][i]), r[2], r[1], r[3])
+                    for j, (g, r) in enumerate(zip(row, rights, strict=True))
+                ]
+                found.sort(key=lambda v: v.order)
+                report = Report(tuple(found), reference=self.reference)
+                if not report.ok and wrong_any[i]:
+                    extra = self.carried_forward(found) + self.rounding(found)
+                    report = replace(report, mistakes=merged(hits[i], extra))
+                done[u] = report
+        return [done[u] for u in index]
+
+    @staticmethod
+    def mistake_mask(steps: Steps, shape, rights, has_right, G, TOL, RND, ok):
+        """Rows whose every value this mistake gives, explaining each wrong one (see
+        :func:`matches`); None where the mistake lacks a step the students gave."""
+        import numpy as np
+
+        mask = None
+        for j, (key, light, size) in enumerate(shape):
+            got = steps.get(key, light)[0]
+            if got is None or len(got) != size:
+                return None
+            M = np.asarray(got, float)
+            m = np.all(np.abs(G[j] - M) <= RND[j] + 1e-12, axis=1)
+            if has_right[j]:
+                R = np.asarray(rights[j][0], float)
+                off = np.max(np.abs(M - R)) > TOL[j]
+                half = np.max(np.abs(M - G[j]), axis=1) <= np.max(np.abs(R - G[j]), axis=1) / 2
+                m &= ok[j] | (off & half)
+            mask = m if mask is None else mask & m
+        return mask
+
+    def carried(self, key, variation_or_given, within=False):
+        """A derivation carried through from a student's own value, computed once per value."""
+        k = (key, variation_or_given, within)
+        if k in self._carried:
+            return self._carried[k]
+        from .engine import shade
+        from .errors import PhongError
+        from .steps import derive
+
+        out = None
+        try:
+            if key == "round":
+                variation = Variation(round_N_dot_L=variation_or_given)
+                out = (Steps(derive(shade(self.problem, "float64", variation))), None)
+            else:
+                own = own_vector(self.problem, variation_or_given, within)
+                if own is not None:
+                    changed, variation, why = own
+                    out = (Steps(derive(shade(changed, "float64", variation))), why)
+        except PhongError:
+            out = None
+        self._carried[k] = out
+        return out
+
+    def carried_forward(self, found: list[Verdict]) -> list[Match]:
+        """The student's wrong N̂, L̂ or V̂, carried through the model, explains the rest."""
+        out = []
+        for v in found:
+            if v.given.key not in ("N_hat", "L_hat", "V_hat") or v.right is None:
+                continue
+            if distance(v.given.value, v.right) < 1e-9:  # the right vector: nothing to carry
+                continue
+            g = v.given
+            key = (g.key, g.light, g.value, g.tolerance, g.rounding)
+            got = self.carried(key, g, v.ok)
+            if got is None:
+                continue
+            steps, why = got
+            rest = [w for w in found if w is not v]
+            if rest and any(not w.ok for w in rest) and matches_steps(steps, rest):
+                out.append(Match(f"own_{g.key}", why))
+        return out
+
+    def rounding(self, found: list[Verdict]) -> list[Match]:
+        """A rounded N̂, L̂ or N̂·L̂ (the lecture's 0.7 for 1/√2), carried through correctly."""
+        rounded = [
+            v for v in found
+            if v.given.key in ROUNDABLE and v.right is not None and not v.ok
+            and close(v.given.value, v.right, v.given.rounding)
+        ]
+        if not rounded:
+            return []
+        rest = [w for w in found if w not in rounded]
+        if not any(not w.ok and w.right is not None for w in rest):
+            return [Match(f"{rounded[0].given.key}_rounded", rounding_text(rounded, None))]
+        for v in rounded:
+            g = v.given
+            candidates = []
+            if g.key in ("N_hat", "L_hat"):
+                key = (g.key, g.light, g.value, g.tolerance, g.rounding)
+                candidates.append(self.carried(key, g, True))
+            candidates.append(self.carried("round", decimals_of(g)))
+            for got in candidates:
+                if got is not None and matches_steps(got[0], rest):
+                    name = "N_dot_L_rounded" if got[1] is None else f"{g.key}_rounded"
+                    if got[1] is None and decimals_of(g) > 1:
+                        name += f"_{decimals_of(g)}"
+                    return [Match(name, rounding_text(rounded, rest, got[1] is None))]
+        return []
+
+
+ROUNDABLE = ("N_hat", "L_hat", "N_dot_L")
+
+
+def decimals_of(g: Given) -> int:
+    """The decimals a student wrote (the most in any component): "0.7" → 1, "-0.71,0,0.71" → 2."""
+    _, half = parse_numbers(g.text, "")
+    return max(0, round(-math.log10(2 * half)))
+
+
+def rounding_text(rounded: list[Verdict], rest, via_dot: bool = True) -> str:
+    """What was rounded, the digits lost, and what carrying it through gave."""
+    parts = []
+    for v in rounded:
+        d = decimals_of(v.given)
+        lost = distance(v.given.value, v.right)
+        right, mine = numbers_text(v.right, 6), numbers_text(v.given.value)
+        if KINDS[v.given.key] == "vector":
+            right, mine = f"⟨{right[1:-1]}⟩", f"⟨{mine[1:-1]}⟩"
+        parts.append(
+            f"{v.given.label} = {mine} is {right} rounded to {d} "
+            f"decimal{'s' if d != 1 else ''} ({lost:.2g} lost)"
+        )
+    head = "; ".join(parts)
+    if rest is None:
+        return f"{head}: right to the digits given, but the tolerance asks for more digits."
+    final = [w for w in rest if not w.ok and w.right is not None]
+    tail = ""
+    if final:
+        w = final[-1]
+        tail = (
+            f" that gives {w.given.label} = {numbers_text(w.given.value)} where the unrounded "
+            f"value gives {numbers_text(w.right, 6)}"
+        )
+    how = "N̂·L̂ rounded" if via_dot else "the rounded vector"
+    return (
+        f"Rounding, as the lecture does for 1/√2 ≈ 0.7: {head}. Carried through correctly with "
+        f"{how},{tail}. Keep at least 4 significant digits until the final answer."
+    )
+
+
+def merged(hits: list[Match], extra: list[Match]) -> tuple[Match, ...]:
+    """The catalogue's hits and the student's own values; a richer explanation of the same
+    name (a rounding with its digits) replaces the catalogue's."""
+    out = {m.name: m for m in hits}
+    for m in extra:
+        out[m.name] = m
+    return tuple(out.values())
+
+
 def check(
     problem: Problem,
     givens: list[Given],
@@ -357,7 +640,8 @@ def check(
     """Check ``givens`` against the problem; diagnose the mistakes a wrong answer matches.
 
     ``reference`` and ``evaluated`` (the catalogue under :func:`phongcalc.mistakes.evaluate`) may
-    be computed once and passed in when grading many students on one problem.
+    be computed once and passed in when grading many students on one problem (or use a
+    :class:`Grader`).
 
     >>> from phongcalc.load import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
@@ -365,44 +649,7 @@ def check(
     >>> r.ok, [m.name for m in r.mistakes]
     (False, ['V_reversed', 'R_negated', 'exponent_on_k_s'])
     """
-    reference = reference or reference_derivation(problem)
-    found = verdicts(reference, givens)
-    report = Report(tuple(found), reference=reference)
-    if report.ok or not givens:
-        return report
-    wrong = [v.given for v in found if not v.ok and v.right is not None]
-    if not wrong:
-        return report
-    evaluated = evaluate(problem, CATALOGUE) if evaluated is None else evaluated
-    hits = [Match(m.name, m.explanation) for m, d in evaluated if matches(d, found)]
-    hits += carried_forward(problem, found)
-    return replace(report, mistakes=tuple(hits))
-
-
-def carried_forward(problem: Problem, found: list[Verdict]) -> list[Match]:
-    """The student's wrong N̂, L̂ or V̂, carried through the model, explains the rest."""
-    from .engine import shade
-    from .errors import PhongError
-    from .steps import derive
-
-    out = []
-    for v in found:
-        if v.given.key not in ("N_hat", "L_hat", "V_hat") or v.right is None:
-            continue
-        if distance(v.given.value, v.right) < 1e-9:  # the right vector: nothing to carry
-            continue
-        own = own_vector(problem, v.given, v.ok)
-        if own is None:
-            continue
-        changed, variation, why = own
-        try:
-            d = derive(shade(changed, "float64", variation))
-        except PhongError:
-            continue
-        rest = [w for w in found if w is not v]
-        if rest and any(not w.ok for w in rest) and matches(d, rest):
-            out.append(Match(f"own_{v.given.key}", why))
-    return out
+    return Grader(problem, reference, evaluated).report(list(givens))
 
 
 # Batch grading --------------------------------------------------------------------------------
@@ -413,12 +660,95 @@ class Row:
     line: int
     id: str
     givens: tuple[Given, ...]
+    variant: str | None = None  # the variant named in the row (a "variant" column)
 
 
 @dataclass(frozen=True)
 class Graded:
     row: Row
     report: Report
+    variant: str | None = None  # the key's variant this row was graded against
+
+
+@dataclass(frozen=True)
+class Unread:
+    """A row that could not be read or graded, with its line and the one-line reason."""
+
+    line: int
+    message: str
+    id: str = ""
+    kind: str = "unreadable"  # or "duplicate"
+
+
+DELIMITERS = ("\t", ";", ",")
+
+
+def unquoted(line: str) -> str:
+    """The line without its quoted parts (a delimiter inside quotes does not count)."""
+    return re.sub(r'"[^"]*"', "", line)
+
+
+def sniff_delimiter(lines: list[str]) -> str:
+    """Comma, semicolon or tab: what the first line uses alone, else what most lines use.
+
+    >>> sniff_delimiter(["id;answer", "s1;1,04"]), sniff_delimiter(["s1;1,04", "s2;0,9"])
+    (';', ';')
+    >>> sniff_delimiter(["id,answer", "hal,0.5;0.5;0"]), sniff_delimiter(["a\\t1,0"])
+    (',', '\\t')
+    """
+    data = [unquoted(x) for x in lines if x.strip() and not x.lstrip().startswith("#")][:200]
+    if not data:
+        return ","
+    first = [d for d in DELIMITERS if d in data[0]]
+    if len(first) == 1:
+        return first[0]
+    for d in DELIMITERS[:2]:
+        if sum(d in x for x in data) * 2 >= len(data):
+            return d
+    return ","
+
+
+DECIMAL_COMMA = re.compile(r"[+-]?\d*,\d+([eE][+-]?\d+)?")
+
+
+def decimal_points(cell: str) -> str:
+    """A cell written with decimal commas ("1,04", "0,7 0 0,7") with decimal points; a cell
+    whose commas separate numbers ("1,1,0") is left as it is."""
+    tokens = cell.split()
+    if tokens and all(DECIMAL_COMMA.fullmatch(t) or NUMBER.fullmatch(t) for t in tokens):
+        return " ".join(t.replace(",", ".") for t in tokens)
+    return cell
+
+
+def is_answer(cell: str) -> bool:
+    """The cell holds one number or three (so a row with it is not a header)."""
+    try:
+        parse_numbers(cell, "")
+    except ProblemError:
+        return False
+    return True
+
+
+COLOUR_COLUMNS = {"r": 0, "red": 0, "g": 1, "green": 1, "b": 2, "blue": 2}
+ANSWER_COLUMNS = ("answer", "final", "result", "colour", "color", "i")
+VARIANT_COLUMNS = ("variant", "version")
+
+
+def header_key(name: str, answer_key: str):
+    """What a header cell names: (step key, light) or "variant" or a channel; None: unknown."""
+    low = name.strip().lower()
+    if low in ANSWER_COLUMNS:
+        return (answer_key, None)
+    if low in VARIANT_COLUMNS:
+        return "variant"
+    if low in COLOUR_COLUMNS:
+        return ("channel", COLOUR_COLUMNS[low])
+    m = re.fullmatch(r"(\w+?)_light(\d+)", name.strip())
+    base, light = (m.group(1), int(m.group(2)) - 1) if m else (name.strip(), None)
+    for key in KINDS:
+        if key.lower() == base.lower():
+            return (key, light)
+    return None
 
 
 def read_answers(
@@ -426,14 +756,17 @@ def read_answers(
     text: str,
     answer_key: str = "I",
     tolerance: float | None = None,
+    problem: Problem | None = None,
 ) -> tuple[list[Row], list[tuple[int, str]]]:
-    """Rows of ``id, answer`` (answer as "r,g,b" in quotes, "r g b", or one number) and errors.
+    """Rows of ``id, answer`` and the rows that could not be read, with their lines.
 
-    A header is optional: a first row whose first cell is ``id``. Its other columns name what
-    they hold: ``answer`` (``I``, or ``I_unclamped`` with ``--unclamped``), or any step key
-    (``N_hat``, ``N_dot_L``, ``I_unclamped``, ...). Without a header a row is ``id, answer`` or
-    ``id, r, g, b``. A malformed row is returned in the errors with its line number; the rest
-    are still read.
+    The dialect is sniffed: comma, semicolon or tab between cells, and decimal commas where the
+    delimiter is not a comma ("s1;1,04"). A first row is a header when its cells after the
+    first are not numbers (``id,answer``, ``student,r,g,b``, ``id,N_dot_L,answer``); its
+    columns name what they hold: ``answer`` (``I``, or ``I_unclamped`` with ``--unclamped``),
+    ``r``/``g``/``b``, ``variant``, or any step key (``N_hat``, ``N_dot_L_light2``, ...). An
+    answer may be quoted ("1,1,0"), written "1 1 0", or spread over three cells, with or
+    without a header. Duplicate ids are reported (the first row is graded).
 
     >>> rows, errors = read_answers("a.csv", 'id,answer\\ns1,"1,1,0"\\ns2,1.04\\ns3,abc\\n')
     >>> [(r.id, r.givens[0].value) for r in rows]
@@ -441,68 +774,257 @@ def read_answers(
     >>> errors
     [(4, 'a.csv:4: "abc" is not an answer; give one number or three, as 1.04,1.04,0.')]
     """
+    rows, unread = read_table(path, text, answer_key, tolerance, problem)
+    return rows, [(u.line, u.message) for u in unread]
+
+
+def read_table(
+    path: str,
+    text: str,
+    answer_key: str = "I",
+    tolerance: float | None = None,
+    problem: Problem | None = None,
+) -> tuple[list[Row], list[Unread]]:
+    """:func:`read_answers`, with each unreadable row's id and kind (unreadable, duplicate)."""
     import csv
     import io
 
-    rows, errors = [], []
-    columns = None
-    reader = csv.reader(io.StringIO(text))
+    lines = text.splitlines()
+    delimiter = sniff_delimiter(lines)
+    comma_decimals = delimiter != ","
+    rows: list[Row] = []
+    unread: list[Unread] = []
+    columns = None  # [(key, light) | "variant" | ("channel", c) | None] after the id
+    seen: dict[str, int] = {}
+    reader = csv.reader(io.StringIO(text), delimiter=delimiter)
+    first = True
     for cells in reader:
         line = reader.line_num
         cells = [c.strip() for c in cells]
         if not any(cells) or cells[0].startswith("#"):
             continue
+        if comma_decimals:
+            cells = [decimal_points(c) for c in cells]
         place = f"{path}:{line}"
-        if columns is None and not rows and not errors and cells[0].lower() == "id":
-            columns = []
-            for name in cells[1:]:
-                key = answer_key if name.lower() == "answer" else name
-                if key not in KINDS:
-                    errors.append(
-                        (
-                            line,
-                            f'{place}: unknown column "{name}"; expected "answer" '
-                            f"or one of {', '.join(KINDS)}.",
+        if first:
+            first = False
+            rest = [c for c in cells[1:] if c]
+            if (rest and not any(is_answer(c) for c in rest)) or (
+                len(cells) == 1 and cells[0].lower() in ("id", "student", "name")
+            ):
+                columns = []
+                for name in cells[1:]:
+                    key = header_key(name, answer_key)
+                    if key is None:
+                        unread.append(
+                            Unread(
+                                line,
+                                f'{place}: unknown column "{name}"; expected "answer", "variant", '
+                                f"r, g, b or one of {', '.join(KINDS)}.",
+                            )
                         )
-                    )
-                    key = None
-                columns.append(key)
-            continue
+                    elif problem is not None and isinstance(key, tuple) and key[0] in KINDS:
+                        err = model_step_error(problem, key[0], f'{place}: column "{name}"')
+                        if err:
+                            unread.append(Unread(line, err))
+                            key = None
+                    columns.append(key)
+                continue
+        id_ = cells[0]
         try:
-            if not cells[0]:
+            if not id_:
                 raise ProblemError(f"{place}: the student id is empty; give an id first.")
-            if columns is not None:
-                if len(cells) - 1 != len(columns):
-                    raise ProblemError(
-                        f"{place}: {len(cells) - 1} values for {len(columns)} column(s); quote an "
-                        'answer that holds commas, as "1,1,0".'
-                    )
-                pairs = [(k, c) for k, c in zip(columns, cells[1:], strict=True) if k and c]
-            elif len(cells) in (2, 4):
-                pairs = [(answer_key, ",".join(cells[1:]))]
-            else:
-                raise ProblemError(f"{place}: {len(cells)} fields; give id,answer or id,r,g,b.")
+            pairs, variant = row_pairs(cells[1:], columns, answer_key, place)
             if not pairs:
                 raise ProblemError(f"{place}: no answer; give one after the id.")
-            givens = tuple(given(k, c, tolerance, place=place) for k, c in pairs)
+            givens = tuple(given(k, c, tolerance, light, place=place) for k, light, c in pairs)
         except ProblemError as exc:
-            errors.append((line, str(exc)))
+            unread.append(Unread(line, str(exc), id_))
             continue
-        rows.append(Row(line, cells[0], givens))
-    return rows, errors
+        if id_ in seen:
+            unread.append(
+                Unread(
+                    line,
+                    f'{place}: the id "{id_}" appears again (first on line {seen[id_]}); '
+                    "graded once, from that line: give each student one row.",
+                    id_,
+                    "duplicate",
+                )
+            )
+            continue
+        seen[id_] = line
+        rows.append(Row(line, id_, givens, variant))
+    return rows, unread
 
 
-def grade(problem: Problem, rows: list[Row]) -> list[Graded]:
+def row_pairs(cells: list[str], columns, answer_key: str, place: str):
+    """[(key, light, text)] and the row's variant, by the header's columns or without one."""
+    if columns is None:
+        if len(cells) in (1, 3):
+            return [(answer_key, None, " ".join(cells))], None
+        raise ProblemError(
+            f"{place}: {len(cells) + 1} fields; give id,answer or id,r,g,b."
+        )
+    wide = [
+        j for j, c in enumerate(columns)
+        if isinstance(c, tuple) and c[0] in KINDS and KINDS[c[0]] != "scalar"
+    ]
+    extra = len(cells) - len(columns)
+    if extra == 0:
+        spans = [1] * len(columns)
+    elif extra > 0 and extra % 2 == 0 and extra // 2 <= len(wide):
+        # unquoted "r,g,b" answers spread over three cells: the last such columns take three
+        spans = [1] * len(columns)
+        for j in wide[len(wide) - extra // 2:]:
+            spans[j] = 3
+    else:
+        raise ProblemError(
+            f"{place}: {len(cells)} values for {len(columns)} column(s); quote an answer that "
+            'holds commas, as "1,1,0", or give one value per column.'
+        )
+    pairs, variant, channels, at = [], None, {}, 0
+    for column, span in zip(columns, spans, strict=True):
+        text = " ".join(cells[at:at + span])
+        at += span
+        if column is None or not text:
+            continue
+        if column == "variant":
+            variant = text
+        elif column[0] == "channel":
+            channels[column[1]] = text
+        else:
+            pairs.append((column[0], column[1], text))
+    if channels:
+        if len(channels) != 3:
+            raise ProblemError(f"{place}: give all of r, g and b, or one answer column.")
+        pairs.append((answer_key, None, " ".join(channels[c] for c in range(3))))
+    return pairs, variant
+
+
+def grade(problem: Problem, rows: list[Row], grader: Grader | None = None) -> list[Graded]:
     """Check every row, computing the right steps and the catalogue once."""
-    reference = reference_derivation(problem)
-    evaluated = evaluate(problem, CATALOGUE)
-    return [Graded(row, check(problem, list(row.givens), reference, evaluated)) for row in rows]
+    grader = grader or Grader(problem)
+    reports = grader.reports([list(row.givens) for row in rows])
+    return [Graded(row, report) for row, report in zip(rows, reports, strict=True)]
 
 
-def summary(graded: list[Graded], errors: list[tuple[int, str]]) -> dict:
-    """How many are right, how often each mistake matched, which lines were malformed."""
+# Grading against a class's answer key (written by ``phongcalc generate``) ---------------------
+@dataclass(frozen=True)
+class KeyEntry:
+    """One row of an answer key: a student (or variant) id, its variant and problem file."""
+
+    id: str
+    variant: str
+    file: str
+
+
+def read_key(path) -> list[KeyEntry]:
+    """The rows of ``STEM-key.csv`` or ``STEM-key.json``: id, variant, file (relative to the
+    key's folder)."""
+    import csv
+    import io
+    import json
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except OSError as exc:
+        raise ProblemError(f"{path}: cannot read it ({exc.strerror}); give the key.") from None
+    except UnicodeDecodeError:
+        raise ProblemError(f"{path}: not UTF-8 text; give the key generate wrote.") from None
+    try:
+        if path.suffix.lower() == ".json":
+            obj = json.loads(text)
+            raw = obj["variants"]
+        else:
+            raw = list(csv.DictReader(io.StringIO(text)))
+        entries = [KeyEntry(str(r["id"]), str(r["variant"]), str(r["file"])) for r in raw]
+    except (ValueError, KeyError, TypeError):
+        raise ProblemError(
+            f'{path}: not an answer key (each row needs "id", "variant" and "file"); give the '
+            "STEM-key.csv or .json that phongcalc generate wrote."
+        ) from None
+    if not entries:
+        raise ProblemError(f"{path}: the answer key has no rows; run phongcalc generate again.")
+    for e in entries:
+        if Path(e.file).is_absolute() or ".." in Path(e.file).parts:
+            raise ProblemError(
+                f'{path}: the file "{e.file}" is not beside the key; keep the key with its '
+                "variants."
+            )
+    return entries
+
+
+def variant_label(text: str) -> str:
+    """"v01", "1", "01" and "V1" all name variant 1."""
+    m = re.fullmatch(r"[vV]?0*(\d+)", text.strip())
+    return m.group(1) if m else text.strip()
+
+
+def grade_by_key(key_path, rows: list[Row], path: str = "answers"):
+    """Grade each row against its own variant: by its "variant" column, else by its id in the
+    key. Returns (graded, unread): a row whose id or variant the key lacks is unread."""
+    from pathlib import Path
+
+    from .load import load_problem
+
+    key_path = Path(key_path)
+    entries = read_key(key_path)
+    by_id = {e.id: e for e in entries}
+    by_variant = {variant_label(e.variant): e for e in entries}
+    groups: dict[str, list[Row]] = {}
+    unread: list[Unread] = []
+    chosen: dict[str, KeyEntry] = {}
+    for row in rows:
+        entry = (
+            by_variant.get(variant_label(row.variant)) if row.variant is not None
+            else by_id.get(row.id)
+        )
+        if entry is None:
+            what = f'variant "{row.variant}"' if row.variant is not None else f'id "{row.id}"'
+            unread.append(
+                Unread(
+                    row.line,
+                    f"{path}:{row.line}: the {what} is not in the key {key_path.name}; give the "
+                    "id the key names (or a variant column).",
+                    row.id,
+                )
+            )
+            continue
+        label = variant_label(entry.variant)
+        chosen[label] = entry
+        groups.setdefault(label, []).append(row)
+    graded: list[Graded] = []
+    for label, members in groups.items():
+        problem = load_problem(key_path.parent / chosen[label].file)
+        for g in grade(problem, members):
+            graded.append(Graded(g.row, g.report, f"v{int(label):02d}" if label.isdigit()
+                                 else label))
+    graded.sort(key=lambda g: g.row.line)
+    return graded, unread
+
+
+def unread_list(errors) -> list[Unread]:
+    """Unreadable rows as :class:`Unread` (also from (line, message) pairs)."""
+    return [e if isinstance(e, Unread) else Unread(e[0], e[1]) for e in errors]
+
+
+def lines_text(lines: list[int], most: int = 20) -> str:
+    """"3, 9, 12" (and "… and 4 more" beyond ``most``)."""
+    shown = ", ".join(str(x) for x in lines[:most])
+    return shown + (f" … and {len(lines) - most} more" if len(lines) > most else "")
+
+
+def summary(graded: list[Graded], errors) -> dict:
+    """How many are right, how often each mistake matched, which rows could not be read.
+
+    ``unreadable`` counts every row not graded (malformed, unknown id, duplicate), and
+    ``malformed`` lists each with its line (the key of the first release, kept).
+    """
     from collections import Counter
 
+    unread = unread_list(errors)
     counts: Counter = Counter()
     unexplained = 0
     for g in graded:
@@ -512,20 +1034,51 @@ def summary(graded: list[Graded], errors: list[tuple[int, str]]) -> dict:
             counts.update(m.name for m in g.report.mistakes)
         else:
             unexplained += 1
+    rows = [u for u in unread if u.kind != "header"]
     return {
         "students": len(graded),
         "right": sum(g.report.ok for g in graded),
         "wrong": sum(not g.report.ok for g in graded),
         "mistakes": dict(counts.most_common()),
         "unexplained": unexplained,
-        "malformed": [{"line": line, "error": msg} for line, msg in errors],
+        "unreadable": len(rows),
+        "duplicates": [
+            {"line": u.line, "id": u.id} for u in unread if u.kind == "duplicate"
+        ],
+        "malformed": [{"line": u.line, "error": u.message, "kind": u.kind} for u in unread],
     }
 
 
-def numbers_text(xs) -> str:
+def summary_lines(s: dict) -> list[str]:
+    """The summary in words, every row accounted for."""
+    out = [f"{s['right']} of {s['students']} right."]
+    if s["mistakes"]:
+        out.append("Mistakes: " + ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items()) + ".")
+    if s["unexplained"]:
+        out.append(f"{s['unexplained']} wrong answers match no catalogued mistake.")
+    bad = [m["line"] for m in s["malformed"] if m["kind"] == "unreadable"]
+    if bad:
+        n = len(bad)
+        out.append(f"{n} row{'s' if n != 1 else ''} could not be read: "
+                   f"line{'s' if n != 1 else ''} {lines_text(bad)}.")
+    dup = s["duplicates"]
+    if dup:
+        which = ", ".join(f"{d['id']} (line {d['line']})" for d in dup[:20])
+        out.append(f"{len(dup)} duplicate id{'s' if len(dup) != 1 else ''} (graded once, from "
+                   f"the first row): {which}{'…' if len(dup) > 20 else ''}.")
+    return out
+
+
+def exit_status(graded: list[Graded], errors) -> int:
+    """0 when every row was read and every student is right; 1 otherwise (someone wrong, a
+    row unreadable, a duplicate id)."""
+    return 0 if not errors and all(g.report.ok for g in graded) else 1
+
+
+def numbers_text(xs, digits: int = 4) -> str:
     if xs is None:
         return "—"
-    inner = ", ".join(f"{x:.4g}" if x else "0" for x in xs)
+    inner = ", ".join(f"{x:.{digits}g}" if x else "0" for x in xs)
     return inner if len(xs) == 1 else f"[{inner}]"
 
 
@@ -557,13 +1110,16 @@ def report_object(report: Report, id: str | None = None) -> dict:
 def batch_json(file: str, graded: list[Graded], errors) -> str:
     import json
 
+    results = []
+    for g in graded:
+        obj = report_object(g.report, g.row.id)
+        obj["line"] = g.row.line
+        if g.variant is not None:
+            obj["variant"] = g.variant
+        results.append(obj)
     return (
         json.dumps(
-            {
-                "file": file,
-                "results": [report_object(g.report, g.row.id) for g in graded],
-                "summary": summary(graded, errors),
-            },
+            {"file": file, "results": results, "summary": summary(graded, errors)},
             indent=2,
             ensure_ascii=False,
         )
@@ -572,7 +1128,8 @@ def batch_json(file: str, graded: list[Graded], errors) -> str:
 
 
 def batch_csv(graded: list[Graded], errors) -> str:
-    """A row per student: id, line, right, answer, right value, first wrong step, mistakes."""
+    """A row per student: id, line, right, answer, right value, first wrong step, mistakes;
+    then a row per unreadable line (right = "unreadable" or "duplicate")."""
     import csv
     import io
 
@@ -595,6 +1152,7 @@ def batch_csv(graded: list[Graded], errors) -> str:
                 ";".join(m.name for m in g.report.mistakes),
             ]
         )
-    for line, msg in errors:
-        writer.writerow(["", line, "malformed", "", "", "", msg])
+    for u in unread_list(errors):
+        writer.writerow([u.id, u.line, "malformed" if u.kind == "unreadable" else u.kind,
+                         "", "", "", u.message])
     return out.getvalue()

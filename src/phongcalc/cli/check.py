@@ -42,7 +42,14 @@ def console():
 
 @app.command()
 def check(
-    file: Annotated[Path, typer.Argument(help="The problem file (TOML).", show_default=False)],
+    file: Annotated[
+        Path,
+        typer.Argument(
+            help="The problem file (TOML), or with --answers a class's answer key "
+            "(STEM-key.csv or .json from generate).",
+            show_default=False,
+        ),
+    ],
     answer: Annotated[
         str | None, opt("--answer", "The final colour I: r,g,b, or one number (every lit channel).")
     ] = None,
@@ -76,10 +83,15 @@ def check(
     out: Annotated[
         Path | None, opt("--out", "With --answers: write the report (.csv or .json).")
     ] = None,
+    format: Annotated[
+        str, opt("--format", "One answer's report: text or json (--answers: use --out).")
+    ] = "text",
 ) -> None:
     """Check homework answers; name the first wrong step and the mistake that explains it.
 
-    Exit status: 0 when right, 1 when wrong (with --answers: 1 when a row is malformed).
+    Exit status: 0 when right, 1 when wrong, 2 for bad input. With --answers: 0 when every
+    row was read and every student is right, 1 otherwise (someone wrong, a row unreadable, a
+    duplicate id).
     """
     from ..check import given
     from ..load import load_problem
@@ -94,7 +106,15 @@ def check(
         raise fail("--out writes the report of --answers; give --answers class.csv too.")
     if out is not None and out.suffix.lower() not in (".csv", ".json"):
         raise fail(f'--out "{out}": choose a file ending in .csv or .json.')
+    if format not in REPORTS:
+        raise fail(f'--format "{format}" is not supported; choose one of {", ".join(REPORTS)}.')
+    if format != "text" and answers is not None:
+        raise fail("--format is for one answer; with --answers write --out report.json.")
     key = "I_unclamped" if unclamped else "I"
+    if file.suffix.lower() in (".csv", ".json"):  # a class's answer key
+        if answers is None:
+            raise fail(f"{file} is an answer key; grade a class with --answers class.csv.")
+        return grade_file(None, answers, key, tolerance, out, key_file=file)
     try:
         problem = load_problem(file)
         if light > max(1, len(problem.lights)):
@@ -120,6 +140,12 @@ def check(
             spec_factor=spec_factor,
             specular=specular,
         )
+        from ..check import model_step_error
+
+        for k, text in steps.items():
+            error = text is not None and model_step_error(problem, k, STEP_FLAGS[k])
+            if error:
+                raise fail(error)
         givens = [
             given(k, text, tol, light - 1, STEP_FLAGS[k])
             for k, text in steps.items()
@@ -134,8 +160,18 @@ def check(
         report = check_answers(problem, givens)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    show_report(report, str(file))
+    REPORTS[format](report, str(file))
     raise typer.Exit(0 if report.ok else 1)
+
+
+def json_report(report, file: str) -> None:
+    """One student's report as JSON: the same object as a row of ``--answers --out x.json``."""
+    import json
+
+    from ..check import report_object
+
+    obj = {"file": file, "title": report.reference.title, **report_object(report)}
+    sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
 
 
 def show_report(report, file: str) -> None:
@@ -180,11 +216,24 @@ def show_report(report, file: str) -> None:
         )
 
 
-def grade_file(problem, answers: Path, key: str, tolerance, out: Path | None) -> None:
-    from rich.table import Table
+def grade_file(
+    problem, answers: Path, key: str, tolerance, out: Path | None, key_file: Path | None = None
+) -> None:
     from rich.text import Text
 
-    from ..check import batch_csv, batch_json, default_tolerance, grade, read_answers, summary
+    from ..check import (
+        batch_csv,
+        batch_json,
+        default_tolerance,
+        exit_status,
+        grade,
+        grade_by_key,
+        read_key,
+        read_table,
+        summary,
+        summary_lines,
+    )
+    from ..load import load_problem
 
     try:
         text = answers.read_text(encoding="utf-8-sig")
@@ -193,38 +242,30 @@ def grade_file(problem, answers: Path, key: str, tolerance, out: Path | None) ->
     except UnicodeDecodeError as exc:
         where = f"{answers}: not UTF-8 (byte {exc.start})"
         raise fail(f"{where}; save the CSV as UTF-8 text.") from None
-    rows, errors = read_answers(str(answers), text, key, default_tolerance(problem, tolerance))
-    if not rows and not errors:
-        raise fail(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
-    graded = grade(problem, rows)
-    con = console()
-    table = Table("id", "answer", "right value", "", "first wrong step", "mistakes")
-    for g in graded:
-        final = g.report.verdicts[-1]
-        first = g.report.first_wrong
-        mark = Text("✓", style="green") if g.report.ok else Text("✗", style="bold red")
-        names = ", ".join(m.name for m in g.report.mistakes)
-        if not g.report.ok and not names:
-            names = "none matched"
-        from ..check import numbers_text
-
-        table.add_row(
-            g.row.id,
-            final.given.text,
-            numbers_text(final.right),
-            mark,
-            "" if first is None else first.given.label,
-            names,
-        )
-    con.print(table)
+    try:
+        if key_file is not None:  # the variants share the original's tolerance and model
+            entries = read_key(key_file)
+            problem = load_problem(key_file.parent / entries[0].file)
+        tol = default_tolerance(problem, tolerance)
+        rows, errors = read_table(str(answers), text, key, tol, problem)
+        if not rows and not errors:
+            raise fail(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
+        if key_file is not None:
+            graded, unknown = grade_by_key(key_file, rows, str(answers))
+            errors = sorted(errors + unknown, key=lambda u: u.line)
+        else:
+            graded = grade(problem, rows)
+    except PhongError as exc:
+        raise fail(str(exc)) from None
+    show_class(graded, errors, key_file is not None)
     s = summary(graded, errors)
-    con.print(Text(f"{s['right']} of {s['students']} right.", style="bold"))
-    if s["mistakes"]:
-        con.print("Mistakes: " + ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items()) + ".")
-    if s["unexplained"]:
-        con.print(f"{s['unexplained']} wrong answers match no catalogued mistake.")
-    for _, msg in errors:
-        fail(msg)
+    con = console()
+    for line in summary_lines(s):
+        con.print(Text(line, style="bold" if line.endswith("right.") else ""))
+    for u in errors[:20]:
+        fail(u.message)
+    if len(errors) > 20:
+        fail(f"… and {len(errors) - 20} more rows that could not be read (see the table).")
     if out is not None:
         body = (
             batch_json(str(answers), graded, errors)
@@ -236,7 +277,61 @@ def grade_file(problem, answers: Path, key: str, tolerance, out: Path | None) ->
         except OSError as exc:
             raise fail(f"{out}: cannot write it ({exc.strerror}); choose another path.") from None
         con.print(Text(f"Wrote {out}.", style="dim"))
-    raise typer.Exit(1 if errors else 0)
+    raise typer.Exit(exit_status(graded, errors))
+
+
+TABLE_ROWS = 500  # beyond, a plain listing: a rich table of 10⁵ rows takes minutes
+
+
+def show_class(graded, errors, by_variant: bool) -> None:
+    """Every row of the class in line order: graded ones and those that could not be read."""
+    from rich.table import Table
+    from rich.text import Text
+
+    from ..check import numbers_text
+
+    entries = [(g.row.line, g) for g in graded] + [(u.line, u) for u in errors]
+    entries.sort(key=lambda e: e[0])
+    head = ["id", *(["variant"] if by_variant else []), "answer", "right value", "",
+            "first wrong step", "mistakes"]
+    rows = []
+    for _, e in entries:
+        if hasattr(e, "report"):
+            final = e.report.verdicts[-1]
+            first = e.report.first_wrong
+            names = ", ".join(m.name for m in e.report.mistakes)
+            if not e.report.ok and not names:
+                names = "none matched"
+            rows.append(
+                (
+                    [e.row.id, *([e.variant or ""] if by_variant else []), final.given.text,
+                     numbers_text(final.right)],
+                    e.report.ok,
+                    ["" if first is None else first.given.label, names],
+                )
+            )
+        else:
+            what = "duplicate" if e.kind == "duplicate" else "could not be read"
+            rows.append(
+                ([e.id, *([""] if by_variant else []), f"line {e.line}: {what}", ""], None,
+                 ["", e.message]))
+    con = console()
+    if len(rows) > TABLE_ROWS:
+        for cells, ok, rest in rows:
+            mark = "?" if ok is None else ("✓" if ok else "✗")
+            sys.stdout.write("\t".join([*cells, mark, *rest]) + "\n")
+        return
+    table = Table(*head)
+    for cells, ok, rest in rows:
+        if ok is None:
+            mark = Text("?", style="yellow")
+        else:
+            mark = Text("✓", style="green") if ok else Text("✗", style="bold red")
+        table.add_row(*map(Text, cells), mark, *map(Text, rest))  # Text: an id "[/]" is no markup
+    con.print(table)
+
+
+REPORTS = {"text": show_report, "json": json_report}
 
 
 MAX_VARIANTS = 1000
