@@ -17,6 +17,7 @@ import re
 from dataclasses import dataclass, field, replace
 from decimal import Decimal, InvalidOperation
 from fractions import Fraction
+from functools import cached_property
 
 from .engine import Variation
 from .errors import ProblemError
@@ -117,11 +118,11 @@ class Report:
     mistakes: tuple[Match, ...] = ()
     reference: Derivation | None = field(default=None, repr=False)
 
-    @property
+    @cached_property  # a class of 10⁵ asks often
     def ok(self) -> bool:
         return all(v.ok for v in self.verdicts)
 
-    @property
+    @cached_property
     def first_wrong(self) -> Verdict | None:
         """The earliest wrong step; a step the derivation does not have only if nothing else."""
         wrong = [v for v in self.verdicts if not v.ok and v.right is not None]
@@ -435,12 +436,16 @@ class Grader:
 
         unique: dict = {}
         index = []
+        same: dict = {}  # rows of the very same Given objects (read once): one lookup
         for givens in rows:
-            spread_ = tuple(spread(g, self.lit) for g in givens)
-            k = tuple((g.key, g.light, g.value, g.tolerance, g.rounding) for g in spread_)
-            if k not in unique:
-                unique[k] = (len(unique), spread_, givens)
-            index.append(unique[k][0])
+            u = same.get(tuple(map(id, givens)))
+            if u is None:
+                spread_ = tuple(spread(g, self.lit) for g in givens)
+                k = tuple((g.key, g.light, g.value, g.tolerance, g.rounding) for g in spread_)
+                if k not in unique:
+                    unique[k] = (len(unique), spread_, givens)
+                u = same[tuple(map(id, givens))] = unique[k][0]
+            index.append(u)
         shapes: dict = {}
         for u, spread_, _ in unique.values():
             shape = tuple((g.key, g.light, len(g.value)) for g in spread_)
@@ -653,7 +658,7 @@ def check(
 
 
 # Batch grading --------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(slots=True)  # not frozen: 10⁵ of them are made, and frozen init is slow
 class Row:
     """One student's row of an answers file."""
 
@@ -663,14 +668,14 @@ class Row:
     variant: str | None = None  # the variant named in the row (a "variant" column)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)  # not frozen: 10⁵ of them are made, and frozen init is slow
 class Graded:
     row: Row
     report: Report
     variant: str | None = None  # the key's variant this row was graded against
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)  # not frozen: 10⁵ of them are made, and frozen init is slow
 class Unread:
     """A row that could not be read or graded, with its line and the one-line reason."""
 
@@ -696,7 +701,8 @@ def sniff_delimiter(lines: list[str]) -> str:
     >>> sniff_delimiter(["id,answer", "hal,0.5;0.5;0"]), sniff_delimiter(["a\\t1,0"])
     (',', '\\t')
     """
-    data = [unquoted(x) for x in lines if x.strip() and not x.lstrip().startswith("#")][:200]
+    data = [unquoted(x) for x in lines[:400] if x.strip() and not x.lstrip().startswith("#")]
+    data = data[:200]
     if not data:
         return ","
     first = [d for d in DELIMITERS if d in data[0]]
@@ -798,11 +804,20 @@ def read_table(
     seen: dict[str, int] = {}
     reader = csv.reader(io.StringIO(text), delimiter=delimiter)
     first = True
+    parsed: dict = {}  # the cells after the id → (givens, variant): equal rows are read once
     for cells in reader:
         line = reader.line_num
         cells = [c.strip() for c in cells]
         if not any(cells) or cells[0].startswith("#"):
             continue
+        id_ = cells[0]
+        if not first and id_ and id_ not in seen:
+            hit = parsed.get(tuple(cells[1:]))
+            if hit is not None:
+                seen[id_] = line
+                rows.append(Row(line, id_, hit[0], hit[1]))
+                continue
+        answer_cells = tuple(cells[1:])
         if comma_decimals:
             cells = [decimal_points(c) for c in cells]
         place = f"{path}:{line}"
@@ -821,23 +836,23 @@ def read_table(
                                 line,
                                 f'{place}: unknown column "{name}"; expected "answer", "variant", '
                                 f"r, g, b or one of {', '.join(KINDS)}.",
+                                kind="header",
                             )
                         )
                     elif problem is not None and isinstance(key, tuple) and key[0] in KINDS:
                         err = model_step_error(problem, key[0], f'{place}: column "{name}"')
                         if err:
-                            unread.append(Unread(line, err))
+                            unread.append(Unread(line, err, kind="header"))
                             key = None
                     columns.append(key)
                 continue
-        id_ = cells[0]
         try:
             if not id_:
                 raise ProblemError(f"{place}: the student id is empty; give an id first.")
             pairs, variant = row_pairs(cells[1:], columns, answer_key, place)
             if not pairs:
                 raise ProblemError(f"{place}: no answer; give one after the id.")
-            givens = tuple(given(k, c, tolerance, light, place=place) for k, light, c in pairs)
+            givens = tuple(cached_given(k, c, tolerance, light, place) for k, light, c in pairs)
         except ProblemError as exc:
             unread.append(Unread(line, str(exc), id_))
             continue
@@ -853,8 +868,25 @@ def read_table(
             )
             continue
         seen[id_] = line
+        parsed[answer_cells] = (givens, variant)
         rows.append(Row(line, id_, givens, variant))
     return rows, unread
+
+
+GIVEN_CACHE: dict = {}
+
+
+def cached_given(key, text, tolerance, light, place) -> Given:
+    """:func:`given`, read once per distinct cell (a class writes the same answers often); an
+    unreadable cell is read again for its message with its own place."""
+    k = (key, text, tolerance, light)
+    g = GIVEN_CACHE.get(k)
+    if g is None:
+        g = given(key, text, tolerance, light, place=place)
+        if len(GIVEN_CACHE) > 200_000:
+            GIVEN_CACHE.clear()
+        GIVEN_CACHE[k] = g
+    return g
 
 
 def row_pairs(cells: list[str], columns, answer_key: str, place: str):
@@ -904,7 +936,7 @@ def row_pairs(cells: list[str], columns, answer_key: str, place: str):
 def grade(problem: Problem, rows: list[Row], grader: Grader | None = None) -> list[Graded]:
     """Check every row, computing the right steps and the catalogue once."""
     grader = grader or Grader(problem)
-    reports = grader.reports([list(row.givens) for row in rows])
+    reports = grader.reports([row.givens for row in rows])
     return [Graded(row, report) for row, report in zip(rows, reports, strict=True)]
 
 
@@ -1108,23 +1140,26 @@ def report_object(report: Report, id: str | None = None) -> dict:
 
 
 def batch_json(file: str, graded: list[Graded], errors) -> str:
+    """The class report as JSON: one line per student (so 10⁵ students encode at C speed)."""
     import json
 
-    results = []
+    from json.encoder import encode_basestring  # C; keeps non-ASCII, as ensure_ascii=False
+
+    encode = json.JSONEncoder(ensure_ascii=False).encode
+    memo: dict[int, str] = {}  # a report shared by many students is encoded once
+    lines = []
     for g in graded:
-        obj = report_object(g.report, g.row.id)
-        obj["line"] = g.row.line
+        body = memo.get(id(g.report))
+        if body is None:
+            body = memo[id(g.report)] = encode(report_object(g.report))
+        head = f'{{"id": {encode_basestring(g.row.id)}, "line": {g.row.line}, '
         if g.variant is not None:
-            obj["variant"] = g.variant
-        results.append(obj)
-    return (
-        json.dumps(
-            {"file": file, "results": results, "summary": summary(graded, errors)},
-            indent=2,
-            ensure_ascii=False,
-        )
-        + "\n"
-    )
+            head += f'"variant": {encode_basestring(g.variant)}, '
+        lines.append(head + body[1:])
+    head = json.dumps(file, ensure_ascii=False)
+    tail = json.dumps(summary(graded, errors), indent=2, ensure_ascii=False)
+    results = ",\n    ".join(lines)
+    return f'{{\n  "file": {head},\n  "results": [\n    {results}\n  ],\n  "summary": {tail}\n}}\n'
 
 
 def batch_csv(graded: list[Graded], errors) -> str:
@@ -1138,20 +1173,20 @@ def batch_csv(graded: list[Graded], errors) -> str:
     writer.writerow(
         ["id", "line", "right", "answer", "right_value", "first_wrong_step", "mistakes"]
     )
+    memo: dict[int, list] = {}
     for g in graded:
-        final = g.report.verdicts[-1]
-        first = g.report.first_wrong
-        writer.writerow(
-            [
-                g.row.id,
-                g.row.line,
+        tail = memo.get(id(g.report))
+        if tail is None:
+            final = g.report.verdicts[-1]
+            first = g.report.first_wrong
+            tail = memo[id(g.report)] = [
                 "yes" if g.report.ok else "no",
                 final.given.text,
                 numbers_text(final.right),
                 "" if first is None else first.given.key,
                 ";".join(m.name for m in g.report.mistakes),
             ]
-        )
+        writer.writerow([g.row.id, g.row.line, *tail])
     for u in unread_list(errors):
         writer.writerow([u.id, u.line, "malformed" if u.kind == "unreadable" else u.kind,
                          "", "", "", u.message])
