@@ -238,6 +238,10 @@ class csv_writer:  # noqa: N801 - used as csv.writer is
     def writerow(self, row):
         return self.writer.writerow(csv_row(row))
 
+    def writerows(self, rows):
+        for row in rows:
+            self.writerow(row)
+
 
 # JSON -------------------------------------------------------------------------------------------
 JSON_CONTROLS = re.compile("[\x7f-\x9f" + BIDI + "\u2028\u2029]")
