@@ -22,11 +22,12 @@ from contextlib import contextmanager
 from decimal import Decimal
 from fractions import Fraction
 
-import numpy as np
-
 from .errors import PrecisionError
+from .lazy import lazy_module
 
-FLOAT_DTYPES = {"float64": np.float64, "float32": np.float32, "float16": np.float16}
+np = lazy_module("numpy", globals(), "np")  # imported when a float backend first runs
+
+FLOAT_DTYPES = {"float64": "float64", "float32": "float32", "float16": "float16"}
 
 
 # Cutoff angles whose cosine is rational (Niven's theorem: there are no others).
@@ -345,10 +346,16 @@ class TupleArith:
         """‖v‖ of an exact vector."""
         return self.norm(self.vector(v))
 
+    def floats(self, x):
+        """x as a Python float, or a tuple of them (no numpy: the exact path never loads it)."""
+        if isinstance(x, tuple):
+            return tuple(self.float_of(c) for c in x)
+        return self.float_of(x)
+
     def check_finite(self, x, what: str):
         """x, if its decimals fit the float64 numbers of the output (JSON, the error columns)."""
-        values = np.asarray(self.to_float(x), dtype=np.float64)
-        if not np.all(np.isfinite(values)):
+        values = self.floats(x)
+        if not all(map(math.isfinite, values if isinstance(values, tuple) else (values,))):
             raise PrecisionError(
                 f"{self.name}: {what} lies beyond float64 (about 1.8e308), the range of the "
                 "output; give smaller intensities or coefficients."
@@ -394,8 +401,13 @@ class MpArith(TupleArith):
 
     def to_float(self, x):
         if isinstance(x, tuple):
-            return np.array([float(c) for c in x])
-        return np.float64(float(x))
+            return np.array([self.float_of(c) for c in x])
+        return np.float64(self.float_of(x))
+
+    @staticmethod
+    def float_of(c) -> float:
+        """One value's nearest float64 (to_float and floats both go through here)."""
+        return float(c)
 
     def dot_raw(self, u, v):
         return self.mp.fsum(a * b for a, b in zip(u, v, strict=True))
@@ -543,8 +555,12 @@ class ExactArith(TupleArith):
 
     def to_float(self, x):
         if isinstance(x, tuple):
-            return np.array([float(self.sp.N(c, 30)) for c in x])
-        return np.float64(float(self.sp.N(x, 30)))
+            return np.array([self.float_of(c) for c in x])
+        return np.float64(self.float_of(x))
+
+    def float_of(self, c) -> float:
+        """One value's nearest float64 (to_float and floats both go through here)."""
+        return float(self.sp.N(c, 30))
 
     def simplify(self, x):
         with sympy_limits(self.name):

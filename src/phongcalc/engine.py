@@ -18,11 +18,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-import numpy as np
-
 from .arith import arith_for
+from .lazy import lazy_module
 from .plan import LightPlan, Plan, plan_scene
 from .problem import Problem
+
+np = lazy_module("numpy", globals(), "np")  # the exact path never loads it
 
 
 @dataclass(frozen=True)
@@ -113,6 +114,8 @@ def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> 
             if lp.included and lp.attenuation
             else None
         )
+    if not hasattr(ar, "dtype"):  # sympy and mpmath: no numpy
+        return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
     with np.errstate(over="ignore", invalid="ignore"):  # check_finite reports an overflow
         return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
 
@@ -137,7 +140,9 @@ def shade_points(
 
 def choose(cond, a, b):
     """``a`` where ``cond`` holds, else ``b``: a Python choice for a point, np.where for arrays."""
-    if isinstance(cond, bool | np.bool_):
+    if isinstance(cond, bool):  # a point in sympy or mpmath: numpy stays unloaded
+        return a() if cond else b()
+    if isinstance(cond, np.bool_):
         return a() if cond else b()
     chosen, other = np.asarray(a()), np.asarray(b())
     if not other.any():  # "else 0": a mask multiplies (the engine chooses between finite
@@ -251,7 +256,7 @@ def spot(ar, light, L, facts=None):
 
 def negated(v):
     """−v, for an array or a tuple of any backend's numbers."""
-    return -v if isinstance(v, np.ndarray) else tuple(-x for x in v)
+    return tuple(-x for x in v) if isinstance(v, tuple) else -v
 
 
 def specular_factor(

@@ -12,12 +12,13 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from math import isqrt
 
-import numpy as np
-
 from .engine import LightShading, Shading
 from .errors import PrecisionError
+from .lazy import lazy_module
 from .plan import CHANNELS
 from .problem import dot
+
+np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
 
 EXACT_TEXT_LIMIT = 60  # longer exact forms are shown as decimals in text (JSON keeps them)
 
@@ -133,7 +134,7 @@ class Formatter:
         self.dtype = getattr(self.ar, "dtype", None)
 
     def value(self, x, kind: str, ref=None) -> Value:
-        decimal = self.ar.to_float(x)
+        decimal = plain_floats(self.ar, x)
         error = None  # |value − reference|, for approximate precisions with a reference
         parts = list(x) if kind != "scalar" else [x]
         if self.ar.exact:
@@ -155,15 +156,17 @@ class Formatter:
             code = code[0] if kind == "scalar" else code
         else:
             exact = exact_latex = code = None
-            if self.dtype is not None:
+            if hasattr(self.ar, "texts"):  # the float64 point path formats its own floats
+                texts = self.ar.texts(x)
+            elif self.dtype is not None:
                 texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
             else:
                 texts = [self.ar.mp.nstr(p, min(self.ar.digits, 20)) for p in parts]
             latexes = [latex_number(t) for t in texts]
             if ref is not None:
-                ref_f = self.reference.arith.to_float(ref)
-                error = float(np.max(np.abs(np.asarray(decimal, float) - np.asarray(ref_f, float))))
-        dec = tuple(float(v) for v in np.ravel(decimal)) if kind != "scalar" else float(decimal)
+                ref_f = plain_floats(self.reference.arith, ref)
+                error = max(abs(a - b) for a, b in zip(decimal, ref_f, strict=True))
+        dec = decimal if kind != "scalar" else decimal[0]
         return Value(
             dec,
             join(texts, kind),
@@ -174,6 +177,14 @@ class Formatter:
             kind,
             code,
         )
+
+
+def plain_floats(ar, x) -> tuple[float, ...]:
+    """A value of backend ``ar`` as a flat tuple of Python floats (its float64 decimals)."""
+    if hasattr(ar, "floats"):  # sympy, mpmath and the float64 point path: no numpy
+        f = ar.floats(x)
+        return tuple(f) if isinstance(f, tuple) else (f,)
+    return tuple(float(v) for v in np.ravel(ar.to_float(x)))
 
 
 def join(parts: list[str], kind: str, latex: bool = False) -> str:
@@ -306,7 +317,7 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         ref and ref.I_unclamped,
         " + ".join(terms) or "nothing",
     )
-    decimal = np.ravel(shading.arith.to_float(shading.I_unclamped))
+    decimal = plain_floats(shading.arith, shading.I_unclamped)
     clamped = [CHANNELS[c] for c in range(3) if decimal[c] > 1]
     notes = (
         [f"The clamp changed channel {', '.join(clamped)}: a display shows at most 1."]
@@ -330,9 +341,10 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         for key in ("I", "I_unclamped"):
             want = getattr(p.expected, key)
             if want is not None:
-                got = np.ravel(shading.arith.to_float(getattr(shading, key)))
+                got = plain_floats(shading.arith, getattr(shading, key))
                 expected[key] = tuple(float(x) for x in want)
-                checks[key] = bool(np.all(np.abs(got - np.array(expected[key])) <= tol))
+                pairs = zip(got, expected[key], strict=True)
+                checks[key] = all(abs(g - w) <= tol for g, w in pairs)
     return Derivation(
         file=p.path,
         title=p.title,

@@ -50,6 +50,10 @@ def solve_problem(problem, precision: str):
         from ..scene import solve_extension
 
         return solve_extension(problem, precision)
+    if precision == "float64":  # plain Python floats: no numpy, no mpmath (fastpoint.py)
+        from ..fastpoint import derivation
+
+        return derivation(problem)
     from ..engine import shade
     from ..steps import derive
 
@@ -73,7 +77,7 @@ def emit(outcomes, fmt: Format) -> None:
 def check_precision(precision: str) -> None:
     from ..arith import arith_for
 
-    if precision == "all":
+    if precision in ("all", "float64"):  # (float64 needs no backend made: numpy stays out)
         return
     try:
         arith_for(precision)
@@ -212,7 +216,7 @@ def list_(
     from rich.table import Table
     from rich.text import Text
 
-    from ..engine import shade
+    from ..fastpoint import engine_colour
     from ..load import load_problem
 
     if not directory.is_dir():
@@ -230,7 +234,7 @@ def list_(
                 kind = "sweep" if "sweep" in problem.extra else "sphere"
                 colour = f"{kind}: see phongcalc solve"
             else:
-                got = shade(problem, "float64").I
+                got = engine_colour(problem)  # the engine's float64 I, in plain floats
                 colour = "[" + ", ".join(f"{float(x):.4g}" for x in got) + "]"
             want = problem.expected.I if problem.expected and problem.expected.I else None
             want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"

@@ -1,0 +1,777 @@
+"""The float64 point path in plain Python floats: no numpy, no sympy, no mpmath.
+
+The engine (:mod:`phongcalc.engine`) shades a point in float64 through numpy arrays of three
+components, plans it with exact rational sign facts and records every value: about 0.3 ms a
+point, and ``import numpy`` costs a command more than the rest of ``list``. Python floats are
+IEEE float64, so this module runs the engine's own float64 algorithms on Python floats, one
+operation for one operation (the prescaled directions, the compensated dot product Dot2,
+‖û − v̂‖²/2 for 1 − û·v̂, exp(n·log1p(−d)) for (1 − d)^n), and gives the same numbers:
+
+- every value before a transcendental function is bit for bit the engine's (IEEE +, −, ×, ÷
+  and √ are correctly rounded in both);
+- a value that goes through exp, log or log1p (the specular and spot factors and what is
+  built on them) can differ in its last place: numpy's SIMD exp and log1p and the C library's
+  round differently in a few per cent of arguments (each within an ulp of the truth). The
+  tests hold the two to that bound.
+
+Where this path would not give the engine's numbers it does not guess: a scene it does not
+cover (a spotlight with cutoff 180°, a coordinate that is not a normal float64, an overflow, a
+non-rational cutoff whose cone test needs mpmath) raises :class:`EngineNeededError` and the
+caller runs the engine.
+
+Signs are decided as Shewchuk's filtered predicates decide them (:func:`point_facts`): in
+floats with a rigorous bound on the rounding error, and in exact fractions only when the
+bound does not settle the sign. :func:`colour` shades a point with nothing recorded (about
+10 µs); :func:`derivation` records every step for ``solve --format json`` and gives each value
+its error against a 50-digit reference computed in :mod:`decimal` (checked at two precisions).
+
+References: Shewchuk, J. R. (1997), Adaptive precision floating-point arithmetic and fast
+robust geometric predicates, DCG 18(3); Ogita, Rump and Oishi (2005), Accurate sum and dot
+product, SISC 26(6).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from decimal import Context, Decimal, localcontext
+from fractions import Fraction
+
+from .plan import RATIONAL_COS_SQUARED, LightPlan, Plan, PointFacts, plan_scene
+from .plan import point_facts as exact_point_facts
+from .problem import Problem
+
+EPS = 2.0**-52  # float64's machine epsilon (2u)
+U = 2.0**-53  # its unit roundoff
+MAX = sys.float_info.max
+TINY = sys.float_info.min  # smallest normal
+SPLITTER = 2.0**27 + 1  # Dekker's splitter for Dot2's error-free product
+# The engine's prescale() skips its scaling for largest components in [SAFE_LO, SAFE_HI].
+SAFE_LO = math.sqrt(TINY) * 2.0**52
+SAFE_HI = math.sqrt(MAX / 4)
+SAFE_LO2, SAFE_HI2 = SAFE_LO**2, SAFE_HI**2
+ONE_BELOW = 1.0 - EPS / 2  # the largest float below 1
+
+
+class EngineNeededError(Exception):
+    """This point is not one the fast path reproduces exactly; run the engine instead."""
+
+
+# Conversions ------------------------------------------------------------------------------------
+def to_float(q: Fraction) -> float:
+    """q rounded to float64 (EngineNeededError beyond float64: the engine words that error)."""
+    try:
+        return q.numerator / q.denominator
+    except OverflowError:
+        raise EngineNeededError from None
+
+
+def direction(v) -> tuple[float, float, float]:
+    return scaled(v)[0]
+
+
+def scaled(v) -> tuple[tuple[float, float, float], int]:
+    """The engine's ``FloatArith.vector``: v scaled by the exact power of two 2^−k that brings
+    its largest component into [1, 2), then rounded, as float(x·2^−k) of each component.
+
+    Rounding first and scaling after is the same where nothing is subnormal: that is checked,
+    and so is the one place the binade can move (a largest component rounding up to 2^(k+1)).
+    """
+    f = [to_float(x) for x in v]
+    m = max(abs(f[0]), abs(f[1]), abs(f[2]))
+    if m == 0:
+        if any(v):
+            raise EngineNeededError  # below float64's range: the engine scales them first
+        return (0.0, 0.0, 0.0), 0
+    mant, e = math.frexp(m)
+    k = e - 1  # 2^k ≤ m < 2^(k+1) for the rounded m
+    if mant == 0.5 and max(abs(x) for x in v) < m:
+        k -= 1  # the exact largest component lies below 2^k: it rounded up across the binade
+    out = []
+    for x, q in zip(f, v, strict=True):
+        if abs(x) < TINY and q:
+            raise EngineNeededError  # subnormal or lost: rounding and scaling do not commute there
+        s = math.ldexp(x, -k)
+        if s != 0 and abs(s) < TINY:
+            raise EngineNeededError
+        out.append(s)
+    return (out[0], out[1], out[2]), k
+
+
+def length(v) -> float:
+    """The engine's ``FloatArith.length``: ‖v·2^−k‖·2^k of an exact vector."""
+    if not any(v):
+        return 0.0
+    s, k = scaled(v)
+    ss = (s[0] * s[0] + s[1] * s[1]) + s[2] * s[2]  # numpy's sum of three: in order
+    try:
+        x = math.ldexp(math.sqrt(ss), k)
+    except OverflowError:
+        raise EngineNeededError from None
+    if x > MAX:
+        raise EngineNeededError
+    return x
+
+
+def color(c) -> tuple[float, float, float]:
+    return (to_float(c[0]), to_float(c[1]), to_float(c[2]))
+
+
+# The engine's float64 vector operations, on 3-tuples -----------------------------------------
+def sum_squares(v) -> float:
+    return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+
+
+def prescale(v):
+    m = max(abs(v[0]), abs(v[1]), abs(v[2]))
+    if SAFE_LO <= m <= SAFE_HI:
+        return v
+    e = math.frexp(m if m > 0 else 1.0)[1]
+    return (math.ldexp(v[0], -e), math.ldexp(v[1], -e), math.ldexp(v[2], -e))
+
+
+def norm(v) -> float:
+    ss = sum_squares(v)
+    if not SAFE_LO2 <= ss <= SAFE_HI2:
+        ss = sum_squares(prescale(v))
+    return math.sqrt(ss)
+
+
+def normalize(v):
+    """v̂ = v/‖v‖ (the zero vector stays zero), as the engine rounds it."""
+    s, ss = v, sum_squares(v)
+    if not SAFE_LO2 <= ss <= SAFE_HI2:
+        s = prescale(v)
+        ss = sum_squares(s)
+    n = math.sqrt(ss)
+    if not n > 0:
+        n = 1.0
+    return (s[0] / n, s[1] / n, s[2] / n)
+
+
+def two_product(a: float, b: float):
+    p = a * b
+    c = SPLITTER * a
+    a_hi = c - (c - a)
+    a_lo = a - a_hi
+    c = SPLITTER * b
+    b_hi = c - (c - b)
+    b_lo = b - b_hi
+    return p, a_lo * b_lo - (((p - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
+
+
+def dot2(u, v) -> float:
+    """u·v as if in twice the working precision (Ogita–Rump–Oishi Dot2), as the engine."""
+    p, s = two_product(u[0], v[0])
+    for i in (1, 2):
+        h, r = two_product(u[i], v[i])
+        x = p + h
+        z = x - p
+        q = (p - (x - z)) + (h - z)
+        p = x
+        s = s + (q + r)
+    return p + s
+
+
+def clip1(x: float) -> float:
+    return -1.0 if x < -1 else 1.0 if x > 1 else x
+
+
+def cosine(u, v) -> float:
+    su, sv = prescale(u), prescale(v)
+    d = norm(su) * norm(sv)
+    if not d > 0 or d == math.inf:
+        raise EngineNeededError
+    return clip1(dot2(su, sv) / d)
+
+
+def one_minus_dot(u, v) -> float:
+    w = (u[0] - v[0], u[1] - v[1], u[2] - v[2])
+    x = sum_squares(w) / 2
+    return 0.0 if x < 0 else 2.0 if x > 2 else x
+
+
+def reflect(L_hat, N_hat, N_dot_L: float):
+    """R̂ = 2N̂(N̂·L̂) − L̂, renormalized (GLSL's reflect(−L̂, N̂))."""
+    return normalize(tuple(2 * n * N_dot_L - l for n, l in zip(N_hat, L_hat, strict=True)))
+
+
+def half_vector(L_hat, V_hat):
+    return normalize((L_hat[0] + V_hat[0], L_hat[1] + V_hat[1], L_hat[2] + V_hat[2]))
+
+
+def power_one_minus(d: float, n: Fraction, nf: float) -> float:
+    """(1 − d)^n = exp(n·log1p(−d)) for d in [0, 2]: 0 where d ≥ 1, 1 where n = 0
+    (``n`` exact, ``nf`` its float)."""
+    if n == 0:
+        return 1.0
+    value = math.exp(nf * math.log1p(-min(d, ONE_BELOW)))
+    return value if d < 1 else 0.0 * value
+
+
+def power(x: float, e: Fraction) -> float:
+    """x^e for x ≥ 0 (the spot exponent) as exp(e·log x), with 0^0 = 1."""
+    if e == 0:
+        return 1.0
+    return math.exp(to_float(e) * math.log(x)) if x > 0 else 0.0
+
+
+def max0(x: float) -> float:
+    return x if x >= 0 or x != x else 0.0  # numpy's maximum keeps −0 and NaN
+
+
+def clamp(x: float) -> float:
+    return 0.0 if x < 0 else 1.0 if x > 1 else x
+
+
+def finite(c):
+    if not (math.isfinite(c[0]) and math.isfinite(c[1]) and math.isfinite(c[2])):
+        raise EngineNeededError  # the engine reports the overflow in its own words
+    return c
+
+
+# Exact facts, decided in floats with a rigorous error bound (Shewchuk's filter) -----------------
+def point_facts(problem: Problem, light, N, V, L) -> PointFacts:
+    """The plan's :class:`PointFacts` of one light, decided in floats where the bound settles
+    them and in exact fractions (:func:`phongcalc.plan.point_facts`) otherwise.
+
+    ``N``, ``V``, ``L`` are the exact vectors' floats; they are exact only if the problem's
+    decimals are dyadic, so a float decision is only trusted where the float inputs carry
+    the exact inputs' signs with margin: each input's relative rounding u is part of the bound.
+    """
+    if light.spot_direction is not None:
+        return exact_point_facts(problem, light)
+    NL = filtered_sign_rel(((N[0], L[0]), (N[1], L[1]), (N[2], L[2])), inputs=2)
+    if NL is None:
+        return exact_point_facts(problem, light)
+    if problem.model == "phong":
+        # r·V with r = 2(N·L)N − (N·N)L: the sign of R̂·V̂; 2(N·L)(N·V) − (N·N)(L·V).
+        NLf = N[0] * L[0] + N[1] * L[1] + N[2] * L[2]
+        NV = N[0] * V[0] + N[1] * V[1] + N[2] * V[2]
+        NN = N[0] * N[0] + N[1] * N[1] + N[2] * N[2]
+        LV = L[0] * V[0] + L[1] * V[1] + L[2] * V[2]
+        a = 2 * NLf * NV
+        b = NN * LV
+        scale = 2 * abs_dot(N, L) * abs_dot(N, V) + NN * abs_dot(L, V)
+        rV = a - b
+        bound = 40 * U * scale + 1e-300  # (underflowed products count far below 1e-300)
+        if scale == math.inf or not abs(rV) > bound:
+            return exact_point_facts(problem, light)
+        spec = 1 if rV > 0 else -1
+        # R̂ = V̂ exactly only when r ∥ V: the float cross product is then within rounding
+        # of 0; anything but a cross product far from 0 asks the exact test.
+        if spec > 0 and near_parallel_mirror(N, L, V, NLf, NN):
+            return exact_point_facts(problem, light)
+        return PointFacts(NL, spec, False, False, None)
+    # Blinn-Phong: leave the rarer model to the exact facts where anything is close.
+    LV = L[0] * V[0] + L[1] * V[1] + L[2] * V[2]
+    if LV < 0 and max(abs(c) for c in cross_f(L, V)) <= 64 * U * abs_norm2(L, V):
+        return exact_point_facts(problem, light)
+    NV = filtered_sign_rel(((N[0], V[0]), (N[1], V[1]), (N[2], V[2])), inputs=2)
+    if NV is None:
+        return exact_point_facts(problem, light)
+    if NL == NV or NV == 0:
+        s = NL
+    elif NL == 0:
+        s = NV
+    else:
+        return exact_point_facts(problem, light)  # opposite signs: compare roots exactly
+    if s > 0:
+        return exact_point_facts(problem, light)  # Ĥ ∥ N̂ is an exact test; keep it exact
+    return PointFacts(NL, s, False, False, None)
+
+
+def filtered_sign_rel(terms, inputs: int) -> int | None:
+    """:func:`filtered_sign` for float inputs that are themselves rounded (relative u each):
+    the bound grows by (1 + u)^inputs − 1 ≈ inputs·u of Σ|a·b|."""
+    s = absolute = 0.0
+    for a, b in terms:
+        p = a * b
+        s += p
+        absolute += abs(p)
+    if absolute == math.inf or absolute != absolute:
+        return None
+    bound = (8 * len(terms) + 4 * inputs) * U * absolute + 1e-300
+    if s > bound:
+        return 1
+    if s < -bound:
+        return -1
+    return None  # zero or too close to call: the exact test decides
+
+
+def abs_dot(a, b) -> float:
+    return abs(a[0] * b[0]) + abs(a[1] * b[1]) + abs(a[2] * b[2])
+
+
+def abs_norm2(a, b) -> float:
+    return math.sqrt(sum_squares(a) * sum_squares(b))
+
+
+def cross_f(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def near_parallel_mirror(N, L, V, NL: float, NN: float) -> bool:
+    """Whether r = 2(N·L)N − (N·N)L might be exactly parallel to V (R̂ = V̂): unless r×V is
+    far above its rounding error, ask the exact test."""
+    r = tuple(2 * NL * n - NN * l for n, l in zip(N, L, strict=True))
+    c = cross_f(r, V)
+    size = (2 * abs_dot(N, L) * max(map(abs, N)) + NN * max(map(abs, L))) * max(map(abs, V))
+    return max(map(abs, c)) <= 256 * U * size + 1e-300
+
+
+# The shading ------------------------------------------------------------------------------------
+def check_covered(problem: Problem) -> None:
+    """EngineNeededError for what this path leaves to the engine."""
+    for light in problem.lights:
+        if light.spot_direction is not None:
+            cutoff = light.spot_cutoff
+            if cutoff == 180 or cutoff not in RATIONAL_COS_SQUARED:
+                # 180°: OpenGL's "no spotlight" (the engine's semantics are being settled);
+                # other irrational cutoffs: the cone test runs in mpmath.
+                raise EngineNeededError
+
+
+def colour(problem: Problem) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(I, I_unclamped) of the problem's point in float64, nothing recorded: the fast path.
+
+    The same numbers as ``shade(problem, "float64")`` (see the module's note on exp and
+    log1p); raises :class:`EngineNeededError` where it leaves the point to the engine, and
+    the engine's own errors otherwise.
+
+    >>> from phongcalc.load import load_problem
+    >>> colour(load_problem("problems/q08-point-p.toml"))[0]
+    (1.0, 1.0, 0.0)
+    """
+    check_covered(problem)
+    return shade(problem, plan=None, record=False)
+
+
+def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
+    """Shade the problem's point as :func:`phongcalc.engine.shade` does in float64.
+
+    With ``record`` a :class:`~phongcalc.engine.Shading` (every value, for :func:`derive`);
+    without, only (I, I_unclamped). ``plan`` defaults to the exact plan where recording (the
+    derivation's sentences come from it) and to the filtered one otherwise.
+    """
+    if problem.extra:
+        raise EngineNeededError  # sweeps and spheres are answered by phongcalc.scene
+    N = direction(problem.N)
+    light_vectors = [problem.light_vector(light) for light in problem.lights]
+    Lf = [direction(L) for L in light_vectors]
+    if plan is None and record:
+        plan = plan_scene(problem, point=True)
+    needs_V = plan.needs_V if plan is not None else bool(problem.lights) and any(problem.k_s)
+    V = direction(problem.V) if needs_V else None
+    lights = plan.lights if plan is not None else quick_light_plans(problem, N, V, Lf)
+    channels = plan.channels if plan is not None else (True, True, True)
+    ambient_on = plan.ambient if plan is not None else True
+    N_hat = normalize(N)
+    V_hat = normalize(V) if V is not None else None
+    if ambient_on:
+        I_a, k_a = color(problem.I_a), color(problem.k_a)
+        ambient = tuple(a * b if on else 0.0 for a, b, on in zip(I_a, k_a, channels, strict=True))
+    else:
+        ambient = (0.0, 0.0, 0.0)
+    k_d, k_s = color(problem.k_d), color(problem.k_s)
+    n = problem.n
+    nf = to_float(n) if needs_V else 0.0  # (beyond float64: EngineNeededError, the engine says so)
+    dr = dg = db = sr = sg = sb = 0.0
+    records = []
+    for lp, light, L_exact, L in zip(lights, problem.lights, light_vectors, Lf, strict=True):
+        rec = light_record(lp) if record else None
+        if record:
+            records.append(rec)
+        if not lp.included:
+            continue
+        facts = lp.facts
+        I_L = color(light.I_L)
+        L_hat = normalize(L)
+        raw = cosine(N, L)
+        if facts.N_dot_L_sign == 0:
+            raw = 0.0
+        lit = facts.N_dot_L_sign > 0
+        N_dot_L = max0(raw) if lit else 0.0
+        scale = None
+        att = spot_cos = spot_f = None
+        if lp.attenuation:
+            a, b, c = (to_float(x) for x in light.attenuation)
+            d = length(L_exact)
+            try:
+                att = 1 / (a + b * d + c * d * d)
+            except ZeroDivisionError:
+                raise EngineNeededError from None
+            if not math.isfinite(att):
+                raise EngineNeededError
+            scale = att
+        if lp.spotlight:
+            D = direction(light.spot_direction)
+            spot_cos = cosine((-L[0], -L[1], -L[2]), D)
+            e = light.spot_exponent
+            spot_f = power(max0(spot_cos), e) if facts.inside_cone else 0.0
+            scale = spot_f if scale is None else scale * spot_f
+        diffuse = specular = None
+        R_hat = H_hat = spec_dot_raw = spec_dot = spec_factor = None
+        if lp.diffuse:
+            f = N_dot_L if scale is None else N_dot_L * scale
+            diffuse = tuple(
+                f * (i * k) if on else 0.0 for i, k, on in zip(I_L, k_d, channels, strict=True)
+            )
+            dr, dg, db = dr + diffuse[0], dg + diffuse[1], db + diffuse[2]
+        if lp.specular:
+            if problem.model == "phong":
+                R_hat = reflect(L_hat, N_hat, raw)
+                u, v = R_hat, V_hat
+            else:
+                H_hat = half_vector(L_hat, V_hat)
+                u, v = N_hat, H_hat
+            gap = one_minus_dot(u, v)
+            if facts.mirror:
+                gap = 0.0
+            elif facts.spec_sign == 0:
+                gap = 1.0
+            spec_dot_raw = 1.0 - gap
+            if facts.half_undefined:
+                spec_dot_raw = 0.0
+            positive = (facts.spec_sign or 0) > 0
+            spec_dot = spec_dot_raw if positive else 0.0
+            zero_power = 1.0 if n == 0 else 0.0
+            spec_factor = power_one_minus(gap, n, nf) if positive else zero_power
+            f = spec_factor if scale is None else spec_factor * scale
+            specular = tuple(
+                f * (i * k) if on else 0.0 for i, k, on in zip(I_L, k_s, channels, strict=True)
+            )
+            sr, sg, sb = sr + specular[0], sg + specular[1], sb + specular[2]
+        if record:
+            rec.L_hat, rec.N_dot_L_raw, rec.N_dot_L = L_hat, raw, N_dot_L
+            if lp.attenuation:
+                rec.distance, rec.attenuation = d, att
+            rec.spot_cos, rec.spot = spot_cos, spot_f
+            rec.R_hat, rec.H_hat = R_hat, H_hat
+            rec.spec_dot_raw, rec.spec_dot, rec.spec_factor = spec_dot_raw, spec_dot, spec_factor
+            rec.diffuse, rec.specular = diffuse, specular
+    I_unclamped = finite(((ambient[0] + dr) + sr, (ambient[1] + dg) + sg, (ambient[2] + db) + sb))
+    I = (clamp(I_unclamped[0]), clamp(I_unclamped[1]), clamp(I_unclamped[2]))
+    if not record:
+        return I, I_unclamped
+    from .engine import Shading
+
+    return Shading(
+        problem, FLOAT64, plan, N_hat, V_hat, ambient, records,
+        (dr, dg, db), (sr, sg, sb), I_unclamped, I,
+    )
+
+
+def light_record(lp: LightPlan):
+    from .engine import LightShading
+
+    return LightShading(lp.index, lp)
+
+
+def quick_light_plans(problem: Problem, N, V, Lf) -> list[LightPlan]:
+    """The plan's per-light decisions for :func:`colour`, without its sentences: zero tests
+    on exact coefficients (x·y = 0 iff x = 0 or y = 0, no multiplication) and filtered facts.
+    """
+    k_d = problem.k_d
+    k_s = problem.k_s
+    plans = []
+    for i, light in enumerate(problem.lights):
+        I_L = light.I_L
+        diffuse = any(a and b for a, b in zip(I_L, k_d, strict=True))
+        specular = any(a and b for a, b in zip(I_L, k_s, strict=True))
+        if (not diffuse and not specular) or light.in_shadow:
+            plans.append(LightPlan(index=i, included=False))
+            continue
+        facts = point_facts(problem, light, N, V if V is not None else N, Lf[i])
+        if facts.inside_cone is False:
+            plans.append(LightPlan(index=i, included=False))
+            continue
+        if specular and problem.gate_specular and facts.N_dot_L_sign <= 0:
+            specular = False
+        plans.append(
+            LightPlan(
+                index=i, included=True, diffuse=diffuse, specular=specular,
+                attenuation=light.attenuation is not None,
+                spotlight=light.spot_direction is not None, facts=facts,
+            )
+        )
+    return plans
+
+
+# The backend object a Shading carries: names, floats and texts for the derivation --------------
+def float64_text(x: float) -> str:
+    """The shortest decimal that reads back as x, laid out as numpy's ``format_float_*``
+    with ``unique=True, trim="-"`` (positional from 1e-4 to 1e6, else scientific).
+
+    >>> float64_text(0.7071067811865476), float64_text(1.0), float64_text(1.5e-07)
+    ('0.7071067811865476', '1', '1.5e-07')
+    """
+    if x == 0:
+        return "0"
+    sign = "-" if x < 0 else ""
+    digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
+    if 1e-4 <= abs(x) < 1e6:
+        if exponent <= 0:
+            return f"{sign}0.{'0' * -exponent}{digits}"
+        if len(digits) <= exponent:
+            return sign + digits + "0" * (exponent - len(digits))
+        return f"{sign}{digits[:exponent]}.{digits[exponent:]}"
+    e = exponent - 1
+    mantissa = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
+    return f"{sign}{mantissa}e{'-' if e < 0 else '+'}{abs(e):02d}"
+
+
+def shortest_digits(x: float) -> tuple[str, int]:
+    """(digits, exponent) of Python's shortest round-trip repr: x = 0.digits × 10^exponent."""
+    text = repr(x)
+    mantissa, _, exp = text.partition("e")
+    exp10 = int(exp) if exp else 0
+    whole, _, frac = mantissa.partition(".")
+    if frac == "0":
+        frac = ""
+    digits = (whole + frac).lstrip("0")
+    lead = len(whole) if whole != "0" else -(len(frac) - len(frac.lstrip("0")))
+    digits = digits.rstrip("0") or "0"
+    return digits, lead + exp10
+
+
+class Float64Point:
+    """The float64 backend as a :class:`~phongcalc.engine.Shading` names it for :func:`derive`:
+    its values are Python floats and 3-tuples of them."""
+
+    name = "float64"
+    exact = False
+
+    @staticmethod
+    def floats(x):
+        return tuple(float(c) for c in x) if isinstance(x, tuple) else float(x)
+
+    @staticmethod
+    def texts(x) -> list[str]:
+        return [float64_text(c) for c in x] if isinstance(x, tuple) else [float64_text(x)]
+
+
+FLOAT64 = Float64Point()
+
+
+# The 50-digit reference, in decimal ---------------------------------------------------------------
+class DecimalPoint:
+    """The mp:50 reference's formulas (:class:`phongcalc.arith.MpArith`) in :mod:`decimal`."""
+
+    exact = False
+
+    def __init__(self, digits: int):
+        self.name = f"decimal:{digits}"
+        self.digits = digits
+        self.ctx = Context(prec=digits, Emax=10**18 - 1, Emin=-(10**18) + 1)
+
+    @staticmethod
+    def floats(x):
+        return tuple(float(c) for c in x) if isinstance(x, tuple) else float(x)
+
+    def scalar(self, q: Fraction) -> Decimal:
+        return Decimal(q.numerator) / Decimal(q.denominator)
+
+    def vector(self, v):
+        return tuple(self.scalar(x) for x in v)
+
+    def dot(self, u, v) -> Decimal:
+        return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+    def norm(self, v) -> Decimal:
+        return self.dot(v, v).sqrt()
+
+    def normalize(self, v):
+        n = self.norm(v)
+        return tuple(Decimal(0) for _ in v) if n == 0 else tuple(x / n for x in v)
+
+    def cosine(self, u, v) -> Decimal:
+        c = self.dot(u, v) / (self.norm(u) * self.norm(v))
+        return max(Decimal(-1), min(Decimal(1), c))
+
+    def one_minus_dot(self, u, v) -> Decimal:
+        w = tuple(a - b for a, b in zip(u, v, strict=True))
+        return self.dot(w, w) / 2
+
+    def log1p_neg(self, d: Decimal) -> Decimal:
+        """log(1 − d), with the digits 1 − d would lose carried."""
+        extra = max(0, -d.adjusted()) + 5 if d else 0
+        with localcontext(self.ctx) as c:
+            c.prec = self.digits + extra
+            return (1 - d).ln()
+
+    def power_one_minus(self, d: Decimal, n: Fraction) -> Decimal:
+        if n == 0 or d == 0:
+            return Decimal(1)
+        if d >= 1:
+            return Decimal(0)
+        return (self.scalar(n) * self.log1p_neg(d)).exp()
+
+    def power(self, x: Decimal, e: Fraction) -> Decimal:
+        if e == 0:
+            return Decimal(1)
+        return Decimal(0) if x <= 0 else (self.scalar(e) * x.ln()).exp()
+
+
+def reference_shading(problem: Problem, plan: Plan, digits: int):
+    """The problem's point in ``digits``-digit decimals, the mp:50 reference's way."""
+    from .engine import LightShading, Shading
+
+    ar = DecimalPoint(digits)
+    zero = Decimal(0)
+    with localcontext(ar.ctx):
+        N_hat = ar.normalize(ar.vector(problem.N))
+        V_hat = ar.normalize(ar.vector(problem.V)) if plan.needs_V else None
+        channels = plan.channels
+
+        def product(a, b):
+            return tuple(
+                ar.scalar(x) * ar.scalar(y) if on else zero
+                for x, y, on in zip(a, b, channels, strict=True)
+            )
+
+        ambient = product(problem.I_a, problem.k_a) if plan.ambient else (zero,) * 3
+        diffuse_sum, specular_sum = [zero] * 3, [zero] * 3
+        records = []
+        for lp, light in zip(plan.lights, problem.lights, strict=True):
+            rec = LightShading(lp.index, lp)
+            records.append(rec)
+            if not lp.included:
+                continue
+            facts = lp.facts
+            L = ar.vector(problem.light_vector(light))
+            rec.L_hat = ar.normalize(L)
+            raw = ar.cosine(ar.vector(problem.N), L)
+            if facts.N_dot_L_sign == 0:
+                raw = zero
+            rec.N_dot_L_raw = raw
+            rec.N_dot_L = (raw if raw > 0 else zero) if facts.N_dot_L_sign > 0 else zero
+            scale = None
+            if lp.attenuation:
+                a, b, c = (ar.scalar(x) for x in light.attenuation)
+                d = ar.norm(L)
+                rec.distance = d
+                rec.attenuation = scale = 1 / (a + b * d + c * d * d)
+            if lp.spotlight:
+                D = ar.vector(light.spot_direction)
+                rec.spot_cos = ar.cosine(tuple(-x for x in L), D)
+                cos0 = rec.spot_cos if rec.spot_cos > 0 else zero
+                rec.spot = ar.power(cos0, light.spot_exponent) if facts.inside_cone else zero
+                scale = rec.spot if scale is None else scale * rec.spot
+            if lp.diffuse:
+                f = rec.N_dot_L if scale is None else rec.N_dot_L * scale
+                rec.diffuse = tuple(f * x for x in product(light.I_L, problem.k_d))
+                diffuse_sum = [s + x for s, x in zip(diffuse_sum, rec.diffuse, strict=True)]
+            if lp.specular:
+                if problem.model == "phong":
+                    ndl = rec.N_dot_L_raw
+                    rec.R_hat = ar.normalize(
+                        tuple(2 * n * ndl - l for n, l in zip(N_hat, rec.L_hat, strict=True))
+                    )
+                    u, v = rec.R_hat, V_hat
+                else:
+                    rec.H_hat = ar.normalize(
+                        tuple(a + b for a, b in zip(rec.L_hat, V_hat, strict=True))
+                    )
+                    u, v = N_hat, rec.H_hat
+                gap = ar.one_minus_dot(u, v)
+                if facts.mirror:
+                    gap = zero
+                elif facts.spec_sign == 0:
+                    gap = Decimal(1)
+                dot_raw = 1 - gap
+                if facts.half_undefined:
+                    dot_raw = zero
+                rec.spec_dot_raw = dot_raw
+                positive = (facts.spec_sign or 0) > 0
+                rec.spec_dot = dot_raw if positive else zero
+                if positive:
+                    rec.spec_factor = ar.power_one_minus(gap, problem.n)
+                else:
+                    rec.spec_factor = Decimal(1) if problem.n == 0 else zero
+                f = rec.spec_factor if scale is None else rec.spec_factor * scale
+                rec.specular = tuple(f * x for x in product(light.I_L, problem.k_s))
+                specular_sum = [s + x for s, x in zip(specular_sum, rec.specular, strict=True)]
+        I_unclamped = tuple(
+            a + d + s for a, d, s in zip(ambient, diffuse_sum, specular_sum, strict=True)
+        )
+        I = tuple(zero if x < 0 else Decimal(1) if x > 1 else x for x in I_unclamped)
+    return Shading(
+        problem, ar, plan, N_hat, V_hat, ambient, records,
+        tuple(diffuse_sum), tuple(specular_sum), I_unclamped, I,
+    )
+
+
+def settled_reference(problem: Problem, plan: Plan):
+    """The decimal reference at 80 digits, if it agrees with the one at 50 digits (every value
+    to 30 significant digits, or both below 1e-40 where the truth is 0 and the digits are the
+    working precision's noise); else EngineNeededError (the engine's mp:50 is then used)."""
+    a = reference_shading(problem, plan, 50)
+    b = reference_shading(problem, plan, 80)
+    for x, y in zip(floats_of(a), floats_of(b), strict=True):
+        if (x is None) != (y is None):
+            raise EngineNeededError
+        if x is not None and not all(map(agree, x, y)):
+            raise EngineNeededError
+    return b
+
+
+def agree(x: float, y: float) -> bool:
+    big = max(abs(x), abs(y))
+    return x == y or abs(x - y) <= 1e-30 * big or big <= 1e-40
+
+
+def floats_of(s) -> list:
+    """Every value of a shading as float64 (to compare two references)."""
+    out = [s.N_hat, s.V_hat, s.ambient, s.I_unclamped, s.I]
+    for r in s.lights:
+        out += [
+            r.L_hat, r.N_dot_L_raw, r.attenuation, r.spot, r.R_hat, r.H_hat,
+            r.spec_dot_raw, r.spec_factor, r.diffuse, r.specular,
+        ]
+    return [
+        None if v is None else v if isinstance(v, tuple) and not v else
+        tuple(map(float, v)) if isinstance(v, tuple) else (float(v),)
+        for v in out
+    ]
+
+
+# The derivation for solve --precision float64 -----------------------------------------------------
+def derivation(problem: Problem):
+    """``derive(shade(problem, "float64"), shade(problem, "mp:50"))`` without numpy or mpmath
+    where this path covers the point; the engine's own derivation where it does not.
+
+    >>> from phongcalc.load import load_problem
+    >>> d = derivation(load_problem("problems/q08-point-p.toml"))
+    >>> d.precision, d.value("N_dot_L", light=0).text
+    ('float64', '0.7071067811865475')
+    """
+    from .steps import derive
+
+    try:
+        check_covered(problem)
+        plan = plan_scene(problem, point=True)
+        shading = shade(problem, plan)
+        reference = settled_reference(problem, plan)
+    except (EngineNeededError, ArithmeticError):
+        return engine_derivation(problem)
+    return derive(shading, reference)
+
+
+def engine_derivation(problem: Problem):
+    """The engine's float64 derivation with its mp:50 errors (numpy and mpmath)."""
+    from .engine import shade as engine_shade
+    from .steps import derive
+
+    return derive(engine_shade(problem, "float64"), engine_shade(problem, "mp:50"))
+
+
+def engine_colour(problem: Problem) -> tuple[float, ...]:
+    """I of the problem's point: the fast path where it covers the point, else the engine."""
+    try:
+        return colour(problem)[0]
+    except (EngineNeededError, ArithmeticError):
+        from .engine import shade as engine_shade
+
+        return tuple(float(x) for x in engine_shade(problem, "float64").I)
+
