@@ -34,11 +34,12 @@ import math
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
-import numpy as np
-
 from . import load
 from .errors import ProblemError
+from .lazy import lazy_module
 from .problem import Light, Problem, Vec, dot, sub
+
+np = lazy_module("numpy", globals(), "np")  # reading a file needs none: `list` stays light
 
 SWEEP_KEYS = ("from", "to", "steps")
 SPHERE_KEYS = ("center", "radius", "size")
@@ -167,9 +168,14 @@ def sphere_point(sphere: Sphere, data, where) -> dict:
             f'{where("geometry")} is missing "eye" or "V"; give the eye (perspective) or V '
             "(orthographic view along −V)."
         )
-    u = np.array([float(x) for x in toward])
-    u = u / np.linalg.norm(u)
-    front = np.array([float(x) for x in sphere.center]) + float(sphere.radius) * u
+    # ‖u‖ as BLAS's fused dot product rounds it (u·u one fma at a time), in plain floats.
+    u = [float(x) for x in toward]
+    uu = u[0] * u[0]
+    for c in u[1:]:
+        uu = float(Fraction(c) * Fraction(c) + Fraction(uu))
+    size = math.sqrt(uu)
+    r = float(sphere.radius)
+    front = [float(c) + r * (x / size) for c, x in zip(sphere.center, u, strict=True)]
     return {"P": exact_of(front), "N": toward}
 
 
