@@ -1,0 +1,236 @@
+"""The float64 point path (phongcalc.fastpoint) gives the engine's float64 numbers.
+
+Source of truth: the engine itself (``shade(problem, "float64")`` and its mp:50 reference),
+run on every point problem file and on seeded random scenes with every effect. Values that do
+not pass through exp, log or log1p must be bit for bit the engine's; those that do (the
+specular and spot factors and what is built on them) may differ by the last-place difference
+of numpy's SIMD exp/log1p and the C library's (each within an ulp of the truth), bounded here
+by the condition number of exp(n·log1p(−d)): 8u·(1 + |n·log1p(−d)| + |e·log c|) relatively.
+The filtered sign facts must equal the exact ones (plan.point_facts) in every scene.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from decimal import Decimal
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from phongcalc import fastpoint as fp
+from phongcalc.engine import shade
+from phongcalc.load import Where, load_problem, problem_from_mapping
+from phongcalc.plan import plan_scene
+from phongcalc.plan import point_facts as exact_facts
+from phongcalc.render import json_object
+from phongcalc.steps import derive
+
+ROOT = Path(__file__).resolve().parents[1]
+POINT_FILES = [p for p in sorted((ROOT / "problems").glob("*.toml")) if not load_problem(p).extra]
+U = 2.0**-53
+EXACT_KEYS = ("L_hat", "N_dot_L_raw", "N_dot_L", "distance", "attenuation", "R_hat", "H_hat",
+              "spec_dot_raw", "spec_dot", "spot_cos")
+
+
+def flat(x):
+    if x is None:
+        return None
+    return tuple(float(v) for v in np.ravel(np.asarray(x, dtype=np.float64)))
+
+
+def conditioning(problem, rec) -> float:
+    """|n·log1p(−d)| + |e·log c|: how far an ulp in exp's argument moves the factor."""
+    t = 0.0
+    if rec.spec_dot_raw is not None and float(rec.spec_dot_raw) > 0:
+        t += float(problem.n) * abs(math.log(max(float(rec.spec_dot_raw), 1e-300)))
+    if rec.spot_cos is not None and float(rec.spot_cos) > 0:
+        t += float(problem.lights[rec.index].spot_exponent) * abs(math.log(float(rec.spot_cos)))
+    return t
+
+
+def assert_same_shading(problem):
+    engine = shade(problem, "float64")
+    fast = fp.shade(problem, plan_scene(problem, point=True))
+    for key in ("N_hat", "V_hat", "ambient"):
+        assert flat(getattr(fast, key)) == flat(getattr(engine, key)), key
+    worst = 0.0
+    for a, b in zip(fast.lights, engine.lights, strict=True):
+        for key in EXACT_KEYS:
+            assert flat(getattr(a, key)) == flat(getattr(b, key)), (key, a.index)
+        t = conditioning(problem, b)
+        worst = max(worst, t)
+        for key in ("spot", "spec_factor", "diffuse", "specular"):
+            x, y = flat(getattr(a, key)), flat(getattr(b, key))
+            assert (x is None) == (y is None), key
+            if x is not None:
+                for p, q in zip(x, y, strict=True):
+                    assert abs(p - q) <= 8 * U * (1 + t) * abs(q) + 1e-300, (key, p, q)
+    scale = max(1.0, *(abs(x) for x in flat(engine.I_unclamped)))
+    for key in ("I_unclamped", "I"):
+        for p, q in zip(flat(getattr(fast, key)), flat(getattr(engine, key)), strict=True):
+            assert abs(p - q) <= 16 * U * (1 + worst) * scale * max(1, len(problem.lights)), key
+    assert fp.colour(problem)[0] == tuple(flat(fast.I)) or worst > 0
+    return fast, engine
+
+
+@pytest.mark.parametrize("path", POINT_FILES, ids=lambda p: p.name)
+def test_problem_files_json_identical(path):
+    """solve --format json --precision float64: the same document, errors included."""
+    problem = load_problem(path)
+    assert_same_shading(problem)
+    fast = json_object(fp.derivation(problem))
+    engine = json_object(derive(shade(problem, "float64"), shade(problem, "mp:50")))
+    assert fast == engine
+
+
+def test_fast_path_is_taken_on_the_problem_files():
+    """derivation() must not be the engine's in disguise: no fallback on ordinary files."""
+    for path in POINT_FILES:
+        problem = load_problem(path)
+        plan = plan_scene(problem, point=True)
+        fp.check_covered(problem)
+        assert fp.shade(problem, plan).arith is fp.FLOAT64
+        assert fp.settled_reference(problem, plan).arith.name == "decimal:80"
+
+
+def dec(x) -> Decimal:
+    return Decimal(repr(x)) if isinstance(x, float) else Decimal(x)
+
+
+def random_scene(rng: random.Random):
+    """A point scene with several lights, point lights, attenuation, spotlights, shadows,
+    both models, gate on and off, n = 0 and large n; decimals that are not dyadic."""
+
+    def vec(nonzero=True):
+        while True:
+            v = [round(rng.uniform(-3, 3), rng.choice((0, 1, 2, 6))) for _ in range(3)]
+            if not nonzero or any(v):
+                return [dec(x) for x in v]
+
+    def colour():
+        return [dec(rng.choice((0, 0.2, 0.5, 1, 0.35))) for _ in range(3)]
+
+    lights = []
+    for _ in range(rng.randint(1, 3)):
+        light = {"I_L": colour()}
+        if rng.random() < 0.4:
+            light["position"] = vec()
+            if rng.random() < 0.5:
+                light["attenuation"] = [dec(1), dec(rng.choice((0, 0.1))), dec(0.05)]
+            if rng.random() < 0.4:
+                light["spot_direction"] = vec()
+                light["spot_cutoff"] = dec(rng.choice((30, 45, 60, 90)))
+                light["spot_exponent"] = dec(rng.choice((0, 1, 2.5, 8)))
+        else:
+            light["L"] = vec()
+        if rng.random() < 0.1:
+            light["in_shadow"] = True
+        lights.append(light)
+    geometry = {"N": vec(), "V": vec()}
+    if any("position" in light for light in lights):
+        geometry["P"] = [dec(0), dec(0), dec(0)]
+        for light in lights:
+            if "position" in light and not any(light["position"]):
+                light["position"] = [dec(1), dec(2), dec(3)]
+    data = {
+        "problem": {
+            "title": "random",
+            "model": rng.choice(("phong", "blinn-phong")),
+            "gate_specular": rng.random() < 0.8,
+        },
+        "ambient": {"I_a": colour()},
+        "material": {
+            "k_a": colour(), "k_d": colour(), "k_s": colour(),
+            "n": dec(rng.choice((0, 1, 7.5, 50, 1000))),
+        },
+        "lights": lights,
+        "geometry": geometry,
+    }
+    return problem_from_mapping(data, Where("random scene"))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_scenes(seed):
+    rng = random.Random(seed)
+    for _ in range(50):
+        problem = random_scene(rng)
+        assert_same_shading(problem)
+        # The filtered facts are the exact facts, light by light.
+        N = fp.direction(problem.N)
+        V = fp.direction(problem.V)
+        plans = fp.quick_light_plans(problem, N, V, [
+            fp.direction(problem.light_vector(light)) for light in problem.lights
+        ])
+        for lp, light in zip(plans, problem.lights, strict=True):
+            if lp.facts is not None:
+                assert lp.facts == exact_facts(problem, light)
+
+
+def near(base, eps: str):
+    return [Decimal(x) + Decimal(eps) for x in base]
+
+
+HARD = [
+    # N·L = 0 exactly in decimals that are not dyadic: float rounding alone could call it.
+    dict(N=["0.1", "0.2", "0.3"], L=["0.3", "0", "-0.1"], V=["0", "0", "1"]),
+    # The exact mirror direction: R̂ = V̂.
+    dict(N=["0", "0", "1"], L=["1", "0", "1"], V=["-1", "0", "1"]),
+    # Within 1e-20 of the mirror, and of grazing.
+    dict(N=["0", "0", "1"], L=["1", "0", "1"], V=near(["-1", "0", "1"], "1e-20")),
+    dict(N=["0.1", "0.2", "0.3"], L=near(["0.3", "0", "-0.1"], "1e-19"), V=["0", "1", "1"]),
+]
+
+
+@pytest.mark.parametrize("case", HARD, ids=range(len(HARD)))
+@pytest.mark.parametrize("model", ["phong", "blinn-phong"])
+def test_hard_signs(case, model):
+    data = {
+        "problem": {"title": "hard", "model": model},
+        "ambient": {"I_a": Decimal("0.2")},
+        "material": {"k_a": Decimal("0.5"), "k_d": Decimal("0.6"), "k_s": Decimal("0.7"),
+                     "n": Decimal(10)},
+        "lights": [{"I_L": Decimal(1), "L": [Decimal(x) for x in case["L"]]}],
+        "geometry": {"N": [Decimal(x) for x in case["N"]], "V": [Decimal(x) for x in case["V"]]},
+    }
+    problem = problem_from_mapping(data, Where("hard"))
+    assert_same_shading(problem)
+    N, V = fp.direction(problem.N), fp.direction(problem.V)
+    L = fp.direction(problem.lights[0].L)
+    assert fp.point_facts(problem, problem.lights[0], N, V, L) == exact_facts(
+        problem, problem.lights[0]
+    )
+
+
+def test_not_covered_goes_to_the_engine():
+    """A spotlight with cutoff 180 and a coordinate below float64's range are the engine's."""
+    base = load_problem(ROOT / "problems" / "q08-point-p.toml")
+    from dataclasses import replace
+
+    tiny = replace(base, N=(Fraction(1, 10**400), Fraction(0), Fraction(1, 10**400)))
+    with pytest.raises(fp.EngineNeededError):
+        fp.colour(tiny)
+    assert fp.engine_colour(tiny) == tuple(float(x) for x in shade(tiny, "float64").I)
+    light = replace(base.lights[0], position=None, spot_direction=(0, 0, -1),
+                    spot_cutoff=Fraction(180), spot_exponent=Fraction(2))
+    spot = replace(base, lights=(light,))
+    with pytest.raises(fp.EngineNeededError):
+        fp.colour(spot)
+    assert fp.derivation(spot).value("I").decimal == tuple(
+        float(x) for x in shade(spot, "float64").I
+    )
+
+
+def test_float64_text_is_numpys():
+    rng = random.Random(7)
+    values = [0.1, 1.0, 100000.0, 999999.9999999999, 1e6, 1e-4, 9.999999999999999e-05, 5e-324,
+              1.7976931348623157e308, 123456.7, 0.30000000000000004, 1e22, 1.5e-7]
+    values += [rng.uniform(-1, 1) * 10.0 ** rng.randint(-12, 12) for _ in range(3000)]
+    for x in values:
+        if 1e-4 <= abs(x) < 1e6:
+            want = np.format_float_positional(np.float64(x), unique=True, trim="-")
+        else:
+            want = np.format_float_scientific(np.float64(x), unique=True, trim="-")
+        assert fp.float64_text(x) == want, x
