@@ -166,7 +166,11 @@ def test_random_scenes(seed):
         ])
         for lp, light in zip(plans, problem.lights, strict=True):
             if lp.facts is not None:
-                assert lp.facts == exact_facts(problem, light)
+                got = lp.facts
+                got = got.as_point_facts() if isinstance(got, fp.Facts) else got
+                assert got == exact_facts(problem, light)
+            if light.spot_direction is None:  # the exact fallback, in integers
+                assert fp.integer_facts(problem, light) == exact_facts(problem, light)
 
 
 def near(base, eps: str):
@@ -199,9 +203,10 @@ def test_hard_signs(case, model):
     assert_same_shading(problem)
     N, V = fp.direction(problem.N), fp.direction(problem.V)
     L = fp.direction(problem.lights[0].L)
-    assert fp.point_facts(problem, problem.lights[0], N, V, L) == exact_facts(
-        problem, problem.lights[0]
-    )
+    want = exact_facts(problem, problem.lights[0])
+    got = fp.point_facts(problem, problem.lights[0], N, V, L)
+    assert (got.as_point_facts() if isinstance(got, fp.Facts) else got) == want
+    assert fp.integer_facts(problem, problem.lights[0]) == want
 
 
 def test_not_covered_goes_to_the_engine():

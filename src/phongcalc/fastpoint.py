@@ -77,25 +77,39 @@ def scaled(v) -> tuple[tuple[float, float, float], int]:
     Rounding first and scaling after is the same where nothing is subnormal: that is checked,
     and so is the one place the binade can move (a largest component rounding up to 2^(k+1)).
     """
-    f = [to_float(x) for x in v]
-    m = max(abs(f[0]), abs(f[1]), abs(f[2]))
+    a, b, c = v
+    try:
+        x = a.numerator / a.denominator
+        y = b.numerator / b.denominator
+        z = c.numerator / c.denominator
+    except OverflowError:
+        raise EngineNeededError from None
+    m = max(abs(x), abs(y), abs(z))
     if m == 0:
-        if any(v):
+        if a or b or c:
             raise EngineNeededError  # below float64's range: the engine scales them first
         return (0.0, 0.0, 0.0), 0
     mant, e = math.frexp(m)
     k = e - 1  # 2^k ≤ m < 2^(k+1) for the rounded m
-    if mant == 0.5 and max(abs(x) for x in v) < m:
+    if mant == 0.5 and not any(
+        at_least_power_of_two(q, k) for q, f_ in zip(v, (x, y, z), strict=True) if abs(f_) == m
+    ):
         k -= 1  # the exact largest component lies below 2^k: it rounded up across the binade
-    out = []
-    for x, q in zip(f, v, strict=True):
-        if abs(x) < TINY and q:
-            raise EngineNeededError  # subnormal or lost: rounding and scaling do not commute there
-        s = math.ldexp(x, -k)
-        if s != 0 and abs(s) < TINY:
-            raise EngineNeededError
-        out.append(s)
-    return (out[0], out[1], out[2]), k
+    # A subnormal or lost component: rounding and scaling do not commute there.
+    if (
+        (abs(x) < TINY and (x or a)) or (abs(y) < TINY and (y or b)) or (abs(z) < TINY and (z or c))
+    ):
+        raise EngineNeededError
+    x, y, z = math.ldexp(x, -k), math.ldexp(y, -k), math.ldexp(z, -k)
+    if 0 < abs(x) < TINY or 0 < abs(y) < TINY or 0 < abs(z) < TINY:
+        raise EngineNeededError
+    return (x, y, z), k
+
+
+def at_least_power_of_two(q: Fraction, k: int) -> bool:
+    """|q| ≥ 2^k, exactly, in integers."""
+    num, den = abs(q.numerator), q.denominator
+    return num >= den << k if k >= 0 else num << -k >= den
 
 
 def length(v) -> float:
@@ -231,93 +245,124 @@ def finite(c):
 
 
 # Exact facts, decided in floats with a rigorous error bound (Shewchuk's filter) -----------------
-def point_facts(problem: Problem, light, N, V, L) -> PointFacts:
-    """The plan's :class:`PointFacts` of one light, decided in floats where the bound settles
-    them and in exact fractions (:func:`phongcalc.plan.point_facts`) otherwise.
+class Facts:
+    """:class:`phongcalc.plan.PointFacts` as the fast path carries them (a plain slotted
+    object: a frozen dataclass costs microseconds to make)."""
 
-    ``N``, ``V``, ``L`` are the exact vectors' floats; they are exact only if the problem's
-    decimals are dyadic, so a float decision is only trusted where the float inputs carry
-    the exact inputs' signs with margin: each input's relative rounding u is part of the bound.
+    __slots__ = ("N_dot_L_sign", "spec_sign", "mirror", "half_undefined", "inside_cone")
+
+    def __init__(self, N_dot_L_sign, spec_sign=None, mirror=False, half_undefined=False,
+                 inside_cone=None):
+        self.N_dot_L_sign, self.spec_sign, self.mirror = N_dot_L_sign, spec_sign, mirror
+        self.half_undefined, self.inside_cone = half_undefined, inside_cone
+
+    def as_point_facts(self) -> PointFacts:
+        return PointFacts(
+            self.N_dot_L_sign, self.spec_sign, self.mirror, self.half_undefined, self.inside_cone
+        )
+
+
+def point_facts(problem: Problem, light, N, V, L):
+    """The plan's point facts of one light, decided in floats where a rigorous error bound
+    settles them and exactly (:func:`integer_facts`) where it does not.
+
+    ``N``, ``V``, ``L`` are the exact vectors scaled by powers of two (signs unchanged: every
+    test is homogeneous) and rounded, each component within a relative u of its exact value.
+    A polynomial of degree d in them then moves by at most about d·u·Σ|monomials| from its
+    exact value, and its float evaluation adds γ_k·Σ|monomials| (Higham, Thm. 3.1): a value
+    beyond 32u (degree 2) or 48u (degree 4) of Σ|monomials| has the sign of the exact value.
     """
     if light.spot_direction is not None:
-        return exact_point_facts(problem, light)
-    NL = filtered_sign_rel(((N[0], L[0]), (N[1], L[1]), (N[2], L[2])), inputs=2)
-    if NL is None:
-        return exact_point_facts(problem, light)
+        return exact_point_facts(problem, light)  # the cone test: plan.py's own
+    n0, n1, n2 = N
+    l0, l1, l2 = L
+    p0, p1, p2 = n0 * l0, n1 * l1, n2 * l2
+    NL = p0 + p1 + p2
+    aNL = abs(p0) + abs(p1) + abs(p2)
+    if not abs(NL) > 32 * U * aNL + 1e-300:
+        return integer_facts(problem, light)
+    sNL = 1 if NL > 0 else -1
+    v0, v1, v2 = V
+    q0, q1, q2 = n0 * v0, n1 * v1, n2 * v2
+    NV = q0 + q1 + q2
+    aNV = abs(q0) + abs(q1) + abs(q2)
     if problem.model == "phong":
-        # r·V with r = 2(N·L)N − (N·N)L: the sign of R̂·V̂; 2(N·L)(N·V) − (N·N)(L·V).
-        NLf = N[0] * L[0] + N[1] * L[1] + N[2] * L[2]
-        NV = N[0] * V[0] + N[1] * V[1] + N[2] * V[2]
-        NN = N[0] * N[0] + N[1] * N[1] + N[2] * N[2]
-        LV = L[0] * V[0] + L[1] * V[1] + L[2] * V[2]
-        a = 2 * NLf * NV
-        b = NN * LV
-        scale = 2 * abs_dot(N, L) * abs_dot(N, V) + NN * abs_dot(L, V)
-        rV = a - b
-        bound = 40 * U * scale + 1e-300  # (underflowed products count far below 1e-300)
-        if scale == math.inf or not abs(rV) > bound:
-            return exact_point_facts(problem, light)
-        spec = 1 if rV > 0 else -1
-        # R̂ = V̂ exactly only when r ∥ V: the float cross product is then within rounding
-        # of 0; anything but a cross product far from 0 asks the exact test.
-        if spec > 0 and near_parallel_mirror(N, L, V, NLf, NN):
-            return exact_point_facts(problem, light)
-        return PointFacts(NL, spec, False, False, None)
-    # Blinn-Phong: leave the rarer model to the exact facts where anything is close.
-    LV = L[0] * V[0] + L[1] * V[1] + L[2] * V[2]
-    if LV < 0 and max(abs(c) for c in cross_f(L, V)) <= 64 * U * abs_norm2(L, V):
-        return exact_point_facts(problem, light)
-    NV = filtered_sign_rel(((N[0], V[0]), (N[1], V[1]), (N[2], V[2])), inputs=2)
-    if NV is None:
-        return exact_point_facts(problem, light)
-    if NL == NV or NV == 0:
-        s = NL
-    elif NL == 0:
-        s = NV
-    else:
-        return exact_point_facts(problem, light)  # opposite signs: compare roots exactly
-    if s > 0:
-        return exact_point_facts(problem, light)  # Ĥ ∥ N̂ is an exact test; keep it exact
-    return PointFacts(NL, s, False, False, None)
+        # The sign of R̂·V̂ is the sign of r·V = 2(N·L)(N·V) − (N·N)(L·V).
+        NN = n0 * n0 + n1 * n1 + n2 * n2
+        w0, w1, w2 = l0 * v0, l1 * v1, l2 * v2
+        LV = w0 + w1 + w2
+        rV = 2 * NL * NV - NN * LV
+        scale = 2 * aNL * aNV + NN * (abs(w0) + abs(w1) + abs(w2))
+        if not abs(rV) > 48 * U * scale + 1e-300:  # (underflow counts far below 1e-300)
+            return integer_facts(problem, light)
+        if rV > 0:
+            # R̂ = V̂ exactly only when r ∥ V: unless r×V is far from 0, the exact test.
+            r0, r1, r2 = 2 * NL * n0 - NN * l0, 2 * NL * n1 - NN * l1, 2 * NL * n2 - NN * l2
+            c = max(abs(r1 * v2 - r2 * v1), abs(r2 * v0 - r0 * v2), abs(r0 * v1 - r1 * v0))
+            size = (2 * aNL * max(abs(n0), abs(n1), abs(n2)) + NN * max(abs(l0), abs(l1), abs(l2)))
+            if c <= 256 * U * size * max(abs(v0), abs(v1), abs(v2)) + 1e-300:
+                return integer_facts(problem, light)
+            return Facts(sNL, 1)
+        return Facts(sNL, -1)
+    # Blinn-Phong: N̂·Ĥ > 0 needs an exact look at Ĥ ∥ N̂ and at L̂ = −V̂; only the case where
+    # both cosines are clearly negative (no highlight) is decided here.
+    if sNL < 0 and NV < 0 and abs(NV) > 32 * U * aNV + 1e-300:
+        LV = l0 * v0 + l1 * v1 + l2 * v2
+        cross_size = max(abs(l1 * v2 - l2 * v1), abs(l2 * v0 - l0 * v2), abs(l0 * v1 - l1 * v0))
+        if not (LV < 0 and cross_size <= 64 * U * math.sqrt(sum_squares(L) * sum_squares(V))):
+            return Facts(-1, -1)
+    return integer_facts(problem, light)
 
 
-def filtered_sign_rel(terms, inputs: int) -> int | None:
-    """:func:`filtered_sign` for float inputs that are themselves rounded (relative u each):
-    the bound grows by (1 + u)^inputs − 1 ≈ inputs·u of Σ|a·b|."""
-    s = absolute = 0.0
-    for a, b in terms:
-        p = a * b
-        s += p
-        absolute += abs(p)
-    if absolute == math.inf or absolute != absolute:
-        return None
-    bound = (8 * len(terms) + 4 * inputs) * U * absolute + 1e-300
-    if s > bound:
-        return 1
-    if s < -bound:
-        return -1
-    return None  # zero or too close to call: the exact test decides
+def integers(v) -> tuple[int, int, int]:
+    """v times the positive integer that clears its denominators: the same direction, so
+    every sign and parallelism test of the plan is unchanged (each is homogeneous)."""
+    a, b, c = v
+    m = math.lcm(a.denominator, b.denominator, c.denominator)
+    return (a.numerator * (m // a.denominator), b.numerator * (m // b.denominator),
+            c.numerator * (m // c.denominator))
 
 
-def abs_dot(a, b) -> float:
-    return abs(a[0] * b[0]) + abs(a[1] * b[1]) + abs(a[2] * b[2])
+def idot(a, b) -> int:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def abs_norm2(a, b) -> float:
-    return math.sqrt(sum_squares(a) * sum_squares(b))
-
-
-def cross_f(a, b):
+def icross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def near_parallel_mirror(N, L, V, NL: float, NN: float) -> bool:
-    """Whether r = 2(N·L)N − (N·N)L might be exactly parallel to V (R̂ = V̂): unless r×V is
-    far above its rounding error, ask the exact test."""
-    r = tuple(2 * NL * n - NN * l for n, l in zip(N, L, strict=True))
-    c = cross_f(r, V)
-    size = (2 * abs_dot(N, L) * max(map(abs, N)) + NN * max(map(abs, L))) * max(map(abs, V))
-    return max(map(abs, c)) <= 256 * U * size + 1e-300
+def isign(x: int) -> int:
+    return (x > 0) - (x < 0)
+
+
+def integer_facts(problem: Problem, light) -> PointFacts:
+    """:func:`phongcalc.plan.point_facts` of a light without a spot cone, in integers (Python's
+    integers are exact and many times faster than fractions): the exact fallback."""
+    N, V = integers(problem.N), integers(problem.V)
+    L = integers(problem.light_vector(light))
+    NL = idot(N, L)
+    if problem.model == "phong":
+        NN = idot(N, N)
+        r = tuple(2 * NL * n - NN * l for n, l in zip(N, L, strict=True))
+        rV = idot(r, V)
+        mirror = rV > 0 and not any(icross(r, V))
+        return PointFacts(isign(NL), isign(rV), mirror, False, None)
+    LV = idot(L, V)
+    if LV < 0 and not any(icross(L, V)):
+        return PointFacts(isign(NL), 0, False, True, None)
+    NV, LL, VV = idot(N, V), idot(L, L), idot(V, V)
+    sa, sb = isign(NL), isign(NV)
+    if sa == sb or sb == 0:
+        s = sa
+    elif sa == 0:
+        s = sb
+    else:  # sign(NL/√LL + NV/√VV) through the squares
+        s = sa * isign(NL * NL * VV - NV * NV * LL)
+    c1, c2 = icross(L, N), icross(V, N)
+    parallel = not any(icross(c1, c2)) and idot(c1, c2) <= 0 and idot(c1, c1) * VV == idot(
+        c2, c2
+    ) * LL
+    return PointFacts(isign(NL), s, parallel and s > 0, False, None)
 
 
 # The shading ------------------------------------------------------------------------------------
@@ -468,7 +513,18 @@ def light_record(lp: LightPlan):
     return LightShading(lp.index, lp)
 
 
-def quick_light_plans(problem: Problem, N, V, Lf) -> list[LightPlan]:
+class QuickPlan:
+    """One light's part of the plan for :func:`colour`: the fields :func:`shade` reads."""
+
+    __slots__ = ("index", "included", "diffuse", "specular", "attenuation", "spotlight", "facts")
+
+    def __init__(self, index, included, diffuse=False, specular=False, attenuation=False,
+                 spotlight=False, facts=None):
+        self.index, self.included, self.diffuse, self.specular = index, included, diffuse, specular
+        self.attenuation, self.spotlight, self.facts = attenuation, spotlight, facts
+
+
+def quick_light_plans(problem: Problem, N, V, Lf) -> list[QuickPlan]:
     """The plan's per-light decisions for :func:`colour`, without its sentences: zero tests
     on exact coefficients (x·y = 0 iff x = 0 or y = 0, no multiplication) and filtered facts.
     """
@@ -477,22 +533,21 @@ def quick_light_plans(problem: Problem, N, V, Lf) -> list[LightPlan]:
     plans = []
     for i, light in enumerate(problem.lights):
         I_L = light.I_L
-        diffuse = any(a and b for a, b in zip(I_L, k_d, strict=True))
-        specular = any(a and b for a, b in zip(I_L, k_s, strict=True))
+        diffuse = bool((I_L[0] and k_d[0]) or (I_L[1] and k_d[1]) or (I_L[2] and k_d[2]))
+        specular = bool((I_L[0] and k_s[0]) or (I_L[1] and k_s[1]) or (I_L[2] and k_s[2]))
         if (not diffuse and not specular) or light.in_shadow:
-            plans.append(LightPlan(index=i, included=False))
+            plans.append(QuickPlan(i, False))
             continue
         facts = point_facts(problem, light, N, V if V is not None else N, Lf[i])
         if facts.inside_cone is False:
-            plans.append(LightPlan(index=i, included=False))
+            plans.append(QuickPlan(i, False))
             continue
         if specular and problem.gate_specular and facts.N_dot_L_sign <= 0:
             specular = False
         plans.append(
-            LightPlan(
-                index=i, included=True, diffuse=diffuse, specular=specular,
-                attenuation=light.attenuation is not None,
-                spotlight=light.spot_direction is not None, facts=facts,
+            QuickPlan(
+                i, True, diffuse, specular, light.attenuation is not None,
+                light.spot_direction is not None, facts,
             )
         )
     return plans
