@@ -59,9 +59,13 @@ class EngineNeededError(Exception):
 
 # Conversions ------------------------------------------------------------------------------------
 def to_float(q: Fraction) -> float:
-    """q rounded to float64 (EngineNeededError beyond float64: the engine words that error)."""
+    """q rounded to float64 (EngineNeededError beyond float64: the engine words that error).
+
+    Reads the fraction's own integers: its ``numerator`` property costs five times the
+    division (an AttributeError for a number that is not a Fraction sends the caller to the
+    engine)."""
     try:
-        return q.numerator / q.denominator
+        return q._numerator / q._denominator
     except OverflowError:
         raise EngineNeededError from None
 
@@ -78,26 +82,30 @@ def scaled(v) -> tuple[tuple[float, float, float], int]:
     and so is the one place the binade can move (a largest component rounding up to 2^(k+1)).
     """
     a, b, c = v
-    try:
-        x = a.numerator / a.denominator
-        y = b.numerator / b.denominator
-        z = c.numerator / c.denominator
+    try:  # (the fractions' own integers: see to_float)
+        x = a._numerator / a._denominator
+        y = b._numerator / b._denominator
+        z = c._numerator / c._denominator
     except OverflowError:
         raise EngineNeededError from None
     m = max(abs(x), abs(y), abs(z))
     if m == 0:
-        if a or b or c:
+        if a._numerator or b._numerator or c._numerator:
             raise EngineNeededError  # below float64's range: the engine scales them first
         return (0.0, 0.0, 0.0), 0
     mant, e = math.frexp(m)
     k = e - 1  # 2^k ≤ m < 2^(k+1) for the rounded m
-    if mant == 0.5 and not any(
-        at_least_power_of_two(q, k) for q, f_ in zip(v, (x, y, z), strict=True) if abs(f_) == m
+    if mant == 0.5 and not (
+        (abs(x) == m and at_least_power_of_two(a, k))
+        or (abs(y) == m and at_least_power_of_two(b, k))
+        or (abs(z) == m and at_least_power_of_two(c, k))
     ):
         k -= 1  # the exact largest component lies below 2^k: it rounded up across the binade
     # A subnormal or lost component: rounding and scaling do not commute there.
     if (
-        (abs(x) < TINY and (x or a)) or (abs(y) < TINY and (y or b)) or (abs(z) < TINY and (z or c))
+        (abs(x) < TINY and (x or a._numerator))
+        or (abs(y) < TINY and (y or b._numerator))
+        or (abs(z) < TINY and (z or c._numerator))
     ):
         raise EngineNeededError
     x, y, z = math.ldexp(x, -k), math.ldexp(y, -k), math.ldexp(z, -k)
@@ -108,7 +116,7 @@ def scaled(v) -> tuple[tuple[float, float, float], int]:
 
 def at_least_power_of_two(q: Fraction, k: int) -> bool:
     """|q| ≥ 2^k, exactly, in integers."""
-    num, den = abs(q.numerator), q.denominator
+    num, den = abs(q._numerator), q._denominator
     return num >= den << k if k >= 0 else num << -k >= den
 
 
@@ -128,7 +136,12 @@ def length(v) -> float:
 
 
 def color(c) -> tuple[float, float, float]:
-    return (to_float(c[0]), to_float(c[1]), to_float(c[2]))
+    a, b, d = c
+    try:  # (the fractions' own integers: see to_float)
+        return (a._numerator / a._denominator, b._numerator / b._denominator,
+                d._numerator / d._denominator)
+    except OverflowError:
+        raise EngineNeededError from None
 
 
 # The engine's float64 vector operations, on 3-tuples -----------------------------------------
@@ -207,7 +220,8 @@ def one_minus_dot(u, v) -> float:
 
 def reflect(L_hat, N_hat, N_dot_L: float):
     """R̂ = 2N̂(N̂·L̂) − L̂, renormalized (GLSL's reflect(−L̂, N̂))."""
-    return normalize(tuple(2 * n * N_dot_L - l for n, l in zip(N_hat, L_hat, strict=True)))
+    return normalize((2 * N_hat[0] * N_dot_L - L_hat[0], 2 * N_hat[1] * N_dot_L - L_hat[1],
+                      2 * N_hat[2] * N_dot_L - L_hat[2]))
 
 
 def half_vector(L_hat, V_hat):
@@ -318,9 +332,9 @@ def integers(v) -> tuple[int, int, int]:
     """v times the positive integer that clears its denominators: the same direction, so
     every sign and parallelism test of the plan is unchanged (each is homogeneous)."""
     a, b, c = v
-    m = math.lcm(a.denominator, b.denominator, c.denominator)
-    return (a.numerator * (m // a.denominator), b.numerator * (m // b.denominator),
-            c.numerator * (m // c.denominator))
+    da, db, dc = a._denominator, b._denominator, c._denominator
+    m = da if da == db == dc else math.lcm(da, db, dc)
+    return (a._numerator * (m // da), b._numerator * (m // db), c._numerator * (m // dc))
 
 
 def idot(a, b) -> int:
@@ -389,7 +403,10 @@ def colour(problem: Problem) -> tuple[tuple[float, ...], tuple[float, ...]]:
     (1.0, 1.0, 0.0)
     """
     check_covered(problem)
-    return shade(problem, plan=None, record=False)
+    try:
+        return shade(problem, plan=None, record=False)
+    except AttributeError:  # a number that is not a Fraction (a Problem made by hand)
+        raise EngineNeededError from None
 
 
 def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
@@ -406,7 +423,10 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
     Lf = [direction(L) for L in light_vectors]
     if plan is None and record:
         plan = plan_scene(problem, point=True)
-    needs_V = plan.needs_V if plan is not None else bool(problem.lights) and any(problem.k_s)
+    if plan is not None:
+        needs_V = plan.needs_V
+    else:
+        needs_V = bool(problem.lights) and any(x._numerator for x in problem.k_s)
     V = direction(problem.V) if needs_V else None
     lights = plan.lights if plan is not None else quick_light_plans(problem, N, V, Lf)
     channels = plan.channels if plan is not None else (True, True, True)
@@ -415,7 +435,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
     V_hat = normalize(V) if V is not None else None
     if ambient_on:
         I_a, k_a = color(problem.I_a), color(problem.k_a)
-        ambient = tuple(a * b if on else 0.0 for a, b, on in zip(I_a, k_a, channels, strict=True))
+        ambient = products(I_a, k_a, channels)
     else:
         ambient = (0.0, 0.0, 0.0)
     k_d, k_s = color(problem.k_d), color(problem.k_s)
@@ -459,9 +479,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
         R_hat = H_hat = spec_dot_raw = spec_dot = spec_factor = None
         if lp.diffuse:
             f = N_dot_L if scale is None else N_dot_L * scale
-            diffuse = tuple(
-                f * (i * k) if on else 0.0 for i, k, on in zip(I_L, k_d, channels, strict=True)
-            )
+            diffuse = scaled_products(f, I_L, k_d, channels)
             dr, dg, db = dr + diffuse[0], dg + diffuse[1], db + diffuse[2]
         if lp.specular:
             if problem.model == "phong":
@@ -483,9 +501,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
             zero_power = 1.0 if n == 0 else 0.0
             spec_factor = power_one_minus(gap, n, nf) if positive else zero_power
             f = spec_factor if scale is None else spec_factor * scale
-            specular = tuple(
-                f * (i * k) if on else 0.0 for i, k, on in zip(I_L, k_s, channels, strict=True)
-            )
+            specular = scaled_products(f, I_L, k_s, channels)
             sr, sg, sb = sr + specular[0], sg + specular[1], sb + specular[2]
         if record:
             rec.L_hat, rec.N_dot_L_raw, rec.N_dot_L = L_hat, raw, N_dot_L
@@ -505,6 +521,19 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
         problem, FLOAT64, plan, N_hat, V_hat, ambient, records,
         (dr, dg, db), (sr, sg, sb), I_unclamped, I,
     )
+
+
+def products(a, b, channels):
+    """a ⊙ b in the planned channels (the engine's color_product)."""
+    r, g, b_ = channels
+    return (a[0] * b[0] if r else 0.0, a[1] * b[1] if g else 0.0, a[2] * b[2] if b_ else 0.0)
+
+
+def scaled_products(f: float, a, b, channels):
+    """f·(a ⊙ b) in the planned channels (the engine's color_scale of color_product)."""
+    r, g, b_ = channels
+    return (f * (a[0] * b[0]) if r else 0.0, f * (a[1] * b[1]) if g else 0.0,
+            f * (a[2] * b[2]) if b_ else 0.0)
 
 
 def light_record(lp: LightPlan):
@@ -528,13 +557,14 @@ def quick_light_plans(problem: Problem, N, V, Lf) -> list[QuickPlan]:
     """The plan's per-light decisions for :func:`colour`, without its sentences: zero tests
     on exact coefficients (x·y = 0 iff x = 0 or y = 0, no multiplication) and filtered facts.
     """
-    k_d = problem.k_d
-    k_s = problem.k_s
+    d0, d1, d2 = (x._numerator for x in problem.k_d)  # x·y = 0 iff x = 0 or y = 0
+    s0, s1, s2 = (x._numerator for x in problem.k_s)
     plans = []
     for i, light in enumerate(problem.lights):
         I_L = light.I_L
-        diffuse = bool((I_L[0] and k_d[0]) or (I_L[1] and k_d[1]) or (I_L[2] and k_d[2]))
-        specular = bool((I_L[0] and k_s[0]) or (I_L[1] and k_s[1]) or (I_L[2] and k_s[2]))
+        i0, i1, i2 = I_L[0]._numerator, I_L[1]._numerator, I_L[2]._numerator
+        diffuse = bool((i0 and d0) or (i1 and d1) or (i2 and d2))
+        specular = bool((i0 and s0) or (i1 and s1) or (i2 and s2))
         if (not diffuse and not specular) or light.in_shadow:
             plans.append(QuickPlan(i, False))
             continue
@@ -808,7 +838,7 @@ def derivation(problem: Problem):
         plan = plan_scene(problem, point=True)
         shading = shade(problem, plan)
         reference = settled_reference(problem, plan)
-    except (EngineNeededError, ArithmeticError):
+    except (EngineNeededError, ArithmeticError, AttributeError):
         return engine_derivation(problem)
     return derive(shading, reference)
 
