@@ -190,14 +190,16 @@ def two_product(a: float, b: float):
 def dot2(u, v) -> float:
     """u·v as if in twice the working precision (Ogita–Rump–Oishi Dot2), as the engine."""
     p, s = two_product(u[0], v[0])
-    for i in (1, 2):
-        h, r = two_product(u[i], v[i])
-        x = p + h
-        z = x - p
-        q = (p - (x - z)) + (h - z)
-        p = x
-        s = s + (q + r)
-    return p + s
+    h, r = two_product(u[1], v[1])
+    x = p + h
+    z = x - p
+    s = s + (((p - (x - z)) + (h - z)) + r)
+    p = x
+    h, r = two_product(u[2], v[2])
+    x = p + h
+    z = x - p
+    s = s + (((p - (x - z)) + (h - z)) + r)
+    return x + s
 
 
 def clip1(x: float) -> float:
@@ -210,6 +212,16 @@ def cosine(u, v) -> float:
     if not d > 0 or d == math.inf:
         raise EngineNeededError
     return clip1(dot2(su, sv) / d)
+
+
+def cosine_of_directions(u, v) -> float:
+    """:func:`cosine` of two vectors from :func:`direction` (largest component in [1, 2)):
+    there the engine's prescaling changes nothing and its squares are safe, so it is skipped.
+    """
+    d = math.sqrt(sum_squares(u)) * math.sqrt(sum_squares(v))
+    if not d > 0:
+        raise EngineNeededError
+    return clip1(dot2(u, v) / d)
 
 
 def one_minus_dot(u, v) -> float:
@@ -452,7 +464,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
         facts = lp.facts
         I_L = color(light.I_L)
         L_hat = normalize(L)
-        raw = cosine(N, L)
+        raw = cosine_of_directions(N, L)
         if facts.N_dot_L_sign == 0:
             raw = 0.0
         lit = facts.N_dot_L_sign > 0
@@ -471,7 +483,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
             scale = att
         if lp.spotlight:
             D = direction(light.spot_direction)
-            spot_cos = cosine((-L[0], -L[1], -L[2]), D)
+            spot_cos = cosine_of_directions((-L[0], -L[1], -L[2]), D)
             e = light.spot_exponent
             spot_f = power(max0(spot_cos), e) if facts.inside_cone else 0.0
             scale = spot_f if scale is None else scale * spot_f
