@@ -65,4 +65,4 @@ def main() -> None:
 
 
 # The commands register themselves on app when their modules are imported.
-from . import bench, check, render, shader, solve  # noqa: E402,F401
+from . import bench, check, explore, render, shader, solve  # noqa: E402,F401

@@ -1,0 +1,715 @@
+"""The explorer's one adapter to the library: the scene as data, and every call the app makes.
+
+The app never computes a term of the model, formats a number or reads a file itself; it calls
+the functions here, which call the library:
+
+- the scene is the problem file's own mapping (:class:`Scene`); each number in it is a
+  :class:`Field`, and every change is validated by :func:`phongcalc.load.problem_from_mapping`,
+  whose one-line messages the app shows inline;
+- the derivation is :func:`phongcalc.engine.shade` + :func:`phongcalc.steps.derive`, printed
+  by :func:`phongcalc.render.render_text` (:func:`derivation`, :func:`derivation_text`);
+- pictures come from the batch path (:func:`phongcalc.image.render_sphere`,
+  :func:`phongcalc.scene.shade_sweep` with :func:`phongcalc.plot.chart_sweep`);
+- answers are checked by :func:`phongcalc.check.check`;
+- a scene is saved as a problem file that the loader reads back before it replaces anything
+  (:func:`save_scene`).
+
+When the derivation becomes records and printers, only this module changes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import math
+import os
+import re
+import tempfile
+import tomllib
+from dataclasses import dataclass, replace
+from decimal import Decimal, InvalidOperation, localcontext
+from fractions import Fraction
+from pathlib import Path
+
+from ..errors import PhongError, ProblemError
+from ..load import Where, problem_from_mapping, read_toml
+from ..problem import Problem
+
+# Problems ---------------------------------------------------------------------------------------
+REPO_PROBLEMS = Path(__file__).resolve().parents[3] / "problems"
+
+
+def problem_folders() -> list[Path]:
+    """Where bundled names are looked up: ./problems, then the checkout's problems/."""
+    folders = []
+    for folder in (Path("problems"), REPO_PROBLEMS):
+        if folder.is_dir() and all(folder.resolve() != f.resolve() for f in folders):
+            folders.append(folder)
+    return folders
+
+
+def lecture_problems() -> list[Path]:
+    """The lecture's questions in order: ``problems/q*.toml``, sorted by name."""
+    for folder in problem_folders():
+        found = sorted(folder.glob("q*.toml"))
+        if found:
+            return found
+    return []
+
+
+def resolve(name: str | None) -> Path:
+    """A problem file from a path or a bundled name (``q08``, ``q08-point-p``, ``…toml``).
+
+    No name: the lecture's first question.
+    """
+    if name is None:
+        tour = lecture_problems()
+        if not tour:
+            raise ProblemError("explore: no problems/ folder here; give a problem file (TOML).")
+        return tour[0]
+    path = Path(name)
+    if path.is_file():
+        return path
+    if path.is_dir():
+        raise ProblemError(f"{name}: is a directory; give a .toml problem file.")
+    for folder in problem_folders():
+        for candidate in (folder / name, folder / f"{name}.toml"):
+            if candidate.is_file():
+                return candidate
+        matches = sorted(folder.glob(f"{glob_escape(name)}*.toml"))
+        if len(matches) == 1:
+            return matches[0]
+        if len(matches) > 1:
+            names = ", ".join(m.name for m in matches)
+            raise ProblemError(f'"{name}" matches {names}; give more of the name.')
+    raise ProblemError(
+        f"{name}: no such file or bundled problem; give a .toml file or a name from problems/, "
+        "as q08."
+    )
+
+
+def glob_escape(text: str) -> str:
+    return re.sub(r"([*?\[])", r"[\1]", text)
+
+
+# The scene and its fields ---------------------------------------------------------------------
+COLOURS = ("I_a", "k_a", "k_d", "k_s", "I_L")
+VECTORS = ("L", "position", "spot_direction", "N", "V", "P", "eye", "from", "to", "center")
+CHANNELS = {"colour": "rgb", "vector": "xyz", "attenuation": "abc"}
+SECTION_ORDER = ("problem", "ambient", "material", "lights", "geometry", "sweep", "sphere",
+                 "occluders")
+MODELS = ("phong", "blinn-phong")
+
+
+@dataclass(frozen=True)
+class Field:
+    """One input of the scene: a number (or a component of a triple), a choice or a switch.
+
+    ``path`` leads into the problem's mapping: ``("material", "k_d", 0)``,
+    ``("lights", 0, "L", 2)``, ``("material", "n")``.
+    """
+
+    path: tuple
+    label: str  # "k_d r", "L x"
+    kind: str  # colour | vector | attenuation | exponent | angle | count | number | length
+    #            | model | bool
+    group: str  # the heading it is shown under: "material", "light 1", …
+
+    @property
+    def id(self) -> str:
+        """A widget id: ``f-material-k_d-0``."""
+        return "f-" + "-".join(str(p) for p in self.path)
+
+
+def kind_of(key: str, section: str) -> str:
+    if key in COLOURS:
+        return "colour"
+    if key in VECTORS:
+        return "vector"
+    return {
+        "attenuation": "attenuation",
+        "n": "exponent",
+        "spot_cutoff": "angle",
+        "spot_exponent": "number",
+        "steps": "count",
+        "size": "count",
+        "radius": "length",
+        "model": "model",
+        "gate_specular": "bool",
+        "in_shadow": "bool",
+    }.get(key, "number")
+
+
+def scene_fields(data: dict) -> list[Field]:
+    """Every input of the mapping, in the file's order of sections (texts and [expected] are
+    not inputs); ``model`` and ``gate_specular`` are always there."""
+    fields = [
+        Field(("problem", "model"), "model", "model", "model"),
+        Field(("problem", "gate_specular"), "gate_specular", "bool", "model"),
+    ]
+    for section in SECTION_ORDER[1:]:
+        if section not in data:
+            continue
+        tables = data[section]
+        if isinstance(tables, list):  # [[lights]], [[occluders]]
+            for j, table in enumerate(tables):
+                name = "light" if section == "lights" else "occluder"
+                fields += table_fields(table, (section, j), f"{name} {j + 1}", section)
+        else:
+            fields += table_fields(tables, (section,), section, section)
+    return fields
+
+
+def table_fields(table: dict, head: tuple, group: str, section: str) -> list[Field]:
+    out = []
+    for key, value in table.items():
+        kind = kind_of(key, section)
+        if isinstance(value, list):
+            names = CHANNELS.get(kind, "xyz")
+            for c in range(len(value)):
+                label = f"{key} {names[c] if c < len(names) else c}"
+                out.append(Field((*head, key, c), label, kind, group))
+        elif isinstance(value, bool | int | Decimal | float) or kind == "model":
+            out.append(Field((*head, key), key, kind, group))
+    return out
+
+
+def get_in(data, path: tuple, default=None):
+    for p in path:
+        try:
+            data = data[p]
+        except (KeyError, IndexError, TypeError):
+            return default
+    return data
+
+
+def set_in(data, path: tuple, value) -> dict:
+    """A deep copy of ``data`` with ``value`` at ``path``."""
+    out = copy.deepcopy(data)
+    target = out
+    for p in path[:-1]:
+        target = target.setdefault(p, {}) if isinstance(target, dict) else target[p]
+    target[path[-1]] = value
+    return out
+
+
+def value_text(value) -> str:
+    """A value as typed in a field (and as written to TOML): 0.6, 50, 1E+20, true, phong."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+class Scene:
+    """A problem's mapping as the explorer edits it, with the file it came from.
+
+    A Scene is never changed: :meth:`with_value` and :meth:`nudged` return a new one, so undo
+    is a list of scenes. :meth:`problem` validates with the loader.
+    """
+
+    def __init__(self, data: dict, origin: str, original: dict | None = None):
+        self.data = data
+        self.origin = origin
+        self.original = data if original is None else original
+        self.fields = scene_fields(data)
+
+    @classmethod
+    def open(cls, path: str | Path) -> Scene:
+        """Read and validate a problem file (a :class:`ProblemError` names the place)."""
+        data = read_toml(path)
+        scene = cls(data, str(path))
+        scene.problem()
+        return scene
+
+    @property
+    def edited(self) -> bool:
+        return self.data != self.original
+
+    @property
+    def where(self) -> Where:
+        return Where(self.origin)
+
+    def problem(self) -> Problem:
+        """The scene as a Problem; the file's [expected] only while the scene is the file's."""
+        problem = problem_from_mapping(self.data, self.where)
+        return replace(problem, expected=None) if self.edited else problem
+
+    def value(self, field: Field):
+        default = {"model": "phong", "gate_specular": True}.get(field.path[-1])
+        return get_in(self.data, field.path, default)
+
+    def text(self, field: Field) -> str:
+        return value_text(self.value(field))
+
+    def place(self, field: Field) -> str:
+        """The loader's name for the field's place: ``q08.toml: [material] "k_d"[0]``."""
+        path = list(field.path)
+        component = f"[{path.pop()}]" if isinstance(path[-1], int) else ""
+        section, key = path[0], path[-1]
+        if section == "occluders":
+            return f'{self.origin}: [[occluders]][{path[1]}] "{key}"{component}'
+        index = path[1] if len(path) == 3 else None
+        return self.where(section, key, index) + component
+
+    def with_value(self, field: Field, value) -> Scene:
+        """The scene with ``value`` in the field, validated; a :class:`ProblemError` if not."""
+        scene = Scene(set_in(self.data, field.path, value), self.origin, self.original)
+        scene.problem()
+        return scene
+
+    def with_text(self, field: Field, text: str) -> Scene:
+        """The scene with a typed value, validated exactly as a file's value is."""
+        return self.with_value(field, parse_value(field, text, self.place(field)))
+
+    def nudged(self, field: Field, steps: int, big: bool = False, text: str | None = None):
+        """The scene with the field moved ``steps`` (±1) steps; from ``text`` if it is a number.
+
+        Colours and coefficients move by 0.05 (0.25 with ``big``), stopping at 0; a vector's
+        components by a tenth of its size's decade (10 × with ``big``); the exponent n along
+        the R10 series 1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, … (a decade with ``big``);
+        angles by 1° (10°); counts by 1 (10); model and switches flip.
+        """
+        current = self.value(field)
+        if text is not None:
+            with contextlib.suppress(ProblemError):  # not a number: nudge the scene's value
+                current = parse_value(field, text, self.place(field))
+        return self.with_value(field, nudge(field, current, steps, big, self.step(field)))
+
+    def step(self, field: Field) -> Decimal:
+        """The linear step of a field: fixed per kind, or set by the size of the file's vector."""
+        if field.kind == "vector":
+            vector = get_in(self.original, field.path[:-1]) or get_in(self.data, field.path[:-1])
+            size = max((abs(Decimal(x)) for x in vector), default=Decimal(0))
+            if size == 0:
+                return Decimal("0.1")
+            return Decimal(1).scaleb(size.adjusted() - 1)
+        if field.kind in ("length", "attenuation"):
+            size = abs(Decimal(get_in(self.original, field.path, None) or 0))
+            return Decimal(1).scaleb(size.adjusted() - 1) if size else Decimal("0.1")
+        return {"colour": Decimal("0.05"), "angle": Decimal(1), "count": Decimal(1)}.get(
+            field.kind, Decimal(1) if field.kind == "number" else Decimal("0.1")
+        )
+
+
+def parse_value(field: Field, text: str, place: str):
+    """A typed value: a number (kept exact, as the loader reads files), true/false or a model.
+
+    Range checks are the loader's; here only text that is no value at all is refused.
+    """
+    t = text.strip()
+    if field.kind == "model":
+        return t.strip('"')
+    if field.kind == "bool":
+        if t.lower() in ("true", "false"):
+            return t.lower() == "true"
+        raise ProblemError(f'{place} is "{t}"; give true or false.')
+    if re.fullmatch(r"[+-]?\d+", t):
+        if len(t) > 420:  # int() refuses 4300 digits; the loader's limit is far below
+            raise ProblemError(f"{place} has {len(t)} digits; give a number of a workable size.")
+        return int(t)
+    try:
+        value = Decimal(t.replace("_", ""))
+    except InvalidOperation:
+        raise ProblemError(f'{place} is "{t}", not a number; give a number, as 0.6.') from None
+    return value
+
+
+R10 = tuple(Decimal(x) for x in ("1", "1.25", "1.6", "2", "2.5", "3.15", "4", "5", "6.3", "8"))
+
+
+def r10(k: int) -> Decimal:
+    """The k-th value of the R10 series from 1 (k may be negative)."""
+    return R10[k % 10].scaleb(k // 10)
+
+
+def nudge(field: Field, value, steps: int, big: bool, step: Decimal):
+    """The field's value moved by ``steps`` steps (see :meth:`Scene.nudged`)."""
+    if field.kind == "model":
+        i = MODELS.index(value) if value in MODELS else 0
+        return MODELS[(i + steps) % len(MODELS)]
+    if field.kind == "bool":
+        return not value
+    with localcontext() as ctx:
+        ctx.prec = 2000  # sums of the loader's numbers (1e±400, 100 digits) are exact
+        x = Decimal(value)
+        if not x.is_finite():
+            x = Decimal(0)
+        if field.kind == "exponent":
+            return log_nudge(x, steps, big)
+        if field.kind == "colour":
+            delta = Decimal("0.25") if big else Decimal("0.05")
+        else:
+            delta = step * (10 if big else 1)
+        moved = x + steps * delta
+        if field.kind != "vector":  # colours, coefficients, exponents, angles, sizes: ≥ 0
+            moved = max(moved, Decimal(0))
+        if field.kind == "angle" and x <= 90:
+            moved = min(moved, Decimal(90))
+        return tidy(moved)
+
+
+def tidy(x: Decimal) -> int | Decimal:
+    """A whole number as an int, else the decimal without trailing zeros (0.70 → 0.7)."""
+    if x == x.to_integral_value():
+        return int(x)
+    return x.normalize()
+
+
+def log_nudge(n: Decimal, steps: int, big: bool) -> Decimal | int:
+    """The exponent n moved along the R10 series; below 1 it goes to 0, and up from 0 to 1."""
+    if steps < 0 and n <= 1:
+        return 0
+    if steps > 0 and n < 1:
+        return 1
+    k = math.floor(10 * math.log10(float(n)))  # the series value at or just below n
+    while r10(k + 1) <= n:
+        k += 1
+    while r10(k) > n:
+        k -= 1
+    jump = 10 if big else 1
+    if steps > 0:
+        k += jump
+    else:
+        k = k - jump if r10(k) == n else k - jump + 1
+    out = r10(k)
+    return 0 if out < 1 else tidy(out)
+
+
+# The derivation -------------------------------------------------------------------------------
+def derivation(problem: Problem, precision: str):
+    """The derivation of the scene's point (a sweep's first point, a sphere's front point)."""
+    from ..engine import shade
+    from ..steps import derive
+
+    if problem.extra:
+        problem = replace(problem, expected=None)  # a sweep's or sphere's key is not the point's
+    return derive(shade(problem, precision))
+
+
+def derivation_text(derivation_):
+    """The derivation as ``solve`` prints it (its reading is shown apart, as the question's)."""
+    from ..render import render_text
+
+    return render_text([replace(derivation_, reading=None)])
+
+
+def final_colour(derivation_) -> tuple[float, ...]:
+    """I, the colour on screen, as floats."""
+    return derivation_.value("I").decimal
+
+
+# Pictures -------------------------------------------------------------------------------------
+@dataclass
+class Picture:
+    """A terminal picture and a line that says what it shows."""
+
+    text: object  # rich Text
+    caption: str
+    marked: tuple[int, int] | None = None  # (row, column) of the current point, in pixels
+
+
+def picture(problem: Problem, size: int = 32, width: int = 48, height: int = 12) -> Picture:
+    """The sphere with the current point marked, or a sweep's terms along x, from the batch path.
+
+    A one-point problem is shown as a sphere of its material under its lights, placed so that
+    the point P lies on it with the problem's normal (centre P − r·N̂) and seen from the
+    problem's eye (or along its V): the marked pixel has the point's colour.
+    """
+    if "sweep" in problem.extra:
+        from ..plot import chart_sweep
+        from ..scene import shade_sweep
+
+        chart = chart_sweep(shade_sweep(problem, "float64"), width=width, height=height)
+        return Picture(chart, "the terms along the sweep (batch path, float64)")
+    from rich.text import Text
+
+    try:
+        sphere_problem = problem if "sphere" in problem.extra else point_sphere(problem, size)
+        rgb, marked, visible = sphere_image(sphere_problem, problem, size)
+    except PhongError as exc:
+        return Picture(Text(""), f"no sphere preview: {exc}")
+    text = preview_marked(rgb, marked if visible else None)
+    where = "+ marks the point" if visible else "the point faces away from the eye (N̂·V̂ ≤ 0)"
+    return Picture(text, f"sphere preview (batch path), {where}", marked if visible else None)
+
+
+def point_sphere(problem: Problem, size: int) -> Problem:
+    """A sphere problem through the point: centre P − r·N̂, the problem's lights and eye or V."""
+    import numpy as np
+
+    N = np.array([float(x) for x in problem.N])
+    N_hat = N / np.linalg.norm(N)
+    points = [light.position for light in problem.lights if light.position is not None]
+    if problem.eye is not None:
+        points.append(problem.eye)
+    if points and problem.P is not None:
+        P = np.array([float(x) for x in problem.P])
+        r = min(float(np.linalg.norm(np.array([float(x) for x in q]) - P)) for q in points) / 4
+    else:  # directions only: where the point is does not matter
+        P, r = np.zeros(3), 1.0
+    C = P - r * N_hat
+
+    def exact(v):
+        return [Fraction(float(x)) for x in v]
+
+    lights = []
+    for light in problem.lights:
+        table: dict = {"I_L": list(light.I_L), "in_shadow": light.in_shadow}
+        if light.position is not None:
+            table["position"] = list(light.position)
+        else:
+            table["L"] = list(light.L)
+        if light.attenuation is not None:
+            table["attenuation"] = list(light.attenuation)
+        if light.spot_direction is not None:
+            table["spot_direction"] = list(light.spot_direction)
+            table["spot_cutoff"] = light.spot_cutoff
+            table["spot_exponent"] = light.spot_exponent
+        lights.append(table)
+    front = problem.eye is not None and float(np.dot(N_hat, problem_vector(problem.V))) > 0
+    geometry = {"eye": list(problem.eye)} if front else {"V": list(problem.V)}
+    data = {
+        "problem": {
+            "title": problem.title,
+            "model": problem.model,
+            "gate_specular": problem.gate_specular,
+        },
+        "ambient": {"I_a": list(problem.I_a)},
+        "material": {"k_a": list(problem.k_a), "k_d": list(problem.k_d),
+                     "k_s": list(problem.k_s), "n": problem.n},
+        "lights": lights,
+        "geometry": geometry,
+        "sphere": {"center": exact(C), "radius": Fraction(r), "size": size},
+    }
+    return problem_from_mapping(data, Where(f"{problem.path} (preview)"))
+
+
+def problem_vector(v):
+    import numpy as np
+
+    return np.array([float(x) for x in v])
+
+
+def sphere_image(sphere_problem: Problem, problem: Problem, size: int):
+    """(rgb, (row, col) of the point, whether the eye sees it) for the preview."""
+    import numpy as np
+
+    from ..image import camera_for, render_sphere
+
+    rgb = render_sphere(sphere_problem, size, "float64")
+    camera = camera_for(sphere_problem)
+    if "sphere" in problem.extra:  # the point the file stands for: the one nearest the eye
+        P = problem_vector(problem.P)
+        N = P - camera.center
+    else:
+        N = problem_vector(problem.N)
+        P = camera.center + camera.radius * N / np.linalg.norm(N)
+    if camera.perspective:
+        d = P - camera.eye
+        f = float(d @ camera.forward)
+        x, y = (float(d @ camera.right) / (f * camera.tan_half),
+                float(d @ camera.up) / (f * camera.tan_half))
+        visible = float(N @ (camera.eye - P)) > 0
+    else:
+        d = P - camera.center
+        x, y = float(d @ camera.right) / camera.radius, float(d @ camera.up) / camera.radius
+        visible = float(N @ -camera.forward) > 0
+    col = min(size - 1, max(0, math.floor((x + 1) / 2 * size)))
+    row = min(size - 1, max(0, math.floor((1 - y) / 2 * size)))
+    return rgb, (row, col), visible
+
+
+def preview_marked(rgb, marked: tuple[int, int] | None):
+    """The half-block preview with a + on the marked pixel's cell."""
+    from rich.text import Text
+
+    from ..image import preview
+
+    text = preview(rgb)
+    if marked is None:
+        return text
+    row, col = marked
+    width = rgb.shape[1]
+    offset = (row // 2) * (width + 1) + col
+    r, g, b = (round(255 * min(1.0, max(0.0, float(c)))) for c in rgb[row, col])
+    ink = "black" if 0.299 * r + 0.587 * g + 0.114 * b > 128 else "white"
+    mark = Text("+", style=f"bold {ink} on rgb({r},{g},{b})")
+    return Text.assemble(text[:offset], mark, text[offset + 1 :])
+
+
+# Checking an answer ---------------------------------------------------------------------------
+def check_answer(problem: Problem, text: str):
+    """``check``'s report for a typed answer: ``r,g,b`` (the colour I) or ``KEY = value``.
+
+    KEY is a step's JSON name (``I_unclamped``, ``N_dot_L``, ``R_hat``, …; per-light steps are
+    light 1's). The tolerance is check's: the file's, else the rounding the answer states.
+    """
+    from ..check import KINDS, check, default_tolerance, given
+
+    key, sep, value = text.partition("=")
+    key = key.strip() if sep else "I"
+    value = value if sep else text
+    if key not in KINDS:
+        raise ProblemError(
+            f'answer: unknown step "{key}"; give r,g,b for I, or one of '
+            + ", ".join(KINDS)
+            + " before =."
+        )
+    g = given(key, value, default_tolerance(problem), 0, place="answer")
+    return check(problem, [g])
+
+
+def report_text(report):
+    """The verdict and the diagnosis of a check, as rich Text."""
+    from rich.text import Text
+
+    from ..render import shown
+
+    ref = report.reference
+    out = Text()
+    for v in report.verdicts:
+        right = ref.value(v.given.key, v.given.light)
+        right_text = shown(right) if right is not None else (v.right_text or "—")
+        if v.right is None:
+            out.append(f"? {v.given.label} = {v.given.text}: not checked, {v.why_missing}.\n",
+                       style="yellow")
+        elif v.ok:
+            out.append(f"✓ Right: {v.given.label} = {v.given.text} (exactly {right_text}).\n",
+                       style="bold green")
+        else:
+            out.append(f"✗ Wrong: {v.given.label} = {v.given.text}; the right value is "
+                       f"{right_text}.\n", style="bold red")
+    if report.ok:
+        return out
+    first = report.first_wrong
+    title = next((s.title for s in ref.steps
+                  if s.key == first.given.key and s.light == first.given.light), first.given.label)
+    out.append(f"First wrong step: {first.given.label} ({title}).\n", style="bold")
+    if report.mistakes:
+        out.append("What explains your numbers:\n")
+        for m in report.mistakes:
+            out.append(f"  • {m.name}: {m.explanation}\n")
+    else:
+        out.append("None of phongcalc's catalogued mistakes gives your numbers: look for a slip "
+                   "in the arithmetic of that step (a sum, a product, a sign).\n", style="yellow")
+    return out
+
+
+# Saving ---------------------------------------------------------------------------------------
+def scene_toml(scene: Scene) -> str:
+    """The scene as a problem file. An edited scene gets a new source line and no reading; a
+    one-point scene gets the engine's answer key (I and I_unclamped to 4 decimals, as
+    ``phongcalc generate`` writes it); a sweep's or sphere's [expected] is kept only unedited.
+    """
+    data = copy.deepcopy(scene.data)
+    if scene.edited:
+        head = data["problem"]
+        head["source"] = f"phongcalc explore, edited from {Path(scene.origin).name}"
+        head.pop("reading", None)
+        data.pop("expected", None)
+        problem = scene.problem()
+        if not problem.extra:
+            data["expected"] = answer_key(problem)
+    lines = []
+    for section in SECTION_ORDER + ("expected",):
+        if section not in data:
+            continue
+        tables = data[section]
+        if isinstance(tables, list):
+            for table in tables:
+                lines += ["", f"[[{section}]]"] + [f"{k} = {toml_value(v)}" for k, v in
+                                                   table.items()]
+        else:
+            lines += ["", f"[{section}]"] + [f"{k} = {toml_value(v)}" for k, v in tables.items()]
+    return "\n".join(lines).lstrip("\n") + "\n"
+
+
+def answer_key(problem: Problem) -> dict:
+    from ..engine import shade
+
+    s = shade(problem, "mp:30")
+
+    def four(c):
+        return [Decimal(f"{float(x):.4f}").normalize() + 0 for x in s.arith.to_float(c)]
+
+    return {"I": four(s.I), "I_unclamped": four(s.I_unclamped), "tolerance": Decimal("0.005")}
+
+
+def toml_value(value) -> str:
+    """One TOML value: a bool, a number (its exact decimal), a string, or an array of them."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, Decimal):
+        text = str(value)
+        return text if re.fullmatch(r"[+-]?\d+(\.\d+)?([eE][+-]?\d+)?", text) else str(
+            value.normalize())
+    if isinstance(value, Fraction):
+        return toml_value(Decimal(value.numerator) / Decimal(value.denominator))
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str):
+        return toml_string(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    raise ProblemError(f"cannot write {value!r} to TOML; report this bug.")  # pragma: no cover
+
+
+def toml_string(text: str) -> str:
+    """A TOML basic string: backslash, quote and every control character escaped."""
+    out = []
+    for ch in text:
+        if ch == "\\":
+            out.append("\\\\")
+        elif ch == '"':
+            out.append('\\"')
+        elif ch == "\n":
+            out.append("\\n")
+        elif ch == "\t":
+            out.append("\\t")
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04x}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def save_scene(scene: Scene, path: str | Path) -> Path:
+    """Write the scene as a problem file at ``path``, atomically, never over an existing file.
+
+    The text is read back by the loader before anything is written; it goes to a temporary
+    file in the same folder, flushed to disk, then linked into place (so a crash leaves either
+    no file or the whole one, and an existing file is refused, not replaced).
+    """
+    path = Path(path)
+    if path.suffix.lower() != ".toml":
+        raise ProblemError(f"{path}: a problem file ends in .toml; give a name like scene.toml.")
+    text = scene_toml(scene)
+    problem_from_mapping(tomllib.loads(text, parse_float=Decimal), Where(str(path)))
+    folder = path.parent
+    if not folder.is_dir():
+        raise ProblemError(f"{path}: no such folder {folder}; give a path in an existing folder.")
+    if path.exists():
+        raise ProblemError(f"{path}: exists; give a new file name (explore never overwrites).")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise ProblemError(f"{path}: cannot be written ({exc.strerror}); choose another folder.") \
+            from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.link(tmp, path)  # fails if the file appeared meanwhile: nothing is overwritten
+    except FileExistsError:
+        raise ProblemError(f"{path}: exists; give a new file name (explore never overwrites).") \
+            from None
+    except OSError as exc:
+        raise ProblemError(f"{path}: cannot be written ({exc.strerror}); choose another path.") \
+            from None
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+    return path
