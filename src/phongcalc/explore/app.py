@@ -17,19 +17,11 @@ from rich.text import Text
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
-from textual.widgets import Footer, Input, Static
+from textual.widgets import Footer, Static
 
 from ..errors import PhongError
 from . import model
-from .widgets import (
-    AnswerScreen,
-    Controls,
-    FieldInput,
-    FieldRow,
-    HelpScreen,
-    SaveScreen,
-    group_heading,
-)
+from .widgets import AnswerScreen, Controls, FieldList, HelpScreen, SaveScreen
 
 EXACT_LOCK = threading.Lock()  # one sympy computation at a time (sympy's caches are shared)
 
@@ -52,7 +44,7 @@ class ExploreApp(App):
     #main { width: 1fr; padding: 0 1; }
     #question { height: auto; color: $text; margin-bottom: 1; }
     #status { height: auto; color: $text-muted; }
-    #side { width: 58; border-left: solid $primary-darken-2; padding: 0 1; }
+    #side { width: 48; border-left: solid $primary-darken-2; padding: 0 1; }
     #picture { height: auto; }
     #caption { height: auto; color: $text-muted; margin-bottom: 1; }
     #verdict { height: auto; }
@@ -82,7 +74,8 @@ class ExploreApp(App):
 
     # Layout ---------------------------------------------------------------------------------
     def compose(self) -> ComposeResult:
-        yield Controls(id="controls")
+        with Controls(id="controls"):
+            yield FieldList(self, id="fields")
         with VerticalScroll(id="main"):
             yield Static(id="question")
             yield Static(id="status")
@@ -98,18 +91,9 @@ class ExploreApp(App):
         self.redraw()
 
     async def build_controls(self) -> None:
-        controls = self.query_one(Controls)
-        await controls.remove_children()
-        widgets, group = [], None
-        for field in self.scene.fields:
-            if field.group != group:
-                group = field.group
-                widgets.append(group_heading(group))
-            widgets.append(FieldRow(field, self.scene.text(field)))
-        await controls.mount_all(widgets)
-        first = self.query(FieldInput).first()
-        if first is not None:
-            first.focus()
+        fields = self.query_one(FieldList)
+        fields.show_scene(self.scene, keep_cursor=False)
+        fields.focus()
         self.query_one("#question", Static).update(self.question_text())
 
     def question_text(self) -> Text:
@@ -131,11 +115,9 @@ class ExploreApp(App):
         return text
 
     # The scene changes ----------------------------------------------------------------------
-    def field_input(self, field: model.Field) -> FieldInput:
-        return self.query_one(f"#{field.id}", FieldInput)
-
-    def row(self, field: model.Field) -> FieldRow:
-        return self.query_one(f"#row-{field.id}", FieldRow)
+    @property
+    def fields(self) -> FieldList:
+        return self.query_one(FieldList)
 
     def commit(self, scene: model.Scene, field: model.Field | None) -> None:
         """Make ``scene`` current; edits of one field in a row are undone together."""
@@ -148,41 +130,41 @@ class ExploreApp(App):
         self.scene = scene
         self.redraw()
 
-    def on_field_input_nudge(self, message: FieldInput.Nudge) -> None:
-        field_input = message.field_input
-        field = field_input.field
+    def nudge_field(self, field: model.Field, steps: int, big: bool, typed: str | None) -> None:
+        """Move the field (from the typed text, if it is a number); refusals show inline."""
         try:
-            scene = self.scene.nudged(field, message.steps, message.big, field_input.value)
+            scene = self.scene.nudged(field, steps, big, typed)
         except PhongError as exc:
-            self.row(field).show_error(str(exc))
+            self.fields.show_error(field, f"{exc} (not applied)")
             return
-        self.row(field).show_error(None)
-        field_input.value = scene.text(field)
-        field_input.cursor_position = len(field_input.value)
+        self.fields.show_value(field, scene.text(field))
         self.commit(scene, field)
 
-    def on_input_changed(self, event: Input.Changed) -> None:
-        if not isinstance(event.input, FieldInput):
-            return
-        field = event.input.field
-        if event.value == self.scene.text(field):  # set by a nudge or undo, or typed back
-            self.row(field).show_error(None)
-            return
+    def check_typing(self, field: model.Field, text: str) -> None:
+        """While a value is typed: the loader's message at once, applied with enter."""
         try:
-            scene = self.scene.with_text(field, event.value)
+            self.scene.with_text(field, text)
         except PhongError as exc:
-            self.row(field).show_error(f"{exc} (not applied)")
-            return
-        self.row(field).show_error(None)
+            self.fields.show_error(field, str(exc))
+        else:
+            self.fields.show_error(field, None)
+
+    def type_field(self, field: model.Field, text: str) -> bool:
+        """Apply a typed value; False (and the message inline) when the loader refuses it."""
+        try:
+            scene = self.scene.with_text(field, text)
+        except PhongError as exc:
+            self.fields.show_error(field, f"{exc} (not applied)")
+            self.fields.show_value(field, self.scene.text(field))
+            self.fields.show_error(field, f"{exc} (not applied)")
+            return False
+        self.fields.show_value(field, scene.text(field))
         self.commit(scene, field)
+        return True
 
     def set_fields(self) -> None:
-        """Every input shows the scene's value (after undo), with no message."""
-        for field in self.scene.fields:
-            field_input = self.field_input(field)
-            if field_input.value != self.scene.text(field):
-                field_input.value = self.scene.text(field)
-            self.row(field).show_error(None)
+        """Every field shows the scene's value (after undo), with no message."""
+        self.fields.show_scene(self.scene)
 
     # Redrawing ------------------------------------------------------------------------------
     def redraw(self) -> None:
@@ -198,7 +180,8 @@ class ExploreApp(App):
         if self.rest is None:
             self.settled_event.set()
         else:
-            self._rest_timer = self.set_timer(self.rest, self.start_exact)
+            # (a timer of 0 s divides by zero in textual: the shortest rest is 1 ms)
+            self._rest_timer = self.set_timer(max(self.rest, 1e-3), self.start_exact)
 
     def show_derivation(self, problem, precision: str, derivation=None, error=None) -> None:
         if derivation is None and error is None:
@@ -227,7 +210,7 @@ class ExploreApp(App):
 
     def show_picture(self, problem) -> None:
         try:
-            pic = model.picture(problem, self.preview_size)
+            pic = model.picture(problem, self.preview_size, width=38)
             body, caption = pic.text, pic.caption
         except Exception as exc:  # noqa: BLE001
             body, caption = "", f"no picture: {trouble(exc)}"

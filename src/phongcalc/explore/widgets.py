@@ -2,21 +2,24 @@
 
 from __future__ import annotations
 
+from rich.text import Text
+from textual import events
 from textual.app import ComposeResult
 from textual.binding import Binding
-from textual.containers import Horizontal, Vertical, VerticalScroll
-from textual.message import Message
+from textual.containers import Vertical, VerticalScroll
+from textual.geometry import Region
 from textual.screen import ModalScreen
+from textual.widget import Widget
 from textual.widgets import Input, Label, Static
 
 from .model import Field
 
 # The keys, for the footer and the help screen: (key, what it does).
 KEYS = (
-    ("↑ ↓", "nudge the focused number (n moves on a log scale; model and switches flip)"),
-    ("shift+↑ ↓", "nudge ten times as far (a colour by 0.25, n by a decade)"),
-    ("type, enter", "a value of your own, checked as a problem file's is"),
-    ("tab, shift+tab", "the next or previous field"),
+    ("↑ ↓, tab", "the previous or next field"),
+    ("← →", "nudge the field's number (n moves on a log scale; model and switches flip)"),
+    ("shift+← →", "nudge ten times as far (a colour by 0.25, n by a decade)"),
+    ("type, enter", "a value of your own, checked as a problem file's is (escape drops it)"),
     ("ctrl+t", "type an answer: check says right or wrong, and why"),
     ("ctrl+s", "save the scene as a problem file"),
     ("ctrl+z", "undo the last change"),
@@ -27,71 +30,172 @@ KEYS = (
 )
 
 
-class FieldInput(Input):
-    """An input of the scene; ↑/↓ ask for a nudge (the app does it, through the model)."""
+class FieldList(Widget, can_focus=True):
+    """Every input of the scene as one list: a cursor, values, and the loader's messages inline.
 
-    BINDINGS = [
-        Binding("up", "nudge(1, False)", "nudge up", show=False),
-        Binding("down", "nudge(-1, False)", "nudge down", show=False),
-        Binding("shift+up", "nudge(1, True)", "nudge up ×10", show=False),
-        Binding("shift+down", "nudge(-1, True)", "nudge down ×10", show=False),
-    ]
-
-    class Nudge(Message):
-        """The user asked to move the field ``steps`` steps (``big``: ten times as far)."""
-
-        def __init__(self, field_input: FieldInput, steps: int, big: bool) -> None:
-            super().__init__()
-            self.field_input = field_input
-            self.steps = steps
-            self.big = big
-
-    def __init__(self, field: Field, text: str) -> None:
-        super().__init__(value=text, id=field.id, compact=True, select_on_focus=False)
-        self.field = field
-
-    def action_nudge(self, steps: int, big: bool) -> None:
-        self.post_message(self.Nudge(self, steps, big))
-
-
-class FieldRow(Vertical):
-    """A label, the input and the loader's message when the typed value is refused."""
-
-    DEFAULT_CSS = """
-    FieldRow { height: auto; }
-    FieldRow Horizontal { height: 1; }
-    FieldRow Label { width: 16; color: $text-muted; }
-    FieldRow FieldInput { width: 1fr; }
-    FieldRow .error { color: $error; display: none; height: auto; }
-    FieldRow.-invalid .error { display: block; }
+    One widget, not one per field, so a scene of 30 inputs lays out and redraws at once. ↑/↓
+    (tab) move the cursor, ←/→ nudge, typing edits the value under the cursor (enter applies,
+    escape drops it). The app does the nudging and validating (through the model) and tells
+    the list what to show.
     """
 
-    def __init__(self, field: Field, text: str) -> None:
-        super().__init__(id=f"row-{field.id}")
-        self.field = field
-        self.text = text
+    DEFAULT_CSS = """
+    FieldList { height: auto; width: 1fr; }
+    """
+    BINDINGS = [
+        Binding("up,shift+tab", "move(-1)", "previous field", show=False),
+        Binding("down,tab", "move(1)", "next field", show=False),
+        Binding("right", "nudge(1, False)", "nudge up", show=False),
+        Binding("left", "nudge(-1, False)", "nudge down", show=False),
+        Binding("shift+right,shift+up", "nudge(1, True)", "nudge up ×10", show=False),
+        Binding("shift+left,shift+down", "nudge(-1, True)", "nudge down ×10", show=False),
+        Binding("enter", "enter", "apply", show=False),
+        Binding("escape", "cancel", "cancel typing", show=False),
+        Binding("backspace", "backspace", "delete", show=False),
+    ]
 
-    def compose(self) -> ComposeResult:
-        with Horizontal():
-            yield Label(self.field.label)
-            yield FieldInput(self.field, self.text)
-        yield Static("", classes="error", markup=False)
+    def __init__(self, owner, id: str | None = None) -> None:
+        super().__init__(id=id)
+        self.owner = owner  # the app: nudge_field(field, steps, big), type_field(field, text)
+        self.fields: list[Field] = []
+        self.texts: dict[str, str] = {}
+        self.errors: dict[str, str] = {}
+        self.cursor = 0
+        self.buffer: str | None = None  # the text being typed into the field at the cursor
 
-    def show_error(self, message: str | None) -> None:
-        self.query_one(".error", Static).update(message or "")
-        self.set_class(bool(message), "-invalid")
+    # What the app tells it ---------------------------------------------------------------------
+    def show_scene(self, scene, keep_cursor: bool = True) -> None:
+        """The scene's fields and values; messages and typing are dropped."""
+        current = self.field.path if self.fields and keep_cursor else None
+        self.fields = list(scene.fields)
+        self.texts = {f.id: scene.text(f) for f in self.fields}
+        self.errors, self.buffer = {}, None
+        paths = [f.path for f in self.fields]
+        self.cursor = paths.index(current) if current in paths else 0
+        self.redraw()
+
+    def show_value(self, field: Field, text: str) -> None:
+        self.texts[field.id] = text
+        self.errors.pop(field.id, None)
+        self.redraw()
+
+    def show_error(self, field: Field, message: str | None) -> None:
+        if message:
+            self.errors[field.id] = message
+        else:
+            self.errors.pop(field.id, None)
+        self.redraw()
+
+    @property
+    def field(self) -> Field:
+        return self.fields[self.cursor]
+
+    def text_of(self, field: Field) -> str:
+        """What the field shows: the typed text while typing, else the scene's value."""
+        if self.buffer is not None and field is self.field:
+            return self.buffer
+        return self.texts[field.id]
+
+    # Drawing -----------------------------------------------------------------------------------
+    def lines(self) -> list[tuple[Text, Field | None]]:
+        out, group = [], None
+        for k, field in enumerate(self.fields):
+            if field.group != group:
+                group = field.group
+                heading = Text(("" if not out else "\n") + group, style="bold")
+                out.append((heading, None))
+            here = k == self.cursor
+            typing = here and self.buffer is not None
+            row = Text("▶ " if here else "  ", style="bold" if here else "")
+            row.append(f"{field.label:<14}", style="" if here else "dim")
+            shown = self.text_of(field) + ("▏" if typing else "")
+            style = "reverse bold" if here and self.has_focus else "bold" if here else ""
+            row.append(shown or " ", style=style)
+            out.append((row, field))
+            if field.id in self.errors:
+                out.append((Text("    " + self.errors[field.id], style="red"), field))
+        return out
+
+    def render(self) -> Text:
+        return Text("\n").join(line for line, _ in self.lines())
+
+    def redraw(self) -> None:
+        """Repaint; lay the screen out again only when the list's height changes."""
+        height = sum(line.plain.count("\n") + 1 for line, _ in self.lines())
+        self.refresh(layout=height != getattr(self, "_height", None))
+        self._height = height
+
+    def cursor_line(self) -> int:
+        y = 0
+        for line, field in self.lines():
+            if field is self.field:
+                return y
+            y += line.plain.count("\n") + 1
+        return y
+
+    def scroll_to_cursor(self) -> None:
+        parent = self.parent
+        if parent is not None and hasattr(parent, "scroll_to_region"):
+            y = self.cursor_line()
+            parent.scroll_to_region(Region(0, max(0, y - 2), 1, 5), animate=False)
+
+    def on_focus(self) -> None:
+        self.refresh()
+
+    def on_blur(self) -> None:
+        self.refresh()
+
+    # Keys --------------------------------------------------------------------------------------
+    def finish_typing(self) -> bool:
+        """Apply the typed text, if any; False when the app refused it (the message shows)."""
+        if self.buffer is None:
+            return True
+        text, self.buffer = self.buffer, None
+        return self.owner.type_field(self.field, text)
+
+    def action_move(self, step: int) -> None:
+        self.finish_typing()
+        self.buffer = None
+        self.cursor = (self.cursor + step) % len(self.fields)
+        self.refresh()
+        self.scroll_to_cursor()
+
+    def action_nudge(self, steps: int, big: bool) -> None:
+        typed = self.buffer
+        self.buffer = None
+        self.owner.nudge_field(self.field, steps, big, typed)
+
+    def action_enter(self) -> None:
+        if self.buffer is None:
+            self.buffer = self.texts[self.field.id]  # edit the value as it is
+            self.refresh()
+        else:
+            self.finish_typing()
+
+    def action_cancel(self) -> None:
+        self.buffer = None
+        self.errors.pop(self.field.id, None)
+        self.redraw()
+
+    def action_backspace(self) -> None:
+        start = self.texts[self.field.id] if self.buffer is None else self.buffer
+        self.type_text(start[:-1])
+
+    def type_text(self, text: str) -> None:
+        self.buffer = text
+        self.owner.check_typing(self.field, text)
+        self.redraw()
+
+    def on_key(self, event: events.Key) -> None:
+        char = event.character
+        if char and event.is_printable and (char.isalnum() or char in ".-+_,"):
+            event.stop()
+            event.prevent_default()
+            self.type_text(("" if self.buffer is None else self.buffer) + char)
 
 
 class Controls(VerticalScroll):
-    """Every input of the scene, under its section's heading."""
-
-    DEFAULT_CSS = """
-    Controls .heading { text-style: bold; color: $accent; margin-top: 1; }
-    """
-
-
-def group_heading(name: str) -> Static:
-    return Static(name, classes="heading", markup=False)
+    """The field list, scrolled to keep its cursor in view."""
 
 
 class PromptScreen(ModalScreen[str | None]):

@@ -1,0 +1,489 @@
+"""``phongcalc explore``: the model adapter, the app driven headlessly, snapshots, the command.
+
+Values come from the lecture (point P, question 8: N̂·L̂ = √2/2, R̂·V̂ = 1, I = [1, 1, 0],
+exactly 0.62 + 3√2/10 before the clamp) and from the model recomputed here with numpy for the
+scenes the keys make; verdicts from ``check``'s own doctest (0.5443 is V reversed).
+"""
+
+import asyncio
+import io
+import math
+import subprocess
+import sys
+import tomllib
+from decimal import Decimal
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from rich.console import Console
+from typer.testing import CliRunner
+
+from conftest import ROOT
+from phongcalc.cli import app as cli
+from phongcalc.engine import shade
+from phongcalc.errors import ProblemError
+from phongcalc.explore import model
+from phongcalc.explore.app import ExploreApp
+from phongcalc.load import load_problem
+from phongcalc.steps import derive
+
+POINT_P = "problems/q08-point-p.toml"
+SQRT2 = math.sqrt(2)
+POINT_P_I = 0.62 + 3 * SQRT2 / 10  # lecture Q8, exactly (the notes' rounded 1.04)
+
+
+def phong(N, L, V, I_a, k_a, k_d, k_s, n, I_L=1.0):
+    """One channel of the model, recomputed independently: the lecture's question 1."""
+    N, L, V = (np.asarray(v, float) / np.linalg.norm(v) for v in (N, L, V))
+    N_dot_L = float(N @ L)
+    R = 2 * N * N_dot_L - L
+    spec = max(0.0, float(R @ V)) ** n if N_dot_L > 0 else 0.0
+    return I_a * k_a + I_L * k_d * max(0.0, N_dot_L) + I_L * k_s * spec
+
+
+def field(scene, *path):
+    return next(f for f in scene.fields if f.path == path)
+
+
+def plain(widget) -> str:
+    """The text a Static shows."""
+    content = widget.content
+    if isinstance(content, str) or hasattr(content, "plain"):
+        return getattr(content, "plain", content)
+    console = Console(file=io.StringIO(), width=200, color_system=None)
+    console.print(content)
+    return console.file.getvalue()
+
+
+def run(app, script, size=(120, 40)):
+    """Run ``script(pilot)`` against ``app`` headlessly."""
+
+    async def main():
+        async with app.run_test(size=size) as pilot:
+            await pilot.pause()
+            await script(pilot)
+
+    asyncio.run(main())
+
+
+# The model adapter ------------------------------------------------------------------------------
+def test_bundled_names_resolve_and_ambiguous_or_unknown_ones_are_one_line_errors():
+    assert model.resolve("q08").name == "q08-point-p.toml"
+    assert model.resolve("q08-point-p.toml").name == "q08-point-p.toml"
+    assert model.resolve(POINT_P).name == "q08-point-p.toml"
+    with pytest.raises(ProblemError, match="q09-grey-world-point.toml, q09-grey-world-sweep"):
+        model.resolve("q09")
+    with pytest.raises(ProblemError, match="no such file or bundled problem") as info:
+        model.resolve("nothing-like-it")
+    assert "\n" not in str(info.value)
+    tour = [p.name for p in model.lecture_problems()]
+    assert tour == sorted(p.name for p in (ROOT / "problems").glob("q*.toml"))
+    assert tour[0].startswith("q03") and len(tour) == 8
+
+
+def test_every_input_of_point_p_is_a_field():
+    scene = model.Scene.open(POINT_P)
+    labels = {(f.group, f.label) for f in scene.fields}
+    for key in ("k_a", "k_d", "k_s"):
+        assert {("material", f"{key} {c}") for c in "rgb"} <= labels
+    assert {("ambient", f"I_a {c}") for c in "rgb"} <= labels
+    assert {("light 1", f"I_L {c}") for c in "rgb"} | {("light 1", f"L {c}") for c in "xyz"} <= (
+        labels
+    )
+    assert {("geometry", f"{v} {c}") for v in "NV" for c in "xyz"} <= labels
+    assert {("material", "n"), ("model", "model"), ("model", "gate_specular")} <= labels
+    assert len(scene.fields) == 27
+
+
+def test_nudges_follow_their_scales():
+    scene = model.Scene.open(POINT_P)
+    n, k_d_r = field(scene, "material", "n"), field(scene, "material", "k_d", 0)
+    k_d_b, L_x = field(scene, "material", "k_d", 2), field(scene, "lights", 0, "L", 0)
+    # n on the R10 log scale: 50 → 63 → 80 → 100; a decade with shift; below 1 to 0 and back.
+    texts, s = [], scene
+    for _ in range(3):
+        s = s.nudged(n, 1)
+        texts.append(s.text(n))
+    assert texts == ["63", "80", "100"]
+    assert scene.nudged(n, 1, big=True).text(n) == "500"
+    assert scene.nudged(n, -1).text(n) == "40"
+    one = scene.with_text(n, "1")
+    assert one.nudged(n, -1).text(n) == "0" and one.nudged(n, -1).nudged(n, 1).text(n) == "1"
+    # Colours by 0.05 (0.25 with shift), never below 0; a vector by a tenth of its decade.
+    assert scene.nudged(k_d_r, 1).text(k_d_r) == "0.65"
+    assert scene.nudged(k_d_r, -1, big=True).text(k_d_r) == "0.35"
+    assert scene.nudged(k_d_b, -1).text(k_d_b) == "0"
+    assert scene.nudged(L_x, 1).text(L_x) == "-9" and scene.nudged(L_x, -1, True).text(L_x) == "-20"
+    with pytest.raises(ProblemError, match="zero length"):  # ⟨0, 0, 0⟩ is refused, not shown
+        scene.nudged(L_x, 1, big=True)
+    N_x = field(scene, "geometry", "N", 0)
+    assert scene.nudged(N_x, 1).text(N_x) == "-1.9"
+    # Model and switches flip.
+    model_field = field(scene, "problem", "model")
+    assert scene.nudged(model_field, 1).problem().model == "blinn-phong"
+    gate = field(scene, "problem", "gate_specular")
+    assert scene.nudged(gate, 1).problem().gate_specular is False
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("abc", '[material] "k_d"[0] is "abc", not a number; give a number'),
+        ("-1", '[material] "k_d" is negative; give a reflection coefficient of 0 or more'),
+        ("nan", '[material] "k_d"[0] is NaN; give a finite number.'),
+        ("1e999", '[material] "k_d"[0] is of order 1E+999'),
+        ("9" * 500, '[material] "k_d"[0] has 500 digits'),
+    ],
+    ids=["text", "negative", "nan", "huge", "long"],
+)
+def test_typed_values_are_refused_in_the_loaders_one_line_words(text, message):
+    scene = model.Scene.open(POINT_P)
+    with pytest.raises(ProblemError) as info:
+        scene.with_text(field(scene, "material", "k_d", 0), text)
+    assert message in str(info.value) and "\n" not in str(info.value)
+    assert str(info.value).startswith(POINT_P)
+
+
+def test_a_zero_normal_is_refused_with_the_loaders_message():
+    scene = model.Scene.open(POINT_P).with_text(field(model.Scene.open(POINT_P), "geometry",
+                                                      "N", 0), "0")
+    with pytest.raises(ProblemError, match=r'\[geometry\] "N" has zero length'):
+        scene.with_text(field(scene, "geometry", "N", 2), "0")
+
+
+def test_the_derivation_is_the_engines_and_the_file_answer_applies_only_unedited():
+    scene = model.Scene.open(POINT_P)
+    d = model.derivation(scene.problem(), "exact")
+    assert d.value("I_unclamped").exact == "[3√2/10 + 31/50, 3√2/10 + 31/50, 0]"
+    assert d.value("I").decimal == (1.0, 1.0, 0.0) and d.checks == {"I": True, "I_unclamped": True}
+    edited = scene.nudged(field(scene, "material", "n"), 1)
+    assert edited.edited and model.derivation(edited.problem(), "float64").checks == {}
+
+
+def test_the_preview_marks_the_point_where_the_sphere_has_its_colour():
+    # Point P with k_s = 0 and I_L = 0.5: no clamp, I = 0.12 + 0.5·0.6·√2/2 (lecture Q8's data).
+    scene = model.Scene.open(POINT_P)
+    for c in range(3):
+        scene = scene.with_text(field(scene, "material", "k_s", c), "0")
+        scene = scene.with_text(field(scene, "lights", 0, "I_L", c), "0.5")
+    problem = scene.problem()
+    want = phong((-2, 0, 2), (-10, 0, 0), (0, 0, 10), 0.2, 0.6, 0.6, 0, 50, I_L=0.5)
+    assert want == pytest.approx(0.12 + 0.3 * SQRT2 / 2)
+    rgb, (row, col), visible = model.sphere_image(model.point_sphere(problem, 64), problem, 64)
+    assert visible and row == 32 and col == 9  # N̂ = ⟨−1, 0, 1⟩/√2: left of centre, mid-height
+    assert rgb[row, col, 0] == pytest.approx(want, abs=0.005)
+    assert rgb[row, 64 - 1 - col, 0] == pytest.approx(0.12, abs=1e-9)  # the mirror: unlit
+    pic = model.picture(problem, 32)
+    assert pic.marked == (16, 4) and "+ marks the point" in pic.caption
+    assert "+" in pic.text.plain
+
+
+def test_a_point_facing_away_from_the_eye_is_said_not_marked():
+    scene = model.Scene.open(POINT_P)
+    scene = scene.with_text(field(scene, "geometry", "V", 2), "-10")  # the eye behind
+    pic = model.picture(scene.problem(), 16)
+    assert pic.marked is None and "faces away" in pic.caption
+
+
+def test_a_sweep_is_charted_and_a_sphere_previewed_from_the_batch_path():
+    sweep = model.Scene.open("problems/q09-grey-world-sweep.toml").problem()
+    pic = model.picture(sweep, 32)
+    assert "sweep" in pic.caption and "mirror point" in pic.text.plain
+    sphere = model.Scene.open("problems/s04-sphere-brightest.toml").problem()
+    pic = model.picture(sphere, 15)
+    assert pic.marked == (7, 7)  # the front point, facing the eye: the centre pixel
+
+
+def test_check_answers_through_check():
+    problem = model.Scene.open(POINT_P).problem()
+    assert model.check_answer(problem, "1,1,0").ok
+    assert model.check_answer(problem, "I_unclamped = 1.04, 1.04, 0").ok  # the notes' 1.04
+    wrong = model.check_answer(problem, "0.5443")
+    assert not wrong.ok and "V_reversed" in [m.name for m in wrong.mistakes]
+    text = model.report_text(wrong).plain
+    assert "✗ Wrong" in text and "V_reversed" in text and "First wrong step" in text
+    with pytest.raises(ProblemError, match='unknown step "colour"'):
+        model.check_answer(problem, "colour = 1,1,0")
+    with pytest.raises(ProblemError, match="not an answer"):
+        model.check_answer(problem, "yellow")
+
+
+def test_a_saved_scene_is_read_back_by_the_loader_and_replays_its_key(tmp_path):
+    scene = model.Scene.open(POINT_P)
+    scene = scene.nudged(field(scene, "lights", 0, "L", 2), 1)  # L = ⟨−10, 0, 1⟩
+    path = model.save_scene(scene, tmp_path / "turned.toml")
+    loaded = load_problem(path)
+    assert loaded.lights[0].L == (-10, 0, 1) and loaded.n == 50
+    solved = derive(shade(loaded, "exact"))
+    assert solved.checks == {"I": True, "I_unclamped": True}  # the written answer key replays
+    want = phong((-2, 0, 2), (-10, 0, 1), (0, 0, 10), 0.2, 0.6, 0.6, 0.5, 50)
+    assert solved.value("I_unclamped").decimal[0] == pytest.approx(want, rel=1e-12)
+    assert "edited from q08-point-p.toml" in loaded.source and loaded.reading is None
+    with pytest.raises(ProblemError, match="exists"):
+        model.save_scene(scene, path)
+    with pytest.raises(ProblemError, match="ends in .toml"):
+        model.save_scene(scene, tmp_path / "turned.txt")
+    with pytest.raises(ProblemError, match="no such folder"):
+        model.save_scene(scene, tmp_path / "missing" / "x.toml")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["turned.toml"]  # no temporary left
+
+
+def test_a_title_with_a_newline_and_quotes_is_saved_as_toml_that_reads_back(tmp_path):
+    scene = model.Scene.open(POINT_P)
+    data = dict(scene.data, problem=dict(scene.data["problem"], title='a "b"\nc\\d\x7f'))
+    odd = model.Scene(data, scene.origin)
+    path = model.save_scene(odd, tmp_path / "odd.toml")
+    assert load_problem(path).title == 'a "b"\nc\\d\x7f'
+
+
+def test_an_unedited_sweep_is_saved_with_its_sections_and_key(tmp_path):
+    scene = model.Scene.open("problems/q09-grey-world-sweep.toml")
+    path = model.save_scene(scene, tmp_path / "sweep.toml")
+    assert tomllib.loads(path.read_text())["sweep"] == {"from": [-4, 0, 0], "to": [4, 0, 0],
+                                                      "steps": 201}
+    from phongcalc.scene import solve_sweep
+
+    answer = solve_sweep(load_problem(path), "float64")
+    assert answer.checks == {"I": True, "I_unclamped": True}
+
+
+def test_toml_values_are_exact():
+    assert model.toml_value(Decimal("0.65")) == "0.65"
+    assert model.toml_value(Decimal("1E+20")) == "1E+20"
+    assert model.toml_value(Fraction(3, 8)) == "0.375"
+    assert tomllib.loads("x = " + model.toml_value(Decimal("-0.000001")))["x"] == -1e-6
+
+
+# The app, headless ------------------------------------------------------------------------------
+def test_point_p_opens_with_its_question_and_the_exact_answer():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=0)
+
+    async def script(pilot):
+        await app.settled()
+        assert app.shown_precision == "exact"
+        I_unclamped = app.derivation.value("I_unclamped")
+        assert I_unclamped.exact == "[3√2/10 + 31/50, 3√2/10 + 31/50, 0]"
+        assert I_unclamped.decimal[0] == pytest.approx(POINT_P_I, rel=1e-15)
+        assert app.derivation.value("I").decimal == (1.0, 1.0, 0.0)
+        question = plain(app.query_one("#question"))
+        assert "Colour of point P" in question and "lecture, question 8" in question
+        assert "Lecture question 6 of 8" in question and "Reading: The notes' normal" in question
+        shown = plain(app.query_one("#derivation"))
+        assert "3√2/10 + 31/50" in shown and "I = [1, 1, 0]" in shown
+        assert "+ marks the point" in plain(app.query_one("#caption"))
+
+    run(app, script)
+
+
+def goto(app, *path):
+    """Put the field list's cursor on the field at ``path`` (as ↓ presses would)."""
+    app.fields.cursor = [f.path for f in app.fields.fields].index(path)
+
+
+def test_raising_n_and_turning_the_light_redraw_every_step_and_undo_goes_back():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)  # float64 only: the knob moving
+
+    async def script(pilot):
+        # ↓ walks the fields in order (model, gate, I_a r, …); ↑ from the top wraps to the end.
+        await pilot.press("down", "down")
+        assert app.fields.field.path == ("ambient", "I_a", 0)
+        await pilot.press("up", "up", "up")
+        assert app.fields.field.path == ("geometry", "V", 2)
+        goto(app, "material", "n")
+        await pilot.press("right", "right", "right")
+        assert app.fields.texts["f-material-n"] == "100" and app.scene.problem().n == 100
+        assert "▶ n             100" in app.fields.render().plain
+        d = app.derivation
+        assert app.shown_precision == "float64"
+        assert d.value("spec_factor", 0).decimal == 1.0  # R̂·V̂ = 1 at P: any n gives 1
+        assert "max(0, R̂·V̂)^n = max(0, 1)^100" in plain(app.query_one("#derivation"))
+        # Turn the light: L = ⟨−10, 0, 1⟩.
+        goto(app, "lights", 0, "L", 2)
+        await pilot.press("right")
+        d = app.derivation
+        N_dot_L = 22 / (math.sqrt(8) * math.sqrt(101))
+        assert d.value("N_dot_L", 0).decimal == pytest.approx(N_dot_L, rel=1e-14)
+        want = phong((-2, 0, 2), (-10, 0, 1), (0, 0, 10), 0.2, 0.6, 0.6, 0.5, 100)
+        assert d.value("I_unclamped").decimal[0] == pytest.approx(want, rel=1e-13)
+        assert d.value("I_unclamped").decimal[2] == 0.0
+        assert f"{want:.12f}"[:12] in plain(app.query_one("#derivation"))
+        # Undo: the light back, then the three nudges of n at once.
+        await pilot.press("ctrl+z")
+        assert app.fields.texts["f-lights-0-L-2"] == "0"
+        assert app.derivation.value("I_unclamped").decimal[0] == pytest.approx(POINT_P_I)
+        await pilot.press("ctrl+z")
+        assert app.fields.texts["f-material-n"] == "50" and app.scene.problem().n == 50
+        assert not app.scene.edited
+
+    run(app, script)
+
+
+def test_typed_values_show_the_loaders_message_inline_and_never_crash():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+    key = "f-material-k_d-0"
+
+    async def script(pilot):
+        goto(app, "material", "k_d", 0)
+        await pilot.press("a", "b", "c")  # typing replaces the value; checked at each key
+        assert '[material] "k_d"[0] is "abc", not a number' in app.fields.errors[key]
+        assert '"abc", not a number' in app.fields.render().plain  # shown under the field
+        await pilot.press("enter")
+        assert "(not applied)" in app.fields.errors[key]
+        assert app.scene.problem().k_d[0] == Fraction(3, 5)  # the scene keeps its last value
+        await pilot.press("-", "1")
+        assert "is negative" in app.fields.errors[key]
+        await pilot.press("escape")
+        assert key not in app.fields.errors and app.fields.text_of(app.fields.field) == "0.6"
+        await pilot.press("0", ".", "3", "enter")
+        assert key not in app.fields.errors and app.fields.texts[key] == "0.3"
+        diffuse = app.derivation.value("diffuse", 0).decimal
+        assert diffuse[0] == pytest.approx(0.3 * SQRT2 / 2) and diffuse[1] == pytest.approx(
+            0.6 * SQRT2 / 2)
+        # A zero normal is the loader's refusal too, at the field that made it.
+        goto(app, "geometry", "N", 0)
+        await pilot.press("0", "enter")
+        goto(app, "geometry", "N", 2)
+        app.scene = app.scene.with_text(app.fields.field, "0.1")  # N = ⟨0, 0, 0.1⟩
+        await pilot.press("left")
+        assert '"N" has zero length' in app.fields.errors["f-geometry-N-2"]
+        normal = app.scene.problem().N
+        assert normal == (0, 0, Fraction(1, 10))
+
+    run(app, script)
+
+
+def test_a_typed_answer_gets_checks_verdict_and_diagnosis():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+
+    async def script(pilot):
+        await pilot.press("ctrl+t")
+        await pilot.press(*"0.5443", "enter")
+        await app.checked_event.wait()
+        await pilot.pause()
+        verdict = plain(app.query_one("#verdict"))
+        assert "✗ Wrong: I = 0.5443" in verdict and "V_reversed" in verdict
+        await pilot.press("ctrl+t")
+        await pilot.press(*"1,1,0", "enter")
+        await app.checked_event.wait()
+        await pilot.pause()
+        assert "✓ Right: I = 1,1,0" in plain(app.query_one("#verdict"))
+
+    run(app, script)
+
+
+def test_save_writes_a_file_the_loader_reads_and_refuses_an_existing_one(tmp_path):
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+    target = tmp_path / "scene.toml"
+
+    async def script(pilot):
+        goto(app, "material", "n")
+        await pilot.press("right")
+        await pilot.press("ctrl+s")
+        prompt = app.screen.query_one("#prompt-input")
+        assert prompt.value == "q08-point-p-explored.toml"
+        prompt.value = str(target)
+        await pilot.press("enter")
+        assert load_problem(target).n == 63
+        await pilot.press("ctrl+s")
+        app.screen.query_one("#prompt-input").value = str(target)
+        await pilot.press("enter")
+        assert "exists" in plain(app.screen.query_one("#prompt-error"))
+        await pilot.press("escape")
+        assert app.screen.id != "save"
+
+    run(app, script)
+
+
+def test_help_lists_the_keys():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+
+    async def script(pilot):
+        await pilot.press("f1")
+        keys = plain(app.screen.query_one("#help-keys"))
+        for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →"):
+            assert key in keys
+        await pilot.press("escape")
+        assert not app.screen.query("#help-keys")
+
+    run(app, script)
+
+
+def test_the_lecture_tour_steps_through_the_questions_in_order():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+    tour = [p.name for p in model.lecture_problems()]
+
+    async def script(pilot):
+        seen = []
+        for _ in range(3):
+            await pilot.press("ctrl+n")
+            seen.append(app.scene.origin)
+        assert [s.split("/")[-1] for s in seen] == [tour[6], tour[7], tour[0]]
+        assert "Lecture question 1 of 8" in plain(app.query_one("#question"))
+        assert app.fields.texts["f-material-n"] == "50"  # q03's fields, built anew
+
+    run(app, script)
+
+
+def test_a_sweep_problem_shows_the_chart_and_its_first_points_derivation():
+    app = ExploreApp(model.Scene.open("problems/q09-grey-world-sweep.toml"), rest=None)
+
+    async def script(pilot):
+        assert "sweep" in plain(app.query_one("#caption"))
+        assert "mirror point" in plain(app.query_one("#picture"))
+        assert app.derivation.value("N_hat").decimal == (0.0, 1.0, 0.0)
+        assert app.fields.render().plain.startswith("model")
+
+    run(app, script)
+
+
+def test_stale_exact_results_are_discarded():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+
+    async def script(pilot):
+        before = app.derivation
+        app.exact_done(app.generation - 1, app.scene.problem(), "stale", None)
+        assert app.derivation is before and app.shown_precision == "float64"
+
+    run(app, script)
+
+
+# Snapshots of the lecture problems --------------------------------------------------------------
+@pytest.mark.parametrize("name", [p.stem for p in sorted((ROOT / "problems").glob("q*.toml"))])
+def test_snapshot_of_a_lecture_problem(snap_compare, name):
+    app = ExploreApp(model.Scene.open(f"problems/{name}.toml"), rest=None)
+    assert snap_compare(app, terminal_size=(150, 45))
+
+
+# The command ------------------------------------------------------------------------------------
+runner = CliRunner()
+
+
+def test_explore_without_textual_says_how_to_install_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "textual", None)  # import textual raises ImportError
+    result = runner.invoke(cli, ["explore", "q08"])
+    assert result.exit_code == 2
+    assert "pip install 'phongcalc[explore]'" in result.output
+    assert len(result.output.strip().splitlines()) == 1 and "Traceback" not in result.output
+
+
+def test_explore_refuses_a_bad_file_and_a_non_terminal_in_one_line(tmp_path):
+    result = runner.invoke(cli, ["explore", "nothing-like-it"])
+    assert result.exit_code == 2 and "no such file or bundled problem" in result.output
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[problem]\ntitle = "x"\n')
+    result = runner.invoke(cli, ["explore", str(bad)])
+    assert result.exit_code == 2 and "missing section [ambient]" in result.output
+    result = runner.invoke(cli, ["explore", "q08"])
+    assert result.exit_code == 2 and "needs a terminal" in result.output
+
+
+def test_help_does_not_load_textual():
+    code = (
+        "import sys\nsys.argv = ['phongcalc', '--help']\nfrom phongcalc.cli import main\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print('textual' in sys.modules, file=sys.stderr)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert "explore" in done.stdout
+    assert done.stderr.strip().splitlines()[-1] == "False"
