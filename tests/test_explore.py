@@ -452,7 +452,7 @@ def test_stale_exact_results_are_discarded():
 @pytest.mark.parametrize("name", [p.stem for p in sorted((ROOT / "problems").glob("q*.toml"))])
 def test_snapshot_of_a_lecture_problem(snap_compare, name):
     app = ExploreApp(model.Scene.open(f"problems/{name}.toml"), rest=None)
-    assert snap_compare(app, terminal_size=(150, 45))
+    assert snap_compare(app, terminal_size=(140, 44))
 
 
 # The command ------------------------------------------------------------------------------------
