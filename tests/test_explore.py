@@ -47,7 +47,9 @@ def field(scene, *path):
 
 
 def plain(widget) -> str:
-    """The text a Static shows."""
+    """The text a Static shows; a log's lines joined with spaces (its wrapping undone)."""
+    if hasattr(widget, "lines"):
+        return " ".join(" ".join(strip.text.split()) for strip in widget.lines)
     content = widget.content
     if isinstance(content, str) or hasattr(content, "plain"):
         return getattr(content, "plain", content)
@@ -272,6 +274,7 @@ def test_point_p_opens_with_its_question_and_the_exact_answer():
         shown = plain(app.query_one("#derivation"))
         assert "3√2/10 + 31/50" in shown and "I = [1, 1, 0]" in shown
         assert "+ marks the point" in plain(app.query_one("#caption"))
+        assert "+" in app.query_one("#sphere").plain()  # the point, on the painted sphere
 
     run(app, script)
 
@@ -431,6 +434,7 @@ def test_a_sweep_problem_shows_the_chart_and_its_first_points_derivation():
     async def script(pilot):
         assert "sweep" in plain(app.query_one("#caption"))
         assert "mirror point" in plain(app.query_one("#picture"))
+        assert app.query_one("#sphere").plain() == ""  # a chart, no sphere
         assert app.derivation.value("N_hat").decimal == (0.0, 1.0, 0.0)
         assert app.fields.render().plain.startswith("model")
 

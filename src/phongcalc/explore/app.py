@@ -17,11 +17,11 @@ from rich.text import Text
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
-from textual.widgets import Footer, Static
+from textual.widgets import Footer, RichLog, Static
 
 from ..errors import PhongError
 from . import model
-from .widgets import AnswerScreen, Controls, FieldList, HelpScreen, SaveScreen
+from .widgets import AnswerScreen, Controls, FieldList, HalfBlocks, HelpScreen, SaveScreen
 
 EXACT_LOCK = threading.Lock()  # one sympy computation at a time (sympy's caches are shared)
 
@@ -33,6 +33,13 @@ def trouble(exc: BaseException) -> str:
     return f"internal error ({type(exc).__name__}: {exc}); please report this bug."
 
 
+def update(static: Static, content) -> None:
+    """Update a Static only when its content changes (an update lays the screen out again)."""
+    if getattr(static, "_shown", None) != content:
+        static.update(content)
+        static._shown = content
+
+
 class ExploreApp(App):
     """``phongcalc explore``: turn the knobs, watch the derivation, the colour and the sphere."""
 
@@ -42,7 +49,9 @@ class ExploreApp(App):
     Screen { layout: horizontal; }
     #controls { width: 34; border-right: solid $primary-darken-2; padding: 0 1; }
     #main { width: 1fr; padding: 0 1; }
+    #top { height: auto; max-height: 40%; }
     #question { height: auto; color: $text; margin-bottom: 1; }
+    #derivation { height: 1fr; background: $background; }
     #status { height: auto; color: $text-muted; }
     #side { width: 48; border-left: solid $primary-darken-2; padding: 0 1; }
     #picture { height: auto; }
@@ -76,11 +85,13 @@ class ExploreApp(App):
     def compose(self) -> ComposeResult:
         with Controls(id="controls"):
             yield FieldList(self, id="fields")
-        with VerticalScroll(id="main"):
-            yield Static(id="question")
+        with Vertical(id="main"):
+            with VerticalScroll(id="top"):
+                yield Static(id="question")
             yield Static(id="status")
-            yield Static(id="derivation")
+            yield RichLog(id="derivation", wrap=True, markup=False, highlight=False, min_width=40)
         with Vertical(id="side"):
+            yield HalfBlocks(id="sphere")
             yield Static(id="picture")
             yield Static(id="caption")
             yield Static(id="verdict")
@@ -193,11 +204,15 @@ class ExploreApp(App):
         if error is not None:
             status.append(f"{precision}: {error}", style="bold red")
             if self.derivation is None:
-                self.query_one("#derivation", Static).update("")
+                self.query_one("#derivation", RichLog).clear()
         else:
             self.derivation = derivation
             self.shown_precision = precision
-            self.query_one("#derivation", Static).update(model.derivation_text(derivation))
+            log = self.query_one("#derivation", RichLog)
+            top = log.scroll_y  # keep the reader's place in the steps
+            log.clear()
+            log.write(model.derivation_text(derivation), scroll_end=False)
+            log.scroll_to(y=top, animate=False)
             label = "exact (sympy)" if precision == "exact" else "float64"
             status.append(f"shown in {label}", style="bold")
             if precision != "exact" and self.rest is not None:
@@ -206,16 +221,22 @@ class ExploreApp(App):
             status.append("  ·  edited (the file's expected answers do not apply)", style="yellow")
         for warning in problem.warnings:
             status.append(f"\nwarning: {warning}", style="yellow")
-        self.query_one("#status", Static).update(status)
+        update(self.query_one("#status", Static), status)
 
     def show_picture(self, problem) -> None:
+        sphere = self.query_one("#sphere", HalfBlocks)
         try:
-            pic = model.picture(problem, self.preview_size, width=38)
+            pic = model.picture(problem, self.preview_size, width=38, text=False)
             body, caption = pic.text, pic.caption
         except Exception as exc:  # noqa: BLE001
-            body, caption = "", f"no picture: {trouble(exc)}"
-        self.query_one("#picture", Static).update(body)
-        self.query_one("#caption", Static).update(Text(caption))
+            pic, body, caption = None, "", f"no picture: {trouble(exc)}"
+        if pic is not None and pic.rgb is not None:  # a sphere: painted by its widget
+            sphere.show(pic.rgb, pic.marked)
+            body = ""
+        else:
+            sphere.clear()
+        update(self.query_one("#picture", Static), body)
+        update(self.query_one("#caption", Static), Text(caption))
 
     def start_exact(self) -> None:
         self._rest_timer = None

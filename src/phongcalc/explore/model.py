@@ -406,12 +406,16 @@ class Picture:
     text: object  # rich Text
     caption: str
     marked: tuple[int, int] | None = None  # (row, column) of the current point, in pixels
+    rgb: object = None  # the sphere image (h, w, 3), for a widget that paints it itself
 
 
-def picture(problem: Problem, size: int = 32, width: int = 48, height: int = 12) -> Picture:
+def picture(
+    problem: Problem, size: int = 32, width: int = 48, height: int = 12, text: bool = True
+) -> Picture:
     """The sphere with the current point marked, or a sweep's terms along x, from the batch path.
 
-    A one-point problem is shown as a sphere of its material under its lights, placed so that
+    ``text=False`` leaves a sphere's rich Text out (``rgb`` has the image). A one-point problem
+    is shown as a sphere of its material under its lights, placed so that
     the point P lies on it with the problem's normal (centre P − r·N̂) and seen from the
     problem's eye (or along its V): the marked pixel has the point's colour.
     """
@@ -428,9 +432,10 @@ def picture(problem: Problem, size: int = 32, width: int = 48, height: int = 12)
         rgb, marked, visible = sphere_image(sphere_problem, problem, size)
     except PhongError as exc:
         return Picture(Text(""), f"no sphere preview: {exc}")
-    text = preview_marked(rgb, marked if visible else None)
+    body = preview_marked(rgb, marked if visible else None) if text else Text("")
     where = "+ marks the point" if visible else "the point faces away from the eye (N̂·V̂ ≤ 0)"
-    return Picture(text, f"sphere preview (batch path), {where}", marked if visible else None)
+    marked = marked if visible else None
+    return Picture(body, f"sphere preview (batch path), {where}", marked, rgb)
 
 
 def point_sphere(problem: Problem, size: int) -> Problem:

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
+from rich.color import Color as RichColor
+from rich.segment import Segment
+from rich.style import Style
 from rich.text import Text
 from textual import events
 from textual.app import ComposeResult
@@ -9,6 +14,7 @@ from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
 from textual.geometry import Region
 from textual.screen import ModalScreen
+from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Input, Label, Static
 
@@ -192,6 +198,70 @@ class FieldList(Widget, can_focus=True):
             event.stop()
             event.prevent_default()
             self.type_text(("" if self.buffer is None else self.buffer) + char)
+
+
+class HalfBlocks(Widget):
+    """A true-colour picture in half blocks (▀: upper pixel as ink, lower as background).
+
+    The same drawing as :func:`phongcalc.image.preview`, painted straight into the screen's
+    strips: a rich Text of one styled span per cell costs the redraw ~10× more.
+    """
+
+    DEFAULT_CSS = """
+    HalfBlocks { height: auto; width: auto; }
+    """
+
+    def __init__(self, id: str | None = None) -> None:
+        super().__init__(id=id)
+        self.rows: list[Strip] = []
+
+    def show(self, rgb, marked: tuple[int, int] | None) -> None:
+        """``rgb`` (h, w, 3) floats in [0, 1]; ``marked`` (row, col) gets a +."""
+        import numpy as np
+
+        ints = np.rint(np.clip(rgb, 0, 1) * 255).astype(int)
+        if len(ints) % 2:
+            ints = np.concatenate([ints, np.zeros_like(ints[:1])])
+        rows = []
+        for r in range(0, len(ints), 2):
+            segments = []
+            for c, (top, bottom) in enumerate(zip(ints[r].tolist(), ints[r + 1].tolist(),
+                                                  strict=True)):
+                if marked is not None and marked[0] // 2 == r // 2 and marked[1] == c:
+                    pixel = tuple(ints[marked[0], c].tolist())
+                    light = 0.299 * pixel[0] + 0.587 * pixel[1] + 0.114 * pixel[2] > 128
+                    style = Style(color="black" if light else "white",
+                                  bgcolor=RichColor.from_rgb(*pixel), bold=True)
+                    segments.append(Segment("+", style))
+                    continue
+                segments.append(Segment("▀", half_block_style(tuple(top), tuple(bottom))))
+            rows.append(Strip(segments, len(segments)))
+        resized = len(rows) != len(self.rows) or (
+            rows and self.rows and rows[0].cell_length != self.rows[0].cell_length)
+        self.rows = rows
+        self.refresh(layout=resized)
+
+    def clear(self) -> None:
+        self.rows = []
+        self.refresh(layout=True)
+
+    def get_content_width(self, container, viewport) -> int:
+        return self.rows[0].cell_length if self.rows else 0
+
+    def get_content_height(self, container, viewport, width: int) -> int:
+        return len(self.rows)
+
+    def render_line(self, y: int) -> Strip:
+        return self.rows[y] if 0 <= y < len(self.rows) else Strip.blank(self.size.width)
+
+    def plain(self) -> str:
+        return "\n".join(strip.text for strip in self.rows)
+
+
+@lru_cache(maxsize=65536)
+def half_block_style(top: tuple[int, int, int], bottom: tuple[int, int, int]) -> Style:
+    """▀'s style: the upper pixel's colour on the lower's."""
+    return Style(color=RichColor.from_rgb(*top), bgcolor=RichColor.from_rgb(*bottom))
 
 
 class Controls(VerticalScroll):
