@@ -98,7 +98,7 @@ def library_calls(path: Path, repeats: int) -> dict[str, list[float]]:
         t = time.perf_counter()
         model.derivation_text(model.derivation(problem, "float64"))
         t1 = time.perf_counter()
-        model.picture(problem, 32)
+        model.picture(problem, 32, text=False)  # as the app asks for it
         t2 = time.perf_counter()
         model.derivation_text(model.derivation(problem, "exact"))
         t3 = time.perf_counter()

@@ -110,6 +110,8 @@ def test_nudges_follow_their_scales():
     assert texts == ["63", "80", "100"]
     assert scene.nudged(n, 1, big=True).text(n) == "500"
     assert scene.nudged(n, -1).text(n) == "40"
+    huge = scene.with_text(n, "1e300")  # beyond float64's log: the series in decimals
+    assert huge.nudged(n, 1).text(n) == "1.25E+300" and huge.nudged(n, -1).text(n) == "8E+299"
     one = scene.with_text(n, "1")
     assert one.nudged(n, -1).text(n) == "0" and one.nudged(n, -1).nudged(n, 1).text(n) == "1"
     # Colours by 0.05 (0.25 with shift), never below 0; a vector by a tenth of its decade.

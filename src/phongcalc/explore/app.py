@@ -79,6 +79,9 @@ class ExploreApp(App):
         self.shown_precision: str | None = None
         self.derivation = None  # the derivation on screen
         self.settled_event = asyncio.Event()
+        self.checked_event = asyncio.Event()  # set when a check's verdict is on screen
+        self.last_report = None
+        self.saved: Path | None = None
         self._rest_timer = None
 
     # Layout ---------------------------------------------------------------------------------

@@ -350,9 +350,9 @@ def nudge(field: Field, value, steps: int, big: bool, step: Decimal):
 
 def tidy(x: Decimal) -> int | Decimal:
     """A whole number as an int, else the decimal without trailing zeros (0.70 → 0.7)."""
-    if x == x.to_integral_value():
+    if x == x.to_integral_value() and abs(x) < 10**20:
         return int(x)
-    return x.normalize()
+    return x.normalize()  # 1.25E+300, not 301 digits
 
 
 def log_nudge(n: Decimal, steps: int, big: bool) -> Decimal | int:
@@ -361,7 +361,8 @@ def log_nudge(n: Decimal, steps: int, big: bool) -> Decimal | int:
         return 0
     if steps > 0 and n < 1:
         return 1
-    k = math.floor(10 * math.log10(float(n)))  # the series value at or just below n
+    k = math.floor(10 * float(n.log10()))  # near the series value at or below n (Decimal:
+    #                                          n = 1E+400 has no float)
     while r10(k + 1) <= n:
         k += 1
     while r10(k) > n:
