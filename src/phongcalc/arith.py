@@ -507,8 +507,8 @@ def unexpanded_power(sp):
             def eval(cls, b, e):
                 return None
 
-            def _eval_evalf(self, prec):
-                return sp.Pow(*self.args, evaluate=False)._eval_evalf(prec)
+            def _eval_evalf(self, prec):  # only reached through .n() of a bare Power
+                return sp.Pow(*self.args, evaluate=False).evalf(mlib_dps(prec))
 
             def _eval_is_positive(self):
                 return self.args[0].is_positive
@@ -523,8 +523,128 @@ def unexpanded_power(sp):
                 b, e = (printer._print(a) for a in self.args)
                 return rf"\left({b}\right)^{{{e}}}"
 
+        # Evaluate b^e through sympy's own adaptive power (evalf_pow), which raises the base's
+        # working precision by log2(e) bits and lets a sum inside it restart on cancellation.
+        # The fallback _eval_evalf would evaluate the base at the output's precision only:
+        # (1 − 10⁻²⁷)^(10²⁴) came out as 1 and a cancelling radicand as a complex number.
+        from sympy.core import evalf as sympy_evalf
+
+        if not sympy_evalf.evalf_table:
+            sympy_evalf._create_evalf_table()
+        sympy_evalf.evalf_table[Power] = lambda v, prec, options: sympy_evalf.evalf_pow(
+            sp.Pow(*v.args, evaluate=False), prec, options
+        )
         _UNEXPANDED_POWER = Power
     return _UNEXPANDED_POWER
+
+
+def mlib_dps(prec: int) -> int:
+    """Decimal digits of a binary precision (mpmath's prec_to_dps)."""
+    return max(1, int(round(int(prec) / 3.3219280948873626) - 1))
+
+
+# Certified decimals of exact forms ------------------------------------------------------------
+CERTIFIED_MAX_DIGITS = 20000  # beyond this a value is reported as not certified
+
+
+class Certified:
+    """A real number known to ``digits`` significant digits: ``value`` (an mpmath mpf in its
+    own context) is right in every one of them, or ``ok`` is False and ``why`` says why not."""
+
+    def __init__(self, value, digits: int, ok: bool = True, why: str = ""):
+        self.value, self.digits, self.ok, self.why = value, digits, ok, why
+
+    def __float__(self) -> float:
+        return float(self.value)
+
+
+def certified(expr, digits: int = 20) -> Certified:
+    """A sympy number evaluated right to ``digits`` significant digits, whatever its form.
+
+    sympy's adaptive ``evalf`` in strict mode (it raises the working precision of a sum that
+    cancels and of a power's base by log2 of its exponent, and refuses when it cannot reach
+    the precision asked), asked twice, at ``digits + 5`` and at ``digits + 25``: the two must
+    agree to ``digits + 2`` digits. Where they do not, or sympy gives up, the digits asked are
+    doubled, up to ``CERTIFIED_MAX_DIGITS``. A value that stays indistinguishable from 0 is
+    returned as 0 with ``ok`` False (an exact zero is recognised first).
+
+    >>> import sympy
+    >>> x = sympy.Pow(1 - sympy.sqrt(2) / 10**30, 10**30, evaluate=False)  # e^(-√2), not 1
+    >>> str(certified(x, 15).value)[:17]
+    '0.243116734434214'
+    """
+    import mpmath
+    import sympy as sp
+    from sympy.core.evalf import PrecisionExhausted
+
+    ctx = mpmath.MPContext()
+    ctx.dps = digits + 5
+    expr = sp.sympify(expr)
+    if expr.is_Rational:
+        return Certified(ctx.mpf(int(expr.p)) / int(expr.q), digits)
+    if expr.is_zero:
+        return Certified(ctx.mpf(0), digits)
+    work = digits + 5
+    while work <= CERTIFIED_MAX_DIGITS:
+        try:
+            a = sp.N(expr, work, maxn=4 * work + 100, strict=True)
+            b = sp.N(expr, work + 20, maxn=4 * work + 180, strict=True)
+        except (PrecisionExhausted, ValueError):
+            work *= 2
+            continue
+        ra, ia = a.as_real_imag()
+        rb, ib = b.as_real_imag()
+        if ia != 0 or ib != 0 or not (ra.is_Float and rb.is_Float):
+            work *= 2  # a square root of a radicand that came out negative: not yet accurate
+            continue
+        ctx.dps = work + 25
+        va, vb = ctx.mpf(ra._mpf_), ctx.mpf(rb._mpf_)
+        if vb == 0 or abs(va - vb) <= abs(vb) * ctx.mpf(10) ** -(digits + 2):
+            ctx.dps = digits + 5
+            return Certified(+vb, digits)
+        work *= 2
+    ctx.dps = digits + 5
+    return Certified(
+        ctx.mpf(0), digits, False,
+        f"not distinguished from 0 at {CERTIFIED_MAX_DIGITS} digits",
+    )
+
+
+def certified_text(expr, significant: int = 6) -> str:
+    """The decimal of a sympy number, right in each of its ``significant`` shown digits.
+
+    A value within rounding of an integer k that is not k itself is shown as k − δ or k + δ,
+    so that 1 − 10⁻²⁷ does not read as an exact 1.
+
+    >>> import sympy
+    >>> certified_text(sympy.sqrt(2)), certified_text(1 - sympy.sqrt(2) / 10**30)
+    ('1.41421', '1 − 1.41421e-30')
+    """
+    import mpmath
+    import sympy as sp
+
+    expr = sp.sympify(expr)
+    guard = 12
+    while True:
+        c = certified(expr, significant + guard)
+        x = c.value
+        if x == 0:
+            return "0" if c.ok else "≈ 0"
+        # The shown rounding must not depend on the digits beyond those certified.
+        tol = abs(x) * mpmath.mpf(10) ** -(significant + guard - 1)
+        lo, hi = (mpmath.nstr(x - tol, significant), mpmath.nstr(x + tol, significant))
+        if lo == hi or significant + guard > 200:
+            break
+        guard *= 2
+    text = mpmath.nstr(x, significant)
+    k = round(x)
+    if k != 0 and abs(x - k) < abs(k) * mpmath.mpf(10) ** -significant and not expr.is_Rational:
+        # Within rounding of an integer: show the distance to it, evaluated on its own.
+        gap = certified(expr - k, 4)
+        if gap.ok and gap.value != 0:
+            sign = "−" if gap.value < 0 else "+"
+            return f"{k} {sign} {mpmath.nstr(abs(gap.value), 6)}"
+    return text
 
 
 class ExactArith(TupleArith):
@@ -542,9 +662,10 @@ class ExactArith(TupleArith):
         return self.sp.Rational(q.numerator, q.denominator)
 
     def to_float(self, x):
+        """The nearest float64 of each value, from a certified 20-digit decimal."""
         if isinstance(x, tuple):
-            return np.array([float(self.sp.N(c, 30)) for c in x])
-        return np.float64(float(self.sp.N(x, 30)))
+            return np.array([float(certified(c, 20)) for c in x])
+        return np.float64(float(certified(x, 20)))
 
     def simplify(self, x):
         with sympy_limits(self.name):
@@ -591,6 +712,23 @@ class ExactArith(TupleArith):
             # (√2/2)^(10^18) is exact, but its digits would never end: keep it as a power.
             return unexpanded_power(self.sp)(x, self.scalar(Fraction(n)))
         return self.simplify(x ** self.scalar(Fraction(n)))
+
+    def sign(self, x) -> int:
+        """The sign of an exact value: exactly for a rational, else from a certified decimal."""
+        if isinstance(x, self.sp.Rational):
+            return int(x.p > 0) - int(x.p < 0)
+        value = certified(x, 5).value
+        return (value > 0) - (value < 0)
+
+    def max0(self, x):
+        return x if self.sign(x) > 0 else self.zero()
+
+    def clamp_unit(self, x):
+        """min(1, max(0, x)), decided on certified decimals (sympy's own comparison of a long
+        form evaluates it at a fixed precision)."""
+        if self.sign(x) < 0:
+            return self.zero()
+        return self.one() if self.sign(x - 1) > 0 else x
 
     def sqrt(self, x):
         if isinstance(x, self.sp.Rational) and significant_digits(x) > MAX_ROOT_DIGITS:

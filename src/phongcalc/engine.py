@@ -15,12 +15,14 @@ pictures, CACM 18(6); OpenGL 1.x fixed-function lighting (spec. 2.1, §2.14.1).
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
 
 from .arith import arith_for
+from .errors import PrecisionError
 from .plan import LightPlan, Plan, plan_scene
 from .problem import Problem
 
@@ -317,3 +319,163 @@ def specular_factor(
     if facts is None and problem.gate_specular:
         power = (power * lit).astype(ar.dtype)
     return power
+
+
+# A reference known to be right ---------------------------------------------------------------
+REFERENCE_AGREE = 25  # significant digits two reference evaluations must share
+REFERENCE_MAX_DIGITS = 10000
+
+
+def input_digits(problem: Problem) -> int:
+    """About how many decimal digits the problem's widest exact number has (p and q of p/q)."""
+    numbers = [*problem.N, *problem.V, *problem.I_a, *problem.k_a, *problem.k_d, *problem.k_s]
+    numbers.append(problem.n)
+    for light in problem.lights:
+        numbers += [*problem.light_vector(light), *light.I_L]
+        for extra in (light.attenuation, light.spot_direction):
+            numbers += list(extra or ())
+    widest = 1
+    for q in numbers:
+        q = Fraction(q)
+        bits = abs(q.numerator).bit_length() + q.denominator.bit_length()
+        widest = max(widest, bits * 30103 // 100000 + 1)
+    return widest
+
+
+def reference_digits(problem: Problem) -> int:
+    """The first working precision of a reference: the inputs' digits, the exponent's digits
+    (n multiplies the error of the base it raises) and 60 more."""
+    n_digits = len(str(int(problem.n))) if problem.n >= 1 else 1
+    return min(REFERENCE_MAX_DIGITS, 60 + input_digits(problem) + n_digits)
+
+
+def shading_values(s: Shading):
+    """Every number a shading records, in a fixed order (for comparing two of them)."""
+    def flat(x):
+        if x is None:
+            return []
+        if isinstance(x, tuple | list):
+            return [v for item in x for v in flat(item)]
+        return [x]
+
+    out = flat([s.N_hat, s.V_hat, s.ambient, s.diffuse, s.specular, s.I_unclamped, s.I])
+    for rec in s.lights:
+        out += flat([
+            rec.L_hat, rec.N_dot_L_raw, rec.attenuation, rec.spot, rec.R_hat, rec.H_hat,
+            rec.spec_dot_raw, rec.spec_factor, rec.diffuse, rec.specular,
+        ])
+    return out
+
+
+def agree(a: Shading, b: Shading, digits: int = REFERENCE_AGREE) -> bool:
+    """Whether every value of two mp shadings agrees to ``digits`` significant digits.
+
+    A value below 10^−(D − digits − 10), D the narrower one's digits, need only agree to
+    within 10^−(D − 10) absolutely: an exact 0 that the arithmetic reaches as a rounding residue
+    (a component of R̂) is about 10^−D at D digits and 10^−2D at 2D.
+    """
+    va, vb = shading_values(a), shading_values(b)
+    if len(va) != len(vb):
+        return False
+    mp = b.arith.mp
+    tol = mp.mpf(10) ** -digits
+    floor = mp.mpf(10) ** -(a.arith.digits - digits - 10)
+    return all(abs(x - y) <= tol * max(abs(y), floor) for x, y in zip(va, vb, strict=True))
+
+
+def reference_shading(problem: Problem) -> tuple[Shading | None, str | None]:
+    """A shading of ``problem`` right in every value to ``REFERENCE_AGREE`` digits, or None
+    and the reason it could not be had.
+
+    mpmath at D digits and at 2D + 10 digits, D from :func:`reference_digits`, must agree in
+    every recorded value (not only I: an error column is shown for each step); where they do
+    not, D is doubled, up to ``REFERENCE_MAX_DIGITS``. A fixed mp:50 is no reference near the
+    mirror direction with a large n: there it rounds R̂·V̂ to 1 or the highlight to 0.
+
+    >>> from phongcalc.load import load_problem
+    >>> ref, why = reference_shading(load_problem("problems/q08-point-p.toml"))
+    >>> ref.precision.startswith("mp:"), why
+    (True, None)
+    """
+    digits = reference_digits(problem)
+    while True:
+        first = shade(problem, f"mp:{digits}")
+        wider = min(2 * digits + 10, REFERENCE_MAX_DIGITS)
+        second = shade(problem, f"mp:{wider}")
+        if agree(first, second):
+            return second, None
+        if wider >= REFERENCE_MAX_DIGITS:
+            return None, (
+                f"no reference value could be had: mpmath at {digits} and {wider} digits "
+                f"disagree beyond {REFERENCE_AGREE} digits, so no error is stated"
+            )
+        digits = wider
+
+
+# Exact within a time budget, else a certified value ------------------------------------------
+EXACT_BUDGET = 8.0  # seconds for the exact form and its certified decimals (docs/numerics.md)
+
+
+class BudgetExceeded(BaseException):
+    """The exact computation ran past its budget (a BaseException: sympy's ``except
+    Exception`` clauses must not swallow it)."""
+
+
+@contextmanager
+def time_budget(seconds: float | None):
+    """Raise BudgetExceeded in this block after ``seconds`` of wall time (main thread, POSIX;
+    elsewhere the block runs unbounded)."""
+    import signal
+    import threading
+
+    if (
+        seconds is None
+        or not hasattr(signal, "setitimer")
+        or threading.current_thread() is not threading.main_thread()
+    ):
+        yield
+        return
+
+    def on_alarm(signum, frame):
+        raise BudgetExceeded
+
+    previous = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def shade_exact(problem: Problem, then=None, budget: float | None = EXACT_BUDGET):
+    """The exact shading (``then(shading)`` if given, e.g. its derivation) and no notes; where
+    the exact form is out of reach (a root sympy cannot take in reasonable time, a value past
+    Python's digit limits, or ``budget`` seconds spent) the certified reference instead, with a
+    note saying so. Every valid scene gets an answer.
+
+    >>> from phongcalc.load import load_problem
+    >>> s, notes = shade_exact(load_problem("problems/q08-point-p.toml"))
+    >>> s.precision, notes
+    ('exact', ())
+    """
+    then = then or (lambda s: s)
+    try:
+        with time_budget(budget):
+            return then(shade(problem, "exact")), ()
+    except PrecisionError as exc:
+        why = str(exc).removeprefix("exact: ").split("; choose")[0]
+    except BudgetExceeded:
+        why = f"the exact form took longer than its budget of {budget:g} s"
+    except RecursionError:
+        why = "the exact form is nested too deeply for sympy"
+    reference, failed = reference_shading(problem)
+    if reference is None:
+        raise PrecisionError(f"exact: {why}, and {failed}; choose --precision mp:50 or float64.")
+    digits = reference.arith.digits
+    note = (
+        f"exact: {why}; shown instead: mpmath at {digits} digits, which agrees with a "
+        f"second evaluation to {REFERENCE_AGREE} significant digits in every value, so each "
+        "shown digit is right"
+    )
+    return then(reference), (note,)

@@ -14,6 +14,7 @@ from math import isqrt
 
 import numpy as np
 
+from .arith import certified_text
 from .engine import LightShading, Shading
 from .errors import PrecisionError
 from .plan import CHANNELS
@@ -149,7 +150,7 @@ class Formatter:
             latexes = [sympy.latex(p) for p in parts]
             exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
             if len(exact) > EXACT_TEXT_LIMIT:
-                texts = [f"{float(sympy.N(p, 17)):.6g}" for p in parts]
+                texts = [certified_text(p, 6) for p in parts]  # right in each shown digit
                 latexes = texts
             code = tuple(str(p) for p in parts)
             code = code[0] if kind == "scalar" else code

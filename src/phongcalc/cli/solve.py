@@ -27,7 +27,7 @@ PrecisionOption = Annotated[
         "--precision",
         "-p",
         help="Arithmetic: exact (sympy), mp:DIGITS (mpmath), float64, float32 or float16. "
-        "Approximate precisions show each value's error against mp:50. "
+        "Approximate precisions show each value's error against a reference known right. "
         "all: every precision in one table, with its error against exact and its time.",
     ),
 ]
@@ -43,7 +43,8 @@ def warn(message: str) -> None:
 
 
 def solve_problem(problem, precision: str):
-    """Shade and derive one problem; approximate precisions get errors against mp:50."""
+    """Shade and derive one problem; approximate precisions get errors against a reference
+    known right to 25 digits (:func:`phongcalc.engine.reference_shading`)."""
     for message in problem.warnings:  # k above 1: allowed, but said (stdout stays clean)
         warn(message)
     if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
@@ -53,9 +54,25 @@ def solve_problem(problem, precision: str):
     from ..engine import shade
     from ..steps import derive
 
+    if precision == "exact":  # out of reach in time: certified mp, said in the derivation
+        from ..engine import shade_exact
+
+        derivation, notes = shade_exact(problem, then=derive)
+        return with_warnings(derivation, notes)
+    from ..engine import reference_shading
+
     shading = shade(problem, precision)
-    reference = None if precision == "exact" else shade(problem, "mp:50")
-    return derive(shading, reference)
+    reference, why = reference_shading(problem)  # a value known right, not a fixed mp:50
+    return with_warnings(derive(shading, reference), (why,) if why else ())
+
+
+def with_warnings(derivation, notes):
+    """The derivation with more warnings (shown on stderr and kept in JSON)."""
+    from dataclasses import replace
+
+    for message in notes:
+        warn(message)
+    return replace(derivation, warnings=derivation.warnings + tuple(notes)) if notes else derivation
 
 
 def emit(outcomes, fmt: Format) -> None:
