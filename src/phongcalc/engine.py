@@ -243,9 +243,15 @@ def attenuation(ar, light, d):
 
 
 def spot(ar, light, L, facts=None):
-    """(cos∠(−L, D), the spot factor): max(0, cos)^e inside the cone, 0 outside (OpenGL)."""
+    """(cos∠(−L, D), the spot factor): max(0, cos)^e inside the cone, 0 outside (OpenGL).
+
+    A cutoff of 180° is no spotlight at all: the factor is 1 whatever the exponent and the
+    direction (OpenGL 2.1 §2.14.1, Mesa).
+    """
     D = ar.vector(light.spot_direction)
     cos = ar.cosine(negated(L), D)
+    if light.spot_cutoff == 180:
+        return cos, ar.one() + ar.zero(cos)
     inside = cos >= ar.cos_degrees(light.spot_cutoff) if facts is None else facts.inside_cone
     e = light.spot_exponent
     return cos, choose(inside, lambda: ar.power(ar.max0(cos), e), lambda: ar.zero(cos))
@@ -303,6 +309,16 @@ def specular_factor(
         elif facts.spec_sign == 0:
             gap = ar.one() + ar.zero(gap)
     dot_raw = ar.simplify(ar.one() - gap)
+    far = None
+    if not ar.exact:
+        # Far from the mirror direction (u·v < 1/2) the dot product itself is the accurate one:
+        # 1 − (1 − u·v) loses u·v = 2⁻⁶⁰ entirely, and with it a tiny n's factor 0.99996.
+        far = gap > 0.5
+        if np.any(far):
+            direct = ar.dot_raw(u, v)
+            dot_raw = choose(far, lambda: direct, lambda: dot_raw)
+        else:
+            far = None
     if facts is not None and facts.half_undefined:
         dot_raw = ar.zero(dot_raw)
     rec.spec_dot_raw = dot_raw
@@ -311,9 +327,15 @@ def specular_factor(
         # Ĥ undefined where L̂ = −V̂: normalize() gave the zero vector there, so N̂·Ĥ = 0.
         positive = positive & (np.sum(np.abs(rec.H_hat), axis=-1) > 0)
     rec.spec_dot = choose(positive, lambda: dot_raw, lambda: ar.zero(dot_raw))
+    if far is None:
+        near_power = lambda: ar.power_one_minus(gap, n)  # noqa: E731
+    else:  # (u·v)^n = exp(n·log(u·v)) where u·v < 1/2, exp(n·log1p(−gap)) elsewhere
+        near_power = lambda: choose(  # noqa: E731
+            far, lambda: ar.power(ar.max0(dot_raw), n), lambda: ar.power_one_minus(gap, n)
+        )
     power = choose(
         positive,
-        lambda: ar.power_one_minus(gap, n),
+        near_power,
         lambda: ar.one() + ar.zero(dot_raw) if n == 0 else ar.zero(dot_raw),
     )
     if facts is None and problem.gate_specular:

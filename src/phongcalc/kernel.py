@@ -148,6 +148,9 @@ class Kernel:
         # goes there (shade() refuses).
         constants = [v for v in (V if plan.needs_V else None, *Ls) if v is not None and v.ndim == 1]
         self.usable = all(np.isfinite(v).all() and v.any() for v in constants)
+        # 0 < n < 1: far from the highlight (R̂·V̂ tiny, 1 − R̂·V̂ rounding to 1) the factor is
+        # still near 1; the kernel's 1 − d loses R̂·V̂ there, the engine takes the dot product.
+        self.usable = self.usable and not (plan.needs_V and 0 < self.n < 1)
         self.V_hat = ar.normalize(V) if plan.needs_V and V.ndim == 1 else None
         channels = plan.channels
         self.ambient = (

@@ -14,7 +14,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from .errors import ProblemError
-from .problem import MODELS, Color, Expected, Light, Problem, Vec, sub
+from .problem import MODELS, Color, Expected, Light, Problem, Vec, dot, sub
 
 SECTIONS = (
     "problem",
@@ -302,6 +302,13 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
     else:
         raise ProblemError(
             f'{where("geometry")} is missing "V"; add V (toward the eye) or eye and P.'
+        )
+
+    if not extra and dot(N, V) < 0:  # a sweep or sphere moves its point: no one N̂·V̂
+        warnings += (
+            f"{where('geometry', 'V' if 'V' in geometry else 'eye')}: the eye is behind the "
+            "surface (N̂·V̂ < 0); a renderer would not show this point (a back face), and the "
+            "answer is the formula's alone.",
         )
 
     expected = read_expected(data["expected"], where) if "expected" in data else None

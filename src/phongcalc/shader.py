@@ -377,9 +377,11 @@ def light_lines(problem: Problem, lp, light: Light, i: int) -> list[str]:
         ]
     if lp.spotlight:
         lines += [
-            "// Spotlight: max(0, −L̂·D̂)^exponent inside the cone, 0 outside (OpenGL 1.x, §2.14.1).",
+            "// Spotlight: max(0, −L̂·D̂)^exponent inside the cone, 0 outside (OpenGL 1.x, §2.14.1);",
+            "// a cutoff of 180° (cos = −1) is no spotlight: the factor is 1 (OpenGL, Mesa).",
             f"float spot_cos = dot(-L_hat, normalize(spot_direction{i}));",
-            f"I_in *= spot_cos >= spot_cos_cutoff{i} ? pow0(spot_cos, spot_exponent{i}) : 0.0;",
+            f"I_in *= spot_cos_cutoff{i} == -1.0 ? 1.0"
+            f" : spot_cos >= spot_cos_cutoff{i} ? pow0(spot_cos, spot_exponent{i}) : 0.0;",
         ]
     if lp.diffuse:
         lines += [

@@ -1,0 +1,267 @@
+"""Issue 13's reproductions: every number shown is right to its last digit, or phongcalc says why.
+
+Truths are computed here, independently of the engine: the lecture's formula in mpmath at 600
+digits, straight from the files' exact decimals (no careful forms: at that precision the plain
+ones are exact enough), Blinn-Phong with Ĥ = normalize(L̂ + V̂), and OpenGL 2.1 §2.14.1 for the
+spotlight rule. The files in tests/data are copies of ../shared/repro (its README quotes the same
+truths from 1500- and 3000-digit evaluations).
+"""
+
+import json
+import tomllib
+from decimal import Decimal
+from fractions import Fraction
+from pathlib import Path
+
+import mpmath
+import pytest
+from typer.testing import CliRunner
+
+from phongcalc.cli import app
+from phongcalc.engine import reference_shading, shade, shade_exact
+from phongcalc.load import load_problem
+from phongcalc.steps import derive
+
+DATA = Path(__file__).parent / "data"
+runner = CliRunner()
+mp = mpmath.MPContext()
+mp.dps = 600
+
+
+def mpf(x) -> mpmath.mpf:
+    q = Fraction(Decimal(str(x))) if not isinstance(x, Fraction) else x
+    return mp.mpf(q.numerator) / q.denominator
+
+
+def unit(v):
+    v = [mpf(x) if not isinstance(x, mpmath.mpf) else x for x in v]
+    length = mp.sqrt(sum(x * x for x in v))
+    return [x / length for x in v]
+
+
+def dot(u, v):
+    return sum(a * b for a, b in zip(u, v, strict=True))
+
+
+def truth_of(path: Path) -> mpmath.mpf:
+    """The grey I_unclamped of a one-light point file with L given, by the lecture's formula."""
+    data = tomllib.loads(path.read_text(), parse_float=Decimal)
+    m, light, g = data["material"], data["lights"][0], data["geometry"]
+    grey = lambda x: mpf(x[0] if isinstance(x, list) else x)  # noqa: E731
+    N, L, V = unit(g["N"]), unit(light["L"]), unit(g["V"])
+    I_L, n = grey(light["I_L"]), mpf(m["n"])
+    NL = dot(N, L)
+    if data["problem"].get("model", "phong") == "phong":
+        R = [2 * a * NL - b for a, b in zip(N, L, strict=True)]
+        spec = dot(R, V)
+    else:
+        spec = dot(N, unit([a + b for a, b in zip(L, V, strict=True)]))
+    I = grey(data["ambient"]["I_a"]) * grey(m["k_a"]) + I_L * grey(m["k_d"]) * max(NL, 0)
+    if NL > 0:
+        I += I_L * grey(m["k_s"]) * mp.power(max(spec, 0), n)
+    return I
+
+
+def solve_json(path, *args):
+    result = runner.invoke(app, ["solve", str(path), "-f", "json", *args])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    return out[0] if isinstance(out, list) else out
+
+
+NEAR_MIRROR = ["e12", "big30", "big60", "bo20", "blinn_exact_wrong"]
+
+
+def test_the_independent_truths_are_the_readmes():
+    """The oracle above against the repro README's 1500/3000-digit values (20 digits each)."""
+    quoted = {"e12": "0.99451121518927986044", "big30": "0.57672463979555816155",
+              "bo20": "0.52868316909113559963"}
+    for name, text in quoted.items():
+        assert mp.nstr(truth_of(DATA / f"{name}.toml"), 20) == text
+
+
+@pytest.mark.parametrize("name", NEAR_MIRROR)
+def test_exact_decimals_are_right_in_every_shown_digit(name):
+    """e12/big30/big60: exact printed 0.99451121768857, then max(0, 1)^n = 1; bo20: 7 digits
+    off; blinn_exact_wrong: TypeError. Now the decimal and the shown text are the truth's."""
+    path = DATA / f"{name}.toml"
+    truth = truth_of(path)
+    d = derive(shade(load_problem(path)))  # what JSON and every format print from
+    assert d.value("I").decimal[0] == pytest.approx(float(truth), rel=1e-15, abs=0)
+    # The text of the answer shows the truth rounded to its shown digits, no more, no less.
+    shown = d.value("I").text.strip("[]").split(", ")[0]
+    assert shown == mp.nstr(truth, len(shown.replace(".", "").lstrip("0")))
+
+
+def test_a_value_next_to_one_is_not_shown_as_one():
+    """big30's R̂·V̂ is 1 − 5.9e-63: the text says so instead of '1'."""
+    path = DATA / "big30.toml"
+    d = derive(shade(load_problem(path)))
+    text = d.value("R_dot_V", light=0).text
+    data = tomllib.loads(path.read_text(), parse_float=Decimal)
+    N, L, V = (unit(v) for v in (data["geometry"]["N"], data["lights"][0]["L"],
+                                 data["geometry"]["V"]))
+    R = [2 * a * dot(N, L) - b for a, b in zip(N, L, strict=True)]
+    gap = 1 - dot(R, V)
+    assert text == f"1 − {mp.nstr(gap, 6)}"
+
+
+@pytest.mark.parametrize("name", ["big60", "bo20"])
+@pytest.mark.parametrize("precision", ["float64", "mp:50"])
+def test_stated_errors_are_the_true_errors(name, precision):
+    """big60: mp:50 and float64 print 0 (truth 0.5767) and said their error was 0."""
+    path = DATA / f"{name}.toml"
+    truth = float(truth_of(path))
+    out = solve_json(path, "-p", precision)
+    got = out["I"][0]
+    assert out["errors"]["I"] == pytest.approx(abs(got - truth), rel=1e-9, abs=1e-300)
+
+
+def test_the_reference_agrees_with_the_truth_where_mp50_did_not():
+    ref, why = reference_shading(load_problem(DATA / "big60.toml"))
+    assert why is None
+    truth = truth_of(DATA / "big60.toml")
+    assert abs(ref.I[0] - truth) < mp.mpf(10) ** -40
+
+
+def test_a_tiny_exponent_far_from_the_mirror():
+    """N = L = z, V = [1, 0, 2⁻⁶⁰], n = 1e-6: R̂·V̂ ≈ 2⁻⁶⁰, the factor 0.99996 (float64 and
+    float32 gave 0, taking R̂·V̂ as 1 − (1 − R̂·V̂))."""
+    V = [mpf(1), mpf(0), mp.mpf(2) ** -60]
+    truth = mp.power(dot([0, 0, 1], unit(V)), mpf("1e-6"))
+    text = f"""
+[problem]
+title = "tiny n"
+[ambient]
+I_a = 0
+[material]
+k_a = 0
+k_d = 0
+k_s = 1
+n = 1e-6
+[[lights]]
+I_L = 1
+L = [0, 0, 1]
+[geometry]
+N = [0, 0, 1]
+V = [1, 0, {mp.nstr(V[2], 60)}]
+"""
+    from phongcalc.load import Where, problem_from_mapping
+
+    problem = problem_from_mapping(tomllib.loads(text, parse_float=Decimal), Where("tiny.toml"))
+    for precision, tol in (("float64", 1e-15), ("float32", 1e-6)):
+        got = float(shade(problem, precision).I[0])
+        assert got == pytest.approx(float(truth), rel=tol)
+
+
+def spot_file(tmp_path, cutoff):
+    path = tmp_path / "spot.toml"
+    path.write_text(f"""
+[problem]
+title = "spot"
+[ambient]
+I_a = 0.2
+[material]
+k_a = 0.5
+k_d = 0.6
+k_s = 0.7
+n = 10
+[[lights]]
+I_L = 1
+position = [3, 0, 4]
+spot_direction = [0, 0, 1]
+spot_cutoff = {cutoff}
+spot_exponent = 2
+[geometry]
+P = [0, 0, 0]
+N = [0, 0, 1]
+eye = [0, 1, 3]
+""")
+    return path
+
+
+def test_spot_cutoff_180_is_no_spotlight(tmp_path):
+    """OpenGL 2.1 §2.14.1: spot = 1 when the cutoff is 180, whatever exponent and direction.
+    The truth: the lecture's formula with no spot factor (phongcalc gave 0.1)."""
+    N, L, V = unit([0, 0, 1]), unit([3, 0, 4]), unit([0, 1, 3])
+    R = [2 * a * dot(N, L) - b for a, b in zip(N, L, strict=True)]
+    truth = mpf("0.1") + mpf("0.6") * dot(N, L) + mpf("0.7") * mp.power(dot(R, V), 10)
+    path = spot_file(tmp_path, 180)
+    for precision in ("exact", "float64", "mp:30"):
+        assert solve_json(path, "-p", precision)["I"][0] == pytest.approx(float(truth), rel=1e-15)
+    # The compare table's lecture row and the GLSL both follow the rule.
+    from phongcalc.compare import compare
+    from phongcalc.shader import shader_program
+
+    rows = compare(load_problem(path))
+    assert rows[0].I_unclamped[0] == pytest.approx(float(truth), rel=1e-15)
+    code = shader_program(load_problem(path)).fragment
+    assert "spot_cos_cutoff1 == -1.0 ? 1.0" in code
+    # A real cone (90°, the widest): the point, at −L̂·D̂ = −4/5, is outside it: ambient only.
+    assert solve_json(spot_file(tmp_path, 90))["I"][0] == pytest.approx(0.1, rel=1e-15)
+
+
+def test_the_eye_behind_the_surface_is_warned_in_every_format(tmp_path):
+    path = tmp_path / "back.toml"
+    path.write_text("""
+[problem]
+title = "back face"
+[ambient]
+I_a = 0.2
+[material]
+k_a = 0.5
+k_d = 0.6
+k_s = 0.7
+n = 10
+[[lights]]
+I_L = 1
+L = [0, 0, 1]
+[geometry]
+N = [0, 0, 1]
+V = [0, 1, -1]
+""")
+    out = solve_json(path)
+    assert any("behind the surface" in w for w in out["warnings"])
+    for fmt in ("text", "markdown", "latex", "json"):
+        result = runner.invoke(app, ["solve", str(path), "-f", fmt])
+        assert result.exit_code == 0
+        assert "behind the surface (N̂·V̂ < 0)" in result.stderr
+    # An eye in front says nothing of the kind.
+    path.write_text(path.read_text().replace("V = [0, 1, -1]", "V = [0, 1, 1]"))
+    assert not solve_json(path)["warnings"]
+
+
+def test_exact_falls_back_to_a_certified_value_and_says_so(tmp_path):
+    """N = [1e150, 1, 1]: exact refused ("the square root of a 602-digit number"); now the
+    certified value, with a warning in the derivation and in JSON."""
+    path = tmp_path / "wide.toml"
+    path.write_text("""
+[problem]
+title = "mixed magnitudes"
+[ambient]
+I_a = 0.1
+[material]
+k_a = 0.5
+k_d = 0.5
+k_s = 0.5
+n = 3
+[[lights]]
+I_L = 1
+L = [1, 1e-150, 2]
+[geometry]
+N = [1e150, 1, 1]
+V = [3, 1e-140, 1]
+""")
+    out = solve_json(path)
+    assert any("shown instead: mpmath" in w for w in out["warnings"])
+    N, L, V = unit([mpf("1e150"), 1, 1]), unit([1, mpf("1e-150"), 2]), unit([3, mpf("1e-140"), 1])
+    R = [2 * a * dot(N, L) - b for a, b in zip(N, L, strict=True)]
+    truth = mpf("0.05") + mpf("0.5") * dot(N, L) + mpf("0.5") * mp.power(max(dot(R, V), 0), 3)
+    assert out["I"][0] == pytest.approx(float(truth), rel=1e-15)
+
+
+def test_exact_past_its_time_budget_falls_back():
+    problem = load_problem(DATA / "bo20.toml")
+    shading, notes = shade_exact(problem, budget=1e-3)
+    assert notes and "budget of 0.001 s" in notes[0]
+    assert abs(shading.I[0] - truth_of(DATA / "bo20.toml")) < mp.mpf(10) ** -25
