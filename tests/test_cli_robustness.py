@@ -360,11 +360,20 @@ def test_values_are_described_as_written(tmp_path, old, new, said):
     assert "Decimal(" not in result.stderr and "datetime" not in result.stderr
 
 
-def test_an_exact_value_beyond_4300_digits_is_one_line_not_a_traceback(tmp_path):
-    # 200 lights at L = (i, 1, 1): the exact sum's denominator passes Python's str limit.
+def test_an_exact_value_beyond_4300_digits_is_answered_certified(tmp_path, monkeypatch):
+    # 200 lights at L = (i, 1, 1): the exact sum's denominator passes Python's str limit and
+    # sympy's time; exact mode answers with the certified value and says so (issue 13).
+    import phongcalc.engine
+
+    monkeypatch.setattr(phongcalc.engine, "EXACT_BUDGET", 1.0)  # the test need not wait 8 s
     lights = "".join(f"\n[[lights]]\nI_L = 1\nL = [{i}, 1, 1]\n" for i in range(200))
     text = (ROOT / POINT_P).read_text(encoding="utf-8")
     text = text[: text.index("[[lights]]")] + lights + text[text.index("[geometry]"):]
     path = tmp_path / "many.toml"
     path.write_text(text.replace("N = [-2, 0, 2]", "N = [0, 0, 1]"), encoding="utf-8")
-    one_line_error(run("solve", path, "-f", "json"), "more than 4300 digits", "mp:50")
+    result = run("solve", path, "-f", "json")
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)[0]
+    assert out["I"] == [1, 1, 0]  # the exact I_unclamped is 31/50 + Σ > 1 in r and g
+    assert any("shown instead: mpmath" in w for w in out["warnings"])
+    assert "Traceback" not in result.output

@@ -265,3 +265,53 @@ def test_exact_past_its_time_budget_falls_back():
     shading, notes = shade_exact(problem, budget=1e-3)
     assert notes and "budget of 0.001 s" in notes[0]
     assert abs(shading.I[0] - truth_of(DATA / "bo20.toml")) < mp.mpf(10) ** -25
+
+
+# Valid input refused, crashes ----------------------------------------------------------------
+def test_a_sphere_seen_along_1e309_is_the_sphere_seen_along_x(tmp_path):
+    """sv.toml: V = [1e309, 0, 0] ended in OverflowError; a direction scales exactly."""
+    far = solve_json(DATA / "sv.toml")
+    text = (DATA / "sv.toml").read_text().replace("V = [1e309, 0, 0]", "V = [1, 0, 0]")
+    (tmp_path / "unit.toml").write_text(text)
+    near = solve_json(tmp_path / "unit.toml")
+    assert far["darkest"] == near["darkest"] and far["brightest"] == near["brightest"]
+
+
+def test_points_beyond_float64_are_one_line_errors_and_list_goes_on(tmp_path):
+    """sw.toml: a sweep to 1e309 ended in OverflowError and aborted `phongcalc list`."""
+    result = runner.invoke(app, ["solve", str(DATA / "sw.toml")])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert '[sweep] "to" is out of range' in result.stderr
+    for name in ("sw.toml", "e12.toml"):
+        (tmp_path / name).write_text((DATA / name).read_text())
+    result = runner.invoke(app, ["list", str(tmp_path)])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "e12.toml" in result.stdout and "0.9945" in result.stdout
+
+
+def test_a_subnormal_obj_coordinate_renders(tmp_path):
+    """tiny_coord.obj (v 1e-320 0 0 …): 2^1062 overflowed to inf, then NaN, then a crash."""
+    from phongcalc.mesh import read_obj, render_mesh
+
+    rgb = render_mesh(load_problem("problems/s03-sphere-darkest.toml"),
+                      read_obj(DATA / "tiny_coord.obj"), 32, "float64", (0, 0, 0))
+    import numpy as np
+
+    assert np.isfinite(rgb).all() and rgb.any()
+
+
+def test_a_bom_a_deep_nesting_a_device_and_a_fifo(tmp_path):
+    import os
+
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes(b"\xef\xbb\xbf" + Path("problems/q08-point-p.toml").read_bytes())
+    assert solve_json(bom)["I"] == [1, 1, 0]  # lecture Q8
+    deep = tmp_path / "deep.toml"
+    deep.write_text('[problem]\ntitle = "x"\n[ambient]\nI_a = ' + "[" * 3000 + "]" * 3000)
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    for path, words in ((deep, "nested too deeply"), ("/dev/zero", "not a regular file"),
+                        (fifo, "not a regular file")):
+        result = runner.invoke(app, ["solve", str(path)])
+        assert result.exit_code == 2 and "Traceback" not in result.output
+        assert words in result.stderr and len(result.stderr.strip().splitlines()) == 1

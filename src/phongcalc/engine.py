@@ -470,7 +470,7 @@ def time_budget(seconds: float | None):
         signal.signal(signal.SIGALRM, previous)
 
 
-def shade_exact(problem: Problem, then=None, budget: float | None = EXACT_BUDGET):
+def shade_exact(problem: Problem, then=None, budget: float | None = None):
     """The exact shading (``then(shading)`` if given, e.g. its derivation) and no notes; where
     the exact form is out of reach (a root sympy cannot take in reasonable time, a value past
     Python's digit limits, or ``budget`` seconds spent) the certified reference instead, with a
@@ -482,6 +482,7 @@ def shade_exact(problem: Problem, then=None, budget: float | None = EXACT_BUDGET
     ('exact', ())
     """
     then = then or (lambda s: s)
+    budget = EXACT_BUDGET if budget is None else budget
     try:
         with time_budget(budget):
             return then(shade(problem, "exact")), ()

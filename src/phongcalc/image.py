@@ -32,7 +32,7 @@ import numpy as np
 
 from .errors import PhongError
 from .problem import Problem
-from .scene import Sphere, light_arrays, shade_batch, shade_colours, shadow_masks
+from .scene import Sphere, float_direction, light_arrays, shade_batch, shade_colours, shadow_masks
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
     C = np.array([float(x) for x in sphere.center])
     r = float(sphere.radius)
     if problem.eye is None:
-        V = np.array([float(x) for x in problem.V])
+        V = float_direction(problem.V)
         forward = -V / np.linalg.norm(V)
         eye, tan_half = None, 0.0
     else:

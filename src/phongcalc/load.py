@@ -165,27 +165,61 @@ def check_keys(table: object, section: str, where: Where, index: int | None = No
     return table
 
 
+MAX_FILE_BYTES = 64 << 20  # a problem, CSV or OBJ file larger than 64 MiB is refused
+
+
+def read_regular_file(path: str | Path, what: str, error=ProblemError,
+                      limit: int = MAX_FILE_BYTES) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes; a device (/dev/zero), a FIFO, a
+    folder or a larger file is a one-line ``error`` (checked before opening: a FIFO's open
+    would wait for a writer)."""
+    import os
+    import stat
+
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise error(f"{path}: no such file; check the path.") from None
+    except OSError as exc:
+        raise error(f"{path}: cannot be read ({exc.strerror}); check the path.") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise error(f"{path}: is a directory; give {what}.") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise error(f"{path}: is not a regular file (a device or a pipe); give {what}.")
+    if info.st_size > limit:
+        raise error(
+            f"{path}: is {info.st_size} bytes, more than the {limit >> 20} MiB phongcalc reads; "
+            f"give {what} of a workable size."
+        )
+    try:
+        with open(path, "rb") as handle:
+            raw = handle.read(limit + 1)
+    except OSError as exc:
+        raise error(f"{path}: cannot be read ({exc.strerror}); check the path.") from None
+    if len(raw) > limit:  # grew since stat
+        raise error(f"{path}: is more than {limit >> 20} MiB; give {what} of a workable size.")
+    return raw
+
+
 def read_toml(path: str | Path) -> dict:
     """The raw TOML of ``path``, numbers as Decimal; errors name the file and line."""
-    p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise ProblemError(f"{path}: no such file; check the path.") from None
-    except IsADirectoryError:
-        raise ProblemError(f"{path}: is a directory; give a .toml problem file.") from None
-    except OSError as exc:
-        raise ProblemError(f"{path}: cannot be read ({exc.strerror}); check the path.") from None
+    raw = read_regular_file(path, "a .toml problem file")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ProblemError(
             f"{path}: not UTF-8 (byte {exc.start}); save the file as UTF-8 text."
         ) from None
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark, as editors on Windows write
     try:
         return tomllib.loads(text, parse_float=Decimal)
     except tomllib.TOMLDecodeError as exc:
         raise ProblemError(f"{path}: TOML syntax error: {exc}; fix the syntax there.") from None
+    except RecursionError:
+        raise ProblemError(
+            f"{path}: arrays or tables are nested too deeply to read; a problem file needs at "
+            "most [x, y, z] inside a table."
+        ) from None
     except (ValueError, ArithmeticError):  # an integer of over 4300 digits, an exponent of 10^20
         raise ProblemError(
             f"{path}: a number is too long or too large to read; give numbers of a workable size."
@@ -283,6 +317,14 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
             f"{where.origin}: [lights] must be an array of tables; write [[lights]]."
         )
     lights = tuple(read_light(raw, i, where, P) for i, raw in enumerate(lights_raw))
+    if extra:  # a picture or a sweep computes its points in float64: positions within ±1e30
+        from .scene import check_points
+
+        for i, light in enumerate(lights):
+            if light.position is not None:
+                check_points(where("lights", "position", i), light.position, "light position")
+        if eye is not None:
+            check_points(where("geometry", "eye"), eye, "eye")
 
     N = stand_in.get("N") or geometry_vector(geometry, "N", where, "surface normal", required=True)
     if "V" in geometry and eye is not None:

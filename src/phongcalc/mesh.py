@@ -20,7 +20,6 @@ the rasterizer of ssloy/tinyrenderer, lesson 3 (barycentric coordinates and the 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -138,15 +137,22 @@ def parse_obj(text: str, origin: str = "<obj>") -> Mesh:
     return Mesh(V, T, Ns, C)
 
 
-def power_of_two_scale(V: np.ndarray) -> float:
-    """A power of two that brings the largest coordinate of ``V`` into [0.5, 1)."""
+def power_of_two_exponent(V: np.ndarray) -> int:
+    """e with the largest coordinate of ``V``·2^−e in [0.5, 1) (0 for an all-zero V)."""
     largest = float(np.max(np.abs(V))) if V.size else 0.0
-    return float(np.ldexp(1.0, -int(np.frexp(largest)[1]))) if largest > 0 else 1.0
+    return int(np.frexp(largest)[1]) if largest > 0 else 0
+
+
+def scale_by_power_of_two(V: np.ndarray, e: int) -> np.ndarray:
+    """V·2^−e, exact: ldexp applies the exponent itself, so a subnormal 1e-320 (e = −1062,
+    whose 2^1062 is no float64) scales without an inf or a NaN."""
+    return np.ldexp(V, -e)
 
 
 def smooth_normals(V: np.ndarray, T: np.ndarray, origin: str) -> np.ndarray:
     """Each vertex's normal: the sum of its triangles' (b − a) × (c − a), normalized."""
-    V = V * power_of_two_scale(V)  # exact; 1e308 or 1e-300 coordinates neither overflow nor vanish
+    V = scale_by_power_of_two(V, power_of_two_exponent(V))  # 1e308 or 1e-320 coordinates
+    # neither overflow nor vanish
     a, b, c = V[T[:, 0]], V[T[:, 1]], V[T[:, 2]]
     face = np.cross(b - a, c - a)  # length = twice the area: area-weighted
     acc = np.zeros_like(V)
@@ -165,32 +171,28 @@ def smooth_normals(V: np.ndarray, T: np.ndarray, origin: str) -> np.ndarray:
 
 def read_obj(path) -> Mesh:
     """Read an OBJ file; errors name the file (and line)."""
-    p = Path(path)
+    from .load import read_regular_file
+
+    raw = read_regular_file(path, "a .obj file", ObjError)
     try:
-        text = p.read_text(encoding="utf-8", errors="strict")
-    except FileNotFoundError:
-        raise ObjError(f"{path}: no such file; check the path of the mesh.") from None
-    except IsADirectoryError:
-        raise ObjError(f"{path}: is a directory; give a .obj file.") from None
+        text = raw.decode("utf-8", errors="strict").removeprefix("\ufeff")
     except UnicodeDecodeError as exc:
         raise ObjError(
             f"{path}: not a text OBJ file (byte {exc.start}); give a .obj file."
         ) from None
-    except OSError as exc:
-        raise ObjError(f"{path}: cannot be read ({exc.strerror}); check the path.") from None
     return parse_obj(text, str(path))
 
 
 def placed(mesh: Mesh, center: np.ndarray, radius: float) -> np.ndarray:
     """The mesh's vertices moved and scaled into the sphere (centre, radius)."""
     used = mesh.vertices[np.unique(mesh.triangles)]
-    scale = power_of_two_scale(used)  # exact: huge or tiny coordinates stay finite below
-    used = used * scale
+    e = power_of_two_exponent(used)  # exact: huge or tiny coordinates stay finite below
+    used = scale_by_power_of_two(used, e)
     middle = (used.min(axis=0) + used.max(axis=0)) / 2
     reach = float(np.max(np.linalg.norm(used - middle, axis=-1)))
     if reach == 0:
         raise ObjError("the mesh is a single point; give a mesh with extent.")
-    return center + (mesh.vertices * scale - middle) * (radius / reach)
+    return center + (scale_by_power_of_two(mesh.vertices, e) - middle) * (radius / reach)
 
 
 def mesh_geometry(problem: Problem, mesh: Mesh, size: int):

@@ -31,6 +31,7 @@ first point, or the sphere's point nearest the eye (its centre pixel).
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
@@ -95,6 +96,8 @@ def read_sweep(raw: object, place) -> Sweep:
     table = check_section(raw, SWEEP_KEYS, place, ("from", "to"))
     start = load.to_vector(table["from"], place("from"), "start point", nonzero=False)
     stop = load.to_vector(table["to"], place("to"), "end point", nonzero=False)
+    check_points(place("from"), start, "point")
+    check_points(place("to"), stop, "point")
     if start == stop:
         raise ProblemError(f'{place("to")} equals "from"; give a line of nonzero length.')
     steps = read_count(table, "steps", place, 201, 2, MAX_STEPS, "the number of samples")
@@ -115,6 +118,26 @@ def read_sphere(raw: object, place) -> Sphere:
         raise ProblemError(f"{place('center')} is out of range; give coordinates within ±1e30.")
     size = read_count(table, "size", place, 201, 1, MAX_SIZE, "the image size in pixels")
     return Sphere(center, radius, size)
+
+
+def float_direction(v) -> np.ndarray:
+    """A direction in float64: first scaled by the exact power of two that brings its largest
+    component into [1, 2), so 1e309 or 1e-330 neither overflows nor vanishes (a direction does
+    not change when scaled)."""
+    from .arith import scaled_direction
+
+    return np.array([float(x) for x in (scaled_direction(v) if any(v) else v)])
+
+
+FLOAT64_LIMIT = Fraction(sys.float_info.max)
+
+
+def check_points(place, v, what: str, limit: Fraction = FLOAT64_LIMIT) -> None:
+    """A point of a picture or a sweep must be a float64 (the points are computed in it); a
+    sphere's and an occluder's within ±1e30 (their pixels square lengths)."""
+    if any(abs(c) > limit for c in v):
+        bound = "±1e30" if limit == GEOMETRY_LIMIT else "±1.7e308 (float64)"
+        raise ProblemError(f"{place} is out of range; give {what} coordinates within {bound}.")
 
 
 def exact_of(x: np.ndarray) -> Vec:
@@ -167,7 +190,7 @@ def sphere_point(sphere: Sphere, data, where) -> dict:
             f'{where("geometry")} is missing "eye" or "V"; give the eye (perspective) or V '
             "(orthographic view along −V)."
         )
-    u = np.array([float(x) for x in toward])
+    u = float_direction(toward)
     u = u / np.linalg.norm(u)
     front = np.array([float(x) for x in sphere.center]) + float(sphere.radius) * u
     return {"P": exact_of(front), "N": toward}
@@ -200,6 +223,11 @@ def read_occluders(raw: object, place) -> tuple[Occluder, ...]:
         radius = load.to_fraction(table["radius"], at("radius"), "a radius > 0")
         if radius <= 0:
             raise ProblemError(f"{at('radius')} must be above 0; give the occluder's radius.")
+        check_points(at("center"), center, "centre", GEOMETRY_LIMIT)
+        if not 1 / GEOMETRY_LIMIT <= radius <= GEOMETRY_LIMIT:
+            raise ProblemError(
+                f"{at('radius')} is out of range; give a radius from 1e-30 to 1e30."
+            )
         out.append(Occluder(center, radius))
     return tuple(out)
 
@@ -301,7 +329,7 @@ def light_arrays(problem: Problem, P: np.ndarray):
     Ls, distances = [], []
     for light in problem.lights:
         if light.position is None:
-            Ls.append(np.broadcast_to(np.array([float(x) for x in light.L]), P.shape))
+            Ls.append(np.broadcast_to(float_direction(light.L), P.shape))
             distances.append(None)
             continue
         L = np.array([float(x) for x in light.position]) - P
@@ -314,7 +342,7 @@ def light_arrays(problem: Problem, P: np.ndarray):
 def view_arrays(problem: Problem, P: np.ndarray) -> np.ndarray:
     """V (toward the eye) at points P: eye − P, or the fixed V of an orthographic view."""
     if problem.eye is None:
-        return np.broadcast_to(np.array([float(x) for x in problem.V]), P.shape)
+        return np.broadcast_to(float_direction(problem.V), P.shape)
     return np.array([float(x) for x in problem.eye]) - P
 
 
@@ -358,7 +386,7 @@ def sweep_geometry(problem: Problem, t=None):
     P = start + t[:, None] * (stop - start)
     if samples:
         P[-1] = stop
-    N = np.broadcast_to(np.array([float(x) for x in problem.N]), P.shape)
+    N = np.broadcast_to(float_direction(problem.N), P.shape)
     V = view_arrays(problem, P)
     Ls, distances = light_arrays(problem, P)
     where = f"{problem.path}: [sweep]"
