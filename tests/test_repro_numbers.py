@@ -315,3 +315,30 @@ def test_a_bom_a_deep_nesting_a_device_and_a_fifo(tmp_path):
         result = runner.invoke(app, ["solve", str(path)])
         assert result.exit_code == 2 and "Traceback" not in result.output
         assert words in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+def test_mp_digits_past_pythons_int_str_limit():
+    """mp:N for N from ~4320 to 10000 crashed on Python's 4300-digit int-to-str limit."""
+    out = solve_json("problems/q08-point-p.toml", "-p", "mp:6000")
+    assert out["I"] == [1, 1, 0]  # lecture Q8
+    # I_unclamped r = 3√2/10 + 31/50 (the lecture's exact form, steps.derive's doctest).
+    assert out["I_unclamped"][0] == pytest.approx(float(3 * mp.sqrt(2) / 10 + mpf("0.62")),
+                                                  rel=1e-15)
+
+
+def test_check_with_n_1e18_is_quick_and_small():
+    """hugeint_n_1e18.toml: the mistake (k_s·R̂·V̂)^n raised the Fraction 1/2 to 10^18
+    (MemoryError at 2–3 GB); in the arithmetic it is 0. The right answer: R̂·V̂ = 1 exactly
+    (lecture Q8's geometry), so the highlight is k_s = 0.5 whatever n."""
+    result = runner.invoke(app, ["check", str(DATA / "hugeint_n_1e18.toml"), "--answer", "0.5"])
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    assert "Traceback" not in result.output
+    from phongcalc.engine import Variation
+
+    problem = load_problem(DATA / "hugeint_n_1e18.toml")
+    base = float(mpf("0.12") + mpf("0.6") / mp.sqrt(2))  # I_a·k_a + I_L·k_d·N̂·L̂
+    s = shade(problem, "float64")
+    assert float(s.I_unclamped[0]) == pytest.approx(base + 0.5, rel=1e-15)  # + k_s·1^n
+    for precision in ("float64", "mp:30"):
+        wrong = shade(problem, precision, Variation(exponent="k_s"))  # + (k_s)^n·1^n = 0
+        assert float(wrong.I_unclamped[0]) == pytest.approx(base, rel=1e-15)

@@ -222,7 +222,9 @@ def shade_vectors(
             factor = rec.spec_factor if scale is None else rec.spec_factor * scale
             k = k_s
             if variation.exponent == "k_s":  # the mistake (k_s·R̂·V̂)^n
-                k = ar.color([x**n for x in problem.k_s], "k_s^n")
+                # k_s^n in the arithmetic: the exact Fraction (1/2)^(10^18) would not fit memory.
+                parts = [ar.power(ar.scalar(x, "k_s"), n) for x in problem.k_s]
+                k = np.array(parts, dtype=ar.dtype) if hasattr(ar, "dtype") else tuple(parts)
             rec.specular = ar.color_scale(ar.color_product(I_L, k, channels), factor, channels)
             specular_sum = ar.color_add(specular_sum, rec.specular)
     terms = [ambient, diffuse_sum, specular_sum]
