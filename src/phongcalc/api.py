@@ -44,9 +44,23 @@ def solve_problem(problem: Problem, precision: str = "exact"):
     from .engine import shade
     from .steps import derive
 
+    if precision == "exact":  # out of reach in time: certified mp, said in the derivation
+        from .engine import shade_exact
+
+        derivation, notes = shade_exact(problem, then=derive)
+        return with_warnings(derivation, notes)
+    from .engine import reference_shading
+
     shading = shade(problem, precision)
-    reference = None if precision == "exact" else shade(problem, "mp:50")
-    return derive(shading, reference)
+    reference, why = reference_shading(problem)  # a value known right, not a fixed mp:50
+    return with_warnings(derive(shading, reference), (why,) if why else ())
+
+
+def with_warnings(derivation, notes):
+    """The derivation with more warnings (kept in JSON, shown by every printer)."""
+    from dataclasses import replace
+
+    return replace(derivation, warnings=derivation.warnings + tuple(notes)) if notes else derivation
 
 
 def solve(source: str | Path | Mapping | Problem, precision: str = "exact"):

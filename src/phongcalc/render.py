@@ -382,6 +382,80 @@ def latex_fragment(out: Derivation) -> str:
     return "$$\\begin{aligned}\n" + " \\\\\n".join(rows) + "\n\\end{aligned}$$"
 
 
+# The listing of a folder (phongcalc list) -------------------------------------------------------
+def listing_cells(row) -> tuple[str, ...]:
+    """file, title, source, expected I, phongcalc's I: the listing's columns as text."""
+    from .numerals import approx, floats_text
+
+    if row.error is not None:
+        return (row.file, "(error: below)", "", "", "")
+    want = floats_text(row.expected, 6) if row.expected else "—"
+    got = approx(row.I) if row.I is not None else f"{row.kind}: see phongcalc solve"
+    return (row.file, row.title, row.source, want, got)
+
+
+LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
+
+
+def listing_text(listing):
+    """The listing as a rich table: the file column is never cut (its names are typed)."""
+    from rich.console import Group
+    from rich.table import Column, Table
+    from rich.text import Text
+
+    table = Table(
+        Column("file", no_wrap=True, min_width=max([len(r.file) for r in listing.rows] + [4])),
+        *(Column(h, overflow="fold") for h in LISTING_HEAD[1:]),
+    )
+    for row in listing.rows:
+        cells = [Text(terminal(c)) for c in listing_cells(row)]  # no markup from a title
+        if row.error is not None:
+            cells[1].stylize("red")
+        table.add_row(*cells)
+    parts = [table]
+    if listing.bundled:
+        head = f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
+        parts.insert(0, Text(terminal(head)))
+    return Group(*parts)
+
+
+def listing_markdown(listing) -> str:
+    def cell(text: str) -> str:
+        return markdown(text).replace("|", "\\|")
+
+    lines = [f"## Problems in {markdown_code(listing.folder)}", ""]
+    lines += ["| " + " | ".join(LISTING_HEAD) + " |", "|" + "---|" * len(LISTING_HEAD)]
+    for row in listing.rows:
+        file, *rest = listing_cells(row)
+        lines.append("| " + " | ".join([markdown_code(file), *map(cell, rest)]) + " |")
+    for message in listing.errors:
+        lines += ["", f"> **Error:** {markdown(message)}"]
+    return "\n".join(lines) + "\n"
+
+
+def listing_json(listing) -> str:
+    obj = {
+        "folder": listing.folder,
+        "bundled": listing.bundled,
+        "problems": [
+            {
+                "file": r.file,
+                "title": r.title,
+                "source": r.source,
+                "kind": r.kind,
+                "expected_I": list(r.expected) if r.expected else None,
+                "I": list(r.I) if r.I is not None else None,
+            }
+            | ({"error": r.error} if r.error is not None else {})
+            for r in listing.rows
+        ],
+    }
+    return json.dumps(obj, indent=2, ensure_ascii=False) + "\n"
+
+
+LISTING_PRINTERS = {"text": listing_text, "markdown": listing_markdown, "json": listing_json}
+
+
 # JSON -----------------------------------------------------------------------------------------
 LIGHT_KEYS = (
     "L_hat",

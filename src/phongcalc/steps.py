@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from .arith import certified_text
 from .engine import LightShading, Shading
 from .errors import PrecisionError
 from .lazy import lazy_module
@@ -140,7 +141,7 @@ class Formatter:
             latexes = [sympy.latex(p) for p in parts]
             exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
             if len(exact) > EXACT_TEXT_LIMIT:
-                texts = [exact_decimal(p) for p in parts]
+                texts = [certified_text(p, 6) for p in parts]  # right in each shown digit
                 latexes = [latex_number(t) for t in texts]
                 rounded = True
             code = tuple(str(p) for p in parts)
@@ -218,18 +219,6 @@ def plain_floats(ar, x) -> tuple[float, ...]:
         return tuple(f) if isinstance(f, tuple) else (f,)
     return tuple(float(v) for v in np.ravel(ar.to_float(x)))
 
-
-
-def exact_decimal(expr, digits: int = 6) -> str:
-    """A long exact form's decimal, to ``digits`` significant digits."""
-    import sympy
-
-    value = sympy.N(expr, digits + 15)
-    if value == 0:
-        return "0"
-    return f"{float(value):.{digits}g}" if abs(value) > 1e-300 else sympy.sstr(
-        sympy.N(expr, digits)
-    )
 
 
 # The derivation ---------------------------------------------------------------------------------

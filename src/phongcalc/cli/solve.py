@@ -28,7 +28,7 @@ PrecisionOption = Annotated[
         "-p",
         metavar="PRECISION",
         help="Arithmetic: exact (sympy), mp:DIGITS (mpmath), float64, float32 or float16. "
-        "Approximate precisions show each value's error against mp:50. "
+        "Approximate precisions show each value's error against a reference known right. "
         "all: every precision in one table, with its error against exact and its time.",
     ),
 ]
@@ -46,12 +46,16 @@ def warn(message: str) -> None:
 
 
 def solve_problem(problem, precision: str):
-    """Shade and derive one problem; approximate precisions get errors against mp:50."""
+    """Shade and derive one problem; approximate precisions get errors against a reference
+    known right to 25 digits (:func:`phongcalc.engine.reference_shading`)."""
     for message in problem.warnings:  # k above 1: allowed, but said (stdout stays clean)
         warn(message)
     from ..api import solve_problem as answer
 
-    return answer(problem, precision)
+    outcome = answer(problem, precision)
+    for message in getattr(outcome, "warnings", ())[len(problem.warnings):]:  # the engine's own
+        warn(message)
+    return outcome
 
 
 def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
@@ -274,6 +278,12 @@ def eval_(
     emit([outcome], format)
 
 
+class ListFormat(StrEnum):
+    text = "text"
+    markdown = "markdown"
+    json = "json"
+
+
 @app.command("list")
 def list_(
     directory: Annotated[
@@ -285,6 +295,9 @@ def list_(
             show_default=False,
         ),
     ] = Path("problems"),
+    format: Annotated[
+        ListFormat, typer.Option("--format", "-f", help="Output format.")
+    ] = ListFormat.text,
 ) -> None:
     """A table of the problems in a folder: title, source and answer.
 
@@ -292,16 +305,11 @@ def list_(
 
     \b
       phongcalc list                   # the lecture's problems (or ./problems)
-      phongcalc list my-problems/
+      phongcalc list my-problems/ --format json
       phongcalc solve q08-point-p      # solve one by the name shown
     """
-    from rich.console import Console
-    from rich.table import Column, Table
-    from rich.text import Text
-
-    from ..escape import terminal
-    from ..fastpoint import engine_colour
-    from ..load import load_problem
+    from ..listing import list_problems
+    from ..render import LISTING_PRINTERS
 
     bundled = directory == Path("problems") and not directory.exists()
     if bundled:  # run outside a checkout: the problems that ship in the package
@@ -311,38 +319,17 @@ def list_(
     if not directory.is_dir():
         what = "is not a folder" if directory.exists() else "no such folder"
         raise fail(f"{directory}: {what}; give a folder of .toml problem files.")
-    paths = sorted(directory.glob("*.toml"))
-    if not paths:
+    if not any(directory.glob("*.toml")):
         raise fail(f"{directory}: holds no .toml problem files; give the folder that has them.")
-    # The file column is never cut: its names are what one types (rich wraps the others).
-    table = Table(
-        Column("file", no_wrap=True, min_width=max(len(p.name) for p in paths)),
-        *(Column(h, overflow="fold") for h in ("title", "source")),
-        *(Column(h, overflow="fold") for h in ("expected I", "phongcalc I (float64)")),
-    )
-    errors = []
-    for path in paths:
-        try:
-            problem = load_problem(path)
-            if problem.extra:  # a sweep's or sphere's answer is not its first point's colour
-                kind = "sweep" if "sweep" in problem.extra else "sphere"
-                colour = f"{kind}: see phongcalc solve"
-            else:
-                got = engine_colour(problem)  # the engine's float64 I, in plain floats
-                colour = "[" + ", ".join(f"{float(x):.4g}" for x in got) + "]"
-            want = problem.expected.I if problem.expected and problem.expected.I else None
-            want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"
-            # Text cells: a title like "a [b]" is not read as rich markup.
-            cells = (path.name, problem.title, problem.source or "", want_text, colour)
-            table.add_row(*(Text(terminal(c)) for c in cells))
-        except PhongError as exc:
-            errors.append(str(exc))
-            table.add_row(Text(path.name), Text("(error: below)", style="red"), "", "", "")
-    console = Console()
-    if bundled:
-        console.print(Text(f"The lecture's problems, shipped with phongcalc ({directory}):"))
-    console.print(table)
-    for message in errors:  # one line each on stderr, as every command reports a bad input
+    listing = list_problems(directory, bundled)
+    shown = LISTING_PRINTERS[format.value](listing)
+    if isinstance(shown, str):
+        sys.stdout.write(shown)
+    else:
+        from rich.console import Console
+
+        Console().print(shown)
+    for message in listing.errors:  # one line each on stderr, as every command reports a bad input
         fail(message)
-    if errors:
+    if listing.errors:
         raise typer.Exit(2)
