@@ -246,7 +246,7 @@ def test_an_unedited_sweep_is_saved_with_its_sections_and_key(tmp_path):
     path = model.save_scene(scene, tmp_path / "sweep.toml")
     assert tomllib.loads(path.read_text())["sweep"] == {"from": [-4, 0, 0], "to": [4, 0, 0],
                                                       "steps": 201}
-    from phongcalc.scene import solve_sweep
+    from phongcalc.answers import solve_sweep
 
     answer = solve_sweep(load_problem(path), "float64")
     assert answer.checks == {"I": True, "I_unclamped": True}

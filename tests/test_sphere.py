@@ -10,11 +10,13 @@ from typer.testing import CliRunner
 
 from conftest import ROOT
 from phongcalc import load_problem, shade
+from phongcalc.answers import solve_sphere
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
 from phongcalc.image import camera_for, render_sphere, shade_sphere, sphere_geometry
 from phongcalc.load import Where, problem_from_mapping
-from phongcalc.scene import shadow_masks, solve_sphere
+from phongcalc.problem import POINT
+from phongcalc.scene import shadow_masks
 
 SPHERES = sorted((ROOT / "problems").glob("s*.toml"))
 S03, S04 = "problems/s03-sphere-darkest.toml", "problems/s04-sphere-brightest.toml"
@@ -93,7 +95,7 @@ def test_any_pixel_equals_shade_at_its_point(eye):
     rng = np.random.default_rng(6)
     for k in rng.choice(len(P), 6, replace=False):
         exact = [tuple(Fraction(float(c)) for c in a[k]) for a in (P, N, V)]
-        point = replace(problem, P=exact[0], N=exact[1], V=exact[2], eye=None, extra={})
+        point = replace(problem, P=exact[0], N=exact[1], V=exact[2], eye=None, **POINT)
         want = shade(point, "exact")
         got = np.asarray(shading.I_unclamped)[k]
         assert np.allclose(got, want.arith.to_float(want.I_unclamped), rtol=0, atol=1e-13)
@@ -260,7 +262,7 @@ def test_a_shadowed_pixel_is_shade_with_the_light_in_shadow():
         P=tuple(Fraction(float(c)) for c in P[k]),
         N=tuple(Fraction(float(c)) for c in N[k]),
         lights=(replace(problem.lights[0], in_shadow=True),),
-        extra={},
+        **POINT,
     )
     assert np.allclose(I[k], [float(x) for x in shade(point, "exact").I_unclamped], atol=1e-15)
 
@@ -279,7 +281,7 @@ def test_a_pixel_on_an_occluder_reports_the_occluders_normal():
 
 def test_without_occluders_nothing_is_shadowed_and_the_picture_is_s03s():
     problem = load_problem(S08)
-    plain = replace(problem, extra={"sphere": problem.extra["sphere"]})
+    plain = replace(problem, occluders=())
     with_shadow = render_sphere(problem, 64, "float64")
     without = render_sphere(plain, 64, "float64")
     assert np.array_equal(without, render_sphere(load_problem(S03), 64, "float64"))

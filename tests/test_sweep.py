@@ -11,11 +11,13 @@ import pytest
 from typer.testing import CliRunner
 
 from phongcalc import load_problem, shade
+from phongcalc.answers import solve_sweep
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
 from phongcalc.load import Where, problem_from_mapping
 from phongcalc.plot import lines_sweep
-from phongcalc.scene import key_points, shade_sweep, solve_sweep
+from phongcalc.problem import POINT
+from phongcalc.scene import key_points, shade_sweep
 
 Q9 = "problems/q09-grey-world-sweep.toml"
 
@@ -71,7 +73,7 @@ def test_a_sample_equals_shade_at_the_same_point():
     for k in (3, 100, 150):
         P = tuple(Fraction(float(c)) for c in run.P[k])
         V = tuple(e - p for e, p in zip(problem.eye, P, strict=True))
-        point = replace(problem, P=P, V=V, extra={})
+        point = replace(problem, P=P, V=V, **POINT)
         want = shade(point, "exact").arith.to_float(shade(point, "exact").I_unclamped)
         assert np.allclose(run.I_unclamped[k], want, rtol=0, atol=1e-13)
 
@@ -179,7 +181,7 @@ def test_an_occluder_shadows_the_sweep_under_the_light():
     # it: under the light only the ambient 0.1 is left; the mirror point x = 0 still sees the
     # light (its ray passes 0.71 from the occluder's centre).
     problem = load_problem(Q9)
-    shadowed = replace(problem, extra={**problem.extra, "occluders": occluder((-2, 1, 0), 0.5)})
+    shadowed = replace(problem, occluders=occluder((-2, 1, 0), 0.5))
     run = shade_sweep(shadowed)
     under = int(np.flatnonzero(run.x == -2)[0])
     assert run.I_unclamped[under] == pytest.approx([0.1] * 3, abs=1e-15)
@@ -196,7 +198,7 @@ def test_a_mirror_point_between_samples_is_found_by_refining():
     # With 200 samples no sample sits at x = 0; the batch path on finer grids finds it there.
     problem = load_problem(Q9)
     sweep = replace(problem.extra["sweep"], steps=200)
-    run = shade_sweep(replace(problem, extra={"sweep": sweep}))
+    run = shade_sweep(replace(problem, sweep=sweep, occluders=()))
     assert not np.any(run.x == 0)
     mirror = next(p for p in key_points(run) if p.name == "mirror point")
     assert mirror.x == pytest.approx(0, abs=1e-6) and mirror.value == pytest.approx(1, abs=1e-9)

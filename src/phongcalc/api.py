@@ -34,7 +34,7 @@ def solve_problem(problem: Problem, precision: str = "exact"):
     Approximate precisions carry each value's error against a 50-digit reference.
     """
     if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
-        from .scene import solve_extension
+        from .answers import solve_extension
 
         return solve_extension(problem, precision)
     if precision == "float64":  # plain Python floats: no numpy, no mpmath (fastpoint.py)

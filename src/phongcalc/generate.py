@@ -326,7 +326,7 @@ def picture_expected(problem: Problem) -> tuple[str, ...]:
 def picture_answers(problem: Problem, asked: tuple[str, ...], quick: bool = False) -> Answers:
     """A sphere's darkest and brightest pixel, or a sweep's peak (``quick``: a sphere's analytic
     extremes, for choosing among candidates without rendering each)."""
-    from .scene import analytic_extremes, solve_sphere, solve_sweep
+    from .answers import analytic_extremes, solve_sphere, solve_sweep
 
     if "sweep" in problem.extra:
         _, unclamped, final = solve_sweep(problem, "float64").peak()
@@ -846,7 +846,7 @@ def write_variants(
                 raise ProblemError(f"{final}: reads back as another problem; not kept; report it.")
             loaded = replace(loaded, path=final.name)  # the files name no folder
             if loaded.extra:
-                from .scene import solve_extension
+                from .answers import solve_extension
 
                 solved = solve_extension(loaded, "float64")
                 key = picture_answers(loaded, picture_expected(loaded))

@@ -15,7 +15,7 @@ FIGURE_SIZE = 256  # pixels a side of a sphere's figure
 
 def figure_names(outcomes, out: Path) -> dict[int, Path]:
     """id(outcome) → the figure's path beside ``out``, for each sweep and sphere."""
-    from .scene import SphereAnswer, SweepAnswer
+    from .answers import SphereAnswer, SweepAnswer
 
     pictures = [o for o in outcomes if isinstance(o, (SweepAnswer, SphereAnswer))]
     return {id(o): out.parent / f"{out.stem}-{k}.png" for k, o in enumerate(pictures, start=1)}
@@ -23,7 +23,7 @@ def figure_names(outcomes, out: Path) -> dict[int, Path]:
 
 def write_figures(outcomes, out: Path, outputs) -> dict[int, str]:
     """Each sweep's plot and each sphere's picture beside ``out``; id(outcome) → file name."""
-    from .scene import SweepAnswer
+    from .answers import SweepAnswer
 
     paths = figure_names(outcomes, out)
     outputs.plan([*outputs.planned, *paths.values()])

@@ -52,6 +52,32 @@ class Expected:
 
 
 @dataclass(frozen=True)
+class Sweep:
+    """The point moves from ``start`` to ``stop`` in ``steps`` samples (both ends included)."""
+
+    start: Vec
+    stop: Vec
+    steps: int = 201
+
+
+@dataclass(frozen=True)
+class Sphere:
+    """A sphere of ``radius`` around ``center``; ``size`` pixels a side when solved."""
+
+    center: Vec
+    radius: Fraction
+    size: int = 201
+
+
+@dataclass(frozen=True)
+class Occluder:
+    """A sphere that casts shadows (and is drawn) in a sphere or sweep scene."""
+
+    center: Vec
+    radius: Fraction
+
+
+@dataclass(frozen=True)
 class Problem:
     """One lighting question: material, lights and the geometry of one surface point.
 
@@ -77,7 +103,26 @@ class Problem:
     expected: Expected | None = None
     path: str = "<flags>"
     warnings: tuple[str, ...] = ()
-    extra: dict[str, object] = field(default_factory=dict)
+    sweep: Sweep | None = None  # [sweep]: the point moves along a line
+    sphere: Sphere | None = None  # [sphere]: a picture of a whole sphere
+    occluders: tuple[Occluder, ...] = ()  # [[occluders]]: spheres that cast shadows in a picture
+
+    @property
+    def extra(self) -> dict[str, object]:
+        """The picture sections present (``sweep``, ``sphere``, ``occluders``), by name."""
+        out: dict[str, object] = {}
+        if self.sweep is not None:
+            out["sweep"] = self.sweep
+        if self.sphere is not None:
+            out["sphere"] = self.sphere
+        if self.occluders:
+            out["occluders"] = self.occluders
+        return out
+
+    @property
+    def is_point(self) -> bool:
+        """A question about one point (no sweep, no sphere)."""
+        return self.sweep is None and self.sphere is None
 
     def light_vector(self, light: Light) -> Vec:
         """L for ``light``: its direction, or ``position − P`` for a point light."""
@@ -85,6 +130,10 @@ class Problem:
             return light.L
         assert light.position is not None and self.P is not None
         return sub(light.position, self.P)
+
+
+# A point problem made from a picture's (a sweep's sample, a sphere's pixel): replace(p, **POINT).
+POINT = {"sweep": None, "sphere": None, "occluders": ()}
 
 
 def sub(a: Vec, b: Vec) -> Vec:

@@ -11,10 +11,13 @@ import json
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .escape import json_text, latex, markdown, markdown_code, terminal
 from .numerals import DIGITS, join, latex_number, rounds, short
-from .steps import Derivation, Step, Value
+
+if TYPE_CHECKING:  # the records are only read here: no import of the model at run time
+    from .steps import Derivation, Step, Value
 
 
 @dataclass(frozen=True)
@@ -25,7 +28,7 @@ class Failure:
     error: str
 
 
-Outcome = Derivation | Failure
+Outcome = "Derivation | Failure"  # a derivation, a sweep's or sphere's answer, or a failure
 
 
 def decimal_text(value: Value, digits: int = DIGITS) -> str:

@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from .base import app, fail
 
 
 class BenchFormat(StrEnum):

@@ -11,7 +11,7 @@ import typer
 
 from ..errors import PhongError
 from ..escape import terminal
-from . import app, fail, problem_argument
+from .base import app, fail, problem_argument
 
 # What each option's value looks like, for the help (an option not named here reads TEXT).
 METAVARS = {
@@ -401,10 +401,11 @@ def generate(
         False
     ),
 ) -> None:
-    """Write COUNT variants of a problem with other, pleasant numbers: per variant a problem
-    file with its answer key ([expected]), a question sheet without the answer (Markdown and
-    LaTeX) and the worked solution (Markdown); for the class STEM-key.csv and STEM-key.json,
-    which `check STEM-key.csv --answers class.csv` grades against.
+    """Write variants of a problem for a class: problems, question sheets, solutions, one key.
+
+    Per variant a problem file with its answer key ([expected]), a question sheet without the
+    answer (Markdown and LaTeX) and the worked solution (Markdown); for the class STEM-key.csv
+    and STEM-key.json, which `check STEM-key.csv --answers class.csv` grades against.
 
     Examples:
 

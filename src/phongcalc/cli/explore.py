@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from .base import app, fail
 
 INSTALL = "pip install 'phongcalc[explore]'"
 

@@ -12,7 +12,7 @@ import typer
 
 from ..errors import PhongError
 from ..escape import terminal
-from . import app, fail, mesh_option, problem_argument
+from .base import app, fail, mesh_option, problem_argument
 
 FORCE_HELP = "Replace an existing output file (never one the command reads)."
 
@@ -158,9 +158,9 @@ def parse_background(text: str) -> tuple[float, float, float]:
 
 def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:
     """``solve --plot/--csv``: the figure and the numbers of the one sweep among the outcomes."""
+    from ..answers import SweepAnswer
     from ..output import current
     from ..plot import plot_sweep, write_csv
-    from ..scene import SweepAnswer
 
     outputs = outputs or current()
     sweeps = [o for o in outcomes if isinstance(o, SweepAnswer)]

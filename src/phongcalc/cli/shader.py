@@ -14,7 +14,7 @@ import typer
 
 from ..errors import PhongError
 from ..escape import json_text, terminal
-from . import app, fail, problem_argument
+from .base import app, fail, problem_argument
 
 FileArgument = Annotated[
     Path,

@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail, problem_argument
+from .base import app, fail, problem_argument
 
 
 class Format(StrEnum):
