@@ -342,3 +342,19 @@ def test_check_with_n_1e18_is_quick_and_small():
     for precision in ("float64", "mp:30"):
         wrong = shade(problem, precision, Variation(exponent="k_s"))  # + (k_s)^n·1^n = 0
         assert float(wrong.I_unclamped[0]) == pytest.approx(base, rel=1e-15)
+
+
+def test_an_image_past_the_memory_bound_is_refused_up_front():
+    """sphere_size_8192.toml: 100 bytes that needed ~19 GB. Refused before any array, with the
+    memory it would need: 8192² pixels at the measured bytes per pixel."""
+    from phongcalc.image import BYTES_PER_PIXEL, MEMORY_BOUND
+
+    result = runner.invoke(app, ["solve", str(DATA / "sphere_size_8192.toml")])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    need = 8192**2 * BYTES_PER_PIXEL["solve"] / 2**30
+    assert f"needs about {need:.1f} GiB" in result.stderr
+    assert 8192**2 * BYTES_PER_PIXEL["solve"] > MEMORY_BOUND
+    for args in (["render", "problems/s03-sphere-darkest.toml", "--size", "8192"],
+                 ["bench", "--sizes", "8192"]):
+        result = runner.invoke(app, args)
+        assert result.exit_code == 2 and "GiB" in result.stderr, result.output

@@ -303,7 +303,10 @@ def throughput(sizes=SIZES, repeats: int = 5, modes=BATCH_MODES) -> list[Through
     p = point_p()
     L, V = np.array([-1.0, 1.0, 1.0]), np.array([0.0, 0.0, 1.0])
     out = []
+    from .image import check_memory
+
     for size in sizes:
+        check_memory(p, size, "solve")  # the whole-array runs: refuse 8192² up front
         planes64, _ = sphere_normals(size)
         rows64 = np.ascontiguousarray(planes64)
         runs = {

@@ -129,6 +129,29 @@ def sphere_points(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
     return mask, P
 
 
+MEMORY_BOUND = 3 << 30  # bytes an image's arrays may take at their peak (docs/numerics.md)
+BYTES_PER_PIXEL = {"render": 128, "solve": 320}  # peaks measured at 512² and 1024², rounded up
+BYTES_PER_EXTRA = 48  # each further light or occluder: its L, distance, mask or ray hits
+
+
+def check_memory(problem: Problem | None, size: int, what: str = "render", place: str = "") -> None:
+    """Refuse up front an image whose arrays would pass :data:`MEMORY_BOUND`, saying how much
+    it would need and the largest size that fits (``what``: "render" for a picture, "solve"
+    for the pixel records of ``phongcalc solve`` and bench's whole-array runs)."""
+    extra = 0
+    if problem is not None:
+        extra = max(0, len(problem.lights) - 1) + len(problem.extra.get("occluders") or ())
+    per_pixel = BYTES_PER_PIXEL[what] + BYTES_PER_EXTRA * extra
+    need = size * size * per_pixel
+    if need > MEMORY_BOUND:
+        fits = math.isqrt(MEMORY_BOUND // per_pixel)
+        raise PhongError(
+            f"{place or 'size ' + str(size)} needs about {need / 2**30:.1f} GiB ({size}² pixels "
+            f"× {per_pixel} bytes), more than phongcalc's bound of {MEMORY_BOUND >> 30} GiB; "
+            f"choose a size of at most {fits}."
+        )
+
+
 def sphere_geometry(problem: Problem, size: int):
     """Each visible pixel's geometry: ``(mask, P, N, V, Ls, distances)``.
 
@@ -199,6 +222,7 @@ def scene_points(camera: Camera, size: int, occluders) -> tuple[np.ndarray, np.n
 
 def shade_sphere(problem: Problem, size: int, precision: str = "float32"):
     """``(mask, P, shading)``: the batch path's Shading of every visible pixel."""
+    check_memory(problem, size, "solve", f'{problem.path}: [sphere] "size" = {size}')
     mask, P, N, V, Ls, distances = sphere_geometry(problem, size)
     lit = shadow_masks(problem, P, Ls)
     return mask, P, shade_batch(problem, precision, N, V, Ls, distances, lit)
@@ -212,6 +236,7 @@ def render_sphere(problem: Problem, size: int, precision="float32", background=(
     >>> rgb[2, 2].tolist(), rgb[0, 0].tolist()  # lecture Q4: [1.22, 1.22, 0] shown as [1, 1, 0]
     ([1.0, 1.0, 0.0], [0.0, 0.0, 0.0])
     """
+    check_memory(problem, size, "render")
     mask, P, N, V, Ls, distances = sphere_geometry(problem, size)
     lit = shadow_masks(problem, P, Ls)
     colours = shade_colours(problem, precision, N, V, Ls, distances, lit)
@@ -236,12 +261,21 @@ def write_png(rgb: np.ndarray, path) -> None:
         raise PhongError(f"{path}: cannot be written ({exc.strerror}); check the folder.") from None
 
 
+PREVIEW_COLUMNS = 256
+
+
 def preview(rgb: np.ndarray):
     """A true-colour terminal preview: one character per pixel column and two pixel rows.
 
     The upper half block ▀ takes the upper pixel as its colour and the lower as its background.
+    An image wider than :data:`PREVIEW_COLUMNS` is shown every k-th pixel (a terminal has no
+    more columns, and 2000² cells took 40 s to build).
     """
     from rich.text import Text
+
+    step = -(-rgb.shape[1] // PREVIEW_COLUMNS)
+    if step > 1:
+        rgb = rgb[::step, ::step]
 
     rows = rgb.shape[0] + rgb.shape[0] % 2
     padded = np.zeros((rows,) + rgb.shape[1:])

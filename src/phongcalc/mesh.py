@@ -272,9 +272,10 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
 
 def render_mesh(problem: Problem, mesh: Mesh, size: int, precision="float32", background=(0, 0, 0)):
     """The shaded mesh as an rgb float array (size, size, 3), colours clamped to [0, 1]."""
-    from .image import compose
+    from .image import check_memory, compose
     from .scene import shade_colours, shadow_masks
 
+    check_memory(problem, size, "render")
     mask, P, N, V, Ls, distances = mesh_geometry(problem, mesh, size)
     if not np.any(mask):
         return compose(mask, np.zeros((0, 3)), background)

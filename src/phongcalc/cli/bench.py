@@ -73,6 +73,14 @@ def parse_sizes(text: str) -> tuple[int, ...]:
         sizes = (-1,)
     if any(s < 1 or s > MAX_SIZE for s in sizes):
         raise fail(f'--sizes "{text}" is not a list of image sizes; write e.g. 256,1024,2048.')
+    from ..errors import PhongError
+    from ..image import check_memory
+
+    for s in sizes:  # refused up front, with the memory it would need (issue 13)
+        try:
+            check_memory(None, s, "solve", f"--sizes {s}")
+        except PhongError as exc:
+            raise fail(str(exc)) from None
     return sizes
 
 
