@@ -358,3 +358,24 @@ def test_an_image_past_the_memory_bound_is_refused_up_front():
                  ["bench", "--sizes", "8192"]):
         result = runner.invoke(app, args)
         assert result.exit_code == 2 and "GiB" in result.stderr, result.output
+
+
+@pytest.mark.parametrize("name", ["sphere_1e8", "sphere_far_tiny"])
+def test_a_far_tiny_sphere_is_the_unit_sphere_scaled(name, tmp_path):
+    """A sphere at [1e8, 0, 0] of radius 1e-8 rendered its brightest pixel at 0.636 instead of
+    1.153 (P − C was rounding alone). The truth: shading depends on N̂ only (V and L fixed
+    directions), so every pixel is the unit sphere's at the origin, computed in the same way;
+    and the brightest is near the lecture's 0.12 + 0.6·cos(27.4°) + 0.5 ≈ 1.153 (s03's reading)."""
+    far = solve_json(DATA / f"{name}.toml")["brightest"]
+    text = (DATA / f"{name}.toml").read_text()
+    data = tomllib.loads(text)
+    centre = "center = [" + ",".join(str(c) for c in data["sphere"]["center"]) + "]"
+    for old in (centre, "center = [1e8,0,0]", "center = [1e30,1e30,0]"):
+        text = text.replace(old, "center = [0, 0, 0]")
+    text = text.replace(f"radius = {data['sphere']['radius']}", "radius = 1")
+    text = text.replace("radius = 1e-8", "radius = 1").replace("radius = 1e-30", "radius = 1")
+    (tmp_path / "unit.toml").write_text(text)
+    unit_sphere = solve_json(tmp_path / "unit.toml")["brightest"]
+    assert far["pixel"] == unit_sphere["pixel"]
+    assert far["I_unclamped"][0] == pytest.approx(unit_sphere["I_unclamped"][0], rel=1e-12)
+    assert far["I_unclamped"][0] == pytest.approx(1.153, abs=5e-4)

@@ -46,6 +46,7 @@ class Camera:
     up: np.ndarray
     eye: np.ndarray | None = None  # None: orthographic
     tan_half: float = 0.0  # tan α of the perspective view's half-angle
+    eye_offset: np.ndarray | None = None  # E − C, rounded once from the exact decimals
 
     @property
     def perspective(self) -> bool:
@@ -67,8 +68,12 @@ def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
         eye, tan_half = None, 0.0
     else:
         eye = np.array([float(x) for x in problem.eye])
-        D = float(np.linalg.norm(C - eye))
-        forward = (C - eye) / D
+        # E − C from the exact decimals: a sphere of radius 1e-8 at 1e8 is smaller than the
+        # rounding of E and C themselves.
+        eye_offset = np.array([float(e - c) for e, c in zip(problem.eye, sphere.center,
+                                                              strict=True)])
+        D = float(np.linalg.norm(eye_offset))
+        forward = -eye_offset / D
         tan_half = r / math.sqrt(max(D * D - r * r, 1e-300))
     world_up = np.array([0.0, 1.0, 0.0])
     if abs(forward[1]) > 1 - 1e-12:
@@ -76,7 +81,8 @@ def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
     right = np.cross(forward, world_up)
     right /= np.linalg.norm(right)
     up = np.cross(right, forward)
-    return Camera(C, r, forward, right, up, eye, tan_half)
+    return Camera(C, r, forward, right, up, eye, tan_half,
+                  eye_offset if problem.eye is not None else None)
 
 
 def screen_coordinates(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -91,8 +97,10 @@ def screen_coordinates(size: int) -> tuple[np.ndarray, np.ndarray]:
     return np.broadcast_to(centres, (size, size)), np.broadcast_to(y, (size, size))
 
 
-def sphere_points(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
-    """mask (size, size) of the pixels that see the sphere, and the points P (k, 3) they see."""
+def sphere_points(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """mask (size, size) of the pixels that see the sphere, the points P (k, 3) they see and
+    P − C, computed relative to the centre (not as P − C: for a sphere of radius 1e-8 at 1e8
+    that difference is rounding alone)."""
     x, y = screen_coordinates(size)
     C, r = camera.center, camera.radius
     if not camera.perspective:
@@ -106,27 +114,28 @@ def sphere_points(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
         v = np.broadcast_to(vr[:, None], mask.shape)[mask]
         h = np.sqrt(h2[mask])
         towards_eye = -camera.forward
-        P = np.empty((u.size, 3))
+        offset = np.empty((u.size, 3))
         for c in range(3):
-            P[:, c] = C[c] + u * camera.right[c] + v * camera.up[c] + h * towards_eye[c]
-        return mask, P
+            offset[:, c] = u * camera.right[c] + v * camera.up[c] + h * towards_eye[c]
+        return mask, C + offset, offset
     # The ray E + t·d̂ meets |X − C| = r where t² + 2t·(d̂·(E − C)) + |E − C|² − r² = 0.
     d = [
         camera.forward[c] + camera.tan_half * (x * camera.right[c] + y * camera.up[c])
         for c in range(3)
     ]
     length = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-    EC = camera.eye - C
+    EC = camera.eye_offset
     b = (d[0] * EC[0] + d[1] * EC[1] + d[2] * EC[2]) / length
     c = float(EC @ EC) - r * r
     disc = b * b - c
     mask = disc > 0
     # The nearer root, written as c/q to avoid cancellation (q = −b + √disc > 0).
     t = c / (-b[mask] + np.sqrt(disc[mask])) / length[mask]
-    P = np.empty((t.size, 3))
+    P, offset = np.empty((t.size, 3)), np.empty((t.size, 3))
     for k in range(3):
         P[:, k] = camera.eye[k] + t * d[k][mask]
-    return mask, P
+        offset[:, k] = EC[k] + t * d[k][mask]
+    return mask, P, offset
 
 
 MEMORY_BOUND = 3 << 30  # bytes an image's arrays may take at their peak (docs/numerics.md)
@@ -176,8 +185,7 @@ def sphere_geometry(problem: Problem, size: int):
     if problem.extra.get("occluders"):
         mask, P, N = scene_points(camera, size, problem.extra["occluders"])
     else:
-        mask, P = sphere_points(camera, size)
-        N = P - camera.center
+        mask, P, N = sphere_points(camera, size)  # N = P − C, relative to the centre
     V = camera.view(P)
     Ls, distances = light_arrays(problem, P)
     return mask, P, N, V, Ls, distances
