@@ -46,6 +46,7 @@ class Camera:
     up: np.ndarray
     eye: np.ndarray | None = None  # None: orthographic
     tan_half: float = 0.0  # tan α of the perspective view's half-angle
+    eye_offset: np.ndarray | None = None  # E − C, rounded once from the exact decimals
 
     @property
     def perspective(self) -> bool:
@@ -67,8 +68,12 @@ def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
         eye, tan_half = None, 0.0
     else:
         eye = np.array([float(x) for x in problem.eye])
-        D = float(np.linalg.norm(C - eye))
-        forward = (C - eye) / D
+        # E − C from the exact decimals: a sphere of radius 1e-8 at 1e8 is smaller than the
+        # rounding of E and C themselves.
+        eye_offset = np.array([float(e - c) for e, c in zip(problem.eye, sphere.center,
+                                                              strict=True)])
+        D = float(np.linalg.norm(eye_offset))
+        forward = -eye_offset / D
         tan_half = r / math.sqrt(max(D * D - r * r, 1e-300))
     world_up = np.array([0.0, 1.0, 0.0])
     if abs(forward[1]) > 1 - 1e-12:
@@ -76,7 +81,8 @@ def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
     right = np.cross(forward, world_up)
     right /= np.linalg.norm(right)
     up = np.cross(right, forward)
-    return Camera(C, r, forward, right, up, eye, tan_half)
+    return Camera(C, r, forward, right, up, eye, tan_half,
+                  eye_offset if problem.eye is not None else None)
 
 
 def screen_coordinates(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -91,8 +97,10 @@ def screen_coordinates(size: int) -> tuple[np.ndarray, np.ndarray]:
     return np.broadcast_to(centres, (size, size)), np.broadcast_to(y, (size, size))
 
 
-def sphere_points(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
-    """mask (size, size) of the pixels that see the sphere, and the points P (k, 3) they see."""
+def sphere_points(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """mask (size, size) of the pixels that see the sphere, the points P (k, 3) they see and
+    P − C, computed relative to the centre (not as P − C: for a sphere of radius 1e-8 at 1e8
+    that difference is rounding alone)."""
     x, y = screen_coordinates(size)
     C, r = camera.center, camera.radius
     if not camera.perspective:
@@ -106,27 +114,51 @@ def sphere_points(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
         v = np.broadcast_to(vr[:, None], mask.shape)[mask]
         h = np.sqrt(h2[mask])
         towards_eye = -camera.forward
-        P = np.empty((u.size, 3))
+        offset = np.empty((u.size, 3))
         for c in range(3):
-            P[:, c] = C[c] + u * camera.right[c] + v * camera.up[c] + h * towards_eye[c]
-        return mask, P
+            offset[:, c] = u * camera.right[c] + v * camera.up[c] + h * towards_eye[c]
+        return mask, C + offset, offset
     # The ray E + t·d̂ meets |X − C| = r where t² + 2t·(d̂·(E − C)) + |E − C|² − r² = 0.
     d = [
         camera.forward[c] + camera.tan_half * (x * camera.right[c] + y * camera.up[c])
         for c in range(3)
     ]
     length = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-    EC = camera.eye - C
+    EC = camera.eye_offset
     b = (d[0] * EC[0] + d[1] * EC[1] + d[2] * EC[2]) / length
     c = float(EC @ EC) - r * r
     disc = b * b - c
     mask = disc > 0
     # The nearer root, written as c/q to avoid cancellation (q = −b + √disc > 0).
     t = c / (-b[mask] + np.sqrt(disc[mask])) / length[mask]
-    P = np.empty((t.size, 3))
+    P, offset = np.empty((t.size, 3)), np.empty((t.size, 3))
     for k in range(3):
         P[:, k] = camera.eye[k] + t * d[k][mask]
-    return mask, P
+        offset[:, k] = EC[k] + t * d[k][mask]
+    return mask, P, offset
+
+
+MEMORY_BOUND = 3 << 30  # bytes an image's arrays may take at their peak (docs/numerics.md)
+BYTES_PER_PIXEL = {"render": 128, "solve": 320}  # peaks measured at 512² and 1024², rounded up
+BYTES_PER_EXTRA = 48  # each further light or occluder: its L, distance, mask or ray hits
+
+
+def check_memory(problem: Problem | None, size: int, what: str = "render", place: str = "") -> None:
+    """Refuse up front an image whose arrays would pass :data:`MEMORY_BOUND`, saying how much
+    it would need and the largest size that fits (``what``: "render" for a picture, "solve"
+    for the pixel records of ``phongcalc solve`` and bench's whole-array runs)."""
+    extra = 0
+    if problem is not None:
+        extra = max(0, len(problem.lights) - 1) + len(problem.extra.get("occluders") or ())
+    per_pixel = BYTES_PER_PIXEL[what] + BYTES_PER_EXTRA * extra
+    need = size * size * per_pixel
+    if need > MEMORY_BOUND:
+        fits = math.isqrt(MEMORY_BOUND // per_pixel)
+        raise PhongError(
+            f"{place or 'size ' + str(size)} needs about {need / 2**30:.1f} GiB ({size}² pixels "
+            f"× {per_pixel} bytes), more than phongcalc's bound of {MEMORY_BOUND >> 30} GiB; "
+            f"choose a size of at most {fits}."
+        )
 
 
 def sphere_geometry(problem: Problem, size: int):
@@ -153,8 +185,7 @@ def sphere_geometry(problem: Problem, size: int):
     if problem.extra.get("occluders"):
         mask, P, N = scene_points(camera, size, problem.extra["occluders"])
     else:
-        mask, P = sphere_points(camera, size)
-        N = P - camera.center
+        mask, P, N = sphere_points(camera, size)  # N = P − C, relative to the centre
     V = camera.view(P)
     Ls, distances = light_arrays(problem, P)
     return mask, P, N, V, Ls, distances
@@ -199,6 +230,7 @@ def scene_points(camera: Camera, size: int, occluders) -> tuple[np.ndarray, np.n
 
 def shade_sphere(problem: Problem, size: int, precision: str = "float32"):
     """``(mask, P, shading)``: the batch path's Shading of every visible pixel."""
+    check_memory(problem, size, "solve", f'{problem.path}: [sphere] "size" = {size}')
     mask, P, N, V, Ls, distances = sphere_geometry(problem, size)
     lit = shadow_masks(problem, P, Ls)
     return mask, P, shade_batch(problem, precision, N, V, Ls, distances, lit)
@@ -212,6 +244,7 @@ def render_sphere(problem: Problem, size: int, precision="float32", background=(
     >>> rgb[2, 2].tolist(), rgb[0, 0].tolist()  # lecture Q4: [1.22, 1.22, 0] shown as [1, 1, 0]
     ([1.0, 1.0, 0.0], [0.0, 0.0, 0.0])
     """
+    check_memory(problem, size, "render")
     mask, P, N, V, Ls, distances = sphere_geometry(problem, size)
     lit = shadow_masks(problem, P, Ls)
     colours = shade_colours(problem, precision, N, V, Ls, distances, lit)
@@ -236,12 +269,21 @@ def write_png(rgb: np.ndarray, path) -> None:
         raise PhongError(f"{path}: cannot be written ({exc.strerror}); check the folder.") from None
 
 
+PREVIEW_COLUMNS = 256
+
+
 def preview(rgb: np.ndarray):
     """A true-colour terminal preview: one character per pixel column and two pixel rows.
 
     The upper half block ▀ takes the upper pixel as its colour and the lower as its background.
+    An image wider than :data:`PREVIEW_COLUMNS` is shown every k-th pixel (a terminal has no
+    more columns, and 2000² cells took 40 s to build).
     """
     from rich.text import Text
+
+    step = -(-rgb.shape[1] // PREVIEW_COLUMNS)
+    if step > 1:
+        rgb = rgb[::step, ::step]
 
     rows = rgb.shape[0] + rgb.shape[0] % 2
     padded = np.zeros((rows,) + rgb.shape[1:])
