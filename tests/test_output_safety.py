@@ -553,6 +553,42 @@ def test_ctrl_c_says_what_was_written_and_exits_130(tmp_path, monkeypatch):
     ]
 
 
+def test_a_real_sigint_to_the_console_script(tmp_path):
+    """SIGINT to ``phongcalc generate`` (the installed script) once some variants are written."""
+    import signal
+    import sys
+    import time
+
+    exe = shutil.which("phongcalc", path=str(Path(sys.executable).parent))
+    if exe is None:
+        pytest.skip("the phongcalc console script is not installed")
+    out = tmp_path / "v"
+    proc = subprocess.Popen(
+        [exe, "generate", str(POINT_P), "--count", "1000", "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    for _ in range(600):  # until the folder is made (a guard, not a timing assertion)
+        if out.is_dir():
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    [line] = stderr.splitlines()
+    written = sorted(p.name for p in out.iterdir())
+    n = len(written)
+    said = f"wrote {n} file" if n else "wrote no file"
+    assert line.startswith(f"phongcalc: interrupted; {said}")
+    assert f"not written: {2000 - n} planned files" in line
+    assert line.endswith("no partial file is left.")
+    assert not [p for p in written if p.startswith(".")]  # no temporary file
+    for p in out.glob("*.toml"):  # each file complete
+        assert tomllib.loads(p.read_text(encoding="utf-8"))["expected"]["tolerance"] == 0.005
+    assert "Traceback" not in stdout + stderr
+
+
 def test_an_interrupted_write_leaves_the_old_file(tmp_path):
     """Atomic: the old file or the new one, never half, and no temporary file left behind."""
     target = tmp_path / "a.txt"

@@ -304,8 +304,8 @@ def write_variants(
     variant(problem, seed, 1)  # a problem that cannot be varied fails before the folder is made
     stem = Path(problem.path).stem if problem.path != "<flags>" else "problem"
     names = [f"{stem}-v{k:02d}{ext}" for k in range(1, count + 1) for ext in (".toml", ".md")]
-    outputs.folder(out)
     outputs.plan([out / name for name in names], folder=out)  # all refused before any is written
+    outputs.folder(out)
     written = []
     for k in range(1, count + 1):
         v = variant(problem, seed, k)

@@ -560,9 +560,9 @@ def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outpu
     three_dir = three_dir or DEMO_DIR / "node_modules" / "three"
     page_text = demo_page(problem, "./three")
     files = [name for name in THREE_FILES if (three_dir / name).is_file()]
-    out = outputs.folder(out)
-    page = out / "index.html"
+    page = Path(out) / "index.html"
     outputs.plan([page] + [out / "three" / name for name in files], folder=out)
+    out = outputs.folder(out)
     for name in files:
         target = out / "three" / name
         outputs.folder(target.parent)
