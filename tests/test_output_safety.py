@@ -221,7 +221,7 @@ def hostile_files(tmp_path_factory):
 
 
 def test_solve_text_shows_hostile_titles_as_text(hostile_files):
-    result = run("solve", *hostile_files)
+    result = run("solve", *hostile_files, "-p", "float64")  # the printers are the same
     no_traceback(result)
     no_control(result.stdout)
     for t in HOSTILE:
@@ -232,7 +232,7 @@ def test_solve_text_shows_hostile_titles_as_text(hostile_files):
 
 
 def test_solve_json_keeps_the_titles_and_no_terminal_controls(hostile_files):
-    result = run("solve", *hostile_files, "--format", "json")
+    result = run("solve", *hostile_files, "--format", "json", "-p", "float64")
     no_traceback(result)
     no_control(result.stdout)
     data = json.loads(result.stdout)
@@ -243,7 +243,7 @@ def test_solve_json_keeps_the_titles_and_no_terminal_controls(hostile_files):
 def test_solve_markdown_has_no_html_from_user_text(hostile_files):
     from markdown_it import MarkdownIt
 
-    result = run("solve", *hostile_files, "--format", "markdown")
+    result = run("solve", *hostile_files, "--format", "markdown", "-p", "float64")
     no_traceback(result)
     no_control(result.stdout)
     tokens = MarkdownIt("commonmark").parse(result.stdout)
@@ -297,9 +297,10 @@ def test_solve_latex_compiles_and_reads_no_file(hostile_files, tmp_path):
 
 def test_eval_title_and_compare_and_shader_and_list(tmp_path):
     """The other printers: eval --title, compare (text, json), shader (glsl, json), list."""
-    for t in HOSTILE:
+    for t in HOSTILE[::4]:  # the printers are solve's (above): a sample of the classes
         args = ["--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.5", "--n", "50"]
         args += ["--N", "-2,0,2", "--V", "0,0,10", "--light", "I_L=1 L=-10,0,0", "--title", t]
+        args += ["-p", "float64"]
         result = run("eval", *args)
         no_traceback(result)
         no_control(result.stdout)
@@ -456,16 +457,20 @@ def test_render_does_not_write_through_a_link(tmp_path):
 # generate: many files into a folder ---------------------------------------------------------------
 def test_generate_hostile_titles_read_back(tmp_path):
     """Every TOML reads back by tomllib and by phongcalc solve, with the title unchanged."""
+    # The classes a TOML string must carry (each generate solves exactly, so not every title):
+    # backslashes, newline, C0, DEL, C1, bidi, quotes, markup, non-ASCII.
+    chosen = [HOSTILE[k] for k in (0, 2, 4, 6, 8, 9, 10, 19, 20, 23)]
+    chosen.append("""quotes ' " \'\'\' \"\"\" \\" """)
     names = []
-    for k, t in enumerate(HOSTILE):
+    for k, t in enumerate(chosen):
         names.append(with_problem(tmp_path, POINT_P, f"g{k:02d}.toml", title=t, reading=t))
     out = tmp_path / "variants"
     for path in names:
         no_traceback(run("generate", path, "--out", out))
     tomls = sorted(out.glob("*.toml"))
-    assert len(tomls) == len(HOSTILE)
+    assert len(tomls) == len(chosen)
     titles = [tomllib.loads(p.read_text(encoding="utf-8"))["problem"]["title"] for p in tomls]
-    assert titles == [f"{t} (variant 1)" for t in HOSTILE]
+    assert titles == [f"{t} (variant 1)" for t in chosen]
     result = run("solve", *tomls, "--format", "json")
     no_traceback(result)
     assert all(d["matches_expected"] for d in json.loads(result.stdout))

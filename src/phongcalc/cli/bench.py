@@ -129,7 +129,10 @@ def bench(
         except PhongError as exc:
             raise fail(str(exc)) from None
     if format is BenchFormat.json:
-        sys.stdout.write(json.dumps(as_json(report), indent=2, ensure_ascii=False) + "\n")
+        from ..escape import json_text
+
+        text = json.dumps(as_json(report), indent=2, ensure_ascii=False)
+        sys.stdout.write(json_text(text) + "\n")
         return
     if format is BenchFormat.markdown:
         sys.stdout.write(markdown_report(report))
