@@ -666,6 +666,38 @@ def test_demo_server_binds_127_0_0_1_and_serves_only_the_folder(tmp_path):
     assert not thread.is_alive()
 
 
+def test_demo_serve_runs_the_local_server_until_ctrl_c(tmp_path, monkeypatch):
+    """``demo --serve --port 0``: bound to 127.0.0.1 on a free port; Ctrl-C stops it (exit 0)."""
+    import phongcalc.shader as shader
+
+    made, real = [], shader.demo_server
+
+    def server(folder, port):
+        s = real(folder, port)
+        made.append(s)
+
+        def serve_forever():  # one real request, then the user's Ctrl-C
+            port = s.server_address[1]
+            thread = threading.Thread(target=s.handle_request, daemon=True)
+            thread.start()
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/index.html", timeout=10) as r:
+                assert b"importmap" in r.read()
+            thread.join(timeout=10)
+            raise KeyboardInterrupt
+
+        s.serve_forever = serve_forever
+        return s
+
+    monkeypatch.setattr(shader, "demo_server", server)
+    result = run("demo", POINT_P, "--out", tmp_path / "d", "--serve", "--port", "0")
+    no_traceback(result)
+    [s] = made
+    assert s.server_address[0] == "127.0.0.1"
+    assert f"http://127.0.0.1:{s.server_address[1]}/index.html" in result.stdout
+    assert "stopped the server." in result.stdout
+    assert s.socket.fileno() == -1  # closed
+
+
 def test_demo_folder_runs_in_the_browser(tmp_path):
     """The written folder, served alone, draws in headless Chromium (HTML read back)."""
     from phongcalc.shader import demo_server

@@ -73,7 +73,7 @@ def fail(message: str, code: int = 2) -> typer.Exit:
     from ..escape import terminal
 
     console = Console(stderr=True, highlight=False, soft_wrap=True)
-    console.print(terminal(message), style="red", markup=False)  # no ESC or markup from input
+    console.print(terminal(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
     return typer.Exit(code)
 
 

@@ -40,7 +40,7 @@ def warn(message: str) -> None:
     from ..escape import terminal
 
     Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {terminal(message)}", style="yellow", markup=False
+        f"warning: {terminal(message)}", style="yellow", markup=False, emoji=False
     )
 
 
