@@ -18,7 +18,7 @@ from conftest import PROBLEMS
 from phongcalc.cli import app
 from phongcalc.errors import PhongError
 from phongcalc.load import load_problem
-from phongcalc.shader import DEMO_DIR, demo_page, shader_program
+from phongcalc.shader import THREE_FILES, THREE_VERSION, demo_page, shader_program
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -255,17 +255,51 @@ def test_demo_of_a_view_coordinate_problem_keeps_the_uniforms():
     assert scene["program"]["uniforms"] == shader_program(load_problem(POINT_P)).uniforms
 
 
-def test_cli_demo_writes_the_page_and_says_how_to_serve_it(tmp_path):
-    """The page and the three.js it imports in one folder; the hint serves that folder only,
-    on 127.0.0.1 (issue 14: it served a common parent on every interface)."""
+def importmap_of(page: str) -> dict:
+    return json.loads(re.search(r'<script type="importmap">(.*?)</script>', page).group(1))
+
+
+def test_cli_demo_loads_a_pinned_three_with_integrity_and_says_how_to_serve_it(tmp_path):
+    """Without --three the page imports the pinned CDN version, every module with its hash."""
     out = tmp_path / "q08"
     result = runner.invoke(app, ["demo", POINT_P, "--out", str(out)])
     assert result.exit_code == 0, result.output
-    page = (out / "index.html").read_text(encoding="utf-8")
-    assert '"three": "./three/build/three.module.js"' in page
+    importmap = importmap_of((out / "index.html").read_text(encoding="utf-8"))
+    base = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}/"
+    assert importmap["imports"] == {
+        "three": base + "build/three.module.js",
+        "three/addons/": base + "examples/jsm/",
+    }
+    assert importmap["integrity"] == {base + name: sri for name, sri in THREE_FILES.items()}
+    assert all(re.fullmatch(r"sha384-[A-Za-z0-9+/]{64}", sri) for sri in THREE_FILES.values())
+    # The page is all a server needs: serve the output folder alone, on this machine only.
     assert f"python3 -m http.server --bind 127.0.0.1 --directory {out} 8000" in result.output
     assert "http://127.0.0.1:8000/index.html" in result.output
-    three = DEMO_DIR / "node_modules" / "three"
-    for name in ("build/three.module.js", "build/three.core.js"):
-        if (three / name).is_file():  # copied byte for byte
-            assert (out / "three" / name).read_bytes() == (three / name).read_bytes()
+    assert list(out.iterdir()) == [out / "index.html"]
+
+
+def test_cli_demo_with_a_local_three_copies_the_modules_the_page_imports(tmp_path):
+    three = tmp_path / "three"
+    for k, name in enumerate(THREE_FILES):
+        (three / name).parent.mkdir(parents=True, exist_ok=True)
+        (three / name).write_text(f"// module {k}\n", encoding="utf-8")
+    out = tmp_path / "page"
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(three)])
+    assert result.exit_code == 0, result.output
+    for name in THREE_FILES:
+        assert (out / "three" / name).read_bytes() == (three / name).read_bytes()
+    importmap = importmap_of((out / "index.html").read_text(encoding="utf-8"))
+    assert importmap == {
+        "imports": {
+            "three": "./three/build/three.module.js",
+            "three/addons/": "./three/examples/jsm/",
+        }
+    }
+
+
+def test_cli_demo_with_a_folder_that_is_not_three_is_one_line(tmp_path):
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(tmp_path / "p"), "--three", "."])
+    assert result.exit_code == 2
+    assert "has no build/three.module.js" in result.output
+    assert len(result.output.strip().splitlines()) == 1
+    assert not (tmp_path / "p").exists()
