@@ -454,6 +454,33 @@ def test_render_does_not_write_through_a_link(tmp_path):
     assert result.exit_code == 2  # not an OBJ, but above all: never written over
 
 
+def test_handout_named_like_html_links_its_figures_safely(tmp_path):
+    """``solve --out`` with a hostile handout name: the figure's name ends no Markdown link and
+    puts no HTML in the page; LaTeX includes the figure that is there (pdflatex compiles)."""
+    from markdown_it import MarkdownIt
+
+    md = tmp_path / "a) <img src=x onerror=alert(1)> $#%.md"
+    no_traceback(run("solve", SWEEP, "-f", "markdown", "-p", "float64", "--out", md))
+    tokens = MarkdownIt("commonmark").parse(md.read_text(encoding="utf-8"))
+    children = [c for t in tokens for c in t.children or []]
+    kinds = {t.type for t in tokens} | {c.type for c in children}
+    assert not kinds & {"html_block", "html_inline"}
+    [image] = [c for c in children if c.type == "image"]
+    from urllib.parse import unquote
+
+    assert (tmp_path / unquote(image.attrs["src"])).is_file()
+    tex = tmp_path / "week 3 {x}.tex"
+    no_traceback(run("solve", SWEEP, "-f", "latex", "-p", "float64", "--out", tex))
+    figure = re.search(r"\\includegraphics\[[^]]*\]\{([^}]*)\}", tex.read_text(encoding="utf-8"))
+    assert (tmp_path / figure.group(1)).is_file()
+    exe = pdflatex()
+    proc = subprocess.run(
+        [exe, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", tex.name],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 0, proc.stdout[-3000:]
+
+
 # generate: many files into a folder ---------------------------------------------------------------
 def test_generate_hostile_titles_read_back(tmp_path):
     """Every TOML reads back by tomllib and by phongcalc solve, with the title unchanged."""

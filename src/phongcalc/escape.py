@@ -219,6 +219,18 @@ def markdown_code(text: str) -> str:
     return f"{fence}{pad}{text}{pad}{fence}"
 
 
+def markdown_url(path: str) -> str:
+    """A relative file name as a Markdown link destination: percent-encoded, so no space,
+    parenthesis or ``<`` in it can end the link.
+
+    >>> markdown_url("a) <b>.png")
+    'a%29%20%3Cb%3E.png'
+    """
+    from urllib.parse import quote
+
+    return quote(one_line(path))
+
+
 # CSV --------------------------------------------------------------------------------------------
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 PLAIN_NUMBER = re.compile(r"[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf|nan)")

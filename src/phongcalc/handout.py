@@ -8,6 +8,7 @@ output policy (:mod:`phongcalc.output`).
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 FIGURE_SIZE = 256  # pixels a side of a sphere's figure
@@ -18,7 +19,11 @@ def figure_names(outcomes, out: Path) -> dict[int, Path]:
     from .scene import SphereAnswer, SweepAnswer
 
     pictures = [o for o in outcomes if isinstance(o, (SweepAnswer, SphereAnswer))]
-    return {id(o): out.parent / f"{out.stem}-{k}.png" for k, o in enumerate(pictures, start=1)}
+    # The handout names its figure in Markdown and in \includegraphics: a name of letters,
+    # digits and - _ . only reads the same in both ("week 3.md" → week-3-1.png; a name like
+    # "a) <img …>.md" would otherwise end the link and put HTML into the page).
+    stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", out.stem).strip("-.") or "figure"
+    return {id(o): out.parent / f"{stem}-{k}.png" for k, o in enumerate(pictures, start=1)}
 
 
 def write_figures(outcomes, out: Path, outputs) -> dict[int, str]:

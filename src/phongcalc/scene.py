@@ -700,6 +700,7 @@ class SweepAnswer(Shows):
         return lines + scene_description(p)
 
     def markdown(self, figure: str | None = None) -> str:
+        from .escape import markdown_url
         from .render import derivation_markdown, markdown_text
 
         p, axis = self.problem, self.run.axis or "s"
@@ -710,7 +711,7 @@ class SweepAnswer(Shows):
         lines += ["**Scene.** " + markdown_text(" ".join(self.scene_lines())), ""]
         lines += ["**Plan.** " + markdown_text(" ".join(plan_sentences(p))), ""]
         if figure:
-            lines += [f"![{markdown_text(p.title)}]({figure})", ""]
+            lines += [f"![{markdown_text(p.title)}]({markdown_url(figure)})", ""]
         lines += [f"| key point | {axis} | value | note |", "|---|---|---|---|"]
         for kp in self.points:
             where = f"{kp.x:.4g}" + (f" … {kp.until:.4g}" if kp.until is not None else "")
@@ -1056,6 +1057,7 @@ class SphereAnswer(Shows):
         return lines + scene_description(p)
 
     def markdown(self, figure: str | None = None) -> str:
+        from .escape import markdown_url
         from .render import derivation_markdown, markdown_text
 
         p = self.problem
@@ -1066,7 +1068,7 @@ class SphereAnswer(Shows):
         lines += ["**Scene.** " + markdown_text(" ".join(self.scene_lines())), ""]
         lines += ["**Plan.** " + markdown_text(" ".join(plan_sentences(p))), ""]
         if figure:
-            lines += [f"![{markdown_text(p.title)}]({figure})", ""]
+            lines += [f"![{markdown_text(p.title)}]({markdown_url(figure)})", ""]
         lines += ["| pixel | I | where | analytic |", "|---|---|---|---|"]
         for name, px, a in self.rows():
             lines.append(
