@@ -79,7 +79,10 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
     else:
         rendered = RENDERERS[fmt.value](outcomes)
     outputs.write_text(out, rendered)
-    print(f"wrote {out}" + "".join(f", {name}" for name in figures.values()), file=sys.stderr)
+    from ..escape import terminal
+
+    said = f"wrote {out}" + "".join(f", {name}" for name in figures.values())
+    print(terminal(said), file=sys.stderr)
 
 
 def check_precision(precision: str) -> None:
