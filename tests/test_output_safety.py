@@ -345,7 +345,7 @@ def test_check_grades_a_class_of_hostile_ids(class_csv, tmp_path):
     report = tmp_path / "report.csv"
     args = ["check", POINT_P, "--answers", class_csv, "--out", report]
     result = runner.invoke(app, [str(a) for a in args], env={"COLUMNS": "200"})  # no "…"
-    no_traceback(result)
+    no_traceback(result, 1)  # half the class is wrong: exit 1 (docs/grading.md)
     no_control(result.stdout + result.stderr)
     assert "[/]" in result.stdout and "[link=https://e.vil]y[/link]" in result.stdout
     rows = list(csv.reader(report.read_text(encoding="utf-8").splitlines()))
@@ -357,7 +357,7 @@ def test_check_grades_a_class_of_hostile_ids(class_csv, tmp_path):
     # 1,1,0 is right; 1.04 is the unclamped sum, wrong (the no_clamp mistake)
     assert [r[2] for r in rows[1:]] == ["no", "yes"] * (len(IDS) // 2)
     js = tmp_path / "report.json"
-    no_traceback(run("check", POINT_P, "--answers", class_csv, "--out", js))
+    no_traceback(run("check", POINT_P, "--answers", class_csv, "--out", js), 1)
     data = json.loads(js.read_text(encoding="utf-8"))
     assert IDS[0] in json.dumps(data, ensure_ascii=False)
 
@@ -368,7 +368,7 @@ def test_check_markup_crash_repro(tmp_path):
     answers.write_text("id,answer\n[/],1.04\n", encoding="utf-8")
     out = tmp_path / "r.csv"
     result = run("check", POINT_P, "--answers", answers, "--out", out)
-    no_traceback(result)
+    no_traceback(result, 1)  # graded, and wrong: exit 1
     assert list(csv.reader(out.open(encoding="utf-8")))[1][:3] == ["[/]", "2", "no"]
 
 
@@ -390,7 +390,7 @@ def test_check_refuses_to_replace_a_report_without_force(class_csv, tmp_path):
     result = run("check", POINT_P, "--answers", class_csv, "--out", out)
     assert result.exit_code == 2 and "--force" in result.stderr
     assert out.read_text(encoding="utf-8") == "hand-made\n"
-    no_traceback(run("check", POINT_P, "--answers", class_csv, "--out", out, "--force"))
+    no_traceback(run("check", POINT_P, "--answers", class_csv, "--out", out, "--force"), 1)
     assert out.read_text(encoding="utf-8").startswith("id,line,right")
 
 
@@ -575,14 +575,15 @@ def test_ctrl_c_says_what_was_written_and_exits_130(tmp_path, monkeypatch):
     result = run("generate", POINT_P, "--count", "4", "--out", out)
     assert result.exit_code == 130
     [line] = result.stderr.splitlines()
-    assert line.startswith("phongcalc: interrupted; wrote 4 files (")
-    assert "not written: 4 planned files" in line and "q08-point-p-v03.toml" in line
-    assert sorted(p.name for p in out.iterdir()) == [
-        "q08-point-p-v01.md",
-        "q08-point-p-v01.toml",
-        "q08-point-p-v02.md",
-        "q08-point-p-v02.toml",
-    ]
+    # Four files a variant (problem, question sheet in Markdown and LaTeX, solution), then the
+    # class's key (CSV, JSON): 2 variants written, 2 and the key not.
+    assert line.startswith("phongcalc: interrupted; wrote 8 files (")
+    assert "not written: 10 planned files" in line and "q08-point-p-v03.toml" in line
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        f"q08-point-p-v0{k}{ext}"
+        for k in (1, 2)
+        for ext in (".toml", "-question.md", "-question.tex", ".md")
+    )
 
 
 def test_a_real_sigint_to_the_console_script(tmp_path):
@@ -596,13 +597,13 @@ def test_a_real_sigint_to_the_console_script(tmp_path):
         pytest.skip("the phongcalc console script is not installed")
     out = tmp_path / "v"
     proc = subprocess.Popen(
-        [exe, "generate", str(POINT_P), "--count", "1000", "--out", str(out)],
+        [exe, "generate", str(POINT_P), "--count", "40", "--out", str(out)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
-    for _ in range(600):  # until the folder is made (a guard, not a timing assertion)
-        if out.is_dir():
+    for _ in range(2400):  # until the first variant is written (a guard, not a timing assertion)
+        if (out / "q08-point-p-v01.md").exists() or proc.poll() is not None:
             break
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
@@ -611,9 +612,9 @@ def test_a_real_sigint_to_the_console_script(tmp_path):
     [line] = stderr.splitlines()
     written = sorted(p.name for p in out.iterdir())
     n = len(written)
-    said = f"wrote {n} file" if n else "wrote no file"
-    assert line.startswith(f"phongcalc: interrupted; {said}")
-    assert f"not written: {2000 - n} planned files" in line
+    assert line.startswith(f"phongcalc: interrupted; wrote {n} file")
+    missing = re.search(r"not written: (\d+) planned files", line)
+    assert missing and int(missing.group(1)) + n == 4 * 40 + 2  # 4 files a variant, the key
     assert line.endswith("no partial file is left.")
     assert not [p for p in written if p.startswith(".")]  # no temporary file
     for p in out.glob("*.toml"):  # each file complete

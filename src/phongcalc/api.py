@@ -37,6 +37,10 @@ def solve_problem(problem: Problem, precision: str = "exact"):
         from .scene import solve_extension
 
         return solve_extension(problem, precision)
+    if precision == "float64":  # plain Python floats: no numpy, no mpmath (fastpoint.py)
+        from .fastpoint import derivation
+
+        return derivation(problem)
     from .engine import shade
     from .steps import derive
 

@@ -88,7 +88,7 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
 def check_precision(precision: str) -> None:
     from ..arith import arith_for
 
-    if precision == "all":
+    if precision in ("all", "float64"):  # (float64 needs no backend made: numpy stays out)
         return
     try:
         arith_for(precision)
@@ -302,8 +302,8 @@ def list_(
     from rich.table import Column, Table
     from rich.text import Text
 
-    from ..engine import shade
     from ..escape import terminal
+    from ..fastpoint import engine_colour
     from ..load import load_problem
 
     bundled = directory == Path("problems") and not directory.exists()
@@ -331,7 +331,7 @@ def list_(
                 kind = "sweep" if "sweep" in problem.extra else "sphere"
                 colour = f"{kind}: see phongcalc solve"
             else:
-                got = shade(problem, "float64").I
+                got = engine_colour(problem)  # the engine's float64 I, in plain floats
                 colour = "[" + ", ".join(f"{float(x):.4g}" for x in got) + "]"
             want = problem.expected.I if problem.expected and problem.expected.I else None
             want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"
