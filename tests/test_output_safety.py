@@ -221,7 +221,7 @@ def hostile_files(tmp_path_factory):
 
 
 def test_solve_text_shows_hostile_titles_as_text(hostile_files):
-    result = run("solve", *hostile_files)
+    result = run("solve", *hostile_files, "-p", "float64")  # the printers are the same
     no_traceback(result)
     no_control(result.stdout)
     for t in HOSTILE:
@@ -232,7 +232,7 @@ def test_solve_text_shows_hostile_titles_as_text(hostile_files):
 
 
 def test_solve_json_keeps_the_titles_and_no_terminal_controls(hostile_files):
-    result = run("solve", *hostile_files, "--format", "json")
+    result = run("solve", *hostile_files, "--format", "json", "-p", "float64")
     no_traceback(result)
     no_control(result.stdout)
     data = json.loads(result.stdout)
@@ -243,7 +243,7 @@ def test_solve_json_keeps_the_titles_and_no_terminal_controls(hostile_files):
 def test_solve_markdown_has_no_html_from_user_text(hostile_files):
     from markdown_it import MarkdownIt
 
-    result = run("solve", *hostile_files, "--format", "markdown")
+    result = run("solve", *hostile_files, "--format", "markdown", "-p", "float64")
     no_traceback(result)
     no_control(result.stdout)
     tokens = MarkdownIt("commonmark").parse(result.stdout)
@@ -297,9 +297,10 @@ def test_solve_latex_compiles_and_reads_no_file(hostile_files, tmp_path):
 
 def test_eval_title_and_compare_and_shader_and_list(tmp_path):
     """The other printers: eval --title, compare (text, json), shader (glsl, json), list."""
-    for t in HOSTILE:
+    for t in HOSTILE[::4]:  # the printers are solve's (above): a sample of the classes
         args = ["--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.5", "--n", "50"]
         args += ["--N", "-2,0,2", "--V", "0,0,10", "--light", "I_L=1 L=-10,0,0", "--title", t]
+        args += ["-p", "float64"]
         result = run("eval", *args)
         no_traceback(result)
         no_control(result.stdout)
@@ -453,19 +454,50 @@ def test_render_does_not_write_through_a_link(tmp_path):
     assert result.exit_code == 2  # not an OBJ, but above all: never written over
 
 
+def test_handout_named_like_html_links_its_figures_safely(tmp_path):
+    """``solve --out`` with a hostile handout name: the figure's name ends no Markdown link and
+    puts no HTML in the page; LaTeX includes the figure that is there (pdflatex compiles)."""
+    from markdown_it import MarkdownIt
+
+    md = tmp_path / "a) <img src=x onerror=alert(1)> $#%.md"
+    no_traceback(run("solve", SWEEP, "-f", "markdown", "-p", "float64", "--out", md))
+    tokens = MarkdownIt("commonmark").parse(md.read_text(encoding="utf-8"))
+    children = [c for t in tokens for c in t.children or []]
+    kinds = {t.type for t in tokens} | {c.type for c in children}
+    assert not kinds & {"html_block", "html_inline"}
+    [image] = [c for c in children if c.type == "image"]
+    from urllib.parse import unquote
+
+    assert (tmp_path / unquote(image.attrs["src"])).is_file()
+    tex = tmp_path / "week 3 {x}.tex"
+    no_traceback(run("solve", SWEEP, "-f", "latex", "-p", "float64", "--out", tex))
+    figure = re.search(r"\\includegraphics\[[^]]*\]\{([^}]*)\}", tex.read_text(encoding="utf-8"))
+    assert (tmp_path / figure.group(1)).is_file()
+    exe = pdflatex()
+    proc = subprocess.run(
+        [exe, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", tex.name],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 0, proc.stdout[-3000:]
+
+
 # generate: many files into a folder ---------------------------------------------------------------
 def test_generate_hostile_titles_read_back(tmp_path):
     """Every TOML reads back by tomllib and by phongcalc solve, with the title unchanged."""
+    # The classes a TOML string must carry (each generate solves exactly, so not every title):
+    # backslashes, newline, C0, DEL, C1, bidi, quotes, markup, non-ASCII.
+    chosen = [HOSTILE[k] for k in (0, 2, 4, 6, 8, 9, 10, 19, 20, 23)]
+    chosen.append("""quotes ' " \'\'\' \"\"\" \\" """)
     names = []
-    for k, t in enumerate(HOSTILE):
+    for k, t in enumerate(chosen):
         names.append(with_problem(tmp_path, POINT_P, f"g{k:02d}.toml", title=t, reading=t))
     out = tmp_path / "variants"
     for path in names:
         no_traceback(run("generate", path, "--out", out))
     tomls = sorted(out.glob("*.toml"))
-    assert len(tomls) == len(HOSTILE)
+    assert len(tomls) == len(chosen)
     titles = [tomllib.loads(p.read_text(encoding="utf-8"))["problem"]["title"] for p in tomls]
-    assert titles == [f"{t} (variant 1)" for t in HOSTILE]
+    assert titles == [f"{t} (variant 1)" for t in chosen]
     result = run("solve", *tomls, "--format", "json")
     no_traceback(result)
     assert all(d["matches_expected"] for d in json.loads(result.stdout))
@@ -554,6 +586,42 @@ def test_ctrl_c_says_what_was_written_and_exits_130(tmp_path, monkeypatch):
     )
 
 
+def test_a_real_sigint_to_the_console_script(tmp_path):
+    """SIGINT to ``phongcalc generate`` (the installed script) once some variants are written."""
+    import signal
+    import sys
+    import time
+
+    exe = shutil.which("phongcalc", path=str(Path(sys.executable).parent))
+    if exe is None:
+        pytest.skip("the phongcalc console script is not installed")
+    out = tmp_path / "v"
+    proc = subprocess.Popen(
+        [exe, "generate", str(POINT_P), "--count", "40", "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    for _ in range(2400):  # until the first variant is written (a guard, not a timing assertion)
+        if (out / "q08-point-p-v01.md").exists() or proc.poll() is not None:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    [line] = stderr.splitlines()
+    written = sorted(p.name for p in out.iterdir())
+    n = len(written)
+    assert line.startswith(f"phongcalc: interrupted; wrote {n} file")
+    missing = re.search(r"not written: (\d+) planned files", line)
+    assert missing and int(missing.group(1)) + n == 4 * 40 + 2  # 4 files a variant, the key
+    assert line.endswith("no partial file is left.")
+    assert not [p for p in written if p.startswith(".")]  # no temporary file
+    for p in out.glob("*.toml"):  # each file complete
+        assert tomllib.loads(p.read_text(encoding="utf-8"))["expected"]["tolerance"] == 0.005
+    assert "Traceback" not in stdout + stderr
+
+
 def test_an_interrupted_write_leaves_the_old_file(tmp_path):
     """Atomic: the old file or the new one, never half, and no temporary file left behind."""
     target = tmp_path / "a.txt"
@@ -624,6 +692,38 @@ def test_demo_server_binds_127_0_0_1_and_serves_only_the_folder(tmp_path):
         server.server_close()
         thread.join(timeout=10)
     assert not thread.is_alive()
+
+
+def test_demo_serve_runs_the_local_server_until_ctrl_c(tmp_path, monkeypatch):
+    """``demo --serve --port 0``: bound to 127.0.0.1 on a free port; Ctrl-C stops it (exit 0)."""
+    import phongcalc.shader as shader
+
+    made, real = [], shader.demo_server
+
+    def server(folder, port):
+        s = real(folder, port)
+        made.append(s)
+
+        def serve_forever():  # one real request, then the user's Ctrl-C
+            port = s.server_address[1]
+            thread = threading.Thread(target=s.handle_request, daemon=True)
+            thread.start()
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/index.html", timeout=10) as r:
+                assert b"importmap" in r.read()
+            thread.join(timeout=10)
+            raise KeyboardInterrupt
+
+        s.serve_forever = serve_forever
+        return s
+
+    monkeypatch.setattr(shader, "demo_server", server)
+    result = run("demo", POINT_P, "--out", tmp_path / "d", "--serve", "--port", "0")
+    no_traceback(result)
+    [s] = made
+    assert s.server_address[0] == "127.0.0.1"
+    assert f"http://127.0.0.1:{s.server_address[1]}/index.html" in result.stdout
+    assert "stopped the server." in result.stdout
+    assert s.socket.fileno() == -1  # closed
 
 
 def test_demo_folder_runs_in_the_browser(tmp_path):

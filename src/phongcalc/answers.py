@@ -68,10 +68,55 @@ def matches(got, want, tolerance) -> bool:
 
 
 class Shows:
-    """Jupyter and print() for a sweep's or a sphere's answer: the command line's printers."""
+    """What a sweep's and a sphere's answer share: their handout around the table of key points
+    or pixels, and Jupyter and print() through the command line's printers."""
 
     def _repr_markdown_(self) -> str:
         return self.markdown()
+
+    def handout_markdown(self, table: list[str], figure: str | None) -> str:
+        """Title, meta, reading, scene, plan, figure, ``table``, each key point's derivation."""
+        from .escape import markdown_url
+        from .render import derivation_markdown, markdown_text
+
+        p = self.problem
+        lines = [f"## {markdown_text(p.title)}", ""]
+        lines += [handout_meta(p, f"{self.picture_precision} (the batch path)"), ""]
+        if p.reading:
+            lines += [f"> **Reading.** {markdown_text(p.reading)}", ""]
+        lines += ["**Scene.** " + markdown_text(" ".join(self.scene_lines())), ""]
+        lines += ["**Plan.** " + markdown_text(" ".join(plan_sentences(p))), ""]
+        if figure:
+            lines += [f"![{markdown_text(p.title)}]({markdown_url(figure)})", ""]
+        lines += [*table, ""]
+        for label, d in self.derivations():
+            lines += [f"### At {markdown_text(label)}", ""]
+            lines += [derivation_markdown(d, heading=False)]
+        lines += check_markdown(self.checks, self.expected)
+        return "\n".join(lines).rstrip() + "\n"
+
+    def handout_latex(self, table: list[str], figure: str | None) -> str:
+        """The same as LaTeX body text."""
+        from .render import derivation_latex, latex_text
+
+        p = self.problem
+        body = [rf"\section*{{{latex_text(p.title)}}}"]
+        meta = handout_meta(p, self.picture_precision, md=False)
+        body.append(r"\noindent " + latex_text(meta) + r"\par")
+        if p.reading:
+            body.append(r"\begin{quote}\textit{Reading.} " + latex_text(p.reading) + r"\end{quote}")
+        scene = latex_text(" ".join(self.scene_lines()))
+        body.append(r"\noindent\textbf{Scene.} " + scene + r"\par")
+        plan = latex_text(" ".join(plan_sentences(p)))
+        body.append(r"\noindent\textbf{Plan.} " + plan + r"\par")
+        if figure:
+            body.append(latex_figure(figure))
+        body += table
+        for label, d in self.derivations():
+            body.append(rf"\subsection*{{At {latex_text(label)}}}")
+            body.append(derivation_latex(d, heading=False))
+        body += check_latex(self.checks, self.expected)
+        return "\n".join(body)
 
     def __str__(self) -> str:
         from .render import plain_text
@@ -92,6 +137,10 @@ class SweepAnswer(Shows):
     @property
     def problem(self) -> Problem:
         return self.run.problem
+
+    @property
+    def picture_precision(self) -> str:
+        return self.run.precision
 
     def peak(self) -> tuple[int, np.ndarray, np.ndarray]:
         """The sample where the total (largest channel, before clamping) is largest."""
@@ -203,62 +252,33 @@ class SweepAnswer(Shows):
         return lines + scene_description(p)
 
     def markdown(self, figure: str | None = None) -> str:
-        from .render import derivation_markdown, markdown_text
+        from .render import markdown_text
 
-        p, axis = self.problem, self.run.axis or "s"
-        lines = [f"## {markdown_text(p.title)}", ""]
-        lines += [handout_meta(p, f"{self.run.precision} (the batch path)"), ""]
-        if p.reading:
-            lines += [f"> **Reading.** {markdown_text(p.reading)}", ""]
-        lines += ["**Scene.** " + markdown_text(" ".join(self.scene_lines())), ""]
-        lines += ["**Plan.** " + markdown_text(" ".join(plan_sentences(p))), ""]
-        if figure:
-            lines += [f"![{markdown_text(p.title)}]({figure})", ""]
-        lines += [f"| key point | {axis} | value | note |", "|---|---|---|---|"]
+        axis = self.run.axis or "s"
+        lines = [f"| key point | {axis} | value | note |", "|---|---|---|---|"]
         for kp in self.points:
             where = f"{kp.x:.4g}" + (f" … {kp.until:.4g}" if kp.until is not None else "")
             value = "" if kp.value is None else f"{kp.value:.4g}"
             lines.append(f"| {kp.name} | {where} | {value} | {markdown_text(kp.text)} |")
-        lines.append("")
-        for label, d in self.derivations():
-            lines += [f"### At {markdown_text(label)}", ""]
-            lines += [derivation_markdown(d, heading=False)]
-        lines += check_markdown(self.checks, self.expected)
-        return "\n".join(lines).rstrip() + "\n"
+        return self.handout_markdown(lines, figure)
 
     def latex(self, figure: str | None = None) -> str:
-        from .render import derivation_latex, latex_text
+        from .render import latex_text
 
-        p, axis = self.problem, self.run.axis or "s"
+        axis = self.run.axis or "s"
         rows = [
             rf"{latex_text(kp.name)} & {kp.x:.4g}"
             + (f" -- {kp.until:.4g}" if kp.until is not None else "")
             + (rf" & {kp.value:.4g} \\" if kp.value is not None else r" & \\")
             for kp in self.points
         ]
-        body = [rf"\section*{{{latex_text(p.title)}}}"]
-        body.append(r"\noindent " + latex_text(handout_meta(p, self.run.precision, md=False))
-                    + r"\par")
-        if p.reading:
-            body.append(r"\begin{quote}\textit{Reading.} " + latex_text(p.reading)
-                        + r"\end{quote}")
-        body.append(r"\noindent\textbf{Scene.} " + latex_text(" ".join(self.scene_lines()))
-                    + r"\par")
-        body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(plan_sentences(p)))
-                    + r"\par")
-        if figure:
-            body.append(latex_figure(figure))
-        body += [
+        table = [
             r"\begin{tabular}{lll}",
             rf"key point & ${axis}$ & value \\ \hline",
             *rows,
             r"\end{tabular}",
         ]
-        for label, d in self.derivations():
-            body.append(rf"\subsection*{{At {latex_text(label)}}}")
-            body.append(derivation_latex(d, heading=False))
-        body += check_latex(self.checks, self.expected)
-        return "\n".join(body)
+        return self.handout_latex(table, figure)
 
 
 def sweep_sample(problem: Problem, k: int) -> Problem:
@@ -485,6 +505,10 @@ class SphereAnswer(Shows):
         obj["derivations"] = [{"at": label, **json_object(d)} for label, d in self.derivations()]
         return with_checks(obj, self.checks, self.expected)
 
+    @property
+    def picture_precision(self) -> str:
+        return self.precision
+
     def rows(self):
         """(name, pixel, analytic) for the darkest and the brightest pixel."""
         return (
@@ -559,48 +583,19 @@ class SphereAnswer(Shows):
         return lines + scene_description(p)
 
     def markdown(self, figure: str | None = None) -> str:
-        from .render import derivation_markdown, markdown_text
-
-        p = self.problem
-        lines = [f"## {markdown_text(p.title)}", ""]
-        lines += [handout_meta(p, f"{self.precision} (the batch path)"), ""]
-        if p.reading:
-            lines += [f"> **Reading.** {markdown_text(p.reading)}", ""]
-        lines += ["**Scene.** " + markdown_text(" ".join(self.scene_lines())), ""]
-        lines += ["**Plan.** " + markdown_text(" ".join(plan_sentences(p))), ""]
-        if figure:
-            lines += [f"![{markdown_text(p.title)}]({figure})", ""]
-        lines += ["| pixel | I | where | analytic |", "|---|---|---|---|"]
+        lines = ["| pixel | I | where | analytic |", "|---|---|---|---|"]
         for name, px, a in self.rows():
             lines.append(
                 f"| {name} | {colour_text(px.I_unclamped)} | {self.pixel_text(px)} | "
                 f"{colour_text(a.I_unclamped)} ({a.verdict}: "
                 f"{a.why}) |"
             )
-        lines.append("")
-        for label, d in self.derivations():
-            lines += [f"### At {markdown_text(label)}", ""]
-            lines += [derivation_markdown(d, heading=False)]
-        lines += check_markdown(self.checks, self.expected)
-        return "\n".join(lines).rstrip() + "\n"
+        return self.handout_markdown(lines, figure)
 
     def latex(self, figure: str | None = None) -> str:
-        from .render import derivation_latex, latex_text
+        from .render import latex_text
 
-        p = self.problem
-        body = [rf"\section*{{{latex_text(p.title)}}}"]
-        body.append(r"\noindent " + latex_text(handout_meta(p, self.precision, md=False))
-                    + r"\par")
-        if p.reading:
-            body.append(r"\begin{quote}\textit{Reading.} " + latex_text(p.reading)
-                        + r"\end{quote}")
-        body.append(r"\noindent\textbf{Scene.} " + latex_text(" ".join(self.scene_lines()))
-                    + r"\par")
-        body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(plan_sentences(p)))
-                    + r"\par")
-        if figure:
-            body.append(latex_figure(figure))
-        body.append(r"\begin{itemize}")
+        body = [r"\begin{itemize}"]
         for name, px, a in self.rows():
             body.append(
                 rf"\item {name}: "
@@ -609,11 +604,7 @@ class SphereAnswer(Shows):
                 + latex_text(f"{colour_text(a.I_unclamped)}, {a.why}.")
             )
         body.append(r"\end{itemize}")
-        for label, d in self.derivations():
-            body.append(rf"\subsection*{{At {latex_text(label)}}}")
-            body.append(derivation_latex(d, heading=False))
-        body += check_latex(self.checks, self.expected)
-        return "\n".join(body)
+        return self.handout_latex(body, figure)
 
 
 def pixel_problem(problem: Problem, px: Pixel) -> Problem:

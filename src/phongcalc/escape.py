@@ -119,9 +119,25 @@ LATEX_UNICODE = {
     "³": r"$^3$",
     "°": r"$^\circ$",
     "Σ": r"$\Sigma$",
-    "θ": r"$\theta$",
+    "±": r"$\pm$",
+    "∞": r"$\infty$",
+    "∠": r"$\angle$",
+    "∥": r"$\parallel$",
+    "⟂": r"$\perp$",
+    "⌈": r"$\lceil$",
+    "⌉": r"$\rceil$",
     "α": r"$\alpha$",
+    "β": r"$\beta$",
+    "γ": r"$\gamma$",
+    "δ": r"$\delta$",
+    "ε": r"$\varepsilon$",
+    "θ": r"$\theta$",
+    "λ": r"$\lambda$",
+    "μ": r"$\mu$",
     "π": r"$\pi$",
+    "σ": r"$\sigma$",
+    "φ": r"$\varphi$",
+    "ω": r"$\omega$",
     "‘": "`",
     "’": "'",
     "“": "``",
@@ -201,6 +217,18 @@ def markdown_code(text: str) -> str:
     fence = "`" * (longest + 1)
     pad = " " if text.startswith("`") or text.endswith("`") else ""
     return f"{fence}{pad}{text}{pad}{fence}"
+
+
+def markdown_url(path: str) -> str:
+    """A relative file name as a Markdown link destination: percent-encoded, so no space,
+    parenthesis or ``<`` in it can end the link.
+
+    >>> markdown_url("a) <b>.png")
+    'a%29%20%3Cb%3E.png'
+    """
+    from urllib.parse import quote
+
+    return quote(one_line(path))
 
 
 # CSV --------------------------------------------------------------------------------------------

@@ -819,8 +819,8 @@ def write_variants(
         for k in range(1, count + 1)
         for ext in (".toml", "-question.md", "-question.tex", ".md")
     ] + [f"{stem}-key.csv", f"{stem}-key.json"]
-    outputs.folder(out)
     outputs.plan([out / name for name in names], folder=out)  # all refused before any is written
+    outputs.folder(out)  # after the plan: an interrupt can name every file not written
     d = places(problem)
     note = fixed_answer(problem)
     written, entries = [], []

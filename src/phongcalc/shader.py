@@ -590,9 +590,10 @@ def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outpu
     page_text = demo_page(problem, "./three" if three_dir is not None else None)
     # three.core.js exists only since three.js r170.
     files = [n for n in THREE_FILES if three_dir is not None and (three_dir / n).is_file()]
-    out = outputs.folder(out)
+    out = Path(out)
     page = out / "index.html"
     outputs.plan([page] + [out / "three" / name for name in files], folder=out)
+    out = outputs.folder(out)
     for name in files:
         target = out / "three" / name
         outputs.folder(target.parent)
