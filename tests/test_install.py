@@ -62,12 +62,20 @@ def test_the_package_carries_the_lecture_problems_and_the_demo_templates():
     assert {p.name for p in bundled_meshes()} == {"teapot.obj", "torus.obj"}
 
 
-def test_list_from_another_folder_shows_every_bundled_problem_whole(elsewhere):
-    result = run("list", env={"COLUMNS": "60"})
+@pytest.mark.parametrize("columns", [20, 60, 120])
+def test_list_from_another_folder_shows_every_bundled_problem_whole(elsewhere, columns):
+    from phongcalc.load import load_problem
+
+    result = run("list", env={"COLUMNS": str(columns)})
     assert result.exit_code == 0, result.output
     assert "shipped with phongcalc" in result.output
-    for p in bundled_problems():  # the name one types, never cut with "…"
-        assert re.search(rf"│ {re.escape(p.name)} +│", result.output), p.name
+    flat = " ".join(result.output.replace("│", " ").split())
+    for p in bundled_problems():  # the name one types, never cut with "…", at any width
+        assert re.search(rf"(^|[\s│]){re.escape(p.name)}[\s│]", result.output, re.M), p.name
+        if columns < 90:  # too narrow for five columns: a block per problem, nothing dropped
+            assert f"title: {load_problem(p).title}" in flat
+    assert "…" not in result.output
+    assert ("┃ file" in result.output) == (columns >= 90)
 
 
 def test_the_installed_console_script_lists_from_another_folder(elsewhere):

@@ -280,13 +280,7 @@ def list_(
     paths = sorted(directory.glob("*.toml"))
     if not paths:
         raise fail(f"{directory}: holds no .toml problem files; give the folder that has them.")
-    # The file column is never cut: its names are what one types (rich wraps the others).
-    table = Table(
-        Column("file", no_wrap=True, min_width=max(len(p.name) for p in paths)),
-        *(Column(h, overflow="fold") for h in ("title", "source")),
-        *(Column(h, overflow="fold") for h in ("expected I", "phongcalc I (float64)")),
-    )
-    errors = []
+    rows, errors = [], []
     for path in paths:
         try:
             problem = load_problem(path)
@@ -298,16 +292,34 @@ def list_(
                 colour = "[" + ", ".join(f"{float(x):.4g}" for x in got) + "]"
             want = problem.expected.I if problem.expected and problem.expected.I else None
             want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"
-            # Text cells: a title like "a [b]" is not read as rich markup.
-            cells = (path.name, problem.title, problem.source or "", want_text, colour)
-            table.add_row(*(Text(c) for c in cells))
+            rows.append((path.name, problem.title, problem.source or "", want_text, colour))
         except PhongError as exc:
             errors.append(str(exc))
-            table.add_row(Text(path.name), Text("(error: below)", style="red"), "", "", "")
+            rows.append((path.name, None, "", "", ""))
     console = Console()
     if bundled:
-        console.print(Text(f"The lecture's problems, shipped with phongcalc ({directory}):"))
-    console.print(table)
+        console.print(
+            Text(f"The lecture's problems, shipped with phongcalc ({directory}):"), soft_wrap=True
+        )
+    heads = ("file", "title", "source", "expected I", "phongcalc I (float64)")
+    name_width = max(len(p.name) for p in paths)
+    # Text cells: a title like "a [b]" is not read as rich markup. A failed file's title is None.
+    cell = lambda c: Text("(error: below)", style="red") if c is None else Text(c)  # noqa: E731
+    if console.width >= name_width + 4 * 12 + 16:  # a table while the other columns fit
+        # The file column is never cut: its names are what one types (rich wraps the others).
+        table = Table(
+            Column(heads[0], no_wrap=True, min_width=name_width),
+            *(Column(h, overflow="fold") for h in heads[1:]),
+        )
+        for row in rows:
+            table.add_row(*(cell(c) for c in row))
+        console.print(table)
+    else:  # narrow: a block per problem, the file name whole on its own line
+        for name, *rest in rows:
+            console.print(Text(name, style="bold"), soft_wrap=True)
+            for head, c in zip(heads[1:], rest, strict=True):
+                if c != "":
+                    console.print(Text(f"  {head}: ") + cell(c))
     for message in errors:  # one line each on stderr, as every command reports a bad input
         fail(message)
     if errors:
