@@ -188,8 +188,9 @@ def test_every_command_has_examples_readable_metavars_and_short_help(command):
 def test_generate_shows_its_defaults():
     text = run("generate", "--help").output
     flat = " ".join(text.split())
-    for default in ("[default: 1]", "[default: 0]", "[default: variants]"):
+    for default in ("[default: 0]", "[default: variants]"):  # --seed, --out
         assert default in flat
+    assert re.search(r"--count COUNT .*\(default 1\b", flat)  # said in words: it depends
 
 
 def test_solve_shows_file_dot_dot_dot():

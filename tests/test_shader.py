@@ -273,7 +273,8 @@ def test_cli_demo_loads_a_pinned_three_with_integrity_and_says_how_to_serve_it(t
     assert importmap["integrity"] == {base + name: sri for name, sri in THREE_FILES.items()}
     assert all(re.fullmatch(r"sha384-[A-Za-z0-9+/]{64}", sri) for sri in THREE_FILES.values())
     # The page is all a server needs: serve the output folder alone, on this machine only.
-    assert f"python3 -m http.server -d {out} -b 127.0.0.1 8000" in result.output
+    assert f"python3 -m http.server --bind 127.0.0.1 --directory {out} 8000" in result.output
+    assert "http://127.0.0.1:8000/index.html" in result.output
     assert list(out.iterdir()) == [out / "index.html"]
 
 

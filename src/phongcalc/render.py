@@ -12,6 +12,8 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from .escape import json_text, latex, markdown, markdown_code, terminal
+from .numerals import DIGITS, join, latex_number, rounds, short
 from .steps import Derivation, Step, Value
 
 
@@ -26,25 +28,34 @@ class Failure:
 Outcome = Derivation | Failure
 
 
-def decimal_text(value: Value, digits: int = 4) -> str:
-    def one(x: float) -> str:
-        return f"{x:.{digits}g}" if x != 0 else "0"
+def decimal_text(value: Value, digits: int = DIGITS) -> str:
+    """The value's decimal to ``digits`` significant digits (no ≈)."""
+    xs = [value.decimal] if value.kind == "scalar" else value.decimal
+    return join([short(x, digits) for x in xs], value.kind)
 
-    if value.kind == "scalar":
-        return one(value.decimal)
-    inner = ", ".join(one(x) for x in value.decimal)
-    return f"⟨{inner}⟩" if value.kind == "vector" else f"[{inner}]"
+
+def approx_text(value: Value, digits: int = DIGITS) -> str:
+    """The decimal, with ≈ before it when the digits shown round the value."""
+    xs = [value.decimal] if value.kind == "scalar" else value.decimal
+    text = decimal_text(value, digits)
+    return f"≈ {text}" if rounds(xs, digits) else f"= {text}"
 
 
 def shown(value: Value) -> str:
-    """``exact ≈ decimal`` when the two read differently, else the value once."""
+    """``exact ≈ decimal`` when the two read differently, ``≈ decimal`` for a rounded value."""
     if value.exact is None:
         err = f"   (error {value.error:.2g})" if value.error else ""
-        return value.text + err
-    if value.text != value.exact:  # the exact form is too long to show: text is its decimal
-        return value.text
-    approx = decimal_text(value)
-    return value.text if approx == value.text else f"{value.text} ≈ {approx}"
+        return ("≈ " if value.rounded else "") + value.text + err
+    if value.rounded:  # the exact form is too long to show: text is its rounded decimal
+        return f"≈ {value.text}"
+    approx = approx_text(value)
+    return value.text if approx == f"= {value.text}" else f"{value.text} {approx}"
+
+
+def relation(value: Value) -> str:
+    """``= value`` or ``≈ value``: what follows a formula."""
+    text = shown(value)
+    return text if text.startswith("≈ ") else "= " + text
 
 
 def swatch_rgb(value: Value) -> tuple[int, int, int]:
@@ -52,6 +63,9 @@ def swatch_rgb(value: Value) -> tuple[int, int, int]:
 
 
 # Terminal text ------------------------------------------------------------------------------
+INDENT = 4  # a step's lines hang under its title
+
+
 def render_text(outcomes: list[Outcome]):
     from rich.console import Group
     from rich.text import Text
@@ -61,24 +75,55 @@ def render_text(outcomes: list[Outcome]):
         if k:
             parts.append(Text(""))
         if isinstance(out, Failure):
-            parts.append(Text(f"{out.error}", style="bold red"))
+            parts.append(Text(terminal(out.error), style="bold red"))
             continue
         if hasattr(out, "rich_text"):  # a sweep or a sphere answer renders itself (scene.py)
             parts.append(out.rich_text())
             continue
-        parts.append(Text(f"{out.title}", style="bold underline"))
-        meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
-        if out.source:
-            meta.insert(1, out.source)
-        parts.append(Text("  ·  ".join(meta), style="dim"))
-        if out.reading:
-            parts.append(Text(f"Reading: {out.reading}", style="italic"))
-        for sentence in out.plan:
-            parts.append(Text(sentence, style="cyan"))
-        for number, step in enumerate(out.steps, start=1):
-            parts.extend(step_text(number, step))
-        parts.extend(answer_text(out))
+        parts.extend(derivation_text(out))
     return Group(*parts)
+
+
+def derivation_text(out: Derivation) -> list:
+    from rich.text import Text
+
+    parts = [Text(terminal(out.title), style="bold underline")]
+    meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
+    if out.source:
+        meta.insert(1, out.source)
+    parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
+    if out.reading:
+        parts.append(Text(f"Reading: {terminal(out.reading)}", style="italic"))
+    for sentence in out.plan:
+        parts.append(Text(sentence, style="cyan"))
+    for message in out.warnings:
+        parts.append(Text(f"Warning: {terminal(message)}", style="yellow"))
+    for number, step in enumerate(out.steps, start=1):
+        parts.extend(step_text(number, step))
+    parts.extend(answer_text(out))
+    return parts
+
+
+class Hanging:
+    """Lines that wrap under their own first character, ``indent`` columns in."""
+
+    def __init__(self, lines, indent: int = INDENT):
+        self.lines, self.indent = lines, indent
+
+    def __rich_console__(self, console, options):
+        from rich.text import Text
+
+        width = max(20, options.max_width - self.indent)
+        for line in self.lines:
+            for part in line.wrap(console, width):
+                part.rstrip()
+                out = Text(" " * self.indent)
+                out.append_text(part)
+                yield out
+
+
+def hanging(*lines, indent: int = INDENT) -> Hanging:
+    return Hanging(lines, indent)
 
 
 def step_text(number: int, step: Step):
@@ -87,15 +132,14 @@ def step_text(number: int, step: Step):
     head = Text(f"{number:>2}. {step.title}", style="bold")
     if step.skipped is not None:
         head.append(f": skipped, since {step.skipped}.", style="dim")
-        return [head]
-    line = Text("    " + step.formula)
+        return [hanging(head, indent=0)]
+    line = Text(step.formula)
     if step.inputs:
         line.append(" = " + step.inputs)
-    line.append(" = ")
-    line.append(shown(step.value), style="bold green")
-    out = [head, line]
-    out += [Text(f"    → {note}", style="yellow") for note in step.notes]
-    return out
+    line.append(" ")
+    line.append(relation(step.value), style="bold green")
+    lines = [line] + [Text(f"→ {note}", style="yellow") for note in step.notes]
+    return [head, hanging(*lines)]
 
 
 def answer_text(out: Derivation):
@@ -105,7 +149,7 @@ def answer_text(out: Derivation):
     r, g, b = swatch_rgb(final)
     line = Text("Colour on screen: ")
     line.append("      ", style=f"on rgb({r},{g},{b})")
-    line.append(f"  I = {shown(final)}  (#{r:02x}{g:02x}{b:02x})", style="bold")
+    line.append(f"  I {relation(final)}  (#{r:02x}{g:02x}{b:02x})", style="bold")
     lines = [Text(""), line]
     for key, ok in out.checks.items():
         want = "[" + ", ".join(f"{x:g}" for x in out.expected[key]) + "]"
@@ -114,45 +158,93 @@ def answer_text(out: Derivation):
     return lines
 
 
+def plain_text(outcomes: list[Outcome], width: int = 100) -> str:
+    """The terminal text without colour, for print() and files."""
+    from io import StringIO
+
+    from rich.console import Console
+
+    buffer = StringIO()
+    Console(
+        file=buffer, width=width, color_system=None, highlight=False, force_jupyter=False
+    ).print(
+        render_text(outcomes)
+    )
+    return buffer.getvalue()
+
+
 # Markdown -------------------------------------------------------------------------------------
-def math_of(step: Step) -> str:
-    v = step.value
-    exact_shown = v.exact_latex is not None and v.text == v.exact
-    value = v.exact_latex if exact_shown else v.latex
-    rhs = f"{step.formula_latex} = {value}"
-    if exact_shown and decimal_text(v) != v.text:
-        approx = decimal_text(v).replace("⟨", "\\langle ").replace("⟩", " \\rangle")
-        rhs += r" \approx " + approx
-    return rhs
+def decimal_latex(value: Value, digits: int = DIGITS) -> str:
+    """The value's decimal in LaTeX: 8.083e-12 as 8.083 \\times 10^{-12}."""
+    xs = [value.decimal] if value.kind == "scalar" else value.decimal
+    return join([latex_number(short(x, digits)) for x in xs], value.kind, latex=True)
 
 
-def render_markdown(outcomes: list[Outcome]) -> str:
+def value_latex(value: Value) -> str:
+    """``= exact \\approx decimal``, ``= value`` or ``\\approx decimal``, as LaTeX."""
+    if value.exact_latex is not None and not value.rounded:
+        xs = [value.decimal] if value.kind == "scalar" else value.decimal
+        if decimal_text(value) == value.text:
+            return f"= {value.exact_latex}"
+        rel = r"\approx" if rounds(xs) else "="
+        return f"= {value.exact_latex} {rel} {decimal_latex(value)}"
+    return (r"\approx " if value.rounded else "= ") + value.latex
+
+
+def math_of(step: Step, inputs: bool = True) -> str:
+    """The step as one formula: its symbols, the numbers put in, and its value."""
+    numbers = f" = {step.inputs_latex}" if inputs and step.inputs_latex else ""
+    return f"{step.formula_latex}{numbers} {value_latex(step.value)}"
+
+
+def markdown_text(text: str) -> str:
+    """User text in Markdown: no raw HTML, no markup of its own (:func:`escape.markdown`)."""
+    return markdown(text)
+
+
+def derivation_markdown(out: Derivation, heading: bool = True) -> str:
+    """One derivation as Markdown; without ``heading`` only its plan, steps and answer."""
     lines = []
-    for out in outcomes:
-        if isinstance(out, Failure):
-            lines += [f"> **Error:** {out.error}", ""]
-            continue
-        if hasattr(out, "markdown"):  # a sweep or a sphere answer (scene.py)
-            lines += [out.markdown()]
-            continue
-        lines += [f"## {out.title}", ""]
-        meta = [f"`{out.file}`"] + ([out.source] if out.source else [])
+    if heading:
+        lines += [f"## {markdown_text(out.title)}", ""]
+        meta = [markdown_code(out.file)]
+        meta += [markdown_text(out.source)] if out.source else []
         meta += [f"model: {out.model}", f"precision: {out.precision}"]
         lines += [" · ".join(meta), ""]
         if out.reading:
-            lines += [f"> **Reading.** {out.reading}", ""]
-        lines += ["**Plan.** " + " ".join(out.plan), ""]
-        for number, step in enumerate(out.steps, start=1):
-            if step.skipped is not None:
-                lines.append(f"{number}. **{step.title}:** skipped, since {step.skipped}.")
-                continue
-            lines.append(f"{number}. **{step.title}.** ${math_of(step)}$")
-            pad = " " * len(f"{number}. ")  # a nested list under the item, not a lazy line
-            if step.inputs:
-                lines.append(f"{pad}- Numbers in: {step.inputs}.")
-            lines += [f"{pad}- *{note}*" for note in step.notes]
-        final = out.value("I")
-        lines += ["", f"**Answer.** I = {shown(final)}, shown as `#{hexcode(final)}`.", ""]
+            lines += [f"> **Reading.** {markdown_text(out.reading)}", ""]
+    else:
+        lines += [f"At {out_point(out)} · precision: {out.precision}", ""]
+    lines += ["**Plan.** " + " ".join(out.plan), ""]
+    for message in out.warnings:
+        lines += [f"> **Warning.** {markdown_text(message)}", ""]
+    for number, step in enumerate(out.steps, start=1):
+        if step.skipped is not None:
+            lines.append(f"{number}. **{step.title}:** skipped, since {step.skipped}.")
+            continue
+        lines.append(f"{number}. **{step.title}.** ${math_of(step)}$")
+        pad = " " * len(f"{number}. ")  # a nested list under the item, not a lazy line
+        lines += [f"{pad}- *{note}*" for note in step.notes]
+    final = out.value("I")
+    lines += ["", f"**Answer.** I {relation(final)}, shown as `#{hexcode(final)}`.", ""]
+    return "\n".join(lines)
+
+
+def out_point(out: Derivation) -> str:
+    """The point a derivation is at, from its title (a sweep's sample, a sphere's pixel)."""
+    return out.title.rsplit(", at ", 1)[-1] if ", at " in out.title else "the file's point"
+
+
+def render_markdown(outcomes: list[Outcome], figures: dict | None = None) -> str:
+    lines = []
+    for out in outcomes:
+        if isinstance(out, Failure):
+            lines += [f"> **Error:** {markdown_text(out.error)}", ""]
+            continue
+        if hasattr(out, "markdown"):  # a sweep or a sphere answer (scene.py)
+            lines += [out.markdown((figures or {}).get(id(out)))]
+            continue
+        lines += [derivation_markdown(out)]
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -161,61 +253,65 @@ def hexcode(value: Value) -> str:
 
 
 # LaTeX ----------------------------------------------------------------------------------------
-LATEX_ESCAPES = {
-    "&": r"\&",
-    "%": r"\%",
-    "$": r"\$",
-    "#": r"\#",
-    "_": r"\_",
-    "{": r"\{",
-    "}": r"\}",
-    "~": r"\textasciitilde{}",
-    "^": r"\textasciicircum{}",
-    "<": r"\textless{}",  # OT1 text fonts print a bare < and > as ¡ and ¿
-    ">": r"\textgreater{}",
-}
-UNICODE_MATH = {
-    "√": r"$\sqrt{}$",
-    "·": r"$\cdot$",
-    "⊙": r"$\odot$",
-    "≤": r"$\le$",
-    "≥": r"$\ge$",
-    "≈": r"$\approx$",
-    "−": "-",
-    "‖": r"$\|$",
-    "⟨": r"$\langle$",
-    "⟩": r"$\rangle$",
-    "→": r"$\to$",
-    "…": r"\dots{}",
-    "×": r"$\times$",
-    "N̂": r"$\hat N$",
-    "L̂": r"$\hat L$",
-    "V̂": r"$\hat V$",
-    "R̂": r"$\hat R$",
-    "Ĥ": r"$\hat H$",
-    "²": r"$^2$",
-    "°": r"$^\circ$",
-    "Σ": r"$\Sigma$",
-}
-
-
 def latex_text(text: str) -> str:
-    out = "".join(LATEX_ESCAPES.get(ch, ch) for ch in text)
-    out = re.sub(r"√(\d+(?:\.\d+)?)", r"$\\sqrt{\1}$", out)  # √2 → $\sqrt{2}$, not an empty root
-    for u, tex in UNICODE_MATH.items():
-        out = out.replace(u, tex)
-    return out
+    """Text (user text included) as LaTeX that prints it: :func:`phongcalc.escape.latex`."""
+    return latex(text)
 
 
-def render_latex(outcomes: list[Outcome]) -> str:
+def latex_path(path: str) -> str:
+    """A figure's file name for \\includegraphics (no specials: the handout names it)."""
+    return "".join(ch for ch in path if ch.isalnum() or ch in "-_./")
+
+
+LINE = 64  # characters of visible math that fit a line of the handout
+
+
+def visible(tex: str) -> int:
+    """Roughly how many characters ``tex`` prints: commands and braces print nothing."""
+    tex = re.sub(r"\\frac\{([^{}]*)\}\{([^{}]*)\}", lambda m: max(m.groups(), key=len), tex)
+    return len(re.sub(r"\\[a-zA-Z]+|[{}]", "", tex).replace("  ", " "))
+
+
+def operands(tex: str) -> list[str]:
+    """``tex`` cut before each top-level operator (+, −, ⊙, ·, ≈, =), kept with what follows."""
+    parts, depth, start, i = [], 0, 0, 0
+    ops = (" + ", " - ", r" \odot ", r" \cdot ", r" \approx ", " = ")
+    while i < len(tex):
+        if tex.startswith((r"\left", r"\langle"), i):
+            depth += 1
+        elif tex.startswith((r"\right", r"\rangle"), i):
+            depth -= 1
+        elif tex[i] in "{(":
+            depth += 1
+        elif tex[i] in "})":
+            depth -= 1
+        elif depth == 0 and i > start and any(tex.startswith(op, i) for op in ops):
+            parts.append(tex[start:i])
+            start = i + 1
+        i += 1
+    parts.append(tex[start:])
+    return parts
+
+
+def broken(tex: str, limit: int = LINE) -> str:
+    """Long math cut into lines of at most ``limit`` visible characters, at its operators."""
+    if visible(tex) <= limit:
+        return tex
+    lines, line = [], ""
+    for part in operands(tex):
+        if line and visible(line) + visible(part) > limit:
+            lines.append(line)
+            line = part
+        else:
+            line = f"{line} {part}" if line else part
+    lines.append(line)
+    return " \\\\\n&\\quad ".join(lines)
+
+
+def derivation_latex(out: Derivation, heading: bool = True) -> str:
+    """One derivation as LaTeX body text; without ``heading`` only its plan, steps and answer."""
     body = []
-    for out in outcomes:
-        if isinstance(out, Failure):
-            body.append(rf"\paragraph{{Error.}} {latex_text(out.error)}")
-            continue
-        if hasattr(out, "latex"):  # a sweep or a sphere answer (scene.py)
-            body.append(out.latex())
-            continue
+    if heading:
         body.append(rf"\section*{{{latex_text(out.title)}}}")
         meta = [out.file] + ([out.source] if out.source else []) + [f"model: {out.model}"]
         body.append(r"\noindent " + latex_text(" · ".join(meta)) + r"\par")
@@ -223,31 +319,50 @@ def render_latex(outcomes: list[Outcome]) -> str:
             body.append(
                 r"\begin{quote}\textit{Reading.} " + latex_text(out.reading) + r"\end{quote}"
             )
-        body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(out.plan)))
-        body.append(r"\begin{enumerate}")
-        for step in out.steps:
-            if step.skipped is not None:
-                body.append(
-                    rf"\item \textbf{{{latex_text(step.title)}}}: skipped, since "
-                    + latex_text(step.skipped)
-                    + "."
-                )
-                continue
-            body.append(rf"\item \textbf{{{latex_text(step.title)}.}}")
-            body.append(r"\[ " + math_of(step) + r" \]")
-            if step.inputs:
-                numbers = f"${step.inputs_latex}$" if step.inputs_latex else latex_text(step.inputs)
-                body.append(r"{\small Numbers in: " + numbers + r".}\par")
-            for note in step.notes:
-                body.append(r"\textit{" + latex_text(note) + "}")
-        body.append(r"\end{enumerate}")
-        final = out.value("I")
-        body.append(r"\noindent\textbf{Answer.} $I = " + (final.exact_latex or final.latex) + "$.")
+    else:
+        body.append(r"\noindent " + latex_text(f"At {out_point(out)}, precision "
+                                               f"{out.precision}.") + r"\par")
+    body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(out.plan)))
+    for message in out.warnings:
+        body.append(r"\par\noindent\textbf{Warning.} " + latex_text(message))
+    body.append(r"\begin{enumerate}")
+    for step in out.steps:
+        if step.skipped is not None:
+            body.append(
+                rf"\item \textbf{{{latex_text(step.title)}}}: skipped, since "
+                + latex_text(step.skipped)
+                + "."
+            )
+            continue
+        body.append(rf"\item \textbf{{{latex_text(step.title)}.}}")
+        body.append(r"\begin{align*}")
+        numbers = f"&= {broken(step.inputs_latex)} \\\\\n" if step.inputs_latex else ""
+        body.append(f"{step.formula_latex} {numbers}&{broken(value_latex(step.value))}")
+        body.append(r"\end{align*}")
+        for note in step.notes:
+            body.append(r"\textit{" + latex_text(note) + "}")
+    body.append(r"\end{enumerate}")
+    final = out.value("I")
+    body.append(r"\noindent\textbf{Answer.} $I " + value_latex(final) + "$.")
+    return "\n".join(body)
+
+
+def render_latex(outcomes: list[Outcome], figures: dict | None = None) -> str:
+    body = []
+    for out in outcomes:
+        if isinstance(out, Failure):
+            body.append(rf"\paragraph{{Error.}} {latex_text(out.error)}")
+            continue
+        if hasattr(out, "latex"):  # a sweep or a sphere answer (scene.py)
+            body.append(out.latex((figures or {}).get(id(out))))
+            continue
+        body.append(derivation_latex(out))
     return "\n".join(
         [
             r"\documentclass{article}",
             r"\usepackage[utf8]{inputenc}",
             r"\usepackage{amsmath}",
+            r"\usepackage{graphicx}",
             r"\usepackage[margin=2cm]{geometry}",
             r"\begin{document}",
             *body,
@@ -255,6 +370,16 @@ def render_latex(outcomes: list[Outcome]) -> str:
             "",
         ]
     )
+
+
+def latex_fragment(out: Derivation) -> str:
+    """The steps as one display-math block (Jupyter's ``_repr_latex_``, MathJax)."""
+    rows = [
+        rf"&\text{{{i}. }} {math_of(step, inputs=False)}"
+        for i, step in enumerate(out.steps, start=1)
+        if step.skipped is None
+    ]
+    return "$$\\begin{aligned}\n" + " \\\\\n".join(rows) + "\n\\end{aligned}$$"
 
 
 # JSON -----------------------------------------------------------------------------------------
@@ -355,18 +480,25 @@ def step_object(step: Step) -> dict:
         obj["skipped"] = step.skipped
         return obj
     obj["inputs"] = step.inputs
+    obj["args"] = {
+        a.name: {"symbol": a.symbol, "value": a.value.decimal, "text": a.value.text}
+        | ({"exact": a.value.exact_code} if a.value.exact_code is not None else {})
+        for a in step.args
+    }
     obj["value"] = step.value.decimal
     obj["text"] = step.value.text
     if step.value.exact is not None:
         obj["exact"] = step.value.exact
     if step.value.error is not None:
         obj["error"] = step.value.error
+    obj["rounded"] = step.value.rounded
     obj["notes"] = list(step.notes)
     return obj
 
 
 def render_json(outcomes: list[Outcome]) -> str:
-    return json.dumps([json_object(o) for o in outcomes], indent=2, ensure_ascii=False) + "\n"
+    text = json.dumps([json_object(o) for o in outcomes], indent=2, ensure_ascii=False)
+    return json_text(text) + "\n"
 
 
 RENDERERS: dict[str, Callable[[list[Outcome]], object]] = {

@@ -28,6 +28,7 @@ from __future__ import annotations
 import html
 import json
 import math
+import os
 import re
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -130,7 +131,12 @@ def equation(problem: Problem, plan) -> str:
 
 
 def title_line(problem: Problem) -> str:
-    return " ".join(problem.title.split())
+    from .escape import one_line
+
+    text = " ".join(one_line(problem.title).split())  # no ESC, bidi control or newline
+    # A backslash at the end of a // comment line continues the comment onto the next line of
+    # code (GLSL ES 3.00 §3.2): show it as the look-alike "∖".
+    return re.sub(r"\\+$", lambda m: "∖" * len(m.group(0)), text)
 
 
 def shader_program(problem: Problem, effect: str = "model") -> ShaderProgram:
@@ -551,8 +557,9 @@ def demo_page(problem: Problem, three_url: str | None = None) -> str:
         "layout": layout,
         "notes": notes,
     }
-    # "</" would end the <script> element early; JSON allows the escape "<\/".
-    scene = json.dumps(data, ensure_ascii=False).replace("</", "<\\/")
+    # "</" would end the <script> element early, "<!--" change how it is parsed: every "<" as
+    # the JSON escape \u003c (JSON.parse reads the same text).
+    scene = json.dumps(data, ensure_ascii=False).replace("<", "\\u003c")
     fill = {
         "__IMPORTMAP__": json.dumps(importmap),
         "__SCENE__": scene,
@@ -562,28 +569,56 @@ def demo_page(problem: Problem, three_url: str | None = None) -> str:
     return re.sub("|".join(fill), lambda m: fill[m.group(0)], template_text("page.html"))
 
 
-def write_demo(problem: Problem, out: Path, three_dir: Path | None = None) -> Path:
+def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outputs=None) -> Path:
     """Write ``out/index.html``: three.js from the pinned CDN version, or, with ``three_dir`` (a
     three package folder, as ``node_modules/three``), from a copy of the modules the page loads
-    in ``out/three/``, so that the folder works offline and is all a server needs."""
+    in ``out/three/``, so that the folder works offline and is all a server needs.
+
+    Every file goes through the output policy (:mod:`phongcalc.output`): an existing
+    ``index.html`` is not replaced without ``--force``, no link is followed out of ``out``.
+    """
+    from .output import current
+
     if three_dir is not None and not (three_dir / "build" / "three.module.js").is_file():
         raise PhongError(
             f"--three {three_dir}: has no build/three.module.js; give the three package's folder "
             "(npm ci --prefix demo puts it in demo/node_modules/three)."
         )
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        if three_dir is not None:
-            for name in THREE_FILES:
-                source = three_dir / name
-                if source.is_file():  # three.core.js: only since three.js r170
-                    target = out / "three" / name
-                    target.parent.mkdir(parents=True, exist_ok=True)
-                    target.write_bytes(source.read_bytes())
-        page = out / "index.html"
-        page.write_text(demo_page(problem, "./three" if three_dir else None), encoding="utf-8")
-    except OSError as exc:
-        raise PhongError(
-            f"{out}: cannot write the demo ({exc.strerror}); check the folder."
-        ) from None
-    return page
+    outputs = outputs or current()
+    page_text = demo_page(problem, "./three" if three_dir is not None else None)
+    # three.core.js exists only since three.js r170.
+    files = [n for n in THREE_FILES if three_dir is not None and (three_dir / n).is_file()]
+    out = outputs.folder(out)
+    page = out / "index.html"
+    outputs.plan([page] + [out / "three" / name for name in files], folder=out)
+    for name in files:
+        target = out / "three" / name
+        outputs.folder(target.parent)
+        outputs.write_bytes(target, (three_dir / name).read_bytes(), folder=out)
+    return outputs.write_text(page, page_text, folder=out)
+
+
+def demo_server(folder: Path, port: int = 8000):
+    """An HTTP server on 127.0.0.1 (this machine only) that serves ``folder`` and nothing else.
+
+    A path that leads out of the folder (``..``, a symbolic link) is answered 404. Call
+    ``serve_forever()`` on the result; ``port`` 0 takes a free port (``server_address[1]``).
+    """
+    import functools
+    import http.server
+
+    root = os.path.realpath(folder)
+
+    class Handler(http.server.SimpleHTTPRequestHandler):
+        def send_head(self):
+            local = os.path.realpath(self.translate_path(self.path))
+            if os.path.commonpath([local, root]) != root:  # "..", or a link out of the folder
+                self.send_error(404, "File not found")
+                return None
+            return super().send_head()
+
+        def log_message(self, *args):
+            pass
+
+    handler = functools.partial(Handler, directory=root)
+    return http.server.ThreadingHTTPServer(("127.0.0.1", port), handler)

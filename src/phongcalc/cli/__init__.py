@@ -30,6 +30,16 @@ ORDER = (
 class OneLineErrors(TyperGroup):
     """A typo in a flag or command gets one line on stderr, not a usage box."""
 
+    def invoke(self, ctx):
+        """Ctrl-C: one line saying what was written and what was not, exit 130."""
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            from ..output import interrupted_line
+
+            typer.echo(interrupted_line(), err=True)
+            raise typer.Exit(130) from None
+
     def list_commands(self, ctx) -> list[str]:
         names = super().list_commands(ctx)
         return [n for n in ORDER if n in names] + [n for n in names if n not in ORDER]
@@ -46,6 +56,9 @@ class OneLineErrors(TyperGroup):
                 formatter.write_dl(rows)
 
     def main(self, args=None, prog_name=None, **extra):
+        from ..output import reset
+
+        reset()  # a new command: nothing written yet
         readable_arguments(self)
         try:
             rv = super().main(
@@ -56,7 +69,9 @@ class OneLineErrors(TyperGroup):
                 typer.echo(exc.format_message())
                 sys.exit(0)
             where = exc.ctx.command_path if getattr(exc, "ctx", None) else "phongcalc"
-            message = " ".join(exc.format_message().split()).rstrip(".")
+            from ..escape import terminal
+
+            message = terminal(" ".join(exc.format_message().split()).rstrip("."))
             joint = " " if message.endswith("?") else "; "  # "Did you mean 'solve'? see …"
             typer.echo(f"{where}: {message}{joint}see {where} --help.", err=True)
             sys.exit(exc.exit_code)
@@ -141,7 +156,10 @@ def fail(message: str, code: int = 2) -> typer.Exit:
     """Print a one-line error in red on stderr; return the Exit to raise."""
     from rich.console import Console
 
-    Console(stderr=True, highlight=False, soft_wrap=True).print(message, style="red", markup=False)
+    from ..escape import terminal
+
+    console = Console(stderr=True, highlight=False, soft_wrap=True)
+    console.print(terminal(message), style="red", markup=False)  # no ESC or markup from input
     return typer.Exit(code)
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -12,6 +13,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
+from ..escape import json_text, terminal
 from . import app, fail, problem_argument
 
 FileArgument = Annotated[
@@ -78,7 +80,7 @@ def shader(
     except PhongError as exc:
         raise fail(str(exc)) from None
     if format is ShaderFormat.json:
-        sys.stdout.write(program.to_json() + "\n")
+        sys.stdout.write(json_text(program.to_json()) + "\n")
         return
     values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
     sys.stdout.write(
@@ -106,6 +108,15 @@ def demo(
             "loads from a CDN, pinned and integrity-checked.",
         ),
     ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing index.html and three.js copy.")
+    ] = False,
+    serve: Annotated[
+        bool, typer.Option("--serve", help="Then serve the folder on 127.0.0.1 until Ctrl-C.")
+    ] = False,
+    port: Annotated[
+        int, typer.Option("--port", metavar="PORT", help="Port of --serve (0: any free one).")
+    ] = 8000,
 ) -> None:
     """Write a browser page that renders the problem's shader on a sphere and a teapot.
 
@@ -113,25 +124,48 @@ def demo(
 
     \b
       phongcalc demo q08-point-p --out q08
-      python3 -m http.server -d q08 -b 127.0.0.1 8000    # then open http://localhost:8000/
+      python3 -m http.server --bind 127.0.0.1 --directory q08 8000   # then open the page
       phongcalc demo q08-point-p --out q08 --three demo/node_modules/three   # offline
+      phongcalc demo q08-point-p --out q08 --serve
     """
-    from ..shader import THREE_VERSION, write_demo
+    from ..output import begin
+    from ..shader import THREE_VERSION, demo_server, write_demo
 
     problem = load(file)
+    outputs = begin(force, reads=[file])
     try:
-        page = write_demo(problem, out, three)
+        page = write_demo(problem, out, three, outputs)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    typer.echo(f"wrote {page}")
+    shown = terminal(shlex.quote(str(out)))
+    typer.echo(f"wrote {terminal(str(page))}")
     if three is None:
         typer.echo(f"three.js {THREE_VERSION}: from its CDN (online); --three DIR for offline")
     else:
-        typer.echo(f"three.js: copied from {three} into {out / 'three'} (works offline)")
+        where = terminal(str(out / "three"))
+        typer.echo(f"three.js: copied from {terminal(str(three))} into {where} (works offline)")
+    if not serve:
+        typer.echo(
+            f"serve it:  python3 -m http.server --bind 127.0.0.1 --directory {shown} {port}   "
+            f"then open  http://127.0.0.1:{port}/index.html"
+        )
+        return
+    try:
+        server = demo_server(out, port)
+    except OSError as exc:
+        raise fail(
+            f"--port {port}: cannot serve on 127.0.0.1 ({exc.strerror}); give another port, or 0."
+        ) from None
     typer.echo(
-        f"serve it:  python3 -m http.server -d {out} -b 127.0.0.1 8000   "
-        "then open  http://localhost:8000/"
+        f"serving {shown} at  http://127.0.0.1:{server.server_address[1]}/index.html  "
+        "(this machine only; Ctrl-C stops it)"
     )
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        typer.echo("stopped the server.")
+    finally:
+        server.server_close()
 
 
 @app.command()
@@ -163,9 +197,9 @@ def compare(
             "title": problem.title,
             "conventions": [r.to_dict() for r in rows],
         }
-        sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+        sys.stdout.write(json_text(json.dumps(data, indent=2, ensure_ascii=False)) + "\n")
     else:
-        sys.stdout.write(compare_text(problem, rows, terminal_width()))
+        sys.stdout.write(terminal(compare_text(problem, rows, terminal_width())))
 
 
 def terminal_width() -> int | None:

@@ -38,8 +38,10 @@ def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console
 
+    from ..escape import terminal
+
     Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {message}", style="yellow", markup=False
+        f"warning: {terminal(message)}", style="yellow", markup=False
     )
 
 
@@ -47,28 +49,37 @@ def solve_problem(problem, precision: str):
     """Shade and derive one problem; approximate precisions get errors against mp:50."""
     for message in problem.warnings:  # k above 1: allowed, but said (stdout stays clean)
         warn(message)
-    if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
-        from ..scene import solve_extension
+    from ..api import solve_problem as answer
 
-        return solve_extension(problem, precision)
-    from ..engine import shade
-    from ..steps import derive
-
-    shading = shade(problem, precision)
-    reference = None if precision == "exact" else shade(problem, "mp:50")
-    return derive(shading, reference)
+    return answer(problem, precision)
 
 
-def emit(outcomes, fmt: Format) -> None:
-    from ..render import RENDERERS
+def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
+    """Print the outcomes in ``fmt``, or write them to ``out`` (figures of a handout beside it)."""
+    from ..render import RENDERERS, plain_text
 
-    rendered = RENDERERS[fmt.value](outcomes)
-    if isinstance(rendered, str):
-        sys.stdout.write(rendered)
+    if out is None:
+        rendered = RENDERERS[fmt.value](outcomes)
+        if isinstance(rendered, str):
+            sys.stdout.write(rendered)
+        else:
+            from rich.console import Console
+
+            Console(highlight=False).print(rendered)
+        return
+    figures = {}
+    if fmt in (Format.markdown, Format.latex):
+        from ..handout import write_figures
+
+        figures = write_figures(outcomes, out, outputs)
+    if fmt is Format.text:
+        rendered = plain_text(outcomes)
+    elif fmt in (Format.markdown, Format.latex):
+        rendered = RENDERERS[fmt.value](outcomes, figures=figures)
     else:
-        from rich.console import Console
-
-        Console(highlight=False).print(rendered)
+        rendered = RENDERERS[fmt.value](outcomes)
+    outputs.write_text(out, rendered)
+    print(f"wrote {out}" + "".join(f", {name}" for name in figures.values()), file=sys.stderr)
 
 
 def check_precision(precision: str) -> None:
@@ -108,6 +119,20 @@ def solve(
             "--csv", metavar="FILE.csv", help="Sweep problems: write the samples as CSV here."
         ),
     ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="FILE",
+            help="Write the output to this file instead of the terminal; a Markdown or LaTeX "
+            "handout of a sweep or a sphere gets its figure (PNG) beside it.",
+        ),
+    ] = None,
+    force: Annotated[
+        bool,
+        typer.Option("--force", help="Replace an existing --out/--plot/--csv file (not an input)."),
+    ] = False,
 ) -> None:
     """Solve problem files step by step, as the lecture does.
 
@@ -121,9 +146,15 @@ def solve(
       phongcalc solve q09-grey-world-sweep --plot q9.png --csv q9.csv
     """
     from ..load import load_problem
+    from ..output import begin
     from ..render import Failure
 
     check_precision(precision)
+    outputs = begin(force, reads=files)
+    try:
+        outputs.plan([p for p in (out, plot, csv) if p is not None])  # refused before solving
+    except PhongError as exc:
+        raise fail(str(exc)) from None
     if precision == "all":  # one table of every precision (cli/bench.py)
         from .bench import show_all_precisions
 
@@ -144,17 +175,20 @@ def solve(
         else [o for o in outcomes if not isinstance(o, Failure)]
     )
     if shown:
-        emit(shown, format)
+        try:
+            emit(shown, format, out, outputs)
+        except PhongError as exc:
+            raise fail(str(exc)) from None
     if plot or csv:  # a sweep's figure and numbers (cli/render.py)
         from .render import write_sweep_outputs
 
         try:
-            write_sweep_outputs(outcomes, plot, csv)
+            write_sweep_outputs(outcomes, plot, csv, outputs)
         except PhongError as exc:
             raise fail(str(exc)) from None
-    for out in outcomes:
-        if isinstance(out, Failure):
-            fail(out.error)
+    for outcome in outcomes:
+        if isinstance(outcome, Failure):
+            fail(outcome.error)
     if failed:
         raise typer.Exit(2)
 
@@ -267,6 +301,7 @@ def list_(
     from rich.text import Text
 
     from ..engine import shade
+    from ..escape import terminal
     from ..load import load_problem
 
     bundled = directory == Path("problems") and not directory.exists()
@@ -303,8 +338,9 @@ def list_(
         )
     heads = ("file", "title", "source", "expected I", "phongcalc I (float64)")
     name_width = max(len(p.name) for p in paths)
-    # Text cells: a title like "a [b]" is not read as rich markup. A failed file's title is None.
-    cell = lambda c: Text("(error: below)", style="red") if c is None else Text(c)  # noqa: E731
+    # Text cells: a title like "a [b]" is not read as rich markup, nor its control characters
+    # sent to the terminal. A failed file's title is None.
+    cell = lambda c: Text("(error: below)", style="red") if c is None else Text(terminal(c))  # noqa: E731
     if console.width >= name_width + 4 * 12 + 16:  # a table while the other columns fit
         # The file column is never cut: its names are what one types (rich wraps the others).
         table = Table(
@@ -316,7 +352,7 @@ def list_(
         console.print(table)
     else:  # narrow: a block per problem, the file name whole on its own line
         for name, *rest in rows:
-            console.print(Text(name, style="bold"), soft_wrap=True)
+            console.print(Text(terminal(name), style="bold"), soft_wrap=True)
             for head, c in zip(heads[1:], rest, strict=True):
                 if c != "":
                     console.print(Text(f"  {head}: ") + cell(c))
