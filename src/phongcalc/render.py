@@ -400,26 +400,49 @@ def listing_cells(row) -> tuple[str, ...]:
 LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
 
 
-def listing_text(listing):
-    """The listing as a rich table: the file column is never cut (its names are typed)."""
-    from rich.console import Group
-    from rich.table import Column, Table
-    from rich.text import Text
+class ListingView:
+    """The listing for the terminal: a table while its columns fit, else a block per problem
+    with the file name whole on its own line (the names are what one types)."""
 
-    table = Table(
-        Column("file", no_wrap=True, min_width=max([len(r.file) for r in listing.rows] + [4])),
-        *(Column(h, overflow="fold") for h in LISTING_HEAD[1:]),
-    )
-    for row in listing.rows:
-        cells = [Text(terminal(c)) for c in listing_cells(row)]  # no markup from a title
-        if row.error is not None:
-            cells[1].stylize("red")
-        table.add_row(*cells)
-    parts = [table]
-    if listing.bundled:
-        head = f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
-        parts.insert(0, Text(terminal(head)))
-    return Group(*parts)
+    HEADS = LISTING_HEAD
+
+    def __init__(self, listing):
+        self.listing = listing
+
+    def __rich_console__(self, console, options):
+        from rich.table import Column, Table
+        from rich.text import Text
+
+        listing = self.listing
+        if listing.bundled:
+            head = f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
+            yield Text(terminal(head))
+        rows = [
+            (r, [Text(terminal(c)) for c in listing_cells(r)]) for r in listing.rows
+        ]  # Text cells: a title "a [b]" is no markup, nor its control characters sent raw
+        for r, cells in rows:
+            if r.error is not None:
+                cells[1].stylize("red")
+        name_width = max([len(r.file) for r in listing.rows] + [4])
+        if options.max_width >= name_width + 4 * 12 + 16:  # a table while the others fit
+            table = Table(
+                Column(self.HEADS[0], no_wrap=True, min_width=name_width),
+                *(Column(h, overflow="fold") for h in self.HEADS[1:]),
+            )
+            for _, cells in rows:
+                table.add_row(*cells)
+            yield table
+            return
+        for _, (name, *rest) in rows:  # narrow: a block per problem
+            name.stylize("bold")
+            yield name
+            for head, cell in zip(self.HEADS[1:], rest, strict=True):
+                if cell.plain:
+                    yield Text(f"  {head}: ") + cell
+
+
+def listing_text(listing):
+    return ListingView(listing)
 
 
 def listing_markdown(listing) -> str:

@@ -19,7 +19,7 @@ METAVARS = {
     **dict.fromkeys(["--answer", "--ambient", "--diffuse", "--specular"], "R,G,B"),
     **dict.fromkeys(["--N-dot-L", "--R-dot-V", "--N-dot-H", "--spec-factor"], "NUMBER"),
     **{"--tolerance": "NUMBER", "--light": "K", "--answers": "FILE.csv", "--out": "FILE"},
-    **{"--count": "COUNT", "--seed": "SEED"},
+    **{"--count": "COUNT", "--seed": "SEED", "--format": "FORMAT", "--roster": "FILE"},
 }
 
 

@@ -131,6 +131,7 @@ def solve(
         typer.Option(
             "--out",
             "-o",
+            metavar="FILE",
             help="Write the output to this file instead of the terminal; a Markdown or LaTeX "
             "handout of a sweep or a sphere gets its figure (PNG) beside it.",
         ),
