@@ -1142,7 +1142,6 @@ def report_object(report: Report, id: str | None = None) -> dict:
 def batch_json(file: str, graded: list[Graded], errors) -> str:
     """The class report as JSON: one line per student (so 10⁵ students encode at C speed)."""
     import json
-
     from json.encoder import encode_basestring  # C; keeps non-ASCII, as ensure_ascii=False
 
     encode = json.JSONEncoder(ensure_ascii=False).encode

@@ -25,6 +25,7 @@ import random
 from dataclasses import dataclass, replace
 from decimal import ROUND_HALF_UP, Decimal
 from fractions import Fraction
+from functools import lru_cache
 from math import gcd
 from pathlib import Path
 
@@ -57,7 +58,13 @@ def reduced(v) -> tuple[Fraction, ...]:
 
 
 def mirror_of(N, L) -> tuple[Fraction, ...]:
-    """An integer vector along R̂ = 2N̂(N̂·L̂) − L̂ (plan's exact r, divided by its common factor)."""
+    """An integer vector along R̂ = 2N̂(N̂·L̂) − L̂ (plan's exact r, divided by its common factor).
+
+    Integer vectors (a variant's) are reflected in ints: the same r, without Fractions."""
+    if all(x.denominator == 1 for x in (*N, *L)):
+        n, m = [int(x) for x in N], [int(x) for x in L]
+        NL, NN = sum(a * b for a, b in zip(n, m)), sum(a * a for a in n)  # noqa: B905
+        return reduced(tuple(Fraction(2 * NL * a - NN * b) for a, b in zip(n, m)))  # noqa: B905
     return reduced(mirror_direction(N, L))
 
 
@@ -76,6 +83,7 @@ def pleasant_colour(rng: random.Random, c, choices) -> tuple[Fraction, ...]:
     return tuple(rng.choice(choices) if y != 0 else Fraction(0) for y in c)
 
 
+@lru_cache(maxsize=64)
 def light_choices(c) -> tuple[Fraction, ...]:
     top = max(c)
     scale = max(1, int(-(-top // 1)))  # ⌈max I_L⌉: a light brighter than 1 stays bright
@@ -85,13 +93,75 @@ def light_choices(c) -> tuple[Fraction, ...]:
 def shininess(rng: random.Random, n: Fraction) -> Fraction:
     if n == 0:
         return n
+    return rng.choice(near_shininess(n))
+
+
+@lru_cache(maxsize=64)
+def near_shininess(n: Fraction) -> tuple[Fraction, ...]:
     near = [m for m in SHININESS if n / Fraction(3) <= m <= n * 3] or list(SHININESS)
-    return Fraction(rng.choice(near))
+    return tuple(Fraction(m) for m in near)
 
 
 # One variant ----------------------------------------------------------------------------------
-def candidate(problem: Problem, rng: random.Random, mirror: list[bool]) -> Problem:
-    """New numbers in the shape of ``problem`` (not yet checked)."""
+def int_vector(rng: random.Random, bound: int = 4) -> tuple[int, int, int]:
+    """Integer components in [−bound, bound], not all zero (ints: quick to test)."""
+    while True:
+        v = (rng.randint(-bound, bound), rng.randint(-bound, bound), rng.randint(-bound, bound))
+        if any(v):
+            return v
+
+
+def sign(x) -> int:
+    return (x > 0) - (x < 0)
+
+
+def int_facts(n, x) -> tuple[int, bool]:
+    """sign(N·L), and whether L is along N (N̂·L̂ = ±1): what a draw must keep, tested first."""
+    along = n[1] * x[2] == n[2] * x[1] and n[2] * x[0] == n[0] * x[2] and n[0] * x[1] == n[1] * x[0]
+    return sign(n[0] * x[0] + n[1] * x[1] + n[2] * x[2]), along
+
+
+def candidate(
+    problem: Problem, rng: random.Random, mirror: list[bool], signs: tuple[int, ...] | None = None
+) -> Problem | None:
+    """New numbers in the shape of ``problem`` (not yet checked); None at once where the signs
+    of N·L differ from ``signs`` (a grazing light is rare: its draws must be cheap)."""
+    coefficients = dict(
+        I_a=pleasant_colour(rng, problem.I_a, tuple(Fraction(k, 10) for k in range(1, 6))),
+        k_a=pleasant_colour(rng, problem.k_a, ONE_DECIMAL),
+        k_d=pleasant_colour(rng, problem.k_d, ONE_DECIMAL),
+        k_s=pleasant_colour(rng, problem.k_s, ONE_DECIMAL),
+        n=shininess(rng, problem.n),
+        expected=None,
+    ) if problem.extra else None
+    if problem.extra:  # a sphere or a sweep: its geometry is the question; vary the colours
+        lights = tuple(
+            replace(light, I_L=pleasant_colour(rng, light.I_L, light_choices(light.I_L)))
+            for light in problem.lights
+        )
+        return replace(problem, lights=lights, **coefficients)
+    # Geometry first, in ints, so that a draw with other signs costs little.
+    n = int_vector(rng)
+    p = int_vector(rng, 3) if problem.P is not None else None
+    ls = [int_vector(rng) for _ in problem.lights]
+    if signs is not None and tuple(int_facts(n, x) for x in ls) != signs:
+        return None
+    mirrored = [i for i, m in enumerate(mirror) if m]
+    N = tuple(Fraction(x) for x in n)
+    if mirrored and dot(N, ls[mirrored[0]]) != 0:
+        V = mirror_of(N, tuple(Fraction(x) for x in ls[mirrored[0]]))
+    else:
+        V = tuple(Fraction(x) for x in int_vector(rng))
+    P = tuple(Fraction(x) for x in p) if p is not None else None
+    lights = []
+    for light, L in zip(problem.lights, ls, strict=True):
+        L = tuple(Fraction(x) for x in L)
+        colour = pleasant_colour(rng, light.I_L, light_choices(light.I_L))
+        if light.position is not None:
+            position = tuple(a + x for a, x in zip(P, L, strict=True))
+            lights.append(replace(light, I_L=colour, position=position))
+        else:
+            lights.append(replace(light, I_L=colour, L=L))
     coefficients = dict(
         I_a=pleasant_colour(rng, problem.I_a, tuple(Fraction(k, 10) for k in range(1, 6))),
         k_a=pleasant_colour(rng, problem.k_a, ONE_DECIMAL),
@@ -100,32 +170,13 @@ def candidate(problem: Problem, rng: random.Random, mirror: list[bool]) -> Probl
         n=shininess(rng, problem.n),
         expected=None,
     )
-    if problem.extra:  # a sphere or a sweep: its geometry is the question; vary the colours
-        lights = tuple(
-            replace(light, I_L=pleasant_colour(rng, light.I_L, light_choices(light.I_L)))
-            for light in problem.lights
-        )
-        return replace(problem, lights=lights, **coefficients)
-    N = small_vector(rng)
-    P = small_vector(rng, 3) if problem.P is not None else None
-    lights = []
-    Ls = []
-    for light in problem.lights:
-        L = small_vector(rng)
-        Ls.append(L)
-        colour = pleasant_colour(rng, light.I_L, light_choices(light.I_L))
-        if light.position is not None:
-            position = tuple(p + x for p, x in zip(P, L, strict=True))
-            lights.append(replace(light, I_L=colour, position=position))
-        else:
-            lights.append(replace(light, I_L=colour, L=L))
-    mirrored = [i for i, m in enumerate(mirror) if m]
-    if mirrored and dot(N, Ls[mirrored[0]]) != 0:
-        V = mirror_of(N, Ls[mirrored[0]])
-    else:
-        V = small_vector(rng)
-    eye = tuple(p + v for p, v in zip(P, V, strict=True)) if problem.eye is not None else None
+    eye = tuple(a + v for a, v in zip(P, V, strict=True)) if problem.eye is not None else None
     return replace(problem, N=N, V=V, P=P, eye=eye, lights=tuple(lights), **coefficients)
+
+
+def light_signs(problem: Problem) -> tuple[int, ...]:
+    """The sign of N·L for every light: a quick test before the plan's exact facts."""
+    return tuple(int_facts(problem.N, problem.light_vector(light)) for light in problem.lights)
 
 
 def signature(problem: Problem):
@@ -279,7 +330,7 @@ def picture_answers(problem: Problem, asked: tuple[str, ...], quick: bool = Fals
         _, unclamped, final = solve_sweep(problem, "float64").peak()
         steps = {"I_unclamped": tuple(map(float, unclamped)), "I": tuple(map(float, final))}
     elif quick:
-        dark, bright = analytic_extremes(problem)
+        dark, bright = analytic_extremes(problem, "float64")
         steps = {
             "darkest": tuple(float(x) for x in dark.arith.to_float(dark.I)),
             "brightest": tuple(float(x) for x in bright.arith.to_float(bright.I)),
@@ -361,9 +412,12 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen_final, seen_a
     rng = random.Random(f"phongcalc {problem.title} {seed} {k}")
     want = signature(problem)
     mirror = [bool(lp[-1] and lp[-1].mirror) for lp in want[2]]
+    signs = light_signs(problem)
     best, best_score, valid = None, (-1,), 0
     for _ in range(ATTEMPTS):
-        c = candidate(problem, rng, mirror)
+        c = candidate(problem, rng, mirror, None if problem.extra else signs)
+        if c is None:
+            continue
         if not problem.extra and (
             c.N == problem.N and c.V == problem.V and c.lights == problem.lights
         ):

@@ -898,7 +898,7 @@ def sphere_pixel(k: int, mask, P, shading) -> Pixel:
     )
 
 
-def analytic_extremes(problem: Problem):
+def analytic_extremes(problem: Problem, precision: str = "mp:50"):
     """Ambient only, and every term at its maximum: the lecture's Q3 and Q4 (0.12 and 1.22).
 
     Both are Shadings of the one engine (in 50-digit mpmath) at a point chosen for them: with no
@@ -913,7 +913,7 @@ def analytic_extremes(problem: Problem):
     lights = tuple(Light(I_L=light.I_L, L=toward, in_shadow=light.in_shadow)
                    for light in problem.lights)
     bright = replace(problem, N=toward, V=toward, P=None, lights=lights, extra={})
-    return shade(dark, "mp:50"), shade(bright, "mp:50")
+    return shade(dark, precision), shade(bright, precision)
 
 
 def solve_sphere(problem: Problem, precision: str) -> SphereAnswer:
