@@ -2,7 +2,8 @@
 
 Invariants checked on seeded variants of every one-point problem in ``problems/``: the same
 exact facts (light in front or behind, highlight visible, mirror direction), the same absorbed
-channels, clamped only where the original is, and an answer key that replays.
+channels, unclamped where the original is (a clamped original's variants clamp in some
+channels: tests/test_ta.py), and an answer key that replays.
 """
 
 from fractions import Fraction
@@ -13,8 +14,7 @@ from typer.testing import CliRunner
 from conftest import PROBLEMS
 from phongcalc.cli import app
 from phongcalc.engine import shade
-from phongcalc.errors import ProblemError
-from phongcalc.generate import clamped, signature, variant
+from phongcalc.generate import clamped, fixed_answer, signature, variant
 from phongcalc.load import load_problem
 from phongcalc.steps import derive
 
@@ -33,7 +33,8 @@ def test_variants_keep_the_question_and_have_pleasant_numbers(path):
     for k in (1, 2):
         v = variant(original, seed=3, k=k)
         assert signature(v) == signature(original)
-        assert any(clamped(v)) == any(clamped(original))
+        if not any(clamped(original)):
+            assert not any(clamped(v))
         vectors = [v.N, v.V] + [v.light_vector(light) for light in v.lights]
         assert all(x.denominator == 1 and abs(x) <= 9 for vec in vectors for x in vec[:3])
         for c in (v.I_a, v.k_a, v.k_d, v.k_s):
@@ -49,7 +50,11 @@ def test_same_seed_same_files_and_other_seed_other_files(tmp_path):
         )
         assert result.exit_code == 0, result.output
     names = sorted(p.name for p in a.iterdir())
-    assert names == [f"q08-point-p-v0{k}.{ext}" for k in (1, 2, 3) for ext in ("md", "toml")]
+    per_variant = ("-question.md", "-question.tex", ".md", ".toml")
+    assert names == sorted(
+        ["q08-point-p-key.csv", "q08-point-p-key.json"]
+        + [f"q08-point-p-v0{k}{ext}" for k in (1, 2, 3) for ext in per_variant]
+    )
     for name in names:
         assert (a / name).read_text() == (b / name).read_text().replace(str(b), str(a))
     toml = "q08-point-p-v01.toml"
@@ -79,14 +84,19 @@ def test_variant_k_does_not_depend_on_count():
     assert variant(p, 9, 1) != variant(p, 9, 2)
 
 
-def test_sphere_problems_are_refused_in_one_line():
+def test_sphere_variants_keep_the_geometry_and_vary_the_colours():
     spheres = [p for p in PROBLEMS if "sphere" in load_problem(p).extra]
     if not spheres:
         pytest.skip("no sphere problem in problems/")
-    with pytest.raises(ProblemError, match=r"\[sphere\] problems cannot be varied"):
-        variant(load_problem(spheres[0]), 1, 1)
-    result = runner.invoke(app, ["generate", str(spheres[0]), "--out", "/nonexistent/x"])
-    assert result.exit_code == 2 and "Traceback" not in result.output
+    for path in spheres:
+        original = load_problem(path)
+        v = variant(original, 1, 1)
+        assert v.extra == original.extra and v.V == original.V
+        assert [light.L for light in v.lights] == [light.L for light in original.lights]
+        assert signature(v) == signature(original)
+        if not fixed_answer(original):
+            assert (v.I_a, v.k_a, v.k_d, v.k_s) != (
+                original.I_a, original.k_a, original.k_d, original.k_s)
 
 
 def test_bad_count_is_refused(tmp_path):

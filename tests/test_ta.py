@@ -1,0 +1,321 @@
+"""A TA's week: variants worth handing out, question sheets, grading a real class (issue 16).
+
+Three groups: variants (30 of every lecture problem, with distinct displayed answers, computed
+here from the engine's own float64 shading and rounded here, not by generate's code); the files
+generate writes (sheets without answers, a key that check grades against, no folder names);
+grading what spreadsheets write (semicolons, decimal commas, headers, unreadable rows,
+duplicates, exit status) and the feedback on the lecture's own rounding of 1/√2 to 0.7.
+"""
+
+import csv
+import io
+import json
+import shutil
+from dataclasses import replace
+from decimal import ROUND_HALF_UP, Decimal
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from conftest import PROBLEMS
+from phongcalc.cli import app
+from phongcalc.engine import shade
+from phongcalc.generate import fixed_answer, variants
+from phongcalc.load import load_problem
+
+runner = CliRunner()
+POINT_P = "problems/q08-point-p.toml"
+
+
+def run(*args):
+    return runner.invoke(app, [str(a) for a in args], env={"COLUMNS": "250"})  # no wrapping
+
+
+def written(value: float, places: int) -> str:
+    """A number as a student writes it at the problem's rounding (half up)."""
+    q = Decimal(repr(float(value))).quantize(Decimal(1).scaleb(-places), ROUND_HALF_UP)
+    return "0" if q == 0 else format(q.normalize(), "f")
+
+
+def places_of(problem) -> int:
+    """0.005 → 2 decimals, 0.001 → 3: the fewest whose half unit is within the tolerance."""
+    tol = float(problem.expected.tolerance)
+    return next(d for d in range(12) if 0.5 * 10**-d <= tol + 1e-15)
+
+
+def displayed(problem, places: int) -> tuple:
+    """What a student of this variant writes as the answer, computed from the engine."""
+    if "sphere" in problem.extra:
+        from phongcalc.scene import solve_sphere
+
+        small = replace(problem, extra={**problem.extra, "sphere": replace(
+            problem.extra["sphere"], size=31)})
+        answer = solve_sphere(small, "float64")
+        colours = (answer.darkest.I, answer.brightest.I)
+    elif "sweep" in problem.extra:
+        from phongcalc.scene import solve_sweep
+
+        _, unclamped, final = solve_sweep(problem, "float64").peak()
+        colours = (unclamped, final)
+    else:
+        colours = (shade(problem, "float64").I,)
+    return tuple(tuple(written(x, places) for x in c) for c in colours)
+
+
+# Variants -----------------------------------------------------------------------------------
+@pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.stem)
+def test_30_variants_have_distinct_displayed_answers(path):
+    """At least 27 of 30 distinct (90 %), none the original's; or the point fixes the answer."""
+    original = load_problem(path)
+    d = places_of(original)
+    vs = variants(original, 2026, 30)
+    answers = [displayed(v, d) for v in vs]
+    if fixed_answer(original):
+        # The blue light on the yellow surface: black in every variant, but the colours asked
+        # about differ (which light colour, which material).
+        assert len(set(answers)) == 1
+        assert len({v.lights[0].I_L for v in vs}) >= 3
+        return
+    assert len(set(answers)) >= 27, answers
+    if not original.extra:
+        assert displayed(original, d) not in answers
+
+
+@pytest.mark.parametrize("name", ["q04-brightest", "q08-point-p", "q07-highlight-colour"])
+def test_a_clamped_answer_is_varied_so_that_some_channels_clamp_and_others_not(name):
+    original = load_problem(f"problems/{name}.toml")
+    for v in variants(original, 11, 6):
+        s = shade(v, "float64")
+        lit = [float(x) for x, on in zip(s.I_unclamped, s.plan.channels, strict=True) if on]
+        assert any(x > 1 for x in lit) and not all(x > 1 for x in lit), lit
+
+
+def test_a_question_that_does_not_clamp_gets_variants_that_do_not():
+    original = load_problem("problems/q03-darkest.toml")
+    for v in variants(original, 5, 8):
+        assert all(float(x) <= 1 for x in shade(v, "float64").I_unclamped)
+
+
+# Files: sheets, solutions, the key -------------------------------------------------------------
+def generate(tmp_path, path, *extra):
+    out = tmp_path / "v"
+    result = run("generate", path, "--out", out, *extra)
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_question_sheets_carry_no_answer_and_files_name_no_folder(tmp_path):
+    out = generate(tmp_path, POINT_P, "--count", "3", "--seed", "4")
+    key = json.loads((out / "q08-point-p-key.json").read_text(encoding="utf-8"))
+    for entry in key["variants"]:
+        problem = load_problem(out / entry["file"])
+        sheet = (out / entry["question"]).read_text(encoding="utf-8")
+        tex = (out / entry["question"].replace(".md", ".tex")).read_text(encoding="utf-8")
+        for text in (sheet, tex):
+            assert "Answer" not in text and "expected" not in text
+            for value in problem.expected.I_unclamped:
+                if value not in (0, 1):
+                    assert f"{float(value):.4f}".rstrip("0") not in text
+        # The sheet gives the variant's own numbers: its normal and its light.
+        assert "⟨" + ", ".join(str(int(x)) for x in problem.N) + "⟩" in sheet
+        solution = (out / entry["file"].replace(".toml", ".md")).read_text(encoding="utf-8")
+        assert "**Answer.**" in solution
+    for f in out.iterdir():
+        text = f.read_text(encoding="utf-8")
+        assert str(tmp_path) not in text and str(Path.cwd()) not in text, f.name
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex is not installed")
+def test_question_sheet_compiles_to_pdf(tmp_path):
+    out = generate(tmp_path, "problems/hw-two-lights.toml", "--count", "1", "--pdf")
+    pdf = out / "hw-two-lights-v01-question.pdf"
+    assert pdf.read_bytes().startswith(b"%PDF")
+
+
+def test_fixed_answer_sheet_says_why(tmp_path):
+    out = generate(tmp_path, "problems/q05-blue-light.toml", "--count", "3")
+    why = fixed_answer(load_problem("problems/q05-blue-light.toml"))
+    for k in (1, 2, 3):
+        sheet = (out / f"q05-blue-light-v0{k}-question.md").read_text(encoding="utf-8")
+        assert "every variant has the same answer" in sheet
+        assert why.split(",")[0].split(" (")[0][:40] in sheet.replace("\\", "")
+
+
+def test_sphere_and_sweep_variants_load_and_replay_their_key(tmp_path):
+    for path in ("problems/s03-sphere-darkest.toml", "problems/q09-grey-world-sweep.toml"):
+        out = generate(tmp_path, path, "--count", "2", "--seed", "3")
+        stem = Path(path).stem
+        for k in (1, 2):
+            result = run("solve", out / f"{stem}-v0{k}.toml", "--format", "json")
+            assert result.exit_code == 0, result.output
+            obj = json.loads(result.output)
+            obj = obj[0] if isinstance(obj, list) else obj
+            assert obj["matches_expected"] is True
+        rows = list(csv.DictReader(io.StringIO((out / f"{stem}-key.csv").read_text())))
+        assert [r["variant"] for r in rows] == ["1", "2"]
+
+
+def class_rows(key_csv: Path, wrong: set[str], copy: set[str] = frozenset()):
+    """A class that answers I_unclamped from the key: right, a slip, or a neighbour's answer."""
+    rows = list(csv.DictReader(io.StringIO(key_csv.read_text(encoding="utf-8"))))
+    out = []
+    for i, r in enumerate(rows):
+        mine = r["I_unclamped"]
+        if r["id"] in copy:
+            mine = rows[(i + 1) % len(rows)]["I_unclamped"]
+        if r["id"] in wrong:
+            mine = "0.3 0.3 0"
+        out.append((r["id"], mine))
+    return out
+
+
+def test_answer_key_grades_each_student_against_their_own_variant(tmp_path):
+    roster = tmp_path / "roster.txt"
+    roster.write_text("ana\nben\ncho\ndan\neve\n", encoding="utf-8")
+    out = generate(tmp_path, POINT_P, "--roster", roster, "--count", "3", "--seed", "8")
+    key = out / "q08-point-p-key.csv"
+    rows = class_rows(key, wrong={"cho"}, copy={"dan"})
+    answers = tmp_path / "class.csv"
+    answers.write_text("id,answer\n" + "".join(f'{i},"{a}"\n' for i, a in rows), "utf-8")
+    report = tmp_path / "report.json"
+    for k in (key, out / "q08-point-p-key.json"):
+        result = run("check", k, "--answers", answers, "--unclamped", "--out", report)
+        assert result.exit_code == 1, result.output  # cho and dan are wrong
+        obj = json.loads(report.read_text(encoding="utf-8"))
+        right = {r["id"]: r["right"] for r in obj["results"]}
+        assert right == {"ana": True, "ben": True, "cho": False, "dan": False, "eve": True}
+        variant = {r["id"]: r["variant"] for r in obj["results"]}
+        assert variant["ana"] == "v01" and variant["dan"] == "v01" and variant["eve"] == "v02"
+    # A student the key does not name is reported, not dropped.
+    answers.write_text("id,answer\nzed,1\n", encoding="utf-8")
+    result = run("check", key, "--answers", answers)
+    assert result.exit_code == 1 and 'the id "zed" is not in the key' in result.output
+
+
+# Reading what spreadsheets write ------------------------------------------------------------
+def grade(tmp_path, text, *flags):
+    answers = tmp_path / "class.csv"
+    answers.write_text(text, encoding="utf-8")
+    report = tmp_path / "report.json"
+    result = run("check", POINT_P, "--answers", answers, *flags, "--out", report)
+    return result, json.loads(report.read_text(encoding="utf-8"))
+
+
+def test_semicolon_export_with_decimal_commas(tmp_path):
+    """Point P: I_unclamped = 0.62 + 3√2/10 = 1.0443 (exact; lecture Q8 rounds to 1.04)."""
+    text = "id;answer\ns1;1,04\ns2;1,0443;1,0443;0\ns3;0,5443\ns4;1,04 1,04 0\n"
+    result, obj = grade(tmp_path, text, "--unclamped")
+    by_id = {r["id"]: r for r in obj["results"]}
+    assert set(by_id) == {"s1", "s2", "s3", "s4"}
+    assert by_id["s1"]["answers"][0]["given"] == [1.04, 1.04, 0.0]
+    assert [by_id[s]["right"] for s in ("s1", "s2", "s3", "s4")] == [True, True, False, True]
+    assert result.exit_code == 1 and obj["summary"]["unreadable"] == 0
+    tab, _ = grade(tmp_path, "id\tanswer\ns1\t1,04\n", "--unclamped")
+    assert tab.exit_code == 0, tab.output
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "id,answer\ns1,1,1,0\ns2,\"1,1,0\"\ns3,1 1 0\ns4,1\n",
+        "student,r,g,b\ns1,1,1,0\ns2,1,1,0\ns3,1,1,0\ns4,1,1,0\n",
+        "s1,1,1,0\ns2,\"1,1,0\"\ns3,1 1 0\ns4,1\n",
+        "name;final\ns1;1;1;0\ns2;1 1 0\ns3;1\ns4;1,0 1,0 0\n",
+    ],
+    ids=["id-answer-unquoted", "student-rgb", "no-header", "semicolon-header"],
+)
+def test_every_answer_form_with_or_without_a_header(tmp_path, text):
+    result, obj = grade(tmp_path, text)
+    assert result.exit_code == 0, result.output
+    assert obj["summary"]["right"] == 4 and obj["summary"]["unreadable"] == 0
+
+
+def test_header_is_detected_by_content_and_steps_named_in_it(tmp_path):
+    from phongcalc.check import read_answers
+
+    rows, errors = read_answers("a.csv", "who,N_dot_L,answer\nana,0.7071,1\n", "I", 0.005)
+    assert not errors and [g.key for g in rows[0].givens] == ["N_dot_L", "I"]
+    rows, errors = read_answers("a.csv", "s1,0.7071\ns2,1\n")  # numbers: no header
+    assert [r.id for r in rows] == ["s1", "s2"] and not errors
+
+
+def test_every_unreadable_row_is_in_the_table_and_the_summary(tmp_path):
+    lines = ["id,answer"]
+    bad = []
+    for i in range(200):
+        if i % 12 == 5 and len(bad) < 16:
+            lines.append(f"s{i},abc")
+            bad.append(i + 2)  # line numbers count the header
+        else:
+            lines.append(f's{i},"1.0443,1.0443,0"' if i % 2 else f"s{i},0.5443")
+    result, obj = grade(tmp_path, "\n".join(lines) + "\n", "--unclamped")
+    assert result.exit_code == 1
+    s = obj["summary"]
+    assert s["students"] == 184 and s["unreadable"] == 16
+    assert [m["line"] for m in s["malformed"]] == bad
+    assert f"16 rows could not be read: lines {', '.join(map(str, bad))}." in result.output
+    assert result.output.count("could not be read") >= 17  # each row in the table, + summary
+
+
+def test_duplicate_ids_are_reported_and_graded_once(tmp_path):
+    result, obj = grade(tmp_path, "id,answer\ns1,1\ns2,1\ns1,0.5\n")
+    assert result.exit_code == 1
+    assert [r["id"] for r in obj["results"]] == ["s1", "s2"]
+    assert obj["summary"]["duplicates"] == [{"line": 4, "id": "s1"}]
+    assert "1 duplicate id" in result.output and "s1 (line 4)" in result.output
+
+
+def test_exit_status_everyone_wrong_is_1_everyone_right_is_0(tmp_path):
+    wrong, _ = grade(tmp_path, "id,answer\ns1,0.2\ns2,0.3\n")
+    assert wrong.exit_code == 1
+    right, _ = grade(tmp_path, "id,answer\ns1,1\ns2,1 1 0\n")
+    assert right.exit_code == 0
+
+
+def test_markup_in_an_id_is_shown_as_text(tmp_path):
+    result, obj = grade(tmp_path, "id,answer\n[/],1.04\n[bold]x,1\n")
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    assert "[/]" in result.output and "[bold]x" in result.output
+
+
+# Feedback ---------------------------------------------------------------------------------
+def test_the_lectures_rounding_of_N_hat_is_named_with_the_digits_lost():
+    """Lecture Q8: N̂ = ⟨−1/√2, 0, 1/√2⟩ written ⟨−0.7, 0, 0.7⟩, N̂·L̂ = 0.7, so 1.04 for 1.0443."""
+    result = run("check", POINT_P, "--N-hat", "-0.7,0,0.7", "--N-dot-L", "0.7", "--R-dot-V", "1",
+                 "--answer", "1.04", "--unclamped", "--tolerance", "0.001")
+    assert result.exit_code == 1
+    out = result.output
+    assert "None of phongcalc's catalogued mistakes" not in out
+    assert "N_dot_L_rounded" in out and "Rounding" in out
+    assert "0.0071 lost" in out  # 1/√2 − 0.7 = 0.00711
+    assert "1 decimal" in out
+
+
+def test_the_rounding_is_named_in_json_too():
+    result = run("check", POINT_P, "--N-hat", "-0.7,0,0.7", "--N-dot-L", "0.7", "--answer",
+                 "1.04", "--unclamped", "--tolerance", "0.001", "--format", "json")
+    assert result.exit_code == 1
+    obj = json.loads(result.output)
+    assert obj["right"] is False and obj["first_wrong_step"] == "N_hat"
+    assert "N_dot_L_rounded" in [m["name"] for m in obj["mistakes"]]
+    right = {a["key"]: a["right_value"] for a in obj["answers"]}
+    assert right["I_unclamped"][0] == pytest.approx(0.62 + 0.3 * 2**0.5, abs=1e-12)
+
+
+def test_check_json_for_one_right_answer():
+    result = run("check", POINT_P, "--answer", "1,1,0", "--format", "json")
+    assert result.exit_code == 0
+    obj = json.loads(result.output)
+    assert obj["right"] is True and obj["mistakes"] == []
+    bad = run("check", POINT_P, "--answer", "1", "--format", "html")
+    assert bad.exit_code == 2 and "Traceback" not in bad.output
+
+
+@pytest.mark.parametrize("flag", ["--H-hat", "--N-dot-H"])
+def test_a_blinn_phong_step_on_a_phong_problem_is_a_usage_error(flag):
+    value = "0,0,1" if flag == "--H-hat" else "1"
+    result = run("check", POINT_P, flag, value)
+    assert result.exit_code == 2
+    assert "uses the Phong model" in result.output and "Traceback" not in result.output
+    assert "✗" not in result.output
