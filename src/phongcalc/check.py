@@ -735,6 +735,7 @@ def is_answer(cell: str) -> bool:
     return True
 
 
+ID_COLUMNS = ("id", "student", "student_id", "name", "student id", "login", "matrikel")
 COLOUR_COLUMNS = {"r": 0, "red": 0, "g": 1, "green": 1, "b": 2, "blue": 2}
 ANSWER_COLUMNS = ("answer", "final", "result", "colour", "color", "i")
 VARIANT_COLUMNS = ("variant", "version")
@@ -796,7 +797,11 @@ def read_table(
     import io
 
     lines = text.splitlines()
-    delimiter = sniff_delimiter(lines)
+    declared = re.fullmatch(r"sep=(.)", lines[0].strip()) if lines else None
+    if declared:  # Excel's "sep=;" first line names the delimiter
+        text = "\n" + "\n".join(lines[1:])  # line 1 blank: the line numbers stay
+        lines = ["", *lines[1:]]
+    delimiter = declared.group(1) if declared else sniff_delimiter(lines)
     comma_decimals = delimiter != ","
     rows: list[Row] = []
     unread: list[Unread] = []
@@ -824,8 +829,11 @@ def read_table(
         if first:
             first = False
             rest = [c for c in cells[1:] if c]
-            if (rest and not any(is_answer(c) for c in rest)) or (
-                len(cells) == 1 and cells[0].lower() in ("id", "student", "name")
+            named = cells[0].lower() in ID_COLUMNS or any(
+                header_key(c, answer_key) is not None for c in rest
+            )
+            if (rest and named and not any(is_answer(c) for c in rest)) or (
+                len(cells) == 1 and cells[0].lower() in ID_COLUMNS
             ):
                 columns = []
                 for name in cells[1:]:

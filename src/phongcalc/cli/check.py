@@ -236,7 +236,10 @@ def grade_file(
     from ..load import load_problem
 
     try:
-        text = answers.read_text(encoding="utf-8-sig")
+        data = answers.read_bytes()
+        # Excel's "Unicode text" export is UTF-16 with a byte-order mark; else UTF-8.
+        utf16 = data.startswith((b"\xff\xfe", b"\xfe\xff"))
+        text = data.decode("utf-16" if utf16 else "utf-8-sig")
     except OSError as exc:
         raise fail(f"{answers}: cannot read it ({exc.strerror}); give a CSV file.") from None
     except UnicodeDecodeError as exc:
