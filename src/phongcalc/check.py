@@ -1066,19 +1066,23 @@ def summary(graded: list[Graded], errors) -> dict:
 
     unread = unread_list(errors)
     counts: Counter = Counter()
-    unexplained = 0
-    for g in graded:
-        if g.report.ok:
-            continue
-        if g.report.mistakes:
-            counts.update(m.name for m in g.report.mistakes)
+    unexplained = right = 0
+    shared = Counter(id(g.report) for g in graded)  # a report shared by many: counted once
+    reports = {id(g.report): g.report for g in graded}
+    for key, times in shared.items():
+        report = reports[key]
+        if report.ok:
+            right += times
+        elif report.mistakes:
+            for m in report.mistakes:
+                counts[m.name] += times
         else:
-            unexplained += 1
+            unexplained += times
     rows = [u for u in unread if u.kind != "header"]
     return {
         "students": len(graded),
-        "right": sum(g.report.ok for g in graded),
-        "wrong": sum(not g.report.ok for g in graded),
+        "right": right,
+        "wrong": len(graded) - right,
         "mistakes": dict(counts.most_common()),
         "unexplained": unexplained,
         "unreadable": len(rows),
@@ -1147,7 +1151,7 @@ def report_object(report: Report, id: str | None = None) -> dict:
     return obj
 
 
-def batch_json(file: str, graded: list[Graded], errors) -> str:
+def batch_json(file: str, graded: list[Graded], errors, summary_: dict | None = None) -> str:
     """The class report as JSON: one line per student (so 10⁵ students encode at C speed)."""
     import json
     from json.encoder import encode_basestring  # C; keeps non-ASCII, as ensure_ascii=False
@@ -1164,7 +1168,8 @@ def batch_json(file: str, graded: list[Graded], errors) -> str:
             head += f'"variant": {encode_basestring(g.variant)}, '
         lines.append(head + body[1:])
     head = json.dumps(file, ensure_ascii=False)
-    tail = json.dumps(summary(graded, errors), indent=2, ensure_ascii=False)
+    summary_ = summary(graded, errors) if summary_ is None else summary_
+    tail = json.dumps(summary_, indent=2, ensure_ascii=False)
     results = ",\n    ".join(lines)
     return f'{{\n  "file": {head},\n  "results": [\n    {results}\n  ],\n  "summary": {tail}\n}}\n'
 

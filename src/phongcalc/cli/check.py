@@ -261,7 +261,7 @@ def grade_file(
     except PhongError as exc:
         raise fail(str(exc)) from None
     show_class(graded, errors, key_file is not None)
-    s = summary(graded, errors)
+    s = summary(graded, errors)  # once: batch_json takes it too
     con = console()
     for line in summary_lines(s):
         con.print(Text(line, style="bold" if line.endswith("right.") else ""))
@@ -271,7 +271,7 @@ def grade_file(
         fail(f"… and {len(errors) - 20} more rows that could not be read (see the table).")
     if out is not None:
         body = (
-            batch_json(str(answers), graded, errors)
+            batch_json(str(answers), graded, errors, s)
             if out.suffix.lower() == ".json"
             else (batch_csv(graded, errors))
         )
@@ -298,21 +298,23 @@ def show_class(graded, errors, by_variant: bool) -> None:
     head = ["id", *(["variant"] if by_variant else []), "answer", "right value", "",
             "first wrong step", "mistakes"]
     rows = []
+    memo: dict = {}  # a report shared by many students is formatted once
     for _, e in entries:
         if hasattr(e, "report"):
-            final = e.report.verdicts[-1]
-            first = e.report.first_wrong
-            names = ", ".join(m.name for m in e.report.mistakes)
-            if not e.report.ok and not names:
-                names = "none matched"
-            rows.append(
-                (
-                    [e.row.id, *([e.variant or ""] if by_variant else []), final.given.text,
-                     numbers_text(final.right)],
+            shown = memo.get(id(e.report))
+            if shown is None:
+                final = e.report.verdicts[-1]
+                first = e.report.first_wrong
+                names = ", ".join(m.name for m in e.report.mistakes)
+                if not e.report.ok and not names:
+                    names = "none matched"
+                shown = memo[id(e.report)] = (
+                    [final.given.text, numbers_text(final.right)],
                     e.report.ok,
                     ["" if first is None else first.given.label, names],
                 )
-            )
+            cells, ok, rest = shown
+            rows.append(([e.row.id, *([e.variant or ""] if by_variant else []), *cells], ok, rest))
         else:
             what = "duplicate" if e.kind == "duplicate" else "could not be read"
             rows.append(
@@ -320,9 +322,10 @@ def show_class(graded, errors, by_variant: bool) -> None:
                  ["", e.message]))
     con = console()
     if len(rows) > TABLE_ROWS:
-        for cells, ok, rest in rows:
-            mark = "?" if ok is None else ("✓" if ok else "✗")
-            sys.stdout.write("\t".join([*cells, mark, *rest]) + "\n")
+        marks = {None: "?", True: "✓", False: "✗"}
+        sys.stdout.write(
+            "".join("\t".join([*c, marks[ok], *rest]) + "\n" for c, ok, rest in rows)
+        )
         return
     table = Table(*head)
     for cells, ok, rest in rows:
