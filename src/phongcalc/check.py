@@ -1152,26 +1152,30 @@ def report_object(report: Report, id: str | None = None) -> dict:
 
 
 def batch_json(file: str, graded: list[Graded], errors, summary_: dict | None = None) -> str:
-    """The class report as JSON: one line per student (so 10⁵ students encode at C speed)."""
-    import json
-    from json.encoder import encode_basestring  # C; keeps non-ASCII, as ensure_ascii=False
+    """The class report as JSON: one line per student, encoded once per distinct report.
 
-    encode = json.JSONEncoder(ensure_ascii=False).encode
+    ASCII throughout (non-ASCII as \\u escapes, the same JSON): a string of 10⁵ students'
+    lines with one "N̂" in it would take 2–4 bytes for every character.
+    """
+    import json
+    from json.encoder import encode_basestring_ascii as quote
+
+    encode = json.JSONEncoder().encode
     memo: dict[int, str] = {}  # a report shared by many students is encoded once
-    lines = []
+    parts = [f'{{\n  "file": {quote(file)},\n  "results": [']
+    sep = "\n    "
     for g in graded:
         body = memo.get(id(g.report))
         if body is None:
-            body = memo[id(g.report)] = encode(report_object(g.report))
-        head = f'{{"id": {encode_basestring(g.row.id)}, "line": {g.row.line}, '
+            body = memo[id(g.report)] = encode(report_object(g.report))[1:]
+        parts.append(f'{sep}{{"id": {quote(g.row.id)}, "line": {g.row.line}, ')
         if g.variant is not None:
-            head += f'"variant": {encode_basestring(g.variant)}, '
-        lines.append(head + body[1:])
-    head = json.dumps(file, ensure_ascii=False)
+            parts.append(f'"variant": {quote(g.variant)}, ')
+        parts.append(body)
+        sep = ",\n    "
     summary_ = summary(graded, errors) if summary_ is None else summary_
-    tail = json.dumps(summary_, indent=2, ensure_ascii=False)
-    results = ",\n    ".join(lines)
-    return f'{{\n  "file": {head},\n  "results": [\n    {results}\n  ],\n  "summary": {tail}\n}}\n'
+    parts.append(f'\n  ],\n  "summary": {json.dumps(summary_, indent=2)}\n}}\n')
+    return "".join(parts)
 
 
 def batch_csv(graded: list[Graded], errors) -> str:

@@ -323,9 +323,9 @@ def show_class(graded, errors, by_variant: bool) -> None:
     con = console()
     if len(rows) > TABLE_ROWS:
         marks = {None: "?", True: "✓", False: "✗"}
-        sys.stdout.write(
-            "".join("\t".join([*c, marks[ok], *rest]) + "\n" for c, ok, rest in rows)
-        )
+        for k in range(0, len(rows), 5000):  # in chunks: one string of 10⁵ lines is large
+            chunk = rows[k:k + 5000]
+            sys.stdout.write("".join("\t".join([*c, marks[ok], *r]) + "\n" for c, ok, r in chunk))
         return
     table = Table(*head)
     for cells, ok, rest in rows:
