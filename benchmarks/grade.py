@@ -13,8 +13,8 @@ a few rows unreadable and a few duplicate ids. Three classes:
 
 Each is graded by the console script in a fresh process with ``--out report.json`` (so the
 table goes to a pipe, as in a script); the script reports the median wall time and the peak
-resident memory of the child (``ru_maxrss``). The issue's budget: 100,000 rows in 5 s and
-300 MB.
+resident memory of the child (``ru_maxrss``), with the CPU time of the child beside the wall
+time (the machine is shared). The issue's budget: 100,000 rows in 5 s and 300 MB.
 """
 
 from __future__ import annotations
@@ -86,18 +86,23 @@ def write_steps_class(path: Path, rows: int, rng: random.Random) -> None:
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def run(args: list[str], repeats: int) -> tuple[float, float, int]:
-    """(median seconds, best seconds, peak RSS in MB) of a fresh process per run."""
-    times, peak = [], 0.0
+def run(args: list[str], repeats: int) -> tuple[float, float, float, float]:
+    """(median wall s, median CPU s, best wall s, peak RSS in MB) of a fresh process per run.
+
+    CPU time (user + system of the child) is what an idle machine's wall time would be; on
+    this shared machine the wall time also holds the waits for a core."""
+    times, cpu, peak = [], [], 0.0
     for _ in range(repeats):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         proc = subprocess.run(args, capture_output=True, text=True, cwd=ROOT, check=False)
         times.append(time.perf_counter() - t0)
         if proc.returncode not in (0, 1):
             raise SystemExit(f"{' '.join(args)} failed: {proc.stderr.strip()}")
         usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu.append(usage.ru_utime - before.ru_utime + usage.ru_stime - before.ru_stime)
         peak = max(peak, usage.ru_maxrss / 1024)  # kB on Linux; the largest child so far
-    return statistics.median(times), min(times), peak
+    return statistics.median(times), statistics.median(cpu), min(times), peak
 
 
 def main() -> None:
@@ -119,13 +124,17 @@ def main() -> None:
         write_steps_class(tmp / "steps.csv", args.step_rows, rng)
         print(f"phongcalc check --answers, point P (lecture Q8), median of {args.repeats}, "
               "fresh process, --out report.json\n")
-        print("| class | median (s) | best (s) | peak memory (MB) |")
-        print("|---|---|---|---|")
+        print("| class | wall, median (s) | CPU, median (s) | wall, best (s) | peak memory (MB) |")
+        print("|---|---|---|---|---|")
         for name, (path, flag) in classes.items():
             out = tmp / "report.json"
             cmd = [PHONGCALC, "check", POINT_P, "--answers", str(path), flag, "--out", str(out)]
-            median, best, peak = run(cmd, args.repeats)
-            print(f"| {name} | {median:.2f} | {best:.2f} | {peak:.0f} |")
+            median, cpu, best, peak = run(cmd, args.repeats)
+            print(f"| {name} | {median:.2f} | {cpu:.2f} | {best:.2f} | {peak:.0f} |")
+        cmd = [PHONGCALC, "check", POINT_P, "--answer", "1"]
+        median, cpu, best, peak = run(cmd, args.repeats)
+        print(f"| (one answer, for scale: start-up, exact derivation) | {median:.2f} | {cpu:.2f} "
+              f"| {best:.2f} | {peak:.0f} |")
 
 
 if __name__ == "__main__":

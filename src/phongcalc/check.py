@@ -335,8 +335,9 @@ def vector_diagnosis(which: str, raw, g: Given, within: bool = False) -> str:
 
 
 # The check ------------------------------------------------------------------------------------
-def reference_derivation(problem: Problem) -> Derivation:
-    """The right steps, computed exactly (sympy)."""
+def reference_derivation(problem: Problem, precision: str = "exact") -> Derivation:
+    """The right steps, computed exactly (sympy), or in ``precision`` ("mp:50" for a class:
+    the same decimals without loading sympy)."""
     for section in ("sweep", "sphere"):
         if section in problem.extra:  # check compares one point's steps: say so, not "wrong"
             raise ProblemError(
@@ -346,7 +347,7 @@ def reference_derivation(problem: Problem) -> Derivation:
     from .engine import shade
     from .steps import derive
 
-    return derive(shade(problem, "exact"))
+    return derive(shade(problem, precision))
 
 
 MODEL_STEPS = {
@@ -406,9 +407,9 @@ class Grader:
     one numpy expression each.
     """
 
-    def __init__(self, problem: Problem, reference=None, evaluated=None):
+    def __init__(self, problem: Problem, reference=None, evaluated=None, precision="exact"):
         self.problem = problem
-        self.reference = reference or reference_derivation(problem)
+        self.reference = reference or reference_derivation(problem, precision)
         self.steps = Steps(self.reference)
         self.lit = lit_channels(self.reference)
         self._evaluated = evaluated
@@ -942,8 +943,8 @@ def row_pairs(cells: list[str], columns, answer_key: str, place: str):
 
 
 def grade(problem: Problem, rows: list[Row], grader: Grader | None = None) -> list[Graded]:
-    """Check every row, computing the right steps and the catalogue once."""
-    grader = grader or Grader(problem)
+    """Check every row, computing the right steps (in 50 digits) and the catalogue once."""
+    grader = grader or Grader(problem, precision="mp:50")
     reports = grader.reports([row.givens for row in rows])
     return [Graded(row, report) for row, report in zip(rows, reports, strict=True)]
 
