@@ -134,7 +134,7 @@ def main() -> None:
         cmd = [PHONGCALC, "check", POINT_P, "--answer", "1"]
         median, cpu, best, peak = run(cmd, args.repeats)
         print(f"| (one answer, for scale: start-up, exact derivation) | {median:.2f} | {cpu:.2f} "
-              f"| {best:.2f} | {peak:.0f} |")
+              f"| {best:.2f} | — |")
 
 
 if __name__ == "__main__":

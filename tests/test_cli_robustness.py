@@ -219,10 +219,14 @@ def test_render_a_mesh_with_coordinates_near_1e308(tmp_path):
 
 
 # generate ----------------------------------------------------------------------------------
-def test_generate_a_sphere_makes_no_folder(tmp_path):
-    """Was an empty output folder left behind by a problem that cannot be varied."""
+def test_generate_a_problem_that_cannot_be_varied_makes_no_folder(tmp_path, monkeypatch):
+    """Was an empty output folder left behind by a problem that cannot be varied (a sphere
+    then; spheres are varied now, issue 16: no draw at all stands in for an unreachable one)."""
+    import phongcalc.generate
+
+    monkeypatch.setattr(phongcalc.generate, "ATTEMPTS", 0)
     out = tmp_path / "variants"
-    one_line_error(run("generate", SPHERE, "--out", out), "cannot be varied")
+    one_line_error(run("generate", POINT_P, "--out", out), "vary this problem by hand")
     assert not out.exists()
 
 
