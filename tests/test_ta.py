@@ -319,3 +319,18 @@ def test_a_blinn_phong_step_on_a_phong_problem_is_a_usage_error(flag):
     assert result.exit_code == 2
     assert "uses the Phong model" in result.output and "Traceback" not in result.output
     assert "✗" not in result.output
+
+
+def test_a_title_is_text_on_the_sheets(tmp_path):
+    """A title with a TeX command, HTML and a newline (shared/repro latexinj.toml, nl.toml)."""
+    text = Path(POINT_P).read_text(encoding="utf-8").replace(
+        'title = "Colour of point P"', 'title = "\\\\input secret <b>bold</b>\\nsecond line"'
+    )
+    src = tmp_path / "p.toml"
+    src.write_text(text, encoding="utf-8")
+    out = generate(tmp_path, src, "--count", "1")
+    tex = (out / "p-v01-question.tex").read_text(encoding="utf-8")
+    assert r"\textbackslash{}input secret" in tex and "\\input" not in tex
+    md = (out / "p-v01-question.md").read_text(encoding="utf-8")
+    assert "<b>" not in md and md.splitlines()[0].endswith("second line (variant 1)")
+    assert load_problem(out / "p-v01.toml").title.startswith("\\input secret <b>bold</b>\n")

@@ -659,9 +659,19 @@ def question_markdown(problem: Problem, key: Answers, d: int, note: str | None) 
     return "\n".join(lines) + "\n"
 
 
+def sheet_tex(text: str) -> str:
+    """Text for the LaTeX sheet: every character printed as itself (a title's ``\\input`` is
+    text, not a command), on one line."""
+    from .render import latex_text
+
+    slash = "\ue000"  # a stand-in, so latex_text's own escapes are not escaped twice
+    out = latex_text(" ".join(text.replace("\\", slash).split()))
+    return out.replace(slash, r"\textbackslash{}")
+
+
 def question_latex(problem: Problem, key: Answers, d: int, note: str | None) -> str:
     """The question sheet as a LaTeX document (compiles with pdflatex)."""
-    from .render import latex_text
+    latex_text = sheet_tex
 
     body = [rf"\section*{{{latex_text(problem.title)}}}", r"\paragraph{Given.}", r"\begin{itemize}"]
     body += [rf"\item {latex_text(g)}" for g in sheet_givens(problem)]
