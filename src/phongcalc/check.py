@@ -335,8 +335,9 @@ def vector_diagnosis(which: str, raw, g: Given, within: bool = False) -> str:
 
 
 # The check ------------------------------------------------------------------------------------
-def reference_derivation(problem: Problem) -> Derivation:
-    """The right steps, computed exactly (sympy)."""
+def reference_derivation(problem: Problem, precision: str = "exact") -> Derivation:
+    """The right steps, computed exactly (sympy), or in ``precision`` ("mp:50" for a class:
+    the same decimals without loading sympy)."""
     for section in ("sweep", "sphere"):
         if section in problem.extra:  # check compares one point's steps: say so, not "wrong"
             raise ProblemError(
@@ -346,7 +347,7 @@ def reference_derivation(problem: Problem) -> Derivation:
     from .engine import shade
     from .steps import derive
 
-    return derive(shade(problem, "exact"))
+    return derive(shade(problem, precision))
 
 
 MODEL_STEPS = {
@@ -406,9 +407,9 @@ class Grader:
     one numpy expression each.
     """
 
-    def __init__(self, problem: Problem, reference=None, evaluated=None):
+    def __init__(self, problem: Problem, reference=None, evaluated=None, precision="exact"):
         self.problem = problem
-        self.reference = reference or reference_derivation(problem)
+        self.reference = reference or reference_derivation(problem, precision)
         self.steps = Steps(self.reference)
         self.lit = lit_channels(self.reference)
         self._evaluated = evaluated
@@ -735,6 +736,7 @@ def is_answer(cell: str) -> bool:
     return True
 
 
+ID_COLUMNS = ("id", "student", "student_id", "name", "student id", "login", "matrikel")
 COLOUR_COLUMNS = {"r": 0, "red": 0, "g": 1, "green": 1, "b": 2, "blue": 2}
 ANSWER_COLUMNS = ("answer", "final", "result", "colour", "color", "i")
 VARIANT_COLUMNS = ("variant", "version")
@@ -796,7 +798,11 @@ def read_table(
     import io
 
     lines = text.splitlines()
-    delimiter = sniff_delimiter(lines)
+    declared = re.fullmatch(r"sep=(.)", lines[0].strip()) if lines else None
+    if declared:  # Excel's "sep=;" first line names the delimiter
+        text = "\n" + "\n".join(lines[1:])  # line 1 blank: the line numbers stay
+        lines = ["", *lines[1:]]
+    delimiter = declared.group(1) if declared else sniff_delimiter(lines)
     comma_decimals = delimiter != ","
     rows: list[Row] = []
     unread: list[Unread] = []
@@ -824,8 +830,11 @@ def read_table(
         if first:
             first = False
             rest = [c for c in cells[1:] if c]
-            if (rest and not any(is_answer(c) for c in rest)) or (
-                len(cells) == 1 and cells[0].lower() in ("id", "student", "name")
+            named = cells[0].lower() in ID_COLUMNS or any(
+                header_key(c, answer_key) is not None for c in rest
+            )
+            if (rest and named and not any(is_answer(c) for c in rest)) or (
+                len(cells) == 1 and cells[0].lower() in ID_COLUMNS
             ):
                 columns = []
                 for name in cells[1:]:
@@ -934,8 +943,8 @@ def row_pairs(cells: list[str], columns, answer_key: str, place: str):
 
 
 def grade(problem: Problem, rows: list[Row], grader: Grader | None = None) -> list[Graded]:
-    """Check every row, computing the right steps and the catalogue once."""
-    grader = grader or Grader(problem)
+    """Check every row, computing the right steps (in 50 digits) and the catalogue once."""
+    grader = grader or Grader(problem, precision="mp:50")
     reports = grader.reports([row.givens for row in rows])
     return [Graded(row, report) for row, report in zip(rows, reports, strict=True)]
 
@@ -1058,19 +1067,23 @@ def summary(graded: list[Graded], errors) -> dict:
 
     unread = unread_list(errors)
     counts: Counter = Counter()
-    unexplained = 0
-    for g in graded:
-        if g.report.ok:
-            continue
-        if g.report.mistakes:
-            counts.update(m.name for m in g.report.mistakes)
+    unexplained = right = 0
+    shared = Counter(id(g.report) for g in graded)  # a report shared by many: counted once
+    reports = {id(g.report): g.report for g in graded}
+    for key, times in shared.items():
+        report = reports[key]
+        if report.ok:
+            right += times
+        elif report.mistakes:
+            for m in report.mistakes:
+                counts[m.name] += times
         else:
-            unexplained += 1
+            unexplained += times
     rows = [u for u in unread if u.kind != "header"]
     return {
         "students": len(graded),
-        "right": sum(g.report.ok for g in graded),
-        "wrong": sum(not g.report.ok for g in graded),
+        "right": right,
+        "wrong": len(graded) - right,
         "mistakes": dict(counts.most_common()),
         "unexplained": unexplained,
         "unreadable": len(rows),
@@ -1139,26 +1152,31 @@ def report_object(report: Report, id: str | None = None) -> dict:
     return obj
 
 
-def batch_json(file: str, graded: list[Graded], errors) -> str:
-    """The class report as JSON: one line per student (so 10⁵ students encode at C speed)."""
-    import json
-    from json.encoder import encode_basestring  # C; keeps non-ASCII, as ensure_ascii=False
+def batch_json(file: str, graded: list[Graded], errors, summary_: dict | None = None) -> str:
+    """The class report as JSON: one line per student, encoded once per distinct report.
 
-    encode = json.JSONEncoder(ensure_ascii=False).encode
+    ASCII throughout (non-ASCII as \\u escapes, the same JSON): a string of 10⁵ students'
+    lines with one "N̂" in it would take 2–4 bytes for every character.
+    """
+    import json
+    from json.encoder import encode_basestring_ascii as quote
+
+    encode = json.JSONEncoder().encode
     memo: dict[int, str] = {}  # a report shared by many students is encoded once
-    lines = []
+    parts = [f'{{\n  "file": {quote(file)},\n  "results": [']
+    sep = "\n    "
     for g in graded:
         body = memo.get(id(g.report))
         if body is None:
-            body = memo[id(g.report)] = encode(report_object(g.report))
-        head = f'{{"id": {encode_basestring(g.row.id)}, "line": {g.row.line}, '
+            body = memo[id(g.report)] = encode(report_object(g.report))[1:]
+        parts.append(f'{sep}{{"id": {quote(g.row.id)}, "line": {g.row.line}, ')
         if g.variant is not None:
-            head += f'"variant": {encode_basestring(g.variant)}, '
-        lines.append(head + body[1:])
-    head = json.dumps(file, ensure_ascii=False)
-    tail = json.dumps(summary(graded, errors), indent=2, ensure_ascii=False)
-    results = ",\n    ".join(lines)
-    return f'{{\n  "file": {head},\n  "results": [\n    {results}\n  ],\n  "summary": {tail}\n}}\n'
+            parts.append(f'"variant": {quote(g.variant)}, ')
+        parts.append(body)
+        sep = ",\n    "
+    summary_ = summary(graded, errors) if summary_ is None else summary_
+    parts.append(f'\n  ],\n  "summary": {json.dumps(summary_, indent=2)}\n}}\n')
+    return "".join(parts)
 
 
 def batch_csv(graded: list[Graded], errors) -> str:

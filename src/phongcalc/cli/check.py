@@ -272,7 +272,10 @@ def grade_file(
     from ..load import load_problem
 
     try:
-        text = answers.read_text(encoding="utf-8-sig")
+        data = answers.read_bytes()
+        # Excel's "Unicode text" export is UTF-16 with a byte-order mark; else UTF-8.
+        utf16 = data.startswith((b"\xff\xfe", b"\xfe\xff"))
+        text = data.decode("utf-16" if utf16 else "utf-8-sig")
     except OSError as exc:
         raise fail(f"{answers}: cannot read it ({exc.strerror}); give a CSV file.") from None
     except UnicodeDecodeError as exc:
@@ -294,7 +297,7 @@ def grade_file(
     except PhongError as exc:
         raise fail(str(exc)) from None
     show_class(graded, errors, key_file is not None)
-    s = summary(graded, errors)
+    s = summary(graded, errors)  # once: batch_json takes it too
     con = console()
     for line in summary_lines(s):
         con.print(Text(line, style="bold" if line.endswith("right.") else ""))
@@ -304,7 +307,7 @@ def grade_file(
         fail(f"… and {len(errors) - 20} more rows that could not be read (see the table).")
     if out is not None:
         body = (
-            batch_json(str(answers), graded, errors)
+            batch_json(str(answers), graded, errors, s)
             if out.suffix.lower() == ".json"
             else (batch_csv(graded, errors))
         )
@@ -333,21 +336,23 @@ def show_class(graded, errors, by_variant: bool) -> None:
     head = ["id", *(["variant"] if by_variant else []), "answer", "right value", "",
             "first wrong step", "mistakes"]
     rows = []
+    memo: dict = {}  # a report shared by many students is formatted once
     for _, e in entries:
         if hasattr(e, "report"):
-            final = e.report.verdicts[-1]
-            first = e.report.first_wrong
-            names = ", ".join(m.name for m in e.report.mistakes)
-            if not e.report.ok and not names:
-                names = "none matched"
-            rows.append(
-                (
-                    [e.row.id, *([e.variant or ""] if by_variant else []), final.given.text,
-                     numbers_text(final.right)],
+            shown = memo.get(id(e.report))
+            if shown is None:
+                final = e.report.verdicts[-1]
+                first = e.report.first_wrong
+                names = ", ".join(m.name for m in e.report.mistakes)
+                if not e.report.ok and not names:
+                    names = "none matched"
+                shown = memo[id(e.report)] = (
+                    [final.given.text, numbers_text(final.right)],
                     e.report.ok,
                     ["" if first is None else first.given.label, names],
                 )
-            )
+            cells, ok, rest = shown
+            rows.append(([e.row.id, *([e.variant or ""] if by_variant else []), *cells], ok, rest))
         else:
             what = "duplicate" if e.kind == "duplicate" else "could not be read"
             rows.append(
@@ -355,9 +360,12 @@ def show_class(graded, errors, by_variant: bool) -> None:
                  ["", e.message]))
     con = console()
     if len(rows) > TABLE_ROWS:
-        for cells, ok, rest in rows:
-            mark = "?" if ok is None else ("✓" if ok else "✗")
-            sys.stdout.write("\t".join(terminal(c) for c in [*cells, mark, *rest]) + "\n")
+        marks = {None: "?", True: "✓", False: "✗"}
+        for k in range(0, len(rows), 5000):  # in chunks: one string of 10⁵ lines is large
+            chunk = rows[k:k + 5000]
+            sys.stdout.write("".join(
+                "\t".join(terminal(x) for x in [*c, marks[ok], *r]) + "\n" for c, ok, r in chunk
+            ))
         return
     table = Table(*head)
     for cells, ok, rest in rows:
