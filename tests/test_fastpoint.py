@@ -144,7 +144,7 @@ def random_scene(rng: random.Random):
         "ambient": {"I_a": colour()},
         "material": {
             "k_a": colour(), "k_d": colour(), "k_s": colour(),
-            "n": dec(rng.choice((0, 1, 7.5, 50, 1000))),
+            "n": dec(rng.choice((0, "0.000001", 1, 7.5, 50, 1000))),
         },
         "lights": lights,
         "geometry": geometry,
