@@ -647,6 +647,14 @@ class Float64Point:
     def texts(x) -> list[str]:
         return [float64_text(c) for c in x] if isinstance(x, tuple) else [float64_text(x)]
 
+    @staticmethod
+    def cos_degrees(degrees: Fraction) -> float:
+        """cos(degrees) in float64, exact where it is rational (as the engine's float backend)."""
+        from .arith import RATIONAL_COSINES
+
+        exact = RATIONAL_COSINES.get(degrees)
+        return float(exact) if exact is not None else math.cos(math.radians(float(degrees)))
+
 
 FLOAT64 = Float64Point()
 

@@ -10,11 +10,24 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from ..escape import terminal
+from . import app, fail, problem_argument
+
+# What each option's value looks like, for the help (an option not named here reads TEXT).
+METAVARS = {
+    **dict.fromkeys(["--N-hat", "--V-hat", "--L-hat", "--R-hat", "--H-hat"], "X,Y,Z"),
+    **dict.fromkeys(["--answer", "--ambient", "--diffuse", "--specular"], "R,G,B"),
+    **dict.fromkeys(["--N-dot-L", "--R-dot-V", "--N-dot-H", "--spec-factor"], "NUMBER"),
+    **{"--tolerance": "NUMBER", "--light": "K", "--answers": "FILE.csv", "--out": "FILE"},
+    **{"--count": "COUNT", "--seed": "SEED"},
+}
 
 
 def opt(flag: str, help: str):
-    return typer.Option(flag, help=help, show_default=False)
+    return typer.Option(flag, help=help, metavar=METAVARS.get(flag))
+
+
+FILE_ARGUMENT = dict(metavar="FILE", show_default=False, callback=problem_argument)
 
 
 # Options for intermediate answers: flag -> step key (the JSON names).
@@ -42,7 +55,14 @@ def console():
 
 @app.command()
 def check(
-    file: Annotated[Path, typer.Argument(help="The problem file (TOML).", show_default=False)],
+    file: Annotated[
+        Path,
+        typer.Argument(
+            help="The problem file (TOML), - for standard input, a bundled problem's name, or "
+            "with --answers a class's answer key (STEM-key.csv or .json from generate).",
+            **FILE_ARGUMENT,
+        ),
+    ],
     answer: Annotated[
         str | None, opt("--answer", "The final colour I: r,g,b, or one number (every lit channel).")
     ] = None,
@@ -76,10 +96,27 @@ def check(
     out: Annotated[
         Path | None, opt("--out", "With --answers: write the report (.csv or .json).")
     ] = None,
+    force: Annotated[bool, opt("--force", "Replace an existing --out report (never an input).")] = (
+        False
+    ),
+    format: Annotated[
+        str, opt("--format", "One answer's report: text or json (--answers: use --out).")
+    ] = "text",
 ) -> None:
     """Check homework answers; name the first wrong step and the mistake that explains it.
 
-    Exit status: 0 when right, 1 when wrong (with --answers: 1 when a row is malformed).
+    Exit status: 0 when right, 1 when wrong, 2 for bad input. With --answers: 0 when every
+    row was read and every student is right, 1 otherwise (someone wrong, a row unreadable, a
+    duplicate id).
+
+    Examples:
+
+    \b
+      phongcalc check q08-point-p --answer 1,1,0
+      phongcalc check q08-point-p --N-dot-L 0.7 --answer 0.98,0.98,0
+      phongcalc check q08-point-p --answer 1.04 --unclamped --format json
+      phongcalc check q08-point-p --answers class.csv --out report.csv
+      phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
     from ..check import given
     from ..load import load_problem
@@ -94,8 +131,26 @@ def check(
         raise fail("--out writes the report of --answers; give --answers class.csv too.")
     if out is not None and out.suffix.lower() not in (".csv", ".json"):
         raise fail(f'--out "{out}": choose a file ending in .csv or .json.')
+    if format not in REPORTS:
+        raise fail(f'--format "{format}" is not supported; choose one of {", ".join(REPORTS)}.')
+    if format != "text" and answers is not None:
+        raise fail("--format is for one answer; with --answers write --out report.json.")
     key = "I_unclamped" if unclamped else "I"
+    from ..output import begin
+
+    outputs = begin(force, reads=[file, answers])
+    if file.suffix.lower() in (".csv", ".json"):  # a class's answer key
+        if answers is None:
+            raise fail(f"{file} is an answer key; grade a class with --answers class.csv.")
+        try:
+            if out is not None:
+                outputs.plan([out])
+        except PhongError as exc:
+            raise fail(str(exc)) from None
+        return grade_file(None, answers, key, tolerance, out, key_file=file)
     try:
+        if out is not None:
+            outputs.plan([out])  # refused before grading, not after (never over --answers)
         problem = load_problem(file)
         if light > max(1, len(problem.lights)):
             raise fail(f"--light {light}: {file} has {len(problem.lights)} light(s); choose one.")
@@ -120,6 +175,12 @@ def check(
             spec_factor=spec_factor,
             specular=specular,
         )
+        from ..check import model_step_error
+
+        for k, text in steps.items():
+            error = text is not None and model_step_error(problem, k, STEP_FLAGS[k])
+            if error:
+                raise fail(error)
         givens = [
             given(k, text, tol, light - 1, STEP_FLAGS[k])
             for k, text in steps.items()
@@ -134,8 +195,18 @@ def check(
         report = check_answers(problem, givens)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    show_report(report, str(file))
+    REPORTS[format](report, str(file))
     raise typer.Exit(0 if report.ok else 1)
+
+
+def json_report(report, file: str) -> None:
+    """One student's report as JSON: the same object as a row of ``--answers --out x.json``."""
+    import json
+
+    from ..check import report_object
+
+    obj = {"file": file, "title": report.reference.title, **report_object(report)}
+    sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
 
 
 def show_report(report, file: str) -> None:
@@ -146,7 +217,8 @@ def show_report(report, file: str) -> None:
 
     ref = report.reference
     con = console()
-    con.print(Text(f"{ref.title}", style="bold underline"), Text(f"  {file}", style="dim"))
+    head = Text(terminal(ref.title), style="bold underline")
+    con.print(head, Text(f"  {terminal(file)}", style="dim"))
     table = Table("step", "your answer", "right value", "")
     for v in report.verdicts:
         right = ref.value(v.given.key, v.given.light)
@@ -155,7 +227,7 @@ def show_report(report, file: str) -> None:
             mark = Text(f"not checked: {v.why_missing}", style="yellow")
         else:
             mark = Text("✓", style="green") if v.ok else Text("✗", style="bold red")
-        table.add_row(v.given.label, v.given.text, right_text, mark)
+        table.add_row(Text(v.given.label), Text(terminal(v.given.text)), Text(right_text), mark)
     con.print(table)
     if report.ok:
         con.print(Text("Right.", style="bold green"))
@@ -180,11 +252,24 @@ def show_report(report, file: str) -> None:
         )
 
 
-def grade_file(problem, answers: Path, key: str, tolerance, out: Path | None) -> None:
-    from rich.table import Table
+def grade_file(
+    problem, answers: Path, key: str, tolerance, out: Path | None, key_file: Path | None = None
+) -> None:
     from rich.text import Text
 
-    from ..check import batch_csv, batch_json, default_tolerance, grade, read_answers, summary
+    from ..check import (
+        batch_csv,
+        batch_json,
+        default_tolerance,
+        exit_status,
+        grade,
+        grade_by_key,
+        read_key,
+        read_table,
+        summary,
+        summary_lines,
+    )
+    from ..load import load_problem
 
     try:
         text = answers.read_text(encoding="utf-8-sig")
@@ -193,50 +278,100 @@ def grade_file(problem, answers: Path, key: str, tolerance, out: Path | None) ->
     except UnicodeDecodeError as exc:
         where = f"{answers}: not UTF-8 (byte {exc.start})"
         raise fail(f"{where}; save the CSV as UTF-8 text.") from None
-    rows, errors = read_answers(str(answers), text, key, default_tolerance(problem, tolerance))
-    if not rows and not errors:
-        raise fail(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
-    graded = grade(problem, rows)
-    con = console()
-    table = Table("id", "answer", "right value", "", "first wrong step", "mistakes")
-    for g in graded:
-        final = g.report.verdicts[-1]
-        first = g.report.first_wrong
-        mark = Text("✓", style="green") if g.report.ok else Text("✗", style="bold red")
-        names = ", ".join(m.name for m in g.report.mistakes)
-        if not g.report.ok and not names:
-            names = "none matched"
-        from ..check import numbers_text
-
-        table.add_row(
-            g.row.id,
-            final.given.text,
-            numbers_text(final.right),
-            mark,
-            "" if first is None else first.given.label,
-            names,
-        )
-    con.print(table)
+    try:
+        if key_file is not None:  # the variants share the original's tolerance and model
+            entries = read_key(key_file)
+            problem = load_problem(key_file.parent / entries[0].file)
+        tol = default_tolerance(problem, tolerance)
+        rows, errors = read_table(str(answers), text, key, tol, problem)
+        if not rows and not errors:
+            raise fail(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
+        if key_file is not None:
+            graded, unknown = grade_by_key(key_file, rows, str(answers))
+            errors = sorted(errors + unknown, key=lambda u: u.line)
+        else:
+            graded = grade(problem, rows)
+    except PhongError as exc:
+        raise fail(str(exc)) from None
+    show_class(graded, errors, key_file is not None)
     s = summary(graded, errors)
-    con.print(Text(f"{s['right']} of {s['students']} right.", style="bold"))
-    if s["mistakes"]:
-        con.print("Mistakes: " + ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items()) + ".")
-    if s["unexplained"]:
-        con.print(f"{s['unexplained']} wrong answers match no catalogued mistake.")
-    for _, msg in errors:
-        fail(msg)
+    con = console()
+    for line in summary_lines(s):
+        con.print(Text(line, style="bold" if line.endswith("right.") else ""))
+    for u in errors[:20]:
+        fail(u.message)
+    if len(errors) > 20:
+        fail(f"… and {len(errors) - 20} more rows that could not be read (see the table).")
     if out is not None:
         body = (
             batch_json(str(answers), graded, errors)
             if out.suffix.lower() == ".json"
             else (batch_csv(graded, errors))
         )
+        from ..output import current
+
         try:
-            out.write_text(body, encoding="utf-8")
-        except OSError as exc:
-            raise fail(f"{out}: cannot write it ({exc.strerror}); choose another path.") from None
-        con.print(Text(f"Wrote {out}.", style="dim"))
-    raise typer.Exit(1 if errors else 0)
+            current().write_text(out, body)
+        except PhongError as exc:
+            raise fail(str(exc)) from None
+        con.print(Text(f"Wrote {terminal(str(out))}.", style="dim"))
+    raise typer.Exit(exit_status(graded, errors))
+
+
+TABLE_ROWS = 500  # beyond, a plain listing: a rich table of 10⁵ rows takes minutes
+
+
+def show_class(graded, errors, by_variant: bool) -> None:
+    """Every row of the class in line order: graded ones and those that could not be read."""
+    from rich.table import Table
+    from rich.text import Text
+
+    from ..check import numbers_text
+
+    entries = [(g.row.line, g) for g in graded] + [(u.line, u) for u in errors]
+    entries.sort(key=lambda e: e[0])
+    head = ["id", *(["variant"] if by_variant else []), "answer", "right value", "",
+            "first wrong step", "mistakes"]
+    rows = []
+    for _, e in entries:
+        if hasattr(e, "report"):
+            final = e.report.verdicts[-1]
+            first = e.report.first_wrong
+            names = ", ".join(m.name for m in e.report.mistakes)
+            if not e.report.ok and not names:
+                names = "none matched"
+            rows.append(
+                (
+                    [e.row.id, *([e.variant or ""] if by_variant else []), final.given.text,
+                     numbers_text(final.right)],
+                    e.report.ok,
+                    ["" if first is None else first.given.label, names],
+                )
+            )
+        else:
+            what = "duplicate" if e.kind == "duplicate" else "could not be read"
+            rows.append(
+                ([e.id, *([""] if by_variant else []), f"line {e.line}: {what}", ""], None,
+                 ["", e.message]))
+    con = console()
+    if len(rows) > TABLE_ROWS:
+        for cells, ok, rest in rows:
+            mark = "?" if ok is None else ("✓" if ok else "✗")
+            sys.stdout.write("\t".join(terminal(c) for c in [*cells, mark, *rest]) + "\n")
+        return
+    table = Table(*head)
+    for cells, ok, rest in rows:
+        if ok is None:
+            mark = Text("?", style="yellow")
+        else:
+            mark = Text("✓", style="green") if ok else Text("✗", style="bold red")
+        table.add_row(  # Text: an id "[/]" is no markup; terminal(): no ESC reaches the screen
+            *(Text(terminal(c)) for c in cells), mark, *(Text(terminal(c)) for c in rest)
+        )
+    con.print(table)
+
+
+REPORTS = {"text": show_report, "json": json_report}
 
 
 MAX_VARIANTS = 1000
@@ -244,25 +379,74 @@ MAX_VARIANTS = 1000
 
 @app.command()
 def generate(
-    file: Annotated[Path, typer.Argument(help="The problem file to vary.", show_default=False)],
-    count: Annotated[int, opt("--count", "How many variants.")] = 1,
+    file: Annotated[
+        Path,
+        typer.Argument(help="The problem file to vary, or a bundled one's name.", **FILE_ARGUMENT),
+    ],
+    count: Annotated[int | None, opt("--count", "How many variants (default 1, or one per "
+                                     "student of --roster).")] = None,
     seed: Annotated[int, opt("--seed", "Random seed: the same seed gives the same files.")] = 0,
-    out: Annotated[Path, opt("--out", "Folder to write the variants into.")] = Path("variants"),
+    out: Annotated[
+        Path, typer.Option("--out", metavar="FOLDER", help="Folder to write the variants into.")
+    ] = Path("variants"),
+    roster: Annotated[
+        Path | None,
+        opt("--roster", "Student ids, one a line: student i gets variant (i mod count) + 1, "
+            "and the answer key names them."),
+    ] = None,
+    pdf: Annotated[
+        bool, opt("--pdf", "Also compile each question sheet to PDF (needs pdflatex).")
+    ] = False,
+    force: Annotated[bool, opt("--force", "Replace existing variant files of the same names.")] = (
+        False
+    ),
 ) -> None:
-    """Write COUNT variants of a problem with other, pleasant numbers, each with its answer
-    key ([expected]) and worked solution (Markdown)."""
-    from ..generate import write_variants
+    """Write COUNT variants of a problem with other, pleasant numbers: per variant a problem
+    file with its answer key ([expected]), a question sheet without the answer (Markdown and
+    LaTeX) and the worked solution (Markdown); for the class STEM-key.csv and STEM-key.json,
+    which `check STEM-key.csv --answers class.csv` grades against.
+
+    Examples:
+
+    \b
+      phongcalc generate q08-point-p --count 30 --seed 2026 --out week3
+      phongcalc generate q08-point-p --roster students.txt --out week3 --pdf
+      phongcalc check week3/q08-point-p-key.csv --answers class.csv
+    """
+    from ..generate import read_roster, write_variants
     from ..load import load_problem
 
+    try:
+        ids = read_roster(roster) if roster is not None else None
+    except OSError as exc:
+        raise fail(f"{roster}: cannot read it ({exc.strerror}); give a file of ids.") from None
+    except UnicodeDecodeError:
+        raise fail(f"{roster}: not UTF-8 text; save the roster as UTF-8.") from None
+    except PhongError as exc:
+        raise fail(str(exc)) from None
+    if count is None:
+        count = len(ids) if ids else 1
     if count < 1:
         raise fail(f"--count {count} must be 1 or more; give how many variants to write.")
     if count > MAX_VARIANTS:  # each is solved exactly: 10⁵ would run for hours
         raise fail(f"--count {count} is too many; give at most {MAX_VARIANTS} variants.")
+    from ..output import begin
+
+    outputs = begin(force, reads=[file, roster])
+    if pdf:
+        import shutil
+
+        if shutil.which("pdflatex") is None:
+            raise fail("--pdf needs pdflatex, which is not on PATH; install it or drop --pdf.")
     try:
-        written = write_variants(load_problem(file), count, seed, out)
+        written = write_variants(load_problem(file), count, seed, out, ids, outputs)
+        if pdf:
+            from ..generate import compile_pdf
+
+            written += [compile_pdf(p) for p in written if p.name.endswith("-question.tex")]
     except PhongError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:
         raise fail(f"{out}: cannot write there ({exc.strerror}); choose another folder.") from None
     for path in written:
-        sys.stdout.write(f"{path}\n")
+        sys.stdout.write(f"{terminal(str(path))}\n")

@@ -11,7 +11,10 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from ..escape import terminal
+from . import app, fail, mesh_option, problem_argument
+
+FORCE_HELP = "Replace an existing output file (never one the command reads)."
 
 
 class Precision(StrEnum):
@@ -22,27 +25,54 @@ class Precision(StrEnum):
 
 @app.command()
 def render(
-    file: Annotated[Path, typer.Argument(help="A sphere problem file (TOML).", show_default=False)],
+    file: Annotated[
+        Path,
+        typer.Argument(
+            help="A sphere problem file (TOML), - for standard input, or a bundled problem's name.",
+            metavar="FILE",
+            show_default=False,
+            callback=problem_argument,
+        ),
+    ],
     out: Annotated[
         Path | None,
-        typer.Option("--out", "-o", help="Write a PNG here; without it, a terminal preview."),
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="FILE.png",
+            help="Write a PNG here; without it, a preview in the terminal (characters with "
+            "NO_COLOR).",
+        ),
     ] = None,
     size: Annotated[
         int | None,
         typer.Option(
-            "--size", help="Pixels a side (default 512 for --out, 48 for the preview).", min=1
+            "--size",
+            metavar="PIXELS",
+            help="Pixels a side (default 512 for --out, 48 for the preview).",
+            min=1,
         ),
     ] = None,
     mesh: Annotated[
         Path | None,
-        typer.Option("--mesh", help="A Wavefront OBJ to shade in the sphere's place."),
+        typer.Option(
+            "--mesh",
+            metavar="FILE.obj",
+            help="A Wavefront OBJ to shade in the sphere's place, or a bundled mesh's name: "
+            "teapot (Newell's Utah teapot) or torus.",
+            callback=mesh_option,
+        ),
     ] = None,
     precision: Annotated[
         Precision, typer.Option("--precision", "-p", help="Arithmetic of the batch path.")
     ] = Precision.float32,
     background: Annotated[
         str,
-        typer.Option("--background", help="Colour outside the sphere: r,g,b or one grey, 0 to 1."),
+        typer.Option(
+            "--background",
+            metavar="R,G,B",
+            help="Colour outside the sphere: r,g,b or one grey, 0 to 1.",
+        ),
     ] = "0",
     gate_specular: Annotated[
         bool | None,
@@ -52,10 +82,20 @@ def render(
             show_default=False,
         ),
     ] = None,
+    force: Annotated[bool, typer.Option("--force", help=FORCE_HELP)] = False,
 ) -> None:
-    """Render a sphere problem: every pixel shaded by the same engine as solve."""
+    """Render a sphere problem: every pixel shaded by the same engine as solve.
+
+    Examples:
+
+    \b
+      phongcalc render s03-sphere-darkest                    # a preview in the terminal
+      phongcalc render s03-sphere-darkest --out s03.png --size 256
+      phongcalc render s03-sphere-darkest --mesh teapot.obj --out teapot.png
+    """
     from ..image import preview, render_sphere, write_png
     from ..load import load_problem
+    from ..output import begin
     from ..scene import MAX_SIZE
 
     size = size or (512 if out else 48)
@@ -67,7 +107,10 @@ def render(
         raise fail(str(exc)) from None
     if size > MAX_SIZE:
         raise fail(f"--size {size} is too large; give at most {MAX_SIZE} pixels a side.")
+    outputs = begin(force, reads=[file, mesh])
     try:
+        if out is not None:
+            outputs.plan([out])  # refused before the render, not after it
         problem = load_problem(file)
         if "sphere" not in problem.extra:
             raise PhongError(
@@ -83,17 +126,24 @@ def render(
         else:
             rgb = render_sphere(problem, size, precision.value, back)
         if out is not None:
-            write_png(rgb, out)
+            outputs.write_with(out, lambda tmp: write_png(rgb, tmp))
     except PhongError as exc:
         raise fail(str(exc)) from None
     if out is None:
         from rich.console import Console
 
-        # True colour in a terminal (rich would fall back to 256 colours without COLORTERM).
-        system = "truecolor" if sys.stdout.isatty() else "auto"
-        Console(highlight=False, color_system=system).print(preview(rgb))
+        console = Console(highlight=False)
+        if not console.is_terminal:  # a pipe or a file: no picture of escape codes
+            raise fail("render: no terminal to draw a preview on; give --out FILE.png.")
+        if console.no_color or console.color_system is None:  # NO_COLOR, TERM=dumb
+            from ..image import preview_ramp
+
+            console.print(preview_ramp(rgb), markup=False)
+        else:
+            # True colour in a terminal (rich would fall back to 256 colours without COLORTERM).
+            Console(highlight=False, color_system="truecolor").print(preview(rgb))
     else:
-        print(f"wrote {out} ({size}×{size})", file=sys.stderr)
+        print(f"wrote {terminal(str(out))} ({size}×{size})", file=sys.stderr)
 
 
 def parse_background(text: str) -> tuple[float, float, float]:
@@ -106,11 +156,13 @@ def parse_background(text: str) -> tuple[float, float, float]:
     return tuple(float(c) for c in colour)
 
 
-def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None) -> None:
+def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:
     """``solve --plot/--csv``: the figure and the numbers of the one sweep among the outcomes."""
+    from ..output import current
     from ..plot import plot_sweep, write_csv
     from ..scene import SweepAnswer
 
+    outputs = outputs or current()
     sweeps = [o for o in outcomes if isinstance(o, SweepAnswer)]
     flag = "--plot" if plot else "--csv"
     if len(sweeps) != 1:
@@ -119,8 +171,8 @@ def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None) -> None:
     if plot:
         if plot.suffix.lower() != ".png":  # matplotlib would fail on an unknown suffix
             raise PhongError(f'--plot "{plot}": the figure is a PNG; choose a file ending in .png.')
-        plot_sweep(sweeps[0].run, plot)
-        print(f"wrote {plot}", file=sys.stderr)
+        outputs.write_with(plot, lambda tmp: plot_sweep(sweeps[0].run, tmp))
+        print(f"wrote {terminal(str(plot))}", file=sys.stderr)
     if csv:
-        write_csv(sweeps[0].run, csv)
-        print(f"wrote {csv}", file=sys.stderr)
+        outputs.write_with(csv, lambda tmp: write_csv(sweeps[0].run, tmp))
+        print(f"wrote {terminal(str(csv))}", file=sys.stderr)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -12,9 +13,18 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from ..escape import json_text, terminal
+from . import app, fail, problem_argument
 
-FileArgument = Annotated[Path, typer.Argument(help="A problem file (TOML).", show_default=False)]
+FileArgument = Annotated[
+    Path,
+    typer.Argument(
+        help="A problem file (TOML), - for standard input, or a bundled problem's name.",
+        metavar="FILE",
+        show_default=False,
+        callback=problem_argument,
+    ),
+]
 
 
 class Effect(StrEnum):
@@ -45,14 +55,23 @@ def load(path: Path):
 def shader(
     file: FileArgument,
     effect: Annotated[
-        Effect, typer.Option("--effect", "-e", help="model: the problem's; n-dot-l: the grey N·L.")
+        Effect,
+        typer.Option("--effect", "-e", help="model: the problem's; n-dot-l: the grey N·L."),
     ] = Effect.model,
     format: Annotated[
         ShaderFormat,
         typer.Option("--format", "-f", help="glsl: both shaders; json: with uniforms."),
     ] = ShaderFormat.glsl,
 ) -> None:
-    """Print a GLSL ES 3.00 vertex and fragment shader (three.js conventions) for a problem."""
+    """Print a GLSL ES 3.00 vertex and fragment shader (three.js conventions) for a problem.
+
+    Examples:
+
+    \b
+      phongcalc shader q08-point-p
+      phongcalc shader q08-point-p --format json      # with the uniforms' values
+      phongcalc shader q08-point-p --effect n-dot-l   # the lecture's grey N·L shader
+    """
     from ..shader import shader_program
 
     problem = load(file)
@@ -61,7 +80,7 @@ def shader(
     except PhongError as exc:
         raise fail(str(exc)) from None
     if format is ShaderFormat.json:
-        sys.stdout.write(program.to_json() + "\n")
+        sys.stdout.write(json_text(program.to_json()) + "\n")
         return
     values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
     sys.stdout.write(
@@ -76,32 +95,77 @@ def shader(
 @app.command()
 def demo(
     file: FileArgument,
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for index.html.")],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", metavar="FOLDER", help="Folder for index.html.")
+    ],
+    three: Annotated[
+        Path | None,
+        typer.Option(
+            "--three",
+            metavar="DIR",
+            help="A local copy of the three package (as demo/node_modules/three): its modules "
+            "are copied next to the page, which then works offline. Without it, three.js "
+            "loads from a CDN, pinned and integrity-checked.",
+        ),
+    ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing index.html and three.js copy.")
+    ] = False,
+    serve: Annotated[
+        bool, typer.Option("--serve", help="Then serve the folder on 127.0.0.1 until Ctrl-C.")
+    ] = False,
+    port: Annotated[
+        int, typer.Option("--port", metavar="PORT", help="Port of --serve (0: any free one).")
+    ] = 8000,
 ) -> None:
-    """Write a browser page that renders the problem's shader on a sphere and a teapot."""
-    from ..shader import DEMO_DIR, write_demo
+    """Write a browser page that renders the problem's shader on a sphere and a teapot.
+
+    Examples:
+
+    \b
+      phongcalc demo q08-point-p --out q08
+      python3 -m http.server --bind 127.0.0.1 --directory q08 8000   # then open the page
+      phongcalc demo q08-point-p --out q08 --three demo/node_modules/three   # offline
+      phongcalc demo q08-point-p --out q08 --serve
+    """
+    from ..output import begin
+    from ..shader import THREE_VERSION, demo_server, write_demo
 
     problem = load(file)
-    three = DEMO_DIR / "node_modules" / "three"
+    outputs = begin(force, reads=[file])
     try:
-        page = write_demo(problem, out, three)
+        page = write_demo(problem, out, three, outputs)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    root = Path(os.path.commonpath([out.resolve(), DEMO_DIR.resolve()]))
-    url = page.resolve().relative_to(root).as_posix()
-    typer.echo(f"wrote {page}")
-    if not (three / "build" / "three.module.js").is_file():
-        typer.echo(f"three.js is not installed yet: run  npm ci --prefix {DEMO_DIR}")
-    if root == Path(root.anchor):
-        repo = DEMO_DIR.parent
+    shown = terminal(shlex.quote(str(out)))
+    typer.echo(f"wrote {terminal(str(page))}")
+    if three is None:
+        typer.echo(f"three.js {THREE_VERSION}: from its CDN (online); --three DIR for offline")
+    else:
+        where = terminal(str(out / "three"))
+        typer.echo(f"three.js: copied from {terminal(str(three))} into {where} (works offline)")
+    if not serve:
         typer.echo(
-            f"note: the page and {DEMO_DIR} share no folder below {root}; one server must hold "
-            f"both, so write the demo inside {repo} (for example --out {repo / 'out' / out.name})."
+            f"serve it:  python3 -m http.server --bind 127.0.0.1 --directory {shown} {port}   "
+            f"then open  http://127.0.0.1:{port}/index.html"
         )
         return
+    try:
+        server = demo_server(out, port)
+    except OSError as exc:
+        raise fail(
+            f"--port {port}: cannot serve on 127.0.0.1 ({exc.strerror}); give another port, or 0."
+        ) from None
     typer.echo(
-        f"serve it:  python3 -m http.server -d {root} 8000   then open  http://localhost:8000/{url}"
+        f"serving {shown} at  http://127.0.0.1:{server.server_address[1]}/index.html  "
+        "(this machine only; Ctrl-C stops it)"
     )
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        typer.echo("stopped the server.")
+    finally:
+        server.server_close()
 
 
 @app.command()
@@ -111,7 +175,14 @@ def compare(
         CompareFormat.text
     ),
 ) -> None:
-    """Show the point under Phong, Blinn-Phong (4n), OpenGL and three.js conventions."""
+    """Show the point under Phong, Blinn-Phong (4n), OpenGL and three.js conventions.
+
+    Examples:
+
+    \b
+      phongcalc compare q08-point-p
+      phongcalc compare q08-point-p --format json
+    """
     from ..compare import compare as compare_conventions
     from ..compare import compare_text
 
@@ -126,6 +197,15 @@ def compare(
             "title": problem.title,
             "conventions": [r.to_dict() for r in rows],
         }
-        sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+        sys.stdout.write(json_text(json.dumps(data, indent=2, ensure_ascii=False)) + "\n")
     else:
-        sys.stdout.write(compare_text(problem, rows))
+        sys.stdout.write(terminal(compare_text(problem, rows, terminal_width())))
+
+
+def terminal_width() -> int | None:
+    """The columns to fit: the terminal's (or $COLUMNS); None on a pipe, which gets whole rows."""
+    if not sys.stdout.isatty() and "COLUMNS" not in os.environ:
+        return None
+    import shutil
+
+    return shutil.get_terminal_size().columns
