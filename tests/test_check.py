@@ -394,3 +394,30 @@ def test_installed_console_script_checks_and_exits_1_when_wrong():
                           capture_output=True, text=True, cwd=ROOT, check=False)
     assert proc.returncode == 2 and "has 1 light(s)" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_one_row_report_is_the_array_report():
+    """Grader.report (one row, plain floats: check --answer loads no numpy) decides as
+    Grader.reports (rows as numpy arrays), on every mistake's answers, right answers and
+    multi-step rows of point P and the two-light scene."""
+    from phongcalc.check import Grader
+
+    for path in (POINT_P, TWO_LIGHTS):
+        p = load_problem(path)
+        ref, evaluated = reference_derivation(p), evaluate(p)
+        grader = Grader(p, ref, evaluated)
+        rows = []
+        for d in [ref] + [d for _, d in evaluated]:
+            for key in ("I_unclamped", "I", "N_hat", "N_dot_L"):
+                light = 0 if key == "N_dot_L" else None
+                value = d.value(key, light)
+                if value is None:
+                    continue
+                numbers = value.decimal if isinstance(value.decimal, tuple) else (value.decimal,)
+                for digits in (2, 6):
+                    text = ",".join(f"{x:.{digits}g}" for x in numbers)
+                    rows.append([given(key, text, 0.001, light=light)])
+            rows.append(rows[-1] + rows[-3])  # two steps in one row
+        assert len(rows) > 40
+        for row in rows:
+            assert grader.report(row) == grader.reports([row])[0], row

@@ -428,7 +428,60 @@ class Grader:
         return Verdict(g, right, ok, order, text, why)
 
     def report(self, givens: list[Given]) -> Report:
-        return self.reports([givens])[0]
+        """One row's report: :meth:`reports`' decisions for a single row, in plain floats (one
+        row needs no arrays, so ``check --answer`` never imports numpy). The tests hold the two
+        equal."""
+        row = tuple(spread(g, self.lit) for g in givens)
+        shape = tuple((g.key, g.light, len(g.value)) for g in row)
+        rights = [self.steps.get(key, light) for key, light, _ in shape]
+        has_right = [r[0] is not None and len(r[0]) == shape[j][2] for j, r in enumerate(rights)]
+        ok = [
+            has_right[j]
+            and all(
+                abs(a - float(b)) <= g.tolerance + 1e-12
+                for a, b in zip(g.value, r[0], strict=True)
+            )
+            for j, (g, r) in enumerate(zip(row, rights, strict=True))
+        ]
+        wrong_any = any(has_right[j] and not ok[j] for j in range(len(shape)))
+        hits: list[Match] = []
+        if wrong_any and not all(ok):
+            for mistake, steps in self.evaluated:
+                if self.mistake_match(steps, row, rights, has_right, ok):
+                    hits.append(Match(mistake.name, mistake.explanation))
+        found = [
+            Verdict(g, r[0], ok[j], r[2], r[1], r[3])
+            for j, (g, r) in enumerate(zip(row, rights, strict=True))
+        ]
+        found.sort(key=lambda v: v.order)
+        report = Report(tuple(found), reference=self.reference)
+        if not report.ok and wrong_any:
+            extra = self.carried_forward(found) + self.rounding(found)
+            report = replace(report, mistakes=merged(hits, extra))
+        return report
+
+    @staticmethod
+    def mistake_match(steps: Steps, row, rights, has_right, ok) -> bool:
+        """:meth:`mistake_mask` for one row, in plain floats."""
+        for j, g in enumerate(row):
+            got = steps.get(g.key, g.light)[0]
+            if got is None or len(got) != len(g.value):
+                return False
+            M = [float(x) for x in got]
+            rounding = g.rounding * len(M) if len(g.rounding) == 1 else g.rounding  # (as numpy
+            if not all(  # broadcasts it)
+                abs(a - b) <= r + 1e-12 for a, b, r in zip(g.value, M, rounding, strict=True)
+            ):
+                return False
+            if has_right[j]:
+                R = [float(x) for x in rights[j][0]]
+                off = max(abs(m - r) for m, r in zip(M, R, strict=True)) > g.tolerance
+                half = max(abs(m - a) for m, a in zip(M, g.value, strict=True)) <= max(
+                    abs(r - a) for r, a in zip(R, g.value, strict=True)
+                ) / 2
+                if not (ok[j] or (off and half)):
+                    return False
+        return True
 
     def reports(self, rows: list[list[Given]]) -> list[Report]:
         """A report per row of givens, in order."""
