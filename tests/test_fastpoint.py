@@ -1,6 +1,6 @@
 """The float64 point path (phongcalc.fastpoint) gives the engine's float64 numbers.
 
-Source of truth: the engine itself (``shade(problem, "float64")`` and its mp:50 reference),
+Source of truth: the engine itself (``shade(problem, "float64")`` and its reference_shading),
 run on every point problem file and on seeded random scenes with every effect. Values that do
 not pass through exp, log or log1p must be bit for bit the engine's; those that do (the
 specular and spot factors and what is built on them) may differ by the last-place difference
@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from phongcalc import fastpoint as fp
-from phongcalc.engine import shade
+from phongcalc.engine import reference_shading, shade
 from phongcalc.load import Where, load_problem, problem_from_mapping
 from phongcalc.plan import plan_scene
 from phongcalc.plan import point_facts as exact_facts
@@ -82,7 +82,7 @@ def test_problem_files_json_identical(path):
     problem = load_problem(path)
     assert_same_shading(problem)
     fast = json_object(fp.derivation(problem))
-    engine = json_object(derive(shade(problem, "float64"), shade(problem, "mp:50")))
+    engine = json_object(derive(shade(problem, "float64"), reference_shading(problem)[0]))
     assert fast == engine
 
 
@@ -93,7 +93,7 @@ def test_fast_path_is_taken_on_the_problem_files():
         plan = plan_scene(problem, point=True)
         fp.check_covered(problem)
         assert fp.shade(problem, plan).arith is fp.FLOAT64
-        assert fp.settled_reference(problem, plan).arith.name == "decimal:80"
+        assert fp.settled_reference(problem, plan).arith.name.startswith("decimal:")
 
 
 def dec(x) -> Decimal:

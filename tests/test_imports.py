@@ -59,7 +59,7 @@ def test_heavy_modules_per_command(name):
 
 def test_float64_json_output_is_the_engines():
     """The light process prints what the engine would: the same JSON document."""
-    from phongcalc.engine import shade
+    from phongcalc.engine import reference_shading, shade
     from phongcalc.load import load_problem
     from phongcalc.render import render_json
     from phongcalc.steps import derive
@@ -71,4 +71,5 @@ def test_float64_json_output_is_the_engines():
     )
     assert run.returncode == 0, run.stderr
     problem = load_problem(POINT_P)
-    assert run.stdout == render_json([derive(shade(problem, "float64"), shade(problem, "mp:50"))])
+    reference = reference_shading(problem)[0]
+    assert run.stdout == render_json([derive(shade(problem, "float64"), reference)])

@@ -20,10 +20,11 @@ non-rational cutoff whose cone test needs mpmath) raises :class:`EngineNeededErr
 caller runs the engine.
 
 Signs are decided as Shewchuk's filtered predicates decide them (:func:`point_facts`): in
-floats with a rigorous bound on the rounding error, and in exact fractions only when the
-bound does not settle the sign. :func:`colour` shades a point with nothing recorded (about
-10 µs); :func:`derivation` records every step for ``solve --format json`` and gives each value
-its error against a 50-digit reference computed in :mod:`decimal` (checked at two precisions).
+floats with a rigorous bound on the rounding error, and exactly (in integers) only when the
+bound does not settle the sign. :func:`colour` shades a point with nothing recorded
+(``benchmarks/point.py``); :func:`derivation` records every step for ``solve --format json``
+and gives each value its error against a reference computed in :mod:`decimal`, at two
+precisions that must agree as the engine's mpmath reference must (:func:`settled_reference`).
 
 References: Shewchuk, J. R. (1997), Adaptive precision floating-point arithmetic and fast
 robust geometric predicates, DCG 18(3); Ogita, Rump and Oishi (2005), Accurate sum and dot
@@ -505,13 +506,20 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
                 gap = 0.0
             elif facts.spec_sign == 0:
                 gap = 1.0
-            spec_dot_raw = 1.0 - gap
+            # Far from the mirror (u·v < 1/2) the engine takes the dot product itself and
+            # (u·v)^n = exp(n·log(u·v)); near it 1 − ‖u − v‖²/2 and exp(n·log1p(−gap)).
+            far = gap > 0.5
+            spec_dot_raw = dot2(u, v) if far else 1.0 - gap
             if facts.half_undefined:
                 spec_dot_raw = 0.0
             positive = (facts.spec_sign or 0) > 0
             spec_dot = spec_dot_raw if positive else 0.0
-            zero_power = 1.0 if n == 0 else 0.0
-            spec_factor = power_one_minus(gap, n, nf) if positive else zero_power
+            if not positive:
+                spec_factor = 1.0 if n == 0 else 0.0
+            elif far:
+                spec_factor = power(max0(spec_dot_raw), n)
+            else:
+                spec_factor = power_one_minus(gap, n, nf)
             f = spec_factor if scale is None else spec_factor * scale
             specular = scaled_products(f, I_L, k_s, channels)
             sr, sg, sb = sr + specular[0], sg + specular[1], sb + specular[2]
@@ -659,9 +667,10 @@ class Float64Point:
 FLOAT64 = Float64Point()
 
 
-# The 50-digit reference, in decimal ---------------------------------------------------------------
+# The reference, in decimal ---------------------------------------------------------------
 class DecimalPoint:
-    """The mp:50 reference's formulas (:class:`phongcalc.arith.MpArith`) in :mod:`decimal`."""
+    """The engine's mpmath reference's formulas (:class:`phongcalc.arith.MpArith`) in
+    :mod:`decimal`."""
 
     exact = False
 
@@ -719,7 +728,7 @@ class DecimalPoint:
 
 
 def reference_shading(problem: Problem, plan: Plan, digits: int):
-    """The problem's point in ``digits``-digit decimals, the mp:50 reference's way."""
+    """The problem's point in ``digits``-digit decimals, the engine's mpmath reference's way."""
     from .engine import LightShading, Shading
 
     ar = DecimalPoint(digits)
@@ -784,16 +793,19 @@ def reference_shading(problem: Problem, plan: Plan, digits: int):
                     gap = zero
                 elif facts.spec_sign == 0:
                     gap = Decimal(1)
-                dot_raw = 1 - gap
+                far = gap > Decimal("0.5")  # the engine's direct dot product there
+                dot_raw = ar.dot(u, v) if far else 1 - gap
                 if facts.half_undefined:
                     dot_raw = zero
                 rec.spec_dot_raw = dot_raw
                 positive = (facts.spec_sign or 0) > 0
                 rec.spec_dot = dot_raw if positive else zero
-                if positive:
-                    rec.spec_factor = ar.power_one_minus(gap, problem.n)
-                else:
+                if not positive:
                     rec.spec_factor = Decimal(1) if problem.n == 0 else zero
+                elif far:
+                    rec.spec_factor = ar.power(dot_raw if dot_raw > 0 else zero, problem.n)
+                else:
+                    rec.spec_factor = ar.power_one_minus(gap, problem.n)
                 f = rec.spec_factor if scale is None else rec.spec_factor * scale
                 rec.specular = tuple(f * x for x in product(light.I_L, problem.k_s))
                 specular_sum = [s + x for s, x in zip(specular_sum, rec.specular, strict=True)]
@@ -808,43 +820,52 @@ def reference_shading(problem: Problem, plan: Plan, digits: int):
 
 
 def settled_reference(problem: Problem, plan: Plan):
-    """The decimal reference at 80 digits, if it agrees with the one at 50 digits (every value
-    to 30 significant digits, or both below 1e-40 where the truth is 0 and the digits are the
-    working precision's noise); else EngineNeededError (the engine's mp:50 is then used)."""
-    a = reference_shading(problem, plan, 50)
-    b = reference_shading(problem, plan, 80)
-    for x, y in zip(floats_of(a), floats_of(b), strict=True):
-        if (x is None) != (y is None):
-            raise EngineNeededError
-        if x is not None and not all(map(agree, x, y)):
-            raise EngineNeededError
+    """The decimal reference as the engine's :func:`~phongcalc.engine.reference_shading`
+    settles its mpmath one: at D digits (:func:`~phongcalc.engine.reference_digits`) and at
+    2D + 10, every value agreeing to ``REFERENCE_AGREE`` digits (a value near 0 to within
+    10^−(D − 10)); the wider one is returned. Where they disagree, EngineNeededError: the engine
+    raises the digits further (or says that no reference could be had)."""
+    from .engine import REFERENCE_AGREE, REFERENCE_MAX_DIGITS, reference_digits
+
+    digits = reference_digits(problem)
+    wider = min(2 * digits + 10, REFERENCE_MAX_DIGITS)
+    a = reference_shading(problem, plan, digits)
+    b = reference_shading(problem, plan, wider)
+    tol = Decimal(10) ** -REFERENCE_AGREE
+    floor = Decimal(10) ** -(digits - REFERENCE_AGREE - 10)
+    va, vb = decimal_values(a), decimal_values(b)
+    if len(va) != len(vb) or not all(
+        abs(x - y) <= tol * max(abs(y), floor) for x, y in zip(va, vb, strict=True)
+    ):
+        raise EngineNeededError
     return b
 
 
-def agree(x: float, y: float) -> bool:
-    big = max(abs(x), abs(y))
-    return x == y or abs(x - y) <= 1e-30 * big or big <= 1e-40
+def decimal_values(s) -> list:
+    """Every number a decimal shading records, in a fixed order (the engine's
+    ``shading_values``)."""
+    out = []
 
+    def flat(x):
+        if x is None:
+            return
+        if isinstance(x, tuple | list):
+            for item in x:
+                flat(item)
+        else:
+            out.append(x)
 
-def floats_of(s) -> list:
-    """Every value of a shading as float64 (to compare two references)."""
-    out = [s.N_hat, s.V_hat, s.ambient, s.I_unclamped, s.I]
+    flat([s.N_hat, s.V_hat, s.ambient, s.diffuse, s.specular, s.I_unclamped, s.I])
     for r in s.lights:
-        out += [
-            r.L_hat, r.N_dot_L_raw, r.attenuation, r.spot, r.R_hat, r.H_hat,
-            r.spec_dot_raw, r.spec_factor, r.diffuse, r.specular,
-        ]
-    return [
-        None if v is None else v if isinstance(v, tuple) and not v else
-        tuple(map(float, v)) if isinstance(v, tuple) else (float(v),)
-        for v in out
-    ]
+        flat([r.L_hat, r.N_dot_L_raw, r.attenuation, r.spot, r.R_hat, r.H_hat,
+              r.spec_dot_raw, r.spec_factor, r.diffuse, r.specular])
+    return out
 
 
 # The derivation for solve --precision float64 -----------------------------------------------------
 def derivation(problem: Problem):
-    """``derive(shade(problem, "float64"), shade(problem, "mp:50"))`` without numpy or mpmath
-    where this path covers the point; the engine's own derivation where it does not.
+    """The engine's float64 derivation (values, and errors against a reference known right)
+    without numpy or mpmath where this path covers the point; the engine's own where not.
 
     >>> from phongcalc.load import load_problem
     >>> d = derivation(load_problem("problems/q08-point-p.toml"))
@@ -864,11 +885,17 @@ def derivation(problem: Problem):
 
 
 def engine_derivation(problem: Problem):
-    """The engine's float64 derivation with its mp:50 errors (numpy and mpmath)."""
+    """The engine's float64 derivation with its errors against a reference known right
+    (numpy and mpmath), and the reason where none could be had."""
+    from dataclasses import replace
+
+    from .engine import reference_shading as engine_reference
     from .engine import shade as engine_shade
     from .steps import derive
 
-    return derive(engine_shade(problem, "float64"), engine_shade(problem, "mp:50"))
+    reference, why = engine_reference(problem)
+    d = derive(engine_shade(problem, "float64"), reference)
+    return replace(d, warnings=d.warnings + (why,)) if why else d
 
 
 def engine_colour(problem: Problem) -> tuple[float, ...]:
