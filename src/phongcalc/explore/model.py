@@ -27,7 +27,7 @@ import re
 import tempfile
 import tomllib
 from dataclasses import dataclass, replace
-from decimal import Decimal, InvalidOperation, localcontext
+from decimal import Context, Decimal, InvalidOperation, localcontext
 from fractions import Fraction
 from pathlib import Path
 
@@ -361,8 +361,9 @@ def log_nudge(n: Decimal, steps: int, big: bool) -> Decimal | int:
         return 0
     if steps > 0 and n < 1:
         return 1
-    k = math.floor(10 * float(n.log10()))  # near the series value at or below n (Decimal:
-    #                                          n = 1E+400 has no float)
+    # Near the series value at or below n; in decimals (1E+400 has no float), to 20 digits
+    # (the caller's 2000-digit context would take seconds).
+    k = math.floor(10 * float(n.log10(Context(prec=20))))
     while r10(k + 1) <= n:
         k += 1
     while r10(k) > n:
