@@ -400,20 +400,6 @@ def test_save_writes_a_file_the_loader_reads_and_refuses_an_existing_one(tmp_pat
     run(app, script)
 
 
-def test_help_lists_the_keys():
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
-
-    async def script(pilot):
-        await pilot.press("f1")
-        keys = plain(app.screen.query_one("#help-keys"))
-        for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →"):
-            assert key in keys
-        await pilot.press("escape")
-        assert not app.screen.query("#help-keys")
-
-    run(app, script)
-
-
 def test_the_lecture_tour_steps_through_the_questions_in_order():
     app = ExploreApp(model.Scene.open(POINT_P), rest=None)
     tour = [p.name for p in model.lecture_problems()]
@@ -422,34 +408,34 @@ def test_the_lecture_tour_steps_through_the_questions_in_order():
         seen = []
         for _ in range(3):
             await pilot.press("ctrl+n")
-            seen.append(app.scene.origin)
-        assert [s.split("/")[-1] for s in seen] == [tour[6], tour[7], tour[0]]
+            seen.append(app.scene.origin.split("/")[-1])
+            if seen[-1] == "q09-grey-world-sweep.toml":  # a sweep: the chart, no sphere
+                assert "sweep" in plain(app.query_one("#caption"))
+                assert "mirror point" in plain(app.query_one("#picture"))
+                assert app.query_one("#sphere").plain() == ""
+                assert app.derivation.value("N_hat").decimal == (0.0, 1.0, 0.0)  # its point's
+                assert "sweep" in app.fields.render().plain  # its fields: from, to, steps
+        assert seen == [tour[6], tour[7], tour[0]]
         assert "Lecture question 1 of 8" in plain(app.query_one("#question"))
         assert app.fields.texts["f-material-n"] == "50"  # q03's fields, built anew
+        assert app.query_one("#sphere").plain() != ""
 
     run(app, script)
 
 
-def test_a_sweep_problem_shows_the_chart_and_its_first_points_derivation():
-    app = ExploreApp(model.Scene.open("problems/q09-grey-world-sweep.toml"), rest=None)
-
-    async def script(pilot):
-        assert "sweep" in plain(app.query_one("#caption"))
-        assert "mirror point" in plain(app.query_one("#picture"))
-        assert app.query_one("#sphere").plain() == ""  # a chart, no sphere
-        assert app.derivation.value("N_hat").decimal == (0.0, 1.0, 0.0)
-        assert app.fields.render().plain.startswith("model")
-
-    run(app, script)
-
-
-def test_stale_exact_results_are_discarded():
+def test_help_lists_the_keys_and_stale_exact_results_are_discarded():
     app = ExploreApp(model.Scene.open(POINT_P), rest=None)
 
     async def script(pilot):
         before = app.derivation
         app.exact_done(app.generation - 1, app.scene.problem(), "stale", None)
         assert app.derivation is before and app.shown_precision == "float64"
+        await pilot.press("f1")
+        keys = plain(app.screen.query_one("#help-keys"))
+        for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →"):
+            assert key in keys
+        await pilot.press("escape")
+        assert not app.screen.query("#help-keys")
 
     run(app, script)
 
