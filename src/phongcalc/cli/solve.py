@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail
+from . import app, fail, problem_argument
 
 
 class Format(StrEnum):
@@ -26,8 +26,9 @@ PrecisionOption = Annotated[
     typer.Option(
         "--precision",
         "-p",
+        metavar="PRECISION",
         help="Arithmetic: exact (sympy), mp:DIGITS (mpmath), float64, float32 or float16. "
-        "Approximate precisions show each value's error against mp:50. "
+        "Approximate precisions show each value's error against a reference known right. "
         "all: every precision in one table, with its error against exact and its time.",
     ),
 ]
@@ -37,43 +38,58 @@ def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console
 
+    from ..escape import terminal
+
     Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {message}", style="yellow", markup=False
+        f"warning: {terminal(message)}", style="yellow", markup=False
     )
 
 
 def solve_problem(problem, precision: str):
-    """Shade and derive one problem; approximate precisions get errors against mp:50."""
+    """Shade and derive one problem; approximate precisions get errors against a reference
+    known right to 25 digits (:func:`phongcalc.engine.reference_shading`)."""
     for message in problem.warnings:  # k above 1: allowed, but said (stdout stays clean)
         warn(message)
-    if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
-        from ..scene import solve_extension
+    from ..api import solve_problem as answer
 
-        return solve_extension(problem, precision)
-    from ..engine import shade
-    from ..steps import derive
-
-    shading = shade(problem, precision)
-    reference = None if precision == "exact" else shade(problem, "mp:50")
-    return derive(shading, reference)
+    outcome = answer(problem, precision)
+    for message in getattr(outcome, "warnings", ())[len(problem.warnings):]:  # the engine's own
+        warn(message)
+    return outcome
 
 
-def emit(outcomes, fmt: Format) -> None:
-    from ..render import RENDERERS
+def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
+    """Print the outcomes in ``fmt``, or write them to ``out`` (figures of a handout beside it)."""
+    from ..render import RENDERERS, plain_text
 
-    rendered = RENDERERS[fmt.value](outcomes)
-    if isinstance(rendered, str):
-        sys.stdout.write(rendered)
+    if out is None:
+        rendered = RENDERERS[fmt.value](outcomes)
+        if isinstance(rendered, str):
+            sys.stdout.write(rendered)
+        else:
+            from rich.console import Console
+
+            Console(highlight=False).print(rendered)
+        return
+    figures = {}
+    if fmt in (Format.markdown, Format.latex):
+        from ..handout import write_figures
+
+        figures = write_figures(outcomes, out, outputs)
+    if fmt is Format.text:
+        rendered = plain_text(outcomes)
+    elif fmt in (Format.markdown, Format.latex):
+        rendered = RENDERERS[fmt.value](outcomes, figures=figures)
     else:
-        from rich.console import Console
-
-        Console(highlight=False).print(rendered)
+        rendered = RENDERERS[fmt.value](outcomes)
+    outputs.write_text(out, rendered)
+    print(f"wrote {out}" + "".join(f", {name}" for name in figures.values()), file=sys.stderr)
 
 
 def check_precision(precision: str) -> None:
     from ..arith import arith_for
 
-    if precision == "all":
+    if precision in ("all", "float64"):  # (float64 needs no backend made: numpy stays out)
         return
     try:
         arith_for(precision)
@@ -83,23 +99,65 @@ def check_precision(precision: str) -> None:
 
 @app.command()
 def solve(
-    files: Annotated[list[Path], typer.Argument(help="Problem files (TOML).", show_default=False)],
+    files: Annotated[
+        list[Path],
+        typer.Argument(
+            help="Problem files (TOML); - reads one from standard input; a name that is no file "
+            "(q08-point-p) is the bundled lecture problem (phongcalc list shows them).",
+            metavar="FILE...",
+            show_default=False,
+            callback=problem_argument,
+        ),
+    ],
     format: FormatOption = Format.text,
     precision: PrecisionOption = "exact",
     plot: Annotated[
         Path | None,
-        typer.Option("--plot", help="Sweep problems: write a labelled figure (PNG) here."),
+        typer.Option(
+            "--plot", metavar="FILE.png", help="Sweep problems: write a labelled figure (PNG) here."
+        ),
     ] = None,
     csv: Annotated[
         Path | None,
-        typer.Option("--csv", help="Sweep problems: write the samples as CSV here."),
+        typer.Option(
+            "--csv", metavar="FILE.csv", help="Sweep problems: write the samples as CSV here."
+        ),
     ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Write the output to this file instead of the terminal; a Markdown or LaTeX "
+            "handout of a sweep or a sphere gets its figure (PNG) beside it.",
+        ),
+    ] = None,
+    force: Annotated[
+        bool,
+        typer.Option("--force", help="Replace an existing --out/--plot/--csv file (not an input)."),
+    ] = False,
 ) -> None:
-    """Solve problem files step by step, as the lecture does."""
+    """Solve problem files step by step, as the lecture does.
+
+    Examples:
+
+    \b
+      phongcalc solve q08-point-p                      # a bundled lecture problem
+      phongcalc solve my-problem.toml -f markdown      # a handout
+      phongcalc solve - < my-problem.toml              # from standard input
+      phongcalc solve q08-point-p -p float64           # with each value's rounding error
+      phongcalc solve q09-grey-world-sweep --plot q9.png --csv q9.csv
+    """
     from ..load import load_problem
+    from ..output import begin
     from ..render import Failure
 
     check_precision(precision)
+    outputs = begin(force, reads=files)
+    try:
+        outputs.plan([p for p in (out, plot, csv) if p is not None])  # refused before solving
+    except PhongError as exc:
+        raise fail(str(exc)) from None
     if precision == "all":  # one table of every precision (cli/bench.py)
         from .bench import show_all_precisions
 
@@ -120,23 +178,26 @@ def solve(
         else [o for o in outcomes if not isinstance(o, Failure)]
     )
     if shown:
-        emit(shown, format)
+        try:
+            emit(shown, format, out, outputs)
+        except PhongError as exc:
+            raise fail(str(exc)) from None
     if plot or csv:  # a sweep's figure and numbers (cli/render.py)
         from .render import write_sweep_outputs
 
         try:
-            write_sweep_outputs(outcomes, plot, csv)
+            write_sweep_outputs(outcomes, plot, csv, outputs)
         except PhongError as exc:
             raise fail(str(exc)) from None
-    for out in outcomes:
-        if isinstance(out, Failure):
-            fail(out.error)
+    for outcome in outcomes:
+        if isinstance(outcome, Failure):
+            fail(outcome.error)
     if failed:
         raise typer.Exit(2)
 
 
-def option(flag: str, help: str):
-    return typer.Option(flag, help=help, show_default=False)
+def option(flag: str, help: str, metavar: str = "R,G,B"):
+    return typer.Option(flag, help=help, metavar=metavar)
 
 
 @app.command("eval")
@@ -145,11 +206,15 @@ def eval_(
     k_a: Annotated[str, option("--k-a", "Ambient coefficient k_a: r,g,b or one number.")],
     k_d: Annotated[str, option("--k-d", "Diffuse coefficient k_d: r,g,b or one number.")],
     k_s: Annotated[str, option("--k-s", "Specular coefficient k_s: r,g,b or one number.")],
-    n: Annotated[str, option("--n", "Shininess exponent n ≥ 0.")],
-    N: Annotated[str, option("--N", "Surface normal x,y,z (any nonzero length).")],
-    V: Annotated[str | None, option("--V", "Direction toward the eye x,y,z.")] = None,
-    P: Annotated[str | None, option("--P", "Surface point x,y,z (with --eye, position=).")] = None,
-    eye: Annotated[str | None, option("--eye", "Eye position x,y,z (V = eye − P).")] = None,
+    n: Annotated[str, option("--n", "Shininess exponent n ≥ 0.", "N")],
+    N: Annotated[str, option("--N", "Surface normal x,y,z (any nonzero length).", "X,Y,Z")],
+    V: Annotated[str | None, option("--V", "Direction toward the eye x,y,z.", "X,Y,Z")] = None,
+    P: Annotated[
+        str | None, option("--P", "Surface point x,y,z (with --eye, position=).", "X,Y,Z")
+    ] = None,
+    eye: Annotated[
+        str | None, option("--eye", "Eye position x,y,z (V = eye − P).", "X,Y,Z")
+    ] = None,
     light: Annotated[
         list[str] | None,
         option(
@@ -157,20 +222,30 @@ def eval_(
             'A light, repeatable: "I_L=r,g,b L=x,y,z" or "I_L=… position=x,y,z"; '
             "also attenuation=a,b,c, spot_direction=…, spot_cutoff=…, spot_exponent=…, "
             "in_shadow=true.",
+            "LIGHT",
         ),
     ] = None,
-    model: Annotated[str, option("--model", "phong or blinn-phong.")] = "phong",
+    model: Annotated[str, option("--model", "phong or blinn-phong.", "MODEL")] = "phong",
     gate_specular: Annotated[
         bool,
         typer.Option(
-            "--gate-specular/--no-gate-specular", help="No specular where N̂·L̂ ≤ 0 (default on)."
+            "--gate-specular/--no-gate-specular", help="No specular where N̂·L̂ ≤ 0."
         ),
     ] = True,
-    title: Annotated[str | None, option("--title", "A title for the output.")] = None,
+    title: Annotated[str | None, option("--title", "A title for the output.", "TEXT")] = None,
     format: FormatOption = Format.text,
     precision: PrecisionOption = "exact",
 ) -> None:
-    """Solve one point given entirely as flags (the same keys as a problem file)."""
+    """Solve one point given entirely as flags (the same keys as a problem file).
+
+    Examples:
+
+    \b
+      phongcalc eval --I-a 0.2 --k-a 1 --k-d 0.6 --k-s 0.4 --n 10 --N 0,0,1 --V 0,0,1 \\
+          --light "I_L=1 L=0,1,1"
+      phongcalc eval --I-a 0 --k-a 0 --k-d 1 --k-s 0 --n 1 --N 0,1,0 --P 0,0,0 --eye 0,2,2 \\
+          --light "I_L=1,0.5,0 position=1,3,0" -f json
+    """
     from ..load import problem_from_flags
 
     check_precision(precision)
@@ -203,45 +278,58 @@ def eval_(
     emit([outcome], format)
 
 
+class ListFormat(StrEnum):
+    text = "text"
+    markdown = "markdown"
+    json = "json"
+
+
 @app.command("list")
 def list_(
-    directory: Annotated[Path, typer.Argument(help="Folder of problem files.")] = Path("problems"),
+    directory: Annotated[
+        Path,
+        typer.Argument(
+            help="Folder of problem files; without it, ./problems if there is one, else the "
+            "lecture's problems that ship with phongcalc.",
+            metavar="[FOLDER]",
+            show_default=False,
+        ),
+    ] = Path("problems"),
+    format: Annotated[
+        ListFormat, typer.Option("--format", "-f", help="Output format.")
+    ] = ListFormat.text,
 ) -> None:
-    """A table of the problems in a folder: title, source and answer."""
-    from rich.console import Console
-    from rich.table import Table
-    from rich.text import Text
+    """A table of the problems in a folder: title, source and answer.
 
-    from ..engine import shade
-    from ..load import load_problem
+    Examples:
 
+    \b
+      phongcalc list                   # the lecture's problems (or ./problems)
+      phongcalc list my-problems/ --format json
+      phongcalc solve q08-point-p      # solve one by the name shown
+    """
+    from ..listing import list_problems
+    from ..render import LISTING_PRINTERS
+
+    bundled = directory == Path("problems") and not directory.exists()
+    if bundled:  # run outside a checkout: the problems that ship in the package
+        from ..bundled import package_folder
+
+        directory = package_folder("problems")
     if not directory.is_dir():
         what = "is not a folder" if directory.exists() else "no such folder"
         raise fail(f"{directory}: {what}; give a folder of .toml problem files.")
-    paths = sorted(directory.glob("*.toml"))
-    if not paths:
+    if not any(directory.glob("*.toml")):
         raise fail(f"{directory}: holds no .toml problem files; give the folder that has them.")
-    table = Table("file", "title", "source", "expected I", "phongcalc I (float64)")
-    errors = []
-    for path in paths:
-        try:
-            problem = load_problem(path)
-            if problem.extra:  # a sweep's or sphere's answer is not its first point's colour
-                kind = "sweep" if "sweep" in problem.extra else "sphere"
-                colour = f"{kind}: see phongcalc solve"
-            else:
-                got = shade(problem, "float64").I
-                colour = "[" + ", ".join(f"{float(x):.4g}" for x in got) + "]"
-            want = problem.expected.I if problem.expected and problem.expected.I else None
-            want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"
-            # Text cells: a title like "a [b]" is not read as rich markup.
-            cells = (path.name, problem.title, problem.source or "", want_text, colour)
-            table.add_row(*(Text(c) for c in cells))
-        except PhongError as exc:
-            errors.append(str(exc))
-            table.add_row(Text(path.name), Text("(error: below)", style="red"), "", "", "")
-    Console().print(table)
-    for message in errors:  # one line each on stderr, as every command reports a bad input
+    listing = list_problems(directory, bundled)
+    shown = LISTING_PRINTERS[format.value](listing)
+    if isinstance(shown, str):
+        sys.stdout.write(shown)
+    else:
+        from rich.console import Console
+
+        Console().print(shown)
+    for message in listing.errors:  # one line each on stderr, as every command reports a bad input
         fail(message)
-    if errors:
+    if listing.errors:
         raise typer.Exit(2)

@@ -1,0 +1,69 @@
+"""``phongcalc list``: the problems of a folder as a record, for every printer.
+
+A :class:`Listing` holds a row per problem file: its name, title, source, kind (point, sweep or
+sphere), the file's own expected I and phongcalc's float64 I (points only: a sweep's or a
+sphere's answer is not one colour), or the one-line error that file gives. The record imports
+neither sympy nor numpy: ``list`` stays quick.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import PhongError
+
+
+@dataclass(frozen=True)
+class Row:
+    """One problem file of the listing."""
+
+    file: str
+    title: str = ""
+    source: str = ""
+    kind: str = "point"  # "point" | "sweep" | "sphere"
+    expected: tuple[float, ...] | None = None  # the file's [expected] I
+    I: tuple[float, ...] | None = None  # phongcalc's float64 I at the file's point
+    error: str | None = None  # the one-line error reading or solving the file gives
+
+
+@dataclass(frozen=True)
+class Listing:
+    """The problems of one folder, in file-name order."""
+
+    folder: str
+    bundled: bool = False  # the lecture's problems that ship inside the package
+    rows: tuple[Row, ...] = field(default_factory=tuple)
+
+    @property
+    def errors(self) -> list[str]:
+        return [r.error for r in self.rows if r.error is not None]
+
+
+def list_problems(folder: Path, bundled: bool = False) -> Listing:
+    """Read every ``*.toml`` of ``folder``; a file that fails becomes a row with its error."""
+    from .fastpoint import engine_colour
+    from .load import load_problem
+
+    rows = []
+    for path in sorted(folder.glob("*.toml")):
+        try:
+            problem = load_problem(path)
+            kind = "sweep" if "sweep" in problem.extra else (
+                "sphere" if "sphere" in problem.extra else "point"
+            )
+            colour = None if problem.extra else tuple(float(x) for x in engine_colour(problem))
+            want = problem.expected.I if problem.expected and problem.expected.I else None
+            rows.append(
+                Row(
+                    path.name,
+                    problem.title,
+                    problem.source or "",
+                    kind,
+                    tuple(float(x) for x in want) if want else None,
+                    colour,
+                )
+            )
+        except PhongError as exc:
+            rows.append(Row(path.name, error=str(exc)))
+    return Listing(str(folder), bundled, tuple(rows))
