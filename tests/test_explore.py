@@ -230,6 +230,10 @@ def test_a_saved_scene_is_read_back_by_the_loader_and_replays_its_key(tmp_path):
         model.save_scene(scene, tmp_path / "turned.txt")
     with pytest.raises(ProblemError, match="no such folder"):
         model.save_scene(scene, tmp_path / "missing" / "x.toml")
+    (tmp_path / "elsewhere.toml").symlink_to(tmp_path / "nowhere.toml")  # a dangling link
+    with pytest.raises(ProblemError, match="exists"):
+        model.save_scene(scene, tmp_path / "elsewhere.toml")
+    (tmp_path / "elsewhere.toml").unlink()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["turned.toml"]  # no temporary left
 
 

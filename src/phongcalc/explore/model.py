@@ -24,7 +24,6 @@ import copy
 import math
 import os
 import re
-import tempfile
 import tomllib
 from dataclasses import dataclass, replace
 from decimal import Context, Decimal, InvalidOperation, localcontext
@@ -40,9 +39,11 @@ REPO_PROBLEMS = Path(__file__).resolve().parents[3] / "problems"
 
 
 def problem_folders() -> list[Path]:
-    """Where bundled names are looked up: ./problems, then the checkout's problems/."""
+    """Where bundled names are looked up: ./problems, the checkout's, the package's."""
+    from ..bundled import package_folder
+
     folders = []
-    for folder in (Path("problems"), REPO_PROBLEMS):
+    for folder in (Path("problems"), REPO_PROBLEMS, package_folder("problems")):
         if folder.is_dir() and all(folder.resolve() != f.resolve() for f in folders):
             folders.append(folder)
     return folders
@@ -683,40 +684,23 @@ def toml_string(text: str) -> str:
 
 
 def save_scene(scene: Scene, path: str | Path) -> Path:
-    """Write the scene as a problem file at ``path``, atomically, never over an existing file.
+    """Write the scene as a problem file at ``path``, never over an existing file.
 
-    The text is read back by the loader before anything is written; it goes to a temporary
-    file in the same folder, flushed to disk, then linked into place (so a crash leaves either
-    no file or the whole one, and an existing file is refused, not replaced).
+    The text is read back by the loader before anything is written; the file is written by the
+    output policy (:class:`phongcalc.output.Outputs`: atomically through a temporary file in the
+    same folder, never over the file the scene came from, never through a link).
     """
+    from ..output import Outputs
+
     path = Path(path)
     if path.suffix.lower() != ".toml":
         raise ProblemError(f"{path}: a problem file ends in .toml; give a name like scene.toml.")
     text = scene_toml(scene)
     problem_from_mapping(tomllib.loads(text, parse_float=Decimal), Where(str(path)))
-    folder = path.parent
-    if not folder.is_dir():
-        raise ProblemError(f"{path}: no such folder {folder}; give a path in an existing folder.")
-    if path.exists():
+    if not path.parent.is_dir():
+        raise ProblemError(
+            f"{path}: no such folder {path.parent}; give a path in an existing folder."
+        )
+    if os.path.lexists(path):  # the policy's message would offer --force, which explore has not
         raise ProblemError(f"{path}: exists; give a new file name (explore never overwrites).")
-    try:
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as exc:
-        raise ProblemError(f"{path}: cannot be written ({exc.strerror}); choose another folder.") \
-            from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.link(tmp, path)  # fails if the file appeared meanwhile: nothing is overwritten
-    except FileExistsError:
-        raise ProblemError(f"{path}: exists; give a new file name (explore never overwrites).") \
-            from None
-    except OSError as exc:
-        raise ProblemError(f"{path}: cannot be written ({exc.strerror}); choose another path.") \
-            from None
-    finally:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-    return path
+    return Outputs(reads=[scene.origin]).write_text(path, text)
