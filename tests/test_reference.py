@@ -8,7 +8,8 @@ from the problem's decimals, with README's conventions and nothing of phongcalc'
 L toward the light, V toward the eye; the specular gate (no specular where N̂·L̂ ≤ 0) unless
 ``gate_specular = false``; 0^0 = 1; Blinn-Phong Ĥ = normalize(L̂ + V̂), N̂·Ĥ = 0 where L̂ = −V̂;
 point lights L = position − P, attenuation 1/(a + b·d + c·d²); OpenGL spotlights
-max(0, −L̂·D̂)^e inside −L̂·D̂ ≥ cos(cutoff), else 0; a light in shadow adds nothing.
+max(0, −L̂·D̂)^e inside −L̂·D̂ ≥ cos(cutoff), else 0, and 1 for a cutoff of 180 (no spotlight,
+OpenGL 2.1 §2.14.1); a light in shadow adds nothing.
 
 Three groups, as the house style asks: seeded random problem files (every kind of light, both
 models, the gate on and off, n from 0 to 500, grazing, back-lit and mirror cases) solved through
@@ -157,6 +158,8 @@ def reference(spec: dict) -> dict:
                 cos = dot([-x for x in L_hat], unit(vec(light["spot_direction"])))
                 inside = inside_cone(cos, L_exact, light)
                 rec["spot"] = power(max(cos, 0), light.get("spot_exponent", 0)) if inside else 0
+                if Fraction(light["spot_cutoff"]) == 180:  # no spotlight (OpenGL 2.1 §2.14.1)
+                    rec["spot"] = mpf(1)
                 scale *= rec["spot"]
             if spec["model"] == "phong":
                 R_hat = [2 * N_dot_L * N_hat[i] - L_hat[i] for i in range(3)]

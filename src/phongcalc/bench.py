@@ -53,7 +53,9 @@ class ModeResult:
 def to_mpf(ar, x, mp):
     """A value of any backend as an mpmath number, without losing its digits."""
     if ar.exact:
-        return mp.mpf(str(ar.sp.N(x, ERROR_DIGITS + 5)))
+        from .arith import certified  # right in every digit, whatever n does
+
+        return mp.mpf(str(certified(x, ERROR_DIGITS + 5).value))
     if hasattr(ar, "mp"):
         return mp.mpf(x)
     return mp.mpf(float(x))
