@@ -195,6 +195,52 @@ def placed(mesh: Mesh, center: np.ndarray, radius: float) -> np.ndarray:
     return center + (scale_by_power_of_two(mesh.vertices, e) - middle) * (radius / reach)
 
 
+def rasterise(which, B, xs_all, ys_all, c0, c1, r0, r1, depth, T, perspective, size,
+              zbuf, owner, weights) -> None:
+    """Triangles ``which`` (bounding boxes at most B×B pixels) into the z-buffer, in place.
+
+    Each pixel centre of each box gets barycentric coordinates from the edge functions;
+    the fragments inside are sorted by pixel, depth and triangle, and the first of each pixel
+    replaces the buffer's where it is nearer (or as near and from an earlier triangle).
+    """
+    xs, ys = xs_all[which], ys_all[which]  # (t, 3)
+    oy, ox = np.divmod(np.arange(B * B), B)
+    gx = c0[which][:, None] + ox[None, :]  # (t, B²) pixel columns, as floats
+    gy = r0[which][:, None] + oy[None, :]
+    valid = (gx <= c1[which][:, None]) & (gy <= r1[which][:, None])
+    x0, x1, x2 = (xs[:, k : k + 1] for k in range(3))
+    y0, y1, y2 = (ys[:, k : k + 1] for k in range(3))
+    area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        b0 = ((x1 - gx) * (y2 - gy) - (x2 - gx) * (y1 - gy)) / area
+        b1 = ((x2 - gx) * (y0 - gy) - (x0 - gx) * (y2 - gy)) / area
+    b2 = 1 - b0 - b1
+    inside = valid & (area != 0) & (b0 >= 0) & (b1 >= 0) & (b2 >= 0)
+    ti, ki = np.nonzero(inside)
+    if ti.size == 0:
+        return
+    b = np.stack([b0[ti, ki], b1[ti, ki], b2[ti, ki]], axis=-1)  # (f, 3)
+    d = depth[T[which[ti]]]  # (f, 3)
+    if perspective:
+        # Perspective-correct weights: b_i/z_i, renormalized; depth z = 1/Σ b_i/z_i.
+        w = b / d
+        z = 1 / w.sum(axis=-1)
+        w = w * z[:, None]
+    else:
+        w, z = b, np.einsum("fc,fc->f", b, d)
+    pix = (gy[ti, ki] * size + gx[ti, ki]).astype(np.int64)
+    tri = which[ti]
+    order = np.lexsort((tri, z, pix))
+    pix, z, tri, w = pix[order], z[order], tri[order], w[order]
+    first = np.ones(pix.size, dtype=bool)
+    first[1:] = pix[1:] != pix[:-1]
+    pix, z, tri, w = pix[first], z[first], tri[first], w[first]
+    zb, ob = zbuf[pix], owner[pix]
+    nearer = (z < zb) | ((z == zb) & (tri < ob))
+    pix = pix[nearer]
+    zbuf[pix], owner[pix], weights[pix] = z[nearer], tri[nearer], w[nearer]
+
+
 def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     """``(mask, P, N, V, Ls, distances)`` of the pixels that see the mesh, as for a sphere.
 
@@ -222,40 +268,34 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     # Pixel coordinates of the vertices: column from the left, row from the top (centres at k).
     col = (sx + 1) / 2 * size - 0.5
     row = (1 - sy) / 2 * size - 0.5
-    zbuf = np.full((size, size), np.inf)
-    owner = np.full((size, size), -1, dtype=np.int64)
-    weights = np.zeros((size, size, 3))
-    for t, (i, j, k) in enumerate(mesh.triangles):
-        xs, ys = col[[i, j, k]], row[[i, j, k]]
-        c0, c1 = max(int(np.ceil(xs.min())), 0), min(int(np.floor(xs.max())), size - 1)
-        r0, r1 = max(int(np.ceil(ys.min())), 0), min(int(np.floor(ys.max())), size - 1)
-        if c0 > c1 or r0 > r1:
-            continue
-        area = (xs[1] - xs[0]) * (ys[2] - ys[0]) - (xs[2] - xs[0]) * (ys[1] - ys[0])
-        if area == 0:
-            continue
-        gx, gy = np.meshgrid(np.arange(c0, c1 + 1), np.arange(r0, r1 + 1))
-        # Barycentric coordinates of the pixel centres from the edge functions.
-        b0 = ((xs[1] - gx) * (ys[2] - gy) - (xs[2] - gx) * (ys[1] - gy)) / area
-        b1 = ((xs[2] - gx) * (ys[0] - gy) - (xs[0] - gx) * (ys[2] - gy)) / area
-        b2 = 1 - b0 - b1
-        inside = (b0 >= 0) & (b1 >= 0) & (b2 >= 0)
-        if not np.any(inside):
-            continue
-        b = np.stack([b0, b1, b2], axis=-1)
-        d = depth[[i, j, k]]
-        if camera.perspective:
-            # Perspective-correct weights: b_i/z_i, renormalized; depth z = 1/Σ b_i/z_i.
-            w = b / d
-            z = 1 / w.sum(axis=-1)
-            w = w * z[..., None]
-        else:
-            w, z = b, b @ d
-        window = (slice(r0, r1 + 1), slice(c0, c1 + 1))
-        nearer = inside & (z < zbuf[window])
-        zbuf[window] = np.where(nearer, z, zbuf[window])
-        owner[window] = np.where(nearer, t, owner[window])
-        weights[window] = np.where(nearer[..., None], w, weights[window])
+    zbuf = np.full(size * size, np.inf)
+    owner = np.full(size * size, -1, dtype=np.int64)
+    weights = np.zeros((size * size, 3))
+    T = mesh.triangles
+    xs_all, ys_all = col[T], row[T]  # (t, 3): each triangle's corners in pixel coordinates
+    c0 = np.maximum(np.ceil(xs_all.min(axis=1)), 0)
+    c1 = np.minimum(np.floor(xs_all.max(axis=1)), size - 1)
+    r0 = np.maximum(np.ceil(ys_all.min(axis=1)), 0)
+    r1 = np.minimum(np.floor(ys_all.max(axis=1)), size - 1)
+    with np.errstate(invalid="ignore"):  # NaN corners (none expected) fail every test below
+        span = np.maximum(c1 - c0, r1 - r0) + 1  # the bounding box's longer side, in pixels
+        live = (c0 <= c1) & (r0 <= r1)
+    # Triangles are rasterised in batches by the size of their bounding box (all the pixel
+    # centres of a B×B box at once, in numpy): a million small triangles no longer cost a
+    # Python loop each. A nearer fragment wins; at equal depth the earlier triangle, as OpenGL's
+    # GL_LESS draws them in order.
+    for B in (1, 2, 4, 8, 16, 32):
+        which = np.flatnonzero(live & (span <= B) & (span > B // 2))
+        per = max(1, (1 << 21) // (B * B))  # about 2M candidate pixels per batch
+        for s0 in range(0, which.size, per):
+            rasterise(which[s0 : s0 + per], B, xs_all, ys_all, c0, c1, r0, r1, depth, T,
+                      camera.perspective, size, zbuf, owner, weights)
+    big = np.flatnonzero(live & (span > 32))
+    for t in big:  # few: one box each
+        rasterise(np.array([t]), int(span[t]), xs_all, ys_all, c0, c1, r0, r1, depth, T,
+                  camera.perspective, size, zbuf, owner, weights)
+    owner = owner.reshape(size, size)
+    weights = weights.reshape(size, size, 3)
     mask = owner >= 0
     tri = owner[mask]
     w = weights[mask]
