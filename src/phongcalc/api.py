@@ -34,15 +34,33 @@ def solve_problem(problem: Problem, precision: str = "exact"):
     Approximate precisions carry each value's error against a 50-digit reference.
     """
     if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
-        from .scene import solve_extension
+        from .answers import solve_extension
 
         return solve_extension(problem, precision)
+    if precision == "float64":  # plain Python floats: no numpy, no mpmath (fastpoint.py)
+        from .fastpoint import derivation
+
+        return derivation(problem)
     from .engine import shade
     from .steps import derive
 
+    if precision == "exact":  # out of reach in time: certified mp, said in the derivation
+        from .engine import shade_exact
+
+        derivation, notes = shade_exact(problem, then=derive)
+        return with_warnings(derivation, notes)
+    from .engine import reference_shading
+
     shading = shade(problem, precision)
-    reference = None if precision == "exact" else shade(problem, "mp:50")
-    return derive(shading, reference)
+    reference, why = reference_shading(problem)  # a value known right, not a fixed mp:50
+    return with_warnings(derive(shading, reference), (why,) if why else ())
+
+
+def with_warnings(derivation, notes):
+    """The derivation with more warnings (kept in JSON, shown by every printer)."""
+    from dataclasses import replace
+
+    return replace(derivation, warnings=derivation.warnings + tuple(notes)) if notes else derivation
 
 
 def solve(source: str | Path | Mapping | Problem, precision: str = "exact"):

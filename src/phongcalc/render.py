@@ -11,10 +11,13 @@ import json
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .escape import json_text, latex, markdown, markdown_code, terminal
 from .numerals import DIGITS, join, latex_number, rounds, short
-from .steps import Derivation, Step, Value
+
+if TYPE_CHECKING:  # the records are only read here: no import of the model at run time
+    from .steps import Derivation, Step, Value
 
 
 @dataclass(frozen=True)
@@ -25,7 +28,7 @@ class Failure:
     error: str
 
 
-Outcome = Derivation | Failure
+Outcome = "Derivation | Failure"  # a derivation, a sweep's or sphere's answer, or a failure
 
 
 def decimal_text(value: Value, digits: int = DIGITS) -> str:
@@ -380,6 +383,102 @@ def latex_fragment(out: Derivation) -> str:
         if step.skipped is None
     ]
     return "$$\\begin{aligned}\n" + " \\\\\n".join(rows) + "\n\\end{aligned}$$"
+
+
+# The listing of a folder (phongcalc list) -------------------------------------------------------
+def listing_cells(row) -> tuple[str, ...]:
+    """file, title, source, expected I, phongcalc's I: the listing's columns as text."""
+    from .numerals import approx, floats_text
+
+    if row.error is not None:
+        return (row.file, "(error: below)", "", "", "")
+    want = floats_text(row.expected, 6) if row.expected else "—"
+    got = approx(row.I) if row.I is not None else f"{row.kind}: see phongcalc solve"
+    return (row.file, row.title, row.source, want, got)
+
+
+LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
+
+
+def listing_text(listing):
+    """The listing for a terminal: a table where its five columns fit (the file column is never
+    cut: its names are typed), else a block per problem, one line per column; nothing dropped."""
+    return ListingView(listing)
+
+
+class ListingView:
+    """A rich renderable that picks its layout from the width it is given."""
+
+    def __init__(self, listing):
+        self.listing = listing
+
+    def __rich_console__(self, console, options):
+        from rich.table import Column, Table
+        from rich.text import Text
+
+        listing = self.listing
+        if listing.bundled:
+            head = f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
+            yield Text(terminal(head), overflow="fold")
+        name_width = max([len(r.file) for r in listing.rows] + [4])
+        rows = []
+        for row in listing.rows:
+            cells = [Text(terminal(c), overflow="fold") for c in listing_cells(row)]  # no markup
+            if row.error is not None:
+                cells[1].stylize("red")
+            rows.append(cells)
+        if options.max_width >= name_width + 4 * 12 + 16:  # room for every column
+            table = Table(
+                Column("file", no_wrap=True, min_width=name_width),
+                *(Column(h, overflow="fold") for h in LISTING_HEAD[1:]),
+            )
+            for cells in rows:
+                table.add_row(*cells)
+            yield table
+            return
+        for name, *rest in rows:  # narrow: the name on its own line, folded if need be, not cut
+            name.stylize("bold")
+            yield name
+            for head, cell in zip(LISTING_HEAD[1:], rest, strict=True):
+                if cell.plain:
+                    yield Text(f"  {head}: ", overflow="fold") + cell
+
+
+def listing_markdown(listing) -> str:
+    def cell(text: str) -> str:
+        return markdown(text).replace("|", "\\|")
+
+    lines = [f"## Problems in {markdown_code(listing.folder)}", ""]
+    lines += ["| " + " | ".join(LISTING_HEAD) + " |", "|" + "---|" * len(LISTING_HEAD)]
+    for row in listing.rows:
+        file, *rest = listing_cells(row)
+        lines.append("| " + " | ".join([markdown_code(file), *map(cell, rest)]) + " |")
+    for message in listing.errors:
+        lines += ["", f"> **Error:** {markdown(message)}"]
+    return "\n".join(lines) + "\n"
+
+
+def listing_json(listing) -> str:
+    obj = {
+        "folder": listing.folder,
+        "bundled": listing.bundled,
+        "problems": [
+            {
+                "file": r.file,
+                "title": r.title,
+                "source": r.source,
+                "kind": r.kind,
+                "expected_I": list(r.expected) if r.expected else None,
+                "I": list(r.I) if r.I is not None else None,
+            }
+            | ({"error": r.error} if r.error is not None else {})
+            for r in listing.rows
+        ],
+    }
+    return json.dumps(obj, indent=2, ensure_ascii=False) + "\n"
+
+
+LISTING_PRINTERS = {"text": listing_text, "markdown": listing_markdown, "json": listing_json}
 
 
 # JSON -----------------------------------------------------------------------------------------

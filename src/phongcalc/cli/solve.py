@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from . import app, fail, problem_argument
+from .base import app, fail, problem_argument
 
 
 class Format(StrEnum):
@@ -28,7 +28,7 @@ PrecisionOption = Annotated[
         "-p",
         metavar="PRECISION",
         help="Arithmetic: exact (sympy), mp:DIGITS (mpmath), float64, float32 or float16. "
-        "Approximate precisions show each value's error against mp:50. "
+        "Approximate precisions show each value's error against a reference known right. "
         "all: every precision in one table, with its error against exact and its time.",
     ),
 ]
@@ -46,12 +46,16 @@ def warn(message: str) -> None:
 
 
 def solve_problem(problem, precision: str):
-    """Shade and derive one problem; approximate precisions get errors against mp:50."""
+    """Shade and derive one problem; approximate precisions get errors against a reference
+    known right to 25 digits (:func:`phongcalc.engine.reference_shading`)."""
     for message in problem.warnings:  # k above 1: allowed, but said (stdout stays clean)
         warn(message)
     from ..api import solve_problem as answer
 
-    return answer(problem, precision)
+    outcome = answer(problem, precision)
+    for message in getattr(outcome, "warnings", ())[len(problem.warnings):]:  # the engine's own
+        warn(message)
+    return outcome
 
 
 def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
@@ -85,7 +89,7 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
 def check_precision(precision: str) -> None:
     from ..arith import arith_for
 
-    if precision == "all":
+    if precision in ("all", "float64"):  # (float64 needs no backend made: numpy stays out)
         return
     try:
         arith_for(precision)
@@ -275,6 +279,12 @@ def eval_(
     emit([outcome], format)
 
 
+class ListFormat(StrEnum):
+    text = "text"
+    markdown = "markdown"
+    json = "json"
+
+
 @app.command("list")
 def list_(
     directory: Annotated[
@@ -286,6 +296,9 @@ def list_(
             show_default=False,
         ),
     ] = Path("problems"),
+    format: Annotated[
+        ListFormat, typer.Option("--format", "-f", help="Output format.")
+    ] = ListFormat.text,
 ) -> None:
     """A table of the problems in a folder: title, source and answer.
 
@@ -293,16 +306,11 @@ def list_(
 
     \b
       phongcalc list                   # the lecture's problems (or ./problems)
-      phongcalc list my-problems/
+      phongcalc list my-problems/ --format json
       phongcalc solve q08-point-p      # solve one by the name shown
     """
-    from rich.console import Console
-    from rich.table import Column, Table
-    from rich.text import Text
-
-    from ..engine import shade
-    from ..escape import terminal
-    from ..load import load_problem
+    from ..listing import list_problems
+    from ..render import LISTING_PRINTERS
 
     bundled = directory == Path("problems") and not directory.exists()
     if bundled:  # run outside a checkout: the problems that ship in the package
@@ -312,51 +320,17 @@ def list_(
     if not directory.is_dir():
         what = "is not a folder" if directory.exists() else "no such folder"
         raise fail(f"{directory}: {what}; give a folder of .toml problem files.")
-    paths = sorted(directory.glob("*.toml"))
-    if not paths:
+    if not any(directory.glob("*.toml")):
         raise fail(f"{directory}: holds no .toml problem files; give the folder that has them.")
-    rows, errors = [], []
-    for path in paths:
-        try:
-            problem = load_problem(path)
-            if problem.extra:  # a sweep's or sphere's answer is not its first point's colour
-                kind = "sweep" if "sweep" in problem.extra else "sphere"
-                colour = f"{kind}: see phongcalc solve"
-            else:
-                got = shade(problem, "float64").I
-                colour = "[" + ", ".join(f"{float(x):.4g}" for x in got) + "]"
-            want = problem.expected.I if problem.expected and problem.expected.I else None
-            want_text = "[" + ", ".join(f"{float(x):g}" for x in want) + "]" if want else "—"
-            rows.append((path.name, problem.title, problem.source or "", want_text, colour))
-        except PhongError as exc:
-            errors.append(str(exc))
-            rows.append((path.name, None, "", "", ""))
-    console = Console()
-    if bundled:
-        console.print(
-            Text(f"The lecture's problems, shipped with phongcalc ({directory}):"), soft_wrap=True
-        )
-    heads = ("file", "title", "source", "expected I", "phongcalc I (float64)")
-    name_width = max(len(p.name) for p in paths)
-    # Text cells: a title like "a [b]" is not read as rich markup, nor its control characters
-    # sent to the terminal. A failed file's title is None.
-    cell = lambda c: Text("(error: below)", style="red") if c is None else Text(terminal(c))  # noqa: E731
-    if console.width >= name_width + 4 * 12 + 16:  # a table while the other columns fit
-        # The file column is never cut: its names are what one types (rich wraps the others).
-        table = Table(
-            Column(heads[0], no_wrap=True, min_width=name_width),
-            *(Column(h, overflow="fold") for h in heads[1:]),
-        )
-        for row in rows:
-            table.add_row(*(cell(c) for c in row))
-        console.print(table)
-    else:  # narrow: a block per problem, the file name whole on its own line
-        for name, *rest in rows:
-            console.print(Text(terminal(name), style="bold"), soft_wrap=True)
-            for head, c in zip(heads[1:], rest, strict=True):
-                if c != "":
-                    console.print(Text(f"  {head}: ") + cell(c))
-    for message in errors:  # one line each on stderr, as every command reports a bad input
+    listing = list_problems(directory, bundled)
+    shown = LISTING_PRINTERS[format.value](listing)
+    if isinstance(shown, str):
+        sys.stdout.write(shown)
+    else:
+        from rich.console import Console
+
+        Console().print(shown)
+    for message in listing.errors:  # one line each on stderr, as every command reports a bad input
         fail(message)
-    if errors:
+    if listing.errors:
         raise typer.Exit(2)
