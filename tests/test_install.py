@@ -62,16 +62,19 @@ def test_the_package_carries_the_lecture_problems_and_the_demo_templates():
     assert {p.name for p in bundled_meshes()} == {"teapot.obj", "torus.obj"}
 
 
-@pytest.mark.parametrize("columns", [20, 60, 120])
+@pytest.mark.parametrize("columns", [20, 30, 60, 120])
 def test_list_from_another_folder_shows_every_bundled_problem_whole(elsewhere, columns):
     from phongcalc.load import load_problem
 
     result = run("list", env={"COLUMNS": str(columns)})
     assert result.exit_code == 0, result.output
-    assert "shipped with phongcalc" in result.output
     flat = " ".join(result.output.replace("│", " ").split())
+    assert "shipped with phongcalc" in flat
     for p in bundled_problems():  # the name one types, never cut with "…", at any width
-        assert re.search(rf"(^|[\s│]){re.escape(p.name)}[\s│]", result.output, re.M), p.name
+        if columns > len(p.name):  # whole on its line
+            assert re.search(rf"(^|[\s│]){re.escape(p.name)}[\s│]", result.output, re.M), p.name
+        else:  # folded onto the next line, every character kept
+            assert p.name in result.output.replace("\n", "")
         if columns < 90:  # too narrow for five columns: a block per problem, nothing dropped
             assert f"title: {load_problem(p).title}" in flat
     assert "…" not in result.output
@@ -153,7 +156,7 @@ def test_the_command_list_is_in_the_students_order_with_whole_descriptions():
     assert result.exit_code == 0
     commands = result.output.split("Commands:")[1].split("Examples:")[0]
     names = re.findall(r"^  (\w+)  ", commands, re.M)
-    assert names == list(ORDER)
+    assert names[: len(ORDER)] == list(ORDER)  # later commands (explore) follow them
     assert "..." not in commands and "…" not in commands
     flat = " ".join(commands.split())
     group = typer.main.get_command(app)

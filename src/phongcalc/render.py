@@ -400,11 +400,14 @@ def listing_cells(row) -> tuple[str, ...]:
 LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
 
 
-class ListingView:
-    """The listing for the terminal: a table while its columns fit, else a block per problem
-    with the file name whole on its own line (the names are what one types)."""
+def listing_text(listing):
+    """The listing for a terminal: a table where its five columns fit (the file column is never
+    cut: its names are typed), else a block per problem, one line per column; nothing dropped."""
+    return ListingView(listing)
 
-    HEADS = LISTING_HEAD
+
+class ListingView:
+    """A rich renderable that picks its layout from the width it is given."""
 
     def __init__(self, listing):
         self.listing = listing
@@ -416,33 +419,29 @@ class ListingView:
         listing = self.listing
         if listing.bundled:
             head = f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
-            yield Text(terminal(head))
-        rows = [
-            (r, [Text(terminal(c)) for c in listing_cells(r)]) for r in listing.rows
-        ]  # Text cells: a title "a [b]" is no markup, nor its control characters sent raw
-        for r, cells in rows:
-            if r.error is not None:
-                cells[1].stylize("red")
+            yield Text(terminal(head), overflow="fold")
         name_width = max([len(r.file) for r in listing.rows] + [4])
-        if options.max_width >= name_width + 4 * 12 + 16:  # a table while the others fit
+        rows = []
+        for row in listing.rows:
+            cells = [Text(terminal(c), overflow="fold") for c in listing_cells(row)]  # no markup
+            if row.error is not None:
+                cells[1].stylize("red")
+            rows.append(cells)
+        if options.max_width >= name_width + 4 * 12 + 16:  # room for every column
             table = Table(
-                Column(self.HEADS[0], no_wrap=True, min_width=name_width),
-                *(Column(h, overflow="fold") for h in self.HEADS[1:]),
+                Column("file", no_wrap=True, min_width=name_width),
+                *(Column(h, overflow="fold") for h in LISTING_HEAD[1:]),
             )
-            for _, cells in rows:
+            for cells in rows:
                 table.add_row(*cells)
             yield table
             return
-        for _, (name, *rest) in rows:  # narrow: a block per problem
+        for name, *rest in rows:  # narrow: the name on its own line, folded if need be, not cut
             name.stylize("bold")
             yield name
-            for head, cell in zip(self.HEADS[1:], rest, strict=True):
+            for head, cell in zip(LISTING_HEAD[1:], rest, strict=True):
                 if cell.plain:
-                    yield Text(f"  {head}: ") + cell
-
-
-def listing_text(listing):
-    return ListingView(listing)
+                    yield Text(f"  {head}: ", overflow="fold") + cell
 
 
 def listing_markdown(listing) -> str:
