@@ -47,14 +47,13 @@ def places_of(problem) -> int:
 def displayed(problem, places: int) -> tuple:
     """What a student of this variant writes as the answer, computed from the engine."""
     if "sphere" in problem.extra:
-        from phongcalc.scene import solve_sphere
+        from phongcalc.answers import solve_sphere
 
-        small = replace(problem, extra={**problem.extra, "sphere": replace(
-            problem.extra["sphere"], size=31)})
+        small = replace(problem, sphere=replace(problem.sphere, size=31))
         answer = solve_sphere(small, "float64")
         colours = (answer.darkest.I, answer.brightest.I)
     elif "sweep" in problem.extra:
-        from phongcalc.scene import solve_sweep
+        from phongcalc.answers import solve_sweep
 
         _, unclamped, final = solve_sweep(problem, "float64").peak()
         colours = (unclamped, final)
@@ -180,7 +179,7 @@ def test_answer_key_grades_each_student_against_their_own_variant(tmp_path):
     answers.write_text("id,answer\n" + "".join(f'{i},"{a}"\n' for i, a in rows), "utf-8")
     report = tmp_path / "report.json"
     for k in (key, out / "q08-point-p-key.json"):
-        result = run("check", k, "--answers", answers, "--unclamped", "--out", report)
+        result = run("check", k, "--answers", answers, "--unclamped", "--out", report, "--force")
         assert result.exit_code == 1, result.output  # cho and dan are wrong
         obj = json.loads(report.read_text(encoding="utf-8"))
         right = {r["id"]: r["right"] for r in obj["results"]}
@@ -198,7 +197,8 @@ def grade(tmp_path, text, *flags):
     answers = tmp_path / "class.csv"
     answers.write_text(text, encoding="utf-8")
     report = tmp_path / "report.json"
-    result = run("check", POINT_P, "--answers", answers, *flags, "--out", report)
+    # --force: a test may grade twice into the same report (the output policy refuses otherwise)
+    result = run("check", POINT_P, "--answers", answers, *flags, "--out", report, "--force")
     return result, json.loads(report.read_text(encoding="utf-8"))
 
 

@@ -693,11 +693,9 @@ def question_markdown(problem: Problem, key: Answers, d: int, note: str | None) 
 def sheet_tex(text: str) -> str:
     """Text for the LaTeX sheet: every character printed as itself (a title's ``\\input`` is
     text, not a command), on one line."""
-    from .render import latex_text
+    from .render import latex_text  # escapes every special, the backslash too
 
-    slash = "\ue000"  # a stand-in, so latex_text's own escapes are not escaped twice
-    out = latex_text(" ".join(text.replace("\\", slash).split()))
-    return out.replace(slash, r"\textbackslash{}")
+    return latex_text(" ".join(text.split()))
 
 
 def question_latex(problem: Problem, key: Answers, d: int, note: str | None) -> str:
