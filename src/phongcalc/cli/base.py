@@ -22,7 +22,7 @@ except ImportError:  # pragma: no cover - older typer on top of click
 
 # The commands in the order a student meets them; any other command follows, as registered.
 ORDER = (
-    *("solve", "eval", "list", "check", "generate"),
+    *("solve", "eval", "list", "check", "explore", "generate"),
     *("render", "demo", "shader", "compare", "bench"),
 )
 

@@ -24,7 +24,18 @@ def explore(
         ),
     ] = None,
 ) -> None:
-    """Turn a problem's knobs and watch every step, the colour and the sphere follow (F1: keys)."""
+    """Turn a problem's knobs and watch every step, the colour and the sphere follow.
+
+    A terminal app (textual, the optional extra: pip install 'phongcalc[explore]'); F1 in it
+    lists the keys.
+
+    Examples:
+
+    \b
+      phongcalc explore                  # the lecture's first question
+      phongcalc explore q08              # point P: raise n, turn the light, check an answer
+      phongcalc explore my-scene.toml
+    """
     try:
         import textual  # noqa: F401  (the optional extra; loaded only by this command)
     except ImportError:
