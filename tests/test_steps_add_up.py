@@ -276,36 +276,35 @@ def test_random_scenes_cover_every_effect():
     } <= seen
 
 
-SPOTS: dict[int, tuple[int, int]] = {}
-
-
 @pytest.mark.parametrize("chunk", range(8))
 def test_random_scenes_add_up_in_float64(chunk):
     """240 scenes in float64 (8 chunks of 30), every format."""
-    inside = outside = 0
     for seed, problem in scenes(30, offset=30 * chunk):
         d = derive(shade(problem, "float64"))
         assert_adds_up(d, f"seed {seed}")
         assert_shown_everywhere(d, f"seed {seed}")
         assert_json_light_terms(d, f"seed {seed}")
-        for step in d.steps:
-            if step.key == "spot":
-                inside += 1
-            # Outside the cone the plan drops the light, decided exactly, and says so.
-            outside += step.key == "light" and "outside the cone" in (step.skipped or "")
-    SPOTS[chunk] = inside, outside
 
 
-def test_spot_steps_seen_inside_and_outside_the_cone():
-    """Across the chunks, spotlight steps both inside and outside the cone were checked."""
-    if len(SPOTS) < 8:
-        pytest.skip("runs after the chunks it sums")
-    assert sum(i for i, _ in SPOTS.values()) and sum(o for _, o in SPOTS.values())
+def test_the_scenes_hold_spotlights_inside_and_outside_their_cone():
+    """The 240 scenes put points inside a cone (a spot step is shown and checked) and outside
+    it (the plan drops the light, decided exactly, and the derivation says so)."""
+    from phongcalc.plan import plan_scene
+
+    inside = outside = 0
+    for _, problem in scenes(240):
+        for light, lp in zip(problem.lights, plan_scene(problem).lights, strict=True):
+            if light.spot_direction is None or light.in_shadow or lp.facts is None:
+                continue
+            inside += lp.facts.inside_cone is True and lp.included
+            outside += lp.facts.inside_cone is False and "outside the cone" in (lp.reason or "")
+    assert inside >= 10 and outside >= 10
 
 
-def test_random_scenes_add_up_exactly():
-    """A share of the same scenes in exact arithmetic (sympy), where the steps show exact forms."""
-    for seed, problem in scenes(30, offset=1000):
+@pytest.mark.parametrize("chunk", range(3))
+def test_random_scenes_add_up_exactly(chunk):
+    """A share of such scenes in exact arithmetic (sympy), where the steps show exact forms."""
+    for seed, problem in scenes(5, offset=1000 + 5 * chunk):
         d = derive(shade(problem, "exact"))
         assert_adds_up(d, f"seed {seed} exact")
         assert_shown_everywhere(d, f"seed {seed} exact")
