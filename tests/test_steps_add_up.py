@@ -67,6 +67,8 @@ def recompute(key: str, a: dict):
     if key == "spot_cos":
         return -dot(a["L_hat"], a["D"]) / a["norm_D"]
     if key == "spot":
+        if a["cos_cutoff"] == -1:  # a cutoff of 180°: no spotlight (OpenGL), f_spot = 1
+            return 1.0
         if abs(a["spot_cos"] - a["cos_cutoff"]) < 1e-12:
             return None  # on the cone's edge: the exact sign decides, floats cannot
         return power(a["spot_cos"], a["e"]) if a["spot_cos"] >= a["cos_cutoff"] else 0.0
@@ -215,7 +217,7 @@ def random_scene(seed: int) -> dict:
                 light["attenuation"] = [1, rng.choice([0, 0.1, 0.5]), rng.choice([0, 0.05, 0.25])]
             if rng.random() < 0.5:
                 light["spot_direction"] = small_vector(rng)
-                light["spot_cutoff"] = rng.choice([15, 30, 45, 60, 90])
+                light["spot_cutoff"] = rng.choice([15, 30, 45, 60, 90, 180])
                 light["spot_exponent"] = rng.choice([0, 1, 2, 5])
         if rng.random() < 0.1:
             light["in_shadow"] = True

@@ -500,7 +500,12 @@ def light_steps(b: Builder, shading: Shading, rec: LightShading, ref: LightShadi
             Arg("cos_cutoff", f"cos {fraction_text(cutoff)}°", cos_cut),
             Arg("e", "e", e),
         )
-        if inside is False:
+        if cutoff == 180:  # OpenGL 2.1 §2.14.1: a cutoff of 180° is no spotlight at all
+            note = "spot_cutoff = 180° is no spotlight (OpenGL): f_spot = 1 whatever −L̂·D̂ and e."
+            fill, fill_latex = "1 (cos 180° = {cos_cutoff}: no cone)", (
+                r"1 \ (\cos 180^\circ = {cos_cutoff}\text{{: no cone}})"
+            )
+        elif inside is False:
             note = (f"−L̂·D̂ = {spot_cos.text} < cos {fraction_text(cutoff)}° = {cos_cut.text}: "
                     "the point is outside the cone, so the spotlight gives it no light.")
             fill, fill_latex = "0 (outside: {spot_cos} < {cos_cutoff})", (
