@@ -128,7 +128,8 @@ def main() -> None:
         print("|---|---|---|---|---|")
         for name, (path, flag) in classes.items():
             out = tmp / "report.json"
-            cmd = [PHONGCALC, "check", POINT_P, "--answers", str(path), flag, "--out", str(out)]
+            cmd = [PHONGCALC, "check", POINT_P, "--answers", str(path), flag, "--out", str(out),
+                   "--force"]
             median, cpu, best, peak = run(cmd, args.repeats)
             print(f"| {name} | {median:.2f} | {cpu:.2f} | {best:.2f} | {peak:.0f} |")
         cmd = [PHONGCALC, "check", POINT_P, "--answer", "1"]

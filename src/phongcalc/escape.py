@@ -53,7 +53,10 @@ def visible(text: str, keep: str = "") -> str:
     >>> visible("two\nlines", keep="\n")
     'two\nlines'
     """
-    return "".join(shown_as(ch) if is_control(ch) and ch not in keep else ch for ch in str(text))
+    text = str(text)
+    if text.isascii() and text.isprintable():  # the common case, at C speed: nothing to show
+        return text
+    return "".join(shown_as(ch) if is_control(ch) and ch not in keep else ch for ch in text)
 
 
 def one_line(text: str) -> str:
