@@ -257,10 +257,14 @@ def test_an_unedited_sweep_is_saved_with_its_sections_and_key(tmp_path):
 
 
 def test_toml_values_are_exact():
-    assert model.toml_value(Decimal("0.65")) == "0.65"
-    assert model.toml_value(Decimal("1E+20")) == "1E+20"
-    assert model.toml_value(Fraction(3, 8)) == "0.375"
-    assert tomllib.loads("x = " + model.toml_value(Decimal("-0.000001")))["x"] == -1e-6
+    """The saved numbers read back as the same exact decimals (tomli-w, as generate writes)."""
+    text = model.toml_text({"m": {"a": Decimal("0.65"), "b": Decimal("1E+20"),
+                                  "c": model.toml_types(Fraction(3, 8)),
+                                  "d": Decimal("-0.000001"), "v": [Decimal("0.1"), 2]}})
+    back = tomllib.loads(text, parse_float=Decimal)["m"]
+    assert back == {"a": Decimal("0.65"), "b": Decimal("1E+20"), "c": Decimal("0.375"),
+                    "d": Decimal("-0.000001"), "v": [Decimal("0.1"), 2]}
+    assert "v = [0.1, 2]" in text  # a vector on one line
 
 
 # The app, headless ------------------------------------------------------------------------------

@@ -618,18 +618,28 @@ def scene_toml(scene: Scene) -> str:
         problem = scene.problem()
         if not problem.extra:
             data["expected"] = answer_key(problem)
-    lines = []
-    for section in SECTION_ORDER + ("expected",):
-        if section not in data:
-            continue
-        tables = data[section]
-        if isinstance(tables, list):
-            for table in tables:
-                lines += ["", f"[[{section}]]"] + [f"{k} = {toml_value(v)}" for k, v in
-                                                   table.items()]
-        else:
-            lines += ["", f"[{section}]"] + [f"{k} = {toml_value(v)}" for k, v in tables.items()]
-    return "\n".join(lines).lstrip("\n") + "\n"
+    ordered = {s: toml_types(data[s]) for s in SECTION_ORDER + ("expected",) if s in data}
+    return toml_text(ordered)
+
+
+def toml_types(value):
+    """The mapping in tomli-w's types: a Fraction as its exact Decimal (every edit is one)."""
+    if isinstance(value, dict):
+        return {k: toml_types(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [toml_types(v) for v in value]
+    if isinstance(value, Fraction):
+        return Decimal(value.numerator) / Decimal(value.denominator)
+    return value
+
+
+def toml_text(mapping: dict) -> str:
+    """A problem file's text from its mapping, by the TOML writer ``generate`` uses."""
+    import tomli_w
+
+    from ..generate import compact_arrays
+
+    return compact_arrays(tomli_w.dumps(mapping))
 
 
 def answer_key(problem: Problem) -> dict:
@@ -641,46 +651,6 @@ def answer_key(problem: Problem) -> dict:
         return [Decimal(f"{float(x):.4f}").normalize() + 0 for x in s.arith.to_float(c)]
 
     return {"I": four(s.I), "I_unclamped": four(s.I_unclamped), "tolerance": Decimal("0.005")}
-
-
-def toml_value(value) -> str:
-    """One TOML value: a bool, a number (its exact decimal), a string, or an array of them."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, Decimal):
-        text = str(value)
-        return text if re.fullmatch(r"[+-]?\d+(\.\d+)?([eE][+-]?\d+)?", text) else str(
-            value.normalize())
-    if isinstance(value, Fraction):
-        return toml_value(Decimal(value.numerator) / Decimal(value.denominator))
-    if isinstance(value, float):
-        return repr(value)
-    if isinstance(value, str):
-        return toml_string(value)
-    if isinstance(value, list):
-        return "[" + ", ".join(toml_value(v) for v in value) + "]"
-    raise ProblemError(f"cannot write {value!r} to TOML; report this bug.")  # pragma: no cover
-
-
-def toml_string(text: str) -> str:
-    """A TOML basic string: backslash, quote and every control character escaped."""
-    out = []
-    for ch in text:
-        if ch == "\\":
-            out.append("\\\\")
-        elif ch == '"':
-            out.append('\\"')
-        elif ch == "\n":
-            out.append("\\n")
-        elif ch == "\t":
-            out.append("\\t")
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04x}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
 
 
 def save_scene(scene: Scene, path: str | Path) -> Path:
