@@ -259,26 +259,6 @@ def distance(a, b) -> float:
     return max(abs(x - y) for x, y in zip(a, b, strict=True))
 
 
-def matches(derivation: Derivation, found: list[Verdict]) -> bool:
-    """``derivation`` has the student's every value, and explains each wrong one.
-
-    A value matches within the rounding the student stated; a wrong value is explained when
-    the mistake's number is off the right one and explains at least half of the error.
-    """
-    for v in found:
-        g = v.given
-        got = step_value(derivation, g.key, g.light)[0]
-        if got is None or len(got) != len(g.value) or not close(g.value, got, g.rounding):
-            return False
-        if not v.ok and v.right is not None:
-            if distance(got, v.right) <= g.tolerance:
-                return False
-            if distance(got, g.value) > distance(v.right, g.value) / 2:
-                return False  # the mistake must explain at least half of the error
-    return True
-
-
-# Carrying a student's own wrong vector forward ------------------------------------------------
 def own_vector(
     problem: Problem, g: Given, within: bool = False
 ) -> tuple[Problem, Variation, str] | None:
@@ -384,7 +364,12 @@ class Steps:
 
 
 def matches_steps(steps: Steps, found: list[Verdict]) -> bool:
-    """:func:`matches` on a looked-up derivation."""
+    """``steps`` (a mistake's derivation) has the student's every value, and explains each
+    wrong one.
+
+    A value matches within the rounding the student stated; a wrong value is explained when
+    the mistake's number is off the right one and explains at least half of the error.
+    """
     for v in found:
         g = v.given
         got = steps.get(g.key, g.light)[0]
@@ -394,7 +379,7 @@ def matches_steps(steps: Steps, found: list[Verdict]) -> bool:
             if distance(got, v.right) <= g.tolerance:
                 return False
             if distance(got, g.value) > distance(v.right, g.value) / 2:
-                return False
+                return False  # the mistake must explain at least half of the error
     return True
 
 

@@ -123,19 +123,24 @@ def int_facts(n, x) -> tuple[int, bool]:
     return sign(n[0] * x[0] + n[1] * x[1] + n[2] * x[2]), along
 
 
-def candidate(
-    problem: Problem, rng: random.Random, mirror: list[bool], signs: tuple[int, ...] | None = None
-) -> Problem | None:
-    """New numbers in the shape of ``problem`` (not yet checked); None at once where the signs
-    of N·L differ from ``signs`` (a grazing light is rare: its draws must be cheap)."""
-    coefficients = dict(
+def pleasant_coefficients(rng: random.Random, problem: Problem) -> dict:
+    """New I_a, k_a, k_d, k_s and n for a variant (and no answer key yet)."""
+    return dict(
         I_a=pleasant_colour(rng, problem.I_a, tuple(Fraction(k, 10) for k in range(1, 6))),
         k_a=pleasant_colour(rng, problem.k_a, ONE_DECIMAL),
         k_d=pleasant_colour(rng, problem.k_d, ONE_DECIMAL),
         k_s=pleasant_colour(rng, problem.k_s, ONE_DECIMAL),
         n=shininess(rng, problem.n),
         expected=None,
-    ) if problem.extra else None
+    )
+
+
+def candidate(
+    problem: Problem, rng: random.Random, mirror: list[bool], signs: tuple[int, ...] | None = None
+) -> Problem | None:
+    """New numbers in the shape of ``problem`` (not yet checked); None at once where the signs
+    of N·L differ from ``signs`` (a grazing light is rare: its draws must be cheap)."""
+    coefficients = pleasant_coefficients(rng, problem) if problem.extra else None
     if problem.extra:  # a sphere or a sweep: its geometry is the question; vary the colours
         lights = tuple(
             replace(light, I_L=pleasant_colour(rng, light.I_L, light_choices(light.I_L)))
@@ -164,14 +169,7 @@ def candidate(
             lights.append(replace(light, I_L=colour, position=position))
         else:
             lights.append(replace(light, I_L=colour, L=L))
-    coefficients = dict(
-        I_a=pleasant_colour(rng, problem.I_a, tuple(Fraction(k, 10) for k in range(1, 6))),
-        k_a=pleasant_colour(rng, problem.k_a, ONE_DECIMAL),
-        k_d=pleasant_colour(rng, problem.k_d, ONE_DECIMAL),
-        k_s=pleasant_colour(rng, problem.k_s, ONE_DECIMAL),
-        n=shininess(rng, problem.n),
-        expected=None,
-    )
+    coefficients = pleasant_coefficients(rng, problem)
     eye = tuple(a + v for a, v in zip(P, V, strict=True)) if problem.eye is not None else None
     return replace(problem, N=N, V=V, P=P, eye=eye, lights=tuple(lights), **coefficients)
 
