@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -19,6 +20,9 @@ from typer.testing import CliRunner
 from phongcalc.cli import app
 
 runner = CliRunner()
+# Examples per property: 40 in the suite (under its two minutes); PHONGCALC_FUZZ_EXAMPLES=2000
+# for a long hunt.
+EXAMPLES = int(os.environ.get("PHONGCALC_FUZZ_EXAMPLES", "40"))
 
 # Valid numbers, extreme ones among them, and the spoilers; a field is spoiled one time in 20.
 GOOD = [
@@ -128,7 +132,9 @@ def problem_files(draw):
 
 
 @settings(
-    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(problem_files(), PRECISION)
 def test_generated_problem_files_give_a_result_or_a_clean_error(tmp_path, text, precision):
@@ -178,7 +184,7 @@ def flag_lists(draw):
     return args
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=EXAMPLES, deadline=None)
 @given(flag_lists(), PRECISION)
 def test_generated_flags_give_a_result_or_a_clean_error(args, precision):
     assert_clean(runner.invoke(app, [*args, "-f", "json", "-p", precision], prog_name="phongcalc"))

@@ -605,12 +605,6 @@ def files(tmp_path_factory):
     return paths
 
 
-@pytest.fixture(scope="module")
-def exact_objects(files):
-    """The exact solutions of every random file (sympy is slow: solved once)."""
-    return solve_json(files, "exact")
-
-
 def solve_json(paths, precision: str) -> list[dict]:
     result = runner.invoke(
         app, ["solve", *map(str, paths), "--format", "json", "--precision", precision]
@@ -625,30 +619,40 @@ def integer_exponents(spec: dict) -> bool:
     return all(Fraction(e).denominator == 1 for e in exponents)
 
 
-# Group 1: seeded random and known-hard problem files, through the CLI and the library ----------
-@pytest.mark.parametrize("precision", ["exact", "mp:30", "float64", "float32", "float16"])
-def test_solve_json_agrees_with_the_reference(files, exact_objects, precision):
-    objects = exact_objects if precision == "exact" else solve_json(files, precision)
-    assert len(objects) == CASES
+def agreement(paths, specs, objects, precision: str) -> list[str]:
+    """What in the JSON of ``paths`` differs from the reference of ``specs``."""
+    assert len(objects) == len(specs)
     found = []
-    for path, spec, obj in zip(files, SPECS, objects, strict=True):
+    for path, spec, obj in zip(paths, specs, objects, strict=True):
         assert "error" not in obj, obj
         assert obj["precision"] == precision and obj["model"] == spec["model"]
         assert obj["title"] == spec["title"] and obj["file"] == str(path)
         found += [f"{obj['file']}: {d}" for d in differences(spec, obj, precision)]
+    return found
+
+
+# Group 1: seeded random and known-hard problem files, through the CLI and the library ----------
+@pytest.mark.parametrize("precision", ["mp:30", "float64", "float32", "float16"])
+def test_solve_json_agrees_with_the_reference(files, precision):
+    found = agreement(files, SPECS, solve_json(files, precision), precision)
     assert not found, "\n".join(found)
 
 
-def test_exact_strings_parse_with_sympy_and_equal_the_numbers(exact_objects):
-    """Every string under ``exact`` (top level and per light) is sympy syntax for the value.
+EXACT_SHARES = 4  # sympy is slow: the files in shares, which the test workers run side by side
 
-    Non-integer exponents are checked on a regression case below."""
-    chosen = [k for k, spec in enumerate(SPECS) if integer_exponents(spec)]
-    found = []
-    for k in chosen:
-        obj = exact_objects[k]
-        assert obj["exact"].keys() >= {"I_unclamped", "I", "N_hat"}
-        found += [f"{obj['file']}: {d}" for d in exact_differences(SPECS[k], obj)]
+
+@pytest.mark.parametrize("share", range(EXACT_SHARES))
+def test_exact_json_agrees_with_the_reference_and_its_strings_parse(files, share):
+    """Exact: the decimals agree, and every string under ``exact`` (top level and per light)
+    is sympy syntax for the value (non-integer exponents: a regression case below)."""
+    chosen = range(share, CASES, EXACT_SHARES)
+    paths, specs = [files[k] for k in chosen], [SPECS[k] for k in chosen]
+    objects = solve_json(paths, "exact")
+    found = agreement(paths, specs, objects, "exact")
+    for spec, obj in zip(specs, objects, strict=True):
+        if integer_exponents(spec):
+            assert obj["exact"].keys() >= {"I_unclamped", "I", "N_hat"}
+            found += [f"{obj['file']}: {d}" for d in exact_differences(spec, obj)]
     assert not found, "\n".join(found)
 
 

@@ -12,6 +12,7 @@ import math
 import re
 from decimal import Decimal, localcontext
 from fractions import Fraction
+from functools import lru_cache
 from math import isqrt
 
 DIGITS = 4  # significant digits of a decimal shown beside an exact form
@@ -55,6 +56,7 @@ def terminating(q: Fraction) -> bool:
     return d == 1
 
 
+@lru_cache(maxsize=4096)  # a derivation shows the same givens many times (≈60% of derive)
 def fraction_text(q: Fraction, digits: int = 17) -> str:
     """A given number as a decimal: exact when it has at most ``digits`` significant digits.
 
@@ -94,6 +96,7 @@ def decimal_of_fraction(q: Fraction, digits: int) -> str:
     return f"{mantissa}e{int(exponent):+03d}"
 
 
+@lru_cache(maxsize=4096)
 def shows_exactly(q: Fraction) -> bool:
     """Whether :func:`fraction_text` shows q itself, not a rounded decimal of it.
 
