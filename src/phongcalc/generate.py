@@ -201,9 +201,7 @@ def signature(problem: Problem):
 
 
 def clamped(problem: Problem) -> tuple[bool, ...]:
-    from .engine import shade
-
-    return tuple(bool(x > 1) for x in shade(problem, "float64").I_unclamped)
+    return tuple(bool(x > 1) for x in float64_shading(problem).I_unclamped)
 
 
 # Channel permutations, for a question whose point fixes the answer ----------------------------
@@ -345,10 +343,25 @@ def answers(problem: Problem, quick: bool = False) -> Answers:
     """What a student of this variant writes (in float64: it is rounded for the sheet)."""
     if problem.extra:
         return picture_answers(problem, picture_expected(problem), quick)
-    from .engine import shade
     from .steps import derive
 
-    return point_answers(derive(shade(problem, "float64")))
+    return point_answers(derive(float64_shading(problem)))
+
+
+def float64_shading(problem: Problem):
+    """The point's float64 shading: the plain-float path where it covers the point (the
+    engine's numbers, 20 times faster: a variant is chosen among hundreds of candidates),
+    else the engine's."""
+    from .fastpoint import EngineNeededError, check_covered
+    from .fastpoint import shade as fast_shade
+
+    try:
+        check_covered(problem)
+        return fast_shade(problem)
+    except (EngineNeededError, ArithmeticError, AttributeError):
+        from .engine import shade
+
+        return shade(problem, "float64")
 
 
 def clamp_policy(problem: Problem) -> str:
@@ -369,9 +382,7 @@ def clamp_policy(problem: Problem) -> str:
 def clamp_ok(problem: Problem, policy: str) -> bool:
     if policy == "any":
         return True
-    from .engine import shade
-
-    s = shade(problem, "float64")
+    s = float64_shading(problem)
     lit = [x for x, on in zip(s.I_unclamped, s.plan.channels, strict=True) if on]
     over = [float(x) > 1 for x in lit]
     if policy == "none":
