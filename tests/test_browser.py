@@ -252,7 +252,8 @@ def grey_n_dot_l(problem):
 
 @pytest.fixture(scope="module")
 def cross_check(server, tmp_path_factory):
-    """Every case drawn in one browser run: (results, {name: (mask, phongcalc image)})."""
+    """Every case drawn in one browser run: (results, {name: (mask, phongcalc image)}, the
+    number of distinct programs)."""
     tmp_path = tmp_path_factory.mktemp("cross")
     problems = {
         "lecture Q4 (s04)": load_problem(ROOT / "problems" / "s04-sphere-brightest.toml"),
@@ -269,25 +270,29 @@ def cross_check(server, tmp_path_factory):
     data, mask = case("N·L grey", two, effect="n-dot-l")
     cases.append(data)
     expected["N·L grey"] = (mask, render_sphere(grey_n_dot_l(two), SIZE, "float32"))
-    # Every problem file's shader must compile and link too (drawn on the Q4 sphere).
+    # Every problem file's shader must compile and link too (drawn on the Q4 sphere); files
+    # whose program is the same text as one before are compiled once.
+    seen = {(c["vertex"], c["fragment"]) for c in cases}
     for path in PROBLEMS:
         data, _ = case(f"compile {path.name}", load_problem(path), problems["lecture Q4 (s04)"])
-        cases.append(data)
-    return read_back(server, tmp_path, cases), expected
+        if (data["vertex"], data["fragment"]) not in seen:
+            seen.add((data["vertex"], data["fragment"]))
+            cases.append(data)
+    return read_back(server, tmp_path, cases), expected, len(seen)
 
 
 def test_every_shader_compiles_and_links(cross_check):
-    results, _ = cross_check
+    results, _, programs = cross_check
     errors = {name: error for name, (error, _) in results.items() if error}
     assert not errors
-    assert len(results) == 5 + len(PROBLEMS)
+    assert len(results) == programs > 5
 
 
 @pytest.mark.parametrize(
     "name", ["lecture Q4 (s04)", "two lights", "spot, Blinn-Phong", "n = 0", "N·L grey"]
 )
 def test_gpu_pixels_match_phongcalc(cross_check, name):
-    results, expected = cross_check
+    results, expected, _ = cross_check
     error, rgba = results[name]
     assert error is None
     mask, image = expected[name]
@@ -301,20 +306,21 @@ def test_gpu_pixels_match_phongcalc(cross_check, name):
 
 def test_lecture_brightest_pixel_on_the_gpu(cross_check):
     """Lecture Q4: the centre pixel, N̂ = L̂ = V̂, I = 1.22 shown as [1, 1, 0]."""
-    results, _ = cross_check
+    results, _, _ = cross_check
     _, rgba = results["lecture Q4 (s04)"]
     assert rgba[SIZE // 2, SIZE // 2].tolist() == [255, 255, 0, 255]
 
 
 def test_demo_page_runs(server, tmp_path):
     """``phongcalc demo --three`` (offline): the page compiles its shader for the sphere and the
-    teapot and draws, from nothing but its own folder."""
+    teapot and draws, from nothing but its own folder. (Point P's folder, served by phongcalc's
+    own server, is drawn in test_output_safety: one browser run fewer here.)"""
     from typer.testing import CliRunner
 
     from phongcalc.cli import app
 
     root, base = server
-    for name in ("q08-point-p", "q09-grey-world-point"):
+    for name in ("q09-grey-world-point",):
         out = root / f"demo-{name}"
         result = CliRunner().invoke(app, ["demo", name, "--out", str(out), "--three", str(THREE)])
         assert result.exit_code == 0, result.output
