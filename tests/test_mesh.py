@@ -191,3 +191,137 @@ def test_a_mesh_needs_a_sphere_problem():
     mesh = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     with pytest.raises(ProblemError, match="--mesh needs a \\[sphere\\] problem"):
         mesh_geometry(load_problem("problems/q08-point-p.toml"), mesh, 8)
+
+
+# The numpy reader against the line-by-line one: the same arrays, bit for bit, or the same
+# message ---------------------------------------------------------------------------------------
+def read_both(text):
+    """What parse_obj and parse_obj_by_line make of ``text``: arrays (as bytes) or the message."""
+    from phongcalc.mesh import parse_obj_by_line
+
+    out = []
+    for reader in (parse_obj, parse_obj_by_line):
+        try:
+            m = reader(text, "m.obj")
+            out.append(tuple((a.dtype.str, a.shape, a.tobytes())
+                             for a in (m.vertices, m.triangles, m.normals, m.corner_normals)))
+        except ObjError as err:
+            out.append(str(err))
+    return out
+
+
+def test_the_bundled_meshes_read_the_same_in_numpy_and_line_by_line():
+    from phongcalc.bundled import package_folder
+
+    for name in ("teapot.obj", "torus.obj"):
+        fast, slow = read_both((package_folder("meshes") / name).read_text())
+        assert not isinstance(fast, str) and fast == slow
+
+
+BASE = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 0 0.5 1\n"
+HOSTILE = [
+    BASE + "f 1 2 3 4\n",
+    BASE + "f 1//1 2//2 3//1\n",
+    BASE + "f 1/1/1 2/2/2 3/3/2 4/4/1\n",
+    BASE + "f 1/1 2/2 3/3\n",
+    BASE + "f -4 -3 -2\n",
+    BASE + "f -4//-1 -3//-2 -2//-1\n",
+    BASE.replace("\n", "\r\n") + "f 1 2 3\r\n",
+    BASE.replace("\n", "\r") + "f 1 2 3",
+    "  v 0 0 0\n\tv 1 0 0 1\nv\t0 1 0 # c\n# only\n\nf 1 2 3#x\n",
+    BASE + "f 1 2\n",
+    BASE + "f 0 1 2\n",
+    BASE + "f 1/2/3/4 2 3\n",
+    BASE + "f /1 2 3\n",
+    BASE + "f 1// 2// 3//\n",
+    BASE + "f 1/ 2/ 3/\n",
+    BASE + "f 1/x/1 2/y/1 3//1\n",
+    BASE + "f 1_0 2 3\n",
+    BASE + "f 1 2 \u0663\n",
+    BASE + "f 1 2\u00a03\n",
+    BASE + "f +1 +2 +3\n",
+    BASE + "f 99999999999999999999999 2 3\n",
+    BASE + "f 1 2 -0\n",
+    BASE + "f 1 2 3.0\n",
+    BASE + "f 1 2 3\nv 1e400 0 0\n",
+    BASE + "v nan 0 0\nf 1 2 3\n",
+    BASE + "v 1e-320 0 0\nf 1 2 5\n",
+    BASE + "v 1 2 3 4 5\nf 1 2 3\n",
+    BASE + "v 1 2 3 4\u00a05\nf 1 2 3\n",
+    BASE + "v 1_0 2 3\nf 1 2 5\n",
+    BASE + "o Ünïcode\ng grp\ns 1\nusemtl a/b\nvt 0.5 0.5\nf 1 2 3\n",
+    BASE + "v\u00a01 2 3\nf 1 2 3\n",
+    BASE + "vn\u00a01 2 3\nf 1//3 2//3 3//3\n",
+    BASE + "verylongheadword 1\nf 1 2 3\n",
+    BASE + "vnx 1 2 3\n",
+    BASE + "f 1\x1f2 3 4\n",
+    BASE + "f 1 2 3\x0c4\n",
+    BASE + "f 1 2 3\u2028f 2 3 4\n",
+    BASE + "\x00 1 2\n",
+    BASE + "f 1//9 2 3\n",
+    BASE + "f 1 2 3 #\x0c\n",
+    BASE + "f 1 2 3 \ud800\n",
+    "vn 0 0 0\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n",
+    "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+    "",
+    "\n\n",
+    "# x\n",
+    BASE + "f 1//-3 2//1 3//1\n",
+    BASE + "f 1 2 3\nf 1 2 3 4 5 6 7\n",
+    BASE + "f 1 2 3 --1\n",
+    BASE + "f 1 2 3 -\n",
+    BASE + "f 1 2 3 00000000000000000001\n",
+    BASE + "f 1///1 2 3\n",
+    BASE + "#\n#f 9 9 9\nf 1 2 3 ## 1\n",
+    BASE + "V 1 2 3\n",
+    # two faults: the first line's is named
+    BASE + "f 1 2 9\nv 0 0\n",
+    BASE + "v 0 0\nf 1 2 9\n",
+    BASE + "f 1//7 2 3\nf 1 2 9\n",
+    BASE + "f 1 2\nvn 1\nbad\n",
+    BASE + "vn x 0 0\nv 1 2\n",
+]
+
+
+@pytest.mark.parametrize("text", HOSTILE)
+def test_hostile_objs_read_the_same_in_numpy_and_line_by_line(text):
+    fast, slow = read_both(text)
+    assert fast == slow
+
+
+def test_random_spoilt_objs_read_the_same_in_numpy_and_line_by_line():
+    """Seeded: a small mesh spoilt at 1 to 4 places by characters OBJ text may hold."""
+    import random
+
+    rng = random.Random(13)
+    alphabet = [*"0123456789 /-+.#\te\nvnf\r_x", "\u00a0", "\x0c", "Ü", "vn ", "f ", "v ", "//"]
+    mesh = (BASE + "f 1 2 3 4\nf 1//1 2//2 3//1\nf -1 -2 -3\nv 0.25 -3e-5 1E2\n"
+            "f 1/1/2 3/2/1 5/1/1\n")
+    for _ in range(200):
+        t = list(mesh)
+        for _ in range(rng.randint(1, 4)):
+            k = rng.randrange(len(t))
+            op = rng.random()
+            if op < 0.4:
+                t[k] = rng.choice(alphabet)
+            elif op < 0.7:
+                t.insert(k, rng.choice(alphabet))
+            else:
+                del t[k]
+        fast, slow = read_both("".join(t))
+        assert fast == slow, "".join(t)
+
+
+def test_a_large_obj_reads_in_numpy_without_the_line_by_line_reader(monkeypatch):
+    """A 20,000-triangle sphere (a 10,000-line file) takes the numpy path all the way."""
+    import phongcalc.mesh as mesh_module
+
+    points, faces = uv_sphere(100, 50)
+    normals = [p / np.linalg.norm(p) for p in points]
+    text = obj_text(points, faces, normals, negative=True)
+    want = mesh_module.parse_obj_by_line(text)
+    monkeypatch.setattr(mesh_module, "parse_obj_by_line", None)  # a call would fail
+    got = parse_obj(text)
+    fields = ("vertices", "triangles", "normals", "corner_normals")
+    for a, b in ((getattr(got, f), getattr(want, f)) for f in fields):
+        assert a.dtype == b.dtype and np.array_equal(a, b)
