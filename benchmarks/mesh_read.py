@@ -36,12 +36,12 @@ def sphere_obj(triangles: int, normals: bool) -> str:
     c, d = at[1:], np.roll(at[1:], -1, axis=1)
     faces = np.concatenate([np.stack([a, c, d], -1).reshape(-1, 3),
                             np.stack([a, d, b], -1).reshape(-1, 3)])
-    lines = ["v %.6f %.6f %.6f" % tuple(p) for p in points]
+    lines = [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in points]
     if normals:
-        lines += ["vn %.6f %.6f %.6f" % tuple(p) for p in points]
-        lines += ["f %d//%d %d//%d %d//%d" % (i, i, j, j, k, k) for i, j, k in faces]
+        lines += [f"vn {x:.6f} {y:.6f} {z:.6f}" for x, y, z in points]
+        lines += [f"f {i}//{i} {j}//{j} {k}//{k}" for i, j, k in faces]
     else:
-        lines += ["f %d %d %d" % tuple(f) for f in faces]
+        lines += [f"f {i} {j} {k}" for i, j, k in faces]
     return "\n".join(lines) + "\n"
 
 
