@@ -1005,11 +1005,11 @@ def read_key(path) -> list[KeyEntry]:
     import json
     from pathlib import Path
 
+    from .load import read_regular_file
+
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise ProblemError(f"{path}: cannot read it ({exc.strerror}); give the key.") from None
+        text = read_regular_file(path, "the answer key").decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ProblemError(f"{path}: not UTF-8 text; give the key generate wrote.") from None
     try:

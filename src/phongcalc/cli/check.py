@@ -269,15 +269,16 @@ def grade_file(
         summary,
         summary_lines,
     )
-    from ..load import load_problem
+    from ..load import load_problem, read_regular_file
 
     try:
-        data = answers.read_bytes()
+        # A regular file of at most load.MAX_FILE_BYTES: /dev/zero or a FIFO is one line.
+        data = read_regular_file(answers, "a CSV file")
         # Excel's "Unicode text" export is UTF-16 with a byte-order mark; else UTF-8.
         utf16 = data.startswith((b"\xff\xfe", b"\xfe\xff"))
         text = data.decode("utf-16" if utf16 else "utf-8-sig")
-    except OSError as exc:
-        raise fail(f"{answers}: cannot read it ({exc.strerror}); give a CSV file.") from None
+    except PhongError as exc:
+        raise fail(str(exc)) from None
     except UnicodeDecodeError as exc:
         where = f"{answers}: not UTF-8 (byte {exc.start})"
         raise fail(f"{where}; save the CSV as UTF-8 text.") from None
