@@ -47,3 +47,54 @@ def test_a_csv_with_a_bom_still_grades(tmp_path):
     assert result.exit_code == 1, result.output  # one wrong answer
     rows = json.loads(out.read_text())["results"]
     assert [(r["id"], r["right"]) for r in rows] == [("s1", True), ("s2", False)]
+
+
+BACK_FACE = """[problem]
+title = "eye behind"
+[ambient]
+I_a = 0.2
+[material]
+k_a = 0.5
+k_d = 0.5
+k_s = 0.5
+n = 10
+[geometry]
+N = [0, 0, 1]
+V = [0, 1, -1]
+[[lights]]
+I_L = 1
+L = [0, 0, 1]
+"""
+
+
+@pytest.fixture
+def back_face(tmp_path):
+    """N·V = −1 < 0: the eye is behind the surface."""
+    path = tmp_path / "back.toml"
+    path.write_text(BACK_FACE)
+    return path
+
+
+@pytest.mark.parametrize("command", [["solve", "-p", "all"], ["compare"]])
+def test_the_back_face_warning_in_the_precision_table_and_compare(back_face, command,
+                                                                  monkeypatch):
+    import phongcalc.bench as bench
+
+    real = bench.compare_modes  # every mode, timed once each (the table's times are not tested)
+    monkeypatch.setattr(bench, "compare_modes", lambda p: real(p, repeats=1))
+    words = "the eye is behind the surface"
+    result = runner.invoke(app, [*command[:1], str(back_face), *command[1:]])
+    assert result.exit_code == 0, result.output
+    assert words in result.stderr and f"Warning: {back_face}" in " ".join(result.stdout.split())
+    result = runner.invoke(app, [*command[:1], str(back_face), *command[1:], "-f", "json"])
+    import json
+
+    data = json.loads(result.stdout)  # the JSON stays clean, the warning is a key
+    warnings = (data[0] if isinstance(data, list) else data)["warnings"]
+    assert len(warnings) == 1 and words in warnings[0]
+    if command != ["compare"]:
+        return
+    front = runner.invoke(app, [*command[:1], POINT_P, *command[1:], "-f", "json"])
+    data = json.loads(front.stdout)
+    assert (data[0] if isinstance(data, list) else data)["warnings"] == []  # lecture Q8 faces
+    assert "behind" not in front.stderr

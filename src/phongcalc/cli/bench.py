@@ -33,10 +33,16 @@ def show_all_precisions(problems, fmt: str) -> None:
     from ..bench import compare_modes, error_text, seconds_text
     from ..escape import json_text, terminal
 
+    from .solve import warn
+
+    for p in problems:  # the problem's own warnings (a back face, k above 1), as solve says them
+        for message in p.warnings:
+            warn(message)
     results = [(p, compare_modes(p)) for p in problems]
     if fmt == "json":
         out = [
-            {"file": p.path, "title": p.title, "modes": [vars(r) for r in rows]}
+            {"file": p.path, "title": p.title, "modes": [vars(r) for r in rows],
+             "warnings": list(p.warnings)}
             for p, rows in results
         ]
         sys.stdout.write(json_text(json.dumps(out, indent=2, ensure_ascii=False)) + "\n")
@@ -65,6 +71,8 @@ def show_all_precisions(problems, fmt: str) -> None:
                     seconds_text(r.seconds),
                 )
         console.print(table)
+        for message in p.warnings:  # in the output too, as solve's text has them
+            console.print(Text(f"Warning: {terminal(message)}", style="yellow"))
 
 
 def parse_sizes(text: str) -> tuple[int, ...]:

@@ -186,7 +186,11 @@ def compare(
     from ..compare import compare as compare_conventions
     from ..compare import compare_text
 
+    from .solve import warn
+
     problem = load(file)
+    for message in problem.warnings:  # a back face, k above 1: on stderr, as solve says them
+        warn(message)
     try:
         rows = compare_conventions(problem)
     except PhongError as exc:
@@ -196,10 +200,12 @@ def compare(
             "file": str(file),
             "title": problem.title,
             "conventions": [r.to_dict() for r in rows],
+            "warnings": list(problem.warnings),
         }
         sys.stdout.write(json_text(json.dumps(data, indent=2, ensure_ascii=False)) + "\n")
     else:
-        sys.stdout.write(terminal(compare_text(problem, rows, terminal_width())))
+        said = "".join(f"Warning: {message}\n" for message in problem.warnings)
+        sys.stdout.write(terminal(compare_text(problem, rows, terminal_width()) + said))
 
 
 def terminal_width() -> int | None:
