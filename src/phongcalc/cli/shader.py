@@ -185,7 +185,6 @@ def compare(
     """
     from ..compare import compare as compare_conventions
     from ..compare import compare_text
-
     from .solve import warn
 
     problem = load(file)
