@@ -85,7 +85,8 @@ def test_the_back_face_warning_in_the_precision_table_and_compare(back_face, com
     words = "the eye is behind the surface"
     result = runner.invoke(app, [*command[:1], str(back_face), *command[1:]])
     assert result.exit_code == 0, result.output
-    assert words in result.stderr and f"Warning: {back_face}" in " ".join(result.stdout.split())
+    squeezed = "".join(result.stdout.split())  # rich wraps the table's lines, even in a path
+    assert words in result.stderr and f"Warning:{back_face}" in squeezed
     result = runner.invoke(app, [*command[:1], str(back_face), *command[1:], "-f", "json"])
     import json
 
