@@ -145,37 +145,41 @@ def shade_image(
     def take(a, part):  # one vector for all points, or those of the chunk as planes
         return a if a is None or a.ndim == 1 else a.chunk(part)
 
+    from .progress import working  # a line on a terminal only, for a long image
+
     # The kernel's range checks see any overflow or underflow that matters and refuse such a
     # chunk, so numpy need not warn of them; the engine keeps its own error state.
     state = np.seterr(over="ignore", under="ignore", invalid="ignore", divide="ignore")
     try:
-        for start in range(0, count, chunk):
-            part = slice(start, start + chunk)
-            if kernel is not None and kernel.shade(
-                Np.chunk(part) if kernel.terms else None,  # no light: the normals are unused
-                take(Vp, part),
-                [take(L, part) for L, _, _ in per_light],
-                [None if d is None else d[part] for _, d, _ in per_light],
-                [None if m is None else m[part] for _, _, m in per_light],
-                out[:, part],
-            ):
-                continue
-            with np.errstate(**state):
-                shading = shade_points(
-                    problem,
-                    ar,
-                    Np.chunk(part).T,
-                    None if Vp is None else take(Vp, part).T,
-                    [None if L is None else take(L, part).T for L in Lps],
-                    [None if d is None else d[part] for d in dists]
-                    if distances is not None
-                    else None,
-                    [None if m is None else m[part] for m in shadows]
-                    if lit_masks is not None
-                    else None,
-                    plan=plan,
-                )
-            out[:, part] = (shading.I_unclamped if unclamped else shading.I).T
+        with working(f"shading {count:,} points ({ar.name})", total=count) as tick:
+            for start in range(0, count, chunk):
+                tick.advance(start - tick.done)  # the chunks before this one are done
+                part = slice(start, start + chunk)
+                if kernel is not None and kernel.shade(
+                    Np.chunk(part) if kernel.terms else None,  # no light: the normals are unused
+                    take(Vp, part),
+                    [take(L, part) for L, _, _ in per_light],
+                    [None if d is None else d[part] for _, d, _ in per_light],
+                    [None if m is None else m[part] for _, _, m in per_light],
+                    out[:, part],
+                ):
+                    continue
+                with np.errstate(**state):
+                    shading = shade_points(
+                        problem,
+                        ar,
+                        Np.chunk(part).T,
+                        None if Vp is None else take(Vp, part).T,
+                        [None if L is None else take(L, part).T for L in Lps],
+                        [None if d is None else d[part] for d in dists]
+                        if distances is not None
+                        else None,
+                        [None if m is None else m[part] for m in shadows]
+                        if lit_masks is not None
+                        else None,
+                        plan=plan,
+                    )
+                out[:, part] = (shading.I_unclamped if unclamped else shading.I).T
     finally:
         np.seterr(**state)
     return np.moveaxis(out.reshape((3,) + shape), 0, -1)

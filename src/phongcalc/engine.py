@@ -490,8 +490,10 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
     """
     then = then or (lambda s: s)
     budget = EXACT_BUDGET if budget is None else budget
+    from .progress import working  # a line on a terminal only, after 0.5 s
+
     try:
-        with time_budget(budget):
+        with working(f"exact arithmetic (budget {budget:g} s)"), time_budget(budget):
             return then(shade(problem, "exact")), ()
     except PrecisionError as exc:
         why = str(exc).removeprefix("exact: ").split("; choose")[0]
@@ -499,7 +501,8 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
         why = f"the exact form took longer than its budget of {budget:g} s"
     except RecursionError:
         why = "the exact form is nested too deeply for sympy"
-    reference, failed = reference_shading(problem)
+    with working("a certified value instead (mpmath, until two evaluations agree)"):
+        reference, failed = reference_shading(problem)
     if reference is None:
         raise PrecisionError(f"exact: {why}, and {failed}; choose --precision mp:50 or float64.")
     digits = reference.arith.digits

@@ -459,6 +459,7 @@ def smooth_normals(V: np.ndarray, T: np.ndarray, origin: str) -> np.ndarray:
 def read_obj(path) -> Mesh:
     """Read an OBJ file; errors name the file (and line)."""
     from .load import read_regular_file
+    from .progress import working
 
     raw = read_regular_file(path, "a .obj file", ObjError, MAX_OBJ_BYTES)
     try:
@@ -467,7 +468,8 @@ def read_obj(path) -> Mesh:
         raise ObjError(
             f"{path}: not a text OBJ file (byte {exc.start}); give a .obj file."
         ) from None
-    return parse_obj(text, str(path))
+    with working(f"reading {path} ({len(raw):,} bytes)"):
+        return parse_obj(text, str(path))
 
 
 def placed(mesh: Mesh, center: np.ndarray, radius: float) -> np.ndarray:
@@ -571,16 +573,21 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     # centres of a B×B box at once, in numpy): a million small triangles no longer cost a
     # Python loop each. A nearer fragment wins; at equal depth the earlier triangle, as OpenGL's
     # GL_LESS draws them in order.
-    for B in (1, 2, 4, 8, 16, 32):
-        which = np.flatnonzero(live & (span <= B) & (span > B // 2))
-        per = max(1, (1 << 21) // (B * B))  # about 2M candidate pixels per batch
-        for s0 in range(0, which.size, per):
-            rasterise(which[s0 : s0 + per], B, xs_all, ys_all, c0, c1, r0, r1, depth, T,
+    from .progress import working  # a line on a terminal only, for a large mesh
+
+    with working(f"rasterising {int(live.sum()):,} triangles", total=int(live.sum())) as tick:
+        for B in (1, 2, 4, 8, 16, 32):
+            which = np.flatnonzero(live & (span <= B) & (span > B // 2))
+            per = max(1, (1 << 21) // (B * B))  # about 2M candidate pixels per batch
+            for s0 in range(0, which.size, per):
+                rasterise(which[s0 : s0 + per], B, xs_all, ys_all, c0, c1, r0, r1, depth, T,
+                          camera.perspective, size, zbuf, owner, weights)
+                tick.advance(which[s0 : s0 + per].size)
+        big = np.flatnonzero(live & (span > 32))
+        for t in big:  # few: one box each
+            rasterise(np.array([t]), int(span[t]), xs_all, ys_all, c0, c1, r0, r1, depth, T,
                       camera.perspective, size, zbuf, owner, weights)
-    big = np.flatnonzero(live & (span > 32))
-    for t in big:  # few: one box each
-        rasterise(np.array([t]), int(span[t]), xs_all, ys_all, c0, c1, r0, r1, depth, T,
-                  camera.perspective, size, zbuf, owner, weights)
+            tick.advance()
     owner = owner.reshape(size, size)
     weights = weights.reshape(size, size, 3)
     mask = owner >= 0

@@ -37,7 +37,10 @@ def show_all_precisions(problems, fmt: str) -> None:
     for p in problems:  # the problem's own warnings (a back face, k above 1), as solve says them
         for message in p.warnings:
             warn(message)
-    results = [(p, compare_modes(p)) for p in problems]
+    from ..progress import working  # a line on a terminal only
+
+    with working("every precision, each timed"):
+        results = [(p, compare_modes(p)) for p in problems]
     if fmt == "json":
         out = [
             {"file": p.path, "title": p.title, "modes": [vars(r) for r in rows],
@@ -160,7 +163,10 @@ def bench(
             outputs.plan([plot])  # refused before the long run, not after
     except PhongError as exc:
         raise fail(str(exc)) from None
-    report = run_bench(problems, repeats, size_list, random_points, seed)
+    from ..progress import working  # a line on a terminal only
+
+    with working(f"bench: every precision on {problems}, sizes {sizes}"):
+        report = run_bench(problems, repeats, size_list, random_points, seed)
     if plot is not None:
         from ..bench import plot as draw
 

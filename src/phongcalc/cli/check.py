@@ -282,19 +282,22 @@ def grade_file(
     except UnicodeDecodeError as exc:
         where = f"{answers}: not UTF-8 (byte {exc.start})"
         raise fail(f"{where}; save the CSV as UTF-8 text.") from None
+    from ..progress import working  # a line on a terminal only, after 0.5 s
+
     try:
-        if key_file is not None:  # the variants share the original's tolerance and model
-            entries = read_key(key_file)
-            problem = load_problem(key_file.parent / entries[0].file)
-        tol = default_tolerance(problem, tolerance)
-        rows, errors = read_table(str(answers), text, key, tol, problem)
-        if not rows and not errors:
-            raise fail(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
-        if key_file is not None:
-            graded, unknown = grade_by_key(key_file, rows, str(answers))
-            errors = sorted(errors + unknown, key=lambda u: u.line)
-        else:
-            graded = grade(problem, rows)
+        with working(f"grading {answers}"):
+            if key_file is not None:  # the variants share the original's tolerance and model
+                entries = read_key(key_file)
+                problem = load_problem(key_file.parent / entries[0].file)
+            tol = default_tolerance(problem, tolerance)
+            rows, errors = read_table(str(answers), text, key, tol, problem)
+            if not rows and not errors:
+                raise fail(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
+            if key_file is not None:
+                graded, unknown = grade_by_key(key_file, rows, str(answers))
+                errors = sorted(errors + unknown, key=lambda u: u.line)
+            else:
+                graded = grade(problem, rows)
     except PhongError as exc:
         raise fail(str(exc)) from None
     show_class(graded, errors, key_file is not None)

@@ -119,14 +119,17 @@ def render(
             )
         if gate_specular is not None:
             problem = replace(problem, gate_specular=gate_specular)
-        if mesh is not None:
-            from ..mesh import read_obj, render_mesh
+        from ..progress import working  # a line on a terminal only, after 0.5 s
 
-            rgb = render_mesh(problem, read_obj(mesh), size, precision.value, back)
-        else:
-            rgb = render_sphere(problem, size, precision.value, back)
-        if out is not None:
-            outputs.write_with(out, lambda tmp: write_png(rgb, tmp))
+        with working(f"rendering {file} at {size}×{size}"):
+            if mesh is not None:
+                from ..mesh import read_obj, render_mesh
+
+                rgb = render_mesh(problem, read_obj(mesh), size, precision.value, back)
+            else:
+                rgb = render_sphere(problem, size, precision.value, back)
+            if out is not None:
+                outputs.write_with(out, lambda tmp: write_png(rgb, tmp))
     except PhongError as exc:
         raise fail(str(exc)) from None
     if out is None:

@@ -169,10 +169,13 @@ def solve(
             return show_all_precisions([load_problem(path) for path in files], format.value)
         except PhongError as exc:
             raise fail(str(exc)) from None
+    from ..progress import working  # a line on a terminal only, after 0.5 s
+
     outcomes, failed = [], False
     for path in files:
         try:
-            outcomes.append(solve_problem(load_problem(path), precision))
+            with working(f"solving {path} ({precision})"):
+                outcomes.append(solve_problem(load_problem(path), precision))
         except PhongError as exc:
             outcomes.append(Failure(str(path), str(exc)))
             failed = True

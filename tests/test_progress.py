@@ -1,0 +1,128 @@
+"""Progress of long work: a transient line on a terminal's stderr, never in captured output."""
+
+import io
+import time
+
+import numpy as np
+import pytest
+from rich.console import Console
+from typer.testing import CliRunner
+
+from phongcalc import progress
+from phongcalc.cli import app
+
+runner = CliRunner()
+SPHERE = "problems/s03-sphere-darkest.toml"
+
+
+@pytest.fixture
+def fake_terminal(monkeypatch):
+    """stderr as a terminal (a rich Console forced to one, into a StringIO); lines at once."""
+    screen = io.StringIO()
+    monkeypatch.setattr(progress, "terminal_console",
+                        lambda: Console(file=screen, force_terminal=True, width=120))
+    monkeypatch.setattr(progress, "AFTER", 0)
+    return screen
+
+
+def test_long_work_shows_a_line_and_erases_it(fake_terminal):
+    with progress.working("counting sheep", total=4) as tick:
+        for _ in range(4):
+            tick.advance()
+            time.sleep(0.02)
+    shown = fake_terminal.getvalue()
+    assert "counting sheep" in shown
+    assert progress.Display.progress is None and progress.Display.depth == 0  # stopped
+
+
+def test_nothing_shows_before_the_work_takes_half_a_second(monkeypatch):
+    screen = io.StringIO()
+    monkeypatch.setattr(progress, "terminal_console",
+                        lambda: Console(file=screen, force_terminal=True, width=120))
+    assert progress.AFTER == 0.5
+    with progress.working("quick", total=2) as tick:
+        tick.advance(2)
+    assert screen.getvalue() == ""
+
+
+def test_no_terminal_no_line(monkeypatch):
+    class TTY(io.StringIO):
+        def isatty(self):
+            return True
+
+    monkeypatch.setattr("sys.stderr", TTY())
+    monkeypatch.delenv("PHONGCALC_PROGRESS", raising=False)
+    assert progress.terminal_console() is not None
+    monkeypatch.setenv("PHONGCALC_PROGRESS", "0")  # the switch off
+    assert progress.terminal_console() is None
+    monkeypatch.delenv("PHONGCALC_PROGRESS")
+    monkeypatch.setattr("sys.stderr", io.StringIO())  # a pipe, a file: no terminal
+    assert progress.terminal_console() is None
+
+
+def test_an_image_shows_its_chunks_and_is_the_same_without(fake_terminal, monkeypatch):
+    from phongcalc import load_problem
+    from phongcalc.image import render_sphere
+
+    problem = load_problem(SPHERE)
+    with_line = render_sphere(problem, 96, "float32")
+    assert "shading" in fake_terminal.getvalue() and "points (float32)" in fake_terminal.getvalue()
+    monkeypatch.setattr(progress, "terminal_console", lambda: None)
+    assert np.array_equal(with_line, render_sphere(problem, 96, "float32"))
+
+
+@pytest.mark.parametrize("args", [
+    ["solve", SPHERE, "-f", "json"],
+    ["solve", "problems/q08-point-p.toml"],
+    ["render", SPHERE, "--size", "24", "--force", "--out"],
+])
+def test_command_output_is_byte_identical_with_and_without_progress(args, fake_terminal,
+                                                                    monkeypatch, tmp_path):
+    png = tmp_path / "s.png"
+    args = [*args, str(png)] if args[-1] == "--out" else args
+    shown = runner.invoke(app, args)
+    assert shown.exit_code == 0, shown.output
+    picture = png.read_bytes() if png.exists() else None
+    assert fake_terminal.getvalue()  # a line was up (at once, AFTER = 0)
+    monkeypatch.setattr(progress, "terminal_console", lambda: None)
+    plain = runner.invoke(app, args)
+    assert shown.stdout_bytes == plain.stdout_bytes and shown.stderr_bytes == plain.stderr_bytes
+    assert picture == (png.read_bytes() if png.exists() else None)
+
+
+def test_captured_output_never_has_a_line(monkeypatch, tmp_path):
+    """Under CliRunner (as in any pipe) stderr is no terminal: nothing, even for long work."""
+    monkeypatch.setattr(progress, "AFTER", 0)
+    out = str(tmp_path / "a.png")
+    result = runner.invoke(app, ["render", SPHERE, "--size", "24", "--out", out])
+    assert result.exit_code == 0, result.output
+    assert "rendering" not in result.stderr and "shading" not in result.stderr
+
+
+def test_a_mesh_read_and_rasterised_with_a_line(fake_terminal, tmp_path):
+    from phongcalc import load_problem
+    from phongcalc.mesh import read_obj, render_mesh
+
+    obj = tmp_path / "t.obj"
+    obj.write_text("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n")
+    render_mesh(load_problem(SPHERE), read_obj(obj), 16)
+    shown = fake_terminal.getvalue()
+    assert "reading" in shown and "rasterising 1 triangles" in shown
+
+
+def test_the_line_comes_once_the_work_has_taken_long_enough(monkeypatch):
+    screen = io.StringIO()
+    monkeypatch.setattr(progress, "terminal_console",
+                        lambda: Console(file=screen, force_terminal=True, width=120))
+    monkeypatch.setattr(progress, "AFTER", 0.05)
+    with progress.working("slow work"):
+        time.sleep(0.5)  # ten times AFTER: the timer's thread has shown the line
+    assert "slow work" in screen.getvalue()
+
+
+def test_the_exact_budget_has_its_line(fake_terminal):
+    from phongcalc import load_problem
+    from phongcalc.engine import shade_exact
+
+    shading, notes = shade_exact(load_problem("problems/q08-point-p.toml"))
+    assert notes == () and "exact arithmetic (budget 8 s)" in fake_terminal.getvalue()
