@@ -289,14 +289,20 @@ def obj_arrays(b: bytes):
         ends = np.r_[newline, n][np.searchsorted(newline, first)]
         word &= ~spans(n, first, ends)
     edge = np.diff(np.r_[0, word.view(np.int8), 0])
-    S, E = np.flatnonzero(edge == 1), np.flatnonzero(edge == -1)  # each token's [S, E)
+    # Each token's [S, E), as int32 (a file is at most MAX_OBJ_BYTES): half the memory.
+    S = np.flatnonzero(edge == 1).astype(np.int32)
+    E = np.flatnonzero(edge == -1).astype(np.int32)
+    del edge
+    slash = np.flatnonzero((a == 47) & word).astype(np.int32)
+    high = np.flatnonzero((a >= 128) & word)
+    del word
     if S.size == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros((0, 3), np.int64), \
             np.zeros((0, 3))
-    t_line = np.searchsorted(newline, S)
-    heads = np.flatnonzero(np.r_[True, t_line[1:] != t_line[:-1]])
+    t_line = np.searchsorted(newline, S).astype(np.int32)
+    heads = np.flatnonzero(np.r_[True, t_line[1:] != t_line[:-1]]).astype(np.int32)
     count = np.diff(np.r_[heads, S.size])  # tokens per (nonblank) line, the head included
-    rank = np.arange(S.size) - np.repeat(heads, count)
+    rank = np.arange(S.size, dtype=np.int32) - np.repeat(heads, count)
     h_line = t_line[heads]
     # The statement of each line, from its head's first 8 bytes (longer: unknown).
     length = E[heads] - S[heads]
@@ -319,7 +325,6 @@ def obj_arrays(b: bytes):
     kind[rest] = kinds[which.ravel()]
     t_kind = np.repeat(kind, count)
     # A non-ASCII byte in a statement that is read: str.split may see whitespace there.
-    high = np.flatnonzero((a >= 128) & word)
     odd = np.zeros(heads.size, dtype=bool)
     odd[np.searchsorted(heads, np.searchsorted(S, high, "right") - 1, "right") - 1] = True
     fault_at(first_at((kind < 0) | (odd & (kind <= 2)), h_line))
@@ -342,7 +347,6 @@ def obj_arrays(b: bytes):
     corner = np.flatnonzero((t_kind == 2) & (rank >= 1))
     c_line = t_line[corner]
     cS, cE = S[corner], E[corner]
-    slash = np.flatnonzero((a == 47) & word)
     owner = np.searchsorted(S, slash, "right") - 1  # the token of each slash
     in_face = t_kind[owner] == 2
     slash, owner = slash[in_face], owner[in_face]
