@@ -229,6 +229,7 @@ class Builder:
         self.shading, self.reference = shading, reference
         self.fmt = Formatter(shading, reference)
         self.steps: list[Step] = []
+        self.latest: dict = {}  # (key, light) → the value of its latest step: value() in O(1)
 
     def add(self, key, title, formula, formula_latex, x, kind, ref_x=None, args=(), fill="",
             fill_latex=None, notes=(), light=None) -> Value:
@@ -242,16 +243,20 @@ class Builder:
             Step(key, title, formula, formula_latex, inputs, inputs_latex, value, tuple(notes),
                  light, args=tuple(args))
         )
+        if value is not None:
+            self.latest[key, light] = value
         return value
 
     def skip(self, key, title, formula, formula_latex, why, light=None):
         self.steps.append(Step(key, title, formula, formula_latex, light=light, skipped=why))
 
     def value(self, key: str, light: int | None = None) -> Value:
-        for step in reversed(self.steps):
-            if step.key == key and step.light == light and step.value is not None:
-                return step.value
-        raise KeyError(key)
+        """The value of the latest step ``key`` (of light ``light``): a lookup, not a search of
+        every step so far (which made 10,000 lights quadratic)."""
+        try:
+            return self.latest[key, light]
+        except KeyError:
+            raise KeyError(key) from None
 
 
 def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
