@@ -32,11 +32,19 @@ def show_all_precisions(problems, fmt: str) -> None:
 
     from ..bench import compare_modes, error_text, seconds_text
     from ..escape import json_text, terminal
+    from .solve import warn
 
-    results = [(p, compare_modes(p)) for p in problems]
+    for p in problems:  # the problem's own warnings (a back face, k above 1), as solve says them
+        for message in p.warnings:
+            warn(message)
+    from ..progress import working  # a line on a terminal only
+
+    with working("every precision, each timed"):
+        results = [(p, compare_modes(p)) for p in problems]
     if fmt == "json":
         out = [
-            {"file": p.path, "title": p.title, "modes": [vars(r) for r in rows]}
+            {"file": p.path, "title": p.title, "modes": [vars(r) for r in rows],
+             "warnings": list(p.warnings)}
             for p, rows in results
         ]
         sys.stdout.write(json_text(json.dumps(out, indent=2, ensure_ascii=False)) + "\n")
@@ -65,6 +73,8 @@ def show_all_precisions(problems, fmt: str) -> None:
                     seconds_text(r.seconds),
                 )
         console.print(table)
+        for message in p.warnings:  # in the output too, as solve's text has them
+            console.print(Text(f"Warning: {terminal(message)}", style="yellow"))
 
 
 def parse_sizes(text: str) -> tuple[int, ...]:
@@ -153,7 +163,10 @@ def bench(
             outputs.plan([plot])  # refused before the long run, not after
     except PhongError as exc:
         raise fail(str(exc)) from None
-    report = run_bench(problems, repeats, size_list, random_points, seed)
+    from ..progress import working  # a line on a terminal only
+
+    with working(f"bench: every precision on {problems}, sizes {sizes}"):
+        report = run_bench(problems, repeats, size_list, random_points, seed)
     if plot is not None:
         from ..bench import plot as draw
 
