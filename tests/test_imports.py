@@ -35,8 +35,8 @@ CASES = {
     "help": (["--help"], set()),
     "list": (["list"], set()),
     "solve-float64-json": (["solve", POINT_P, "--format", "json", "--precision", "float64"], set()),
-    "solve-exact-text": (["solve", POINT_P], {"sympy", "mpmath"}),
-    "check": (["check", POINT_P, "--answer", "1,1,0"], {"sympy", "mpmath"}),
+    "solve-exact-text": (["solve", POINT_P], set()),  # phongcalc.surds: no sympy
+    "check": (["check", POINT_P, "--answer", "1,1,0"], set()),
 }
 
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from .arith import arith_for
-from .errors import PrecisionError
+from .errors import PhongError, PrecisionError
 from .lazy import lazy_module
 from .plan import LightPlan, Plan, plan_scene
 from .problem import Problem
@@ -102,6 +102,10 @@ def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> 
     >>> [float(x) for x in shade(load_problem("problems/q08-point-p.toml"), "float64").I]
     [1.0, 1.0, 0.0]
     """
+    if precision == "exact" and variation is MODEL:
+        fast = shade_fast_exact(problem)
+        if fast is not None:
+            return fast
     ar = arith_for(precision) if isinstance(precision, str) else precision
     plan = plan_scene(problem, point=variation is MODEL)
     keep = variation.unnormalized  # vectors used at their given length keep their scale
@@ -120,6 +124,21 @@ def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> 
         return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
     with np.errstate(over="ignore", invalid="ignore"):  # check_finite reports an overflow
         return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
+
+
+def shade_fast_exact(problem: Problem) -> Shading | None:
+    """The exact shading without sympy (:mod:`phongcalc.surds`), or None where the point
+    leaves the class it prints exactly as sympy does: then sympy computes it."""
+    from . import surds
+
+    if not surds.accepts(problem):
+        return None
+    try:
+        shading = shade(problem, surds.FastExactArith())
+        surds.prepare(shading)  # every printed form now: an OutsideError surfaces here
+    except (surds.OutsideError, PhongError, ArithmeticError, ValueError):
+        return None  # sympy's path gives the answer, or the error, it always gave
+    return shading
 
 
 def shade_points(

@@ -129,6 +129,7 @@ class Formatter:
         rounded = False
         parts = list(x) if kind != "scalar" else [x]
         if self.ar.exact:
+            fast = getattr(self.ar, "fast", False)  # phongcalc.surds: sympy's forms, no sympy
             try:
                 texts = [exact_text(p) for p in parts]
             except ValueError:  # an integer beyond Python's 4300-digit str limit
@@ -136,12 +137,15 @@ class Formatter:
                     "exact: a value has more than 4300 digits, beyond a readable derivation; "
                     "choose --precision mp:50 or float64."
                 ) from None
-            import sympy
+            if fast:
+                latexes = [p.latex() for p in parts]
+            else:
+                import sympy
 
-            latexes = [sympy.latex(p) for p in parts]
+                latexes = [sympy.latex(p) for p in parts]
             exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
-            if len(exact) > EXACT_TEXT_LIMIT:
-                texts = [certified_text(p, 6) for p in parts]  # right in each shown digit
+            if len(exact) > EXACT_TEXT_LIMIT:  # the decimals, right in each shown digit
+                texts = [p.certified_text() if fast else certified_text(p, 6) for p in parts]
                 latexes = [latex_number(t) for t in texts]
                 rounded = True
             code = tuple(str(p) for p in parts)

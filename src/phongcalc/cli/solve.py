@@ -92,7 +92,7 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
 def check_precision(precision: str) -> None:
     from ..arith import arith_for
 
-    if precision in ("all", "float64"):  # (float64 needs no backend made: numpy stays out)
+    if precision in ("all", "float64", "exact"):  # no backend made: numpy, sympy stay out
         return
     try:
         arith_for(precision)

@@ -1,0 +1,730 @@
+"""Exact arithmetic without sympy for the common point: sums of rational multiples of square
+roots, printed exactly as sympy prints them.
+
+Every value of a Phong point with rational inputs, directional or point lights, an integer
+shininess and no spotlight lies in Q(√r₁, √r₂, …): N̂ = N/√a, L̂ = L/√b, N̂·L̂ = (N·L)√(ab)/(ab),
+R̂ = 2N̂(N̂·L̂) − L̂ ∈ Q·√b, R̂·V̂ ∈ Q·√(bc), its integer powers, and sums of such terms times
+rational colours. :class:`Surd` holds such a number as ``{s: q}``, s a square-free integer
+(1 for the rational part) and q a nonzero Fraction: the square roots of distinct square-free
+integers are linearly independent over Q, so the representation is canonical and zero is
+exact. Signs are decided exactly (intervals from :func:`math.isqrt`, narrowed until they
+exclude 0, which they do since a nonzero value is never 0).
+
+:class:`FastExactArith` is the engine's exact backend (:class:`phongcalc.arith.ExactArith`)
+method for method, and its values print as sympy's ``radsimp(expand(·))`` forms do: the same
+``str`` (terms in sympy's order, ``(a√2 + b√3)/D`` grouping, signs), the same LaTeX, the same
+float64 decimals and certified 6-digit texts as :func:`phongcalc.arith.certified` gives
+(mpmath's rounding emulated in integers). Whatever it is not sure to print identically
+(a root sympy might not factor the same way, a near-tie in sympy's float ordering of terms,
+a spotlight, a half vector, a non-integer n, a root in a denominator, huge numbers) raises
+:class:`OutsideError`, and :func:`phongcalc.engine.shade` redoes the point with sympy.
+``tests/test_exact_fast.py`` holds the two byte for byte equal.
+
+References: sympy 1.14 ``Expr.as_ordered_terms``, ``radsimp``, ``StrPrinter``,
+``LatexPrinter``, ``Integer._eval_power`` (factors with trial division to 2^15); mpmath
+``libmpf.to_str``, ``to_digits_exp``, ``to_float``.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from functools import lru_cache
+from math import gcd, isqrt
+
+ENABLED = True  # the sympy-free exact path; False makes every exact point use sympy
+
+
+class OutsideError(Exception):
+    """The value leaves what the fast backend prints exactly as sympy does: redo with sympy."""
+
+
+TRIAL_LIMIT = 2**15  # sympy's Integer(m)**(1/2) factors m by trial division up to here
+MAX_BITS = 4000  # coefficients beyond this many bits: leave them to sympy (its digit limits)
+
+
+@lru_cache(maxsize=4096)
+def squarefree(m: int) -> tuple[int, int]:
+    """(f, s) with m = f²·s and s square-free, for m ≥ 1, as sympy finds them; OutsideError where
+    sympy's trial division (to 2^15) leaves a cofactor that might hold a square.
+
+    >>> squarefree(8), squarefree(50), squarefree(7)
+    ((2, 2), (5, 2), (1, 7))
+    """
+    if m.bit_length() > 256:
+        raise OutsideError("radicand too large")
+    f, s = 1, 1
+    d = 2
+    while d < TRIAL_LIMIT and d * d <= m:
+        if m % d == 0:
+            e = 0
+            while m % d == 0:
+                m //= d
+                e += 1
+            f *= d ** (e // 2)
+            if e % 2:
+                s *= d
+        d += 1 if d == 2 else 2
+    if m > 1:
+        if m >= TRIAL_LIMIT * TRIAL_LIMIT:  # might be p²·q: sympy may or may not see it
+            raise OutsideError("radicand with a large cofactor")
+        s *= m  # no factor below 2^15 and m < 2^30: m is prime
+    return f, s
+
+
+def root_of_rational(q: Fraction) -> Surd:
+    """√q for q ≥ 0 as sympy forms it: √(p/d) = √(p·d)/d, square factors taken out."""
+    if q < 0:
+        raise OutsideError("root of a negative number")
+    if q == 0:
+        return ZERO
+    f, s = squarefree(q.numerator * q.denominator)
+    return Surd({s: Fraction(f, q.denominator)})
+
+
+class Surd:
+    """r₀ + Σ qᵢ√sᵢ, exactly: ``terms`` maps each square-free sᵢ (1: the rational part) to qᵢ."""
+
+    __slots__ = ("terms", "_str", "_latex", "_float", "_text6")
+
+    def __init__(self, terms: dict[int, Fraction]):
+        for q in terms.values():
+            if q.numerator.bit_length() > MAX_BITS or q.denominator.bit_length() > MAX_BITS:
+                raise OutsideError("numbers too large")
+        self.terms = terms
+        self._str = self._latex = self._float = self._text6 = None
+
+    @staticmethod
+    def rational(q) -> Surd:
+        q = Fraction(q)
+        return Surd({1: q} if q else {})
+
+    # Structure ---------------------------------------------------------------------------
+    @property
+    def is_rational(self) -> bool:
+        return all(s == 1 for s in self.terms)
+
+    def rational_value(self) -> Fraction:
+        return self.terms.get(1, Fraction(0))
+
+    def is_monomial(self) -> bool:
+        return len(self.terms) == 1
+
+    # Arithmetic ---------------------------------------------------------------------------
+    @staticmethod
+    def of(x) -> Surd:
+        if isinstance(x, Surd):
+            return x
+        if isinstance(x, int | Fraction):
+            return Surd.rational(x)
+        raise OutsideError(f"a {type(x).__name__} in exact arithmetic")
+
+    def __add__(self, other):
+        other = Surd.of(other)
+        out = dict(self.terms)
+        for s, q in other.terms.items():
+            v = out.get(s, 0) + q
+            if v:
+                out[s] = v
+            else:
+                out.pop(s, None)
+        return Surd(out)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return Surd({s: -q for s, q in self.terms.items()})
+
+    def __sub__(self, other):
+        return self + (-Surd.of(other))
+
+    def __rsub__(self, other):
+        return Surd.of(other) + (-self)
+
+    def __mul__(self, other):
+        other = Surd.of(other)
+        out: dict[int, Fraction] = {}
+        for s1, q1 in self.terms.items():
+            for s2, q2 in other.terms.items():
+                g = gcd(s1, s2)
+                s = (s1 // g) * (s2 // g)
+                v = out.get(s, 0) + q1 * q2 * g
+                if v:
+                    out[s] = v
+                else:
+                    out.pop(s, None)
+        return Surd(out)
+
+    __rmul__ = __mul__
+
+    def inverse(self) -> Surd:
+        """1/x for a monomial q√s: √s/(q·s); a sum in a denominator is sympy's to print."""
+        if not self.terms:
+            raise ZeroDivisionError("division by an exact zero")
+        if not self.is_monomial():
+            raise OutsideError("a sum in a denominator")
+        (s, q), = self.terms.items()
+        return Surd({s: 1 / (q * s)})
+
+    def __truediv__(self, other):
+        return self * Surd.of(other).inverse()
+
+    def __rtruediv__(self, other):
+        return Surd.of(other) * self.inverse()
+
+    def __pow__(self, n):
+        if not isinstance(n, int) or n < 0:
+            raise OutsideError("a non-integer power")
+        result, base = ONE, self
+        while n:
+            if n & 1:
+                result = result * base
+            n >>= 1
+            if n:
+                base = base * base
+        return result
+
+    def __eq__(self, other):
+        if isinstance(other, Surd):
+            return self.terms == other.terms
+        if isinstance(other, int | Fraction):
+            return self.terms == ({1: Fraction(other)} if other else {})
+        return NotImplemented
+
+    def __hash__(self):
+        return hash(frozenset(self.terms.items()))
+
+    def __bool__(self):
+        return bool(self.terms)
+
+    def __lt__(self, other):
+        return (self - other).sign() < 0
+
+    def __le__(self, other):
+        return (self - other).sign() <= 0
+
+    def __gt__(self, other):
+        return (self - other).sign() > 0
+
+    def __ge__(self, other):
+        return (self - other).sign() >= 0
+
+    # Numerics ------------------------------------------------------------------------------
+    def interval(self, bits: int) -> tuple[int, int]:
+        """Integers lo ≤ x·2^bits ≤ hi, within a few units of each other."""
+        lo = hi = 0
+        for s, q in self.terms.items():
+            a, b = abs(q.numerator), q.denominator
+            if s == 1:
+                t = a << bits
+                tl, th = t // b, -((-t) // b)
+            else:
+                r = isqrt(a * a * s << (2 * bits))  # ⌊a√s·2^bits⌋
+                tl, th = r // b, -(-(r + 1) // b)
+            if q < 0:
+                tl, th = -th, -tl
+            lo += tl
+            hi += th
+        return lo, hi
+
+    def sign(self) -> int:
+        """The exact sign: zero is exact, and a nonzero value's interval excludes 0 in time."""
+        if not self.terms:
+            return 0
+        if self.is_rational:
+            q = self.terms[1]
+            return (q > 0) - (q < 0)
+        bits = 64
+        while True:
+            lo, hi = self.interval(bits)
+            if lo > 0:
+                return 1
+            if hi < 0:
+                return -1
+            bits *= 2
+            if bits > 1 << 16:
+                raise OutsideError("a sign out of reach")
+
+    def approx(self) -> float:
+        """A float near x (for ordering terms as sympy does, with a tie margin)."""
+        if self.is_rational:
+            return float(self.rational_value())
+        lo, hi = self.interval(80)
+        return math.ldexp(lo + hi, -81)
+
+    def rounded(self, prec: int) -> Fraction:
+        """x rounded to ``prec`` significant bits, to nearest (ties to even), exactly."""
+        if not self.terms:
+            return Fraction(0)
+        if self.is_rational:
+            return round_fraction(self.terms[1], prec)
+        bits = prec + 64
+        while True:
+            lo, hi = self.interval(bits)
+            if lo > 0 or hi < 0:
+                neg = hi < 0
+                alo, ahi = (-hi, -lo) if neg else (lo, hi)
+                if alo.bit_length() == ahi.bit_length():
+                    shift = alo.bit_length() - prec  # M = round(|x|·2^(bits−shift)/2^bits)
+                    if shift >= 2:
+                        m_lo = round_fraction_int(Fraction(alo, 1 << shift))
+                        m_hi = round_fraction_int(Fraction(ahi, 1 << shift))
+                        if m_lo == m_hi:
+                            v = Fraction(m_lo) * Fraction(2) ** (shift - bits)
+                            return -v if neg else v
+            bits *= 2
+            if bits > 1 << 16:
+                raise OutsideError("a rounding out of reach")
+
+    def float_of(self) -> float:
+        """The float64 that ``float(certified(x, 20))`` gives: x to 86 bits (mpmath at 25
+        digits), then to 53 bits (both to nearest)."""
+        if self._float is None:
+            if self.is_rational:
+                q = self.rational_value()
+                v = round_fraction(
+                    Fraction(round_fraction(Fraction(q.numerator), 86)) / q.denominator, 86
+                ) if q else Fraction(0)
+            else:
+                v = self.rounded(86)
+            self._float = mp_to_float(v)
+        return self._float
+
+    def __float__(self):
+        return self.float_of()
+
+    # Printing ------------------------------------------------------------------------------
+    def __str__(self):
+        if self._str is None:
+            self._str = render(self, latex=False)
+        return self._str
+
+    def __repr__(self):
+        return str(self)
+
+    def latex(self) -> str:
+        if self._latex is None:
+            self._latex = render(self, latex=True)
+        return self._latex
+
+    def certified_text(self) -> str:
+        """What :func:`phongcalc.arith.certified_text` (6 significant digits) shows."""
+        if self._text6 is None:
+            self._text6 = certified_text6(self)
+        return self._text6
+
+    def _sympy_(self):
+        """The same number in sympy (for code that hands an exact value to sympy)."""
+        import sympy as sp
+
+        expr = sp.Integer(0)
+        for s, q in self.terms.items():
+            expr += sp.Rational(q.numerator, q.denominator) * sp.sqrt(s)
+        return sp.radsimp(sp.expand(expr))
+
+
+ZERO = Surd({})
+ONE = Surd({1: Fraction(1)})
+
+
+def round_fraction_int(v: Fraction) -> int:
+    """round(v) to nearest, ties to even (Python's round of a Fraction)."""
+    return round(v)
+
+
+def round_fraction(v: Fraction, prec: int) -> Fraction:
+    """v to ``prec`` significant bits, nearest, ties to even (mpmath's rounding 'n')."""
+    if v == 0:
+        return Fraction(0)
+    a = abs(v)
+    e = a.numerator.bit_length() - a.denominator.bit_length()  # 2^e ≤ a < 2^(e+2)
+    if Fraction(2) ** e > a:
+        e -= 1
+    # a in [2^e, 2^(e+1)): M = round(a·2^(prec−1−e))
+    k = prec - 1 - e
+    m = round(a * (Fraction(2) ** k))
+    out = Fraction(m) / Fraction(2) ** k
+    return out if v > 0 else -out
+
+
+def mp_to_float(v: Fraction) -> float:
+    """float() of an mpf of value v: its mantissa rounded to 53 bits (nearest, ties to even,
+    the context's rounding), then ldexp, as mpmath's to_float does."""
+    if v == 0:
+        return 0.0
+    r = round_fraction(abs(v), 53)
+    den = r.denominator
+    man, exp = r.numerator, 0
+    if den > 1:
+        exp = -(den.bit_length() - 1)
+    try:
+        x = math.ldexp(man, exp)
+    except OverflowError:
+        x = math.inf
+    return -x if v < 0 else x
+
+
+# sympy's forms -------------------------------------------------------------------------------
+def ordered(items: list[tuple[float, object]]) -> list:
+    """Items sorted by their float value, ascending (sympy's ``as_ordered_terms`` for numbers
+    sorts by ``complex(term)``); a near-tie, where sympy's float may order otherwise: Outside."""
+    items = sorted(items, key=lambda t: t[0])
+    for (a, _), (b, _) in zip(items, items[1:], strict=False):
+        if abs(b - a) <= 1e-9 * max(abs(a), abs(b)):
+            raise OutsideError("terms too close to order as sympy does")
+    return [x for _, x in items]
+
+
+def rational_piece(q: Fraction, latex: bool) -> str:
+    p, d = q.numerator, q.denominator
+    if d == 1:
+        return str(p)
+    if latex:
+        return ("- " if p < 0 else "") + rf"\frac{{{abs(p)}}}{{{d}}}"
+    return f"{p}/{d}"
+
+
+def monomial_piece(q: Fraction, s: int, latex: bool) -> str:
+    """q·√s as sympy's Mul prints it: ``3*sqrt(2)/10``, ``-sqrt(2)/2``, ``\\frac{\\sqrt{2}}{2}``."""
+    a, d = abs(q.numerator), q.denominator
+    if latex:
+        root = rf"\sqrt{{{s}}}"
+        num = root if a == 1 else f"{a} {root}"
+        body = num if d == 1 else rf"\frac{{{num}}}{{{d}}}"
+        return ("- " if q < 0 else "") + body
+    root = f"sqrt({s})"
+    num = root if a == 1 else f"{a}*{root}"
+    return ("-" if q < 0 else "") + (num if d == 1 else f"{num}/{d}")
+
+
+def add_pieces(pieces: list[tuple[str, bool]], latex: bool) -> str:
+    """Terms joined as sympy's Add printers join them: each (text, negative)."""
+    out = ""
+    for i, (text, negative) in enumerate(pieces):
+        if i == 0:
+            out = text
+            continue
+        if negative:
+            body = text[2:] if text.startswith("- ") else text[1:]  # drop "- " or "-"
+            out += " - " + body
+        else:
+            out += " + " + text
+    return out
+
+
+def render(x: Surd, latex: bool) -> str:
+    """sympy's str (or latex) of ``radsimp(expand(x))``.
+
+    radsimp keeps the rational part r₀ apart and puts the irrational terms over their least
+    common denominator D: ``r₀ + (c₁√s₁ + c₂√s₂)/D`` (an unevaluated Mul, printed as such),
+    a single term ``q√s`` staying as it is. The terms of each sum are ordered by value,
+    ascending, except sympy's special case of a positive number and a negative product, which
+    keeps the number first (``31/50 - 3*sqrt(2)/10``).
+    """
+    r0 = x.rational_value()
+    irr = [(s, q) for s, q in x.terms.items() if s != 1]
+    if not irr:
+        return rational_piece(r0, latex)
+    if len(irr) == 1:
+        (s, q), = irr
+        mono = (monomial_piece(q, s, latex), q < 0)
+        if not r0:
+            return mono[0]
+        rat = (rational_piece(r0, latex), r0 < 0)
+        if r0 > 0 and q < 0:  # Add(Number, Mul(negative Number, ·)): the number first
+            return add_pieces([rat, mono], latex)
+        return add_pieces(
+            ordered([(float(r0), rat), (Surd({s: q}).approx(), mono)]), latex
+        )
+    D = 1
+    for _, q in irr:
+        D = D * q.denominator // gcd(D, q.denominator)
+    numer = [(s, q * D) for s, q in irr]  # integer coefficients over D
+    terms = [
+        (Surd({s: c}).approx(), (monomial_piece(c, s, latex), c < 0)) for s, c in numer
+    ]
+    if D == 1:  # r₀ + the terms: one flat sum, ordered by value
+        if r0:
+            terms.append((float(r0), (rational_piece(r0, latex), r0 < 0)))
+        return add_pieces(ordered(terms), latex)
+    inner = add_pieces(ordered(terms), latex)
+    group = rf"\frac{{{inner}}}{{{D}}}" if latex else f"({inner})/{D}"
+    if not r0:
+        return group
+    group_value = Surd(dict(irr)).approx()
+    return add_pieces(
+        ordered([(float(r0), (rational_piece(r0, latex), r0 < 0)), (group_value, (group, False))]),
+        latex,
+    )
+
+
+# certified_text(x, 6), as mpmath computes it -------------------------------------------------
+def dps_to_prec(dps: int) -> int:
+    return max(1, int(round((int(dps) + 1) * 3.3219280948873626)))
+
+
+def certified_value(x: Surd, digits: int) -> Fraction:
+    """certified(x, digits).value: x at mpmath precision digits + 5 (rationals as mpf(p)/q)."""
+    prec = dps_to_prec(digits + 5)
+    if x.is_rational:
+        q = x.rational_value()
+        if not q:
+            return Fraction(0)
+        return round_fraction(Fraction(round_fraction(Fraction(q.numerator), prec)) / q.denominator,
+                              prec)
+    return x.rounded(prec)
+
+
+def mp_nstr(v: Fraction, n: int = 6) -> str:
+    """mpmath's nstr(v, n) of a number v (to_str with to_digits_exp's truncations), exactly."""
+    if v == 0:
+        return "0.0"
+    sign = "-" if v < 0 else ""
+    a = abs(v)
+    dps = n + 3
+    bitprec = int(dps * math.log(10, 2)) + 10
+    # exp + bc of the mpf: the position above its leading bit
+    e = a.numerator.bit_length() - a.denominator.bit_length()
+    if Fraction(2) ** e > a:
+        e -= 1
+    exp_bc = e + 1
+    if abs(exp_bc) > 3500:
+        raise OutsideError("a decimal exponent beyond mpmath's simple path")
+    fixprec = max(bitprec - exp_bc, 0)
+    fixdps = int(fixprec / math.log(10, 2) + 0.5)
+    sf = math.floor(a * (Fraction(2) ** fixprec))  # to_fixed truncates (a > 0)
+    sd = (sf * 10**fixdps) >> fixprec
+    digits = str(sd) if sd else "0"
+    exponent = len(digits) - fixdps - 1
+    dps = n
+    min_fixed, max_fixed = min(-(dps // 3), -5), dps
+    if len(digits) > dps and digits[dps] in "56789":
+        digits = digits[:dps]
+        i = dps - 1
+        while i >= 0 and digits[i] == "9":
+            i -= 1
+        if i >= 0:
+            digits = digits[:i] + str(int(digits[i]) + 1) + "0" * (dps - i - 1)
+        else:
+            digits = "1" + "0" * (dps - 1)
+            exponent += 1
+    else:
+        digits = digits[:dps]
+    if min_fixed < exponent < max_fixed:
+        if exponent < 0:
+            digits = ("0" * int(-exponent)) + digits
+            split = 1
+        else:
+            split = exponent + 1
+            if split > dps:
+                digits += "0" * (split - dps)
+        exponent = 0
+    else:
+        split = 1
+    digits = digits[:split] + "." + digits[split:]
+    digits = digits.rstrip("0")
+    if digits[-1] == ".":
+        digits += "0"
+    if exponent == 0:
+        return sign + digits
+    if exponent >= 0:
+        return sign + digits + "e+" + str(exponent)
+    return sign + digits + "e" + str(exponent)
+
+
+def certified_text6(x: Surd, significant: int = 6) -> str:
+    """:func:`phongcalc.arith.certified_text` of x: the shown rounding must not depend on
+    digits beyond those certified (else more guard digits), then mpmath's nstr."""
+    if not x.terms:
+        return "0"
+    guard = 12
+    while True:
+        v = certified_value(x, significant + guard)
+        tol = abs(v) * Fraction(1, 10 ** (significant + guard - 1))
+        # mpmath compares nstr(v − tol) and nstr(v + tol) in rounded arithmetic: decide it
+        # only where a little more or less tolerance would decide it the same way.
+        verdicts = set()
+        for scale in (Fraction(1, 2), Fraction(2)):
+            t = tol * scale
+            verdicts.add(mp_nstr(v - t, significant) == mp_nstr(v + t, significant))
+        if len(verdicts) > 1:
+            raise OutsideError("a certified decimal on a rounding edge")
+        if verdicts.pop() or significant + guard > 200:
+            break
+        guard *= 2
+    text = mp_nstr(v, significant)
+    k = round(v)
+    if k != 0 and not x.is_rational:
+        near = abs(k) * Fraction(1, 10**significant)
+        if abs(v - k) < near * 2:  # within rounding of an integer: sympy shows k ± δ
+            raise OutsideError("a value within rounding of an integer")
+    return text
+
+
+# The engine's exact backend ------------------------------------------------------------------
+class FastExactArith:
+    """:class:`phongcalc.arith.ExactArith` without sympy, for values in Q(√r₁, √r₂, …)."""
+
+    exact = True
+    fast = True
+    name = "exact"
+
+    def scalar(self, q: Fraction, what: str = "a value"):
+        return Surd.rational(q)
+
+    def vector(self, v, direction: bool = True):
+        return tuple(self.scalar(x) for x in v)
+
+    def color(self, c, what: str = "a colour"):
+        return tuple(self.scalar(x) for x in c)
+
+    def length(self, v, what: str = "a length"):
+        return self.norm(self.vector(v))
+
+    def float_of(self, c) -> float:
+        return Surd.of(c).float_of()
+
+    def floats(self, x):
+        if isinstance(x, tuple):
+            return tuple(self.float_of(c) for c in x)
+        return self.float_of(x)
+
+    def to_float(self, x):
+        raise OutsideError("numpy values of an exact shading")
+
+    def check_finite(self, x, what: str):
+        values = self.floats(x)
+        if not all(map(math.isfinite, values if isinstance(values, tuple) else (values,))):
+            raise OutsideError(f"{what} beyond float64")
+        return x
+
+    def simplify(self, x):
+        return Surd.of(x)  # canonical already: radsimp(expand(·)) is how it prints
+
+    def dot_raw(self, u, v):
+        out = ZERO
+        for a, b in zip(u, v, strict=True):
+            out = out + a * b
+        return out
+
+    def sqrt(self, x):
+        x = Surd.of(x)
+        if not x.is_rational:
+            raise OutsideError("a root of an irrational number")
+        q = x.rational_value()
+        if significant_digits(q) > 300:  # ExactArith refuses these: let it say so
+            raise OutsideError("a root of a long number")
+        return root_of_rational(q)
+
+    def norm(self, v):
+        return self.sqrt(self.dot_raw(v, v))
+
+    def normalize(self, v):
+        length = self.norm(v)
+        if length == 0:
+            return tuple(ZERO for _ in v)
+        return tuple(Surd.of(x) / length for x in v)
+
+    def dot(self, u, v):
+        return self.dot_raw(u, v)
+
+    def cosine(self, u, v):
+        return self.dot_raw(u, v) / self.sqrt(self.dot_raw(u, u) * self.dot_raw(v, v))
+
+    def one_minus_dot(self, u, v):
+        return ONE - self.dot_raw(u, v)
+
+    def reflect(self, L_hat, N_hat, N_dot_L):
+        return self.reflect_raw(L_hat, N_hat, N_dot_L)
+
+    def reflect_raw(self, L, N, N_dot_L):
+        return tuple(2 * n * N_dot_L - l for n, l in zip(N, L, strict=True))
+
+    def half_vector(self, L_hat, V_hat):
+        raise OutsideError("a half vector (nested roots)")
+
+    def power_one_minus(self, d, n):
+        if n == 0:
+            return ONE
+        return self.power(ONE - d, n)
+
+    def power(self, x, n):
+        if n == 0:
+            return ONE
+        n = Fraction(n)
+        if n.denominator != 1:
+            raise OutsideError("a non-integer exponent")
+        x = Surd.of(x)
+        if x not in (ZERO, ONE) and n.numerator * len(str(x)) > 2000:
+            raise OutsideError("a power ExactArith keeps unexpanded")
+        return x ** n.numerator
+
+    def sign(self, x) -> int:
+        return Surd.of(x).sign()
+
+    def max0(self, x):
+        return x if self.sign(x) > 0 else ZERO
+
+    def clamp_unit(self, x):
+        if self.sign(x) < 0:
+            return ZERO
+        return ONE if self.sign(x - ONE) > 0 else x
+
+    def zero(self, like=None):
+        return ZERO
+
+    def one(self):
+        return ONE
+
+    def cos_degrees(self, degrees: Fraction):
+        raise OutsideError("a spotlight's cosine")
+
+    def color_product(self, a, b, channels=(True, True, True)):
+        return tuple(x * y if on else ZERO for x, y, on in zip(a, b, channels, strict=True))
+
+    def color_scale(self, c, s, channels=(True, True, True)):
+        return tuple(x * s if on else ZERO for x, on in zip(c, channels, strict=True))
+
+    def color_add(self, a, b):
+        return tuple(x + y for x, y in zip(a, b, strict=True))
+
+    def color_zero(self, shape=()):
+        return (ZERO, ZERO, ZERO)
+
+    def color_clamp(self, c):
+        return tuple(self.clamp_unit(x) for x in c)
+
+    def shape_of(self, x):
+        return ()
+
+
+def significant_digits(q: Fraction) -> int:
+    """:func:`phongcalc.arith.significant_digits` of a Fraction."""
+    total = 0
+    for m in (abs(q.numerator), q.denominator):
+        if m:
+            m >>= (m & -m).bit_length() - 1
+            while m % 5 == 0:
+                m //= 5
+            total += len(str(m)) if m.bit_length() < 14000 else m.bit_length() * 3 // 10
+    return total
+
+
+def accepts(problem) -> bool:
+    """Whether the fast backend may try this problem (the rest is decided as it computes)."""
+    if not ENABLED or problem.model != "phong" or problem.extra:
+        return False
+    return all(light.spot_direction is None for light in problem.lights)
+
+
+def prepare(shading) -> None:
+    """Compute every printed form of every value now, so that a value the fast backend cannot
+    print as sympy does is found inside :func:`phongcalc.engine.shade` (and redone there)."""
+    from .engine import shading_values
+
+    for x in shading_values(shading):
+        x = Surd.of(x)
+        str(x)
+        x.latex()
+        x.float_of()
+        x.certified_text()
