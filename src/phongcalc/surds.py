@@ -119,8 +119,20 @@ class Surd:
             return Surd.rational(x)
         raise OutsideError(f"a {type(x).__name__} in exact arithmetic")
 
+    @staticmethod
+    def peer(x) -> Surd | None:
+        """x as a Surd, or None for another kind of number (a sympy expression): then the
+        operator returns NotImplemented and the other side (sympy, via ``_sympy_``) answers."""
+        if isinstance(x, Surd):
+            return x
+        if isinstance(x, int | Fraction):
+            return Surd.rational(x)
+        return None
+
     def __add__(self, other):
-        other = Surd.of(other)
+        other = Surd.peer(other)
+        if other is None:
+            return NotImplemented
         out = dict(self.terms)
         for s, q in other.terms.items():
             v = out.get(s, 0) + q
@@ -136,13 +148,17 @@ class Surd:
         return Surd({s: -q for s, q in self.terms.items()})
 
     def __sub__(self, other):
-        return self + (-Surd.of(other))
+        other = Surd.peer(other)
+        return NotImplemented if other is None else self + (-other)
 
     def __rsub__(self, other):
-        return Surd.of(other) + (-self)
+        other = Surd.peer(other)
+        return NotImplemented if other is None else other + (-self)
 
     def __mul__(self, other):
-        other = Surd.of(other)
+        other = Surd.peer(other)
+        if other is None:
+            return NotImplemented
         out: dict[int, Fraction] = {}
         for s1, q1 in self.terms.items():
             for s2, q2 in other.terms.items():
@@ -167,10 +183,12 @@ class Surd:
         return Surd({s: 1 / (q * s)})
 
     def __truediv__(self, other):
-        return self * Surd.of(other).inverse()
+        other = Surd.peer(other)
+        return NotImplemented if other is None else self * other.inverse()
 
     def __rtruediv__(self, other):
-        return Surd.of(other) * self.inverse()
+        other = Surd.peer(other)
+        return NotImplemented if other is None else other * self.inverse()
 
     def __pow__(self, n):
         if not isinstance(n, int) or n < 0:
@@ -189,7 +207,7 @@ class Surd:
             return self.terms == other.terms
         if isinstance(other, int | Fraction):
             return self.terms == ({1: Fraction(other)} if other else {})
-        return NotImplemented
+        return NotImplemented  # sympy compares through _sympy_
 
     def __hash__(self):
         return hash(frozenset(self.terms.items()))
@@ -197,17 +215,25 @@ class Surd:
     def __bool__(self):
         return bool(self.terms)
 
+    def compare(self, other) -> int | None:
+        other = Surd.peer(other)
+        return None if other is None else (self - other).sign()
+
     def __lt__(self, other):
-        return (self - other).sign() < 0
+        c = self.compare(other)
+        return NotImplemented if c is None else c < 0
 
     def __le__(self, other):
-        return (self - other).sign() <= 0
+        c = self.compare(other)
+        return NotImplemented if c is None else c <= 0
 
     def __gt__(self, other):
-        return (self - other).sign() > 0
+        c = self.compare(other)
+        return NotImplemented if c is None else c > 0
 
     def __ge__(self, other):
-        return (self - other).sign() >= 0
+        c = self.compare(other)
+        return NotImplemented if c is None else c >= 0
 
     # Numerics ------------------------------------------------------------------------------
     def interval(self, bits: int) -> tuple[int, int]:
@@ -590,7 +616,12 @@ class FastExactArith:
         return self.float_of(x)
 
     def to_float(self, x):
-        raise OutsideError("numpy values of an exact shading")
+        """The nearest float64 of each value, as numpy (ExactArith.to_float's contract)."""
+        import numpy as np
+
+        if isinstance(x, tuple):
+            return np.array([self.float_of(c) for c in x])
+        return np.float64(self.float_of(x))
 
     def check_finite(self, x, what: str):
         values = self.floats(x)

@@ -1,0 +1,270 @@
+"""The sympy-free exact path (:mod:`phongcalc.surds`) gives what the sympy path gives, byte for
+byte: every printer's output, the JSON's exact strings and step arguments, and check's verdicts.
+
+The reference is the sympy path itself (``surds.ENABLED = False``), whose forms are the
+published contract. Random scenes: seeded, in the class the fast path covers (small integer and
+one-decimal coordinates, 1–3 point or directional lights, integer n); their count is
+``PHONGCALC_EXACT_SCENES`` (default 4: sympy takes about 0.3 s a scene; a run with 300 is
+quoted in docs/performance.md).
+"""
+
+from __future__ import annotations
+
+import os
+import random
+from fractions import Fraction
+from functools import cache
+
+import pytest
+import sympy
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from conftest import PROBLEMS
+from phongcalc import surds
+from phongcalc.api import load, solve_problem
+from phongcalc.arith import ExactArith, certified, certified_text
+from phongcalc.engine import shade, shade_fast_exact
+from phongcalc.numerals import exact_text
+from phongcalc.render import plain_text, render_json, render_latex, render_markdown
+from phongcalc.surds import FastExactArith, OutsideError, Surd, root_of_rational
+
+SCENES = int(os.environ.get("PHONGCALC_EXACT_SCENES", "4"))
+
+
+@cache
+def solved(source: str, fast: bool):
+    """The exact derivation of a problem file or of ``scene(seed)`` ("seed 3"), by the fast
+    path or by sympy's (computed once: the printers and check both read it)."""
+    problem = load(scene(int(source[5:])) if source.startswith("seed ") else source)
+    surds.ENABLED = fast
+    try:
+        return solve_problem(problem, "exact")
+    finally:
+        surds.ENABLED = True
+
+
+def outputs(d) -> dict[str, str]:
+    """Every printer's output of a derivation."""
+    return {
+        "json": render_json([d]),
+        "text": plain_text([d]),
+        "markdown": render_markdown([d]),
+        "latex": render_latex([d]),
+    }
+
+
+def assert_same(source: str):
+    fast, slow = outputs(solved(source, True)), outputs(solved(source, False))
+    for fmt in slow:
+        assert fast[fmt] == slow[fmt], fmt
+
+
+def vector(r: random.Random, zero_ok: bool = False) -> list:
+    while True:
+        v = [r.choice([r.randint(-5, 5), round(r.uniform(-3, 3), 1)]) for _ in range(3)]
+        if zero_ok or any(v):
+            return v
+
+
+def scene(seed: int) -> dict:
+    """A random one-point scene of the class: point and directional lights, integer n."""
+    r = random.Random(seed)
+    lights = []
+    for _ in range(r.randint(1, 3)):
+        light = {"I_L": r.choice([1, 0.5, [1, 0.8, 0.6], [0.3, 0.2, 1]])}
+        if r.random() < 0.5:
+            light["L"] = vector(r)
+        else:
+            light["position"] = vector(r)
+            if r.random() < 0.3:  # b = 0: the attenuation stays rational
+                light["attenuation"] = [r.choice([1, 0.5]), 0, r.choice([0.1, 0.25])]
+        lights.append(light)
+    data = {
+        "problem": {"title": f"random scene {seed}", "gate_specular": r.random() < 0.8},
+        "ambient": {"I_a": r.choice([0.2, [0.1, 0.2, 0.3], 0])},
+        "material": {
+            "k_a": r.choice([0.5, [0.6, 0.6, 0]]),
+            "k_d": r.choice([0.7, [0.6, 0.3, 0.1], 1]),
+            "k_s": r.choice([0.5, 0.25, [0.5, 0.5, 0]]),
+            "n": r.choice([0, 1, 2, 3, 4, 5, 10, 20, 50]),
+        },
+        "lights": lights,
+        "geometry": {"N": vector(r), "V": vector(r)},
+    }
+    if any("position" in light for light in lights):
+        P = vector(r, zero_ok=True)
+        data["geometry"]["P"] = P
+        for light in lights:  # a light at P is refused by the loader: move it
+            if light.get("position") == P:
+                light["position"] = [x + 1 for x in P]
+    return data
+
+
+POINT_PROBLEMS = [p for p in PROBLEMS if not load(p).extra]
+
+
+@pytest.mark.parametrize("path", POINT_PROBLEMS, ids=lambda p: p.name)
+def test_problem_files_print_as_sympy(path):
+    assert_same(str(path))
+
+
+def test_lecture_points_take_the_fast_path():
+    """The lecture's point problems are in the class: none of them needs sympy."""
+    taken = [p.name for p in POINT_PROBLEMS if shade_fast_exact(load(p)) is not None]
+    assert "q08-point-p.toml" in taken and "hw-two-lights.toml" in taken
+    assert len(taken) == len(POINT_PROBLEMS)
+
+
+def test_random_scenes_print_as_sympy():
+    fast = 0
+    for seed in range(SCENES):
+        fast += shade_fast_exact(load(scene(seed))) is not None
+        assert_same(f"seed {seed}")
+    assert fast >= SCENES * 3 // 4  # the scenes are the class: most take the fast path
+
+
+# The printers on random field elements ----------------------------------------------------------
+SQUAREFREE = [2, 3, 5, 6, 7, 10, 11, 13, 14, 15, 21, 30, 101, 1155]
+fractions = st.fractions(min_value=-30, max_value=30, max_denominator=60)
+
+
+def sympy_of(terms: dict[int, Fraction]):
+    expr = sympy.Integer(0)
+    for s, q in terms.items():
+        expr += sympy.Rational(q.numerator, q.denominator) * sympy.sqrt(s)
+    return sympy.radsimp(sympy.expand(expr))
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    r0=fractions,
+    parts=st.dictionaries(st.sampled_from(SQUAREFREE), fractions.filter(bool), max_size=4),
+)
+def test_printer_matches_sympy(r0, parts):
+    terms = {s: q for s, q in parts.items() if q}
+    if r0:
+        terms[1] = r0
+    x = Surd(terms)
+    expr = sympy_of(terms)
+    try:
+        text, tex, number, six = str(x), x.latex(), x.float_of(), x.certified_text()
+    except OutsideError:
+        assume(False)  # a near-tie the fast path leaves to sympy
+    assert text == str(expr)
+    assert exact_text(x) == exact_text(expr)
+    assert tex == sympy.latex(expr)
+    assert number == float(certified(expr, 20))
+    assert six == certified_text(expr, 6)
+
+
+@settings(max_examples=12, deadline=None)
+@given(a=fractions, b=fractions, c=fractions, d=fractions, s=st.sampled_from(SQUAREFREE),
+       t=st.sampled_from(SQUAREFREE), n=st.integers(0, 7))
+def test_arithmetic_matches_sympy(a, b, c, d, s, t, n):
+    """Products, powers, roots and signs of Q(√s, √t) as sympy computes them."""
+    x = Surd.rational(a) + Surd({s: b}) if b else Surd.rational(a)
+    y = Surd.rational(c) + Surd({t: d}) if d else Surd.rational(c)
+    X, Y = sympy_of(x.terms), sympy_of(y.terms)
+    for mine, theirs in ((x * y, X * Y), (x ** n, X**n), (x - y, X - Y)):
+        assert str(mine) == str(sympy.radsimp(sympy.expand(theirs)))
+        assert mine.sign() == sympy.sign(theirs)
+    q = abs(a) + Fraction(1, 7)
+    assert str(root_of_rational(q)) == str(sympy.sqrt(sympy.Rational(q.numerator, q.denominator)))
+
+
+def test_large_cofactor_is_left_to_sympy():
+    """A radicand with a factor above sympy's trial division bound (2^15) may keep a square
+    sympy does not see: the fast path refuses it rather than print it differently."""
+    p = 1_000_003  # prime, above 2^15
+    with pytest.raises(OutsideError):
+        root_of_rational(Fraction(p * p * 2))
+    assert str(root_of_rational(Fraction(98, 3))) == str(sympy.sqrt(sympy.Rational(98, 3)))
+
+
+# What falls back ----------------------------------------------------------------------------------
+BASE = {
+    "problem": {"title": "fallback"},
+    "ambient": {"I_a": 0.2},
+    "material": {"k_a": 0.5, "k_d": 0.7, "k_s": 0.5, "n": 4},
+    "lights": [{"I_L": 1, "L": [1, 2, 2]}],
+    "geometry": {"N": [0, 1, 1], "V": [1, 1, 3]},
+}
+
+
+def variant(**changes) -> dict:
+    data = {k: dict(v) if isinstance(v, dict) else [dict(x) for x in v] for k, v in BASE.items()}
+    for section, (key, value) in changes.items():
+        target = data[section] if section != "lights" else data["lights"][0]
+        target[key] = value
+    return data
+
+
+FALLBACKS = {
+    "non-integer n": variant(material=("n", 2.5)),
+    "blinn-phong": variant(problem=("model", "blinn-phong")),
+    "spotlight": {**BASE, "lights": [{"I_L": 1, "position": [1, 2, 2], "spot_direction":
+                                      [-1, -2, -2], "spot_cutoff": 30, "spot_exponent": 2}],
+                  "geometry": {**BASE["geometry"], "P": [0, 0, 0]}},
+    "attenuation with a root": {**BASE, "lights": [{"I_L": 1, "position": [1, 1, 1],
+                                                    "attenuation": [1, 0.5, 0.1]}],
+                                "geometry": {**BASE["geometry"], "P": [0, 0, 0]}},
+}
+
+
+@pytest.mark.parametrize("name", FALLBACKS)
+def test_outside_the_class_sympy_answers(name):
+    """The fast path declines, and the exact shading is sympy's own (so its output is)."""
+    problem = load(FALLBACKS[name])
+    assert shade_fast_exact(problem) is None
+    assert isinstance(shade(problem, "exact").arith, ExactArith)
+
+
+def test_the_base_scene_itself_is_fast():
+    """The fallback scenes differ from a fast one in the one thing named."""
+    problem = load(BASE)
+    assert isinstance(shade(problem, "exact").arith, FastExactArith)
+
+
+# check: the same verdicts and diagnoses -----------------------------------------------------------
+def check_reports(path, answers):
+    """report_object of each answer, against the fast reference, then against sympy's."""
+    from phongcalc.check import check, given, report_object
+    from phongcalc.mistakes import CATALOGUE, evaluate
+
+    problem = load(path)
+    evaluated = evaluate(problem, CATALOGUE)  # float64: the same for both references
+    out = []
+    for fast in (True, False):
+        reference = solved(str(path), fast)  # what check.reference_derivation gives
+        for key, text in answers:
+            report = check(problem, [given(key, text, 0.005)], reference, evaluated)
+            out.append((fast, key, text, report_object(report)))
+    return out
+
+
+def test_check_reference_is_the_fast_derivation():
+    from phongcalc.check import reference_derivation
+
+    problem = load("problems/q08-point-p.toml")
+    assert reference_derivation(problem) == solved("problems/q08-point-p.toml", True)
+    assert isinstance(shade(problem, "exact").arith, FastExactArith)
+
+
+@pytest.mark.parametrize("path", [p for p in POINT_PROBLEMS if load(p).expected is not None],
+                         ids=lambda p: p.name)
+def test_check_verdicts_are_the_same(path):
+    problem = load(path)
+    expected = problem.expected
+    answers = []
+    for key in ("I", "I_unclamped"):
+        want = getattr(expected, key)
+        if want is not None:
+            answers.append((key, ",".join(f"{float(x):g}" for x in want)))  # the lecture's
+    I = [float(x) for x in expected.I or expected.I_unclamped]
+    answers.append(("I", ",".join(f"{max(0.0, x - 0.1):g}" for x in I)))  # wrong
+    answers.append(("I", ",".join(f"{x / 2:g}" for x in I)))  # wrong
+    reports = check_reports(path, answers)
+    half = len(reports) // 2
+    for (_, key, text, fast), (_, _, _, slow) in zip(reports[:half], reports[half:], strict=True):
+        assert fast == slow, (key, text)
