@@ -396,7 +396,7 @@ def ordered(items: list[tuple[float, object]]) -> list:
     sorts by ``complex(term)``); a near-tie, where sympy's float may order otherwise: Outside."""
     items = sorted(items, key=lambda t: t[0])
     for (a, _), (b, _) in zip(items, items[1:], strict=False):
-        if abs(b - a) <= 1e-9 * max(abs(a), abs(b)):
+        if abs(b - a) <= 1e-12 * max(abs(a), abs(b)):  # sympy's floats: within ~1e-15
             raise OutsideError("terms too close to order as sympy does")
     return [x for _, x in items]
 
