@@ -195,12 +195,19 @@ def test_arithmetic_matches_sympy(a, b, c, d, s, t, n):
 
 
 def test_large_cofactor_is_left_to_sympy():
-    """A radicand with a factor above sympy's trial division bound (2^15) may keep a square
-    sympy does not see: the fast path refuses it rather than print it differently."""
-    p = 1_000_003  # prime, above 2^15
+    """A radicand whose primes above sympy's trial division bound (2^15) might hide a square
+    (p²·q, all three large) is refused rather than printed differently; below 2^45 what is
+    left is p, p·q or p², which sympy factors as the fast path does."""
+    p, q = 1_000_003, 1_000_033  # primes above 2^15
     with pytest.raises(OutsideError):
-        root_of_rational(Fraction(p * p * 2))
-    assert str(root_of_rational(Fraction(98, 3))) == str(sympy.sqrt(sympy.Rational(98, 3)))
+        root_of_rational(Fraction(p * p * q))
+    for m in (Fraction(2 * p * p), Fraction(p * q, 3), Fraction(98, 3), Fraction(p)):
+        assert str(root_of_rational(m)) == str(sympy.sqrt(sympy.Rational(m.numerator,
+                                                                           m.denominator)))
+    x, y = root_of_rational(Fraction(p * 2)), root_of_rational(Fraction(p * 3))
+    assert str(x * y) == str(sympy.sqrt(2 * p) * sympy.sqrt(3 * p))  # p·√6
+    with pytest.raises(OutsideError):
+        root_of_rational(Fraction(p * q)) * root_of_rational(Fraction(p * 5))
 
 
 # What falls back ----------------------------------------------------------------------------------

@@ -40,20 +40,14 @@ class OutsideError(Exception):
 
 
 TRIAL_LIMIT = 2**15  # sympy's Integer(m)**(1/2) factors m by trial division up to here
+SAFE_COFACTOR = 2**45  # below this, what trial division leaves sympy always factors right
 MAX_BITS = 4000  # coefficients beyond this many bits: leave them to sympy (its digit limits)
 
 
 @lru_cache(maxsize=4096)
-def squarefree(m: int) -> tuple[int, int]:
-    """(f, s) with m = f²·s and s square-free, for m ≥ 1, as sympy finds them; OutsideError where
-    sympy's trial division (to 2^15) leaves a cofactor that might hold a square.
-
-    >>> squarefree(8), squarefree(50), squarefree(7)
-    ((2, 2), (5, 2), (1, 7))
-    """
-    if m.bit_length() > 256:
-        raise OutsideError("radicand too large")
-    f, s = 1, 1
+def split_small(m: int) -> tuple[dict[int, int], int]:
+    """m's prime factors below 2^15 with their exponents, and the cofactor c left over."""
+    found = {}
     d = 2
     while d < TRIAL_LIMIT and d * d <= m:
         if m % d == 0:
@@ -61,15 +55,63 @@ def squarefree(m: int) -> tuple[int, int]:
             while m % d == 0:
                 m //= d
                 e += 1
-            f *= d ** (e // 2)
-            if e % 2:
-                s *= d
+            found[d] = e
         d += 1 if d == 2 else 2
-    if m > 1:
-        if m >= TRIAL_LIMIT * TRIAL_LIMIT:  # might be p²·q: sympy may or may not see it
+    if m > 1 and m < TRIAL_LIMIT * TRIAL_LIMIT and m < d * d:
+        found[m], m = 1, 1  # no factor up to its square root: m is prime
+    return found, m
+
+
+@lru_cache(maxsize=4096)
+def squarefree(m: int) -> tuple[int, int]:
+    """(f, s) with m = f²·s and s square-free, for m ≥ 1, as sympy finds them.
+
+    sympy's ``Integer(m)**(1/2)`` divides out the primes below 2^15, then tests what is left
+    for a prime or a perfect power and tries Fermat's and Pollard's methods, and keeps what it
+    could not split as one factor. A cofactor c < 2^45 without factors below 2^15 has at most
+    two prime factors: c = p, p·q (square-free either way) or p² (a perfect power, which
+    sympy finds); there sympy's root is the true one. A larger cofactor might be p²·q with
+    the square unseen: OutsideError.
+
+    >>> squarefree(8), squarefree(50), squarefree(7)
+    ((2, 2), (5, 2), (1, 7))
+    """
+    if m.bit_length() > 256:
+        raise OutsideError("radicand too large")
+    found, c = split_small(m)
+    f, s = 1, 1
+    for p, e in found.items():
+        f *= p ** (e // 2)
+        if e % 2:
+            s *= p
+    if c > 1:
+        if c >= SAFE_COFACTOR:
             raise OutsideError("radicand with a large cofactor")
-        s *= m  # no factor below 2^15 and m < 2^30: m is prime
+        r = isqrt(c)
+        if r * r == c:
+            f *= r
+        else:
+            s *= c
     return f, s
+
+
+def large_part(s: int) -> int:
+    """The part of a square-free s made of primes above 2^15."""
+    if s < TRIAL_LIMIT:
+        return 1
+    found, c = split_small(s)
+    return c * math.prod(p for p in found if p >= TRIAL_LIMIT)
+
+
+def root_product(s1: int, s2: int) -> tuple[int, int]:
+    """√s₁·√s₂ = g·√s for square-free s₁, s₂ (g = gcd), where sympy's root of s₁·s₂ is sure
+    to find the same: its large primes are at most two (their product below 2^45)."""
+    if s1 == 1 or s2 == 1:
+        return 1, s1 * s2
+    if large_part(s1) * large_part(s2) >= SAFE_COFACTOR:
+        raise OutsideError("a product of roots with large prime factors")
+    g = gcd(s1, s2)
+    return g, (s1 // g) * (s2 // g)
 
 
 def root_of_rational(q: Fraction) -> Surd:
@@ -162,8 +204,7 @@ class Surd:
         out: dict[int, Fraction] = {}
         for s1, q1 in self.terms.items():
             for s2, q2 in other.terms.items():
-                g = gcd(s1, s2)
-                s = (s1 // g) * (s2 // g)
+                g, s = root_product(s1, s2)
                 v = out.get(s, 0) + q1 * q2 * g
                 if v:
                     out[s] = v
