@@ -509,9 +509,13 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
     """
     then = then or (lambda s: s)
     budget = EXACT_BUDGET if budget is None else budget
+    fast = shade_fast_exact(problem)  # no sympy, quick: outside the budget
+    if fast is not None:
+        return then(fast), ()
+    exact = arith_for("exact")  # imports sympy: not part of the computation the budget bounds
     try:
         with time_budget(budget):
-            return then(shade(problem, "exact")), ()
+            return then(shade(problem, exact)), ()
     except PrecisionError as exc:
         why = str(exc).removeprefix("exact: ").split("; choose")[0]
     except BudgetExceeded:
