@@ -132,7 +132,7 @@ def test_help_and_a_float64_answer_import_neither_sympy_nor_matplotlib():
     assert imported_by("--help") == []
     float64 = imported_by("solve", "problems/q08-point-p.toml", "-f", "json", "-p", "float64")
     assert float64 == []
-    assert "sympy" in imported_by("solve", "problems/q08-point-p.toml")  # exact needs it
+    assert imported_by("solve", "problems/q08-point-p.toml") == []  # exact: phongcalc.surds
 
 
 def test_bench_as_json_and_plot(tmp_path):
