@@ -175,6 +175,20 @@ def test_printer_matches_sympy(r0, parts):
     assert six == certified_text(expr, 6)
 
 
+@pytest.mark.parametrize("terms", [
+    {1: Fraction(1), 2: Fraction(-1, 10**9)},  # within rounding of 1: sympy shows 1 − δ
+    {1: Fraction(3), 7: Fraction(1, 10**12)},
+    {1: Fraction(1234565, 10**7)},  # a rational exactly on a 6-digit rounding edge
+    {3: Fraction(1, 10**40)},
+    {1: Fraction(-5, 3), 5: Fraction(2, 7), 11: Fraction(-9, 13)},
+])
+def test_certified_decimals_match_sympy(terms):
+    x = Surd(terms)
+    expr = sympy_of(terms)
+    assert x.certified_text() == certified_text(expr, 6)
+    assert x.float_of() == float(certified(expr, 20))
+
+
 @settings(max_examples=10, deadline=None)
 @given(a=fractions, b=fractions, c=fractions, d=fractions, s=st.sampled_from(SQUAREFREE),
        t=st.sampled_from(SQUAREFREE), n=st.integers(0, 7))

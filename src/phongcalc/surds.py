@@ -375,9 +375,16 @@ class Surd:
         return self._latex
 
     def certified_text(self) -> str:
-        """What :func:`phongcalc.arith.certified_text` (6 significant digits) shows."""
+        """What :func:`phongcalc.arith.certified_text` (6 significant digits) shows: emulated
+        in integers, or, on the rare rounding edge or near-integer value the emulation leaves
+        alone, that function itself on the same number in sympy."""
         if self._text6 is None:
-            self._text6 = certified_text6(self)
+            try:
+                self._text6 = certified_text6(self)
+            except OutsideError:
+                from .arith import certified_text
+
+                self._text6 = certified_text(self._sympy_(), 6)
         return self._text6
 
     def _sympy_(self):
@@ -790,13 +797,18 @@ def accepts(problem) -> bool:
 
 
 def prepare(shading) -> None:
-    """Compute every printed form of every value now, so that a value the fast backend cannot
-    print as sympy does is found inside :func:`phongcalc.engine.shade` (and redone there)."""
+    """Compute every value's str, LaTeX and float64 now, so that a value the fast backend
+    cannot print as sympy does is found inside :func:`phongcalc.engine.shade` (and redone
+    there). The certified 6-digit decimals (shown for long forms) are made when asked: they
+    never refuse (:meth:`Surd.certified_text`)."""
     from .engine import shading_values
 
+    seen: dict = {}  # equal values (a colour's channels, zeros) are formatted once
     for x in shading_values(shading):
         x = Surd.of(x)
-        str(x)
-        x.latex()
-        x.float_of()
-        x.certified_text()
+        key = frozenset(x.terms.items())
+        forms = seen.get(key)
+        if forms is None:
+            seen[key] = (str(x), x.latex(), x.float_of())
+        else:
+            x._str, x._latex, x._float = forms
