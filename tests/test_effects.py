@@ -13,6 +13,7 @@ from phongcalc.arith import ExactArith, FloatArith, MpArith
 from phongcalc.errors import ProblemError
 from phongcalc.load import Where, problem_from_mapping
 from phongcalc.plan import plan_scene
+from phongcalc.surds import FastExactArith
 
 POINT_P = "problems/q08-point-p.toml"
 
@@ -81,7 +82,7 @@ def test_red_light_computes_only_the_red_channel():
 class Spy:
     def __init__(self, monkeypatch, *names):
         self.calls = {name: 0 for name in names}
-        for cls in (FloatArith, MpArith, ExactArith):
+        for cls in (FloatArith, MpArith, ExactArith, FastExactArith):
             for name in names:
                 original = getattr(cls, name)
                 monkeypatch.setattr(cls, name, self.wrap(name, original))

@@ -135,7 +135,7 @@ def shade_fast_exact(problem: Problem) -> Shading | None:
         return None
     try:
         shading = shade(problem, surds.FastExactArith())
-        surds.prepare(shading)  # every printed form now: an OutsideError surfaces here
+        surds.prepare(shading_values(shading))  # printed forms now: a refusal surfaces here
     except (surds.OutsideError, PhongError, ArithmeticError, ValueError):
         return None  # sympy's path gives the answer, or the error, it always gave
     return shading

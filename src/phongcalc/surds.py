@@ -796,15 +796,14 @@ def accepts(problem) -> bool:
     return all(light.spot_direction is None for light in problem.lights)
 
 
-def prepare(shading) -> None:
-    """Compute every value's str, LaTeX and float64 now, so that a value the fast backend
+def prepare(values) -> None:
+    """Compute the str, LaTeX and float64 of every value of a shading
+    (:func:`phongcalc.engine.shading_values`) now, so that a value the fast backend
     cannot print as sympy does is found inside :func:`phongcalc.engine.shade` (and redone
     there). The certified 6-digit decimals (shown for long forms) are made when asked: they
     never refuse (:meth:`Surd.certified_text`)."""
-    from .engine import shading_values
-
     seen: dict = {}  # equal values (a colour's channels, zeros) are formatted once
-    for x in shading_values(shading):
+    for x in values:
         x = Surd.of(x)
         key = frozenset(x.terms.items())
         forms = seen.get(key)
