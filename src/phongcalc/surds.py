@@ -125,7 +125,14 @@ def root_of_rational(q: Fraction) -> Surd:
 
 
 class Surd:
-    """r₀ + Σ qᵢ√sᵢ, exactly: ``terms`` maps each square-free sᵢ (1: the rational part) to qᵢ."""
+    r"""r₀ + Σ qᵢ√sᵢ, exactly: ``terms`` maps each square-free sᵢ (1: the rational part) to qᵢ.
+
+    The lecture's point P (question 8): I = 0.12 + 0.6·(1/√2) + 0.5, printed as sympy does.
+
+    >>> I = Fraction(3, 25) + Fraction(3, 5) * root_of_rational(Fraction(1, 2)) + Fraction(1, 2)
+    >>> str(I), I.latex(), I.float_of(), I > 1
+    ('3*sqrt(2)/10 + 31/50', '\\frac{3 \\sqrt{2}}{10} + \\frac{31}{50}', 1.0442640687119285, True)
+    """
 
     __slots__ = ("terms", "_str", "_latex", "_float", "_text6")
 
