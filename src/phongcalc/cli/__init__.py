@@ -9,11 +9,11 @@ from __future__ import annotations
 
 # The commands register themselves on app when their modules are imported.
 from . import bench, check, explore, render, shader, solve  # noqa: F401
-from .base import ORDER, app, fail, mesh_option, problem_argument
+from .base import ORDER, app, fail, lazy_group, mesh_option, problem_argument
 
 __all__ = ["ORDER", "app", "fail", "main", "mesh_option", "problem_argument"]
 
 
 def main() -> None:
-    """The ``phongcalc`` console script."""
-    app()
+    """The ``phongcalc`` console script: ``app``, each command built only when it is used."""
+    lazy_group(app)()

@@ -7,6 +7,7 @@ registers itself on it; ``phongcalc.cli`` imports them all.
 from __future__ import annotations
 
 import sys
+from collections.abc import MutableMapping
 from pathlib import Path
 from typing import Annotated
 
@@ -41,14 +42,15 @@ class OneLineErrors(TyperGroup):
             raise typer.Exit(130) from None
 
     def list_commands(self, ctx) -> list[str]:
-        names = super().list_commands(ctx)
+        names = list(self.commands)  # typer's own reads .items(), which would build them all
         return [n for n in ORDER if n in names] + [n for n in names if n not in ORDER]
 
     def format_commands(self, ctx, formatter) -> None:
         """The command list, each with its one-line description whole (wrapped, never cut)."""
         rows = []
+        commands = self.commands
         for name in self.list_commands(ctx):
-            cmd = self.get_command(ctx, name)
+            cmd = commands.peek(name) if isinstance(commands, LazyCommands) else commands.get(name)
             if cmd is not None and not cmd.hidden:
                 rows.append((name, cmd.get_short_help_str(limit=10**6)))
         if rows:
@@ -59,7 +61,8 @@ class OneLineErrors(TyperGroup):
         from ..output import reset
 
         reset()  # a new command: nothing written yet
-        readable_arguments(self)
+        if not isinstance(self.commands, LazyCommands):  # those are made readable as built
+            readable_arguments(self.commands.values())
         try:
             rv = super().main(
                 args=args, prog_name=prog_name or "phongcalc", standalone_mode=False, **extra
@@ -81,9 +84,9 @@ class OneLineErrors(TyperGroup):
         sys.exit(rv if isinstance(rv, int) else 0)
 
 
-def readable_arguments(group) -> None:
+def readable_arguments(commands) -> None:
     """An argument with a metavar shows it alone (``FILE...``), not ``{files}... <list[Path]>``."""
-    for command in group.commands.values():
+    for command in commands:
         for param in command.params:
             if param.param_type_name == "argument" and param.metavar:
                 param.get_usage_pieces = lambda ctx, p=param: [p.metavar]
@@ -91,6 +94,94 @@ def readable_arguments(group) -> None:
                     p.metavar,
                     record(ctx)[1],
                 )
+
+
+class LazyCommands(MutableMapping):
+    """A group's commands by name, each built from its registration on first use.
+
+    typer builds every command of an app before it parses a word (reading each function's
+    signature and type hints: ≈ 50 ms for phongcalc's eleven), though a run uses one and
+    ``--help`` only their one-line descriptions. This mapping builds a command when it is
+    looked up, with typer's own :func:`typer.main.get_command_from_info`, so the command is
+    the one typer would have built; :meth:`peek` gives the description without building.
+    """
+
+    def __init__(self, infos: dict, build):
+        self.infos = infos  # name → typer's CommandInfo, in registration order
+        self.built: dict = {}
+        self.build = build
+
+    def __getitem__(self, name):
+        if name not in self.built:
+            self.built[name] = self.build(self.infos[name])  # KeyError: no such command
+        return self.built[name]
+
+    def __setitem__(self, name, command) -> None:
+        self.infos.setdefault(name, None)
+        self.built[name] = command
+
+    def __delitem__(self, name) -> None:
+        del self.infos[name]
+        self.built.pop(name, None)
+
+    def __iter__(self):
+        return iter(self.infos)
+
+    def __len__(self) -> int:
+        return len(self.infos)
+
+    def peek(self, name):
+        """The command if built, else a stand-in with its help, short help, hidden, deprecated:
+        all that a group's command list reads (``get_short_help_str``, ``hidden``)."""
+        if name in self.built:
+            return self.built[name]
+        import inspect
+
+        from typer.core import TyperCommand
+
+        info = self.infos[name]
+        text = inspect.getdoc(info.callback) if info.help is None else inspect.cleandoc(info.help)
+        return TyperCommand(
+            name=name,
+            help=text,
+            short_help=info.short_help,
+            hidden=info.hidden,
+            deprecated=info.deprecated,
+        )
+
+
+def lazy_group(typer_app: typer.Typer):
+    """The click group typer makes of ``typer_app``, its commands built on first use.
+
+    Everything but the commands (the callback's options, completion, the group's settings) is
+    typer's own :func:`typer.main.get_command`, run with the command list set aside; the
+    commands then come from a :class:`LazyCommands`. ``tests/test_cli_lazy.py`` holds the
+    two groups to the same output for every command's help and for bad input.
+    """
+    import typer.main as typer_main
+
+    registered = typer_app.registered_commands
+    infos = {
+        info.name or typer_main.get_command_name(info.callback.__name__): info
+        for info in registered
+    }
+    typer_app.registered_commands = []
+    try:
+        group = typer_main.get_command(typer_app)
+    finally:
+        typer_app.registered_commands = registered
+
+    def build(info):
+        command = typer_main.get_command_from_info(
+            info,
+            pretty_exceptions_short=typer_app.pretty_exceptions_short,
+            rich_markup_mode=typer_app.rich_markup_mode,
+        )
+        readable_arguments([command])
+        return command
+
+    group.commands = LazyCommands(infos, build)
+    return group
 
 
 app = typer.Typer(
