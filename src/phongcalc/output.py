@@ -23,7 +23,6 @@ command with :func:`begin`. The policy is described for users in ``docs/outputs.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -154,6 +153,8 @@ class Outputs:
         parent = target.parent
         if not parent.is_dir():
             raise OutputError(f"{target}: its folder does not exist; make it or choose another.")
+        import tempfile  # here: every command imports this module, few write a file
+
         try:
             fd, name = tempfile.mkstemp(
                 dir=parent, prefix=f".{target.stem}.", suffix=target.suffix or ".tmp"

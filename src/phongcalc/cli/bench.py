@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -26,6 +25,8 @@ def colour_text(c) -> str:
 
 def show_all_precisions(problems, fmt: str) -> None:
     """One table per problem: mode, colour, worst error against exact, time of one evaluation."""
+    import json
+
     from rich.console import Console
     from rich.table import Table
     from rich.text import Text
@@ -162,6 +163,8 @@ def bench(
         except PhongError as exc:
             raise fail(str(exc)) from None
     if format is BenchFormat.json:
+        import json
+
         from ..escape import json_text
 
         text = json.dumps(as_json(report), indent=2, ensure_ascii=False)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-from dataclasses import replace
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
@@ -118,6 +117,8 @@ def render(
                 "and radius)."
             )
         if gate_specular is not None:
+            from dataclasses import replace
+
             problem = replace(problem, gate_specular=gate_specular)
         if mesh is not None:
             from ..mesh import read_obj, render_mesh

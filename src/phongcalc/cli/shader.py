@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import json
 import os
-import shlex
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -82,6 +80,8 @@ def shader(
     if format is ShaderFormat.json:
         sys.stdout.write(json_text(program.to_json()) + "\n")
         return
+    import json
+
     values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
     sys.stdout.write(
         "// ---- vertex shader ----\n"
@@ -137,6 +137,8 @@ def demo(
         page = write_demo(problem, out, three, outputs)
     except PhongError as exc:
         raise fail(str(exc)) from None
+    import shlex
+
     shown = terminal(shlex.quote(str(out)))
     typer.echo(f"wrote {terminal(str(page))}")
     if three is None:
@@ -192,6 +194,8 @@ def compare(
     except PhongError as exc:
         raise fail(str(exc)) from None
     if format is CompareFormat.json:
+        import json
+
         data = {
             "file": str(file),
             "title": problem.title,
