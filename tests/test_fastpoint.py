@@ -239,3 +239,95 @@ def test_float64_text_is_numpys():
         else:
             want = np.format_float_scientific(np.float64(x), unique=True, trim="-")
         assert fp.float64_text(x) == want, x
+
+
+def exact_scene(rng: random.Random):
+    """A Problem made directly (no loader: thousands are cheap): several lights, point lights
+    with attenuation, spotlights, shadows, both models, gate on and off, zero colours, n = 0;
+    coordinates from 10^−300 to 10^300, exact powers of two (the binade test of the scaling),
+    zeros, grazing lights (N·L = 0) and exact mirror directions (R̂ = V̂)."""
+    from phongcalc.problem import Light, Problem
+
+    def number():
+        kind = rng.random()
+        if kind < 0.15:
+            return Fraction(0)
+        if kind < 0.3:
+            return Fraction(rng.choice((-1, 1)) * 2 ** rng.randint(-60, 60))
+        if kind < 0.4:
+            return Fraction(rng.randint(-10**6, 10**6), 10 ** rng.randint(0, 300))
+        if kind < 0.45:
+            return Fraction(rng.randint(-9, 9) * 10 ** rng.randint(0, 300))
+        return Fraction(round(rng.uniform(-3, 3), rng.choice((0, 1, 2, 6)))).limit_denominator(
+            10**6
+        )
+
+    def vec():
+        while True:
+            v = (number(), number(), number())
+            if any(v):
+                return v
+
+    def colour():
+        return tuple(Fraction(rng.choice(("0", "0.2", "0.5", "1", "0.35"))) for _ in range(3))
+
+    N, V = vec(), vec()
+    lights = []
+    for _ in range(rng.randint(1, 3)):
+        kind, extra = rng.random(), {}
+        if kind < 0.3:
+            extra["position"] = vec()
+            if rng.random() < 0.5:
+                extra["attenuation"] = (Fraction(1), Fraction(rng.choice((0, 1))), Fraction(1, 20))
+            if rng.random() < 0.4:
+                extra["spot_direction"] = vec()
+                extra["spot_cutoff"] = Fraction(rng.choice((30, 45, 60, 90)))
+                extra["spot_exponent"] = Fraction(rng.choice((0, 1, 8)))
+        elif kind < 0.45:  # grazing: L ⟂ N exactly
+            extra["L"] = (N[1], -N[0], Fraction(0)) if N[0] or N[1] else (Fraction(1), 0, 0)
+        elif kind < 0.55:  # the mirror: L = 2(N·V)N − (N·N)V, so R̂ = V̂ (or a multiple)
+            NV, NN = sum(a * b for a, b in zip(N, V)), sum(a * a for a in N)
+            extra["L"] = tuple(2 * NV * a - NN * b for a, b in zip(N, V))
+        else:
+            extra["L"] = vec()
+        if "L" in extra and not any(extra["L"]):
+            extra["L"] = vec()
+        extra["L"] = tuple(Fraction(x) for x in extra["L"]) if "L" in extra else None
+        lights.append(Light(colour(), in_shadow=rng.random() < 0.1, **extra))
+    return Problem(
+        "exact scene", colour(), colour(), colour(), colour(),
+        Fraction(rng.choice((0, 1, 7, 50, 1000))), N, V, tuple(lights),
+        P=(Fraction(0), Fraction(0), Fraction(1, 3)),
+        model=rng.choice(("phong", "blinn-phong")), gate_specular=rng.random() < 0.8,
+    )
+
+
+def outcome(fn, problem):
+    """(I, I_unclamped) as the floats' bits (−0 is not 0), or the exception's type."""
+    try:
+        return tuple(tuple(x.hex() for x in c) for c in fn(problem))
+    except (fp.EngineNeededError, ArithmeticError) as exc:
+        return type(exc)
+
+
+def step_by_step(problem):
+    """colour() as it was written before quick_colour: the shade() the derivation uses."""
+    fp.check_covered(problem)
+    try:
+        return fp.shade(problem, plan=None, record=False)
+    except AttributeError:
+        raise fp.EngineNeededError from None
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_quick_colour_is_shade_bit_for_bit(seed):
+    """colour() (quick_colour: shade() folded into one function) gives shade()'s floats bit
+    for bit, and refuses exactly where it refuses, on 4 × 1,000 seeded scenes."""
+    rng = random.Random(1000 + seed)
+    answered = 0
+    for _ in range(1000):
+        problem = exact_scene(rng)
+        want = outcome(step_by_step, problem)
+        assert outcome(fp.colour, problem) == want, problem
+        answered += isinstance(want, tuple)
+    assert answered > 900  # most scenes are answered, not refused

@@ -42,6 +42,10 @@ from .plan import RATIONAL_COS_SQUARED, LightPlan, Plan, PointFacts, plan_scene
 from .plan import point_facts as exact_point_facts
 from .problem import Problem
 
+exp, frexp, ldexp, log, log1p, sqrt = (
+    math.exp, math.frexp, math.ldexp, math.log, math.log1p, math.sqrt
+)
+
 EPS = 2.0**-52  # float64's machine epsilon (2u)
 U = 2.0**-53  # its unit roundoff
 MAX = sys.float_info.max
@@ -415,11 +419,279 @@ def colour(problem: Problem) -> tuple[tuple[float, ...], tuple[float, ...]]:
     >>> colour(load_problem("problems/q08-point-p.toml"))[0]
     (1.0, 1.0, 0.0)
     """
-    check_covered(problem)
     try:
-        return shade(problem, plan=None, record=False)
+        return quick_colour(problem)
     except AttributeError:  # a number that is not a Fraction (a Problem made by hand)
         raise EngineNeededError from None
+
+
+# colour() in one function ---------------------------------------------------------------------
+# shade(problem, plan=None, record=False) after check_covered(problem), operation for operation,
+# with its calls, tuples and plan objects folded into local variables: the same floats in the
+# same order (tests/test_fastpoint.py holds the two bit for bit on thousands of seeded scenes),
+# at about half the cost. The uncommon branches (attenuation, spotlights, Blinn-Phong, a
+# normal outside the safe range, doubtful signs) call the same helpers shade() calls.
+
+
+def quick_direction(v) -> tuple[float, float, float]:
+    """:func:`direction`, the same floats and the same refusals, in fewer operations: the
+    scaling by 2^−k is a multiplication (exact, or correctly rounded as ldexp where the result
+    is subnormal, which is refused either way)."""
+    a, b, c = v
+    try:
+        x = a._numerator / a._denominator
+        y = b._numerator / b._denominator
+        z = c._numerator / c._denominator
+    except OverflowError:
+        raise EngineNeededError from None
+    ax = x if x >= 0 else -x
+    ay = y if y >= 0 else -y
+    az = z if z >= 0 else -z
+    m = ax if ax >= ay else ay
+    if az > m:
+        m = az
+    if m == 0:
+        if a._numerator or b._numerator or c._numerator:
+            raise EngineNeededError
+        return (0.0, 0.0, 0.0)
+    mant, k = frexp(m)
+    k -= 1
+    if mant == 0.5 and not (
+        (ax == m and at_least_power_of_two(a, k))
+        or (ay == m and at_least_power_of_two(b, k))
+        or (az == m and at_least_power_of_two(c, k))
+    ):
+        k -= 1
+    if (
+        (ax < TINY and (x or a._numerator))
+        or (ay < TINY and (y or b._numerator))
+        or (az < TINY and (z or c._numerator))
+    ):
+        raise EngineNeededError
+    if k == 0:
+        return (x, y, z)
+    f = ldexp(1.0, -k)  # exact: k lies in [−1023, 1023]
+    x, y, z = x * f, y * f, z * f
+    if k > 0 and (0 < abs(x) < TINY or 0 < abs(y) < TINY or 0 < abs(z) < TINY):
+        raise EngineNeededError
+    return (x, y, z)
+
+
+def quick_colour(problem: Problem):
+    """(I, I_unclamped) as ``shade(problem, record=False)`` gives them (see :func:`colour`)."""
+    lights = problem.lights
+    for light in lights:  # check_covered
+        if light.spot_direction is not None:
+            cutoff = light.spot_cutoff
+            if cutoff == 180 or cutoff not in RATIONAL_COS_SQUARED:
+                raise EngineNeededError
+    if problem.sweep is not None or problem.sphere is not None or problem.occluders:
+        raise EngineNeededError  # problem.extra
+    N = quick_direction(problem.N)
+    light_vectors = [light.L if light.L is not None else problem.light_vector(light)
+                     for light in lights]
+    Lf = [quick_direction(L) for L in light_vectors]
+    ks = problem.k_s
+    s0, s1, s2 = ks[0]._numerator, ks[1]._numerator, ks[2]._numerator
+    needs_V = bool(lights) and bool(s0 or s1 or s2)
+    V = quick_direction(problem.V) if needs_V else None
+    phong = problem.model == "phong"
+    n0, n1, n2 = N
+    ssN = n0 * n0 + n1 * n1 + n2 * n2
+    if SAFE_LO2 <= ssN <= SAFE_HI2:
+        rN = sqrt(ssN)
+        N_hat = (n0 / rN, n1 / rN, n2 / rN)
+    else:
+        N_hat = normalize(N)
+    if V is not None:
+        v0, v1, v2 = V
+        ssV = v0 * v0 + v1 * v1 + v2 * v2
+        if SAFE_LO2 <= ssV <= SAFE_HI2:
+            rV = sqrt(ssV)
+            V_hat = (v0 / rV, v1 / rV, v2 / rV)
+        else:
+            V_hat = normalize(V)
+    else:
+        v0, v1, v2 = N  # point_facts(…, V if V is not None else N, …)
+        V_hat = None
+    I_a, k_a = problem.I_a, problem.k_a
+    try:
+        ar = (I_a[0]._numerator / I_a[0]._denominator) * (k_a[0]._numerator / k_a[0]._denominator)
+        ag = (I_a[1]._numerator / I_a[1]._denominator) * (k_a[1]._numerator / k_a[1]._denominator)
+        ab = (I_a[2]._numerator / I_a[2]._denominator) * (k_a[2]._numerator / k_a[2]._denominator)
+        kd = problem.k_d
+        d0, d1, d2 = kd[0]._numerator, kd[1]._numerator, kd[2]._numerator
+        kdr, kdg, kdb = d0 / kd[0]._denominator, d1 / kd[1]._denominator, d2 / kd[2]._denominator
+        ksr, ksg, ksb = s0 / ks[0]._denominator, s1 / ks[1]._denominator, s2 / ks[2]._denominator
+    except OverflowError:
+        raise EngineNeededError from None
+    n = problem.n
+    n_zero = not n._numerator
+    nf = to_float(n) if needs_V else 0.0
+    gate = problem.gate_specular
+    dr = dg = db = sr = sg = sb = 0.0
+    # The plan (quick_light_plans) of every light first: its facts can fall back to exact ones.
+    plans = []
+    for light, L in zip(lights, Lf, strict=True):
+        I_L = light.I_L
+        i0, i1, i2 = I_L[0]._numerator, I_L[1]._numerator, I_L[2]._numerator
+        diffuse = bool((i0 and d0) or (i1 and d1) or (i2 and d2))
+        specular = bool((i0 and s0) or (i1 and s1) or (i2 and s2))
+        if (not diffuse and not specular) or light.in_shadow:
+            plans.append(None)
+            continue
+        l0, l1, l2 = L
+        facts = None
+        if light.spot_direction is None and phong:  # point_facts' Phong branch, inline
+            p0, p1, p2 = n0 * l0, n1 * l1, n2 * l2
+            NL = p0 + p1 + p2
+            aNL = abs(p0) + abs(p1) + abs(p2)
+            if abs(NL) > 32 * U * aNL + 1e-300:
+                sNL = 1 if NL > 0 else -1
+                q0, q1, q2 = n0 * v0, n1 * v1, n2 * v2
+                NV = q0 + q1 + q2
+                aNV = abs(q0) + abs(q1) + abs(q2)
+                NN = n0 * n0 + n1 * n1 + n2 * n2
+                w0, w1, w2 = l0 * v0, l1 * v1, l2 * v2
+                LV = w0 + w1 + w2
+                r_V = 2 * NL * NV - NN * LV
+                scale = 2 * aNL * aNV + NN * (abs(w0) + abs(w1) + abs(w2))
+                if abs(r_V) > 48 * U * scale + 1e-300:
+                    if r_V > 0:
+                        r0 = 2 * NL * n0 - NN * l0
+                        r1 = 2 * NL * n1 - NN * l1
+                        r2 = 2 * NL * n2 - NN * l2
+                        c = max(abs(r1 * v2 - r2 * v1), abs(r2 * v0 - r0 * v2),
+                                abs(r0 * v1 - r1 * v0))
+                        size = (2 * aNL * max(abs(n0), abs(n1), abs(n2))
+                                + NN * max(abs(l0), abs(l1), abs(l2)))
+                        if c > 256 * U * size * max(abs(v0), abs(v1), abs(v2)) + 1e-300:
+                            facts = (sNL, 1, False, False, None)
+                    else:
+                        facts = (sNL, -1, False, False, None)
+        if facts is None:
+            f = point_facts(problem, light, N, V if V is not None else N, L)
+            facts = (f.N_dot_L_sign, f.spec_sign, f.mirror, f.half_undefined, f.inside_cone)
+            if facts[4] is False:
+                plans.append(None)
+                continue
+        if specular and gate and facts[0] <= 0:
+            specular = False
+        plans.append((diffuse, specular, facts))
+    for plan, light, L_exact, L in zip(plans, lights, light_vectors, Lf, strict=True):
+        if plan is None:
+            continue
+        diffuse, specular, (sNL, spec_sign, mirror, half_undefined, inside_cone) = plan
+        I_L = light.I_L
+        try:
+            Ir = I_L[0]._numerator / I_L[0]._denominator
+            Ig = I_L[1]._numerator / I_L[1]._denominator
+            Ib = I_L[2]._numerator / I_L[2]._denominator
+        except OverflowError:
+            raise EngineNeededError from None
+        l0, l1, l2 = L
+        ssL = l0 * l0 + l1 * l1 + l2 * l2
+        if SAFE_LO2 <= ssL <= SAFE_HI2:
+            rL = sqrt(ssL)
+            L_hat = (l0 / rL, l1 / rL, l2 / rL)
+        else:
+            L_hat = normalize(L)
+        # cosine_of_directions(N, L): Dot2 (two_product, inline) over the lengths, clipped
+        d = sqrt(ssN) * sqrt(ssL)
+        if not d > 0:
+            raise EngineNeededError
+        p = n0 * l0
+        t = SPLITTER * n0
+        a_hi = t - (t - n0)
+        a_lo = n0 - a_hi
+        t = SPLITTER * l0
+        b_hi = t - (t - l0)
+        b_lo = l0 - b_hi
+        e = a_lo * b_lo - (((p - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
+        h = n1 * l1
+        t = SPLITTER * n1
+        a_hi = t - (t - n1)
+        a_lo = n1 - a_hi
+        t = SPLITTER * l1
+        b_hi = t - (t - l1)
+        b_lo = l1 - b_hi
+        r = a_lo * b_lo - (((h - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
+        x = p + h
+        z = x - p
+        e = e + (((p - (x - z)) + (h - z)) + r)
+        p = x
+        h = n2 * l2
+        t = SPLITTER * n2
+        a_hi = t - (t - n2)
+        a_lo = n2 - a_hi
+        t = SPLITTER * l2
+        b_hi = t - (t - l2)
+        b_lo = l2 - b_hi
+        r = a_lo * b_lo - (((h - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
+        x = p + h
+        z = x - p
+        e = e + (((p - (x - z)) + (h - z)) + r)
+        raw = (x + e) / d
+        raw = -1.0 if raw < -1 else 1.0 if raw > 1 else raw
+        if sNL == 0:
+            raw = 0.0
+        N_dot_L = (raw if raw >= 0 or raw != raw else 0.0) if sNL > 0 else 0.0
+        scale = None
+        if light.attenuation is not None:
+            a, b, c = (to_float(q) for q in light.attenuation)
+            dist = length(L_exact)
+            try:
+                att = 1 / (a + b * dist + c * dist * dist)
+            except ZeroDivisionError:
+                raise EngineNeededError from None
+            if not math.isfinite(att):
+                raise EngineNeededError
+            scale = att
+        if light.spot_direction is not None:
+            D = direction(light.spot_direction)
+            spot_cos = cosine_of_directions((-l0, -l1, -l2), D)
+            spot_f = power(max0(spot_cos), light.spot_exponent) if inside_cone else 0.0
+            scale = spot_f if scale is None else scale * spot_f
+        if diffuse:
+            f = N_dot_L if scale is None else N_dot_L * scale
+            dr, dg, db = dr + f * (Ir * kdr), dg + f * (Ig * kdg), db + f * (Ib * kdb)
+        if specular:
+            if phong:
+                u = reflect(L_hat, N_hat, raw)
+                v = V_hat
+            else:
+                u = N_hat
+                v = half_vector(L_hat, V_hat)
+            w0, w1, w2 = u[0] - v[0], u[1] - v[1], u[2] - v[2]
+            gap = (w0 * w0 + w1 * w1 + w2 * w2) / 2
+            gap = 0.0 if gap < 0 else 2.0 if gap > 2 else gap
+            if mirror:
+                gap = 0.0
+            elif spec_sign == 0:
+                gap = 1.0
+            far = gap > 0.5
+            spec_dot_raw = dot2(u, v) if far else 1.0 - gap
+            if half_undefined:
+                spec_dot_raw = 0.0
+            if not (spec_sign or 0) > 0:
+                spec_factor = 1.0 if n_zero else 0.0
+            elif n_zero:
+                spec_factor = 1.0
+            elif far:
+                x = spec_dot_raw if spec_dot_raw >= 0 or spec_dot_raw != spec_dot_raw else 0.0
+                spec_factor = exp(nf * log(x)) if x > 0 else 0.0
+            else:
+                value = exp(nf * log1p(-(gap if gap < ONE_BELOW else ONE_BELOW)))
+                spec_factor = value if gap < 1 else 0.0 * value
+            f = spec_factor if scale is None else spec_factor * scale
+            sr, sg, sb = sr + f * (Ir * ksr), sg + f * (Ig * ksg), sb + f * (Ib * ksb)
+    I_unclamped = finite(((ar + dr) + sr, (ag + dg) + sg, (ab + db) + sb))
+    r, g, b = I_unclamped
+    return (
+        (0.0 if r < 0 else 1.0 if r > 1 else r, 0.0 if g < 0 else 1.0 if g > 1 else g,
+         0.0 if b < 0 else 1.0 if b > 1 else b),
+        I_unclamped,
+    )
 
 
 def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
