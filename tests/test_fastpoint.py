@@ -286,8 +286,8 @@ def exact_scene(rng: random.Random):
         elif kind < 0.45:  # grazing: L ⟂ N exactly
             extra["L"] = (N[1], -N[0], Fraction(0)) if N[0] or N[1] else (Fraction(1), 0, 0)
         elif kind < 0.55:  # the mirror: L = 2(N·V)N − (N·N)V, so R̂ = V̂ (or a multiple)
-            NV, NN = sum(a * b for a, b in zip(N, V)), sum(a * a for a in N)
-            extra["L"] = tuple(2 * NV * a - NN * b for a, b in zip(N, V))
+            NV, NN = sum(a * b for a, b in zip(N, V, strict=True)), sum(a * a for a in N)
+            extra["L"] = tuple(2 * NV * a - NN * b for a, b in zip(N, V, strict=True))
         else:
             extra["L"] = vec()
         if "L" in extra and not any(extra["L"]):
