@@ -207,6 +207,43 @@ def dot2(u, v) -> float:
     return x + s
 
 
+def dot2_flat(u0: float, u1: float, u2: float, v0: float, v1: float, v2: float) -> float:
+    """:func:`dot2` of (u0, u1, u2) and (v0, v1, v2), its two_product written out: the same
+    operations, without the tuples and the calls."""
+    p = u0 * v0
+    c = SPLITTER * u0
+    a_hi = c - (c - u0)
+    a_lo = u0 - a_hi
+    c = SPLITTER * v0
+    b_hi = c - (c - v0)
+    b_lo = v0 - b_hi
+    s = a_lo * b_lo - (((p - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
+    h = u1 * v1
+    c = SPLITTER * u1
+    a_hi = c - (c - u1)
+    a_lo = u1 - a_hi
+    c = SPLITTER * v1
+    b_hi = c - (c - v1)
+    b_lo = v1 - b_hi
+    r = a_lo * b_lo - (((h - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
+    x = p + h
+    z = x - p
+    s = s + (((p - (x - z)) + (h - z)) + r)
+    p = x
+    h = u2 * v2
+    c = SPLITTER * u2
+    a_hi = c - (c - u2)
+    a_lo = u2 - a_hi
+    c = SPLITTER * v2
+    b_hi = c - (c - v2)
+    b_lo = v2 - b_hi
+    r = a_lo * b_lo - (((h - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
+    x = p + h
+    z = x - p
+    s = s + (((p - (x - z)) + (h - z)) + r)
+    return x + s
+
+
 def clip1(x: float) -> float:
     return -1.0 if x < -1 else 1.0 if x > 1 else x
 
@@ -472,7 +509,8 @@ def quick_direction(v) -> tuple[float, float, float]:
         return (x, y, z)
     f = ldexp(1.0, -k)  # exact: k lies in [−1023, 1023]
     x, y, z = x * f, y * f, z * f
-    if k > 0 and (0 < abs(x) < TINY or 0 < abs(y) < TINY or 0 < abs(z) < TINY):
+    if k > 0 and ((-TINY < x < TINY and x) or (-TINY < y < TINY and y)
+                  or (-TINY < z < TINY and z)):  # 0 < |x| < TINY: a subnormal result
         raise EngineNeededError
     return (x, y, z)
 
@@ -498,11 +536,8 @@ def quick_colour(problem: Problem):
     phong = problem.model == "phong"
     n0, n1, n2 = N
     ssN = n0 * n0 + n1 * n1 + n2 * n2
-    if SAFE_LO2 <= ssN <= SAFE_HI2:
-        rN = sqrt(ssN)
-        N_hat = (n0 / rN, n1 / rN, n2 / rN)
-    else:
-        N_hat = normalize(N)
+    rN = sqrt(ssN)  # (cosine_of_directions' √(N·N), whatever the range)
+    N_hat = (n0 / rN, n1 / rN, n2 / rN) if SAFE_LO2 <= ssN <= SAFE_HI2 else normalize(N)
     if V is not None:
         v0, v1, v2 = V
         ssV = v0 * v0 + v1 * v1 + v2 * v2
@@ -530,15 +565,14 @@ def quick_colour(problem: Problem):
     nf = to_float(n) if needs_V else 0.0
     gate = problem.gate_specular
     dr = dg = db = sr = sg = sb = 0.0
-    # The plan (quick_light_plans) of every light first: its facts can fall back to exact ones.
-    plans = []
-    for light, L in zip(lights, Lf, strict=True):
+    # Each light: its plan (quick_light_plans: what it lights, its filtered sign facts), then
+    # its terms (shade()'s loop).
+    for light, L_exact, L in zip(lights, light_vectors, Lf, strict=True):
         I_L = light.I_L
         i0, i1, i2 = I_L[0]._numerator, I_L[1]._numerator, I_L[2]._numerator
         diffuse = bool((i0 and d0) or (i1 and d1) or (i2 and d2))
         specular = bool((i0 and s0) or (i1 and s1) or (i2 and s2))
         if (not diffuse and not specular) or light.in_shadow:
-            plans.append(None)
             continue
         l0, l1, l2 = L
         facts = None
@@ -566,72 +600,35 @@ def quick_colour(problem: Problem):
                         size = (2 * aNL * max(abs(n0), abs(n1), abs(n2))
                                 + NN * max(abs(l0), abs(l1), abs(l2)))
                         if c > 256 * U * size * max(abs(v0), abs(v1), abs(v2)) + 1e-300:
-                            facts = (sNL, 1, False, False, None)
+                            facts = spec_sign = 1
                     else:
-                        facts = (sNL, -1, False, False, None)
+                        facts = spec_sign = -1
         if facts is None:
             f = point_facts(problem, light, N, V if V is not None else N, L)
-            facts = (f.N_dot_L_sign, f.spec_sign, f.mirror, f.half_undefined, f.inside_cone)
-            if facts[4] is False:
-                plans.append(None)
+            if f.inside_cone is False:
                 continue
-        if specular and gate and facts[0] <= 0:
+            sNL, spec_sign, mirror, half_undefined = (
+                f.N_dot_L_sign, f.spec_sign, f.mirror, f.half_undefined
+            )
+            inside_cone = f.inside_cone
+        else:
+            mirror = half_undefined = False
+        if specular and gate and sNL <= 0:
             specular = False
-        plans.append((diffuse, specular, facts))
-    for plan, light, L_exact, L in zip(plans, lights, light_vectors, Lf, strict=True):
-        if plan is None:
-            continue
-        diffuse, specular, (sNL, spec_sign, mirror, half_undefined, inside_cone) = plan
-        I_L = light.I_L
         try:
             Ir = I_L[0]._numerator / I_L[0]._denominator
             Ig = I_L[1]._numerator / I_L[1]._denominator
             Ib = I_L[2]._numerator / I_L[2]._denominator
         except OverflowError:
             raise EngineNeededError from None
-        l0, l1, l2 = L
         ssL = l0 * l0 + l1 * l1 + l2 * l2
-        if SAFE_LO2 <= ssL <= SAFE_HI2:
-            rL = sqrt(ssL)
-            L_hat = (l0 / rL, l1 / rL, l2 / rL)
-        else:
-            L_hat = normalize(L)
-        # cosine_of_directions(N, L): Dot2 (two_product, inline) over the lengths, clipped
-        d = sqrt(ssN) * sqrt(ssL)
+        rL = sqrt(ssL)
+        L_hat = (l0 / rL, l1 / rL, l2 / rL) if SAFE_LO2 <= ssL <= SAFE_HI2 else normalize(L)
+        # cosine_of_directions(N, L): Dot2 over the lengths, clipped
+        d = rN * rL
         if not d > 0:
             raise EngineNeededError
-        p = n0 * l0
-        t = SPLITTER * n0
-        a_hi = t - (t - n0)
-        a_lo = n0 - a_hi
-        t = SPLITTER * l0
-        b_hi = t - (t - l0)
-        b_lo = l0 - b_hi
-        e = a_lo * b_lo - (((p - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
-        h = n1 * l1
-        t = SPLITTER * n1
-        a_hi = t - (t - n1)
-        a_lo = n1 - a_hi
-        t = SPLITTER * l1
-        b_hi = t - (t - l1)
-        b_lo = l1 - b_hi
-        r = a_lo * b_lo - (((h - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
-        x = p + h
-        z = x - p
-        e = e + (((p - (x - z)) + (h - z)) + r)
-        p = x
-        h = n2 * l2
-        t = SPLITTER * n2
-        a_hi = t - (t - n2)
-        a_lo = n2 - a_hi
-        t = SPLITTER * l2
-        b_hi = t - (t - l2)
-        b_lo = l2 - b_hi
-        r = a_lo * b_lo - (((h - a_hi * b_hi) - a_lo * b_hi) - a_hi * b_lo)
-        x = p + h
-        z = x - p
-        e = e + (((p - (x - z)) + (h - z)) + r)
-        raw = (x + e) / d
+        raw = dot2_flat(n0, n1, n2, l0, l1, l2) / d
         raw = -1.0 if raw < -1 else 1.0 if raw > 1 else raw
         if sNL == 0:
             raw = 0.0
@@ -656,21 +653,30 @@ def quick_colour(problem: Problem):
             f = N_dot_L if scale is None else N_dot_L * scale
             dr, dg, db = dr + f * (Ir * kdr), dg + f * (Ig * kdg), db + f * (Ib * kdb)
         if specular:
-            if phong:
-                u = reflect(L_hat, N_hat, raw)
-                v = V_hat
+            if phong:  # reflect(L_hat, N_hat, raw): R̂ = 2N̂(N̂·L̂) − L̂, renormalized
+                u0 = 2 * N_hat[0] * raw - L_hat[0]
+                u1 = 2 * N_hat[1] * raw - L_hat[1]
+                u2 = 2 * N_hat[2] * raw - L_hat[2]
+                ss = u0 * u0 + u1 * u1 + u2 * u2
+                if SAFE_LO2 <= ss <= SAFE_HI2:
+                    ru = sqrt(ss)
+                    u0, u1, u2 = u0 / ru, u1 / ru, u2 / ru
+                else:
+                    u0, u1, u2 = normalize((u0, u1, u2))
+                w0, w1, w2 = V_hat
             else:
-                u = N_hat
-                v = half_vector(L_hat, V_hat)
-            w0, w1, w2 = u[0] - v[0], u[1] - v[1], u[2] - v[2]
-            gap = (w0 * w0 + w1 * w1 + w2 * w2) / 2
+                u0, u1, u2 = N_hat
+                w0, w1, w2 = half_vector(L_hat, V_hat)
+            # one_minus_dot(u, w): ‖u − w‖²/2, in [0, 2]
+            x, y, z = u0 - w0, u1 - w1, u2 - w2
+            gap = (x * x + y * y + z * z) / 2
             gap = 0.0 if gap < 0 else 2.0 if gap > 2 else gap
             if mirror:
                 gap = 0.0
             elif spec_sign == 0:
                 gap = 1.0
             far = gap > 0.5
-            spec_dot_raw = dot2(u, v) if far else 1.0 - gap
+            spec_dot_raw = dot2_flat(u0, u1, u2, w0, w1, w2) if far else 1.0 - gap
             if half_undefined:
                 spec_dot_raw = 0.0
             if not (spec_sign or 0) > 0:
@@ -685,8 +691,10 @@ def quick_colour(problem: Problem):
                 spec_factor = value if gap < 1 else 0.0 * value
             f = spec_factor if scale is None else spec_factor * scale
             sr, sg, sb = sr + f * (Ir * ksr), sg + f * (Ig * ksg), sb + f * (Ib * ksb)
-    I_unclamped = finite(((ar + dr) + sr, (ag + dg) + sg, (ab + db) + sb))
-    r, g, b = I_unclamped
+    r, g, b = (ar + dr) + sr, (ag + dg) + sg, (ab + db) + sb
+    if (r - r) or (g - g) or (b - b):  # finite(): x − x is 0 for a finite x, else NaN (true)
+        raise EngineNeededError
+    I_unclamped = (r, g, b)
     return (
         (0.0 if r < 0 else 1.0 if r > 1 else r, 0.0 if g < 0 else 1.0 if g > 1 else g,
          0.0 if b < 0 else 1.0 if b > 1 else b),
