@@ -526,9 +526,6 @@ def quick_colour(problem: Problem):
     if problem.sweep is not None or problem.sphere is not None or problem.occluders:
         raise EngineNeededError  # problem.extra
     N = quick_direction(problem.N)
-    light_vectors = [light.L if light.L is not None else problem.light_vector(light)
-                     for light in lights]
-    Lf = [quick_direction(L) for L in light_vectors]
     ks = problem.k_s
     s0, s1, s2 = ks[0]._numerator, ks[1]._numerator, ks[2]._numerator
     needs_V = bool(lights) and bool(s0 or s1 or s2)
@@ -565,9 +562,11 @@ def quick_colour(problem: Problem):
     nf = to_float(n) if needs_V else 0.0
     gate = problem.gate_specular
     dr = dg = db = sr = sg = sb = 0.0
-    # Each light: its plan (quick_light_plans: what it lights, its filtered sign facts), then
-    # its terms (shade()'s loop).
-    for light, L_exact, L in zip(lights, light_vectors, Lf, strict=True):
+    # Each light: its direction (for every light, as shade() makes them all first), its plan
+    # (quick_light_plans: what it lights, its filtered sign facts), then its terms.
+    for light in lights:
+        L_exact = light.L if light.L is not None else problem.light_vector(light)
+        L = quick_direction(L_exact)
         I_L = light.I_L
         i0, i1, i2 = I_L[0]._numerator, I_L[1]._numerator, I_L[2]._numerator
         diffuse = bool((i0 and d0) or (i1 and d1) or (i2 and d2))
