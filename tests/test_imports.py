@@ -27,7 +27,8 @@ try:
     main()
 except SystemExit:
     pass
-heavy = sorted({m.split(".")[0] for m in sys.modules} & set(json.loads(sys.argv_heavy)))
+heavy = sorted(({m.split(".")[0] for m in sys.modules} | set(sys.modules))
+               & set(json.loads(sys.argv_heavy)))
 sys.__stderr__.write("\\nLOADED " + json.dumps(heavy) + "\\n")
 """
 
@@ -40,8 +41,8 @@ CASES = {
 }
 
 
-def loaded(args: list[str]) -> set[str]:
-    code = PROBE.replace("json.loads(sys.argv_heavy)", repr(list(HEAVY)))
+def loaded(args: list[str], heavy=HEAVY) -> set[str]:
+    code = PROBE.replace("json.loads(sys.argv_heavy)", repr(list(heavy)))
     run = subprocess.run(
         [sys.executable, "-c", code, json.dumps(args)],
         cwd=ROOT, capture_output=True, text=True, timeout=120,
@@ -55,6 +56,13 @@ def loaded(args: list[str]) -> set[str]:
 def test_heavy_modules_per_command(name):
     args, allowed = CASES[name]
     assert loaded(args) == allowed
+
+
+@pytest.mark.parametrize("name", ["help", "list", "solve-float64-json"])
+def test_light_commands_load_no_rich(name):
+    """--help, list (its output not a terminal: plaintext.listing_plain) and a float64 JSON
+    point print without rich's console and table (≈ 3× python -c pass of imports)."""
+    assert loaded(CASES[name][0], heavy=("rich.console", "rich.table", "rich.text")) == set()
 
 
 def test_float64_json_output_is_the_engines():

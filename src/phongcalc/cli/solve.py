@@ -330,9 +330,15 @@ def list_(
     if isinstance(shown, str):
         sys.stdout.write(shown)
     else:
-        from rich.console import Console
+        from ..plaintext import listing_plain
 
-        Console().print(shown)
+        text = listing_plain(listing)  # rich's characters without rich, where they are plain
+        if text is not None:
+            sys.stdout.write(text)
+        else:
+            from rich.console import Console
+
+            Console().print(shown)
     for message in listing.errors:  # one line each on stderr, as every command reports a bad input
         fail(message)
     if listing.errors:
