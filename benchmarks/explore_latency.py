@@ -1,20 +1,23 @@
-"""Latency of ``phongcalc explore``: from a key press to the redrawn derivation.
+"""Latency of ``phongcalc explore``: from a key press to the redrawn derivation on screen.
 
     .venv/bin/python benchmarks/explore_latency.py [--problem q08] [--presses 40]
 
-Drives the app headlessly (Textual's pilot, a 150×45 terminal) on point P and nudges light 1's
-L z with → and ← in turn (so N̂·L̂, R̂ and every term change). For each press it measures
+Runs the app headlessly (a 150×45 terminal) on point P and nudges light 1's L z with → and ←
+in turn (so N̂·L̂, R̂ and every term change). A key press is posted to the app as the terminal
+driver posts it, and the clock stops when the frame that shows its result has been composed
+and encoded as the escape sequences a terminal would be sent (the headless driver skips that
+step; here it is done, and thrown away, so the time is what a terminal session pays). Rows:
 
-- **float64**: from the key press until the float64 derivation, the status, the picture and the
-  field list are on the (virtual) screen: the pilot returns once the app has handled the key
-  and the screen has been refreshed;
-- **exact**: from the key press until the exact derivation (sympy, in the worker thread) is on
-  screen, with the rest delay set to its shortest (1 ms), so this is the computation's time;
-  in use the app waits for 0.25 s of rest first;
+- **float64**: key → the frame with the float64 derivation, the field, the status and the
+  sphere of the new scene, one press at a time (the app idle before each);
+- **held key**: presses every 33 ms (a terminal's key repeat), key → the frame that shows it,
+  for every press (a press the app coalesced into a later frame counts until that frame);
+- **exact**: key → the frame with the exact derivation (sympy, in the worker thread), with the
+  rest delay at its shortest (1 ms), so this is the computation's time; in use the app first
+  waits for the scene to rest;
 
-and, apart from the app, the library calls one redraw makes (float64 shade + derive + printer,
-and the sphere preview). Prints a Markdown table of medians and 90th percentiles (ms). The
-machine is shared: the load average is printed with the table.
+and, apart from the app, the library calls one redraw makes. Prints a Markdown table of medians
+and 90th percentiles (ms) with the load average: the machine is shared.
 """
 
 from __future__ import annotations
@@ -31,10 +34,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 os.chdir(ROOT)
 
+from textual import events  # noqa: E402
+
 from phongcalc.explore import model  # noqa: E402
 from phongcalc.explore.app import ExploreApp  # noqa: E402
 
 SIZE = (150, 45)
+FIELD = ("lights", 0, "L", 2)
 
 
 def percentile(xs: list[float], q: float) -> float:
@@ -42,55 +48,112 @@ def percentile(xs: list[float], q: float) -> float:
     return xs[min(len(xs) - 1, round(q * (len(xs) - 1)))]
 
 
-async def float64_presses(path: Path, presses: int) -> tuple[list[float], ...]:
-    """(key → on screen, the app's handling of the key alone, a key that does nothing)."""
+class Frames:
+    """Every frame the app composes: (time it was encoded, what it showed)."""
+
+    def __init__(self, app: ExploreApp):
+        self.app, self.log = app, []
+        display = app._display
+
+        def timed(screen, renderable):
+            display(screen, renderable)
+            if renderable is not None and screen is app.screen:
+                if hasattr(renderable, "render_segments"):
+                    renderable.render_segments(app.console)  # what a terminal would be sent
+                self.log.append((time.perf_counter(), shown(app)))
+
+        app._display = timed
+
+    async def until(self, test, since: int, timeout: float = 30.0) -> float:
+        """The time of the first frame from ``since`` on whose state passes ``test``."""
+        end = time.perf_counter() + timeout
+        while time.perf_counter() < end:
+            for t, state in self.log[since:]:
+                if test(state):
+                    return t
+            await asyncio.sleep(0.0005)
+        raise TimeoutError("no frame showed the press")
+
+
+def shown(app: ExploreApp) -> tuple:
+    """(the scene's generation on screen, its precision)."""
+    return (getattr(app, "shown_generation", app.generation), app.shown_precision)
+
+
+def press(app: ExploreApp, k: int) -> None:
+    key = "right" if k % 2 == 0 else "left"
+    app.post_message(events.Key(key, None))
+
+
+async def start(app: ExploreApp, pilot) -> Frames:
+    await pilot.pause()
+    app.fields.cursor = [f.path for f in app.fields.fields].index(FIELD)
+    frames = Frames(app)
+    await pilot.pause()
+    return frames
+
+
+async def idle(pilot, app) -> None:
+    await pilot.pause()
+    await asyncio.sleep(0.05)
+
+
+async def float64_presses(path: Path, presses: int) -> list[float]:
     app = ExploreApp(model.Scene.open(path), rest=None)
-    times, handling, idle = [], [], []
+    times = []
     async with app.run_test(size=SIZE) as pilot:
-        await pilot.pause()
-        app.fields.cursor = [f.path for f in app.fields.fields].index(("lights", 0, "L", 2))
+        frames = await start(app, pilot)
         for k in range(presses + 2):
-            before = app.generation
+            await idle(pilot, app)
+            target, since = app.generation + 1, len(frames.log)
             t = time.perf_counter()
-            await pilot.press("right" if k % 2 == 0 else "left")
-            elapsed = time.perf_counter() - t
-            assert app.generation == before + 1 and app.shown_precision == "float64"
-            t = time.perf_counter()
-            app.fields.action_nudge(1 if k % 2 == 0 else -1, False)  # as the binding calls it
-            handled = time.perf_counter() - t
-            await pilot.pause()
-            t = time.perf_counter()
-            await pilot.press("f12")  # bound to nothing: the pilot's and a frame's own cost
-            nothing = time.perf_counter() - t
+            press(app, k)
+            done = await frames.until(lambda s, g=target: s[0] >= g, since)
             if k >= 2:  # the first presses warm the caches
-                times.append(elapsed)
-                handling.append(handled)
-                idle.append(nothing)
-    return times, handling, idle
+                times.append(done - t)
+    return times
+
+
+async def held_key(path: Path, presses: int, period: float = 1 / 30) -> list[float]:
+    app = ExploreApp(model.Scene.open(path), rest=None)
+    async with app.run_test(size=SIZE) as pilot:
+        frames = await start(app, pilot)
+        await idle(pilot, app)
+        first, since = app.generation + 1, len(frames.log)
+        sent = []
+        t0 = time.perf_counter()
+        for k in range(presses):
+            while time.perf_counter() < t0 + k * period:
+                await asyncio.sleep(0.0005)
+            sent.append(time.perf_counter())
+            press(app, 2 * (k // 2) + k % 2)  # →, ←, →, …
+        await frames.until(lambda s: s[0] >= first + presses - 1, since)
+        log = frames.log[since:]
+    # A press is shown by the first frame whose generation has reached it.
+    return [next(t for t, s in log if s[0] >= first + k) - sent[k] for k in range(presses)]
 
 
 async def exact_presses(path: Path, presses: int) -> list[float]:
     app = ExploreApp(model.Scene.open(path), rest=0)
     times = []
     async with app.run_test(size=SIZE) as pilot:
-        await pilot.pause()
         await app.settled()
-        app.fields.cursor = [f.path for f in app.fields.fields].index(("lights", 0, "L", 2))
+        frames = await start(app, pilot)
         for k in range(presses + 2):
-            t = time.perf_counter()
-            await pilot.press("right" if k % 2 == 0 else "left")
             await app.settled()
-            await pilot.pause()
-            elapsed = time.perf_counter() - t
-            assert app.shown_precision == "exact"
+            await idle(pilot, app)
+            target, since = app.generation + 1, len(frames.log)
+            t = time.perf_counter()
+            press(app, k)
+            done = await frames.until(lambda s, g=target: s[0] >= g and s[1] == "exact", since)
             if k >= 2:
-                times.append(elapsed)
+                times.append(done - t)
     return times
 
 
 def library_calls(path: Path, repeats: int) -> dict[str, list[float]]:
     scene = model.Scene.open(path)
-    field = next(f for f in scene.fields if f.path == ("lights", 0, "L", 2))
+    field = next(f for f in scene.fields if f.path == FIELD)
     out: dict[str, list[float]] = {"derivation": [], "picture": [], "exact": []}
     for k in range(repeats + 2):
         scene = scene.nudged(field, 1 if k % 2 == 0 else -1)
@@ -115,21 +178,21 @@ def main() -> None:
     parser.add_argument("--presses", type=int, default=40)
     args = parser.parse_args()
     path = model.resolve(args.problem)
+    load = [os.getloadavg()[0]]
     rows = []
     calls = library_calls(path, args.presses)
     rows.append(("library: float64 shade + derive + text printer", calls["derivation"]))
     rows.append(("library: sphere preview, 32², batch path", calls["picture"]))
     rows.append(("library: exact shade + derive + text printer", calls["exact"]))
-    on_screen, handling, idle = asyncio.run(float64_presses(path, args.presses))
-    rows.append(("app: a nudge handled (model, derivation, widgets updated; not painted)",
-                 handling))
-    rows.append(("key press → float64 derivation on screen", on_screen))
-    rows.append(("key press bound to nothing (the pilot's and Textual's floor)", idle))
-    rows.append(("key press → exact derivation on screen", asyncio.run(
-        exact_presses(path, max(4, args.presses // 4)))))
-    load = os.getloadavg()
-    print(f"{path.name}, {args.presses} presses, terminal {SIZE[0]}×{SIZE[1]}, "
-          f"load average {load[0]:.1f} on {os.cpu_count()} CPUs\n")
+    rows.append(("key press → float64 derivation on screen",
+                 asyncio.run(float64_presses(path, args.presses))))
+    rows.append(("held key (a press every 33 ms) → its frame",
+                 asyncio.run(held_key(path, args.presses))))
+    rows.append(("key press → exact derivation on screen",
+                 asyncio.run(exact_presses(path, max(4, args.presses // 4)))))
+    load.append(os.getloadavg()[0])
+    print(f"{path.name}, {args.presses} presses, terminal {SIZE[0]}×{SIZE[1]}, load average "
+          f"{load[0]:.1f} before, {load[1]:.1f} after, on {os.cpu_count()} CPUs\n")
     print("| what | median (ms) | 90th percentile (ms) | presses |")
     print("|---|---:|---:|---:|")
     for name, times in rows:

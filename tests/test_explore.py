@@ -6,17 +6,22 @@ scenes the keys make; verdicts from ``check``'s own doctest (0.5443 is V reverse
 """
 
 import asyncio
+import html
 import io
 import math
+import re
 import subprocess
 import sys
 import tomllib
+from dataclasses import replace
 from decimal import Decimal
 from fractions import Fraction
 
 import numpy as np
 import pytest
+from rich.cells import cell_len
 from rich.console import Console
+from textual import events
 from typer.testing import CliRunner
 
 from conftest import ROOT
@@ -24,8 +29,9 @@ from phongcalc.cli import app as cli
 from phongcalc.engine import shade
 from phongcalc.errors import ProblemError
 from phongcalc.explore import model
-from phongcalc.explore.app import ExploreApp
+from phongcalc.explore.app import EXACT_LOCK, ExploreApp
 from phongcalc.load import load_problem
+from phongcalc.render import plain_text
 from phongcalc.steps import derive
 
 POINT_P = "problems/q08-point-p.toml"
@@ -58,7 +64,7 @@ def plain(widget) -> str:
     return console.file.getvalue()
 
 
-def run(app, script, size=(120, 40)):
+def run(app, script, size=(130, 40)):
     """Run ``script(pilot)`` against ``app`` headlessly."""
 
     async def main():
@@ -268,6 +274,12 @@ def test_toml_values_are_exact():
 
 
 # The app, headless ------------------------------------------------------------------------------
+def goto(app, *path):
+    """Put the field list's cursor on the field at ``path`` (as ↓ presses would)."""
+    app.fields.cursor = [f.path for f in app.fields.fields].index(path)
+    app.fields.redraw()
+
+
 def test_point_p_opens_with_its_question_and_the_exact_answer():
     app = ExploreApp(model.Scene.open(POINT_P), rest=0)
 
@@ -289,11 +301,6 @@ def test_point_p_opens_with_its_question_and_the_exact_answer():
     run(app, script)
 
 
-def goto(app, *path):
-    """Put the field list's cursor on the field at ``path`` (as ↓ presses would)."""
-    app.fields.cursor = [f.path for f in app.fields.fields].index(path)
-
-
 def test_raising_n_and_turning_the_light_redraw_every_step_and_undo_goes_back():
     app = ExploreApp(model.Scene.open(POINT_P), rest=None)  # float64 only: the knob moving
 
@@ -304,30 +311,107 @@ def test_raising_n_and_turning_the_light_redraw_every_step_and_undo_goes_back():
         await pilot.press("up", "up", "up")
         assert app.fields.field.path == ("geometry", "V", 2)
         goto(app, "material", "n")
-        await pilot.press("right", "right", "right")
+        await pilot.press("right", "right", "right")  # n on the R10 log scale: 50 → 63 → 80
         assert app.fields.texts["f-material-n"] == "100" and app.scene.problem().n == 100
         assert "▶ n             100" in app.fields.render().plain
         d = app.derivation
         assert app.shown_precision == "float64"
         assert d.value("spec_factor", 0).decimal == 1.0  # R̂·V̂ = 1 at P: any n gives 1
         assert "max(0, R̂·V̂)^n = max(0, 1)^100" in plain(app.query_one("#derivation"))
-        # Turn the light: L = ⟨−10, 0, 1⟩.
+        await pilot.press("shift+right")  # a decade at once
+        assert app.scene.problem().n == 1000
+        # Turn the light: L = ⟨−10, 0, 1⟩, then shift: ⟨−10, 0, 11⟩ (10 steps of 1).
         goto(app, "lights", 0, "L", 2)
         await pilot.press("right")
         d = app.derivation
         N_dot_L = 22 / (math.sqrt(8) * math.sqrt(101))
         assert d.value("N_dot_L", 0).decimal == pytest.approx(N_dot_L, rel=1e-14)
-        want = phong((-2, 0, 2), (-10, 0, 1), (0, 0, 10), 0.2, 0.6, 0.6, 0.5, 100)
+        want = phong((-2, 0, 2), (-10, 0, 1), (0, 0, 10), 0.2, 0.6, 0.6, 0.5, 1000)
         assert d.value("I_unclamped").decimal[0] == pytest.approx(want, rel=1e-13)
         assert d.value("I_unclamped").decimal[2] == 0.0
         assert f"{want:.12f}"[:12] in plain(app.query_one("#derivation"))
-        # Undo: the light back, then the three nudges of n at once.
+        await pilot.press("shift+right")
+        assert app.scene.problem().lights[0].L == (-10, 0, 11)
+        await app.settled()  # the picture follows, from its worker thread
+        assert app.picture_generation == app.generation
+        # The sphere is the turned light's: its marked pixel is the derivation's colour.
+        rgb = app.picture.rgb
+        row, col = app.picture.marked
+        final = app.derivation.value("I").decimal
+        assert rgb[row, col] == pytest.approx(final, abs=0.03)
+        # Undo: the light back at once (its two nudges), then n's four nudges at once.
         await pilot.press("ctrl+z")
         assert app.fields.texts["f-lights-0-L-2"] == "0"
-        assert app.derivation.value("I_unclamped").decimal[0] == pytest.approx(POINT_P_I)
         await pilot.press("ctrl+z")
         assert app.fields.texts["f-material-n"] == "50" and app.scene.problem().n == 50
         assert not app.scene.edited
+        assert app.derivation.value("I_unclamped").decimal[0] == pytest.approx(POINT_P_I)
+
+    run(app, script)
+
+
+def test_a_held_key_is_one_redraw_of_the_scene_as_it_is_then():
+    """Key repeats queued while the app draws: every one moves the value, one redraw shows it."""
+    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+    drawn = []
+    show = app.show_derivation
+
+    def recorded(problem, precision, *args):
+        drawn.append(problem.lights[0].L)
+        show(problem, precision, *args)
+
+    app.show_derivation = recorded
+
+    async def script(pilot):
+        goto(app, "lights", 0, "L", 2)
+        drawn.clear()
+        for _ in range(5):  # as a terminal sends a held key: all queued before the app runs
+            app.post_message(events.Key("right", None))
+        await pilot.pause()
+        await app.settled()
+        assert app.scene.problem().lights[0].L == (-10, 0, 5)
+        assert drawn == [(-10, 0, 5)]  # one redraw, of the last scene; none of the others
+        N_dot_L = app.derivation.value("N_dot_L", 0).decimal
+        assert N_dot_L == pytest.approx(30 / (math.sqrt(8) * math.sqrt(125)), rel=1e-14)
+
+    run(app, script)
+
+
+def test_the_exact_derivation_never_blocks_the_keys_and_stale_results_are_dropped():
+    app = ExploreApp(model.Scene.open(POINT_P), rest=0)
+    shown = []
+    show = app.show_derivation
+
+    def recorded(problem, precision, *args):
+        shown.append((precision, problem.lights[0].L))
+        show(problem, precision, *args)
+
+    app.show_derivation = recorded
+
+    async def script(pilot):
+        await app.settled()
+        goto(app, "lights", 0, "L", 2)
+        shown.clear()
+        with EXACT_LOCK:  # an exact computation that takes as long as this block
+            await pilot.press("right")  # its exact job starts after 1 ms and waits
+            await pilot.pause(0.05)
+            await pilot.press("right")  # the keys go on meanwhile, in float64
+            assert app.fields.texts["f-lights-0-L-2"] == "2"
+            assert app.shown_precision == "float64"
+            assert app.derivation.value("N_dot_L", 0).decimal == pytest.approx(
+                24 / (math.sqrt(8) * math.sqrt(104)), rel=1e-14)
+        await app.settled()
+        # The first scene's exact result never reached the screen; the last one's did.
+        assert shown == [("float64", (-10, 0, 1)), ("float64", (-10, 0, 2)),
+                         ("exact", (-10, 0, 2))]
+        assert app.shown_precision == "exact"
+        N_dot_L = app.derivation.value("N_dot_L", 0)
+        assert N_dot_L.exact is not None and "√" in N_dot_L.exact  # 24/(√8·√104), exactly
+        assert N_dot_L.decimal == pytest.approx(24 / (math.sqrt(8) * math.sqrt(104)), rel=1e-15)
+        # A late result for an older scene is dropped too.
+        before = app.derivation
+        app.exact_done(app.generation - 1, app.scene.problem(), "stale", None)
+        assert app.derivation is before
 
     run(app, script)
 
@@ -340,7 +424,8 @@ def test_typed_values_show_the_loaders_message_inline_and_never_crash():
         goto(app, "material", "k_d", 0)
         await pilot.press("a", "b", "c")  # typing replaces the value; checked at each key
         assert '[material] "k_d"[0] is "abc", not a number' in app.fields.errors[key]
-        assert '"abc", not a number' in app.fields.render().plain  # shown under the field
+        shown = " ".join(strip.text.strip() for strip in app.fields.strips)
+        assert '"abc", not a number' in shown  # under the field, wrapped in its panel
         await pilot.press("enter")
         assert "(not applied)" in app.fields.errors[key]
         assert app.scene.problem().k_d[0] == Fraction(3, 5)  # the scene keeps its last value
@@ -366,44 +451,51 @@ def test_typed_values_show_the_loaders_message_inline_and_never_crash():
     run(app, script)
 
 
-def test_a_typed_answer_gets_checks_verdict_and_diagnosis():
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
-
-    async def script(pilot):
-        await pilot.press("ctrl+t")
-        await pilot.press(*"0.5443", "enter")
-        await app.checked_event.wait()
-        await pilot.pause()
-        verdict = plain(app.query_one("#verdict"))
-        assert "✗ Wrong: I = 0.5443" in verdict and "V_reversed" in verdict
-        await pilot.press("ctrl+t")
-        await pilot.press(*"1,1,0", "enter")
-        await app.checked_event.wait()
-        await pilot.pause()
-        assert "✓ Right: I = 1,1,0" in plain(app.query_one("#verdict"))
-
-    run(app, script)
-
-
-def test_save_writes_a_file_the_loader_reads_and_refuses_an_existing_one(tmp_path):
+def test_an_answer_gets_checks_verdict_and_a_saved_scene_reads_back(tmp_path):
     app = ExploreApp(model.Scene.open(POINT_P), rest=None)
     target = tmp_path / "scene.toml"
 
     async def script(pilot):
+        prompt = app.query_one("#prompt")
+        field = app.query_one("#prompt-input")
+        await pilot.press("ctrl+t")
+        assert prompt.kind == "answer" and field.has_focus
+        await pilot.press(*"0.5443", "enter")  # V reversed (check's own doctest)
+        await app.checked_event.wait()
+        await pilot.pause()
+        verdict = plain(app.query_one("#verdict"))
+        assert "✗ Wrong: I = 0.5443" in verdict and "V_reversed" in verdict
+        assert "First wrong step" in verdict and prompt.kind is None
+        await pilot.press("ctrl+t")
+        field.value = "1,1,0"
+        await pilot.press("enter")
+        await app.checked_event.wait()
+        await pilot.pause()
+        assert "✓ Right: I = 1,1,0" in plain(app.query_one("#verdict"))
+        # Save: n raised once, then read back by the loader; an existing file is refused.
         goto(app, "material", "n")
-        await pilot.press("right")
-        await pilot.press("ctrl+s")
-        prompt = app.screen.query_one("#prompt-input")
-        assert prompt.value == "q08-point-p-explored.toml"
-        prompt.value = str(target)
+        await pilot.press("right", "ctrl+s")
+        assert prompt.kind == "save" and field.value == "q08-point-p-explored.toml"
+        field.value = str(target)
         await pilot.press("enter")
-        assert load_problem(target).n == 63
+        assert prompt.kind is None and app.saved == target
+        loaded = load_problem(target)
+        assert loaded.n == 63 and "edited from q08-point-p.toml" in loaded.source
+        assert derive(shade(loaded, "exact")).checks == {"I": True, "I_unclamped": True}
         await pilot.press("ctrl+s")
-        app.screen.query_one("#prompt-input").value = str(target)
+        field.value = str(target)
         await pilot.press("enter")
-        assert "exists" in plain(app.screen.query_one("#prompt-error"))
+        assert "exists" in plain(app.query_one("#prompt-error")) and prompt.kind == "save"
         await pilot.press("escape")
-        assert app.screen.id != "save"
+        assert prompt.kind is None and app.fields.has_focus
+        # Help: the keys, closed again by f1.
+        await pilot.press("f1")
+        keys = plain(app.query_one("#help"))
+        for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →"):
+            assert key in keys
+        assert app.query_one("#help").is_open
+        await pilot.press("f1")
+        assert not app.query_one("#help").is_open and app.fields.has_focus
 
     run(app, script)
 
@@ -416,6 +508,7 @@ def test_the_lecture_tour_steps_through_the_questions_in_order():
         seen = []
         for _ in range(3):
             await pilot.press("ctrl+n")
+            await app.settled()
             seen.append(app.scene.origin.split("/")[-1])
             if seen[-1] == "q09-grey-world-sweep.toml":  # a sweep: the chart, no sphere
                 assert "sweep" in plain(app.query_one("#caption"))
@@ -431,28 +524,57 @@ def test_the_lecture_tour_steps_through_the_questions_in_order():
     run(app, script)
 
 
-def test_help_lists_the_keys_and_stale_exact_results_are_discarded():
+def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width():
+    """What the screen shows of the derivation is ``solve``'s text at the view's width."""
     app = ExploreApp(model.Scene.open(POINT_P), rest=None)
 
+    def on_screen(view) -> list[str]:
+        region = view.content_region  # the view on the screen, less its scroll bar
+        strips = app.screen._compositor.render_strips()
+        width = view.text_width
+        return [strips[y].crop(region.x, region.x + width).text.rstrip()
+                for y in range(region.y, region.y + region.height)]
+
     async def script(pilot):
-        before = app.derivation
-        app.exact_done(app.generation - 1, app.scene.problem(), "stale", None)
-        assert app.derivation is before and app.shown_precision == "float64"
-        await pilot.press("f1")
-        keys = plain(app.screen.query_one("#help-keys"))
-        for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →"):
-            assert key in keys
-        await pilot.press("escape")
-        assert not app.screen.query("#help-keys")
+        view = app.query_one("#derivation")
+        widths = []
+        for size in ((130, 48), (160, 48), (210, 48)):
+            await pilot.resize_terminal(*size)
+            await app.settled()
+            width = view.text_width
+            widths.append(width)
+            printed = plain_text([replace(app.derivation, reading=None)], width=width)
+            lines = [line.rstrip() for line in printed.splitlines()]
+            shown = on_screen(view)
+            top = view.scroll_offset.y
+            assert shown == (lines + [""] * len(shown))[top:top + len(shown)], width
+            assert view.plain().split() == printed.split()  # token for token, all of it
+            assert max(cell_len(line) for line in lines) <= width
+        assert len(set(widths)) == 3 and "√8 =" in view.plain()
+        # The screenshot (SVG) draws each text as wide as its cells: the hat of N̂ (a
+        # combining mark) no longer pushes "√8 " over the "=" after it.
+        svg = app.export_screenshot()
+        runs = re.findall(r'<text [^>]*x="([0-9.]+)"[^>]*textLength="([0-9.]+)"[^>]*'
+                          r'clip-path="url\(#[^)]*-line-(\d+)\)">([^<]*)</text>', svg)
+        ends: dict = {}
+        for x, length, line, text in runs:
+            if "N̂" in html.unescape(text):
+                assert float(length) == pytest.approx(12.2 * cell_len(html.unescape(text)))
+            assert float(x) >= ends.get(line, 0) - 1e-6  # no run starts inside the last one
+            ends[line] = float(x) + float(length)
 
     run(app, script)
 
 
-# Snapshots of the lecture problems --------------------------------------------------------------
-@pytest.mark.parametrize("name", [p.stem for p in sorted((ROOT / "problems").glob("q*.toml"))])
+# Snapshots: one of each kind of lecture problem (a point and its sphere; a sweep's chart) ------
+@pytest.mark.parametrize("name", ["q08-point-p", "q09-grey-world-sweep"])
 def test_snapshot_of_a_lecture_problem(snap_compare, name):
     app = ExploreApp(model.Scene.open(f"problems/{name}.toml"), rest=None)
-    assert snap_compare(app, terminal_size=(140, 44))
+
+    async def settled(pilot):
+        await pilot.app.settled()
+
+    assert snap_compare(app, terminal_size=(140, 44), run_before=settled)
 
 
 # The command ------------------------------------------------------------------------------------

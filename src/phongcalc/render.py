@@ -114,6 +114,7 @@ class Hanging:
         self.lines, self.indent = lines, indent
 
     def __rich_console__(self, console, options):
+        from rich.segment import Segment
         from rich.text import Text
 
         width = max(20, options.max_width - self.indent)
@@ -122,7 +123,13 @@ class Hanging:
                 part.rstrip()
                 out = Text(" " * self.indent)
                 out.append_text(part)
-                yield out
+                if out.cell_len <= options.max_width:
+                    # A line that fits goes out as its segments, as the Text would, without
+                    # being wrapped again (the explorer redraws this on every key).
+                    yield from out.render(console)
+                    yield Segment.line()
+                else:  # too narrow even for 20 columns: the console folds it
+                    yield out
 
 
 def hanging(*lines, indent: int = INDENT) -> Hanging:

@@ -1,15 +1,20 @@
 """The explorer: the scene's inputs on the left, the live derivation, the picture and the checks.
 
-A change (a nudge, a typed value, undo) gives a new :class:`~.model.Scene`; the float64
-derivation and the picture are redrawn at once, and when the scene has rested for ``rest``
-seconds the exact derivation is computed in a worker thread and shown, unless the scene has
-changed meanwhile (each change bumps :attr:`ExploreApp.generation`; older results are dropped).
+A change (a nudge, a typed value, undo) gives a new :class:`~.model.Scene` and bumps
+:attr:`ExploreApp.generation`. The field shows its value at once; the float64 derivation is
+redrawn once for all the changes queued meanwhile (a held key's repeats are coalesced into one
+redraw, the scene as it is then); the sphere preview is computed in a worker thread (at most
+one at a time; a newer result replaces an older one on screen, never the other way round);
+and when the scene has rested for ``rest`` seconds the exact derivation is computed in a
+worker thread and shown, unless the scene has changed meanwhile (stale results are dropped).
 Everything the app shows comes from :mod:`.model`.
 """
 
 from __future__ import annotations
 
 import asyncio
+import html
+import re
 import threading
 from pathlib import Path
 
@@ -17,11 +22,21 @@ from rich.text import Text
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
-from textual.widgets import Footer, RichLog, Static
+from textual.widgets import Static
 
 from ..errors import PhongError
 from . import model
-from .widgets import AnswerScreen, Controls, FieldList, HalfBlocks, HelpScreen, SaveScreen
+from .widgets import (
+    ANSWER_HINT,
+    SAVE_HINT,
+    Controls,
+    DerivationView,
+    FieldList,
+    HalfBlocks,
+    HelpPanel,
+    Prompt,
+    half_block_rows,
+)
 
 EXACT_LOCK = threading.Lock()  # one sympy computation at a time (sympy's caches are shared)
 
@@ -34,10 +49,43 @@ def trouble(exc: BaseException) -> str:
 
 
 def update(static: Static, content) -> None:
-    """Update a Static only when its content changes (an update lays the screen out again)."""
-    if getattr(static, "_shown", None) != content:
-        static.update(content)
+    """Update a Static only when its content changes; lay the screen out again only when its
+    number of lines does (a status or a chart that keeps its height is only repainted)."""
+    shown = getattr(static, "_shown", None)
+    if shown != content:
+        def lines(c):
+            return None if c is None else str(getattr(c, "plain", c)).count("\n")
+
+        static.update(content, layout=shown is None or lines(shown) != lines(content))
         static._shown = content
+
+
+SVG_TEXT = re.compile(r'(<text [^>]*?textLength=")([0-9.]+)("[^>]*>)([^<]*)(</text>)')
+
+
+def svg_in_cells(svg: str) -> str:
+    """A screenshot whose texts are as wide as the cells they fill.
+
+    rich's SVG export sizes each run of text by its characters (``textLength`` = width ×
+    ``len``) but places the next run by cells, so a run with a combining mark (the hat of N̂,
+    L̂, R̂, V̂: one cell, two characters) is drawn a cell too wide, over the space after it:
+    "√8 = ⟨" read "√8= ⟨" in the snapshots. Here each run is sized by its cells.
+    """
+    from rich.cells import cell_len
+
+    def fix(m: re.Match) -> str:
+        text = html.unescape(m[4])
+        chars, cells = len(text), cell_len(text)
+        if not chars or chars == cells:
+            return m[0]
+        length = format(round(float(m[2]) * cells / chars, 4), "g")
+        return f"{m[1]}{length}{m[3]}{m[4]}{m[5]}"
+
+    return SVG_TEXT.sub(fix, svg)
+
+
+KEY_LINE = ("ctrl+t answer · ctrl+s save · ctrl+z undo · ctrl+n next question · f1 help · "
+            "ctrl+q quit")
 
 
 class ExploreApp(App):
@@ -57,6 +105,7 @@ class ExploreApp(App):
     #picture { height: auto; }
     #caption { height: auto; color: $text-muted; margin-bottom: 1; }
     #verdict { height: auto; }
+    #keys { dock: bottom; height: 1; width: 100%; background: $panel; color: $text-muted; }
     """
     BINDINGS = [
         Binding("ctrl+t", "answer", "answer"),
@@ -75,9 +124,15 @@ class ExploreApp(App):
         self.preview_size = preview_size
         self.history: list[model.Scene] = []
         self.last_edit: str | None = None  # the field edited last: its edits undo as one
-        self.generation = 0
+        self.generation = 0  # bumped by every change of the scene
+        self.shown_generation = 0  # the scene's generation whose derivation is on screen
+        self.picture_generation = 0  # and whose picture is
         self.shown_precision: str | None = None
         self.derivation = None  # the derivation on screen
+        self.picture: model.Picture | None = None  # and the picture
+        self._redraw_pending = False
+        self._picture_busy = False
+        self.progress = asyncio.Event()  # set whenever a derivation or a picture lands
         self.settled_event = asyncio.Event()
         self.checked_event = asyncio.Event()  # set when a check's verdict is on screen
         self.last_report = None
@@ -92,23 +147,37 @@ class ExploreApp(App):
             with VerticalScroll(id="top"):
                 yield Static(id="question")
             yield Static(id="status")
-            yield RichLog(id="derivation", wrap=True, markup=False, highlight=False, min_width=40)
+            yield HelpPanel(id="help")
+            yield DerivationView(id="derivation")
+            yield Prompt(id="prompt")
         with Vertical(id="side"):
             yield HalfBlocks(id="sphere")
             yield Static(id="picture")
             yield Static(id="caption")
             yield Static(id="verdict")
-        yield Footer()
+        # The keys in one line: textual's Footer recomposes itself at every change of focus
+        # (a prompt opening, the help), which costs the explorer a frame of a second.
+        yield Static(KEY_LINE, id="keys", markup=False)
+
+    @property
+    def open(self) -> bool:
+        """False once the app is closing (a worker's late result is then dropped)."""
+        return self._running and bool(self.screen_stack)
+
+    def part(self, selector: str):
+        """A widget of the main screen, even while a dialog is on top of it."""
+        return self.screen_stack[0].query_one(selector)
 
     async def on_mount(self) -> None:
         await self.build_controls()
         self.redraw()
+        self.redraw_now()
 
     async def build_controls(self) -> None:
-        fields = self.query_one(FieldList)
+        fields = self.part("#fields")
         fields.show_scene(self.scene, keep_cursor=False)
         fields.focus()
-        self.query_one("#question", Static).update(self.question_text())
+        self.part("#question").update(self.question_text())
 
     def question_text(self) -> Text:
         """The question: title, source and reading; for a lecture question, its place."""
@@ -131,7 +200,7 @@ class ExploreApp(App):
     # The scene changes ----------------------------------------------------------------------
     @property
     def fields(self) -> FieldList:
-        return self.query_one(FieldList)
+        return self.part("#fields")
 
     def commit(self, scene: model.Scene, field: model.Field | None) -> None:
         """Make ``scene`` current; edits of one field in a row are undone together."""
@@ -182,20 +251,32 @@ class ExploreApp(App):
 
     # Redrawing ------------------------------------------------------------------------------
     def redraw(self) -> None:
-        """float64 derivation and picture now; the exact derivation when the scene rests."""
+        """The scene changed: redraw its float64 derivation and picture once the changes
+        queued now are in, and the exact derivation when it rests."""
         self.generation += 1
         self.settled_event.clear()
-        problem = self.scene.problem()
-        self.show_derivation(problem, "float64")
-        self.show_picture(problem)
         if self._rest_timer is not None:
             self._rest_timer.stop()
             self._rest_timer = None
+        if not self._redraw_pending:
+            self._redraw_pending = True
+            self.call_later(self.redraw_now)  # after the keys already queued: one redraw
+
+    def redraw_now(self) -> None:
+        if not self._redraw_pending:
+            return
+        self._redraw_pending = False
+        problem = self.scene.problem()
+        self.show_derivation(problem, "float64")
+        self.shown_generation = self.generation
+        # The picture after the derivation is painted: its thread would slow that frame.
+        self.call_after_refresh(self.start_picture)
         if self.rest is None:
             self.settled_event.set()
         else:
             # (a timer of 0 s divides by zero in textual: the shortest rest is 1 ms)
             self._rest_timer = self.set_timer(max(self.rest, 1e-3), self.start_exact)
+        self.progress.set()
 
     def show_derivation(self, problem, precision: str, derivation=None, error=None) -> None:
         if derivation is None and error is None:
@@ -204,18 +285,15 @@ class ExploreApp(App):
             except Exception as exc:  # noqa: BLE001 - shown in one line, the app goes on
                 error = trouble(exc)
         status = Text()
+        view = self.part("#derivation")
         if error is not None:
             status.append(f"{precision}: {error}", style="bold red")
             if self.derivation is None:
-                self.query_one("#derivation", RichLog).clear()
+                view.clear()
         else:
             self.derivation = derivation
             self.shown_precision = precision
-            log = self.query_one("#derivation", RichLog)
-            top = log.scroll_y  # keep the reader's place in the steps
-            log.clear()
-            log.write(model.derivation_text(derivation), scroll_end=False)
-            log.scroll_to(y=top, animate=False)
+            view.show(model.derivation_parts(derivation))
             label = "exact (sympy)" if precision == "exact" else "float64"
             status.append(f"shown in {label}", style="bold")
             if precision != "exact" and self.rest is not None:
@@ -224,22 +302,51 @@ class ExploreApp(App):
             status.append("  ·  edited (the file's expected answers do not apply)", style="yellow")
         for warning in problem.warnings:
             status.append(f"\nwarning: {warning}", style="yellow")
-        update(self.query_one("#status", Static), status)
+        update(self.part("#status"), status)
 
-    def show_picture(self, problem) -> None:
-        sphere = self.query_one("#sphere", HalfBlocks)
+    def start_picture(self) -> None:
+        """The current scene's picture, computed in a worker thread, one at a time."""
+        if self._picture_busy or self.picture_generation == self.generation:
+            return
+        self._picture_busy = True
+        generation, problem = self.generation, self.scene.problem()
+        self.run_worker(lambda: self.picture_job(generation, problem), thread=True,
+                        group="picture")
+
+    def picture_job(self, generation: int, problem) -> None:
         try:
             pic = model.picture(problem, self.preview_size, width=38, text=False)
-            body, caption = pic.text, pic.caption
+            rows = half_block_rows(pic.rgb, pic.marked) if pic.rgb is not None else None
+            error = None
         except Exception as exc:  # noqa: BLE001
-            pic, body, caption = None, "", f"no picture: {trouble(exc)}"
-        if pic is not None and pic.rgb is not None:  # a sphere: painted by its widget
-            sphere.show(pic.rgb, pic.marked)
-            body = ""
+            pic, rows, error = None, None, f"no picture: {trouble(exc)}"
+        self.call_from_thread(self.picture_done, generation, pic, rows, error)
+
+    def picture_done(self, generation: int, pic, rows, error) -> None:
+        self._picture_busy = False
+        if not self.open:
+            return
+        if generation > self.picture_generation:  # newer than the one shown: show it
+            self.picture = pic
+            self.show_picture(pic, rows, error)
+            self.picture_generation = generation
+            self.progress.set()
+        if generation != self.generation:  # the scene moved on meanwhile: its own picture
+            self.start_picture()
+
+    def show_picture(self, pic, rows, error) -> None:
+        sphere = self.part("#sphere")
+        if error is not None:
+            body, caption = "", error
         else:
+            body, caption = pic.text, pic.caption
+        if rows is not None:  # a sphere: painted by its widget
+            sphere.show_rows(rows)
+            body = ""
+        elif sphere.rows:
             sphere.clear()
-        update(self.query_one("#picture", Static), body)
-        update(self.query_one("#caption", Static), Text(caption))
+        update(self.part("#picture"), body)
+        update(self.part("#caption"), Text(caption))
 
     def start_exact(self) -> None:
         self._rest_timer = None
@@ -259,18 +366,25 @@ class ExploreApp(App):
         self.call_from_thread(self.exact_done, generation, problem, result, error)
 
     def exact_done(self, generation: int, problem, result, error) -> None:
-        if generation != self.generation:  # stale: the scene changed while it was computed
+        if generation != self.generation or not self.open:  # stale: the scene changed meanwhile
             return
         self.show_derivation(problem, "exact", result, error)
         self.settled_event.set()
+        self.progress.set()
 
     async def settled(self) -> None:
-        """Wait until the current scene's last derivation is on screen (for tests)."""
+        """Wait until the current scene's last derivation and its picture are on screen."""
         while True:
+            self.progress.clear()
             generation = self.generation
-            await self.settled_event.wait()
-            if generation == self.generation:
+            if (self.settled_event.is_set() and self.shown_generation == generation
+                    and self.picture_generation == generation):
                 return
+            await self.progress.wait()
+
+    def export_screenshot(self, *, title: str | None = None, simplify: bool = False) -> str:
+        """The screen as SVG (textual's), with each text as wide as its cells."""
+        return svg_in_cells(super().export_screenshot(title=title, simplify=simplify))
 
     # Keys -----------------------------------------------------------------------------------
     def action_undo(self) -> None:
@@ -283,15 +397,20 @@ class ExploreApp(App):
         self.redraw()
 
     def action_help(self) -> None:
-        self.push_screen(HelpScreen())
+        panel = self.part("#help")
+        if panel.is_open:
+            panel.action_close()
+        else:
+            panel.open()
 
     def action_answer(self) -> None:
-        self.push_screen(AnswerScreen(), self.check_typed)
+        self.part("#prompt").ask("answer", "Your answer for the scene as it is now:",
+                                 ANSWER_HINT, "", self.check_typed)
 
     def check_typed(self, text: str | None) -> None:
         if text is None or not text.strip():
-            return
-        verdict = self.query_one("#verdict", Static)
+            return None
+        verdict = self.part("#verdict")
         verdict.update(Text("checking …", style="dim"))
         problem = self.scene.problem()
         generation = self.generation
@@ -312,12 +431,13 @@ class ExploreApp(App):
         self.last_report = report
         if generation != self.generation:
             body = Text.assemble(body, Text("(for the scene before your last change)", "dim"))
-        self.query_one("#verdict", Static).update(body)
+        self.part("#verdict").update(body)
         self.checked_event.set()
 
     def action_save(self) -> None:
         stem = Path(self.scene.origin).stem
-        self.push_screen(SaveScreen(f"{stem}-explored.toml", self.save_to))
+        self.part("#prompt").ask("save", "Save the scene as a problem file:", SAVE_HINT,
+                                 f"{stem}-explored.toml", self.save_to)
 
     def save_to(self, text: str) -> str | None:
         """Save the scene; the refusal's message, or None when written."""
@@ -353,5 +473,5 @@ class ExploreApp(App):
         self.last_edit = None
         self.derivation = None
         await self.build_controls()
-        self.query_one("#verdict", Static).update("")
+        self.part("#verdict").update("")
         self.redraw()

@@ -396,6 +396,11 @@ def derivation_text(derivation_):
     return render_text([replace(derivation_, reading=None)])
 
 
+def derivation_parts(derivation_) -> list:
+    """The printer's parts of :func:`derivation_text`, in order: what the app's view wraps."""
+    return list(derivation_text(derivation_).renderables)
+
+
 def final_colour(derivation_) -> tuple[float, ...]:
     """I, the colour on screen, as floats."""
     return derivation_.value("I").decimal

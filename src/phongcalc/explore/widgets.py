@@ -5,6 +5,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 from rich.color import Color as RichColor
+from rich.console import Console
 from rich.segment import Segment
 from rich.style import Style
 from rich.text import Text
@@ -12,8 +13,8 @@ from textual import events
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
-from textual.geometry import Region
-from textual.screen import ModalScreen
+from textual.geometry import Region, Size
+from textual.scroll_view import ScrollView
 from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Input, Label, Static
@@ -68,6 +69,10 @@ class FieldList(Widget, can_focus=True):
         self.errors: dict[str, str] = {}
         self.cursor = 0
         self.buffer: str | None = None  # the text being typed into the field at the cursor
+        self.strips: list[Strip] = []  # the rows as drawn, wrapped at the widget's width
+        self.owners: list[Field | None] = []  # the field each drawn line belongs to
+        self._cache = StripCache()
+        self._width = 0
 
     # What the app tells it ---------------------------------------------------------------------
     def show_scene(self, scene, keep_cursor: bool = True) -> None:
@@ -103,13 +108,15 @@ class FieldList(Widget, can_focus=True):
         return self.texts[field.id]
 
     # Drawing -----------------------------------------------------------------------------------
-    def lines(self) -> list[tuple[Text, Field | None]]:
+    def rows(self) -> list[tuple[Text, Field | None]]:
+        """The list's rows, one Text each (a field's message wraps under it)."""
         out, group = [], None
         for k, field in enumerate(self.fields):
             if field.group != group:
+                if out:
+                    out.append((Text(""), None))
                 group = field.group
-                heading = Text(("" if not out else "\n") + group, style="bold")
-                out.append((heading, None))
+                out.append((Text(group, style="bold"), None))
             here = k == self.cursor
             typing = here and self.buffer is not None
             row = Text("▶ " if here else "  ", style="bold" if here else "")
@@ -123,21 +130,55 @@ class FieldList(Widget, can_focus=True):
         return out
 
     def render(self) -> Text:
-        return Text("\n").join(line for line, _ in self.lines())
+        """The whole list as one Text (what is drawn, before wrapping)."""
+        return Text("\n").join(row for row, _ in self.rows())
+
+    def layout_rows(self, width: int) -> None:
+        """Wrap the rows at ``width`` into :attr:`strips` (each row wrapped once, then kept)."""
+        strips, owners = [], []
+        for row, field in self.rows():
+            for strip in self._cache.lines(self.app.console, row, width):
+                strips.append(strip)
+                owners.append(field)
+        self._cache.keep_only(strips)
+        self.strips, self.owners, self._width = strips, owners, width
 
     def redraw(self) -> None:
-        """Repaint; lay the screen out again only when the list's height changes."""
-        height = sum(line.plain.count("\n") + 1 for line, _ in self.lines())
-        self.refresh(layout=height != getattr(self, "_height", None))
-        self._height = height
+        """Repaint the lines that changed; lay the screen out again only when the height does.
+
+        A nudge repaints the cursor's row, not the list.
+        """
+        width = self.size.width
+        if not width or not self.is_mounted:
+            self.refresh(layout=True)
+            return
+        old = self.strips
+        self.layout_rows(width)
+        if len(old) != len(self.strips):
+            self.refresh(layout=True)
+            return
+        for y, (a, b) in enumerate(zip(old, self.strips, strict=True)):
+            if a is not b:
+                self.refresh(Region(0, y, width, 1))
+
+    def get_content_height(self, container, viewport, width: int) -> int:
+        self.layout_rows(width)
+        return len(self.strips)
+
+    def render_line(self, y: int) -> Strip:
+        width = self.size.width
+        if width != self._width:
+            self.layout_rows(width)
+        if 0 <= y < len(self.strips):
+            style = self.rich_style
+            return self.strips[y].crop_extend(0, width, style).apply_style(style)
+        return Strip.blank(width, self.rich_style)
 
     def cursor_line(self) -> int:
-        y = 0
-        for line, field in self.lines():
-            if field is self.field:
+        for y, owner in enumerate(self.owners):
+            if owner is self.field:
                 return y
-            y += line.plain.count("\n") + 1
-        return y
+        return 0
 
     def scroll_to_cursor(self) -> None:
         parent = self.parent
@@ -146,10 +187,10 @@ class FieldList(Widget, can_focus=True):
             parent.scroll_to_region(Region(0, max(0, y - 2), 1, 5), animate=False)
 
     def on_focus(self) -> None:
-        self.refresh()
+        self.redraw()
 
     def on_blur(self) -> None:
-        self.refresh()
+        self.redraw()
 
     # Keys --------------------------------------------------------------------------------------
     def finish_typing(self) -> bool:
@@ -163,7 +204,7 @@ class FieldList(Widget, can_focus=True):
         self.finish_typing()
         self.buffer = None
         self.cursor = (self.cursor + step) % len(self.fields)
-        self.refresh()
+        self.redraw()
         self.scroll_to_cursor()
 
     def action_nudge(self, steps: int, big: bool) -> None:
@@ -174,7 +215,7 @@ class FieldList(Widget, can_focus=True):
     def action_enter(self) -> None:
         if self.buffer is None:
             self.buffer = self.texts[self.field.id]  # edit the value as it is
-            self.refresh()
+            self.redraw()
         else:
             self.finish_typing()
 
@@ -200,6 +241,138 @@ class FieldList(Widget, can_focus=True):
             self.type_text(("" if self.buffer is None else self.buffer) + char)
 
 
+class StripCache:
+    """Renderables wrapped at a width into strips, kept while they are shown.
+
+    A renderable is known by its text and styles (:func:`renderable_key`): the steps of a
+    derivation that a nudge leaves unchanged are not wrapped again, and their strips are the
+    same objects, so a widget repaints only the lines that differ.
+    """
+
+    def __init__(self) -> None:
+        self.kept: dict = {}
+
+    def lines(self, console: Console, renderable, width: int) -> list[Strip]:
+        key = (renderable_key(renderable), width)
+        found = self.kept.get(key)
+        if found is None:
+            options = console.options.update_width(width)
+            segments = console.render(renderable, options)
+            found = Strip.from_lines(list(Segment.split_lines(segments)))
+            self.kept[key] = found
+        return found
+
+    def keep_only(self, strips: list[Strip]) -> None:
+        """Forget what is no longer shown (the cache never outgrows the screen)."""
+        shown = {id(s) for s in strips}
+        self.kept = {k: v for k, v in self.kept.items() if v and id(v[0]) in shown}
+
+
+def renderable_key(renderable):
+    """What a renderable draws: a Text's characters and spans, a Hanging's lines."""
+    if isinstance(renderable, Text):
+        return ("text", renderable.plain, str(renderable.style), renderable.end,
+                renderable.justify, renderable.overflow, renderable.no_wrap,
+                tuple((s.start, s.end, str(s.style)) for s in renderable.spans))
+    lines = getattr(renderable, "lines", None)
+    if lines is not None:  # render.Hanging
+        return ("hanging", renderable.indent, tuple(renderable_key(t) for t in lines))
+    return ("object", id(renderable))
+
+
+class DerivationView(ScrollView, can_focus=False):
+    """The derivation, as the text printer prints it, in a scrolled view.
+
+    :meth:`show` takes the printer's parts (``render_text(...).renderables``); each is wrapped
+    at the view's width exactly as ``solve`` wraps it for a terminal of that width, once, and
+    kept while it is shown: a nudge re-wraps only the steps whose text changed and repaints
+    only the lines that differ (a RichLog wrapped and repainted everything, and laid the
+    screen out again).
+    """
+
+    DEFAULT_CSS = """
+    DerivationView { height: 1fr; overflow-x: hidden; overflow-y: scroll; }
+    """
+
+    def __init__(self, id: str | None = None) -> None:
+        super().__init__(id=id)
+        self.parts: list = []
+        self.lines: list[Strip] = []
+        self._cache = StripCache()
+        self._drawn: dict = {}  # the lines as painted (cropped, styled), by line and style
+        self._width = 0
+
+    @property
+    def text_width(self) -> int:
+        """The width the printer wraps at: the view's, less the scroll bar's gutter."""
+        return self.scrollable_content_region.width
+
+    def show(self, parts: list) -> None:
+        self.parts = list(parts)
+        self.wrap()
+
+    def clear(self) -> None:
+        self.show([])
+
+    def wrap(self) -> None:
+        width = self.text_width
+        if width <= 0:
+            return
+        lines = []
+        for part in self.parts:
+            lines.extend(self._cache.lines(self.app.console, part, width))
+        self._cache.keep_only(lines)
+        old, self.lines, self._width = self.lines, lines, width
+        if self.virtual_size.width != width:
+            old = []
+        if len(old) != len(lines):
+            # The scroll bar is always there, so the new length changes no layout: set it
+            # without the reactive's layout of the whole screen, and update the bar.
+            size = Size(width, len(lines))
+            self.set_reactive(DerivationView.virtual_size, size)
+            self._scroll_update(size)
+        top, height = self.scroll_offset.y, self.size.height
+        run = None  # the lines of the steps that changed are repainted, in runs
+        for y in range(top, top + height + 1):
+            a = old[y] if y < len(old) else None
+            b = lines[y] if y < len(lines) else None
+            if a is not b and y < top + height:
+                run = y if run is None else run
+            elif run is not None:
+                self.refresh_lines(run, y - run)
+                run = None
+
+    def on_resize(self) -> None:
+        if self.text_width != self._width:
+            self.wrap()
+
+    def render_lines(self, crop: Region) -> list[Strip]:
+        self._style = self.rich_style  # once a frame, not once a line (it walks the DOM)
+        return super().render_lines(crop)
+
+    def render_line(self, y: int) -> Strip:
+        width = self.text_width
+        if width != self._width:
+            self.wrap()
+        i = self.scroll_offset.y + y
+        style = getattr(self, "_style", None) or self.rich_style
+        if 0 <= i < len(self.lines):
+            line = self.lines[i]
+            key = (id(line), width, style)
+            done = self._drawn.get(key)
+            if done is None or done[0] is not line:
+                done = (line, line.crop_extend(0, width, style).apply_style(style))
+                if len(self._drawn) > 4 * max(1, self.size.height):
+                    self._drawn.clear()
+                self._drawn[key] = done
+            return done[1]
+        return Strip.blank(width, style)
+
+    def plain(self) -> str:
+        """The text shown, a line per line (for tests)."""
+        return "\n".join(line.text.rstrip() for line in self.lines)
+
+
 class HalfBlocks(Widget):
     """A true-colour picture in half blocks (▀: upper pixel as ink, lower as background).
 
@@ -217,25 +390,10 @@ class HalfBlocks(Widget):
 
     def show(self, rgb, marked: tuple[int, int] | None) -> None:
         """``rgb`` (h, w, 3) floats in [0, 1]; ``marked`` (row, col) gets a +."""
-        import numpy as np
+        self.show_rows(half_block_rows(rgb, marked))
 
-        ints = np.rint(np.clip(rgb, 0, 1) * 255).astype(int)
-        if len(ints) % 2:
-            ints = np.concatenate([ints, np.zeros_like(ints[:1])])
-        rows = []
-        for r in range(0, len(ints), 2):
-            segments = []
-            for c, (top, bottom) in enumerate(zip(ints[r].tolist(), ints[r + 1].tolist(),
-                                                  strict=True)):
-                if marked is not None and marked[0] // 2 == r // 2 and marked[1] == c:
-                    pixel = tuple(ints[marked[0], c].tolist())
-                    light = 0.299 * pixel[0] + 0.587 * pixel[1] + 0.114 * pixel[2] > 128
-                    style = Style(color="black" if light else "white",
-                                  bgcolor=RichColor.from_rgb(*pixel), bold=True)
-                    segments.append(Segment("+", style))
-                    continue
-                segments.append(Segment("▀", half_block_style(tuple(top), tuple(bottom))))
-            rows.append(Strip(segments, len(segments)))
+    def show_rows(self, rows: list[Strip]) -> None:
+        """Rows made by :func:`half_block_rows` (in a worker thread, say)."""
         resized = len(rows) != len(self.rows) or (
             rows and self.rows and rows[0].cell_length != self.rows[0].cell_length)
         self.rows = rows
@@ -258,6 +416,34 @@ class HalfBlocks(Widget):
         return "\n".join(strip.text for strip in self.rows)
 
 
+def half_block_rows(rgb, marked: tuple[int, int] | None) -> list[Strip]:
+    """The picture as strips of ▀ (the upper pixel as ink, the lower as background), + marked.
+
+    The same drawing as :func:`phongcalc.image.preview`; pure computation, so it may run in a
+    worker thread.
+    """
+    import numpy as np
+
+    ints = np.rint(np.clip(rgb, 0, 1) * 255).astype(int)
+    if len(ints) % 2:
+        ints = np.concatenate([ints, np.zeros_like(ints[:1])])
+    rows = []
+    for r in range(0, len(ints), 2):
+        segments = []
+        for c, (top, bottom) in enumerate(zip(ints[r].tolist(), ints[r + 1].tolist(),
+                                              strict=True)):
+            if marked is not None and marked[0] // 2 == r // 2 and marked[1] == c:
+                pixel = tuple(ints[marked[0], c].tolist())
+                light = 0.299 * pixel[0] + 0.587 * pixel[1] + 0.114 * pixel[2] > 128
+                style = Style(color="black" if light else "white",
+                              bgcolor=RichColor.from_rgb(*pixel), bold=True)
+                segments.append(Segment("+", style))
+                continue
+            segments.append(Segment("▀", half_block_style(tuple(top), tuple(bottom))))
+        rows.append(Strip(segments, len(segments)))
+    return rows
+
+
 @lru_cache(maxsize=65536)
 def half_block_style(top: tuple[int, int, int], bottom: tuple[int, int, int]) -> Style:
     """▀'s style: the upper pixel's colour on the lower's."""
@@ -268,100 +454,95 @@ class Controls(VerticalScroll):
     """The field list, scrolled to keep its cursor in view."""
 
 
-class PromptScreen(ModalScreen[str | None]):
-    """One line of input with a prompt and room for a one-line error; escape cancels."""
+class Prompt(Vertical):
+    """One line of input under the derivation, with a hint and room for a one-line error.
+
+    Not a modal screen: a screen over the explorer repaints the whole explorer, tinted, on
+    every frame (a second or so to open one). :meth:`ask` shows it with a callback that gets
+    the text and returns an error to show, or None to close; escape closes it.
+    """
 
     DEFAULT_CSS = """
-    PromptScreen { align: center middle; }
-    PromptScreen > Vertical {
-        width: 80; height: auto; border: thick $accent; background: $surface; padding: 1 2;
-    }
-    PromptScreen .error { color: $error; height: auto; }
-    PromptScreen .hint { color: $text-muted; height: auto; }
+    Prompt { dock: bottom; height: auto; display: none; border-top: solid $accent;
+             background: $surface; padding: 0 1; }
+    Prompt.-open { display: block; }
+    Prompt .hint { color: $text-muted; height: auto; }
+    Prompt .error { color: $error; height: auto; }
     """
-    BINDINGS = [Binding("escape", "cancel", "cancel")]
+    BINDINGS = [Binding("escape", "close", "close", show=False)]
 
-    def __init__(self, prompt: str, hint: str = "", value: str = "", id: str | None = None):
+    def __init__(self, id: str | None = None) -> None:
         super().__init__(id=id)
-        self.prompt, self.hint, self.value = prompt, hint, value
+        self.kind: str | None = None  # "answer" or "save" while open
+        self.on_submit = None
 
     def compose(self) -> ComposeResult:
-        with Vertical():
-            yield Label(self.prompt)
-            yield Input(value=self.value, id="prompt-input")
-            yield Static(self.hint, classes="hint", markup=False)
-            yield Static("", classes="error", id="prompt-error", markup=False)
+        yield Label("", id="prompt-label")
+        yield Input(id="prompt-input")
+        yield Static("", classes="hint", id="prompt-hint", markup=False)
+        yield Static("", classes="error", id="prompt-error", markup=False)
+
+    def ask(self, kind: str, prompt: str, hint: str, value: str, on_submit) -> None:
+        self.kind, self.on_submit = kind, on_submit
+        self.query_one("#prompt-label", Label).update(prompt)
+        self.query_one("#prompt-hint", Static).update(hint)
+        self.show_error("")
+        field = self.query_one("#prompt-input", Input)
+        field.value = value
+        self.add_class("-open")
+        field.focus()
 
     def on_input_submitted(self, event: Input.Submitted) -> None:
         event.stop()
-        self.submit(event.value)
-
-    def submit(self, text: str) -> None:
-        self.dismiss(text)
+        error = self.on_submit(event.value) if self.on_submit is not None else None
+        if error:
+            self.show_error(error)
+        else:
+            self.action_close()
 
     def show_error(self, message: str) -> None:
         self.query_one("#prompt-error", Static).update(message)
 
-    def action_cancel(self) -> None:
-        self.dismiss(None)
+    def action_close(self) -> None:
+        self.kind, self.on_submit = None, None
+        self.remove_class("-open")
+        self.app.query_one(FieldList).focus()
 
 
-class AnswerScreen(PromptScreen):
-    """Type an answer for the current scene."""
-
-    def __init__(self):
-        super().__init__(
-            "Your answer for the scene as it is now:",
-            "r,g,b or one number for the colour I; or a step, as I_unclamped = 1.04,1.04,0 or "
-            "N_dot_L = 0.7. Enter checks it, escape goes back.",
-            id="answer",
-        )
+ANSWER_HINT = ("r,g,b or one number for the colour I; or a step, as I_unclamped = 1.04,1.04,0 "
+               "or N_dot_L = 0.7. Enter checks it, escape goes back.")
+SAVE_HINT = ("It is read back by the loader before it is written; an existing file is never "
+             "replaced. Escape goes back.")
 
 
-class SaveScreen(PromptScreen):
-    """Ask for the file to save to; the app writes it and reports a refusal here."""
-
-    def __init__(self, suggestion: str, save):
-        super().__init__(
-            "Save the scene as a problem file:",
-            "It is read back by the loader before it is written; an existing file is never "
-            "replaced. Escape goes back.",
-            suggestion,
-            id="save",
-        )
-        self.save = save
-
-    def submit(self, text: str) -> None:
-        error = self.save(text)
-        if error:
-            self.show_error(error)
-        else:
-            self.dismiss(text)
+def help_text() -> str:
+    """The keys, as the help panel lists them."""
+    lines = "\n".join(f"{key:<16}{what}" for key, what in KEYS)
+    return (f"phongcalc explore: the keys\n\n{lines}\n\nThe derivation is redrawn in float64 at "
+            "once and exactly (sympy) when the scene rests. f1 or escape closes this.")
 
 
-class HelpScreen(ModalScreen[None]):
-    """The keys."""
+class HelpPanel(Static, can_focus=True):
+    """The keys, over the derivation until f1 or escape (a panel, not a modal screen)."""
 
     DEFAULT_CSS = """
-    HelpScreen { align: center middle; }
-    HelpScreen > Vertical {
-        width: 90; height: auto; border: thick $accent; background: $surface; padding: 1 2;
-    }
+    HelpPanel { dock: top; height: auto; display: none; border: solid $accent;
+                background: $surface; padding: 0 1; }
+    HelpPanel.-open { display: block; }
     """
-    BINDINGS = [
-        Binding("escape,f1,q", "close", "close"),
-    ]
+    BINDINGS = [Binding("escape,f1,q", "close", "close", show=False)]
 
-    def compose(self) -> ComposeResult:
-        lines = "\n".join(f"{key:<16}{what}" for key, what in KEYS)
-        with Vertical():
-            yield Label("phongcalc explore: the keys", classes="heading")
-            yield Static(lines, markup=False, id="help-keys")
-            yield Static(
-                "\nThe derivation is redrawn in float64 at once and exactly (sympy) when the "
-                "scene rests. Escape closes this.",
-                markup=False,
-            )
+    def __init__(self, id: str | None = None) -> None:
+        super().__init__(help_text(), id=id, markup=False)
+
+    def open(self) -> None:
+        self.add_class("-open")
+        self.focus()
+
+    @property
+    def is_open(self) -> bool:
+        return self.has_class("-open")
 
     def action_close(self) -> None:
-        self.dismiss(None)
+        self.remove_class("-open")
+        self.app.query_one(FieldList).focus()
