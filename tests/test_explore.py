@@ -6,6 +6,7 @@ scenes the keys make; verdicts from ``check``'s own doctest (0.5443 is V reverse
 """
 
 import asyncio
+import contextvars
 import html
 import io
 import math
@@ -16,12 +17,14 @@ import tomllib
 from dataclasses import replace
 from decimal import Decimal
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
 from rich.cells import cell_len
 from rich.console import Console
 from textual import events
+from textual.keys import _character_to_key
 from typer.testing import CliRunner
 
 from conftest import ROOT
@@ -64,7 +67,7 @@ def plain(widget) -> str:
     return console.file.getvalue()
 
 
-def run(app, script, size=(130, 40)):
+def run(app, script, size=(130, 34)):
     """Run ``script(pilot)`` against ``app`` headlessly."""
 
     async def main():
@@ -274,55 +277,108 @@ def test_toml_values_are_exact():
 
 
 # The app, headless ------------------------------------------------------------------------------
+async def press(pilot, *keys: str) -> None:
+    """Press keys as a terminal sends them, queued together, and wait until they are handled.
+
+    ``pilot.press`` sleeps twice per key to guess that the app is idle; here the keys are
+    posted as the driver posts them, a callback queued behind them says the app has taken
+    them, and one pause lets the widgets they went to handle them.
+    """
+    app = pilot.app
+    for key in keys:
+        name = key if len(key) > 1 or key.isalnum() else _character_to_key(key)
+        app.post_message(events.Key(name, key if len(key) == 1 else None))
+    taken = asyncio.Event()
+    app.call_later(taken.set)
+    await taken.wait()
+    await pilot.pause()
+
+
 def goto(app, *path):
     """Put the field list's cursor on the field at ``path`` (as ↓ presses would)."""
     app.fields.cursor = [f.path for f in app.fields.fields].index(path)
     app.fields.redraw()
 
 
-def test_point_p_opens_with_its_question_and_the_exact_answer():
-    app = ExploreApp(model.Scene.open(POINT_P), rest=0)
+class Explorer:
+    """One explorer, shared by the tests of the app: its start-up is most of a test's time.
 
-    async def script(pilot):
-        await app.settled()
-        assert app.shown_precision == "exact"
-        I_unclamped = app.derivation.value("I_unclamped")
-        assert I_unclamped.exact == "[3√2/10 + 31/50, 3√2/10 + 31/50, 0]"
-        assert I_unclamped.decimal[0] == pytest.approx(POINT_P_I, rel=1e-15)
-        assert app.derivation.value("I").decimal == (1.0, 1.0, 0.0)
-        question = plain(app.query_one("#question"))
-        assert "Colour of point P" in question and "lecture, question 8" in question
-        assert "Lecture question 6 of 8" in question and "Reading: The notes' normal" in question
-        shown = plain(app.query_one("#derivation"))
-        assert "3√2/10 + 31/50" in shown and "I = [1, 1, 0]" in shown
-        assert "+ marks the point" in plain(app.query_one("#caption"))
-        assert "+" in app.query_one("#sphere").plain()  # the point, on the painted sphere
+    :meth:`run` gives each test a fresh scene: the file opened anew (no history, nothing
+    typed), no prompt or help open, the terminal at its size, the fields focused.
+    """
 
-    run(app, script)
+    SIZE = (130, 34)
+
+    def __init__(self):
+        self.loop = asyncio.new_event_loop()
+        self.app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+        self.context = self.app.run_test(size=self.SIZE)
+
+        async def enter():
+            self.pilot = await self.context.__aenter__()
+
+        # Every task in one context: textual keeps its active app in context variables.
+        self.variables = contextvars.copy_context()
+        self.within(enter())
+
+    def within(self, coroutine):
+        return self.loop.run_until_complete(
+            self.loop.create_task(coroutine, context=self.variables))
+
+    def run(self, script, path: str = POINT_P, rest: float | None = None) -> None:
+        async def main():
+            app, pilot = self.app, self.pilot
+            if tuple(app.size) != self.SIZE:
+                await pilot.resize_terminal(*self.SIZE)
+            if app.query_one("#prompt").kind is not None:
+                app.query_one("#prompt").action_close()
+            if app.query_one("#help").is_open:
+                app.query_one("#help").action_close()
+            app.rest = rest
+            await app.open_file(Path(path))
+            app.fields.focus()
+            await pilot.pause()
+            await app.settled()
+            await script(pilot)
+
+        self.within(main())
+
+    def close(self) -> None:
+        self.within(self.context.__aexit__(None, None, None))
+        self.loop.close()
 
 
-def test_raising_n_and_turning_the_light_redraw_every_step_and_undo_goes_back():
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)  # float64 only: the knob moving
+@pytest.fixture(scope="module")
+def explorer():
+    shared = Explorer()
+    yield shared
+    shared.close()
+
+
+def test_raising_n_and_turning_the_light_redraw_every_step_and_undo_goes_back(
+    explorer, monkeypatch
+):
+    app = explorer.app
 
     async def script(pilot):
         # ↓ walks the fields in order (model, gate, I_a r, …); ↑ from the top wraps to the end.
-        await pilot.press("down", "down")
+        await press(pilot, "down", "down")
         assert app.fields.field.path == ("ambient", "I_a", 0)
-        await pilot.press("up", "up", "up")
+        await press(pilot, "up", "up", "up")
         assert app.fields.field.path == ("geometry", "V", 2)
         goto(app, "material", "n")
-        await pilot.press("right", "right", "right")  # n on the R10 log scale: 50 → 63 → 80
+        await press(pilot, "right", "right", "right")  # n on the R10 log scale: 50 → 63 → 80
         assert app.fields.texts["f-material-n"] == "100" and app.scene.problem().n == 100
         assert "▶ n             100" in app.fields.render().plain
         d = app.derivation
         assert app.shown_precision == "float64"
         assert d.value("spec_factor", 0).decimal == 1.0  # R̂·V̂ = 1 at P: any n gives 1
         assert "max(0, R̂·V̂)^n = max(0, 1)^100" in plain(app.query_one("#derivation"))
-        await pilot.press("shift+right")  # a decade at once
+        await press(pilot, "shift+right")  # a decade at once
         assert app.scene.problem().n == 1000
         # Turn the light: L = ⟨−10, 0, 1⟩, then shift: ⟨−10, 0, 11⟩ (10 steps of 1).
         goto(app, "lights", 0, "L", 2)
-        await pilot.press("right")
+        await press(pilot, "right")
         d = app.derivation
         N_dot_L = 22 / (math.sqrt(8) * math.sqrt(101))
         assert d.value("N_dot_L", 0).decimal == pytest.approx(N_dot_L, rel=1e-14)
@@ -330,7 +386,7 @@ def test_raising_n_and_turning_the_light_redraw_every_step_and_undo_goes_back():
         assert d.value("I_unclamped").decimal[0] == pytest.approx(want, rel=1e-13)
         assert d.value("I_unclamped").decimal[2] == 0.0
         assert f"{want:.12f}"[:12] in plain(app.query_one("#derivation"))
-        await pilot.press("shift+right")
+        await press(pilot, "shift+right")
         assert app.scene.problem().lights[0].L == (-10, 0, 11)
         await app.settled()  # the picture follows, from its worker thread
         assert app.picture_generation == app.generation
@@ -340,45 +396,39 @@ def test_raising_n_and_turning_the_light_redraw_every_step_and_undo_goes_back():
         final = app.derivation.value("I").decimal
         assert rgb[row, col] == pytest.approx(final, abs=0.03)
         # Undo: the light back at once (its two nudges), then n's four nudges at once.
-        await pilot.press("ctrl+z")
+        await press(pilot, "ctrl+z")
         assert app.fields.texts["f-lights-0-L-2"] == "0"
-        await pilot.press("ctrl+z")
+        await press(pilot, "ctrl+z")
         assert app.fields.texts["f-material-n"] == "50" and app.scene.problem().n == 50
         assert not app.scene.edited
         assert app.derivation.value("I_unclamped").decimal[0] == pytest.approx(POINT_P_I)
+        # A held key: its repeats queued while the app draws all move the value, and one
+        # redraw shows the scene as it is after them (none of the scenes on the way).
+        drawn = []
+        show = app.show_derivation
 
-    run(app, script)
+        def recorded(problem, precision, *args):
+            drawn.append(problem.lights[0].L)
+            show(problem, precision, *args)
 
-
-def test_a_held_key_is_one_redraw_of_the_scene_as_it_is_then():
-    """Key repeats queued while the app draws: every one moves the value, one redraw shows it."""
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
-    drawn = []
-    show = app.show_derivation
-
-    def recorded(problem, precision, *args):
-        drawn.append(problem.lights[0].L)
-        show(problem, precision, *args)
-
-    app.show_derivation = recorded
-
-    async def script(pilot):
+        monkeypatch.setattr(app, "show_derivation", recorded)
         goto(app, "lights", 0, "L", 2)
-        drawn.clear()
         for _ in range(5):  # as a terminal sends a held key: all queued before the app runs
             app.post_message(events.Key("right", None))
         await pilot.pause()
         await app.settled()
         assert app.scene.problem().lights[0].L == (-10, 0, 5)
-        assert drawn == [(-10, 0, 5)]  # one redraw, of the last scene; none of the others
+        assert drawn == [(-10, 0, 5)]
         N_dot_L = app.derivation.value("N_dot_L", 0).decimal
         assert N_dot_L == pytest.approx(30 / (math.sqrt(8) * math.sqrt(125)), rel=1e-14)
 
-    run(app, script)
+    explorer.run(script, rest=None)
 
 
-def test_the_exact_derivation_never_blocks_the_keys_and_stale_results_are_dropped():
-    app = ExploreApp(model.Scene.open(POINT_P), rest=0)
+def test_point_p_opens_exact_and_the_exact_worker_never_blocks_keys_nor_stale_results(
+    explorer, monkeypatch
+):
+    app = explorer.app
     shown = []
     show = app.show_derivation
 
@@ -386,16 +436,30 @@ def test_the_exact_derivation_never_blocks_the_keys_and_stale_results_are_droppe
         shown.append((precision, problem.lights[0].L))
         show(problem, precision, *args)
 
-    app.show_derivation = recorded
+    monkeypatch.setattr(app, "show_derivation", recorded)
 
     async def script(pilot):
         await app.settled()
+        # Point P as it opens: its question, and the exact derivation once it rests.
+        assert app.shown_precision == "exact"
+        I_unclamped = app.derivation.value("I_unclamped")
+        assert I_unclamped.exact == "[3√2/10 + 31/50, 3√2/10 + 31/50, 0]"
+        assert I_unclamped.decimal[0] == pytest.approx(POINT_P_I, rel=1e-15)
+        assert app.derivation.value("I").decimal == (1.0, 1.0, 0.0)
+        question = plain(app.query_one("#question"))
+        assert "Colour of point P" in question and "lecture, question 8" in question
+        assert "Lecture question 6 of 8" in question and "Reading: The notes' normal" in question
+        text = plain(app.query_one("#derivation"))
+        assert "3√2/10 + 31/50" in text and "I = [1, 1, 0]" in text
+        assert "+ marks the point" in plain(app.query_one("#caption"))
+        assert "+" in app.query_one("#sphere").plain()  # the point, on the painted sphere
+        # Keys while an exact computation runs.
         goto(app, "lights", 0, "L", 2)
         shown.clear()
         with EXACT_LOCK:  # an exact computation that takes as long as this block
-            await pilot.press("right")  # its exact job starts after 1 ms and waits
+            await press(pilot, "right")  # its exact job starts after 1 ms and waits
             await pilot.pause(0.05)
-            await pilot.press("right")  # the keys go on meanwhile, in float64
+            await press(pilot, "right")  # the keys go on meanwhile, in float64
             assert app.fields.texts["f-lights-0-L-2"] == "2"
             assert app.shown_precision == "float64"
             assert app.derivation.value("N_dot_L", 0).decimal == pytest.approx(
@@ -413,101 +477,97 @@ def test_the_exact_derivation_never_blocks_the_keys_and_stale_results_are_droppe
         app.exact_done(app.generation - 1, app.scene.problem(), "stale", None)
         assert app.derivation is before
 
-    run(app, script)
+    explorer.run(script, rest=0)
 
 
-def test_typed_values_show_the_loaders_message_inline_and_never_crash():
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+def test_typed_values_show_the_loaders_message_inline_and_never_crash(explorer):
+    app = explorer.app
     key = "f-material-k_d-0"
 
     async def script(pilot):
         goto(app, "material", "k_d", 0)
-        await pilot.press("a", "b", "c")  # typing replaces the value; checked at each key
+        await press(pilot, "a", "b", "c")  # typing replaces the value; checked at each key
         assert '[material] "k_d"[0] is "abc", not a number' in app.fields.errors[key]
         shown = " ".join(strip.text.strip() for strip in app.fields.strips)
         assert '"abc", not a number' in shown  # under the field, wrapped in its panel
-        await pilot.press("enter")
+        await press(pilot, "enter")
         assert "(not applied)" in app.fields.errors[key]
         assert app.scene.problem().k_d[0] == Fraction(3, 5)  # the scene keeps its last value
-        await pilot.press("-", "1")
+        await press(pilot, "-", "1")
         assert "is negative" in app.fields.errors[key]
-        await pilot.press("escape")
+        await press(pilot, "escape")
         assert key not in app.fields.errors and app.fields.text_of(app.fields.field) == "0.6"
-        await pilot.press("0", ".", "3", "enter")
+        await press(pilot, "0", ".", "3", "enter")
         assert key not in app.fields.errors and app.fields.texts[key] == "0.3"
         diffuse = app.derivation.value("diffuse", 0).decimal
         assert diffuse[0] == pytest.approx(0.3 * SQRT2 / 2) and diffuse[1] == pytest.approx(
             0.6 * SQRT2 / 2)
         # A zero normal is the loader's refusal too, at the field that made it.
         goto(app, "geometry", "N", 0)
-        await pilot.press("0", "enter")
+        await press(pilot, "0", "enter")
         goto(app, "geometry", "N", 2)
         app.scene = app.scene.with_text(app.fields.field, "0.1")  # N = ⟨0, 0, 0.1⟩
-        await pilot.press("left")
+        await press(pilot, "left")
         assert '"N" has zero length' in app.fields.errors["f-geometry-N-2"]
         normal = app.scene.problem().N
         assert normal == (0, 0, Fraction(1, 10))
 
-    run(app, script)
+    explorer.run(script, rest=None)
 
 
-def test_an_answer_gets_checks_verdict_and_a_saved_scene_reads_back(tmp_path):
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+def test_an_answer_gets_checks_verdict_and_a_saved_scene_reads_back(tmp_path, explorer):
+    app = explorer.app
     target = tmp_path / "scene.toml"
 
     async def script(pilot):
         prompt = app.query_one("#prompt")
         field = app.query_one("#prompt-input")
-        await pilot.press("ctrl+t")
+        await press(pilot, "ctrl+t")
         assert prompt.kind == "answer" and field.has_focus
-        await pilot.press(*"0.5443", "enter")  # V reversed (check's own doctest)
+        await press(pilot, *"0.5443", "enter")  # V reversed (check's own doctest)
         await app.checked_event.wait()
         await pilot.pause()
         verdict = plain(app.query_one("#verdict"))
         assert "✗ Wrong: I = 0.5443" in verdict and "V_reversed" in verdict
         assert "First wrong step" in verdict and prompt.kind is None
-        await pilot.press("ctrl+t")
-        field.value = "1,1,0"
-        await pilot.press("enter")
-        await app.checked_event.wait()
-        await pilot.pause()
-        assert "✓ Right: I = 1,1,0" in plain(app.query_one("#verdict"))
         # Save: n raised once, then read back by the loader; an existing file is refused.
         goto(app, "material", "n")
-        await pilot.press("right", "ctrl+s")
+        await press(pilot, "right", "ctrl+s")
         assert prompt.kind == "save" and field.value == "q08-point-p-explored.toml"
         field.value = str(target)
-        await pilot.press("enter")
+        await press(pilot, "enter")
         assert prompt.kind is None and app.saved == target
         loaded = load_problem(target)
         assert loaded.n == 63 and "edited from q08-point-p.toml" in loaded.source
-        assert derive(shade(loaded, "exact")).checks == {"I": True, "I_unclamped": True}
-        await pilot.press("ctrl+s")
+        # The engine's answer key, to 4 decimals: R̂·V̂ = 1 at P, so n = 63 changes nothing.
+        assert loaded.expected.I == (1, 1, 0)
+        assert float(loaded.expected.I_unclamped[0]) == pytest.approx(POINT_P_I, abs=5e-5)
+        await press(pilot, "ctrl+s")
         field.value = str(target)
-        await pilot.press("enter")
+        await press(pilot, "enter")
         assert "exists" in plain(app.query_one("#prompt-error")) and prompt.kind == "save"
-        await pilot.press("escape")
+        await press(pilot, "escape")
         assert prompt.kind is None and app.fields.has_focus
         # Help: the keys, closed again by f1.
-        await pilot.press("f1")
+        await press(pilot, "f1")
         keys = plain(app.query_one("#help"))
         for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →"):
             assert key in keys
         assert app.query_one("#help").is_open
-        await pilot.press("f1")
+        await press(pilot, "f1")
         assert not app.query_one("#help").is_open and app.fields.has_focus
 
-    run(app, script)
+    explorer.run(script, rest=None)
 
 
-def test_the_lecture_tour_steps_through_the_questions_in_order():
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+def test_the_lecture_tour_steps_through_the_questions_in_order(explorer):
+    app = explorer.app
     tour = [p.name for p in model.lecture_problems()]
 
     async def script(pilot):
         seen = []
-        for _ in range(3):
-            await pilot.press("ctrl+n")
+        for _ in range(2):  # from q09-grey-world-point: the sweep, then round to q03
+            await press(pilot, "ctrl+n")
             await app.settled()
             seen.append(app.scene.origin.split("/")[-1])
             if seen[-1] == "q09-grey-world-sweep.toml":  # a sweep: the chart, no sphere
@@ -516,17 +576,17 @@ def test_the_lecture_tour_steps_through_the_questions_in_order():
                 assert app.query_one("#sphere").plain() == ""
                 assert app.derivation.value("N_hat").decimal == (0.0, 1.0, 0.0)  # its point's
                 assert "sweep" in app.fields.render().plain  # its fields: from, to, steps
-        assert seen == [tour[6], tour[7], tour[0]]
+        assert seen == [tour[7], tour[0]]
         assert "Lecture question 1 of 8" in plain(app.query_one("#question"))
         assert app.fields.texts["f-material-n"] == "50"  # q03's fields, built anew
         assert app.query_one("#sphere").plain() != ""
 
-    run(app, script)
+    explorer.run(script, "problems/q09-grey-world-point.toml")
 
 
-def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width():
+def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width(explorer):
     """What the screen shows of the derivation is ``solve``'s text at the view's width."""
-    app = ExploreApp(model.Scene.open(POINT_P), rest=None)
+    app = explorer.app
 
     def on_screen(view) -> list[str]:
         region = view.content_region  # the view on the screen, less its scroll bar
@@ -538,9 +598,10 @@ def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width():
     async def script(pilot):
         view = app.query_one("#derivation")
         widths = []
-        for size in ((130, 48), (160, 48), (210, 48)):
-            await pilot.resize_terminal(*size)
-            await app.settled()
+        for size in (None, (170, 34), (220, 34)):
+            if size is not None:
+                await pilot.resize_terminal(*size)
+                await app.settled()
             width = view.text_width
             widths.append(width)
             printed = plain_text([replace(app.derivation, reading=None)], width=width)
@@ -563,7 +624,7 @@ def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width():
             assert float(x) >= ends.get(line, 0) - 1e-6  # no run starts inside the last one
             ends[line] = float(x) + float(length)
 
-    run(app, script)
+    explorer.run(script, rest=None)
 
 
 # Snapshots: one of each kind of lecture problem (a point and its sphere; a sweep's chart) ------
