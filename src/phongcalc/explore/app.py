@@ -13,9 +13,11 @@ Everything the app shows comes from :mod:`.model`.
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import html
 import re
 import threading
+from concurrent.futures import CancelledError
 from pathlib import Path
 
 from rich.text import Text
@@ -163,6 +165,11 @@ class ExploreApp(App):
     def open(self) -> bool:
         """False once the app is closing (a worker's late result is then dropped)."""
         return self._running and bool(self.screen_stack)
+
+    def from_thread(self, callback, *args) -> None:
+        """Hand a worker thread's result to the app; dropped if the app closed meanwhile."""
+        with contextlib.suppress(RuntimeError, CancelledError):
+            self.call_from_thread(callback, *args)
 
     def part(self, selector: str):
         """A widget of the main screen, even while a dialog is on top of it."""
@@ -320,7 +327,7 @@ class ExploreApp(App):
             error = None
         except Exception as exc:  # noqa: BLE001
             pic, rows, error = None, None, f"no picture: {trouble(exc)}"
-        self.call_from_thread(self.picture_done, generation, pic, rows, error)
+        self.from_thread(self.picture_done, generation, pic, rows, error)
 
     def picture_done(self, generation: int, pic, rows, error) -> None:
         self._picture_busy = False
@@ -363,7 +370,7 @@ class ExploreApp(App):
                 result, error = model.derivation(problem, "exact"), None
             except Exception as exc:  # noqa: BLE001
                 result, error = None, trouble(exc)
-        self.call_from_thread(self.exact_done, generation, problem, result, error)
+        self.from_thread(self.exact_done, generation, problem, result, error)
 
     def exact_done(self, generation: int, problem, result, error) -> None:
         if generation != self.generation or not self.open:  # stale: the scene changed meanwhile
@@ -425,9 +432,11 @@ class ExploreApp(App):
                 body = model.report_text(report)
             except Exception as exc:  # noqa: BLE001
                 report, body = None, Text(trouble(exc), style="bold red")
-        self.call_from_thread(self.check_done, report, body, generation)
+        self.from_thread(self.check_done, report, body, generation)
 
     def check_done(self, report, body, generation: int) -> None:
+        if not self.open:
+            return
         self.last_report = report
         if generation != self.generation:
             body = Text.assemble(body, Text("(for the scene before your last change)", "dim"))
