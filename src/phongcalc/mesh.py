@@ -68,6 +68,19 @@ def resolve(token: str, count: int, where: str, what: str) -> int:
     return k
 
 
+def texture_index(token: str, where: str) -> None:
+    """A face's texture (vt) index: phongcalc draws no textures, but "1/x" is no face."""
+    try:
+        i = int(token)
+    except ValueError:
+        i = None
+    if i is None or i == 0:
+        raise ObjError(
+            f'{where}: texture index "{token}" is not a whole number other than 0; fix the '
+            "face (v, v/vt, v//vn or v/vt/vn)."
+        )
+
+
 def numbers(parts: list[str], where: str, what: str) -> list[float]:
     if len(parts) not in (3, 4):
         raise ObjError(f'{where}: "{what}" needs 3 numbers, got {len(parts)}; give x y z.')
@@ -122,6 +135,8 @@ class Reader:
                         f'{where}: face vertex "{token}" is not v, v/vt, v//vn or v/vt/vn.'
                     )
                 ids.append(resolve(fields[0], self.vertex_count, where, "vertex"))
+                if len(fields) >= 2 and fields[1] != "":  # a texture index: unused, but whole
+                    texture_index(fields[1], where)
                 has_normal = len(fields) == 3 and fields[2] != ""
                 ns.append(
                     resolve(fields[2], self.normal_count, where, "normal") if has_normal else -1
@@ -363,6 +378,13 @@ def obj_arrays(b: bytes):
     has_vt = slashes >= 1
     has_vn = (slashes == 2) & (a[np.minimum(cE - 1, n - 1)] != 47)
     v_end = np.where(has_vt, first_slash, cE)
+    # A texture index is read by no one, but must be a whole number: "1/x" is no face.
+    tS, tE = first_slash[has_vt] + 1, vt_end[has_vt]
+    given = tE > tS
+    vt = whole_numbers(a, tS[given], tE[given])
+    if vt is None or np.any(vt == 0):
+        bad = np.ones(int(given.sum()), dtype=bool) if vt is None else vt == 0
+        fault_at(first_at(bad, c_line[has_vt][given]))
     vn_start = last_slash[has_vn] + 1
     fS, fE = np.r_[cS, vn_start], np.r_[v_end, cE[has_vn]]  # the v fields, then the vn ones
     values = whole_numbers(a, fS, fE)
