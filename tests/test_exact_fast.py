@@ -55,6 +55,7 @@ def outputs(d) -> dict[str, str]:
 
 
 def assert_same(source: str):
+    assert solved(source, True) == solved(source, False)  # every field of every step's Value
     fast, slow = outputs(solved(source, True)), outputs(solved(source, False))
     for fmt in slow:
         assert fast[fmt] == slow[fmt], fmt
