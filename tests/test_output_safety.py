@@ -744,3 +744,24 @@ def test_demo_folder_runs_in_the_browser(tmp_path):
         server.shutdown()
         server.server_close()
     assert '<output id="status">ok</output>' in dom, dom[-1500:]
+
+
+def test_an_interrupt_as_a_file_is_put_in_place_still_counts_it(tmp_path, monkeypatch):
+    """Ctrl-C between the rename and the count would leave a file the line does not name (seen
+    once in the real SIGINT test above): the interrupt waits until the file is counted."""
+    import signal
+
+    policy = Outputs()
+    put = Outputs.put
+
+    def put_then_interrupt(self, tmp, target):
+        put(self, tmp, target)
+        os.kill(os.getpid(), signal.SIGINT)  # delivered before the count, were it not held
+
+    monkeypatch.setattr(Outputs, "put", put_then_interrupt)
+    target = tmp_path / "a.txt"
+    with pytest.raises(KeyboardInterrupt):
+        policy.write_text(target, "new\n")
+    assert policy.written == [target] and target.read_text(encoding="utf-8") == "new\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]  # no temporary file
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

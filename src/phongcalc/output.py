@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable
+from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import PhongError
@@ -171,7 +172,9 @@ class Outputs:
             except PhongError as exc:  # say the target's name, not the temporary one
                 raise type(exc)(str(exc).replace(str(tmp), str(target))) from None
             os.chmod(tmp, 0o666 & ~umask())
-            self.put(tmp, target)
+            with uninterrupted():  # in place and counted, or neither: the summary is true
+                self.put(tmp, target)
+                self.written.append(target)
         except OSError as exc:
             raise OutputError(
                 f"{target}: cannot be written ({exc.strerror}); check the folder."
@@ -179,7 +182,6 @@ class Outputs:
         finally:
             if os.path.lexists(tmp):
                 os.unlink(tmp)
-        self.written.append(target)
         return target
 
     def put(self, tmp: Path, target: Path) -> None:
@@ -222,6 +224,31 @@ class Outputs:
             m = len(missing)
             said += f"; not written: {m} planned {files(m)} ({names(missing)})"
         return said + "; no partial file is left"
+
+
+@contextmanager
+def uninterrupted():
+    """Ctrl-C held back until the block is done, then raised as usual (main thread only).
+
+    Between putting a file in its place and counting it, an interrupt would leave a file on
+    disk that the interrupted line does not name.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught and callable(previous):
+        previous(signal.SIGINT, None)  # Python's own handler raises KeyboardInterrupt
+    elif caught and previous is not signal.SIG_IGN:
+        raise KeyboardInterrupt
 
 
 CURRENT: Outputs | None = None
