@@ -152,6 +152,17 @@ def mesh_option(value: Path | None) -> Path | None:
     return None if value is None else mesh_file(value)
 
 
+def warn(message: str) -> None:
+    """Print a one-line warning in yellow on stderr; the command goes on."""
+    from rich.console import Console
+
+    from ..escape import terminal
+
+    Console(stderr=True, highlight=False, soft_wrap=True).print(
+        f"warning: {terminal(message)}", style="yellow", markup=False, emoji=False
+    )
+
+
 def fail(message: str, code: int = 2) -> typer.Exit:
     """Print a one-line error in red on stderr; return the Exit to raise."""
     from rich.console import Console

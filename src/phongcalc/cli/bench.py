@@ -32,7 +32,7 @@ def show_all_precisions(problems, fmt: str) -> None:
 
     from ..bench import compare_modes, error_text, seconds_text
     from ..escape import json_text, terminal
-    from .solve import warn
+    from .base import warn
 
     for p in problems:  # the problem's own warnings (a back face, k above 1), as solve says them
         for message in p.warnings:

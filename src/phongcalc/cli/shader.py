@@ -185,7 +185,7 @@ def compare(
     """
     from ..compare import compare as compare_conventions
     from ..compare import compare_text
-    from .solve import warn
+    from .base import warn
 
     problem = load(file)
     for message in problem.warnings:  # a back face, k above 1: on stderr, as solve says them

@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from .base import app, fail, problem_argument
+from .base import app, fail, problem_argument, warn
 
 
 class Format(StrEnum):
@@ -32,17 +32,6 @@ PrecisionOption = Annotated[
         "all: every precision in one table, with its error against exact and its time.",
     ),
 ]
-
-
-def warn(message: str) -> None:
-    """Print a one-line warning in yellow on stderr; the command goes on."""
-    from rich.console import Console
-
-    from ..escape import terminal
-
-    Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {terminal(message)}", style="yellow", markup=False, emoji=False
-    )
 
 
 def solve_problem(problem, precision: str):
