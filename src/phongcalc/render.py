@@ -522,9 +522,13 @@ def json_object(out: Outcome) -> dict:
     put(obj, exact, "V_hat", out.value("V_hat"))
     lights = []
     light_indices = sorted({s.light for s in out.steps if s.light is not None})
+    skipped_lights: dict = {}  # light → why it was dropped (its first "light" step), in one pass
+    for s in out.steps:
+        if s.key == "light" and s.light is not None:
+            skipped_lights.setdefault(s.light, s.skipped)
     for i in light_indices:
         entry, entry_exact = {"index": i}, {}
-        dropped = next((s.skipped for s in out.steps if s.light == i and s.key == "light"), None)
+        dropped = skipped_lights.get(i)
         if dropped:
             entry["skipped"] = dropped
         for key in LIGHT_KEYS:

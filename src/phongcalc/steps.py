@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import cached_property
 
 from .arith import certified_text
 from .engine import LightShading, Shading
@@ -84,10 +85,18 @@ class Derivation:
     expected: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
     def value(self, key: str, light: int | None = None) -> Value | None:
+        """The value of the first step ``key`` (of light ``light``), or None."""
+        return self.first_values.get((key, light))
+
+    @cached_property
+    def first_values(self) -> dict:
+        """(key, light) → the value of its first step: a lookup per value(), not a search of
+        every step (which made the JSON of 10,000 lights quadratic)."""
+        first: dict = {}
         for step in self.steps:
-            if step.key == key and step.light == light and step.value is not None:
-                return step.value
-        return None
+            if step.value is not None:
+                first.setdefault((step.key, step.light), step.value)
+        return first
 
     # Jupyter and print(): the same printers as the command line.
     def _repr_markdown_(self) -> str:
