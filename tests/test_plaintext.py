@@ -90,6 +90,8 @@ def test_console_width_is_richs(env, monkeypatch):
     for key, value in env.items():
         monkeypatch.setenv(key, value)
     monkeypatch.setattr(sys, "stdout", io.StringIO())  # not a terminal, as under a pipe
+    for name in ("IPython", "idlelib"):  # imported by other tests: plaintext then defers to rich
+        monkeypatch.delitem(sys.modules, name, raising=False)
     console = Console()
     assert console.color_system is None
     assert plaintext.console_width() == console.width
