@@ -100,10 +100,11 @@ class LazyCommands(MutableMapping):
     """A group's commands by name, each built from its registration on first use.
 
     typer builds every command of an app before it parses a word (reading each function's
-    signature and type hints: ≈ 50 ms for phongcalc's eleven), though a run uses one and
-    ``--help`` only their one-line descriptions. This mapping builds a command when it is
-    looked up, with typer's own :func:`typer.main.get_command_from_info`, so the command is
-    the one typer would have built; :meth:`peek` gives the description without building.
+    signature and type hints: ≈ 3× ``python -c pass`` for phongcalc's eleven), though a run
+    uses one and ``--help`` only their one-line descriptions. This mapping builds a command
+    when it is looked up, with typer's own :func:`typer.main.get_command_from_info`, so the
+    command is the one typer would have built; :meth:`peek` gives the description without
+    building.
     """
 
     def __init__(self, infos: dict, build):
