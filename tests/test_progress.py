@@ -121,8 +121,21 @@ def test_the_line_comes_once_the_work_has_taken_long_enough(monkeypatch):
 
 
 def test_the_exact_budget_has_its_line(fake_terminal):
-    from phongcalc import load_problem
-    from phongcalc.engine import shade_exact
+    """sympy's exact arithmetic runs under the budget, with its line (Blinn-Phong: a point the
+    sympy-free path of phongcalc.surds leaves to sympy)."""
+    from dataclasses import replace
 
-    shading, notes = shade_exact(load_problem("problems/q08-point-p.toml"))
-    assert notes == () and "exact arithmetic (budget 8 s)" in fake_terminal.getvalue()
+    from phongcalc import engine, load_problem
+
+    blinn = replace(load_problem("problems/q08-point-p.toml"), model="blinn-phong")
+    shading, notes = engine.shade_exact(blinn)
+    assert notes == ()
+    assert f"exact arithmetic (budget {engine.EXACT_BUDGET:g} s)" in fake_terminal.getvalue()
+
+
+def test_the_sympy_free_exact_point_is_quick_and_shows_no_line(fake_terminal):
+    from phongcalc import engine, load_problem
+
+    shading, notes = engine.shade_exact(load_problem("problems/q08-point-p.toml"))
+    assert notes == () and type(shading.arith).__name__ == "FastExactArith"
+    assert fake_terminal.getvalue() == ""
