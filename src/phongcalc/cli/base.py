@@ -243,6 +243,22 @@ def mesh_option(value: Path | None) -> Path | None:
     return None if value is None else mesh_file(value)
 
 
+def whole_number(flag: str, low: int, high: int | None, what: str):
+    """An integer option's callback: a value outside [low, high] is one line and exit 2, said
+    while the flags are read (before a file is written or a server started).
+
+    ``--port 99999: give a port from 0 to 65535.`` (as typed: typer has read it as an int).
+    """
+
+    def check(value: int | None) -> int | None:
+        if value is not None and (value < low or (high is not None and value > high)):
+            bound = f"from {low} to {high}" if high is not None else f"of {low} or more"
+            raise fail(f"{flag} {value}: give {what} {bound}.")
+        return value
+
+    return check
+
+
 def fail(message: str, code: int = 2) -> typer.Exit:
     """Print a one-line error in red on stderr; return the Exit to raise."""
     from rich.console import Console

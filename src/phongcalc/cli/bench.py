@@ -10,7 +10,12 @@ from typing import Annotated
 import typer
 
 from ..errors import PhongError
-from .base import app, fail
+from .base import app, fail, whole_number
+
+# Each repeat and each random point is solved in every precision, exact included: beyond these
+# a run takes hours (or all the memory), which is no benchmark anyone asked for.
+MAX_REPEATS = 1000
+MAX_RANDOM = 1000
 
 
 class BenchFormat(StrEnum):
@@ -82,7 +87,7 @@ def parse_sizes(text: str) -> tuple[int, ...]:
     from ..scene import MAX_SIZE  # the largest image render and solve draw
 
     try:
-        sizes = tuple(int(s) for s in text.split(",") if s.strip())
+        sizes = tuple(int(s) for s in text.split(","))  # "256,,1024": an empty one is no size
     except ValueError:
         sizes = (-1,)
     if any(s < 1 or s > MAX_SIZE for s in sizes):
@@ -108,7 +113,13 @@ def bench(
         typer.Option("--plot", metavar="FILE.png", help="Also draw error against time (PNG)."),
     ] = None,
     repeats: Annotated[
-        int, typer.Option("--repeats", metavar="COUNT", min=1, help="Timed repeats.")
+        int,
+        typer.Option(
+            "--repeats",
+            metavar="COUNT",
+            help=f"Timed repeats, 1 to {MAX_REPEATS}.",
+            callback=whole_number("--repeats", 1, MAX_REPEATS, "a number of repeats"),
+        ),
     ] = 21,
     sizes: Annotated[
         str,
@@ -126,7 +137,12 @@ def bench(
     ] = Path("problems"),
     random_points: Annotated[
         int,
-        typer.Option("--random", metavar="COUNT", min=0, help="Seeded random points in the suite."),
+        typer.Option(
+            "--random",
+            metavar="COUNT",
+            help=f"Seeded random points in the suite, 0 to {MAX_RANDOM}.",
+            callback=whole_number("--random", 0, MAX_RANDOM, "a number of points"),
+        ),
     ] = 8,
     seed: Annotated[
         int, typer.Option("--seed", metavar="SEED", help="Seed of the random points.")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -83,7 +82,7 @@ def check(
     specular: Annotated[str | None, opt("--specular", "Your specular term (of --light).")] = None,
     light: Annotated[int, opt("--light", "The light the per-light answers are for (1, 2, …).")] = 1,
     tolerance: Annotated[
-        float | None,
+        str | None,  # read here, not by typer: its messages quote the text as typed
         opt(
             "--tolerance",
             "Allowed error; default: the file's [expected] tolerance, else half a unit in the "
@@ -121,10 +120,8 @@ def check(
     from ..check import given
     from ..load import load_problem
 
-    if tolerance is not None and not math.isfinite(tolerance):
-        raise fail(f"--tolerance {tolerance} is not a finite number; give a tolerance, as 0.005.")
-    if tolerance is not None and tolerance <= 0:
-        raise fail(f"--tolerance {tolerance:g} must be above 0; give a tolerance, as 0.005.")
+    if tolerance is not None:
+        tolerance = tolerance_value(tolerance)
     if light < 1:
         raise fail(f"--light {light} must be 1 or more; lights are counted from 1.")
     if out is not None and answers is None:
@@ -197,6 +194,26 @@ def check(
         raise fail(str(exc)) from None
     REPORTS[format](report, str(file))
     raise typer.Exit(0 if report.ok else 1)
+
+
+def tolerance_value(text: str) -> float:
+    """``--tolerance``'s text as a float above 0; a one-line error quotes it as typed
+    (``1e-400`` is no 0, ``1e400`` no inf)."""
+    from decimal import Decimal, InvalidOperation
+
+    fix = "give a tolerance, as 0.005."
+    shown = text.strip() or '""'
+    try:
+        value = Decimal(shown)
+    except InvalidOperation:
+        raise fail(f"--tolerance {shown} is not a number; {fix}") from None
+    if not value.is_finite():
+        raise fail(f"--tolerance {shown} is not a finite number; {fix}")
+    if value <= 0:
+        raise fail(f"--tolerance {shown} must be above 0; {fix}")
+    if not Decimal("1e-300") <= value <= Decimal("1e300"):  # beyond, float64 makes it 0 or inf
+        raise fail(f"--tolerance {shown} is out of range; give one from 1e-300 to 1e300, as 0.005.")
+    return float(value)
 
 
 def json_report(report, file: str) -> None:

@@ -12,7 +12,7 @@ import typer
 
 from ..errors import PhongError
 from ..escape import json_text, terminal
-from .base import app, fail, problem_argument
+from .base import app, fail, problem_argument, whole_number
 
 FileArgument = Annotated[
     Path,
@@ -115,7 +115,13 @@ def demo(
         bool, typer.Option("--serve", help="Then serve the folder on 127.0.0.1 until Ctrl-C.")
     ] = False,
     port: Annotated[
-        int, typer.Option("--port", metavar="PORT", help="Port of --serve (0: any free one).")
+        int,
+        typer.Option(
+            "--port",
+            metavar="PORT",
+            help="Port of --serve, 0 to 65535 (0: any free one).",
+            callback=whole_number("--port", 0, 65535, "a port"),
+        ),
     ] = 8000,
 ) -> None:
     """Write a browser page that renders the problem's shader on a sphere and a teapot.
