@@ -371,8 +371,8 @@ def test_header_columns_may_hold_intermediate_steps():
 
 
 def test_given_values_keep_their_stated_rounding():
-    g = given("I", "23")
-    assert g.tolerance == 0.05 and g.rounding == (0.5,)
+    g = given("I", "23")  # a whole number counts as given to one decimal (docs/grading.md)
+    assert g.tolerance == 0.05 and g.rounding == (0.05,)
     assert given("N_dot_L", "0.7").tolerance == pytest.approx(0.05)
     assert Fraction(str(given("N_hat", "0,0.6,0.8").value[2])) == Fraction(4, 5)
 

@@ -98,3 +98,95 @@ def test_a_tolerance_is_still_applied():
     args = ["check", POINT_P, "--answer", "1.04", "--unclamped"]
     assert run(*args, "--tolerance", "0.004").exit_code == 1
     assert run(*args, "--tolerance", "0.0045").exit_code == 0
+
+
+# 7. An answer list with an empty component is no answer --------------------------------------
+@pytest.mark.parametrize(
+    "flag, text",
+    [
+        ("--answer", "1,,1,0"),
+        ("--answer", "1,1,0,"),
+        ("--answer", ",1,1,0"),
+        ("--answer", "1;;0;0"),
+        ("--answer", "[1, 1, 0,]"),
+        ("--N-dot-L", "0.7,"),
+        ("--N-hat", "-0.7071,,0,0.7071"),
+        ("--diffuse", ",0.42"),
+    ],
+)
+def test_an_empty_component_is_an_error_not_an_answer(flag, text):
+    """'1,,1,0' was read as 1,1,0 (Right, exit 0) and '0.7,' as 0.7."""
+    line = one_line_error(run("check", POINT_P, flag, text), f'{flag}: "{text}" has an empty')
+    assert "give" in line
+
+
+@pytest.mark.parametrize("text", ["1,1,0", "1 1 0", "[1, 1, 0]", "1; 1; 0", "(1,1,0)"])
+def test_the_written_forms_of_a_list_still_read(text):
+    assert run("check", POINT_P, "--answer", text).exit_code == 0
+
+
+def test_a_csv_cell_with_an_empty_component_is_that_rows_error(tmp_path):
+    """s7,"1,1,0," was graded ✓; now it is unreadable, as any malformed row (exit 1)."""
+    csv = tmp_path / "c.csv"
+    csv.write_text('id,answer\ns6,"1,1,0"\ns7,"1,1,0,"\ns8,"0.7,"\ns9,",1,1,0"\n')
+    out = tmp_path / "r.json"
+    result = run("check", POINT_P, "--answers", csv, "--out", out)
+    assert result.exit_code == 1, result.stderr
+    lines = result.stderr.splitlines()
+    assert [x.split(":")[1] for x in lines] == ["3", "4", "5"]  # one line per bad row
+    assert all("has an empty component" in x for x in lines)
+    import json
+
+    report = json.loads(out.read_text())
+    assert [r["id"] for r in report["results"]] == ["s6"] and report["summary"]["right"] == 1
+    assert [m["line"] for m in report["summary"]["malformed"]] == [3, 4, 5]
+
+
+# 9. A whole number is given to one decimal, for right or wrong and for the mistakes alike -----
+def test_a_whole_number_answer_is_not_explained_by_a_mistake_a_tenth_away():
+    """'--answer 0' was explained by L_reversed, whose I is [0.12, 0.12, 0]: 0 counted as ±0.5."""
+    result = run("check", POINT_P, "--answer", "0", "--format", "json")
+    assert result.exit_code == 1
+    import json
+
+    assert json.loads(result.stdout)["mistakes"] == []
+
+
+# The stated rounding of docs/grading.md, written out: half a unit in the last digit, a whole
+# number as one decimal.
+ROUNDING = {"0": 0.05, "1": 0.05, "0.1": 0.05, "0.5": 0.05, "0.54": 0.005, "0.6": 0.05,
+            "0.9": 0.05, "0.92": 0.005, "0.12": 0.005, "1.0": 0.05, "0.544": 0.0005, "0.545": 0.0005}
+
+
+def test_the_catalogue_matches_within_the_stated_rounding():
+    """Each mistake named is one whose I (phongcalc.mistakes, point P) lies within the stated
+    rounding of the answer in every channel, is off the right I, and explains at least half
+    of the error; every such mistake is named."""
+    from phongcalc.check import Grader, given, parse_numbers
+    from phongcalc.load import load_problem
+    from phongcalc.mistakes import CATALOGUE, evaluate
+
+    problem = load_problem(POINT_P)
+    evaluated = evaluate(problem, CATALOGUE)
+    grader = Grader(problem, evaluated=evaluated, precision="mp:50")
+    right = (1.0, 1.0, 0.0)
+    named = {}
+    for text, half in ROUNDING.items():
+        g = given("I", text)
+        assert g.tolerance == pytest.approx(half) and parse_numbers(text, "")[1] == g.tolerance
+        a = (float(text), float(text), 0.0)  # one number: every lit channel (b is dark)
+        want = set()
+        for mistake, derivation in evaluated:
+            got = tuple(float(x) for x in derivation.value("I").decimal)
+            near = max(abs(x - y) for x, y in zip(got, a, strict=True)) <= half + 1e-12
+            off = max(abs(x - y) for x, y in zip(got, right, strict=True)) > half
+            explains = max(abs(x - y) for x, y in zip(got, a, strict=True)) <= max(
+                abs(x - y) for x, y in zip(right, a, strict=True)) / 2
+            if near and off and explains:
+                want.add(mistake.name)
+        report = grader.report([g])
+        named[text] = {m.name for m in report.mistakes}
+        assert named[text] == want, text
+    assert "L_reversed" not in named["0"] and "L_reversed" in named["0.1"]  # I = 0.12
+    assert "V_reversed" in named["0.5"] and "V_reversed" not in named["0.6"]  # I = 0.5443
+    assert "V_reversed" in named["0.544"] and "V_reversed" not in named["0.545"]  # 0.54426

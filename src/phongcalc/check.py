@@ -132,34 +132,83 @@ class Report:
 
 # Reading the student's numbers -------------------------------------------------------------------
 NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
+SEPARATOR = re.compile(r"\s*[,;]\s*|\s+")  # "1,1,0", "1, 1, 0", "1 1 0", "1;1;0"
 
 
-def parse_numbers(text: str, place: str) -> tuple[list[Decimal], float]:
-    """The numbers in ``text`` ("1,1,0", "1 1 0", "[1, 1, 0]", "0.7") and their stated rounding.
+def number_texts(
+    text: str, place: str, fix: str = "one number or three, as 1.04,1.04,0"
+) -> list[str]:
+    """The numbers of a student's answer as written: one or three, none of them empty.
 
-    A whole number counts as given to one decimal: "1" is 1 ± 0.05.
-
-    >>> parse_numbers("1.04, 1.04, 0", "--answer")
-    ([Decimal('1.04'), Decimal('1.04'), Decimal('0')], 0.005)
+    >>> number_texts("[1, 1.04, 0]", "--answer")
+    ['1', '1.04', '0']
+    >>> number_texts("1,1,0,", "--answer")
+    Traceback (most recent call last):
+    phongcalc.errors.ProblemError: --answer: "1,1,0," has an empty component; give one number \
+or three, as 1.04,1.04,0.
     """
-    parts = [p for p in re.split(r"[\s,;]+", text.strip().strip("[]()⟨⟩<>").strip()) if p]
+    inner = text.strip().strip("[]()⟨⟩<>").strip()
+    parts = SEPARATOR.split(inner) if inner else []
+    if "" in parts:  # "1,,1,0", "1,1,0,", ",1,1,0", "0.7,": never read as "1,1,0" or "0.7"
+        raise ProblemError(
+            f'{place}: "{text}" has an empty component; give {fix}.'
+        )
     if len(parts) not in (1, 3) or not all(NUMBER.fullmatch(p) for p in parts):
         raise ProblemError(
             f'{place}: "{text}" is not an answer; give one number or three, as 1.04,1.04,0.'
         )
+    return parts
+
+
+FIXES = {
+    "scalar": "one number, as 0.7",
+    "vector": "x,y,z, as 0,0.6,0.8",
+    "colour": "one number or three, as 1.04,1.04,0",
+}
+
+
+def parse_numbers(text: str, place: str) -> tuple[list[Decimal], float]:
+    """The numbers in ``text`` ("1,1,0", "1 1 0", "[1, 1, 0]", "0.7") and their stated rounding:
+    the finest of :func:`stated_rounding`'s (a whole number counts as given to one decimal).
+
+    >>> parse_numbers("1.04, 1.04, 0", "--answer")
+    ([Decimal('1.04'), Decimal('1.04'), Decimal('0')], 0.005)
+    >>> parse_numbers("1", "--answer")
+    ([Decimal('1')], 0.05)
+    """
+    parts = number_texts(text, place)
+    return numbers_of(parts, text, place), min(stated_rounding(parts))
+
+
+def numbers_of(parts: list[str], text: str, place: str) -> list[Decimal]:
     try:
         numbers = [Decimal(p) for p in parts]
     except InvalidOperation:  # pragma: no cover - NUMBER already guards this
         raise ProblemError(f'{place}: "{text}" is not a number; give one, as 0.7.') from None
     if any(abs(n) > Decimal("1e300") for n in numbers):  # 1e400 would overflow every float
         raise ProblemError(f'{place}: "{text}" is too large; give the value you computed.')
-    exponent = min(n.as_tuple().exponent for n in numbers)
-    return numbers, 0.5 * 10.0 ** min(exponent, -1)
+    return numbers
 
 
-def stated_rounding(numbers: list[Decimal]) -> tuple[float, ...]:
-    """Half a unit in the last digit of each number ("23" ± 0.5, "7.1e44" ± 5e42)."""
-    return tuple(0.5 * 10.0 ** min(n.as_tuple().exponent, 300) for n in numbers)  # "0e400"
+def stated_rounding(parts: list[str]) -> tuple[float, ...]:
+    """Half a unit in the last digit written of each number; a whole number counts as given to
+    one decimal (docs/grading.md): "1.04" ± 0.005, "0" and "23" ± 0.05, "7.1e44" ± 5e42,
+    "1e3" (1.0e3) ± 50.
+
+    The one rule for both uses of a student's rounding: right or wrong when no tolerance is
+    given (:func:`parse_numbers`), and which mistake's numbers are the student's.
+
+    >>> stated_rounding(["0", "0.7", "7.1e44"])
+    (0.05, 0.05, 5e+42)
+    """
+    out = []
+    for part in parts:
+        significand = re.split("[eE]", part)[0]
+        exponent = Decimal(part).as_tuple().exponent
+        if not significand.partition(".")[2]:  # no digit after a point: one decimal, "1" is 1.0
+            exponent -= 1
+        out.append(0.5 * 10.0 ** max(-300, min(exponent, 300)))  # "0e400", "1e-400": in range
+    return tuple(out)
 
 
 def given(
@@ -172,7 +221,10 @@ def given(
     """A student's value for ``key``: three numbers, or one (a scalar, or a colour's every lit
     channel, see :func:`spread`)."""
     place = place or f"--{key.replace('_', '-')}"
-    numbers, rounding = parse_numbers(text, place)
+    parts = number_texts(text, place, FIXES[KINDS[key]])
+    numbers = numbers_of(parts, text, place)
+    stated = stated_rounding(parts)
+    rounding = min(stated)
     kind = KINDS[key]
     if kind == "scalar" and len(numbers) != 1:
         raise ProblemError(f"{place}: {SYMBOLS[key]} is one number; give one, as 0.7.")
@@ -181,7 +233,7 @@ def given(
     tol = rounding if tolerance is None else tolerance
     light = (light or 0) if key in LIGHT_KEYS else None
     value = tuple(float(x) for x in numbers)
-    rounding = tuple(max(tol, r) for r in stated_rounding(numbers))
+    rounding = tuple(max(tol, r) for r in stated)
     return Given(key, value, text, tol, light, rounding)
 
 
