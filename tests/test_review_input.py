@@ -155,7 +155,8 @@ def test_a_whole_number_answer_is_not_explained_by_a_mistake_a_tenth_away():
 # The stated rounding of docs/grading.md, written out: half a unit in the last digit, a whole
 # number as one decimal.
 ROUNDING = {"0": 0.05, "1": 0.05, "0.1": 0.05, "0.5": 0.05, "0.54": 0.005, "0.6": 0.05,
-            "0.9": 0.05, "0.92": 0.005, "0.12": 0.005, "1.0": 0.05, "0.544": 0.0005, "0.545": 0.0005}
+            "0.9": 0.05, "0.92": 0.005, "0.12": 0.005, "1.0": 0.05, "0.544": 0.0005,
+            "0.545": 0.0005}
 
 
 def test_the_catalogue_matches_within_the_stated_rounding():
@@ -190,3 +191,45 @@ def test_the_catalogue_matches_within_the_stated_rounding():
     assert "L_reversed" not in named["0"] and "L_reversed" in named["0.1"]  # I = 0.12
     assert "V_reversed" in named["0.5"] and "V_reversed" not in named["0.6"]  # I = 0.5443
     assert "V_reversed" in named["0.544"] and "V_reversed" not in named["0.545"]  # 0.54426
+
+
+# 11. Two header cells for one value: which is the student's? ---------------------------------
+@pytest.mark.parametrize(
+    "header, piece",
+    [
+        ("id,N_dot_L,N_dot_L", 'column 3 "N_dot_L" repeats column 2 "N_dot_L"'),
+        ("id,N_dot_L,n_dot_l", 'column 3 "n_dot_l" repeats column 2 "N_dot_L"'),
+        ("id,N_dot_L,N_dot_L_light1", 'column 3 "N_dot_L_light1" repeats column 2 "N_dot_L"'),
+        ("id,answer,I", 'column 3 "I" repeats column 2 "answer"'),
+        ("id,r,red", 'column 3 "red" repeats column 2 "r"'),
+        ("id,answer,r", 'column 2 "answer" and column 3 "r" both hold the final answer'),
+        ("id,variant,version", 'column 3 "version" repeats column 2 "variant"'),
+        ("student;N_hat;N_hat", 'column 3 "N_hat" repeats column 2 "N_hat"'),
+    ],
+)
+def test_a_duplicate_column_is_an_error_on_the_header_line(tmp_path, header, piece):
+    """id,N_dot_L,N_dot_L graded both columns; now nothing is graded."""
+    sep = ";" if ";" in header else ","
+    csv = tmp_path / "d.csv"
+    csv.write_text(f"{header}\n" + sep.join(["s1", "0.7", "0.8"]) + "\n")
+    one_line_error(run("check", POINT_P, "--answers", csv), f"{csv}:1: {piece}", "keep one")
+    assert "s1" not in run("check", POINT_P, "--answers", csv).stdout
+
+
+@pytest.mark.parametrize("header", ["id,N_dot_L,N_dot_L_light2", "id,answer,N_dot_L"])
+def test_distinct_columns_still_read(tmp_path, header):
+    """Light 2's N̂·L̂ is not light 1's (point P has one light: not checked, but read)."""
+    csv = tmp_path / "d.csv"
+    csv.write_text(f"{header}\ns1,0.7071,1\n" if "light2" not in header else
+                   f"{header}\ns1,0.7071,0.5\n")
+    result = run("check", POINT_P, "--answers", csv)
+    assert result.exit_code in (0, 1) and "repeats" not in result.stderr
+    assert "s1" in result.stdout
+
+
+def test_an_answer_key_with_a_duplicate_column_is_an_error(tmp_path):
+    key = tmp_path / "k-key.csv"
+    key.write_text("id,variant,file,file\nv01,1,a.toml,b.toml\n")
+    csv = tmp_path / "c.csv"
+    csv.write_text("id,answer\nv01,1\n")
+    one_line_error(run("check", key, "--answers", csv), f'{key}:1: the column "file" appears')

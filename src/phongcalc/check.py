@@ -944,6 +944,7 @@ def read_table(
                             unread.append(Unread(line, err, kind="header"))
                             key = None
                     columns.append(key)
+                duplicate_columns(place, cells[1:], columns, answer_key)
                 continue
         try:
             if not id_:
@@ -970,6 +971,46 @@ def read_table(
         parsed[answer_cells] = (givens, variant)
         rows.append(Row(line, id_, givens, variant))
     return rows, unread
+
+
+def duplicate_columns(place: str, names: list[str], columns: list, answer_key: str) -> None:
+    """Two header cells naming one value (``N_dot_L`` twice, ``answer`` and ``I``, ``N_dot_L``
+    and ``N_dot_L_light1``, ``r`` and ``red``): which one is the student's? An error on the
+    header line, before any row is graded."""
+    seen: dict = {}
+    for j, (name, column) in enumerate(zip(names, columns, strict=True), start=2):
+        if column is None:
+            continue
+        what = column
+        if isinstance(column, tuple) and column[0] in LIGHT_KEYS:
+            what = (column[0], column[1] or 0)  # "N_dot_L" is light 1's
+        elif isinstance(column, tuple) and column[0] in KINDS and column[1] is None:
+            what = (column[0], None)
+        if what in seen:
+            k, first = seen[what]
+            raise ProblemError(
+                f'{place}: column {j} "{name}" repeats column {k} "{first}" (both '
+                f"{column_what(column)}); keep one of them."
+            )
+        seen[what] = (j, name)
+    named = list(enumerate(zip(names, columns, strict=True), start=2))
+    channels = [(j, n) for j, (n, c) in named if isinstance(c, tuple) and c[0] == "channel"]
+    answers = [(j, n) for j, (n, c) in named if c == (answer_key, None)]
+    if channels and answers:  # r, g, b and an answer column: two final answers
+        (j, a), (k, c) = answers[0], channels[0]
+        raise ProblemError(
+            f'{place}: column {j} "{a}" and column {k} "{c}" both hold the final answer; keep '
+            "one of them: an answer column, or r, g and b."
+        )
+
+
+def column_what(column) -> str:
+    if column == "variant":
+        return "the variant"
+    if column[0] == "channel":
+        return f"the {'rgb'[column[1]]} channel of the answer"
+    light = f" of light {column[1] + 1}" if column[1] is not None else ""
+    return f"{SYMBOLS[column[0]]}{light}"
 
 
 GIVEN_CACHE: dict = {}
@@ -1069,8 +1110,18 @@ def read_key(path) -> list[KeyEntry]:
             obj = json.loads(text)
             raw = obj["variants"]
         else:
-            raw = list(csv.DictReader(io.StringIO(text)))
+            reader = csv.DictReader(io.StringIO(text))
+            names = [n.strip() for n in reader.fieldnames or []]
+            twice = next((n for k, n in enumerate(names) if n in names[:k]), None)
+            if twice is not None:  # DictReader would keep the last, silently
+                raise ProblemError(
+                    f'{path}:1: the column "{twice}" appears twice; keep one of them (or give '
+                    "the key generate wrote)."
+                )
+            raw = list(reader)
         entries = [KeyEntry(str(r["id"]), str(r["variant"]), str(r["file"])) for r in raw]
+    except ProblemError:
+        raise
     except (ValueError, KeyError, TypeError):
         raise ProblemError(
             f'{path}: not an answer key (each row needs "id", "variant" and "file"); give the '
