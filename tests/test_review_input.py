@@ -233,3 +233,51 @@ def test_an_answer_key_with_a_duplicate_column_is_an_error(tmp_path):
     csv = tmp_path / "c.csv"
     csv.write_text("id,answer\nv01,1\n")
     one_line_error(run("check", key, "--answers", csv), f'{key}:1: the column "file" appears')
+
+
+# 14. UTF-16 without a byte-order mark: NUL bytes, not lines of "\x00a\x00n…" -----------------
+NUL = "NUL bytes: UTF-16 without a byte-order mark?"
+
+
+@pytest.mark.parametrize("codec", ["utf-16-be", "utf-16-le"])
+def test_a_utf16_csv_without_bom_is_one_line(tmp_path, codec):
+    """Every line was '"\\x00a\\x00n…" is not an answer', exit 1."""
+    csv = tmp_path / "u.csv"
+    csv.write_bytes("id,answer\ns1,1.04\n".encode(codec))
+    one_line_error(run("check", POINT_P, "--answers", csv), f"{csv}: not UTF-8 ({NUL})",
+                   "save the CSV as UTF-8")
+
+
+def test_a_utf16_csv_with_its_bom_is_still_read(tmp_path):
+    csv = tmp_path / "u.csv"
+    csv.write_bytes("id,answer\ns1,1.04\n".encode("utf-16"))  # Excel's "Unicode text"
+    result = run("check", POINT_P, "--answers", csv, "--unclamped")
+    assert result.exit_code == 0 and "1 of 1 right." in result.stdout
+
+
+@pytest.mark.parametrize("how", ["utf-16-le", "nul"])
+def test_a_problem_file_with_nul_bytes_is_one_line(tmp_path, how):
+    from conftest import ROOT
+
+    text = (ROOT / POINT_P).read_text(encoding="utf-8")
+    path = tmp_path / "p.toml"
+    path.write_bytes(text.encode(how) if how != "nul" else text.encode() + b"\x00")
+    for command in ("solve", "check", "shader"):
+        extra = ["--answer", "1"] if command == "check" else []
+        one_line_error(run(command, path, *extra), f"{path}: not UTF-8 ({NUL})")
+    result = runner.invoke(app, ["solve", "-"], input=path.read_bytes())
+    one_line_error(result, f"<stdin>: not UTF-8 ({NUL})")
+
+
+def test_a_utf16_roster_or_key_is_one_line(tmp_path):
+    roster = tmp_path / "r.txt"
+    roster.write_bytes("ana\nben\n".encode("utf-16-be"))
+    out = tmp_path / "v"
+    one_line_error(run("generate", POINT_P, "--roster", roster, "--out", out),
+                   f"{roster}: not UTF-8 ({NUL})")
+    assert not out.exists()
+    key = tmp_path / "k-key.csv"
+    key.write_bytes("id,variant,file\nv01,1,a.toml\n".encode("utf-16-le"))
+    csv = tmp_path / "c.csv"
+    csv.write_text("id,answer\nv01,1\n")
+    one_line_error(run("check", key, "--answers", csv), f"{key}: not UTF-8 ({NUL})")

@@ -1098,11 +1098,12 @@ def read_key(path) -> list[KeyEntry]:
     import json
     from pathlib import Path
 
-    from .load import read_regular_file
+    from .load import read_regular_file, refuse_nul
 
     path = Path(path)
     try:
-        text = read_regular_file(path, "the answer key").decode("utf-8-sig")
+        raw = read_regular_file(path, "the answer key")
+        text = refuse_nul(raw, path, "the key").decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ProblemError(f"{path}: not UTF-8 text; give the key generate wrote.") from None
     try:

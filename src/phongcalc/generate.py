@@ -785,8 +785,11 @@ def key_json(problem: Problem, seed: int, d: int, entries: list[dict], note) -> 
 
 def read_roster(path: str | Path) -> list[str]:
     """Student ids, one a line (or the first cell of a CSV row); blank lines and # skipped."""
+    from .load import read_regular_file, refuse_nul
+
     ids = []
-    text = Path(path).read_text(encoding="utf-8-sig")
+    raw = read_regular_file(path, "a roster (one student id a line)")  # no FIFO, no 10 GB
+    text = refuse_nul(raw, path, "the roster").decode("utf-8-sig")
     for line in text.splitlines():
         cell = line.split(",")[0].split(";")[0].split("\t")[0].strip()
         if cell and not cell.startswith("#"):

@@ -210,6 +210,18 @@ def read_regular_file(path: str | Path, what: str, error=ProblemError,
     return raw
 
 
+def refuse_nul(raw: bytes, path: str | Path, what: str = "the file") -> bytes:
+    """``raw`` if it holds no NUL byte. UTF-16 without a byte-order mark is valid UTF-8 full of
+    NULs: read as UTF-8 it would be text no line of which makes sense ("\\x00a\\x00n…")."""
+    if b"\x00" in raw:
+        bom = raw.startswith((b"\xff\xfe", b"\xfe\xff"))
+        why = "UTF-16, by its byte-order mark" if bom else (
+            "NUL bytes: UTF-16 without a byte-order mark?"
+        )
+        raise ProblemError(f"{path}: not UTF-8 ({why}); save {what} as UTF-8 text.")
+    return raw
+
+
 STDIN = "<stdin>"  # how errors name a problem read from standard input (the file "-")
 
 
@@ -223,6 +235,7 @@ def read_toml(path: str | Path) -> dict:
             raise ProblemError(f"{path}: is more than {MAX_FILE_BYTES >> 20} MiB; give a problem.")
     else:
         raw = read_regular_file(path, "a .toml problem file")
+    refuse_nul(raw, path)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -286,13 +286,15 @@ def grade_file(
         summary,
         summary_lines,
     )
-    from ..load import load_problem, read_regular_file
+    from ..load import load_problem, read_regular_file, refuse_nul
 
     try:
         # A regular file of at most load.MAX_FILE_BYTES: /dev/zero or a FIFO is one line.
         data = read_regular_file(answers, "a CSV file")
         # Excel's "Unicode text" export is UTF-16 with a byte-order mark; else UTF-8.
         utf16 = data.startswith((b"\xff\xfe", b"\xfe\xff"))
+        if not utf16:
+            refuse_nul(data, answers, "the CSV")
         text = data.decode("utf-16" if utf16 else "utf-8-sig")
     except PhongError as exc:
         raise fail(str(exc)) from None
