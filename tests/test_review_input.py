@@ -281,3 +281,51 @@ def test_a_utf16_roster_or_key_is_one_line(tmp_path):
     csv = tmp_path / "c.csv"
     csv.write_text("id,answer\nv01,1\n")
     one_line_error(run("check", key, "--answers", csv), f"{key}: not UTF-8 ({NUL})")
+
+
+# 13. eval's errors name its flags, never a file's sections -----------------------------------
+BASE = ["eval", "--I-a", "0.2", "--k-a", "1", "--k-d", "0.6", "--k-s", "0.4", "--n", "10",
+        "--N", "0,0,1"]
+
+
+@pytest.mark.parametrize(
+    "flags, message",
+    [
+        (["--V", "0,0,1", "--light", "I_L=1 position=1,2,3"],
+         '--light 1 "position" needs the surface point; give --P X,Y,Z.'),
+        (["--eye", "0,0,5", "--light", "I_L=1 L=0,1,1"],
+         "--eye needs --P; give --P X,Y,Z (the surface point)."),
+        (["--eye", "0,0,5", "--P", "0,0,0", "--V", "0,0,1", "--light", "I_L=1 L=0,1,1"],
+         "--eye given with --V; give either --V or --eye and --P."),
+        (["--light", "I_L=1 L=0,1,1"],
+         "phongcalc eval: missing --V; give --V X,Y,Z (toward the eye), or --eye and --P."),
+    ],
+)
+def test_eval_errors_name_the_flags(flags, message):
+    """A point light without --P said 'add "P" to [geometry]': eval has no [geometry]."""
+    line = one_line_error(run(*BASE, *flags), message)
+    assert line == message
+    assert "[" not in line  # no [geometry], [[lights]], ... in a flag's message
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        ("V = [0, 0, 10]", "", '[[lights]][0] "position" needs the surface point; add "P" to '
+         "[geometry]."),
+        ("V = [0, 0, 10]", "eye = [0, 0, 5]", '[geometry] "eye" needs "P"; add "P" to '
+         "[geometry] (the surface point)."),
+        ("V = [0, 0, 10]", "", '[geometry] is missing "V"; add "V" to [geometry] (toward the '
+         'eye), or "eye" and "P".'),
+    ],
+)
+def test_the_same_in_a_file_names_its_sections(tmp_path, old, new, message):
+    from conftest import ROOT
+
+    text = (ROOT / POINT_P).read_text(encoding="utf-8").replace(old, new)
+    if "position" in message:  # the lecture's light as a point light
+        text = text.replace("L = [-10, 0, 0]", "position = [-10, 0, 5]").replace(
+            "N = [-2, 0, 2]", "N = [-2, 0, 2]\nV = [0, 0, 10]")
+    path = tmp_path / "p.toml"
+    path.write_text(text, encoding="utf-8")
+    one_line_error(run("solve", path), f"{path}: {message}")

@@ -81,6 +81,18 @@ class Where:
         place = f'{head} "{key}"' if key else head
         return f"{self.origin}: {place}"
 
+    def name(self, section: str, key: str) -> str:
+        """A key as the reader wrote it: ``"P"`` in a file, ``--P`` as flags."""
+        return f'"{key}"'
+
+    def add(self, section: str, key: str) -> str:
+        """How to give a missing key: ``add "P" to [geometry]``, or ``give --P X,Y,Z``."""
+        return f'add "{key}" to [{section}]'
+
+    def missing(self, section: str, key: str) -> str:
+        """``FILE: [geometry] is missing "V"``, or ``phongcalc eval: missing --V``."""
+        return f'{self(section)} is missing "{key}"'
+
 
 def to_fraction(value: object, place: str, what: str = "a number") -> Fraction:
     """An exact Fraction from a TOML number (read as Decimal) or an int; else a located error."""
@@ -356,15 +368,22 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
             check_points(where("geometry", "eye"), eye, "eye")
 
     N = stand_in.get("N") or geometry_vector(geometry, "N", where, "surface normal", required=True)
+    def named(key: str) -> str:
+        return where.name("geometry", key)
+
     if "V" in geometry and eye is not None:
         raise ProblemError(
-            f'{where("geometry", "eye")} given with "V"; give either V or eye and P.'
+            f'{where("geometry", "eye")} given with {named("V")}; give either '
+            f"{named('V')} or {named('eye')} and {named('P')}."
         )
     if "V" in geometry:
         V = geometry_vector(geometry, "V", where, "view direction", required=True)
     elif eye is not None:
         if P is None:
-            raise ProblemError(f'{where("geometry", "eye")} needs "P"; add the surface point P.')
+            raise ProblemError(
+                f'{where("geometry", "eye")} needs {named("P")}; '
+                f'{where.add("geometry", "P")} (the surface point).'
+            )
         V = sub(eye, P)
         if not any(V):
             raise ProblemError(
@@ -372,7 +391,8 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
             )
     else:
         raise ProblemError(
-            f'{where("geometry")} is missing "V"; add V (toward the eye) or eye and P.'
+            f"{where.missing('geometry', 'V')}; {where.add('geometry', 'V')} (toward the eye), "
+            f"or {named('eye')} and {named('P')}."
         )
 
     if not extra and dot(N, V) < 0:  # a sweep or sphere moves its point: no one N̂·V̂
@@ -409,7 +429,7 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
 
 
 def geometry_vector(geometry: dict, key: str, where: Where, what: str, required: bool) -> Vec:
-    if key not in geometry:
+    if key not in geometry:  # from flags, --N is asked for before (problem_from_flags)
         raise ProblemError(f'{where("geometry")} is missing "{key}"; add the {what}.')
     return to_vector(geometry[key], where("geometry", key), what)
 
@@ -434,7 +454,9 @@ def read_light(raw: object, i: int, where: Where, P: Vec | None) -> Light:
     if has_pos:
         position = to_vector(table["position"], at("position"), "light position", nonzero=False)
         if P is None:
-            raise ProblemError(f'{at("position")} needs the surface point; add "P" to [geometry].')
+            raise ProblemError(
+                f'{at("position")} needs the surface point; {where.add("geometry", "P")}.'
+            )
         if position == P:
             raise ProblemError(f"{at('position')} is at P; move the light off the surface point.")
     attenuation = None
@@ -549,6 +571,21 @@ class FlagWhere(Where):
         if key is not None and (section, key) in FLAG_NAMES:
             return FLAG_NAMES[(section, key)]
         return f"phongcalc eval: [{section}]" + (f' "{key}"' if key else "")
+
+    def name(self, section: str, key: str) -> str:
+        return FLAG_NAMES.get((section, key), f'"{key}"')
+
+    def add(self, section: str, key: str) -> str:
+        flag = FLAG_NAMES.get((section, key))
+        if flag is None:  # pragma: no cover - every key a flag can miss has its flag
+            return super().add(section, key)
+        return f"give {flag} {FLAG_METAVARS.get(key, 'VALUE')}"
+
+    def missing(self, section: str, key: str) -> str:
+        return f"{self.origin}: missing {self.name(section, key)}"
+
+
+FLAG_METAVARS = {"N": "X,Y,Z", "V": "X,Y,Z", "P": "X,Y,Z", "eye": "X,Y,Z"}
 
 
 def parse_light_flag(text: str, index: int) -> dict:
