@@ -329,3 +329,59 @@ def test_the_same_in_a_file_names_its_sections(tmp_path, old, new, message):
     path = tmp_path / "p.toml"
     path.write_text(text, encoding="utf-8")
     one_line_error(run("solve", path), f"{path}: {message}")
+
+
+# 15. solve's exit status says whether each file's [expected] answer matches ------------------
+def wrong_expected(tmp_path, name="wrong.toml", source=POINT_P):
+    from conftest import ROOT
+
+    text = (ROOT / source).read_text(encoding="utf-8")
+    assert "I = [1, 1, 0]" in text
+    path = tmp_path / name
+    path.write_text(text.replace("I = [1, 1, 0]", "I = [1, 0.9, 0]"), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("fmt", ["text", "json", "markdown"])
+def test_solve_exits_1_when_an_expected_answer_differs(tmp_path, fmt):
+    """It printed '✗ differs from the expected I' and exited 0: a script over a folder of
+    problems could not tell."""
+    bad = wrong_expected(tmp_path)
+    result = run("solve", POINT_P, bad, "-f", fmt)
+    assert result.exit_code == 1, result.stderr
+    assert result.stderr == ""  # the answer is shown, as always; nothing is wrong with the input
+    if fmt == "json":
+        import json
+
+        assert [o["matches_expected"] for o in json.loads(result.stdout)] == [True, False]
+    elif fmt == "text":
+        assert "✗ differs from the expected I" in result.stdout
+    assert run("solve", POINT_P, "-f", fmt).exit_code == 0
+
+
+def test_solve_bad_input_still_exits_2_before_a_differing_answer(tmp_path):
+    bad = wrong_expected(tmp_path)
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[problem]\n", encoding="utf-8")
+    result = run("solve", bad, broken)
+    assert result.exit_code == 2
+    assert len(result.stderr.splitlines()) == 1 and str(broken) in result.stderr
+
+
+@pytest.mark.parametrize(
+    "source, old, new",
+    [
+        ("problems/q09-grey-world-sweep.toml", "I_unclamped = [1.295, 1.295, 1.295]",
+         "I_unclamped = [1.2, 1.295, 1.295]"),
+    ],
+)
+def test_a_sweeps_differing_expected_answer_exits_1_too(tmp_path, source, old, new):
+    from conftest import ROOT
+
+    text = (ROOT / source).read_text(encoding="utf-8")
+    assert old in text
+    path = tmp_path / "s.toml"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    result = run("solve", path)
+    assert result.exit_code == 1 and "✗ differs from the expected I_unclamped" in result.stdout
+    assert run("solve", source).exit_code == 0

@@ -143,6 +143,9 @@ def solve(
 ) -> None:
     """Solve problem files step by step, as the lecture does.
 
+    Exit status: 0 when solved (and every [expected] answer matches), 1 when a file's
+    [expected] answer differs from the one computed, 2 when a file cannot be solved.
+
     Examples:
 
     \b
@@ -201,6 +204,8 @@ def solve(
             fail(outcome.error)
     if failed:
         raise typer.Exit(2)
+    if any(not all(getattr(o, "checks", {}).values()) for o in outcomes):
+        raise typer.Exit(1)  # a file's [expected] answer differs ("✗ differs from the expected")
 
 
 def option(flag: str, help: str, metavar: str = "R,G,B"):
