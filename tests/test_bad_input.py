@@ -318,9 +318,9 @@ def test_bad_flags_that_have_no_file_twin(changes, message):
 @pytest.mark.parametrize("how", ["file", "flags"])
 def test_a_coefficient_above_one_is_allowed_with_a_one_line_warning(tmp_path, how):
     if how == "file":
-        path, result = solve_file(
-            tmp_path, POINT_P.replace("k_d = [0.6, 0.6, 0]", "k_d = [0.6, 1.5, 0]"), "-f", "json"
-        )
+        text = POINT_P.replace("k_d = [0.6, 0.6, 0]", "k_d = [0.6, 1.5, 0]")
+        text = text[: text.index("[expected]")]  # its answer is no longer point P's (exit 1)
+        path, result = solve_file(tmp_path, text, "-f", "json")
         place = f'{path}: [material] "k_d"'
     else:
         result = eval_flags(**{"--k-d": "0.6,1.5,0", "-f": "json"})

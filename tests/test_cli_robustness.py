@@ -274,6 +274,7 @@ def test_a_sweep_to_1e308_prints_no_overflow_warning(tmp_path):
     to the point light; hypot does not."""
     text = (ROOT / SWEEP).read_text(encoding="utf-8").replace("to = [4, 0, 0]",
                                                                "to = [1e308, 0, 1e308]")
+    text = text[: text.index("[expected]")]  # another line: the peak is not q9's (exit 1)
     path = tmp_path / "far.toml"
     path.write_text(text, encoding="utf-8")
     result = run("solve", path, "-p", "float64", "-f", "json")
@@ -373,6 +374,7 @@ def test_an_exact_value_beyond_4300_digits_is_answered_certified(tmp_path, monke
     lights = "".join(f"\n[[lights]]\nI_L = 1\nL = [{i}, 1, 1]\n" for i in range(200))
     text = (ROOT / POINT_P).read_text(encoding="utf-8")
     text = text[: text.index("[[lights]]")] + lights + text[text.index("[geometry]"):]
+    text = text[: text.index("[expected]")]  # 200 lights: not point P's I_unclamped (exit 1)
     path = tmp_path / "many.toml"
     path.write_text(text.replace("N = [-2, 0, 2]", "N = [0, 0, 1]"), encoding="utf-8")
     result = run("solve", path, "-f", "json")

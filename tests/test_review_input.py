@@ -385,3 +385,34 @@ def test_a_sweeps_differing_expected_answer_exits_1_too(tmp_path, source, old, n
     result = run("solve", path)
     assert result.exit_code == 1 and "✗ differs from the expected I_unclamped" in result.stdout
     assert run("solve", source).exit_code == 0
+
+
+# 10 (the class): eval's numbers are quoted as typed too ---------------------------------------
+@pytest.mark.parametrize(
+    "flags, message",
+    [
+        (["--N", "1e5", "--V", "0,0,1"], "--N is 1e5; give surface normal as [x, y, z]."),
+        (["--N", "1 2 3", "--V", "0,0,1"], '--N is the string "1 2 3"; give surface normal'),
+        (["--N", "0,0,1", "--V", "0,0,1", "--P", "0,0,0", "--light",
+          "I_L=1 position=0,0,1 spot_direction=0,0,-1 spot_cutoff=90.0000000000000000001"],
+         '--light 1 "spot_cutoff" is 90.0000000000000000001; give an angle from 0 to 90'),
+        (["--N", "0,0,1", "--V", "0,0,1", "--light", "I_L=1 L=0,0,1 spot_direction=0,0,-1 "
+          "spot_cutoff=1e2"], '"spot_cutoff" is 1e2; give an angle'),
+    ],
+)
+def test_eval_quotes_numbers_as_typed(flags, message):
+    """'--N 1e5' said 'is 1E+5'; '--N "1 2 3"' said 'is 123'; a cut-off of 90 + 1e-19 said
+    'is 90', a valid angle."""
+    base = [a for a in BASE if a not in ("--N", "0,0,1")]
+    one_line_error(run(*base, *flags), message)
+
+
+def test_eval_still_reads_spaced_lists():
+    """'1, 2, 3' is the list it always was; N = (0, 0, 1e2) is N̂ = (0, 0, 1)."""
+    a = run(*BASE[:-2], "--N", "0, 0, 1e2", "--V", "0,0,1", "--light", "I_L=1 L=0,0,1", "-f",
+            "json")
+    b = run(*BASE, "--V", "0,0,1", "--light", "I_L=1 L=0,0,1", "-f", "json")
+    assert a.exit_code == b.exit_code == 0
+    import json
+
+    assert json.loads(a.stdout)[0]["I"] == json.loads(b.stdout)[0]["I"]

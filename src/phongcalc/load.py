@@ -483,7 +483,8 @@ def read_light(raw: object, i: int, where: Where, P: Vec | None) -> Light:
         cutoff = to_fraction(table["spot_cutoff"], at("spot_cutoff"), "an angle in degrees")
         if not (0 <= cutoff <= 90 or cutoff == 180):
             raise ProblemError(
-                f"{at('spot_cutoff')} is {float(cutoff):g}; "
+                f"{at('spot_cutoff')} is {describe(table['spot_cutoff'])}; "  # as written:
+                # 90.0000000000000000001 is no 90
                 "give an angle from 0 to 90 degrees, or 180."
             )
         spot["spot_cutoff"] = cutoff
@@ -521,18 +522,37 @@ def read_expected(raw: object, where: Where) -> Expected:
     return Expected(tolerance=tolerance, values=pixels, **values)
 
 
+class Typed(Decimal):
+    """A flag's number that prints as it was typed: ``--N 1e5`` is "1e5" in a message, not
+    Decimal's "1E+5". Arithmetic on it gives plain Decimals."""
+
+    text: str
+
+    def __new__(cls, text: str):
+        obj = super().__new__(cls, text)
+        obj.text = text
+        return obj
+
+    def __str__(self) -> str:
+        return self.text
+
+    def __format__(self, spec: str) -> str:
+        return self.text if not spec else super().__format__(spec)
+
+
 def parse_number(text: str, place: str) -> Decimal | str:
-    """A flag's number as an exact Decimal; ``nan``, ``inf`` and text that is no number are kept,
-    to be refused later with the message a file gets (``is the string "fifty"; give ...``)."""
+    """A flag's number as an exact Decimal (printed as typed); ``nan``, ``inf`` and text that is
+    no number are kept, to be refused later with the message a file gets (``is the string
+    "fifty"; give ...``)."""
     try:
-        return Decimal(text.strip())
+        return Typed(text.strip())
     except InvalidOperation:
         return text.strip()
 
 
 def parse_list(text: str, place: str) -> object:
     """``"x,y,z"`` → list of Decimal; one number stays a number (grey)."""
-    parts = [p for p in text.replace(" ", "").split(",")]
+    parts = [p.strip() for p in text.split(",")]  # "1 2 3" is quoted as typed, not as 123
     if len(parts) == 1:
         return parse_number(parts[0], place)
     if any(p == "" for p in parts):
