@@ -104,6 +104,7 @@ def test_a_file_of_that_name_wins_over_the_bundled_one(elsewhere):
     text = (ROOT / "problems" / "q08-point-p.toml").read_text(encoding="utf-8")
     text = text.replace("I_a = [0.2, 0.2, 0.2]", "I_a = [0, 0, 0]")
     assert "I_a = [0, 0, 0]" in text
+    text = text[: text.index("[expected]")]  # no ambient: not point P's answer (solve exits 1)
     (elsewhere / "q08-point-p.toml").write_text(text, encoding="utf-8")
     [mine] = solved_json("q08-point-p.toml")
     [bundled] = solved_json("q08-point-p")

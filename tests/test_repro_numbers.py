@@ -270,8 +270,11 @@ def test_exact_past_its_time_budget_falls_back():
 # Valid input refused, crashes ----------------------------------------------------------------
 def test_a_sphere_seen_along_1e309_is_the_sphere_seen_along_x(tmp_path):
     """sv.toml: V = [1e309, 0, 0] ended in OverflowError; a direction scales exactly."""
-    far = solve_json(DATA / "sv.toml")
-    text = (DATA / "sv.toml").read_text().replace("V = [1e309, 0, 0]", "V = [1, 0, 0]")
+    text = (DATA / "sv.toml").read_text()
+    text = text[: text.index("[expected]")]  # s03's pixels, seen along another V (exit 1)
+    (tmp_path / "far.toml").write_text(text)
+    far = solve_json(tmp_path / "far.toml")
+    text = text.replace("V = [1e309, 0, 0]", "V = [1, 0, 0]")
     (tmp_path / "unit.toml").write_text(text)
     near = solve_json(tmp_path / "unit.toml")
     assert far["darkest"] == near["darkest"] and far["brightest"] == near["brightest"]
