@@ -243,6 +243,17 @@ def mesh_option(value: Path | None) -> Path | None:
     return None if value is None else mesh_file(value)
 
 
+def fail(message: str, code: int = 2) -> typer.Exit:
+    """Print a one-line error in red on stderr; return the Exit to raise."""
+    from rich.console import Console
+
+    from ..escape import terminal
+
+    console = Console(stderr=True, highlight=False, soft_wrap=True)
+    console.print(terminal(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
+    return typer.Exit(code)
+
+
 def whole_number(flag: str, low: int, high: int | None, what: str):
     """An integer option's callback: a value outside [low, high] is one line and exit 2, said
     while the flags are read (before a file is written or a server started).
@@ -257,14 +268,3 @@ def whole_number(flag: str, low: int, high: int | None, what: str):
         return value
 
     return check
-
-
-def fail(message: str, code: int = 2) -> typer.Exit:
-    """Print a one-line error in red on stderr; return the Exit to raise."""
-    from rich.console import Console
-
-    from ..escape import terminal
-
-    console = Console(stderr=True, highlight=False, soft_wrap=True)
-    console.print(terminal(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
-    return typer.Exit(code)
