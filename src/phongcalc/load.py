@@ -81,6 +81,18 @@ class Where:
         place = f'{head} "{key}"' if key else head
         return f"{self.origin}: {place}"
 
+    def name(self, section: str, key: str) -> str:
+        """A key as the reader wrote it: ``"P"`` in a file, ``--P`` as flags."""
+        return f'"{key}"'
+
+    def add(self, section: str, key: str) -> str:
+        """How to give a missing key: ``add "P" to [geometry]``, or ``give --P X,Y,Z``."""
+        return f'add "{key}" to [{section}]'
+
+    def missing(self, section: str, key: str) -> str:
+        """``FILE: [geometry] is missing "V"``, or ``phongcalc eval: missing --V``."""
+        return f'{self(section)} is missing "{key}"'
+
 
 def to_fraction(value: object, place: str, what: str = "a number") -> Fraction:
     """An exact Fraction from a TOML number (read as Decimal) or an int; else a located error."""
@@ -210,6 +222,18 @@ def read_regular_file(path: str | Path, what: str, error=ProblemError,
     return raw
 
 
+def refuse_nul(raw: bytes, path: str | Path, what: str = "the file") -> bytes:
+    """``raw`` if it holds no NUL byte. UTF-16 without a byte-order mark is valid UTF-8 full of
+    NULs: read as UTF-8 it would be text no line of which makes sense ("\\x00a\\x00n…")."""
+    if b"\x00" in raw:
+        bom = raw.startswith((b"\xff\xfe", b"\xfe\xff"))
+        why = "UTF-16, by its byte-order mark" if bom else (
+            "NUL bytes: UTF-16 without a byte-order mark?"
+        )
+        raise ProblemError(f"{path}: not UTF-8 ({why}); save {what} as UTF-8 text.")
+    return raw
+
+
 STDIN = "<stdin>"  # how errors name a problem read from standard input (the file "-")
 
 
@@ -223,6 +247,7 @@ def read_toml(path: str | Path) -> dict:
             raise ProblemError(f"{path}: is more than {MAX_FILE_BYTES >> 20} MiB; give a problem.")
     else:
         raw = read_regular_file(path, "a .toml problem file")
+    refuse_nul(raw, path)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -343,15 +368,22 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
             check_points(where("geometry", "eye"), eye, "eye")
 
     N = stand_in.get("N") or geometry_vector(geometry, "N", where, "surface normal", required=True)
+    def named(key: str) -> str:
+        return where.name("geometry", key)
+
     if "V" in geometry and eye is not None:
         raise ProblemError(
-            f'{where("geometry", "eye")} given with "V"; give either V or eye and P.'
+            f'{where("geometry", "eye")} given with {named("V")}; give either '
+            f"{named('V')} or {named('eye')} and {named('P')}."
         )
     if "V" in geometry:
         V = geometry_vector(geometry, "V", where, "view direction", required=True)
     elif eye is not None:
         if P is None:
-            raise ProblemError(f'{where("geometry", "eye")} needs "P"; add the surface point P.')
+            raise ProblemError(
+                f'{where("geometry", "eye")} needs {named("P")}; '
+                f'{where.add("geometry", "P")} (the surface point).'
+            )
         V = sub(eye, P)
         if not any(V):
             raise ProblemError(
@@ -359,7 +391,8 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
             )
     else:
         raise ProblemError(
-            f'{where("geometry")} is missing "V"; add V (toward the eye) or eye and P.'
+            f"{where.missing('geometry', 'V')}; {where.add('geometry', 'V')} (toward the eye), "
+            f"or {named('eye')} and {named('P')}."
         )
 
     if not extra and dot(N, V) < 0:  # a sweep or sphere moves its point: no one N̂·V̂
@@ -396,7 +429,7 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
 
 
 def geometry_vector(geometry: dict, key: str, where: Where, what: str, required: bool) -> Vec:
-    if key not in geometry:
+    if key not in geometry:  # from flags, --N is asked for before (problem_from_flags)
         raise ProblemError(f'{where("geometry")} is missing "{key}"; add the {what}.')
     return to_vector(geometry[key], where("geometry", key), what)
 
@@ -421,7 +454,9 @@ def read_light(raw: object, i: int, where: Where, P: Vec | None) -> Light:
     if has_pos:
         position = to_vector(table["position"], at("position"), "light position", nonzero=False)
         if P is None:
-            raise ProblemError(f'{at("position")} needs the surface point; add "P" to [geometry].')
+            raise ProblemError(
+                f'{at("position")} needs the surface point; {where.add("geometry", "P")}.'
+            )
         if position == P:
             raise ProblemError(f"{at('position')} is at P; move the light off the surface point.")
     attenuation = None
@@ -448,7 +483,8 @@ def read_light(raw: object, i: int, where: Where, P: Vec | None) -> Light:
         cutoff = to_fraction(table["spot_cutoff"], at("spot_cutoff"), "an angle in degrees")
         if not (0 <= cutoff <= 90 or cutoff == 180):
             raise ProblemError(
-                f"{at('spot_cutoff')} is {float(cutoff):g}; "
+                f"{at('spot_cutoff')} is {describe(table['spot_cutoff'])}; "  # as written:
+                # 90.0000000000000000001 is no 90
                 "give an angle from 0 to 90 degrees, or 180."
             )
         spot["spot_cutoff"] = cutoff
@@ -486,18 +522,37 @@ def read_expected(raw: object, where: Where) -> Expected:
     return Expected(tolerance=tolerance, values=pixels, **values)
 
 
+class Typed(Decimal):
+    """A flag's number that prints as it was typed: ``--N 1e5`` is "1e5" in a message, not
+    Decimal's "1E+5". Arithmetic on it gives plain Decimals."""
+
+    text: str
+
+    def __new__(cls, text: str):
+        obj = super().__new__(cls, text)
+        obj.text = text
+        return obj
+
+    def __str__(self) -> str:
+        return self.text
+
+    def __format__(self, spec: str) -> str:
+        return self.text if not spec else super().__format__(spec)
+
+
 def parse_number(text: str, place: str) -> Decimal | str:
-    """A flag's number as an exact Decimal; ``nan``, ``inf`` and text that is no number are kept,
-    to be refused later with the message a file gets (``is the string "fifty"; give ...``)."""
+    """A flag's number as an exact Decimal (printed as typed); ``nan``, ``inf`` and text that is
+    no number are kept, to be refused later with the message a file gets (``is the string
+    "fifty"; give ...``)."""
     try:
-        return Decimal(text.strip())
+        return Typed(text.strip())
     except InvalidOperation:
         return text.strip()
 
 
 def parse_list(text: str, place: str) -> object:
     """``"x,y,z"`` → list of Decimal; one number stays a number (grey)."""
-    parts = [p for p in text.replace(" ", "").split(",")]
+    parts = [p.strip() for p in text.split(",")]  # "1 2 3" is quoted as typed, not as 123
     if len(parts) == 1:
         return parse_number(parts[0], place)
     if any(p == "" for p in parts):
@@ -536,6 +591,21 @@ class FlagWhere(Where):
         if key is not None and (section, key) in FLAG_NAMES:
             return FLAG_NAMES[(section, key)]
         return f"phongcalc eval: [{section}]" + (f' "{key}"' if key else "")
+
+    def name(self, section: str, key: str) -> str:
+        return FLAG_NAMES.get((section, key), f'"{key}"')
+
+    def add(self, section: str, key: str) -> str:
+        flag = FLAG_NAMES.get((section, key))
+        if flag is None:  # pragma: no cover - every key a flag can miss has its flag
+            return super().add(section, key)
+        return f"give {flag} {FLAG_METAVARS.get(key, 'VALUE')}"
+
+    def missing(self, section: str, key: str) -> str:
+        return f"{self.origin}: missing {self.name(section, key)}"
+
+
+FLAG_METAVARS = {"N": "X,Y,Z", "V": "X,Y,Z", "P": "X,Y,Z", "eye": "X,Y,Z"}
 
 
 def parse_light_flag(text: str, index: int) -> dict:
