@@ -67,6 +67,7 @@ class LightShading:
     spec_dot_raw: object = None  # R̂·V̂ (Phong) or N̂·Ĥ (Blinn-Phong), before max(0, ·)
     spec_dot: object = None
     spec_factor: object = None  # max(0, ·)^n
+    spec_gap: object = None  # 1 − R̂·V̂ (or 1 − N̂·Ĥ) as raised where the dot product is near 1
     diffuse: object = None
     specular: object = None
 
@@ -348,6 +349,7 @@ def specular_factor(
     if facts is not None and facts.half_undefined:
         dot_raw = ar.zero(dot_raw)
     rec.spec_dot_raw = dot_raw
+    rec.spec_gap = gap if far is None else None  # what power_one_minus raises, shown 1 − gap
     positive = dot_raw > 0 if facts is None else (facts.spec_sign or 0) > 0
     if facts is None and problem.model == "blinn-phong":
         # Ĥ undefined where L̂ = −V̂: normalize() gave the zero vector there, so N̂·Ĥ = 0.
@@ -451,6 +453,11 @@ def reference_shading(problem: Problem) -> tuple[Shading | None, str | None]:
         wider = min(2 * digits + 10, REFERENCE_MAX_DIGITS)
         second = shade(problem, f"mp:{wider}")
         if agree(first, second):
+            mp = second.arith.mp  # what the agreement vouches for, for the shown digits
+            second.arith.certificate = (
+                mp.mpf(10) ** -REFERENCE_AGREE,
+                mp.mpf(10) ** -(first.arith.digits - REFERENCE_AGREE - 10),
+            )
             return second, None
         if wider >= REFERENCE_MAX_DIGITS:
             return None, (

@@ -809,6 +809,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
             rec.spot_cos, rec.spot = spot_cos, spot_f
             rec.R_hat, rec.H_hat = R_hat, H_hat
             rec.spec_dot_raw, rec.spec_dot, rec.spec_factor = spec_dot_raw, spec_dot, spec_factor
+            rec.spec_gap = None if not lp.specular or far else gap  # raised as (1 − gap)^n
             rec.diffuse, rec.specular = diffuse, specular
     I_unclamped = finite(((ambient[0] + dr) + sr, (ambient[1] + dg) + sg, (ambient[2] + db) + sb))
     I = (clamp(I_unclamped[0]), clamp(I_unclamped[1]), clamp(I_unclamped[2]))

@@ -17,6 +17,7 @@ from math import isqrt
 
 DIGITS = 4  # significant digits of a decimal shown beside an exact form
 EXACT_TEXT_LIMIT = 60  # longer exact forms are shown as decimals in text (JSON keeps them)
+ROOT_DIGITS = 40  # a length's radicand is shown exactly, √1.000000000000000001, up to this
 
 
 def exact_text(expr) -> str:
@@ -39,8 +40,34 @@ def float_text(x, dtype) -> str:
     return np.format_float_positional(x, unique=True, trim="-")
 
 
+NSTR_NUMBER = re.compile(r"(\d+\.\d+)(?:e([+-]?\d+))?")
+
+
+def tidy(text: str) -> str:
+    """mpmath's ``nstr`` style as phongcalc prints decimals: ``1.0`` → ``1``, ``1.0e-8`` →
+    ``1e-08``, ``1 − 5.0e-17`` → ``1 − 5e-17`` (the digits themselves unchanged).
+
+    >>> tidy("1.0"), tidy("-0.0"), tidy("1.0e-8"), tidy("1 − 5.0e-17"), tidy("1.25e+21")
+    ('1', '-0', '1e-08', '1 − 5e-17', '1.25e+21')
+    """
+
+    def one(m):
+        mantissa = m.group(1).rstrip("0").rstrip(".")
+        if m.group(2) is None:
+            return mantissa
+        e = int(m.group(2))
+        return f"{mantissa}e{'-' if e < 0 else '+'}{abs(e):02d}"
+
+    return NSTR_NUMBER.sub(one, text)
+
+
 def latex_number(text: str) -> str:
-    """``1.5e-12`` → ``1.5 \\times 10^{-12}``; other numbers unchanged."""
+    """``1.5e-12`` → ``1.5 \\times 10^{-12}``, ``1 − 5e-17`` → ``1 - 5 \\times 10^{-17}``
+    (ASCII minus: pdflatex has no U+2212 in math); other numbers unchanged."""
+    m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", text)
+    if m:  # k − δ, a value within rounding of an integer
+        sign = "-" if m.group(2) == "−" else "+"
+        return f"{m.group(1)} {sign} {latex_number(m.group(3))}"
     m = re.fullmatch(r"(-?[\d.]+)e([+-]?\d+)", text)
     if m:
         return rf"{m.group(1)} \times 10^{{{int(m.group(2))}}}"
@@ -110,6 +137,22 @@ def shows_exactly(q: Fraction) -> bool:
     )
 
 
+def exact_decimal(q: Fraction, digits: int) -> str | None:
+    """q's whole decimal when it terminates within ``digits`` significant digits, else None.
+
+    >>> exact_decimal(Fraction(10**18 + 1, 10**18), 40), exact_decimal(Fraction(1, 3), 40)
+    ('1.000000000000000001', None)
+    """
+    if not terminating(q) or not 1e-6 <= abs(q) < 1e21:
+        return None
+    with localcontext() as ctx:
+        ctx.prec = digits + 5
+        text = format(Decimal(q.numerator) / q.denominator, "f")
+    if len(text.replace("-", "").replace(".", "").lstrip("0")) > digits:
+        return None
+    return text if Fraction(text) == q else None
+
+
 def root_text(q: Fraction) -> tuple[str, str]:
     """√q as text and LaTeX, simplified when q is a perfect square."""
     num, den = q.numerator, q.denominator
@@ -172,3 +215,93 @@ def approx(xs, digits: int = DIGITS, kind: str = "colour") -> str:
     """``≈ [0.4243, …]`` when the shown digits round the value, else the value: ``[0.5, 1, 0]``."""
     text = floats_text(xs, digits, kind)
     return f"≈ {text}" if rounds(xs, digits) else text
+
+
+# The decimal beside an exact form, decided on the exact value ---------------------------------
+def round_significant(q: Fraction, digits: int = DIGITS) -> Fraction:
+    """q rounded to ``digits`` significant digits, exactly (ties to even).
+
+    >>> round_significant(Fraction(2, 3)), round_significant(Fraction(-12345, 1), 2)
+    (Fraction(6667, 10000), Fraction(-12000, 1))
+    """
+    if q == 0:
+        return Fraction(0)
+    a = abs(q)
+    e = len(str(a.numerator)) - len(str(a.denominator))  # 10^(e−1) ≤ a < 10^(e+1)
+    while Fraction(10) ** e <= a:
+        e += 1
+    while Fraction(10) ** (e - 1) > a:
+        e -= 1
+    scale = Fraction(10) ** (digits - e)
+    r = round(a * scale) / scale
+    return r if q > 0 else -r
+
+
+def significant_text(q: Fraction, digits: int = DIGITS) -> str:
+    """q rounded to ``digits`` significant digits, printed as :func:`short` prints a float."""
+    r = round_significant(q, digits)
+    if r == 0:
+        return "0"
+    if 1e-300 < abs(r) < 1e300:
+        return short(float(r), digits)  # a decimal of ``digits`` digits reads back as itself
+    return decimal_of_fraction(r, digits)
+
+
+def beside_exact(rational: Fraction | None, approx, digits: int = DIGITS) -> tuple[str, str, bool]:
+    """The decimal shown beside one exact value, right in every digit: (text, LaTeX, equal).
+
+    ``rational`` is the value when it is rational (then the decimal is compared with it
+    exactly), else None and ``approx(bits)`` gives (v, err): a Fraction within err of the
+    value, err shrinking as bits grow. ``equal`` is True only when the decimal is the value.
+    A value within float64 rounding of an integer k that is not k is shown ``k − δ``, so a
+    cosine of 1 − 5·10⁻¹⁷ does not read as 1.
+
+    >>> beside_exact(Fraction(1, 2), None)
+    ('0.5', '0.5', True)
+    >>> beside_exact(None, lambda bits: (1 - Fraction(1, 2 * 10**16), Fraction(1, 2**bits)))[0]
+    '1 − 5e-17'
+    """
+    if rational is not None:
+        text = significant_text(rational, digits)
+        return text, latex_number(text), round_significant(rational, digits) == rational
+    bits = 96
+    while True:
+        v, err = approx(bits)
+        k = round(v)
+        gap = v - k
+        if k != 0 and abs(gap) <= abs(k) * Fraction(1, 2**52):  # float64 would read k
+            if abs(gap) > err:
+                lo = significant_text(abs(gap) - err, digits)
+                if lo == significant_text(abs(gap) + err, digits):
+                    text = f"{k} {'−' if gap < 0 else '+'} {lo}"
+                    return text, latex_number(text), False
+        else:
+            lo = significant_text(v - err, digits)
+            if lo == significant_text(v + err, digits):
+                return lo, latex_number(lo), False
+        if bits > 20000:  # on a rounding edge beyond any precision asked: the nearer reading
+            text = significant_text(v, digits)
+            return text, latex_number(text), False
+        bits *= 4
+
+
+def beside_join(parts: list[tuple[str, str, bool]], kind: str) -> tuple[str, str]:
+    """``= 0.5`` or ``≈ 0.7071``, text and LaTeX, for the components of one value."""
+    equal = all(p[2] for p in parts)
+    text = join([p[0] for p in parts], kind)
+    latex = join([p[1] for p in parts], kind, latex=True)
+    return ("= " if equal else "≈ ") + text, ("= " if equal else r"\approx ") + latex
+
+
+def root_approx(q: Fraction):
+    """approx(bits) of √q for :func:`beside_exact`: a Decimal square root at enough digits."""
+
+    def approx(bits: int):
+        prec = bits * 3 // 10 + 10
+        with localcontext() as ctx:
+            ctx.prec = prec
+            r = (Decimal(q.numerator) / Decimal(q.denominator)).sqrt()
+        v = Fraction(r)
+        return v, abs(v) * Fraction(1, 10 ** (prec - 3)) + Fraction(1, 10 ** (prec * 4))
+
+    return approx

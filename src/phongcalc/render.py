@@ -38,7 +38,11 @@ def decimal_text(value: Value, digits: int = DIGITS) -> str:
 
 
 def approx_text(value: Value, digits: int = DIGITS) -> str:
-    """The decimal, with ≈ before it when the digits shown round the value."""
+    """The decimal, with ≈ before it when the digits shown round the value.
+
+    An exact value carries its own (:attr:`Value.beside`), decided on the exact number."""
+    if value.beside is not None and digits == DIGITS:
+        return value.beside
     xs = [value.decimal] if value.kind == "scalar" else value.decimal
     text = decimal_text(value, digits)
     return f"≈ {text}" if rounds(xs, digits) else f"= {text}"
@@ -193,6 +197,10 @@ def decimal_latex(value: Value, digits: int = DIGITS) -> str:
 def value_latex(value: Value) -> str:
     """``= exact \\approx decimal``, ``= value`` or ``\\approx decimal``, as LaTeX."""
     if value.exact_latex is not None and not value.rounded:
+        if value.beside_latex is not None:
+            if value.beside == f"= {value.text}":
+                return f"= {value.exact_latex}"
+            return f"= {value.exact_latex} {value.beside_latex}"
         xs = [value.decimal] if value.kind == "scalar" else value.decimal
         if decimal_text(value) == value.text:
             return f"= {value.exact_latex}"

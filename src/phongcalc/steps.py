@@ -7,25 +7,31 @@ same steps into text, Markdown, LaTeX or JSON.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
+from math import isqrt
 
-from .arith import certified_text
+from .arith import certified, certified_text
 from .engine import LightShading, Shading
 from .errors import PrecisionError
 from .lazy import lazy_module
 from .numerals import (
     EXACT_TEXT_LIMIT,
+    ROOT_DIGITS,
+    beside_exact,
+    beside_join,
+    exact_decimal,
     exact_text,
     float_text,
     fraction_text,
     given_float,
     join,
     latex_number,
+    root_approx,
     root_decimal,
     root_text,
-    short_repr,
     shows_exactly,
+    tidy,
 )
 from .plan import CHANNELS
 from .problem import dot
@@ -46,6 +52,10 @@ class Value:
     kind: str = "scalar"  # "scalar" | "vector" | "colour"
     exact_code: str | tuple[str, ...] | None = None  # sympy syntax, one string per component
     rounded: bool = False  # the text is a rounded decimal of the value (shown with ≈)
+    # Beside an exact form: its decimal with "= " (the decimal is the value) or "≈ " (right
+    # in every digit shown), decided on the exact value, never on its float64.
+    beside: str | None = None
+    beside_latex: str | None = None
 
 
 @dataclass(frozen=True)
@@ -122,11 +132,13 @@ class Formatter:
         self.ar = shading.arith
         self.reference = reference
         self.dtype = getattr(self.ar, "dtype", None)
+        self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
 
     def value(self, x, kind: str, ref=None) -> Value:
         decimal = plain_floats(self.ar, x)
         error = None  # |value − reference|, for approximate precisions with a reference
         rounded = False
+        beside = (None, None)
         parts = list(x) if kind != "scalar" else [x]
         if self.ar.exact:
             fast = getattr(self.ar, "fast", False)  # phongcalc.surds: sympy's forms, no sympy
@@ -145,11 +157,13 @@ class Formatter:
                 latexes = [sympy.latex(p) for p in parts]
             exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
             if len(exact) > EXACT_TEXT_LIMIT:  # the decimals, right in each shown digit
-                texts = [p.certified_text() if fast else certified_text(p, 6) for p in parts]
+                texts = [tidy(p.certified_text() if fast else certified_text(p, 6)) for p in parts]
                 latexes = [latex_number(t) for t in texts]
                 rounded = True
             code = tuple(str(p) for p in parts)
             code = code[0] if kind == "scalar" else code
+            if not rounded:
+                beside = beside_join([exact_beside(p, fast) for p in parts], kind)
         else:
             exact = exact_latex = code = None
             if hasattr(self.ar, "texts"):  # the float64 point path formats its own floats
@@ -158,12 +172,12 @@ class Formatter:
                 texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
             else:
                 shown_digits = min(self.ar.digits, 20)
-                texts = [self.ar.mp.nstr(p, shown_digits) for p in parts]
+                texts = [self.mp_text(p, shown_digits) for p in parts]
                 rounded = self.ar.digits > shown_digits
             latexes = [latex_number(t) for t in texts]
             if ref is not None:
-                ref_f = plain_floats(self.reference.arith, ref)
-                error = max(abs(a - b) for a, b in zip(decimal, ref_f, strict=True))
+                refs = list(ref) if kind != "scalar" else [ref]
+                error = shown_error(texts, refs, self.ref_digits)
         dec = decimal if kind != "scalar" else decimal[0]
         return Value(
             dec,
@@ -175,7 +189,39 @@ class Formatter:
             kind,
             code,
             rounded,
+            *beside,
         )
+
+    def near_one(self, x, gap, ref) -> Value | None:
+        """R̂·V̂ (or N̂·Ĥ) that rounded to 1 but was raised as (1 − gap)^n: shown ``1 − gap``,
+        so the power's shown input is the one raised (None where the value shows as is)."""
+        if self.ar.exact or gap is None or x != 1 or not gap > 0:
+            return None
+        value = self.value(x, "scalar", ref)
+        gap_text = self.value(gap, "scalar").text
+        text = f"1 − {gap_text}"
+        error = None if ref is None else shown_error([text], [ref], self.ref_digits)
+        return replace(value, text=text, latex=latex_number(text), error=error)
+
+    def mp_text(self, x, digits: int) -> str:
+        """An mpmath value to ``digits`` digits, or to those its certificate vouches for.
+
+        A certified reference (:func:`phongcalc.engine.reference_shading`) is right to a
+        relative ``tol`` above ``floor`` and to ``tol·floor`` absolutely below it: there it
+        shows only the digits that bound leaves right, and 0 when it is below the bound
+        (an exact 0 the arithmetic reaches as a rounding residue)."""
+        certificate = getattr(self.ar, "certificate", None)
+        if certificate is not None:
+            mp = self.ar.mp
+            tol, floor = certificate
+            bound = tol * floor
+            if abs(x) <= bound:
+                return "0"
+            if abs(x) < floor:
+                digits = min(digits, int(mp.floor(mp.log10(abs(x) / bound))))
+                if digits < 1:
+                    return "0"
+        return tidy(self.ar.mp.nstr(x, digits))
 
     def given(self, q, kind: str) -> Value:
         """A number of the problem itself (a fraction, or a triple of them), as given."""
@@ -185,6 +231,9 @@ class Formatter:
         dec = tuple(given_float(p) for p in parts) if kind != "scalar" else given_float(q)
         text = join(texts, kind)
         exact = text if self.ar.exact else None
+        beside = (
+            beside_join([beside_exact(p, None) for p in parts], kind) if exact else (None, None)
+        )
         return Value(
             dec,
             text,
@@ -194,17 +243,29 @@ class Formatter:
             kind=kind,
             exact_code=code[0] if kind == "scalar" else code,
             rounded=not all(shows_exactly(p) for p in parts),
+            beside=beside[0],
+            beside_latex=beside[1],
         )
 
     def root(self, q: Fraction) -> Value:
         """√q, a length given by the problem: ‖N‖ = √(N·N)."""
-        if shows_exactly(q):  # q shows exactly: √q as such
+        num, den = q.numerator, q.denominator
+        square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
+        inside = None if square or shows_exactly(q) else exact_decimal(q, ROOT_DIGITS)
+        if square or shows_exactly(q):  # q shows exactly: √q as such
             text, latex = root_text(q)
             rounded = False
-        else:  # q itself would show rounded (a float64 point's N·N): show √q's decimal
-            text = latex = short_repr(root_decimal(q))
+        elif inside is not None:  # q a terminating decimal, short enough to show: √q exactly
+            text, latex = f"√{inside}", rf"\sqrt{{{inside}}}"
+            rounded = False
+        else:  # q itself would show rounded (a float64 point's N·N): √q's certified decimal
+            text = latex = beside_exact(None, root_approx(q), 15)[0]
             rounded = True
         exact = text if self.ar.exact and not rounded else None
+        beside = (None, None)
+        if exact:
+            r = Fraction(isqrt(num), isqrt(den)) if square else None
+            beside = beside_join([beside_exact(r, root_approx(q))], "scalar")
         return Value(
             root_decimal(q),
             text,
@@ -213,7 +274,101 @@ class Formatter:
             latex if exact else None,
             exact_code=f"sqrt({q})",
             rounded=rounded,
+            beside=beside[0],
+            beside_latex=beside[1],
         )
+
+
+def high_fraction(x, relative: Fraction) -> tuple[Fraction, Fraction]:
+    """A reference value (mpmath, Decimal, Surd, sympy or float) as a Fraction and a bound on
+    the distance of that Fraction from the value it stands for (``relative`` of it for an
+    mpmath or Decimal value: the rounding of the reference's own working digits)."""
+    from decimal import Decimal
+
+    if isinstance(x, Fraction | int):
+        return Fraction(x), Fraction(0)
+    if isinstance(x, Decimal | float):
+        v = Fraction(x)
+        return v, abs(v) * relative
+    mpf = getattr(x, "_mpf_", None)
+    if mpf is not None:
+        sign, man, exp, _ = mpf
+        v = (-1) ** sign * Fraction(int(man)) * Fraction(2) ** int(exp)
+        return v, abs(v) * relative
+    if hasattr(x, "rounded"):  # a Surd: exact, rounded here to 128 bits
+        v = x.rounded(128)
+        return v, abs(v) / 2**127
+    if getattr(x, "is_Rational", False):
+        return Fraction(int(x.p), int(x.q)), Fraction(0)
+    c = certified(x, 40)
+    sign, man, exp, _ = c.value._mpf_
+    v = (-1) ** sign * Fraction(int(man)) * Fraction(2) ** int(exp)
+    return v, abs(v) / 10**39
+
+
+def shown_fraction(text: str) -> Fraction:
+    """The number a shown decimal reads as: ``0.9271726499455306``, ``1e-08``, ``1 − 5e-17``."""
+    k, sign, rest = (text.split(" ") + ["", ""])[:3] if " " in text else (text, "", "")
+    if sign:
+        delta = Fraction(rest)
+        return Fraction(k) - delta if sign == "−" else Fraction(k) + delta
+    return Fraction(text)
+
+
+def round_up(x: Fraction, digits: int = 2) -> float:
+    """x rounded up to ``digits`` significant digits: the error as shown is never too small."""
+    if x <= 0:
+        return 0.0
+    e = len(str(x.numerator)) - len(str(x.denominator))
+    while Fraction(10) ** e <= x:
+        e += 1
+    while Fraction(10) ** (e - 1) > x:
+        e -= 1
+    scale = Fraction(10) ** (digits - e)
+    m = -((-x * scale).__floor__())  # ceil
+    return float(m / scale)
+
+
+def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
+    """The largest distance of a shown decimal from its reference value, in exact arithmetic,
+    rounded up to 2 significant digits (docs/accuracy.md). A reference computed with
+    ``ref_digits`` working digits counts as exact to 10^−(ref_digits − 10) relative: that bound
+    is added, and a distance within it is no error the reference can tell (0)."""
+    relative = Fraction(1, 10 ** max(0, (ref_digits or 30) - 10))
+    worst = Fraction(0)
+    for text, r in zip(texts, refs, strict=True):
+        v, err = high_fraction(r, relative)
+        distance = abs(shown_fraction(text) - v)
+        if distance > err:  # within the reference's own accuracy it is no error it can tell
+            worst = max(worst, distance + err)
+    return round_up(worst)
+
+
+def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
+    """:func:`~phongcalc.numerals.beside_exact` of one exact value (a Surd or sympy number)."""
+    if fast:
+        from .surds import Surd
+
+        x = Surd.of(p)
+        if x.is_rational:
+            return beside_exact(x.rational_value(), None)
+
+        def approx(bits):
+            v = x.rounded(bits)
+            return v, abs(v) / 2 ** (bits - 1)
+
+        return beside_exact(None, approx)
+    if getattr(p, "is_Rational", False):
+        return beside_exact(Fraction(int(p.p), int(p.q)), None)
+
+    def approx(bits):
+        digits = bits * 3 // 10
+        c = certified(p, digits)
+        sign, man, exp, _ = c.value._mpf_
+        v = (-1) ** sign * Fraction(int(man)) * Fraction(2) ** int(exp)
+        return v, abs(v) / 10 ** (digits - 1) if c.ok else Fraction(0)
+
+    return beside_exact(None, approx)
 
 
 def plain_floats(ar, x) -> tuple[float, ...]:
@@ -628,13 +783,15 @@ def light_steps(b: Builder, shading: Shading, rec: LightShading, ref: LightShadi
         notes.append(f"{sym} = 1 exactly: the eye looks straight along the mirror direction.")
     elif facts and (facts.spec_sign or 0) <= 0:
         notes.append(f"max(0, {sym}) = 0: the eye is outside the highlight's half-space.")
+    spec_value = fmt.near_one(rec.spec_dot_raw, getattr(rec, "spec_gap", None),
+                              ref and ref.spec_dot_raw)
     spec_cos = b.add(
         key,
         ("Cosine of the angle to the mirror direction" if p.model == "phong"
          else "Cosine of the angle between N̂ and the half vector") + tag,
         sym,
         sym_latex,
-        rec.spec_dot_raw,
+        rec.spec_dot_raw if spec_value is None else spec_value,
         "scalar",
         ref and ref.spec_dot_raw,
         pair,
