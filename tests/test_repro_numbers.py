@@ -114,7 +114,11 @@ def test_stated_errors_are_the_true_errors(name, precision):
     truth = float(truth_of(path))
     out = solve_json(path, "-p", precision)
     got = out["I"][0]
-    assert out["errors"]["I"] == pytest.approx(abs(got - truth), rel=1e-9, abs=1e-300)
+    # The error stated is the shown decimal's distance from the truth, rounded up to 2 digits
+    # (docs/accuracy.md): at least the true error, at most 10 % above it.
+    true_error = abs(got - truth)
+    slack = 1e-15 * abs(truth) + 1e-300  # the shown decimal vs the JSON float
+    assert true_error - slack <= out["errors"]["I"] <= 1.1 * true_error + slack
 
 
 def test_the_reference_agrees_with_the_truth_where_mp50_did_not():

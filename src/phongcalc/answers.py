@@ -58,8 +58,10 @@ def colour_text(c) -> str:
 
 def equals(c) -> str:
     """``= [0.12, 0.12, 0]``, or ``≈ [1.153, …]`` when the four digits round."""
-    from .numerals import rounds
+    from .numerals import rounds, shows_exactly
 
+    if all(isinstance(x, Fraction) for x in c):  # given fractions: exact unless cut short
+        return ("= " if all(shows_exactly(x) for x in c) else "≈ ") + colour_text(c)
     return ("≈ " if rounds(c) else "= ") + colour_text(c)
 
 

@@ -247,6 +247,9 @@ def significant_text(q: Fraction, digits: int = DIGITS) -> str:
     return decimal_of_fraction(r, digits)
 
 
+BESIDE_MAX_BITS = 1536  # the precision beside_exact goes up to (96 → 384 → 1536 bits)
+
+
 def beside_exact(rational: Fraction | None, approx, digits: int = DIGITS) -> tuple[str, str, bool]:
     """The decimal shown beside one exact value, right in every digit: (text, LaTeX, equal).
 
@@ -279,8 +282,8 @@ def beside_exact(rational: Fraction | None, approx, digits: int = DIGITS) -> tup
             lo = significant_text(v - err, digits)
             if lo == significant_text(v + err, digits):
                 return lo, latex_number(lo), False
-        if bits > 20000:  # on a rounding edge beyond any precision asked: the nearer reading
-            text = significant_text(v, digits)
+        if bits >= BESIDE_MAX_BITS:  # a rounding edge (or k itself) beyond ~460 digits: the
+            text = significant_text(v, digits)  # nearer reading, still marked ≈
             return text, latex_number(text), False
         bits *= 4
 

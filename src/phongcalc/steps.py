@@ -279,69 +279,64 @@ class Formatter:
         )
 
 
-def high_fraction(x, relative: Fraction) -> tuple[Fraction, Fraction]:
-    """A reference value (mpmath, Decimal, Surd, sympy or float) as a Fraction and a bound on
-    the distance of that Fraction from the value it stands for (``relative`` of it for an
-    mpmath or Decimal value: the rounding of the reference's own working digits)."""
+def reference_mpf(ctx, x):
+    """A reference value (mpmath, Decimal, Surd, sympy, Fraction or float) in context ``ctx``."""
     from decimal import Decimal
 
     if isinstance(x, Fraction | int):
-        return Fraction(x), Fraction(0)
-    if isinstance(x, Decimal | float):
-        v = Fraction(x)
-        return v, abs(v) * relative
-    mpf = getattr(x, "_mpf_", None)
-    if mpf is not None:
-        sign, man, exp, _ = mpf
-        v = (-1) ** sign * Fraction(int(man)) * Fraction(2) ** int(exp)
-        return v, abs(v) * relative
-    if hasattr(x, "rounded"):  # a Surd: exact, rounded here to 128 bits
-        v = x.rounded(128)
-        return v, abs(v) / 2**127
+        x = Fraction(x)
+        return ctx.mpf(x.numerator) / x.denominator
+    if isinstance(x, Decimal):
+        return ctx.mpf(str(x))
+    if isinstance(x, float) or hasattr(x, "_mpf_"):
+        return ctx.mpf(x)
+    if hasattr(x, "rounded"):  # a Surd: exact, rounded here to the context's precision
+        q = x.rounded(ctx.prec + 10)
+        return ctx.mpf(q.numerator) / q.denominator
     if getattr(x, "is_Rational", False):
-        return Fraction(int(x.p), int(x.q)), Fraction(0)
-    c = certified(x, 40)
-    sign, man, exp, _ = c.value._mpf_
-    v = (-1) ** sign * Fraction(int(man)) * Fraction(2) ** int(exp)
-    return v, abs(v) / 10**39
+        return ctx.mpf(int(x.p)) / int(x.q)
+    return ctx.mpf(certified(x, ctx.dps).value)
 
 
-def shown_fraction(text: str) -> Fraction:
+def shown_mpf(ctx, text: str):
     """The number a shown decimal reads as: ``0.9271726499455306``, ``1e-08``, ``1 − 5e-17``."""
-    k, sign, rest = (text.split(" ") + ["", ""])[:3] if " " in text else (text, "", "")
-    if sign:
-        delta = Fraction(rest)
-        return Fraction(k) - delta if sign == "−" else Fraction(k) + delta
-    return Fraction(text)
+    parts = text.split(" ")
+    if len(parts) == 3:
+        k, sign, delta = parts
+        return ctx.mpf(k) - ctx.mpf(delta) if sign == "−" else ctx.mpf(k) + ctx.mpf(delta)
+    return ctx.mpf(text)
 
 
-def round_up(x: Fraction, digits: int = 2) -> float:
-    """x rounded up to ``digits`` significant digits: the error as shown is never too small."""
+def round_up(ctx, x) -> float:
+    """x rounded up to 2 significant digits, as a float: the error shown is never too small."""
     if x <= 0:
         return 0.0
-    e = len(str(x.numerator)) - len(str(x.denominator))
-    while Fraction(10) ** e <= x:
-        e += 1
-    while Fraction(10) ** (e - 1) > x:
-        e -= 1
-    scale = Fraction(10) ** (digits - e)
-    m = -((-x * scale).__floor__())  # ceil
-    return float(m / scale)
+    e = int(ctx.floor(ctx.log10(x))) - 1
+    m = int(ctx.ceil(x / ctx.mpf(10) ** e))
+    up = float(ctx.mpf(m) * ctx.mpf(10) ** e)
+    return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
 
 
 def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
-    """The largest distance of a shown decimal from its reference value, in exact arithmetic,
-    rounded up to 2 significant digits (docs/accuracy.md). A reference computed with
-    ``ref_digits`` working digits counts as exact to 10^−(ref_digits − 10) relative: that bound
-    is added, and a distance within it is no error the reference can tell (0)."""
-    relative = Fraction(1, 10 ** max(0, (ref_digits or 30) - 10))
-    worst = Fraction(0)
+    """The largest distance of a shown decimal from its reference value, computed in mpmath
+    well beyond float64, rounded up to 2 significant digits (docs/accuracy.md). A reference
+    computed with ``ref_digits`` working digits counts as exact to 10^−(ref_digits − 10)
+    relative: a distance within that is no error the reference can tell (0), one beyond it has
+    that bound added."""
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    digits = ref_digits or 30
+    ctx.dps = min(max(60, digits + 20), 3000)
+    relative = ctx.mpf(10) ** -max(0, digits - 10)
+    worst = ctx.mpf(0)
     for text, r in zip(texts, refs, strict=True):
-        v, err = high_fraction(r, relative)
-        distance = abs(shown_fraction(text) - v)
-        if distance > err:  # within the reference's own accuracy it is no error it can tell
+        v = reference_mpf(ctx, r)
+        err = abs(v) * relative
+        distance = abs(shown_mpf(ctx, text) - v)
+        if distance > err:
             worst = max(worst, distance + err)
-    return round_up(worst)
+    return round_up(ctx, worst)
 
 
 def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
@@ -394,8 +389,9 @@ class Builder:
             fill_latex=None, notes=(), light=None) -> Value:
         """A computed step; ``fill`` is the formula with ``{name}`` for each of ``args``."""
         value = x if isinstance(x, Value) else self.fmt.value(x, kind, ref_x)
-        texts = {a.name: a.value.text for a in args}
-        latexes = {a.name: a.value.latex for a in args}
+        # An input shown rounded says so where it is put in: ⟨1, 0, 1⟩ / ≈1.41421356237310
+        texts = {a.name: ("≈" if a.value.rounded else "") + a.value.text for a in args}
+        latexes = {a.name: (r"\approx " if a.value.rounded else "") + a.value.latex for a in args}
         inputs = fill.format(**texts) if fill else ""
         inputs_latex = (fill_latex or fill).format(**latexes) if fill else ""
         self.steps.append(
@@ -542,9 +538,41 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         skipped=dict(plan.skipped),
         source=p.source,
         reading=p.reading,
-        warnings=p.warnings,
+        warnings=p.warnings + colour_warnings(shading, reference),
         checks=checks,
         expected=expected,
+    )
+
+
+def colour_warnings(shading: Shading, reference: Shading | None) -> tuple[str, ...]:
+    """A warning where an approximate precision's displayed colour (8 bits a channel) is not
+    the reference's: its error may be small beside the value, but the colour shown is wrong."""
+    if reference is None or shading.arith.exact:
+        return ()
+
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    ctx.dps = 40
+
+    def eight_bit(values) -> tuple[int, ...]:
+        out = []
+        for x in values:
+            v = min(ctx.mpf(1), max(ctx.mpf(0), reference_mpf(ctx, x)))
+            out.append(int(ctx.nint(255 * v)))  # as the swatch and hex code round
+        return tuple(out)
+
+    mine = eight_bit(plain_floats(shading.arith, shading.I))
+    ref = reference.I if isinstance(reference.I, tuple) else tuple(reference.I)
+    true = eight_bit(ref)
+    if mine == true:
+        return ()
+    code = "#" + "".join(f"{c:02x}" for c in mine)
+    right = "#" + "".join(f"{c:02x}" for c in true)
+    return (
+        f"{shading.precision}: the displayed colour {code} {list(mine)} is not the true one, "
+        f"{right} {list(true)} (from the reference): this precision's rounding changes the "
+        "colour shown; choose exact or mp:50.",
     )
 
 
