@@ -141,7 +141,7 @@ def test_float32_colour_that_reads_wrong_is_warned_in_every_format():
     assert any("#ffffff" in w for w in d.warnings)
     assert "#ffffff" in render_markdown([d]) and "\\#ffffff" in render_latex([d])
     assert any("#ffffff" in w for w in json.loads(render_json([d]))[0]["warnings"])
-    assert not solve_problem(p, "exact").warnings  # no warning where the colour is right
+    assert not solve_problem(p, "mp:30").warnings  # no warning where the colour is right
 
 
 # 4. The certified fallback: a residue of an exact 0 shows 0 ----------------------------------
