@@ -321,8 +321,8 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
     """The largest distance of a shown decimal from its reference value, computed in mpmath
     well beyond float64, rounded up to 2 significant digits (docs/accuracy.md). A reference
     computed with ``ref_digits`` working digits counts as exact to 10^−(ref_digits − 10)
-    relative: a distance within that is no error the reference can tell (0), one beyond it has
-    that bound added."""
+    relative: a distance within that is no error the reference can tell (0), and a distance is
+    rounded up from the least it can be at that resolution (0.120000005 vs 0.12: 5e-09)."""
     import mpmath
 
     ctx = mpmath.MPContext()
@@ -334,8 +334,8 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
         v = reference_mpf(ctx, r)
         err = abs(v) * relative
         distance = abs(shown_mpf(ctx, text) - v)
-        if distance > err:
-            worst = max(worst, distance + err)
+        if distance > err:  # rounded up above the reference's resolution, not for it
+            worst = max(worst, distance - err)
     return round_up(ctx, worst)
 
 
