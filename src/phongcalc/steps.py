@@ -7,26 +7,32 @@ same steps into text, Markdown, LaTeX or JSON.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from functools import cached_property
+from math import isqrt
 
-from .arith import certified_text
+from .arith import certified, certified_text
 from .engine import LightShading, Shading
 from .errors import PrecisionError
 from .lazy import lazy_module
 from .numerals import (
     EXACT_TEXT_LIMIT,
+    ROOT_DIGITS,
+    beside_exact,
+    beside_join,
+    exact_decimal,
     exact_text,
     float_text,
     fraction_text,
     given_float,
     join,
     latex_number,
+    root_approx,
     root_decimal,
     root_text,
-    short_repr,
     shows_exactly,
+    tidy,
 )
 from .plan import CHANNELS
 from .problem import dot
@@ -47,6 +53,10 @@ class Value:
     kind: str = "scalar"  # "scalar" | "vector" | "colour"
     exact_code: str | tuple[str, ...] | None = None  # sympy syntax, one string per component
     rounded: bool = False  # the text is a rounded decimal of the value (shown with ≈)
+    # Beside an exact form: its decimal with "= " (the decimal is the value) or "≈ " (right
+    # in every digit shown), decided on the exact value, never on its float64.
+    beside: str | None = None
+    beside_latex: str | None = None
 
 
 @dataclass(frozen=True)
@@ -131,11 +141,13 @@ class Formatter:
         self.ar = shading.arith
         self.reference = reference
         self.dtype = getattr(self.ar, "dtype", None)
+        self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
 
     def value(self, x, kind: str, ref=None) -> Value:
         decimal = plain_floats(self.ar, x)
         error = None  # |value − reference|, for approximate precisions with a reference
         rounded = False
+        beside = (None, None)
         parts = list(x) if kind != "scalar" else [x]
         if self.ar.exact:
             fast = getattr(self.ar, "fast", False)  # phongcalc.surds: sympy's forms, no sympy
@@ -154,11 +166,13 @@ class Formatter:
                 latexes = [sympy.latex(p) for p in parts]
             exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
             if len(exact) > EXACT_TEXT_LIMIT:  # the decimals, right in each shown digit
-                texts = [p.certified_text() if fast else certified_text(p, 6) for p in parts]
+                texts = [tidy(p.certified_text() if fast else certified_text(p, 6)) for p in parts]
                 latexes = [latex_number(t) for t in texts]
                 rounded = True
             code = tuple(str(p) for p in parts)
             code = code[0] if kind == "scalar" else code
+            if not rounded:
+                beside = beside_join([exact_beside(p, fast) for p in parts], kind)
         else:
             exact = exact_latex = code = None
             if hasattr(self.ar, "texts"):  # the float64 point path formats its own floats
@@ -167,12 +181,12 @@ class Formatter:
                 texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
             else:
                 shown_digits = min(self.ar.digits, 20)
-                texts = [self.ar.mp.nstr(p, shown_digits) for p in parts]
+                texts = [self.mp_text(p, shown_digits) for p in parts]
                 rounded = self.ar.digits > shown_digits
             latexes = [latex_number(t) for t in texts]
             if ref is not None:
-                ref_f = plain_floats(self.reference.arith, ref)
-                error = max(abs(a - b) for a, b in zip(decimal, ref_f, strict=True))
+                refs = list(ref) if kind != "scalar" else [ref]
+                error = shown_error(texts, refs, self.ref_digits)
         dec = decimal if kind != "scalar" else decimal[0]
         return Value(
             dec,
@@ -184,7 +198,39 @@ class Formatter:
             kind,
             code,
             rounded,
+            *beside,
         )
+
+    def near_one(self, x, gap, ref) -> Value | None:
+        """R̂·V̂ (or N̂·Ĥ) that rounded to 1 but was raised as (1 − gap)^n: shown ``1 − gap``,
+        so the power's shown input is the one raised (None where the value shows as is)."""
+        if self.ar.exact or gap is None or x != 1 or not gap > 0:
+            return None
+        value = self.value(x, "scalar", ref)
+        gap_text = self.value(gap, "scalar").text
+        text = f"1 − {gap_text}"
+        error = None if ref is None else shown_error([text], [ref], self.ref_digits)
+        return replace(value, text=text, latex=latex_number(text), error=error)
+
+    def mp_text(self, x, digits: int) -> str:
+        """An mpmath value to ``digits`` digits, or to those its certificate vouches for.
+
+        A certified reference (:func:`phongcalc.engine.reference_shading`) is right to a
+        relative ``tol`` above ``floor`` and to ``tol·floor`` absolutely below it: there it
+        shows only the digits that bound leaves right, and 0 when it is below the bound
+        (an exact 0 the arithmetic reaches as a rounding residue)."""
+        certificate = getattr(self.ar, "certificate", None)
+        if certificate is not None:
+            mp = self.ar.mp
+            tol, floor = certificate
+            bound = tol * floor
+            if abs(x) <= bound:
+                return "0"
+            if abs(x) < floor:
+                digits = min(digits, int(mp.floor(mp.log10(abs(x) / bound))))
+                if digits < 1:
+                    return "0"
+        return tidy(self.ar.mp.nstr(x, digits))
 
     def given(self, q, kind: str) -> Value:
         """A number of the problem itself (a fraction, or a triple of them), as given."""
@@ -194,6 +240,9 @@ class Formatter:
         dec = tuple(given_float(p) for p in parts) if kind != "scalar" else given_float(q)
         text = join(texts, kind)
         exact = text if self.ar.exact else None
+        beside = (
+            beside_join([beside_exact(p, None) for p in parts], kind) if exact else (None, None)
+        )
         return Value(
             dec,
             text,
@@ -203,17 +252,29 @@ class Formatter:
             kind=kind,
             exact_code=code[0] if kind == "scalar" else code,
             rounded=not all(shows_exactly(p) for p in parts),
+            beside=beside[0],
+            beside_latex=beside[1],
         )
 
     def root(self, q: Fraction) -> Value:
         """√q, a length given by the problem: ‖N‖ = √(N·N)."""
-        if shows_exactly(q):  # q shows exactly: √q as such
+        num, den = q.numerator, q.denominator
+        square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
+        inside = None if square or shows_exactly(q) else exact_decimal(q, ROOT_DIGITS)
+        if square or shows_exactly(q):  # q shows exactly: √q as such
             text, latex = root_text(q)
             rounded = False
-        else:  # q itself would show rounded (a float64 point's N·N): show √q's decimal
-            text = latex = short_repr(root_decimal(q))
+        elif inside is not None:  # q a terminating decimal, short enough to show: √q exactly
+            text, latex = f"√{inside}", rf"\sqrt{{{inside}}}"
+            rounded = False
+        else:  # q itself would show rounded (a float64 point's N·N): √q's certified decimal
+            text = latex = beside_exact(None, root_approx(q), 15)[0]
             rounded = True
         exact = text if self.ar.exact and not rounded else None
+        beside = (None, None)
+        if exact:
+            r = Fraction(isqrt(num), isqrt(den)) if square else None
+            beside = beside_join([beside_exact(r, root_approx(q))], "scalar")
         return Value(
             root_decimal(q),
             text,
@@ -222,7 +283,96 @@ class Formatter:
             latex if exact else None,
             exact_code=f"sqrt({q})",
             rounded=rounded,
+            beside=beside[0],
+            beside_latex=beside[1],
         )
+
+
+def reference_mpf(ctx, x):
+    """A reference value (mpmath, Decimal, Surd, sympy, Fraction or float) in context ``ctx``."""
+    from decimal import Decimal
+
+    if isinstance(x, Fraction | int):
+        x = Fraction(x)
+        return ctx.mpf(x.numerator) / x.denominator
+    if isinstance(x, Decimal):
+        return ctx.mpf(str(x))
+    if isinstance(x, float) or hasattr(x, "_mpf_"):
+        return ctx.mpf(x)
+    if hasattr(x, "rounded"):  # a Surd: exact, rounded here to the context's precision
+        q = x.rounded(ctx.prec + 10)
+        return ctx.mpf(q.numerator) / q.denominator
+    if getattr(x, "is_Rational", False):
+        return ctx.mpf(int(x.p)) / int(x.q)
+    return ctx.mpf(certified(x, ctx.dps).value)
+
+
+def shown_mpf(ctx, text: str):
+    """The number a shown decimal reads as: ``0.9271726499455306``, ``1e-08``, ``1 − 5e-17``."""
+    parts = text.split(" ")
+    if len(parts) == 3:
+        k, sign, delta = parts
+        return ctx.mpf(k) - ctx.mpf(delta) if sign == "−" else ctx.mpf(k) + ctx.mpf(delta)
+    return ctx.mpf(text)
+
+
+def round_up(ctx, x) -> float:
+    """x rounded up to 2 significant digits, as a float: the error shown is never too small."""
+    if x <= 0:
+        return 0.0
+    e = int(ctx.floor(ctx.log10(x))) - 1
+    m = int(ctx.ceil(x / ctx.mpf(10) ** e))
+    up = float(ctx.mpf(m) * ctx.mpf(10) ** e)
+    return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
+
+
+def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
+    """The largest distance of a shown decimal from its reference value, computed in mpmath
+    well beyond float64, rounded up to 2 significant digits (docs/accuracy.md). A reference
+    computed with ``ref_digits`` working digits counts as exact to 10^−(ref_digits − 10)
+    relative: a distance within that is no error the reference can tell (0), and a distance is
+    rounded up from the least it can be at that resolution (0.120000005 vs 0.12: 5e-09)."""
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    digits = ref_digits or 30
+    ctx.dps = min(max(60, digits + 20), 3000)
+    relative = ctx.mpf(10) ** -max(0, digits - 10)
+    worst = ctx.mpf(0)
+    for text, r in zip(texts, refs, strict=True):
+        v = reference_mpf(ctx, r)
+        err = abs(v) * relative
+        distance = abs(shown_mpf(ctx, text) - v)
+        if distance > err:  # rounded up above the reference's resolution, not for it
+            worst = max(worst, distance - err)
+    return round_up(ctx, worst)
+
+
+def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
+    """:func:`~phongcalc.numerals.beside_exact` of one exact value (a Surd or sympy number)."""
+    if fast:
+        from .surds import Surd
+
+        x = Surd.of(p)
+        if x.is_rational:
+            return beside_exact(x.rational_value(), None)
+
+        def approx(bits):
+            v = x.rounded(bits)
+            return v, abs(v) / 2 ** (bits - 1)
+
+        return beside_exact(None, approx)
+    if getattr(p, "is_Rational", False):
+        return beside_exact(Fraction(int(p.p), int(p.q)), None)
+
+    def approx(bits):
+        digits = bits * 3 // 10
+        c = certified(p, digits)
+        sign, man, exp, _ = c.value._mpf_
+        v = (-1) ** sign * Fraction(int(man)) * Fraction(2) ** int(exp)
+        return v, abs(v) / 10 ** (digits - 1) if c.ok else Fraction(0)
+
+    return beside_exact(None, approx)
 
 
 def plain_floats(ar, x) -> tuple[float, ...]:
@@ -248,8 +398,9 @@ class Builder:
             fill_latex=None, notes=(), light=None) -> Value:
         """A computed step; ``fill`` is the formula with ``{name}`` for each of ``args``."""
         value = x if isinstance(x, Value) else self.fmt.value(x, kind, ref_x)
-        texts = {a.name: a.value.text for a in args}
-        latexes = {a.name: a.value.latex for a in args}
+        # An input shown rounded says so where it is put in: ⟨1, 0, 1⟩ / ≈1.41421356237310
+        texts = {a.name: ("≈" if a.value.rounded else "") + a.value.text for a in args}
+        latexes = {a.name: (r"\approx " if a.value.rounded else "") + a.value.latex for a in args}
         inputs = fill.format(**texts) if fill else ""
         inputs_latex = (fill_latex or fill).format(**latexes) if fill else ""
         self.steps.append(
@@ -396,9 +547,41 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         skipped=dict(plan.skipped),
         source=p.source,
         reading=p.reading,
-        warnings=p.warnings,
+        warnings=p.warnings + colour_warnings(shading, reference),
         checks=checks,
         expected=expected,
+    )
+
+
+def colour_warnings(shading: Shading, reference: Shading | None) -> tuple[str, ...]:
+    """A warning where an approximate precision's displayed colour (8 bits a channel) is not
+    the reference's: its error may be small beside the value, but the colour shown is wrong."""
+    if reference is None or shading.arith.exact:
+        return ()
+
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    ctx.dps = 40
+
+    def eight_bit(values) -> tuple[int, ...]:
+        out = []
+        for x in values:
+            v = min(ctx.mpf(1), max(ctx.mpf(0), reference_mpf(ctx, x)))
+            out.append(int(ctx.nint(255 * v)))  # as the swatch and hex code round
+        return tuple(out)
+
+    mine = eight_bit(plain_floats(shading.arith, shading.I))
+    ref = reference.I if isinstance(reference.I, tuple) else tuple(reference.I)
+    true = eight_bit(ref)
+    if mine == true:
+        return ()
+    code = "#" + "".join(f"{c:02x}" for c in mine)
+    right = "#" + "".join(f"{c:02x}" for c in true)
+    return (
+        f"{shading.precision}: the displayed colour {code} {list(mine)} is not the true one, "
+        f"{right} {list(true)} (from the reference): this precision's rounding changes the "
+        "colour shown; choose exact or mp:50.",
     )
 
 
@@ -637,13 +820,15 @@ def light_steps(b: Builder, shading: Shading, rec: LightShading, ref: LightShadi
         notes.append(f"{sym} = 1 exactly: the eye looks straight along the mirror direction.")
     elif facts and (facts.spec_sign or 0) <= 0:
         notes.append(f"max(0, {sym}) = 0: the eye is outside the highlight's half-space.")
+    spec_value = fmt.near_one(rec.spec_dot_raw, getattr(rec, "spec_gap", None),
+                              ref and ref.spec_dot_raw)
     spec_cos = b.add(
         key,
         ("Cosine of the angle to the mirror direction" if p.model == "phong"
          else "Cosine of the angle between N̂ and the half vector") + tag,
         sym,
         sym_latex,
-        rec.spec_dot_raw,
+        rec.spec_dot_raw if spec_value is None else spec_value,
         "scalar",
         ref and ref.spec_dot_raw,
         pair,
