@@ -7,6 +7,7 @@ same steps into text, Markdown, LaTeX or JSON.
 
 from __future__ import annotations
 
+from contextlib import nullcontext
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from functools import cached_property
@@ -326,26 +327,79 @@ def round_up(ctx, x) -> float:
     return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
 
 
-def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
-    """The largest distance of a shown decimal from its reference value, computed in mpmath
-    well beyond float64, rounded up to 2 significant digits (docs/accuracy.md). A reference
-    computed with ``ref_digits`` working digits counts as exact to 10^−(ref_digits − 10)
-    relative: a distance within that is no error the reference can tell (0), and a distance is
-    rounded up from the least it can be at that resolution (0.120000005 vs 0.12: 5e-09)."""
+class DecimalContext:
+    """The few operations of an mpmath context that :func:`shown_error` and
+    :func:`colour_warnings` use, in the standard library's decimal: the float64 point path's
+    references are Decimals and fractions, and that path loads no mpmath (test_imports)."""
+
+    def __init__(self, dps: int):
+        import decimal
+
+        self.decimal = decimal
+        self.dps, self.prec = dps, 4 * dps  # prec: bits, as mpmath's (a Surd's rounding)
+        self.context = decimal.Context(prec=dps, Emin=-(10**9), Emax=10**9)
+
+    def mpf(self, x):
+        return self.context.create_decimal(x)
+
+    def log10(self, x):
+        return x.log10(self.context)
+
+    def floor(self, x):
+        return x.to_integral_value(self.decimal.ROUND_FLOOR, self.context)
+
+    def ceil(self, x):
+        return x.to_integral_value(self.decimal.ROUND_CEILING, self.context)
+
+    def nint(self, x):
+        return x.to_integral_value(self.decimal.ROUND_HALF_EVEN, self.context)
+
+
+def plain_reference(r) -> bool:
+    """Whether decimal holds reference ``r`` as well as mpmath (no mpmath or sympy value)."""
+    from decimal import Decimal
+
+    return isinstance(r, Fraction | int | float | Decimal) or hasattr(r, "rounded")
+
+
+def number_context(refs, dps: int):
+    """(context, the decimal context to compute in or None): decimal where every reference is
+    plain (:func:`plain_reference`), else mpmath, at ``dps`` digits."""
+    if all(map(plain_reference, refs)):
+        ctx = DecimalContext(dps)
+        return ctx, ctx.context
     import mpmath
 
     ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx, None
+
+
+def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
+    """The largest distance of a shown decimal from its reference value, computed well beyond
+    float64 (mpmath, or decimal for plain references), rounded up to 2 significant digits
+    (docs/accuracy.md). A reference computed with ``ref_digits`` working digits counts as
+    exact to 10^−(ref_digits − 10) relative: a distance within that is no error the reference
+    can tell (0), and a distance is rounded up from the least it can be at that resolution
+    (0.120000005 vs 0.12: 5e-09).
+
+    >>> shown_error(["0.120000005"], [Fraction(3, 25)]), shown_error(["0.8"], [Fraction(4, 5)])
+    (5e-09, 0.0)
+    """
+    from decimal import localcontext
+
     digits = ref_digits or 30
-    ctx.dps = min(max(60, digits + 20), 3000)
-    relative = ctx.mpf(10) ** -max(0, digits - 10)
-    worst = ctx.mpf(0)
-    for text, r in zip(texts, refs, strict=True):
-        v = reference_mpf(ctx, r)
-        err = abs(v) * relative
-        distance = abs(shown_mpf(ctx, text) - v)
-        if distance > err:  # rounded up above the reference's resolution, not for it
-            worst = max(worst, distance - err)
-    return round_up(ctx, worst)
+    ctx, decimal_context = number_context(refs, min(max(60, digits + 20), 3000))
+    with localcontext(decimal_context) if decimal_context else nullcontext():
+        relative = ctx.mpf(10) ** -max(0, digits - 10)
+        worst = ctx.mpf(0)
+        for text, r in zip(texts, refs, strict=True):
+            v = reference_mpf(ctx, r)
+            err = abs(v) * relative
+            distance = abs(shown_mpf(ctx, text) - v)
+            if distance > err:  # rounded up above the reference's resolution, not for it
+                worst = max(worst, distance - err)
+        return round_up(ctx, worst)
 
 
 def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
@@ -558,11 +612,11 @@ def colour_warnings(shading: Shading, reference: Shading | None) -> tuple[str, .
     the reference's: its error may be small beside the value, but the colour shown is wrong."""
     if reference is None or shading.arith.exact:
         return ()
+    from decimal import localcontext
 
-    import mpmath
-
-    ctx = mpmath.MPContext()
-    ctx.dps = 40
+    mine_values = plain_floats(shading.arith, shading.I)
+    ref = reference.I if isinstance(reference.I, tuple) else tuple(reference.I)
+    ctx, decimal_context = number_context(ref, 40)
 
     def eight_bit(values) -> tuple[int, ...]:
         out = []
@@ -571,9 +625,8 @@ def colour_warnings(shading: Shading, reference: Shading | None) -> tuple[str, .
             out.append(int(ctx.nint(255 * v)))  # as the swatch and hex code round
         return tuple(out)
 
-    mine = eight_bit(plain_floats(shading.arith, shading.I))
-    ref = reference.I if isinstance(reference.I, tuple) else tuple(reference.I)
-    true = eight_bit(ref)
+    with localcontext(decimal_context) if decimal_context else nullcontext():
+        mine, true = eight_bit(mine_values), eight_bit(ref)
     if mine == true:
         return ()
     code = "#" + "".join(f"{c:02x}" for c in mine)
