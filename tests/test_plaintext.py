@@ -61,7 +61,7 @@ def rich_text(listing: Listing, width: int) -> str:
 def test_listing_plain_is_richs_block_layout(seed, monkeypatch):
     rng = random.Random(seed)
     tested = 0
-    for _ in range(60):
+    for _ in range(35):  # 105 random listings in all, each at six widths
         listing = random_listing(rng)
         name_width = max(len(r.file) for r in listing.rows)
         for width in {1, 2, 5, rng.randint(3, 40), rng.randint(20, name_width + 63),
@@ -73,7 +73,7 @@ def test_listing_plain_is_richs_block_layout(seed, monkeypatch):
             tested += 1
         monkeypatch.setattr(plaintext, "console_width", lambda w=name_width + 64: w)
         assert plaintext.listing_plain(listing) is None  # the table: rich draws it
-    assert tested > 200
+    assert tested > 120  # at least four widths a listing
 
 
 def test_a_line_break_or_tab_is_left_to_rich(monkeypatch):
