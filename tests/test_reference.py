@@ -1068,8 +1068,8 @@ def triple_text(values, digits=8) -> str:
     return ",".join(f"{float(x):.{digits}f}" for x in values)
 
 
-def test_check_verdicts_on_right_and_wrong_answers(files):
-    """``phongcalc check``: the reference's own numbers are right, nudged ones are wrong."""
+def test_check_verdicts_on_point_p():
+    """``phongcalc check`` on the README's point P: right, wrong, and the lecture's rounding."""
     q08 = Path(__file__).resolve().parents[1] / "problems/q08-point-p.toml"
     assert check(q08, "--answer", "1,1,0") == 0  # README, Checking homework
     assert check(q08, "--answer", "0.5443", "--unclamped") == 1
@@ -1078,26 +1078,37 @@ def test_check_verdicts_on_right_and_wrong_answers(files):
         check(q08, "--N-dot-L", "0.7", "--answer", "1.04", "--unclamped", "--tolerance", "0.001")
         == 1
     )
-    tried = 0
-    for k, spec in enumerate(SPECS):
-        lit = [
-            i
-            for i, lt in enumerate(spec["lights"])
-            if not lt.get("in_shadow") and exact_dot(spec["N"], exact_L(spec, lt)) > 0
-        ]
-        if not lit or tried >= 3:
-            continue
-        tried += 1
-        ref, i = reference(spec), lit[0]
-        I_u = triple_text(ref["I_unclamped"])
-        assert check(files[k], "--answer", I_u, "--unclamped") == 0, (k, I_u)
-        wrong = triple_text([x + mpf("0.01") for x in ref["I_unclamped"]])
-        assert check(files[k], "--answer", wrong, "--unclamped") == 1, (k, wrong)
-        N_dot_L = f"{float(ref['lights'][i]['N_dot_L']):.8f}"
-        assert check(files[k], "--light", i + 1, "--N-dot-L", N_dot_L) == 0, (k, N_dot_L)
-        wrong = f"{float(ref['lights'][i]['N_dot_L']) + 0.001:.8f}"
-        assert check(files[k], "--light", i + 1, "--N-dot-L", wrong) == 1, (k, wrong)
-    assert tried == 3
+
+
+def lit_light(spec) -> int | None:
+    """The first light of a random file that reaches its point, if any."""
+    for i, lt in enumerate(spec["lights"]):
+        if not lt.get("in_shadow") and exact_dot(spec["N"], exact_L(spec, lt)) > 0:
+            return i
+    return None
+
+
+CHECKED = [k for k, spec in enumerate(SPECS) if lit_light(spec) is not None][:3]
+
+
+@pytest.mark.parametrize("k", CHECKED)
+def test_check_verdicts_on_right_and_wrong_answers(files, k):
+    """``phongcalc check``: the reference's own numbers are right, nudged ones are wrong (one
+    random file a test, so the workers share them)."""
+    spec = SPECS[k]
+    ref, i = reference(spec), lit_light(spec)
+    I_u = triple_text(ref["I_unclamped"])
+    assert check(files[k], "--answer", I_u, "--unclamped") == 0, (k, I_u)
+    wrong = triple_text([x + mpf("0.01") for x in ref["I_unclamped"]])
+    assert check(files[k], "--answer", wrong, "--unclamped") == 1, (k, wrong)
+    N_dot_L = f"{float(ref['lights'][i]['N_dot_L']):.8f}"
+    assert check(files[k], "--light", i + 1, "--N-dot-L", N_dot_L) == 0, (k, N_dot_L)
+    wrong = f"{float(ref['lights'][i]['N_dot_L']) + 0.001:.8f}"
+    assert check(files[k], "--light", i + 1, "--N-dot-L", wrong) == 1, (k, wrong)
+
+
+def test_three_random_files_are_checked():
+    assert len(CHECKED) == 3
 
 
 def test_precision_all_errors_are_the_distance_to_the_reference(files):
