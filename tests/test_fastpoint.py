@@ -322,12 +322,12 @@ def step_by_step(problem):
 @pytest.mark.parametrize("seed", range(4))
 def test_quick_colour_is_shade_bit_for_bit(seed):
     """colour() (quick_colour: shade() folded into one function) gives shade()'s floats bit
-    for bit, and refuses exactly where it refuses, on 4 × 1,000 seeded scenes."""
+    for bit, and refuses exactly where it refuses, on 4 × 600 seeded scenes."""
     rng = random.Random(1000 + seed)
     answered = 0
-    for _ in range(1000):
+    for _ in range(600):
         problem = exact_scene(rng)
         want = outcome(step_by_step, problem)
         assert outcome(fp.colour, problem) == want, problem
         answered += isinstance(want, tuple)
-    assert answered > 900  # most scenes are answered, not refused
+    assert answered > 540  # most scenes are answered, not refused

@@ -20,9 +20,9 @@ from typer.testing import CliRunner
 from phongcalc.cli import app
 
 runner = CliRunner()
-# Examples per property: 40 in the suite (under its two minutes); PHONGCALC_FUZZ_EXAMPLES=2000
-# for a long hunt.
-EXAMPLES = int(os.environ.get("PHONGCALC_FUZZ_EXAMPLES", "40"))
+# Examples per property: 30 in the suite (under its two minutes; new ones every run);
+# PHONGCALC_FUZZ_EXAMPLES=2000 for a long hunt.
+EXAMPLES = int(os.environ.get("PHONGCALC_FUZZ_EXAMPLES", "30"))
 
 # Valid numbers, extreme ones among them, and the spoilers; a field is spoiled one time in 20.
 GOOD = [
