@@ -26,14 +26,3 @@ def _one_command_per_app():
 
 _one_command_per_app()
 
-
-def _patient_exact_budget():
-    """The exact budget is wall time (8 s): on a machine this loaded the suite's slower exact
-    files could cross it and come back certified instead. Tests of the budget pass their own;
-    the rest get time enough (the console scripts the tests start keep 8 s)."""
-    from phongcalc import engine
-
-    engine.EXACT_BUDGET = 120.0
-
-
-_patient_exact_budget()

@@ -594,6 +594,16 @@ def exact_differences(spec: dict, got: dict) -> list[str]:
     return found
 
 
+@pytest.fixture(autouse=True)
+def patient_exact_budget(monkeypatch):
+    """The exact budget is wall time (8 s): on a loaded machine a slower random file here
+    (≤ 3 s idle) could cross it and come back certified, which these tests would read as a
+    wrong precision. They get 120 s; elsewhere (fuzz: any input) the budget stays 8 s."""
+    from phongcalc import engine
+
+    monkeypatch.setattr(engine, "EXACT_BUDGET", 120.0)
+
+
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     folder = tmp_path_factory.mktemp("reference")
