@@ -32,6 +32,8 @@ from fractions import Fraction
 from functools import lru_cache
 from math import gcd, isqrt
 
+from .arith import TupleArith
+
 ENABLED = True  # the sympy-free exact path; False makes every exact point use sympy
 
 
@@ -643,8 +645,9 @@ def certified_text6(x: Surd, significant: int = 6) -> str:
 
 
 # The engine's exact backend ------------------------------------------------------------------
-class FastExactArith:
-    """:class:`phongcalc.arith.ExactArith` without sympy, for values in Q(√r₁, √r₂, …)."""
+class FastExactArith(TupleArith):
+    """:class:`phongcalc.arith.ExactArith` without sympy, for values in Q(√r₁, √r₂, …)
+    (vectors and colours as 3-tuples: :class:`~phongcalc.arith.TupleArith`'s own)."""
 
     exact = True
     fast = True
@@ -653,22 +656,8 @@ class FastExactArith:
     def scalar(self, q: Fraction, what: str = "a value"):
         return Surd.rational(q)
 
-    def vector(self, v, direction: bool = True):
-        return tuple(self.scalar(x) for x in v)
-
-    def color(self, c, what: str = "a colour"):
-        return tuple(self.scalar(x) for x in c)
-
-    def length(self, v, what: str = "a length"):
-        return self.norm(self.vector(v))
-
     def float_of(self, c) -> float:
         return Surd.of(c).float_of()
-
-    def floats(self, x):
-        if isinstance(x, tuple):
-            return tuple(self.float_of(c) for c in x)
-        return self.float_of(x)
 
     def to_float(self, x):
         """The nearest float64 of each value, as numpy (ExactArith.to_float's contract)."""
@@ -777,11 +766,7 @@ class FastExactArith:
     def color_zero(self, shape=()):
         return (ZERO, ZERO, ZERO)
 
-    def color_clamp(self, c):
-        return tuple(self.clamp_unit(x) for x in c)
 
-    def shape_of(self, x):
-        return ()
 
 
 def significant_digits(q: Fraction) -> int:
