@@ -477,9 +477,11 @@ MAX_ROOT_DIGITS = 300
 
 
 def significant_digits(q) -> int:
-    """Decimal digits of p and q in p/q once their factors 2 and 5 (cheap to root) are removed."""
+    """Decimal digits of p and q in p/q (a sympy Rational or a Fraction) once their factors 2
+    and 5 (cheap to root) are removed."""
+    p, d = (q.p, q.q) if hasattr(q, "p") else (q.numerator, q.denominator)
     total = 0
-    for m in (abs(int(q.p)), int(q.q)):
+    for m in (abs(int(p)), int(d)):
         if m:
             m >>= (m & -m).bit_length() - 1
             while m % 5 == 0:

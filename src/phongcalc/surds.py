@@ -32,7 +32,7 @@ from fractions import Fraction
 from functools import lru_cache
 from math import gcd, isqrt
 
-from .arith import TupleArith
+from .arith import TupleArith, significant_digits
 
 ENABLED = True  # the sympy-free exact path; False makes every exact point use sympy
 
@@ -767,18 +767,6 @@ class FastExactArith(TupleArith):
         return (ZERO, ZERO, ZERO)
 
 
-
-
-def significant_digits(q: Fraction) -> int:
-    """:func:`phongcalc.arith.significant_digits` of a Fraction."""
-    total = 0
-    for m in (abs(q.numerator), q.denominator):
-        if m:
-            m >>= (m & -m).bit_length() - 1
-            while m % 5 == 0:
-                m //= 5
-            total += len(str(m)) if m.bit_length() < 14000 else m.bit_length() * 3 // 10
-    return total
 
 
 def accepts(problem) -> bool:
