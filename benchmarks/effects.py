@@ -19,9 +19,9 @@ from fractions import Fraction
 import numpy as np
 
 from phongcalc import load_problem
-from phongcalc.batch import shade_image
-from phongcalc.bench import best_and_median
-from phongcalc.image import sphere_geometry
+from phongcalc.answers.bench import best_and_median
+from phongcalc.model.batch import shade_image
+from phongcalc.pictures.image import sphere_geometry
 from phongcalc.problem import Light
 
 

@@ -36,8 +36,8 @@ POINT_P = str(ROOT / "problems" / "q08-point-p.toml")
 
 def final_answers() -> list[str]:
     """Answers of I_unclamped a class writes: right at several roundings, mistakes, slips."""
-    from phongcalc.load import load_problem
-    from phongcalc.mistakes import evaluate
+    from phongcalc.homework.mistakes import evaluate
+    from phongcalc.input.toml import load_problem
 
     p = load_problem(POINT_P)
     out = ["1.0443,1.0443,0", "1.04", "1.044 1.044 0", "1.0443", "1.04"] * 4

@@ -21,9 +21,9 @@ from fractions import Fraction
 import mpmath
 import numpy as np
 
-from phongcalc.batch import shade_image
-from phongcalc.bench import point_p, sphere_normals
-from phongcalc.engine import shade_points
+from phongcalc.answers.bench import point_p, sphere_normals
+from phongcalc.model.batch import shade_image
+from phongcalc.model.engine import shade_points
 
 LIGHT = (-1.0, 1.0, 1.0)
 

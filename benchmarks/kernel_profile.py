@@ -8,7 +8,7 @@ seen orthographically, normals given as float32 planes. Prints three things in M
 1. the floor: one chunked pass that only reads the normals (three planes) and writes two
    colour planes into a fresh result, as the kernel must, timed alone;
 2. ``shade_image`` float32 on the same image (best of the repeats);
-3. each numpy call of ``phongcalc.kernel`` by source line, its share of one image, measured by
+3. each numpy call of ``phongcalc.model.kernel`` by source line, its share of one image, measured by
    wrapping every numpy function the module calls (in-place operators such as ``x *= y`` are not
    wrapped; they and Python's own work make up the rest);
 4. what the kernel avoids or skips: numpy's slow paths (log1p(−1) = −∞, exp into subnormals)
@@ -28,9 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-import phongcalc.kernel as kernel
-from phongcalc.batch import shade_image
-from phongcalc.bench import point_p, sphere_normals
+import phongcalc.model.kernel as kernel
+from phongcalc.answers.bench import point_p, sphere_normals
+from phongcalc.model.batch import shade_image
 
 
 def best(run, repeats: int) -> float:

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from phongcalc import mesh
+from phongcalc.pictures import mesh
 
 
 def sphere_obj(triangles: int, normals: bool) -> str:

@@ -26,7 +26,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from phongcalc.engine import shade  # noqa: E402
+from phongcalc.model.engine import shade  # noqa: E402
 from test_stability import HARD, UNIT_ROUNDOFF, floats, reference  # noqa: E402
 
 

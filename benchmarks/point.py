@@ -7,7 +7,7 @@ counts the waits for a core), each the median over interleaved rounds:
 
 - ``bare``: the lecture's formula written out in Python floats for one light (normalize N, L,
   V; N̂·L̂; R̂; max(0, R̂·V̂)^n; the sum), on floats given ready: the floor any Python costs;
-- ``fastpoint.colour``: ``phongcalc.fastpoint.colour(problem)``, from the problem's exact
+- ``fastpoint.colour``: ``phongcalc.model.fastpoint.colour(problem)``, from the problem's exact
   fractions to I, the signs decided by filtered predicates (each scene a different Problem,
   so nothing is cached between calls);
 - ``engine``: ``shade(problem, "float64")``, the engine's numpy point with exact facts and
@@ -35,8 +35,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from phongcalc import fastpoint as fp  # noqa: E402
-from phongcalc.engine import shade  # noqa: E402
-from phongcalc.load import Where, problem_from_mapping  # noqa: E402
+from phongcalc.input.toml import Where, problem_from_mapping  # noqa: E402
+from phongcalc.model.engine import shade  # noqa: E402
 
 
 def bare(N, L, V, I_a, k_a, k_d, k_s, I_L, n):

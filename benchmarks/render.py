@@ -19,9 +19,9 @@ import platform
 import numpy as np
 
 from phongcalc import load_problem
-from phongcalc.bench import best_and_median
-from phongcalc.image import render_sphere, sphere_geometry
-from phongcalc.scene import shade_colours
+from phongcalc.answers.bench import best_and_median
+from phongcalc.model.scene import shade_colours
+from phongcalc.pictures.image import render_sphere, sphere_geometry
 
 
 def median_time(fn, repeats: int) -> float:

@@ -12,10 +12,10 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from phongcalc.batch import shade_image
-from phongcalc.bench import obvious_shade, point_p, sphere_normals
-from phongcalc.engine import shade, shade_points
+from phongcalc.answers.bench import obvious_shade, point_p, sphere_normals
 from phongcalc.errors import PhongError
+from phongcalc.model.batch import shade_image
+from phongcalc.model.engine import shade, shade_points
 from phongcalc.problem import Light
 
 EPS = {"float64": 2.0**-52, "float32": 2.0**-23, "float16": 2.0**-10}

@@ -1,14 +1,16 @@
 """The cross-check in a real browser: phongcalc's shader on the GPU against phongcalc's numbers.
 
 Headless Chromium (Debian's ``chromium``; WebGL 2 on the CPU through SwiftShader) draws sphere
-problems with the shaders of :mod:`phongcalc.shader` through three.js (``demo/node_modules``,
+problems with the shaders of :mod:`phongcalc.gpu.shader` through three.js (``demo/node_modules``,
 ``npm ci`` in ``demo/``), reads the pixels back with ``readPixels`` (8 bits per channel) and
 writes them into the page, which ``--dump-dom`` prints. phongcalc renders the same scenes with
-:func:`phongcalc.image.render_sphere` (float32, the batch path); every pixel the GPU drew must
+:func:`phongcalc.pictures.image.render_sphere` (float32, the batch path); every pixel the GPU drew
+must
 agree within 1/255 per channel.
 
 The mesh puts one vertex at each pixel centre inside the silhouette, at the sphere point that
-pixel sees (:func:`phongcalc.image.sphere_geometry`), with the exact normal there, and the camera
+pixel sees (:func:`phongcalc.pictures.image.sphere_geometry`), with the exact normal there, and the
+camera
 is orthographic: the rasterizer then evaluates the fragment shader at those pixel centres, where
 the interpolated P and N are the vertex's own, so the GPU and phongcalc shade the same geometry.
 Pixels on the mesh's border that no triangle covers (alpha 0) are left out; the test checks that
@@ -38,11 +40,11 @@ import numpy as np
 import pytest
 
 from conftest import PROBLEMS, ROOT
-from phongcalc.bundled import template_text
-from phongcalc.image import render_sphere, sphere_geometry
-from phongcalc.load import load_problem
+from phongcalc.gpu.shader import shader_program
+from phongcalc.input.bundled import template_text
+from phongcalc.input.toml import load_problem
+from phongcalc.pictures.image import render_sphere, sphere_geometry
 from phongcalc.problem import Light
-from phongcalc.shader import shader_program
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 DEMO_DIR = ROOT / "demo"  # package.json and, after npm ci, node_modules

@@ -14,10 +14,10 @@ import mpmath
 import pytest
 from typer.testing import CliRunner
 
-from phongcalc.check import check, given, read_answers, reference_derivation
 from phongcalc.cli import app
-from phongcalc.load import load_problem
-from phongcalc.mistakes import CATALOGUE, evaluate
+from phongcalc.homework.check import check, given, read_answers, reference_derivation
+from phongcalc.homework.mistakes import CATALOGUE, evaluate
+from phongcalc.input.toml import load_problem
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -400,7 +400,7 @@ def test_one_row_report_is_the_array_report():
     """Grader.report (one row, plain floats: check --answer loads no numpy) decides as
     Grader.reports (rows as numpy arrays), on every mistake's answers, right answers and
     multi-step rows of point P and the two-light scene."""
-    from phongcalc.check import Grader
+    from phongcalc.homework.check import Grader
 
     for path in (POINT_P, TWO_LIGHTS):
         p = load_problem(path)

@@ -222,9 +222,9 @@ def test_render_a_mesh_with_coordinates_near_1e308(tmp_path):
 def test_generate_a_problem_that_cannot_be_varied_makes_no_folder(tmp_path, monkeypatch):
     """Was an empty output folder left behind by a problem that cannot be varied (a sphere
     then; spheres are varied now, issue 16: no draw at all stands in for an unreachable one)."""
-    import phongcalc.generate
+    import phongcalc.homework.generate
 
-    monkeypatch.setattr(phongcalc.generate, "ATTEMPTS", 0)
+    monkeypatch.setattr(phongcalc.homework.generate, "ATTEMPTS", 0)
     out = tmp_path / "variants"
     one_line_error(run("generate", POINT_P, "--out", out), "vary this problem by hand")
     assert not out.exists()
@@ -368,9 +368,9 @@ def test_values_are_described_as_written(tmp_path, old, new, said):
 def test_an_exact_value_beyond_4300_digits_is_answered_certified(tmp_path, monkeypatch):
     # 200 lights at L = (i, 1, 1): the exact sum's denominator passes Python's str limit and
     # sympy's time; exact mode answers with the certified value and says so (issue 13).
-    import phongcalc.engine
+    import phongcalc.model.engine
 
-    monkeypatch.setattr(phongcalc.engine, "EXACT_BUDGET", 1.0)  # the test need not wait 8 s
+    monkeypatch.setattr(phongcalc.model.engine, "EXACT_BUDGET", 1.0)  # the test need not wait 8 s
     lights = "".join(f"\n[[lights]]\nI_L = 1\nL = [{i}, 1, 1]\n" for i in range(200))
     text = (ROOT / POINT_P).read_text(encoding="utf-8")
     text = text[: text.index("[[lights]]")] + lights + text[text.index("[geometry]"):]

@@ -1,6 +1,7 @@
 """``phongcalc compare``: each convention against values derived by hand from its formula.
 
-The formulas are in :mod:`phongcalc.compare` (and the README's "On the GPU"); the numbers below
+The formulas are in :mod:`phongcalc.answers.compare` (and the README's "On the GPU"); the numbers
+below
 are worked out here with ``math`` from the scene's data, not from phongcalc.
 """
 
@@ -12,9 +13,9 @@ from fractions import Fraction
 import pytest
 from typer.testing import CliRunner
 
+from phongcalc.answers.compare import compare, schlick_fresnel, srgb_encode
 from phongcalc.cli import app
-from phongcalc.compare import compare, schlick_fresnel, srgb_encode
-from phongcalc.load import load_problem
+from phongcalc.input.toml import load_problem
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"

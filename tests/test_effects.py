@@ -9,11 +9,11 @@ import sympy as sp
 
 from conftest import PROBLEMS
 from phongcalc import load_problem, shade, shade_points
-from phongcalc.arith import ExactArith, FloatArith, MpArith
 from phongcalc.errors import ProblemError
-from phongcalc.load import Where, problem_from_mapping
-from phongcalc.plan import plan_scene
-from phongcalc.surds import FastExactArith
+from phongcalc.input.toml import Where, problem_from_mapping
+from phongcalc.model.arith import ExactArith, FloatArith, MpArith
+from phongcalc.model.plan import plan_scene
+from phongcalc.model.surds import FastExactArith
 
 POINT_P = "problems/q08-point-p.toml"
 

@@ -1,4 +1,5 @@
-"""The sympy-free exact path (:mod:`phongcalc.surds`) gives what the sympy path gives, byte for
+"""The sympy-free exact path (:mod:`phongcalc.model.surds`) gives what the sympy path gives, byte
+for
 byte: every printer's output, the JSON's exact strings and step arguments, and check's verdicts.
 
 The reference is the sympy path itself (``surds.ENABLED = False``), whose forms are the
@@ -21,13 +22,13 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from conftest import PROBLEMS
-from phongcalc import surds
 from phongcalc.api import load, solve_problem
-from phongcalc.arith import ExactArith, certified, certified_text
-from phongcalc.engine import shade, shade_fast_exact
-from phongcalc.numerals import exact_text
-from phongcalc.render import plain_text, render_json, render_latex, render_markdown
-from phongcalc.surds import FastExactArith, OutsideError, Surd, root_of_rational
+from phongcalc.model import surds
+from phongcalc.model.arith import ExactArith, certified, certified_text
+from phongcalc.model.engine import shade, shade_fast_exact
+from phongcalc.model.surds import FastExactArith, OutsideError, Surd, root_of_rational
+from phongcalc.printers.numbers import exact_text
+from phongcalc.printers.render import plain_text, render_json, render_latex, render_markdown
 
 SCENES = int(os.environ.get("PHONGCALC_EXACT_SCENES", "4"))
 
@@ -108,7 +109,7 @@ POINT_PROBLEMS = [p for p in PROBLEMS if not load(p).extra]
 @pytest.mark.parametrize("path", POINT_PROBLEMS, ids=lambda p: p.name)
 def test_problem_files_print_and_check_as_sympy(path):
     """Every printer's output, and check's report on the lecture's answers and on wrong ones
-    (its reference is this derivation: :func:`phongcalc.check.reference_derivation`)."""
+    (its reference is this derivation: :func:`phongcalc.homework.check.reference_derivation`)."""
     assert_same(str(path))
     expected = load(path).expected
     if expected is None:
@@ -272,8 +273,8 @@ def test_the_base_scene_itself_is_fast():
 # check: the same verdicts and diagnoses -----------------------------------------------------------
 def check_reports(path, answers):
     """report_object of each answer, against the fast reference, then against sympy's."""
-    from phongcalc.check import check, given, report_object
-    from phongcalc.mistakes import CATALOGUE, evaluate
+    from phongcalc.homework.check import check, given, report_object
+    from phongcalc.homework.mistakes import CATALOGUE, evaluate
 
     problem = load(path)
     evaluated = evaluate(problem, CATALOGUE)  # float64: the same for both references
@@ -287,7 +288,7 @@ def check_reports(path, answers):
 
 
 def test_check_reference_is_the_fast_derivation():
-    from phongcalc.check import reference_derivation
+    from phongcalc.homework.check import reference_derivation
 
     problem = load("problems/q08-point-p.toml")
     assert reference_derivation(problem) == solved("problems/q08-point-p.toml", True)

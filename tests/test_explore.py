@@ -29,13 +29,13 @@ from typer.testing import CliRunner
 
 from conftest import ROOT
 from phongcalc.cli import app as cli
-from phongcalc.engine import shade
 from phongcalc.errors import ProblemError
+from phongcalc.explain.steps import derive
 from phongcalc.explore import model
 from phongcalc.explore.app import EXACT_LOCK, ExploreApp
-from phongcalc.load import load_problem
-from phongcalc.render import plain_text
-from phongcalc.steps import derive
+from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import shade
+from phongcalc.printers.render import plain_text
 
 POINT_P = "problems/q08-point-p.toml"
 SQRT2 = math.sqrt(2)
@@ -259,7 +259,7 @@ def test_an_unedited_sweep_is_saved_with_its_sections_and_key(tmp_path):
     path = model.save_scene(scene, tmp_path / "sweep.toml")
     assert tomllib.loads(path.read_text())["sweep"] == {"from": [-4, 0, 0], "to": [4, 0, 0],
                                                       "steps": 201}
-    from phongcalc.answers import solve_sweep
+    from phongcalc.answers.records import solve_sweep
 
     answer = solve_sweep(load_problem(path), "float64")
     assert answer.checks == {"I": True, "I_unclamped": True}

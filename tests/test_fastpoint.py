@@ -1,4 +1,4 @@
-"""The float64 point path (phongcalc.fastpoint) gives the engine's float64 numbers.
+"""The float64 point path (phongcalc.model.fastpoint) gives the engine's float64 numbers.
 
 Source of truth: the engine itself (``shade(problem, "float64")`` and its reference_shading),
 run on every point problem file and on seeded random scenes with every effect. Values that do
@@ -20,13 +20,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from phongcalc import fastpoint as fp
-from phongcalc.engine import reference_shading, shade
-from phongcalc.load import Where, load_problem, problem_from_mapping
-from phongcalc.plan import plan_scene
-from phongcalc.plan import point_facts as exact_facts
-from phongcalc.render import json_object
-from phongcalc.steps import derive
+from phongcalc.explain.steps import derive
+from phongcalc.input.toml import Where, load_problem, problem_from_mapping
+from phongcalc.model import fastpoint as fp
+from phongcalc.model.engine import reference_shading, shade
+from phongcalc.model.plan import plan_scene
+from phongcalc.model.plan import point_facts as exact_facts
+from phongcalc.printers.render import json_object
 
 ROOT = Path(__file__).resolve().parents[1]
 POINT_FILES = [p for p in sorted((ROOT / "problems").glob("*.toml")) if not load_problem(p).extra]

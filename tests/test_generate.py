@@ -13,10 +13,10 @@ from typer.testing import CliRunner
 
 from conftest import PROBLEMS
 from phongcalc.cli import app
-from phongcalc.engine import shade
-from phongcalc.generate import clamped, fixed_answer, signature, variant
-from phongcalc.load import load_problem
-from phongcalc.steps import derive
+from phongcalc.explain.steps import derive
+from phongcalc.homework.generate import clamped, fixed_answer, signature, variant
+from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import shade
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"

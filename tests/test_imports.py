@@ -36,7 +36,7 @@ CASES = {
     "help": (["--help"], set()),
     "list": (["list"], set()),
     "solve-float64-json": (["solve", POINT_P, "--format", "json", "--precision", "float64"], set()),
-    "solve-exact-text": (["solve", POINT_P], set()),  # phongcalc.surds: no sympy
+    "solve-exact-text": (["solve", POINT_P], set()),  # phongcalc.model.surds: no sympy
     "check": (["check", POINT_P, "--answer", "1,1,0"], set()),
 }
 
@@ -67,10 +67,10 @@ def test_light_commands_load_no_rich(name):
 
 def test_float64_json_output_is_the_engines():
     """The light process prints what the engine would: the same JSON document."""
-    from phongcalc.engine import reference_shading, shade
-    from phongcalc.load import load_problem
-    from phongcalc.render import render_json
-    from phongcalc.steps import derive
+    from phongcalc.explain.steps import derive
+    from phongcalc.input.toml import load_problem
+    from phongcalc.model.engine import reference_shading, shade
+    from phongcalc.printers.render import render_json
 
     run = subprocess.run(
         [sys.executable, "-m", "phongcalc", "solve", POINT_P, "--format", "json",

@@ -26,8 +26,8 @@ from typer.testing import CliRunner
 
 from conftest import PROBLEMS, ROOT
 from phongcalc import __version__
-from phongcalc.bundled import bundled_meshes, bundled_problems, package_folder, template_text
 from phongcalc.cli import ORDER, app
+from phongcalc.input.bundled import bundled_meshes, bundled_problems, package_folder, template_text
 
 runner = CliRunner()
 # Neither a forced terminal nor a forced width from the environment the tests run in.
@@ -64,7 +64,7 @@ def test_the_package_carries_the_lecture_problems_and_the_demo_templates():
 
 @pytest.mark.parametrize("columns", [20, 30, 60, 120])
 def test_list_from_another_folder_shows_every_bundled_problem_whole(elsewhere, columns):
-    from phongcalc.load import load_problem
+    from phongcalc.input.toml import load_problem
 
     result = run("list", env={"COLUMNS": str(columns)})
     assert result.exit_code == 0, result.output
@@ -222,8 +222,8 @@ def test_render_in_a_terminal_draws_true_colour_half_blocks(elsewhere):
 
 
 def test_render_with_no_color_draws_a_character_ramp(elsewhere):
-    from phongcalc.image import RAMP, preview_ramp, render_sphere
-    from phongcalc.load import load_problem
+    from phongcalc.input.toml import load_problem
+    from phongcalc.pictures.image import RAMP, preview_ramp, render_sphere
 
     result = run("render", S04, "--size", "9", env={"FORCE_COLOR": "1", "NO_COLOR": "1"})
     assert result.exit_code == 0, result.output
@@ -238,7 +238,7 @@ def test_render_with_no_color_draws_a_character_ramp(elsewhere):
 def test_the_ramp_is_the_bt709_luminance_of_each_pair_of_rows():
     """Lecture Q4's centre colour [1, 1, 0] (clamped from 1.22): Y = 0.2126 + 0.7152 = 0.9278,
     step round(0.9278·9) = 8 of 0–9, "%"; black " ", white "@"; grey 0.4, step 3.6 → 4, "="."""
-    from phongcalc.image import preview_ramp
+    from phongcalc.pictures.image import preview_ramp
 
     pixels = np.array([[[1.22, 1.22, 0], [0, 0, 0], [1, 1, 1], [0.4, 0.4, 0.4]]] * 2)
     assert preview_ramp(pixels) == "% @="
@@ -262,7 +262,7 @@ def test_compare_stacks_below_the_terminal_width(elsewhere):
 
 # The demo's three.js -----------------------------------------------------------------------------
 def test_three_is_pinned_to_the_version_demo_installs():
-    from phongcalc.shader import THREE_VERSION
+    from phongcalc.gpu.shader import THREE_VERSION
 
     package = json.loads((ROOT / "demo" / "package.json").read_text(encoding="utf-8"))
     lock = json.loads((ROOT / "demo" / "package-lock.json").read_text(encoding="utf-8"))
@@ -272,7 +272,7 @@ def test_three_is_pinned_to_the_version_demo_installs():
 
 def test_the_integrity_hashes_are_those_of_the_npm_package_files():
     """SRI: "sha384-" + base64 of the SHA-384 digest of each file the page loads."""
-    from phongcalc.shader import THREE_FILES
+    from phongcalc.gpu.shader import THREE_FILES
 
     three = ROOT / "demo" / "node_modules" / "three"
     if not (three / "build" / "three.module.js").is_file():
@@ -317,7 +317,7 @@ def test_the_teapot_passes_through_the_corners_of_newells_patches():
 def test_the_teapot_normals_point_out_of_the_pot():
     """Around the body's widest band (|y| < 0.4, away from the handle and the spout), the
     normal leans away from the axis: its radial part is positive."""
-    from phongcalc.mesh import read_obj
+    from phongcalc.pictures.mesh import read_obj
 
     mesh = read_obj(package_folder("meshes") / "teapot.obj")
     P = mesh.vertices[mesh.triangles.ravel()]
@@ -328,7 +328,7 @@ def test_the_teapot_normals_point_out_of_the_pot():
 
 
 def test_the_torus_normals_are_exact():
-    from phongcalc.mesh import read_obj
+    from phongcalc.pictures.mesh import read_obj
 
     mesh = read_obj(package_folder("meshes") / "torus.obj")
     P = mesh.vertices[mesh.triangles.ravel()]
@@ -341,8 +341,8 @@ def test_render_with_the_bundled_teapot_by_name(elsewhere):
     """README: render … --mesh teapot.obj, from a folder that holds no teapot.obj."""
     from matplotlib.image import imread
 
-    from phongcalc.load import load_problem
-    from phongcalc.mesh import read_obj, render_mesh
+    from phongcalc.input.toml import load_problem
+    from phongcalc.pictures.mesh import read_obj, render_mesh
 
     result = run("render", S04, "--mesh", "teapot.obj", "--size", "24", "--out", "t.png")
     assert result.exit_code == 0, result.output

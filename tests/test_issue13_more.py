@@ -78,7 +78,7 @@ def back_face(tmp_path):
 @pytest.mark.parametrize("command", [["solve", "-p", "all"], ["compare"]])
 def test_the_back_face_warning_in_the_precision_table_and_compare(back_face, command,
                                                                   monkeypatch):
-    import phongcalc.bench as bench
+    import phongcalc.answers.bench as bench
 
     real = bench.compare_modes  # every mode, timed once each (the table's times are not tested)
     monkeypatch.setattr(bench, "compare_modes", lambda p: real(p, repeats=1))

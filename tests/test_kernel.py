@@ -1,4 +1,5 @@
-"""The batch path's fused kernel (phongcalc.kernel) against the 60-digit reference and the engine.
+"""The batch path's fused kernel (phongcalc.model.kernel) against the 60-digit reference and the
+engine.
 
 The kernel computes the engine's model in fewer passes. It must meet the engine's error model
 (tests/test_stability.py's reference: K·u per term, plus the factor's sensitivity near the
@@ -15,12 +16,12 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-import phongcalc.batch as batch
-from phongcalc.batch import shade_image
-from phongcalc.bench import sphere_normals
-from phongcalc.engine import shade_points
+import phongcalc.model.batch as batch
+from phongcalc.answers.bench import sphere_normals
 from phongcalc.errors import PrecisionError
-from phongcalc.kernel import Kernel, mirror_frame
+from phongcalc.model.batch import shade_image
+from phongcalc.model.engine import shade_points
+from phongcalc.model.kernel import Kernel, mirror_frame
 from phongcalc.problem import Light
 from test_stability import UNIT_ROUNDOFF, batch_cases, floats, floor, reference, scene
 

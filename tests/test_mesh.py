@@ -6,8 +6,8 @@ from typer.testing import CliRunner
 
 from phongcalc import load_problem
 from phongcalc.cli import app
-from phongcalc.image import render_sphere
-from phongcalc.mesh import ObjError, mesh_geometry, parse_obj, render_mesh
+from phongcalc.pictures.image import render_sphere
+from phongcalc.pictures.mesh import ObjError, mesh_geometry, parse_obj, render_mesh
 
 S03 = "problems/s03-sphere-darkest.toml"
 
@@ -197,7 +197,7 @@ def test_a_mesh_needs_a_sphere_problem():
 # message ---------------------------------------------------------------------------------------
 def read_both(text):
     """What parse_obj and parse_obj_by_line make of ``text``: arrays (as bytes) or the message."""
-    from phongcalc.mesh import parse_obj_by_line
+    from phongcalc.pictures.mesh import parse_obj_by_line
 
     out = []
     for reader in (parse_obj, parse_obj_by_line):
@@ -211,7 +211,7 @@ def read_both(text):
 
 
 def test_the_bundled_meshes_read_the_same_in_numpy_and_line_by_line():
-    from phongcalc.bundled import package_folder
+    from phongcalc.input.bundled import package_folder
 
     for name in ("teapot.obj", "torus.obj"):
         fast, slow = read_both((package_folder("meshes") / name).read_text())
@@ -314,7 +314,7 @@ def test_random_spoilt_objs_read_the_same_in_numpy_and_line_by_line():
 
 def test_a_large_obj_reads_in_numpy_without_the_line_by_line_reader(monkeypatch):
     """A 20,000-triangle sphere (a 10,000-line file) takes the numpy path all the way."""
-    import phongcalc.mesh as mesh_module
+    import phongcalc.pictures.mesh as mesh_module
 
     points, faces = uv_sphere(100, 50)
     normals = [p / np.linalg.norm(p) for p in points]

@@ -7,7 +7,7 @@ from typer.testing import CliRunner
 
 from phongcalc import derive, shade
 from phongcalc.cli import app
-from phongcalc.load import Where, problem_from_mapping
+from phongcalc.input.toml import Where, problem_from_mapping
 
 
 def problem(n=2, L=(0.6, 0, -0.8), V=(-0.6, 0, -0.8), gate=True, model="phong", lights=None):

@@ -34,7 +34,8 @@ from typer.testing import CliRunner
 from conftest import ROOT
 from phongcalc import output
 from phongcalc.cli import app
-from phongcalc.escape import (
+from phongcalc.output import OutputError, Outputs
+from phongcalc.printers.escape import (
     csv_cell,
     is_control,
     json_text,
@@ -45,7 +46,6 @@ from phongcalc.escape import (
     terminal,
     visible,
 )
-from phongcalc.output import OutputError, Outputs
 
 runner = CliRunner()
 
@@ -559,7 +559,7 @@ def test_a_link_out_of_the_folder_is_refused(tmp_path):
 
 def test_ctrl_c_says_what_was_written_and_exits_130(tmp_path, monkeypatch):
     """An interrupt after two variants: one line, the files written, the files not; no partial."""
-    import phongcalc.generate as generate
+    import phongcalc.homework.generate as generate
 
     real = generate.problem_toml
     calls = []
@@ -668,7 +668,7 @@ def test_demo_page_escapes_a_hostile_title(tmp_path):
 
 
 def test_demo_server_binds_127_0_0_1_and_serves_only_the_folder(tmp_path):
-    from phongcalc.shader import demo_server
+    from phongcalc.gpu.shader import demo_server
 
     out = tmp_path / "site"
     no_traceback(run("demo", POINT_P, "--out", out))
@@ -696,7 +696,7 @@ def test_demo_server_binds_127_0_0_1_and_serves_only_the_folder(tmp_path):
 
 def test_demo_serve_runs_the_local_server_until_ctrl_c(tmp_path, monkeypatch):
     """``demo --serve --port 0``: bound to 127.0.0.1 on a free port; Ctrl-C stops it (exit 0)."""
-    import phongcalc.shader as shader
+    import phongcalc.gpu.shader as shader
 
     made, real = [], shader.demo_server
 
@@ -728,7 +728,7 @@ def test_demo_serve_runs_the_local_server_until_ctrl_c(tmp_path, monkeypatch):
 
 def test_demo_folder_runs_in_the_browser(tmp_path):
     """The written folder, served alone, draws in headless Chromium (HTML read back)."""
-    from phongcalc.shader import demo_server
+    from phongcalc.gpu.shader import demo_server
     from test_browser import dump_dom, require_browser
 
     require_browser()

@@ -1,4 +1,4 @@
-"""``list`` without rich (phongcalc.plaintext) prints rich's own characters.
+"""``list`` without rich (phongcalc.printers.plaintext) prints rich's own characters.
 
 Source of truth: rich itself. ``listing_plain`` must give what ``Console().print`` of the
 listing's rich renderable (render.ListingView) writes, character for character, for seeded
@@ -19,9 +19,9 @@ from pathlib import Path
 import pytest
 from rich.console import Console
 
-from phongcalc import plaintext
-from phongcalc.listing import Listing, Row, list_problems
-from phongcalc.render import ListingView
+from phongcalc.answers.listing import Listing, Row, list_problems
+from phongcalc.printers import plaintext
+from phongcalc.printers.render import ListingView
 
 ROOT = Path(__file__).resolve().parents[1]
 PIECES = ["a", "bc", "word", "Phong", "N̂·L̂", "√2/2", "≈", "—", "漢字", "ｶﾀｶﾅ", "🙂", "e\u0301",

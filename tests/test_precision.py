@@ -15,11 +15,11 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from phongcalc.bench import compare_modes, hard_cases, point_p
+from phongcalc.answers.bench import compare_modes, hard_cases, point_p
 from phongcalc.cli import app
-from phongcalc.engine import shade
 from phongcalc.errors import PhongError
-from phongcalc.load import load_problem
+from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import shade
 
 ROOT = Path(__file__).resolve().parents[1]
 UNIT_ROUNDOFF = {"float64": 2.0**-53, "float32": 2.0**-24, "float16": 2.0**-11}
@@ -132,7 +132,7 @@ def test_help_and_a_float64_answer_import_neither_sympy_nor_matplotlib():
     assert imported_by("--help") == []
     float64 = imported_by("solve", "problems/q08-point-p.toml", "-f", "json", "-p", "float64")
     assert float64 == []
-    assert imported_by("solve", "problems/q08-point-p.toml") == []  # exact: phongcalc.surds
+    assert imported_by("solve", "problems/q08-point-p.toml") == []  # exact: phongcalc.model.surds
 
 
 def test_bench_as_json_and_plot(tmp_path):

@@ -62,7 +62,7 @@ def test_no_terminal_no_line(monkeypatch):
 
 def test_an_image_shows_its_chunks_and_is_the_same_without(fake_terminal, monkeypatch):
     from phongcalc import load_problem
-    from phongcalc.image import render_sphere
+    from phongcalc.pictures.image import render_sphere
 
     problem = load_problem(SPHERE)
     with_line = render_sphere(problem, 96, "float32")
@@ -101,7 +101,7 @@ def test_captured_output_never_has_a_line(monkeypatch, tmp_path):
 
 def test_a_mesh_read_and_rasterised_with_a_line(fake_terminal, tmp_path):
     from phongcalc import load_problem
-    from phongcalc.mesh import read_obj, render_mesh
+    from phongcalc.pictures.mesh import read_obj, render_mesh
 
     obj = tmp_path / "t.obj"
     obj.write_text("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n")
@@ -122,10 +122,11 @@ def test_the_line_comes_once_the_work_has_taken_long_enough(monkeypatch):
 
 def test_the_exact_budget_has_its_line(fake_terminal):
     """sympy's exact arithmetic runs under the budget, with its line (Blinn-Phong: a point the
-    sympy-free path of phongcalc.surds leaves to sympy)."""
+    sympy-free path of phongcalc.model.surds leaves to sympy)."""
     from dataclasses import replace
 
-    from phongcalc import engine, load_problem
+    from phongcalc import load_problem
+    from phongcalc.model import engine
 
     blinn = replace(load_problem("problems/q08-point-p.toml"), model="blinn-phong")
     shading, notes = engine.shade_exact(blinn)
@@ -134,7 +135,8 @@ def test_the_exact_budget_has_its_line(fake_terminal):
 
 
 def test_the_sympy_free_exact_point_is_quick_and_shows_no_line(fake_terminal):
-    from phongcalc import engine, load_problem
+    from phongcalc import load_problem
+    from phongcalc.model import engine
 
     shading, notes = engine.shade_exact(load_problem("problems/q08-point-p.toml"))
     assert notes == () and type(shading.arith).__name__ == "FastExactArith"

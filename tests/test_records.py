@@ -1,6 +1,7 @@
 """Every command answers in every format it lists: the records and their printers.
 
-``list`` is a record (:class:`phongcalc.listing.Listing`) with a printer per format; the JSON
+``list`` is a record (:class:`phongcalc.answers.listing.Listing`) with a printer per format; the
+JSON
 is read back by json, the Markdown is a table with a row per file.
 """
 

@@ -599,7 +599,7 @@ def patient_exact_budget(monkeypatch):
     """The exact budget is wall time (8 s): on a loaded machine a slower random file here
     (≤ 3 s idle) could cross it and come back certified, which these tests would read as a
     wrong precision. They get 120 s; elsewhere (fuzz: any input) the budget stays 8 s."""
-    from phongcalc import engine
+    from phongcalc.model import engine
 
     monkeypatch.setattr(engine, "EXACT_BUDGET", 120.0)
 
@@ -692,8 +692,8 @@ def test_library_shade_agrees_with_the_reference():
     """engine.shade (one point, exact facts) in float64, against the reference."""
     import tomllib
 
-    from phongcalc.engine import shade
-    from phongcalc.load import Where, problem_from_mapping
+    from phongcalc.input.toml import Where, problem_from_mapping
+    from phongcalc.model.engine import shade
 
     found = []
     for k, spec in enumerate(SPECS):
@@ -724,8 +724,8 @@ def test_batch_path_agrees_with_the_reference():
 
     import numpy as np
 
-    from phongcalc.engine import shade_points
-    from phongcalc.load import Where, problem_from_mapping
+    from phongcalc.input.toml import Where, problem_from_mapping
+    from phongcalc.model.engine import shade_points
 
     found = []
     for k, spec in enumerate(SPECS):
@@ -845,8 +845,8 @@ def test_sphere_image_agrees_with_the_brute_force_pixel_by_pixel(path):
 
     import numpy as np
 
-    from phongcalc.image import render_sphere
-    from phongcalc.load import load_problem
+    from phongcalc.input.toml import load_problem
+    from phongcalc.pictures.image import render_sphere
 
     data = tomllib.loads(path.read_text())
     drawn, _, I = sphere_brute_force(data)

@@ -18,9 +18,9 @@ import pytest
 from typer.testing import CliRunner
 
 from phongcalc.cli import app
-from phongcalc.engine import reference_shading, shade, shade_exact
-from phongcalc.load import load_problem
-from phongcalc.steps import derive
+from phongcalc.explain.steps import derive
+from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import reference_shading, shade, shade_exact
 
 DATA = Path(__file__).parent / "data"
 runner = CliRunner()
@@ -150,7 +150,7 @@ L = [0, 0, 1]
 N = [0, 0, 1]
 V = [1, 0, {mp.nstr(V[2], 60)}]
 """
-    from phongcalc.load import Where, problem_from_mapping
+    from phongcalc.input.toml import Where, problem_from_mapping
 
     problem = problem_from_mapping(tomllib.loads(text, parse_float=Decimal), Where("tiny.toml"))
     for precision, tol in (("float64", 1e-15), ("float32", 1e-6)):
@@ -194,8 +194,8 @@ def test_spot_cutoff_180_is_no_spotlight(tmp_path):
     for precision in ("exact", "float64", "mp:30"):
         assert solve_json(path, "-p", precision)["I"][0] == pytest.approx(float(truth), rel=1e-15)
     # The compare table's lecture row and the GLSL both follow the rule.
-    from phongcalc.compare import compare
-    from phongcalc.shader import shader_program
+    from phongcalc.answers.compare import compare
+    from phongcalc.gpu.shader import shader_program
 
     rows = compare(load_problem(path))
     assert rows[0].I_unclamped[0] == pytest.approx(float(truth), rel=1e-15)
@@ -298,7 +298,7 @@ def test_points_beyond_float64_are_one_line_errors_and_list_goes_on(tmp_path):
 
 def test_a_subnormal_obj_coordinate_renders(tmp_path):
     """tiny_coord.obj (v 1e-320 0 0 …): 2^1062 overflowed to inf, then NaN, then a crash."""
-    from phongcalc.mesh import read_obj, render_mesh
+    from phongcalc.pictures.mesh import read_obj, render_mesh
 
     rgb = render_mesh(load_problem("problems/s03-sphere-darkest.toml"),
                       read_obj(DATA / "tiny_coord.obj"), 32, "float64", (0, 0, 0))
@@ -340,7 +340,7 @@ def test_check_with_n_1e18_is_quick_and_small():
     result = runner.invoke(app, ["check", str(DATA / "hugeint_n_1e18.toml"), "--answer", "0.5"])
     assert result.exception is None or isinstance(result.exception, SystemExit)
     assert "Traceback" not in result.output
-    from phongcalc.engine import Variation
+    from phongcalc.model.engine import Variation
 
     problem = load_problem(DATA / "hugeint_n_1e18.toml")
     base = float(mpf("0.12") + mpf("0.6") / mp.sqrt(2))  # I_a·k_a + I_L·k_d·N̂·L̂
@@ -354,7 +354,7 @@ def test_check_with_n_1e18_is_quick_and_small():
 def test_an_image_past_the_memory_bound_is_refused_up_front():
     """sphere_size_8192.toml: 100 bytes that needed ~19 GB. Refused before any array, with the
     memory it would need: 8192² pixels at the measured bytes per pixel."""
-    from phongcalc.image import BYTES_PER_PIXEL, MEMORY_BOUND
+    from phongcalc.pictures.image import BYTES_PER_PIXEL, MEMORY_BOUND
 
     result = runner.invoke(app, ["solve", str(DATA / "sphere_size_8192.toml")])
     assert result.exit_code == 2 and "Traceback" not in result.output

@@ -160,12 +160,13 @@ ROUNDING = {"0": 0.05, "1": 0.05, "0.1": 0.05, "0.5": 0.05, "0.54": 0.005, "0.6"
 
 
 def test_the_catalogue_matches_within_the_stated_rounding():
-    """Each mistake named is one whose I (phongcalc.mistakes, point P) lies within the stated
+    """Each mistake named is one whose I (phongcalc.homework.mistakes, point P) lies within the
+    stated
     rounding of the answer in every channel, is off the right I, and explains at least half
     of the error; every such mistake is named."""
-    from phongcalc.check import Grader, given, parse_numbers
-    from phongcalc.load import load_problem
-    from phongcalc.mistakes import CATALOGUE, evaluate
+    from phongcalc.homework.check import Grader, given, parse_numbers
+    from phongcalc.homework.mistakes import CATALOGUE, evaluate
+    from phongcalc.input.toml import load_problem
 
     problem = load_problem(POINT_P)
     evaluated = evaluate(problem, CATALOGUE)

@@ -15,9 +15,9 @@ import mpmath
 import pytest
 
 from phongcalc.api import load, solve_problem
-from phongcalc.engine import shade_exact
-from phongcalc.render import render_json, render_latex, render_markdown, shown
-from phongcalc.steps import derive
+from phongcalc.explain.steps import derive
+from phongcalc.model.engine import shade_exact
+from phongcalc.printers.render import render_json, render_latex, render_markdown, shown
 
 mp = mpmath.MPContext()
 mp.dps = 60

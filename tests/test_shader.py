@@ -17,8 +17,8 @@ from typer.testing import CliRunner
 from conftest import PROBLEMS
 from phongcalc.cli import app
 from phongcalc.errors import PhongError
-from phongcalc.load import load_problem
-from phongcalc.shader import THREE_FILES, THREE_VERSION, demo_page, shader_program
+from phongcalc.gpu.shader import THREE_FILES, THREE_VERSION, demo_page, shader_program
+from phongcalc.input.toml import load_problem
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"

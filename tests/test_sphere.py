@@ -10,13 +10,13 @@ from typer.testing import CliRunner
 
 from conftest import ROOT
 from phongcalc import load_problem, shade
-from phongcalc.answers import solve_sphere
+from phongcalc.answers.records import solve_sphere
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
-from phongcalc.image import camera_for, render_sphere, shade_sphere, sphere_geometry
-from phongcalc.load import Where, problem_from_mapping
+from phongcalc.input.toml import Where, problem_from_mapping
+from phongcalc.model.scene import shadow_masks
+from phongcalc.pictures.image import camera_for, render_sphere, shade_sphere, sphere_geometry
 from phongcalc.problem import POINT
-from phongcalc.scene import shadow_masks
 
 SPHERES = sorted((ROOT / "problems").glob("s*.toml"))
 S03, S04 = "problems/s03-sphere-darkest.toml", "problems/s04-sphere-brightest.toml"

@@ -28,9 +28,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from phongcalc.engine import shade, shade_points
 from phongcalc.errors import PrecisionError
-from phongcalc.load import Where, problem_from_mapping
+from phongcalc.input.toml import Where, problem_from_mapping
+from phongcalc.model.engine import shade, shade_points
 
 CTX = mpmath.MPContext()
 CTX.dps = 60
@@ -317,7 +317,7 @@ def test_the_mirror_direction_gives_exactly_one_for_any_n(precision):
 def test_exact_arithmetic_finishes_every_hard_case_and_prints_it(name):
     """Exact (sympy) too: (3√10/10)^(10^18) stays a power instead of being expanded."""
     from phongcalc.cli.solve import solve_problem
-    from phongcalc.render import RENDERERS
+    from phongcalc.printers.render import RENDERERS
 
     problem = HARD[name]
     ref = reference(problem, 1e-40)

@@ -17,10 +17,10 @@ from pathlib import Path
 
 import pytest
 
-from phongcalc.engine import shade
-from phongcalc.load import Where, load_problem, problem_from_mapping
-from phongcalc.render import render_json, render_latex, render_markdown, render_text
-from phongcalc.steps import derive
+from phongcalc.explain.steps import derive
+from phongcalc.input.toml import Where, load_problem, problem_from_mapping
+from phongcalc.model.engine import shade
+from phongcalc.printers.render import render_json, render_latex, render_markdown, render_text
 
 PROBLEMS = sorted(Path("problems").glob("*.toml"))
 
@@ -291,7 +291,7 @@ def test_random_scenes_add_up_in_float64(chunk):
 def test_the_scenes_hold_spotlights_inside_and_outside_their_cone():
     """The 240 scenes put points inside a cone (a spot step is shown and checked) and outside
     it (the plan drops the light, decided exactly, and the derivation says so)."""
-    from phongcalc.plan import plan_scene
+    from phongcalc.model.plan import plan_scene
 
     inside = outside = 0
     for _, problem in scenes(240):

@@ -104,6 +104,9 @@ def test_the_cycle_check_finds_a_cycle():
 
 def test_the_graph_sees_imports_inside_functions():
     g = graph()
-    assert "phongcalc.render" in g["phongcalc.steps"]  # Derivation._repr_markdown_ imports it
-    assert "phongcalc.steps" not in g["phongcalc.render"]  # only under TYPE_CHECKING there
-    assert "phongcalc.scene" not in g["phongcalc.load"]  # the loader reads every section
+    # Derivation._repr_markdown_ imports it
+    assert "phongcalc.printers.render" in g["phongcalc.explain.steps"]
+    # only under TYPE_CHECKING there
+    assert "phongcalc.explain.steps" not in g["phongcalc.printers.render"]
+    # the loader reads every section
+    assert "phongcalc.model.scene" not in g["phongcalc.input.toml"]

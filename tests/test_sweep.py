@@ -11,13 +11,13 @@ import pytest
 from typer.testing import CliRunner
 
 from phongcalc import load_problem, shade
-from phongcalc.answers import solve_sweep
+from phongcalc.answers.records import solve_sweep
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
-from phongcalc.load import Where, problem_from_mapping
-from phongcalc.plot import lines_sweep
+from phongcalc.input.toml import Where, problem_from_mapping
+from phongcalc.model.scene import key_points, shade_sweep
+from phongcalc.pictures.plot import lines_sweep
 from phongcalc.problem import POINT
-from phongcalc.scene import key_points, shade_sweep
 
 Q9 = "problems/q09-grey-world-sweep.toml"
 
@@ -189,7 +189,7 @@ def test_an_occluder_shadows_the_sweep_under_the_light():
 
 
 def occluder(center, radius):
-    from phongcalc.scene import Occluder
+    from phongcalc.model.scene import Occluder
 
     return (Occluder(tuple(Fraction(c) for c in center), Fraction(radius)),)
 

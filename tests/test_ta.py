@@ -20,9 +20,9 @@ from typer.testing import CliRunner
 
 from conftest import PROBLEMS
 from phongcalc.cli import app
-from phongcalc.engine import shade
-from phongcalc.generate import fixed_answer, variants
-from phongcalc.load import load_problem
+from phongcalc.homework.generate import fixed_answer, variants
+from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import shade
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -47,13 +47,13 @@ def places_of(problem) -> int:
 def displayed(problem, places: int) -> tuple:
     """What a student of this variant writes as the answer, computed from the engine."""
     if "sphere" in problem.extra:
-        from phongcalc.answers import solve_sphere
+        from phongcalc.answers.records import solve_sphere
 
         small = replace(problem, sphere=replace(problem.sphere, size=31))
         answer = solve_sphere(small, "float64")
         colours = (answer.darkest.I, answer.brightest.I)
     elif "sweep" in problem.extra:
-        from phongcalc.answers import solve_sweep
+        from phongcalc.answers.records import solve_sweep
 
         _, unclamped, final = solve_sweep(problem, "float64").peak()
         colours = (unclamped, final)
@@ -232,7 +232,7 @@ def test_every_answer_form_with_or_without_a_header(tmp_path, text):
 
 
 def test_header_is_detected_by_content_and_steps_named_in_it(tmp_path):
-    from phongcalc.check import read_answers
+    from phongcalc.homework.check import read_answers
 
     rows, errors = read_answers("a.csv", "who,N_dot_L,answer\nana,0.7071,1\n", "I", 0.005)
     assert not errors and [g.key for g in rows[0].givens] == ["N_dot_L", "I"]

@@ -11,8 +11,9 @@ from importlib import import_module
 _EXPORTS = {
     "Light": "problem", "Problem": "problem",
     "PhongError": "errors", "PrecisionError": "errors", "ProblemError": "errors",
-    "Shading": "engine", "Variation": "engine", "shade": "engine", "shade_points": "engine",
-    "load_problem": "load", "derive": "steps", "solve": "api",
+    "Shading": "model.engine", "Variation": "model.engine", "shade": "model.engine",
+    "shade_points": "model.engine", "load_problem": "input.toml", "derive": "explain.steps",
+    "solve": "api",
 }
 __all__ = sorted(_EXPORTS)
 __version__ = "0.1.0"

@@ -14,14 +14,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
-from .problem import Problem
+from phongcalc.problem import Problem
 
 
 def load(source: str | Path | Mapping | Problem) -> Problem:
     """A Problem from a file path, a TOML-shaped mapping or a Problem."""
     if isinstance(source, Problem):
         return source
-    from .load import Where, load_problem, problem_from_mapping
+    from phongcalc.input.toml import Where, load_problem, problem_from_mapping
 
     if isinstance(source, Mapping):
         return problem_from_mapping(source, Where("<mapping>"))
@@ -33,23 +33,23 @@ def solve_problem(problem: Problem, precision: str = "exact"):
 
     Approximate precisions carry each value's error against a 50-digit reference.
     """
-    if problem.extra:  # a sweep or a sphere: answered by phongcalc.scene
-        from .answers import solve_extension
+    if problem.extra:  # a sweep or a sphere: answered by phongcalc.model.scene
+        from phongcalc.answers.records import solve_extension
 
         return solve_extension(problem, precision)
     if precision == "float64":  # plain Python floats: no numpy, no mpmath (fastpoint.py)
-        from .fastpoint import derivation
+        from phongcalc.model.fastpoint import derivation
 
         return derivation(problem)
-    from .engine import shade
-    from .steps import derive
+    from phongcalc.explain.steps import derive
+    from phongcalc.model.engine import shade
 
     if precision == "exact":  # out of reach in time: certified mp, said in the derivation
-        from .engine import shade_exact
+        from phongcalc.model.engine import shade_exact
 
         derivation, notes = shade_exact(problem, then=derive)
         return with_warnings(derivation, notes)
-    from .engine import reference_shading
+    from phongcalc.model.engine import reference_shading
 
     shading = shade(problem, precision)
     reference, why = reference_shading(problem)  # a value known right, not a fixed mp:50

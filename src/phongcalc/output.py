@@ -27,7 +27,7 @@ from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import PhongError
+from phongcalc.errors import PhongError
 
 
 class OutputError(PhongError):
@@ -206,7 +206,7 @@ class Outputs:
     # Reporting --------------------------------------------------------------------------------
     def summary(self) -> str:
         """What was written and what was not, for the line of an interrupted command."""
-        from .escape import terminal
+        from phongcalc.printers.escape import terminal
 
         def names(paths: list[Path]) -> str:
             if len(paths) <= 3:

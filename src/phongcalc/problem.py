@@ -81,7 +81,8 @@ class Occluder:
 class Problem:
     """One lighting question: material, lights and the geometry of one surface point.
 
-    ``V`` is resolved by :func:`phongcalc.load.load_problem` (``V = eye − P``), so it is always
+    ``V`` is resolved by :func:`phongcalc.input.toml.load_problem` (``V = eye − P``), so it is
+    always
     set here; a point light keeps ``L = None`` and :meth:`light_vector` gives ``position − P``.
     """
 

@@ -107,7 +107,9 @@ def working(what: str, total: int | None = None):
                 )
                 Display.progress.start()
             progress = Display.progress
-            from .escape import terminal  # a file name's control characters are not sent
+            from phongcalc.printers.escape import (
+                terminal,  # a file name's control characters are not sent
+            )
 
             task.append(progress.add_task(terminal(what), total=total, completed=ticker.done))
             ticker.update = lambda done: progress.update(task[0], completed=done)

@@ -36,7 +36,7 @@ class OneLineErrors(TyperGroup):
         try:
             return super().invoke(ctx)
         except KeyboardInterrupt:
-            from ..output import interrupted_line
+            from phongcalc.output import interrupted_line
 
             typer.echo(interrupted_line(), err=True)
             raise typer.Exit(130) from None
@@ -58,7 +58,7 @@ class OneLineErrors(TyperGroup):
                 formatter.write_dl(rows)
 
     def main(self, args=None, prog_name=None, **extra):
-        from ..output import reset
+        from phongcalc.output import reset
 
         reset()  # a new command: nothing written yet
         if not isinstance(self.commands, LazyCommands):  # those are made readable as built
@@ -72,7 +72,7 @@ class OneLineErrors(TyperGroup):
                 typer.echo(exc.format_message())
                 sys.exit(0)
             where = exc.ctx.command_path if getattr(exc, "ctx", None) else "phongcalc"
-            from ..escape import terminal
+            from phongcalc.printers.escape import terminal
 
             message = terminal(" ".join(exc.format_message().split()).rstrip("."))
             joint = " " if message.endswith("?") else "; "  # "Did you mean 'solve'? see …"
@@ -206,7 +206,7 @@ app = typer.Typer(
 
 def show_version(value: bool) -> None:
     if value:
-        from .. import __version__  # pyproject.toml reads its version from there too
+        from phongcalc import __version__  # pyproject.toml reads its version from there too
 
         typer.echo(f"phongcalc {__version__}")
         raise typer.Exit()
@@ -230,7 +230,7 @@ def root(
 
 def problem_argument(value):
     """A FILE argument's callback: a bare name that is no file names a bundled problem."""
-    from ..bundled import problem_file
+    from phongcalc.input.bundled import problem_file
 
     if isinstance(value, list | tuple):
         return [problem_file(v) for v in value]
@@ -239,7 +239,7 @@ def problem_argument(value):
 
 def mesh_option(value: Path | None) -> Path | None:
     """``--mesh``'s callback: a bare name that is no file names a bundled mesh."""
-    from ..bundled import mesh_file
+    from phongcalc.input.bundled import mesh_file
 
     return None if value is None else mesh_file(value)
 
@@ -248,7 +248,7 @@ def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console
 
-    from ..escape import terminal
+    from phongcalc.printers.escape import terminal
 
     Console(stderr=True, highlight=False, soft_wrap=True).print(
         f"warning: {terminal(message)}", style="yellow", markup=False, emoji=False
@@ -259,7 +259,7 @@ def fail(message: str, code: int = 2) -> typer.Exit:
     """Print a one-line error in red on stderr; return the Exit to raise."""
     from rich.console import Console
 
-    from ..escape import terminal
+    from phongcalc.printers.escape import terminal
 
     console = Console(stderr=True, highlight=False, soft_wrap=True)
     console.print(terminal(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:

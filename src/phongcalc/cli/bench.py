@@ -9,8 +9,8 @@ from typing import Annotated
 
 import typer
 
-from ..errors import PhongError
-from .base import app, fail, whole_number
+from phongcalc.cli.base import app, fail, whole_number
+from phongcalc.errors import PhongError
 
 # Each repeat and each random point is solved in every precision, exact included: beyond these
 # a run takes hours (or all the memory), which is no benchmark anyone asked for.
@@ -36,14 +36,14 @@ def show_all_precisions(problems, fmt: str) -> None:
     from rich.table import Table
     from rich.text import Text
 
-    from ..bench import compare_modes, error_text, seconds_text
-    from ..escape import json_text, terminal
-    from .base import warn
+    from phongcalc.answers.bench import compare_modes, error_text, seconds_text
+    from phongcalc.cli.base import warn
+    from phongcalc.printers.escape import json_text, terminal
 
     for p in problems:  # the problem's own warnings (a back face, k above 1), as solve says them
         for message in p.warnings:
             warn(message)
-    from ..progress import working  # a line on a terminal only
+    from phongcalc.progress import working  # a line on a terminal only
 
     with working("every precision, each timed"):
         results = [(p, compare_modes(p)) for p in problems]
@@ -84,7 +84,7 @@ def show_all_precisions(problems, fmt: str) -> None:
 
 
 def parse_sizes(text: str) -> tuple[int, ...]:
-    from ..scene import MAX_SIZE  # the largest image render and solve draw
+    from phongcalc.model.scene import MAX_SIZE  # the largest image render and solve draw
 
     try:
         sizes = tuple(int(s) for s in text.split(","))  # "256,,1024": an empty one is no size
@@ -92,8 +92,8 @@ def parse_sizes(text: str) -> tuple[int, ...]:
         sizes = (-1,)
     if any(s < 1 or s > MAX_SIZE for s in sizes):
         raise fail(f'--sizes "{text}" is not a list of image sizes; write e.g. 256,1024,2048.')
-    from ..errors import PhongError
-    from ..image import check_memory
+    from phongcalc.errors import PhongError
+    from phongcalc.pictures.image import check_memory
 
     for s in sizes:  # refused up front, with the memory it would need (issue 13)
         try:
@@ -159,10 +159,10 @@ def bench(
       phongcalc bench --sizes 0 --repeats 5        # a quick run: no image throughput
       phongcalc bench --format markdown --plot bench.png
     """
-    from ..bench import as_json, run_bench
+    from phongcalc.answers.bench import as_json, run_bench
 
     if problems == Path("problems") and not problems.exists():  # outside a checkout
-        from ..bundled import package_folder
+        from phongcalc.input.bundled import package_folder
 
         problems = package_folder("problems")
     size_list = () if sizes.strip() == "0" else parse_sizes(sizes)
@@ -172,7 +172,7 @@ def bench(
         raise fail(f'--plot "{plot}": the plot is a PNG; choose a file ending in .png.')
     if plot is not None and not plot.absolute().parent.is_dir():
         raise fail(f"{plot}: its folder does not exist; choose another path.")
-    from ..output import begin
+    from phongcalc.output import begin
 
     outputs = begin(force, reads=sorted(problems.glob("*.toml")))
     try:
@@ -180,12 +180,12 @@ def bench(
             outputs.plan([plot])  # refused before the long run, not after
     except PhongError as exc:
         raise fail(str(exc)) from None
-    from ..progress import working  # a line on a terminal only
+    from phongcalc.progress import working  # a line on a terminal only
 
     with working(f"bench: every precision on {problems}, sizes {sizes}"):
         report = run_bench(problems, repeats, size_list, random_points, seed)
     if plot is not None:
-        from ..bench import plot as draw
+        from phongcalc.answers.bench import plot as draw
 
         try:
             outputs.write_with(plot, lambda tmp: draw(report, tmp))
@@ -194,7 +194,7 @@ def bench(
     if format is BenchFormat.json:
         import json
 
-        from ..escape import json_text
+        from phongcalc.printers.escape import json_text
 
         text = json.dumps(as_json(report), indent=2, ensure_ascii=False)
         sys.stdout.write(json_text(text) + "\n")
@@ -207,7 +207,7 @@ def bench(
 
 def markdown_report(report) -> str:
     """The same tables as Markdown, for the README."""
-    from ..bench import error_text, seconds_text
+    from phongcalc.answers.bench import error_text, seconds_text
 
     lines = [
         machine_text(report.machine),
@@ -263,7 +263,7 @@ def print_report(report) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    from ..bench import error_text, seconds_text
+    from phongcalc.answers.bench import error_text, seconds_text
 
     console = Console(highlight=False)
     console.print(machine_text(report.machine))

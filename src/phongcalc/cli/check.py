@@ -8,9 +8,9 @@ from typing import Annotated
 
 import typer
 
-from ..errors import PhongError
-from ..escape import terminal
-from .base import app, fail, problem_argument
+from phongcalc.cli.base import app, fail, problem_argument
+from phongcalc.errors import PhongError
+from phongcalc.printers.escape import terminal
 
 # What each option's value looks like, for the help (an option not named here reads TEXT).
 METAVARS = {
@@ -117,8 +117,8 @@ def check(
       phongcalc check q08-point-p --answers class.csv --out report.csv
       phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
-    from ..check import given
-    from ..load import load_problem
+    from phongcalc.homework.check import given
+    from phongcalc.input.toml import load_problem
 
     if tolerance is not None:
         tolerance = tolerance_value(tolerance)
@@ -133,7 +133,7 @@ def check(
     if format != "text" and answers is not None:
         raise fail("--format is for one answer; with --answers write --out report.json.")
     key = "I_unclamped" if unclamped else "I"
-    from ..output import begin
+    from phongcalc.output import begin
 
     outputs = begin(force, reads=[file, answers])
     if file.suffix.lower() in (".csv", ".json"):  # a class's answer key
@@ -155,7 +155,7 @@ def check(
             if answer is not None:
                 raise fail("--answer and --answers do not go together; give one of them.")
             return grade_file(problem, answers, key, tolerance, out)
-        from ..check import default_tolerance
+        from phongcalc.homework.check import default_tolerance
 
         tol = default_tolerance(problem, tolerance)
         steps = dict(
@@ -172,7 +172,7 @@ def check(
             spec_factor=spec_factor,
             specular=specular,
         )
-        from ..check import model_step_error
+        from phongcalc.homework.check import model_step_error
 
         for k, text in steps.items():
             error = text is not None and model_step_error(problem, k, STEP_FLAGS[k])
@@ -187,7 +187,7 @@ def check(
             givens.append(given(key, answer, tol, place="--answer"))
         if not givens:
             raise fail("check: nothing to check; give --answer r,g,b (or an intermediate value).")
-        from ..check import check as check_answers
+        from phongcalc.homework.check import check as check_answers
 
         report = check_answers(problem, givens)
     except PhongError as exc:
@@ -220,7 +220,7 @@ def json_report(report, file: str) -> None:
     """One student's report as JSON: the same object as a row of ``--answers --out x.json``."""
     import json
 
-    from ..check import report_object
+    from phongcalc.homework.check import report_object
 
     obj = {"file": file, "title": report.reference.title, **report_object(report)}
     sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
@@ -230,7 +230,7 @@ def show_report(report, file: str) -> None:
     from rich.table import Table
     from rich.text import Text
 
-    from ..render import shown
+    from phongcalc.printers.render import shown
 
     ref = report.reference
     con = console()
@@ -274,7 +274,7 @@ def grade_file(
 ) -> None:
     from rich.text import Text
 
-    from ..check import (
+    from phongcalc.homework.check import (
         batch_csv,
         batch_json,
         default_tolerance,
@@ -286,7 +286,7 @@ def grade_file(
         summary,
         summary_lines,
     )
-    from ..load import load_problem, read_regular_file, refuse_nul
+    from phongcalc.input.toml import load_problem, read_regular_file, refuse_nul
 
     try:
         # A regular file of at most load.MAX_FILE_BYTES: /dev/zero or a FIFO is one line.
@@ -301,7 +301,7 @@ def grade_file(
     except UnicodeDecodeError as exc:
         where = f"{answers}: not UTF-8 (byte {exc.start})"
         raise fail(f"{where}; save the CSV as UTF-8 text.") from None
-    from ..progress import working  # a line on a terminal only, after 0.5 s
+    from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     try:
         with working(f"grading {answers}"):
@@ -334,7 +334,7 @@ def grade_file(
             if out.suffix.lower() == ".json"
             else (batch_csv(graded, errors))
         )
-        from ..output import current
+        from phongcalc.output import current
 
         try:
             current().write_text(out, body)
@@ -352,7 +352,7 @@ def show_class(graded, errors, by_variant: bool) -> None:
     from rich.table import Table
     from rich.text import Text
 
-    from ..check import numbers_text
+    from phongcalc.homework.check import numbers_text
 
     entries = [(g.row.line, g) for g in graded] + [(u.line, u) for u in errors]
     entries.sort(key=lambda e: e[0])
@@ -445,8 +445,8 @@ def generate(
       phongcalc generate q08-point-p --roster students.txt --out week3 --pdf
       phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
-    from ..generate import read_roster, write_variants
-    from ..load import load_problem
+    from phongcalc.homework.generate import read_roster, write_variants
+    from phongcalc.input.toml import load_problem
 
     try:
         ids = read_roster(roster) if roster is not None else None
@@ -462,7 +462,7 @@ def generate(
         raise fail(f"--count {count} must be 1 or more; give how many variants to write.")
     if count > MAX_VARIANTS:  # each is solved exactly: 10⁵ would run for hours
         raise fail(f"--count {count} is too many; give at most {MAX_VARIANTS} variants.")
-    from ..output import begin
+    from phongcalc.output import begin
 
     outputs = begin(force, reads=[file, roster])
     if pdf:
@@ -473,7 +473,7 @@ def generate(
     try:
         written = write_variants(load_problem(file), count, seed, out, ids, outputs)
         if pdf:
-            from ..generate import compile_pdf
+            from phongcalc.homework.generate import compile_pdf
 
             written += [compile_pdf(p) for p in written if p.name.endswith("-question.tex")]
     except PhongError as exc:

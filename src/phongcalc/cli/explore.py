@@ -7,8 +7,8 @@ from typing import Annotated
 
 import typer
 
-from ..errors import PhongError
-from .base import app, fail
+from phongcalc.cli.base import app, fail
+from phongcalc.errors import PhongError
 
 INSTALL = "pip install 'phongcalc[explore]'"
 
@@ -42,7 +42,7 @@ def explore(
         raise fail(
             f"explore: needs textual, which is not installed; install it with: {INSTALL}"
         ) from None
-    from ..explore.model import Scene, resolve
+    from phongcalc.explore.model import Scene, resolve
 
     try:
         scene = Scene.open(resolve(problem))
@@ -50,6 +50,6 @@ def explore(
         raise fail(str(exc)) from None
     if not (sys.stdin.isatty() and sys.stdout.isatty()):
         raise fail("explore: needs a terminal (stdin and stdout are not one); run it in one.")
-    from ..explore.app import ExploreApp
+    from phongcalc.explore.app import ExploreApp
 
     ExploreApp(scene).run()

@@ -9,9 +9,9 @@ from typing import Annotated
 
 import typer
 
-from ..errors import PhongError
-from ..escape import terminal
-from .base import app, fail, mesh_option, problem_argument
+from phongcalc.cli.base import app, fail, mesh_option, problem_argument
+from phongcalc.errors import PhongError
+from phongcalc.printers.escape import terminal
 
 FORCE_HELP = "Replace an existing output file (never one the command reads)."
 
@@ -92,10 +92,10 @@ def render(
       phongcalc render s03-sphere-darkest --out s03.png --size 256
       phongcalc render s03-sphere-darkest --mesh teapot.obj --out teapot.png
     """
-    from ..image import preview, render_sphere, write_png
-    from ..load import load_problem
-    from ..output import begin
-    from ..scene import MAX_SIZE
+    from phongcalc.input.toml import load_problem
+    from phongcalc.model.scene import MAX_SIZE
+    from phongcalc.output import begin
+    from phongcalc.pictures.image import preview, render_sphere, write_png
 
     size = size or (512 if out else 48)
     if out is not None and out.suffix.lower() != ".png":  # the file is always a PNG
@@ -120,11 +120,11 @@ def render(
             from dataclasses import replace
 
             problem = replace(problem, gate_specular=gate_specular)
-        from ..progress import working  # a line on a terminal only, after 0.5 s
+        from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
         with working(f"rendering {file} at {size}×{size}"):
             if mesh is not None:
-                from ..mesh import read_obj, render_mesh
+                from phongcalc.pictures.mesh import read_obj, render_mesh
 
                 rgb = render_mesh(problem, read_obj(mesh), size, precision.value, back)
             else:
@@ -140,7 +140,7 @@ def render(
         if not console.is_terminal:  # a pipe or a file: no picture of escape codes
             raise fail("render: no terminal to draw a preview on; give --out FILE.png.")
         if console.no_color or console.color_system is None:  # NO_COLOR, TERM=dumb
-            from ..image import preview_ramp
+            from phongcalc.pictures.image import preview_ramp
 
             console.print(preview_ramp(rgb), markup=False)
         else:
@@ -152,7 +152,7 @@ def render(
 
 def parse_background(text: str) -> tuple[float, float, float]:
     """``"0.3"`` or ``"0.1,0.2,0.3"`` → an rgb triple in [0, 1]."""
-    from ..load import parse_list, to_color
+    from phongcalc.input.toml import parse_list, to_color
 
     colour = to_color(parse_list(text, "--background"), "--background", "a background colour")
     if any(c > 1 for c in colour):
@@ -162,9 +162,9 @@ def parse_background(text: str) -> tuple[float, float, float]:
 
 def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:
     """``solve --plot/--csv``: the figure and the numbers of the one sweep among the outcomes."""
-    from ..answers import SweepAnswer
-    from ..output import current
-    from ..plot import plot_sweep, write_csv
+    from phongcalc.answers.records import SweepAnswer
+    from phongcalc.output import current
+    from phongcalc.pictures.plot import plot_sweep, write_csv
 
     outputs = outputs or current()
     sweeps = [o for o in outcomes if isinstance(o, SweepAnswer)]

@@ -10,9 +10,9 @@ from typing import Annotated
 
 import typer
 
-from ..errors import PhongError
-from ..escape import json_text, terminal
-from .base import app, fail, problem_argument, whole_number
+from phongcalc.cli.base import app, fail, problem_argument, whole_number
+from phongcalc.errors import PhongError
+from phongcalc.printers.escape import json_text, terminal
 
 FileArgument = Annotated[
     Path,
@@ -41,7 +41,7 @@ class CompareFormat(StrEnum):
 
 
 def load(path: Path):
-    from ..load import load_problem
+    from phongcalc.input.toml import load_problem
 
     try:
         return load_problem(path)
@@ -70,7 +70,7 @@ def shader(
       phongcalc shader q08-point-p --format json      # with the uniforms' values
       phongcalc shader q08-point-p --effect n-dot-l   # the lecture's grey N·L shader
     """
-    from ..shader import shader_program
+    from phongcalc.gpu.shader import shader_program
 
     problem = load(file)
     try:
@@ -134,8 +134,8 @@ def demo(
       phongcalc demo q08-point-p --out q08 --three demo/node_modules/three   # offline
       phongcalc demo q08-point-p --out q08 --serve
     """
-    from ..output import begin
-    from ..shader import THREE_VERSION, demo_server, write_demo
+    from phongcalc.gpu.shader import THREE_VERSION, demo_server, write_demo
+    from phongcalc.output import begin
 
     problem = load(file)
     outputs = begin(force, reads=[file])
@@ -191,9 +191,9 @@ def compare(
       phongcalc compare q08-point-p
       phongcalc compare q08-point-p --format json
     """
-    from ..compare import compare as compare_conventions
-    from ..compare import compare_text
-    from .base import warn
+    from phongcalc.answers.compare import compare as compare_conventions
+    from phongcalc.answers.compare import compare_text
+    from phongcalc.cli.base import warn
 
     problem = load(file)
     for message in problem.warnings:  # a back face, k above 1: on stderr, as solve says them

@@ -9,8 +9,8 @@ from typing import Annotated
 
 import typer
 
-from ..errors import PhongError
-from .base import app, fail, problem_argument, warn
+from phongcalc.cli.base import app, fail, problem_argument, warn
+from phongcalc.errors import PhongError
 
 
 class Format(StrEnum):
@@ -36,10 +36,10 @@ PrecisionOption = Annotated[
 
 def solve_problem(problem, precision: str):
     """Shade and derive one problem; approximate precisions get errors against a reference
-    known right to 25 digits (:func:`phongcalc.engine.reference_shading`)."""
+    known right to 25 digits (:func:`phongcalc.model.engine.reference_shading`)."""
     for message in problem.warnings:  # k above 1: allowed, but said (stdout stays clean)
         warn(message)
-    from ..api import solve_problem as answer
+    from phongcalc.api import solve_problem as answer
 
     outcome = answer(problem, precision)
     for message in getattr(outcome, "warnings", ())[len(problem.warnings):]:  # the engine's own
@@ -49,7 +49,7 @@ def solve_problem(problem, precision: str):
 
 def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
     """Print the outcomes in ``fmt``, or write them to ``out`` (figures of a handout beside it)."""
-    from ..render import RENDERERS, plain_text
+    from phongcalc.printers.render import RENDERERS, plain_text
 
     if out is None:
         rendered = RENDERERS[fmt.value](outcomes)
@@ -62,7 +62,7 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
         return
     figures = {}
     if fmt in (Format.markdown, Format.latex):
-        from ..handout import write_figures
+        from phongcalc.printers.handout import write_figures
 
         figures = write_figures(outcomes, out, outputs)
     if fmt is Format.text:
@@ -72,14 +72,14 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
     else:
         rendered = RENDERERS[fmt.value](outcomes)
     outputs.write_text(out, rendered)
-    from ..escape import terminal
+    from phongcalc.printers.escape import terminal
 
     said = f"wrote {out}" + "".join(f", {name}" for name in figures.values())
     print(terminal(said), file=sys.stderr)
 
 
 def check_precision(precision: str) -> None:
-    from ..arith import arith_for
+    from phongcalc.model.arith import arith_for
 
     if precision in ("all", "float64", "exact"):  # no backend made: numpy, sympy stay out
         return
@@ -144,9 +144,9 @@ def solve(
       phongcalc solve q08-point-p -p float64           # with each value's rounding error
       phongcalc solve q09-grey-world-sweep --plot q9.png --csv q9.csv
     """
-    from ..load import load_problem
-    from ..output import begin
-    from ..render import Failure
+    from phongcalc.input.toml import load_problem
+    from phongcalc.output import begin
+    from phongcalc.printers.render import Failure
 
     check_precision(precision)
     outputs = begin(force, reads=files)
@@ -155,13 +155,13 @@ def solve(
     except PhongError as exc:
         raise fail(str(exc)) from None
     if precision == "all":  # one table of every precision (cli/bench.py)
-        from .bench import show_all_precisions
+        from phongcalc.cli.bench import show_all_precisions
 
         try:
             return show_all_precisions([load_problem(path) for path in files], format.value)
         except PhongError as exc:
             raise fail(str(exc)) from None
-    from ..progress import working  # a line on a terminal only, after 0.5 s
+    from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     outcomes, failed = [], False
     for path in files:
@@ -182,7 +182,7 @@ def solve(
         except PhongError as exc:
             raise fail(str(exc)) from None
     if plot or csv:  # a sweep's figure and numbers (cli/render.py)
-        from .render import write_sweep_outputs
+        from phongcalc.cli.render import write_sweep_outputs
 
         try:
             write_sweep_outputs(outcomes, plot, csv, outputs)
@@ -247,7 +247,7 @@ def eval_(
       phongcalc eval --I-a 0 --k-a 0 --k-d 1 --k-s 0 --n 1 --N 0,1,0 --P 0,0,0 --eye 0,2,2 \\
           --light "I_L=1,0.5,0 position=1,3,0" -f json
     """
-    from ..load import problem_from_flags
+    from phongcalc.input.toml import problem_from_flags
 
     check_precision(precision)
     flags = dict(
@@ -266,7 +266,7 @@ def eval_(
         title=title,
     )
     if precision == "all":  # one table of every precision (cli/bench.py)
-        from .bench import show_all_precisions
+        from phongcalc.cli.bench import show_all_precisions
 
         try:
             return show_all_precisions([problem_from_flags(flags)], format.value)
@@ -309,12 +309,12 @@ def list_(
       phongcalc list my-problems/ --format json
       phongcalc solve q08-point-p      # solve one by the name shown
     """
-    from ..listing import list_problems
-    from ..render import LISTING_PRINTERS
+    from phongcalc.answers.listing import list_problems
+    from phongcalc.printers.render import LISTING_PRINTERS
 
     bundled = directory == Path("problems") and not directory.exists()
     if bundled:  # run outside a checkout: the problems that ship in the package
-        from ..bundled import package_folder
+        from phongcalc.input.bundled import package_folder
 
         directory = package_folder("problems")
     if not directory.is_dir():
@@ -327,7 +327,7 @@ def list_(
     if isinstance(shown, str):
         sys.stdout.write(shown)
     else:
-        from ..plaintext import listing_plain
+        from phongcalc.printers.plaintext import listing_plain
 
         text = listing_plain(listing)  # rich's characters without rich, where they are plain
         if text is not None:

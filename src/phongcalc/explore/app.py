@@ -26,9 +26,9 @@ from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
 from textual.widgets import Static
 
-from ..errors import PhongError
-from . import model
-from .widgets import (
+from phongcalc.errors import PhongError
+from phongcalc.explore import model
+from phongcalc.explore.widgets import (
     ANSWER_HINT,
     SAVE_HINT,
     Controls,

@@ -4,13 +4,15 @@ The app never computes a term of the model, formats a number or reads a file its
 the functions here, which call the library:
 
 - the scene is the problem file's own mapping (:class:`Scene`); each number in it is a
-  :class:`Field`, and every change is validated by :func:`phongcalc.load.problem_from_mapping`,
+  :class:`Field`, and every change is validated by
+  :func:`phongcalc.input.toml.problem_from_mapping`,
   whose one-line messages the app shows inline;
-- the derivation is :func:`phongcalc.engine.shade` + :func:`phongcalc.steps.derive`, printed
-  by :func:`phongcalc.render.render_text` (:func:`derivation`, :func:`derivation_text`);
-- pictures come from the batch path (:func:`phongcalc.image.render_sphere`,
-  :func:`phongcalc.scene.shade_sweep` with :func:`phongcalc.plot.chart_sweep`);
-- answers are checked by :func:`phongcalc.check.check`;
+- the derivation is :func:`phongcalc.model.engine.shade` + :func:`phongcalc.explain.steps.derive`,
+printed
+  by :func:`phongcalc.printers.render.render_text` (:func:`derivation`, :func:`derivation_text`);
+- pictures come from the batch path (:func:`phongcalc.pictures.image.render_sphere`,
+  :func:`phongcalc.model.scene.shade_sweep` with :func:`phongcalc.pictures.plot.chart_sweep`);
+- answers are checked by :func:`phongcalc.homework.check.check`;
 - a scene is saved as a problem file that the loader reads back before it replaces anything
   (:func:`save_scene`).
 
@@ -30,9 +32,9 @@ from decimal import Context, Decimal, InvalidOperation, localcontext
 from fractions import Fraction
 from pathlib import Path
 
-from ..errors import PhongError, ProblemError
-from ..load import Where, problem_from_mapping, read_toml
-from ..problem import Problem
+from phongcalc.errors import PhongError, ProblemError
+from phongcalc.input.toml import Where, problem_from_mapping, read_toml
+from phongcalc.problem import Problem
 
 # Problems ---------------------------------------------------------------------------------------
 REPO_PROBLEMS = Path(__file__).resolve().parents[3] / "problems"
@@ -40,7 +42,7 @@ REPO_PROBLEMS = Path(__file__).resolve().parents[3] / "problems"
 
 def problem_folders() -> list[Path]:
     """Where bundled names are looked up: ./problems, the checkout's, the package's."""
-    from ..bundled import package_folder
+    from phongcalc.input.bundled import package_folder
 
     folders = []
     for folder in (Path("problems"), REPO_PROBLEMS, package_folder("problems")):
@@ -381,8 +383,8 @@ def log_nudge(n: Decimal, steps: int, big: bool) -> Decimal | int:
 # The derivation -------------------------------------------------------------------------------
 def derivation(problem: Problem, precision: str):
     """The derivation of the scene's point (a sweep's first point, a sphere's front point)."""
-    from ..engine import shade
-    from ..steps import derive
+    from phongcalc.explain.steps import derive
+    from phongcalc.model.engine import shade
 
     if problem.extra:
         problem = replace(problem, expected=None)  # a sweep's or sphere's key is not the point's
@@ -391,7 +393,7 @@ def derivation(problem: Problem, precision: str):
 
 def derivation_text(derivation_):
     """The derivation as ``solve`` prints it (its reading is shown apart, as the question's)."""
-    from ..render import render_text
+    from phongcalc.printers.render import render_text
 
     return render_text([replace(derivation_, reading=None)])
 
@@ -428,8 +430,8 @@ def picture(
     problem's eye (or along its V): the marked pixel has the point's colour.
     """
     if "sweep" in problem.extra:
-        from ..plot import chart_sweep
-        from ..scene import shade_sweep
+        from phongcalc.model.scene import shade_sweep
+        from phongcalc.pictures.plot import chart_sweep
 
         chart = chart_sweep(shade_sweep(problem, "float64"), width=width, height=height)
         return Picture(chart, "the terms along the sweep (batch path, float64)")
@@ -507,7 +509,7 @@ def sphere_image(sphere_problem: Problem, problem: Problem, size: int):
     """(rgb, (row, col) of the point, whether the eye sees it) for the preview."""
     import numpy as np
 
-    from ..image import camera_for, render_sphere
+    from phongcalc.pictures.image import camera_for, render_sphere
 
     rgb = render_sphere(sphere_problem, size, "float64")
     camera = camera_for(sphere_problem)
@@ -536,7 +538,7 @@ def preview_marked(rgb, marked: tuple[int, int] | None):
     """The half-block preview with a + on the marked pixel's cell."""
     from rich.text import Text
 
-    from ..image import preview
+    from phongcalc.pictures.image import preview
 
     text = preview(rgb)
     if marked is None:
@@ -557,7 +559,7 @@ def check_answer(problem: Problem, text: str):
     KEY is a step's JSON name (``I_unclamped``, ``N_dot_L``, ``R_hat``, …; per-light steps are
     light 1's). The tolerance is check's: the file's, else the rounding the answer states.
     """
-    from ..check import KINDS, check, default_tolerance, given
+    from phongcalc.homework.check import KINDS, check, default_tolerance, given
 
     key, sep, value = text.partition("=")
     key = key.strip() if sep else "I"
@@ -576,7 +578,7 @@ def report_text(report):
     """The verdict and the diagnosis of a check, as rich Text."""
     from rich.text import Text
 
-    from ..render import shown
+    from phongcalc.printers.render import shown
 
     ref = report.reference
     out = Text()
@@ -642,13 +644,13 @@ def toml_text(mapping: dict) -> str:
     """A problem file's text from its mapping, by the TOML writer ``generate`` uses."""
     import tomli_w
 
-    from ..generate import compact_arrays
+    from phongcalc.homework.generate import compact_arrays
 
     return compact_arrays(tomli_w.dumps(mapping))
 
 
 def answer_key(problem: Problem) -> dict:
-    from ..engine import shade
+    from phongcalc.model.engine import shade
 
     s = shade(problem, "mp:30")
 
@@ -665,7 +667,7 @@ def save_scene(scene: Scene, path: str | Path) -> Path:
     output policy (:class:`phongcalc.output.Outputs`: atomically through a temporary file in the
     same folder, never over the file the scene came from, never through a link).
     """
-    from ..output import Outputs
+    from phongcalc.output import Outputs
 
     path = Path(path)
     if path.suffix.lower() != ".toml":

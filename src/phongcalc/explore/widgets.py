@@ -19,7 +19,7 @@ from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Input, Label, Static
 
-from .model import Field
+from phongcalc.explore.model import Field
 
 # The keys, for the footer and the help screen: (key, what it does).
 KEYS = (
@@ -376,7 +376,7 @@ class DerivationView(ScrollView, can_focus=False):
 class HalfBlocks(Widget):
     """A true-colour picture in half blocks (▀: upper pixel as ink, lower as background).
 
-    The same drawing as :func:`phongcalc.image.preview`, painted straight into the screen's
+    The same drawing as :func:`phongcalc.pictures.image.preview`, painted straight into the screen's
     strips: a rich Text of one styled span per cell costs the redraw ~10× more.
     """
 
@@ -419,7 +419,8 @@ class HalfBlocks(Widget):
 def half_block_rows(rgb, marked: tuple[int, int] | None) -> list[Strip]:
     """The picture as strips of ▀ (the upper pixel as ink, the lower as background), + marked.
 
-    The same drawing as :func:`phongcalc.image.preview`; pure computation, so it may run in a
+    The same drawing as :func:`phongcalc.pictures.image.preview`; pure computation, so it may run
+    in a
     worker thread.
     """
     import numpy as np

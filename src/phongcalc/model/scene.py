@@ -1,6 +1,6 @@
 """Scenes with more than one point: a sweep of the point along a line, and a sphere.
 
-A problem file asks for one of them with a section of its own, read by :mod:`phongcalc.load`
+A problem file asks for one of them with a section of its own, read by :mod:`phongcalc.input.toml`
 into the typed fields ``Problem.sweep``, ``Problem.sphere`` and ``Problem.occluders``::
 
     [sweep]                      # the point moves along a line; N stays fixed
@@ -19,10 +19,11 @@ into the typed fields ``Problem.sweep``, ``Problem.sphere`` and ``Problem.occlud
 
 This module holds their geometry: the samples of a sweep, the shadow rays, the batch shading of
 many points and the key points of a sweep. Samples are shaded under the scene's effect plan by
-:func:`phongcalc.engine.shade_points` (every value kept) or, for a picture, by
-:func:`phongcalc.batch.shade_image` (the fused kernel, colour only); nothing here computes a term
+:func:`phongcalc.model.engine.shade_points` (every value kept) or, for a picture, by
+:func:`phongcalc.model.batch.shade_image` (the fused kernel, colour only); nothing here computes a
+term
 of the model. The answers ``solve`` gives for a sweep or a sphere are in
-:mod:`phongcalc.answers`; the pixels of a sphere in :mod:`phongcalc.image`.
+:mod:`phongcalc.answers.records`; the pixels of a sphere in :mod:`phongcalc.pictures.image`.
 """
 
 from __future__ import annotations
@@ -30,10 +31,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from .errors import ProblemError
-from .lazy import lazy_module
-from .load import EYE_RADII, GEOMETRY_LIMIT, MAX_SIZE, MAX_STEPS, check_points, exact_of
-from .problem import Occluder, Problem, Sphere, Sweep, dot, sub
+from phongcalc.errors import ProblemError
+from phongcalc.input.toml import (
+    EYE_RADII,
+    GEOMETRY_LIMIT,
+    MAX_SIZE,
+    MAX_STEPS,
+    check_points,
+    exact_of,
+)
+from phongcalc.lazy import lazy_module
+from phongcalc.problem import Occluder, Problem, Sphere, Sweep, dot, sub
 
 __all__ = [  # the sections' types and limits, here too for the picture code that reads them
     "EYE_RADII", "GEOMETRY_LIMIT", "MAX_SIZE", "MAX_STEPS", "Occluder", "Sphere", "Sweep",
@@ -46,7 +54,7 @@ def float_direction(v) -> np.ndarray:
     """A direction in float64: first scaled by the exact power of two that brings its largest
     component into [1, 2), so 1e309 or 1e-330 neither overflows nor vanishes (a direction does
     not change when scaled)."""
-    from .arith import scaled_direction
+    from phongcalc.model.arith import scaled_direction
 
     return np.array([float(x) for x in (scaled_direction(v) if any(v) else v)])
 
@@ -96,10 +104,11 @@ def batch_precision(precision: str) -> str:
 
 
 def shade_batch(problem: Problem, precision: str, N, V, Ls, distances, lit_masks=None):
-    """:func:`~phongcalc.engine.shade_points` on arrays: the full Shading, every value kept."""
-    from .arith import FloatArith
-    from .batch import directions_as
-    from .engine import shade_points
+    """:func:`~phongcalc.model.engine.shade_points` on arrays: the full Shading, every value
+    kept."""
+    from phongcalc.model.arith import FloatArith
+    from phongcalc.model.batch import directions_as
+    from phongcalc.model.engine import shade_points
 
     ar = FloatArith(batch_precision(precision))
     cast = [None if x is None else directions_as(x, ar.dtype) for x in (N, V)]
@@ -113,10 +122,10 @@ def shade_colours(
 ) -> np.ndarray:
     """The clamped colours I (k, 3) only, through the chunked driver of the batch path.
 
-    ``phongcalc.batch.shade_image`` runs the fused kernel chunk by chunk (fast, in cache); it
+    ``phongcalc.model.batch.shade_image`` runs the fused kernel chunk by chunk (fast, in cache); it
     is the same model, so an image equals :func:`shade_batch`'s ``I`` within float rounding.
     """
-    from .batch import shade_image
+    from phongcalc.model.batch import shade_image
 
     def one(a):  # a broadcast vector goes in as one vector: no array of copies
         broadcast = a is not None and a.ndim == 2 and len(a) and a.strides[0] == 0
@@ -203,7 +212,7 @@ def sweep_geometry(problem: Problem, t=None):
 def shade_sweep(problem: Problem, precision: str = "float64") -> SweepSamples:
     """Shade every sample of the sweep with the batch path.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> run = shade_sweep(load_problem("problems/q09-grey-world-sweep.toml"))
     >>> round(float(run.x[100]), 6), round(float(run.I_unclamped[100, 0]), 4)  # lecture Q9
     (0.0, 1.295)

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from .problem import Light, Problem, Vec, cross, dot
+from phongcalc.problem import Light, Problem, Vec, cross, dot
 
 EFFECTS = ("ambient", "diffuse", "specular", "attenuation", "spotlight", "shadow")
 CHANNELS = ("r", "g", "b")
@@ -93,7 +93,7 @@ def names(indices) -> str:
 def plan_scene(problem: Problem, point: bool = True) -> Plan:
     """Derive the plan; with ``point`` also the exact facts of the problem's one point.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> plan_scene(load_problem("problems/q05-blue-light.toml")).effects
     ()
     >>> plan_scene(load_problem("problems/q08-point-p.toml")).effects

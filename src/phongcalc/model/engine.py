@@ -6,7 +6,7 @@ per RGB channel, then clamped to [0, 1]. L̂ points from the surface point towar
 toward the eye; all geometry is in view coordinates. ``model = "blinn-phong"`` replaces R̂·V̂ by
 N̂·Ĥ with Ĥ = normalize(L̂ + V̂) (Blinn 1977; OpenGL and three.js).
 
-Only what the effect plan (:mod:`phongcalc.plan`) calls for is computed: a light the material
+Only what the effect plan (:mod:`phongcalc.model.plan`) calls for is computed: a light the material
 absorbs costs nothing, a scene without specular never reflects L̂.
 
 References: lecture, question 1; Phong, B. T. (1975), Illumination for computer generated
@@ -19,11 +19,11 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from .arith import arith_for
-from .errors import PhongError, PrecisionError
-from .lazy import lazy_module
-from .plan import LightPlan, Plan, plan_scene
-from .problem import Problem
+from phongcalc.errors import PhongError, PrecisionError
+from phongcalc.lazy import lazy_module
+from phongcalc.model.arith import arith_for
+from phongcalc.model.plan import LightPlan, Plan, plan_scene
+from phongcalc.problem import Problem
 
 np = lazy_module("numpy", globals(), "np")  # the exact path never loads it
 
@@ -96,7 +96,7 @@ class Shading:
 def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> Shading:
     """Shade the problem's one point in the given arithmetic, recording every step.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> s = shade(load_problem("problems/q08-point-p.toml"))
     >>> s.lights[0].N_dot_L, s.I_unclamped[0]
     (sqrt(2)/2, 3*sqrt(2)/10 + 31/50)
@@ -128,9 +128,9 @@ def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> 
 
 
 def shade_fast_exact(problem: Problem) -> Shading | None:
-    """The exact shading without sympy (:mod:`phongcalc.surds`), or None where the point
+    """The exact shading without sympy (:mod:`phongcalc.model.surds`), or None where the point
     leaves the class it prints exactly as sympy does: then sympy computes it."""
-    from . import surds
+    from phongcalc.model import surds
 
     if not surds.accepts(problem):
         return None
@@ -442,7 +442,7 @@ def reference_shading(problem: Problem) -> tuple[Shading | None, str | None]:
     not, D is doubled, up to ``REFERENCE_MAX_DIGITS``. A fixed mp:50 is no reference near the
     mirror direction with a large n: there it rounds R̂·V̂ to 1 or the highlight to 0.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> ref, why = reference_shading(load_problem("problems/q08-point-p.toml"))
     >>> ref.precision.startswith("mp:"), why
     (True, None)
@@ -509,7 +509,7 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
     Python's digit limits, or ``budget`` seconds spent) the certified reference instead, with a
     note saying so. Every valid scene gets an answer.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> s, notes = shade_exact(load_problem("problems/q08-point-p.toml"))
     >>> s.precision, notes
     ('exact', ())
@@ -520,7 +520,7 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
     if fast is not None:
         return then(fast), ()
     exact = arith_for("exact")  # imports sympy: not part of the computation the budget bounds
-    from .progress import working  # a line on a terminal only, after 0.5 s
+    from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     try:
         with working(f"exact arithmetic (budget {budget:g} s)"), time_budget(budget):

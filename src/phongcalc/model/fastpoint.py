@@ -1,6 +1,6 @@
 """The float64 point path in plain Python floats: no numpy, no sympy, no mpmath.
 
-The engine (:mod:`phongcalc.engine`) shades a point in float64 through numpy arrays of three
+The engine (:mod:`phongcalc.model.engine`) shades a point in float64 through numpy arrays of three
 components, plans it with exact rational sign facts and records every value: about 0.3 ms a
 point, and ``import numpy`` costs a command more than the rest of ``list``. Python floats are
 IEEE float64, so this module runs the engine's own float64 algorithms on Python floats, one
@@ -38,9 +38,9 @@ import sys
 from decimal import Context, Decimal, localcontext
 from fractions import Fraction
 
-from .plan import RATIONAL_COS_SQUARED, LightPlan, Plan, PointFacts, plan_scene
-from .plan import point_facts as exact_point_facts
-from .problem import Problem
+from phongcalc.model.plan import RATIONAL_COS_SQUARED, LightPlan, Plan, PointFacts, plan_scene
+from phongcalc.model.plan import point_facts as exact_point_facts
+from phongcalc.problem import Problem
 
 exp, frexp, ldexp, log, log1p, sqrt = (
     math.exp, math.frexp, math.ldexp, math.log, math.log1p, math.sqrt
@@ -314,7 +314,7 @@ def finite(c):
 
 # Exact facts, decided in floats with a rigorous error bound (Shewchuk's filter) -----------------
 class Facts:
-    """:class:`phongcalc.plan.PointFacts` as the fast path carries them (a plain slotted
+    """:class:`phongcalc.model.plan.PointFacts` as the fast path carries them (a plain slotted
     object: a frozen dataclass costs microseconds to make)."""
 
     __slots__ = ("N_dot_L_sign", "spec_sign", "mirror", "half_undefined", "inside_cone")
@@ -404,7 +404,8 @@ def isign(x: int) -> int:
 
 
 def integer_facts(problem: Problem, light) -> PointFacts:
-    """:func:`phongcalc.plan.point_facts` of a light without a spot cone, in integers (Python's
+    """:func:`phongcalc.model.plan.point_facts` of a light without a spot cone, in integers
+    (Python's
     integers are exact and many times faster than fractions): the exact fallback."""
     N, V = integers(problem.N), integers(problem.V)
     L = integers(problem.light_vector(light))
@@ -452,7 +453,7 @@ def colour(problem: Problem) -> tuple[tuple[float, ...], tuple[float, ...]]:
     log1p); raises :class:`EngineNeededError` where it leaves the point to the engine, and
     the engine's own errors otherwise.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> colour(load_problem("problems/q08-point-p.toml"))[0]
     (1.0, 1.0, 0.0)
     """
@@ -702,14 +703,14 @@ def quick_colour(problem: Problem):
 
 
 def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
-    """Shade the problem's point as :func:`phongcalc.engine.shade` does in float64.
+    """Shade the problem's point as :func:`phongcalc.model.engine.shade` does in float64.
 
-    With ``record`` a :class:`~phongcalc.engine.Shading` (every value, for :func:`derive`);
+    With ``record`` a :class:`~phongcalc.model.engine.Shading` (every value, for :func:`derive`);
     without, only (I, I_unclamped). ``plan`` defaults to the exact plan where recording (the
     derivation's sentences come from it) and to the filtered one otherwise.
     """
     if problem.extra:
-        raise EngineNeededError  # sweeps and spheres are answered by phongcalc.scene
+        raise EngineNeededError  # sweeps and spheres are answered by phongcalc.model.scene
     N = direction(problem.N)
     light_vectors = [problem.light_vector(light) for light in problem.lights]
     Lf = [direction(L) for L in light_vectors]
@@ -815,7 +816,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
     I = (clamp(I_unclamped[0]), clamp(I_unclamped[1]), clamp(I_unclamped[2]))
     if not record:
         return I, I_unclamped
-    from .engine import Shading
+    from phongcalc.model.engine import Shading
 
     return Shading(
         problem, FLOAT64, plan, N_hat, V_hat, ambient, records,
@@ -837,7 +838,7 @@ def scaled_products(f: float, a, b, channels):
 
 
 def light_record(lp: LightPlan):
-    from .engine import LightShading
+    from phongcalc.model.engine import LightShading
 
     return LightShading(lp.index, lp)
 
@@ -921,7 +922,8 @@ def shortest_digits(x: float) -> tuple[str, int]:
 
 
 class Float64Point:
-    """The float64 backend as a :class:`~phongcalc.engine.Shading` names it for :func:`derive`:
+    """The float64 backend as a :class:`~phongcalc.model.engine.Shading` names it for
+    :func:`derive`:
     its values are Python floats and 3-tuples of them."""
 
     name = "float64"
@@ -938,7 +940,7 @@ class Float64Point:
     @staticmethod
     def cos_degrees(degrees: Fraction) -> float:
         """cos(degrees) in float64, exact where it is rational (as the engine's float backend)."""
-        from .arith import RATIONAL_COSINES
+        from phongcalc.model.arith import RATIONAL_COSINES
 
         exact = RATIONAL_COSINES.get(degrees)
         return float(exact) if exact is not None else math.cos(math.radians(float(degrees)))
@@ -949,7 +951,7 @@ FLOAT64 = Float64Point()
 
 # The reference, in decimal ---------------------------------------------------------------
 class DecimalPoint:
-    """The engine's mpmath reference's formulas (:class:`phongcalc.arith.MpArith`) in
+    """The engine's mpmath reference's formulas (:class:`phongcalc.model.arith.MpArith`) in
     :mod:`decimal`."""
 
     exact = False
@@ -1009,7 +1011,7 @@ class DecimalPoint:
 
 def reference_shading(problem: Problem, plan: Plan, digits: int):
     """The problem's point in ``digits``-digit decimals, the engine's mpmath reference's way."""
-    from .engine import LightShading, Shading
+    from phongcalc.model.engine import LightShading, Shading
 
     ar = DecimalPoint(digits)
     zero = Decimal(0)
@@ -1100,12 +1102,12 @@ def reference_shading(problem: Problem, plan: Plan, digits: int):
 
 
 def settled_reference(problem: Problem, plan: Plan):
-    """The decimal reference as the engine's :func:`~phongcalc.engine.reference_shading`
-    settles its mpmath one: at D digits (:func:`~phongcalc.engine.reference_digits`) and at
+    """The decimal reference as the engine's :func:`~phongcalc.model.engine.reference_shading`
+    settles its mpmath one: at D digits (:func:`~phongcalc.model.engine.reference_digits`) and at
     2D + 10, every value agreeing to ``REFERENCE_AGREE`` digits (a value near 0 to within
     10^−(D − 10)); the wider one is returned. Where they disagree, EngineNeededError: the engine
     raises the digits further (or says that no reference could be had)."""
-    from .engine import REFERENCE_AGREE, REFERENCE_MAX_DIGITS, reference_digits
+    from phongcalc.model.engine import REFERENCE_AGREE, REFERENCE_MAX_DIGITS, reference_digits
 
     digits = reference_digits(problem)
     wider = min(2 * digits + 10, REFERENCE_MAX_DIGITS)
@@ -1147,12 +1149,12 @@ def derivation(problem: Problem):
     """The engine's float64 derivation (values, and errors against a reference known right)
     without numpy or mpmath where this path covers the point; the engine's own where not.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> d = derivation(load_problem("problems/q08-point-p.toml"))
     >>> d.precision, d.value("N_dot_L", light=0).text
     ('float64', '0.7071067811865475')
     """
-    from .steps import derive
+    from phongcalc.explain.steps import derive
 
     try:
         check_covered(problem)
@@ -1169,9 +1171,9 @@ def engine_derivation(problem: Problem):
     (numpy and mpmath), and the reason where none could be had."""
     from dataclasses import replace
 
-    from .engine import reference_shading as engine_reference
-    from .engine import shade as engine_shade
-    from .steps import derive
+    from phongcalc.explain.steps import derive
+    from phongcalc.model.engine import reference_shading as engine_reference
+    from phongcalc.model.engine import shade as engine_shade
 
     reference, why = engine_reference(problem)
     d = derive(engine_shade(problem, "float64"), reference)
@@ -1183,7 +1185,7 @@ def engine_colour(problem: Problem) -> tuple[float, ...]:
     try:
         return colour(problem)[0]
     except (EngineNeededError, ArithmeticError):
-        from .engine import shade as engine_shade
+        from phongcalc.model.engine import shade as engine_shade
 
         return tuple(float(x) for x in engine_shade(problem, "float64").I)
 

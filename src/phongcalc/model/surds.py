@@ -10,14 +10,14 @@ integers are linearly independent over Q, so the representation is canonical and
 exact. Signs are decided exactly (intervals from :func:`math.isqrt`, narrowed until they
 exclude 0, which they do since a nonzero value is never 0).
 
-:class:`FastExactArith` is the engine's exact backend (:class:`phongcalc.arith.ExactArith`)
+:class:`FastExactArith` is the engine's exact backend (:class:`phongcalc.model.arith.ExactArith`)
 method for method, and its values print as sympy's ``radsimp(expand(·))`` forms do: the same
 ``str`` (terms in sympy's order, ``(a√2 + b√3)/D`` grouping, signs), the same LaTeX, the same
-float64 decimals and certified 6-digit texts as :func:`phongcalc.arith.certified` gives
+float64 decimals and certified 6-digit texts as :func:`phongcalc.model.arith.certified` gives
 (mpmath's rounding emulated in integers). Whatever it is not sure to print identically
 (a root sympy might not factor the same way, a near-tie in sympy's float ordering of terms,
 a spotlight, a half vector, a non-integer n, a root in a denominator, huge numbers) raises
-:class:`OutsideError`, and :func:`phongcalc.engine.shade` redoes the point with sympy.
+:class:`OutsideError`, and :func:`phongcalc.model.engine.shade` redoes the point with sympy.
 ``tests/test_exact_fast.py`` holds the two byte for byte equal.
 
 References: sympy 1.14 ``Expr.as_ordered_terms``, ``radsimp``, ``StrPrinter``,
@@ -32,7 +32,7 @@ from fractions import Fraction
 from functools import lru_cache
 from math import gcd, isqrt
 
-from .arith import TupleArith, significant_digits
+from phongcalc.model.arith import TupleArith, significant_digits
 
 ENABLED = True  # the sympy-free exact path; False makes every exact point use sympy
 
@@ -384,14 +384,14 @@ class Surd:
         return self._latex
 
     def certified_text(self) -> str:
-        """What :func:`phongcalc.arith.certified_text` (6 significant digits) shows: emulated
+        """What :func:`phongcalc.model.arith.certified_text` (6 significant digits) shows: emulated
         in integers, or, on the rare rounding edge or near-integer value the emulation leaves
         alone, that function itself on the same number in sympy."""
         if self._text6 is None:
             try:
                 self._text6 = certified_text6(self)
             except OutsideError:
-                from .arith import certified_text
+                from phongcalc.model.arith import certified_text
 
                 self._text6 = certified_text(self._sympy_(), 6)
         return self._text6
@@ -616,7 +616,7 @@ def mp_nstr(v: Fraction, n: int = 6) -> str:
 
 
 def certified_text6(x: Surd, significant: int = 6) -> str:
-    """:func:`phongcalc.arith.certified_text` of x: the shown rounding must not depend on
+    """:func:`phongcalc.model.arith.certified_text` of x: the shown rounding must not depend on
     digits beyond those certified (else more guard digits), then mpmath's nstr."""
     if not x.terms:
         return "0"
@@ -646,8 +646,8 @@ def certified_text6(x: Surd, significant: int = 6) -> str:
 
 # The engine's exact backend ------------------------------------------------------------------
 class FastExactArith(TupleArith):
-    """:class:`phongcalc.arith.ExactArith` without sympy, for values in Q(√r₁, √r₂, …)
-    (vectors and colours as 3-tuples: :class:`~phongcalc.arith.TupleArith`'s own)."""
+    """:class:`phongcalc.model.arith.ExactArith` without sympy, for values in Q(√r₁, √r₂, …)
+    (vectors and colours as 3-tuples: :class:`~phongcalc.model.arith.TupleArith`'s own)."""
 
     exact = True
     fast = True
@@ -778,8 +778,8 @@ def accepts(problem) -> bool:
 
 def prepare(values) -> None:
     """Compute the str, LaTeX and float64 of every value of a shading
-    (:func:`phongcalc.engine.shading_values`) now, so that a value the fast backend
-    cannot print as sympy does is found inside :func:`phongcalc.engine.shade` (and redone
+    (:func:`phongcalc.model.engine.shading_values`) now, so that a value the fast backend
+    cannot print as sympy does is found inside :func:`phongcalc.model.engine.shade` (and redone
     there). The certified 6-digit decimals (shown for long forms) are made when asked: they
     never refuse (:meth:`Surd.certified_text`)."""
     seen: dict = {}  # equal values (a colour's channels, zeros) are formatted once

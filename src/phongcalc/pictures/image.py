@@ -19,8 +19,8 @@ right = forward × ŷ and up = right × forward, with forward = −V̂ or normal
 straight along ±y, −ẑ takes ŷ's place. With V = ⟨0, 0, 1⟩ (or the eye on the +z axis), right is +x
 and up is +y, as in view coordinates. N = P − C; L = light position − P (or the light's L).
 Every pixel inside the silhouette is shaded by the batch path
-(:func:`phongcalc.batch.shade_image`). ``[[occluders]]`` are drawn too (each pixel sees the
-nearest sphere) and cast shadows through ``lit_masks`` (:func:`phongcalc.scene.shadow_masks`).
+(:func:`phongcalc.model.batch.shade_image`). ``[[occluders]]`` are drawn too (each pixel sees the
+nearest sphere) and cast shadows through ``lit_masks`` (:func:`phongcalc.model.scene.shadow_masks`).
 """
 
 from __future__ import annotations
@@ -30,9 +30,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import PhongError
-from .problem import Problem
-from .scene import Sphere, float_direction, light_arrays, shade_batch, shade_colours, shadow_masks
+from phongcalc.errors import PhongError
+from phongcalc.model.scene import (
+    Sphere,
+    float_direction,
+    light_arrays,
+    shade_batch,
+    shade_colours,
+    shadow_masks,
+)
+from phongcalc.problem import Problem
 
 
 @dataclass(frozen=True)
@@ -172,7 +179,7 @@ def sphere_geometry(problem: Problem, size: int):
     declares attenuation, else None. Used by :func:`render_sphere` and by the browser
     cross-check.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> problem = load_problem("problems/s04-sphere-brightest.toml")
     >>> mask, P, N, V, Ls, d = sphere_geometry(problem, 5)
     >>> mask.astype(int).tolist()
@@ -209,7 +216,7 @@ def pixel_rays(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
 
 def scene_points(camera: Camera, size: int, occluders) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The sphere and its occluders: each pixel sees the nearest of them (mask, P, N = P − C)."""
-    from .scene import ray_sphere
+    from phongcalc.model.scene import ray_sphere
 
     O, d = pixel_rays(camera, size)
     spheres = [(camera.center, camera.radius)] + [
@@ -239,7 +246,7 @@ def shade_sphere(problem: Problem, size: int, precision: str = "float32"):
 def render_sphere(problem: Problem, size: int, precision="float32", background=(0, 0, 0)):
     """The shaded sphere as an rgb float array (size, size, 3), colours clamped to [0, 1].
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> rgb = render_sphere(load_problem("problems/s04-sphere-brightest.toml"), 5, "float64")
     >>> rgb[2, 2].tolist(), rgb[0, 0].tolist()  # lecture Q4: [1.22, 1.22, 0] shown as [1, 1, 0]
     ([1.0, 1.0, 0.0], [0.0, 0.0, 0.0])

@@ -1,7 +1,7 @@
 """From the calculator to the GPU: the problem's model as a GLSL ES 3.00 vertex + fragment shader.
 
 The fragment shader computes, per pixel and in view coordinates, the same model as
-:func:`phongcalc.engine.shade`:
+:func:`phongcalc.model.engine.shade`:
 
     I = I_a·k_a + Σ_L [ I_L·k_d·max(0, N̂·L̂) + I_L·k_s·max(0, R̂·V̂)^n ],  R̂ = reflect(−L̂, N̂)
 
@@ -9,7 +9,7 @@ with the same conventions: L points from the surface point toward the light, V t
 the specular gate (no highlight where N̂·L̂ ≤ 0) unless the problem turns it off; 0^0 = 1, spelled
 out because GLSL leaves ``pow(0.0, 0.0)`` undefined; Ĥ = normalize(L̂ + V̂) for Blinn-Phong, with
 N̂·Ĥ = 0 where L̂ = −V̂; the sum clamped to [0, 1], written with no sRGB encoding and no tone
-mapping. Only what the scene's effect plan (:func:`phongcalc.plan.plan_scene` with
+mapping. Only what the scene's effect plan (:func:`phongcalc.model.plan.plan_scene` with
 ``point=False``) calls for is written: no specular code when k_s = 0, no uniform for a light the
 material absorbs, attenuation and the spot cone only for the lights that declare them.
 
@@ -36,9 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import PhongError
-from .plan import plan_scene
-from .problem import Light, Problem
+from phongcalc.errors import PhongError
+from phongcalc.model.plan import plan_scene
+from phongcalc.problem import Light, Problem
 
 EFFECTS = ("model", "n-dot-l")
 
@@ -131,7 +131,7 @@ def equation(problem: Problem, plan) -> str:
 
 
 def title_line(problem: Problem) -> str:
-    from .escape import one_line
+    from phongcalc.printers.escape import one_line
 
     text = " ".join(one_line(problem.title).split())  # no ESC, bidi control or newline
     # A backslash at the end of a // comment line continues the comment onto the next line of
@@ -142,7 +142,7 @@ def title_line(problem: Problem) -> str:
 def shader_program(problem: Problem, effect: str = "model") -> ShaderProgram:
     """The problem's lighting as a vertex + fragment shader (``effect`` "model" or "n-dot-l").
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> program = shader_program(load_problem("problems/q08-point-p.toml"))
     >>> "reflect(-L_hat, N_hat)" in program.fragment, program.uniforms["n"]
     (True, 50.0)
@@ -471,7 +471,7 @@ def look_frame(forward: np.ndarray) -> np.ndarray:
     """The rotation into a camera's view coordinates: rows right, up and −forward.
 
     right = forward × ŷ and up = right × forward (−ẑ in ŷ's place when looking along ±y), as
-    :func:`phongcalc.image.camera_for` has them, so a view along −z keeps x, y and z.
+    :func:`phongcalc.pictures.image.camera_for` has them, so a view along −z keeps x, y and z.
     """
     forward = forward / np.linalg.norm(forward)
     world_up = np.array([0.0, 1.0, 0.0])
@@ -547,7 +547,7 @@ def view_uniforms(uniforms: dict, R: np.ndarray, E: np.ndarray) -> dict:
 def demo_page(problem: Problem, three_url: str | None = None) -> str:
     """The demo page for ``problem``; ``three_url`` is where a copy of the three package is
     served (its ``build/`` and ``examples/``), or None for the pinned CDN version."""
-    from .bundled import template_text
+    from phongcalc.input.bundled import template_text
 
     program = shader_program(problem)
     layout, R, E, notes = demo_layout(problem)
@@ -579,7 +579,7 @@ def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outpu
     Every file goes through the output policy (:mod:`phongcalc.output`): an existing
     ``index.html`` is not replaced without ``--force``, no link is followed out of ``out``.
     """
-    from .output import current
+    from phongcalc.output import current
 
     if three_dir is not None and not (three_dir / "build" / "three.module.js").is_file():
         raise PhongError(

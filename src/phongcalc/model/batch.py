@@ -4,21 +4,22 @@ A whole 2048×2048 image through numpy at once makes every temporary a 50 MB arr
 main memory; the same operations on chunks of a few thousand points stay in the CPU cache. The
 inputs are laid out channel by channel (x plane, y plane, z plane) so each operation runs over
 contiguous memory. In float64 and float32 each chunk goes through the fused kernel
-(:mod:`phongcalc.kernel`: the engine's model and decisions, colour only, ~20 passes per point);
+(:mod:`phongcalc.model.kernel`: the engine's model and decisions, colour only, ~20 passes per
+point);
 a chunk the kernel refuses, and every float16 chunk, through the batch engine
-:func:`~phongcalc.engine.shade_points`.
+:func:`~phongcalc.model.engine.shade_points`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .arith import FloatArith, arith_for
-from .engine import shade_points
-from .errors import PhongError
-from .kernel import Kernel
-from .plan import plan_scene
-from .problem import Problem
+from phongcalc.errors import PhongError
+from phongcalc.model.arith import FloatArith, arith_for
+from phongcalc.model.engine import shade_points
+from phongcalc.model.kernel import Kernel
+from phongcalc.model.plan import plan_scene
+from phongcalc.problem import Problem
 
 CHUNK = 32768  # points per engine call (float16); the kernel sizes its chunks to its working set
 
@@ -98,7 +99,7 @@ def shade_image(
     The result equals ``shade_points(problem, precision, N, V, Ls, ...).I`` within float
     rounding and meets the same error model (tests/test_batch.py, tests/test_kernel.py).
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
     >>> I = shade_image(p, "float32", [[-2, 0, 2], [0, 0, 1]], [0, 0, 1], [[-1, 0, 0]], chunk=1)
     >>> I.shape, I.dtype.name, [round(float(x), 4) for x in I[0]]  # lecture Q8: → [1, 1, 0]
@@ -145,7 +146,7 @@ def shade_image(
     def take(a, part):  # one vector for all points, or those of the chunk as planes
         return a if a is None or a.ndim == 1 else a.chunk(part)
 
-    from .progress import working  # a line on a terminal only, for a long image
+    from phongcalc.progress import working  # a line on a terminal only, for a long image
 
     # The kernel's range checks see any overflow or underflow that matters and refuse such a
     # chunk, so numpy need not warn of them; the engine keeps its own error state.

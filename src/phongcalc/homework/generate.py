@@ -3,7 +3,7 @@
 A variant keeps what the question is about and changes only its numbers: small integers for
 vectors, one decimal for coefficients; the same channels absorbed, the same lights in front of
 or behind the surface, the highlight visible or not as before (the exact facts of
-:mod:`phongcalc.plan` must agree), the mirror direction kept where the original looks along
+:mod:`phongcalc.model.plan` must agree), the mirror direction kept where the original looks along
 it. What a student writes (the answer at the problem's rounding, and every step the sheet asks
 for) differs from every earlier variant's and from the original's wherever the facts allow: a
 clamped answer is varied so that some channels clamp and others not (a grey one so that most
@@ -31,9 +31,9 @@ from functools import lru_cache
 from math import gcd
 from pathlib import Path
 
-from .errors import ProblemError
-from .plan import mirror_direction, plan_scene
-from .problem import Problem, dot
+from phongcalc.errors import ProblemError
+from phongcalc.model.plan import mirror_direction, plan_scene
+from phongcalc.problem import Problem, dot
 
 ATTEMPTS = 20000
 VALID = 400  # candidates with the right facts looked at before settling for a repeated answer
@@ -239,7 +239,7 @@ def places(problem: Problem) -> int:
     """The decimals of the problem's rounding: the fewest whose half unit is within its
     tolerance (0.005 → 2, 0.001 → 3).
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> places(load_problem("problems/q08-point-p.toml"))
     2
     """
@@ -322,7 +322,7 @@ def picture_expected(problem: Problem) -> tuple[str, ...]:
 def picture_answers(problem: Problem, asked: tuple[str, ...], quick: bool = False) -> Answers:
     """A sphere's darkest and brightest pixel, or a sweep's peak (``quick``: a sphere's analytic
     extremes, for choosing among candidates without rendering each)."""
-    from .answers import analytic_extremes, solve_sphere, solve_sweep
+    from phongcalc.answers.records import analytic_extremes, solve_sphere, solve_sweep
 
     if "sweep" in problem.extra:
         _, unclamped, final = solve_sweep(problem, "float64").peak()
@@ -343,7 +343,7 @@ def answers(problem: Problem, quick: bool = False) -> Answers:
     """What a student of this variant writes (in float64: it is rounded for the sheet)."""
     if problem.extra:
         return picture_answers(problem, picture_expected(problem), quick)
-    from .steps import derive
+    from phongcalc.explain.steps import derive
 
     return point_answers(derive(float64_shading(problem)))
 
@@ -352,14 +352,14 @@ def float64_shading(problem: Problem):
     """The point's float64 shading: the plain-float path where it covers the point (the
     engine's numbers, 20 times faster: a variant is chosen among hundreds of candidates),
     else the engine's."""
-    from .fastpoint import EngineNeededError, check_covered
-    from .fastpoint import shade as fast_shade
+    from phongcalc.model.fastpoint import EngineNeededError, check_covered
+    from phongcalc.model.fastpoint import shade as fast_shade
 
     try:
         check_covered(problem)
         return fast_shade(problem)
     except (EngineNeededError, ArithmeticError, AttributeError):
-        from .engine import shade
+        from phongcalc.model.engine import shade
 
         return shade(problem, "float64")
 
@@ -394,7 +394,7 @@ def variants(problem: Problem, seed: int, count: int) -> list[Problem]:
     """Variants 1..count of ``problem`` for ``seed``; each answers differently from those before
     it and from the original, where the question's facts allow.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
     >>> len({answers(v).final(2) for v in variants(p, 2026, 5)})
     5
@@ -459,7 +459,7 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen_final, seen_a
 def variant(problem: Problem, seed: int, k: int) -> Problem:
     """Variant ``k`` of ``problem`` for ``seed``: new numbers, the same question.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
     >>> variant(p, 7, 1) == variant(p, 7, 1), variant(p, 7, 1) == variant(p, 7, 2)
     (True, False)
@@ -529,7 +529,7 @@ def problem_toml(problem: Problem, source: str) -> str:
     becomes a TOML string that reads back as the same text.
 
     >>> import tomllib
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
     >>> text = problem_toml(replace(p, title='a "b" \\ c\nd'), "s")
     >>> tomllib.loads(text)["problem"]["title"] == 'a "b" \\ c\nd'
@@ -537,7 +537,7 @@ def problem_toml(problem: Problem, source: str) -> str:
     """
     import tomli_w
 
-    from .engine import shade
+    from phongcalc.model.engine import shade
 
     head: dict = {"title": problem.title, "source": source}
     if problem.model != "phong":
@@ -683,7 +683,7 @@ def sheet_questions(problem: Problem, key: Answers) -> list[str]:
 
 def markdown_text(text: str) -> str:
     """Text for Markdown: no raw HTML, no markup from its own characters, on one line."""
-    from .escape import markdown
+    from phongcalc.printers.escape import markdown
 
     return " ".join(markdown(text).split())  # a newline in a title must not end the heading
 
@@ -702,7 +702,7 @@ def question_markdown(problem: Problem, key: Answers, d: int, note: str | None) 
 def sheet_tex(text: str) -> str:
     """Text for the LaTeX sheet: every character printed as itself (a title's ``\\input`` is
     text, not a command), on one line."""
-    from .render import latex_text  # escapes every special, the backslash too
+    from phongcalc.printers.render import latex_text  # escapes every special, the backslash too
 
     return latex_text(" ".join(text.split()))
 
@@ -759,7 +759,7 @@ def key_csv(entries: list[dict]) -> str:
     import io
 
     out = io.StringIO()
-    from .escape import csv_writer
+    from phongcalc.printers.escape import csv_writer
 
     writer = csv_writer(out, lineterminator="\n")  # an id "=1+1" is no formula
     header, rows = key_rows(entries)
@@ -785,7 +785,7 @@ def key_json(problem: Problem, seed: int, d: int, entries: list[dict], note) -> 
 
 def read_roster(path: str | Path) -> list[str]:
     """Student ids, one a line (or the first cell of a CSV row); blank lines and # skipped."""
-    from .load import read_regular_file, refuse_nul
+    from phongcalc.input.toml import read_regular_file, refuse_nul
 
     ids = []
     raw = read_regular_file(path, "a roster (one student id a line)")  # no FIFO, no 10 GB
@@ -824,11 +824,11 @@ def write_variants(
     before it is kept, by tomllib and by phongcalc's loader, and solved: a variant that does
     not read back as the same problem, or whose key does not replay, is never kept.
     """
-    from .engine import shade
-    from .load import load_problem
-    from .output import current
-    from .render import render_markdown
-    from .steps import derive
+    from phongcalc.explain.steps import derive
+    from phongcalc.input.toml import load_problem
+    from phongcalc.model.engine import shade
+    from phongcalc.output import current
+    from phongcalc.printers.render import render_markdown
 
     outputs = outputs or current()
     out = Path(out)
@@ -866,7 +866,7 @@ def write_variants(
                 raise ProblemError(f"{final}: reads back as another problem; not kept; report it.")
             loaded = replace(loaded, path=final.name)  # the files name no folder
             if loaded.extra:
-                from .answers import solve_extension
+                from phongcalc.answers.records import solve_extension
 
                 solved = solve_extension(loaded, "float64")
                 key = picture_answers(loaded, picture_expected(loaded))

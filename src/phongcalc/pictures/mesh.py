@@ -9,7 +9,8 @@ number or an index out of range is an error naming the file and line.
 
 The mesh takes the place of a sphere problem's sphere: it is centred on the sphere's centre and
 scaled so that its farthest vertex lies on the sphere, then seen by the same camera
-(:func:`phongcalc.image.camera_for`). Each pixel keeps the nearest triangle (the z-buffer); its
+(:func:`phongcalc.pictures.image.camera_for`). Each pixel keeps the nearest triangle (the
+z-buffer); its
 point and normal are interpolated from the triangle's corners, perspective-correct for a
 perspective view.
 
@@ -23,8 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import PhongError, ProblemError
-from .problem import Problem
+from phongcalc.errors import PhongError, ProblemError
+from phongcalc.problem import Problem
 
 # An OBJ file may be larger than a problem file: 1M triangles with normals take about 77 MB.
 MAX_OBJ_BYTES = 128 << 20
@@ -484,8 +485,8 @@ def smooth_normals(V: np.ndarray, T: np.ndarray, origin: str) -> np.ndarray:
 
 def read_obj(path) -> Mesh:
     """Read an OBJ file; errors name the file (and line)."""
-    from .load import read_regular_file
-    from .progress import working
+    from phongcalc.input.toml import read_regular_file
+    from phongcalc.progress import working
 
     raw = read_regular_file(path, "a .obj file", ObjError, MAX_OBJ_BYTES)
     try:
@@ -559,11 +560,11 @@ def rasterise(which, B, xs_all, ys_all, c0, c1, r0, r1, depth, T, perspective, s
 def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     """``(mask, P, N, V, Ls, distances)`` of the pixels that see the mesh, as for a sphere.
 
-    The same pixel mapping and camera as :func:`phongcalc.image.sphere_geometry`; N is the
+    The same pixel mapping and camera as :func:`phongcalc.pictures.image.sphere_geometry`; N is the
     interpolated corner normal (not unit).
     """
-    from .image import camera_for
-    from .scene import light_arrays
+    from phongcalc.model.scene import light_arrays
+    from phongcalc.pictures.image import camera_for
 
     if "sphere" not in problem.extra:
         raise ProblemError(
@@ -599,7 +600,7 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     # centres of a B×B box at once, in numpy): a million small triangles no longer cost a
     # Python loop each. A nearer fragment wins; at equal depth the earlier triangle, as OpenGL's
     # GL_LESS draws them in order.
-    from .progress import working  # a line on a terminal only, for a large mesh
+    from phongcalc.progress import working  # a line on a terminal only, for a large mesh
 
     with working(f"rasterising {int(live.sum()):,} triangles", total=int(live.sum())) as tick:
         for B in (1, 2, 4, 8, 16, 32):
@@ -632,8 +633,8 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
 
 def render_mesh(problem: Problem, mesh: Mesh, size: int, precision="float32", background=(0, 0, 0)):
     """The shaded mesh as an rgb float array (size, size, 3), colours clamped to [0, 1]."""
-    from .image import check_memory, compose
-    from .scene import shade_colours, shadow_masks
+    from phongcalc.model.scene import shade_colours, shadow_masks
+    from phongcalc.pictures.image import check_memory, compose
 
     check_memory(problem, size, "render")
     mask, P, N, V, Ls, distances = mesh_geometry(problem, mesh, size)

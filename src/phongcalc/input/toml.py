@@ -15,8 +15,8 @@ from decimal import Decimal, InvalidOperation
 from fractions import Fraction
 from pathlib import Path
 
-from .errors import ProblemError
-from .problem import (
+from phongcalc.errors import ProblemError
+from phongcalc.problem import (
     MODELS,
     Color,
     Expected,
@@ -506,7 +506,7 @@ def read_expected(raw: object, where: Where) -> Expected:
     for key in ("I", "I_unclamped"):
         if key in table:
             values[key] = to_color(table[key], where("expected", key), "a colour")
-    pixels = {}  # a sphere's darkest and brightest pixel (phongcalc.scene)
+    pixels = {}  # a sphere's darkest and brightest pixel (phongcalc.model.scene)
     for key in ("darkest", "brightest"):
         if key in table:
             pixels[key] = to_color(table[key], where("expected", key), "a colour")
@@ -791,7 +791,7 @@ def sphere_point(sphere: Sphere, data, where) -> dict:
         )
     # ‖u‖ as BLAS's fused dot product rounds it (u·u one fma at a time), in plain floats, of the
     # direction scaled by a power of two first (1e309 or 1e-330 neither overflows nor vanishes).
-    from .arith import scaled_direction
+    from phongcalc.model.arith import scaled_direction
 
     u = [float(x) for x in (scaled_direction(toward) if any(toward) else toward)]
     uu = u[0] * u[0]

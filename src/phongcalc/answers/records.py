@@ -4,8 +4,9 @@ A sweep's answer (:class:`SweepAnswer`) holds its samples, their key points (whe
 peaks, the mirror point, where the total clamps) and the full derivation at the diffuse peak and
 at the mirror point; a sphere's (:class:`SphereAnswer`) its darkest and brightest pixel beside
 the lecture's analytic answers, with the full derivation at each. Both are records: the
-printers of :mod:`phongcalc.render` present them in every format, and they show themselves in
-Jupyter. Every number comes from the one engine (:mod:`phongcalc.scene` for the samples).
+printers of :mod:`phongcalc.printers.render` present them in every format, and they show themselves
+in
+Jupyter. Every number comes from the one engine (:mod:`phongcalc.model.scene` for the samples).
 """
 
 from __future__ import annotations
@@ -13,10 +14,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
-from .errors import ProblemError
-from .lazy import lazy_module
-from .problem import POINT, Light, Problem, Sphere, Sweep, sub
-from .scene import (
+from phongcalc.errors import ProblemError
+from phongcalc.lazy import lazy_module
+from phongcalc.model.scene import (
     KeyPoint,
     SweepSamples,
     batch_precision,
@@ -26,6 +26,7 @@ from .scene import (
     shade_sweep,
     shadow_masks,
 )
+from phongcalc.problem import POINT, Light, Problem, Sphere, Sweep, sub
 
 np = lazy_module("numpy", globals(), "np")
 
@@ -35,8 +36,8 @@ def point_derivation(problem: Problem, precision: str):
     """The derivation of the point the file stands for (its keys keep the JSON contract)."""
     from dataclasses import replace
 
-    from .engine import shade
-    from .steps import derive
+    from phongcalc.explain.steps import derive
+    from phongcalc.model.engine import shade
 
     point = replace(problem, expected=None)  # the file's [expected] is about the sweep/sphere
     reference = None if precision == "exact" else shade(point, "mp:50")
@@ -49,7 +50,7 @@ def colour_list(c) -> list[float]:
 
 def colour_text(c) -> str:
     """A triple as shown: given fractions exactly, computed floats to 4 digits."""
-    from .numerals import floats_text, fraction_text
+    from phongcalc.printers.numbers import floats_text, fraction_text
 
     if all(isinstance(x, Fraction) for x in c):
         return "[" + ", ".join(fraction_text(x) for x in c) + "]"
@@ -58,7 +59,7 @@ def colour_text(c) -> str:
 
 def equals(c) -> str:
     """``= [0.12, 0.12, 0]``, or ``≈ [1.153, …]`` when the four digits round."""
-    from .numerals import rounds, shows_exactly
+    from phongcalc.printers.numbers import rounds, shows_exactly
 
     if all(isinstance(x, Fraction) for x in c):  # given fractions: exact unless cut short
         return ("= " if all(shows_exactly(x) for x in c) else "≈ ") + colour_text(c)
@@ -78,8 +79,8 @@ class Shows:
 
     def handout_markdown(self, table: list[str], figure: str | None) -> str:
         """Title, meta, reading, scene, plan, figure, ``table``, each key point's derivation."""
-        from .escape import markdown_url
-        from .render import derivation_markdown, markdown_text
+        from phongcalc.printers.escape import markdown_url
+        from phongcalc.printers.render import derivation_markdown, markdown_text
 
         p = self.problem
         lines = [f"## {markdown_text(p.title)}", ""]
@@ -99,7 +100,7 @@ class Shows:
 
     def handout_latex(self, table: list[str], figure: str | None) -> str:
         """The same as LaTeX body text."""
-        from .render import derivation_latex, latex_text
+        from phongcalc.printers.render import derivation_latex, latex_text
 
         p = self.problem
         body = [rf"\section*{{{latex_text(p.title)}}}"]
@@ -121,7 +122,7 @@ class Shows:
         return "\n".join(body)
 
     def __str__(self) -> str:
-        from .render import plain_text
+        from phongcalc.printers.render import plain_text
 
         return plain_text([self])
 
@@ -150,7 +151,7 @@ class SweepAnswer(Shows):
         return k, self.run.I_unclamped[k], self.run.I[k]
 
     def json_object(self) -> dict:
-        from .render import json_object
+        from phongcalc.printers.render import json_object
 
         point = point_derivation(self.problem, self.precision_asked)
         obj = with_shadows(json_object(point), self.problem)
@@ -186,8 +187,8 @@ class SweepAnswer(Shows):
         from rich.console import Group
         from rich.text import Text
 
-        from .escape import terminal
-        from .plot import chart_sweep
+        from phongcalc.pictures.plot import chart_sweep
+        from phongcalc.printers.escape import terminal
 
         p, run = self.problem, self.run
         parts = [Text(terminal(p.title), style="bold underline")]
@@ -254,7 +255,7 @@ class SweepAnswer(Shows):
         return lines + scene_description(p)
 
     def markdown(self, figure: str | None = None) -> str:
-        from .render import markdown_text
+        from phongcalc.printers.render import markdown_text
 
         axis = self.run.axis or "s"
         lines = [f"| key point | {axis} | value | note |", "|---|---|---|---|"]
@@ -265,7 +266,7 @@ class SweepAnswer(Shows):
         return self.handout_markdown(lines, figure)
 
     def latex(self, figure: str | None = None) -> str:
-        from .render import latex_text
+        from phongcalc.printers.render import latex_text
 
         axis = self.run.axis or "s"
         rows = [
@@ -328,7 +329,7 @@ def scene_description(p: Problem) -> list[str]:
 
 def plan_sentences(p: Problem) -> tuple[str, ...]:
     """The scene's effect plan (for every point, not the one the file stands for)."""
-    from .plan import plan_scene
+    from phongcalc.model.plan import plan_scene
 
     sentences = plan_scene(p, point=False).sentences
     if p.extra.get("occluders"):
@@ -337,8 +338,8 @@ def plan_sentences(p: Problem) -> tuple[str, ...]:
 
 
 def handout_meta(p: Problem, precision: str, md: bool = True) -> str:
-    from .escape import markdown_code
-    from .render import markdown_text
+    from phongcalc.printers.escape import markdown_code
+    from phongcalc.printers.render import markdown_text
 
     meta = [markdown_code(p.path) if md else p.path]
     meta += [markdown_text(p.source) if md else p.source] if p.source else []
@@ -346,7 +347,7 @@ def handout_meta(p: Problem, precision: str, md: bool = True) -> str:
 
 
 def latex_figure(figure: str) -> str:
-    from .render import latex_path
+    from phongcalc.printers.render import latex_path
 
     return "\n".join(
         [
@@ -366,7 +367,7 @@ def check_markdown(checks: dict, expected: dict) -> list[str]:
 
 
 def check_latex(checks: dict, expected: dict) -> list[str]:
-    from .render import latex_text
+    from phongcalc.printers.render import latex_text
 
     return [
         r"\noindent "
@@ -479,7 +480,7 @@ class SphereAnswer(Shows):
     expected: dict[str, list[float]] = field(default_factory=dict)
 
     def json_object(self) -> dict:
-        from .render import json_object
+        from phongcalc.printers.render import json_object
 
         point = point_derivation(self.problem, self.precision_asked)
         obj = with_shadows(json_object(point), self.problem)
@@ -533,7 +534,7 @@ class SphereAnswer(Shows):
         from rich.console import Group
         from rich.text import Text
 
-        from .escape import terminal
+        from phongcalc.printers.escape import terminal
 
         p = self.problem
         parts = [Text(terminal(p.title), style="bold underline")]
@@ -595,7 +596,7 @@ class SphereAnswer(Shows):
         return self.handout_markdown(lines, figure)
 
     def latex(self, figure: str | None = None) -> str:
-        from .render import latex_text
+        from phongcalc.printers.render import latex_text
 
         body = [r"\begin{itemize}"]
         for name, px, a in self.rows():
@@ -653,7 +654,7 @@ def analytic_extremes(problem: Problem, precision: str = "mp:50"):
     I = I_a·k_a + Σ I_L·(k_d + k_s). Attenuation and spotlights can only lower the second, so
     they are left out; a light in shadow stays out.
     """
-    from .engine import shade
+    from phongcalc.model.engine import shade
 
     toward = (Fraction(0), Fraction(0), Fraction(1))
     dark = replace(problem, lights=(), **POINT)
@@ -669,7 +670,7 @@ def solve_sphere(problem: Problem, precision: str) -> SphereAnswer:
     A pixel's brightness is the sum of its channels before clamping; ties go to the first pixel
     in reading order (row by row from the top).
     """
-    from .image import shade_sphere
+    from phongcalc.pictures.image import shade_sphere
 
     sphere: Sphere = problem.extra["sphere"]
     mask, P, shading = shade_sphere(problem, sphere.size, batch_precision(precision))

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import PhongError
+from phongcalc.errors import PhongError
 
 
 @dataclass(frozen=True)
@@ -42,8 +42,8 @@ class Listing:
 
 def list_problems(folder: Path, bundled: bool = False) -> Listing:
     """Read every ``*.toml`` of ``folder``; a file that fails becomes a row with its error."""
-    from .fastpoint import engine_colour
-    from .load import load_problem
+    from phongcalc.input.toml import load_problem
+    from phongcalc.model.fastpoint import engine_colour
 
     rows = []
     for path in sorted(folder.glob("*.toml")):

@@ -1,6 +1,6 @@
 """Renderers: the same derivation steps as terminal text, Markdown, LaTeX or JSON.
 
-A renderer only presents :class:`~phongcalc.steps.Derivation` records; it computes nothing.
+A renderer only presents :class:`~phongcalc.explain.steps.Derivation` records; it computes nothing.
 Each takes a list of outcomes (derivations, or :class:`Failure` for a file that could not be
 solved) and returns a string, or a rich renderable for the terminal.
 """
@@ -13,11 +13,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from .escape import json_text, latex, markdown, markdown_code, terminal
-from .numerals import DIGITS, join, latex_number, rounds, short
+from phongcalc.printers.escape import json_text, latex, markdown, markdown_code, terminal
+from phongcalc.printers.numbers import DIGITS, join, latex_number, rounds, short
 
 if TYPE_CHECKING:  # the records are only read here: no import of the model at run time
-    from .steps import Derivation, Step, Value
+    from phongcalc.explain.steps import Derivation, Step, Value
 
 
 @dataclass(frozen=True)
@@ -272,7 +272,8 @@ def hexcode(value: Value) -> str:
 
 # LaTeX ----------------------------------------------------------------------------------------
 def latex_text(text: str) -> str:
-    """Text (user text included) as LaTeX that prints it: :func:`phongcalc.escape.latex`."""
+    """Text (user text included) as LaTeX that prints it:
+    :func:`phongcalc.printers.escape.latex`."""
     return latex(text)
 
 
@@ -403,7 +404,7 @@ def latex_fragment(out: Derivation) -> str:
 # The listing of a folder (phongcalc list) -------------------------------------------------------
 def listing_cells(row) -> tuple[str, ...]:
     """file, title, source, expected I, phongcalc's I: the listing's columns as text."""
-    from .numerals import approx, floats_text
+    from phongcalc.printers.numbers import approx, floats_text
 
     if row.error is not None:
         return (row.file, "(error: below)", "", "", "")

@@ -1,8 +1,10 @@
 """Checking a student's answer: right or wrong, the first step that goes astray, and why.
 
-A student's numbers are compared with the steps of the one derivation (:func:`phongcalc.steps.
+A student's numbers are compared with the steps of the one derivation
+(:func:`phongcalc.explain.steps.
 derive`), by the same keys as the JSON output (``N_hat``, ``N_dot_L``, ``I_unclamped``, ...).
-A wrong answer is then compared with what each mistake of :mod:`phongcalc.mistakes` gives, and
+A wrong answer is then compared with what each mistake of :mod:`phongcalc.homework.mistakes` gives,
+and
 with what the student's own wrong vector gives when carried through the rest of the model.
 
 Tolerances: an explicit one; else the problem's ``[expected] tolerance``; else the rounding the
@@ -19,11 +21,11 @@ from decimal import Decimal, InvalidOperation
 from fractions import Fraction
 from functools import cached_property
 
-from .engine import Variation
-from .errors import ProblemError
-from .mistakes import CATALOGUE, Mistake, evaluate
-from .problem import Problem
-from .steps import Derivation
+from phongcalc.errors import ProblemError
+from phongcalc.explain.steps import Derivation
+from phongcalc.homework.mistakes import CATALOGUE, Mistake, evaluate
+from phongcalc.model.engine import Variation
+from phongcalc.problem import Problem
 
 # The steps a student can give, in the order of the derivation, with their kind.
 KINDS = {
@@ -376,8 +378,8 @@ def reference_derivation(problem: Problem, precision: str = "exact") -> Derivati
                 f"{problem.path}: [{section}] problems cannot be checked (their answer is not "
                 "one point's); give a one-point problem file."
             )
-    from .engine import shade
-    from .steps import derive
+    from phongcalc.explain.steps import derive
+    from phongcalc.model.engine import shade
 
     return derive(shade(problem, precision))
 
@@ -612,9 +614,9 @@ class Grader:
         k = (key, variation_or_given, within)
         if k in self._carried:
             return self._carried[k]
-        from .engine import shade
-        from .errors import PhongError
-        from .steps import derive
+        from phongcalc.errors import PhongError
+        from phongcalc.explain.steps import derive
+        from phongcalc.model.engine import shade
 
         out = None
         try:
@@ -735,11 +737,12 @@ def check(
 ) -> Report:
     """Check ``givens`` against the problem; diagnose the mistakes a wrong answer matches.
 
-    ``reference`` and ``evaluated`` (the catalogue under :func:`phongcalc.mistakes.evaluate`) may
+    ``reference`` and ``evaluated`` (the catalogue under
+    :func:`phongcalc.homework.mistakes.evaluate`) may
     be computed once and passed in when grading many students on one problem (or use a
     :class:`Grader`).
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
     >>> r = check(p, [given("I_unclamped", "0.5443", 0.005)])
     >>> r.ok, [m.name for m in r.mistakes]
@@ -1098,7 +1101,7 @@ def read_key(path) -> list[KeyEntry]:
     import json
     from pathlib import Path
 
-    from .load import read_regular_file, refuse_nul
+    from phongcalc.input.toml import read_regular_file, refuse_nul
 
     path = Path(path)
     try:
@@ -1150,7 +1153,7 @@ def grade_by_key(key_path, rows: list[Row], path: str = "answers"):
     key. Returns (graded, unread): a row whose id or variant the key lacks is unread."""
     from pathlib import Path
 
-    from .load import load_problem
+    from phongcalc.input.toml import load_problem
 
     key_path = Path(key_path)
     entries = read_key(key_path)
@@ -1326,7 +1329,7 @@ def batch_csv(graded: list[Graded], errors) -> str:
     then a row per unreadable line (right = "unreadable" or "duplicate")."""
     import io
 
-    from .escape import csv_writer
+    from phongcalc.printers.escape import csv_writer
 
     out = io.StringIO()
     writer = csv_writer(out, lineterminator="\n")  # "=1+1" as an id is no formula (OWASP)

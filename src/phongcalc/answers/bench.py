@@ -1,7 +1,7 @@
 """What accuracy costs in time: every precision on one problem or on a fixed, seeded suite.
 
-Every number here comes from the one engine (:func:`~phongcalc.engine.shade` for a point,
-:func:`~phongcalc.batch.shade_image` for many): a mode's error is the distance of its
+Every number here comes from the one engine (:func:`~phongcalc.model.engine.shade` for a point,
+:func:`~phongcalc.model.batch.shade_image` for many): a mode's error is the distance of its
 I_unclamped from the exact (sympy) value, measured in 50-digit mpmath so that a float64 error
 of 1e-17 is not lost in rounding; its time is the median of repeated evaluations, each of the
 exact ones with sympy's cache cleared first (a CLI call is always cold).
@@ -26,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .batch import shade_image
-from .engine import shade, shade_points
-from .errors import PhongError
-from .problem import Problem
+from phongcalc.errors import PhongError
+from phongcalc.model.batch import shade_image
+from phongcalc.model.engine import shade, shade_points
+from phongcalc.problem import Problem
 
 MODES = ("exact", "mp:50", "mp:20", "float64", "float32", "float16")
 BATCH_MODES = ("float64", "float32", "float16")
@@ -53,7 +53,7 @@ class ModeResult:
 def to_mpf(ar, x, mp):
     """A value of any backend as an mpmath number, without losing its digits."""
     if ar.exact:
-        from .arith import certified  # right in every digit, whatever n does
+        from phongcalc.model.arith import certified  # right in every digit, whatever n does
 
         return mp.mpf(str(certified(x, ERROR_DIGITS + 5).value))
     if hasattr(ar, "mp"):
@@ -95,7 +95,7 @@ def compare_modes(
 ) -> list[ModeResult]:
     """Every mode on one problem, against its exact shading.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> rows = compare_modes(load_problem("problems/q08-point-p.toml"), repeats=1)
     >>> [(r.mode, r.error < 1e-2) for r in rows if r.mode in ("exact", "float16")]
     [('exact', True), ('float16', True)]
@@ -136,7 +136,7 @@ class Case:
 
 def point_p() -> Problem:
     """The lecture's point P (question 8, N read as ⟨−2, 0, 2⟩), built without a file."""
-    from .problem import Light
+    from phongcalc.problem import Light
 
     f = Fraction
     return Problem(
@@ -212,7 +212,7 @@ def random_cases(count: int = 8, seed: int = 4) -> list[Case]:
 
 def lecture_cases(folder: Path = Path("problems")) -> list[Case]:
     """The lecture's problem files (q*.toml) that describe one point."""
-    from .load import load_problem
+    from phongcalc.input.toml import load_problem
 
     cases = []
     for path in sorted(folder.glob("q*.toml")):
@@ -305,7 +305,7 @@ def throughput(sizes=SIZES, repeats: int = 5, modes=BATCH_MODES) -> list[Through
     p = point_p()
     L, V = np.array([-1.0, 1.0, 1.0]), np.array([0.0, 0.0, 1.0])
     out = []
-    from .image import check_memory
+    from phongcalc.pictures.image import check_memory
 
     for size in sizes:
         check_memory(p, size, "solve")  # the whole-array runs: refuse 8192² up front

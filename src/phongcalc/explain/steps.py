@@ -1,7 +1,9 @@
 """Derivation steps as data: one record per step of the one computation (:func:`shade`).
 
-:func:`derive` only reads a :class:`~phongcalc.engine.Shading`; it computes nothing of the model,
-so an explanation cannot disagree with its answer. Renderers (:mod:`phongcalc.render`) turn the
+:func:`derive` only reads a :class:`~phongcalc.model.engine.Shading`; it computes nothing of the
+model,
+so an explanation cannot disagree with its answer. Renderers (:mod:`phongcalc.printers.render`)
+turn the
 same steps into text, Markdown, LaTeX or JSON.
 """
 
@@ -13,11 +15,12 @@ from fractions import Fraction
 from functools import cached_property
 from math import isqrt
 
-from .arith import certified, certified_text
-from .engine import LightShading, Shading
-from .errors import PrecisionError
-from .lazy import lazy_module
-from .numerals import (
+from phongcalc.errors import PrecisionError
+from phongcalc.lazy import lazy_module
+from phongcalc.model.arith import certified, certified_text
+from phongcalc.model.engine import LightShading, Shading
+from phongcalc.model.plan import CHANNELS
+from phongcalc.printers.numbers import (
     EXACT_TEXT_LIMIT,
     ROOT_DIGITS,
     beside_exact,
@@ -35,8 +38,7 @@ from .numerals import (
     shows_exactly,
     tidy,
 )
-from .plan import CHANNELS
-from .problem import dot
+from phongcalc.problem import dot
 
 np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
 
@@ -111,17 +113,17 @@ class Derivation:
 
     # Jupyter and print(): the same printers as the command line.
     def _repr_markdown_(self) -> str:
-        from .render import render_markdown
+        from phongcalc.printers.render import render_markdown
 
         return render_markdown([self])
 
     def _repr_latex_(self) -> str:
-        from .render import latex_fragment
+        from phongcalc.printers.render import latex_fragment
 
         return latex_fragment(self)
 
     def __str__(self) -> str:
-        from .render import plain_text
+        from phongcalc.printers.render import plain_text
 
         return plain_text([self])
 
@@ -151,7 +153,7 @@ class Formatter:
         beside = (None, None)
         parts = list(x) if kind != "scalar" else [x]
         if self.ar.exact:
-            fast = getattr(self.ar, "fast", False)  # phongcalc.surds: sympy's forms, no sympy
+            fast = getattr(self.ar, "fast", False)  # phongcalc.model.surds: sympy's forms, no sympy
             try:
                 texts = [exact_text(p) for p in parts]
             except ValueError:  # an integer beyond Python's 4300-digit str limit
@@ -216,7 +218,7 @@ class Formatter:
     def mp_text(self, x, digits: int) -> str:
         """An mpmath value to ``digits`` digits, or to those its certificate vouches for.
 
-        A certified reference (:func:`phongcalc.engine.reference_shading`) is right to a
+        A certified reference (:func:`phongcalc.model.engine.reference_shading`) is right to a
         relative ``tol`` above ``floor`` and to ``tol·floor`` absolutely below it: there it
         shows only the digits that bound leaves right, and 0 when it is below the bound
         (an exact 0 the arithmetic reaches as a rounding residue)."""
@@ -403,9 +405,10 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
 
 
 def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
-    """:func:`~phongcalc.numerals.beside_exact` of one exact value (a Surd or sympy number)."""
+    """:func:`~phongcalc.printers.numbers.beside_exact` of one exact value (a Surd or sympy
+    number)."""
     if fast:
-        from .surds import Surd
+        from phongcalc.model.surds import Surd
 
         x = Surd.of(p)
         if x.is_rational:
@@ -484,8 +487,8 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
     error for an approximate precision. Every step keeps the numbers it puts in
     (:attr:`Step.args`), so its value can be recomputed from what it shows.
 
-    >>> from phongcalc.load import load_problem
-    >>> from phongcalc.engine import shade
+    >>> from phongcalc.input.toml import load_problem
+    >>> from phongcalc.model.engine import shade
     >>> d = derive(shade(load_problem("problems/q08-point-p.toml")))
     >>> d.value("N_dot_L", light=0).exact, d.value("I_unclamped").exact
     ('√2/2', '[3√2/10 + 31/50, 3√2/10 + 31/50, 0]')

@@ -1,6 +1,7 @@
 """The arithmetics a shading can be computed in: exact (sympy), mp:DIGITS (mpmath), IEEE floats.
 
-Each backend offers the same few operations, so :mod:`phongcalc.engine` is written once. The float
+Each backend offers the same few operations, so :mod:`phongcalc.model.engine` is written once. The
+float
 backend works on numpy arrays whose last axis holds x, y, z, so one point and a whole image run
 through the same code. Its operations are the numerically careful ones:
 
@@ -22,8 +23,8 @@ from contextlib import contextmanager
 from decimal import Decimal
 from fractions import Fraction
 
-from .errors import PrecisionError
-from .lazy import lazy_module
+from phongcalc.errors import PrecisionError
+from phongcalc.lazy import lazy_module
 
 np = lazy_module("numpy", globals(), "np")  # imported when a float backend first runs
 
@@ -777,7 +778,7 @@ def arith_for(precision: str):
     >>> arith_for("float32").name, arith_for("mp:30").name
     ('float32', 'mp:30')
     """
-    from .errors import PhongError
+    from phongcalc.errors import PhongError
 
     if precision == "exact":
         return ExactArith()

@@ -1,6 +1,7 @@
 """rich's text layout without rich's console, where the two give the same characters.
 
-``phongcalc list`` prints its listing through rich (:class:`phongcalc.render.ListingView`): a
+``phongcalc list`` prints its listing through rich
+(:class:`phongcalc.printers.render.ListingView`): a
 table where the terminal is wide enough, else a block per problem with its lines folded to
 the width. Importing ``rich.console`` and ``rich.table`` and laying the listing out costs
 ``list`` about a quarter of its run. Where rich would print no styles (the output is not a
@@ -77,8 +78,8 @@ def folded(text: str, width: int) -> list[str] | None:
 def listing_plain(listing) -> str | None:
     """What ``Console().print(ListingView(listing))`` writes to standard output, where that is
     plain text in the block layout (see the module's note); ``None`` where rich must print."""
-    from .escape import terminal
-    from .render import LISTING_HEAD, listing_cells
+    from phongcalc.printers.escape import terminal
+    from phongcalc.printers.render import LISTING_HEAD, listing_cells
 
     width = console_width()
     if width is None:

@@ -16,7 +16,7 @@ FIGURE_SIZE = 256  # pixels a side of a sphere's figure
 
 def figure_names(outcomes, out: Path) -> dict[int, Path]:
     """id(outcome) → the figure's path beside ``out``, for each sweep and sphere."""
-    from .answers import SphereAnswer, SweepAnswer
+    from phongcalc.answers.records import SphereAnswer, SweepAnswer
 
     pictures = [o for o in outcomes if isinstance(o, (SweepAnswer, SphereAnswer))]
     # The handout names its figure in Markdown and in \includegraphics: a name of letters,
@@ -28,7 +28,7 @@ def figure_names(outcomes, out: Path) -> dict[int, Path]:
 
 def write_figures(outcomes, out: Path, outputs) -> dict[int, str]:
     """Each sweep's plot and each sphere's picture beside ``out``; id(outcome) → file name."""
-    from .answers import SweepAnswer
+    from phongcalc.answers.records import SweepAnswer
 
     paths = figure_names(outcomes, out)
     outputs.plan([*outputs.planned, *paths.values()])
@@ -37,12 +37,12 @@ def write_figures(outcomes, out: Path, outputs) -> dict[int, str]:
         if path is None:
             continue
         if isinstance(outcome, SweepAnswer):
-            from .plot import plot_sweep
+            from phongcalc.pictures.plot import plot_sweep
 
             def save(tmp, run=outcome.run, title=outcome.problem.title):
                 plot_sweep(run, tmp, title=title)
         else:
-            from .image import render_sphere, write_png
+            from phongcalc.pictures.image import render_sphere, write_png
 
             def save(tmp, problem=outcome.problem):
                 write_png(render_sphere(problem, FIGURE_SIZE, "float32"), tmp)

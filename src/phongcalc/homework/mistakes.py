@@ -1,7 +1,8 @@
 """The catalogue of common mistakes: each a small, named variation of the one engine.
 
 A :class:`Mistake` is a name, a one-line explanation and how it departs from the model: an
-engine :class:`~phongcalc.engine.Variation` (a step done differently), a problem transform (the
+engine :class:`~phongcalc.model.engine.Variation` (a step done differently), a problem transform
+(the
 data read differently), or both. :func:`evaluate` shades the problem under every mistake with
 the one engine (float64: a mistake's numbers need no exact form), so a diagnosis can never
 disagree with the model about what a mistake gives.
@@ -17,9 +18,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
-from .engine import MODEL, Shading, Variation, shade
-from .errors import PhongError
-from .problem import Problem
+from phongcalc.errors import PhongError
+from phongcalc.model.engine import MODEL, Shading, Variation, shade
+from phongcalc.problem import Problem
 
 Transform = Callable[[Problem], Problem | None]
 
@@ -242,12 +243,12 @@ def shade_mistake(problem: Problem, mistake: Mistake, precision="float64") -> Sh
 def evaluate(problem: Problem, mistakes=CATALOGUE, precision="float64"):
     """[(mistake, derivation)] for every mistake that can happen in ``problem``.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> found = dict(evaluate(load_problem("problems/q08-point-p.toml")))
     >>> round(found[BY_NAME["ambient_dropped"]].value("I_unclamped").decimal[0], 4)
     0.9243
     """
-    from .steps import derive
+    from phongcalc.explain.steps import derive
 
     out = []
     for mistake in mistakes:

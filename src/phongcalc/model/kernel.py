@@ -1,6 +1,7 @@
 """The batch path's fused kernel: the engine's model for a chunk of points, colour only.
 
-:func:`~phongcalc.engine.shade_points` records every value of every step, which costs about 130
+:func:`~phongcalc.model.engine.shade_points` records every value of every step, which costs about
+130
 numpy passes per point. An image needs the colour alone. This kernel computes the same model,
 from the same effect plan, in about 20 passes over buffers that stay in the CPU cache:
 
@@ -42,10 +43,10 @@ from decimal import Decimal, localcontext
 
 import numpy as np
 
-from .arith import FloatArith
-from .engine import attenuation, spot
-from .plan import LightPlan, Plan
-from .problem import Light, Problem, cross, dot
+from phongcalc.model.arith import FloatArith
+from phongcalc.model.engine import attenuation, spot
+from phongcalc.model.plan import LightPlan, Plan
+from phongcalc.problem import Light, Problem, cross, dot
 
 BUFFER_BYTES = 1 << 21  # the working set of one chunk: about the L2 cache of one core
 

@@ -1,7 +1,8 @@
 """One point under four conventions: the lecture's Phong, Blinn-Phong, OpenGL, three.js.
 
 Each convention is a transform of the problem plus, where it needs one, a documented formula
-over the values :func:`phongcalc.engine.shade` records; none computes a term of the model again.
+over the values :func:`phongcalc.model.engine.shade` records; none computes a term of the model
+again.
 All in float64; colours are linear until a convention's own output encoding.
 
 - **Phong (the lecture)**: the problem with ``model = "phong"``.
@@ -47,9 +48,9 @@ from fractions import Fraction
 
 import numpy as np
 
-from .engine import shade
-from .errors import PhongError
-from .problem import Problem
+from phongcalc.errors import PhongError
+from phongcalc.model.engine import shade
+from phongcalc.problem import Problem
 
 
 @dataclass(frozen=True)
@@ -240,7 +241,7 @@ def threejs_phong(problem: Problem) -> Convention:
 def compare(problem: Problem) -> list[Convention]:
     """The problem's point under each convention, in the order of the README's table.
 
-    >>> from phongcalc.load import load_problem
+    >>> from phongcalc.input.toml import load_problem
     >>> rows = compare(load_problem("problems/q08-point-p.toml"))
     >>> [round(r.I_unclamped[0], 4) for r in rows]  # lecture Q8: 0.62 + 3√2/10 ≈ 1.0443
     [1.0443, 1.0443, 1.0443, 1.0443, 0.9082]

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import PhongError
-from .escape import csv_row
-from .scene import SweepSamples, key_points
+from phongcalc.errors import PhongError
+from phongcalc.model.scene import SweepSamples, key_points
+from phongcalc.printers.escape import csv_row
 
 TERMS = ("ambient", "diffuse", "specular", "total")
 COLOURS = {"ambient": "#7f7f7f", "diffuse": "#1f77b4", "specular": "#d62728", "total": "#000000"}
@@ -27,8 +27,8 @@ def lines_sweep(run: SweepSamples) -> dict:
     "clamp": 1.0, "mirror": [x, ...], "xlabel": text}``; "total" is I before clamping, "shown"
     after it.
 
-    >>> from phongcalc.load import load_problem
-    >>> from phongcalc.scene import shade_sweep
+    >>> from phongcalc.input.toml import load_problem
+    >>> from phongcalc.model.scene import shade_sweep
     >>> lines = lines_sweep(shade_sweep(load_problem("problems/q09-grey-world-sweep.toml")))
     >>> lines["mirror"], round(float(lines["diffuse"][50]), 3)  # lecture Q9; under the light
     ([0.0], 0.7)
@@ -51,7 +51,7 @@ def plot_sweep(run: SweepSamples, path, title: str | None = None) -> None:
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from .escape import matplotlib_text
+    from phongcalc.printers.escape import matplotlib_text
 
     lines = lines_sweep(run)
     figure = Figure(figsize=(8, 4.5), dpi=100, layout="constrained")

@@ -1,0 +1,1 @@
+"""The answers of sweeps, spheres, comparisons, listings and benchmarks, as records."""

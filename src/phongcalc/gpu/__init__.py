@@ -1,0 +1,1 @@
+"""The GPU side: GLSL shaders and the browser demo."""

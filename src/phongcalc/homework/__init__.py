@@ -1,0 +1,1 @@
+"""Homework: answers checked, mistakes named, classes graded, variants and keys made."""

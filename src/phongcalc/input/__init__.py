@@ -1,0 +1,1 @@
+"""Reading problems: TOML files, command-line flags, OBJ meshes, bundled names."""

@@ -1,0 +1,1 @@
+"""Pictures: the camera, sphere images, meshes, plots."""

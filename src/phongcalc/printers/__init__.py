@@ -1,0 +1,1 @@
+"""Output: one printer per format, user text escaped, every number formatted once."""
