@@ -34,8 +34,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from phongcalc import fastpoint as fp  # noqa: E402
 from phongcalc.input.toml import Where, problem_from_mapping  # noqa: E402
+from phongcalc.model import fastpoint as fp  # noqa: E402
 from phongcalc.model.engine import shade  # noqa: E402
 
 
