@@ -131,7 +131,7 @@ def sphere_mesh(problem, size: int = SIZE):
     triangles = np.concatenate(
         [np.stack([a, c, b], -1)[full], np.stack([b, c, d], -1)[full]]
     ).ravel()
-    sphere = problem.extra["sphere"]
+    sphere = problem.sphere
     C, r = np.array([float(x) for x in sphere.center]), float(sphere.radius)
     # OrthographicCamera(left, right, top, bottom, near, far) at the origin, looking along −z.
     camera = [C[0] - r, C[0] + r, C[1] + r, C[1] - r, -C[2] - r - 1, -C[2] + r + 1]

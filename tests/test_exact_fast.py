@@ -103,7 +103,7 @@ def scene(seed: int) -> dict:
     return data
 
 
-POINT_PROBLEMS = [p for p in PROBLEMS if not load(p).extra]
+POINT_PROBLEMS = [p for p in PROBLEMS if load(p).is_point]
 
 
 @pytest.mark.parametrize("path", POINT_PROBLEMS, ids=lambda p: p.name)

@@ -29,7 +29,7 @@ from phongcalc.model.plan import point_facts as exact_facts
 from phongcalc.printers.render import json_object
 
 ROOT = Path(__file__).resolve().parents[1]
-POINT_FILES = [p for p in sorted((ROOT / "problems").glob("*.toml")) if not load_problem(p).extra]
+POINT_FILES = [p for p in sorted((ROOT / "problems").glob("*.toml")) if load_problem(p).is_point]
 U = 2.0**-53
 EXACT_KEYS = ("L_hat", "N_dot_L_raw", "N_dot_L", "distance", "attenuation", "R_hat", "H_hat",
               "spec_dot_raw", "spec_dot", "spot_cos")

@@ -20,7 +20,7 @@ from phongcalc.model.engine import shade
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
-ONE_POINT = [p for p in PROBLEMS if not load_problem(p).extra]
+ONE_POINT = [p for p in PROBLEMS if load_problem(p).is_point]
 
 
 def pleasant(q: Fraction, places: int) -> bool:
@@ -85,13 +85,16 @@ def test_variant_k_does_not_depend_on_count():
 
 
 def test_sphere_variants_keep_the_geometry_and_vary_the_colours():
-    spheres = [p for p in PROBLEMS if "sphere" in load_problem(p).extra]
+    spheres = [p for p in PROBLEMS if load_problem(p).sphere is not None]
     if not spheres:
         pytest.skip("no sphere problem in problems/")
     for path in spheres:
         original = load_problem(path)
         v = variant(original, 1, 1)
-        assert v.extra == original.extra and v.V == original.V
+        assert (v.sweep, v.sphere, v.occluders) == (
+            original.sweep, original.sphere, original.occluders
+        )
+        assert v.V == original.V
         assert [light.L for light in v.lights] == [light.L for light in original.lights]
         assert signature(v) == signature(original)
         if not fixed_answer(original):

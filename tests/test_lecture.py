@@ -12,7 +12,7 @@ from phongcalc import derive, load_problem, shade
 def test_every_problem_file_replays_its_expected_answer(path):
     problem = load_problem(path)
     assert problem.expected is not None, "every lecture problem states its answer"
-    if problem.extra:
+    if not problem.is_point:
         pytest.skip("a sweep or sphere: replayed in tests/test_sweep.py and tests/test_sphere.py")
     tol = float(problem.expected.tolerance)
     for precision in ("exact", "float64"):

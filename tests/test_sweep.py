@@ -197,7 +197,7 @@ def occluder(center, radius):
 def test_a_mirror_point_between_samples_is_found_by_refining():
     # With 200 samples no sample sits at x = 0; the batch path on finer grids finds it there.
     problem = load_problem(Q9)
-    sweep = replace(problem.extra["sweep"], steps=200)
+    sweep = replace(problem.sweep, steps=200)
     run = shade_sweep(replace(problem, sweep=sweep, occluders=()))
     assert not np.any(run.x == 0)
     mirror = next(p for p in key_points(run) if p.name == "mirror point")

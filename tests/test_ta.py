@@ -46,13 +46,13 @@ def places_of(problem) -> int:
 
 def displayed(problem, places: int) -> tuple:
     """What a student of this variant writes as the answer, computed from the engine."""
-    if "sphere" in problem.extra:
+    if problem.sphere is not None:
         from phongcalc.answers.records import solve_sphere
 
         small = replace(problem, sphere=replace(problem.sphere, size=31))
         answer = solve_sphere(small, "float64")
         colours = (answer.darkest.I, answer.brightest.I)
-    elif "sweep" in problem.extra:
+    elif problem.sweep is not None:
         from phongcalc.answers.records import solve_sweep
 
         _, unclamped, final = solve_sweep(problem, "float64").peak()
@@ -77,7 +77,7 @@ def test_30_variants_have_distinct_displayed_answers(path):
         assert len({v.lights[0].I_L for v in vs}) >= 3
         return
     assert len(set(answers)) >= 27, answers
-    if not original.extra:
+    if original.is_point:
         assert displayed(original, d) not in answers
 
 

@@ -33,7 +33,7 @@ def solve_problem(problem: Problem, precision: str = "exact"):
 
     Approximate precisions carry each value's error against a 50-digit reference.
     """
-    if problem.extra:  # a sweep or a sphere: answered by phongcalc.model.scene
+    if not problem.is_point:  # a sweep or a sphere: answered by phongcalc.model.scene
         from phongcalc.answers.records import solve_extension
 
         return solve_extension(problem, precision)

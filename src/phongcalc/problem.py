@@ -109,18 +109,6 @@ class Problem:
     occluders: tuple[Occluder, ...] = ()  # [[occluders]]: spheres that cast shadows in a picture
 
     @property
-    def extra(self) -> dict[str, object]:
-        """The picture sections present (``sweep``, ``sphere``, ``occluders``), by name."""
-        out: dict[str, object] = {}
-        if self.sweep is not None:
-            out["sweep"] = self.sweep
-        if self.sphere is not None:
-            out["sphere"] = self.sphere
-        if self.occluders:
-            out["occluders"] = self.occluders
-        return out
-
-    @property
     def is_point(self) -> bool:
         """A question about one point (no sweep, no sphere)."""
         return self.sweep is None and self.sphere is None

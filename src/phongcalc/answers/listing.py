@@ -49,10 +49,12 @@ def list_problems(folder: Path, bundled: bool = False) -> Listing:
     for path in sorted(folder.glob("*.toml")):
         try:
             problem = load_problem(path)
-            kind = "sweep" if "sweep" in problem.extra else (
-                "sphere" if "sphere" in problem.extra else "point"
+            kind = "sweep" if problem.sweep is not None else (
+                "sphere" if problem.sphere is not None else "point"
             )
-            colour = None if problem.extra else tuple(float(x) for x in engine_colour(problem))
+            colour = (
+                tuple(float(x) for x in engine_colour(problem)) if problem.is_point else None
+            )
             want = problem.expected.I if problem.expected and problem.expected.I else None
             rows.append(
                 Row(

@@ -159,8 +159,8 @@ class SweepAnswer(Shows):
         obj["kind"] = "sweep"
         obj["sweep"] = {
             "precision": self.run.precision,
-            "from": colour_list(self.problem.extra["sweep"].start),
-            "to": colour_list(self.problem.extra["sweep"].stop),
+            "from": colour_list(self.problem.sweep.start),
+            "to": colour_list(self.problem.sweep.stop),
             "steps": len(self.run.s),
             "axis": self.run.axis,
             "key_points": [
@@ -197,7 +197,7 @@ class SweepAnswer(Shows):
         parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
         if p.reading:
             parts.append(Text(f"Reading: {terminal(p.reading)}", style="italic"))
-        sweep: Sweep = p.extra["sweep"]
+        sweep: Sweep = p.sweep
         parts.append(
             Text(
                 f"The point moves from {colour_text(sweep.start)} to {colour_text(sweep.stop)} in "
@@ -247,7 +247,7 @@ class SweepAnswer(Shows):
         ]
 
     def scene_lines(self) -> list[str]:
-        p, sweep = self.problem, self.problem.extra["sweep"]
+        p, sweep = self.problem, self.problem.sweep
         lines = [
             f"The point moves from {colour_text(sweep.start)} to {colour_text(sweep.stop)} in "
             f"{sweep.steps} samples; N = {colour_text(p.N)} stays fixed."
@@ -286,7 +286,7 @@ class SweepAnswer(Shows):
 
 def sweep_sample(problem: Problem, k: int) -> Problem:
     """The point problem at sample k of a sweep, exactly: P = from + (to − from)·k/(steps − 1)."""
-    sweep: Sweep = problem.extra["sweep"]
+    sweep: Sweep = problem.sweep
     t = Fraction(k, sweep.steps - 1)
     P = tuple(a + (b - a) * t for a, b in zip(sweep.start, sweep.stop, strict=True))
     V = sub(problem.eye, P) if problem.eye is not None else problem.V
@@ -332,8 +332,8 @@ def plan_sentences(p: Problem) -> tuple[str, ...]:
     from phongcalc.model.plan import plan_scene
 
     sentences = plan_scene(p, point=False).sentences
-    if p.extra.get("occluders"):
-        sentences += (f"{len(p.extra['occluders'])} occluder(s) cast shadows.",)
+    if p.occluders:
+        sentences += (f"{len(p.occluders)} occluder(s) cast shadows.",)
     return sentences
 
 
@@ -380,7 +380,7 @@ def check_latex(checks: dict, expected: dict) -> list[str]:
 
 def with_shadows(obj: dict, problem: Problem) -> dict:
     """The point's plan knows no occluders; a picture with them calls for shadows."""
-    if problem.extra.get("occluders") and "shadow" not in obj.get("effects", []):
+    if problem.occluders and "shadow" not in obj.get("effects", []):
         obj["effects"] = [*obj.get("effects", []), "shadow"]
         obj.get("skipped", {}).pop("shadow", None)
     return obj
@@ -485,7 +485,7 @@ class SphereAnswer(Shows):
         point = point_derivation(self.problem, self.precision_asked)
         obj = with_shadows(json_object(point), self.problem)
         obj["kind"] = "sphere"
-        sphere: Sphere = self.problem.extra["sphere"]
+        sphere: Sphere = self.problem.sphere
         obj["sphere"] = {
             "center": colour_list(sphere.center),
             "radius": float(sphere.radius),
@@ -577,7 +577,7 @@ class SphereAnswer(Shows):
         return out
 
     def scene_lines(self) -> list[str]:
-        p, sphere = self.problem, self.problem.extra["sphere"]
+        p, sphere = self.problem, self.problem.sphere
         view = "orthographic along −V" if p.eye is None else "perspective from the eye"
         lines = [
             f"A sphere of radius {float(sphere.radius):g} around {colour_text(sphere.center)}, "
@@ -672,7 +672,7 @@ def solve_sphere(problem: Problem, precision: str) -> SphereAnswer:
     """
     from phongcalc.pictures.image import shade_sphere
 
-    sphere: Sphere = problem.extra["sphere"]
+    sphere: Sphere = problem.sphere
     mask, P, shading = shade_sphere(problem, sphere.size, batch_precision(precision))
     if not np.any(mask):
         raise ProblemError(
@@ -723,6 +723,6 @@ def solve_sphere(problem: Problem, precision: str) -> SphereAnswer:
 
 def solve_extension(problem: Problem, precision: str):
     """The answer ``solve`` gives for a sweep or a sphere problem."""
-    if "sweep" in problem.extra:
+    if problem.sweep is not None:
         return solve_sweep(problem, precision)
     return solve_sphere(problem, precision)

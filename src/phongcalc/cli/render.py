@@ -111,7 +111,7 @@ def render(
         if out is not None:
             outputs.plan([out])  # refused before the render, not after it
         problem = load_problem(file)
-        if "sphere" not in problem.extra:
+        if problem.sphere is None:
             raise PhongError(
                 f"{file}: has no [sphere]; render needs a sphere problem (add [sphere] center "
                 "and radius)."

@@ -386,7 +386,7 @@ def derivation(problem: Problem, precision: str):
     from phongcalc.explain.steps import derive
     from phongcalc.model.engine import shade
 
-    if problem.extra:
+    if not problem.is_point:
         problem = replace(problem, expected=None)  # a sweep's or sphere's key is not the point's
     return derive(shade(problem, precision))
 
@@ -429,7 +429,7 @@ def picture(
     the point P lies on it with the problem's normal (centre P − r·N̂) and seen from the
     problem's eye (or along its V): the marked pixel has the point's colour.
     """
-    if "sweep" in problem.extra:
+    if problem.sweep is not None:
         from phongcalc.model.scene import shade_sweep
         from phongcalc.pictures.plot import chart_sweep
 
@@ -438,7 +438,7 @@ def picture(
     from rich.text import Text
 
     try:
-        sphere_problem = problem if "sphere" in problem.extra else point_sphere(problem, size)
+        sphere_problem = problem if problem.sphere is not None else point_sphere(problem, size)
         rgb, marked, visible = sphere_image(sphere_problem, problem, size)
     except PhongError as exc:
         return Picture(Text(""), f"no sphere preview: {exc}")
@@ -513,7 +513,7 @@ def sphere_image(sphere_problem: Problem, problem: Problem, size: int):
 
     rgb = render_sphere(sphere_problem, size, "float64")
     camera = camera_for(sphere_problem)
-    if "sphere" in problem.extra:  # the point the file stands for: the one nearest the eye
+    if problem.sphere is not None:  # the point the file stands for: the one nearest the eye
         P = problem_vector(problem.P)
         N = P - camera.center
     else:
@@ -623,7 +623,7 @@ def scene_toml(scene: Scene) -> str:
         head.pop("reading", None)
         data.pop("expected", None)
         problem = scene.problem()
-        if not problem.extra:
+        if problem.is_point:
             data["expected"] = answer_key(problem)
     ordered = {s: toml_types(data[s]) for s in SECTION_ORDER + ("expected",) if s in data}
     return toml_text(ordered)

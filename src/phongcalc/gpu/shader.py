@@ -494,7 +494,7 @@ def demo_layout(problem: Problem) -> tuple[dict, np.ndarray, np.ndarray, list[st
     +z), R is the identity and E the origin.
     """
     notes = []
-    sphere = problem.extra.get("sphere")
+    sphere = problem.sphere
     for what, v in (("P", problem.P), ("eye", problem.eye)):
         if v is not None and any(abs(x) > FLOAT32_MAX for x in v):
             raise PhongError(

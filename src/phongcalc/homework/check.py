@@ -373,7 +373,8 @@ def reference_derivation(problem: Problem, precision: str = "exact") -> Derivati
     """The right steps, computed exactly (sympy), or in ``precision`` ("mp:50" for a class:
     the same decimals without loading sympy)."""
     for section in ("sweep", "sphere"):
-        if section in problem.extra:  # check compares one point's steps: say so, not "wrong"
+        # check compares one point's steps: say so, not "wrong"
+        if getattr(problem, section) is not None:
             raise ProblemError(
                 f"{problem.path}: [{section}] problems cannot be checked (their answer is not "
                 "one point's); give a one-point problem file."

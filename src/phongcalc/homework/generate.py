@@ -140,8 +140,8 @@ def candidate(
 ) -> Problem | None:
     """New numbers in the shape of ``problem`` (not yet checked); None at once where the signs
     of N·L differ from ``signs`` (a grazing light is rare: its draws must be cheap)."""
-    coefficients = pleasant_coefficients(rng, problem) if problem.extra else None
-    if problem.extra:  # a sphere or a sweep: its geometry is the question; vary the colours
+    coefficients = pleasant_coefficients(rng, problem) if not problem.is_point else None
+    if not problem.is_point:  # a sphere or a sweep: its geometry is the question; vary the colours
         lights = tuple(
             replace(light, I_L=pleasant_colour(rng, light.I_L, light_choices(light.I_L)))
             for light in problem.lights
@@ -307,7 +307,7 @@ def point_answers(derivation) -> Answers:
 
 def picture_expected(problem: Problem) -> tuple[str, ...]:
     """The answers a sphere or sweep question asks for: those its original file expects."""
-    kind = "sphere" if "sphere" in problem.extra else "sweep"
+    kind = "sphere" if problem.sphere is not None else "sweep"
     keys = PICTURE_ASKED[kind]
     if problem.expected is not None:
         if kind == "sphere":
@@ -324,7 +324,7 @@ def picture_answers(problem: Problem, asked: tuple[str, ...], quick: bool = Fals
     extremes, for choosing among candidates without rendering each)."""
     from phongcalc.answers.records import analytic_extremes, solve_sphere, solve_sweep
 
-    if "sweep" in problem.extra:
+    if problem.sweep is not None:
         _, unclamped, final = solve_sweep(problem, "float64").peak()
         steps = {"I_unclamped": tuple(map(float, unclamped)), "I": tuple(map(float, final))}
     elif quick:
@@ -341,7 +341,7 @@ def picture_answers(problem: Problem, asked: tuple[str, ...], quick: bool = Fals
 
 def answers(problem: Problem, quick: bool = False) -> Answers:
     """What a student of this variant writes (in float64: it is rounded for the sheet)."""
-    if problem.extra:
+    if not problem.is_point:
         return picture_answers(problem, picture_expected(problem), quick)
     from phongcalc.explain.steps import derive
 
@@ -368,8 +368,8 @@ def clamp_policy(problem: Problem) -> str:
     """How a variant may clamp: "none" where the original does not, "some" (some lit channels
     clamp, others not) where the original does and its colours can differ by channel, else
     "any" (a grey answer: clamped or not)."""
-    if problem.extra or not any(clamped(problem)):
-        return "none" if not problem.extra else "any"
+    if not problem.is_point or not any(clamped(problem)):
+        return "none" if problem.is_point else "any"
     colours = [problem.I_a, problem.k_a, problem.k_d, problem.k_s]
     colours += [light.I_L for light in problem.lights]
     lit = sum(1 for on in plan_scene(problem).channels if on)
@@ -426,10 +426,10 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen_final, seen_a
     signs = light_signs(problem)
     best, best_score, valid = None, (-1,), 0
     for _ in range(ATTEMPTS):
-        c = candidate(problem, rng, mirror, None if problem.extra else signs)
+        c = candidate(problem, rng, mirror, None if not problem.is_point else signs)
         if c is None:
             continue
-        if not problem.extra and (
+        if problem.is_point and (
             c.N == problem.N and c.V == problem.V and c.lights == problem.lights
         ):
             continue
@@ -507,13 +507,13 @@ def compact_arrays(text: str) -> str:
 def picture_sections(problem: Problem, key: Answers) -> dict:
     """The [sweep] or [sphere] (and [[occluders]]) sections and the picture's answer key."""
     doc: dict = {}
-    if "sweep" in problem.extra:
-        s = problem.extra["sweep"]
+    if problem.sweep is not None:
+        s = problem.sweep
         doc["sweep"] = {"from": triple(s.start), "to": triple(s.stop), "steps": s.steps}
-    if "sphere" in problem.extra:
-        s = problem.extra["sphere"]
+    if problem.sphere is not None:
+        s = problem.sphere
         doc["sphere"] = {"center": triple(s.center), "radius": number(s.radius), "size": s.size}
-    occluders = problem.extra.get("occluders", ())
+    occluders = problem.occluders
     if occluders:
         doc["occluders"] = [
             {"center": triple(o.center), "radius": number(o.radius)} for o in occluders
@@ -570,16 +570,16 @@ def problem_toml(problem: Problem, source: str) -> str:
     if lights:
         doc["lights"] = lights
     geometry: dict = {}
-    if "sphere" not in problem.extra:
+    if problem.sphere is None:
         geometry["N"] = triple(problem.N)
-    if problem.P is not None and not problem.extra:
+    if problem.P is not None and problem.is_point:
         geometry["P"] = triple(problem.P)
     if problem.eye is not None:
         geometry["eye"] = triple(problem.eye)
     else:
         geometry["V"] = triple(problem.V)
     doc["geometry"] = geometry
-    if problem.extra:
+    if not problem.is_point:
         doc |= picture_sections(problem, answers(problem))
     else:
         s = shade(problem, "mp:30")
@@ -596,7 +596,7 @@ def same_problem(a: Problem, b: Problem) -> bool:
     """The fields a variant file carries, equal in both (the read-back check)."""
     fields = ("title", "I_a", "k_a", "k_d", "k_s", "n", "N", "V", "P", "eye", "lights")
     fields += ("model", "gate_specular")
-    if a.extra or b.extra:
+    if not (a.is_point and b.is_point):
         fields = ("title", "I_a", "k_a", "k_d", "k_s", "n", "lights", "model", "gate_specular")
     return all(getattr(a, f) == getattr(b, f) for f in fields)
 
@@ -644,14 +644,14 @@ def sheet_givens(problem: Problem) -> list[str]:
         if light.in_shadow:
             text += ", in shadow"
         out.append(text)
-    if "sphere" in problem.extra:
-        s = problem.extra["sphere"]
+    if problem.sphere is not None:
+        s = problem.sphere
         out.append(f"a sphere of radius {number_text(s.radius)} at {vec(s.center)}, rendered at "
                    f"{s.size}×{s.size} pixels")
-        for o in problem.extra.get("occluders", ()):
+        for o in problem.occluders:
             out.append(f"an occluding sphere of radius {number_text(o.radius)} at {vec(o.center)}")
-    elif "sweep" in problem.extra:
-        s = problem.extra["sweep"]
+    elif problem.sweep is not None:
+        s = problem.sweep
         out.append(f"the point moves from {vec(s.start)} to {vec(s.stop)} ({s.steps} samples); "
                    f"N = {vec(problem.N)}")
     else:
@@ -673,7 +673,7 @@ def sheet_questions(problem: Problem, key: Answers) -> list[str]:
     for name in key.asked:
         base, _, light = name.partition("_light")
         text = QUESTION.get(base, base)
-        if "sweep" in problem.extra:
+        if problem.sweep is not None:
             text = f"{text}, at the brightest point of the sweep"
         if base in ("N_dot_L", "R_dot_V", "N_dot_H") and len(problem.lights) > 1:
             text += f" (light {light or 1})"
@@ -865,7 +865,7 @@ def write_variants(
             if not same_problem(loaded, v):  # pragma: no cover - a bug
                 raise ProblemError(f"{final}: reads back as another problem; not kept; report it.")
             loaded = replace(loaded, path=final.name)  # the files name no folder
-            if loaded.extra:
+            if not loaded.is_point:
                 from phongcalc.answers.records import solve_extension
 
                 solved = solve_extension(loaded, "float64")

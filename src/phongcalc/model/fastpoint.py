@@ -525,7 +525,7 @@ def quick_colour(problem: Problem):
             if cutoff == 180 or cutoff not in RATIONAL_COS_SQUARED:
                 raise EngineNeededError
     if problem.sweep is not None or problem.sphere is not None or problem.occluders:
-        raise EngineNeededError  # problem.extra
+        raise EngineNeededError  # a sweep or a sphere
     N = quick_direction(problem.N)
     ks = problem.k_s
     s0, s1, s2 = ks[0]._numerator, ks[1]._numerator, ks[2]._numerator
@@ -709,7 +709,7 @@ def shade(problem: Problem, plan: Plan | None = None, record: bool = True):
     without, only (I, I_unclamped). ``plan`` defaults to the exact plan where recording (the
     derivation's sentences come from it) and to the filtered one otherwise.
     """
-    if problem.extra:
+    if not problem.is_point:
         raise EngineNeededError  # sweeps and spheres are answered by phongcalc.model.scene
     N = direction(problem.N)
     light_vectors = [problem.light_vector(light) for light in problem.lights]

@@ -80,7 +80,7 @@ def shadow_masks(problem: Problem, P: np.ndarray, Ls) -> list | None:
     None when the scene has no occluders. A directional light is blocked anywhere along L̂; a
     point light only before it (t < ‖L‖).
     """
-    occluders = problem.extra.get("occluders")
+    occluders = problem.occluders
     if not occluders:
         return None
     masks = []
@@ -189,7 +189,7 @@ def sweep_geometry(problem: Problem, t=None):
     P_k = from + t_k·(to − from) with t_k = k/(steps − 1) (or the given ``t``, in [0, 1]); N is
     the file's, the same at every point.
     """
-    sweep: Sweep = problem.extra["sweep"]
+    sweep: Sweep = problem.sweep
     start = np.array([float(x) for x in sweep.start])
     stop = np.array([float(x) for x in sweep.stop])
     samples = t is None
@@ -219,7 +219,7 @@ def shade_sweep(problem: Problem, precision: str = "float64") -> SweepSamples:
     """
     P, N, V, Ls, distances = sweep_geometry(problem)
     shading = shade_batch(problem, precision, N, V, Ls, distances, shadow_masks(problem, P, Ls))
-    sweep: Sweep = problem.extra["sweep"]
+    sweep: Sweep = problem.sweep
     direction = np.array([float(b - a) for a, b in zip(sweep.start, sweep.stop, strict=True)])
     d = P - P[0]
     s = np.hypot(np.hypot(d[:, 0], d[:, 1]), d[:, 2])  # hypot: a line to 1e308 does not overflow
@@ -265,7 +265,7 @@ def refine_peak(run: SweepSamples, light: int, k: int, rounds: int = 4, points: 
         width = (hi - lo) / (points - 1)
         lo, hi = max(0.0, t[j] - width), min(1.0, t[j] + width)
     if run.axis is None:
-        sweep: Sweep = problem.extra["sweep"]
+        sweep: Sweep = problem.sweep
         length = math.hypot(*(float(c) for c in sub(sweep.stop, sweep.start)))  # no overflow
         return float(t[j] * length), float(dots[j])
     return float(P[j, "xyz".index(run.axis)]), float(dots[j])
@@ -344,7 +344,7 @@ def brightest_reachable(problem: Problem) -> tuple[bool, str]:
     Both hold at a point only where N̂ = L̂ = V̂: every light and the eye lie on one ray from the
     centre (a direction ``L`` or an orthographic ``V`` counts as a point at infinity).
     """
-    sphere: Sphere = problem.extra["sphere"]
+    sphere: Sphere = problem.sphere
     eye_dir = sub(problem.eye, sphere.center) if problem.eye is not None else problem.V
     for i, light in enumerate(problem.lights):
         to_light = light.L if light.position is None else sub(light.position, sphere.center)

@@ -771,7 +771,7 @@ class FastExactArith(TupleArith):
 
 def accepts(problem) -> bool:
     """Whether the fast backend may try this problem (the rest is decided as it computes)."""
-    if not ENABLED or problem.model != "phong" or problem.extra:
+    if not ENABLED or problem.model != "phong" or not problem.is_point:
         return False
     return all(light.spot_direction is None for light in problem.lights)
 

@@ -66,7 +66,7 @@ class Camera:
 
 def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
     """The camera of a sphere problem (see the module docstring for the mapping)."""
-    sphere = sphere or problem.extra["sphere"]
+    sphere = sphere or problem.sphere
     C = np.array([float(x) for x in sphere.center])
     r = float(sphere.radius)
     if problem.eye is None:
@@ -156,7 +156,7 @@ def check_memory(problem: Problem | None, size: int, what: str = "render", place
     for the pixel records of ``phongcalc solve`` and bench's whole-array runs)."""
     extra = 0
     if problem is not None:
-        extra = max(0, len(problem.lights) - 1) + len(problem.extra.get("occluders") or ())
+        extra = max(0, len(problem.lights) - 1) + len(problem.occluders)
     per_pixel = BYTES_PER_PIXEL[what] + BYTES_PER_EXTRA * extra
     need = size * size * per_pixel
     if need > MEMORY_BOUND:
@@ -189,8 +189,8 @@ def sphere_geometry(problem: Problem, size: int):
     ([0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0])
     """
     camera = camera_for(problem)
-    if problem.extra.get("occluders"):
-        mask, P, N = scene_points(camera, size, problem.extra["occluders"])
+    if problem.occluders:
+        mask, P, N = scene_points(camera, size, problem.occluders)
     else:
         mask, P, N = sphere_points(camera, size)  # N = P − C, relative to the centre
     V = camera.view(P)

@@ -566,7 +566,7 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     from phongcalc.model.scene import light_arrays
     from phongcalc.pictures.image import camera_for
 
-    if "sphere" not in problem.extra:
+    if problem.sphere is None:
         raise ProblemError(
             f"{problem.path}: --mesh needs a [sphere] problem (the mesh takes the sphere's "
             "place); add [sphere] center and radius."

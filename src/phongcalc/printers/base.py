@@ -29,7 +29,13 @@ from __future__ import annotations
 from importlib import import_module
 
 # format name → "module:class", imported on first use.
-PRINTERS: dict[str, str] = {}
+PRINTERS: dict[str, str] = {
+    "text": "phongcalc.printers.text:TextPrinter",
+    "markdown": "phongcalc.printers.markdown:MarkdownPrinter",
+    "latex": "phongcalc.printers.latex:LatexPrinter",
+    "json": "phongcalc.printers.json:JsonPrinter",
+    "csv": "phongcalc.printers.csv:CsvPrinter",
+}
 
 
 class Printer:

@@ -308,3 +308,16 @@ def root_approx(q: Fraction):
         return v, abs(v) * Fraction(1, 10 ** (prec - 3)) + Fraction(1, 10 ** (prec * 4))
 
     return approx
+
+
+# Number formats moved here from the model's modules (float64 text, certified digits, mpmath's
+# nstr); the model branch writes below this line.
+#
+#
+#
+#
+#
+
+
+# Number formats of homework, comparisons, benchmarks and tables; the homework branch writes
+# below this line.

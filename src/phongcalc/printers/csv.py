@@ -1,0 +1,11 @@
+"""CSV: tables of numbers (sweeps, class reports), one header row."""
+
+from __future__ import annotations
+
+from phongcalc.printers.base import Printer
+
+
+class CsvPrinter(Printer):
+    """The csv printer: one ``_print_<Record>`` method per record it prints."""
+
+    format = "csv"

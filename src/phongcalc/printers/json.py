@@ -1,0 +1,11 @@
+"""JSON: the contract outside tools rely on (docs/json.md); values, never prose."""
+
+from __future__ import annotations
+
+from phongcalc.printers.base import Printer
+
+
+class JsonPrinter(Printer):
+    """The json printer: one ``_print_<Record>`` method per record it prints."""
+
+    format = "json"

@@ -1,0 +1,11 @@
+"""Markdown: handouts and Jupyter's rich display."""
+
+from __future__ import annotations
+
+from phongcalc.printers.base import Printer
+
+
+class MarkdownPrinter(Printer):
+    """The markdown printer: one ``_print_<Record>`` method per record it prints."""
+
+    format = "markdown"
