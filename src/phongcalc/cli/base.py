@@ -12,14 +12,8 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from typer import Abort
+from typer import Abort, TyperException
 from typer.core import TyperGroup
-
-try:  # typer ≥ 0.24 carries its own copy of click
-    from typer._click.exceptions import ClickException
-except ImportError:  # pragma: no cover - older typer on top of click
-    from click.exceptions import ClickException
-
 
 # The commands in the order a student meets them; any other command follows, as registered.
 ORDER = (
@@ -67,7 +61,7 @@ class OneLineErrors(TyperGroup):
             rv = super().main(
                 args=args, prog_name=prog_name or "phongcalc", standalone_mode=False, **extra
             )
-        except ClickException as exc:
+        except TyperException as exc:  # a usage error: typer's ClickException and kin
             if type(exc).__name__ == "NoArgsIsHelpError":  # bare `phongcalc`: the help, as is
                 typer.echo(exc.format_message())
                 sys.exit(0)
