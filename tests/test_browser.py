@@ -1,7 +1,7 @@
 """The cross-check in a real browser: phongcalc's shader on the GPU against phongcalc's numbers.
 
 Headless Chromium (Debian's ``chromium``; WebGL 2 on the CPU through SwiftShader) draws sphere
-problems with the shaders of :mod:`phongcalc.gpu.shader` through three.js (``demo/node_modules``,
+problems with the shaders of :mod:`phongcalc.gpu.glsl` through three.js (``demo/node_modules``,
 ``npm ci`` in ``demo/``), reads the pixels back with ``readPixels`` (8 bits per channel) and
 writes them into the page, which ``--dump-dom`` prints. phongcalc renders the same scenes with
 :func:`phongcalc.pictures.image.render_sphere` (float32, the batch path); every pixel the GPU drew
@@ -40,7 +40,7 @@ import numpy as np
 import pytest
 
 from conftest import PROBLEMS, ROOT
-from phongcalc.gpu.shader import shader_program
+from phongcalc.gpu.glsl import shader_program
 from phongcalc.input.bundled import template_text
 from phongcalc.input.toml import load_problem
 from phongcalc.pictures.image import render_sphere, sphere_geometry

@@ -262,7 +262,7 @@ def test_compare_stacks_below_the_terminal_width(elsewhere):
 
 # The demo's three.js -----------------------------------------------------------------------------
 def test_three_is_pinned_to_the_version_demo_installs():
-    from phongcalc.gpu.shader import THREE_VERSION
+    from phongcalc.gpu.demo import THREE_VERSION
 
     package = json.loads((ROOT / "demo" / "package.json").read_text(encoding="utf-8"))
     lock = json.loads((ROOT / "demo" / "package-lock.json").read_text(encoding="utf-8"))
@@ -272,7 +272,7 @@ def test_three_is_pinned_to_the_version_demo_installs():
 
 def test_the_integrity_hashes_are_those_of_the_npm_package_files():
     """SRI: "sha384-" + base64 of the SHA-384 digest of each file the page loads."""
-    from phongcalc.gpu.shader import THREE_FILES
+    from phongcalc.gpu.demo import THREE_FILES
 
     three = ROOT / "demo" / "node_modules" / "three"
     if not (three / "build" / "three.module.js").is_file():

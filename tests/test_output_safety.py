@@ -668,7 +668,7 @@ def test_demo_page_escapes_a_hostile_title(tmp_path):
 
 
 def test_demo_server_binds_127_0_0_1_and_serves_only_the_folder(tmp_path):
-    from phongcalc.gpu.shader import demo_server
+    from phongcalc.gpu.demo import demo_server
 
     out = tmp_path / "site"
     no_traceback(run("demo", POINT_P, "--out", out))
@@ -696,7 +696,7 @@ def test_demo_server_binds_127_0_0_1_and_serves_only_the_folder(tmp_path):
 
 def test_demo_serve_runs_the_local_server_until_ctrl_c(tmp_path, monkeypatch):
     """``demo --serve --port 0``: bound to 127.0.0.1 on a free port; Ctrl-C stops it (exit 0)."""
-    import phongcalc.gpu.shader as shader
+    import phongcalc.gpu.demo as shader
 
     made, real = [], shader.demo_server
 
@@ -728,7 +728,7 @@ def test_demo_serve_runs_the_local_server_until_ctrl_c(tmp_path, monkeypatch):
 
 def test_demo_folder_runs_in_the_browser(tmp_path):
     """The written folder, served alone, draws in headless Chromium (HTML read back)."""
-    from phongcalc.gpu.shader import demo_server
+    from phongcalc.gpu.demo import demo_server
     from test_browser import dump_dom, require_browser
 
     require_browser()

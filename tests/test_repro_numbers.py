@@ -195,7 +195,7 @@ def test_spot_cutoff_180_is_no_spotlight(tmp_path):
         assert solve_json(path, "-p", precision)["I"][0] == pytest.approx(float(truth), rel=1e-15)
     # The compare table's lecture row and the GLSL both follow the rule.
     from phongcalc.answers.compare import compare
-    from phongcalc.gpu.shader import shader_program
+    from phongcalc.gpu.glsl import shader_program
 
     rows = compare(load_problem(path))
     assert rows[0].I_unclamped[0] == pytest.approx(float(truth), rel=1e-15)

@@ -17,7 +17,8 @@ from typer.testing import CliRunner
 from conftest import PROBLEMS
 from phongcalc.cli import app
 from phongcalc.errors import PhongError
-from phongcalc.gpu.shader import THREE_FILES, THREE_VERSION, demo_page, shader_program
+from phongcalc.gpu.demo import THREE_FILES, THREE_VERSION, demo_page
+from phongcalc.gpu.glsl import shader_program
 from phongcalc.input.toml import load_problem
 
 runner = CliRunner()
@@ -176,6 +177,45 @@ def test_n_dot_l_needs_a_light():
     problem = replace(load_problem(POINT_P), lights=())
     with pytest.raises(PhongError, match="needs a light"):
         shader_program(problem, "n-dot-l")
+
+
+NO_LIGHT = """
+[problem]
+title = "Ambient only"
+[ambient]
+I_a = 0.2
+[material]
+k_a = 0.5
+k_d = 0.5
+k_s = 0
+n = 1
+[geometry]
+N = [0, 0, 1]
+V = [0, 0, 1]
+"""
+
+
+def test_the_library_names_no_flag_and_the_cli_does(tmp_path):
+    """The library says which shader needs a light; the CLI names its flag, as it always has."""
+    path = tmp_path / "p.toml"
+    path.write_text(NO_LIGHT, encoding="utf-8")
+    with pytest.raises(PhongError) as caught:
+        shader_program(load_problem(path), "n-dot-l")
+    assert str(caught.value) == (
+        f"{path}: the n-dot-l shader needs a light; add a [[lights]] table."
+    )
+    result = runner.invoke(app, ["shader", str(path), "--effect", "n-dot-l"])
+    assert result.exit_code == 2
+    assert result.output == f"{path}: --effect n-dot-l needs a light; add a [[lights]] table.\n"
+
+
+def test_a_folder_that_is_not_three_is_named_without_the_flag_by_the_library(tmp_path):
+    from phongcalc.gpu.demo import NotThreeError, write_demo
+
+    with pytest.raises(NotThreeError) as caught:
+        write_demo(load_problem(POINT_P), tmp_path / "p", tmp_path)
+    assert str(caught.value).startswith(f"{tmp_path}: has no build/three.module.js; give")
+    assert not (tmp_path / "p").exists()
 
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.name)
