@@ -92,8 +92,9 @@ def render(
       phongcalc render s03-sphere-darkest --out s03.png --size 256
       phongcalc render s03-sphere-darkest --mesh teapot.obj --out teapot.png
     """
+    from phongcalc.input.flags import parse_background
+    from phongcalc.input.sections import MAX_SIZE
     from phongcalc.input.toml import load_problem
-    from phongcalc.model.scene import MAX_SIZE
     from phongcalc.output import begin
     from phongcalc.pictures.image import preview, render_sphere, write_png
 
@@ -148,16 +149,6 @@ def render(
             Console(highlight=False, color_system="truecolor").print(preview(rgb))
     else:
         print(f"wrote {terminal(str(out))} ({size}×{size})", file=sys.stderr)
-
-
-def parse_background(text: str) -> tuple[float, float, float]:
-    """``"0.3"`` or ``"0.1,0.2,0.3"`` → an rgb triple in [0, 1]."""
-    from phongcalc.input.toml import parse_list, to_color
-
-    colour = to_color(parse_list(text, "--background"), "--background", "a background colour")
-    if any(c > 1 for c in colour):
-        raise PhongError("--background is above 1; give r,g,b (or one grey) from 0 to 1.")
-    return tuple(float(c) for c in colour)
 
 
 def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:

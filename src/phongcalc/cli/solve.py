@@ -247,7 +247,7 @@ def eval_(
       phongcalc eval --I-a 0 --k-a 0 --k-d 1 --k-s 0 --n 1 --N 0,1,0 --P 0,0,0 --eye 0,2,2 \\
           --light "I_L=1,0.5,0 position=1,3,0" -f json
     """
-    from phongcalc.input.toml import problem_from_flags
+    from phongcalc.input.flags import problem_from_flags
 
     check_precision(precision)
     flags = dict(

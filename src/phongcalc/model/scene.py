@@ -32,7 +32,7 @@ import math
 from dataclasses import dataclass, field
 
 from phongcalc.errors import ProblemError
-from phongcalc.input.toml import (
+from phongcalc.input.sections import (
     EYE_RADII,
     GEOMETRY_LIMIT,
     MAX_SIZE,
