@@ -1,5 +1,5 @@
 """What reading an OBJ costs: a generated sphere of about a million triangles, read by the
-numpy reader (``mesh.parse_obj``) and by the line-by-line one (``mesh.parse_obj_by_line``, the
+numpy reader (``obj.parse_obj``) and by the line-by-line one (``obj.parse_obj_by_line``, the
 reader before; ``--no-old`` skips it).
 
     .venv/bin/python benchmarks/mesh_read.py [--triangles 1000000] [--repeats 3] [--no-old]
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from phongcalc.pictures import mesh
+from phongcalc.input import obj
 
 
 def sphere_obj(triangles: int, normals: bool) -> str:
@@ -71,15 +71,15 @@ def main() -> None:
         for normals in (False, True):
             path = Path(folder) / "sphere.obj"
             path.write_text(sphere_obj(args.triangles, normals))
-            new = mesh.read_obj(path)
-            t_new = best(lambda p=path: mesh.read_obj(p), args.repeats)
+            new = obj.read_obj(path)
+            t_new = best(lambda p=path: obj.read_obj(p), args.repeats)
             old_cell = "—"
             if not args.no_old:
                 text = path.read_text()
-                old = mesh.parse_obj_by_line(text, str(path))
+                old = obj.parse_obj_by_line(text, str(path))
                 for f in ("vertices", "triangles", "normals", "corner_normals"):
                     assert np.array_equal(getattr(new, f), getattr(old, f)), f
-                t_old = best(lambda t=text: mesh.parse_obj_by_line(t, "x"), 1)
+                t_old = best(lambda t=text: obj.parse_obj_by_line(t, "x"), 1)
                 old_cell = f"{t_old[0]:.1f} s / {t_old[1]:.1f} s"
             form = "f a//a b//b c//c, vn" if normals else "f a b c"
             print(f"| {form} | {len(new.triangles):,} | {path.stat().st_size / 1e6:.0f} MB | "

@@ -317,7 +317,7 @@ def test_the_teapot_passes_through_the_corners_of_newells_patches():
 def test_the_teapot_normals_point_out_of_the_pot():
     """Around the body's widest band (|y| < 0.4, away from the handle and the spout), the
     normal leans away from the axis: its radial part is positive."""
-    from phongcalc.pictures.mesh import read_obj
+    from phongcalc.input.obj import read_obj
 
     mesh = read_obj(package_folder("meshes") / "teapot.obj")
     P = mesh.vertices[mesh.triangles.ravel()]
@@ -328,7 +328,7 @@ def test_the_teapot_normals_point_out_of_the_pot():
 
 
 def test_the_torus_normals_are_exact():
-    from phongcalc.pictures.mesh import read_obj
+    from phongcalc.input.obj import read_obj
 
     mesh = read_obj(package_folder("meshes") / "torus.obj")
     P = mesh.vertices[mesh.triangles.ravel()]
@@ -341,8 +341,9 @@ def test_render_with_the_bundled_teapot_by_name(elsewhere):
     """README: render … --mesh teapot.obj, from a folder that holds no teapot.obj."""
     from matplotlib.image import imread
 
+    from phongcalc.input.obj import read_obj
     from phongcalc.input.toml import load_problem
-    from phongcalc.pictures.mesh import read_obj, render_mesh
+    from phongcalc.pictures.mesh import render_mesh
 
     result = run("render", S04, "--mesh", "teapot.obj", "--size", "24", "--out", "t.png")
     assert result.exit_code == 0, result.output

@@ -6,8 +6,9 @@ from typer.testing import CliRunner
 
 from phongcalc import load_problem
 from phongcalc.cli import app
+from phongcalc.input.obj import ObjError, parse_obj
 from phongcalc.pictures.image import render_sphere
-from phongcalc.pictures.mesh import ObjError, mesh_geometry, parse_obj, render_mesh
+from phongcalc.pictures.mesh import mesh_geometry, render_mesh
 
 S03 = "problems/s03-sphere-darkest.toml"
 
@@ -186,18 +187,27 @@ def test_a_bad_obj_through_the_cli_is_one_red_line(tmp_path):
 
 
 def test_a_mesh_needs_a_sphere_problem():
+    """The library names the problem, not render's flag (issue 22: library errors name the
+    problem); the command's own message is unchanged."""
     from phongcalc.errors import ProblemError
 
     mesh = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
-    with pytest.raises(ProblemError, match="--mesh needs a \\[sphere\\] problem"):
+    place = r"q08-point-p.toml: has no \[sphere\], whose place a mesh"
+    with pytest.raises(ProblemError, match=place):
         mesh_geometry(load_problem("problems/q08-point-p.toml"), mesh, 8)
+    result = CliRunner().invoke(app, ["render", "problems/q08-point-p.toml", "--mesh", "teapot"])
+    assert result.exit_code == 2
+    assert result.output == (
+        "problems/q08-point-p.toml: has no [sphere]; render needs a sphere problem (add [sphere] "
+        "center and radius).\n"
+    )
 
 
 # The numpy reader against the line-by-line one: the same arrays, bit for bit, or the same
 # message ---------------------------------------------------------------------------------------
 def read_both(text):
     """What parse_obj and parse_obj_by_line make of ``text``: arrays (as bytes) or the message."""
-    from phongcalc.pictures.mesh import parse_obj_by_line
+    from phongcalc.input.obj import parse_obj_by_line
 
     out = []
     for reader in (parse_obj, parse_obj_by_line):
@@ -314,7 +324,7 @@ def test_random_spoilt_objs_read_the_same_in_numpy_and_line_by_line():
 
 def test_a_large_obj_reads_in_numpy_without_the_line_by_line_reader(monkeypatch):
     """A 20,000-triangle sphere (a 10,000-line file) takes the numpy path all the way."""
-    import phongcalc.pictures.mesh as mesh_module
+    import phongcalc.input.obj as mesh_module
 
     points, faces = uv_sphere(100, 50)
     normals = [p / np.linalg.norm(p) for p in points]

@@ -101,7 +101,8 @@ def test_captured_output_never_has_a_line(monkeypatch, tmp_path):
 
 def test_a_mesh_read_and_rasterised_with_a_line(fake_terminal, tmp_path):
     from phongcalc import load_problem
-    from phongcalc.pictures.mesh import read_obj, render_mesh
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures.mesh import render_mesh
 
     obj = tmp_path / "t.obj"
     obj.write_text("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n")

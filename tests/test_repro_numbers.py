@@ -298,7 +298,8 @@ def test_points_beyond_float64_are_one_line_errors_and_list_goes_on(tmp_path):
 
 def test_a_subnormal_obj_coordinate_renders(tmp_path):
     """tiny_coord.obj (v 1e-320 0 0 …): 2^1062 overflowed to inf, then NaN, then a crash."""
-    from phongcalc.pictures.mesh import read_obj, render_mesh
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures.mesh import render_mesh
 
     rgb = render_mesh(load_problem("problems/s03-sphere-darkest.toml"),
                       read_obj(DATA / "tiny_coord.obj"), 32, "float64", (0, 0, 0))

@@ -6,7 +6,7 @@ Found by the review of the hostile inputs: both OBJ readers took ``f 1/x 2 3``. 
 
 import pytest
 
-from phongcalc.pictures.mesh import ObjError, parse_obj, parse_obj_by_line
+from phongcalc.input.obj import ObjError, parse_obj, parse_obj_by_line
 
 HEAD = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n"
 

@@ -125,7 +125,8 @@ def render(
 
         with working(f"rendering {file} at {size}×{size}"):
             if mesh is not None:
-                from phongcalc.pictures.mesh import read_obj, render_mesh
+                from phongcalc.input.obj import read_obj
+                from phongcalc.pictures.mesh import render_mesh
 
                 rgb = render_mesh(problem, read_obj(mesh), size, precision.value, back)
             else:
