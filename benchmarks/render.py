@@ -20,7 +20,7 @@ import numpy as np
 
 from phongcalc import load_problem
 from phongcalc.answers.bench import best_and_median
-from phongcalc.model.scene import shade_colours
+from phongcalc.model.samples import shade_colours
 from phongcalc.pictures.image import render_sphere, sphere_geometry
 
 

@@ -14,7 +14,7 @@ from phongcalc.answers.records import solve_sphere
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
 from phongcalc.input.toml import Where, problem_from_mapping
-from phongcalc.model.scene import shadow_masks
+from phongcalc.model.samples import shadow_masks
 from phongcalc.pictures.image import camera_for, render_sphere, shade_sphere, sphere_geometry
 from phongcalc.problem import POINT
 

@@ -15,7 +15,7 @@ from phongcalc.answers.records import solve_sweep
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
 from phongcalc.input.toml import Where, problem_from_mapping
-from phongcalc.model.scene import key_points, shade_sweep
+from phongcalc.model.samples import key_points, shade_sweep
 from phongcalc.pictures.plot import lines_sweep
 from phongcalc.problem import POINT
 
@@ -189,7 +189,7 @@ def test_an_occluder_shadows_the_sweep_under_the_light():
 
 
 def occluder(center, radius):
-    from phongcalc.model.scene import Occluder
+    from phongcalc.problem import Occluder
 
     return (Occluder(tuple(Fraction(c) for c in center), Fraction(radius)),)
 

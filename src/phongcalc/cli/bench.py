@@ -84,7 +84,7 @@ def show_all_precisions(problems, fmt: str) -> None:
 
 
 def parse_sizes(text: str) -> tuple[int, ...]:
-    from phongcalc.model.scene import MAX_SIZE  # the largest image render and solve draw
+    from phongcalc.input.sections import MAX_SIZE  # the largest image render and solve draw
 
     try:
         sizes = tuple(int(s) for s in text.split(","))  # "256,,1024": an empty one is no size

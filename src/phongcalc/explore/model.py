@@ -11,7 +11,7 @@ the functions here, which call the library:
 printed
   by :func:`phongcalc.printers.render.render_text` (:func:`derivation`, :func:`derivation_text`);
 - pictures come from the batch path (:func:`phongcalc.pictures.image.render_sphere`,
-  :func:`phongcalc.model.scene.shade_sweep` with :func:`phongcalc.pictures.plot.chart_sweep`);
+  :func:`phongcalc.model.samples.shade_sweep` with :func:`phongcalc.pictures.plot.chart_sweep`);
 - answers are checked by :func:`phongcalc.homework.check.check`;
 - a scene is saved as a problem file that the loader reads back before it replaces anything
   (:func:`save_scene`).
@@ -430,7 +430,7 @@ def picture(
     problem's eye (or along its V): the marked pixel has the point's colour.
     """
     if problem.sweep is not None:
-        from phongcalc.model.scene import shade_sweep
+        from phongcalc.model.samples import shade_sweep
         from phongcalc.pictures.plot import chart_sweep
 
         chart = chart_sweep(shade_sweep(problem, "float64"), width=width, height=height)

@@ -20,7 +20,8 @@ straight along ±y, −ẑ takes ŷ's place. With V = ⟨0, 0, 1⟩ (or the eye 
 and up is +y, as in view coordinates. N = P − C; L = light position − P (or the light's L).
 Every pixel inside the silhouette is shaded by the batch path
 (:func:`phongcalc.model.batch.shade_image`). ``[[occluders]]`` are drawn too (each pixel sees the
-nearest sphere) and cast shadows through ``lit_masks`` (:func:`phongcalc.model.scene.shadow_masks`).
+nearest sphere) and cast shadows through ``lit_masks``
+(:func:`phongcalc.model.samples.shadow_masks`).
 """
 
 from __future__ import annotations
@@ -31,15 +32,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from phongcalc.errors import PhongError
-from phongcalc.model.scene import (
-    Sphere,
+from phongcalc.model.samples import (
     float_direction,
     light_arrays,
+    ray_sphere,
     shade_batch,
     shade_colours,
     shadow_masks,
 )
-from phongcalc.problem import Problem
+from phongcalc.problem import Problem, Sphere
 
 
 @dataclass(frozen=True)
@@ -216,8 +217,6 @@ def pixel_rays(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
 
 def scene_points(camera: Camera, size: int, occluders) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The sphere and its occluders: each pixel sees the nearest of them (mask, P, N = P − C)."""
-    from phongcalc.model.scene import ray_sphere
-
     O, d = pixel_rays(camera, size)
     spheres = [(camera.center, camera.radius)] + [
         (np.array([float(x) for x in o.center]), float(o.radius)) for o in occluders

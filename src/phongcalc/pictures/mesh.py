@@ -5,7 +5,7 @@ sphere: it is centred on the sphere's centre and scaled so that its farthest ver
 sphere, then seen by the same camera (:func:`phongcalc.pictures.image.camera_for`). Each pixel
 keeps the nearest triangle (the z-buffer); its point and normal are interpolated from the
 triangle's corners, perspective-correct for a perspective view, and the pixels are shaded by the
-batch path as a sphere's are (:func:`phongcalc.model.scene.shade_colours`).
+batch path as a sphere's are (:func:`phongcalc.model.samples.shade_colours`).
 
 References: the rasterizer of ssloy/tinyrenderer, lesson 3 (barycentric coordinates and the
 z-buffer).
@@ -17,6 +17,8 @@ import numpy as np
 
 from phongcalc.errors import ProblemError
 from phongcalc.input.obj import Mesh, ObjError, power_of_two_exponent, scale_by_power_of_two
+from phongcalc.model.samples import light_arrays, shade_colours, shadow_masks
+from phongcalc.pictures.image import camera_for, check_memory, compose
 from phongcalc.problem import Problem
 
 
@@ -84,9 +86,6 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     The same pixel mapping and camera as :func:`phongcalc.pictures.image.sphere_geometry`; N is the
     interpolated corner normal (not unit).
     """
-    from phongcalc.model.scene import light_arrays
-    from phongcalc.pictures.image import camera_for
-
     if problem.sphere is None:
         raise ProblemError(
             f"{problem.path}: has no [sphere], whose place a mesh takes; add [sphere] center "
@@ -154,9 +153,6 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
 
 def render_mesh(problem: Problem, mesh: Mesh, size: int, precision="float32", background=(0, 0, 0)):
     """The shaded mesh as an rgb float array (size, size, 3), colours clamped to [0, 1]."""
-    from phongcalc.model.scene import shade_colours, shadow_masks
-    from phongcalc.pictures.image import check_memory, compose
-
     check_memory(problem, size, "render")
     mask, P, N, V, Ls, distances = mesh_geometry(problem, mesh, size)
     if not np.any(mask):

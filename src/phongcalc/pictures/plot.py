@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from phongcalc.errors import PhongError
-from phongcalc.model.scene import SweepSamples, key_points
+from phongcalc.model.samples import SweepSamples, key_points
 from phongcalc.printers.escape import csv_row
 
 TERMS = ("ambient", "diffuse", "specular", "total")
@@ -28,7 +28,7 @@ def lines_sweep(run: SweepSamples) -> dict:
     after it.
 
     >>> from phongcalc.input.toml import load_problem
-    >>> from phongcalc.model.scene import shade_sweep
+    >>> from phongcalc.model.samples import shade_sweep
     >>> lines = lines_sweep(shade_sweep(load_problem("problems/q09-grey-world-sweep.toml")))
     >>> lines["mirror"], round(float(lines["diffuse"][50]), 3)  # lecture Q9; under the light
     ([0.0], 0.7)

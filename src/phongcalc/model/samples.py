@@ -1,7 +1,8 @@
-"""Scenes with more than one point: a sweep of the point along a line, and a sphere.
+"""The sample points of a problem with more than one point, and their batch shading.
 
-A problem file asks for one of them with a section of its own, read by :mod:`phongcalc.input.toml`
-into the typed fields ``Problem.sweep``, ``Problem.sphere`` and ``Problem.occluders``::
+A problem file asks for many points with a section of its own, read by
+:mod:`phongcalc.input.sections` into the typed fields ``Problem.sweep``, ``Problem.sphere`` and
+``Problem.occluders``::
 
     [sweep]                      # the point moves along a line; N stays fixed
     from = [-4, 0, 0]
@@ -17,13 +18,16 @@ into the typed fields ``Problem.sweep``, ``Problem.sphere`` and ``Problem.occlud
     center = [-0.9, 0.9, 0.9]
     radius = 0.3
 
-This module holds their geometry: the samples of a sweep, the shadow rays, the batch shading of
-many points and the key points of a sweep. Samples are shaded under the scene's effect plan by
-:func:`phongcalc.model.engine.shade_points` (every value kept) or, for a picture, by
-:func:`phongcalc.model.batch.shade_image` (the fused kernel, colour only); nothing here computes a
-term
-of the model. The answers ``solve`` gives for a sweep or a sphere are in
-:mod:`phongcalc.answers.records`; the pixels of a sphere in :mod:`phongcalc.pictures.image`.
+This module holds what every such point needs, as float64 arrays: L and V at the points
+(:func:`light_arrays`, :func:`view_arrays`), the shadow rays (:func:`shadow_masks`), the batch
+shading of many points (:func:`shade_batch`: every value kept, by
+:func:`phongcalc.model.engine.shade_points`; :func:`shade_colours`: colour only, by the fused
+kernel of :func:`phongcalc.model.batch.shade_image`), the samples of a sweep and its key points,
+and whether a sphere's brightest point is reachable. Nothing here computes a term of the model.
+
+The flow runs one way: ``input.sections`` → this module → ``pictures.image`` (the camera and each
+pixel's geometry, drawn from these functions) → ``answers`` (what ``solve`` says of a sweep or a
+sphere). Nothing here imports the pictures or the answers.
 """
 
 from __future__ import annotations
@@ -32,23 +36,11 @@ import math
 from dataclasses import dataclass, field
 
 from phongcalc.errors import ProblemError
-from phongcalc.input.sections import (
-    EYE_RADII,
-    GEOMETRY_LIMIT,
-    MAX_SIZE,
-    MAX_STEPS,
-    check_points,
-    exact_of,
-)
 from phongcalc.lazy import lazy_module
-from phongcalc.problem import Occluder, Problem, Sphere, Sweep, dot, sub
-
-__all__ = [  # the sections' types and limits, here too for the picture code that reads them
-    "EYE_RADII", "GEOMETRY_LIMIT", "MAX_SIZE", "MAX_STEPS", "Occluder", "Sphere", "Sweep",
-    "check_points", "exact_of",
-]
+from phongcalc.problem import Problem, Sphere, Sweep, dot, sub
 
 np = lazy_module("numpy", globals(), "np")  # reading a file needs none: `list` stays light
+
 
 def float_direction(v) -> np.ndarray:
     """A direction in float64: first scaled by the exact power of two that brings its largest
@@ -57,7 +49,6 @@ def float_direction(v) -> np.ndarray:
     from phongcalc.model.arith import scaled_direction
 
     return np.array([float(x) for x in (scaled_direction(v) if any(v) else v)])
-
 
 
 def ray_sphere(O: np.ndarray, d: np.ndarray, center, radius: float) -> np.ndarray:
