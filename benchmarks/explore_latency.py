@@ -36,7 +36,7 @@ os.chdir(ROOT)
 
 from textual import events  # noqa: E402
 
-from phongcalc.explore import model  # noqa: E402
+from phongcalc.explore import model, views  # noqa: E402
 from phongcalc.explore.app import ExploreApp  # noqa: E402
 
 SIZE = (150, 45)
@@ -159,11 +159,11 @@ def library_calls(path: Path, repeats: int) -> dict[str, list[float]]:
         scene = scene.nudged(field, 1 if k % 2 == 0 else -1)
         problem = scene.problem()
         t = time.perf_counter()
-        model.derivation_text(model.derivation(problem, "float64"))
+        views.derivation_text(views.derivation(problem, "float64"))
         t1 = time.perf_counter()
-        model.picture(problem, 32, text=False)  # as the app asks for it
+        views.picture(problem, 32, text=False)  # as the app asks for it
         t2 = time.perf_counter()
-        model.derivation_text(model.derivation(problem, "exact"))
+        views.derivation_text(views.derivation(problem, "exact"))
         t3 = time.perf_counter()
         if k >= 2:
             out["derivation"].append(t1 - t)

@@ -31,7 +31,7 @@ from conftest import ROOT
 from phongcalc.cli import app as cli
 from phongcalc.errors import ProblemError
 from phongcalc.explain.steps import derive
-from phongcalc.explore import model
+from phongcalc.explore import model, views
 from phongcalc.explore.app import EXACT_LOCK, ExploreApp
 from phongcalc.input.toml import load_problem
 from phongcalc.model.engine import shade
@@ -91,6 +91,19 @@ def test_bundled_names_resolve_and_ambiguous_or_unknown_ones_are_one_line_errors
     tour = [p.name for p in model.lecture_problems()]
     assert tour == sorted(p.name for p in (ROOT / "problems").glob("q*.toml"))
     assert tour[0].startswith("q03") and len(tour) == 8
+
+
+def test_an_absolute_path_that_is_no_file_is_one_line_not_a_traceback(tmp_path):
+    """It was pathlib's NotImplementedError ("Non-relative patterns are unsupported")."""
+    missing = tmp_path / "nothing.toml"
+    with pytest.raises(ProblemError, match="no such file or bundled problem"):
+        model.resolve(str(missing))
+    result = CliRunner().invoke(cli, ["explore", str(missing)])
+    assert result.exit_code == 2
+    assert result.output == (
+        f"{missing}: no such file or bundled problem; give a .toml file or a name from "
+        "problems/, as q08.\n"
+    )
 
 
 def test_every_input_of_point_p_is_a_field():
@@ -167,11 +180,11 @@ def test_a_zero_normal_is_refused_with_the_loaders_message():
 
 def test_the_derivation_is_the_engines_and_the_file_answer_applies_only_unedited():
     scene = model.Scene.open(POINT_P)
-    d = model.derivation(scene.problem(), "exact")
+    d = views.derivation(scene.problem(), "exact")
     assert d.value("I_unclamped").exact == "[3√2/10 + 31/50, 3√2/10 + 31/50, 0]"
     assert d.value("I").decimal == (1.0, 1.0, 0.0) and d.checks == {"I": True, "I_unclamped": True}
     edited = scene.nudged(field(scene, "material", "n"), 1)
-    assert edited.edited and model.derivation(edited.problem(), "float64").checks == {}
+    assert edited.edited and views.derivation(edited.problem(), "float64").checks == {}
 
 
 def test_the_preview_marks_the_point_where_the_sphere_has_its_colour():
@@ -183,11 +196,11 @@ def test_the_preview_marks_the_point_where_the_sphere_has_its_colour():
     problem = scene.problem()
     want = phong((-2, 0, 2), (-10, 0, 0), (0, 0, 10), 0.2, 0.6, 0.6, 0, 50, I_L=0.5)
     assert want == pytest.approx(0.12 + 0.3 * SQRT2 / 2)
-    rgb, (row, col), visible = model.sphere_image(model.point_sphere(problem, 64), problem, 64)
+    rgb, (row, col), visible = views.sphere_image(views.point_sphere(problem, 64), problem, 64)
     assert visible and row == 32 and col == 9  # N̂ = ⟨−1, 0, 1⟩/√2: left of centre, mid-height
     assert rgb[row, col, 0] == pytest.approx(want, abs=0.005)
     assert rgb[row, 64 - 1 - col, 0] == pytest.approx(0.12, abs=1e-9)  # the mirror: unlit
-    pic = model.picture(problem, 32)
+    pic = views.picture(problem, 32)
     assert pic.marked == (16, 4) and "+ marks the point" in pic.caption
     assert "+" in pic.text.plain
 
@@ -195,31 +208,31 @@ def test_the_preview_marks_the_point_where_the_sphere_has_its_colour():
 def test_a_point_facing_away_from_the_eye_is_said_not_marked():
     scene = model.Scene.open(POINT_P)
     scene = scene.with_text(field(scene, "geometry", "V", 2), "-10")  # the eye behind
-    pic = model.picture(scene.problem(), 16)
+    pic = views.picture(scene.problem(), 16)
     assert pic.marked is None and "faces away" in pic.caption
 
 
 def test_a_sweep_is_charted_and_a_sphere_previewed_from_the_batch_path():
     sweep = model.Scene.open("problems/q09-grey-world-sweep.toml").problem()
-    pic = model.picture(sweep, 32)
+    pic = views.picture(sweep, 32)
     assert "sweep" in pic.caption and "mirror point" in pic.text.plain
     sphere = model.Scene.open("problems/s04-sphere-brightest.toml").problem()
-    pic = model.picture(sphere, 15)
+    pic = views.picture(sphere, 15)
     assert pic.marked == (7, 7)  # the front point, facing the eye: the centre pixel
 
 
 def test_check_answers_through_check():
     problem = model.Scene.open(POINT_P).problem()
-    assert model.check_answer(problem, "1,1,0").ok
-    assert model.check_answer(problem, "I_unclamped = 1.04, 1.04, 0").ok  # the notes' 1.04
-    wrong = model.check_answer(problem, "0.5443")
+    assert views.check_answer(problem, "1,1,0").ok
+    assert views.check_answer(problem, "I_unclamped = 1.04, 1.04, 0").ok  # the notes' 1.04
+    wrong = views.check_answer(problem, "0.5443")
     assert not wrong.ok and "V_reversed" in [m.name for m in wrong.mistakes]
-    text = model.report_text(wrong).plain
+    text = views.report_text(wrong).plain
     assert "✗ Wrong" in text and "V_reversed" in text and "First wrong step" in text
     with pytest.raises(ProblemError, match='unknown step "colour"'):
-        model.check_answer(problem, "colour = 1,1,0")
+        views.check_answer(problem, "colour = 1,1,0")
     with pytest.raises(ProblemError, match="not an answer"):
-        model.check_answer(problem, "yellow")
+        views.check_answer(problem, "yellow")
 
 
 def test_a_saved_scene_is_read_back_by_the_loader_and_replays_its_key(tmp_path):

@@ -7,7 +7,7 @@ redraw, the scene as it is then); the sphere preview is computed in a worker thr
 one at a time; a newer result replaces an older one on screen, never the other way round);
 and when the scene has rested for ``rest`` seconds the exact derivation is computed in a
 worker thread and shown, unless the scene has changed meanwhile (stale results are dropped).
-Everything the app shows comes from :mod:`.model`.
+Everything the app shows comes from :mod:`.model` and :mod:`.views`.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from textual.containers import Vertical, VerticalScroll
 from textual.widgets import Static
 
 from phongcalc.errors import PhongError
-from phongcalc.explore import model
+from phongcalc.explore import model, views
 from phongcalc.explore.widgets import (
     ANSWER_HINT,
     SAVE_HINT,
@@ -131,7 +131,7 @@ class ExploreApp(App):
         self.picture_generation = 0  # and whose picture is
         self.shown_precision: str | None = None
         self.derivation = None  # the derivation on screen
-        self.picture: model.Picture | None = None  # and the picture
+        self.picture: views.Picture | None = None  # and the picture
         self._redraw_pending = False
         self._picture_busy = False
         self.progress = asyncio.Event()  # set whenever a derivation or a picture lands
@@ -288,7 +288,7 @@ class ExploreApp(App):
     def show_derivation(self, problem, precision: str, derivation=None, error=None) -> None:
         if derivation is None and error is None:
             try:
-                derivation = model.derivation(problem, precision)
+                derivation = views.derivation(problem, precision)
             except Exception as exc:  # noqa: BLE001 - shown in one line, the app goes on
                 error = trouble(exc)
         status = Text()
@@ -300,7 +300,7 @@ class ExploreApp(App):
         else:
             self.derivation = derivation
             self.shown_precision = precision
-            view.show(model.derivation_parts(derivation))
+            view.show(views.derivation_parts(derivation))
             label = "exact (sympy)" if precision == "exact" else "float64"
             status.append(f"shown in {label}", style="bold")
             if precision != "exact" and self.rest is not None:
@@ -322,7 +322,7 @@ class ExploreApp(App):
 
     def picture_job(self, generation: int, problem) -> None:
         try:
-            pic = model.picture(problem, self.preview_size, width=38, text=False)
+            pic = views.picture(problem, self.preview_size, width=38, text=False)
             rows = half_block_rows(pic.rgb, pic.marked) if pic.rgb is not None else None
             error = None
         except Exception as exc:  # noqa: BLE001
@@ -367,7 +367,7 @@ class ExploreApp(App):
             if generation != self.generation:  # the scene moved on while this one waited
                 return
             try:
-                result, error = model.derivation(problem, "exact"), None
+                result, error = views.derivation(problem, "exact"), None
             except Exception as exc:  # noqa: BLE001
                 result, error = None, trouble(exc)
         self.from_thread(self.exact_done, generation, problem, result, error)
@@ -428,8 +428,8 @@ class ExploreApp(App):
     def check_job(self, problem, text: str, generation: int) -> None:
         with EXACT_LOCK:
             try:
-                report = model.check_answer(problem, text)
-                body = model.report_text(report)
+                report = views.check_answer(problem, text)
+                body = views.report_text(report)
             except Exception as exc:  # noqa: BLE001
                 report, body = None, Text(trouble(exc), style="bold red")
         self.from_thread(self.check_done, report, body, generation)
