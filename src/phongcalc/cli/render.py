@@ -94,9 +94,9 @@ def render(
     """
     from phongcalc.input.flags import parse_background
     from phongcalc.input.sections import MAX_SIZE
-    from phongcalc.input.toml import load_problem
     from phongcalc.output import begin
-    from phongcalc.pictures.image import preview, render_sphere, write_png
+    from phongcalc.pictures.image import write_png
+    from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     size = size or (512 if out else 48)
     if out is not None and out.suffix.lower() != ".png":  # the file is always a PNG
@@ -111,45 +111,65 @@ def render(
     try:
         if out is not None:
             outputs.plan([out])  # refused before the render, not after it
-        problem = load_problem(file)
-        if problem.sphere is None:
-            raise PhongError(
-                f"{file}: has no [sphere]; render needs a sphere problem (add [sphere] center "
-                "and radius)."
-            )
-        if gate_specular is not None:
-            from dataclasses import replace
-
-            problem = replace(problem, gate_specular=gate_specular)
-        from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
-
+        problem = sphere_problem(file, gate_specular)
         with working(f"rendering {file} at {size}×{size}"):
-            if mesh is not None:
-                from phongcalc.input.obj import read_obj
-                from phongcalc.pictures.mesh import render_mesh
-
-                rgb = render_mesh(problem, read_obj(mesh), size, precision.value, back)
-            else:
-                rgb = render_sphere(problem, size, precision.value, back)
+            rgb = picture(problem, mesh, size, precision.value, back)
             if out is not None:
                 outputs.write_with(out, lambda tmp: write_png(rgb, tmp))
     except PhongError as exc:
         raise fail(str(exc)) from None
     if out is None:
-        from rich.console import Console
-
-        console = Console(highlight=False)
-        if not console.is_terminal:  # a pipe or a file: no picture of escape codes
-            raise fail("render: no terminal to draw a preview on; give --out FILE.png.")
-        if console.no_color or console.color_system is None:  # NO_COLOR, TERM=dumb
-            from phongcalc.pictures.image import preview_ramp
-
-            console.print(preview_ramp(rgb), markup=False)
-        else:
-            # True colour in a terminal (rich would fall back to 256 colours without COLORTERM).
-            Console(highlight=False, color_system="truecolor").print(preview(rgb))
+        show_preview(rgb)
     else:
         print(f"wrote {terminal(str(out))} ({size}×{size})", file=sys.stderr)
+
+
+def sphere_problem(file: Path, gate_specular: bool | None):
+    """The sphere problem of ``file``, its specular gate overridden where the flag says."""
+    from phongcalc.input.toml import load_problem
+
+    problem = load_problem(file)
+    if problem.sphere is None:
+        raise PhongError(
+            f"{file}: has no [sphere]; render needs a sphere problem (add [sphere] center "
+            "and radius)."
+        )
+    if gate_specular is None:
+        return problem
+    from dataclasses import replace
+
+    return replace(problem, gate_specular=gate_specular)
+
+
+def picture(problem, mesh: Path | None, size: int, precision: str, background):
+    """The rgb image: the sphere, or the mesh in its place."""
+    if mesh is None:
+        from phongcalc.pictures.image import render_sphere
+
+        return render_sphere(problem, size, precision, background)
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures.mesh import render_mesh
+
+    return render_mesh(problem, read_obj(mesh), size, precision, background)
+
+
+def show_preview(rgb) -> None:
+    """The image in the terminal: true colour, or characters where colour is off; no terminal
+    (a pipe, a file) is an error rather than a picture of escape codes."""
+    from rich.console import Console
+
+    console = Console(highlight=False)
+    if not console.is_terminal:
+        raise fail("render: no terminal to draw a preview on; give --out FILE.png.")
+    if console.no_color or console.color_system is None:  # NO_COLOR, TERM=dumb
+        from phongcalc.pictures.image import preview_ramp
+
+        console.print(preview_ramp(rgb), markup=False)
+    else:
+        from phongcalc.pictures.image import preview
+
+        # True colour in a terminal (rich would fall back to 256 colours without COLORTERM).
+        Console(highlight=False, color_system="truecolor").print(preview(rgb))
 
 
 def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:

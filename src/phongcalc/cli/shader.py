@@ -70,7 +70,7 @@ def shader(
       phongcalc shader q08-point-p --format json      # with the uniforms' values
       phongcalc shader q08-point-p --effect n-dot-l   # the lecture's grey N·L shader
     """
-    from phongcalc.gpu.glsl import shader_program
+    from phongcalc.gpu.glsl import LISTINGS, shader_program
 
     problem = load(file)
     if effect is Effect.n_dot_l and not problem.lights:  # the library's words name no flag
@@ -79,19 +79,7 @@ def shader(
         program = shader_program(problem, effect.value)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    if format is ShaderFormat.json:
-        sys.stdout.write(json_text(program.to_json()) + "\n")
-        return
-    import json
-
-    values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
-    sys.stdout.write(
-        "// ---- vertex shader ----\n"
-        + program.vertex
-        + "\n// ---- fragment shader ----\n"
-        + program.fragment
-        + ("\n// ---- uniform values (view coordinates) ----\n" + values + "\n" if values else "")
-    )
+    sys.stdout.write(LISTINGS[format.value](program))
 
 
 @app.command()

@@ -58,6 +58,29 @@ class ShaderProgram:
         )
 
 
+def glsl_listing(program: ShaderProgram) -> str:
+    """``phongcalc shader``'s GLSL output: both shaders, then the uniforms' values as comments
+    (so the text is still GLSL)."""
+    values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
+    return (
+        "// ---- vertex shader ----\n"
+        + program.vertex
+        + "\n// ---- fragment shader ----\n"
+        + program.fragment
+        + ("\n// ---- uniform values (view coordinates) ----\n" + values + "\n" if values else "")
+    )
+
+
+def json_listing(program: ShaderProgram) -> str:
+    """``phongcalc shader --format json``: the shaders and the uniforms' values as one object."""
+    from phongcalc.printers.escape import json_text
+
+    return json_text(program.to_json()) + "\n"
+
+
+LISTINGS = {"glsl": glsl_listing, "json": json_listing}  # shader's --format → its text
+
+
 def vec(v) -> list[float]:
     return [float(x) for x in v]
 
