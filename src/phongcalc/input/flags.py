@@ -13,7 +13,8 @@ from collections.abc import Mapping
 from decimal import Decimal, InvalidOperation
 
 from phongcalc.errors import PhongError, ProblemError
-from phongcalc.input.toml import KEYS, Where, problem_from_mapping
+from phongcalc.input.sections import KEYS
+from phongcalc.input.toml import Where, problem_from_mapping
 from phongcalc.input.values import to_color
 from phongcalc.problem import Problem
 

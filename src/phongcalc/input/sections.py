@@ -1,23 +1,250 @@
-"""The picture sections of a problem file: ``[sweep]``, ``[sphere]`` and ``[[occluders]]``.
+"""The readers of a problem file's sections: each checks its keys and reads its values.
 
-Each has a reader (its keys, their kinds and limits) and the point the file stands for when it is
-solved as one point (a sweep's first sample; a sphere's point nearest the eye, with its normal),
-both registered in :data:`PICTURE_SECTIONS` for the loader
-(:func:`phongcalc.input.toml.problem_from_mapping`).
-The limits keep the pictures' float64 geometry finite: positions within ±1e30 where lengths are
-squared, an eye within a million radii.
+``[problem]``, ``[ambient]``, ``[material]``, ``[[lights]]`` and ``[expected]`` give Problem's
+fields; ``[geometry]``'s vectors are read here and resolved (V from the eye, the point a picture
+stands for) by the loader, :func:`phongcalc.input.toml.problem_from_mapping`, which calls these
+readers in the order a file's errors are reported. The picture sections, ``[sweep]``,
+``[sphere]`` and ``[[occluders]]``, each have a reader and the point the file stands for when it
+is solved as one point (a sweep's first sample; a sphere's point nearest the eye, with its
+normal), registered in :data:`PICTURE_SECTIONS`. Their limits keep the pictures' float64
+geometry finite: positions within ±1e30 where lengths are squared, an eye within a million radii.
+
+An unknown key is an error, as a missing one is; every message is one line that starts at the
+place (``where``, a :class:`phongcalc.input.toml.Where` or the flags'
+:class:`phongcalc.input.flags.FlagWhere`).
 """
 
 from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Mapping
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from phongcalc.errors import ProblemError
-from phongcalc.input.values import describe, quoted, to_fraction, to_vector
-from phongcalc.problem import Occluder, Sphere, Sweep, Vec, dot, sub
+from phongcalc.input.values import describe, quoted, to_color, to_fraction, to_triple, to_vector
+from phongcalc.problem import MODELS, Color, Expected, Light, Occluder, Sphere, Sweep, Vec, dot, sub
 
+if TYPE_CHECKING:
+    from phongcalc.input.toml import Where
+
+SECTIONS = (
+    "problem",
+    "ambient",
+    "material",
+    "lights",
+    "geometry",
+    "expected",
+    "sweep",
+    "sphere",
+    "occluders",
+)
+KEYS = {
+    "problem": ("title", "source", "reading", "model", "gate_specular"),
+    "ambient": ("I_a",),
+    "material": ("k_a", "k_d", "k_s", "n"),
+    "lights": (
+        "I_L",
+        "L",
+        "position",
+        "attenuation",
+        "spot_direction",
+        "spot_cutoff",
+        "spot_exponent",
+        "in_shadow",
+    ),
+    "geometry": ("N", "V", "P", "eye"),
+    "expected": ("I", "I_unclamped", "tolerance", "darkest", "brightest"),
+}
+REQUIRED = {"problem": ("title",), "ambient": ("I_a",), "material": ("k_a", "k_d", "k_s", "n")}
+
+
+def check_keys(table: object, section: str, where: Where, index: int | None = None) -> dict:
+    if not isinstance(table, dict):
+        raise ProblemError(f"{where(section, None, index)} is {describe(table)}; make it a table.")
+    allowed = KEYS[section]
+    for key in table:
+        if key not in allowed:
+            raise ProblemError(
+                f'{where(section, None, index)} unknown key "{key}"; '
+                f"expected one of {quoted(allowed)}."
+            )
+    for key in REQUIRED.get(section, ()):
+        if key not in table:
+            raise ProblemError(f'{where(section, None, index)} is missing "{key}"; add it.')
+    return table
+
+
+def check_sections(data: Mapping, where: Where) -> None:
+    """Only known sections, and the three every problem needs."""
+    for section in data:
+        if section not in SECTIONS:
+            raise ProblemError(
+                f'{where.origin}: unknown section "[{section}]"; expected one of '
+                f"{quoted(SECTIONS)}."
+            )
+    for section in ("problem", "ambient", "material"):
+        if section not in data:
+            raise ProblemError(f"{where.origin}: missing section [{section}]; add it.")
+
+
+def read_head(raw: object, where: Where) -> dict:
+    """``[problem]``: the title, its texts, the model and the specular gate (Problem's fields)."""
+    head = check_keys(raw, "problem", where)
+    title = head["title"]
+    if not isinstance(title, str) or not title.strip():
+        raise ProblemError(f"{where('problem', 'title')} must be a non-empty string; give a title.")
+    fields = {"title": title}
+    for key in ("source", "reading"):
+        if key in head:
+            if not isinstance(head[key], str):
+                raise ProblemError(f"{where('problem', key)} is {describe(head[key])}; give text.")
+            fields[key] = head[key]
+    model = head.get("model", "phong")
+    if model not in MODELS:
+        raise ProblemError(
+            f"{where('problem', 'model')} is {describe(model)}; choose one of {quoted(MODELS)}."
+        )
+    gate = head.get("gate_specular", True)
+    if not isinstance(gate, bool):
+        raise ProblemError(
+            f"{where('problem', 'gate_specular')} is {describe(gate)}; give true or false."
+        )
+    return {**fields, "model": model, "gate_specular": gate}
+
+
+def read_ambient(raw: object, where: Where) -> Color:
+    """``[ambient]``: I_a."""
+    ambient = check_keys(raw, "ambient", where)
+    return to_color(ambient["I_a"], where("ambient", "I_a"), "an ambient intensity")
+
+
+def read_material(raw: object, where: Where) -> tuple[dict, tuple[str, ...]]:
+    """``[material]``: k_a, k_d, k_s and n (Problem's fields), and a warning for each k above 1."""
+    material = check_keys(raw, "material", where)
+    k = {
+        key: to_color(material[key], where("material", key), "a reflection coefficient")
+        for key in ("k_a", "k_d", "k_s")
+    }
+    n = to_fraction(material["n"], where("material", "n"), "a shininess exponent n ≥ 0")
+    if n < 0:
+        raise ProblemError(
+            f"{where('material', 'n')} is negative; give a shininess exponent n ≥ 0."
+        )
+    warnings = tuple(
+        f"{where('material', key)} is above 1 in a channel: the surface gives out more light "
+        "than it receives."
+        for key in ("k_a", "k_d", "k_s")
+        if any(x > 1 for x in k[key])
+    )
+    return {**k, "n": n}, warnings
+
+
+def read_lights(raw: object, where: Where, P: Vec | None) -> tuple[Light, ...]:
+    """``[[lights]]``: each light by :func:`read_light` (a point light needs the point P)."""
+    if not isinstance(raw, list):
+        raise ProblemError(
+            f"{where.origin}: [lights] must be an array of tables; write [[lights]]."
+        )
+    return tuple(read_light(table, i, where, P) for i, table in enumerate(raw))
+
+
+def read_light(raw: object, i: int, where: Where, P: Vec | None) -> Light:
+    table = check_keys(raw, "lights", where, i)
+
+    def at(key: str) -> str:
+        return where("lights", key, i)
+
+    if "I_L" not in table:
+        raise ProblemError(f'{where("lights", None, i)} is missing "I_L"; add the light\'s colour.')
+    I_L = to_color(table["I_L"], at("I_L"), "a light intensity")
+    has_L, has_pos = "L" in table, "position" in table
+    if has_L == has_pos:
+        fix = "keep one" if has_L else 'add "L" (toward the light) or "position"'
+        raise ProblemError(
+            f'{where("lights", None, i)} needs exactly one of "L" and "position"; {fix}.'
+        )
+    L = to_vector(table["L"], at("L"), "light direction") if has_L else None
+    position = None
+    if has_pos:
+        position = to_vector(table["position"], at("position"), "light position", nonzero=False)
+        if P is None:
+            raise ProblemError(
+                f'{at("position")} needs the surface point; {where.add("geometry", "P")}.'
+            )
+        if position == P:
+            raise ProblemError(f"{at('position')} is at P; move the light off the surface point.")
+    attenuation = None
+    if "attenuation" in table:
+        if not has_pos:
+            raise ProblemError(
+                f'{at("attenuation")} needs a point light; give "position" instead of "L".'
+            )
+        attenuation = to_triple(table["attenuation"], at("attenuation"), "[a, b, c]", grey=False)
+        if any(x < 0 for x in attenuation) or not any(attenuation):
+            raise ProblemError(
+                f"{at('attenuation')} must be three numbers ≥ 0, not all zero; give [a, b, c]."
+            )
+    spot = {}
+    if "spot_direction" in table or "spot_cutoff" in table or "spot_exponent" in table:
+        if "spot_direction" not in table or "spot_cutoff" not in table:
+            raise ProblemError(
+                f'{where("lights", None, i)} spotlight needs "spot_direction" and "spot_cutoff"; '
+                "add both."
+            )
+        spot["spot_direction"] = to_vector(
+            table["spot_direction"], at("spot_direction"), "spot direction"
+        )
+        cutoff = to_fraction(table["spot_cutoff"], at("spot_cutoff"), "an angle in degrees")
+        if not (0 <= cutoff <= 90 or cutoff == 180):
+            raise ProblemError(
+                f"{at('spot_cutoff')} is {describe(table['spot_cutoff'])}; "  # as written:
+                # 90.0000000000000000001 is no 90
+                "give an angle from 0 to 90 degrees, or 180."
+            )
+        spot["spot_cutoff"] = cutoff
+        exponent = to_fraction(table.get("spot_exponent", 0), at("spot_exponent"), "a number ≥ 0")
+        if exponent < 0:
+            raise ProblemError(f"{at('spot_exponent')} is negative; give an exponent ≥ 0.")
+        spot["spot_exponent"] = exponent
+    in_shadow = table.get("in_shadow", False)
+    if not isinstance(in_shadow, bool):
+        raise ProblemError(f"{at('in_shadow')} is {describe(in_shadow)}; give true or false.")
+    return Light(
+        I_L=I_L, L=L, position=position, attenuation=attenuation, in_shadow=in_shadow, **spot
+    )
+
+
+def geometry_vector(geometry: dict, key: str, where: Where, what: str, required: bool) -> Vec:
+    if key not in geometry:  # flags ask for --N before (flags.problem_from_flags)
+        raise ProblemError(f'{where("geometry")} is missing "{key}"; add the {what}.')
+    return to_vector(geometry[key], where("geometry", key), what)
+
+
+def read_expected(raw: object, where: Where) -> Expected:
+    table = check_keys(raw, "expected", where)
+    values = {}
+    for key in ("I", "I_unclamped"):
+        if key in table:
+            values[key] = to_color(table[key], where("expected", key), "a colour")
+    pixels = {}  # a sphere's darkest and brightest pixel (phongcalc.answers.records)
+    for key in ("darkest", "brightest"):
+        if key in table:
+            pixels[key] = to_color(table[key], where("expected", key), "a colour")
+    tolerance = Fraction(1, 200)
+    if "tolerance" in table:
+        tolerance = to_fraction(
+            table["tolerance"], where("expected", "tolerance"), "a tolerance > 0"
+        )
+        if tolerance <= 0:
+            raise ProblemError(
+                f"{where('expected', 'tolerance')} must be above 0; give a tolerance."
+            )
+    return Expected(tolerance=tolerance, values=pixels, **values)
+
+
+# The picture sections: [sweep], [sphere], [[occluders]] ------------------------------------
 SWEEP_KEYS = ("from", "to", "steps")
 SPHERE_KEYS = ("center", "radius", "size")
 MAX_STEPS = 100_000
