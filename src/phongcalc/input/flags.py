@@ -1,10 +1,11 @@
-"""The command line's flags as problem data: ``phongcalc eval``'s inputs, vectors, a light.
+"""The command line's flags as problem data: ``phongcalc eval``'s inputs, a light, a colour.
 
 A flag's text becomes the mapping a problem file would give (``--N 0,0,1`` is ``[geometry] N``,
 ``--light "I_L=1 L=0,1,1"`` one ``[[lights]]`` table), and the loader's
 :func:`~phongcalc.input.toml.problem_from_mapping` checks it with the same rules as a file; only
 the places differ: :class:`FlagWhere` names the flag (``--k-d``, ``--light 2 "L"``) where a file's
-message names its section and key.
+message names its section and key. ``render --background`` is read here too
+(:func:`parse_background`).
 """
 
 from __future__ import annotations

@@ -61,6 +61,7 @@ REQUIRED = {"problem": ("title",), "ambient": ("I_a",), "material": ("k_a", "k_d
 
 
 def check_keys(table: object, section: str, where: Where, index: int | None = None) -> dict:
+    """A section's table: no key it does not know, every key it needs."""
     if not isinstance(table, dict):
         raise ProblemError(f"{where(section, None, index)} is {describe(table)}; make it a table.")
     allowed = KEYS[section]
