@@ -7,6 +7,8 @@ part (headless Chromium); here the text and the values are checked.
 import json
 import math
 import re
+import subprocess
+import sys
 from dataclasses import replace
 from fractions import Fraction
 
@@ -14,7 +16,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import PROBLEMS
+from conftest import PROBLEMS, ROOT
 from phongcalc.cli import app
 from phongcalc.errors import PhongError
 from phongcalc.gpu.demo import THREE_FILES, THREE_VERSION, demo_page
@@ -343,3 +345,19 @@ def test_cli_demo_with_a_folder_that_is_not_three_is_one_line(tmp_path):
     assert "has no build/three.module.js" in result.output
     assert len(result.output.strip().splitlines()) == 1
     assert not (tmp_path / "p").exists()
+
+
+def test_the_shader_command_loads_no_numpy():
+    """The GLSL is text from the plan: ``phongcalc shader`` imports neither numpy nor sympy
+    (the demo page, which places a camera, does)."""
+    code = (
+        "import sys\n"
+        "sys.argv = ['phongcalc', 'shader', 'problems/q08-point-p.toml']\n"
+        "from phongcalc.cli import main\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "sys.stderr.write(repr(sorted({'numpy', 'sympy', 'mpmath'} & set(sys.modules))))\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         timeout=120)
+    assert run.stdout.startswith("// ---- vertex shader ----\n")
+    assert run.stderr.splitlines()[-1] == "[]"
