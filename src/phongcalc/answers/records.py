@@ -6,7 +6,7 @@ at the mirror point; a sphere's (:class:`SphereAnswer`) its darkest and brightes
 the lecture's analytic answers, with the full derivation at each. Both are records: the
 printers of :mod:`phongcalc.printers.render` present them in every format, and they show themselves
 in
-Jupyter. Every number comes from the one engine (:mod:`phongcalc.model.samples` for the samples).
+Jupyter. Every number comes from the one engine (:mod:`phongcalc.model.scene` for the samples).
 """
 
 from __future__ import annotations
