@@ -16,7 +16,7 @@ from fractions import Fraction
 
 from phongcalc.errors import ProblemError
 from phongcalc.lazy import lazy_module
-from phongcalc.model.scene import (
+from phongcalc.model.samples import (
     KeyPoint,
     SweepSamples,
     batch_precision,
