@@ -10,6 +10,7 @@ import typer
 
 from phongcalc.cli.base import app, fail, problem_argument
 from phongcalc.errors import PhongError
+from phongcalc.printers.base import printer_for
 from phongcalc.printers.escape import terminal
 
 # What each option's value looks like, for the help (an option not named here reads TEXT).
@@ -117,7 +118,6 @@ def check(
       phongcalc check q08-point-p --answers class.csv --out report.csv
       phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
-    from phongcalc.homework.check import given
     from phongcalc.input.toml import load_problem
 
     if tolerance is not None:
@@ -155,45 +155,33 @@ def check(
             if answer is not None:
                 raise fail("--answer and --answers do not go together; give one of them.")
             return grade_file(problem, answers, key, tolerance, out)
-        from phongcalc.homework.check import default_tolerance
+        from phongcalc.homework.check import check_answers
 
-        tol = default_tolerance(problem, tolerance)
         steps = dict(
-            N_hat=N_hat,
-            V_hat=V_hat,
-            ambient=ambient,
-            L_hat=L_hat,
-            N_dot_L=N_dot_L,
-            diffuse=diffuse,
-            R_hat=R_hat,
-            H_hat=H_hat,
-            R_dot_V=R_dot_V,
-            N_dot_H=N_dot_H,
-            spec_factor=spec_factor,
-            specular=specular,
+            N_hat=N_hat, V_hat=V_hat, ambient=ambient, L_hat=L_hat, N_dot_L=N_dot_L,
+            diffuse=diffuse, R_hat=R_hat, H_hat=H_hat, R_dot_V=R_dot_V, N_dot_H=N_dot_H,
+            spec_factor=spec_factor, specular=specular,
         )
-        from phongcalc.homework.check import model_step_error
-
-        for k, text in steps.items():
-            error = text is not None and model_step_error(problem, k, STEP_FLAGS[k])
-            if error:
-                raise fail(error)
-        givens = [
-            given(k, text, tol, light - 1, STEP_FLAGS[k])
-            for k, text in steps.items()
-            if text is not None
-        ]
-        if answer is not None:
-            givens.append(given(key, answer, tol, place="--answer"))
-        if not givens:
-            raise fail("check: nothing to check; give --answer r,g,b (or an intermediate value).")
-        from phongcalc.homework.check import check as check_answers
-
-        report = check_answers(problem, givens)
+        verdict = check_answers(problem, str(file), steps, STEP_FLAGS, answer, key, tolerance,
+                                light - 1)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    REPORTS[format](report, str(file))
-    raise typer.Exit(0 if report.ok else 1)
+    show(printer_for(format).doprint(verdict))
+    raise typer.Exit(verdict.exit_status)
+
+
+def show(output) -> None:
+    """A printer's output on stdout: a string as it is; text's parts (rich renderables and
+    strings) in order."""
+    if isinstance(output, str):
+        sys.stdout.write(output)
+        return
+    con = console()
+    for part in output:
+        if isinstance(part, str):
+            sys.stdout.write(part)
+        else:
+            con.print(part)
 
 
 def tolerance_value(text: str) -> float:
@@ -216,193 +204,40 @@ def tolerance_value(text: str) -> float:
     return float(value)
 
 
-def json_report(report, file: str) -> None:
-    """One student's report as JSON: the same object as a row of ``--answers --out x.json``."""
-    import json
-
-    from phongcalc.homework.check import report_object
-
-    obj = {"file": file, "title": report.reference.title, **report_object(report)}
-    sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
-
-
-def show_report(report, file: str) -> None:
-    from rich.table import Table
-    from rich.text import Text
-
-    from phongcalc.printers.render import shown
-
-    ref = report.reference
-    con = console()
-    head = Text(terminal(ref.title), style="bold underline")
-    con.print(head, Text(f"  {terminal(file)}", style="dim"))
-    table = Table("step", "your answer", "right value", "")
-    for v in report.verdicts:
-        right = ref.value(v.given.key, v.given.light)
-        right_text = shown(right) if right is not None else (v.right_text or "—")
-        if v.right is None:
-            mark = Text(f"not checked: {v.why_missing}", style="yellow")
-        else:
-            mark = Text("✓", style="green") if v.ok else Text("✗", style="bold red")
-        table.add_row(Text(v.given.label), Text(terminal(v.given.text)), Text(right_text), mark)
-    con.print(table)
-    if report.ok:
-        con.print(Text("Right.", style="bold green"))
-        return
-    first = report.first_wrong
-    title = next(
-        (s.title for s in ref.steps if s.key == first.given.key and s.light == first.given.light),
-        first.given.label,
-    )
-    con.print(Text(f"First wrong step: {first.given.label} ({title}).", style="bold red"))
-    if report.mistakes:
-        con.print(Text("What explains your numbers:", style="bold"))
-        for m in report.mistakes:
-            con.print(Text(f"  • {m.name}: {m.explanation}"))
-    else:
-        con.print(
-            Text(
-                "None of phongcalc's catalogued mistakes gives your numbers: look for a slip "
-                "in the arithmetic of that step (a sum, a product, a sign).",
-                style="yellow",
-            )
-        )
-
-
 def grade_file(
     problem, answers: Path, key: str, tolerance, out: Path | None, key_file: Path | None = None
 ) -> None:
+    """Grade a class: the table and summary on stdout, every unreadable row on stderr, the
+    report in ``out`` (CSV or JSON)."""
     from rich.text import Text
 
-    from phongcalc.homework.check import (
-        batch_csv,
-        batch_json,
-        default_tolerance,
-        exit_status,
-        grade,
-        grade_by_key,
-        read_key,
-        read_table,
-        summary,
-        summary_lines,
-    )
-    from phongcalc.input.toml import load_problem, read_regular_file, refuse_nul
-
-    try:
-        # A regular file of at most load.MAX_FILE_BYTES: /dev/zero or a FIFO is one line.
-        data = read_regular_file(answers, "a CSV file")
-        # Excel's "Unicode text" export is UTF-16 with a byte-order mark; else UTF-8.
-        utf16 = data.startswith((b"\xff\xfe", b"\xfe\xff"))
-        if not utf16:
-            refuse_nul(data, answers, "the CSV")
-        text = data.decode("utf-16" if utf16 else "utf-8-sig")
-    except PhongError as exc:
-        raise fail(str(exc)) from None
-    except UnicodeDecodeError as exc:
-        where = f"{answers}: not UTF-8 (byte {exc.start})"
-        raise fail(f"{where}; save the CSV as UTF-8 text.") from None
+    from phongcalc.homework.grade import grade_class
     from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     try:
         with working(f"grading {answers}"):
-            if key_file is not None:  # the variants share the original's tolerance and model
-                entries = read_key(key_file)
-                problem = load_problem(key_file.parent / entries[0].file)
-            tol = default_tolerance(problem, tolerance)
-            rows, errors = read_table(str(answers), text, key, tol, problem)
-            if not rows and not errors:
-                raise fail(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
-            if key_file is not None:
-                graded, unknown = grade_by_key(key_file, rows, str(answers))
-                errors = sorted(errors + unknown, key=lambda u: u.line)
-            else:
-                graded = grade(problem, rows)
+            report = grade_class(answers, key, tolerance, problem, key_file)
     except PhongError as exc:
         raise fail(str(exc)) from None
-    show_class(graded, errors, key_file is not None)
-    s = summary(graded, errors)  # once: batch_json takes it too
-    con = console()
-    for line in summary_lines(s):
-        con.print(Text(line, style="bold" if line.endswith("right.") else ""))
+    show(printer_for("text").doprint(report))
+    errors = report.unread
     for u in errors[:20]:
         fail(u.message)
     if len(errors) > 20:
         fail(f"… and {len(errors) - 20} more rows that could not be read (see the table).")
     if out is not None:
-        body = (
-            batch_json(str(answers), graded, errors, s)
-            if out.suffix.lower() == ".json"
-            else (batch_csv(graded, errors))
-        )
+        body = printer_for("json" if out.suffix.lower() == ".json" else "csv").doprint(report)
         from phongcalc.output import current
 
         try:
             current().write_text(out, body)
         except PhongError as exc:
             raise fail(str(exc)) from None
-        con.print(Text(f"Wrote {terminal(str(out))}.", style="dim"))
-    raise typer.Exit(exit_status(graded, errors))
+        console().print(Text(f"Wrote {terminal(str(out))}.", style="dim"))
+    raise typer.Exit(report.exit_status)
 
 
-TABLE_ROWS = 500  # beyond, a plain listing: a rich table of 10⁵ rows takes minutes
-
-
-def show_class(graded, errors, by_variant: bool) -> None:
-    """Every row of the class in line order: graded ones and those that could not be read."""
-    from rich.table import Table
-    from rich.text import Text
-
-    from phongcalc.homework.check import numbers_text
-
-    entries = [(g.row.line, g) for g in graded] + [(u.line, u) for u in errors]
-    entries.sort(key=lambda e: e[0])
-    head = ["id", *(["variant"] if by_variant else []), "answer", "right value", "",
-            "first wrong step", "mistakes"]
-    rows = []
-    memo: dict = {}  # a report shared by many students is formatted once
-    for _, e in entries:
-        if hasattr(e, "report"):
-            shown = memo.get(id(e.report))
-            if shown is None:
-                final = e.report.verdicts[-1]
-                first = e.report.first_wrong
-                names = ", ".join(m.name for m in e.report.mistakes)
-                if not e.report.ok and not names:
-                    names = "none matched"
-                shown = memo[id(e.report)] = (
-                    [final.given.text, numbers_text(final.right)],
-                    e.report.ok,
-                    ["" if first is None else first.given.label, names],
-                )
-            cells, ok, rest = shown
-            rows.append(([e.row.id, *([e.variant or ""] if by_variant else []), *cells], ok, rest))
-        else:
-            what = "duplicate" if e.kind == "duplicate" else "could not be read"
-            rows.append(
-                ([e.id, *([""] if by_variant else []), f"line {e.line}: {what}", ""], None,
-                 ["", e.message]))
-    con = console()
-    if len(rows) > TABLE_ROWS:
-        marks = {None: "?", True: "✓", False: "✗"}
-        for k in range(0, len(rows), 5000):  # in chunks: one string of 10⁵ lines is large
-            chunk = rows[k:k + 5000]
-            sys.stdout.write("".join(
-                "\t".join(terminal(x) for x in [*c, marks[ok], *r]) + "\n" for c, ok, r in chunk
-            ))
-        return
-    table = Table(*head)
-    for cells, ok, rest in rows:
-        if ok is None:
-            mark = Text("?", style="yellow")
-        else:
-            mark = Text("✓", style="green") if ok else Text("✗", style="bold red")
-        table.add_row(  # Text: an id "[/]" is no markup; terminal(): no ESC reaches the screen
-            *(Text(terminal(c)) for c in cells), mark, *(Text(terminal(c)) for c in rest)
-        )
-    con.print(table)
-
-
-REPORTS = {"text": show_report, "json": json_report}
+REPORTS = ("text", "json")
 
 
 MAX_VARIANTS = 1000

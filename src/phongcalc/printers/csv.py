@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from phongcalc.printers.base import Printer
+from phongcalc.printers.homework import HomeworkCsv
 
 
-class CsvPrinter(Printer):
+class CsvPrinter(Printer, HomeworkCsv):
     """The csv printer: one ``_print_<Record>`` method per record it prints."""
 
     format = "csv"

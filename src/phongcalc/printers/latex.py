@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from phongcalc.printers.base import Printer
+from phongcalc.printers.homework import HomeworkLatex
 
 
-class LatexPrinter(Printer):
+class LatexPrinter(Printer, HomeworkLatex):
     """The latex printer: one ``_print_<Record>`` method per record it prints."""
 
     format = "latex"

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from phongcalc.printers.base import Printer
+from phongcalc.printers.homework import HomeworkMarkdown
 
 
-class MarkdownPrinter(Printer):
+class MarkdownPrinter(Printer, HomeworkMarkdown):
     """The markdown printer: one ``_print_<Record>`` method per record it prints."""
 
     format = "markdown"

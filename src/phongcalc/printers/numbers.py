@@ -321,3 +321,113 @@ def root_approx(q: Fraction):
 
 # Number formats of homework, comparisons, benchmarks and tables; the homework branch writes
 # below this line.
+#
+# The numbers of a check, a class report, a question sheet and its key, a comparison of
+# conventions and a bench run. Each says which record shows it; none is used for a derivation.
+def significant(x, digits: int = 6) -> str:
+    """x to ``digits`` significant digits as Python's ``g`` writes it (``-0`` kept): a student's
+    own vector in a diagnosis, a shininess in a convention's name.
+
+    >>> significant(0.70710678, 4), significant(200.0), significant(-0.0)
+    ('0.7071', '200', '-0')
+    """
+    return format(x, f".{digits}g")
+
+
+def numbers_text(xs, digits: int = DIGITS) -> str:
+    """One value (a scalar, or a colour's channels) to ``digits`` significant digits, zero as
+    ``0`` and none as ``—``: the right value column of a class report.
+
+    >>> numbers_text([1.0443, 1.0443, 0.0]), numbers_text([0.70710678]), numbers_text(None)
+    ('[1.044, 1.044, 0]', '0.7071', '—')
+    """
+    if xs is None:
+        return "—"
+    inner = ", ".join(format(x, f".{digits}g") if x else "0" for x in xs)
+    return inner if len(xs) == 1 else f"[{inner}]"
+
+
+def vector_numbers_text(xs, digits: int = DIGITS) -> str:
+    """:func:`numbers_text` of a vector, in ⟨…⟩."""
+    text = numbers_text(xs, digits)
+    return f"⟨{text[1:-1]}⟩" if len(xs) > 1 else text
+
+
+def lost_text(x: float) -> str:
+    """The digits a rounding lost, to two significant digits: ``0.0071``."""
+    return format(x, ".2g")
+
+
+def places_text(x, places: int) -> str:
+    """x to ``places`` decimals without trailing zeros: an answer key's number (``1.0443``)."""
+    return f"{float(x):.{places}f}".rstrip("0").rstrip(".")
+
+
+def half_up_text(x, places: int) -> str:
+    """x to ``places`` decimals, half up, as a student writes it: 1.0443 → ``1.04``, -0.0001 →
+    ``0``.
+
+    >>> half_up_text(1.0443, 2), half_up_text(-0.0001, 2), half_up_text(0.125, 2)
+    ('1.04', '0', '0.13')
+    """
+    from decimal import ROUND_HALF_UP
+
+    q = Decimal(repr(float(x))).quantize(Decimal(1).scaleb(-places), rounding=ROUND_HALF_UP)
+    return format(q.normalize(), "f") if q != 0 else "0"
+
+
+def terminating_text(q: Fraction) -> str:
+    """A Fraction with a finite decimal expansion as written on a sheet: 0.6, 50, -2."""
+    if q.denominator == 1:
+        return str(q.numerator)
+    return format((Decimal(q.numerator) / Decimal(q.denominator)).normalize(), "f")
+
+
+def numbered(k: int) -> str:
+    """A variant's number in its name: ``01``, ``12``."""
+    return f"{k:02d}"
+
+
+def table_decimal(x: float) -> str:
+    """A channel in the comparison table: 4 decimals in a field of 6 (``1.0443``), or 3 digits
+    and an exponent beyond 10⁶ (``1.000e+308``: the table stays narrow)."""
+    return f"{x:6.4f}" if abs(x) < 1e6 else f"{x:.3e}"
+
+
+def pixel_text(x: int) -> str:
+    """An 8-bit value in a field of three: ``255``, `` 96``."""
+    return f"{x:3d}"
+
+
+def seconds_text(s: float | None) -> str:
+    """A time to 3 significant digits in s, ms, µs or ns; ``—`` for none.
+
+    >>> seconds_text(0.00187), seconds_text(2.5), seconds_text(None)
+    ('1.87 ms', '2.5 s', '—')
+    """
+    if s is None:
+        return "—"
+    for unit, f in (("s", 1), ("ms", 1e-3), ("µs", 1e-6)):
+        if s >= f:
+            return f"{s / f:.3g} {unit}"
+    return f"{s / 1e-9:.3g} ns"
+
+
+def error_text(e: float | None) -> str:
+    """An error in two digits and an exponent (``2.7e-16``); ``0`` and ``—`` as themselves."""
+    return "—" if e is None else "0" if e == 0 else f"{e:.1e}"
+
+
+def tenths_text(x: float) -> str:
+    """x to one decimal: a throughput in Mpx/s, a ratio of times."""
+    return f"{x:.1f}"
+
+
+def hundredths_text(x: float) -> str:
+    """x to two decimals: a count of cores, a load average."""
+    return f"{x:.2f}"
+
+
+def colour_digits_text(c, digits: int = 9) -> str:
+    """A colour to ``digits`` significant digits: ``[1.04426407, 1.04426407, 0]``, or ``—``."""
+    return "—" if c is None else "[" + ", ".join(format(x, f".{digits}g") for x in c) + "]"

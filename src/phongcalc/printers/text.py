@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from phongcalc.printers.base import Printer
+from phongcalc.printers.homework import HomeworkText
 
 
-class TextPrinter(Printer):
+class TextPrinter(Printer, HomeworkText):
     """The text printer: one ``_print_<Record>`` method per record it prints."""
 
     format = "text"

@@ -1,0 +1,228 @@
+"""Grading a class: every student's row checked, against one problem or each against its own
+variant (the answer key ``phongcalc generate`` writes), and the class's summary.
+
+:func:`grade_class` reads the class's spreadsheet and returns a :class:`ClassReport`, which the
+printers show (text table, CSV and JSON reports); nothing here prints.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from phongcalc.errors import ProblemError
+from phongcalc.homework.answers import default_tolerance
+from phongcalc.homework.diagnose import Grader, Report
+from phongcalc.homework.spreadsheet import Row, Unread, read_answers_file, read_table
+from phongcalc.printers.numbers import numbered
+from phongcalc.problem import Problem
+
+
+@dataclass(slots=True)  # not frozen: 10⁵ of them are made, and frozen init is slow
+class Graded:
+    row: Row
+    report: Report
+    variant: str | None = None  # the key's variant this row was graded against
+
+
+def grade(problem: Problem, rows: list[Row], grader: Grader | None = None) -> list[Graded]:
+    """Check every row, computing the right steps (in 50 digits) and the catalogue once."""
+    grader = grader or Grader(problem, precision="mp:50")
+    reports = grader.reports([row.givens for row in rows])
+    return [Graded(row, report) for row, report in zip(rows, reports, strict=True)]
+
+
+# Grading against a class's answer key (written by ``phongcalc generate``) ---------------------
+@dataclass(frozen=True)
+class KeyEntry:
+    """One row of an answer key: a student (or variant) id, its variant and problem file."""
+
+    id: str
+    variant: str
+    file: str
+
+
+def read_key(path) -> list[KeyEntry]:
+    """The rows of ``STEM-key.csv`` or ``STEM-key.json``: id, variant, file (relative to the
+    key's folder)."""
+    import csv
+    import io
+    import json
+    from pathlib import Path
+
+    from phongcalc.input.toml import read_regular_file, refuse_nul
+
+    path = Path(path)
+    try:
+        raw = read_regular_file(path, "the answer key")
+        text = refuse_nul(raw, path, "the key").decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ProblemError(f"{path}: not UTF-8 text; give the key generate wrote.") from None
+    try:
+        if path.suffix.lower() == ".json":
+            obj = json.loads(text)
+            raw = obj["variants"]
+        else:
+            reader = csv.DictReader(io.StringIO(text))
+            names = [n.strip() for n in reader.fieldnames or []]
+            twice = next((n for k, n in enumerate(names) if n in names[:k]), None)
+            if twice is not None:  # DictReader would keep the last, silently
+                raise ProblemError(
+                    f'{path}:1: the column "{twice}" appears twice; keep one of them (or give '
+                    "the key generate wrote)."
+                )
+            raw = list(reader)
+        entries = [KeyEntry(str(r["id"]), str(r["variant"]), str(r["file"])) for r in raw]
+    except ProblemError:
+        raise
+    except (ValueError, KeyError, TypeError):
+        raise ProblemError(
+            f'{path}: not an answer key (each row needs "id", "variant" and "file"); give the '
+            "STEM-key.csv or .json that phongcalc generate wrote."
+        ) from None
+    if not entries:
+        raise ProblemError(f"{path}: the answer key has no rows; run phongcalc generate again.")
+    for e in entries:
+        if Path(e.file).is_absolute() or ".." in Path(e.file).parts:
+            raise ProblemError(
+                f'{path}: the file "{e.file}" is not beside the key; keep the key with its '
+                "variants."
+            )
+    return entries
+
+
+def variant_label(text: str) -> str:
+    """"v01", "1", "01" and "V1" all name variant 1."""
+    m = re.fullmatch(r"[vV]?0*(\d+)", text.strip())
+    return m.group(1) if m else text.strip()
+
+
+def grade_by_key(key_path, rows: list[Row], path: str = "answers"):
+    """Grade each row against its own variant: by its "variant" column, else by its id in the
+    key. Returns (graded, unread): a row whose id or variant the key lacks is unread."""
+    from pathlib import Path
+
+    from phongcalc.input.toml import load_problem
+
+    key_path = Path(key_path)
+    entries = read_key(key_path)
+    by_id = {e.id: e for e in entries}
+    by_variant = {variant_label(e.variant): e for e in entries}
+    groups: dict[str, list[Row]] = {}
+    unread: list[Unread] = []
+    chosen: dict[str, KeyEntry] = {}
+    for row in rows:
+        entry = (
+            by_variant.get(variant_label(row.variant)) if row.variant is not None
+            else by_id.get(row.id)
+        )
+        if entry is None:
+            what = f'variant "{row.variant}"' if row.variant is not None else f'id "{row.id}"'
+            unread.append(
+                Unread(
+                    row.line,
+                    f"{path}:{row.line}: the {what} is not in the key {key_path.name}; give the "
+                    "id the key names (or a variant column).",
+                    row.id,
+                )
+            )
+            continue
+        label = variant_label(entry.variant)
+        chosen[label] = entry
+        groups.setdefault(label, []).append(row)
+    graded: list[Graded] = []
+    for label, members in groups.items():
+        problem = load_problem(key_path.parent / chosen[label].file)
+        for g in grade(problem, members):
+            graded.append(Graded(g.row, g.report, f"v{numbered(int(label))}" if label.isdigit()
+                                 else label))
+    graded.sort(key=lambda g: g.row.line)
+    return graded, unread
+
+
+def unread_list(errors) -> list[Unread]:
+    """Unreadable rows as :class:`Unread` (also from (line, message) pairs)."""
+    return [e if isinstance(e, Unread) else Unread(e[0], e[1]) for e in errors]
+
+
+def summary(graded: list[Graded], errors) -> dict:
+    """How many are right, how often each mistake matched, which rows could not be read.
+
+    ``unreadable`` counts every row not graded (malformed, unknown id, duplicate), and
+    ``malformed`` lists each with its line (the key of the first release, kept).
+    """
+    from collections import Counter
+
+    unread = unread_list(errors)
+    counts: Counter = Counter()
+    unexplained = right = 0
+    shared = Counter(id(g.report) for g in graded)  # a report shared by many: counted once
+    reports = {id(g.report): g.report for g in graded}
+    for key, times in shared.items():
+        report = reports[key]
+        if report.ok:
+            right += times
+        elif report.mistakes:
+            for m in report.mistakes:
+                counts[m.name] += times
+        else:
+            unexplained += times
+    rows = [u for u in unread if u.kind != "header"]
+    return {
+        "students": len(graded),
+        "right": right,
+        "wrong": len(graded) - right,
+        "mistakes": dict(counts.most_common()),
+        "unexplained": unexplained,
+        "unreadable": len(rows),
+        "duplicates": [
+            {"line": u.line, "id": u.id} for u in unread if u.kind == "duplicate"
+        ],
+        "malformed": [{"line": u.line, "error": u.message, "kind": u.kind} for u in unread],
+    }
+
+
+def exit_status(graded: list[Graded], errors) -> int:
+    """0 when every row was read and every student is right; 1 otherwise (someone wrong, a
+    row unreadable, a duplicate id)."""
+    return 0 if not errors and all(g.report.ok for g in graded) else 1
+
+
+@dataclass
+class ClassReport:
+    """A graded class: each row's report (in line order), the rows not graded, the summary."""
+
+    answers: str  # the class's file, as given
+    graded: list[Graded]
+    unread: list[Unread]
+    by_variant: bool = False  # graded against an answer key's variants
+    summary: dict = field(default_factory=dict)
+
+    @property
+    def exit_status(self) -> int:
+        return exit_status(self.graded, self.unread)
+
+
+def grade_class(
+    answers, answer_key: str = "I", tolerance: float | None = None,
+    problem: Problem | None = None, key_file=None,
+) -> ClassReport:
+    """Grade the class in the file ``answers`` against ``problem``, or with ``key_file`` (an
+    answer key) each row against its own variant (which share the original's tolerance and
+    model)."""
+    from phongcalc.input.toml import load_problem
+
+    text = read_answers_file(answers)
+    if key_file is not None:
+        problem = load_problem(key_file.parent / read_key(key_file)[0].file)
+    tol = default_tolerance(problem, tolerance)
+    rows, errors = read_table(str(answers), text, answer_key, tol, problem)
+    if not rows and not errors:
+        raise ProblemError(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
+    if key_file is not None:
+        graded, unknown = grade_by_key(key_file, rows, str(answers))
+        errors = sorted(errors + unknown, key=lambda u: u.line)
+    else:
+        graded = grade(problem, rows)
+    return ClassReport(str(answers), graded, errors, key_file is not None,
+                       summary(graded, errors))

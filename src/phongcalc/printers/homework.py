@@ -1,0 +1,264 @@
+"""The printers of homework's records: a check, a graded class, a question sheet, an answer key.
+
+Mixins of the format printers (``class TextPrinter(Printer, HomeworkText, ...)``), one
+``_print_<Record>`` per record. Text is a list of parts for the terminal, printed in order:
+rich renderables (tables, styled lines) and plain strings (a class of more than
+:data:`TABLE_ROWS` rows, written as tab-separated lines: a rich table of 10⁵ rows takes
+minutes). Every number comes from :mod:`phongcalc.printers.numbers`.
+"""
+
+from __future__ import annotations
+
+from phongcalc.printers.escape import terminal
+from phongcalc.printers.numbers import numbers_text
+
+TABLE_ROWS = 500  # beyond, a plain listing
+
+
+def lines_text(lines: list[int], most: int = 20) -> str:
+    """"3, 9, 12" (and "… and 4 more" beyond ``most``)."""
+    shown = ", ".join(str(x) for x in lines[:most])
+    return shown + (f" … and {len(lines) - most} more" if len(lines) > most else "")
+
+
+def summary_lines(s: dict) -> list[str]:
+    """The summary in words, every row accounted for."""
+    out = [f"{s['right']} of {s['students']} right."]
+    if s["mistakes"]:
+        out.append("Mistakes: " + ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items()) + ".")
+    if s["unexplained"]:
+        out.append(f"{s['unexplained']} wrong answers match no catalogued mistake.")
+    bad = [m["line"] for m in s["malformed"] if m["kind"] == "unreadable"]
+    if bad:
+        n = len(bad)
+        out.append(f"{n} row{'s' if n != 1 else ''} could not be read: "
+                   f"line{'s' if n != 1 else ''} {lines_text(bad)}.")
+    dup = s["duplicates"]
+    if dup:
+        which = ", ".join(f"{d['id']} (line {d['line']})" for d in dup[:20])
+        out.append(f"{len(dup)} duplicate id{'s' if len(dup) != 1 else ''} (graded once, from "
+                   f"the first row): {which}{'…' if len(dup) > 20 else ''}.")
+    return out
+
+
+# Text ------------------------------------------------------------------------------------------
+class HomeworkText:
+    """Terminal text of homework's records (parts: see the module's docstring)."""
+
+    def _print_CheckVerdict(self, record) -> list:
+        from rich.table import Table
+        from rich.text import Text
+
+        from phongcalc.printers.render import shown
+
+        report = record.report
+        ref = report.reference
+        head = Text(terminal(ref.title), style="bold underline")
+        out: list = [Text(" ").join([head, Text(f"  {terminal(record.file)}", style="dim")])]
+        table = Table("step", "your answer", "right value", "")
+        for v in report.verdicts:
+            right = ref.value(v.given.key, v.given.light)
+            right_text = shown(right) if right is not None else (v.right_text or "—")
+            if v.right is None:
+                mark = Text(f"not checked: {v.why_missing}", style="yellow")
+            else:
+                mark = Text("✓", style="green") if v.ok else Text("✗", style="bold red")
+            table.add_row(Text(v.given.label), Text(terminal(v.given.text)), Text(right_text), mark)
+        out.append(table)
+        if report.ok:
+            return [*out, Text("Right.", style="bold green")]
+        first = report.first_wrong
+        title = next(
+            (s.title for s in ref.steps
+             if s.key == first.given.key and s.light == first.given.light),
+            first.given.label,
+        )
+        out.append(Text(f"First wrong step: {first.given.label} ({title}).", style="bold red"))
+        if report.mistakes:
+            out.append(Text("What explains your numbers:", style="bold"))
+            out += [Text(f"  • {m.name}: {m.explanation}") for m in report.mistakes]
+        else:
+            out.append(
+                Text(
+                    "None of phongcalc's catalogued mistakes gives your numbers: look for a "
+                    "slip in the arithmetic of that step (a sum, a product, a sign).",
+                    style="yellow",
+                )
+            )
+        return out
+
+    def _print_ClassReport(self, record) -> list:
+        """Every row of the class in line order (graded ones and those that could not be
+        read), then the summary in words."""
+        from rich.text import Text
+
+        out = class_rows(record)
+        for line in summary_lines(record.summary):
+            out.append(Text(line, style="bold" if line.endswith("right.") else ""))
+        return out
+
+
+def class_rows(record) -> list:
+    from rich.table import Table
+    from rich.text import Text
+
+    by_variant = record.by_variant
+    entries = [(g.row.line, g) for g in record.graded] + [(u.line, u) for u in record.unread]
+    entries.sort(key=lambda e: e[0])
+    head = ["id", *(["variant"] if by_variant else []), "answer", "right value", "",
+            "first wrong step", "mistakes"]
+    rows = []
+    memo: dict = {}  # a report shared by many students is formatted once
+    for _, e in entries:
+        if hasattr(e, "report"):
+            shown = memo.get(id(e.report))
+            if shown is None:
+                final = e.report.verdicts[-1]
+                first = e.report.first_wrong
+                names = ", ".join(m.name for m in e.report.mistakes)
+                if not e.report.ok and not names:
+                    names = "none matched"
+                shown = memo[id(e.report)] = (
+                    [final.given.text, numbers_text(final.right)],
+                    e.report.ok,
+                    ["" if first is None else first.given.label, names],
+                )
+            cells, ok, rest = shown
+            rows.append(([e.row.id, *([e.variant or ""] if by_variant else []), *cells], ok, rest))
+        else:
+            what = "duplicate" if e.kind == "duplicate" else "could not be read"
+            rows.append(
+                ([e.id, *([""] if by_variant else []), f"line {e.line}: {what}", ""], None,
+                 ["", e.message]))
+    if len(rows) > TABLE_ROWS:
+        marks = {None: "?", True: "✓", False: "✗"}
+        return [  # in chunks: one string of 10⁵ lines is large
+            "".join(
+                "\t".join(terminal(x) for x in [*c, marks[ok], *r]) + "\n"
+                for c, ok, r in rows[k:k + 5000]
+            )
+            for k in range(0, len(rows), 5000)
+        ]
+    table = Table(*head)
+    for cells, ok, rest in rows:
+        if ok is None:
+            mark = Text("?", style="yellow")
+        else:
+            mark = Text("✓", style="green") if ok else Text("✗", style="bold red")
+        table.add_row(  # Text: an id "[/]" is no markup; terminal(): no ESC reaches the screen
+            *(Text(terminal(c)) for c in cells), mark, *(Text(terminal(c)) for c in rest)
+        )
+    return [table]
+
+
+def report_object(report, id: str | None = None) -> dict:
+    """One student's report as plain data (JSON, CSV)."""
+    first = report.first_wrong
+    obj = {} if id is None else {"id": id}
+    obj.update(
+        {
+            "right": report.ok,
+            "answers": [
+                {
+                    "key": v.given.key,
+                    "light": v.given.light,
+                    "given": list(v.given.value),
+                    "right_value": None if v.right is None else list(v.right),
+                    "ok": v.ok,
+                    "tolerance": v.given.tolerance,
+                }
+                for v in report.verdicts
+            ],
+            "first_wrong_step": None if first is None else first.given.key,
+            "mistakes": [{"name": m.name, "explanation": m.explanation} for m in report.mistakes],
+        }
+    )
+    return obj
+
+
+def batch_json(file: str, graded, errors, summary_: dict) -> str:
+    """The class report as JSON: one line per student, encoded once per distinct report.
+
+    ASCII throughout (non-ASCII as \\u escapes, the same JSON): a string of 10⁵ students'
+    lines with one "N̂" in it would take 2–4 bytes for every character.
+    """
+    import json
+    from json.encoder import encode_basestring_ascii as quote
+
+    encode = json.JSONEncoder().encode
+    memo: dict[int, str] = {}  # a report shared by many students is encoded once
+    parts = [f'{{\n  "file": {quote(file)},\n  "results": [']
+    sep = "\n    "
+    for g in graded:
+        body = memo.get(id(g.report))
+        if body is None:
+            body = memo[id(g.report)] = encode(report_object(g.report))[1:]
+        parts.append(f'{sep}{{"id": {quote(g.row.id)}, "line": {g.row.line}, ')
+        if g.variant is not None:
+            parts.append(f'"variant": {quote(g.variant)}, ')
+        parts.append(body)
+        sep = ",\n    "
+    parts.append(f'\n  ],\n  "summary": {json.dumps(summary_, indent=2)}\n}}\n')
+    return "".join(parts)
+
+
+def batch_csv(graded, errors) -> str:
+    """A row per student: id, line, right, answer, right value, first wrong step, mistakes;
+    then a row per unreadable line (right = "unreadable" or "duplicate")."""
+    import io
+
+    from phongcalc.printers.escape import csv_writer
+
+    out = io.StringIO()
+    writer = csv_writer(out, lineterminator="\n")  # "=1+1" as an id is no formula (OWASP)
+    writer.writerow(
+        ["id", "line", "right", "answer", "right_value", "first_wrong_step", "mistakes"]
+    )
+    memo: dict[int, list] = {}
+    for g in graded:
+        tail = memo.get(id(g.report))
+        if tail is None:
+            final = g.report.verdicts[-1]
+            first = g.report.first_wrong
+            tail = memo[id(g.report)] = [
+                "yes" if g.report.ok else "no",
+                final.given.text,
+                numbers_text(final.right),
+                "" if first is None else first.given.key,
+                ";".join(m.name for m in g.report.mistakes),
+            ]
+        writer.writerow([g.row.id, g.row.line, *tail])
+    for u in errors:
+        writer.writerow([u.id, u.line, "malformed" if u.kind == "unreadable" else u.kind,
+                         "", "", "", u.message])
+    return out.getvalue()
+
+
+# JSON and CSV ----------------------------------------------------------------------------------
+class HomeworkJson:
+    """JSON of homework's records: the contract of docs/grading.md."""
+
+    def _print_CheckVerdict(self, record) -> str:
+        """One student's report: the same object as a row of ``--answers --out x.json``."""
+        import json
+
+        obj = {"file": record.file, "title": record.title, **report_object(record.report)}
+        return json.dumps(obj, indent=2, ensure_ascii=False) + "\n"
+
+    def _print_ClassReport(self, record) -> str:
+        return batch_json(record.answers, record.graded, record.unread, record.summary)
+
+
+class HomeworkCsv:
+    """CSV of homework's records (formula-safe cells: printers.escape.csv_writer)."""
+
+    def _print_ClassReport(self, record) -> str:
+        return batch_csv(record.graded, record.unread)
+
+
+class HomeworkMarkdown:
+    """Markdown of homework's records."""
+
+
+class HomeworkLatex:
+    """LaTeX of homework's records."""
