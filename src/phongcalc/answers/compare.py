@@ -50,6 +50,7 @@ import numpy as np
 
 from phongcalc.errors import PhongError
 from phongcalc.model.engine import shade
+from phongcalc.printers.numbers import significant
 from phongcalc.problem import Problem
 
 
@@ -71,20 +72,6 @@ class Convention:
     def pixel(self) -> tuple[int, int, int]:
         """The 8-bit value a readback gives: round(255·shown)."""
         return tuple(int(round(255 * c)) for c in self.shown)
-
-    def to_dict(self) -> dict:
-        return {
-            "name": self.name,
-            "formula": self.formula,
-            "source": self.source,
-            "ambient": list(self.ambient),
-            "diffuse": list(self.diffuse),
-            "specular": list(self.specular),
-            "I_unclamped": list(self.I_unclamped),
-            "shown": list(self.shown),
-            "pixel": list(self.pixel),
-            "notes": list(self.notes),
-        }
 
 
 def triple(x) -> tuple[float, float, float]:
@@ -131,7 +118,7 @@ def blinn_phong_4n(problem: Problem) -> Convention:
             "float64's 1.8e308); give n ≤ 4e307."
         )
     return from_shading(
-        f"Blinn-Phong, n' = 4n = {float(n4):g}",
+        f"Blinn-Phong, n' = 4n = {significant(float(n4))}",
         "I_a·k_a + Σ I_L·k_d·max(0, N̂·L̂) + I_L·k_s·max(0, N̂·Ĥ)^(4n)",
         "Blinn 1977; 4n: cos^(4n)(θ/2) ≈ cos^n(θ) near the highlight",
         replace(problem, model="blinn-phong", n=n4),
@@ -143,7 +130,8 @@ def opengl(problem: Problem, local_viewer: bool) -> Convention:
     notes = ["per vertex; the colour is interpolated across a triangle (Gouraud)"]
     if problem.n > 128:
         notes.append(
-            f"GL_SHININESS must lie in [0, 128]; glMaterial rejects n = {float(problem.n):g}"
+            "GL_SHININESS must lie in [0, 128]; glMaterial rejects n = "
+            f"{significant(float(problem.n))}"
         )
     V = problem.V if local_viewer else (Fraction(0), Fraction(0), Fraction(1))
     viewer = "local viewer, V = eye − P" if local_viewer else "infinite viewer, V = (0, 0, 1)"
@@ -238,6 +226,21 @@ def threejs_phong(problem: Problem) -> Convention:
     )
 
 
+@dataclass(frozen=True)
+class CompareTable:
+    """The point of one problem under each convention: the record ``phongcalc compare`` prints."""
+
+    file: str
+    title: str
+    conventions: tuple[Convention, ...]
+    warnings: tuple[str, ...] = ()
+
+
+def compare_table(problem: Problem, file: str) -> CompareTable:
+    """:func:`compare` as a record, with the problem's title and warnings."""
+    return CompareTable(file, problem.title, tuple(compare(problem)), tuple(problem.warnings))
+
+
 def compare(problem: Problem) -> list[Convention]:
     """The problem's point under each convention, in the order of the README's table.
 
@@ -253,58 +256,3 @@ def compare(problem: Problem) -> list[Convention]:
         opengl(problem, local_viewer=True),
         threejs_phong(problem),
     ]
-
-
-def compare_text(problem: Problem, rows: list[Convention], width: int | None = None) -> str:
-    """The table, plain text: one row per convention, r g b per column.
-
-    Where the table is wider than ``width`` (a terminal's columns), each convention is a block of
-    its own instead, one value per line, and the formulas and notes are wrapped to ``width``.
-    """
-
-    def rgb(c) -> str:
-        return " ".join(f"{x:6.4f}" if abs(x) < 1e6 else f"{x:.3e}" for x in c)  # 1e308: short
-
-    head = ["convention", "ambient", "diffuse", "specular", "I (unclamped)", "shown", "8-bit"]
-    body = [
-        [
-            r.name,
-            rgb(r.ambient),
-            rgb(r.diffuse),
-            rgb(r.specular),
-            rgb(r.I_unclamped),
-            rgb(r.shown),
-            " ".join(f"{x:3d}" for x in r.pixel),
-        ]
-        for r in rows
-    ]
-    widths = [max(len(row[i]) for row in [head, *body]) for i in range(len(head))]
-    lines = [f"{problem.title}: one point under four conventions (float64, r g b)", ""]
-    if width is None or sum(widths) + 2 * (len(widths) - 1) <= width:
-        for row in [head, *body]:
-            cells = zip(row, widths, strict=True)
-            lines.append("  ".join(cell.ljust(w) for cell, w in cells).rstrip())
-    else:  # stacked: a block per convention, a line per column
-        label = max(len(h) for h in head[1:])
-        for row in body:
-            lines.append(row[0])
-            pairs = zip(head[1:], row[1:], strict=True)
-            lines += [f"  {h.ljust(label)}  {cell}" for h, cell in pairs]
-            lines.append("")
-        lines.pop()
-    lines.append("")
-
-    def wrapped(text: str, indent: str) -> list[str]:
-        if width is None:
-            return [indent + text]
-        import textwrap
-
-        return textwrap.wrap(
-            text, max(width, 20), initial_indent=indent, subsequent_indent=indent + "    "
-        )
-
-    for r in rows:
-        lines += wrapped(f"{r.name}: {r.formula}  [{r.source}]", "")
-        for note in r.notes:
-            lines += wrapped(f"- {note}", "  ")
-    return "\n".join(lines) + "\n"

@@ -1,8 +1,7 @@
-"""``phongcalc shader``, ``demo`` and ``compare``: from the calculator to the GPU."""
+"""``phongcalc shader`` and ``demo``: from the calculator to the GPU."""
 
 from __future__ import annotations
 
-import os
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -32,11 +31,6 @@ class Effect(StrEnum):
 
 class ShaderFormat(StrEnum):
     glsl = "glsl"
-    json = "json"
-
-
-class CompareFormat(StrEnum):
-    text = "text"
     json = "json"
 
 
@@ -174,53 +168,3 @@ def demo(
         typer.echo("stopped the server.")
     finally:
         server.server_close()
-
-
-@app.command()
-def compare(
-    file: FileArgument,
-    format: Annotated[CompareFormat, typer.Option("--format", "-f", help="Output format.")] = (
-        CompareFormat.text
-    ),
-) -> None:
-    """Show the point under Phong, Blinn-Phong (4n), OpenGL and three.js conventions.
-
-    Examples:
-
-    \b
-      phongcalc compare q08-point-p
-      phongcalc compare q08-point-p --format json
-    """
-    from phongcalc.answers.compare import compare as compare_conventions
-    from phongcalc.answers.compare import compare_text
-    from phongcalc.cli.base import warn
-
-    problem = load(file)
-    for message in problem.warnings:  # a back face, k above 1: on stderr, as solve says them
-        warn(message)
-    try:
-        rows = compare_conventions(problem)
-    except PhongError as exc:
-        raise fail(str(exc)) from None
-    if format is CompareFormat.json:
-        import json
-
-        data = {
-            "file": str(file),
-            "title": problem.title,
-            "conventions": [r.to_dict() for r in rows],
-            "warnings": list(problem.warnings),
-        }
-        sys.stdout.write(json_text(json.dumps(data, indent=2, ensure_ascii=False)) + "\n")
-    else:
-        said = "".join(f"Warning: {message}\n" for message in problem.warnings)
-        sys.stdout.write(terminal(compare_text(problem, rows, terminal_width()) + said))
-
-
-def terminal_width() -> int | None:
-    """The columns to fit: the terminal's (or $COLUMNS); None on a pipe, which gets whole rows."""
-    if not sys.stdout.isatty() and "COLUMNS" not in os.environ:
-        return None
-    import shutil
-
-    return shutil.get_terminal_size().columns
