@@ -126,6 +126,33 @@ def compare_modes(
     return rows
 
 
+@dataclass(frozen=True)
+class ProblemModes:
+    """One problem in every mode: its file, title and warnings beside the rows."""
+
+    file: str
+    title: str
+    warnings: tuple[str, ...]
+    rows: tuple[ModeResult, ...]
+
+
+@dataclass(frozen=True)
+class EveryPrecision:
+    """``solve --precision all``: each problem in every mode, timed (the record it prints)."""
+
+    problems: tuple[ProblemModes, ...]
+
+
+def every_precision(problems: list[Problem]) -> EveryPrecision:
+    """:func:`compare_modes` of each problem, as the record ``--precision all`` prints."""
+    return EveryPrecision(
+        tuple(
+            ProblemModes(p.path, p.title, tuple(p.warnings), tuple(compare_modes(p)))
+            for p in problems
+        )
+    )
+
+
 # The suite ------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Case:
@@ -405,7 +432,9 @@ class ModeSummary:
 
 
 @dataclass
-class Report:
+class BenchRun:
+    """A whole bench run: the record ``phongcalc bench`` prints."""
+
     machine: dict
     suite: list[str]
     modes: list[ModeSummary]
@@ -447,7 +476,7 @@ def run_bench(
     random_count: int = 8,
     seed: int = 4,
     modes=MODES,
-) -> Report:
+) -> BenchRun:
     """The suite in every mode, the batch throughput and the robust-vs-obvious comparison."""
     cases = suite(folder, random_count, seed)
     per_mode: dict[str, list[ModeResult]] = {m: [] for m in modes}
@@ -474,7 +503,7 @@ def run_bench(
                 failures[m],
             )
         )
-    return Report(
+    return BenchRun(
         machine(),
         [f"{c.group}: {c.name}" for c in cases],
         summaries,
@@ -483,33 +512,7 @@ def run_bench(
     )
 
 
-# Presentation (data only; the CLI prints) -----------------------------------------------------
-def seconds_text(s: float | None) -> str:
-    if s is None:
-        return "—"
-    for unit, f in (("s", 1), ("ms", 1e-3), ("µs", 1e-6)):
-        if s >= f:
-            return f"{s / f:.3g} {unit}"
-    return f"{s / 1e-9:.3g} ns"
-
-
-def error_text(e: float | None) -> str:
-    return "—" if e is None else "0" if e == 0 else f"{e:.1e}"
-
-
-def as_json(report: Report) -> dict:
-    return {
-        "machine": report.machine,
-        "suite": report.suite,
-        "error": "worst channel of |I_unclamped − exact|, in 50-digit mpmath",
-        "time": "median seconds of one evaluation (shade), sympy's cache cleared for exact",
-        "modes": [vars(m) for m in report.modes],
-        "throughput": [dict(vars(t), mpx_per_s=round(t.mpx_per_s, 2)) for t in report.throughput],
-        "stability": [vars(s) for s in report.stability],
-    }
-
-
-def plot(report: Report, path) -> None:
+def plot(report: BenchRun, path) -> None:
     """Error against time, log–log, one point per mode (exact drawn at the floor, 1e-50)."""
     import matplotlib
 

@@ -24,21 +24,23 @@ class BenchFormat(StrEnum):
     json = "json"
 
 
-def colour_text(c) -> str:
-    return "—" if c is None else "[" + ", ".join(f"{x:.9g}" for x in c) + "]"
+def show(output) -> None:
+    """A printer's output: a string as it is, text's rich parts through one console."""
+    if isinstance(output, str):
+        sys.stdout.write(output)
+        return
+    from rich.console import Console
+
+    console = Console(highlight=False)
+    for part in output:
+        console.print(part)
 
 
 def show_all_precisions(problems, fmt: str) -> None:
     """One table per problem: mode, colour, worst error against exact, time of one evaluation."""
-    import json
-
-    from rich.console import Console
-    from rich.table import Table
-    from rich.text import Text
-
-    from phongcalc.answers.bench import compare_modes, error_text, seconds_text
+    from phongcalc.answers.bench import every_precision
     from phongcalc.cli.base import warn
-    from phongcalc.printers.escape import json_text, terminal
+    from phongcalc.printers.base import printer_for
 
     for p in problems:  # the problem's own warnings (a back face, k above 1), as solve says them
         for message in p.warnings:
@@ -46,41 +48,8 @@ def show_all_precisions(problems, fmt: str) -> None:
     from phongcalc.progress import working  # a line on a terminal only
 
     with working("every precision, each timed"):
-        results = [(p, compare_modes(p)) for p in problems]
-    if fmt == "json":
-        out = [
-            {"file": p.path, "title": p.title, "modes": [vars(r) for r in rows],
-             "warnings": list(p.warnings)}
-            for p, rows in results
-        ]
-        sys.stdout.write(json_text(json.dumps(out, indent=2, ensure_ascii=False)) + "\n")
-        return
-    console = Console(highlight=False)
-    for p, rows in results:
-        table = Table(
-            "mode",
-            "I_unclamped",
-            "I",
-            "worst error vs exact",
-            "time of one evaluation",
-            title=Text(terminal(f"{p.title} ({p.path}): every precision")),  # not markup
-            caption="error: worst channel of |I_unclamped − exact|; time: median of repeated "
-            "shade() calls, sympy's cache cleared for exact",
-        )
-        for r in rows:
-            if r.failure:
-                table.add_row(r.mode, Text(terminal(r.failure), style="red"), "", "", "")
-            else:
-                table.add_row(
-                    r.mode,
-                    colour_text(r.I_unclamped),
-                    colour_text(r.I),
-                    error_text(r.error),
-                    seconds_text(r.seconds),
-                )
-        console.print(table)
-        for message in p.warnings:  # in the output too, as solve's text has them
-            console.print(Text(f"Warning: {terminal(message)}", style="yellow"))
+        record = every_precision(problems)
+    show(printer_for("json" if fmt == "json" else "text").doprint(record))
 
 
 def parse_sizes(text: str) -> tuple[int, ...]:
@@ -159,7 +128,7 @@ def bench(
       phongcalc bench --sizes 0 --repeats 5        # a quick run: no image throughput
       phongcalc bench --format markdown --plot bench.png
     """
-    from phongcalc.answers.bench import as_json, run_bench
+    from phongcalc.answers.bench import run_bench
 
     if problems == Path("problems") and not problems.exists():  # outside a checkout
         from phongcalc.input.bundled import package_folder
@@ -191,148 +160,6 @@ def bench(
             outputs.write_with(plot, lambda tmp: draw(report, tmp))
         except PhongError as exc:
             raise fail(str(exc)) from None
-    if format is BenchFormat.json:
-        import json
+    from phongcalc.printers.base import printer_for
 
-        from phongcalc.printers.escape import json_text
-
-        text = json.dumps(as_json(report), indent=2, ensure_ascii=False)
-        sys.stdout.write(json_text(text) + "\n")
-        return
-    if format is BenchFormat.markdown:
-        sys.stdout.write(markdown_report(report))
-        return
-    print_report(report)
-
-
-def markdown_report(report) -> str:
-    """The same tables as Markdown, for the README."""
-    from phongcalc.answers.bench import error_text, seconds_text
-
-    lines = [
-        machine_text(report.machine),
-        "",
-        "| mode | worst error | median error | median time of one evaluation | points |",
-        "|---|---|---|---|---|",
-    ]
-    for s in report.modes:
-        note = f" ({len(s.failures)} cannot)" if s.failures else ""
-        lines.append(
-            f"| {s.mode} | {error_text(s.worst_error)} | {error_text(s.median_error)} | "
-            f"{seconds_text(s.median_seconds)} | {s.cases}{note} |"
-        )
-    if report.throughput:
-        lines += [
-            "",
-            "| batch path | image | best | median | Mpx/s (best) | × obvious | cores |",
-            "|---|---|---|---|---|---|---|",
-        ]
-        for t in report.throughput:
-            lines.append(
-                f"| {t.path} | {t.size}² | {seconds_text(t.seconds)} | "
-                f"{seconds_text(t.median)} | {t.mpx_per_s:.1f} | {t.times_obvious:.1f} | "
-                f"{t.cores:.2f} |"
-            )
-    lines += [
-        "",
-        "| hard case (one point) | robust float64 error | obvious float64 error | robust time "
-        "| obvious time |",
-        "|---|---|---|---|---|",
-    ]
-    for s in report.stability:
-        obvious = "NaN" if s.obvious_error is None else error_text(s.obvious_error)
-        lines.append(
-            f"| {s.case} | {error_text(s.robust_error)} | {obvious} | "
-            f"{seconds_text(s.robust_seconds)} | {seconds_text(s.obvious_seconds)} |"
-        )
-    for s in report.modes:
-        lines += [f"\n{s.mode}: {f}" for f in s.failures]
-    return "\n".join(lines) + "\n"
-
-
-def machine_text(m: dict) -> str:
-    load = m["load_average_1min"]
-    shared = f" (load {load:.2f} at start)" if load is not None else ""
-    return (
-        f"Machine: {m['cpu']}, {m['cpus']} CPUs{shared}, Python {m['python']}, "
-        f"numpy {m['numpy']}; {m['threads']}."
-    )
-
-
-def print_report(report) -> None:
-    from rich.console import Console
-    from rich.table import Table
-
-    from phongcalc.answers.bench import error_text, seconds_text
-
-    console = Console(highlight=False)
-    console.print(machine_text(report.machine))
-    groups = {}
-    for s in report.suite:
-        g = s.split(":")[0]
-        groups[g] = groups.get(g, 0) + 1
-    console.print("suite: " + ", ".join(f"{n} {g}" for g, n in groups.items()) + " points.")
-    table = Table(
-        "mode",
-        "worst error",
-        "median error",
-        "median time / evaluation",
-        "points",
-        title="Accuracy and time, per precision",
-        caption="error: |I_unclamped − exact| (worst channel), 50-digit mpmath",
-    )
-    for s in report.modes:
-        note = f" ({len(s.failures)} cannot)" if s.failures else ""
-        table.add_row(
-            s.mode,
-            error_text(s.worst_error),
-            error_text(s.median_error),
-            seconds_text(s.median_seconds),
-            f"{s.cases}{note}",
-        )
-    console.print(table)
-    if report.throughput:
-        table = Table(
-            "path",
-            "size",
-            "best",
-            "median",
-            "Mpx/s (best)",
-            "× obvious",
-            "cores",
-            title="Batch throughput: a whole sphere image",
-            caption="every pixel of size² counts; 78.5 % lie on the sphere. × obvious: the "
-            "faster obvious float64 layout's best time over this one's. cores: CPU time / wall.",
-        )
-        for t in report.throughput:
-            table.add_row(
-                t.path,
-                f"{t.size}²",
-                seconds_text(t.seconds),
-                seconds_text(t.median),
-                f"{t.mpx_per_s:.1f}",
-                f"{t.times_obvious:.1f}",
-                f"{t.cores:.2f}",
-            )
-        console.print(table)
-    table = Table(
-        "hard case",
-        "robust float64 error",
-        "obvious float64 error",
-        "robust time",
-        "obvious time",
-        title="What stability costs (one point)",
-    )
-    for s in report.stability:
-        obvious = "NaN/∞" if s.obvious_error is None else error_text(s.obvious_error)
-        table.add_row(
-            s.case,
-            error_text(s.robust_error),
-            obvious,
-            seconds_text(s.robust_seconds),
-            seconds_text(s.obvious_seconds),
-        )
-    console.print(table)
-    for s in report.modes:
-        for f in s.failures:
-            console.print(f"{s.mode}: {f}", style="dim")
+    show(printer_for(format.value).doprint(report))

@@ -10,8 +10,13 @@ from __future__ import annotations
 
 from phongcalc.printers.escape import json_text, terminal
 from phongcalc.printers.numbers import (
+    colour_digits_text,
+    error_text,
+    hundredths_text,
     pixel_text,
+    seconds_text,
     table_decimal,
+    tenths_text,
 )
 
 
@@ -101,15 +106,204 @@ def convention_data(c) -> dict:
     }
 
 
+# A bench run ---------------------------------------------------------------------------------
+def machine_text(m: dict) -> str:
+    load = m["load_average_1min"]
+    shared = f" (load {hundredths_text(load)} at start)" if load is not None else ""
+    return (
+        f"Machine: {m['cpu']}, {m['cpus']} CPUs{shared}, Python {m['python']}, "
+        f"numpy {m['numpy']}; {m['threads']}."
+    )
+
+
+def bench_text(report) -> list:
+    """The run as rich tables (parts: rich renderables, printed in order)."""
+    from rich.table import Table
+    from rich.text import Text
+
+    out: list = [Text.from_markup(machine_text(report.machine))]
+    groups: dict[str, int] = {}
+    for s in report.suite:
+        g = s.split(":")[0]
+        groups[g] = groups.get(g, 0) + 1
+    out.append(Text.from_markup(
+        "suite: " + ", ".join(f"{n} {g}" for g, n in groups.items()) + " points."
+    ))
+    table = Table(
+        "mode",
+        "worst error",
+        "median error",
+        "median time / evaluation",
+        "points",
+        title="Accuracy and time, per precision",
+        caption="error: |I_unclamped − exact| (worst channel), 50-digit mpmath",
+    )
+    for s in report.modes:
+        note = f" ({len(s.failures)} cannot)" if s.failures else ""
+        table.add_row(
+            s.mode,
+            error_text(s.worst_error),
+            error_text(s.median_error),
+            seconds_text(s.median_seconds),
+            f"{s.cases}{note}",
+        )
+    out.append(table)
+    if report.throughput:
+        table = Table(
+            "path",
+            "size",
+            "best",
+            "median",
+            "Mpx/s (best)",
+            "× obvious",
+            "cores",
+            title="Batch throughput: a whole sphere image",
+            caption="every pixel of size² counts; 78.5 % lie on the sphere. × obvious: the "
+            "faster obvious float64 layout's best time over this one's. cores: CPU time / wall.",
+        )
+        for t in report.throughput:
+            table.add_row(
+                t.path,
+                f"{t.size}²",
+                seconds_text(t.seconds),
+                seconds_text(t.median),
+                tenths_text(t.mpx_per_s),
+                tenths_text(t.times_obvious),
+                hundredths_text(t.cores),
+            )
+        out.append(table)
+    table = Table(
+        "hard case",
+        "robust float64 error",
+        "obvious float64 error",
+        "robust time",
+        "obvious time",
+        title="What stability costs (one point)",
+    )
+    for s in report.stability:
+        obvious = "NaN/∞" if s.obvious_error is None else error_text(s.obvious_error)
+        table.add_row(
+            s.case,
+            error_text(s.robust_error),
+            obvious,
+            seconds_text(s.robust_seconds),
+            seconds_text(s.obvious_seconds),
+        )
+    out.append(table)
+    for s in report.modes:
+        for f in s.failures:
+            out.append(Text.from_markup(f"{s.mode}: {f}", style="dim"))
+    return out
+
+
+def bench_markdown(report) -> str:
+    """The same tables as Markdown, for the README."""
+    lines = [
+        machine_text(report.machine),
+        "",
+        "| mode | worst error | median error | median time of one evaluation | points |",
+        "|---|---|---|---|---|",
+    ]
+    for s in report.modes:
+        note = f" ({len(s.failures)} cannot)" if s.failures else ""
+        lines.append(
+            f"| {s.mode} | {error_text(s.worst_error)} | {error_text(s.median_error)} | "
+            f"{seconds_text(s.median_seconds)} | {s.cases}{note} |"
+        )
+    if report.throughput:
+        lines += [
+            "",
+            "| batch path | image | best | median | Mpx/s (best) | × obvious | cores |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for t in report.throughput:
+            lines.append(
+                f"| {t.path} | {t.size}² | {seconds_text(t.seconds)} | "
+                f"{seconds_text(t.median)} | {tenths_text(t.mpx_per_s)} | "
+                f"{tenths_text(t.times_obvious)} | {hundredths_text(t.cores)} |"
+            )
+    lines += [
+        "",
+        "| hard case (one point) | robust float64 error | obvious float64 error | robust time "
+        "| obvious time |",
+        "|---|---|---|---|---|",
+    ]
+    for s in report.stability:
+        obvious = "NaN" if s.obvious_error is None else error_text(s.obvious_error)
+        lines.append(
+            f"| {s.case} | {error_text(s.robust_error)} | {obvious} | "
+            f"{seconds_text(s.robust_seconds)} | {seconds_text(s.obvious_seconds)} |"
+        )
+    for s in report.modes:
+        lines += [f"\n{s.mode}: {f}" for f in s.failures]
+    return "\n".join(lines) + "\n"
+
+
+def bench_data(report) -> dict:
+    return {
+        "machine": report.machine,
+        "suite": report.suite,
+        "error": "worst channel of |I_unclamped − exact|, in 50-digit mpmath",
+        "time": "median seconds of one evaluation (shade), sympy's cache cleared for exact",
+        "modes": [vars(m) for m in report.modes],
+        "throughput": [dict(vars(t), mpx_per_s=round(t.mpx_per_s, 2)) for t in report.throughput],
+        "stability": [vars(s) for s in report.stability],
+    }
+
+
+# Every precision on one problem (solve --precision all) ----------------------------------------
+def precision_text(record) -> list:
+    """One table per problem: mode, colour, worst error against exact, time of one evaluation."""
+    from rich.table import Table
+    from rich.text import Text
+
+    out: list = []
+    for p in record.problems:
+        table = Table(
+            "mode",
+            "I_unclamped",
+            "I",
+            "worst error vs exact",
+            "time of one evaluation",
+            title=Text(terminal(f"{p.title} ({p.file}): every precision")),  # not markup
+            caption="error: worst channel of |I_unclamped − exact|; time: median of repeated "
+            "shade() calls, sympy's cache cleared for exact",
+        )
+        for r in p.rows:
+            if r.failure:
+                table.add_row(r.mode, Text(terminal(r.failure), style="red"), "", "", "")
+            else:
+                table.add_row(
+                    r.mode,
+                    colour_digits_text(r.I_unclamped),
+                    colour_digits_text(r.I),
+                    error_text(r.error),
+                    seconds_text(r.seconds),
+                )
+        out.append(table)
+        for message in p.warnings:  # in the output too, as solve's text has them
+            out.append(Text(f"Warning: {terminal(message)}", style="yellow"))
+    return out
+
+
 class TablesText:
     """Terminal text of the tables (settings: ``width``, the terminal's columns or None)."""
 
     def _print_CompareTable(self, record) -> str:
         return compare_text(record, self.settings.get("width"))
 
+    def _print_BenchRun(self, record) -> list:
+        return bench_text(record)
+
+    def _print_EveryPrecision(self, record) -> list:
+        return precision_text(record)
+
 
 class TablesMarkdown:
     """Markdown of the tables, for the README."""
+
+    def _print_BenchRun(self, record) -> str:
+        return bench_markdown(record)
 
 
 class TablesJson:
@@ -125,3 +319,18 @@ class TablesJson:
             "warnings": list(record.warnings),
         }
         return json_text(json.dumps(data, indent=2, ensure_ascii=False)) + "\n"
+
+    def _print_BenchRun(self, record) -> str:
+        import json
+
+        return json_text(json.dumps(bench_data(record), indent=2, ensure_ascii=False)) + "\n"
+
+    def _print_EveryPrecision(self, record) -> str:
+        import json
+
+        out = [
+            {"file": p.file, "title": p.title, "modes": [vars(r) for r in p.rows],
+             "warnings": list(p.warnings)}
+            for p in record.problems
+        ]
+        return json_text(json.dumps(out, indent=2, ensure_ascii=False)) + "\n"
