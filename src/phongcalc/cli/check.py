@@ -280,7 +280,8 @@ def generate(
       phongcalc generate q08-point-p --roster students.txt --out week3 --pdf
       phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
-    from phongcalc.homework.generate import read_roster, write_variants
+    from phongcalc.homework.generate import write_variants
+    from phongcalc.homework.spreadsheet import read_roster
     from phongcalc.input.toml import load_problem
 
     try:
@@ -308,7 +309,7 @@ def generate(
     try:
         written = write_variants(load_problem(file), count, seed, out, ids, outputs)
         if pdf:
-            from phongcalc.homework.generate import compile_pdf
+            from phongcalc.homework.sheets import compile_pdf
 
             written += [compile_pdf(p) for p in written if p.name.endswith("-question.tex")]
     except PhongError as exc:

@@ -362,3 +362,20 @@ def row_pairs(cells: list[str], columns, answer_key: str, place: str):
     return pairs, variant
 
 
+def read_roster(path) -> list[str]:
+    """Student ids, one a line (or the first cell of a CSV row); blank lines and # skipped."""
+    from phongcalc.input.toml import read_regular_file, refuse_nul
+
+    ids = []
+    raw = read_regular_file(path, "a roster (one student id a line)")  # no FIFO, no 10 GB
+    text = refuse_nul(raw, path, "the roster").decode("utf-8-sig")
+    for line in text.splitlines():
+        cell = line.split(",")[0].split(";")[0].split("\t")[0].strip()
+        if cell and not cell.startswith("#"):
+            ids.append(cell)
+    dup = sorted({x for x in ids if ids.count(x) > 1})
+    if dup:
+        raise ProblemError(f'{path}: the id "{dup[0]}" appears twice; give each student once.')
+    if not ids:
+        raise ProblemError(f"{path}: holds no student ids; give one id a line.")
+    return ids

@@ -431,3 +431,15 @@ def hundredths_text(x: float) -> str:
 def colour_digits_text(c, digits: int = 9) -> str:
     """A colour to ``digits`` significant digits: ``[1.04426407, 1.04426407, 0]``, or ``—``."""
     return "—" if c is None else "[" + ", ".join(format(x, f".{digits}g") for x in c) + "]"
+
+
+def written_text(value, places: int) -> str:
+    """A step's value as a student writes it at ``places`` decimals (half up): one number, or
+    ``r g b`` / ``x y z``.
+
+    >>> written_text((1.0443, 1.0443, 0.0), 2), written_text(0.70710678, 6)
+    ('1.04 1.04 0', '0.707107')
+    """
+    if isinstance(value, tuple | list):
+        return " ".join(half_up_text(x, places) for x in value)
+    return half_up_text(value, places)

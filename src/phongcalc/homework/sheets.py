@@ -1,0 +1,68 @@
+"""What a class is handed: a question sheet per variant, and the class's answer key.
+
+Both are records of values (the variant, the steps asked for, the answers in floats); the
+printers write a sheet as Markdown or LaTeX and the key as CSV or JSON
+(:mod:`phongcalc.printers.homework`). :func:`compile_pdf` runs pdflatex on a written sheet.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from phongcalc.errors import ProblemError
+from phongcalc.problem import Problem
+
+
+@dataclass(frozen=True)
+class QuestionSheet:
+    """A variant's question sheet: its data and what to compute, rounded to ``places``
+    decimals at the end; no answer. ``note`` says why every variant has the same answer."""
+
+    problem: Problem
+    asked: tuple[str, ...]  # the key's columns asked for: N_dot_L, N_dot_L_light2, I, ...
+    places: int
+    note: str | None = None
+
+
+@dataclass(frozen=True)
+class KeyRow:
+    """One row of the answer key: a variant (or the student given it) and its answers."""
+
+    id: str
+    variant: int
+    file: str  # the variant's problem file, beside the key
+    question: str  # its question sheet
+    steps: dict  # column → value (a float, or a tuple of floats)
+    asked: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class AnswerKey:
+    """The class's answer key: what ``check KEY --answers class.csv`` grades against."""
+
+    problem: str  # the original's file name
+    seed: int
+    places: int
+    tolerance: float
+    same_answer_why: str | None
+    rows: tuple[KeyRow, ...]
+
+
+def compile_pdf(tex: Path) -> Path:
+    """``pdflatex`` on a question sheet, in its folder (no shell escape); the PDF's path."""
+    import subprocess
+
+    run = subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", tex.name],
+        cwd=tex.parent,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    pdf = tex.with_suffix(".pdf")
+    if run.returncode != 0 or not pdf.exists():
+        raise ProblemError(f"{tex}: pdflatex failed; see {tex.with_suffix('.log').name}.")
+    for ext in (".aux", ".log"):
+        tex.with_suffix(ext).unlink(missing_ok=True)
+    return pdf
