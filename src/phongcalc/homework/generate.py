@@ -18,8 +18,8 @@ solution (Markdown), and for the class one answer key (CSV and JSON) that ``phon
 KEY --answers class.csv`` grades against. The candidates' pleasant numbers are drawn by
 :mod:`~phongcalc.homework.pleasant`, the file's TOML numbers come from
 :mod:`~phongcalc.homework.problem_file`, and the sheets and the key are records
-(:mod:`~phongcalc.homework.sheets`) that the printers write. Variant k depends only on the problem, the seed and k
-(not on how many are written), so the same seed gives the same files.
+(:mod:`~phongcalc.homework.sheets`) that the printers write. Variant k depends only on the
+problem, the seed and k (not on how many are written), so the same seed gives the same files.
 """
 
 from __future__ import annotations
