@@ -421,3 +421,82 @@ def test_one_row_report_is_the_array_report():
         assert len(rows) > 40
         for row in rows:
             assert grader.report(row) == grader.reports([row])[0], row
+
+
+# The records and their printers ------------------------------------------------------------------
+HOMEWORK_MODULES = (
+    "homework/answers.py", "homework/check.py", "homework/diagnose.py", "homework/generate.py",
+    "homework/grade.py", "homework/mistakes.py", "homework/pleasant.py",
+    "homework/problem_file.py", "homework/sheets.py", "homework/spreadsheet.py",
+    "cli/check.py", "cli/generate.py", "printers/homework.py",
+)
+
+
+def number_formats(path):
+    """Every format specification for a number in a module of the package (see formats_in)."""
+    from pathlib import Path
+
+    return formats_in((Path(__file__).resolve().parents[1] / "src" / "phongcalc" / path)
+                      .read_text("utf-8"))
+
+
+def formats_in(source: str) -> list[str]:
+    """An f-string's ``{x:.4g}``, a call ``format(x, ".4f")``, ``"%.2f" % x``, an ``ljust``."""
+    import ast
+    import re
+
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.FormattedValue) and node.format_spec is not None:
+            found.append(ast.unparse(node))
+        elif isinstance(node, ast.Call) and getattr(node.func, "id", "") == "format":
+            found.append(ast.unparse(node))
+        elif isinstance(node, ast.Call) and getattr(node.func, "attr", "") in ("ljust", "rjust"):
+            found.append(ast.unparse(node))
+        elif (
+            isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mod)
+            and isinstance(node.left, ast.Constant) and isinstance(node.left.value, str)
+            and re.search(r"%[-+ 0#]*\d*(\.\d+)?[dfgeis]", node.left.value)
+        ):
+            found.append(ast.unparse(node))
+    return found
+
+
+@pytest.mark.parametrize("path", HOMEWORK_MODULES)
+def test_homework_formats_no_number_itself(path):
+    """Checks, class reports, sheets and keys show numbers through printers/numbers.py only."""
+    assert number_formats(path) == []
+
+
+def test_number_formats_finds_each_kind():
+    """The scan above can fail: each kind of format it looks for, in a module of its own."""
+    for code in ('f"{x:.4g}"', 'format(x, ".4f")', '"%.2f" % x', '"a".ljust(4)', 'f"{k:02d}"'):
+        assert len(formats_in(code)) == 1, code
+    assert formats_in('f"{x} and {y!r}"; "100 %" % ()') == []
+
+
+def test_check_verdict_and_class_report_print_through_the_printers(tmp_path):
+    """The check command's outputs are the printer layer's: JSON of a CheckVerdict, CSV and
+    JSON of a ClassReport; no record prints itself."""
+    from phongcalc.homework.check import CheckVerdict, check_answers
+    from phongcalc.homework.grade import ClassReport, grade_class
+    from phongcalc.printers.base import printer_for
+
+    p = load_problem(POINT_P)
+    verdict = check_answers(p, POINT_P, {}, {}, "1.04", "I_unclamped")
+    assert isinstance(verdict, CheckVerdict) and verdict.exit_status == 0
+    result = run("check", POINT_P, "--answer", "1.04", "--unclamped", "--format", "json")
+    assert result.stdout == printer_for("json").doprint(verdict)
+    text = printer_for("text").doprint(verdict)
+    assert text[-1].plain == "Right."
+    answers = tmp_path / "class.csv"
+    answers.write_text('id,answer\ns1,1.04\ns2,0.5443\ns3,abc\n', encoding="utf-8")
+    report = grade_class(answers, "I_unclamped", None, p)
+    assert isinstance(report, ClassReport) and report.exit_status == 1
+    assert [g.row.id for g in report.graded] == ["s1", "s2"] and len(report.unread) == 1
+    for suffix, format in ((".csv", "csv"), (".json", "json")):
+        out = tmp_path / f"report{suffix}"
+        run("check", POINT_P, "--answers", answers, "--unclamped", "--out", out)
+        assert out.read_text(encoding="utf-8") == printer_for(format).doprint(report)
+    for record in (verdict, report):
+        assert not any(hasattr(record, name) for name in ("print", "show", "text", "to_json"))

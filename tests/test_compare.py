@@ -166,3 +166,54 @@ def test_cli_compare_bad_file_is_one_line():
     result = runner.invoke(app, ["compare", "problems/nope.toml"])
     assert result.exit_code == 2
     assert "Traceback" not in result.output
+
+
+# The record and its printers -------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "path",
+    ["answers/compare.py", "answers/bench.py", "cli/compare.py", "cli/bench.py",
+     "printers/tables.py"],
+)
+def test_tables_format_no_number_themselves(path):
+    """Comparisons and bench runs show numbers through printers/numbers.py only, and lay no
+    table out by hand (no ljust): the scan of tests/test_check.py."""
+    from test_check import number_formats
+
+    assert number_formats(path) == []
+
+
+def test_compare_prints_through_the_printers():
+    """The command's text and JSON are the printers' output for the CompareTable record."""
+    from phongcalc.answers.compare import CompareTable, compare_table
+    from phongcalc.printers.base import printer_for
+
+    table = compare_table(load_problem(POINT_P), POINT_P)
+    assert isinstance(table, CompareTable) and len(table.conventions) == 5
+    for format in ("text", "json"):
+        result = runner.invoke(app, ["compare", POINT_P, "--format", format])
+        assert result.stdout == printer_for(format, width=None).doprint(table)
+    stacked = printer_for("text", width=60).doprint(table)
+    assert "\n  I (unclamped)  1.0443 1.0443 0.0000\n" in stacked
+
+
+def test_aligned_columns_are_as_wide_as_their_widest_cell():
+    """printers.tables.aligned: each column padded to its widest cell, two spaces between,
+    no trailing space; seeded random cells against the padding written out by hand."""
+    import random
+
+    from phongcalc.printers.tables import aligned
+
+    rng = random.Random(22)
+    for _ in range(50):
+        columns = rng.randint(1, 5)
+        rows = [
+            ["".join(rng.choice("ab [/]0.9-") for _ in range(rng.randint(0, 9)))
+             for _ in range(columns)]
+            for _ in range(rng.randint(1, 6))
+        ]
+        widths = [max(len(r[i]) for r in rows) for i in range(columns)]
+        want = [
+            "  ".join(c + " " * (w - len(c)) for c, w in zip(r, widths, strict=True)).rstrip()
+            for r in rows
+        ]
+        assert aligned(rows) == want, rows

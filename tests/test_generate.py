@@ -105,3 +105,42 @@ def test_sphere_variants_keep_the_geometry_and_vary_the_colours():
 def test_bad_count_is_refused(tmp_path):
     result = runner.invoke(app, ["generate", POINT_P, "--count", "0", "--out", str(tmp_path)])
     assert result.exit_code == 2 and "--count 0 must be 1 or more" in result.output
+
+
+def test_sheets_and_key_are_records_the_printers_write(tmp_path):
+    """A variant's question sheets and the class's key, as generate writes them, are the
+    printers' output for a QuestionSheet and an AnswerKey record."""
+    import csv
+    import json
+    from dataclasses import replace
+
+    from phongcalc.homework.generate import answers, places, variants
+    from phongcalc.homework.sheets import AnswerKey, KeyRow, QuestionSheet
+    from phongcalc.printers.base import printer_for
+
+    out = tmp_path / "week3"
+    result = runner.invoke(app, ["generate", POINT_P, "--count", "1", "--seed", "5",
+                                 "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    original = load_problem(POINT_P)
+    [v] = variants(original, 5, 1)
+    v = replace(v, title=f"{original.title} (variant 1)")
+    key = answers(v)
+    sheet = QuestionSheet(v, key.asked, places(original), None)
+    md = (out / "q08-point-p-v01-question.md").read_text(encoding="utf-8")
+    tex = (out / "q08-point-p-v01-question.tex").read_text(encoding="utf-8")
+    assert md == printer_for("markdown").doprint(sheet)
+    assert tex == printer_for("latex").doprint(sheet)
+    data = json.loads((out / "q08-point-p-key.json").read_text(encoding="utf-8"))
+    row = data["variants"][0]
+    record = AnswerKey("q08-point-p.toml", 5, data["places"], data["tolerance"], None, (
+        KeyRow(row["id"], row["variant"], row["file"], row["question"],
+               {n: tuple(x) if isinstance(x, list) else x for n, x in row["steps"].items()},
+               tuple(row["asked"])),
+    ))
+    assert json.loads(printer_for("json").doprint(record)) == data
+    cells = list(csv.reader(printer_for("csv").doprint(record).splitlines()))
+    assert cells == list(csv.reader(
+        (out / "q08-point-p-key.csv").read_text(encoding="utf-8").splitlines()
+    ))
+    assert cells[0][:4] == ["id", "variant", "file", "question"] and cells[0][-1] == "I"
