@@ -445,20 +445,19 @@ def formats_in(source: str) -> list[str]:
     import ast
     import re
 
-    found = []
-    for node in ast.walk(ast.parse(source)):
-        if isinstance(node, ast.FormattedValue) and node.format_spec is not None:
-            found.append(ast.unparse(node))
-        elif isinstance(node, ast.Call) and getattr(node.func, "id", "") == "format":
-            found.append(ast.unparse(node))
-        elif isinstance(node, ast.Call) and getattr(node.func, "attr", "") in ("ljust", "rjust"):
-            found.append(ast.unparse(node))
-        elif (
+    def is_format(node) -> bool:
+        if isinstance(node, ast.FormattedValue):
+            return node.format_spec is not None
+        if isinstance(node, ast.Call):
+            name = getattr(node.func, "id", "") or getattr(node.func, "attr", "")
+            return name in ("format", "ljust", "rjust")
+        return (
             isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mod)
             and isinstance(node.left, ast.Constant) and isinstance(node.left.value, str)
-            and re.search(r"%[-+ 0#]*\d*(\.\d+)?[dfgeis]", node.left.value)
-        ):
-            found.append(ast.unparse(node))
+            and re.search(r"%[-+ 0#]*\d*(\.\d+)?[dfgeis]", node.left.value) is not None
+        )
+
+    found = [ast.unparse(node) for node in ast.walk(ast.parse(source)) if is_format(node)]
     return found
 
 
