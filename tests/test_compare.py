@@ -182,8 +182,9 @@ def test_tables_format_no_number_themselves(path):
     assert number_formats(path) == []
 
 
-def test_compare_prints_through_the_printers():
+def test_compare_prints_through_the_printers(monkeypatch):
     """The command's text and JSON are the printers' output for the CompareTable record."""
+    monkeypatch.delenv("COLUMNS", raising=False)  # a pipe without COLUMNS: whole rows
     from phongcalc.answers.compare import CompareTable, compare_table
     from phongcalc.printers.base import printer_for
 
