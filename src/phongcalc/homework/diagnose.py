@@ -256,6 +256,7 @@ class Grader:
         self.lit = lit_channels(self.reference)
         self._evaluated = evaluated
         self._carried: dict = {}
+        self._matched: dict = {}
 
     @property
     def evaluated(self) -> list[tuple[Mistake, Steps]]:
@@ -304,23 +305,38 @@ class Grader:
     def mistake_match(self, steps: Steps, row, has_right, ok) -> bool:
         """Whether this mistake's steps give every value of the row (within the student's
         rounding), explaining each wrong one (see :func:`matches_steps`)."""
-        for j, g in enumerate(row):
-            M = steps.floats(g.key, g.light)
-            if M is None or len(M) != len(g.value):
+        return all(  # the last value first: a mistake changes the final answer most often
+            self.step_match(steps, row[j], has_right[j] and not ok[j])
+            for j in range(len(row) - 1, -1, -1)
+        )
+
+    def step_match(self, steps: Steps, g: Given, wrong: bool) -> bool:
+        """One value of a row against one mistake's step, decided once per distinct value (a
+        class's rows share most of their cells)."""
+        k = (id(steps), g.key, g.light, g.value, g.rounding, g.tolerance, wrong)
+        hit = self._matched.get(k)
+        if hit is None:
+            hit = self._matched[k] = self.step_matches(steps, g, wrong)
+            if len(self._matched) > 500_000:
+                self._matched.clear()
+        return hit
+
+    def step_matches(self, steps: Steps, g: Given, wrong: bool) -> bool:
+        M = steps.floats(g.key, g.light)
+        if M is None or len(M) != len(g.value):
+            return False
+        rounding = g.rounding * len(M) if len(g.rounding) == 1 else g.rounding  # one: all
+        for a, m, r in zip(g.value, M, rounding, strict=True):
+            if abs(a - m) > r + 1e-12:
                 return False
-            rounding = g.rounding * len(M) if len(g.rounding) == 1 else g.rounding  # one: all
-            for a, m, r in zip(g.value, M, rounding, strict=True):
-                if abs(a - m) > r + 1e-12:
-                    return False
-            if has_right[j] and not ok[j]:
-                R = self.steps.floats(g.key, g.light)
-                off = max(abs(m - r) for m, r in zip(M, R, strict=True)) > g.tolerance
-                half = max(abs(m - a) for m, a in zip(M, g.value, strict=True)) <= max(
-                    abs(r - a) for r, a in zip(R, g.value, strict=True)
-                ) / 2
-                if not (off and half):
-                    return False
-        return True
+        if not wrong:
+            return True
+        R = self.steps.floats(g.key, g.light)  # the mistake must be off the right value and
+        off = max(abs(m - r) for m, r in zip(M, R, strict=True)) > g.tolerance
+        half = max(abs(m - a) for m, a in zip(M, g.value, strict=True)) <= max(  # explain at
+            abs(r - a) for r, a in zip(R, g.value, strict=True)  # least half of the error
+        ) / 2
+        return off and half
 
     def reports(self, rows: list[list[Given]]) -> list[Report]:
         """A report per row of givens, in order; rows with the same values share one report
