@@ -255,10 +255,9 @@ def sheet_givens(problem) -> list[str]:
     def col(c):
         return "[" + ", ".join(terminating_text(x) for x in c) + "]"
 
-    number_text = terminating_text
     out = [f"ambient light I_a = {col(problem.I_a)}"]
     out.append(f"material k_a = {col(problem.k_a)}, k_d = {col(problem.k_d)}, "
-               f"k_s = {col(problem.k_s)}, n = {number_text(problem.n)}")
+               f"k_s = {col(problem.k_s)}, n = {terminating_text(problem.n)}")
     for i, light in enumerate(problem.lights, start=1):
         where = (
             f"at position {vec(light.position)}" if light.position is not None
@@ -268,7 +267,7 @@ def sheet_givens(problem) -> list[str]:
         if light.attenuation is not None:
             text += f", attenuation {vec(light.attenuation)}"
         if light.spot_direction is not None:
-            cutoff, e = number_text(light.spot_cutoff), number_text(light.spot_exponent)
+            cutoff, e = terminating_text(light.spot_cutoff), terminating_text(light.spot_exponent)
             toward = vec(light.spot_direction)
             text += f", spotlight toward {toward}, cutoff {cutoff}°, exponent {e}"
         if light.in_shadow:
@@ -276,10 +275,11 @@ def sheet_givens(problem) -> list[str]:
         out.append(text)
     if problem.sphere is not None:
         s = problem.sphere
-        out.append(f"a sphere of radius {number_text(s.radius)} at {vec(s.center)}, rendered at "
-                   f"{s.size}×{s.size} pixels")
+        out.append(f"a sphere of radius {terminating_text(s.radius)} at {vec(s.center)}, "
+                   f"rendered at {s.size}×{s.size} pixels")
         for o in problem.occluders:
-            out.append(f"an occluding sphere of radius {number_text(o.radius)} at {vec(o.center)}")
+            out.append(f"an occluding sphere of radius {terminating_text(o.radius)} at "
+                       f"{vec(o.center)}")
     elif problem.sweep is not None:
         s = problem.sweep
         out.append(f"the point moves from {vec(s.start)} to {vec(s.stop)} ({s.steps} samples); "
