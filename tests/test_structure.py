@@ -104,9 +104,9 @@ def test_the_cycle_check_finds_a_cycle():
 
 def test_the_graph_sees_imports_inside_functions():
     g = graph()
-    # Derivation._repr_markdown_ imports it
-    assert "phongcalc.printers.render" in g["phongcalc.explain.steps"]
-    # only under TYPE_CHECKING there
-    assert "phongcalc.explain.steps" not in g["phongcalc.printers.render"]
+    # Step.formula imports it
+    assert "phongcalc.printers.formulas" in g["phongcalc.explain.steps"]
+    # the printers read the records, never import them
+    assert "phongcalc.explain.steps" not in g["phongcalc.printers.text"]
     # the loader reads every section
     assert "phongcalc.model.scene" not in g["phongcalc.input.toml"]

@@ -5,8 +5,18 @@
 >>> d.value("I").decimal, d.value("I_unclamped").exact
 ((1.0, 1.0, 0.0), '[3√2/10 + 31/50, 3√2/10 + 31/50, 0]')
 
-The record shows itself in Jupyter (``_repr_markdown_``, ``_repr_latex_``), and ``print()``
-gives the terminal's text.
+Every record :func:`solve` returns (a point's Derivation, a sweep's SweepAnswer, a sphere's
+SphereAnswer) shares one protocol: ``.I`` is the displayed colour (floats: the point's, the
+brightest sample's, the brightest pixel's), ``.warnings`` what the reader should know, and the
+printers show it: Jupyter's ``_repr_markdown_`` and ``_repr_latex_``, ``print()``'s text.
+
+>>> for name in ("q08-point-p", "q09-grey-world-sweep", "s03-sphere-darkest"):
+...     r = solve(f"problems/{name}.toml")
+...     md, tex, text = r._repr_markdown_(), r._repr_latex_(), str(r)
+...     print(type(r).__name__, r.I, r.warnings, md[:2], tex[:2], text.splitlines()[0][:11])
+Derivation (1.0, 1.0, 0.0) () ## $$ Colour of p
+SweepAnswer (1.0, 1.0, 1.0) () ## $$ Grey world:
+SphereAnswer (1.0, 1.0, 0.0) () ## $$ Darkest pix
 """
 
 from __future__ import annotations
@@ -34,8 +44,6 @@ def solve_problem(problem: Problem, precision: str = "exact"):
     Approximate precisions carry each value's error against a 50-digit reference.
     """
     if not problem.is_point:  # a sweep or a sphere: answered by phongcalc.model.scene
-        from phongcalc.answers.records import solve_extension
-
         return solve_extension(problem, precision)
     if precision == "float64":  # plain Python floats: no numpy, no mpmath (fastpoint.py)
         from phongcalc.model.fastpoint import derivation
@@ -54,6 +62,17 @@ def solve_problem(problem: Problem, precision: str = "exact"):
     shading = shade(problem, precision)
     reference, why = reference_shading(problem)  # a value known right, not a fixed mp:50
     return with_warnings(derive(shading, reference), (why,) if why else ())
+
+
+def solve_extension(problem: Problem, precision: str):
+    """The answer ``solve`` gives for a sweep or a sphere problem."""
+    if problem.sweep is not None:
+        from phongcalc.answers.sweep import solve_sweep
+
+        return solve_sweep(problem, precision)
+    from phongcalc.answers.sphere import solve_sphere
+
+    return solve_sphere(problem, precision)
 
 
 def with_warnings(derivation, notes):

@@ -49,29 +49,24 @@ def solve_problem(problem, precision: str):
 
 def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
     """Print the outcomes in ``fmt``, or write them to ``out`` (figures of a handout beside it)."""
-    from phongcalc.printers.render import RENDERERS, plain_text
+    from phongcalc.answers.outcomes import Outcomes
+    from phongcalc.printers.base import printer_for
 
+    record = Outcomes(tuple(outcomes))
     if out is None:
-        rendered = RENDERERS[fmt.value](outcomes)
-        if isinstance(rendered, str):
-            sys.stdout.write(rendered)
-        else:
+        if fmt is Format.text:
             from rich.console import Console
 
-            Console(highlight=False).print(rendered)
+            Console(highlight=False).print(printer_for("text", terminal=True).doprint(record))
+        else:
+            sys.stdout.write(printer_for(fmt.value).doprint(record))
         return
     figures = {}
     if fmt in (Format.markdown, Format.latex):
         from phongcalc.printers.handout import write_figures
 
         figures = write_figures(outcomes, out, outputs)
-    if fmt is Format.text:
-        rendered = plain_text(outcomes)
-    elif fmt in (Format.markdown, Format.latex):
-        rendered = RENDERERS[fmt.value](outcomes, figures=figures)
-    else:
-        rendered = RENDERERS[fmt.value](outcomes)
-    outputs.write_text(out, rendered)
+    outputs.write_text(out, printer_for(fmt.value, figures=figures).doprint(record))
     from phongcalc.printers.escape import terminal
 
     said = f"wrote {out}" + "".join(f", {name}" for name in figures.values())
@@ -144,9 +139,9 @@ def solve(
       phongcalc solve q08-point-p -p float64           # with each value's rounding error
       phongcalc solve q09-grey-world-sweep --plot q9.png --csv q9.csv
     """
+    from phongcalc.answers.outcomes import Failure
     from phongcalc.input.toml import load_problem
     from phongcalc.output import begin
-    from phongcalc.printers.render import Failure
 
     check_precision(precision)
     outputs = begin(force, reads=files)
@@ -310,7 +305,7 @@ def list_(
       phongcalc solve q08-point-p      # solve one by the name shown
     """
     from phongcalc.answers.listing import list_problems
-    from phongcalc.printers.render import LISTING_PRINTERS
+    from phongcalc.printers.base import printer_for
 
     bundled = directory == Path("problems") and not directory.exists()
     if bundled:  # run outside a checkout: the problems that ship in the package
@@ -323,9 +318,8 @@ def list_(
     if not any(directory.glob("*.toml")):
         raise fail(f"{directory}: holds no .toml problem files; give the folder that has them.")
     listing = list_problems(directory, bundled)
-    shown = LISTING_PRINTERS[format.value](listing)
-    if isinstance(shown, str):
-        sys.stdout.write(shown)
+    if format is not ListFormat.text:
+        sys.stdout.write(printer_for(format.value).doprint(listing))
     else:
         from phongcalc.printers.plaintext import listing_plain
 
@@ -335,7 +329,7 @@ def list_(
         else:
             from rich.console import Console
 
-            Console().print(shown)
+            Console().print(printer_for("text", terminal=True).doprint(listing))
     for message in listing.errors:  # one line each on stderr, as every command reports a bad input
         fail(message)
     if listing.errors:

@@ -63,3 +63,18 @@ def printer_for(format: str, **settings) -> Printer:
     """The printer registered for ``format`` (a name of :data:`PRINTERS`)."""
     module, _, cls = PRINTERS[format].partition(":")
     return getattr(import_module(module), cls)(**settings)
+
+
+class Printable:
+    """What every answer of :func:`phongcalc.solve` shares: it shows itself through the
+    printers, never by a method of its own (Jupyter's Markdown and LaTeX, ``print()``'s
+    text at 100 columns)."""
+
+    def _repr_markdown_(self) -> str:
+        return printer_for("markdown").doprint(self)
+
+    def _repr_latex_(self) -> str:
+        return printer_for("latex", fragment=True).doprint(self)
+
+    def __str__(self) -> str:
+        return printer_for("text").doprint(self)

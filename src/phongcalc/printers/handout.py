@@ -11,12 +11,15 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from phongcalc.printers.numbers import general, triple_text
+
 FIGURE_SIZE = 256  # pixels a side of a sphere's figure
 
 
 def figure_names(outcomes, out: Path) -> dict[int, Path]:
     """id(outcome) → the figure's path beside ``out``, for each sweep and sphere."""
-    from phongcalc.answers.records import SphereAnswer, SweepAnswer
+    from phongcalc.answers.sphere import SphereAnswer
+    from phongcalc.answers.sweep import SweepAnswer
 
     pictures = [o for o in outcomes if isinstance(o, (SweepAnswer, SphereAnswer))]
     # The handout names its figure in Markdown and in \includegraphics: a name of letters,
@@ -28,7 +31,7 @@ def figure_names(outcomes, out: Path) -> dict[int, Path]:
 
 def write_figures(outcomes, out: Path, outputs) -> dict[int, str]:
     """Each sweep's plot and each sphere's picture beside ``out``; id(outcome) → file name."""
-    from phongcalc.answers.records import SweepAnswer
+    from phongcalc.answers.sweep import SweepAnswer
 
     paths = figure_names(outcomes, out)
     outputs.plan([*outputs.planned, *paths.values()])
@@ -49,3 +52,66 @@ def write_figures(outcomes, out: Path, outputs) -> dict[int, str]:
 
         outputs.write_with(path, save)
     return {key: path.name for key, path in paths.items()}
+
+
+# The words of a handout around its numbers: shared by the Markdown and LaTeX printers ----------
+def scene_lines(answer) -> list[str]:
+    """A sweep's or a sphere's scene in words: what moves or is drawn, the lights, the eye."""
+    p = answer.problem
+    if p.sweep is not None:
+        sweep = p.sweep
+        first = (
+            f"The point moves from {triple_text(sweep.start)} to {triple_text(sweep.stop)} in "
+            f"{sweep.steps} samples; N = {triple_text(p.N)} stays fixed."
+        )
+    else:
+        sphere = p.sphere
+        first = (
+            f"A sphere of radius {general(float(sphere.radius))} around "
+            f"{triple_text(sphere.center)}, rendered {answer.size}×{answer.size}, {view(p)}; "
+            "row 0 is the top."
+        )
+    return [first, *scene_description(p)]
+
+
+def view(p) -> str:
+    return "orthographic along −V" if p.eye is None else "perspective from the eye"
+
+
+def scene_description(p) -> list[str]:
+    """The lights and the eye, in words, for a handout."""
+    lines = []
+    for i, light in enumerate(p.lights):
+        where = (
+            f"toward L = {triple_text(light.L)}"
+            if light.position is None
+            else f"at {triple_text(light.position)}"
+        )
+        extra = []
+        if light.attenuation is not None:
+            extra.append("attenuation (a, b, c) = " + triple_text(light.attenuation))
+        if light.spot_direction is not None:
+            extra.append(
+                f"a spotlight along D = {triple_text(light.spot_direction)}, cutoff "
+                f"{general(float(light.spot_cutoff))}°, exponent "
+                f"{general(float(light.spot_exponent))}"
+            )
+        if light.in_shadow:
+            extra.append("in shadow")
+        tail = f" ({'; '.join(extra)})" if extra else ""
+        lines.append(f"Light {i + 1}: I_L = {triple_text(light.I_L)} {where}{tail}.")
+    if p.eye is not None:
+        lines.append(f"The eye is at {triple_text(p.eye)}.")
+    else:
+        lines.append(f"The eye looks along −V, V = {triple_text(p.V)} (orthographic).")
+    lines.append(
+        f"Material: k_a = {triple_text(p.k_a)}, k_d = {triple_text(p.k_d)}, "
+        f"k_s = {triple_text(p.k_s)}, n = {general(float(p.n))}; I_a = {triple_text(p.I_a)}; "
+        f"model {p.model}."
+    )
+    return lines
+
+
+def out_point(out) -> str:
+    """The point a derivation is at, from its title (a sweep's sample, a sphere's pixel)."""
+    return out.title.rsplit(", at ", 1)[-1] if ", at " in out.title else "the file's point"

@@ -184,6 +184,15 @@ def short(x: float, digits: int = DIGITS) -> str:
     return f"{x:.{digits}g}" if x != 0 else "0"
 
 
+def general(x: float) -> str:
+    """A float as ``%g`` shows it (six significant digits): an expected answer, a cutoff.
+
+    >>> general(1.04), general(0.0), general(180.0)
+    ('1.04', '0', '180')
+    """
+    return f"{x:g}"
+
+
 def vector_text(parts, latex: bool = False) -> str:
     inner = ", ".join(parts)
     return rf"\langle {inner} \rangle" if latex else f"⟨{inner}⟩"
@@ -227,7 +236,7 @@ def round_significant(q: Fraction, digits: int = DIGITS) -> Fraction:
     if q == 0:
         return Fraction(0)
     a = abs(q)
-    e = len(str(a.numerator)) - len(str(a.denominator))  # 10^(e−1) ≤ a < 10^(e+1)
+    e = decimal_digits(a.numerator) - decimal_digits(a.denominator)  # 10^(e−1) ≤ a < 10^(e+1)
     while Fraction(10) ** e <= a:
         e += 1
     while Fraction(10) ** (e - 1) > a:
@@ -308,6 +317,200 @@ def root_approx(q: Fraction):
         return v, abs(v) * Fraction(1, 10 ** (prec - 3)) + Fraction(1, 10 ** (prec * 4))
 
     return approx
+
+
+
+# Unbounded integers: no str(int) beyond Python's 4,300-digit limit -----------------------------
+LOG10_2 = math.log10(2)
+
+
+def decimal_digits(n: int) -> int:
+    """How many decimal digits |n| has (1 for 0), without converting it to a string.
+
+    >>> decimal_digits(0), decimal_digits(999), decimal_digits(-1000), decimal_digits(10**5000)
+    (1, 3, 4, 5001)
+    """
+    n = abs(n)
+    if n < 10**15:
+        return len(str(n))
+    d = int(n.bit_length() * LOG10_2)  # within one of the count
+    return d + 1 if n >= 10**d else d
+
+
+def int_text(n: int) -> str:
+    """All of n's digits, whatever its size (Decimal writes them; str() stops at 4,300).
+
+    >>> len(int_text(10**5000)), int_text(-42)
+    (5001, '-42')
+    """
+    if abs(n) < 10**4000:
+        return str(n)
+    return format(Decimal(n), "f")
+
+
+def ratio_text(q: Fraction) -> str:
+    """A fraction as ``p/q`` (``str(Fraction)``), whatever the size of its terms."""
+    if q.denominator == 1:
+        return int_text(q.numerator)
+    return f"{int_text(q.numerator)}/{int_text(q.denominator)}"
+
+
+# Values of a derivation: the decimal, ≈ or =, an error, the colour ------------------------------
+def value_decimals(value) -> list:
+    """The float64 components of a :class:`~phongcalc.explain.steps.Value`."""
+    return [value.decimal] if value.kind == "scalar" else list(value.decimal)
+
+
+def decimal_text(value, digits: int = DIGITS) -> str:
+    """The value's decimal to ``digits`` significant digits (no ≈)."""
+    return join([short(x, digits) for x in value_decimals(value)], value.kind)
+
+
+def approx_text(value, digits: int = DIGITS) -> str:
+    """The decimal, with ≈ before it when the digits shown round the value.
+
+    An exact value carries its own (:attr:`Value.beside`), decided on the exact number."""
+    if value.beside is not None and digits == DIGITS:
+        return value.beside
+    text = decimal_text(value, digits)
+    return f"≈ {text}" if rounds(value_decimals(value), digits) else f"= {text}"
+
+
+def error_text(error: float) -> str:
+    """An error against the reference, to two significant digits: ``8.1e-17``."""
+    return f"{error:.2g}"
+
+
+def shown(value) -> str:
+    """``exact ≈ decimal`` when the two read differently, ``≈ decimal`` for a rounded value."""
+    if value.exact is None:
+        err = f"   (error {error_text(value.error)})" if value.error else ""
+        return ("≈ " if value.rounded else "") + value.text + err
+    if value.rounded:  # the exact form is too long to show: text is its rounded decimal
+        return f"≈ {value.text}"
+    approx_ = approx_text(value)
+    return value.text if approx_ == f"= {value.text}" else f"{value.text} {approx_}"
+
+
+def relation(value) -> str:
+    """``= value`` or ``≈ value``: what follows a formula."""
+    text = shown(value)
+    return text if text.startswith("≈ ") else "= " + text
+
+
+def decimal_latex(value, digits: int = DIGITS) -> str:
+    """The value's decimal in LaTeX: 8.083e-12 as 8.083 \\times 10^{-12}."""
+    parts = [latex_number(short(x, digits)) for x in value_decimals(value)]
+    return join(parts, value.kind, latex=True)
+
+
+def value_latex(value) -> str:
+    """``= exact \\approx decimal``, ``= value`` or ``\\approx decimal``, as LaTeX."""
+    if value.exact_latex is not None and not value.rounded:
+        if value.beside_latex is not None:
+            if value.beside == f"= {value.text}":
+                return f"= {value.exact_latex}"
+            return f"= {value.exact_latex} {value.beside_latex}"
+        if decimal_text(value) == value.text:
+            return f"= {value.exact_latex}"
+        rel = r"\approx" if rounds(value_decimals(value)) else "="
+        return f"= {value.exact_latex} {rel} {decimal_latex(value)}"
+    return (r"\approx " if value.rounded else "= ") + value.latex
+
+
+def eight_bit(x: float) -> int:
+    """A channel as a display shows it: clamped to [0, 1], then the nearest of 0 … 255."""
+    return round(255 * min(1.0, max(0.0, x)))
+
+
+def swatch_rgb(xs) -> tuple[int, int, int]:
+    """A colour's 8-bit channels (a Value's decimals, or floats)."""
+    xs = xs.decimal if hasattr(xs, "decimal") else xs
+    return tuple(eight_bit(x) for x in xs)
+
+
+def hex_colour(rgb) -> str:
+    """8-bit channels as a hex code without ``#``: ``ffff00``."""
+    return "".join(f"{c:02x}" for c in rgb)
+
+
+def hexcode(value) -> str:
+    """A colour value's hex code without ``#``, as its swatch shows it."""
+    return hex_colour(swatch_rgb(value))
+
+
+def step_number(number: int) -> str:
+    """A step's number in the terminal, right-aligned in two columns: `` 1.`` … ``12.``."""
+    return f"{number:>2}."
+
+
+def padded(text: str, width: int) -> str:
+    """Text left-aligned in a column of ``width`` characters (a label before its numbers)."""
+    return f"{text:<{width}}"
+
+
+def g4(x: float) -> str:
+    """A float to four significant digits, as a key point, a pixel's dot product or a table
+    cell shows it (``%.4g``: 0.7071, 1.153, -0.004587)."""
+    return f"{x:.4g}"
+
+
+def triple_text(c) -> str:
+    """A triple as shown: given fractions exactly, computed floats to 4 digits."""
+    if all(isinstance(x, Fraction) for x in c):
+        return "[" + ", ".join(fraction_text(x) for x in c) + "]"
+    return floats_text(c)
+
+
+def triple_equals(c) -> str:
+    """``= [0.12, 0.12, 0]``, or ``≈ [1.153, …]`` when the four digits round."""
+    if all(isinstance(x, Fraction) for x in c):  # given fractions: exact unless cut short
+        return ("= " if all(shows_exactly(x) for x in c) else "≈ ") + triple_text(c)
+    return ("≈ " if rounds(c) else "= ") + triple_text(c)
+
+
+def round_trip(x) -> str:
+    """A float as its shortest decimal that reads back as it (``repr``): a CSV cell.
+
+    >>> round_trip(0.1), round_trip(1e-20), round_trip(2)
+    ('0.1', '1e-20', '2.0')
+    """
+    return repr(float(x))
+
+
+def cell(x) -> str:
+    """A CSV cell: a float's round trip, a missing value empty, anything else as text."""
+    if x is None:
+        return ""
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, int):
+        return int_text(x)
+    if isinstance(x, float):
+        return round_trip(x)
+    return str(x)
+
+
+def mp_text(ar, x, digits: int) -> str:
+    """An mpmath value of arithmetic ``ar`` to ``digits`` digits, or to those its certificate
+    vouches for.
+
+    A certified reference (:func:`phongcalc.model.engine.reference_shading`) is right to a
+    relative ``tol`` above ``floor`` and to ``tol·floor`` absolutely below it: there it shows
+    only the digits that bound leaves right, and 0 when it is below the bound (an exact 0 the
+    arithmetic reaches as a rounding residue)."""
+    certificate = getattr(ar, "certificate", None)
+    if certificate is not None:
+        mp = ar.mp
+        tol, floor = certificate
+        bound = tol * floor
+        if abs(x) <= bound:
+            return "0"
+        if abs(x) < floor:
+            digits = min(digits, int(mp.floor(mp.log10(abs(x) / bound))))
+            if digits < 1:
+                return "0"
+    return tidy(ar.mp.nstr(x, digits))
 
 
 # Number formats moved here from the model's modules (float64 text, certified digits, mpmath's

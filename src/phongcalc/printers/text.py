@@ -1,11 +1,314 @@
-"""Terminal text: rich renderables for a terminal, plain characters for a pipe."""
+"""Terminal text: rich renderables for a terminal, plain characters for a pipe or a file.
+
+``TextPrinter(terminal=True).doprint(record)`` gives a rich renderable (the command line
+prints it on a console that knows the terminal); ``TextPrinter().doprint(record)`` the same
+characters as plain text, ``width`` columns wide (100 unless told: ``print()``, ``-o FILE``).
+rich is imported only when a record is printed.
+"""
 
 from __future__ import annotations
 
 from phongcalc.printers.base import Printer
+from phongcalc.printers.escape import terminal
+from phongcalc.printers.numbers import (
+    approx,
+    eight_bit,
+    floats_text,
+    g4,
+    general,
+    hex_colour,
+    padded,
+    relation,
+    step_number,
+    swatch_rgb,
+    triple_equals,
+    triple_text,
+)
+
+INDENT = 4  # a step's lines hang under its title
+LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
+
+
+class Hanging:
+    """Lines that wrap under their own first character, ``indent`` columns in."""
+
+    def __init__(self, lines, indent: int = INDENT):
+        self.lines, self.indent = lines, indent
+
+    def __rich_console__(self, console, options):
+        from rich.segment import Segment
+        from rich.text import Text
+
+        width = max(20, options.max_width - self.indent)
+        for line in self.lines:
+            for part in line.wrap(console, width):
+                part.rstrip()
+                out = Text(" " * self.indent)
+                out.append_text(part)
+                if out.cell_len <= options.max_width:
+                    # A line that fits goes out as its segments, as the Text would, without
+                    # being wrapped again (the explorer redraws this on every key).
+                    yield from out.render(console)
+                    yield Segment.line()
+                else:  # too narrow even for 20 columns: the console folds it
+                    yield out
+
+
+def hanging(*lines, indent: int = INDENT) -> Hanging:
+    return Hanging(lines, indent)
+
+
+def listing_cells(row) -> tuple[str, ...]:
+    """file, title, source, expected I, phongcalc's I: the listing's columns as text."""
+    if row.error is not None:
+        return (row.file, "(error: below)", "", "", "")
+    want = floats_text(row.expected, 6) if row.expected else "—"
+    got = approx(row.I) if row.I is not None else f"{row.kind}: see phongcalc solve"
+    return (row.file, row.title, row.source, want, got)
+
+
+class ListingView:
+    """The listing for a terminal: a table where its five columns fit (the file column is never
+    cut: its names are typed), else a block per problem, one line per column; nothing dropped.
+    A rich renderable that picks its layout from the width it is given."""
+
+    def __init__(self, listing):
+        self.listing = listing
+
+    def __rich_console__(self, console, options):
+        from rich.table import Column, Table
+        from rich.text import Text
+
+        listing = self.listing
+        if listing.bundled:
+            head = f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
+            yield Text(terminal(head), overflow="fold")
+        name_width = max([len(r.file) for r in listing.rows] + [4])
+        rows = []
+        for row in listing.rows:
+            cells = [Text(terminal(c), overflow="fold") for c in listing_cells(row)]  # no markup
+            if row.error is not None:
+                cells[1].stylize("red")
+            rows.append(cells)
+        if options.max_width >= name_width + 4 * 12 + 16:  # room for every column
+            table = Table(
+                Column("file", no_wrap=True, min_width=name_width),
+                *(Column(h, overflow="fold") for h in LISTING_HEAD[1:]),
+            )
+            for cells in rows:
+                table.add_row(*cells)
+            yield table
+            return
+        for name, *rest in rows:  # narrow: the name on its own line, folded if need be, not cut
+            name.stylize("bold")
+            yield name
+            for head, cell in zip(LISTING_HEAD[1:], rest, strict=True):
+                if cell.plain:
+                    yield Text(f"  {head}: ", overflow="fold") + cell
+
+
+def plain(renderable, width: int = 100) -> str:
+    """What a console without colour prints of ``renderable``, ``width`` columns wide."""
+    from io import StringIO
+
+    from rich.console import Console
+
+    buffer = StringIO()
+    Console(
+        file=buffer, width=width, color_system=None, highlight=False, force_jupyter=False
+    ).print(renderable)
+    return buffer.getvalue()
+
+
+def check_lines(checks: dict, expected: dict) -> list:
+    """A picture's [expected] checks, one line each."""
+    from rich.text import Text
+
+    out = []
+    for key, ok in checks.items():
+        mark, style = ("✓ matches", "green") if ok else ("✗ differs from", "bold red")
+        out.append(Text(f"{mark} the expected {key} = {triple_text(expected[key])}", style=style))
+    return out
+
+
+def picture_head(p, precision: str) -> list:
+    """Title, meta line and reading of a sweep's or a sphere's answer."""
+    from rich.text import Text
+
+    parts = [Text(terminal(p.title), style="bold underline")]
+    meta = [p.path] + ([p.source] if p.source else [])
+    meta += [f"model: {p.model}", f"precision: {precision} (the batch path)"]
+    parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
+    if p.reading:
+        parts.append(Text(f"Reading: {terminal(p.reading)}", style="italic"))
+    return parts
+
+
+def pixel_text(model: str, px) -> str:
+    """Where a sphere's pixel is and its dot products: ``pixel (row 31, col 173), N̂·L̂ = …``."""
+    spec = "R̂·V̂" if model == "phong" else "N̂·Ĥ"
+
+    def dots(values):
+        return ", ".join("dropped" if v is None else g4(v) for v in values) or "no light"
+
+    return (
+        f"pixel (row {px.row}, col {px.col}), N̂·L̂ = {dots(px.N_dot_L)}, "
+        f"{spec} = {dots(px.R_dot_V)}"
+    )
 
 
 class TextPrinter(Printer):
-    """The text printer: one ``_print_<Record>`` method per record it prints."""
+    """The text printer: one ``_print_<Record>`` method per record it prints.
+
+    Settings: ``terminal=True`` for a rich renderable, else plain text ``width`` columns wide.
+    """
 
     format = "text"
+
+    def doprint(self, record):
+        """The record as a rich renderable (``terminal=True``) or as plain text."""
+        renderable = self.renderable(record)
+        if self.settings.get("terminal"):
+            return renderable
+        return plain(renderable, self.settings.get("width", 100))
+
+    def renderable(self, record):
+        """The record as a rich renderable, whatever the settings."""
+        return Printer.doprint(self, record)
+
+    def _print_Outcomes(self, outcomes):
+        from rich.console import Group
+        from rich.text import Text
+
+        parts = []
+        for k, out in enumerate(outcomes):
+            if k:
+                parts.append(Text(""))
+            parts.append(self.renderable(out))
+        return Group(*parts)
+
+    def _print_Failure(self, failure):
+        from rich.text import Text
+
+        return Text(terminal(failure.error), style="bold red")
+
+    def _print_Derivation(self, out):
+        from rich.console import Group
+        from rich.text import Text
+
+        parts = [Text(terminal(out.title), style="bold underline")]
+        meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
+        if out.source:
+            meta.insert(1, out.source)
+        parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
+        if out.reading:
+            parts.append(Text(f"Reading: {terminal(out.reading)}", style="italic"))
+        for sentence in out.plan:
+            parts.append(Text(sentence, style="cyan"))
+        for message in out.warnings:
+            parts.append(Text(f"Warning: {terminal(message)}", style="yellow"))
+        for number, step in enumerate(out.steps, start=1):
+            parts.extend(self.step(number, step))
+        parts.extend(self.answer(out))
+        return Group(*parts)
+
+    def step(self, number: int, step) -> list:
+        """A step's title, then its formula, the numbers put in and its value, hanging."""
+        from rich.text import Text
+
+        from phongcalc.printers.formulas import formula, inputs
+
+        head = Text(f"{step_number(number)} {step.title}", style="bold")
+        if step.skipped is not None:
+            head.append(f": skipped, since {step.skipped}.", style="dim")
+            return [hanging(head, indent=0)]
+        line = Text(formula(step))
+        filled = inputs(step)
+        if filled:
+            line.append(" = " + filled)
+        line.append(" ")
+        line.append(relation(step.value), style="bold green")
+        lines = [line] + [Text(f"→ {note}", style="yellow") for note in step.notes]
+        return [head, hanging(*lines)]
+
+    def answer(self, out) -> list:
+        """The colour on screen (a swatch, its value, its hex code) and the checks."""
+        from rich.text import Text
+
+        final = out.value("I")
+        r, g, b = swatch_rgb(final)
+        line = Text("Colour on screen: ")
+        line.append("      ", style=f"on rgb({r},{g},{b})")
+        line.append(f"  I {relation(final)}  (#{hex_colour((r, g, b))})", style="bold")
+        lines = [Text(""), line]
+        for key, ok in out.checks.items():
+            want = "[" + ", ".join(general(x) for x in out.expected[key]) + "]"
+            mark, style = ("✓ matches", "green") if ok else ("✗ differs from", "bold red")
+            lines.append(Text(f"{mark} the expected {key} = {want}", style=style))
+        return lines
+
+    def _print_SweepAnswer(self, answer):
+        from rich.console import Group
+        from rich.text import Text
+
+        from phongcalc.pictures.plot import chart_sweep
+
+        p, run = answer.problem, answer.run
+        parts = picture_head(p, run.precision)
+        sweep = p.sweep
+        parts.append(
+            Text(
+                f"The point moves from {triple_text(sweep.start)} to {triple_text(sweep.stop)} "
+                f"in {sweep.steps} steps; N = {triple_text(p.N)} stays fixed.",
+                style="cyan",
+            )
+        )
+        parts.append(chart_sweep(run))
+        axis = run.axis or "s"
+        for point in answer.points:
+            line = Text(f"  {padded(point.name, 24)}", style="bold")
+            if point.until is not None:
+                line.append(f"{axis} = {g4(point.x)} … {g4(point.until)}")
+            else:
+                line.append(f"{axis} = {g4(point.x)}")
+            if point.value is not None and not point.text.startswith(("R̂", "N̂", "largest")):
+                line.append(f", {g4(point.value)}")
+            if point.text:
+                line.append(f"  ({point.text})", style="dim")
+            parts.append(line)
+        parts.extend(check_lines(answer.checks, answer.expected))
+        return Group(*parts)
+
+    def _print_SphereAnswer(self, answer):
+        from rich.console import Group
+        from rich.text import Text
+
+        from phongcalc.printers.handout import view
+
+        p = answer.problem
+        parts = picture_head(p, answer.precision)
+        parts.append(
+            Text(f"Rendered {answer.size}×{answer.size}, {view(p)}; row 0 is the top.",
+                 style="cyan")
+        )
+        for name, px, analytic in answer.rows():
+            r, g, b = (eight_bit(x) for x in px.I)
+            line = Text(f"{padded(name.capitalize(), 10)} ", style="bold")
+            line.append("    ", style=f"on rgb({r},{g},{b})")
+            line.append(f" I {triple_equals(px.I_unclamped)}", style="bold")
+            if px.I_unclamped != px.I:
+                line.append(f" → {triple_text(px.I)}", style="bold")
+            line.append(f"  at {pixel_text(p.model, px)}")
+            parts.append(line)
+            what = "ambient only" if name == "darkest" else "every term at its maximum"
+            style = "green" if analytic.reached else "yellow"
+            note = Text(f"{padded('', 11)}analytic ({what}): {triple_text(analytic.I_unclamped)}")
+            if analytic.I_unclamped != analytic.I:
+                note.append(f" → {triple_text(analytic.I)}")
+            note.append(f"; {analytic.verdict}: {analytic.why}.", style=style)
+            parts.append(note)
+        parts.extend(check_lines(answer.checks, answer.expected))
+        return Group(*parts)
+
+    def _print_Listing(self, listing):
+        return ListingView(listing)

@@ -1,0 +1,224 @@
+"""The steps of one light: its direction, the diffuse term, the mirror direction, the highlight.
+
+Each function adds the steps of one part of the lecture's formula for one light to a
+:class:`~phongcalc.explain.steps.Builder` (``b``), in the order the lecture takes them;
+:func:`light_steps` calls them in turn. Every step keeps the numbers it puts in as
+:class:`~phongcalc.explain.values.Arg` values; its formula is the printers'.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from phongcalc.explain.values import Arg, Value
+from phongcalc.model.engine import LightShading, Shading
+from phongcalc.printers.numbers import fraction_text
+from phongcalc.problem import dot
+
+
+@dataclass
+class LightContext:
+    """What the steps of one light share: the builder, the light and its records."""
+
+    b: object  # the Builder
+    shading: Shading
+    rec: LightShading
+    ref: LightShading | None
+
+    @property
+    def i(self) -> int:
+        return self.rec.index
+
+    @property
+    def light(self):
+        return self.shading.problem.lights[self.i]
+
+    @property
+    def tag(self) -> str:
+        """`` (light 2)`` after each title where there is more than one light."""
+        return f" (light {self.i + 1})" if len(self.shading.problem.lights) > 1 else ""
+
+    def ref_of(self, name: str):
+        return self.ref and getattr(self.ref, name, None)
+
+    def add(self, key, title, x, kind, args=(), notes=(), ref=None, form=()) -> Value:
+        """A step of this light, titled with its tag, its error against ``ref`` (a name of
+        the reference's LightShading, ``key``'s own by default)."""
+        return self.b.add(key, title + self.tag, x, kind, self.ref_of(ref or key), args,
+                          notes=notes, light=self.i, form=form)
+
+    def skip(self, key, title, why):
+        self.b.skip(key, title + self.tag, why, light=self.i)
+
+
+def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None):
+    """The steps of one light, in the lecture's order; a light the plan drops is one step."""
+    c = LightContext(b, shading, rec, ref)
+    lp = rec.plan
+    if not lp.included:
+        b.skip("light", f"Light {c.i + 1}", lp.reason, light=c.i)
+        return
+    L_hat = direction_steps(c)
+    N_dot_L = incidence_step(c, L_hat)
+    factors: list[Arg] = []  # f_att, f_spot: they scale the diffuse and the specular term
+    if lp.attenuation:
+        factors.append(attenuation_step(c))
+    if lp.spotlight:
+        factors.append(spotlight_steps(c, L_hat))
+    I_L = Arg("I_L", "I_L", b.fmt.given(c.light.I_L, "colour"))
+    diffuse_step(c, I_L, N_dot_L, factors)
+    if not lp.specular:
+        why = lp.specular_reason
+        if lp.gated and lp.gate_changes:
+            why += (
+                "; this changes the answer: the bare lecture formula (gate_specular = false) "
+                "would give a highlight here"
+            )
+        c.skip("specular", "Specular term", why)
+        return
+    specular_steps(c, I_L, L_hat, N_dot_L, factors)
+
+
+def direction_steps(c: LightContext) -> Value:
+    """L = position − P for a point light, then L̂ = L / ‖L‖."""
+    p, fmt, light = c.shading.problem, c.b.fmt, c.light
+    L = p.light_vector(light)
+    if light.position is not None:
+        # L = position − P is exact whatever the precision: both are numbers of the problem.
+        L_given = c.add("L", "Direction toward the light", fmt.given(L, "vector"), "vector",
+                        (Arg("position", "position", fmt.given(light.position, "vector")),
+                         Arg("P", "P", fmt.given(p.P, "vector"))))
+    else:
+        L_given = fmt.given(L, "vector")
+    return c.add("L_hat", "Normalize the direction toward the light", c.rec.L_hat, "vector",
+                 (Arg("L", "L", L_given), Arg("norm_L", "‖L‖", fmt.root(dot(L, L)))))
+
+
+def incidence_step(c: LightContext, L_hat: Value) -> Value:
+    """N̂·L̂, the cosine of the angle of incidence (before max(0, ·))."""
+    facts = c.rec.plan.facts
+    notes = []
+    sign = facts.N_dot_L_sign if facts else None
+    if sign is not None and sign <= 0:
+        where = "grazes the surface" if sign == 0 else "is behind the surface"
+        notes.append(f"max(0, N̂·L̂) = 0: the light {where}, so it gives no diffuse light.")
+    return c.add("N_dot_L", "Cosine of the angle of incidence", c.rec.N_dot_L_raw, "scalar",
+                 (Arg("N_hat", "N̂", c.b.value("N_hat")), Arg("L_hat", "L̂", L_hat)),
+                 notes, ref="N_dot_L_raw")
+
+
+def attenuation_step(c: LightContext) -> Arg:
+    """f_att = 1/(a + b·d + c·d²), d = ‖L‖."""
+    fmt, light = c.b.fmt, c.light
+    L = c.shading.problem.light_vector(light)
+    a, b, cc = light.attenuation
+    f_att = c.add("attenuation", "Distance attenuation", c.rec.attenuation, "scalar",
+                  (Arg("a", "a", fmt.given(a, "scalar")), Arg("b", "b", fmt.given(b, "scalar")),
+                   Arg("c", "c", fmt.given(cc, "scalar")), Arg("d", "d", fmt.root(dot(L, L)))))
+    return Arg("f_att", "f_att", f_att)
+
+
+def spotlight_steps(c: LightContext, L_hat: Value) -> Arg:
+    """−L̂·D̂, then f_spot = max(0, −L̂·D̂)^e inside the cone (0 outside, 1 for 180°)."""
+    fmt, light = c.b.fmt, c.light
+    D = light.spot_direction
+    spot_cos = c.add("spot_cos", "Angle from the spotlight's axis", c.rec.spot_cos, "scalar",
+                     (Arg("L_hat", "L̂", L_hat), Arg("D", "D", fmt.given(D, "vector")),
+                      Arg("norm_D", "‖D‖", fmt.root(dot(D, D)))))
+    cutoff = light.spot_cutoff
+    cos_cut = fmt.value(c.shading.arith.cos_degrees(cutoff), "scalar")
+    facts = c.rec.plan.facts
+    inside = facts.inside_cone if facts else None
+    args = (
+        Arg("spot_cos", "−L̂·D̂", spot_cos),
+        Arg("cos_cutoff", f"cos {fraction_text(cutoff)}°", cos_cut),
+        Arg("e", "e", fmt.given(light.spot_exponent, "scalar")),
+    )
+    if cutoff == 180:  # OpenGL 2.1 §2.14.1: a cutoff of 180° is no spotlight at all
+        note = "spot_cutoff = 180° is no spotlight (OpenGL): f_spot = 1 whatever −L̂·D̂ and e."
+        case = "no_cone"
+    elif inside is False:
+        note = (f"−L̂·D̂ = {spot_cos.text} < cos {fraction_text(cutoff)}° = {cos_cut.text}: "
+                "the point is outside the cone, so the spotlight gives it no light.")
+        case = "outside"
+    else:
+        note = (f"−L̂·D̂ = {spot_cos.text} ≥ cos {fraction_text(cutoff)}° = {cos_cut.text}: "
+                "the point is inside the cone.")
+        case = "inside"
+    f_spot = c.add("spot", "Spotlight factor", c.rec.spot, "scalar", args, (note,), form=(case,))
+    return Arg("f_spot", "f_spot", f_spot)
+
+
+def diffuse_step(c: LightContext, I_L: Arg, N_dot_L: Value, factors: list[Arg]) -> None:
+    """I_L·k_d·max(0, N̂·L̂), times f_att and f_spot where the light has them."""
+    lp = c.rec.plan
+    if not lp.diffuse:
+        c.skip("diffuse", "Diffuse term", lp.diffuse_reason)
+        return
+    k_d = Arg("k_d", "k_d", c.b.fmt.given(c.shading.problem.k_d, "colour"))
+    c.add("diffuse", "Diffuse term", c.rec.diffuse, "colour",
+          (I_L, k_d, Arg("N_dot_L", "N̂·L̂", N_dot_L), *factors))
+
+
+def specular_steps(c, I_L: Arg, L_hat: Value, N_dot_L: Value, factors: list[Arg]) -> None:
+    """R̂ (or Ĥ), the cosine R̂·V̂ (or N̂·Ĥ), its power and the specular term."""
+    p, fmt, rec = c.shading.problem, c.b.fmt, c.rec
+    facts = rec.plan.facts
+    if p.model == "phong":
+        key, sym, pair = mirror_step(c, L_hat, N_dot_L)
+    else:
+        key, sym, pair = half_vector_step(c, L_hat)
+    notes = []
+    if facts and facts.mirror:
+        notes.append(f"{sym} = 1 exactly: the eye looks straight along the mirror direction.")
+    elif facts and (facts.spec_sign or 0) <= 0:
+        notes.append(f"max(0, {sym}) = 0: the eye is outside the highlight's half-space.")
+    spec_value = fmt.near_one(rec.spec_dot_raw, getattr(rec, "spec_gap", None),
+                              c.ref_of("spec_dot_raw"))
+    title = ("Cosine of the angle to the mirror direction" if p.model == "phong"
+             else "Cosine of the angle between N̂ and the half vector")
+    spec_cos = c.add(key, title, rec.spec_dot_raw if spec_value is None else spec_value,
+                     "scalar", pair, notes, ref="spec_dot_raw")
+    # Raise to the shininess n: max(0, R̂·V̂)^n
+    notes = []
+    if rec.plan.zero_power_zero:
+        notes.append(
+            "n = 0 and max(0, ·) = 0: phongcalc takes 0^0 = 1 (IEEE 754 pow, C, Python "
+            "and numpy do), so the specular term is I_L·k_s wherever the gate lets it "
+            "through."
+        )
+    bare_highlight = facts and ((facts.spec_sign or 0) > 0 or p.n == 0)
+    if not p.gate_specular and facts and facts.N_dot_L_sign <= 0 and bare_highlight:
+        notes.append(
+            "gate_specular = false: the bare lecture formula gives a highlight even though "
+            "the light is behind the surface."
+        )
+    factor = c.add("spec_factor", "Raise to the shininess n", rec.spec_factor, "scalar",
+                   (Arg(key, sym, spec_cos), Arg("n", "n", fmt.given(p.n, "scalar"))), notes,
+                   form=(key,))
+    # The specular term: I_L·k_s·max(0, R̂·V̂)^n
+    c.add("specular", "Specular term", rec.specular, "colour",
+          (I_L, Arg("k_s", "k_s", fmt.given(p.k_s, "colour")),
+           Arg("spec_factor", f"max(0, {sym})^n", factor), *factors), form=(key,))
+
+
+def mirror_step(c: LightContext, L_hat: Value, N_dot_L: Value):
+    """Reflect L̂ about N̂: R̂ = 2N̂(N̂·L̂) − L̂; the cosine to take is then R̂·V̂."""
+    N_hat = c.b.value("N_hat")
+    R_hat = c.add("R_hat", "Reflect L̂ about N̂", c.rec.R_hat, "vector",
+                  (Arg("N_hat", "N̂", N_hat), Arg("N_dot_L", "N̂·L̂", N_dot_L),
+                   Arg("L_hat", "L̂", L_hat)))
+    return "R_dot_V", "R̂·V̂", (Arg("R_hat", "R̂", R_hat), Arg("V_hat", "V̂", c.b.value("V_hat")))
+
+
+def half_vector_step(c: LightContext, L_hat: Value):
+    """Blinn-Phong's half vector Ĥ = (L̂ + V̂) / ‖L̂ + V̂‖; the cosine to take is then N̂·Ĥ."""
+    facts = c.rec.plan.facts
+    notes = []
+    if facts and facts.half_undefined:
+        notes.append(
+            "L̂ = −V̂, so L̂ + V̂ = 0 and Ĥ is undefined; phongcalc takes N̂·Ĥ = 0 (no highlight)."
+        )
+    H_hat = c.add("H_hat", "Half vector between L̂ and V̂", c.rec.H_hat, "vector",
+                  (Arg("L_hat", "L̂", L_hat), Arg("V_hat", "V̂", c.b.value("V_hat"))), notes)
+    return "N_dot_H", "N̂·Ĥ", (Arg("N_hat", "N̂", c.b.value("N_hat")), Arg("H_hat", "Ĥ", H_hat))

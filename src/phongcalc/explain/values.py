@@ -1,0 +1,386 @@
+"""The values of a derivation's steps: each number in its arithmetic's text, exact form and error.
+
+A :class:`Value` is what a step shows of one number (its float64 decimals for programs, its text
+and LaTeX in its precision, its exact form, its error against a reference); an :class:`Arg` a
+number a step puts in, by name. :class:`Formatter` makes them from the native values of one
+arithmetic; every digit is chosen by :mod:`phongcalc.printers.numbers`. The errors of shown
+decimals (:func:`shown_error`) and the colour check of approximate precisions
+(:func:`colour_warnings`) are computed here, well beyond float64.
+"""
+
+from __future__ import annotations
+
+from contextlib import nullcontext
+from dataclasses import dataclass, replace
+from fractions import Fraction
+from math import isqrt
+
+from phongcalc.errors import PrecisionError
+from phongcalc.lazy import lazy_module
+from phongcalc.model.arith import certified, certified_text
+from phongcalc.model.engine import Shading
+from phongcalc.printers.numbers import (
+    EXACT_TEXT_LIMIT,
+    ROOT_DIGITS,
+    beside_exact,
+    beside_join,
+    exact_decimal,
+    exact_text,
+    float_text,
+    fraction_text,
+    given_float,
+    hex_colour,
+    join,
+    latex_number,
+    mp_text,
+    ratio_text,
+    root_approx,
+    root_decimal,
+    root_text,
+    shows_exactly,
+    tidy,
+)
+
+np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
+
+
+@dataclass(frozen=True)
+class Value:
+    """A step's value: float64 for programs, its text in its precision, and its exact form."""
+
+    decimal: float | tuple[float, ...]
+    text: str
+    latex: str
+    exact: str | None = None
+    exact_latex: str | None = None
+    error: float | None = None  # |value − exact|, worst component, for approximate precisions
+    kind: str = "scalar"  # "scalar" | "vector" | "colour"
+    exact_code: str | tuple[str, ...] | None = None  # sympy syntax, one string per component
+    rounded: bool = False  # the text is a rounded decimal of the value (shown with ≈)
+    # Beside an exact form: its decimal with "= " (the decimal is the value) or "≈ " (right
+    # in every digit shown), decided on the exact value, never on its float64.
+    beside: str | None = None
+    beside_latex: str | None = None
+
+
+
+@dataclass(frozen=True)
+class Arg:
+    """A number a step puts in: its name (a JSON key), its symbol as shown, and its value."""
+
+    name: str
+    symbol: str
+    value: Value
+
+
+class Formatter:
+    """Formats native values of one arithmetic, with errors against an optional reference."""
+
+    def __init__(self, shading: Shading, reference: Shading | None):
+        self.ar = shading.arith
+        self.reference = reference
+        self.dtype = getattr(self.ar, "dtype", None)
+        self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
+
+    def value(self, x, kind: str, ref=None) -> Value:
+        decimal = plain_floats(self.ar, x)
+        error = None  # |value − reference|, for approximate precisions with a reference
+        rounded = False
+        beside = (None, None)
+        parts = list(x) if kind != "scalar" else [x]
+        if self.ar.exact:
+            fast = getattr(self.ar, "fast", False)  # phongcalc.model.surds: sympy's forms, no sympy
+            try:
+                texts = [exact_text(p) for p in parts]
+            except ValueError:  # an integer beyond Python's 4300-digit str limit
+                raise PrecisionError(
+                    "exact: a value has more than 4300 digits, beyond a readable derivation; "
+                    "choose --precision mp:50 or float64."
+                ) from None
+            if fast:
+                latexes = [p.latex() for p in parts]
+            else:
+                import sympy
+
+                latexes = [sympy.latex(p) for p in parts]
+            exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
+            if len(exact) > EXACT_TEXT_LIMIT:  # the decimals, right in each shown digit
+                texts = [tidy(p.certified_text() if fast else certified_text(p, 6)) for p in parts]
+                latexes = [latex_number(t) for t in texts]
+                rounded = True
+            code = tuple(str(p) for p in parts)
+            code = code[0] if kind == "scalar" else code
+            if not rounded:
+                beside = beside_join([exact_beside(p, fast) for p in parts], kind)
+        else:
+            exact = exact_latex = code = None
+            if hasattr(self.ar, "texts"):  # the float64 point path formats its own floats
+                texts = self.ar.texts(x)
+            elif self.dtype is not None:
+                texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
+            else:
+                shown_digits = min(self.ar.digits, 20)
+                texts = [mp_text(self.ar, p, shown_digits) for p in parts]
+                rounded = self.ar.digits > shown_digits
+            latexes = [latex_number(t) for t in texts]
+            if ref is not None:
+                refs = list(ref) if kind != "scalar" else [ref]
+                error = shown_error(texts, refs, self.ref_digits)
+        dec = decimal if kind != "scalar" else decimal[0]
+        return Value(
+            dec,
+            join(texts, kind),
+            join(latexes, kind, latex=True),
+            exact,
+            exact_latex,
+            error,
+            kind,
+            code,
+            rounded,
+            *beside,
+        )
+
+    def near_one(self, x, gap, ref) -> Value | None:
+        """R̂·V̂ (or N̂·Ĥ) that rounded to 1 but was raised as (1 − gap)^n: shown ``1 − gap``,
+        so the power's shown input is the one raised (None where the value shows as is)."""
+        if self.ar.exact or gap is None or x != 1 or not gap > 0:
+            return None
+        value = self.value(x, "scalar", ref)
+        gap_text = self.value(gap, "scalar").text
+        text = f"1 − {gap_text}"
+        error = None if ref is None else shown_error([text], [ref], self.ref_digits)
+        return replace(value, text=text, latex=latex_number(text), error=error)
+
+    def given(self, q, kind: str) -> Value:
+        """A number of the problem itself (a fraction, or a triple of them), as given."""
+        parts = list(q) if kind != "scalar" else [q]
+        texts = [fraction_text(p) for p in parts]
+        code = tuple(ratio_text(p) for p in parts)
+        dec = tuple(given_float(p) for p in parts) if kind != "scalar" else given_float(q)
+        text = join(texts, kind)
+        exact = text if self.ar.exact else None
+        beside = (
+            beside_join([beside_exact(p, None) for p in parts], kind) if exact else (None, None)
+        )
+        return Value(
+            dec,
+            text,
+            join([latex_number(t) for t in texts], kind, latex=True),
+            exact,
+            join([latex_number(t) for t in texts], kind, latex=True) if exact else None,
+            kind=kind,
+            exact_code=code[0] if kind == "scalar" else code,
+            rounded=not all(shows_exactly(p) for p in parts),
+            beside=beside[0],
+            beside_latex=beside[1],
+        )
+
+    def root(self, q: Fraction) -> Value:
+        """√q, a length given by the problem: ‖N‖ = √(N·N)."""
+        num, den = q.numerator, q.denominator
+        square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
+        inside = None if square or shows_exactly(q) else exact_decimal(q, ROOT_DIGITS)
+        if square or shows_exactly(q):  # q shows exactly: √q as such
+            text, latex = root_text(q)
+            rounded = False
+        elif inside is not None:  # q a terminating decimal, short enough to show: √q exactly
+            text, latex = f"√{inside}", rf"\sqrt{{{inside}}}"
+            rounded = False
+        else:  # q itself would show rounded (a float64 point's N·N): √q's certified decimal
+            text = latex = beside_exact(None, root_approx(q), 15)[0]
+            rounded = True
+        exact = text if self.ar.exact and not rounded else None
+        beside = (None, None)
+        if exact:
+            r = Fraction(isqrt(num), isqrt(den)) if square else None
+            beside = beside_join([beside_exact(r, root_approx(q))], "scalar")
+        return Value(
+            root_decimal(q),
+            text,
+            latex_number(latex),
+            exact,
+            latex if exact else None,
+            exact_code=f"sqrt({ratio_text(q)})",
+            rounded=rounded,
+            beside=beside[0],
+            beside_latex=beside[1],
+        )
+
+
+def reference_mpf(ctx, x):
+    """A reference value (mpmath, Decimal, Surd, sympy, Fraction or float) in context ``ctx``."""
+    from decimal import Decimal
+
+    if isinstance(x, Fraction | int):
+        x = Fraction(x)
+        return ctx.mpf(x.numerator) / x.denominator
+    if isinstance(x, Decimal):
+        return ctx.mpf(str(x))
+    if isinstance(x, float) or hasattr(x, "_mpf_"):
+        return ctx.mpf(x)
+    if hasattr(x, "rounded"):  # a Surd: exact, rounded here to the context's precision
+        q = x.rounded(ctx.prec + 10)
+        return ctx.mpf(q.numerator) / q.denominator
+    if getattr(x, "is_Rational", False):
+        return ctx.mpf(int(x.p)) / int(x.q)
+    return ctx.mpf(certified(x, ctx.dps).value)
+
+
+def shown_mpf(ctx, text: str):
+    """The number a shown decimal reads as: ``0.9271726499455306``, ``1e-08``, ``1 − 5e-17``."""
+    parts = text.split(" ")
+    if len(parts) == 3:
+        k, sign, delta = parts
+        return ctx.mpf(k) - ctx.mpf(delta) if sign == "−" else ctx.mpf(k) + ctx.mpf(delta)
+    return ctx.mpf(text)
+
+
+def round_up(ctx, x) -> float:
+    """x rounded up to 2 significant digits, as a float: the error shown is never too small."""
+    if x <= 0:
+        return 0.0
+    e = int(ctx.floor(ctx.log10(x))) - 1
+    m = int(ctx.ceil(x / ctx.mpf(10) ** e))
+    up = float(ctx.mpf(m) * ctx.mpf(10) ** e)
+    return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
+
+
+class DecimalContext:
+    """The few operations of an mpmath context that :func:`shown_error` and
+    :func:`colour_warnings` use, in the standard library's decimal: the float64 point path's
+    references are Decimals and fractions, and that path loads no mpmath (test_imports)."""
+
+    def __init__(self, dps: int):
+        import decimal
+
+        self.decimal = decimal
+        self.dps, self.prec = dps, 4 * dps  # prec: bits, as mpmath's (a Surd's rounding)
+        self.context = decimal.Context(prec=dps, Emin=-(10**9), Emax=10**9)
+
+    def mpf(self, x):
+        return self.context.create_decimal(x)
+
+    def log10(self, x):
+        return x.log10(self.context)
+
+    def floor(self, x):
+        return x.to_integral_value(self.decimal.ROUND_FLOOR, self.context)
+
+    def ceil(self, x):
+        return x.to_integral_value(self.decimal.ROUND_CEILING, self.context)
+
+    def nint(self, x):
+        return x.to_integral_value(self.decimal.ROUND_HALF_EVEN, self.context)
+
+
+def plain_reference(r) -> bool:
+    """Whether decimal holds reference ``r`` as well as mpmath (no mpmath or sympy value)."""
+    from decimal import Decimal
+
+    return isinstance(r, Fraction | int | float | Decimal) or hasattr(r, "rounded")
+
+
+def number_context(refs, dps: int):
+    """(context, the decimal context to compute in or None): decimal where every reference is
+    plain (:func:`plain_reference`), else mpmath, at ``dps`` digits."""
+    if all(map(plain_reference, refs)):
+        ctx = DecimalContext(dps)
+        return ctx, ctx.context
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx, None
+
+
+def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
+    """The largest distance of a shown decimal from its reference value, computed well beyond
+    float64 (mpmath, or decimal for plain references), rounded up to 2 significant digits
+    (docs/accuracy.md). A reference computed with ``ref_digits`` working digits counts as
+    exact to 10^−(ref_digits − 10) relative: a distance within that is no error the reference
+    can tell (0), and a distance is rounded up from the least it can be at that resolution
+    (0.120000005 vs 0.12: 5e-09).
+
+    >>> shown_error(["0.120000005"], [Fraction(3, 25)]), shown_error(["0.8"], [Fraction(4, 5)])
+    (5e-09, 0.0)
+    """
+    from decimal import localcontext
+
+    digits = ref_digits or 30
+    ctx, decimal_context = number_context(refs, min(max(60, digits + 20), 3000))
+    with localcontext(decimal_context) if decimal_context else nullcontext():
+        relative = ctx.mpf(10) ** -max(0, digits - 10)
+        worst = ctx.mpf(0)
+        for text, r in zip(texts, refs, strict=True):
+            v = reference_mpf(ctx, r)
+            err = abs(v) * relative
+            distance = abs(shown_mpf(ctx, text) - v)
+            if distance > err:  # rounded up above the reference's resolution, not for it
+                worst = max(worst, distance - err)
+        return round_up(ctx, worst)
+
+
+def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
+    """:func:`~phongcalc.printers.numbers.beside_exact` of one exact value (a Surd or sympy
+    number)."""
+    if fast:
+        from phongcalc.model.surds import Surd
+
+        x = Surd.of(p)
+        if x.is_rational:
+            return beside_exact(x.rational_value(), None)
+
+        def approx(bits):
+            v = x.rounded(bits)
+            return v, abs(v) / 2 ** (bits - 1)
+
+        return beside_exact(None, approx)
+    if getattr(p, "is_Rational", False):
+        return beside_exact(Fraction(int(p.p), int(p.q)), None)
+
+    def approx(bits):
+        digits = bits * 3 // 10
+        c = certified(p, digits)
+        sign, man, exp, _ = c.value._mpf_
+        v = (-1) ** sign * Fraction(int(man)) * Fraction(2) ** int(exp)
+        return v, abs(v) / 10 ** (digits - 1) if c.ok else Fraction(0)
+
+    return beside_exact(None, approx)
+
+
+def plain_floats(ar, x) -> tuple[float, ...]:
+    """A value of backend ``ar`` as a flat tuple of Python floats (its float64 decimals)."""
+    if hasattr(ar, "floats"):  # sympy, mpmath and the float64 point path: no numpy
+        f = ar.floats(x)
+        return tuple(f) if isinstance(f, tuple) else (f,)
+    return tuple(float(v) for v in np.ravel(ar.to_float(x)))
+
+
+def colour_warnings(shading: Shading, reference: Shading | None) -> tuple[str, ...]:
+    """A warning where an approximate precision's displayed colour (8 bits a channel) is not
+    the reference's: its error may be small beside the value, but the colour shown is wrong."""
+    if reference is None or shading.arith.exact:
+        return ()
+    from decimal import localcontext
+
+    mine_values = plain_floats(shading.arith, shading.I)
+    ref = reference.I if isinstance(reference.I, tuple) else tuple(reference.I)
+    ctx, decimal_context = number_context(ref, 40)
+
+    def eight_bit(values) -> tuple[int, ...]:
+        out = []
+        for x in values:
+            v = min(ctx.mpf(1), max(ctx.mpf(0), reference_mpf(ctx, x)))
+            out.append(int(ctx.nint(255 * v)))  # as the swatch and hex code round
+        return tuple(out)
+
+    with localcontext(decimal_context) if decimal_context else nullcontext():
+        mine, true = eight_bit(mine_values), eight_bit(ref)
+    if mine == true:
+        return ()
+    code, right = "#" + hex_colour(mine), "#" + hex_colour(true)
+    return (
+        f"{shading.precision}: the displayed colour {code} {list(mine)} is not the true one, "
+        f"{right} {list(true)} (from the reference): this precision's rounding changes the "
+        "colour shown; choose exact or mp:50.",
+    )

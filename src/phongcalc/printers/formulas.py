@@ -1,0 +1,152 @@
+"""The formula of every derivation step, as text and as LaTeX: one table keyed by step key.
+
+A :class:`~phongcalc.explain.steps.Step` holds its key, its inputs (:attr:`Step.args`, values
+by name) and the variant of its formula (:attr:`Step.form`: the specular cosine a Blinn-Phong
+step uses, a spotlight's case); the printers turn that into symbols here, so a new format is a
+new column of this table, not an edit of the derivation. Each entry is (formula, fill): the
+formula in symbols and the same formula with ``{name}`` where the number of the step's
+argument ``name`` goes.
+
+>>> from phongcalc.explain.steps import Step
+>>> formula(Step("N_hat", "Normalize the surface normal")), formula(Step("I", "Clamp"), latex=True)
+('N̂ = N / ‖N‖', 'I = \\\\min(1, I)')
+"""
+
+from __future__ import annotations
+
+# The specular cosine of each model: (text, LaTeX).
+SPEC_SYMBOLS = {
+    "R_dot_V": ("R̂·V̂", r"\hat{R} \cdot \hat{V}"),
+    "N_dot_H": ("N̂·Ĥ", r"\hat{N} \cdot \hat{H}"),
+}
+# The factors that scale a light's diffuse and specular term: (text, LaTeX) after the formula.
+FACTOR_SYMBOLS = {"f_att": ("·f_att", r" f_{att}"), "f_spot": ("·f_spot", r" f_{spot}")}
+
+
+def spec_symbol(step, latex: bool) -> str:
+    """R̂·V̂ (Phong) or N̂·Ĥ (Blinn-Phong): the step's form names the one it uses."""
+    key = next((f for f in step.form if f in SPEC_SYMBOLS), "R_dot_V")
+    return SPEC_SYMBOLS[key][latex]
+
+
+def factors(step, latex: bool) -> str:
+    """·f_att·f_spot: the factors among the step's arguments, in their order."""
+    return "".join(FACTOR_SYMBOLS[a.name][latex] for a in step.args if a.name in FACTOR_SYMBOLS)
+
+
+def scale(step, latex: bool) -> str:
+    """`` · {f_att} · {f_spot}``: where the factors' numbers go."""
+    op = r" \cdot " if latex else " · "
+    return "".join(op + "{" + a.name + "}" for a in step.args if a.name in FACTOR_SYMBOLS)
+
+
+def spot_fill(step, latex: bool) -> str:
+    case = step.form[0] if step.form else "inside"
+    if case == "no_cone":  # OpenGL 2.1 §2.14.1: a cutoff of 180° is no spotlight at all
+        return (r"1 \ (\cos 180^\circ = {cos_cutoff}\text{{: no cone}})" if latex
+                else "1 (cos 180° = {cos_cutoff}: no cone)")
+    if case == "outside":
+        return (r"0 \ (\text{outside: } {spot_cos} < {cos_cutoff})" if latex
+                else "0 (outside: {spot_cos} < {cos_cutoff})")
+    return r"\max(0, {spot_cos})^{{{e}}}" if latex else "max(0, {spot_cos})^{e}"
+
+
+def pair_fill(step, latex: bool) -> str:
+    """``{R_hat} · {V_hat}``: the dot product of the step's two arguments."""
+    a, b = (arg.name for arg in step.args[:2])
+    return "{" + a + "}" + (r" \cdot " if latex else " · ") + "{" + b + "}"
+
+
+def constant(text: str, latex: str | None = None):
+    """A table entry that is the same for every step of its key."""
+    return lambda step, as_latex: latex if as_latex and latex is not None else text
+
+
+# key → (formula, fill); each a function of (step, latex).
+FORMULAS = {
+    "N_hat": (constant("N̂ = N / ‖N‖", r"\hat{N} = N / \lVert N \rVert"),
+              constant("{N} / {norm_N}")),
+    "V_hat": (constant("V̂ = V / ‖V‖", r"\hat{V} = V / \lVert V \rVert"),
+              constant("{V} / {norm_V}")),
+    "ambient": (constant("I_a·k_a", r"I_a k_a"), constant("{I_a} ⊙ {k_a}", r"{I_a} \odot {k_a}")),
+    "light": (constant("—"), constant("")),
+    "L": (constant("L = position − P", r"L = \text{position} - P"),
+          constant("{position} − {P}", "{position} - {P}")),
+    "L_hat": (constant("L̂ = L / ‖L‖", r"\hat{L} = L / \lVert L \rVert"),
+              constant("{L} / {norm_L}")),
+    "N_dot_L": (constant("N̂·L̂", r"\hat{N} \cdot \hat{L}"), pair_fill),
+    "attenuation": (
+        constant("f_att = 1/(a + b·d + c·d²), d = ‖L‖",
+                 r"f_{att} = 1/(a + b d + c d^2), \quad d = \lVert L \rVert"),
+        constant("1/({a} + {b}·{d} + {c}·({d})²)", r"1/({a} + {b} \cdot {d} + {c} \cdot ({d})^2)"),
+    ),
+    "spot_cos": (
+        constant("−L̂·D̂ = −L̂·D / ‖D‖",
+                 r"-\hat{L} \cdot \hat{D} = -\hat{L} \cdot D / \lVert D \rVert"),
+        constant("−{L_hat} · {D} / {norm_D}", r"-{L_hat} \cdot {D} / {norm_D}"),
+    ),
+    "spot": (
+        constant("f_spot = max(0, −L̂·D̂)^e if −L̂·D̂ ≥ cos(cutoff), else 0",
+                 r"f_{spot} = \max(0, -\hat{L} \cdot \hat{D})^{e} \text{ if } "
+                 r"-\hat{L} \cdot \hat{D} \ge \cos(\text{cutoff}) \text{, else } 0"),
+        spot_fill,
+    ),
+    "diffuse": (
+        lambda s, latex: (r"I_L k_d \max(0, \hat{N} \cdot \hat{L})" if latex
+                          else "I_L·k_d·max(0, N̂·L̂)") + factors(s, latex),
+        lambda s, latex: (r"{I_L} \odot {k_d} \cdot \max(0, {N_dot_L})" if latex
+                          else "{I_L} ⊙ {k_d} · max(0, {N_dot_L})") + scale(s, latex),
+    ),
+    "R_hat": (
+        constant("R̂ = 2N̂(N̂·L̂) − L̂", r"\hat{R} = 2\hat{N}(\hat{N} \cdot \hat{L}) - \hat{L}"),
+        constant("2·{N_hat}·({N_dot_L}) − {L_hat}", r"2 \cdot {N_hat} \cdot ({N_dot_L}) - {L_hat}"),
+    ),
+    "H_hat": (
+        constant("Ĥ = (L̂ + V̂) / ‖L̂ + V̂‖",
+                 r"\hat{H} = (\hat{L} + \hat{V}) / \lVert \hat{L} + \hat{V} \rVert"),
+        constant("({L_hat} + {V_hat}) / ‖{L_hat} + {V_hat}‖",
+                 r"({L_hat} + {V_hat}) / \lVert {L_hat} + {V_hat} \rVert"),
+    ),
+    "R_dot_V": (constant(*SPEC_SYMBOLS["R_dot_V"]), pair_fill),
+    "N_dot_H": (constant(*SPEC_SYMBOLS["N_dot_H"]), pair_fill),
+    "spec_factor": (
+        lambda s, latex: (rf"\max(0, {spec_symbol(s, True)})^{{n}}" if latex
+                          else f"max(0, {spec_symbol(s, False)})^n"),
+        lambda s, latex: (r"\max(0, {" + s.args[0].name + "})^{{{n}}}" if latex
+                          else "max(0, {" + s.args[0].name + "})^{n}"),
+    ),
+    "specular": (
+        lambda s, latex: (rf"I_L k_s \max(0, {spec_symbol(s, True)})^{{n}}" if latex
+                          else f"I_L·k_s·max(0, {spec_symbol(s, False)})^n") + factors(s, latex),
+        lambda s, latex: (r"{I_L} \odot {k_s} \cdot {spec_factor}" if latex
+                          else "{I_L} ⊙ {k_s} · {spec_factor}") + scale(s, latex),
+    ),
+    "I_unclamped": (
+        constant("I = ambient + Σ diffuse + Σ specular",
+                 r"I = I_a k_a + \sum_L \left( \text{diffuse} + \text{specular} \right)"),
+        lambda s, latex: " + ".join("{" + a.name + "}" for a in s.args) or "0",
+    ),
+    "I": (constant("I = min(1, I)", r"I = \min(1, I)"),
+          constant("min(1, {I_unclamped})", r"\min(1, {I_unclamped})")),
+}
+
+
+def formula(step, latex: bool = False) -> str:
+    """The step's formula in symbols: ``N̂ = N / ‖N‖``."""
+    return FORMULAS[step.key][0](step, latex)
+
+
+def inputs(step, latex: bool = False) -> str:
+    """The formula with the step's numbers put in; an input shown rounded says so where it is
+    put in (``⟨1, 0, 1⟩ / ≈1.41421356237310``). Empty for a skipped step."""
+    if step.skipped is not None:
+        return ""
+    fill = FORMULAS[step.key][1](step, latex)
+    if not fill:
+        return ""
+    if latex:
+        numbers = {a.name: (r"\approx " if a.value.rounded else "") + a.value.latex
+                   for a in step.args}
+    else:
+        numbers = {a.name: ("≈" if a.value.rounded else "") + a.value.text for a in step.args}
+    return fill.format(**numbers)
