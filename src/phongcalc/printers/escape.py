@@ -29,6 +29,8 @@ from __future__ import annotations
 import re
 import unicodedata
 
+from phongcalc.printers.numbers import hex_digits
+
 # Bidi embeddings, overrides and isolates, and the marks: they reorder what the reader sees.
 BIDI = "\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
 LINE_BREAKS = "\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029"
@@ -42,7 +44,7 @@ def is_control(ch: str) -> bool:
 def shown_as(ch: str) -> str:
     """A control character as visible text: ``\\x1b``, ``\\u202e``."""
     code = ord(ch)
-    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+    return f"\\x{hex_digits(code, 2)}" if code < 0x100 else f"\\u{hex_digits(code, 4)}"
 
 
 def visible(text: str, keep: str = "") -> str:
@@ -166,7 +168,8 @@ def latex_char(ch: str) -> str:
         return r"\textbackslash{}" + shown_as(ch)[1:]
     if ord(ch) < 0x80 or ch in LATEX_LATIN1:
         return ch
-    return f"(U+{ord(ch):04X})"  # pdflatex has no glyph for it: name it rather than fail
+    # pdflatex has no glyph for it: name it rather than fail
+    return f"(U+{hex_digits(ord(ch), 4, upper=True)})"
 
 
 def latex(text: str) -> str:
@@ -287,7 +290,7 @@ def json_text(text: str) -> str:
     >>> json_text('"a\x9b31mb"')
     '"a\\u009b31mb"'
     """
-    return JSON_CONTROLS.sub(lambda m: f"\\u{ord(m.group(0)):04x}", text)
+    return JSON_CONTROLS.sub(lambda m: f"\\u{hex_digits(ord(m.group(0)), 4)}", text)
 
 
 # matplotlib -------------------------------------------------------------------------------------

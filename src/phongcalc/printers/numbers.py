@@ -131,7 +131,8 @@ def shows_exactly(q: Fraction) -> bool:
     (True, False, False)
     """
     if q.denominator == 1:
-        return abs(q.numerator) < 10**21 or fraction_text(q) == decimal_of_fraction(q, 60)
+        # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
+        return abs(q.numerator) < 10**21 or Fraction(Decimal(fraction_text(q))) == q
     return terminating(q) and fraction_text(q) == fraction_text(q, digits=10**6) and (
         "e" not in fraction_text(q)
     )
@@ -431,12 +432,21 @@ def swatch_rgb(xs) -> tuple[int, int, int]:
 
 def hex_colour(rgb) -> str:
     """8-bit channels as a hex code without ``#``: ``ffff00``."""
-    return "".join(f"{c:02x}" for c in rgb)
+    return "".join(hex_digits(c, 2) for c in rgb)
 
 
 def hexcode(value) -> str:
     """A colour value's hex code without ``#``, as its swatch shows it."""
     return hex_colour(swatch_rgb(value))
+
+
+def hex_digits(n: int, width: int, upper: bool = False) -> str:
+    """n in hexadecimal, zero-padded to ``width`` digits: a code point, a colour channel.
+
+    >>> hex_digits(0x1b, 2), hex_digits(0x202e, 4), hex_digits(0xe9, 4, upper=True)
+    ('1b', '202e', '00E9')
+    """
+    return f"{n:0{width}X}" if upper else f"{n:0{width}x}"
 
 
 def step_number(number: int) -> str:

@@ -1,0 +1,134 @@
+"""Every number phongcalc shows is formatted in one module: src/phongcalc/printers/numbers.py.
+
+The scan reads each module with :mod:`ast` and fails on a format specification for a number
+outside numbers.py: an f-string spec (``f"{x:.4g}"``, ``f"{c:02x}"``, ``f"{name:<24}"``), a
+``format(x, ".2e")`` or ``round(`` call, ``"%.3f" % x``, ``"{:.3f}".format(x)``, and tables
+laid out with ``.ljust``/``.rjust``/``.center``. And numbers.py shows a fraction of any size:
+10^5000-digit terms print without Python's 4,300-digit ``ValueError``.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+from decimal import Decimal
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from phongcalc.printers import numbers
+
+PACKAGE = Path(__file__).resolve().parents[1] / "src" / "phongcalc"
+HOME = "printers/numbers.py"
+
+# Modules other branches are still converting (issue 22): the lead empties this list as each
+# lands. Nothing may be added to it.
+BEING_CONVERTED = {
+    # the homework helper: check, grading, compare, bench
+    "homework/check.py", "homework/generate.py", "homework/mistakes.py",
+    "answers/compare.py", "answers/bench.py", "cli/bench.py", "cli/check.py",
+    # the model helper: float64 text, certified digits, mpmath's nstr move into numbers.py
+    "model/arith.py", "model/batch.py", "model/engine.py", "model/fastpoint.py",
+    "model/kernel.py", "model/plan.py", "model/scene.py", "model/surds.py",
+    # outside every helper's files this round (a spec each): explore's widths and colours,
+    # an exponent in a loader error, a memory size, a mesh's byte count, the sweep chart's axis
+    "explore/app.py", "explore/model.py", "explore/widgets.py", "input/toml.py",
+    "pictures/image.py", "pictures/mesh.py", "pictures/plot.py",
+}
+PERCENT_SPEC = re.compile(r"%[-+ #0]*\d*(?:\.\d+)?[diouxXeEfFgG]")
+BRACE_SPEC = re.compile(r"\{[^{}]*:[^{}]+\}")
+
+
+def format_specs(source: str) -> list[tuple[int, str]]:
+    """(line, what) of every format specification for a number in ``source``."""
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.FormattedValue) and node.format_spec is not None:
+            found.append((node.lineno, "f-string spec :" + ast.unparse(node.format_spec)[2:-1]))
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+            if node.func.id == "round" or (node.func.id == "format" and len(node.args) == 2):
+                found.append((node.lineno, f"{node.func.id}("))
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            attr, owner = node.func.attr, node.func.value
+            if attr in ("ljust", "rjust", "center"):
+                found.append((node.lineno, f".{attr}("))
+            elif (attr == "format" and isinstance(owner, ast.Constant)
+                  and isinstance(owner.value, str) and BRACE_SPEC.search(owner.value)):
+                found.append((node.lineno, "str.format spec"))
+        elif (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mod)
+              and isinstance(node.left, ast.Constant) and isinstance(node.left.value, str)
+              and PERCENT_SPEC.search(node.left.value)):
+            found.append((node.lineno, "% formatting"))
+    return found
+
+
+def modules() -> list[str]:
+    return sorted(p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py"))
+
+
+@pytest.mark.parametrize("module", [m for m in modules() if m != HOME and m not in BEING_CONVERTED])
+def test_no_number_is_formatted_outside_numbers_py(module):
+    specs = format_specs((PACKAGE / module).read_text(encoding="utf-8"))
+    assert not specs, (
+        f"src/phongcalc/{module} formats numbers itself: "
+        + "; ".join(f"line {line}: {what}" for line, what in specs)
+        + f"; call a function of {HOME} instead."
+    )
+
+
+def test_the_allow_list_names_only_modules_that_exist():
+    assert BEING_CONVERTED <= set(modules())
+
+
+@pytest.mark.parametrize(
+    "code",
+    [
+        'f"{x:.4g}"', 'f"{c:02x}"', 'f"{name:<24}"', '"%.3f" % x', 'format(x, ".2e")',
+        "round(x, 2)", 'name.ljust(10)', '"{:.3f}".format(x)', 'f"{x:{width}}"',
+    ],
+)
+def test_the_scan_finds_each_kind_of_spec(code):
+    assert format_specs(code), code
+
+
+@pytest.mark.parametrize("code", ['f"{x}"', '"{N} / {norm_N}".format(**t)', '"100%" + s'])
+def test_the_scan_lets_plain_text_through(code):
+    assert format_specs(code) == []
+
+
+# Numbers of any size -------------------------------------------------------------------------
+HUGE = 10**5000 + 7  # 5,001 digits: str() of it raises ValueError (the 4,300-digit limit)
+
+
+@pytest.mark.parametrize(
+    "q", [Fraction(HUGE, 3), Fraction(1, HUGE), Fraction(HUGE, HUGE - 1), Fraction(HUGE),
+          Fraction(-HUGE, 7)],
+    ids=["huge/3", "1/huge", "near 1", "huge", "-huge/7"],
+)
+def test_fractions_of_5000_digits_print(q):
+    with pytest.raises(ValueError):
+        str(q)
+    text = numbers.fraction_text(q)
+    assert len(text) < 40 and ("e" in text or text.startswith("1"))
+    assert numbers.shows_exactly(q) is False
+    assert numbers.significant_text(q) == numbers.beside_exact(q, None)[0]
+    assert numbers.triple_text((q, q, q)).count(",") == 2
+    assert numbers.exact_decimal(q, 40) is None
+    num, _, den = numbers.ratio_text(q).partition("/")  # every digit, for JSON's exact forms
+    assert Fraction(Decimal(num)) / Fraction(Decimal(den or "1")) == q
+
+
+def test_the_decimal_beside_a_huge_fraction_is_right():
+    """significant_text rounds the exact value: 10^5000/3 → 3.333e+4999."""
+    assert numbers.significant_text(Fraction(10**5000, 3)) == "3.333e+4999"
+    assert numbers.significant_text(Fraction(1, 3 * 10**5000)) == "3.333e-5001"
+    assert numbers.significant_text(Fraction(10**5000 + 1, 10**5000)) == "1"
+
+
+def test_digit_counts_and_integers_of_any_size():
+    for n in (0, 9, 10, 10**15 - 1, 10**15, 10**4299, 10**5000 - 1, 10**5000, 7**9000):
+        d = numbers.decimal_digits(n)
+        assert 10 ** (d - 1) <= max(n, 1) < 10**d
+    assert numbers.int_text(-(10**5000)) == "-1" + "0" * 5000
+    assert numbers.cell(10**5000).startswith("1000")
