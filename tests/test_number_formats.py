@@ -78,7 +78,7 @@ def test_no_number_is_formatted_outside_numbers_py(module):
 
 
 def test_the_allow_list_names_only_modules_that_exist():
-    assert BEING_CONVERTED <= set(modules())
+    assert set(modules()) >= BEING_CONVERTED
 
 
 @pytest.mark.parametrize(

@@ -1,7 +1,7 @@
 """``list`` without rich (phongcalc.printers.plaintext) prints rich's own characters.
 
 Source of truth: rich itself. ``listing_plain`` must give what ``Console().print`` of the
-listing's rich renderable (render.ListingView) writes, character for character, for seeded
+listing's rich renderable (text.ListingView) writes, character for character, for seeded
 random listings (wide East Asian characters, combining marks, emoji, long words, runs of
 spaces) at every width where rich chooses the block layout; and ``None`` (rich prints) where
 rich would style the output or draw the table.
@@ -21,7 +21,7 @@ from rich.console import Console
 
 from phongcalc.answers.listing import Listing, Row, list_problems
 from phongcalc.printers import plaintext
-from phongcalc.printers.render import ListingView
+from phongcalc.printers.text import ListingView
 
 ROOT = Path(__file__).resolve().parents[1]
 PIECES = ["a", "bc", "word", "Phong", "N̂·L̂", "√2/2", "≈", "—", "漢字", "ｶﾀｶﾅ", "🙂", "e\u0301",

@@ -70,3 +70,86 @@ def test_solve_answers_in_every_format(fmt):
         assert json.loads(result.stdout)[0]["I"] == [1.0, 1.0, 0.0]
     else:
         assert "3" in result.stdout and "10" in result.stdout  # 3√2/10 in its format's spelling
+
+
+# The printer layer: one printer per format, one method per record ------------------------------
+RECORD_CLASSES = ("Outcomes", "Failure", "Derivation", "SweepAnswer", "SphereAnswer", "Listing")
+
+
+@pytest.mark.parametrize("fmt", ["text", "markdown", "latex", "json", "csv"])
+def test_every_printer_prints_every_record(fmt):
+    """A printer of each format has a _print_ method for each record solve and list give."""
+    from phongcalc.printers.base import printer_for
+
+    printer = printer_for(fmt)
+    missing = [c for c in RECORD_CLASSES if not hasattr(printer, f"_print_{c}")]
+    assert missing in ([], ["Outcomes"]), missing  # CSV and JSON: Outcomes where it applies
+
+
+def test_no_record_prints_itself():
+    """The records hold values: no method of theirs returns text of a format."""
+    from phongcalc.answers.sphere import SphereAnswer
+    from phongcalc.answers.sweep import SweepAnswer
+    from phongcalc.explain.steps import Derivation
+
+    for record in (Derivation, SweepAnswer, SphereAnswer):
+        own = set(vars(record))
+        assert not own & {"markdown", "latex", "rich_text", "json_object", "_repr_markdown_",
+                          "_repr_latex_", "__str__"}, record
+
+
+def test_the_protocol_of_every_solve_record():
+    """.I, .warnings and the display methods, for a point, a sweep and a sphere alike."""
+    import phongcalc
+
+    for name in ("q08-point-p", "q09-grey-world-sweep", "s03-sphere-darkest"):
+        record = phongcalc.solve(f"problems/{name}.toml")
+        assert len(record.I) == 3 and all(isinstance(x, float) for x in record.I)
+        assert isinstance(record.warnings, tuple)
+        assert record._repr_markdown_().startswith("## ")
+        assert record._repr_latex_().startswith("$$\\begin{aligned}")
+        assert str(record).splitlines()[0] == record.problem.title if hasattr(
+            record, "problem") else str(record).startswith(record.title)
+
+
+def test_the_csv_of_a_sweep_is_what_solve_csv_writes(tmp_path):
+    from phongcalc.answers.sweep import solve_sweep
+    from phongcalc.input.toml import load_problem
+    from phongcalc.pictures.plot import write_csv
+    from phongcalc.printers.base import printer_for
+
+    answer = solve_sweep(load_problem("problems/q09-grey-world-sweep.toml"), "exact")
+    write_csv(answer.run, tmp_path / "q9.csv")
+    assert printer_for("csv").doprint(answer) == (tmp_path / "q9.csv").read_text(
+        encoding="utf-8").replace("\n", "\r\n")
+
+
+def test_csv_of_several_files_is_one_table_of_values():
+    import csv
+    import io
+
+    from phongcalc.answers.outcomes import Failure, Outcomes
+    from phongcalc.api import solve
+    from phongcalc.printers.base import printer_for
+
+    d = solve("problems/q08-point-p.toml", "float64")
+    text = printer_for("csv").doprint(Outcomes((d, Failure("bad.toml", "bad.toml: no [ambient]"))))
+    rows = list(csv.reader(io.StringIO(text)))
+    assert rows[0] == ["file", "key", "light", "r_or_value", "g", "b", "error"]
+    assert ["problems/q08-point-p.toml", "I", "", "1.0", "1.0", "0.0", "0.0"] in rows
+    assert rows[-1][:2] == ["bad.toml", "error"]
+
+
+def test_the_text_printer_gives_plain_text_or_a_renderable():
+    from phongcalc.api import solve
+    from phongcalc.printers.base import printer_for
+
+    d = solve("problems/q08-point-p.toml")
+    plain = printer_for("text").doprint(d)
+    assert plain == str(d) and "\x1b" not in plain
+    from rich.cells import cell_len
+
+    assert max(cell_len(line) for line in plain.splitlines()) <= 100
+    assert hasattr(printer_for("text", terminal=True).doprint(d), "__rich_console__")
+    narrow = printer_for("text", width=60).doprint(d)
+    assert max(cell_len(line) for line in narrow.splitlines()) <= 60

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from conftest import ROOT
 from phongcalc import load_problem, shade
-from phongcalc.answers.records import solve_sphere
+from phongcalc.answers.sphere import solve_sphere
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
 from phongcalc.input.toml import Where, problem_from_mapping

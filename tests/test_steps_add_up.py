@@ -17,10 +17,11 @@ from pathlib import Path
 
 import pytest
 
+from phongcalc.answers.outcomes import Outcomes
 from phongcalc.explain.steps import derive
 from phongcalc.input.toml import Where, load_problem, problem_from_mapping
 from phongcalc.model.engine import shade
-from phongcalc.printers.render import render_json, render_latex, render_markdown, render_text
+from phongcalc.printers.base import printer_for
 
 PROBLEMS = sorted(Path("problems").glob("*.toml"))
 
@@ -137,11 +138,11 @@ def assert_shown_everywhere(derivation, label: str) -> None:
     from rich.console import Console
 
     buffer = StringIO()
-    Console(file=buffer, width=10_000, color_system=None).print(render_text([derivation]))
+    Console(file=buffer, width=10_000, color_system=None).print(printer_for("text", terminal=True).doprint(derivation))
     text = buffer.getvalue()
-    markdown = render_markdown([derivation])
-    latex = render_latex([derivation]).replace(" \\\\\n&\\quad ", " ")  # long lines rejoined
-    (obj,) = json.loads(render_json([derivation]))
+    markdown = printer_for("markdown").doprint(derivation)
+    latex = printer_for("latex").doprint(derivation).replace(" \\\\\n&\\quad ", " ")  # long lines rejoined
+    (obj,) = json.loads(printer_for("json").doprint(Outcomes((derivation,))))
     computed = [s for s in derivation.steps if s.skipped is None]
     assert len(obj["steps"]) == len(derivation.steps)
     for step, js in zip(derivation.steps, obj["steps"], strict=True):
@@ -160,7 +161,7 @@ def assert_shown_everywhere(derivation, label: str) -> None:
 
 def assert_json_light_terms(derivation, label: str) -> None:
     """diffuse = I_L ⊙ k_d · max(0, N_dot_L) · attenuation · spot, from the JSON alone."""
-    (obj,) = json.loads(render_json([derivation]))
+    (obj,) = json.loads(printer_for("json").doprint(Outcomes((derivation,))))
     for light in obj["lights"]:
         if "skipped" in light or light["N_dot_L"] is None:
             continue

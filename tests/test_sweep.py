@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from phongcalc import load_problem, shade
-from phongcalc.answers.records import solve_sweep
+from phongcalc.answers.sweep import solve_sweep
 from phongcalc.cli import app
 from phongcalc.errors import ProblemError
 from phongcalc.input.toml import Where, problem_from_mapping

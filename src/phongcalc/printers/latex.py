@@ -116,8 +116,12 @@ class LatexPrinter(Printer):
         """A document of the record (of each outcome), or its display-math block."""
         if self.settings.get("fragment"):
             return self.fragment(record)
-        items = list(record) if isinstance(record, Outcomes) else [record]
-        body = [self.body(out) for out in items]
+        if not isinstance(record, Outcomes):
+            record = Outcomes((record,))
+        return Printer.doprint(self, record)
+
+    def _print_Outcomes(self, outcomes) -> str:
+        body = [self.body(out) for out in outcomes]
         return "\n".join([*PREAMBLE, *body, r"\end{document}", ""])
 
     def body(self, record) -> str:
@@ -239,3 +243,18 @@ class LatexPrinter(Printer):
             )
         body.append(r"\end{itemize}")
         return self.handout(answer, body)
+
+    def _print_Listing(self, listing) -> str:
+        """The problems of a folder as a table (a longtable would need a package: tabular)."""
+        from phongcalc.printers.text import LISTING_HEAD, listing_cells
+
+        rows = [" & ".join(latex_text(c) for c in listing_cells(row)) + r" \\"
+                for row in listing.rows]
+        return "\n".join([
+            rf"\section*{{Problems in {latex_text(listing.folder)}}}",
+            r"\begin{tabular}{lllll}",
+            " & ".join(latex_text(h) for h in LISTING_HEAD) + r" \\ \hline",
+            *rows,
+            r"\end{tabular}",
+            *(r"\par\noindent\textbf{Error.} " + latex_text(m) for m in listing.errors),
+        ])
