@@ -133,15 +133,12 @@ def assert_adds_up(derivation, label: str) -> int:
 
 def assert_shown_everywhere(derivation, label: str) -> None:
     """Each format shows every step's numbers (text, Markdown and LaTeX) or carries them (JSON)."""
-    from io import StringIO
 
-    from rich.console import Console
 
-    buffer = StringIO()
-    Console(file=buffer, width=10_000, color_system=None).print(printer_for("text", terminal=True).doprint(derivation))
-    text = buffer.getvalue()
+    text = printer_for("text", width=10_000).doprint(derivation)
     markdown = printer_for("markdown").doprint(derivation)
-    latex = printer_for("latex").doprint(derivation).replace(" \\\\\n&\\quad ", " ")  # long lines rejoined
+    latex = printer_for("latex").doprint(derivation)
+    latex = latex.replace(" \\\\\n&\\quad ", " ")  # long lines rejoined
     (obj,) = json.loads(printer_for("json").doprint(Outcomes((derivation,))))
     computed = [s for s in derivation.steps if s.skipped is None]
     assert len(obj["steps"]) == len(derivation.steps)
