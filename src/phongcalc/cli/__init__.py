@@ -8,7 +8,16 @@ the commands that need them.
 from __future__ import annotations
 
 # The commands register themselves on app when their modules are imported.
-from phongcalc.cli import bench, check, explore, render, shader, solve  # noqa: F401
+from phongcalc.cli import (  # noqa: F401
+    bench,
+    check,
+    evaluate,
+    explore,
+    listing,
+    render,
+    shader,
+    solve,
+)
 from phongcalc.cli.base import ORDER, app, fail, lazy_group, mesh_option, problem_argument
 
 __all__ = ["ORDER", "app", "fail", "main", "mesh_option", "problem_argument"]
