@@ -22,8 +22,8 @@ runner = CliRunner()
 ONE_POINT = [p for p in PROBLEMS if p.stem[0] in "qh" and "sweep" not in p.stem]
 
 
-def solve(path, fmt):
-    result = runner.invoke(app, ["solve", str(path), "--format", fmt])
+def solve(path, fmt, precision="exact"):
+    result = runner.invoke(app, ["solve", str(path), "--format", fmt, "--precision", precision])
     assert result.exit_code == 0, result.output
     return result.output
 
@@ -145,3 +145,18 @@ def test_sweep_handout_derives_the_lecture_mirror_point_exactly():
     mirror = md.split("### At the mirror point")[1]
     assert r"\frac{7 \sqrt{2}}{20} + \frac{4}{5}" in mirror
     assert r"\approx \left[ 1.295, 1.295, 1.295 \right]" in mirror
+
+
+def test_sphere_handouts_show_pixels_to_four_digits():
+    """A sphere's pixel is float64 data, derived in float64: its handout shows 4 digits, as a
+    sweep's does beside its exact forms (issue 22: it showed ‖N‖ ≈ 1 + 2.89218782889329e-17
+    and ``= ≈`` before each rounded input). Asked for float64, every digit is shown."""
+    md = solve("problems/s03-sphere-darkest.toml", "markdown")
+    pixel = md.split("### At the darkest pixel")[1]
+    assert r"\approx \langle 0.7264, 0.6866, 0.03186 \rangle / 1 \approx" in pixel
+    assert "2.89218782889329" not in md and r"= \approx" not in md
+    tex = solve("problems/s03-sphere-darkest.toml", "latex")
+    assert r"&\approx \langle 0.7264, 0.6866, 0.03186 \rangle / 1" in tex
+    assert r"= \approx" not in tex
+    full = solve("problems/s03-sphere-darkest.toml", "markdown", "float64")
+    assert "0.7263681592039801" in full

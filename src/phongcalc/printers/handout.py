@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from phongcalc.printers.numbers import general, triple_text
+from phongcalc.printers.numbers import DIGITS, general, to_digits, triple_text
 
 FIGURE_SIZE = 256  # pixels a side of a sphere's figure
 
@@ -115,3 +115,24 @@ def scene_description(p) -> list[str]:
 def out_point(out) -> str:
     """The point a derivation is at, from its title (a sweep's sample, a sphere's pixel)."""
     return out.title.rsplit(", at ", 1)[-1] if ", at " in out.title else "the file's point"
+
+
+def handout_digits(answer) -> int | None:
+    """The digits a handout shows its key points' numbers to: a sphere's pixels, derived in
+    float64 only because a pixel is float64 data, to 4 (as a sweep's exact decimals); None
+    (every digit of the precision) where the reader asked for a precision."""
+    if getattr(answer, "darkest", None) is not None and answer.precision_asked == "exact":
+        return DIGITS
+    return None
+
+
+def in_digits(step, digits: int):
+    """(the step with its value and inputs to ``digits`` digits, whether an input rounds):
+    the printers then write ``≈`` before the inputs, not ``= ≈`` before each rounded one."""
+    from dataclasses import replace
+
+    args = [replace(a, value=to_digits(a.value, digits)) for a in step.args]
+    rounded = any(a.value.rounded for a in args)
+    args = [replace(a, value=replace(a.value, rounded=False)) for a in args]
+    value = None if step.value is None else to_digits(step.value, digits)
+    return replace(step, value=value, args=tuple(args)), rounded

@@ -13,8 +13,8 @@ from phongcalc.answers.outcomes import Outcomes
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import latex
 from phongcalc.printers.formulas import formula, inputs
-from phongcalc.printers.handout import out_point, scene_lines
-from phongcalc.printers.numbers import g4, triple_text, value_latex
+from phongcalc.printers.handout import handout_digits, in_digits, out_point, scene_lines
+from phongcalc.printers.numbers import g4, to_digits, triple_text, value_latex
 
 PREAMBLE = (
     r"\documentclass{article}",
@@ -145,8 +145,9 @@ class LatexPrinter(Printer):
     def _print_Derivation(self, out) -> str:
         return self.derivation(out)
 
-    def derivation(self, out, heading: bool = True) -> str:
-        """One derivation as body text; without ``heading`` only its plan, steps and answer."""
+    def derivation(self, out, heading: bool = True, digits: int | None = None) -> str:
+        """One derivation as body text; without ``heading`` only its plan, steps and answer;
+        with ``digits`` its numbers to that many digits (:func:`handout.in_digits`)."""
         body = []
         if heading:
             body.append(rf"\section*{{{latex_text(out.title)}}}")
@@ -173,14 +174,18 @@ class LatexPrinter(Printer):
                 continue
             body.append(rf"\item \textbf{{{latex_text(step.title)}.}}")
             body.append(r"\begin{align*}")
+            rounded = False
+            if digits:
+                step, rounded = in_digits(step, digits)
             filled = inputs(step, latex=True)
-            numbers = f"&= {broken(filled)} \\\\\n" if filled else ""
+            rel = r"\approx" if rounded else "="
+            numbers = f"&{rel} {broken(filled)} \\\\\n" if filled else ""
             body.append(f"{formula(step, latex=True)} {numbers}&{broken(value_latex(step.value))}")
             body.append(r"\end{align*}")
             for note in step.notes:
                 body.append(r"\textit{" + latex_text(note) + "}")
         body.append(r"\end{enumerate}")
-        final = out.value("I")
+        final = out.value("I") if not digits else to_digits(out.value("I"), digits)
         body.append(r"\noindent\textbf{Answer.} $I " + value_latex(final) + "$.")
         return "\n".join(body)
 
@@ -203,7 +208,7 @@ class LatexPrinter(Printer):
         body += table
         for label, d in answer.derivations():
             body.append(rf"\subsection*{{At {latex_text(label)}}}")
-            body.append(self.derivation(d, heading=False))
+            body.append(self.derivation(d, heading=False, digits=handout_digits(answer)))
         body += [
             r"\noindent "
             + latex_text(f"{'matches' if ok else 'differs from'} the expected {key} = "

@@ -10,8 +10,15 @@ from __future__ import annotations
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import markdown, markdown_code, markdown_url
 from phongcalc.printers.formulas import formula, inputs
-from phongcalc.printers.handout import out_point, scene_lines
-from phongcalc.printers.numbers import g4, hexcode, relation, triple_text, value_latex
+from phongcalc.printers.handout import handout_digits, in_digits, out_point, scene_lines
+from phongcalc.printers.numbers import (
+    g4,
+    hexcode,
+    relation,
+    to_digits,
+    triple_text,
+    value_latex,
+)
 
 
 def markdown_text(text: str) -> str:
@@ -19,10 +26,12 @@ def markdown_text(text: str) -> str:
     return markdown(text)
 
 
-def math_of(step, with_inputs: bool = True) -> str:
-    """The step as one formula: its symbols, the numbers put in, and its value (LaTeX)."""
+def math_of(step, with_inputs: bool = True, rounded: bool = False) -> str:
+    """The step as one formula: its symbols, the numbers put in (``≈`` them where
+    ``rounded``), and its value (LaTeX)."""
     filled = inputs(step, latex=True) if with_inputs else ""
-    numbers = f" = {filled}" if filled else ""
+    rel = r"\approx" if rounded else "="
+    numbers = f" {rel} {filled}" if filled else ""
     return f"{formula(step, latex=True)}{numbers} {value_latex(step.value)}"
 
 
@@ -46,8 +55,9 @@ class MarkdownPrinter(Printer):
     def _print_Derivation(self, out) -> str:
         return self.derivation(out)
 
-    def derivation(self, out, heading: bool = True) -> str:
-        """One derivation as Markdown; without ``heading`` only its plan, steps and answer."""
+    def derivation(self, out, heading: bool = True, digits: int | None = None) -> str:
+        """One derivation as Markdown; without ``heading`` only its plan, steps and answer;
+        with ``digits`` its numbers to that many digits (:func:`handout.in_digits`)."""
         lines = []
         if heading:
             lines += [f"## {markdown_text(out.title)}", ""]
@@ -66,10 +76,13 @@ class MarkdownPrinter(Printer):
             if step.skipped is not None:
                 lines.append(f"{number}. **{step.title}:** skipped, since {step.skipped}.")
                 continue
-            lines.append(f"{number}. **{step.title}.** ${math_of(step)}$")
+            rounded = False
+            if digits:
+                step, rounded = in_digits(step, digits)
+            lines.append(f"{number}. **{step.title}.** ${math_of(step, rounded=rounded)}$")
             pad = " " * len(f"{number}. ")  # a nested list under the item, not a lazy line
             lines += [f"{pad}- *{note}*" for note in step.notes]
-        final = out.value("I")
+        final = out.value("I") if not digits else to_digits(out.value("I"), digits)
         lines += ["", f"**Answer.** I {relation(final)}, shown as `#{hexcode(final)}`.", ""]
         return "\n".join(lines)
 
@@ -88,7 +101,7 @@ class MarkdownPrinter(Printer):
         lines += [*table, ""]
         for label, d in answer.derivations():
             lines += [f"### At {markdown_text(label)}", ""]
-            lines += [self.derivation(d, heading=False)]
+            lines += [self.derivation(d, heading=False, digits=handout_digits(answer))]
         checks = [""] if answer.checks else []
         for key, ok in answer.checks.items():
             mark = "✓ matches" if ok else "✗ differs from"
