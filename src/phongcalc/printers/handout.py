@@ -11,7 +11,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from phongcalc.printers.numbers import DIGITS, general, to_digits, triple_text
+from phongcalc.printers.numbers import DIGITS, general, triple_text
+from phongcalc.printers.shown import to_digits
 
 FIGURE_SIZE = 256  # pixels a side of a sphere's figure
 

@@ -14,7 +14,8 @@ from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import latex
 from phongcalc.printers.formulas import formula, inputs
 from phongcalc.printers.handout import handout_digits, in_digits, out_point, scene_lines
-from phongcalc.printers.numbers import g4, to_digits, triple_text, value_latex
+from phongcalc.printers.numbers import g4, triple_text
+from phongcalc.printers.shown import to_digits, value_latex
 
 PREAMBLE = (
     r"\documentclass{article}",

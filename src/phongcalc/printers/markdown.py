@@ -11,14 +11,8 @@ from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import markdown, markdown_code, markdown_url
 from phongcalc.printers.formulas import formula, inputs
 from phongcalc.printers.handout import handout_digits, in_digits, out_point, scene_lines
-from phongcalc.printers.numbers import (
-    g4,
-    hexcode,
-    relation,
-    to_digits,
-    triple_text,
-    value_latex,
-)
+from phongcalc.printers.numbers import g4, triple_text
+from phongcalc.printers.shown import hexcode, relation, to_digits, value_latex
 
 
 def markdown_text(text: str) -> str:

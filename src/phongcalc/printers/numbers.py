@@ -356,82 +356,10 @@ def ratio_text(q: Fraction) -> str:
     return f"{int_text(q.numerator)}/{int_text(q.denominator)}"
 
 
-# Values of a derivation: the decimal, ≈ or =, an error, the colour ------------------------------
-def value_decimals(value) -> list:
-    """The float64 components of a :class:`~phongcalc.explain.steps.Value`."""
-    return [value.decimal] if value.kind == "scalar" else list(value.decimal)
-
-
-def decimal_text(value, digits: int = DIGITS) -> str:
-    """The value's decimal to ``digits`` significant digits (no ≈)."""
-    return join([short(x, digits) for x in value_decimals(value)], value.kind)
-
-
-def approx_text(value, digits: int = DIGITS) -> str:
-    """The decimal, with ≈ before it when the digits shown round the value.
-
-    An exact value carries its own (:attr:`Value.beside`), decided on the exact number."""
-    if value.beside is not None and digits == DIGITS:
-        return value.beside
-    text = decimal_text(value, digits)
-    return f"≈ {text}" if rounds(value_decimals(value), digits) else f"= {text}"
-
-
+# Errors and colours -------------------------------------------------------------------------
 def error_text(error: float) -> str:
     """An error against the reference, to two significant digits: ``8.1e-17``."""
     return f"{error:.2g}"
-
-
-def shown(value) -> str:
-    """``exact ≈ decimal`` when the two read differently, ``≈ decimal`` for a rounded value."""
-    if value.exact is None:
-        err = f"   (error {error_text(value.error)})" if value.error else ""
-        return ("≈ " if value.rounded else "") + value.text + err
-    if value.rounded:  # the exact form is too long to show: text is its rounded decimal
-        return f"≈ {value.text}"
-    approx_ = approx_text(value)
-    return value.text if approx_ == f"= {value.text}" else f"{value.text} {approx_}"
-
-
-def relation(value) -> str:
-    """``= value`` or ``≈ value``: what follows a formula."""
-    text = shown(value)
-    return text if text.startswith("≈ ") else "= " + text
-
-
-def decimal_latex(value, digits: int = DIGITS) -> str:
-    """The value's decimal in LaTeX: 8.083e-12 as 8.083 \\times 10^{-12}."""
-    parts = [latex_number(short(x, digits)) for x in value_decimals(value)]
-    return join(parts, value.kind, latex=True)
-
-
-def value_latex(value) -> str:
-    """``= exact \\approx decimal``, ``= value`` or ``\\approx decimal``, as LaTeX."""
-    if value.exact_latex is not None and not value.rounded:
-        if value.beside_latex is not None:
-            if value.beside == f"= {value.text}":
-                return f"= {value.exact_latex}"
-            return f"= {value.exact_latex} {value.beside_latex}"
-        if decimal_text(value) == value.text:
-            return f"= {value.exact_latex}"
-        rel = r"\approx" if rounds(value_decimals(value)) else "="
-        return f"= {value.exact_latex} {rel} {decimal_latex(value)}"
-    return (r"\approx " if value.rounded else "= ") + value.latex
-
-
-def to_digits(value, digits: int = DIGITS):
-    """The value shown as its decimal to ``digits`` significant digits, marked rounded where
-    that rounds it (a handout's float64 pixel: 0.7264, not 0.7263681592039801); a value with a
-    component beyond float64's range stays as it is."""
-    from dataclasses import replace
-
-    xs = value_decimals(value)
-    if any(x is None for x in xs):
-        return value
-    return replace(
-        value, text=decimal_text(value, digits), latex=decimal_latex(value, digits), exact=None,
-        exact_latex=None, beside=None, beside_latex=None, rounded=rounds(xs, digits),
-    )
 
 
 def eight_bit(x: float) -> int:
@@ -448,11 +376,6 @@ def swatch_rgb(xs) -> tuple[int, int, int]:
 def hex_colour(rgb) -> str:
     """8-bit channels as a hex code without ``#``: ``ffff00``."""
     return "".join(hex_digits(c, 2) for c in rgb)
-
-
-def hexcode(value) -> str:
-    """A colour value's hex code without ``#``, as its swatch shows it."""
-    return hex_colour(swatch_rgb(value))
 
 
 def hex_digits(n: int, width: int, upper: bool = False) -> str:

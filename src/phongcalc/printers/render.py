@@ -12,7 +12,7 @@ from __future__ import annotations
 from phongcalc.answers.outcomes import Failure, Outcomes
 from phongcalc.printers.base import printer_for
 from phongcalc.printers.latex import latex_text
-from phongcalc.printers.numbers import relation, shown
+from phongcalc.printers.shown import relation, shown
 from phongcalc.printers.text import ListingView
 
 __all__ = [

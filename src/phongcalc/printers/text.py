@@ -18,12 +18,12 @@ from phongcalc.printers.numbers import (
     general,
     hex_colour,
     padded,
-    relation,
     step_number,
     swatch_rgb,
     triple_equals,
     triple_text,
 )
+from phongcalc.printers.shown import relation
 
 INDENT = 4  # a step's lines hang under its title
 LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
