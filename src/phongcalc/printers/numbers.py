@@ -323,6 +323,7 @@ def root_approx(q: Fraction):
 
 # Unbounded integers: no str(int) beyond Python's 4,300-digit limit -----------------------------
 LOG10_2 = math.log10(2)
+STR_SAFE_BITS = 13_000  # 2^13000 has 3,914 digits: str() of such an integer is allowed
 
 
 def decimal_digits(n: int) -> int:
@@ -344,7 +345,7 @@ def int_text(n: int) -> str:
     >>> len(int_text(10**5000)), int_text(-42)
     (5001, '-42')
     """
-    if abs(n) < 10**4000:
+    if n.bit_length() <= STR_SAFE_BITS:
         return str(n)
     return format(Decimal(n), "f")
 
