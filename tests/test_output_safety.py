@@ -765,3 +765,15 @@ def test_an_interrupt_as_a_file_is_put_in_place_still_counts_it(tmp_path, monkey
     assert policy.written == [target] and target.read_text(encoding="utf-8") == "new\n"
     assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]  # no temporary file
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_list_json_escapes_terminal_controls_as_solve_json_does(tmp_path):
+    """list's JSON goes through the JSON printer as solve's does: DEL, C1 and bidi controls in a
+    title are \\u escapes (before the printer layer, list wrote them raw)."""
+    title = "a\x9b31mb \u202eevil\x7f"
+    with_problem(tmp_path, POINT_P, "p.toml", title=title, reading="r")
+    result = run("list", tmp_path, "--format", "json")
+    no_traceback(result)
+    no_control(result.stdout)
+    assert "\\u009b" in result.stdout and "\\u202e" in result.stdout
+    assert json.loads(result.stdout)["problems"][0]["title"] == title
