@@ -377,20 +377,16 @@ def key_data(key) -> dict:
 class HomeworkJson:
     """JSON of homework's records: the contract of docs/grading.md."""
 
-    def _print_CheckVerdict(self, record) -> str:
+    def _print_CheckVerdict(self, record) -> dict:
         """One student's report: the same object as a row of ``--answers --out x.json``."""
-        import json
-
-        obj = {"file": record.file, "title": record.title, **report_object(record.report)}
-        return json.dumps(obj, indent=2, ensure_ascii=False) + "\n"
+        return {"file": record.file, "title": record.title, **report_object(record.report)}
 
     def _print_ClassReport(self, record) -> str:
+        """The class report's JSON text, streamed (a dict of 10⁵ rows would be encoded twice)."""
         return batch_json(record.answers, record.graded, record.unread, record.summary)
 
-    def _print_AnswerKey(self, key) -> str:
-        import json
-
-        return json.dumps(key_data(key), indent=2, ensure_ascii=False) + "\n"
+    def _print_AnswerKey(self, key) -> dict:
+        return key_data(key)
 
 
 class HomeworkCsv:

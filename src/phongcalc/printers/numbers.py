@@ -131,7 +131,8 @@ def shows_exactly(q: Fraction) -> bool:
     (True, False, False)
     """
     if q.denominator == 1:
-        return abs(q.numerator) < 10**21 or fraction_text(q) == decimal_of_fraction(q, 60)
+        # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
+        return abs(q.numerator) < 10**21 or Fraction(Decimal(fraction_text(q))) == q
     return terminating(q) and fraction_text(q) == fraction_text(q, digits=10**6) and (
         "e" not in fraction_text(q)
     )
@@ -184,6 +185,15 @@ def short(x: float, digits: int = DIGITS) -> str:
     return f"{x:.{digits}g}" if x != 0 else "0"
 
 
+def general(x: float) -> str:
+    """A float as ``%g`` shows it (six significant digits): an expected answer, a cutoff.
+
+    >>> general(1.04), general(0.0), general(180.0)
+    ('1.04', '0', '180')
+    """
+    return f"{x:g}"
+
+
 def vector_text(parts, latex: bool = False) -> str:
     inner = ", ".join(parts)
     return rf"\langle {inner} \rangle" if latex else f"⟨{inner}⟩"
@@ -227,7 +237,7 @@ def round_significant(q: Fraction, digits: int = DIGITS) -> Fraction:
     if q == 0:
         return Fraction(0)
     a = abs(q)
-    e = len(str(a.numerator)) - len(str(a.denominator))  # 10^(e−1) ≤ a < 10^(e+1)
+    e = decimal_digits(a.numerator) - decimal_digits(a.denominator)  # 10^(e−1) ≤ a < 10^(e+1)
     while Fraction(10) ** e <= a:
         e += 1
     while Fraction(10) ** (e - 1) > a:
@@ -308,6 +318,148 @@ def root_approx(q: Fraction):
         return v, abs(v) * Fraction(1, 10 ** (prec - 3)) + Fraction(1, 10 ** (prec * 4))
 
     return approx
+
+
+
+# Unbounded integers: no str(int) beyond Python's 4,300-digit limit -----------------------------
+LOG10_2 = math.log10(2)
+STR_SAFE_BITS = 13_000  # 2^13000 has 3,914 digits: str() of such an integer is allowed
+
+
+def decimal_digits(n: int) -> int:
+    """How many decimal digits |n| has (1 for 0), without converting it to a string.
+
+    >>> decimal_digits(0), decimal_digits(999), decimal_digits(-1000), decimal_digits(10**5000)
+    (1, 3, 4, 5001)
+    """
+    n = abs(n)
+    if n < 10**15:
+        return len(str(n))
+    d = int(n.bit_length() * LOG10_2)  # within one of the count
+    return d + 1 if n >= 10**d else d
+
+
+def int_text(n: int) -> str:
+    """All of n's digits, whatever its size (Decimal writes them; str() stops at 4,300).
+
+    >>> len(int_text(10**5000)), int_text(-42)
+    (5001, '-42')
+    """
+    if n.bit_length() <= STR_SAFE_BITS:
+        return str(n)
+    return format(Decimal(n), "f")
+
+
+def ratio_text(q: Fraction) -> str:
+    """A fraction as ``p/q`` (``str(Fraction)``), whatever the size of its terms."""
+    if q.denominator == 1:
+        return int_text(q.numerator)
+    return f"{int_text(q.numerator)}/{int_text(q.denominator)}"
+
+
+# Errors and colours -------------------------------------------------------------------------
+def error_text(error: float) -> str:
+    """An error against the reference, to two significant digits: ``8.1e-17``."""
+    return f"{error:.2g}"
+
+
+def eight_bit(x: float) -> int:
+    """A channel as a display shows it: clamped to [0, 1], then the nearest of 0 … 255."""
+    return round(255 * min(1.0, max(0.0, x)))
+
+
+def swatch_rgb(xs) -> tuple[int, int, int]:
+    """A colour's 8-bit channels (a Value's decimals, or floats)."""
+    xs = xs.decimal if hasattr(xs, "decimal") else xs
+    return tuple(eight_bit(x) for x in xs)
+
+
+def hex_colour(rgb) -> str:
+    """8-bit channels as a hex code without ``#``: ``ffff00``."""
+    return "".join(hex_digits(c, 2) for c in rgb)
+
+
+def hex_digits(n: int, width: int, upper: bool = False) -> str:
+    """n in hexadecimal, zero-padded to ``width`` digits: a code point, a colour channel.
+
+    >>> hex_digits(0x1b, 2), hex_digits(0x202e, 4), hex_digits(0xe9, 4, upper=True)
+    ('1b', '202e', '00E9')
+    """
+    return f"{n:0{width}X}" if upper else f"{n:0{width}x}"
+
+
+def step_number(number: int) -> str:
+    """A step's number in the terminal, right-aligned in two columns: `` 1.`` … ``12.``."""
+    return f"{number:>2}."
+
+
+def padded(text: str, width: int) -> str:
+    """Text left-aligned in a column of ``width`` characters (a label before its numbers)."""
+    return f"{text:<{width}}"
+
+
+def g4(x: float) -> str:
+    """A float to four significant digits, as a key point, a pixel's dot product or a table
+    cell shows it (``%.4g``: 0.7071, 1.153, -0.004587)."""
+    return f"{x:.4g}"
+
+
+def triple_text(c) -> str:
+    """A triple as shown: given fractions exactly, computed floats to 4 digits."""
+    if all(isinstance(x, Fraction) for x in c):
+        return "[" + ", ".join(fraction_text(x) for x in c) + "]"
+    return floats_text(c)
+
+
+def triple_equals(c) -> str:
+    """``= [0.12, 0.12, 0]``, or ``≈ [1.153, …]`` when the four digits round."""
+    if all(isinstance(x, Fraction) for x in c):  # given fractions: exact unless cut short
+        return ("= " if all(shows_exactly(x) for x in c) else "≈ ") + triple_text(c)
+    return ("≈ " if rounds(c) else "= ") + triple_text(c)
+
+
+def round_trip(x) -> str:
+    """A float as its shortest decimal that reads back as it (``repr``): a CSV cell.
+
+    >>> round_trip(0.1), round_trip(1e-20), round_trip(2)
+    ('0.1', '1e-20', '2.0')
+    """
+    return repr(float(x))
+
+
+def cell(x) -> str:
+    """A CSV cell: a float's round trip, a missing value empty, anything else as text."""
+    if x is None:
+        return ""
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, int):
+        return int_text(x)
+    if isinstance(x, float):
+        return round_trip(x)
+    return str(x)
+
+
+def mp_text(ar, x, digits: int) -> str:
+    """An mpmath value of arithmetic ``ar`` to ``digits`` digits, or to those its certificate
+    vouches for.
+
+    A certified reference (:func:`phongcalc.model.engine.reference_shading`) is right to a
+    relative ``tol`` above ``floor`` and to ``tol·floor`` absolutely below it: there it shows
+    only the digits that bound leaves right, and 0 when it is below the bound (an exact 0 the
+    arithmetic reaches as a rounding residue)."""
+    certificate = getattr(ar, "certificate", None)
+    if certificate is not None:
+        mp = ar.mp
+        tol, floor = certificate
+        bound = tol * floor
+        if abs(x) <= bound:
+            return "0"
+        if abs(x) < floor:
+            digits = min(digits, int(mp.floor(mp.log10(abs(x) / bound))))
+            if digits < 1:
+                return "0"
+    return tidy(ar.mp.nstr(x, digits))
 
 
 # Number formats moved here from the model's modules (float64 text, certified digits, mpmath's
@@ -413,7 +565,7 @@ def seconds_text(s: float | None) -> str:
     return f"{s / 1e-9:.3g} ns"
 
 
-def error_text(e: float | None) -> str:
+def error_cell(e: float | None) -> str:
     """An error in two digits and an exponent (``2.7e-16``); ``0`` and ``—`` as themselves."""
     return "—" if e is None else "0" if e == 0 else f"{e:.1e}"
 

@@ -8,10 +8,10 @@ from :mod:`phongcalc.printers.numbers`.
 
 from __future__ import annotations
 
-from phongcalc.printers.escape import json_text, terminal
+from phongcalc.printers.escape import terminal
 from phongcalc.printers.numbers import (
     colour_digits_text,
-    error_text,
+    error_cell,
     hundredths_text,
     pixel_text,
     seconds_text,
@@ -142,8 +142,8 @@ def bench_text(report) -> list:
         note = f" ({len(s.failures)} cannot)" if s.failures else ""
         table.add_row(
             s.mode,
-            error_text(s.worst_error),
-            error_text(s.median_error),
+            error_cell(s.worst_error),
+            error_cell(s.median_error),
             seconds_text(s.median_seconds),
             f"{s.cases}{note}",
         )
@@ -181,10 +181,10 @@ def bench_text(report) -> list:
         title="What stability costs (one point)",
     )
     for s in report.stability:
-        obvious = "NaN/∞" if s.obvious_error is None else error_text(s.obvious_error)
+        obvious = "NaN/∞" if s.obvious_error is None else error_cell(s.obvious_error)
         table.add_row(
             s.case,
-            error_text(s.robust_error),
+            error_cell(s.robust_error),
             obvious,
             seconds_text(s.robust_seconds),
             seconds_text(s.obvious_seconds),
@@ -207,7 +207,7 @@ def bench_markdown(report) -> str:
     for s in report.modes:
         note = f" ({len(s.failures)} cannot)" if s.failures else ""
         lines.append(
-            f"| {s.mode} | {error_text(s.worst_error)} | {error_text(s.median_error)} | "
+            f"| {s.mode} | {error_cell(s.worst_error)} | {error_cell(s.median_error)} | "
             f"{seconds_text(s.median_seconds)} | {s.cases}{note} |"
         )
     if report.throughput:
@@ -229,9 +229,9 @@ def bench_markdown(report) -> str:
         "|---|---|---|---|---|",
     ]
     for s in report.stability:
-        obvious = "NaN" if s.obvious_error is None else error_text(s.obvious_error)
+        obvious = "NaN" if s.obvious_error is None else error_cell(s.obvious_error)
         lines.append(
-            f"| {s.case} | {error_text(s.robust_error)} | {obvious} | "
+            f"| {s.case} | {error_cell(s.robust_error)} | {obvious} | "
             f"{seconds_text(s.robust_seconds)} | {seconds_text(s.obvious_seconds)} |"
         )
     for s in report.modes:
@@ -277,7 +277,7 @@ def precision_text(record) -> list:
                     r.mode,
                     colour_digits_text(r.I_unclamped),
                     colour_digits_text(r.I),
-                    error_text(r.error),
+                    error_cell(r.error),
                     seconds_text(r.seconds),
                 )
         out.append(table)
@@ -309,28 +309,20 @@ class TablesMarkdown:
 class TablesJson:
     """JSON of the tables: values, never prose."""
 
-    def _print_CompareTable(self, record) -> str:
-        import json
-
-        data = {
+    def _print_CompareTable(self, record) -> dict:
+        return {
             "file": record.file,
             "title": record.title,
             "conventions": [convention_data(r) for r in record.conventions],
             "warnings": list(record.warnings),
         }
-        return json_text(json.dumps(data, indent=2, ensure_ascii=False)) + "\n"
 
-    def _print_BenchRun(self, record) -> str:
-        import json
+    def _print_BenchRun(self, record) -> dict:
+        return bench_data(record)
 
-        return json_text(json.dumps(bench_data(record), indent=2, ensure_ascii=False)) + "\n"
-
-    def _print_EveryPrecision(self, record) -> str:
-        import json
-
-        out = [
+    def _print_EveryPrecision(self, record) -> list:
+        return [
             {"file": p.file, "title": p.title, "modes": [vars(r) for r in p.rows],
              "warnings": list(p.warnings)}
             for p in record.problems
         ]
-        return json_text(json.dumps(out, indent=2, ensure_ascii=False)) + "\n"
