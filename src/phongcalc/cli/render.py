@@ -174,7 +174,7 @@ def show_preview(rgb) -> None:
 
 def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:
     """``solve --plot/--csv``: the figure and the numbers of the one sweep among the outcomes."""
-    from phongcalc.answers.records import SweepAnswer
+    from phongcalc.answers.sweep import SweepAnswer
     from phongcalc.output import current
     from phongcalc.pictures.plot import plot_sweep, write_csv
 

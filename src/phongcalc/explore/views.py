@@ -3,7 +3,7 @@
 The app never computes a term of the model or formats a number itself:
 
 - the derivation is :func:`phongcalc.model.engine.shade` + :func:`phongcalc.explain.steps.derive`,
-  printed by :func:`phongcalc.printers.render.render_text` (:func:`derivation`,
+  printed by the text printer (:class:`phongcalc.printers.text.TextPrinter`) (:func:`derivation`,
   :func:`derivation_text`);
 - pictures come from the batch path (:func:`phongcalc.pictures.image.render_sphere`,
   :func:`phongcalc.model.samples.shade_sweep` with :func:`phongcalc.pictures.plot.chart_sweep`);
@@ -36,9 +36,11 @@ def derivation(problem: Problem, precision: str):
 
 def derivation_text(derivation_):
     """The derivation as ``solve`` prints it (its reading is shown apart, as the question's)."""
-    from phongcalc.printers.render import render_text
+    from phongcalc.answers.outcomes import Outcomes
+    from phongcalc.printers.base import printer_for
 
-    return render_text([replace(derivation_, reading=None)])
+    outcomes = Outcomes((replace(derivation_, reading=None),))
+    return printer_for("text", terminal=True).doprint(outcomes)
 
 
 def derivation_parts(derivation_) -> list:
@@ -221,7 +223,7 @@ def report_text(report):
     """The verdict and the diagnosis of a check, as rich Text."""
     from rich.text import Text
 
-    from phongcalc.printers.render import shown
+    from phongcalc.printers.shown import shown
 
     ref = report.reference
     out = Text()

@@ -163,7 +163,8 @@ def picture_expected(problem: Problem) -> tuple[str, ...]:
 def picture_answers(problem: Problem, asked: tuple[str, ...], quick: bool = False) -> Answers:
     """A sphere's darkest and brightest pixel, or a sweep's peak (``quick``: a sphere's analytic
     extremes, for choosing among candidates without rendering each)."""
-    from phongcalc.answers.records import analytic_extremes, solve_sphere, solve_sweep
+    from phongcalc.answers.sphere import analytic_extremes, solve_sphere
+    from phongcalc.answers.sweep import solve_sweep
 
     if problem.sweep is not None:
         _, unclamped, final = solve_sweep(problem, "float64").peak()
@@ -402,13 +403,13 @@ def write_variants(
     before it is kept, by tomllib and by phongcalc's loader, and solved: a variant that does
     not read back as the same problem, or whose key does not replay, is never kept.
     """
+    from phongcalc.answers.outcomes import Outcomes
     from phongcalc.explain.steps import derive
     from phongcalc.homework.sheets import AnswerKey, KeyRow, QuestionSheet
     from phongcalc.input.toml import Where, problem_from_mapping, read_toml
     from phongcalc.model.engine import shade
     from phongcalc.output import current
     from phongcalc.printers.base import printer_for
-    from phongcalc.printers.render import render_markdown
 
     outputs = outputs or current()
     out = Path(out)
@@ -448,7 +449,7 @@ def write_variants(
                 raise ProblemError(f"{final}: reads back as another problem; not kept; report it.")
             loaded = replace(loaded, path=final.name)  # the files name no folder
             if not loaded.is_point:
-                from phongcalc.answers.records import solve_extension
+                from phongcalc.api import solve_extension
 
                 solved = solve_extension(loaded, "float64")
                 key = picture_answers(loaded, picture_expected(loaded))
@@ -466,7 +467,7 @@ def write_variants(
             "question": out / f"{name}-question.md",
             "tex": out / f"{name}-question.tex",
         }
-        solution = render_markdown([solved])
+        solution = printer_for("markdown").doprint(Outcomes((solved,)))
         if note:
             solution += f"\n> {note}\n"
         sheet = QuestionSheet(v, key.asked, d, note)

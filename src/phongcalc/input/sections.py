@@ -229,7 +229,7 @@ def read_expected(raw: object, where: Where) -> Expected:
     for key in ("I", "I_unclamped"):
         if key in table:
             values[key] = to_color(table[key], where("expected", key), "a colour")
-    pixels = {}  # a sphere's darkest and brightest pixel (phongcalc.answers.records)
+    pixels = {}  # a sphere's darkest and brightest pixel (phongcalc.answers.sphere)
     for key in ("darkest", "brightest"):
         if key in table:
             pixels[key] = to_color(table[key], where("expected", key), "a colour")

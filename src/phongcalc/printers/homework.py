@@ -49,7 +49,7 @@ class HomeworkText:
         from rich.table import Table
         from rich.text import Text
 
-        from phongcalc.printers.render import shown
+        from phongcalc.printers.shown import shown
 
         report = record.report
         ref = report.reference
@@ -321,7 +321,7 @@ def markdown_text(text: str) -> str:
 def sheet_tex(text: str) -> str:
     """Text for the LaTeX sheet: every character printed as itself (a title's ``\\input`` is
     text, not a command), on one line."""
-    from phongcalc.printers.render import latex_text  # escapes every special, the backslash too
+    from phongcalc.printers.escape import latex as latex_text  # every special, the backslash too
 
     return latex_text(" ".join(text.split()))
 

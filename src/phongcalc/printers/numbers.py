@@ -595,3 +595,12 @@ def written_text(value, places: int) -> str:
     if isinstance(value, tuple | list):
         return " ".join(half_up_text(x, places) for x in value)
     return half_up_text(value, places)
+
+
+def json_rounded(x: float, places: int) -> float:
+    """A measured value for JSON, rounded to ``places`` decimals (a throughput of 12.34 Mpx/s).
+
+    >>> json_rounded(12.3456, 2)
+    12.35
+    """
+    return round(x, places)
