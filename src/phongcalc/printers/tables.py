@@ -247,7 +247,9 @@ def bench_data(report) -> dict:
         "error": "worst channel of |I_unclamped − exact|, in 50-digit mpmath",
         "time": "median seconds of one evaluation (shade), sympy's cache cleared for exact",
         "modes": [vars(m) for m in report.modes],
-        "throughput": [dict(vars(t), mpx_per_s=json_rounded(t.mpx_per_s, 2)) for t in report.throughput],
+        "throughput": [
+            dict(vars(t), mpx_per_s=json_rounded(t.mpx_per_s, 2)) for t in report.throughput
+        ],
         "stability": [vars(s) for s in report.stability],
     }
 
