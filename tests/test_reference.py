@@ -1,7 +1,8 @@
 """phongcalc's numbers against an independent reference: the model written out in mpmath.
 
-The reference (:func:`reference`) is the lecture's formula, evaluated in 50-digit mpmath straight
-from the problem's decimals, with README's conventions and nothing of phongcalc's code:
+The reference (:func:`reference`) is the suite's one independent reference, ``tests/oracle.py``:
+the lecture's formula evaluated in 60-digit mpmath straight from the problem's decimals, with
+README's conventions and nothing of phongcalc's code:
 
     I = I_a·k_a + Σ_L [ I_L·k_d·max(0, N̂·L̂) + I_L·k_s·max(0, R̂·V̂)^n ],  R̂ = 2N̂(N̂·L̂) − L̂
 
@@ -9,7 +10,8 @@ L toward the light, V toward the eye; the specular gate (no specular where N̂·
 ``gate_specular = false``; 0^0 = 1; Blinn-Phong Ĥ = normalize(L̂ + V̂), N̂·Ĥ = 0 where L̂ = −V̂;
 point lights L = position − P, attenuation 1/(a + b·d + c·d²); OpenGL spotlights
 max(0, −L̂·D̂)^e inside −L̂·D̂ ≥ cos(cutoff), else 0, and 1 for a cutoff of 180 (no spotlight,
-OpenGL 2.1 §2.14.1); a light in shadow adds nothing.
+OpenGL 2.1 §2.14.1); a light in shadow adds nothing. The three.js row of ``compare`` has its own
+formula here (:func:`threejs_reference`), built on the oracle's vectors.
 
 Three groups, as the house style asks: seeded random problem files (every kind of light, both
 models, the gate on and off, n from 0 to 500, grazing, back-lit and mirror cases) solved through
@@ -27,50 +29,25 @@ from decimal import localcontext as decimal_context
 from fractions import Fraction
 from pathlib import Path
 
-import mpmath
 import pytest
 from typer.testing import CliRunner
 
+import oracle
+from oracle import EXACT_COS_SQUARED, dot, exact_dot, mp, mpf, power, unit
 from phongcalc.cli import app
 
-mp = mpmath.mp.clone() if hasattr(mpmath.mp, "clone") else mpmath.mp
 runner = CliRunner()
-DIGITS = 50
+DIGITS = oracle.DIGITS
+vec = oracle.mp_vector
 
 
-# The reference ----------------------------------------------------------------------------------
-def mpf(x) -> mpmath.mpf:
-    x = Fraction(x)
-    return mpmath.mpf(x.numerator) / x.denominator
-
-
-def vec(v):
-    return [mpf(x) for x in v]
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def norm(v):
-    return mpmath.sqrt(dot(v, v))
-
-
-def unit(v):
-    length = norm(v)
-    return [x / length for x in v]
-
-
-def power(base, e):
-    """base^e with 0^0 = 1 (IEEE 754 pow)."""
-    e = mpf(e)
-    if e == 0:
-        return mpmath.mpf(1)
-    return mpmath.mpf(0) if base == 0 else base**e
-
-
-def exact_dot(a, b) -> Fraction:
-    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
+# The reference: tests/oracle.py ------------------------------------------------------------------
+def reference(spec: dict) -> oracle.Values:
+    """The model at one point (:func:`oracle.shade`), from a problem given as a plain dict of exact
+    decimals: I_a, k_a, k_d, k_s (colours), n, model, gate, N, and V or (P, eye), and ``lights``
+    (each I_L, L or position, optional attenuation, spot_direction, spot_cutoff, spot_exponent,
+    in_shadow). Every quantity of the JSON contract, raw dot products before max(0, ·)."""
+    return oracle.shade(spec, DIGITS)
 
 
 def exact_V(spec):
@@ -83,114 +60,6 @@ def exact_L(spec, light):
     if light.get("L") is not None:
         return [Fraction(x) for x in light["L"]]
     return [Fraction(q) - Fraction(p) for q, p in zip(light["position"], spec["P"], strict=True)]
-
-
-def antiparallel(a, b) -> bool:
-    """a = −t·b for some t > 0, exactly."""
-    cross = (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-    return not any(cross) and exact_dot(a, b) < 0
-
-
-# cos² of the cutoffs whose cosine a rational cone can meet exactly: decided on fractions.
-EXACT_COS_SQUARED = {
-    0: Fraction(1),
-    30: Fraction(3, 4),
-    45: Fraction(1, 2),
-    60: Fraction(1, 4),
-    90: Fraction(0),
-}
-
-
-def inside_cone(cos, L, light) -> bool:
-    """−L̂·D̂ ≥ cos(cutoff): exactly where the boundary can be met, else in 50 digits."""
-    cutoff = Fraction(light["spot_cutoff"])
-    if cutoff == 180:
-        return True
-    if cutoff in EXACT_COS_SQUARED:
-        D = [Fraction(x) for x in light["spot_direction"]]
-        s = -exact_dot(L, D)
-        return s >= 0 and s * s >= EXACT_COS_SQUARED[cutoff] * exact_dot(L, L) * exact_dot(D, D)
-    return cos >= mpmath.cos(mpmath.radians(mpf(cutoff)))
-
-
-def reference(spec: dict) -> dict:
-    """The model at one point, from a problem given as a plain dict of exact decimals.
-
-    ``spec`` holds I_a, k_a, k_d, k_s (colours), n, model, gate, N, and V or (P, eye), and
-    ``lights`` (each I_L, L or position, optional attenuation, spot_direction, spot_cutoff,
-    spot_exponent, in_shadow). Returns every quantity of the JSON contract, raw dot products
-    before max(0, ·), as mpmath numbers.
-    """
-    with mpmath.workdps(DIGITS):
-        P = vec(spec["P"]) if spec.get("P") is not None else None
-        N_hat = unit(vec(spec["N"]))
-        V = (
-            vec(spec["V"])
-            if spec.get("V") is not None
-            else [e - p for e, p in zip(vec(spec["eye"]), P, strict=True)]
-        )
-        V_hat = unit(V)
-        I_a, k_a, k_d, k_s = (vec(spec[k]) for k in ("I_a", "k_a", "k_d", "k_s"))
-        n = spec["n"]
-        out = {"N_hat": N_hat, "V_hat": V_hat, "ambient": [I_a[c] * k_a[c] for c in range(3)]}
-        zero3 = [mpmath.mpf(0)] * 3
-        diffuse_sum, specular_sum, lights = list(zero3), list(zero3), []
-        for light in spec["lights"]:
-            I_L = vec(light["I_L"])
-            if light.get("L") is not None:
-                L = vec(light["L"])
-            else:
-                L = [q - p for q, p in zip(vec(light["position"]), P, strict=True)]
-            L_hat = unit(L)
-            N_dot_L = dot(N_hat, L_hat)
-            # The sign decisions on exact fractions: a grazing light is exactly unlit.
-            L_exact = exact_L(spec, light)
-            lit = exact_dot(spec["N"], L_exact) > 0
-            rec = {"L_hat": L_hat, "N_dot_L": N_dot_L}
-            # Light reaching the point: I_L · attenuation · spot.
-            scale = mpmath.mpf(1)
-            if light.get("attenuation") is not None:
-                a, b, c = vec(light["attenuation"])
-                d = norm(L)
-                rec["attenuation"] = 1 / (a + b * d + c * d * d)
-                scale *= rec["attenuation"]
-            if light.get("spot_direction") is not None:
-                cos = dot([-x for x in L_hat], unit(vec(light["spot_direction"])))
-                inside = inside_cone(cos, L_exact, light)
-                rec["spot"] = power(max(cos, 0), light.get("spot_exponent", 0)) if inside else 0
-                if Fraction(light["spot_cutoff"]) == 180:  # no spotlight (OpenGL 2.1 §2.14.1)
-                    rec["spot"] = mpf(1)
-                scale *= rec["spot"]
-            if spec["model"] == "phong":
-                R_hat = [2 * N_dot_L * N_hat[i] - L_hat[i] for i in range(3)]
-                rec["R_hat"], rec["R_dot_V"] = R_hat, dot(R_hat, V_hat)
-                spec_dot = rec["R_dot_V"]
-            else:
-                H = [L_hat[i] + V_hat[i] for i in range(3)]
-                if antiparallel(L_exact, exact_V(spec)):  # L̂ = −V̂: Ĥ undefined
-                    rec["H_hat"], rec["N_dot_H"] = None, mpmath.mpf(0)
-                else:
-                    rec["H_hat"] = unit(H)
-                    rec["N_dot_H"] = dot(N_hat, rec["H_hat"])
-                spec_dot = rec["N_dot_H"]
-            spec_factor = power(max(spec_dot, 0), n)
-            if (spec["gate"] and not lit) or light.get("in_shadow"):
-                spec_factor = mpmath.mpf(0)
-            diffuse_factor = 0 if light.get("in_shadow") else max(N_dot_L, 0)
-            rec["spec_factor"] = spec_factor
-            rec["diffuse"] = [I_L[c] * k_d[c] * diffuse_factor * scale for c in range(3)]
-            rec["specular"] = [I_L[c] * k_s[c] * spec_factor * scale for c in range(3)]
-            for c in range(3):
-                diffuse_sum[c] += rec["diffuse"][c]
-                specular_sum[c] += rec["specular"][c]
-            lights.append(rec)
-        out["lights"] = lights
-        out["diffuse"], out["specular"] = diffuse_sum, specular_sum
-        out["I_unclamped"] = [
-            out["ambient"][c] + diffuse_sum[c] + specular_sum[c] for c in range(3)
-        ]
-        out["I"] = [min(max(x, 0), 1) for x in out["I_unclamped"]]
-        return out
 
 
 # Seeded random problem files --------------------------------------------------------------------
@@ -581,9 +450,9 @@ def exact_differences(spec: dict, got: dict) -> list[str]:
             values = [0] * len(codes)
         for c, (text, want) in enumerate(zip(codes, values, strict=True)):
             value = sympy.sympify(text).evalf(40)
-            with mpmath.workdps(DIGITS):
-                tol = mpmath.mpf(10) ** -30 * max(1, abs(want))
-                if not value.is_real or abs(mpmath.mpf(str(value)) - want) > tol:
+            with mp.workdps(DIGITS):
+                tol = mp.mpf(10) ** -30 * max(1, abs(want))
+                if not value.is_real or abs(mp.mpf(str(value)) - want) > tol:
                     found.append(f"exact {place}{key}[{c}]: {text} = {value}, reference {want}")
 
     for key, code in got.get("exact", {}).items():
@@ -938,12 +807,12 @@ def threejs_reference(spec: dict) -> dict:
     getDistanceAttenuation with decay 2 and no cutoff distance), a hard spot cone, and
     F = k_s + (1 − k_s)·2^((−5.55473·v − 6.98316)·v), v = V̂·Ĥ; shown = clamp(sRGB(I)).
     """
-    with mpmath.workdps(DIGITS):
+    with mp.workdps(DIGITS):
         ref = reference(dict(spec, model="blinn-phong", gate=True))
-        pi = mpmath.pi
+        pi = mp.pi
         I_a, k_d, k_s = (vec(spec[k]) for k in ("I_a", "k_d", "k_s"))
         ambient = [I_a[c] * k_d[c] / pi for c in range(3)]
-        diffuse, specular = [mpmath.mpf(0)] * 3, [mpmath.mpf(0)] * 3
+        diffuse, specular = [mp.mpf(0)] * 3, [mp.mpf(0)] * 3
         for light, rec in zip(spec["lights"], ref["lights"], strict=True):
             if light.get("in_shadow"):
                 continue
@@ -953,11 +822,12 @@ def threejs_reference(spec: dict) -> dict:
                 E /= max(dot(L, L), mpf("0.01"))  # getDistanceAttenuation, decay 2
             if light.get("spot_direction") is not None:
                 cos = dot([-x for x in rec["L_hat"]], unit(vec(light["spot_direction"])))
-                E *= 1 if inside_cone(cos, exact_L(spec, light), light) else 0
+                inside = oracle.inside_cone(cos, exact_L(spec, light), oracle.lamp_of(light))
+                E *= 1 if inside else 0
             I_L = vec(light["I_L"])
             H = rec["H_hat"]
             v = min(max(dot(ref["V_hat"], H), 0), 1) if H is not None else 0
-            fresnel = mpmath.mpf(2) ** ((-mpf("5.55473") * v - mpf("6.98316")) * v)
+            fresnel = mp.mpf(2) ** ((-mpf("5.55473") * v - mpf("6.98316")) * v)
             D = (mpf(spec["n"]) + 2) / (8 * pi) * power(max(rec["N_dot_H"], 0), spec["n"])
             for c in range(3):
                 diffuse[c] += I_L[c] * E * k_d[c] / pi
@@ -1004,7 +874,7 @@ def compare_differences(spec: dict, rows: list[dict]) -> list[str]:
             want, have = flat(mine[key]), flat(row[key])
             if any(abs(w - h) > 1e-12 * max(1, abs(w)) for w, h in zip(want, have, strict=True)):
                 found.append(f"{row['name']} {key}: phongcalc {have}, reference {want}")
-        pixel = [int(mpmath.nint(255 * x)) for x in mine["shown"]]
+        pixel = [int(mp.nint(255 * x)) for x in mine["shown"]]
         if list(row["pixel"]) != pixel:
             found.append(f"{row['name']} pixel: phongcalc {row['pixel']}, reference {pixel}")
     return found
@@ -1127,14 +997,14 @@ def test_precision_all_errors_are_the_distance_to_the_reference(files):
     args = ["solve", str(q08), str(files[1]), "--precision", "all", "--format", "json"]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
-    with mpmath.workdps(DIGITS):
-        q08_I = [mpf("0.62") + mpf("0.3") * mpmath.sqrt(2)] * 2 + [mpmath.mpf(0)]  # lecture Q8
+    with mp.workdps(DIGITS):
+        q08_I = [mpf("0.62") + mpf("0.3") * mp.sqrt(2)] * 2 + [mp.mpf(0)]  # lecture Q8
     references = [q08_I, reference(SPECS[1])["I_unclamped"]]
     for obj, I in zip(json.loads(result.stdout), references, strict=True):
         modes = {m["mode"]: m for m in obj["modes"]}
         assert set(modes) >= {"exact", "mp:50", "float64", "float32", "float16"}
         for name, mode in modes.items():
-            with mpmath.workdps(DIGITS):
+            with mp.workdps(DIGITS):
                 true = max(abs(mpf(h) - w) for h, w in zip(mode["I_unclamped"], I, strict=True))
             if name.startswith("mp:"):
                 assert mode["error"] < 10.0 ** (2 - int(name[3:])), name
