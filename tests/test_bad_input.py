@@ -1,11 +1,27 @@
-"""Bad input never turns into a colour: one line naming the place and the fix, exit status 2.
+"""Bad input never turns into a colour: one located line on stderr, exit status 2, no traceback.
 
-Each bad input is given twice where it can be, in a problem file and as ``phongcalc eval``
-flags, and both get the same message after their own location (``FILE: [geometry] "N"`` and
-``--N``). The base scene is the lecture's point P (question 8).
+The contract is :func:`refused`, in one place: exit 2; exactly one line on stderr, which starts
+with where the fault is (a file, ``FILE:LINE``, ``<stdin>``, an option or the command) and holds
+the words given; no traceback and no exception but the CLI's own exit; nothing on stdout. Every
+command's bad input is checked here, in three parts:
+
+1. values and sections of a problem file and their ``phongcalc eval`` twins, which get the same
+   message after their own location (``FILE: [geometry] "N"`` and ``--N``);
+2. :data:`TABLE`, one row per bad input of every other kind (options out of range, numbers
+   quoted as typed, malformed answers and class CSVs, files that are no regular file or not
+   UTF-8, values beyond what float32/float64 or memory can hold, typos);
+3. a few cases with a follow-up (nothing written, the other files still listed).
+
+The base scene is the lecture's point P (question 8): I = [1, 1, 0], I_unclamped = 1.04 (the
+notes round N̂·L̂ = 1/√2 to 0.7); the sweep is question 9's, the sphere s03 (question 3).
+``tests/test_fuzz.py`` feeds generated bad input through the same CLI.
 """
 
 from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -14,32 +30,59 @@ from conftest import ROOT
 from phongcalc.cli import app
 
 runner = CliRunner()
-POINT_P = (ROOT / "problems" / "q08-point-p.toml").read_text()
-FLAGS = {
-    "--I-a": "0.2",
-    "--k-a": "0.6,0.6,0",
-    "--k-d": "0.6,0.6,0",
-    "--k-s": "0.5,0.5,0",
-    "--n": "50",
-    "--N": "-2,0,2",
-    "--V": "0,0,10",
-    "--light": "I_L=1,1,1 L=-10,0,0",
-}
-LINES = {  # the line of q08-point-p.toml each flag stands for
-    "--I-a": "I_a = [0.2, 0.2, 0.2]",
-    "--k-d": "k_d = [0.6, 0.6, 0]",
-    "--n": "n = 50",
-    "--N": "N = [-2, 0, 2]",
-    "--V": "V = [0, 0, 10]",
-}
-PLACES = {
-    "--I-a": '[ambient] "I_a"',
-    "--k-d": '[material] "k_d"',
-    "--n": '[material] "n"',
-    "--N": '[geometry] "N"',
-    "--V": '[geometry] "V"',
-}
+POINT_P = "problems/q08-point-p.toml"
+SWEEP = "problems/q09-grey-world-sweep.toml"
+SPHERE = "problems/s03-sphere-darkest.toml"
+DATA = Path(__file__).parent / "data"
+POINT_P_TEXT = (ROOT / POINT_P).read_text(encoding="utf-8")
+NUL = "NUL bytes: UTF-16 without a byte-order mark?"
 
+
+def refused(result, *pieces, line=None, quiet_stdout=True):
+    """The bad-input contract; returns the one line (see the module's docstring)."""
+    assert result.exit_code == 2, (result.exit_code, result.stdout, result.stderr)
+    assert result.exception is None or isinstance(result.exception, SystemExit), result.exception
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1, lines
+    [got] = lines
+    if line is not None:
+        assert got == line, (got, line)
+    for piece in pieces:
+        assert piece in got, (piece, got)
+    assert "Traceback" not in result.stdout + result.stderr
+    if quiet_stdout:
+        assert result.stdout == "", result.stdout
+    return got
+
+
+def located(line: str, paths) -> bool:
+    """The line starts with a place: a path given, stdin, an option or the command."""
+    places = [f"{p}:" for p in paths] + ["<stdin>:", "--", "phongcalc", "render:"]
+    return any(line.startswith(place) for place in places)
+
+
+# Neither a forced terminal nor a forced width from the environment the tests run in.
+PLAIN = {"FORCE_COLOR": None, "TTY_COMPATIBLE": None, "NO_COLOR": None, "COLUMNS": None}
+
+
+def run(*args, stdin=None):
+    return runner.invoke(app, [str(a) for a in args], input=stdin, prog_name="phongcalc",
+                         env=PLAIN)
+
+
+# 1. A problem file's values and sections, and their eval twins ---------------------------------
+FLAGS = {"--I-a": "0.2", "--k-a": "0.6,0.6,0", "--k-d": "0.6,0.6,0", "--k-s": "0.5,0.5,0",
+         "--n": "50", "--N": "-2,0,2", "--V": "0,0,10", "--light": "I_L=1,1,1 L=-10,0,0"}
+LINES = {  # the line of q08-point-p.toml each flag stands for, and its place in messages
+    "--I-a": ("I_a = [0.2, 0.2, 0.2]", '[ambient] "I_a"'),
+    "--k-d": ("k_d = [0.6, 0.6, 0]", '[material] "k_d"'),
+    "--n": ("n = 50", '[material] "n"'),
+    "--N": ("N = [-2, 0, 2]", '[geometry] "N"'),
+    "--V": ("V = [0, 0, 10]", '[geometry] "V"'),
+}
+COEFFICIENT = "give a reflection coefficient as [r, g, b] or one number for grey."
+SIZE = "give a number of a size phongcalc can work with."
+NORMAL = "give surface normal as [x, y, z]."
 # (flag, value as TOML, value as a flag, what follows the place in the message)
 BOTH = [
     ("--N", "[0, 0, 0]", "0,0,0", "has zero length; give a nonzero surface normal."),
@@ -48,8 +91,8 @@ BOTH = [
     ("--N", "[nan, 0, 2]", "nan,0,2", "[0] is NaN; give a finite number."),
     ("--N", "[-2, inf, 2]", "-2,inf,2", "[1] is Infinity; give a finite number."),
     ("--N", "[-2, 0, -inf]", "-2,0,-inf", "[2] is -Infinity; give a finite number."),
-    ("--N", "[-2, 0]", "-2,0", "is a list of 2; give surface normal as [x, y, z]."),
-    ("--N", "[-2, 0, 2, 1]", "-2,0,2,1", "is a list of 4; give surface normal as [x, y, z]."),
+    ("--N", "[-2, 0]", "-2,0", f"is a list of 2; {NORMAL}"),
+    ("--N", "[-2, 0, 2, 1]", "-2,0,2,1", f"is a list of 4; {NORMAL}"),
     ("--N", '["a", 0, 2]', "a,0,2", '[0] is the string "a"; give a number.'),
     ("--n", "-1", "-1", "is negative; give a shininess exponent n ≥ 0."),
     ("--n", "-0.5", "-0.5", "is negative; give a shininess exponent n ≥ 0."),
@@ -57,51 +100,18 @@ BOTH = [
     ("--n", "inf", "inf", "is Infinity; give a finite number."),
     ("--n", "-inf", "-inf", "is -Infinity; give a finite number."),
     ("--n", '"fifty"', "fifty", 'is the string "fifty"; give a shininess exponent n ≥ 0.'),
-    (
-        "--n",
-        "1e1001",
-        "1e1001",
-        "is of order 1E+1001, beyond 1E±400; give a number of a size phongcalc can work with.",
-    ),
-    (
-        "--N",
-        "[-2, 0, 1e-401]",
-        "-2,0,1e-401",
-        "[2] is of order 1E-401, beyond 1E±400; give a number of a size phongcalc can work with.",
-    ),
+    ("--n", "1e1001", "1e1001", f"is of order 1E+1001, beyond 1E±400; {SIZE}"),
+    ("--N", "[-2, 0, 1e-401]", "-2,0,1e-401", f"[2] is of order 1E-401, beyond 1E±400; {SIZE}"),
     ("--n", "0." + "1" * 101, "0." + "1" * 101, "has 101 significant digits; give at most 100."),
-    (
-        "--k-d",
-        "[0.6, 0.6]",
-        "0.6,0.6",
-        "is a list of 2; give a reflection coefficient as [r, g, b] or one number for grey.",
-    ),
-    (
-        "--k-d",
-        "[0.6, 0.6, 0, 1]",
-        "0.6,0.6,0,1",
-        "is a list of 4; give a reflection coefficient as [r, g, b] or one number for grey.",
-    ),
-    (
-        "--k-d",
-        '"shiny"',
-        "shiny",
-        'is the string "shiny"; give a reflection coefficient as [r, g, b] or one number for grey.',
-    ),
-    (
-        "--k-d",
-        "[0.6, -0.6, 0]",
-        "0.6,-0.6,0",
-        "is negative; give a reflection coefficient of 0 or more in every channel.",
-    ),
+    ("--k-d", "[0.6, 0.6]", "0.6,0.6", f"is a list of 2; {COEFFICIENT}"),
+    ("--k-d", "[0.6, 0.6, 0, 1]", "0.6,0.6,0,1", f"is a list of 4; {COEFFICIENT}"),
+    ("--k-d", '"shiny"', "shiny", f'is the string "shiny"; {COEFFICIENT}'),
+    ("--k-d", "[0.6, -0.6, 0]", "0.6,-0.6,0",
+     "is negative; give a reflection coefficient of 0 or more in every channel."),
     ("--k-d", "[0.6, inf, 0]", "0.6,inf,0", "[1] is Infinity; give a finite number."),
     ("--k-d", "nan", "nan", "is NaN; give a finite number."),
-    (
-        "--I-a",
-        "-0.2",
-        "-0.2",
-        "is negative; give an ambient intensity of 0 or more in every channel.",
-    ),
+    ("--I-a", "-0.2", "-0.2",
+     "is negative; give an ambient intensity of 0 or more in every channel."),
     ("--I-a", "[0.2, 0.2, inf]", "0.2,0.2,inf", "[2] is Infinity; give a finite number."),
 ]
 
@@ -109,7 +119,7 @@ BOTH = [
 def solve_file(tmp_path, text, *extra):
     path = tmp_path / "bad.toml"
     path.write_text(text, encoding="utf-8")
-    return path, runner.invoke(app, ["solve", str(path), "-p", "float64", *extra])
+    return path, run("solve", path, "-p", "float64", *extra)
 
 
 def eval_flags(**changes):
@@ -117,217 +127,479 @@ def eval_flags(**changes):
     for flag, value in {**FLAGS, **changes}.items():
         if value is not None:
             args += [flag, value]
-    return runner.invoke(app, args, prog_name="phongcalc")
-
-
-def assert_refused(result, message):
-    assert result.exit_code == 2, result.output
-    assert result.stderr.splitlines() == [message]
-    assert result.stdout == ""
-    assert "Traceback" not in result.output
+    return run(*args)
 
 
 @pytest.mark.parametrize(("flag", "toml", "text", "rest"), BOTH, ids=lambda x: str(x)[:24])
 def test_a_bad_value_gets_the_same_message_in_a_file_and_as_a_flag(
     tmp_path, flag, toml, text, rest
 ):
-    line = LINES[flag]
+    line, place = LINES[flag]
     key = line.split(" = ")[0]
-    path, result = solve_file(tmp_path, POINT_P.replace(line, f"{key} = {toml}", 1))
+    path, result = solve_file(tmp_path, POINT_P_TEXT.replace(line, f"{key} = {toml}", 1))
     sep = "" if rest.startswith("[") else " "
-    assert_refused(result, f"{path}: {PLACES[flag]}{sep}{rest}")
-    assert_refused(eval_flags(**{flag: text}), f"{flag}{sep}{rest}")
+    refused(result, line=f"{path}: {place}{sep}{rest}")
+    refused(eval_flags(**{flag: text}), line=f"{flag}{sep}{rest}")
 
 
 LIGHT_BOTH = [
-    (
-        "L = [0, -0.0, 0]",
-        "I_L=1,1,1 L=0,-0.0,0",
-        '"L" has zero length; give a nonzero light direction.',
-    ),
+    ("L = [0, -0.0, 0]", "I_L=1,1,1 L=0,-0.0,0",
+     '"L" has zero length; give a nonzero light direction.'),
     ("L = [nan, 0, 0]", "I_L=1,1,1 L=nan,0,0", '"L"[0] is NaN; give a finite number.'),
-    (
-        "L = [-10, 0, 0, 0]",
-        "I_L=1,1,1 L=-10,0,0,0",
-        '"L" is a list of 4; give light direction as [x, y, z].',
-    ),
-    (
-        "I_L = [1, -1, 1]",
-        "I_L=1,-1,1 L=-10,0,0",
-        '"I_L" is negative; give a light intensity of 0 or more in every channel.',
-    ),
+    ("L = [-10, 0, 0, 0]", "I_L=1,1,1 L=-10,0,0,0",
+     '"L" is a list of 4; give light direction as [x, y, z].'),
+    ("I_L = [1, -1, 1]", "I_L=1,-1,1 L=-10,0,0",
+     '"I_L" is negative; give a light intensity of 0 or more in every channel.'),
     ("I_L = [1, 1, inf]", "I_L=1,1,inf L=-10,0,0", '"I_L"[2] is Infinity; give a finite number.'),
-    (
-        "I_L = [1, 1]",
-        "I_L=1,1 L=-10,0,0",
-        '"I_L" is a list of 2; give a light intensity as [r, g, b] or one number for grey.',
-    ),
-    (
-        'I_L = "white"',
-        "I_L=white L=-10,0,0",
-        '"I_L" is the string "white"; give a light intensity as [r, g, b] or one number for grey.',
-    ),
-    (
-        "I_L = [1, 1, 1]\nIl = 2",
-        "I_L=1,1,1 L=-10,0,0 Il=2",
-        'unknown key "Il"; expected one of '
-        '"I_L", "L", "position", "attenuation", "spot_direction", "spot_cutoff", "spot_exponent", '
-        '"in_shadow".',
-    ),
+    ("I_L = [1, 1]", "I_L=1,1 L=-10,0,0",
+     '"I_L" is a list of 2; give a light intensity as [r, g, b] or one number for grey.'),
+    ('I_L = "white"', "I_L=white L=-10,0,0",
+     '"I_L" is the string "white"; give a light intensity as [r, g, b] or one number for grey.'),
+    ("I_L = [1, 1, 1]\nIl = 2", "I_L=1,1,1 L=-10,0,0 Il=2",
+     'unknown key "Il"; expected one of "I_L", "L", "position", "attenuation", '
+     '"spot_direction", "spot_cutoff", "spot_exponent", "in_shadow".'),
 ]
 
 
 @pytest.mark.parametrize(("toml", "text", "rest"), LIGHT_BOTH, ids=lambda x: str(x)[:24])
 def test_a_bad_light_gets_the_same_message_in_a_file_and_as_a_flag(tmp_path, toml, text, rest):
     line = "L = [-10, 0, 0]" if toml.startswith("L") else "I_L = [1, 1, 1]"
-    path, result = solve_file(tmp_path, POINT_P.replace(line, toml, 1))
-    assert_refused(result, f"{path}: [[lights]][0] {rest}")
-    assert_refused(eval_flags(**{"--light": text}), f"--light 1 {rest}")
+    path, result = solve_file(tmp_path, POINT_P_TEXT.replace(line, toml, 1))
+    refused(result, line=f"{path}: [[lights]][0] {rest}")
+    refused(eval_flags(**{"--light": text}), line=f"--light 1 {rest}")
 
 
 def test_a_zero_view_direction_is_refused_even_without_lights(tmp_path):
-    text = POINT_P.split("[[lights]]")[0] + "[geometry]\nN = [0, 0, 1]\nV = [0, 0, 0]\n"
+    text = POINT_P_TEXT.split("[[lights]]")[0] + "[geometry]\nN = [0, 0, 1]\nV = [0, 0, 0]\n"
     path, result = solve_file(tmp_path, text)
-    assert_refused(
-        result, f'{path}: [geometry] "V" has zero length; give a nonzero view direction.'
-    )
-    result = runner.invoke(
-        app,
-        [
-            "eval",
-            "--I-a",
-            "0.2",
-            "--k-a",
-            "1",
-            "--k-d",
-            "1",
-            "--k-s",
-            "1",
-            "--n",
-            "1",
-            "--N",
-            "0,0,1",
-            "--V",
-            "0,0,0",
-        ],
-    )
-    assert_refused(result, "--V has zero length; give a nonzero view direction.")
+    refused(result, line=f'{path}: [geometry] "V" has zero length; give a nonzero view direction.')
+    result = run("eval", "--I-a", "0.2", "--k-a", "1", "--k-d", "1", "--k-s", "1", "--n", "1",
+                 "--N", "0,0,1", "--V", "0,0,0")
+    refused(result, line="--V has zero length; give a nonzero view direction.")
 
 
 @pytest.mark.parametrize(
     ("old", "new", "rest"),
     [
-        (
-            'title = "Colour of point P"',
-            'title = "x"\nmodel = "lambert"',
-            '[problem] "model" is the string "lambert"; choose one of "phong", "blinn-phong".',
-        ),
-        (
-            "n = 50",
-            "n = 50\nshininess = 3",
-            '[material] unknown key "shininess"; expected one of "k_a", "k_d", "k_s", "n".',
-        ),
-        (
-            "[ambient]",
-            "[ambiant]\nI_a = 1\n[ambient]",
-            'unknown section "[ambiant]"; expected one of "problem", "ambient", "material", '
-            '"lights", "geometry", "expected", "sweep", "sphere", "occluders".',
-        ),
+        ('title = "Colour of point P"', 'title = "x"\nmodel = "lambert"',
+         '[problem] "model" is the string "lambert"; choose one of "phong", "blinn-phong".'),
+        ("n = 50", "n = 50\nshininess = 3",
+         '[material] unknown key "shininess"; expected one of "k_a", "k_d", "k_s", "n".'),
+        ("[ambient]", "[ambiant]\nI_a = 1\n[ambient]",
+         'unknown section "[ambiant]"; expected one of "problem", "ambient", "material", '
+         '"lights", "geometry", "expected", "sweep", "sphere", "occluders".'),
         ("n = 50", "", '[material] is missing "n"; add it.'),
         ("I_L = [1, 1, 1]", "", '[[lights]][0] is missing "I_L"; add the light\'s colour.'),
         ("N = [-2, 0, 2]", "", '[geometry] is missing "N"; add the surface normal.'),
-        (
-            "N = [-2, 0, 2]",
-            "N = []",
-            '[geometry] "N" is a list of 0; give surface normal as [x, y, z].',
-        ),
-        (
-            "k_d = [0.6, 0.6, 0]",
-            "k_d = []",
-            '[material] "k_d" is a list of 0; give a reflection '
-            "coefficient as [r, g, b] or one number for grey.",
-        ),
-        (
-            "n = 50",
-            "n = = 50",
-            "TOML syntax error: Invalid value (at line 16, column 5); fix the syntax there.",
-        ),
-        (
-            "k_s = [0.5, 0.5, 0]",
-            "k_s = [0.5, 0.5, 0",
-            "TOML syntax error: Unclosed array (at line 16, column 1); fix the syntax there.",
-        ),
-        (
-            "n = 50",
-            "n = " + "1" * 5000,
-            "a number is too long or too large to read; give numbers of a workable size.",
-        ),
+        ("N = [-2, 0, 2]", "N = []", f'[geometry] "N" is a list of 0; {NORMAL}'),
+        ("k_d = [0.6, 0.6, 0]", "k_d = []", f'[material] "k_d" is a list of 0; {COEFFICIENT}'),
+        ("n = 50", "n = = 50",
+         "TOML syntax error: Invalid value (at line 16, column 5); fix the syntax there."),
+        ("k_s = [0.5, 0.5, 0]", "k_s = [0.5, 0.5, 0",
+         "TOML syntax error: Unclosed array (at line 16, column 1); fix the syntax there."),
+        ("n = 50", "n = " + "1" * 5000,
+         "a number is too long or too large to read; give numbers of a workable size."),
     ],
     ids=lambda x: str(x)[:20],
 )
 def test_a_bad_file_names_the_place_and_the_fix(tmp_path, old, new, rest):
-    assert old in POINT_P
-    path, result = solve_file(tmp_path, POINT_P.replace(old, new, 1))
-    assert_refused(result, f"{path}: {rest}")
+    assert old in POINT_P_TEXT
+    path, result = solve_file(tmp_path, POINT_P_TEXT.replace(old, new, 1))
+    refused(result, line=f"{path}: {rest}")
 
 
 def test_a_missing_file_a_folder_and_a_non_utf8_file(tmp_path):
-    assert_refused(
-        runner.invoke(app, ["solve", str(tmp_path / "nope.toml")]),
-        f"{tmp_path / 'nope.toml'}: no such file; check the path.",
-    )
-    assert_refused(
-        runner.invoke(app, ["solve", str(tmp_path)]),
-        f"{tmp_path}: is a directory; give a .toml problem file.",
-    )
+    refused(run("solve", tmp_path / "nope.toml"),
+            line=f"{tmp_path / 'nope.toml'}: no such file; check the path.")
+    refused(run("solve", tmp_path), line=f"{tmp_path}: is a directory; give a .toml problem file.")
     latin1 = tmp_path / "latin1.toml"
     latin1.write_bytes('[problem]\ntitle = "Colour, Farbe, Gr\xfcn"\n'.encode("latin-1"))
-    assert_refused(
-        runner.invoke(app, ["solve", str(latin1)]),
-        f"{latin1}: not UTF-8 (byte 36); save the file as UTF-8 text.",
-    )
+    refused(run("solve", latin1),
+            line=f"{latin1}: not UTF-8 (byte 36); save the file as UTF-8 text.")
 
 
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
         ({"--n": None}, "phongcalc eval: Missing option '--n'; see phongcalc eval --help."),
-        (
-            {"--model": "lambert"},
-            '--model is the string "lambert"; choose one of "phong", "blinn-phong".',
-        ),
-        (
-            {"--light": "I_L=1,1,1"},
-            '--light 1 needs exactly one of "L" and "position"; add "L" '
-            '(toward the light) or "position".',
-        ),
+        ({"--model": "lambert"},
+         '--model is the string "lambert"; choose one of "phong", "blinn-phong".'),
+        ({"--light": "I_L=1,1,1"},
+         '--light 1 needs exactly one of "L" and "position"; add "L" (toward the light) or '
+         '"position".'),
         ({"--light": "I_L=1 I_L=2 L=0,0,1"}, '--light 1 "I_L" is given twice; give it once.'),
-        (
-            {"--light": "bright"},
-            '--light 1 has "bright", not key=value; write e.g. "I_L=1,1,1 L=0,0,1".',
-        ),
+        ({"--light": "bright"},
+         '--light 1 has "bright", not key=value; write e.g. "I_L=1,1,1 L=0,0,1".'),
         ({"--N": "1,,2"}, '--N has an empty component in "1,,2"; give x,y,z.'),
         ({"--n": "sNaN"}, "--n is NaN; give a finite number."),
     ],
     ids=lambda x: str(x)[:24],
 )
 def test_bad_flags_that_have_no_file_twin(changes, message):
-    assert_refused(eval_flags(**changes), message)
+    refused(eval_flags(**changes), line=message)
 
 
-@pytest.mark.parametrize("how", ["file", "flags"])
-def test_a_coefficient_above_one_is_allowed_with_a_one_line_warning(tmp_path, how):
-    if how == "file":
-        text = POINT_P.replace("k_d = [0.6, 0.6, 0]", "k_d = [0.6, 1.5, 0]")
-        text = text[: text.index("[expected]")]  # its answer is no longer point P's (exit 1)
-        path, result = solve_file(tmp_path, text, "-f", "json")
-        place = f'{path}: [material] "k_d"'
-    else:
-        result = eval_flags(**{"--k-d": "0.6,1.5,0", "-f": "json"})
-        place = "--k-d"
-    assert result.exit_code == 0, result.output
-    assert result.stderr.splitlines() == [
-        f"warning: {place} is above 1 in a channel: the surface gives out more light than it "
-        "receives."
-    ]
-    assert result.stdout.lstrip().startswith("[")  # the JSON on stdout stays clean
+# 2. The table: every other kind of bad input ---------------------------------------------------
+@dataclass(frozen=True)
+class Edit:
+    """A repository problem file with text replaced (every occurrence, in order), in tmp."""
+
+    source: str
+    changes: tuple[tuple[str, str], ...]
+    name: str = "p.toml"
+
+    def make(self, tmp: Path) -> Path:
+        text = (ROOT / self.source).read_text(encoding="utf-8")
+        for old, new in self.changes:
+            assert old in text, old
+            text = text.replace(old, new)
+        (tmp / self.name).write_text(text, encoding="utf-8")
+        return tmp / self.name
+
+
+@dataclass(frozen=True)
+class File:
+    """A file of this content (text or bytes) in tmp."""
+
+    name: str
+    content: str | bytes
+
+    def make(self, tmp: Path) -> Path:
+        path = tmp / self.name
+        if isinstance(self.content, bytes):
+            path.write_bytes(self.content)
+        else:
+            path.write_text(self.content, encoding="utf-8")
+        return path
+
+
+@dataclass(frozen=True)
+class Tmp:
+    """A path in tmp, not made ("" is tmp itself); ``kind`` "fifo" or "folder" makes one."""
+
+    name: str = ""
+    kind: str = ""
+
+    def make(self, tmp: Path) -> Path:
+        path = tmp / self.name
+        if self.kind == "fifo":
+            os.mkfifo(path)
+        elif self.kind == "folder":
+            path.mkdir()
+        return path
+
+
+def edit(old, new, source=POINT_P, name="p.toml"):
+    return Edit(source, ((old, new),), name)
+
+
+@dataclass(frozen=True)
+class Case:
+    """argv (Edit/File/Tmp made in tmp); "{0}", "{1}", … in pieces or line are their paths."""
+
+    id: str
+    argv: tuple
+    pieces: tuple[str, ...] = ()
+    line: str | None = None
+    stdin: bytes | str | None = None
+    absent: tuple[int, ...] = ()  # made paths that must not exist afterwards
+    not_in: tuple[str, ...] = ()  # words the line must not hold
+    quiet_stdout: bool = True
+    unlocated: str = ""  # why the line does not start with its place yet (a known fault)
+    elsewhere: bool = False  # run in an empty folder, as a student outside the checkout
+
+
+def point_p_bytes(how):
+    return POINT_P_TEXT.encode(how) if how != "nul" else POINT_P_TEXT.encode() + b"\x00"
+
+
+EVAL = ("eval", "--I-a", "0.2", "--k-a", "1", "--k-d", "0.6", "--k-s", "0.4", "--n", "10")
+EVAL_N = (*EVAL, "--N", "0,0,1")
+EYE_AT_P = ("eval", "--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.5", "--n", "50",
+            "--N", "0,0,1", "--P", "0,0,-10")
+SPOT = "I_L=1 position=0,0,1 spot_direction=0,0,-1 spot_cutoff=90.0000000000000000001"
+CHECK = ("check", POINT_P)
+POSITION = (("V = [0, 0, 10]", ""), ("L = [-10, 0, 0]", "position = [-10, 0, 5]"),
+            ("N = [-2, 0, 2]", "N = [-2, 0, 2]\nV = [0, 0, 10]"))
+DUPLICATE_COLUMNS = [
+    ("id,N_dot_L,N_dot_L", 'column 3 "N_dot_L" repeats column 2 "N_dot_L"'),
+    ("id,N_dot_L,n_dot_l", 'column 3 "n_dot_l" repeats column 2 "N_dot_L"'),
+    ("id,N_dot_L,N_dot_L_light1", 'column 3 "N_dot_L_light1" repeats column 2 "N_dot_L"'),
+    ("id,answer,I", 'column 3 "I" repeats column 2 "answer"'),
+    ("id,r,red", 'column 3 "red" repeats column 2 "r"'),
+    ("id,answer,r", 'column 2 "answer" and column 3 "r" both hold the final answer'),
+    ("id,variant,version", 'column 3 "version" repeats column 2 "variant"'),
+    ("student;N_hat;N_hat", 'column 3 "N_hat" repeats column 2 "N_hat"'),
+]
+TABLE = [
+    # Numbers quoted as typed (the tolerance was "0", "inf"; eval's 1e5 was "1E+5").
+    *[Case(f"tolerance {t}", (*CHECK, "--answer", "1,1,0", "--tolerance", t), (piece,))
+      for t, piece in [
+        ("1e-400", "--tolerance 1e-400 is out of range"),
+        ("1e400", "--tolerance 1e400 is out of range"),
+        ("-1e-400", "--tolerance -1e-400 must be above 0"),
+        ("0.0", "--tolerance 0.0 must be above 0"),
+        ("nan", "--tolerance nan is not a finite number"),  # nan marked 1,1,0 wrong
+        ("inf", "--tolerance inf is not a finite number"),  # inf marked everything right
+        ("-inf", "--tolerance -inf is not a finite number"),
+        ("abc", "--tolerance abc is not a number"),
+    ]],
+    Case("eval N 1e5", (*EVAL, "--N", "1e5", "--V", "0,0,1"),
+         ("--N is 1e5; give surface normal as [x, y, z].",)),
+    Case("eval N '1 2 3'", (*EVAL, "--N", "1 2 3", "--V", "0,0,1"),
+         ('--N is the string "1 2 3"; give surface normal',)),
+    Case("eval cutoff 90 + 1e-19", (*EVAL, "--N", "0,0,1", "--V", "0,0,1", "--P", "0,0,0",
+                                    "--light", SPOT),
+         ('--light 1 "spot_cutoff" is 90.0000000000000000001; give an angle from 0 to 90',)),
+    Case("eval cutoff 1e2", (*EVAL, "--N", "0,0,1", "--V", "0,0,1", "--light",
+                             "I_L=1 L=0,0,1 spot_direction=0,0,-1 spot_cutoff=1e2"),
+         ('"spot_cutoff" is 1e2; give an angle',)),
+    Case("n 1979-05-27", ("solve", edit("n = 50", "n = 1979-05-27")),
+         ('"n" is the date or time 1979-05-27',), not_in=("Decimal(", "datetime")),
+    Case("n 1.5e401", ("solve", edit("n = 50", "n = 1.5e401")), ('"n" is of order 1E+401',),
+         not_in=("Decimal(", "datetime")),
+    # eval's errors name its flags, a file's its sections.
+    *[Case(f"eval {message[:30]}", (*EVAL_N, *flags), line=message) for flags, message in [
+        (("--V", "0,0,1", "--light", "I_L=1 position=1,2,3"),
+         '--light 1 "position" needs the surface point; give --P X,Y,Z.'),
+        (("--eye", "0,0,5", "--light", "I_L=1 L=0,1,1"),
+         "--eye needs --P; give --P X,Y,Z (the surface point)."),
+        (("--eye", "0,0,5", "--P", "0,0,0", "--V", "0,0,1", "--light", "I_L=1 L=0,1,1"),
+         "--eye given with --V; give either --V or --eye and --P."),
+        (("--light", "I_L=1 L=0,1,1"),
+         "phongcalc eval: missing --V; give --V X,Y,Z (toward the eye), or --eye and --P."),
+    ]],
+    Case("file position without P", ("solve", Edit(POINT_P, POSITION)),
+         ('{0}: [[lights]][0] "position" needs the surface point; add "P" to [geometry].',)),
+    Case("file eye without P", ("solve", edit("V = [0, 0, 10]", "eye = [0, 0, 5]")),
+         ('{0}: [geometry] "eye" needs "P"; add "P" to [geometry] (the surface point).',)),
+    Case("file without V", ("solve", edit("V = [0, 0, 10]", "")),
+         ('{0}: [geometry] is missing "V"; add "V" to [geometry] (toward the eye), or "eye" '
+          'and "P".',)),
+    Case("light at P", (*EYE_AT_P, "--eye", "0,0,0", "--light", "I_L=1 position=0,0,-10"),
+         ('"position" is at P',)),
+    Case("eye at P", (*EYE_AT_P, "--eye", "0,0,-10", "--light", "I_L=1 L=0,0,1"),
+         ("--eye is at P",)),
+    # Values a problem file may hold but phongcalc cannot draw or show.
+    *[Case(f"file {new}", ("solve", edit(old, new)), (piece,)) for old, new, piece in [
+        ("n = 50", "n = nan", '"n" is NaN'),
+        ("n = 50", 'n = "1e400"', 'the string "1e400"'),
+        ("N = [-2, 0, 2]", "N = [-0.0, 0.0, -0.0]", '"N" has zero length'),
+        ("[material]", "[material]\nfoo = 1", 'unknown key "foo"'),
+    ]],
+    Case("compare n 1e308", ("compare", edit("n = 50", "n = 1e308")),
+         ('"n" is too large', "give n ≤ 4e307")),  # was OverflowError from float(4n)
+    *[Case(f"{command} {new}", (command, edit(old, new), *extra), (what, "32-bit float"))
+      for old, new, what in [("n = 50", "n = 1e400", '"n"'), ("n = 50", "n = 1e308", '"n"'),
+                             ("k_d = [0.6, 0.6, 0]", "k_d = [1e39, 1, 1]", '"k_d"')]
+      for command, extra in [("shader", ()), ("demo", ("--out", Tmp("demo")))]],
+    *[Case(f"{command} sphere {new}", (command, edit(old, new, SPHERE, "s.toml"), *extra),
+           (piece,))
+      for old, new, piece in [
+          ("radius = 1", "radius = 1e308", '"radius" is out of range'),  # solve: N̂·L̂ = nan
+          ("radius = 1", "radius = 1e-300", '"radius" is out of range'),  # render: IndexError
+          ("center = [0, 0, 0]", "center = [1e308, 0, 0]", '"center" is out of range'),
+          ("V = [0, 0, 1]", "eye = [0, 0, 1e308]", '"eye" is out of range'),
+          ("V = [0, 0, 1]", "eye = [0, 0, 1e7]", "more than a million radii"),
+      ]
+      for command, extra in [("solve", ()), ("render", ("--size", "8", "--out", Tmp("s.png")))]],
+    Case("sweep to 1e309", ("solve", DATA / "sw.toml"), ('[sweep] "to" is out of range',)),
+    Case("render 8192²", ("render", SPHERE, "--size", "8192"), ("GiB",),
+         unlocated='says "size 8192 needs …", not "--size 8192" as bench says "--sizes"'),
+    Case("bench 8192²", ("bench", "--sizes", "8192"), ("GiB",)),
+    # Precisions.
+    *[Case(f"precision {p}", ("solve", POINT_P, "-p", p), (f'--precision "{p}"',))
+      for p in ["mp:0", "mp:abc", "mp:", "float128"]],
+    *[Case(f"precision {p}", ("solve", POINT_P, "-p", p), ("from 5 to 10000", "mp:50"))
+      for p in ["mp:1", "mp:4", "mp:99999"]],
+    # Files that are no regular file, too deep, or not UTF-8.
+    Case("deep nesting", ("solve", File("deep.toml", '[problem]\ntitle = "x"\n[ambient]\nI_a = '
+                                        + "[" * 3000 + "]" * 3000)), ("nested too deeply",)),
+    Case("solve /dev/zero", ("solve", "/dev/zero"), ("not a regular file",)),
+    Case("solve a FIFO", ("solve", Tmp("fifo.toml", "fifo")), ("not a regular file",)),
+    *[Case(f"{how} {command}", (command, File("p.toml", point_p_bytes(how)), *extra),
+           (f"{{0}}: not UTF-8 ({NUL})",))
+      for how in ("utf-16-le", "nul")
+      for command, extra in [("solve", ()), ("check", ("--answer", "1")), ("shader", ())]],
+    *[Case(f"{how} stdin", ("solve", "-"), (f"<stdin>: not UTF-8 ({NUL})",),
+           stdin=point_p_bytes(how)) for how in ("utf-16-le", "nul")],
+    Case("stdin without [ambient]", ("solve", "-"), line="<stdin>: missing section [ambient]; "
+         "add it.", stdin="[problem]\ntitle = 'x'\n", elsewhere=True),
+    Case("no such bundled name", ("solve", "q99-nothing"),
+         line="q99-nothing: no such file; check the path.", elsewhere=True),
+    Case("a path is never a bundled name", ("solve", "other/q08-point-p.toml"),
+         ("other/q08-point-p.toml: no such file",), elsewhere=True),
+    Case("UTF-16 roster", ("generate", POINT_P, "--roster",
+                           File("r.txt", "ana\nben\n".encode("utf-16-be")), "--out", Tmp("v")),
+         (f"{{0}}: not UTF-8 ({NUL})",), absent=(1,)),
+    # check: answers typed.
+    Case("answer 1e400", (*CHECK, "--answer", "1e400"), ('--answer: "1e400" is too large',)),
+    *[Case(f"{flag} {text}", (*CHECK, flag, text), (f'{flag}: "{text}" has an empty', "give"))
+      for flag, text in [("--answer", "1,,1,0"), ("--answer", "1,1,0,"), ("--answer", ",1,1,0"),
+                         ("--answer", "1;;0;0"), ("--answer", "[1, 1, 0,]"),
+                         ("--N-dot-L", "0.7,"), ("--N-hat", "-0.7071,,0,0.7071"),
+                         ("--diffuse", ",0.42")]],  # '1,,1,0' was read as 1,1,0
+    Case("--out without --answers", (*CHECK, "--answer", "1,1,0", "--out", Tmp("r.json")),
+         ("--answers",), absent=(0,)),  # was ignored: no report, exit 0
+    *[Case(f"check a {section}", ("check", path, "--answer", "1"),
+           (f"[{section}] problems cannot be checked",))
+      for path, section in [(SWEEP, "sweep"), (SPHERE, "sphere")]],
+    # check: a class's CSV and an answer key.
+    *[Case(f"CSV {kind}", (*CHECK, "--answers", path), (words,)) for kind, path, words in [
+        ("device", "/dev/zero", "not a regular file"),  # read until memory ran out
+        ("fifo", Tmp("class.csv", "fifo"), "not a regular file"),  # waited for a writer
+        ("folder", Tmp(), "is a directory"), ("missing", Tmp("no.csv"), "no such file")]],
+    Case("answer key a FIFO", ("check", Tmp("q-key.csv", "fifo"), "--answers",
+                               File("class.csv", "id,answer\ns1,1.04\n")), ("not a regular file",)),
+    Case("binary CSV", (*CHECK, "--answers", File("class.csv", b"\xff\xfe\x00id")),
+         ("class.csv: not UTF-8",)),  # was UnicodeDecodeError
+    *[Case(f"CSV {text!r}", (*CHECK, "--answers", File("class.csv", text)), ("holds no answers",))
+      for text in ["", "id,answer\n", "# nothing yet\n"]],  # was "0 of 0 right." and exit 0
+    *[Case(f"CSV {codec}", (*CHECK, "--answers", File("u.csv", "id,answer\ns1,1.04\n".encode(
+        codec))), (f"{{0}}: not UTF-8 ({NUL})", "save the CSV as UTF-8"))
+      for codec in ("utf-16-be", "utf-16-le")],  # was '"\x00a\x00n…" is not an answer', exit 1
+    *[Case(f"CSV header {header}", (*CHECK, "--answers", File("d.csv", f"{header}\n" + (
+        ";" if ";" in header else ",").join(["s1", "0.7", "0.8"]) + "\n")),
+        (f"{{0}}:1: {piece}", "keep one")) for header, piece in DUPLICATE_COLUMNS],
+    Case("answer key duplicate column", ("check", File("k-key.csv", "id,variant,file,file\nv01,1,"
+                                                       "a.toml,b.toml\n"),
+                                         "--answers", File("c.csv", "id,answer\nv01,1\n")),
+         ('{0}:1: the column "file" appears',)),
+    Case("UTF-16 answer key", ("check", File("k-key.csv", "id,variant,file\nv01,1,a.toml\n".encode(
+        "utf-16-le")), "--answers", File("c.csv", "id,answer\nv01,1\n")),
+        (f"{{0}}: not UTF-8 ({NUL})",)),
+    # Other commands' paths and counts.
+    Case("list an empty folder", ("list", Tmp("x", "folder")),
+         ("holds no .toml problem files",)),  # was an empty table and exit 0
+    Case("list a file", ("list", File("x", "x")), ("is not a folder",)),  # was "no such folder"
+    Case("render --out .jpg", ("render", SPHERE, "--out", Tmp("s03.jpg"), "--size", "8"),
+         ("ending in .png",), absent=(0,)),  # was a PNG under a .jpg name
+    Case("render on a pipe", ("render", "s04-sphere-brightest", "--size", "8"),
+         line="render: no terminal to draw a preview on; give --out FILE.png.", elsewhere=True),
+    Case("solve --plot .txt", ("solve", SWEEP, "--plot", Tmp("q9.txt")), ("ending in .png",),
+         quiet_stdout=False),  # the sweep is solved and printed before --plot is refused
+    *[Case(f"bench {' '.join(args)}", ("bench", *args), (message,)) for args, message in [
+        (("--problems", "no-such-folder"), "no such folder"),  # was the built-in suite
+        (("--plot", "trade-off.svg"), "ending in .png"),  # was a ValueError after the run
+        (("--plot", "/no/such/folder/t.png"), "its folder does not exist"),
+    ]],
+    Case("generate --count 100000", ("generate", POINT_P, "--count", "100000", "--out", Tmp()),
+         ("at most 1000",)),  # ran for minutes writing files
+    Case("a typo in a command", ("sovle", POINT_P),
+         ("Did you mean 'solve'? see phongcalc --help.",)),  # was "…'solve'?; see …"
+    # A bad file among good ones: exit 2, even after a differing [expected] answer (exit 1).
+    Case("bad after a differing answer", ("solve", edit("I = [1, 1, 0]", "I = [1, 0.9, 0]",
+                                                        name="wrong.toml"),
+                                          File("broken.toml", "[problem]\n")),
+         ("{1}",), quiet_stdout=False),
+]
+
+
+@pytest.mark.parametrize("case", TABLE, ids=lambda c: c.id)
+def test_bad_input_is_one_located_line(tmp_path, monkeypatch, case):
+    if case.elsewhere:
+        monkeypatch.chdir(tmp_path)
+    made = []
+    argv = []
+    for a in case.argv:
+        if isinstance(a, Edit | File | Tmp):
+            made.append(a.make(tmp_path))
+            argv.append(made[-1])
+        else:
+            argv.append(a)
+
+    def fill(text):
+        for k, path in enumerate(made):
+            text = text.replace(f"{{{k}}}", str(path))
+        return text
+
+    result = run(*argv, stdin=case.stdin)
+    line = refused(result, *map(fill, case.pieces), line=case.line and fill(case.line),
+                   quiet_stdout=case.quiet_stdout)
+    places = [*made, *(a for a in argv if isinstance(a, str | Path))]
+    assert located(line, places) == (not case.unlocated), (line, case.unlocated)
+    for word in case.not_in:
+        assert word not in line
+    for k in case.absent:
+        assert not made[k].exists(), made[k]
+
+
+def test_the_table_has_an_id_per_case():
+    assert len({c.id for c in TABLE}) == len(TABLE)
+
+
+# 3. Cases with a follow-up ---------------------------------------------------------------------
+@pytest.mark.parametrize("port", ["99999", "-1", "65536", "10" * 30])
+def test_demo_port_out_of_range_is_refused_before_the_page(tmp_path, port):
+    """Was OverflowError from bind() after index.html was written, exit 1."""
+    out = tmp_path / "d"
+    refused(run("demo", POINT_P, "--out", out, "--serve", "--port", port),
+            f"--port {int(port)}: give a port from 0 to 65535")
+    assert not out.exists()  # refused while the flags were read
+    refused(run("demo", POINT_P, "--out", out, "--port", port), "--port")  # no --serve
+
+
+@pytest.mark.parametrize(
+    "args, piece",
+    [
+        (["bench", "--repeats", "0"], "--repeats 0: give a number of repeats from 1 to"),
+        (["bench", "--repeats", "10" * 20], "--repeats 1010"),
+        (["bench", "--random", "-1"], "--random -1: give a number of points from 0 to"),
+        (["bench", "--random", "100000000000"], "--random 100000000000"),
+        (["bench", "--sizes", "256,,1024"], '--sizes "256,,1024"'),
+        (["bench", "--sizes", "256,"], '--sizes "256,"'),
+        (["render", "s03-sphere-darkest", "--size", "0"], "--size"),
+        (["render", "s03-sphere-darkest", "--size", "9" * 30], "--size"),
+        (["generate", POINT_P, "--count", "0"], "--count 0"),
+        (["generate", POINT_P, "--count", "9" * 30], "--count"),
+        (["check", POINT_P, "--answer", "1", "--light", "0"], "--light 0"),
+        (["check", POINT_P, "--answer", "1", "--light", "-5"], "--light -5"),
+        (["check", POINT_P, "--answer", "1", "--light", "9" * 30], "--light"),
+        (["demo", POINT_P, "--out", "x", "--port", "1.5"], "--port"),
+    ],
+)
+def test_every_integer_option_is_range_checked(tmp_path, monkeypatch, args, piece):
+    monkeypatch.chdir(tmp_path)  # nothing may be written; if it were, not into the checkout
+    args = [str(ROOT / a) if a.startswith("problems/") else a for a in args]
+    refused(run(*args), piece)
+    assert not any(tmp_path.iterdir())
+
+
+def test_list_errors_go_to_stderr_whole_and_the_good_files_are_listed(tmp_path):
+    """Errors were wrapped into the table (and "[materials]" eaten as markup), on stdout."""
+    for name, old, new in (("bad.toml", "[material]", "[materials]"), ("good.toml", "x", "x")):
+        edit(old, new, name=name).make(tmp_path)
+    result = run("list", tmp_path)
+    line = refused(result, quiet_stdout=False)
+    assert line.startswith(f'{tmp_path / "bad.toml"}: unknown section "[materials]"')
+    assert "good.toml" in result.stdout
+
+
+def test_list_goes_on_past_a_sweep_beyond_float64(tmp_path):
+    """sw.toml: a sweep to 1e309 ended in OverflowError and aborted `phongcalc list`."""
+    for name in ("sw.toml", "e12.toml"):
+        (tmp_path / name).write_text((DATA / name).read_text())
+    result = run("list", tmp_path)
+    refused(result, '[sweep] "to" is out of range', quiet_stdout=False)
+    assert "e12.toml" in result.stdout and "0.9945" in result.stdout
+
+
+def test_generate_a_problem_that_cannot_be_varied_makes_no_folder(tmp_path, monkeypatch):
+    """Was an empty output folder left behind by a problem that cannot be varied (a sphere
+    then; spheres are varied now, issue 16: no draw at all stands in for an unreachable one)."""
+    import phongcalc.homework.generate
+
+    monkeypatch.setattr(phongcalc.homework.generate, "ATTEMPTS", 0)
+    out = tmp_path / "variants"
+    refused(run("generate", POINT_P, "--out", out), "vary this problem by hand")
+    assert not out.exists()
+
+
+def test_an_image_past_the_memory_bound_is_refused_up_front():
+    """sphere_size_8192.toml: 100 bytes that needed ~19 GB. Refused before any array, with the
+    memory it would need: 8192² pixels at the measured bytes per pixel (the table's rows)."""
+    from phongcalc.pictures.image import BYTES_PER_PIXEL, MEMORY_BOUND
+
+    need = 8192**2 * BYTES_PER_PIXEL["solve"] / 2**30
+    refused(run("solve", DATA / "sphere_size_8192.toml"), f"needs about {need:.1f} GiB")
+    assert 8192**2 * BYTES_PER_PIXEL["solve"] > MEMORY_BOUND

@@ -111,14 +111,6 @@ def test_a_file_of_that_name_wins_over_the_bundled_one(elsewhere):
     assert mine["file"] == "q08-point-p.toml" and mine != bundled
 
 
-def test_a_name_that_is_neither_says_no_such_file(elsewhere):
-    result = run("solve", "q99-nothing")
-    assert result.exit_code == 2
-    assert result.output.strip() == "q99-nothing: no such file; check the path."
-    result = run("solve", "other/q08-point-p.toml")  # a path into a folder is never looked up
-    assert "other/q08-point-p.toml: no such file" in result.output
-
-
 def test_every_command_takes_a_bundled_name(elsewhere):
     assert run("check", "q08-point-p", "--answer", "1,1,0").exit_code == 0
     assert run("check", "q08-point-p", "--answer", "0.5,1,0").exit_code == 1
@@ -135,12 +127,6 @@ def test_solve_dash_reads_the_problem_from_standard_input(elsewhere):
     [named] = solved_json(ROOT / "problems" / "q08-point-p.toml")
     assert piped["file"] == "<stdin>"
     assert {**piped, "file": None} == {**named, "file": None}
-
-
-def test_a_bad_problem_on_standard_input_is_one_line_naming_stdin(elsewhere):
-    result = run("solve", "-", input="[problem]\ntitle = 'x'\n")
-    assert result.exit_code == 2
-    assert result.output.strip() == "<stdin>: missing section [ambient]; add it."
 
 
 # Help conventions ------------------------------------------------------------------------------
@@ -205,13 +191,6 @@ def test_solve_shows_file_dot_dot_dot():
 
 # Output that adapts to where it goes -----------------------------------------------------------
 S04 = "s04-sphere-brightest"
-
-
-def test_render_on_a_pipe_asks_for_out_in_one_line(elsewhere):
-    result = run("render", S04, "--size", "8")
-    assert result.exit_code == 2
-    assert result.output.strip() == "render: no terminal to draw a preview on; give --out FILE.png."
-    assert "▀" not in result.output
 
 
 def test_render_in_a_terminal_draws_true_colour_half_blocks(elsewhere):

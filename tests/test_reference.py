@@ -1010,3 +1010,57 @@ def test_precision_all_errors_are_the_distance_to_the_reference(files):
                 assert mode["error"] < 10.0 ** (2 - int(name[3:])), name
             elif name != "exact":
                 assert mode["error"] == pytest.approx(float(true), rel=1e-6, abs=1e-18), name
+
+
+def spot_file(tmp_path, cutoff):
+    path = tmp_path / "spot.toml"
+    path.write_text(f"""
+[problem]
+title = "spot"
+[ambient]
+I_a = 0.2
+[material]
+k_a = 0.5
+k_d = 0.6
+k_s = 0.7
+n = 10
+[[lights]]
+I_L = 1
+position = [3, 0, 4]
+spot_direction = [0, 0, 1]
+spot_cutoff = {cutoff}
+spot_exponent = 2
+[geometry]
+P = [0, 0, 0]
+N = [0, 0, 1]
+eye = [0, 1, 3]
+""")
+    return path
+
+
+def test_spot_cutoff_180_is_no_spotlight(tmp_path):
+    """OpenGL 2.1 §2.14.1: spot = 1 when the cutoff is 180, whatever exponent and direction.
+    The truth: the lecture's formula with no spot factor (phongcalc gave 0.1)."""
+    from phongcalc.answers.compare import compare
+    from phongcalc.gpu.shader import shader_program
+    from phongcalc.input.toml import load_problem
+
+    path = spot_file(tmp_path, 180)
+    truth = float(oracle.shade(path).I_unclamped[0])
+    no_spot = oracle.shade(dict(
+        I_a=["0.2"] * 3, k_a=["0.5"] * 3, k_d=["0.6"] * 3, k_s=["0.7"] * 3, n="10",
+        N=["0", "0", "1"], P=["0", "0", "0"], eye=["0", "1", "3"],
+        lights=[{"I_L": ["1"] * 3, "position": ["3", "0", "4"]}]))
+    assert truth == float(no_spot.I_unclamped[0])  # the oracle's rule, stated again
+    for precision in ("exact", "float64", "mp:30"):
+        [obj] = solve_json([path], precision)
+        assert obj["I"][0] == pytest.approx(truth, rel=1e-15)
+    # The compare table's lecture row and the GLSL both follow the rule.
+    rows = compare(load_problem(path))
+    assert rows[0].I_unclamped[0] == pytest.approx(truth, rel=1e-15)
+    code = shader_program(load_problem(path)).fragment
+    assert "spot_cos_cutoff1 == -1.0 ? 1.0" in code
+    # A real cone (90°, the widest): the point, at −L̂·D̂ = −4/5, is outside it: ambient only.
+    [obj] = solve_json([spot_file(tmp_path, 90)], "exact")
+    assert obj["I"][0] == pytest.approx(0.1, rel=1e-15)
+    assert float(oracle.shade(spot_file(tmp_path, 90)).I_unclamped[0]) == pytest.approx(0.1)
