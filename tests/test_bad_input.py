@@ -38,11 +38,16 @@ POINT_P_TEXT = (ROOT / POINT_P).read_text(encoding="utf-8")
 NUL = "NUL bytes: UTF-16 without a byte-order mark?"
 
 
-def refused(result, *pieces, line=None, quiet_stdout=True):
-    """The bad-input contract; returns the one line (see the module's docstring)."""
+def refused(result, *pieces, line=None, quiet_stdout=True, warnings=False):
+    """The bad-input contract; returns the one line (see the module's docstring).
+
+    ``warnings``: lines of "warning: …" may come before it (the fuzz's scenes warn at random).
+    """
     assert result.exit_code == 2, (result.exit_code, result.stdout, result.stderr)
     assert result.exception is None or isinstance(result.exception, SystemExit), result.exception
     lines = result.stderr.splitlines()
+    if warnings:
+        lines = [x for x in lines if not x.startswith("warning: ")]
     assert len(lines) == 1, lines
     [got] = lines
     if line is not None:
@@ -307,6 +312,7 @@ class Case:
     quiet_stdout: bool = True
     unlocated: str = ""  # why the line does not start with its place yet (a known fault)
     elsewhere: bool = False  # run in an empty folder, as a student outside the checkout
+    warnings: bool = False  # "warning: …" lines come first (a coefficient above 1)
 
 
 def point_p_bytes(how):
@@ -319,6 +325,10 @@ EYE_AT_P = ("eval", "--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.
             "--N", "0,0,1", "--P", "0,0,-10")
 SPOT = "I_L=1 position=0,0,1 spot_direction=0,0,-1 spot_cutoff=90.0000000000000000001"
 CHECK = ("check", POINT_P)
+BEYOND = Edit(POINT_P, (("k_d = [0.6, 0.6, 0]", "k_d = [1e300, 0.6, 0]"),
+                       ("I_L = [1, 1, 1]", "I_L = [1e300, 1, 1]")))
+# The arithmetic's range errors start with a precision's name, not with a place (known fault).
+UNLOCATED = (r"(float16|float32|float64|mp:\d+)\b",)
 POSITION = (("V = [0, 0, 10]", ""), ("L = [-10, 0, 0]", "position = [-10, 0, 5]"),
             ("N = [-2, 0, 2]", "N = [-2, 0, 2]\nV = [0, 0, 10]"))
 DUPLICATE_COLUMNS = [
@@ -407,6 +417,27 @@ TABLE = [
     Case("render 8192²", ("render", SPHERE, "--size", "8192"), ("GiB",),
          unlocated='says "size 8192 needs …", not "--size 8192" as bench says "--sizes"'),
     Case("bench 8192²", ("bench", "--sizes", "8192"), ("GiB",)),
+    # Values a precision cannot hold. Known faults: float16's line names no place, and float64
+    # and exact name an internal precision ("mp:363") instead of the file or --precision (mp:50
+    # names the precision as typed); UNLOCATED lets tests/test_fuzz.py meet them.
+    *[Case(f"{command} float16 k_s 70000", (*argv, "-p", "float16"),
+           ("float16 cannot represent k_s = 70000 (largest 65504); choose a wider precision.",),
+           warnings=True, unlocated='names neither [material] "k_s" nor --precision')
+      for command, argv in [
+          ("solve", ("solve", edit("k_s = [0.5, 0.5, 0]", "k_s = [70000, 0.5, 0]"))),
+          ("eval", ("eval", "--I-a", "0.2", "--k-a", "1", "--k-d", "1", "--k-s", "70000", "--n",
+                    "1", "--N", "0,0,1", "--V", "0,0,1", "--light", "I_L=1 L=0,0,1"))]],
+    Case("float16 overflow", ("eval", "--I-a", "0", "--k-a", "0", "--k-d", "300", "--k-s", "0",
+                              "--n", "1", "--N", "0,0,1", "--V", "0,0,1", "--light",
+                              "I_L=300 L=0,0,1", "-p", "float16"),
+         line="float16 overflowed computing the colour; choose a wider precision.",
+         warnings=True, unlocated="names neither the flags nor --precision"),
+    *[Case(f"colour beyond float64, {p}", ("solve", BEYOND, "-p", p),
+           (f"{shown}: the colour lies beyond float64 (about 1.8e308), the range of the output",),
+           warnings=True, unlocated=why)
+      for p, shown, why in [("float64", "mp:363", "starts with mp:363, an internal precision"),
+                            ("exact", "mp:363", "starts with mp:363, an internal precision"),
+                            ("mp:50", "mp:50", "")]],
     # Precisions.
     *[Case(f"precision {p}", ("solve", POINT_P, "-p", p), (f'--precision "{p}"',))
       for p in ["mp:0", "mp:abc", "mp:", "float128"]],
@@ -515,7 +546,7 @@ def test_bad_input_is_one_located_line(tmp_path, monkeypatch, case):
 
     result = run(*argv, stdin=case.stdin)
     line = refused(result, *map(fill, case.pieces), line=case.line and fill(case.line),
-                   quiet_stdout=case.quiet_stdout)
+                   quiet_stdout=case.quiet_stdout, warnings=case.warnings)
     places = [*made, *(a for a in argv if isinstance(a, str | Path))]
     assert located(line, places) == (not case.unlocated), (line, case.unlocated)
     for word in case.not_in:

@@ -4,7 +4,8 @@ traceback, and never a NaN or an infinity in the output.
 The generator starts from the shape of a valid problem (the lecture's point P) and spoils it
 at random: extreme numbers (5e-324, 1.8e308, 1e400, -0.0), NaN and infinities, strings, lists
 of the wrong length, booleans, unknown and missing keys, a broken line of TOML. Every outcome
-must be exit status 0 with finite JSON, or exit status 2 with one line on stderr.
+must be exit status 0 with finite JSON, or the bad-input contract of ``tests/test_bad_input.py``
+(exit status 2, one located line on stderr).
 """
 
 from __future__ import annotations
@@ -12,12 +13,14 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from phongcalc.cli import app
+from test_bad_input import UNLOCATED, located, refused
 
 runner = CliRunner()
 # Examples per property: 30 in the suite (under its two minutes; new ones every run);
@@ -80,16 +83,17 @@ def finite_json(obj) -> bool:
     return True
 
 
-def assert_clean(result):
-    """Exit 0 with finite JSON, or exit 2 with one line on stderr; nothing else."""
+def assert_clean(result, *paths):
+    """Exit 0 with finite JSON, or the bad-input contract (the line at a path or a flag)."""
     if result.exception is not None and not isinstance(result.exception, SystemExit):
         raise AssertionError(f"uncaught {result.exception!r}") from result.exception
     assert "Traceback" not in result.output
     assert result.exit_code in (0, 2), result.output
-    lines = [line for line in result.stderr.splitlines() if not line.startswith("warning: ")]
     if result.exit_code == 2:
-        assert len(lines) == 1, result.stderr
+        line = refused(result, quiet_stdout=False, warnings=True)
+        assert located(line, paths) or any(re.match(u, line) for u in UNLOCATED), line
     else:
+        lines = [line for line in result.stderr.splitlines() if not line.startswith("warning: ")]
         assert lines == [], result.stderr
     if result.stdout.strip():
         assert finite_json(json.loads(result.stdout)), result.stdout
@@ -140,7 +144,7 @@ def problem_files(draw):
 def test_generated_problem_files_give_a_result_or_a_clean_error(tmp_path, text, precision):
     path = tmp_path / "fuzz.toml"
     path.write_text(text, encoding="utf-8")
-    assert_clean(runner.invoke(app, ["solve", str(path), "-f", "json", "-p", precision]))
+    assert_clean(runner.invoke(app, ["solve", str(path), "-f", "json", "-p", precision]), path)
 
 
 def flag(good):
