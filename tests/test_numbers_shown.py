@@ -206,9 +206,7 @@ L = [0, 0, 1]
 N = [0, 0, 1]
 V = [1, 0, {mp.nstr(mp.mpf(2) ** -60, 60)}]
 """
-    from phongcalc.input.toml import Where, problem_from_mapping
-
-    problem = problem_from_mapping(tomllib.loads(text, parse_float=Decimal), Where("tiny.toml"))
+    problem = load(tomllib.loads(text, parse_float=Decimal))
     truth = oracle.shade(problem).I_unclamped[0]  # (V̂_z)^1e-6
     for precision, tol in (("float64", 1e-15), ("float32", 1e-6)):
         got = float(shade(problem, precision).I[0])

@@ -561,12 +561,12 @@ def test_library_shade_agrees_with_the_reference():
     """engine.shade (one point, exact facts) in float64, against the reference."""
     import tomllib
 
-    from phongcalc.input.toml import Where, problem_from_mapping
+    from phongcalc.api import load
     from phongcalc.model.engine import shade
 
     found = []
     for k, spec in enumerate(SPECS):
-        problem = problem_from_mapping(tomllib.loads(toml_of(spec)), Where(f"case{k}"))
+        problem = load(tomllib.loads(toml_of(spec)))
         s = shade(problem, "float64")
         ref = reference(spec)
         for key in ("ambient", "I_unclamped", "I"):
@@ -593,14 +593,14 @@ def test_batch_path_agrees_with_the_reference():
 
     import numpy as np
 
-    from phongcalc.input.toml import Where, problem_from_mapping
+    from phongcalc.api import load
     from phongcalc.model.engine import shade_points
 
     found = []
     for k, spec in enumerate(SPECS):
         if any(on_a_boundary(spec, lt) for lt in spec["lights"]):
             continue
-        problem = problem_from_mapping(tomllib.loads(toml_of(spec)), Where(f"case{k}"))
+        problem = load(tomllib.loads(toml_of(spec)))
         Ls = [np.array([[float(x) for x in problem.light_vector(lt)]]) for lt in problem.lights]
         distances = [np.array([np.linalg.norm(L)]) for L in Ls]
         lit = [np.array([not lt.in_shadow]) for lt in problem.lights]
