@@ -14,15 +14,69 @@ def at_root(monkeypatch):
 
 def _one_command_per_app():
     """typer's CliRunner builds the click command from the app's signatures on every invoke
-    (≈ 70 ms, hundreds of times in the suite); the console script builds it once per process.
-    Build it once per app here too: the same command, as the script runs it."""
+    (≈ 70 ms, hundreds of times in the suite: 20 s in tests/test_bad_input.py alone); the
+    console script builds it once per process. Build it once per app here too: the same
+    command, as the script runs it. The body is typer 0.28's ``CliRunner.invoke`` (pinned below
+    0.29), through public names only: ``typer.main.get_command``, ``CliRunner.isolation``,
+    ``typer.testing.Result``."""
     import functools
+    import shlex
+    import sys
 
+    import typer.main
     import typer.testing
 
-    if hasattr(typer.testing, "_get_command"):  # typer 0.28 (pinned below 0.29)
-        typer.testing._get_command = functools.cache(typer.testing._get_command)
+    if typer.__version__.split(".")[:2] != ["0", "28"]:  # another body: typer's own, uncached
+        return
+    command_of = functools.cache(typer.main.get_command)
+
+    def invoke(self, app, args=None, input=None, env=None, catch_exceptions=True, color=False,
+               **extra):
+        cli = command_of(app)
+        exc_info = None
+        with self.isolation(input=input, env=env, color=color) as outstreams:
+            return_value = None
+            exception = None
+            exit_code = 0
+            if isinstance(args, str):
+                args = shlex.split(args)
+            try:
+                prog_name = extra.pop("prog_name")
+            except KeyError:
+                prog_name = self.get_default_prog_name(cli)
+            try:
+                return_value = cli.main(args=args or (), prog_name=prog_name, **extra)
+            except SystemExit as e:
+                exc_info = sys.exc_info()
+                e_code = e.code
+                if e_code is None:
+                    e_code = 0
+                if e_code != 0:
+                    exception = e
+                if not isinstance(e_code, int):
+                    sys.stdout.write(str(e_code))
+                    sys.stdout.write("\n")
+                    e_code = 1
+                exit_code = e_code
+            except Exception as e:
+                if not catch_exceptions:
+                    raise
+                exception = e
+                exit_code = 1
+                exc_info = sys.exc_info()
+            finally:
+                sys.stdout.flush()
+                sys.stderr.flush()
+                stdout = outstreams[0].getvalue()
+                stderr = outstreams[1].getvalue()
+                output = outstreams[2].getvalue()
+        return typer.testing.Result(
+            runner=self, stdout_bytes=stdout, stderr_bytes=stderr, output_bytes=output,
+            return_value=return_value, exit_code=exit_code, exception=exception,
+            exc_info=exc_info,
+        )
+
+    typer.testing.CliRunner.invoke = invoke
 
 
 _one_command_per_app()
-
