@@ -1,6 +1,12 @@
+import functools
+import shlex
+import sys
 from pathlib import Path
 
 import pytest
+import typer
+import typer.main
+import typer.testing
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = sorted((ROOT / "problems").glob("*.toml"))
@@ -12,27 +18,25 @@ def at_root(monkeypatch):
     monkeypatch.chdir(ROOT)
 
 
+@functools.cache
+def command_of(app):
+    """The click command ``CliRunner().invoke(app, …)`` runs: built once per app, as the console
+    script builds it once per process. Tests may monkeypatch it (tests/test_cli_lazy.py)."""
+    return typer.main.get_command(app)
+
+
 def _one_command_per_app():
     """typer's CliRunner builds the click command from the app's signatures on every invoke
-    (≈ 70 ms, hundreds of times in the suite: 20 s in tests/test_bad_input.py alone); the
-    console script builds it once per process. Build it once per app here too: the same
-    command, as the script runs it. The body is typer 0.28's ``CliRunner.invoke`` (pinned below
-    0.29), through public names only: ``typer.main.get_command``, ``CliRunner.isolation``,
-    ``typer.testing.Result``."""
-    import functools
-    import shlex
-    import sys
-
-    import typer.main
-    import typer.testing
-
-    if typer.__version__.split(".")[:2] != ["0", "28"]:  # another body: typer's own, uncached
+    (≈ 70 ms, hundreds of times in the suite: 20 s in tests/test_bad_input.py alone). Here it
+    runs :func:`command_of` instead. The body is typer 0.28's ``CliRunner.invoke`` (typer is
+    pinned below 0.29) through public names only: ``CliRunner.isolation``,
+    ``get_default_prog_name`` and ``typer.testing.Result``; another typer keeps its own."""
+    if typer.__version__.split(".")[:2] != ["0", "28"]:
         return
-    command_of = functools.cache(typer.main.get_command)
 
     def invoke(self, app, args=None, input=None, env=None, catch_exceptions=True, color=False,
                **extra):
-        cli = command_of(app)
+        cli = globals()["command_of"](app)  # looked up at each call: a test may replace it
         exc_info = None
         with self.isolation(input=input, env=env, color=color) as outstreams:
             return_value = None

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import pytest
 import typer.main
-import typer.testing
 from typer.testing import CliRunner
 
+import conftest
 from phongcalc.cli import ORDER, app
 from phongcalc.cli.base import LazyCommands, lazy_group
 
@@ -32,7 +32,7 @@ ARGVS = [
 
 
 def invoke(argv, make_group, monkeypatch):
-    monkeypatch.setattr(typer.testing, "_get_command", make_group)
+    monkeypatch.setattr(conftest, "command_of", make_group)
     result = CliRunner().invoke(app, argv)
     return result.exit_code, result.stdout, result.stderr
 
@@ -47,7 +47,7 @@ def test_lazy_group_is_typers_group(argv, monkeypatch):
 
 def test_a_run_builds_only_its_command(monkeypatch):
     group = lazy_group(app)
-    monkeypatch.setattr(typer.testing, "_get_command", lambda _: group)
+    monkeypatch.setattr(conftest, "command_of", lambda _: group)
     assert isinstance(group.commands, LazyCommands)
     assert list(group.commands) == [
         typer.main.get_command_name(i.callback.__name__) if i.name is None else i.name
