@@ -617,7 +617,7 @@ def test_list_goes_on_past_a_sweep_beyond_float64(tmp_path):
 
 def test_generate_a_problem_that_cannot_be_varied_makes_no_folder(tmp_path, monkeypatch):
     """Was an empty output folder left behind by a problem that cannot be varied (a sphere
-    then; spheres are varied now, issue 16: no draw at all stands in for an unreachable one)."""
+    then; spheres are varied now: no draw at all stands in for an unreachable one)."""
     import phongcalc.homework.generate
 
     monkeypatch.setattr(phongcalc.homework.generate, "ATTEMPTS", 0)

@@ -2,7 +2,7 @@
 
 Both OBJ readers (numpy's and the line-by-line reference) name the line of a bad face and take
 what OBJ allows; a texture index is read by no one, but must be a whole number: "1/x" is no face
-(found in a review of hostile inputs: both readers took ``f 1/x 2 3``). A mesh is scaled into
+(both readers once took ``f 1/x 2 3``). A mesh is scaled into
 the sphere it stands for, so a triangle looks the same at 1e-300, 1 and 1e308, and a subnormal
 coordinate renders. The scene is s03 (lecture question 3's sphere, L = ⟨-1, 1, 1⟩).
 """

@@ -9,8 +9,8 @@ digits, and LaTeX of 1 − δ that compiles.
 Where the truths come from: ``tests/oracle.py``, the suite's independent mpmath reference of the
 model, evaluated from each scene's exact decimals at 60 digits, or at 600 for the near-mirror
 files of ``tests/data`` (copies of ../shared/repro, whose README quotes the same truths from
-1500- and 3000-digit evaluations: :func:`test_the_oracle_agrees_with_the_repro_readme`). A few
-values are the lecture's exact forms (point P: I_unclamped = 31/50 + 3√2/10).
+1500- and 3000-digit evaluations, checked against the oracle here). A few values are the
+lecture's exact forms (point P: I_unclamped = 31/50 + 3√2/10).
 """
 
 import json
@@ -41,7 +41,7 @@ FINE = 600  # digits for the near-mirror files: R̂·V̂ = 1 − 5.9e-63 raised 
 
 def scene(N, V, L, k_d=0, k_s=1, n=1, I_L=1):
     return load({
-        "problem": {"title": "review"},
+        "problem": {"title": "numbers shown"},
         "ambient": {"I_a": 0},
         "material": {"k_a": 0, "k_d": k_d, "k_s": k_s, "n": n},
         "lights": [{"I_L": I_L, "L": L}],
@@ -147,8 +147,8 @@ def test_norm_of_L_shows_its_exact_radicand():
 
 
 # Near the mirror: the decimals of the answer, and of the power's input -------------------------
-def test_the_oracle_agrees_with_the_repro_readme():
-    """The oracle against the repro README's 1500/3000-digit values (20 digits each)."""
+def test_the_oracle_agrees_with_the_quoted_high_precision_truths():
+    """The oracle against ../shared/repro's README, its 1500/3000-digit values (20 digits each)."""
     quoted = {"e12": "0.99451121518927986044", "big30": "0.57672463979555816155",
               "bo20": "0.52868316909113559963"}
     for name, text in quoted.items():
@@ -286,7 +286,7 @@ def test_certified_fallback_shows_zero_not_a_residue():
         L = [f"0.{rng.randrange(10**24, 10**25)}" for _ in range(3)]
         lights.append({"I_L": 0.001, "L": [float(x) for x in L]})
     p = load({
-        "problem": {"title": "review"},
+        "problem": {"title": "numbers shown"},
         "ambient": {"I_a": 0}, "material": {"k_a": 0, "k_d": 0.5, "k_s": 0.5, "n": 2},
         "lights": lights, "geometry": {"N": [0, 1, 1], "P": [0, 0, 0], "eye": [0, -3, 5]},
     })
@@ -334,7 +334,7 @@ def test_exact_past_its_time_budget_falls_back():
 
 def test_an_exact_value_beyond_4300_digits_is_answered_certified(tmp_path, monkeypatch):
     # 200 lights at L = (i, 1, 1): the exact sum's denominator passes Python's str limit and
-    # sympy's time; exact mode answers with the certified value and says so (issue 13).
+    # sympy's time; exact mode answers with the certified value and says so.
     import phongcalc.model.engine
 
     monkeypatch.setattr(phongcalc.model.engine, "EXACT_BUDGET", 1.0)  # the test need not wait 8 s
