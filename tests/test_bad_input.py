@@ -10,7 +10,7 @@ command's bad input is checked here, in three parts:
 2. :data:`TABLE`, one row per bad input of every other kind (options out of range, numbers
    quoted as typed, malformed answers and class CSVs, files that are no regular file or not
    UTF-8, values beyond what float32/float64 or memory can hold, typos);
-3. a few cases with a follow-up (nothing written, the other files still listed).
+3. a few cases with a follow-up (the other files still listed, the memory bound).
 
 The base scene is the lecture's point P (question 8): I = [1, 1, 0], I_unclamped = 1.04 (the
 notes round N̂·L̂ = 1/√2 to 0.7); the sweep is question 9's, the sphere s03 (question 3).
@@ -313,6 +313,7 @@ class Case:
     unlocated: str = ""  # why the line does not start with its place yet (a known fault)
     elsewhere: bool = False  # run in an empty folder, as a student outside the checkout
     warnings: bool = False  # "warning: …" lines come first (a coefficient above 1)
+    writes_nothing: bool = False  # run in an empty folder, which stays empty
 
 
 def point_p_bytes(how):
@@ -325,6 +326,14 @@ EYE_AT_P = ("eval", "--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.
             "--N", "0,0,1", "--P", "0,0,-10")
 SPOT = "I_L=1 position=0,0,1 spot_direction=0,0,-1 spot_cutoff=90.0000000000000000001"
 CHECK = ("check", POINT_P)
+P_ABS = str(ROOT / POINT_P)  # for the rows run in an empty folder
+
+
+def short(args) -> str:
+    """A test id: the file's name, long values by their start and length."""
+    return " ".join(Path(a).name if a == P_ABS else a if len(a) < 13 else f"{a[:4]}…({len(a)})"
+                    for a in args)
+
 BEYOND = Edit(POINT_P, (("k_d = [0.6, 0.6, 0]", "k_d = [1e300, 0.6, 0]"),
                        ("I_L = [1, 1, 1]", "I_L = [1e300, 1, 1]")))
 # The arithmetic's range errors start with a precision's name, not with a place (known fault).
@@ -499,6 +508,29 @@ TABLE = [
     Case("UTF-16 answer key", ("check", File("k-key.csv", "id,variant,file\nv01,1,a.toml\n".encode(
         "utf-16-le")), "--answers", File("c.csv", "id,answer\nv01,1\n")),
         (f"{{0}}: not UTF-8 ({NUL})",)),
+    # Integer options out of range: said at the option, before anything is written or served.
+    *[Case(f"demo --serve --port {port[:8]}", ("demo", P_ABS, "--out", Tmp("d"), "--serve",
+                                               "--port", port),
+           (f"--port {int(port)}: give a port from 0 to 65535",), absent=(0,))
+      for port in ["99999", "-1", "65536", "10" * 30]],  # was OverflowError from bind(), exit 1
+    *[Case(f"demo --port {port[:8]}", ("demo", P_ABS, "--out", Tmp("d"), "--port", port),
+           ("--port",), absent=(0,)) for port in ["99999", "-1", "65536", "10" * 30]],
+    *[Case(short(args), tuple(args), (piece,), writes_nothing=True) for args, piece in [
+        (["bench", "--repeats", "0"], "--repeats 0: give a number of repeats from 1 to"),
+        (["bench", "--repeats", "10" * 20], "--repeats 1010"),
+        (["bench", "--random", "-1"], "--random -1: give a number of points from 0 to"),
+        (["bench", "--random", "100000000000"], "--random 100000000000"),
+        (["bench", "--sizes", "256,,1024"], '--sizes "256,,1024"'),
+        (["bench", "--sizes", "256,"], '--sizes "256,"'),
+        (["render", "s03-sphere-darkest", "--size", "0"], "--size"),
+        (["render", "s03-sphere-darkest", "--size", "9" * 30], "--size"),
+        (["generate", P_ABS, "--count", "0"], "--count 0"),
+        (["generate", P_ABS, "--count", "9" * 30], "--count"),
+        (["check", P_ABS, "--answer", "1", "--light", "0"], "--light 0"),
+        (["check", P_ABS, "--answer", "1", "--light", "-5"], "--light -5"),
+        (["check", P_ABS, "--answer", "1", "--light", "9" * 30], "--light"),
+        (["demo", P_ABS, "--out", "x", "--port", "1.5"], "--port"),
+    ]],
     # Other commands' paths and counts.
     Case("list an empty folder", ("list", Tmp("x", "folder")),
          ("holds no .toml problem files",)),  # was an empty table and exit 0
@@ -528,7 +560,7 @@ TABLE = [
 
 @pytest.mark.parametrize("case", TABLE, ids=lambda c: c.id)
 def test_bad_input_is_one_located_line(tmp_path, monkeypatch, case):
-    if case.elsewhere:
+    if case.elsewhere or case.writes_nothing:
         monkeypatch.chdir(tmp_path)
     made = []
     argv = []
@@ -553,6 +585,8 @@ def test_bad_input_is_one_located_line(tmp_path, monkeypatch, case):
         assert word not in line
     for k in case.absent:
         assert not made[k].exists(), made[k]
+    if case.writes_nothing:
+        assert set(tmp_path.iterdir()) <= set(made)
 
 
 def test_the_table_has_an_id_per_case():
@@ -560,42 +594,6 @@ def test_the_table_has_an_id_per_case():
 
 
 # 3. Cases with a follow-up ---------------------------------------------------------------------
-@pytest.mark.parametrize("port", ["99999", "-1", "65536", "10" * 30])
-def test_demo_port_out_of_range_is_refused_before_the_page(tmp_path, port):
-    """Was OverflowError from bind() after index.html was written, exit 1."""
-    out = tmp_path / "d"
-    refused(run("demo", POINT_P, "--out", out, "--serve", "--port", port),
-            f"--port {int(port)}: give a port from 0 to 65535")
-    assert not out.exists()  # refused while the flags were read
-    refused(run("demo", POINT_P, "--out", out, "--port", port), "--port")  # no --serve
-
-
-@pytest.mark.parametrize(
-    "args, piece",
-    [
-        (["bench", "--repeats", "0"], "--repeats 0: give a number of repeats from 1 to"),
-        (["bench", "--repeats", "10" * 20], "--repeats 1010"),
-        (["bench", "--random", "-1"], "--random -1: give a number of points from 0 to"),
-        (["bench", "--random", "100000000000"], "--random 100000000000"),
-        (["bench", "--sizes", "256,,1024"], '--sizes "256,,1024"'),
-        (["bench", "--sizes", "256,"], '--sizes "256,"'),
-        (["render", "s03-sphere-darkest", "--size", "0"], "--size"),
-        (["render", "s03-sphere-darkest", "--size", "9" * 30], "--size"),
-        (["generate", POINT_P, "--count", "0"], "--count 0"),
-        (["generate", POINT_P, "--count", "9" * 30], "--count"),
-        (["check", POINT_P, "--answer", "1", "--light", "0"], "--light 0"),
-        (["check", POINT_P, "--answer", "1", "--light", "-5"], "--light -5"),
-        (["check", POINT_P, "--answer", "1", "--light", "9" * 30], "--light"),
-        (["demo", POINT_P, "--out", "x", "--port", "1.5"], "--port"),
-    ],
-)
-def test_every_integer_option_is_range_checked(tmp_path, monkeypatch, args, piece):
-    monkeypatch.chdir(tmp_path)  # nothing may be written; if it were, not into the checkout
-    args = [str(ROOT / a) if a.startswith("problems/") else a for a in args]
-    refused(run(*args), piece)
-    assert not any(tmp_path.iterdir())
-
-
 def test_list_errors_go_to_stderr_whole_and_the_good_files_are_listed(tmp_path):
     """Errors were wrapped into the table (and "[materials]" eaten as markup), on stdout."""
     for name, old, new in (("bad.toml", "[material]", "[materials]"), ("good.toml", "x", "x")):
