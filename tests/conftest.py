@@ -1,6 +1,12 @@
+import functools
+import shlex
+import sys
 from pathlib import Path
 
 import pytest
+import typer
+import typer.main
+import typer.testing
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = sorted((ROOT / "problems").glob("*.toml"))
@@ -12,17 +18,69 @@ def at_root(monkeypatch):
     monkeypatch.chdir(ROOT)
 
 
+@functools.cache
+def command_of(app):
+    """The click command ``CliRunner().invoke(app, …)`` runs: built once per app, as the console
+    script builds it once per process. Tests may monkeypatch it (tests/test_cli_lazy.py)."""
+    return typer.main.get_command(app)
+
+
 def _one_command_per_app():
     """typer's CliRunner builds the click command from the app's signatures on every invoke
-    (≈ 70 ms, hundreds of times in the suite); the console script builds it once per process.
-    Build it once per app here too: the same command, as the script runs it."""
-    import functools
+    (≈ 70 ms, hundreds of times in the suite: 20 s in tests/test_bad_input.py alone). Here it
+    runs :func:`command_of` instead. The body is typer 0.28's ``CliRunner.invoke`` (typer is
+    pinned below 0.29) through public names only: ``CliRunner.isolation``,
+    ``get_default_prog_name`` and ``typer.testing.Result``; another typer keeps its own."""
+    if typer.__version__.split(".")[:2] != ["0", "28"]:
+        return
 
-    import typer.testing
+    def invoke(self, app, args=None, input=None, env=None, catch_exceptions=True, color=False,
+               **extra):
+        cli = globals()["command_of"](app)  # looked up at each call: a test may replace it
+        exc_info = None
+        with self.isolation(input=input, env=env, color=color) as outstreams:
+            return_value = None
+            exception = None
+            exit_code = 0
+            if isinstance(args, str):
+                args = shlex.split(args)
+            try:
+                prog_name = extra.pop("prog_name")
+            except KeyError:
+                prog_name = self.get_default_prog_name(cli)
+            try:
+                return_value = cli.main(args=args or (), prog_name=prog_name, **extra)
+            except SystemExit as e:
+                exc_info = sys.exc_info()
+                e_code = e.code
+                if e_code is None:
+                    e_code = 0
+                if e_code != 0:
+                    exception = e
+                if not isinstance(e_code, int):
+                    sys.stdout.write(str(e_code))
+                    sys.stdout.write("\n")
+                    e_code = 1
+                exit_code = e_code
+            except Exception as e:
+                if not catch_exceptions:
+                    raise
+                exception = e
+                exit_code = 1
+                exc_info = sys.exc_info()
+            finally:
+                sys.stdout.flush()
+                sys.stderr.flush()
+                stdout = outstreams[0].getvalue()
+                stderr = outstreams[1].getvalue()
+                output = outstreams[2].getvalue()
+        return typer.testing.Result(
+            runner=self, stdout_bytes=stdout, stderr_bytes=stderr, output_bytes=output,
+            return_value=return_value, exit_code=exit_code, exception=exception,
+            exc_info=exc_info,
+        )
 
-    if hasattr(typer.testing, "_get_command"):  # typer 0.28 (pinned below 0.29)
-        typer.testing._get_command = functools.cache(typer.testing._get_command)
+    typer.testing.CliRunner.invoke = invoke
 
 
 _one_command_per_app()
-

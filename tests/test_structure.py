@@ -109,4 +109,4 @@ def test_the_graph_sees_imports_inside_functions():
     # the printers read the records, never import them
     assert "phongcalc.explain.steps" not in g["phongcalc.printers.text"]
     # the loader reads every section
-    assert "phongcalc.model.scene" not in g["phongcalc.input.toml"]
+    assert "phongcalc.model.samples" not in g["phongcalc.input.sections"]
