@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import re
 
-from phongcalc.answers.outcomes import Outcomes
-from phongcalc.printers.base import Printer
+from phongcalc.answers.outcomes import Failure, Outcomes
+from phongcalc.printers.base import Printable, Printer
 from phongcalc.printers.escape import latex
 from phongcalc.printers.formulas import formula, inputs
 from phongcalc.printers.handout import handout_digits, in_digits, out_point, scene_lines
@@ -118,9 +118,9 @@ class LatexPrinter(Printer, HomeworkLatex):
         """A document of the record (of each outcome), or its display-math block."""
         if self.settings.get("fragment"):
             return self.fragment(record)
-        if not isinstance(record, Outcomes):
+        if isinstance(record, Printable | Failure):  # one answer: a document of its own
             record = Outcomes((record,))
-        return Printer.doprint(self, record)
+        return Printer.doprint(self, record)  # a question sheet, a key: their own documents
 
     def _print_Outcomes(self, outcomes) -> str:
         body = [self.body(out) for out in outcomes]
