@@ -1,4 +1,4 @@
-"""One float64 point in-process: the fast path, the engine and the bare formula.
+"""One float64 point in-process: the engine on Python floats and on numpy, and the bare formula.
 
     .venv/bin/python benchmarks/point.py [--rounds 9] [--scenes 200]
 
@@ -7,15 +7,17 @@ counts the waits for a core), each the median over interleaved rounds:
 
 - ``bare``: the lecture's formula written out in Python floats for one light (normalize N, L,
   V; N̂·L̂; R̂; max(0, R̂·V̂)^n; the sum), on floats given ready: the floor any Python costs;
-- ``fastpoint.colour``: ``phongcalc.model.fastpoint.colour(problem)``, from the problem's exact
-  fractions to I, the signs decided by filtered predicates (each scene a different Problem,
-  so nothing is cached between calls);
-- ``engine``: ``shade(problem, "float64")``, the engine's numpy point with exact facts and
-  every value recorded.
+- ``shade float64``: ``shade(problem, "float64")``, the one loop on Python floats
+  (:mod:`phongcalc.model.arith.float`), from the problem's exact fractions to a Shading with
+  every value recorded, the plan's signs decided by its float filter (each scene a different
+  Problem, so nothing is cached between calls);
+- ``shade numpy float64``: ``shade(problem, FloatArith("float64"))``, the same loop on numpy.
 
-The scenes are the seeded random point scenes of tests/test_fastpoint.py restricted to one
-directional light with clear signs (no grazing light, no exact mirror, so no exact fallback),
-plus the same count with their signs left to the exact fallback (N·L = 0 exactly).
+The scenes are seeded random point scenes restricted to one directional light with clear signs
+(no grazing light, no exact mirror: the plan's float filter decides them), plus the same count
+with their signs left to the exact fallback in integers (N·L = 0 exactly).
+Before issue 22 the float64 point was ``fastpoint.colour`` (a second, hand-inlined copy of the
+model, I only): 13.1 µs clear, 18.0 µs fallback, bare 3.5 µs, on this machine.
 docs/performance.md quotes this.
 """
 
@@ -35,8 +37,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from phongcalc.input.toml import Where, problem_from_mapping  # noqa: E402
-from phongcalc.model import fastpoint as fp  # noqa: E402
+from phongcalc.model.arith.numpy import FloatArith  # noqa: E402
 from phongcalc.model.engine import shade  # noqa: E402
+from phongcalc.model.plan import filtered_facts  # noqa: E402
 
 
 def bare(N, L, V, I_a, k_a, k_d, k_s, I_L, n):
@@ -89,10 +92,7 @@ def scenes(count: int, grazing: bool, seed: int):
         p = scene(rng, grazing)
         if p is None:
             continue
-        N, V = fp.direction(p.N), fp.direction(p.V)
-        L = fp.direction(p.lights[0].L)
-        facts = fp.point_facts(p, p.lights[0], N, V, L)
-        if isinstance(facts, fp.Facts) != grazing:  # clear signs: decided in floats
+        if (filtered_facts(p, p.lights[0].L) is not None) != grazing:  # clear: in floats
             out.append(p)
     return out
 
@@ -119,19 +119,22 @@ def main() -> None:
         )
         for p in clear
     ]
-    for p in clear + doubt:  # the fast path gives the engine's colour on every one
-        got, want = fp.colour(p)[0], tuple(float(x) for x in shade(p, "float64").I)
+    numpy64 = FloatArith("float64")
+    for p in clear + doubt:  # Python floats give numpy's colour on every one
+        got, want = shade(p, "float64").I, tuple(float(x) for x in shade(p, numpy64).I)
         assert all(abs(a - b) <= 1e-12 for a, b in zip(got, want, strict=True)), (got, want)
     load_before = os.getloadavg()
     runs: dict[str, list[float]] = {}
     for _ in range(args.rounds):
         runs.setdefault("bare formula", []).append(per_point(lambda f: bare(*f), floats))
-        runs.setdefault("fastpoint.colour, clear signs", []).append(per_point(fp.colour, clear))
-        runs.setdefault("fastpoint.colour, exact fallback", []).append(
-            per_point(fp.colour, doubt)
+        runs.setdefault("shade float64, clear signs", []).append(
+            per_point(lambda p: shade(p, "float64"), clear)
         )
-        runs.setdefault("engine shade float64", []).append(
-            per_point(lambda p: shade(p, "float64"), clear[: max(1, len(clear) // 10)])
+        runs.setdefault("shade float64, exact fallback", []).append(
+            per_point(lambda p: shade(p, "float64"), doubt)
+        )
+        runs.setdefault("shade numpy float64", []).append(
+            per_point(lambda p: shade(p, numpy64), clear[: max(1, len(clear) // 10)])
         )
     base = statistics.median(runs["bare formula"])
     print(f"{args.rounds} interleaved rounds, {len(clear)} scenes each, CPU time per point, "

@@ -11,7 +11,7 @@ from conftest import PROBLEMS
 from phongcalc import load_problem, shade, shade_points
 from phongcalc.errors import ProblemError
 from phongcalc.input.toml import Where, problem_from_mapping
-from phongcalc.model.arith import ExactArith, FloatArith, MpArith
+from phongcalc.model.arith import ExactArith, FloatArith, MpArith, PyFloatArith
 from phongcalc.model.plan import plan_scene
 from phongcalc.model.surds import FastExactArith
 
@@ -82,7 +82,7 @@ def test_red_light_computes_only_the_red_channel():
 class Spy:
     def __init__(self, monkeypatch, *names):
         self.calls = {name: 0 for name in names}
-        for cls in (FloatArith, MpArith, ExactArith, FastExactArith):
+        for cls in (FloatArith, PyFloatArith, MpArith, ExactArith, FastExactArith):
             for name in names:
                 original = getattr(cls, name)
                 monkeypatch.setattr(cls, name, self.wrap(name, original))

@@ -524,15 +524,18 @@ def test_each_term_lies_in_its_range_and_brighter_light_never_darkens(N, V, Ls, 
     assert np.all(ambient == np.float64(0.2) * np.float64(0.3))
     for rec, I_L in zip(s.lights, I_Ls, strict=True):
         if rec.diffuse is not None:
-            assert np.all((rec.diffuse >= 0) & (rec.diffuse <= float(I_L) * 0.6 * (1 + 4e-16)))
+            diffuse = np.asarray(rec.diffuse)
+            assert np.all((diffuse >= 0) & (diffuse <= float(I_L) * 0.6 * (1 + 4e-16)))
             assert 0 <= rec.N_dot_L <= 1
         if rec.specular is not None:
-            assert np.all((rec.specular >= 0) & (rec.specular <= float(I_L) * 0.5 * (1 + 4e-16)))
+            specular = np.asarray(rec.specular)
+            assert np.all((specular >= 0) & (specular <= float(I_L) * 0.5 * (1 + 4e-16)))
             assert 0 <= rec.spec_factor <= 1
-    assert np.all((s.I >= 0) & (s.I <= 1))
+    I = np.asarray(s.I)
+    assert np.all((I >= 0) & (I <= 1))
     # A brighter light (any one of them) never makes the colour darker, in any channel.
     i = data.draw(st.integers(0, len(Ls) - 1))
     brighter = list(I_Ls)
     brighter[i] += data.draw(brightness)
     t = shade(problem_of(N, V, Ls, brighter), "float64")
-    assert np.all(t.I_unclamped >= s.I_unclamped)
+    assert np.all(np.asarray(t.I_unclamped) >= np.asarray(s.I_unclamped))

@@ -37,10 +37,8 @@ def solve_problem(problem: Problem, precision: str = "exact"):
         from phongcalc.answers.records import solve_extension
 
         return solve_extension(problem, precision)
-    if precision == "float64":  # plain Python floats: no numpy, no mpmath (fastpoint.py)
-        from phongcalc.model.fastpoint import derivation
-
-        return derivation(problem)
+    if precision == "float64":  # Python floats, a decimal reference: no numpy, no mpmath
+        return float64_derivation(problem)
     from phongcalc.explain.steps import derive
     from phongcalc.model.engine import shade
 
@@ -53,6 +51,31 @@ def solve_problem(problem: Problem, precision: str = "exact"):
 
     shading = shade(problem, precision)
     reference, why = reference_shading(problem)  # a value known right, not a fixed mp:50
+    return with_warnings(derive(shading, reference), (why,) if why else ())
+
+
+def float64_derivation(problem: Problem):
+    """The float64 derivation, each value's error against a reference known right: the
+    decimal one (:func:`phongcalc.model.reference.decimal_reference`, no numpy or mpmath)
+    where it covers the point, else the engine's mpmath one, with the reason where none could
+    be had.
+
+    >>> from phongcalc.input.toml import load_problem
+    >>> d = float64_derivation(load_problem("problems/q08-point-p.toml"))
+    >>> d.precision, d.value("N_dot_L", light=0).text
+    ('float64', '0.7071067811865475')
+    """
+    from phongcalc.explain.steps import derive
+    from phongcalc.model.engine import shade
+    from phongcalc.model.reference import decimal_reference
+
+    shading = shade(problem, "float64")
+    reference = decimal_reference(problem)
+    if reference is not None:
+        return derive(shading, reference)
+    from phongcalc.model.engine import reference_shading
+
+    reference, why = reference_shading(problem)
     return with_warnings(derive(shading, reference), (why,) if why else ())
 
 

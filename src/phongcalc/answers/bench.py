@@ -53,7 +53,7 @@ class ModeResult:
 def to_mpf(ar, x, mp):
     """A value of any backend as an mpmath number, without losing its digits."""
     if ar.exact:
-        from phongcalc.model.arith import certified  # right in every digit, whatever n does
+        from phongcalc.model.arith.exact import certified  # right in every digit, whatever n does
 
         return mp.mpf(str(certified(x, ERROR_DIGITS + 5).value))
     if hasattr(ar, "mp"):

@@ -43,7 +43,7 @@ class Listing:
 def list_problems(folder: Path, bundled: bool = False) -> Listing:
     """Read every ``*.toml`` of ``folder``; a file that fails becomes a row with its error."""
     from phongcalc.input.toml import load_problem
-    from phongcalc.model.fastpoint import engine_colour
+    from phongcalc.model.engine import shade
 
     rows = []
     for path in sorted(folder.glob("*.toml")):
@@ -53,7 +53,7 @@ def list_problems(folder: Path, bundled: bool = False) -> Listing:
                 "sphere" if problem.sphere is not None else "point"
             )
             colour = (
-                tuple(float(x) for x in engine_colour(problem)) if problem.is_point else None
+                shade(problem, "float64").I if problem.is_point else None
             )
             want = problem.expected.I if problem.expected and problem.expected.I else None
             rows.append(

@@ -17,7 +17,7 @@ from math import isqrt
 
 from phongcalc.errors import PrecisionError
 from phongcalc.lazy import lazy_module
-from phongcalc.model.arith import certified, certified_text
+from phongcalc.model.arith.exact import certified
 from phongcalc.model.engine import LightShading, Shading
 from phongcalc.model.plan import CHANNELS
 from phongcalc.printers.numbers import (
@@ -25,6 +25,7 @@ from phongcalc.printers.numbers import (
     ROOT_DIGITS,
     beside_exact,
     beside_join,
+    certified_text,
     exact_decimal,
     exact_text,
     float_text,

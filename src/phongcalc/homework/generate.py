@@ -349,19 +349,11 @@ def answers(problem: Problem, quick: bool = False) -> Answers:
 
 
 def float64_shading(problem: Problem):
-    """The point's float64 shading: the plain-float path where it covers the point (the
-    engine's numbers, 20 times faster: a variant is chosen among hundreds of candidates),
-    else the engine's."""
-    from phongcalc.model.fastpoint import EngineNeededError, check_covered
-    from phongcalc.model.fastpoint import shade as fast_shade
+    """The point's float64 shading (Python floats: a variant is chosen among hundreds of
+    candidates)."""
+    from phongcalc.model.engine import shade
 
-    try:
-        check_covered(problem)
-        return fast_shade(problem)
-    except (EngineNeededError, ArithmeticError, AttributeError):
-        from phongcalc.model.engine import shade
-
-        return shade(problem, "float64")
+    return shade(problem, "float64")
 
 
 def clamp_policy(problem: Problem) -> str:

@@ -15,7 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 from phongcalc.errors import PhongError
-from phongcalc.model.arith import FloatArith, arith_for
+from phongcalc.model.arith import array_arith_for
+from phongcalc.model.arith.numpy import FloatArith
 from phongcalc.model.engine import shade_points
 from phongcalc.model.kernel import Kernel
 from phongcalc.model.plan import plan_scene
@@ -105,7 +106,7 @@ def shade_image(
     >>> I.shape, I.dtype.name, [round(float(x), 4) for x in I[0]]  # lecture Q8: → [1, 1, 0]
     ((2, 3), 'float32', [1.0, 1.0, 0.0])
     """
-    ar = arith_for(precision) if isinstance(precision, str) else precision
+    ar = array_arith_for(precision) if isinstance(precision, str) else precision
     if not isinstance(ar, FloatArith):
         raise PhongError(
             f'the batch path runs in float64, float32 or float16, not "{ar.name}"; '

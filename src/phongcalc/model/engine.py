@@ -20,12 +20,9 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from phongcalc.errors import PhongError, PrecisionError
-from phongcalc.lazy import lazy_module
-from phongcalc.model.arith import arith_for
+from phongcalc.model.arith import arith_for, array_arith_for
 from phongcalc.model.plan import LightPlan, Plan, plan_scene
 from phongcalc.problem import Problem
-
-np = lazy_module("numpy", globals(), "np")  # the exact path never loads it
 
 
 @dataclass(frozen=True)
@@ -121,10 +118,7 @@ def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> 
             if lp.included and lp.attenuation
             else None
         )
-    if not hasattr(ar, "dtype"):  # sympy and mpmath: no numpy
-        return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
-    with np.errstate(over="ignore", invalid="ignore"):  # check_finite reports an overflow
-        return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
+    return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
 
 
 def shade_fast_exact(problem: Problem) -> Shading | None:
@@ -153,23 +147,10 @@ def shade_points(
     (...)) is False where light i is shadowed. Lights the plan drops may be given as None.
     ``plan`` may pass in ``plan_scene(problem, point=False)`` made once for many calls.
     """
-    ar = arith_for(precision) if isinstance(precision, str) else precision
+    ar = array_arith_for(precision) if isinstance(precision, str) else precision
     plan = plan if plan is not None else plan_scene(problem, point=False)
     distances = distances if distances is not None else [None] * len(Ls)
-    with np.errstate(over="ignore", invalid="ignore"):  # check_finite reports an overflow
-        return shade_vectors(problem, ar, plan, N, V, Ls, distances, lit_masks=lit_masks)
-
-
-def choose(cond, a, b):
-    """``a`` where ``cond`` holds, else ``b``: a Python choice for a point, np.where for arrays."""
-    if isinstance(cond, bool):  # a point in sympy or mpmath: numpy stays unloaded
-        return a() if cond else b()
-    if isinstance(cond, np.bool_):
-        return a() if cond else b()
-    chosen, other = np.asarray(a()), np.asarray(b())
-    if not other.any():  # "else 0": a mask multiplies (the engine chooses between finite
-        return (chosen * cond).astype(chosen.dtype, copy=False)  # values), 10× faster
-    return np.where(cond, chosen, other)
+    return shade_vectors(problem, ar, plan, N, V, Ls, distances, lit_masks=lit_masks)
 
 
 def shade_vectors(
@@ -183,7 +164,16 @@ def shade_vectors(
     lit_masks=None,
     variation: Variation = MODEL,
 ) -> Shading:
-    """The model itself, for vectors already in the arithmetic ``ar``."""
+    """The model itself, for vectors already in the arithmetic ``ar``: the one loop.
+
+    Every backend runs this code (:class:`~phongcalc.model.arith.base.Arith`); a point's signs
+    come from the plan's exact facts, an array's are decided per element on its values.
+    """
+    with ar.context():  # numpy's quiet overflow, decimal's digits
+        return shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation)
+
+
+def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> Shading:
     channels = plan.channels
     keep = variation.unnormalized
     N_hat = N if "N" in keep else ar.normalize(N)
@@ -218,15 +208,15 @@ def shade_vectors(
         if facts is not None and facts.N_dot_L_sign == 0:
             raw = ar.zero(raw)
         if variation.round_N_dot_L is not None:  # the lecture's 0.7 for 1/√2, used from here on
-            raw = ar.scalar(Fraction(round(float(raw), variation.round_N_dot_L)))
+            raw = ar.rounded(raw, variation.round_N_dot_L)
         rec.N_dot_L_raw = raw
         lit = raw > 0 if facts is None else facts.N_dot_L_sign > 0
         if mask is not None:
-            lit = lit & mask
+            lit = ar.both(lit, mask)
         if not variation.guards:
             rec.N_dot_L = raw
         else:
-            rec.N_dot_L = choose(lit, lambda r=raw: ar.max0(r), lambda r=raw: ar.zero(r))
+            rec.N_dot_L = ar.choose(lit, lambda r=raw: ar.max0(r), lambda r=raw: ar.zero(r))
         # Light reaching the point: I_L · attenuation · spot factor.
         scale = None
         if lp.attenuation:
@@ -243,13 +233,12 @@ def shade_vectors(
         if lp.specular:
             rec.spec_factor = specular_factor(problem, ar, rec, N_hat, V_hat, lit, n, variation)
             if mask is not None:  # a shadowed point gets no highlight, gate or no gate
-                rec.spec_factor = (rec.spec_factor * mask).astype(ar.dtype)
+                rec.spec_factor = ar.mask(rec.spec_factor, mask)
             factor = rec.spec_factor if scale is None else rec.spec_factor * scale
             k = k_s
             if variation.exponent == "k_s":  # the mistake (k_s·R̂·V̂)^n
                 # k_s^n in the arithmetic: the exact Fraction (1/2)^(10^18) would not fit memory.
-                parts = [ar.power(ar.scalar(x, "k_s"), n) for x in problem.k_s]
-                k = np.array(parts, dtype=ar.dtype) if hasattr(ar, "dtype") else tuple(parts)
+                k = ar.color_of([ar.power(ar.scalar(x, "k_s"), n) for x in problem.k_s])
             rec.specular = ar.color_scale(ar.color_product(I_L, k, channels), factor, channels)
             specular_sum = ar.color_add(specular_sum, rec.specular)
     terms = [ambient, diffuse_sum, specular_sum]
@@ -266,7 +255,7 @@ def shade_vectors(
 def attenuation(ar, light, d):
     """1/(a + b·d + c·d²) of a light at distance d (a point or an array of them)."""
     a, b, c = (ar.scalar(x, "an attenuation coefficient") for x in light.attenuation)
-    return ar.check_finite(1 / (a + b * d + c * d * d), "the attenuation")
+    return ar.check_finite(ar.reciprocal(a + b * d + c * d * d), "the attenuation")
 
 
 def spot(ar, light, L, facts=None):
@@ -276,17 +265,12 @@ def spot(ar, light, L, facts=None):
     direction (OpenGL 2.1 §2.14.1, Mesa).
     """
     D = ar.vector(light.spot_direction)
-    cos = ar.cosine(negated(L), D)
+    cos = ar.cosine(ar.negated(L), D)
     if light.spot_cutoff == 180:
         return cos, ar.one() + ar.zero(cos)
     inside = cos >= ar.cos_degrees(light.spot_cutoff) if facts is None else facts.inside_cone
     e = light.spot_exponent
-    return cos, choose(inside, lambda: ar.power(ar.max0(cos), e), lambda: ar.zero(cos))
-
-
-def negated(v):
-    """−v, for an array or a tuple of any backend's numbers."""
-    return tuple(-x for x in v) if isinstance(v, tuple) else -v
+    return cos, ar.choose(inside, lambda: ar.power(ar.max0(cos), e), lambda: ar.zero(cos))
 
 
 def specular_factor(
@@ -308,7 +292,7 @@ def specular_factor(
         else:
             rec.R_hat = ar.reflect(rec.L_hat, N_hat, rec.N_dot_L_raw)
         if variation.negate_R:
-            rec.R_hat = negated(rec.R_hat)
+            rec.R_hat = ar.negated(rec.R_hat)
         u, v = rec.R_hat, V_hat
     else:
         # The half vector: Ĥ = (L̂ + V̂)/‖L̂ + V̂‖.
@@ -322,7 +306,7 @@ def specular_factor(
         if variation.exponent == "none":
             power = rec.spec_dot
         elif not variation.guards and n == int(n):
-            power = rec.spec_dot ** int(n)
+            power = ar.int_power(rec.spec_dot, int(n))
         else:
             power = ar.power(ar.max0(rec.spec_dot), n)
         if problem.gate_specular:
@@ -341,9 +325,9 @@ def specular_factor(
         # Far from the mirror direction (u·v < 1/2) the dot product itself is the accurate one:
         # 1 − (1 − u·v) loses u·v = 2⁻⁶⁰ entirely, and with it a tiny n's factor 0.99996.
         far = gap > 0.5
-        if np.any(far):
+        if ar.any(far):
             direct = ar.dot_raw(u, v)
-            dot_raw = choose(far, lambda: direct, lambda: dot_raw)
+            dot_raw = ar.choose(far, lambda: direct, lambda: dot_raw)
         else:
             far = None
     if facts is not None and facts.half_undefined:
@@ -353,21 +337,21 @@ def specular_factor(
     positive = dot_raw > 0 if facts is None else (facts.spec_sign or 0) > 0
     if facts is None and problem.model == "blinn-phong":
         # Ĥ undefined where L̂ = −V̂: normalize() gave the zero vector there, so N̂·Ĥ = 0.
-        positive = positive & (np.sum(np.abs(rec.H_hat), axis=-1) > 0)
-    rec.spec_dot = choose(positive, lambda: dot_raw, lambda: ar.zero(dot_raw))
+        positive = ar.both(positive, ar.nonzero(rec.H_hat))
+    rec.spec_dot = ar.choose(positive, lambda: dot_raw, lambda: ar.zero(dot_raw))
     if far is None:
         near_power = lambda: ar.power_one_minus(gap, n)  # noqa: E731
     else:  # (u·v)^n = exp(n·log(u·v)) where u·v < 1/2, exp(n·log1p(−gap)) elsewhere
-        near_power = lambda: choose(  # noqa: E731
+        near_power = lambda: ar.choose(  # noqa: E731
             far, lambda: ar.power(ar.max0(dot_raw), n), lambda: ar.power_one_minus(gap, n)
         )
-    power = choose(
+    power = ar.choose(
         positive,
         near_power,
         lambda: ar.one() + ar.zero(dot_raw) if n == 0 else ar.zero(dot_raw),
     )
     if facts is None and problem.gate_specular:
-        power = (power * lit).astype(ar.dtype)
+        power = ar.mask(power, lit)
     return power
 
 

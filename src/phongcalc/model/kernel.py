@@ -43,7 +43,7 @@ from decimal import Decimal, localcontext
 
 import numpy as np
 
-from phongcalc.model.arith import FloatArith
+from phongcalc.model.arith.numpy import FloatArith
 from phongcalc.model.engine import attenuation, spot
 from phongcalc.model.plan import LightPlan, Plan
 from phongcalc.problem import Light, Problem, cross, dot

@@ -5,20 +5,33 @@ point of an image too: which terms, which lights, which RGB channels, whether V 
 point part holds exact facts about one point's geometry, decided in rational arithmetic from the
 problem's exact decimals (the sign of N̂·L̂ is the sign of N·L; the sign of R̂·V̂ is the sign of
 r·V with r = 2(N·L)N − (N·N)L), so no rounding can put a decision on the wrong side.
+
+The facts are decided as Shewchuk's filtered predicates decide them (:func:`point_facts`): in
+floats with a rigorous bound on the rounding error, and exactly, in integers, only when the
+bound does not settle the sign (:func:`integer_facts`).
+
+References: Shewchuk, J. R. (1997), Adaptive precision floating-point arithmetic and fast
+robust geometric predicates, DCG 18(3); Higham (2002), Accuracy and stability of numerical
+algorithms, Thm. 3.1.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import NamedTuple
 
+from phongcalc.model.arith.float import direction_floats
 from phongcalc.problem import Light, Problem, Vec, cross, dot
+
+U = 2.0**-53  # float64's unit roundoff
 
 EFFECTS = ("ambient", "diffuse", "specular", "attenuation", "spotlight", "shadow")
 CHANNELS = ("r", "g", "b")
 
 
-def sign(x: Fraction) -> int:
+def sign(x) -> int:
     return (x > 0) - (x < 0)
 
 
@@ -37,9 +50,9 @@ def sign_of_sum_of_roots(a: Fraction, x: Fraction, b: Fraction, y: Fraction) -> 
     return sa * sign(a * a * y - b * b * x)
 
 
-@dataclass(frozen=True)
-class PointFacts:
-    """Exact facts about one light at one point."""
+class PointFacts(NamedTuple):
+    """Exact facts about one light at one point (a named tuple: one is made per light and
+    point, and a frozen dataclass costs microseconds to make)."""
 
     N_dot_L_sign: int
     spec_sign: int | None = None  # sign of R̂·V̂ (Phong) or N̂·Ĥ (Blinn-Phong)
@@ -48,8 +61,7 @@ class PointFacts:
     inside_cone: bool | None = None
 
 
-@dataclass(frozen=True)
-class LightPlan:
+class LightPlan(NamedTuple):
     """What one light contributes, and why."""
 
     index: int
@@ -68,9 +80,10 @@ class LightPlan:
     zero_power_zero: bool = False  # n = 0 met max(0, ·) = 0: 0^0 taken as 1
 
 
-@dataclass(frozen=True)
+@dataclass
 class Plan:
-    """The effect plan of a scene (and, for one point, its exact facts)."""
+    """The effect plan of a scene (and, for one point, its exact facts). Read it, do not change
+    it (not frozen: a frozen dataclass costs microseconds to make, and one is made a point)."""
 
     ambient: bool
     lights: tuple[LightPlan, ...]
@@ -78,11 +91,21 @@ class Plan:
     needs_V: bool
     effects: tuple[str, ...]
     skipped: dict[str, str] = field(default_factory=dict)
-    sentences: tuple[str, ...] = ()
+    problem: Problem | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def sentences(self) -> tuple[str, ...]:
+        """The plan in words, for the derivation's opening (made when first asked for)."""
+        cached = self.__dict__.get("_sentences")
+        if cached is None:
+            cached = tuple(describe(self.problem, self))
+            self.__dict__["_sentences"] = cached
+        return cached
 
 
 def product_zero(a, b) -> bool:
-    return all(x * y == 0 for x, y in zip(a, b, strict=True))
+    """Whether a ⊙ b = 0 in every channel (x·y = 0 iff x = 0 or y = 0: no product made)."""
+    return (not a[0] or not b[0]) and (not a[1] or not b[1]) and (not a[2] or not b[2])
 
 
 def names(indices) -> str:
@@ -99,44 +122,44 @@ def plan_scene(problem: Problem, point: bool = True) -> Plan:
     >>> plan_scene(load_problem("problems/q08-point-p.toml")).effects
     ('ambient', 'diffuse', 'specular')
     """
-    ambient = not product_zero(problem.I_a, problem.k_a)
-    light_plans = []
-    for i, light in enumerate(problem.lights):
-        light_plans.append(plan_light(problem, i, light, point))
-    included = [lp for lp in light_plans if lp.included]
-    channels = tuple(
-        problem.I_a[c] * problem.k_a[c] != 0
-        or any(
-            (lp.diffuse and problem.lights[lp.index].I_L[c] * problem.k_d[c] != 0)
-            or (lp.specular and problem.lights[lp.index].I_L[c] * problem.k_s[c] != 0)
-            for lp in included
-        )
-        for c in range(3)
+    I_a, k_a, k_d, k_s = problem.I_a, problem.k_a, problem.k_d, problem.k_s
+    ambient = not product_zero(I_a, k_a)
+    light_plans = [plan_light(problem, i, light, point) for i, light in enumerate(problem.lights)]
+    # A channel is computed where some product in it is nonzero (x·y ≠ 0 iff x ≠ 0 and y ≠ 0).
+    on = [bool(I_a[c] and k_a[c]) for c in range(3)]
+    diffuse = specular = attenuation = spotlight = shadow = False
+    for lp in light_plans:  # (a light left out calls for neither diffuse nor specular)
+        diffuse = diffuse or lp.diffuse
+        specular = specular or lp.specular
+        attenuation = attenuation or lp.attenuation
+        spotlight = spotlight or lp.spotlight
+        shadow = shadow or lp.shadow
+        if not lp.included:
+            continue
+        I_L = problem.lights[lp.index].I_L
+        for c in range(3):
+            if I_L[c] and ((lp.diffuse and k_d[c]) or (lp.specular and k_s[c])):
+                on[c] = True
+    channels = (on[0], on[1], on[2])
+    called = (diffuse, specular, attenuation, spotlight, shadow)
+    effects = (("ambient",) if ambient else ()) + tuple(
+        e for e, yes in zip(EFFECTS[1:], called, strict=True) if yes
     )
-    needs_V = any(lp.specular for lp in included)
-    effects, skipped = [], {}
-    if ambient:
-        effects.append("ambient")
-    else:
-        skipped["ambient"] = "I_a·k_a = 0 in every channel"
-    for effect in ("diffuse", "specular", "attenuation", "spotlight", "shadow"):
-        if any(getattr(lp, effect) for lp in light_plans):
-            effects.append(effect)
+    skipped = {} if ambient else {"ambient": "I_a·k_a = 0 in every channel"}
     if not problem.lights:
         skipped["diffuse"] = skipped["specular"] = "the scene has no lights"
     else:
-        if "diffuse" not in effects:
+        if not diffuse:
             skipped["diffuse"] = reason_for(light_plans, "diffuse_reason")
-        if "specular" not in effects:
+        if not specular:
             skipped["specular"] = reason_for(light_plans, "specular_reason")
-        if "attenuation" not in effects:
+        if not attenuation:
             skipped["attenuation"] = "no light declares attenuation"
-        if "spotlight" not in effects:
+        if not spotlight:
             skipped["spotlight"] = "no light is a spotlight"
-        if "shadow" not in effects:
+        if not shadow:
             skipped["shadow"] = "nothing casts a shadow"
-    plan = Plan(ambient, tuple(light_plans), channels, needs_V, tuple(effects), skipped)
-    return Plan(**{**plan.__dict__, "sentences": tuple(describe(problem, plan))})
+    return Plan(ambient, tuple(light_plans), channels, specular, effects, skipped, problem)
 
 
 def reason_for(light_plans, attr: str) -> str:
@@ -224,27 +247,127 @@ def mirror_direction(N, L) -> tuple:
 
 
 def point_facts(problem: Problem, light: Light) -> PointFacts:
-    """Exact signs at the problem's point, in rational arithmetic."""
-    N, V, L = problem.N, problem.V, problem.light_vector(light)
-    LL, VV = dot(L, L), dot(V, V)
+    """Exact signs at the problem's point: the float filter where its error bound settles them,
+    the integers where it does not; a spotlight's cone in rational arithmetic (mpmath for a
+    cutoff whose cosine is irrational).
+
+    >>> from phongcalc.input.toml import load_problem
+    >>> p = load_problem("problems/q08-point-p.toml")
+    >>> point_facts(p, p.lights[0])
+    PointFacts(N_dot_L_sign=1, spec_sign=1, mirror=True, half_undefined=False, inside_cone=None)
+    """
+    L = problem.light_vector(light)
+    facts = filtered_facts(problem, L) or integer_facts(problem, L)
+    if light.spot_direction is None:
+        return facts
+    inside = inside_cone(L, light.spot_direction, light.spot_cutoff)
+    return PointFacts(facts.N_dot_L_sign, facts.spec_sign, facts.mirror, facts.half_undefined,
+                      inside)
+
+
+def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
+    """The facts decided in float64 with a rigorous error bound, or None where it does not
+    settle them.
+
+    N, V, L are the exact vectors scaled by powers of two (signs unchanged: every test is
+    homogeneous) and rounded, each component within a relative u of its exact value. A
+    polynomial of degree d in them then moves by at most about d·u·Σ|monomials| from its exact
+    value, and its float evaluation adds γ_k·Σ|monomials| (Higham, Thm. 3.1): a value beyond
+    32u (degree 2) or 48u (degree 4) of Σ|monomials| has the sign of the exact value.
+    """
+    N, L, V = filter_floats(problem.N), filter_floats(L_exact), filter_floats(problem.V)
+    if N is None or L is None or V is None:
+        return None
+    n0, n1, n2 = N
+    l0, l1, l2 = L
+    v0, v1, v2 = V
+    p0, p1, p2 = n0 * l0, n1 * l1, n2 * l2
+    NL = p0 + p1 + p2
+    aNL = abs(p0) + abs(p1) + abs(p2)
+    if not abs(NL) > 32 * U * aNL + 1e-300:
+        return None
+    sNL = 1 if NL > 0 else -1
+    q0, q1, q2 = n0 * v0, n1 * v1, n2 * v2
+    NV = q0 + q1 + q2
+    aNV = abs(q0) + abs(q1) + abs(q2)
+    if problem.model == "phong":
+        # The sign of R̂·V̂ is the sign of r·V = 2(N·L)(N·V) − (N·N)(L·V).
+        NN = n0 * n0 + n1 * n1 + n2 * n2
+        w0, w1, w2 = l0 * v0, l1 * v1, l2 * v2
+        LV = w0 + w1 + w2
+        rV = 2 * NL * NV - NN * LV
+        scale = 2 * aNL * aNV + NN * (abs(w0) + abs(w1) + abs(w2))
+        if not abs(rV) > 48 * U * scale + 1e-300:  # (underflow counts far below 1e-300)
+            return None
+        if rV < 0:
+            return PointFacts(sNL, -1)
+        # R̂ = V̂ exactly only when r ∥ V: unless r×V is far from 0, the exact test.
+        r0, r1, r2 = 2 * NL * n0 - NN * l0, 2 * NL * n1 - NN * l1, 2 * NL * n2 - NN * l2
+        c = max(abs(r1 * v2 - r2 * v1), abs(r2 * v0 - r0 * v2), abs(r0 * v1 - r1 * v0))
+        size = 2 * aNL * max(abs(n0), abs(n1), abs(n2)) + NN * max(abs(l0), abs(l1), abs(l2))
+        if c <= 256 * U * size * max(abs(v0), abs(v1), abs(v2)) + 1e-300:
+            return None
+        return PointFacts(sNL, 1)
+    # Blinn-Phong: N̂·Ĥ > 0 needs an exact look at Ĥ ∥ N̂ and at L̂ = −V̂; only the case where
+    # both cosines are clearly negative (no highlight) is decided here.
+    if sNL < 0 and NV < 0 and abs(NV) > 32 * U * aNV + 1e-300:
+        LV = l0 * v0 + l1 * v1 + l2 * v2
+        cross_size = max(abs(l1 * v2 - l2 * v1), abs(l2 * v0 - l0 * v2), abs(l0 * v1 - l1 * v0))
+        LL, VV = l0 * l0 + l1 * l1 + l2 * l2, v0 * v0 + v1 * v1 + v2 * v2
+        if not (LV < 0 and cross_size <= 64 * U * math.sqrt(LL * VV)):
+            return PointFacts(-1, -1)
+    return None
+
+
+def filter_floats(v):
+    """v's components rounded to float64 (each within a relative u), or None where a degree-4
+    product of them could overflow or underflow: then the direction scaled by a power of two
+    (:func:`~phongcalc.model.arith.float.direction_floats`), or None."""
+    try:
+        x = v[0]._numerator / v[0]._denominator
+        y = v[1]._numerator / v[1]._denominator
+        z = v[2]._numerator / v[2]._denominator
+    except (AttributeError, OverflowError):
+        x = y = z = None
+    else:
+        if (
+            (not x or 2.0**-60 <= abs(x) <= 2.0**60)
+            and (not y or 2.0**-60 <= abs(y) <= 2.0**60)
+            and (not z or 2.0**-60 <= abs(z) <= 2.0**60)
+            and (x or not v[0]) and (y or not v[1]) and (z or not v[2])  # none lost to 0
+        ):
+            return x, y, z
+    scaled = direction_floats(v)
+    return None if scaled is None else scaled[:3]
+
+
+def integers(v) -> tuple[int, int, int]:
+    """v times the positive integer that clears its denominators: the same direction, so
+    every sign and parallelism test is unchanged (each is homogeneous)."""
+    a, b, c = (Fraction(x) for x in v)
+    da, db, dc = a.denominator, b.denominator, c.denominator
+    m = da if da == db == dc else math.lcm(da, db, dc)
+    return (a.numerator * (m // da), b.numerator * (m // db), c.numerator * (m // dc))
+
+
+def integer_facts(problem: Problem, L_exact) -> PointFacts:
+    """The facts in integers (exact, and many times faster than fractions): the sign of N̂·L̂
+    is the sign of N·L, of R̂·V̂ that of r·V with r = 2(N·L)N − (N·N)L (R̂ = r/‖r‖), of N̂·Ĥ that
+    of N·L/‖L‖ + N·V/‖V‖; R̂ = V̂ exactly when r ∥ V, Ĥ ∥ N̂ when L×N/‖L‖ + V×N/‖V‖ = 0."""
+    N, V, L = integers(problem.N), integers(problem.V), integers(L_exact)
     NL = dot(N, L)
-    inside = None
-    if light.spot_direction is not None:
-        inside = inside_cone(L, light.spot_direction, light.spot_cutoff)
     if problem.model == "phong":
         r = mirror_direction(N, L)  # R̂ = r/‖r‖
         rV = dot(r, V)
         mirror = rV > 0 and not any(cross(r, V))
-        return PointFacts(sign(NL), sign(rV), mirror, False, inside)
-    NV = dot(N, V)
-    half_undefined = dot(L, V) < 0 and not any(cross(L, V))
-    if half_undefined:
-        return PointFacts(sign(NL), 0, False, True, inside)
+        return PointFacts(sign(NL), sign(rV), mirror, False)
+    LV, LL, VV, NV = dot(L, V), dot(L, L), dot(V, V), dot(N, V)
+    if LV < 0 and not any(cross(L, V)):
+        return PointFacts(sign(NL), 0, False, True)
     s = sign_of_sum_of_roots(NL, LL, NV, VV)
     c1, c2 = cross(L, N), cross(V, N)
-    # Ĥ ∥ N̂ exactly when L×N/‖L‖ + V×N/‖V‖ = 0.
     parallel = not any(cross(c1, c2)) and dot(c1, c2) <= 0 and dot(c1, c1) * VV == dot(c2, c2) * LL
-    return PointFacts(sign(NL), s, parallel and s > 0, False, inside)
+    return PointFacts(sign(NL), s, parallel and s > 0, False)
 
 
 # cos² of the cutoffs whose cosine is a square root of a rational (Niven's theorem: no others).

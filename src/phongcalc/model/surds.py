@@ -1,5 +1,5 @@
 """Exact arithmetic without sympy for the common point: sums of rational multiples of square
-roots, printed exactly as sympy prints them.
+roots, printed exactly as sympy prints them (:mod:`phongcalc.printers.exact`).
 
 Every value of a Phong point with rational inputs, directional or point lights, an integer
 shininess and no spotlight lies in Q(√r₁, √r₂, …): N̂ = N/√a, L̂ = L/√b, N̂·L̂ = (N·L)√(ab)/(ab),
@@ -32,12 +32,13 @@ from fractions import Fraction
 from functools import lru_cache
 from math import gcd, isqrt
 
-from phongcalc.model.arith import TupleArith, significant_digits
+from phongcalc.model.arith.base import TupleArith
+from phongcalc.model.arith.exact import significant_digits
 
 ENABLED = True  # the sympy-free exact path; False makes every exact point use sympy
 
 
-class OutsideError(Exception):
+class OutsideError(ValueError):
     """The value leaves what the fast backend prints exactly as sympy does: redo with sympy."""
 
 
@@ -370,9 +371,13 @@ class Surd:
         return self.float_of()
 
     # Printing ------------------------------------------------------------------------------
+    # (The forms are the printers' (:mod:`phongcalc.printers.exact`, :mod:`phongcalc.printers.
+    # numbers`); a Surd keeps each once made, for the derivation that shows it many times.)
     def __str__(self):
         if self._str is None:
-            self._str = render(self, latex=False)
+            from phongcalc.printers.exact import exact_str
+
+            self._str = exact_str(self)
         return self._str
 
     def __repr__(self):
@@ -380,21 +385,22 @@ class Surd:
 
     def latex(self) -> str:
         if self._latex is None:
-            self._latex = render(self, latex=True)
+            from phongcalc.printers.exact import exact_latex
+
+            self._latex = exact_latex(self)
         return self._latex
 
     def certified_text(self) -> str:
-        """What :func:`phongcalc.model.arith.certified_text` (6 significant digits) shows: emulated
-        in integers, or, on the rare rounding edge or near-integer value the emulation leaves
-        alone, that function itself on the same number in sympy."""
+        """:func:`phongcalc.printers.numbers.certified_text` (6 significant digits) of x."""
         if self._text6 is None:
-            try:
-                self._text6 = certified_text6(self)
-            except OutsideError:
-                from phongcalc.model.arith import certified_text
+            from phongcalc.printers.numbers import surd_certified_text
 
-                self._text6 = certified_text(self._sympy_(), 6)
+            self._text6 = surd_certified_text(self)
         return self._text6
+
+    def certified_value(self, digits: int) -> Fraction:
+        """certified(x, digits).value: x at mpmath precision digits + 5, exactly."""
+        return certified_value(self, digits)
 
     def _sympy_(self):
         """The same number in sympy (for code that hands an exact value to sympy)."""
@@ -447,101 +453,7 @@ def mp_to_float(v: Fraction) -> float:
     return -x if v < 0 else x
 
 
-# sympy's forms -------------------------------------------------------------------------------
-def ordered(items: list[tuple[float, object]]) -> list:
-    """Items sorted by their float value, ascending (sympy's ``as_ordered_terms`` for numbers
-    sorts by ``complex(term)``); a near-tie, where sympy's float may order otherwise: Outside."""
-    items = sorted(items, key=lambda t: t[0])
-    for (a, _), (b, _) in zip(items, items[1:], strict=False):
-        if abs(b - a) <= 1e-12 * max(abs(a), abs(b)):  # sympy's floats: within ~1e-15
-            raise OutsideError("terms too close to order as sympy does")
-    return [x for _, x in items]
-
-
-def rational_piece(q: Fraction, latex: bool) -> str:
-    p, d = q.numerator, q.denominator
-    if d == 1:
-        return str(p)
-    if latex:
-        return ("- " if p < 0 else "") + rf"\frac{{{abs(p)}}}{{{d}}}"
-    return f"{p}/{d}"
-
-
-def monomial_piece(q: Fraction, s: int, latex: bool) -> str:
-    """q·√s as sympy's Mul prints it: ``3*sqrt(2)/10``, ``-sqrt(2)/2``, ``\\frac{\\sqrt{2}}{2}``."""
-    a, d = abs(q.numerator), q.denominator
-    if latex:
-        root = rf"\sqrt{{{s}}}"
-        num = root if a == 1 else f"{a} {root}"
-        body = num if d == 1 else rf"\frac{{{num}}}{{{d}}}"
-        return ("- " if q < 0 else "") + body
-    root = f"sqrt({s})"
-    num = root if a == 1 else f"{a}*{root}"
-    return ("-" if q < 0 else "") + (num if d == 1 else f"{num}/{d}")
-
-
-def add_pieces(pieces: list[tuple[str, bool]], latex: bool) -> str:
-    """Terms joined as sympy's Add printers join them: each (text, negative)."""
-    out = ""
-    for i, (text, negative) in enumerate(pieces):
-        if i == 0:
-            out = text
-            continue
-        if negative:
-            body = text[2:] if text.startswith("- ") else text[1:]  # drop "- " or "-"
-            out += " - " + body
-        else:
-            out += " + " + text
-    return out
-
-
-def render(x: Surd, latex: bool) -> str:
-    """sympy's str (or latex) of ``radsimp(expand(x))``.
-
-    radsimp keeps the rational part r₀ apart and puts the irrational terms over their least
-    common denominator D: ``r₀ + (c₁√s₁ + c₂√s₂)/D`` (an unevaluated Mul, printed as such),
-    a single term ``q√s`` staying as it is. The terms of each sum are ordered by value,
-    ascending, except sympy's special case of a positive number and a negative product, which
-    keeps the number first (``31/50 - 3*sqrt(2)/10``).
-    """
-    r0 = x.rational_value()
-    irr = [(s, q) for s, q in x.terms.items() if s != 1]
-    if not irr:
-        return rational_piece(r0, latex)
-    if len(irr) == 1:
-        (s, q), = irr
-        mono = (monomial_piece(q, s, latex), q < 0)
-        if not r0:
-            return mono[0]
-        rat = (rational_piece(r0, latex), r0 < 0)
-        if r0 > 0 and q < 0:  # Add(Number, Mul(negative Number, ·)): the number first
-            return add_pieces([rat, mono], latex)
-        return add_pieces(
-            ordered([(float(r0), rat), (Surd({s: q}).approx(), mono)]), latex
-        )
-    D = 1
-    for _, q in irr:
-        D = D * q.denominator // gcd(D, q.denominator)
-    numer = [(s, q * D) for s, q in irr]  # integer coefficients over D
-    terms = [
-        (Surd({s: c}).approx(), (monomial_piece(c, s, latex), c < 0)) for s, c in numer
-    ]
-    if D == 1:  # r₀ + the terms: one flat sum, ordered by value
-        if r0:
-            terms.append((float(r0), (rational_piece(r0, latex), r0 < 0)))
-        return add_pieces(ordered(terms), latex)
-    inner = add_pieces(ordered(terms), latex)
-    group = rf"\frac{{{inner}}}{{{D}}}" if latex else f"({inner})/{D}"
-    if not r0:
-        return group
-    group_value = Surd(dict(irr)).approx()
-    return add_pieces(
-        ordered([(float(r0), (rational_piece(r0, latex), r0 < 0)), (group_value, (group, False))]),
-        latex,
-    )
-
-
-# certified_text(x, 6), as mpmath computes it -------------------------------------------------
+# certified(x, digits).value, as mpmath computes it ---------------------------------------------
 def dps_to_prec(dps: int) -> int:
     return max(1, int(round((int(dps) + 1) * 3.3219280948873626)))
 
@@ -558,92 +470,6 @@ def certified_value(x: Surd, digits: int) -> Fraction:
     return x.rounded(prec)
 
 
-def mp_nstr(v: Fraction, n: int = 6) -> str:
-    """mpmath's nstr(v, n) of a number v (to_str with to_digits_exp's truncations), exactly."""
-    if v == 0:
-        return "0.0"
-    sign = "-" if v < 0 else ""
-    a = abs(v)
-    dps = n + 3
-    bitprec = int(dps * math.log(10, 2)) + 10
-    # exp + bc of the mpf: the position above its leading bit
-    e = a.numerator.bit_length() - a.denominator.bit_length()
-    if Fraction(2) ** e > a:
-        e -= 1
-    exp_bc = e + 1
-    if abs(exp_bc) > 3500:
-        raise OutsideError("a decimal exponent beyond mpmath's simple path")
-    fixprec = max(bitprec - exp_bc, 0)
-    fixdps = int(fixprec / math.log(10, 2) + 0.5)
-    sf = math.floor(a * (Fraction(2) ** fixprec))  # to_fixed truncates (a > 0)
-    sd = (sf * 10**fixdps) >> fixprec
-    digits = str(sd) if sd else "0"
-    exponent = len(digits) - fixdps - 1
-    dps = n
-    min_fixed, max_fixed = min(-(dps // 3), -5), dps
-    if len(digits) > dps and digits[dps] in "56789":
-        digits = digits[:dps]
-        i = dps - 1
-        while i >= 0 and digits[i] == "9":
-            i -= 1
-        if i >= 0:
-            digits = digits[:i] + str(int(digits[i]) + 1) + "0" * (dps - i - 1)
-        else:
-            digits = "1" + "0" * (dps - 1)
-            exponent += 1
-    else:
-        digits = digits[:dps]
-    if min_fixed < exponent < max_fixed:
-        if exponent < 0:
-            digits = ("0" * int(-exponent)) + digits
-            split = 1
-        else:
-            split = exponent + 1
-            if split > dps:
-                digits += "0" * (split - dps)
-        exponent = 0
-    else:
-        split = 1
-    digits = digits[:split] + "." + digits[split:]
-    digits = digits.rstrip("0")
-    if digits[-1] == ".":
-        digits += "0"
-    if exponent == 0:
-        return sign + digits
-    if exponent >= 0:
-        return sign + digits + "e+" + str(exponent)
-    return sign + digits + "e" + str(exponent)
-
-
-def certified_text6(x: Surd, significant: int = 6) -> str:
-    """:func:`phongcalc.model.arith.certified_text` of x: the shown rounding must not depend on
-    digits beyond those certified (else more guard digits), then mpmath's nstr."""
-    if not x.terms:
-        return "0"
-    guard = 12
-    while True:
-        v = certified_value(x, significant + guard)
-        tol = abs(v) * Fraction(1, 10 ** (significant + guard - 1))
-        # mpmath compares nstr(v − tol) and nstr(v + tol) in rounded arithmetic: decide it
-        # only where a little more or less tolerance would decide it the same way.
-        verdicts = set()
-        for scale in (Fraction(1, 2), Fraction(2)):
-            t = tol * scale
-            verdicts.add(mp_nstr(v - t, significant) == mp_nstr(v + t, significant))
-        if len(verdicts) > 1:
-            raise OutsideError("a certified decimal on a rounding edge")
-        if verdicts.pop() or significant + guard > 200:
-            break
-        guard *= 2
-    text = mp_nstr(v, significant)
-    k = round(v)
-    if k != 0 and not x.is_rational:
-        near = abs(k) * Fraction(1, 10**significant)
-        if abs(v - k) < near * 2:  # within rounding of an integer: sympy shows k ± δ
-            raise OutsideError("a value within rounding of an integer")
-    return text
-
-
 # The engine's exact backend ------------------------------------------------------------------
 class FastExactArith(TupleArith):
     """:class:`phongcalc.model.arith.ExactArith` without sympy, for values in Q(√r₁, √r₂, …)
@@ -658,14 +484,6 @@ class FastExactArith(TupleArith):
 
     def float_of(self, c) -> float:
         return Surd.of(c).float_of()
-
-    def to_float(self, x):
-        """The nearest float64 of each value, as numpy (ExactArith.to_float's contract)."""
-        import numpy as np
-
-        if isinstance(x, tuple):
-            return np.array([self.float_of(c) for c in x])
-        return np.float64(self.float_of(x))
 
     def check_finite(self, x, what: str):
         values = self.floats(x)

@@ -318,6 +318,184 @@ def root_approx(q: Fraction):
 #
 #
 
+# float64 as numpy prints it (the float64 point in Python floats) ------------------------------
+def float64_text(x: float) -> str:
+    """The shortest decimal that reads back as x, laid out as numpy's ``format_float_*``
+    with ``unique=True, trim="-"`` (positional from 1e-4 to 1e6, else scientific).
+
+    >>> float64_text(0.7071067811865476), float64_text(1.0), float64_text(1.5e-07)
+    ('0.7071067811865476', '1', '1.5e-07')
+    """
+    if x == 0:
+        return "0"
+    sign = "-" if x < 0 else ""
+    digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
+    if 1e-4 <= abs(x) < 1e6:
+        if exponent <= 0:
+            return f"{sign}0.{'0' * -exponent}{digits}"
+        if len(digits) <= exponent:
+            return sign + digits + "0" * (exponent - len(digits))
+        return f"{sign}{digits[:exponent]}.{digits[exponent:]}"
+    e = exponent - 1
+    mantissa = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
+    return f"{sign}{mantissa}e{'-' if e < 0 else '+'}{abs(e):02d}"
+
+
+def shortest_digits(x: float) -> tuple[str, int]:
+    """(digits, exponent) of Python's shortest round-trip repr: x = 0.digits × 10^exponent."""
+    text = repr(x)
+    mantissa, _, exp = text.partition("e")
+    exp10 = int(exp) if exp else 0
+    whole, _, frac = mantissa.partition(".")
+    if frac == "0":
+        frac = ""
+    digits = (whole + frac).lstrip("0")
+    lead = len(whole) if whole != "0" else -(len(frac) - len(frac.lstrip("0")))
+    digits = digits.rstrip("0") or "0"
+    return digits, lead + exp10
+
+
+# Certified decimals of exact values, as mpmath prints them ------------------------------------
+class NotEmulatedError(ValueError):
+    """The integer emulation of mpmath's text is not sure here (a rounding edge, a value
+    within rounding of an integer): the caller asks mpmath itself."""
+
+
+def certified_text(expr, significant: int = 6) -> str:
+    """The decimal of a sympy number, right in each of its ``significant`` shown digits.
+
+    A value within rounding of an integer k that is not k itself is shown as k − δ or k + δ,
+    so that 1 − 10⁻²⁷ does not read as an exact 1.
+
+    >>> import sympy
+    >>> certified_text(sympy.sqrt(2)), certified_text(1 - sympy.sqrt(2) / 10**30)
+    ('1.41421', '1 − 1.41421e-30')
+    """
+    import mpmath
+    import sympy as sp
+
+    from phongcalc.model.arith.exact import certified
+
+    expr = sp.sympify(expr)
+    guard = 12
+    while True:
+        c = certified(expr, significant + guard)
+        x = c.value
+        if x == 0:
+            return "0" if c.ok else "≈ 0"
+        # The shown rounding must not depend on the digits beyond those certified.
+        tol = abs(x) * mpmath.mpf(10) ** -(significant + guard - 1)
+        lo, hi = (mpmath.nstr(x - tol, significant), mpmath.nstr(x + tol, significant))
+        if lo == hi or significant + guard > 200:
+            break
+        guard *= 2
+    text = mpmath.nstr(x, significant)
+    k = round(x)
+    if k != 0 and abs(x - k) < abs(k) * mpmath.mpf(10) ** -significant and not expr.is_Rational:
+        # Within rounding of an integer: show the distance to it, evaluated on its own.
+        gap = certified(expr - k, 4)
+        if gap.ok and gap.value != 0:
+            sign = "−" if gap.value < 0 else "+"
+            return f"{k} {sign} {mpmath.nstr(abs(gap.value), 6)}"
+    return text
+
+
+def mp_nstr(v: Fraction, n: int = 6) -> str:
+    """mpmath's nstr(v, n) of a number v (to_str with to_digits_exp's truncations), exactly."""
+    if v == 0:
+        return "0.0"
+    sign = "-" if v < 0 else ""
+    a = abs(v)
+    dps = n + 3
+    bitprec = int(dps * math.log(10, 2)) + 10
+    # exp + bc of the mpf: the position above its leading bit
+    e = a.numerator.bit_length() - a.denominator.bit_length()
+    if Fraction(2) ** e > a:
+        e -= 1
+    exp_bc = e + 1
+    if abs(exp_bc) > 3500:
+        raise NotEmulatedError("a decimal exponent beyond mpmath's simple path")
+    fixprec = max(bitprec - exp_bc, 0)
+    fixdps = int(fixprec / math.log(10, 2) + 0.5)
+    sf = math.floor(a * (Fraction(2) ** fixprec))  # to_fixed truncates (a > 0)
+    sd = (sf * 10**fixdps) >> fixprec
+    digits = str(sd) if sd else "0"  # n + 3 digits or so: bounded
+    exponent = len(digits) - fixdps - 1
+    dps = n
+    min_fixed, max_fixed = min(-(dps // 3), -5), dps
+    if len(digits) > dps and digits[dps] in "56789":
+        digits = digits[:dps]
+        i = dps - 1
+        while i >= 0 and digits[i] == "9":
+            i -= 1
+        if i >= 0:
+            digits = digits[:i] + str(int(digits[i]) + 1) + "0" * (dps - i - 1)
+        else:
+            digits = "1" + "0" * (dps - 1)
+            exponent += 1
+    else:
+        digits = digits[:dps]
+    if min_fixed < exponent < max_fixed:
+        if exponent < 0:
+            digits = ("0" * int(-exponent)) + digits
+            split = 1
+        else:
+            split = exponent + 1
+            if split > dps:
+                digits += "0" * (split - dps)
+        exponent = 0
+    else:
+        split = 1
+    digits = digits[:split] + "." + digits[split:]
+    digits = digits.rstrip("0")
+    if digits[-1] == ".":
+        digits += "0"
+    if exponent == 0:
+        return sign + digits
+    if exponent >= 0:
+        return sign + digits + "e+" + str(exponent)
+    return sign + digits + "e" + str(exponent)
+
+
+def certified_text6(x, significant: int = 6) -> str:
+    """:func:`certified_text` of a :class:`~phongcalc.model.surds.Surd` x, emulated in
+    integers: the shown rounding must not depend on digits beyond those certified (else more
+    guard digits), then mpmath's nstr."""
+    if not x.terms:
+        return "0"
+    guard = 12
+    while True:
+        v = x.certified_value(significant + guard)
+        tol = abs(v) * Fraction(1, 10 ** (significant + guard - 1))
+        # mpmath compares nstr(v − tol) and nstr(v + tol) in rounded arithmetic: decide it
+        # only where a little more or less tolerance would decide it the same way.
+        verdicts = set()
+        for scale in (Fraction(1, 2), Fraction(2)):
+            t = tol * scale
+            verdicts.add(mp_nstr(v - t, significant) == mp_nstr(v + t, significant))
+        if len(verdicts) > 1:
+            raise NotEmulatedError("a certified decimal on a rounding edge")
+        if verdicts.pop() or significant + guard > 200:
+            break
+        guard *= 2
+    text = mp_nstr(v, significant)
+    k = round(v)
+    if k != 0 and not x.is_rational:
+        near = abs(k) * Fraction(1, 10**significant)
+        if abs(v - k) < near * 2:  # within rounding of an integer: sympy shows k ± δ
+            raise NotEmulatedError("a value within rounding of an integer")
+    return text
+
+
+def surd_certified_text(x, significant: int = 6) -> str:
+    """:func:`certified_text` of a Surd: emulated in integers, or, on the rare rounding edge or
+    near-integer value the emulation leaves alone, that function itself on the same number in
+    sympy."""
+    try:
+        return certified_text6(x, significant)
+    except ValueError:  # NotEmulatedError, or the Surd's own refusal (a rounding out of its reach)
+        return certified_text(x._sympy_(), significant)
+
 
 # Number formats of homework, comparisons, benchmarks and tables; the homework branch writes
 # below this line.

@@ -1,6 +1,7 @@
-"""The sympy-free exact path (:mod:`phongcalc.model.surds`) gives what the sympy path gives, byte
-for
-byte: every printer's output, the JSON's exact strings and step arguments, and check's verdicts.
+"""The surd arithmetic (:mod:`phongcalc.model.surds`) run through the one loop gives what the
+loop gives on sympy, byte for byte: every printer's output, the JSON's exact strings and step
+arguments, and check's verdicts; the surd printer (:mod:`phongcalc.printers.exact`) prints what
+sympy 1.14 prints.
 
 The reference is the sympy path itself (``surds.ENABLED = False``), whose forms are the
 published contract. Random scenes: seeded, in the class the fast path covers (small integer and
@@ -24,10 +25,11 @@ from hypothesis import strategies as st
 from conftest import PROBLEMS
 from phongcalc.api import load, solve_problem
 from phongcalc.model import surds
-from phongcalc.model.arith import ExactArith, certified, certified_text
+from phongcalc.model.arith.exact import ExactArith, certified
 from phongcalc.model.engine import shade, shade_fast_exact
 from phongcalc.model.surds import FastExactArith, OutsideError, Surd, root_of_rational
-from phongcalc.printers.numbers import exact_text
+from phongcalc.printers.exact import exact_latex, exact_str
+from phongcalc.printers.numbers import certified_text, exact_text
 from phongcalc.printers.render import plain_text, render_json, render_latex, render_markdown
 
 SCENES = int(os.environ.get("PHONGCALC_EXACT_SCENES", "4"))
@@ -167,10 +169,10 @@ def test_printer_matches_sympy(r0, parts):
     x = Surd(terms)
     expr = sympy_of(terms)
     try:
-        text, tex, number, six = str(x), x.latex(), x.float_of(), x.certified_text()
-    except OutsideError:
+        text, tex, number, six = exact_str(x), exact_latex(x), x.float_of(), x.certified_text()
+    except ValueError:  # OutsideError or the printer's SympyOrderError
         assume(False)  # a near-tie the fast path leaves to sympy
-    assert text == str(expr)
+    assert text == str(expr) == str(x)
     assert exact_text(x) == exact_text(expr)
     assert tex == sympy.latex(expr)
     assert number == float(certified(expr, 20))

@@ -1,12 +1,15 @@
-"""The float64 point path (phongcalc.model.fastpoint) gives the engine's float64 numbers.
+"""The float64 point: the one loop on Python floats gives the numpy backend's float64 numbers.
 
-Source of truth: the engine itself (``shade(problem, "float64")`` and its reference_shading),
-run on every point problem file and on seeded random scenes with every effect. Values that do
-not pass through exp, log or log1p must be bit for bit the engine's; those that do (the
-specular and spot factors and what is built on them) may differ by the last-place difference
-of numpy's SIMD exp/log1p and the C library's (each within an ulp of the truth), bounded here
-by the condition number of exp(n·log1p(−d)): 8u·(1 + |n·log1p(−d)| + |e·log c|) relatively.
-The filtered sign facts must equal the exact ones (plan.point_facts) in every scene.
+Source of truth: the same loop (:func:`phongcalc.model.engine.shade_vectors`) on the numpy
+backend (``shade(problem, FloatArith("float64"))``, the batch path's arithmetic) and the
+engine's mpmath reference, run on every point problem file and on seeded random scenes with
+every effect. Values that do not pass through exp, log or log1p must be bit for bit numpy's;
+those that do (the specular and spot factors and what is built on them) may differ by the
+last-place difference of numpy's SIMD exp/log1p and the C library's (each within an ulp of
+the truth), bounded here by the condition number of exp(n·log1p(−d)):
+8u·(1 + |n·log1p(−d)| + |e·log c|) relatively. The plan's sign facts (the float filter and
+its integer fallback) must equal the facts decided in plain rational arithmetic (written out
+here, independently of the plan) in every scene.
 """
 
 from __future__ import annotations
@@ -20,19 +23,59 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from phongcalc.api import float64_derivation
+from phongcalc.errors import PhongError
 from phongcalc.explain.steps import derive
 from phongcalc.input.toml import Where, load_problem, problem_from_mapping
-from phongcalc.model import fastpoint as fp
+from phongcalc.model.arith.float import PyFloatArith
+from phongcalc.model.arith.numpy import FloatArith
 from phongcalc.model.engine import reference_shading, shade
-from phongcalc.model.plan import plan_scene
-from phongcalc.model.plan import point_facts as exact_facts
+from phongcalc.model.plan import filtered_facts, integer_facts, point_facts
+from phongcalc.model.reference import decimal_reference
+from phongcalc.printers.numbers import float64_text
 from phongcalc.printers.render import json_object
+from phongcalc.problem import cross, dot
 
 ROOT = Path(__file__).resolve().parents[1]
 POINT_FILES = [p for p in sorted((ROOT / "problems").glob("*.toml")) if load_problem(p).is_point]
 U = 2.0**-53
 EXACT_KEYS = ("L_hat", "N_dot_L_raw", "N_dot_L", "distance", "attenuation", "R_hat", "H_hat",
               "spec_dot_raw", "spec_dot", "spot_cos")
+
+
+def numpy_shade(problem):
+    return shade(problem, FloatArith("float64"))
+
+
+def rational_facts(problem, light):
+    """The point facts in plain rational arithmetic (the plan's definition, written out)."""
+    N, V, L = problem.N, problem.V, problem.light_vector(light)
+    sign = lambda x: (x > 0) - (x < 0)  # noqa: E731
+    NL = dot(N, L)
+    if problem.model == "phong":
+        NN = dot(N, N)
+        r = tuple(2 * NL * n - NN * l for n, l in zip(N, L, strict=True))
+        rV = dot(r, V)
+        return (sign(NL), sign(rV), rV > 0 and not any(cross(r, V)), False)
+    LL, VV, NV = dot(L, L), dot(V, V), dot(N, V)
+    if dot(L, V) < 0 and not any(cross(L, V)):
+        return (sign(NL), 0, False, True)
+    a, b = sign(NL), sign(NV)
+    s = a if a == b or b == 0 else b if a == 0 else a * sign(NL * NL * VV - NV * NV * LL)
+    c1, c2 = cross(L, N), cross(V, N)
+    parallel = not any(cross(c1, c2)) and dot(c1, c2) <= 0 and dot(c1, c1) * VV == dot(c2, c2) * LL
+    return (sign(NL), s, parallel and s > 0, False)
+
+
+def assert_facts(problem):
+    for light in problem.lights:
+        want = rational_facts(problem, light)
+        L = problem.light_vector(light)
+        assert tuple(point_facts(problem, light))[:4] == want
+        assert tuple(integer_facts(problem, L))[:4] == want
+        quick = filtered_facts(problem, L)
+        if quick is not None:
+            assert tuple(quick)[:4] == want
 
 
 def flat(x):
@@ -52,8 +95,9 @@ def conditioning(problem, rec) -> float:
 
 
 def assert_same_shading(problem):
-    engine = shade(problem, "float64")
-    fast = fp.shade(problem, plan_scene(problem, point=True))
+    engine = numpy_shade(problem)
+    fast = shade(problem, "float64")
+    assert isinstance(fast.arith, PyFloatArith)
     for key in ("N_hat", "V_hat", "ambient"):
         assert flat(getattr(fast, key)) == flat(getattr(engine, key)), key
     worst = 0.0
@@ -72,28 +116,29 @@ def assert_same_shading(problem):
     for key in ("I_unclamped", "I"):
         for p, q in zip(flat(getattr(fast, key)), flat(getattr(engine, key)), strict=True):
             assert abs(p - q) <= 16 * U * (1 + worst) * scale * max(1, len(problem.lights)), key
-    assert fp.colour(problem)[0] == tuple(flat(fast.I)) or worst > 0
+    if worst == 0:  # nothing through exp: the colour is numpy's bit for bit
+        assert flat(fast.I) == flat(engine.I)
     return fast, engine
 
 
 @pytest.mark.parametrize("path", POINT_FILES, ids=lambda p: p.name)
 def test_problem_files_json_identical(path):
-    """solve --format json --precision float64: the same document, errors included."""
+    """solve --format json --precision float64: the same document, errors included, from the
+    Python floats and the decimal reference as from numpy and the mpmath reference."""
     problem = load_problem(path)
     assert_same_shading(problem)
-    fast = json_object(fp.derivation(problem))
-    engine = json_object(derive(shade(problem, "float64"), reference_shading(problem)[0]))
+    fast = json_object(float64_derivation(problem))
+    engine = json_object(derive(numpy_shade(problem), reference_shading(problem)[0]))
     assert fast == engine
 
 
-def test_fast_path_is_taken_on_the_problem_files():
-    """derivation() must not be the engine's in disguise: no fallback on ordinary files."""
+def test_light_path_is_taken_on_the_problem_files():
+    """The float64 derivation is not numpy's and mpmath's in disguise: on ordinary files the
+    Python floats and the decimal reference."""
     for path in POINT_FILES:
         problem = load_problem(path)
-        plan = plan_scene(problem, point=True)
-        fp.check_covered(problem)
-        assert fp.shade(problem, plan).arith is fp.FLOAT64
-        assert fp.settled_reference(problem, plan).arith.name.startswith("decimal:")
+        assert isinstance(shade(problem, "float64").arith, PyFloatArith)
+        assert decimal_reference(problem).arith.name.startswith("decimal:")
 
 
 def dec(x) -> Decimal:
@@ -158,19 +203,7 @@ def test_random_scenes(seed):
     for _ in range(50):
         problem = random_scene(rng)
         assert_same_shading(problem)
-        # The filtered facts are the exact facts, light by light.
-        N = fp.direction(problem.N)
-        V = fp.direction(problem.V)
-        plans = fp.quick_light_plans(problem, N, V, [
-            fp.direction(problem.light_vector(light)) for light in problem.lights
-        ])
-        for lp, light in zip(plans, problem.lights, strict=True):
-            if lp.facts is not None:
-                got = lp.facts
-                got = got.as_point_facts() if isinstance(got, fp.Facts) else got
-                assert got == exact_facts(problem, light)
-            if light.spot_direction is None:  # the exact fallback, in integers
-                assert fp.integer_facts(problem, light) == exact_facts(problem, light)
+        assert_facts(problem)  # the filtered facts are the exact facts, light by light
 
 
 def near(base, eps: str):
@@ -201,31 +234,24 @@ def test_hard_signs(case, model):
     }
     problem = problem_from_mapping(data, Where("hard"))
     assert_same_shading(problem)
-    N, V = fp.direction(problem.N), fp.direction(problem.V)
-    L = fp.direction(problem.lights[0].L)
-    want = exact_facts(problem, problem.lights[0])
-    got = fp.point_facts(problem, problem.lights[0], N, V, L)
-    assert (got.as_point_facts() if isinstance(got, fp.Facts) else got) == want
-    assert fp.integer_facts(problem, problem.lights[0]) == want
+    assert_facts(problem)
+    L = problem.lights[0].L
+    assert filtered_facts(problem, L) is None or case is HARD[0] and model == "blinn-phong"
 
 
-def test_not_covered_goes_to_the_engine():
-    """A spotlight with cutoff 180 and a coordinate below float64's range are the engine's."""
+def test_what_the_quick_conversions_refuse_is_still_numpys():
+    """A coordinate below float64's range (scaled exactly first) and a spotlight with cutoff
+    180° (no spotlight at all) give numpy's numbers and derivation."""
     base = load_problem(ROOT / "problems" / "q08-point-p.toml")
     from dataclasses import replace
 
     tiny = replace(base, N=(Fraction(1, 10**400), Fraction(0), Fraction(1, 10**400)))
-    with pytest.raises(fp.EngineNeededError):
-        fp.colour(tiny)
-    assert fp.engine_colour(tiny) == tuple(float(x) for x in shade(tiny, "float64").I)
+    assert_same_shading(tiny)
     light = replace(base.lights[0], position=None, spot_direction=(0, 0, -1),
                     spot_cutoff=Fraction(180), spot_exponent=Fraction(2))
     spot = replace(base, lights=(light,))
-    with pytest.raises(fp.EngineNeededError):
-        fp.colour(spot)
-    assert fp.derivation(spot).value("I").decimal == tuple(
-        float(x) for x in shade(spot, "float64").I
-    )
+    assert_same_shading(spot)
+    assert float64_derivation(spot).value("I").decimal == flat(numpy_shade(spot).I)
 
 
 def test_float64_text_is_numpys():
@@ -238,7 +264,7 @@ def test_float64_text_is_numpys():
             want = np.format_float_positional(np.float64(x), unique=True, trim="-")
         else:
             want = np.format_float_scientific(np.float64(x), unique=True, trim="-")
-        assert fp.float64_text(x) == want, x
+        assert float64_text(x) == want, x
 
 
 def exact_scene(rng: random.Random):
@@ -302,32 +328,29 @@ def exact_scene(rng: random.Random):
     )
 
 
-def outcome(fn, problem):
+def outcome(precision, problem):
     """(I, I_unclamped) as the floats' bits (−0 is not 0), or the exception's type."""
     try:
-        return tuple(tuple(x.hex() for x in c) for c in fn(problem))
-    except (fp.EngineNeededError, ArithmeticError) as exc:
+        s = shade(problem, precision)
+    except (PhongError, ArithmeticError) as exc:
         return type(exc)
-
-
-def step_by_step(problem):
-    """colour() as it was written before quick_colour: the shade() the derivation uses."""
-    fp.check_covered(problem)
-    try:
-        return fp.shade(problem, plan=None, record=False)
-    except AttributeError:
-        raise fp.EngineNeededError from None
+    return tuple(tuple(float(x).hex() for x in c) for c in (s.I, s.I_unclamped))
 
 
 @pytest.mark.parametrize("seed", range(4))
-def test_quick_colour_is_shade_bit_for_bit(seed):
-    """colour() (quick_colour: shade() folded into one function) gives shade()'s floats bit
-    for bit, and refuses exactly where it refuses, on 4 × 600 seeded scenes."""
+def test_python_floats_are_numpys_on_hard_seeded_scenes(seed):
+    """The Python-float point gives the numpy point's floats (bit for bit where no exp is
+    involved, within its bound elsewhere) and refuses exactly where it refuses, on 4 × 600
+    seeded scenes with coordinates from 10^−300 to 10^300, grazing lights and mirrors."""
     rng = random.Random(1000 + seed)
     answered = 0
     for _ in range(600):
         problem = exact_scene(rng)
-        want = outcome(step_by_step, problem)
-        assert outcome(fp.colour, problem) == want, problem
-        answered += isinstance(want, tuple)
+        want = outcome(FloatArith("float64"), problem)
+        got = outcome("float64", problem)
+        if isinstance(want, tuple) and isinstance(got, tuple):
+            assert_same_shading(problem)
+            answered += 1
+        else:
+            assert got == want, problem
     assert answered > 540  # most scenes are answered, not refused
