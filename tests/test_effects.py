@@ -12,8 +12,8 @@ from phongcalc import load_problem, shade, shade_points
 from phongcalc.errors import ProblemError
 from phongcalc.input.toml import Where, problem_from_mapping
 from phongcalc.model.arith import ExactArith, FloatArith, MpArith, PyFloatArith
+from phongcalc.model.arith.surds import FastExactArith
 from phongcalc.model.plan import plan_scene
-from phongcalc.model.surds import FastExactArith
 
 POINT_P = "problems/q08-point-p.toml"
 

@@ -24,10 +24,11 @@ from hypothesis import strategies as st
 
 from conftest import PROBLEMS
 from phongcalc.api import load, solve_problem
-from phongcalc.model import surds
+from phongcalc.model.arith import surds
 from phongcalc.model.arith.exact import ExactArith, certified
+from phongcalc.model.arith.surds import FastExactArith
 from phongcalc.model.engine import shade, shade_fast_exact
-from phongcalc.model.surds import FastExactArith, OutsideError, Surd, root_of_rational
+from phongcalc.model.surds import OutsideError, Surd, root_of_rational
 from phongcalc.printers.exact import exact_latex, exact_str
 from phongcalc.printers.numbers import certified_text, exact_text
 from phongcalc.printers.render import plain_text, render_json, render_latex, render_markdown

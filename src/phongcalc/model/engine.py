@@ -124,14 +124,15 @@ def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> 
 def shade_fast_exact(problem: Problem) -> Shading | None:
     """The exact shading without sympy (:mod:`phongcalc.model.surds`), or None where the point
     leaves the class it prints exactly as sympy does: then sympy computes it."""
-    from phongcalc.model import surds
+    from phongcalc.model.arith import surds
+    from phongcalc.model.surds import OutsideError
 
     if not surds.accepts(problem):
         return None
     try:
         shading = shade(problem, surds.FastExactArith())
         surds.prepare(shading_values(shading))  # printed forms now: a refusal surfaces here
-    except (surds.OutsideError, PhongError, ArithmeticError, ValueError):
+    except (OutsideError, PhongError, ArithmeticError, ValueError):
         return None  # sympy's path gives the answer, or the error, it always gave
     return shading
 

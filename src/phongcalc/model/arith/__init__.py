@@ -4,7 +4,7 @@
 name               backend                                                      imports
 =================  ===========================================================  =============
 ``exact``          sympy: rationals and their square roots (:mod:`.exact`)      sympy
-``surds``          Q(√r₁, √r₂, …) without sympy (:mod:`phongcalc.model.surds`)  nothing
+``surds``          Q(√r₁, √r₂, …) without sympy (:mod:`.surds`)                 nothing
 ``float64``        Python floats, one point (:mod:`.float`)                     nothing
 ``float32|16``     numpy scalars of that dtype, one point (:mod:`.numpy`)       numpy
 ``numpy:float64``  numpy arrays, the batch path (also ``numpy:float32|16``)     numpy
@@ -44,7 +44,7 @@ def _exact(_=None):
 
 
 def _surds(_=None):
-    from phongcalc.model.surds import FastExactArith
+    from phongcalc.model.arith.surds import FastExactArith
 
     return FastExactArith()
 
