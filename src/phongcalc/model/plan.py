@@ -124,9 +124,11 @@ def plan_scene(problem: Problem, point: bool = True) -> Plan:
     """
     I_a, k_a, k_d, k_s = problem.I_a, problem.k_a, problem.k_d, problem.k_s
     ambient = not product_zero(I_a, k_a)
-    light_plans = [plan_light(problem, i, light, point) for i, light in enumerate(problem.lights)]
+    light_plans = []
+    for i, light in enumerate(problem.lights):
+        light_plans.append(plan_light(problem, i, light, point))
     # A channel is computed where some product in it is nonzero (x·y ≠ 0 iff x ≠ 0 and y ≠ 0).
-    on = [bool(I_a[c] and k_a[c]) for c in range(3)]
+    on = [bool(I_a[0] and k_a[0]), bool(I_a[1] and k_a[1]), bool(I_a[2] and k_a[2])]
     diffuse = specular = attenuation = spotlight = shadow = False
     for lp in light_plans:  # (a light left out calls for neither diffuse nor specular)
         diffuse = diffuse or lp.diffuse

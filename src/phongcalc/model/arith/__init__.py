@@ -100,6 +100,9 @@ def arith_for(precision: str):
     >>> arith_for("float32").name, arith_for("mp:30").name, arith_for("float64").name
     ('float32', 'mp:30', 'float64')
     """
+    make = ARITHMETICS.get(precision)
+    if make is not None and precision not in WITH_DIGITS:
+        return make()
     family, colon, digits = precision.partition(":")
     if family in WITH_DIGITS and colon:
         if digits.isdigit() and 5 <= int(digits) <= 10000:
