@@ -103,9 +103,19 @@ class Plan:
         return cached
 
 
+def nonzero(c) -> tuple[bool, bool, bool]:
+    """Which of three exact numbers are not 0 (a Fraction's own numerator: ``bool`` of a
+    Fraction is a Python call, and a point's plan asks about thirty)."""
+    try:
+        return (c[0]._numerator != 0, c[1]._numerator != 0, c[2]._numerator != 0)
+    except AttributeError:  # ints or floats, in a Problem made by hand
+        return (c[0] != 0, c[1] != 0, c[2] != 0)
+
+
 def product_zero(a, b) -> bool:
-    """Whether a ⊙ b = 0 in every channel (x·y = 0 iff x = 0 or y = 0: no product made)."""
-    return (not a[0] or not b[0]) and (not a[1] or not b[1]) and (not a[2] or not b[2])
+    """Whether a ⊙ b = 0 in every channel, for nonzero masks a, b (x·y = 0 iff x = 0 or
+    y = 0: no product made)."""
+    return not ((a[0] and b[0]) or (a[1] and b[1]) or (a[2] and b[2]))
 
 
 def names(indices) -> str:
@@ -122,15 +132,19 @@ def plan_scene(problem: Problem, point: bool = True) -> Plan:
     >>> plan_scene(load_problem("problems/q08-point-p.toml")).effects
     ('ambient', 'diffuse', 'specular')
     """
-    I_a, k_a, k_d, k_s = problem.I_a, problem.k_a, problem.k_d, problem.k_s
+    I_a, k_a = nonzero(problem.I_a), nonzero(problem.k_a)
+    k_d, k_s = nonzero(problem.k_d), nonzero(problem.k_s)
     ambient = not product_zero(I_a, k_a)
-    light_plans = []
+    light_plans, I_Ls = [], []
     for i, light in enumerate(problem.lights):
-        light_plans.append(plan_light(problem, i, light, point))
+        I_L = nonzero(light.I_L)
+        I_Ls.append(I_L)
+        light_plans.append(plan_light(problem, i, light, point, (I_L, k_d, k_s)))
     # A channel is computed where some product in it is nonzero (x·y ≠ 0 iff x ≠ 0 and y ≠ 0).
-    on = [bool(I_a[0] and k_a[0]), bool(I_a[1] and k_a[1]), bool(I_a[2] and k_a[2])]
+    on = [I_a[0] and k_a[0], I_a[1] and k_a[1], I_a[2] and k_a[2]]
     diffuse = specular = attenuation = spotlight = shadow = False
-    for lp in light_plans:  # (a light left out calls for neither diffuse nor specular)
+    for lp, I_L in zip(light_plans, I_Ls, strict=True):
+        # (a light left out calls for neither diffuse nor specular)
         diffuse = diffuse or lp.diffuse
         specular = specular or lp.specular
         attenuation = attenuation or lp.attenuation
@@ -138,7 +152,6 @@ def plan_scene(problem: Problem, point: bool = True) -> Plan:
         shadow = shadow or lp.shadow
         if not lp.included:
             continue
-        I_L = problem.lights[lp.index].I_L
         for c in range(3):
             if I_L[c] and ((lp.diffuse and k_d[c]) or (lp.specular and k_s[c])):
                 on[c] = True
@@ -173,24 +186,21 @@ def reason_for(light_plans, attr: str) -> str:
     return "; ".join(reasons) if reasons else "no light calls for it"
 
 
-def plan_light(problem: Problem, i: int, light: Light, point: bool) -> LightPlan:
-    k_d, k_s = problem.k_d, problem.k_s
-    diffuse = not product_zero(light.I_L, k_d)
-    specular = not product_zero(light.I_L, k_s)
-    base = dict(
-        index=i,
-        attenuation=light.attenuation is not None,
-        spotlight=light.spot_direction is not None,
-    )
+def plan_light(problem: Problem, i: int, light: Light, point: bool, masks=None) -> LightPlan:
+    """One light's part of the plan (``masks``: :func:`nonzero` of I_L, k_d and k_s)."""
+    I_L, k_d, k_s = masks or (nonzero(light.I_L), nonzero(problem.k_d), nonzero(problem.k_s))
+    diffuse = not product_zero(I_L, k_d)
+    specular = not product_zero(I_L, k_s)
     if not diffuse and not specular:
         why = (
             "k_d = k_s = 0"
             if not any(k_d) and not any(k_s)
             else f"the material absorbs light {i + 1}: I_L·k_d = I_L·k_s = 0 in every channel"
         )
-        return LightPlan(included=False, reason=why, index=i)
+        return LightPlan(i, False, why)
     if light.in_shadow:
-        return LightPlan(included=False, reason=f"light {i + 1} is in shadow", index=i, shadow=True)
+        return LightPlan(i, False, f"light {i + 1} is in shadow", shadow=True)
+    attenuation, spotlight = light.attenuation is not None, light.spot_direction is not None
     diffuse_reason = (
         None
         if diffuse
@@ -202,22 +212,12 @@ def plan_light(problem: Problem, i: int, light: Light, point: bool) -> LightPlan
         else ("k_s = 0" if not any(k_s) else f"I_L·k_s = 0 in every channel for light {i + 1}")
     )
     if not point:
-        return LightPlan(
-            included=True,
-            diffuse=diffuse,
-            specular=specular,
-            diffuse_reason=diffuse_reason,
-            specular_reason=specular_reason,
-            **base,
-        )
+        return LightPlan(i, True, None, diffuse, diffuse_reason, specular, specular_reason,
+                         attenuation, spotlight)
     facts = point_facts(problem, light)
     if facts.inside_cone is False:
-        return LightPlan(
-            included=False,
-            reason=f"P lies outside the cone of spotlight {i + 1}",
-            facts=facts,
-            **base,
-        )
+        return LightPlan(i, False, f"P lies outside the cone of spotlight {i + 1}",
+                         attenuation=attenuation, spotlight=spotlight, facts=facts)
     gated = gate_changes = zero_power_zero = False
     if specular and problem.gate_specular and facts.N_dot_L_sign <= 0:
         gated = True
@@ -228,18 +228,8 @@ def plan_light(problem: Problem, i: int, light: Light, point: bool) -> LightPlan
         )
     elif specular and problem.n == 0 and (facts.spec_sign or 0) <= 0:
         zero_power_zero = True
-    return LightPlan(
-        included=True,
-        diffuse=diffuse,
-        specular=specular,
-        facts=facts,
-        diffuse_reason=diffuse_reason,
-        specular_reason=specular_reason,
-        gated=gated,
-        gate_changes=gate_changes,
-        zero_power_zero=zero_power_zero,
-        **base,
-    )
+    return LightPlan(i, True, None, diffuse, diffuse_reason, specular, specular_reason,
+                     attenuation, spotlight, False, facts, gated, gate_changes, zero_power_zero)
 
 
 def mirror_direction(N, L) -> tuple:
