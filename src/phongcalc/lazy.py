@@ -3,7 +3,7 @@
 ``np = lazy_module("numpy", globals(), "np")`` at the top of a module lets its functions write
 ``np.array(...)`` as usual; numpy is imported the first time one of them runs, and from then on
 the name ``np`` in that module is numpy itself (no indirection in hot loops). The exact path
-(sympy) and the float64 point path (:mod:`phongcalc.model.fastpoint`) never touch numpy, so they
+(sympy) and the float64 point (:mod:`phongcalc.model.arith.float`) never touch numpy, so they
 never
 pay its import (about the cost of ``import typer, rich``).
 """

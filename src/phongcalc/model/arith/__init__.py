@@ -111,13 +111,10 @@ def arith_for(precision: str):
             f'--precision "{precision}" needs a digit count from 5 to 10000; write mp:DIGITS, '
             "e.g. mp:50."
         )
-    make = ARITHMETICS.get(precision)
-    if make is None:
-        raise PhongError(
-            f'--precision "{precision}" is not supported; choose one of exact, mp:DIGITS, '
-            "float64, float32, float16, all."
-        )
-    return make()
+    raise PhongError(
+        f'--precision "{precision}" is not supported; choose one of exact, mp:DIGITS, '
+        "float64, float32, float16, all."
+    )
 
 
 def array_arith_for(precision: str):

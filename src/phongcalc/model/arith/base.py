@@ -105,6 +105,9 @@ def scaled_direction(v) -> tuple[Fraction, Fraction, Fraction]:
     return tuple(Fraction(x) * scale for x in v)
 
 
+NO_CONTEXT = nullcontext()  # reusable: it holds no state
+
+
 class TupleArith:
     """What the scalar backends share: vectors and colours are 3-tuples of their numbers, and
     a decision is a Python bool."""
@@ -203,7 +206,7 @@ class TupleArith:
         return ()
 
     def context(self):
-        return nullcontext()
+        return NO_CONTEXT
 
     def simplify(self, x):
         return x

@@ -96,6 +96,11 @@ class FloatArith:
     def to_float(self, x):
         return np.asarray(x, dtype=np.float64)
 
+    def floats(self, x):
+        """x as a Python float, or a flat tuple of them (every element of an array)."""
+        a = np.asarray(x, dtype=np.float64)
+        return float(a) if a.ndim == 0 else tuple(float(v) for v in a.ravel())
+
     # Vector operations ------------------------------------------------------------------
     def prescale(self, v):
         """v times a power of two that brings its largest component near 1 (exact)."""

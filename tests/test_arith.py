@@ -1,0 +1,100 @@
+"""The arithmetic backends: one declared protocol, chosen by name, each loading only its own
+library; the light decimal reference agrees with the mpmath one.
+
+The references here are the backends themselves, run through the same loop: the decimal
+reference must agree with mpmath's to ``REFERENCE_AGREE`` (25) significant digits in every
+value the shading records, on every point problem file.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from phongcalc.input.toml import load_problem
+from phongcalc.model.arith import ARITHMETICS, arith_for, array_arith_for
+from phongcalc.model.arith.base import Arith
+from phongcalc.model.engine import REFERENCE_AGREE, reference_shading, shade, shading_values
+from phongcalc.model.reference import decimal_reference
+
+ROOT = Path(__file__).resolve().parents[1]
+POINT_FILES = [p for p in sorted((ROOT / "problems").glob("*.toml")) if load_problem(p).is_point]
+PROTOCOL = [name for name in vars(Arith) if not name.startswith("_")] + ["name", "exact"]
+
+
+def made(name: str):
+    return ARITHMETICS[name](30) if name in ("mp", "decimal") else ARITHMETICS[name]()
+
+
+@pytest.mark.parametrize("name", sorted(ARITHMETICS))
+def test_every_backend_offers_the_whole_protocol(name):
+    ar = made(name)
+    missing = [op for op in PROTOCOL if not hasattr(ar, op)]
+    assert not missing, f"{name} lacks {missing}"
+
+
+def test_names_pick_backends():
+    assert type(arith_for("float64")).__name__ == "PyFloatArith"
+    assert type(arith_for("float32")).__name__ == "FloatArith"
+    assert type(array_arith_for("float64")).__name__ == "FloatArith"
+    assert arith_for("mp:30").digits == 30 and arith_for("decimal:40").digits == 40
+    assert arith_for("exact").exact
+
+
+@pytest.mark.parametrize("precision", ["mp", "x", "mp:3", "float8"])
+def test_a_precision_that_is_none_says_so(precision):
+    from phongcalc.errors import PhongError
+
+    with pytest.raises(PhongError, match="precision"):
+        arith_for(precision)
+
+
+PROBE = """
+import sys
+from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import shade
+shade(load_problem("problems/q08-point-p.toml"), sys.argv[1])
+print(" ".join(sorted({"numpy", "sympy", "mpmath"} & set(sys.modules))))
+"""
+
+
+@pytest.mark.parametrize(("precision", "loads"), [
+    ("float64", ""), ("exact", ""), ("mp:20", "mpmath"), ("decimal:40", ""),
+    ("float32", "numpy"),
+])
+def test_only_the_numpy_backends_load_numpy(precision, loads):
+    """``shade(p, "mp:20")`` and ``shade(p, "exact")`` (the surds: no sympy either) load no
+    numpy; the Python-float and decimal points load nothing heavy."""
+    run = subprocess.run([sys.executable, "-c", PROBE, precision], cwd=ROOT,
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == loads
+
+
+@pytest.mark.parametrize("path", POINT_FILES, ids=lambda p: p.name)
+def test_decimal_reference_agrees_with_mpmath(path):
+    problem = load_problem(path)
+    dec = decimal_reference(problem)
+    mp, why = reference_shading(problem)
+    assert dec is not None and why is None
+    tol = mp.arith.mp.mpf(10) ** -REFERENCE_AGREE
+    for x, y in zip(shading_values(dec), shading_values(mp), strict=True):
+        x = mp.arith.mp.mpf(str(x))
+        assert abs(x - y) <= tol * max(abs(y), mp.arith.mp.mpf(10) ** -40)
+
+
+def test_the_shown_numbers_are_the_same_for_every_backend_of_a_point():
+    """The float64 colour of a point is the same in Python floats, numpy and (rounded) in the
+    exact, mp and decimal arithmetics."""
+    problem = load_problem(ROOT / "problems" / "q08-point-p.toml")
+    want = shade(problem, "float64").I
+    for precision in ("exact", "mp:30", "decimal:40", "float32"):
+        got = tuple(float(x) for x in shade(problem, precision).arith.floats(
+            shade(problem, precision).I
+        )) if precision != "float32" else tuple(float(x) for x in shade(problem, precision).I)
+        assert got == pytest.approx(want, abs=1e-6), precision
+    assert json.dumps(want) == "[1.0, 1.0, 0.0]"
