@@ -9,6 +9,14 @@ N̂·Ĥ with Ĥ = normalize(L̂ + V̂) (Blinn 1977; OpenGL and three.js).
 Only what the effect plan (:mod:`phongcalc.model.plan`) calls for is computed: a light the material
 absorbs costs nothing, a scene without specular never reflects L̂.
 
+The model is written once, :func:`shade_vectors`, over an arithmetic it is handed
+(:class:`phongcalc.model.arith.base.Arith`): Python floats for a float64 point, decimal and
+mpmath for references, sympy and the surds for exact forms, numpy for float32/float16 points
+and for arrays of points (:func:`shade_points`). A precision names its backend in
+:data:`phongcalc.model.arith.ARITHMETICS`; what differs between them is the arithmetic, never
+the loop. The fused numpy kernel (:mod:`phongcalc.model.kernel`) and the GLSL shader are
+separate implementations, held to this loop by differential tests.
+
 References: lecture, question 1; Phong, B. T. (1975), Illumination for computer generated
 pictures, CACM 18(6); OpenGL 1.x fixed-function lighting (spec. 2.1, §2.14.1).
 """
@@ -217,7 +225,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
         if not variation.guards:
             rec.N_dot_L = raw
         else:
-            rec.N_dot_L = ar.choose(lit, lambda r=raw: ar.max0(r), lambda r=raw: ar.zero(r))
+            rec.N_dot_L = ar.max0_where(raw, lit)  # max(0, N̂·L̂) where lit, else 0
         # Light reaching the point: I_L · attenuation · spot factor.
         scale = None
         if lp.attenuation:
@@ -339,7 +347,7 @@ def specular_factor(
     if facts is None and problem.model == "blinn-phong":
         # Ĥ undefined where L̂ = −V̂: normalize() gave the zero vector there, so N̂·Ĥ = 0.
         positive = ar.both(positive, ar.nonzero(rec.H_hat))
-    rec.spec_dot = ar.choose(positive, lambda: dot_raw, lambda: ar.zero(dot_raw))
+    rec.spec_dot = ar.mask(dot_raw, positive)
     if far is None:
         near_power = lambda: ar.power_one_minus(gap, n)  # noqa: E731
     else:  # (u·v)^n = exp(n·log(u·v)) where u·v < 1/2, exp(n·log1p(−gap)) elsewhere

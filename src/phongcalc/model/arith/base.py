@@ -69,6 +69,7 @@ class Arith(Protocol):
     def choose(self, cond, a, b): ...  # a() where cond holds, else b()
     def any(self, cond) -> bool: ...
     def mask(self, x, cond): ...  # x where cond holds, else 0
+    def max0_where(self, x, cond): ...  # max(0, x) where cond holds, else 0
     def both(self, a, b): ...  # a and b
 
     # Colours: channels the plan leaves out stay zero.
@@ -178,6 +179,9 @@ class TupleArith:
 
     def mask(self, x, cond):
         return x if cond else self.zero()
+
+    def max0_where(self, x, cond):
+        return self.max0(x) if cond else self.zero()
 
     def both(self, a, b):
         return a and b

@@ -334,6 +334,12 @@ class PyFloatArith(TupleArith):
     def max0(self, x: float) -> float:
         return x if x >= 0 or x != x else 0.0  # numpy's maximum keeps −0 and NaN
 
+    def max0_where(self, x: float, cond: bool) -> float:
+        return (x if x >= 0 or x != x else 0.0) if cond else 0.0
+
+    def mask(self, x: float, cond: bool) -> float:
+        return x if cond else 0.0
+
     def clamp_unit(self, x: float) -> float:
         return 0.0 if x < 0 else 1.0 if x > 1 else x
 

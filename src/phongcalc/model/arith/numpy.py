@@ -317,7 +317,11 @@ class FloatArith:
         return bool(np.any(cond))
 
     def mask(self, x, cond):
-        return (x * cond).astype(self.dtype)
+        """x where cond holds, else 0 (choose with "else 0")."""
+        return self.choose(cond, lambda: x, lambda: self.zero(x))
+
+    def max0_where(self, x, cond):
+        return self.choose(cond, lambda: self.max0(x), lambda: self.zero(x))
 
     def both(self, a, b):
         return a & b
