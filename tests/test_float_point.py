@@ -236,7 +236,7 @@ def test_hard_signs(case, model):
     assert_same_shading(problem)
     assert_facts(problem)
     L = problem.lights[0].L
-    assert filtered_facts(problem, L) is None or case is HARD[0] and model == "blinn-phong"
+    assert filtered_facts(problem, L) is None  # too close to call in floats: the integers decide
 
 
 def test_what_the_quick_conversions_refuse_is_still_numpys():

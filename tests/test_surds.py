@@ -296,3 +296,15 @@ def test_check_reference_is_the_fast_derivation():
     problem = load("problems/q08-point-p.toml")
     assert reference_derivation(problem) == solved("problems/q08-point-p.toml", True)
     assert isinstance(shade(problem, "exact").arith, FastExactArith)
+
+
+def test_the_exact_printer_refuses_integers_past_pythons_digit_limit():
+    """No str() of an unbounded integer: a coefficient past ~4,200 digits is refused (a
+    ValueError, which sends the point to sympy) instead of Python's 4,300-digit error."""
+    from phongcalc.printers.exact import SympyOrderError, integer_text, rational_piece
+
+    assert integer_text(-(10**4000)) == "-1" + "0" * 4000
+    with pytest.raises(SympyOrderError):
+        integer_text(10**5000)
+    with pytest.raises(ValueError):
+        rational_piece(Fraction(1, 10**5000), latex=True)
