@@ -267,12 +267,12 @@ def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
     value, and its float evaluation adds γ_k·Σ|monomials| (Higham, Thm. 3.1): a value beyond
     32u (degree 2) or 48u (degree 4) of Σ|monomials| has the sign of the exact value.
     """
-    N, L, V = filter_floats(problem.N), filter_floats(L_exact), filter_floats(problem.V)
+    N, L, V = direction_floats(problem.N), direction_floats(L_exact), direction_floats(problem.V)
     if N is None or L is None or V is None:
         return None
-    n0, n1, n2 = N
-    l0, l1, l2 = L
-    v0, v1, v2 = V
+    n0, n1, n2, _ = N
+    l0, l1, l2, _ = L
+    v0, v1, v2, _ = V
     p0, p1, p2 = n0 * l0, n1 * l1, n2 * l2
     NL = p0 + p1 + p2
     aNL = abs(p0) + abs(p1) + abs(p2)
@@ -309,28 +309,6 @@ def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
         if not (LV < 0 and cross_size <= 64 * U * math.sqrt(LL * VV)):
             return PointFacts(-1, -1)
     return None
-
-
-def filter_floats(v):
-    """v's components rounded to float64 (each within a relative u), or None where a degree-4
-    product of them could overflow or underflow: then the direction scaled by a power of two
-    (:func:`~phongcalc.model.arith.float.direction_floats`), or None."""
-    try:
-        x = v[0]._numerator / v[0]._denominator
-        y = v[1]._numerator / v[1]._denominator
-        z = v[2]._numerator / v[2]._denominator
-    except (AttributeError, OverflowError):
-        x = y = z = None
-    else:
-        if (
-            (not x or 2.0**-60 <= abs(x) <= 2.0**60)
-            and (not y or 2.0**-60 <= abs(y) <= 2.0**60)
-            and (not z or 2.0**-60 <= abs(z) <= 2.0**60)
-            and (x or not v[0]) and (y or not v[1]) and (z or not v[2])  # none lost to 0
-        ):
-            return x, y, z
-    scaled = direction_floats(v)
-    return None if scaled is None else scaled[:3]
 
 
 def integers(v) -> tuple[int, int, int]:

@@ -53,11 +53,30 @@ def at_least_power_of_two(q: Fraction, k: int) -> bool:
     return num >= den << k if k >= 0 else num << -k >= den
 
 
+RECENT: dict[int, tuple] = {}  # id(v) → (v, direction_floats(v)) for the last few vectors
+
+
 def direction_floats(v):
     """(x, y, z, k): v·2^−k rounded to float64, 2^−k the exact power of two that brings its
     largest component into [1, 2) (numpy's ``FloatArith.vector``), or None where the quick
     way (round, then scale) may differ from scaling first: a subnormal or lost component, a
-    component beyond float64. The binade a largest component rounds up into is checked."""
+    component beyond float64. The binade a largest component rounds up into is checked.
+
+    The plan's float filter and the backend convert a point's N, V and L alike: the last few
+    answers are kept by identity (the tuple itself is kept with them, so its id is not reused).
+    """
+    seen = RECENT.get(id(v))
+    if seen is not None and seen[0] is v:
+        return seen[1]
+    out = scaled_floats(v)
+    if len(RECENT) >= 32:
+        RECENT.clear()
+    RECENT[id(v)] = (v, out)
+    return out
+
+
+def scaled_floats(v):
+    """:func:`direction_floats`, computed."""
     a, b, c = v
     try:  # a Fraction's own integers: its numerator property costs five times the division
         x = a._numerator / a._denominator
