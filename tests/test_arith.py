@@ -41,11 +41,11 @@ def test_names_pick_backends():
     assert type(arith_for("float64")).__name__ == "PyFloatArith"
     assert type(arith_for("float32")).__name__ == "FloatArith"
     assert type(array_arith_for("float64")).__name__ == "FloatArith"
-    assert arith_for("mp:30").digits == 30 and arith_for("decimal:40").digits == 40
+    assert arith_for("mp:30").digits == 30 and ARITHMETICS["decimal"](40).digits == 40
     assert arith_for("exact").exact
 
 
-@pytest.mark.parametrize("precision", ["mp", "x", "mp:3", "float8"])
+@pytest.mark.parametrize("precision", ["mp", "x", "mp:3", "float8", "decimal:40", "surds"])
 def test_a_precision_that_is_none_says_so(precision):
     from phongcalc.errors import PhongError
 
@@ -56,8 +56,11 @@ def test_a_precision_that_is_none_says_so(precision):
 PROBE = """
 import sys
 from phongcalc.input.toml import load_problem
+from phongcalc.model.arith import ARITHMETICS
 from phongcalc.model.engine import shade
-shade(load_problem("problems/q08-point-p.toml"), sys.argv[1])
+name, _, digits = sys.argv[1].partition(":")
+ar = ARITHMETICS[name](int(digits)) if name == "decimal" else sys.argv[1]  # (a name: surds)
+shade(load_problem("problems/q08-point-p.toml"), ar)
 print(" ".join(sorted({"numpy", "sympy", "mpmath"} & set(sys.modules))))
 """
 
@@ -88,13 +91,12 @@ def test_decimal_reference_agrees_with_mpmath(path):
 
 
 def test_the_shown_numbers_are_the_same_for_every_backend_of_a_point():
-    """The float64 colour of a point is the same in Python floats, numpy and (rounded) in the
-    exact, mp and decimal arithmetics."""
+    """The colour of a point is the same in Python floats, numpy float32 (to its precision)
+    and the exact, mp and decimal arithmetics (to float64)."""
     problem = load_problem(ROOT / "problems" / "q08-point-p.toml")
     want = shade(problem, "float64").I
-    for precision in ("exact", "mp:30", "decimal:40", "float32"):
-        got = tuple(float(x) for x in shade(problem, precision).arith.floats(
-            shade(problem, precision).I
-        )) if precision != "float32" else tuple(float(x) for x in shade(problem, precision).I)
-        assert got == pytest.approx(want, abs=1e-6), precision
+    for ar in (arith_for("exact"), arith_for("mp:30"), ARITHMETICS["decimal"](40),
+               arith_for("float32")):
+        s = shade(problem, ar)
+        assert s.arith.floats(s.I) == pytest.approx(want, abs=1e-6), ar.name
     assert json.dumps(want) == "[1.0, 1.0, 0.0]"

@@ -95,16 +95,17 @@ WITH_DIGITS = ("mp", "decimal")
 
 
 def arith_for(precision: str):
-    """The backend for a precision name: ``exact``, ``mp:DIGITS``, ``float64|32|16``, ...
+    """The backend for a precision a user names: ``exact``, ``mp:DIGITS``, ``float64|32|16``
+    (the model's own backends, ``surds``, ``numpy:*`` and ``decimal:DIGITS``, are made from
+    :data:`ARITHMETICS` directly).
 
     >>> arith_for("float32").name, arith_for("mp:30").name, arith_for("float64").name
     ('float32', 'mp:30', 'float64')
     """
-    make = ARITHMETICS.get(precision)
-    if make is not None and precision not in WITH_DIGITS:
-        return make()
+    if precision in PRECISIONS:  # the names a user may give (the others are the model's own)
+        return ARITHMETICS[precision]()
     family, colon, digits = precision.partition(":")
-    if family in WITH_DIGITS and colon:
+    if family == "mp" and colon:
         if digits.isdigit() and 5 <= int(digits) <= 10000:
             return ARITHMETICS[family](int(digits))
         raise PhongError(
