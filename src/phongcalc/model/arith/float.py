@@ -114,6 +114,15 @@ def scaled_floats(v):
     return x, y, z, k
 
 
+def as_float(q) -> float:
+    """An exponent as a float (a Fraction's own integers: ``float()`` of a Fraction goes
+    through its numerator and denominator properties). n is held to float64 by the loop."""
+    try:
+        return q._numerator / q._denominator
+    except AttributeError:
+        return float(q)
+
+
 def sum_squares(v) -> float:
     return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
 
@@ -316,19 +325,19 @@ class PyFloatArith(TupleArith):
     # Scalars ------------------------------------------------------------------------------
     def power_one_minus(self, d: float, n) -> float:
         """(1 − d)^n for d in [0, 2], n ≥ 0: exp(n·log1p(−d)); 0 where d ≥ 1; 1 where n = 0."""
-        if n == 0:
+        if not n:  # n = 0 exactly (a tiny n that rounds to 0.0 still makes 0^n = 0 below)
             return 1.0
-        value = exp(float(n) * log1p(-(d if d < ONE_BELOW else ONE_BELOW)))
+        value = exp(as_float(n) * log1p(-(d if d < ONE_BELOW else ONE_BELOW)))
         return value if d < 1 else 0.0 * value
 
     def power(self, x: float, n) -> float:
         """x^n for x ≥ 0 (spot exponent): exp(n·log x), with 0^0 = 1."""
-        if n == 0:
+        if not n:
             return 1.0
         if not x > 0:
             return 0.0
         try:
-            return exp(float(n) * log(x))
+            return exp(as_float(n) * log(x))
         except OverflowError:
             return math.inf
 
