@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import cached_property
 from typing import NamedTuple
 
 from phongcalc.model.arith.float import direction_floats
@@ -89,18 +90,40 @@ class Plan:
     lights: tuple[LightPlan, ...]
     channels: tuple[bool, bool, bool]
     needs_V: bool
-    effects: tuple[str, ...]
-    skipped: dict[str, str] = field(default_factory=dict)
     problem: Problem | None = field(default=None, compare=False, repr=False)
 
-    @property
+    # What a derivation shows (the effects called for, why the others are not, the plan in
+    # words) is made from the fields when first asked for: a point's colour needs none of it.
+    @cached_property
+    def effects(self) -> tuple[str, ...]:
+        """The effects called for, in EFFECTS order."""
+        called = [e for e in EFFECTS[1:] if any(getattr(lp, e) for lp in self.lights)]
+        return (("ambient",) if self.ambient else ()) + tuple(called)
+
+    @cached_property
+    def skipped(self) -> dict[str, str]:
+        """Each effect not called for, and why."""
+        effects, lights = self.effects, self.lights
+        skipped = {} if self.ambient else {"ambient": "I_a·k_a = 0 in every channel"}
+        if not lights:
+            skipped["diffuse"] = skipped["specular"] = "the scene has no lights"
+            return skipped
+        if "diffuse" not in effects:
+            skipped["diffuse"] = reason_for(lights, "diffuse_reason")
+        if "specular" not in effects:
+            skipped["specular"] = reason_for(lights, "specular_reason")
+        if "attenuation" not in effects:
+            skipped["attenuation"] = "no light declares attenuation"
+        if "spotlight" not in effects:
+            skipped["spotlight"] = "no light is a spotlight"
+        if "shadow" not in effects:
+            skipped["shadow"] = "nothing casts a shadow"
+        return skipped
+
+    @cached_property
     def sentences(self) -> tuple[str, ...]:
-        """The plan in words, for the derivation's opening (made when first asked for)."""
-        cached = self.__dict__.get("_sentences")
-        if cached is None:
-            cached = tuple(describe(self.problem, self))
-            self.__dict__["_sentences"] = cached
-        return cached
+        """The plan in words, for the derivation's opening."""
+        return tuple(describe(self.problem, self))
 
 
 def nonzero(c) -> tuple[bool, bool, bool]:
@@ -142,39 +165,15 @@ def plan_scene(problem: Problem, point: bool = True) -> Plan:
         light_plans.append(plan_light(problem, i, light, point, (I_L, k_d, k_s)))
     # A channel is computed where some product in it is nonzero (x·y ≠ 0 iff x ≠ 0 and y ≠ 0).
     on = [I_a[0] and k_a[0], I_a[1] and k_a[1], I_a[2] and k_a[2]]
-    diffuse = specular = attenuation = spotlight = shadow = False
+    needs_V = False
     for lp, I_L in zip(light_plans, I_Ls, strict=True):
-        # (a light left out calls for neither diffuse nor specular)
-        diffuse = diffuse or lp.diffuse
-        specular = specular or lp.specular
-        attenuation = attenuation or lp.attenuation
-        spotlight = spotlight or lp.spotlight
-        shadow = shadow or lp.shadow
         if not lp.included:
             continue
+        needs_V = needs_V or lp.specular
         for c in range(3):
             if I_L[c] and ((lp.diffuse and k_d[c]) or (lp.specular and k_s[c])):
                 on[c] = True
-    channels = (on[0], on[1], on[2])
-    called = (diffuse, specular, attenuation, spotlight, shadow)
-    effects = (("ambient",) if ambient else ()) + tuple(
-        e for e, yes in zip(EFFECTS[1:], called, strict=True) if yes
-    )
-    skipped = {} if ambient else {"ambient": "I_a·k_a = 0 in every channel"}
-    if not problem.lights:
-        skipped["diffuse"] = skipped["specular"] = "the scene has no lights"
-    else:
-        if not diffuse:
-            skipped["diffuse"] = reason_for(light_plans, "diffuse_reason")
-        if not specular:
-            skipped["specular"] = reason_for(light_plans, "specular_reason")
-        if not attenuation:
-            skipped["attenuation"] = "no light declares attenuation"
-        if not spotlight:
-            skipped["spotlight"] = "no light is a spotlight"
-        if not shadow:
-            skipped["shadow"] = "nothing casts a shadow"
-    return Plan(ambient, tuple(light_plans), channels, specular, effects, skipped, problem)
+    return Plan(ambient, tuple(light_plans), (on[0], on[1], on[2]), needs_V, problem)
 
 
 def reason_for(light_plans, attr: str) -> str:
