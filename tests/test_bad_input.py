@@ -441,11 +441,14 @@ TABLE = [
                               "I_L=300 L=0,0,1", "-p", "float16"),
          line="float16 overflowed computing the colour; choose a wider precision.",
          warnings=True, unlocated="names neither the flags nor --precision"),
+    # float64 says what float16 says of its own overflow (the one loop, Python floats).
+    Case("colour beyond float64, float64", ("solve", BEYOND, "-p", "float64"),
+         line="float64 overflowed computing the colour; choose a wider precision.",
+         warnings=True, unlocated="names neither the file nor --precision"),
     *[Case(f"colour beyond float64, {p}", ("solve", BEYOND, "-p", p),
            (f"{shown}: the colour lies beyond float64 (about 1.8e308), the range of the output",),
            warnings=True, unlocated=why)
-      for p, shown, why in [("float64", "mp:363", "starts with mp:363, an internal precision"),
-                            ("exact", "mp:363", "starts with mp:363, an internal precision"),
+      for p, shown, why in [("exact", "mp:363", "starts with mp:363, an internal precision"),
                             ("mp:50", "mp:50", "")]],
     # Precisions.
     *[Case(f"precision {p}", ("solve", POINT_P, "-p", p), (f'--precision "{p}"',))

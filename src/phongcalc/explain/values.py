@@ -17,13 +17,14 @@ from math import isqrt
 
 from phongcalc.errors import PrecisionError
 from phongcalc.lazy import lazy_module
-from phongcalc.model.arith import certified, certified_text
+from phongcalc.model.arith.exact import certified
 from phongcalc.model.engine import Shading
 from phongcalc.printers.numbers import (
     EXACT_TEXT_LIMIT,
     ROOT_DIGITS,
     beside_exact,
     beside_join,
+    certified_text,
     exact_decimal,
     exact_text,
     float_text,

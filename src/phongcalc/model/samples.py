@@ -97,7 +97,7 @@ def batch_precision(precision: str) -> str:
 def shade_batch(problem: Problem, precision: str, N, V, Ls, distances, lit_masks=None):
     """:func:`~phongcalc.model.engine.shade_points` on arrays: the full Shading, every value
     kept."""
-    from phongcalc.model.arith import FloatArith
+    from phongcalc.model.arith.numpy import FloatArith
     from phongcalc.model.batch import directions_as
     from phongcalc.model.engine import shade_points
 

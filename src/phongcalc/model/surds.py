@@ -1,5 +1,5 @@
 """Exact arithmetic without sympy for the common point: sums of rational multiples of square
-roots, printed exactly as sympy prints them.
+roots, printed exactly as sympy prints them (:mod:`phongcalc.printers.exact`).
 
 Every value of a Phong point with rational inputs, directional or point lights, an integer
 shininess and no spotlight lies in Q(√r₁, √r₂, …): N̂ = N/√a, L̂ = L/√b, N̂·L̂ = (N·L)√(ab)/(ab),
@@ -10,7 +10,8 @@ integers are linearly independent over Q, so the representation is canonical and
 exact. Signs are decided exactly (intervals from :func:`math.isqrt`, narrowed until they
 exclude 0, which they do since a nonzero value is never 0).
 
-:class:`FastExactArith` is the engine's exact backend (:class:`phongcalc.model.arith.ExactArith`)
+:class:`~phongcalc.model.arith.surds.FastExactArith` is the engine's exact backend on these numbers
+(:class:`phongcalc.model.arith.exact.ExactArith`)
 method for method, and its values print as sympy's ``radsimp(expand(·))`` forms do: the same
 ``str`` (terms in sympy's order, ``(a√2 + b√3)/D`` grouping, signs), the same LaTeX, the same
 float64 decimals and certified 6-digit texts as :func:`phongcalc.model.arith.certified` gives
@@ -32,12 +33,8 @@ from fractions import Fraction
 from functools import lru_cache
 from math import gcd, isqrt
 
-from phongcalc.model.arith import TupleArith, significant_digits
 
-ENABLED = True  # the sympy-free exact path; False makes every exact point use sympy
-
-
-class OutsideError(Exception):
+class OutsideError(ValueError):
     """The value leaves what the fast backend prints exactly as sympy does: redo with sympy."""
 
 
@@ -370,9 +367,13 @@ class Surd:
         return self.float_of()
 
     # Printing ------------------------------------------------------------------------------
+    # (The forms are the printers' (:mod:`phongcalc.printers.exact`, :mod:`phongcalc.printers.
+    # numbers`); a Surd keeps each once made, for the derivation that shows it many times.)
     def __str__(self):
         if self._str is None:
-            self._str = render(self, latex=False)
+            from phongcalc.printers.exact import exact_str
+
+            self._str = exact_str(self)
         return self._str
 
     def __repr__(self):
@@ -380,21 +381,22 @@ class Surd:
 
     def latex(self) -> str:
         if self._latex is None:
-            self._latex = render(self, latex=True)
+            from phongcalc.printers.exact import exact_latex
+
+            self._latex = exact_latex(self)
         return self._latex
 
     def certified_text(self) -> str:
-        """What :func:`phongcalc.model.arith.certified_text` (6 significant digits) shows: emulated
-        in integers, or, on the rare rounding edge or near-integer value the emulation leaves
-        alone, that function itself on the same number in sympy."""
+        """:func:`phongcalc.printers.numbers.certified_text` (6 significant digits) of x."""
         if self._text6 is None:
-            try:
-                self._text6 = certified_text6(self)
-            except OutsideError:
-                from phongcalc.model.arith import certified_text
+            from phongcalc.printers.numbers import surd_certified_text
 
-                self._text6 = certified_text(self._sympy_(), 6)
+            self._text6 = surd_certified_text(self)
         return self._text6
+
+    def certified_value(self, digits: int) -> Fraction:
+        """certified(x, digits).value: x at mpmath precision digits + 5, exactly."""
+        return certified_value(self, digits)
 
     def _sympy_(self):
         """The same number in sympy (for code that hands an exact value to sympy)."""
@@ -447,101 +449,7 @@ def mp_to_float(v: Fraction) -> float:
     return -x if v < 0 else x
 
 
-# sympy's forms -------------------------------------------------------------------------------
-def ordered(items: list[tuple[float, object]]) -> list:
-    """Items sorted by their float value, ascending (sympy's ``as_ordered_terms`` for numbers
-    sorts by ``complex(term)``); a near-tie, where sympy's float may order otherwise: Outside."""
-    items = sorted(items, key=lambda t: t[0])
-    for (a, _), (b, _) in zip(items, items[1:], strict=False):
-        if abs(b - a) <= 1e-12 * max(abs(a), abs(b)):  # sympy's floats: within ~1e-15
-            raise OutsideError("terms too close to order as sympy does")
-    return [x for _, x in items]
-
-
-def rational_piece(q: Fraction, latex: bool) -> str:
-    p, d = q.numerator, q.denominator
-    if d == 1:
-        return str(p)
-    if latex:
-        return ("- " if p < 0 else "") + rf"\frac{{{abs(p)}}}{{{d}}}"
-    return f"{p}/{d}"
-
-
-def monomial_piece(q: Fraction, s: int, latex: bool) -> str:
-    """q·√s as sympy's Mul prints it: ``3*sqrt(2)/10``, ``-sqrt(2)/2``, ``\\frac{\\sqrt{2}}{2}``."""
-    a, d = abs(q.numerator), q.denominator
-    if latex:
-        root = rf"\sqrt{{{s}}}"
-        num = root if a == 1 else f"{a} {root}"
-        body = num if d == 1 else rf"\frac{{{num}}}{{{d}}}"
-        return ("- " if q < 0 else "") + body
-    root = f"sqrt({s})"
-    num = root if a == 1 else f"{a}*{root}"
-    return ("-" if q < 0 else "") + (num if d == 1 else f"{num}/{d}")
-
-
-def add_pieces(pieces: list[tuple[str, bool]], latex: bool) -> str:
-    """Terms joined as sympy's Add printers join them: each (text, negative)."""
-    out = ""
-    for i, (text, negative) in enumerate(pieces):
-        if i == 0:
-            out = text
-            continue
-        if negative:
-            body = text[2:] if text.startswith("- ") else text[1:]  # drop "- " or "-"
-            out += " - " + body
-        else:
-            out += " + " + text
-    return out
-
-
-def render(x: Surd, latex: bool) -> str:
-    """sympy's str (or latex) of ``radsimp(expand(x))``.
-
-    radsimp keeps the rational part r₀ apart and puts the irrational terms over their least
-    common denominator D: ``r₀ + (c₁√s₁ + c₂√s₂)/D`` (an unevaluated Mul, printed as such),
-    a single term ``q√s`` staying as it is. The terms of each sum are ordered by value,
-    ascending, except sympy's special case of a positive number and a negative product, which
-    keeps the number first (``31/50 - 3*sqrt(2)/10``).
-    """
-    r0 = x.rational_value()
-    irr = [(s, q) for s, q in x.terms.items() if s != 1]
-    if not irr:
-        return rational_piece(r0, latex)
-    if len(irr) == 1:
-        (s, q), = irr
-        mono = (monomial_piece(q, s, latex), q < 0)
-        if not r0:
-            return mono[0]
-        rat = (rational_piece(r0, latex), r0 < 0)
-        if r0 > 0 and q < 0:  # Add(Number, Mul(negative Number, ·)): the number first
-            return add_pieces([rat, mono], latex)
-        return add_pieces(
-            ordered([(float(r0), rat), (Surd({s: q}).approx(), mono)]), latex
-        )
-    D = 1
-    for _, q in irr:
-        D = D * q.denominator // gcd(D, q.denominator)
-    numer = [(s, q * D) for s, q in irr]  # integer coefficients over D
-    terms = [
-        (Surd({s: c}).approx(), (monomial_piece(c, s, latex), c < 0)) for s, c in numer
-    ]
-    if D == 1:  # r₀ + the terms: one flat sum, ordered by value
-        if r0:
-            terms.append((float(r0), (rational_piece(r0, latex), r0 < 0)))
-        return add_pieces(ordered(terms), latex)
-    inner = add_pieces(ordered(terms), latex)
-    group = rf"\frac{{{inner}}}{{{D}}}" if latex else f"({inner})/{D}"
-    if not r0:
-        return group
-    group_value = Surd(dict(irr)).approx()
-    return add_pieces(
-        ordered([(float(r0), (rational_piece(r0, latex), r0 < 0)), (group_value, (group, False))]),
-        latex,
-    )
-
-
-# certified_text(x, 6), as mpmath computes it -------------------------------------------------
+# certified(x, digits).value, as mpmath computes it ---------------------------------------------
 def dps_to_prec(dps: int) -> int:
     return max(1, int(round((int(dps) + 1) * 3.3219280948873626)))
 
@@ -556,238 +464,3 @@ def certified_value(x: Surd, digits: int) -> Fraction:
         return round_fraction(Fraction(round_fraction(Fraction(q.numerator), prec)) / q.denominator,
                               prec)
     return x.rounded(prec)
-
-
-def mp_nstr(v: Fraction, n: int = 6) -> str:
-    """mpmath's nstr(v, n) of a number v (to_str with to_digits_exp's truncations), exactly."""
-    if v == 0:
-        return "0.0"
-    sign = "-" if v < 0 else ""
-    a = abs(v)
-    dps = n + 3
-    bitprec = int(dps * math.log(10, 2)) + 10
-    # exp + bc of the mpf: the position above its leading bit
-    e = a.numerator.bit_length() - a.denominator.bit_length()
-    if Fraction(2) ** e > a:
-        e -= 1
-    exp_bc = e + 1
-    if abs(exp_bc) > 3500:
-        raise OutsideError("a decimal exponent beyond mpmath's simple path")
-    fixprec = max(bitprec - exp_bc, 0)
-    fixdps = int(fixprec / math.log(10, 2) + 0.5)
-    sf = math.floor(a * (Fraction(2) ** fixprec))  # to_fixed truncates (a > 0)
-    sd = (sf * 10**fixdps) >> fixprec
-    digits = str(sd) if sd else "0"
-    exponent = len(digits) - fixdps - 1
-    dps = n
-    min_fixed, max_fixed = min(-(dps // 3), -5), dps
-    if len(digits) > dps and digits[dps] in "56789":
-        digits = digits[:dps]
-        i = dps - 1
-        while i >= 0 and digits[i] == "9":
-            i -= 1
-        if i >= 0:
-            digits = digits[:i] + str(int(digits[i]) + 1) + "0" * (dps - i - 1)
-        else:
-            digits = "1" + "0" * (dps - 1)
-            exponent += 1
-    else:
-        digits = digits[:dps]
-    if min_fixed < exponent < max_fixed:
-        if exponent < 0:
-            digits = ("0" * int(-exponent)) + digits
-            split = 1
-        else:
-            split = exponent + 1
-            if split > dps:
-                digits += "0" * (split - dps)
-        exponent = 0
-    else:
-        split = 1
-    digits = digits[:split] + "." + digits[split:]
-    digits = digits.rstrip("0")
-    if digits[-1] == ".":
-        digits += "0"
-    if exponent == 0:
-        return sign + digits
-    if exponent >= 0:
-        return sign + digits + "e+" + str(exponent)
-    return sign + digits + "e" + str(exponent)
-
-
-def certified_text6(x: Surd, significant: int = 6) -> str:
-    """:func:`phongcalc.model.arith.certified_text` of x: the shown rounding must not depend on
-    digits beyond those certified (else more guard digits), then mpmath's nstr."""
-    if not x.terms:
-        return "0"
-    guard = 12
-    while True:
-        v = certified_value(x, significant + guard)
-        tol = abs(v) * Fraction(1, 10 ** (significant + guard - 1))
-        # mpmath compares nstr(v − tol) and nstr(v + tol) in rounded arithmetic: decide it
-        # only where a little more or less tolerance would decide it the same way.
-        verdicts = set()
-        for scale in (Fraction(1, 2), Fraction(2)):
-            t = tol * scale
-            verdicts.add(mp_nstr(v - t, significant) == mp_nstr(v + t, significant))
-        if len(verdicts) > 1:
-            raise OutsideError("a certified decimal on a rounding edge")
-        if verdicts.pop() or significant + guard > 200:
-            break
-        guard *= 2
-    text = mp_nstr(v, significant)
-    k = round(v)
-    if k != 0 and not x.is_rational:
-        near = abs(k) * Fraction(1, 10**significant)
-        if abs(v - k) < near * 2:  # within rounding of an integer: sympy shows k ± δ
-            raise OutsideError("a value within rounding of an integer")
-    return text
-
-
-# The engine's exact backend ------------------------------------------------------------------
-class FastExactArith(TupleArith):
-    """:class:`phongcalc.model.arith.ExactArith` without sympy, for values in Q(√r₁, √r₂, …)
-    (vectors and colours as 3-tuples: :class:`~phongcalc.model.arith.TupleArith`'s own)."""
-
-    exact = True
-    fast = True
-    name = "exact"
-
-    def scalar(self, q: Fraction, what: str = "a value"):
-        return Surd.rational(q)
-
-    def float_of(self, c) -> float:
-        return Surd.of(c).float_of()
-
-    def to_float(self, x):
-        """The nearest float64 of each value, as numpy (ExactArith.to_float's contract)."""
-        import numpy as np
-
-        if isinstance(x, tuple):
-            return np.array([self.float_of(c) for c in x])
-        return np.float64(self.float_of(x))
-
-    def check_finite(self, x, what: str):
-        values = self.floats(x)
-        if not all(map(math.isfinite, values if isinstance(values, tuple) else (values,))):
-            raise OutsideError(f"{what} beyond float64")
-        return x
-
-    def simplify(self, x):
-        return Surd.of(x)  # canonical already: radsimp(expand(·)) is how it prints
-
-    def dot_raw(self, u, v):
-        out = ZERO
-        for a, b in zip(u, v, strict=True):
-            out = out + a * b
-        return out
-
-    def sqrt(self, x):
-        x = Surd.of(x)
-        if not x.is_rational:
-            raise OutsideError("a root of an irrational number")
-        q = x.rational_value()
-        if significant_digits(q) > 300:  # ExactArith refuses these: let it say so
-            raise OutsideError("a root of a long number")
-        return root_of_rational(q)
-
-    def norm(self, v):
-        return self.sqrt(self.dot_raw(v, v))
-
-    def normalize(self, v):
-        length = self.norm(v)
-        if length == 0:
-            return tuple(ZERO for _ in v)
-        return tuple(Surd.of(x) / length for x in v)
-
-    def dot(self, u, v):
-        return self.dot_raw(u, v)
-
-    def cosine(self, u, v):
-        return self.dot_raw(u, v) / self.sqrt(self.dot_raw(u, u) * self.dot_raw(v, v))
-
-    def one_minus_dot(self, u, v):
-        return ONE - self.dot_raw(u, v)
-
-    def reflect(self, L_hat, N_hat, N_dot_L):
-        return self.reflect_raw(L_hat, N_hat, N_dot_L)
-
-    def reflect_raw(self, L, N, N_dot_L):
-        return tuple(2 * n * N_dot_L - l for n, l in zip(N, L, strict=True))
-
-    def half_vector(self, L_hat, V_hat):
-        raise OutsideError("a half vector (nested roots)")
-
-    def power_one_minus(self, d, n):
-        if n == 0:
-            return ONE
-        return self.power(ONE - d, n)
-
-    def power(self, x, n):
-        if n == 0:
-            return ONE
-        n = Fraction(n)
-        if n.denominator != 1:
-            raise OutsideError("a non-integer exponent")
-        x = Surd.of(x)
-        if x not in (ZERO, ONE) and n.numerator * len(str(x)) > 2000:
-            raise OutsideError("a power ExactArith keeps unexpanded")
-        return x ** n.numerator
-
-    def sign(self, x) -> int:
-        return Surd.of(x).sign()
-
-    def max0(self, x):
-        return x if self.sign(x) > 0 else ZERO
-
-    def clamp_unit(self, x):
-        if self.sign(x) < 0:
-            return ZERO
-        return ONE if self.sign(x - ONE) > 0 else x
-
-    def zero(self, like=None):
-        return ZERO
-
-    def one(self):
-        return ONE
-
-    def cos_degrees(self, degrees: Fraction):
-        raise OutsideError("a spotlight's cosine")
-
-    def color_product(self, a, b, channels=(True, True, True)):
-        return tuple(x * y if on else ZERO for x, y, on in zip(a, b, channels, strict=True))
-
-    def color_scale(self, c, s, channels=(True, True, True)):
-        return tuple(x * s if on else ZERO for x, on in zip(c, channels, strict=True))
-
-    def color_add(self, a, b):
-        return tuple(x + y for x, y in zip(a, b, strict=True))
-
-    def color_zero(self, shape=()):
-        return (ZERO, ZERO, ZERO)
-
-
-
-
-def accepts(problem) -> bool:
-    """Whether the fast backend may try this problem (the rest is decided as it computes)."""
-    if not ENABLED or problem.model != "phong" or not problem.is_point:
-        return False
-    return all(light.spot_direction is None for light in problem.lights)
-
-
-def prepare(values) -> None:
-    """Compute the str, LaTeX and float64 of every value of a shading
-    (:func:`phongcalc.model.engine.shading_values`) now, so that a value the fast backend
-    cannot print as sympy does is found inside :func:`phongcalc.model.engine.shade` (and redone
-    there). The certified 6-digit decimals (shown for long forms) are made when asked: they
-    never refuse (:meth:`Surd.certified_text`)."""
-    seen: dict = {}  # equal values (a colour's channels, zeros) are formatted once
-    for x in values:
-        x = Surd.of(x)
-        key = frozenset(x.terms.items())
-        forms = seen.get(key)
-        if forms is None:
-            seen[key] = (str(x), x.latex(), x.float_of())
-        else:
-            x._str, x._latex, x._float = forms
