@@ -2,7 +2,8 @@
 
 The scan reads each module with :mod:`ast` and fails on a format specification for a number
 outside numbers.py: an f-string spec (``f"{x:.4g}"``, ``f"{c:02x}"``, ``f"{name:<24}"``), a
-``format(x, ".2e")`` or ``round(`` call, ``"%.3f" % x``, ``"{:.3f}".format(x)``, and tables
+``format(x, ".2e")`` or ``round(x, places)`` call (``round(x)``, the nearest integer, is
+arithmetic), ``"%.3f" % x``, ``"{:.3f}".format(x)``, and tables
 laid out with ``.ljust``/``.rjust``/``.center``. And numbers.py shows a fraction of any size:
 10^5000-digit terms print without Python's 4,300-digit ``ValueError``.
 """
@@ -22,20 +23,8 @@ from phongcalc.printers import numbers
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "phongcalc"
 HOME = "printers/numbers.py"
 
-# Modules other branches are still converting (issue 22): the lead empties this list as each
-# lands. Nothing may be added to it. A folder (ending in /) stands for every module in it.
-BEING_CONVERTED = {
-    # the homework helper: answers, mistakes, grading, keys, sheets; compare, bench
-    "homework/", "answers/compare.py", "answers/bench.py", "cli/bench.py", "cli/check.py",
-    # the model helper: float64 text, certified digits, mpmath's nstr move into numbers.py
-    "model/",
-    # outside every helper's files this round (a spec each): explore's widths and colours,
-    # an exponent in a loader error, a memory size, a mesh's byte count, the sweep chart's axis
-    # (input/toml.py and explore/widgets.py before the layout branch; input/values.py,
-    # input/obj.py and explore/views.py after it)
-    "explore/", "input/toml.py", "input/values.py", "input/obj.py",
-    "pictures/image.py", "pictures/mesh.py", "pictures/plot.py",
-}
+# Modules still being converted: none. Nothing may be added to this set.
+BEING_CONVERTED: set[str] = set()
 
 
 def being_converted(module: str) -> bool:
@@ -53,7 +42,9 @@ def format_specs(source: str) -> list[tuple[int, str]]:
         if isinstance(node, ast.FormattedValue) and node.format_spec is not None:
             found.append((node.lineno, "f-string spec :" + ast.unparse(node.format_spec)[2:-1]))
         elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
-            if node.func.id == "round" or (node.func.id == "format" and len(node.args) == 2):
+            # round(x, places) rounds for display; round(x), the nearest integer, is arithmetic
+            # (the model rounds fractions and mpf values to decide, not to show).
+            if len(node.args) == 2 and node.func.id in ("round", "format"):
                 found.append((node.lineno, f"{node.func.id}("))
         elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
             attr, owner = node.func.attr, node.func.value

@@ -371,8 +371,8 @@ def throughput(sizes=SIZES, repeats: int = 5, modes=BATCH_MODES) -> list[Through
             out.append(
                 Throughput(
                     name, size, min(ts), statistics.median(ts), len(ts),
-                    cores=round(cpu[name] / sum(ts), 2),
-                    times_obvious=round(obvious / min(ts), 2),
+                    cores=cpu[name] / sum(ts),
+                    times_obvious=obvious / min(ts),
                 )
             )
     return out

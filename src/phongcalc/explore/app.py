@@ -39,6 +39,7 @@ from phongcalc.explore.widgets import (
     Prompt,
     half_block_rows,
 )
+from phongcalc.printers.numbers import svg_length
 
 EXACT_LOCK = threading.Lock()  # one sympy computation at a time (sympy's caches are shared)
 
@@ -80,7 +81,7 @@ def svg_in_cells(svg: str) -> str:
         chars, cells = len(text), cell_len(text)
         if not chars or chars == cells:
             return m[0]
-        length = format(round(float(m[2]) * cells / chars, 4), "g")
+        length = svg_length(float(m[2]) * cells / chars)
         return f"{m[1]}{length}{m[3]}{m[4]}{m[5]}"
 
     return SVG_TEXT.sub(fix, svg)

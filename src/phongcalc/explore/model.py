@@ -27,6 +27,7 @@ from pathlib import Path
 
 from phongcalc.errors import ProblemError
 from phongcalc.input.toml import Where, problem_from_mapping, read_toml
+from phongcalc.printers.numbers import places_decimal
 from phongcalc.problem import Problem
 
 # Problems ---------------------------------------------------------------------------------------
@@ -419,7 +420,7 @@ def answer_key(problem: Problem) -> dict:
     s = shade(problem, "mp:30")
 
     def four(c):
-        return [Decimal(f"{float(x):.4f}").normalize() + 0 for x in s.arith.to_float(c)]
+        return [places_decimal(x, 4) for x in s.arith.to_float(c)]
 
     return {"I": four(s.I), "I_unclamped": four(s.I_unclamped), "tolerance": Decimal("0.005")}
 

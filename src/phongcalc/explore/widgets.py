@@ -20,6 +20,7 @@ from textual.widget import Widget
 from textual.widgets import Input, Label, Static
 
 from phongcalc.explore.model import Field
+from phongcalc.printers.numbers import padded
 
 # The keys, for the footer and the help screen: (key, what it does).
 KEYS = (
@@ -120,7 +121,7 @@ class FieldList(Widget, can_focus=True):
             here = k == self.cursor
             typing = here and self.buffer is not None
             row = Text("▶ " if here else "  ", style="bold" if here else "")
-            row.append(f"{field.label:<14}", style="" if here else "dim")
+            row.append(padded(field.label, 14), style="" if here else "dim")
             shown = self.text_of(field) + ("▏" if typing else "")
             style = "reverse bold" if here and self.has_focus else "bold" if here else ""
             row.append(shown or " ", style=style)
@@ -518,7 +519,7 @@ SAVE_HINT = ("It is read back by the loader before it is written; an existing fi
 
 def help_text() -> str:
     """The keys, as the help panel lists them."""
-    lines = "\n".join(f"{key:<16}{what}" for key, what in KEYS)
+    lines = "\n".join(padded(key, 16) + what for key, what in KEYS)
     return (f"phongcalc explore: the keys\n\n{lines}\n\nThe derivation is redrawn in float64 at "
             "once and exactly (sympy) when the scene rests. f1 or escape closes this.")
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from phongcalc.errors import PhongError
+from phongcalc.printers.numbers import count_text
 
 # An OBJ file may be larger than a problem file: 1M triangles with normals take about 77 MB.
 MAX_OBJ_BYTES = 128 << 20
@@ -489,5 +490,5 @@ def read_obj(path) -> Mesh:
         raise ObjError(
             f"{path}: not a text OBJ file (byte {exc.start}); give a .obj file."
         ) from None
-    with working(f"reading {path} ({len(raw):,} bytes)"):
+    with working(f"reading {path} ({count_text(len(raw))} bytes)"):
         return parse_obj(text, str(path))

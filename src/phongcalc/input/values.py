@@ -12,6 +12,7 @@ from decimal import Decimal
 from fractions import Fraction
 
 from phongcalc.errors import ProblemError
+from phongcalc.printers.numbers import exponent_text
 from phongcalc.problem import Color, Vec
 
 
@@ -29,8 +30,8 @@ def to_fraction(value: object, place: str, what: str = "a number") -> Fraction:
         raise ProblemError(f"{place} is {kind}; give a finite number.")
     if value and not -MAX_EXPONENT <= (e := exponent10(value)) <= MAX_EXPONENT:
         raise ProblemError(
-            f"{place} is of order 1E{e:+d}, beyond 1E±{MAX_EXPONENT}; give a number of a size "
-            "phongcalc can work with."
+            f"{place} is of order 1E{exponent_text(e)}, beyond 1E±{MAX_EXPONENT}; give a number "
+            "of a size phongcalc can work with."
         )
     if isinstance(value, Decimal) and len(value.as_tuple().digits) > MAX_DIGITS:
         raise ProblemError(

@@ -20,6 +20,7 @@ from phongcalc.model.arith.numpy import FloatArith
 from phongcalc.model.engine import shade_points
 from phongcalc.model.kernel import Kernel
 from phongcalc.model.plan import plan_scene
+from phongcalc.printers.numbers import count_text
 from phongcalc.problem import Problem
 
 CHUNK = 32768  # points per engine call (float16); the kernel sizes its chunks to its working set
@@ -153,7 +154,7 @@ def shade_image(
     # chunk, so numpy need not warn of them; the engine keeps its own error state.
     state = np.seterr(over="ignore", under="ignore", invalid="ignore", divide="ignore")
     try:
-        with working(f"shading {count:,} points ({ar.name})", total=count) as tick:
+        with working(f"shading {count_text(count)} points ({ar.name})", total=count) as tick:
             for start in range(0, count, chunk):
                 tick.advance(start - tick.done)  # the chunks before this one are done
                 part = slice(start, start + chunk)

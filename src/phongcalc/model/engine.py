@@ -30,6 +30,7 @@ from fractions import Fraction
 from phongcalc.errors import PhongError, PrecisionError
 from phongcalc.model.arith import arith_for, array_arith_for
 from phongcalc.model.plan import LightPlan, Plan, plan_scene
+from phongcalc.printers.numbers import general
 from phongcalc.problem import Problem
 
 
@@ -516,12 +517,12 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
     from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     try:
-        with working(f"exact arithmetic (budget {budget:g} s)"), time_budget(budget):
+        with working(f"exact arithmetic (budget {general(budget)} s)"), time_budget(budget):
             return then(shade(problem, exact)), ()
     except PrecisionError as exc:
         why = str(exc).removeprefix("exact: ").split("; choose")[0]
     except BudgetExceeded:
-        why = f"the exact form took longer than its budget of {budget:g} s"
+        why = f"the exact form took longer than its budget of {general(budget)} s"
     except RecursionError:
         why = "the exact form is nested too deeply for sympy"
     with working("a certified value instead (mpmath, until two evaluations agree)"):

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 
 from phongcalc.errors import ProblemError
 from phongcalc.lazy import lazy_module
+from phongcalc.printers.numbers import g4
 from phongcalc.problem import Problem, Sphere, Sweep, dot, sub
 
 np = lazy_module("numpy", globals(), "np")  # reading a file needs none: `list` stays light
@@ -312,7 +313,7 @@ def key_points(run: SweepSamples) -> list[KeyPoint]:
         if best >= 1 - close:
             text = f"{symbol} = 1 between samples"
         else:
-            text = f"largest {symbol} = {best:.4g}: no exact mirror point on this line"
+            text = f"largest {symbol} = {g4(best)}: no exact mirror point on this line"
         points.append(KeyPoint(label, at, best, text=text))
     over = np.any(run.I_unclamped > 1, axis=-1)
     if np.any(over):

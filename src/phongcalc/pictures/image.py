@@ -40,6 +40,7 @@ from phongcalc.model.samples import (
     shade_colours,
     shadow_masks,
 )
+from phongcalc.printers.numbers import tenths_text
 from phongcalc.problem import Problem, Sphere
 
 
@@ -163,9 +164,9 @@ def check_memory(problem: Problem | None, size: int, what: str = "render", place
     if need > MEMORY_BOUND:
         fits = math.isqrt(MEMORY_BOUND // per_pixel)
         raise PhongError(
-            f"{place or 'size ' + str(size)} needs about {need / 2**30:.1f} GiB ({size}² pixels "
-            f"× {per_pixel} bytes), more than phongcalc's bound of {MEMORY_BOUND >> 30} GiB; "
-            f"choose a size of at most {fits}."
+            f"{place or 'size ' + str(size)} needs about {tenths_text(need / 2**30)} GiB "
+            f"({size}² pixels × {per_pixel} bytes), more than phongcalc's bound of "
+            f"{MEMORY_BOUND >> 30} GiB; choose a size of at most {fits}."
         )
 
 

@@ -19,6 +19,7 @@ from phongcalc.errors import ProblemError
 from phongcalc.input.obj import Mesh, ObjError, power_of_two_exponent, scale_by_power_of_two
 from phongcalc.model.samples import light_arrays, shade_colours, shadow_masks
 from phongcalc.pictures.image import camera_for, check_memory, compose
+from phongcalc.printers.numbers import count_text
 from phongcalc.problem import Problem
 
 
@@ -122,7 +123,8 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     # GL_LESS draws them in order.
     from phongcalc.progress import working  # a line on a terminal only, for a large mesh
 
-    with working(f"rasterising {int(live.sum()):,} triangles", total=int(live.sum())) as tick:
+    triangles = int(live.sum())
+    with working(f"rasterising {count_text(triangles)} triangles", total=triangles) as tick:
         for B in (1, 2, 4, 8, 16, 32):
             which = np.flatnonzero(live & (span <= B) & (span > B // 2))
             per = max(1, (1 << 21) // (B * B))  # about 2M candidate pixels per batch

@@ -15,6 +15,7 @@ import numpy as np
 from phongcalc.errors import PhongError
 from phongcalc.model.samples import SweepSamples, key_points
 from phongcalc.printers.escape import csv_row
+from phongcalc.printers.numbers import axis_text, general
 
 TERMS = ("ambient", "diffuse", "specular", "total")
 COLOURS = {"ambient": "#7f7f7f", "diffuse": "#1f77b4", "specular": "#d62728", "total": "#000000"}
@@ -161,11 +162,12 @@ def chart_sweep(run: SweepSamples, width: int = 64, height: int = 16):
     text = Text()
     for r, row in enumerate(grid):
         level = (height - 1 - r) / (height - 1) * top
-        text.append(f"{level:5.2f} ┤" if r % 3 == 0 or r == clamp_row else "      │", style="dim")
+        labelled = r % 3 == 0 or r == clamp_row
+        text.append(axis_text(level) + " ┤" if labelled else "      │", style="dim")
         for ch, style in row:
             text.append(ch, style=style)
         text.append("\n")
-    left, right = f"{x[0]:g}", f"{x[-1]:g}"
+    left, right = general(x[0]), general(x[-1])
     text.append("      └" + "─" * width + "\n", style="dim")
     gap = max(1, width - len(left) - len(right))
     text.append(f"       {left}{' ' * gap}{right}   ({lines['xlabel']})\n", style="dim")

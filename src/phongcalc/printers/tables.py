@@ -248,7 +248,13 @@ def bench_data(report) -> dict:
         "time": "median seconds of one evaluation (shade), sympy's cache cleared for exact",
         "modes": [vars(m) for m in report.modes],
         "throughput": [
-            dict(vars(t), mpx_per_s=json_rounded(t.mpx_per_s, 2)) for t in report.throughput
+            dict(
+                vars(t),
+                mpx_per_s=json_rounded(t.mpx_per_s, 2),
+                cores=json_rounded(t.cores, 2),
+                times_obvious=None if t.times_obvious is None else json_rounded(t.times_obvious, 2),
+            )
+            for t in report.throughput
         ],
         "stability": [vars(s) for s in report.stability],
     }

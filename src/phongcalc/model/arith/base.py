@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from contextlib import nullcontext
+from decimal import ROUND_HALF_EVEN, Decimal, localcontext
 from fractions import Fraction
 from typing import Protocol
 
@@ -169,7 +170,7 @@ class TupleArith:
         return 1 / x
 
     def rounded(self, x, places: int):
-        return self.scalar(Fraction(round(float(x), places)))
+        return self.scalar(decimal_places(x, places))
 
     def choose(self, cond, a, b):
         return a() if cond else b()
@@ -214,3 +215,17 @@ class TupleArith:
 
     def simplify(self, x):
         return x
+
+
+def decimal_places(x, places: int) -> Fraction:
+    """x (as a float) rounded to ``places`` decimals, ties to even, as the exact decimal a
+    person writes: the lecture's 0.7 for N̂·L̂ = 1/√2 is 7/10 (a mistake's rounding, used from
+    there on). The digits are those of Python's ``round(float(x), places)``.
+
+    >>> decimal_places(0.7071067811865476, 1), decimal_places(0.125, 2)
+    (Fraction(7, 10), Fraction(3, 25))
+    """
+    with localcontext() as ctx:
+        ctx.prec = 1100  # every digit of a float64 (at most 767 significant)
+        step = Decimal(1).scaleb(-places)
+        return Fraction(Decimal(float(x)).quantize(step, rounding=ROUND_HALF_EVEN))

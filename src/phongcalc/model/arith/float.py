@@ -29,6 +29,7 @@ from phongcalc.model.arith.base import (
     power_of_two_below,
     scaled_direction,
 )
+from phongcalc.printers.numbers import g4, general
 
 exp, frexp, ldexp, log, log1p, sqrt = (
     math.exp, math.frexp, math.ldexp, math.log, math.log1p, math.sqrt
@@ -217,9 +218,9 @@ class PyFloatArith(TupleArith):
             return self.scalar(Fraction(q), what)
         except OverflowError:  # beyond even float64: 1e400
             q = Fraction(q)
-            shown = f"{Decimal(q.numerator) / q.denominator:.4g}"
+            shown = g4(Decimal(q.numerator) / q.denominator)
             raise PrecisionError(
-                f"{self.name} cannot represent {what} = {shown} (largest {MAX:g}); "
+                f"{self.name} cannot represent {what} = {shown} (largest {general(MAX)}); "
                 "choose a wider precision."
             ) from None
 
@@ -257,7 +258,7 @@ class PyFloatArith(TupleArith):
             x = math.inf
         if x > MAX:
             raise PrecisionError(
-                f"{self.name} cannot represent {what} ≈ 2^{k} (largest {MAX:g}); "
+                f"{self.name} cannot represent {what} ≈ 2^{k} (largest {general(MAX)}); "
                 "choose a wider precision."
             )
         return x

@@ -24,7 +24,13 @@ from fractions import Fraction
 
 from phongcalc.errors import PrecisionError
 from phongcalc.lazy import lazy_module
-from phongcalc.model.arith.base import RATIONAL_COSINES, power_of_two_below, scaled_direction
+from phongcalc.model.arith.base import (
+    RATIONAL_COSINES,
+    decimal_places,
+    power_of_two_below,
+    scaled_direction,
+)
+from phongcalc.printers.numbers import g4, general
 
 np = lazy_module("numpy", globals(), "np")  # imported when a float backend first runs
 
@@ -60,9 +66,9 @@ class FloatArith:
             x = math.inf
         if abs(x) > self.max:
             q = Fraction(q)
-            shown = f"{x:g}" if math.isfinite(x) else f"{Decimal(q.numerator) / q.denominator:.4g}"
+            shown = general(x) if math.isfinite(x) else g4(Decimal(q.numerator) / q.denominator)
             raise PrecisionError(
-                f"{self.name} cannot represent {what} = {shown} (largest {self.max:g}); "
+                f"{self.name} cannot represent {what} = {shown} (largest {general(self.max)}); "
                 "choose a wider precision."
             )
         return self.dtype.type(x)
@@ -88,7 +94,7 @@ class FloatArith:
             x = math.inf
         if x > self.max:
             raise PrecisionError(
-                f"{self.name} cannot represent {what} ≈ 2^{k} (largest {self.max:g}); "
+                f"{self.name} cannot represent {what} ≈ 2^{k} (largest {general(self.max)}); "
                 "choose a wider precision."
             )
         return self.dtype.type(x)
@@ -339,7 +345,7 @@ class FloatArith:
         return 1 / x
 
     def rounded(self, x, places: int):
-        return self.scalar(Fraction(round(float(x), places)))
+        return self.scalar(decimal_places(x, places))
 
     def context(self):
         """Overflow and 0·inf stay quiet: check_finite reports an overflow in words."""

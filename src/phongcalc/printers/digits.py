@@ -1,0 +1,208 @@
+"""The digits of a number, computed exactly: the work under :mod:`phongcalc.printers.numbers`.
+
+:mod:`~phongcalc.printers.numbers` decides how every number is shown; this module only
+computes digit strings, in integers where another library's printer is imitated, so that two
+paths print the same characters: Python's shortest round-trip digits of a float64 (as numpy
+lays them out), mpmath's ``nstr`` of a rational (the sympy-free exact point prints what
+sympy's path prints), and decimals certified right in every shown digit. It holds no format
+specification (``tests/test_number_formats.py`` scans it as every module but numbers.py).
+"""
+
+from __future__ import annotations
+
+import math
+from decimal import Decimal, localcontext
+from fractions import Fraction
+
+LOG10_2 = math.log10(2)
+
+
+def terminating(q: Fraction) -> bool:
+    """Whether q has a finite decimal expansion (its denominator is 2^a·5^b)."""
+    d = q.denominator
+    for p in (2, 5):
+        while d % p == 0:
+            d //= p
+    return d == 1
+
+
+def decimal_digits(n: int) -> int:
+    """How many decimal digits |n| has (1 for 0), without converting it to a string.
+
+    >>> decimal_digits(0), decimal_digits(999), decimal_digits(-1000), decimal_digits(10**5000)
+    (1, 3, 4, 5001)
+    """
+    n = abs(n)
+    if n < 10**15:
+        return len(str(n))
+    d = int(n.bit_length() * LOG10_2)  # within one of the count
+    return d + 1 if n >= 10**d else d
+
+
+def root_approx(q: Fraction):
+    """approx(bits) of √q for :func:`beside_exact`: a Decimal square root at enough digits."""
+
+    def approx(bits: int):
+        prec = bits * 3 // 10 + 10
+        with localcontext() as ctx:
+            ctx.prec = prec
+            r = (Decimal(q.numerator) / Decimal(q.denominator)).sqrt()
+        v = Fraction(r)
+        return v, abs(v) * Fraction(1, 10 ** (prec - 3)) + Fraction(1, 10 ** (prec * 4))
+
+    return approx
+
+
+def shortest_digits(x: float) -> tuple[str, int]:
+    """(digits, exponent) of Python's shortest round-trip repr: x = 0.digits × 10^exponent."""
+    text = repr(x)
+    mantissa, _, exp = text.partition("e")
+    exp10 = int(exp) if exp else 0
+    whole, _, frac = mantissa.partition(".")
+    if frac == "0":
+        frac = ""
+    digits = (whole + frac).lstrip("0")
+    lead = len(whole) if whole != "0" else -(len(frac) - len(frac.lstrip("0")))
+    digits = digits.rstrip("0") or "0"
+    return digits, lead + exp10
+
+
+class NotEmulatedError(ValueError):
+    """The integer emulation of mpmath's text is not sure here (a rounding edge, a value
+    within rounding of an integer): the caller asks mpmath itself."""
+
+
+def certified_text(expr, significant: int = 6) -> str:
+    """The decimal of a sympy number, right in each of its ``significant`` shown digits.
+
+    A value within rounding of an integer k that is not k itself is shown as k − δ or k + δ,
+    so that 1 − 10⁻²⁷ does not read as an exact 1.
+
+    >>> import sympy
+    >>> certified_text(sympy.sqrt(2)), certified_text(1 - sympy.sqrt(2) / 10**30)
+    ('1.41421', '1 − 1.41421e-30')
+    """
+    import mpmath
+    import sympy as sp
+
+    from phongcalc.model.arith.exact import certified
+
+    expr = sp.sympify(expr)
+    guard = 12
+    while True:
+        c = certified(expr, significant + guard)
+        x = c.value
+        if x == 0:
+            return "0" if c.ok else "≈ 0"
+        # The shown rounding must not depend on the digits beyond those certified.
+        tol = abs(x) * mpmath.mpf(10) ** -(significant + guard - 1)
+        lo, hi = (mpmath.nstr(x - tol, significant), mpmath.nstr(x + tol, significant))
+        if lo == hi or significant + guard > 200:
+            break
+        guard *= 2
+    text = mpmath.nstr(x, significant)
+    k = round(x)
+    if k != 0 and abs(x - k) < abs(k) * mpmath.mpf(10) ** -significant and not expr.is_Rational:
+        # Within rounding of an integer: show the distance to it, evaluated on its own.
+        gap = certified(expr - k, 4)
+        if gap.ok and gap.value != 0:
+            sign = "−" if gap.value < 0 else "+"
+            return f"{k} {sign} {mpmath.nstr(abs(gap.value), 6)}"
+    return text
+
+
+def mp_nstr(v: Fraction, n: int = 6) -> str:
+    """mpmath's nstr(v, n) of a number v (to_str with to_digits_exp's truncations), exactly."""
+    if v == 0:
+        return "0.0"
+    sign = "-" if v < 0 else ""
+    a = abs(v)
+    dps = n + 3
+    bitprec = int(dps * math.log(10, 2)) + 10
+    # exp + bc of the mpf: the position above its leading bit
+    e = a.numerator.bit_length() - a.denominator.bit_length()
+    if Fraction(2) ** e > a:
+        e -= 1
+    exp_bc = e + 1
+    if abs(exp_bc) > 3500:
+        raise NotEmulatedError("a decimal exponent beyond mpmath's simple path")
+    fixprec = max(bitprec - exp_bc, 0)
+    fixdps = int(fixprec / math.log(10, 2) + 0.5)
+    sf = math.floor(a * (Fraction(2) ** fixprec))  # to_fixed truncates (a > 0)
+    sd = (sf * 10**fixdps) >> fixprec
+    digits = str(sd) if sd else "0"  # n + 3 digits or so: bounded
+    exponent = len(digits) - fixdps - 1
+    dps = n
+    min_fixed, max_fixed = min(-(dps // 3), -5), dps
+    if len(digits) > dps and digits[dps] in "56789":
+        digits = digits[:dps]
+        i = dps - 1
+        while i >= 0 and digits[i] == "9":
+            i -= 1
+        if i >= 0:
+            digits = digits[:i] + str(int(digits[i]) + 1) + "0" * (dps - i - 1)
+        else:
+            digits = "1" + "0" * (dps - 1)
+            exponent += 1
+    else:
+        digits = digits[:dps]
+    if min_fixed < exponent < max_fixed:
+        if exponent < 0:
+            digits = ("0" * int(-exponent)) + digits
+            split = 1
+        else:
+            split = exponent + 1
+            if split > dps:
+                digits += "0" * (split - dps)
+        exponent = 0
+    else:
+        split = 1
+    digits = digits[:split] + "." + digits[split:]
+    digits = digits.rstrip("0")
+    if digits[-1] == ".":
+        digits += "0"
+    if exponent == 0:
+        return sign + digits
+    if exponent >= 0:
+        return sign + digits + "e+" + str(exponent)
+    return sign + digits + "e" + str(exponent)
+
+
+def certified_text6(x, significant: int = 6) -> str:
+    """:func:`certified_text` of a :class:`~phongcalc.model.surds.Surd` x, emulated in
+    integers: the shown rounding must not depend on digits beyond those certified (else more
+    guard digits), then mpmath's nstr."""
+    if not x.terms:
+        return "0"
+    guard = 12
+    while True:
+        v = x.certified_value(significant + guard)
+        tol = abs(v) * Fraction(1, 10 ** (significant + guard - 1))
+        # mpmath compares nstr(v − tol) and nstr(v + tol) in rounded arithmetic: decide it
+        # only where a little more or less tolerance would decide it the same way.
+        verdicts = set()
+        for scale in (Fraction(1, 2), Fraction(2)):
+            t = tol * scale
+            verdicts.add(mp_nstr(v - t, significant) == mp_nstr(v + t, significant))
+        if len(verdicts) > 1:
+            raise NotEmulatedError("a certified decimal on a rounding edge")
+        if verdicts.pop() or significant + guard > 200:
+            break
+        guard *= 2
+    text = mp_nstr(v, significant)
+    k = round(v)
+    if k != 0 and not x.is_rational:
+        near = abs(k) * Fraction(1, 10**significant)
+        if abs(v - k) < near * 2:  # within rounding of an integer: sympy shows k ± δ
+            raise NotEmulatedError("a value within rounding of an integer")
+    return text
+
+
+def surd_certified_text(x, significant: int = 6) -> str:
+    """:func:`certified_text` of a Surd: emulated in integers, or, on the rare rounding edge or
+    near-integer value the emulation leaves alone, that function itself on the same number in
+    sympy."""
+    try:
+        return certified_text6(x, significant)
+    except ValueError:  # NotEmulatedError, or the Surd's own refusal (a rounding out of its reach)
+        return certified_text(x._sympy_(), significant)
