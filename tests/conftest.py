@@ -84,3 +84,12 @@ def _one_command_per_app():
 
 
 _one_command_per_app()
+
+
+def printed(fmt: str, *outcomes, **settings):
+    """What ``solve --format fmt`` prints for these outcomes (derivations, sweeps, spheres,
+    failures): the printer layer's one call, as the command makes it."""
+    from phongcalc.answers.outcomes import Outcomes
+    from phongcalc.printers.base import printer_for
+
+    return printer_for(fmt, **settings).doprint(Outcomes(outcomes))

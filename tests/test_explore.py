@@ -27,7 +27,7 @@ from textual import events
 from textual.keys import _character_to_key
 from typer.testing import CliRunner
 
-from conftest import ROOT
+from conftest import ROOT, printed
 from phongcalc.cli import app as cli
 from phongcalc.errors import ProblemError
 from phongcalc.explain.steps import derive
@@ -35,7 +35,6 @@ from phongcalc.explore import model, views
 from phongcalc.explore.app import EXACT_LOCK, ExploreApp
 from phongcalc.input.toml import load_problem
 from phongcalc.model.engine import shade
-from phongcalc.printers.render import plain_text
 
 POINT_P = "problems/q08-point-p.toml"
 SQRT2 = math.sqrt(2)
@@ -272,7 +271,7 @@ def test_an_unedited_sweep_is_saved_with_its_sections_and_key(tmp_path):
     path = model.save_scene(scene, tmp_path / "sweep.toml")
     assert tomllib.loads(path.read_text())["sweep"] == {"from": [-4, 0, 0], "to": [4, 0, 0],
                                                       "steps": 201}
-    from phongcalc.answers.records import solve_sweep
+    from phongcalc.answers.sweep import solve_sweep
 
     answer = solve_sweep(load_problem(path), "float64")
     assert answer.checks == {"I": True, "I_unclamped": True}
@@ -617,12 +616,12 @@ def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width(explo
                 await app.settled()
             width = view.text_width
             widths.append(width)
-            printed = plain_text([replace(app.derivation, reading=None)], width=width)
-            lines = [line.rstrip() for line in printed.splitlines()]
+            text = printed("text", replace(app.derivation, reading=None), width=width)
+            lines = [line.rstrip() for line in text.splitlines()]
             shown = on_screen(view)
             top = view.scroll_offset.y
             assert shown == (lines + [""] * len(shown))[top:top + len(shown)], width
-            assert view.plain().split() == printed.split()  # token for token, all of it
+            assert view.plain().split() == text.split()  # token for token, all of it
             assert max(cell_len(line) for line in lines) <= width
         assert len(set(widths)) == 3 and "√8 =" in view.plain()
         # The screenshot (SVG) draws each text as wide as its cells: the hat of N̂ (a

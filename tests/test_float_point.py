@@ -32,8 +32,8 @@ from phongcalc.model.arith.numpy import FloatArith
 from phongcalc.model.engine import reference_shading, shade
 from phongcalc.model.plan import filtered_facts, integer_facts, point_facts
 from phongcalc.model.reference import decimal_reference
+from phongcalc.printers.base import printer_for
 from phongcalc.printers.numbers import float64_text
-from phongcalc.printers.render import json_object
 from phongcalc.problem import cross, dot
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,8 +127,8 @@ def test_problem_files_json_identical(path):
     Python floats and the decimal reference as from numpy and the mpmath reference."""
     problem = load_problem(path)
     assert_same_shading(problem)
-    fast = json_object(float64_derivation(problem))
-    engine = json_object(derive(numpy_shade(problem), reference_shading(problem)[0]))
+    fast = printer_for("json").object(float64_derivation(problem))
+    engine = printer_for("json").object(derive(numpy_shade(problem), reference_shading(problem)[0]))
     assert fast == engine
 
 

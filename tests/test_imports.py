@@ -67,10 +67,10 @@ def test_light_commands_load_no_rich(name):
 
 def test_float64_json_output_is_the_engines():
     """The light process prints what the engine would: the same JSON document."""
+    from conftest import printed
     from phongcalc.explain.steps import derive
     from phongcalc.input.toml import load_problem
     from phongcalc.model.engine import reference_shading, shade
-    from phongcalc.printers.render import render_json
 
     run = subprocess.run(
         [sys.executable, "-m", "phongcalc", "solve", POINT_P, "--format", "json",
@@ -80,4 +80,4 @@ def test_float64_json_output_is_the_engines():
     assert run.returncode == 0, run.stderr
     problem = load_problem(POINT_P)
     reference = reference_shading(problem)[0]
-    assert run.stdout == render_json([derive(shade(problem, "float64"), reference)])
+    assert run.stdout == printed("json", derive(shade(problem, "float64"), reference))

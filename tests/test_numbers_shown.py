@@ -26,13 +26,14 @@ import pytest
 from typer.testing import CliRunner
 
 import oracle
+from conftest import printed
 from oracle import mp, mpf
 from phongcalc.api import load, solve_problem
 from phongcalc.cli import app
 from phongcalc.explain.steps import derive
 from phongcalc.input.toml import load_problem
 from phongcalc.model.engine import reference_shading, shade, shade_exact
-from phongcalc.printers.render import render_json, render_latex, render_markdown, shown
+from phongcalc.printers.shown import shown
 
 DATA = Path(__file__).parent / "data"
 runner = CliRunner()
@@ -101,7 +102,7 @@ def test_exact_cosine_near_a_power_of_ten_is_approximate(z):
     value = step(d, "N_dot_L").value
     assert value.beside.startswith("≈ ")
     assert_right_digits(value.beside, truth)
-    assert "\\approx" in render_markdown([d]) and " = 1e-09" not in shown(value)
+    assert "\\approx" in printed("markdown", d) and " = 1e-09" not in shown(value)
 
 
 def test_exact_mirror_cosine_reads_one_minus_delta():
@@ -141,7 +142,7 @@ def test_norm_of_L_shows_its_exact_radicand():
     assert norm.text == "√1.000000000000000001"
     assert mp.mpf(norm.text[1:]) == 1 + mp.mpf(10) ** -18  # it adds up: (‖L‖)² = 1 + 10⁻¹⁸
     assert norm.beside.startswith("≈ 1 + 5e-19")
-    obj = json.loads(render_json([d]))[0]
+    obj = json.loads(printed("json", d))[0]
     arg = next(s for s in obj["steps"] if s["key"] == "L_hat")["args"]["norm_L"]
     assert arg["text"] == "√1.000000000000000001"
 
@@ -181,7 +182,7 @@ def test_power_input_is_the_value_raised(precision):
     assert abs(raised - mp.mpf(factor.value.text)) <= mp.mpf(10) ** -6 * raised
     truth = oracle.shade(p).lights[0].spec_factor  # (R̂·V̂)^n, R̂·V̂ = V̂_z
     assert abs(mp.mpf(factor.value.text) - truth) <= max(mp.mpf(factor.value.error), 1e-15)
-    obj = json.loads(render_json([d]))[0]
+    obj = json.loads(printed("json", d))[0]
     spec = next(s for s in obj["steps"] if s["key"] == "R_dot_V")
     assert spec["text"] == cos.text
 
@@ -219,8 +220,8 @@ def test_float32_colour_that_reads_wrong_is_warned_in_every_format():
     truth = oracle.shade(p).I_unclamped[0]  # 0.6·N̂·L̂ + (R̂·V̂)^1e15
     assert truth > 1 > float(d.value("I").decimal[0])  # true white, float32 grey
     assert any("#ffffff" in w for w in d.warnings)
-    assert "#ffffff" in render_markdown([d]) and "\\#ffffff" in render_latex([d])
-    assert any("#ffffff" in w for w in json.loads(render_json([d]))[0]["warnings"])
+    assert "#ffffff" in printed("markdown", d) and "\\#ffffff" in printed("latex", d)
+    assert any("#ffffff" in w for w in json.loads(printed("json", d))[0]["warnings"])
     assert not solve_problem(p, "mp:30").warnings  # no warning where the colour is right
 
 
@@ -252,7 +253,7 @@ def test_float64_cosine_error_is_not_zero():
     assert v.text == "0.9271726499455306"
     assert mp.nstr(truth, 20) == "0.92717264994553066457"
     assert v.error == pytest.approx(float(abs(truth - mp.mpf(v.text))), rel=0.1)
-    assert json.loads(render_json([d]))[0]["errors"]["lights[0].N_dot_L"] == v.error
+    assert json.loads(printed("json", d))[0]["errors"]["lights[0].N_dot_L"] == v.error
 
 
 @pytest.mark.parametrize("name", ["big60", "bo20"])
@@ -383,10 +384,10 @@ def test_check_with_n_1e18_is_quick_and_small():
 # LaTeX of k − δ compiles -------------------------------------------------------------------------
 def test_latex_of_one_minus_delta_is_ascii_and_compiles(tmp_path):
     d = solve_problem(scene([0, 0, 1], [1e-8, 0, 1], [0, 0, 1]))
-    tex = render_latex([d])
+    tex = printed("latex", d)
     assert "−" not in tex.split(r"\begin{document}")[1]
     assert r"1 - 5 \times 10^{-17}" in tex
-    md = render_markdown([d])
+    md = printed("markdown", d)
     assert not re.search(r"\$[^$]*−[^$]*\$", md)  # no U+2212 in Markdown math
     if shutil.which("pdflatex") is None:
         pytest.skip("pdflatex not installed")

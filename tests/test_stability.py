@@ -316,8 +316,8 @@ def test_the_mirror_direction_gives_exactly_one_for_any_n(precision):
 @pytest.mark.parametrize("name", HARD)
 def test_exact_arithmetic_finishes_every_hard_case_and_prints_it(name):
     """Exact (sympy) too: (3√10/10)^(10^18) stays a power instead of being expanded."""
+    from conftest import printed
     from phongcalc.cli.solve import solve_problem
-    from phongcalc.printers.render import RENDERERS
 
     problem = HARD[name]
     ref = reference(problem, 1e-40)
@@ -327,7 +327,7 @@ def test_exact_arithmetic_finishes_every_hard_case_and_prints_it(name):
         return
     outcome = solve_problem(problem, "exact")
     for fmt in ("text", "json", "latex"):
-        RENDERERS[fmt]([outcome])
+        printed(fmt, outcome)
     got = shade(problem, "exact")
     I = got.arith.to_float(got.I_unclamped)
     assert np.allclose(I, floats(ref["I"]), rtol=1e-15, atol=1e-300), name

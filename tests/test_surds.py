@@ -22,7 +22,7 @@ import sympy
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from conftest import PROBLEMS
+from conftest import PROBLEMS, printed
 from phongcalc.api import load, solve_problem
 from phongcalc.model.arith import surds
 from phongcalc.model.arith.exact import ExactArith, certified
@@ -31,7 +31,6 @@ from phongcalc.model.engine import shade, shade_fast_exact
 from phongcalc.model.surds import OutsideError, Surd, root_of_rational
 from phongcalc.printers.exact import exact_latex, exact_str
 from phongcalc.printers.numbers import certified_text, exact_text
-from phongcalc.printers.render import plain_text, render_json, render_latex, render_markdown
 
 SCENES = int(os.environ.get("PHONGCALC_EXACT_SCENES", "4"))
 
@@ -51,10 +50,10 @@ def solved(source: str, fast: bool):
 def outputs(d) -> dict[str, str]:
     """Every printer's output of a derivation."""
     return {
-        "json": render_json([d]),
-        "text": plain_text([d]),
-        "markdown": render_markdown([d]),
-        "latex": render_latex([d]),
+        "json": printed("json", d),
+        "text": printed("text", d),
+        "markdown": printed("markdown", d),
+        "latex": printed("latex", d),
     }
 
 

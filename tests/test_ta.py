@@ -47,13 +47,13 @@ def places_of(problem) -> int:
 def displayed(problem, places: int) -> tuple:
     """What a student of this variant writes as the answer, computed from the engine."""
     if problem.sphere is not None:
-        from phongcalc.answers.records import solve_sphere
+        from phongcalc.answers.sphere import solve_sphere
 
         small = replace(problem, sphere=replace(problem.sphere, size=31))
         answer = solve_sphere(small, "float64")
         colours = (answer.darkest.I, answer.brightest.I)
     elif problem.sweep is not None:
-        from phongcalc.answers.records import solve_sweep
+        from phongcalc.answers.sweep import solve_sweep
 
         _, unclamped, final = solve_sweep(problem, "float64").peak()
         colours = (unclamped, final)
