@@ -26,7 +26,7 @@ from phongcalc.homework.answers import (
 )
 from phongcalc.homework.mistakes import CATALOGUE, Mistake, evaluate
 from phongcalc.model.engine import Variation
-from phongcalc.printers.numbers import lost_text, numbers_text, significant, vector_numbers_text
+from phongcalc.printers.numbers import numbers_text, significant, vector_numbers_text
 from phongcalc.problem import Problem
 
 
@@ -441,7 +441,7 @@ def rounding_text(rounded: list[Verdict], rest, via_dot: bool = True) -> str:
         right, mine = text(v.right, 6), text(v.given.value)
         parts.append(
             f"{v.given.label} = {mine} is {right} rounded to {d} "
-            f"decimal{'s' if d != 1 else ''} ({lost_text(lost)} lost)"
+            f"decimal{'s' if d != 1 else ''} ({significant(lost, 2)} lost)"
         )
     head = "; ".join(parts)
     if rest is None:

@@ -40,7 +40,7 @@ from phongcalc.model.samples import (
     shade_colours,
     shadow_masks,
 )
-from phongcalc.printers.numbers import tenths_text
+from phongcalc.printers.numbers import fixed
 from phongcalc.problem import Problem, Sphere
 
 
@@ -164,7 +164,7 @@ def check_memory(problem: Problem | None, size: int, what: str = "render", place
     if need > MEMORY_BOUND:
         fits = math.isqrt(MEMORY_BOUND // per_pixel)
         raise PhongError(
-            f"{place or 'size ' + str(size)} needs about {tenths_text(need / 2**30)} GiB "
+            f"{place or 'size ' + str(size)} needs about {fixed(need / 2**30, 1)} GiB "
             f"({size}² pixels × {per_pixel} bytes), more than phongcalc's bound of "
             f"{MEMORY_BOUND >> 30} GiB; choose a size of at most {fits}."
         )

@@ -16,7 +16,7 @@ from functools import lru_cache
 from math import isqrt
 
 # The digit work under these formats (re-exported: callers ask numbers.py for every number).
-from phongcalc.printers.digits import (  # noqa: F401
+from phongcalc.printers.digits import (  # noqa: F401  # noqa: F401
     certified_text,
     decimal_digits,
     root_approx,
@@ -195,21 +195,17 @@ def general(x: float) -> str:
     return f"{x:g}"
 
 
-def vector_text(parts, latex: bool = False) -> str:
-    inner = ", ".join(parts)
-    return rf"\langle {inner} \rangle" if latex else f"⟨{inner}⟩"
-
-
-def colour_text(parts, latex: bool = False) -> str:
-    inner = ", ".join(parts)
-    return rf"\left[ {inner} \right]" if latex else f"[{inner}]"
+# The brackets of a vector and a colour: (text, LaTeX) each.
+BRACKETS = {"vector": (("⟨", "⟩"), (r"\langle ", r" \rangle")),
+            "colour": (("[", "]"), (r"\left[ ", r" \right]"))}
 
 
 def join(parts: list[str], kind: str, latex: bool = False) -> str:
     """Components as a scalar, a vector ⟨…⟩ or a colour […]."""
     if kind == "scalar":
         return parts[0]
-    return vector_text(parts, latex) if kind == "vector" else colour_text(parts, latex)
+    left, right = BRACKETS["vector" if kind == "vector" else "colour"][latex]
+    return left + ", ".join(parts) + right
 
 
 def floats_text(xs, digits: int = DIGITS, kind: str = "colour") -> str:
@@ -330,11 +326,6 @@ def ratio_text(q: Fraction) -> str:
 
 
 # Errors and colours -------------------------------------------------------------------------
-def error_text(error: float) -> str:
-    """An error against the reference, to two significant digits: ``8.1e-17``."""
-    return f"{error:.2g}"
-
-
 def eight_bit(x: float) -> int:
     """A channel as a display shows it: clamped to [0, 1], then the nearest of 0 … 255."""
     return round(255 * min(1.0, max(0.0, x)))
@@ -493,11 +484,6 @@ def vector_numbers_text(xs, digits: int = DIGITS) -> str:
     return f"⟨{text[1:-1]}⟩" if len(xs) > 1 else text
 
 
-def lost_text(x: float) -> str:
-    """The digits a rounding lost, to two significant digits: ``0.0071``."""
-    return format(x, ".2g")
-
-
 def places_text(x, places: int) -> str:
     """x to ``places`` decimals without trailing zeros: an answer key's number (``1.0443``)."""
     return f"{float(x):.{places}f}".rstrip("0").rstrip(".")
@@ -558,14 +544,9 @@ def error_cell(e: float | None) -> str:
     return "—" if e is None else "0" if e == 0 else f"{e:.1e}"
 
 
-def tenths_text(x: float) -> str:
-    """x to one decimal: a throughput in Mpx/s, a ratio of times."""
-    return f"{x:.1f}"
-
-
-def hundredths_text(x: float) -> str:
-    """x to two decimals: a count of cores, a load average."""
-    return f"{x:.2f}"
+def fixed(x: float, places: int) -> str:
+    """x to ``places`` decimals: a throughput in Mpx/s (1), a count of cores, a load (2)."""
+    return f"{x:.{places}f}"
 
 
 def colour_digits_text(c, digits: int = 9) -> str:

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 from phongcalc.printers.numbers import (
     DIGITS,
-    error_text,
     hex_colour,
     join,
     latex_number,
     rounds,
     short,
+    significant,
     swatch_rgb,
 )
 
@@ -42,7 +42,7 @@ def approx_text(value, digits: int = DIGITS) -> str:
 def shown(value) -> str:
     """``exact ≈ decimal`` when the two read differently, ``≈ decimal`` for a rounded value."""
     if value.exact is None:
-        err = f"   (error {error_text(value.error)})" if value.error else ""
+        err = f"   (error {significant(value.error, 2)})" if value.error else ""
         return ("≈ " if value.rounded else "") + value.text + err
     if value.rounded:  # the exact form is too long to show: text is its rounded decimal
         return f"≈ {value.text}"

@@ -12,12 +12,11 @@ from phongcalc.printers.escape import terminal
 from phongcalc.printers.numbers import (
     colour_digits_text,
     error_cell,
-    hundredths_text,
+    fixed,
     json_rounded,
     pixel_text,
     seconds_text,
     table_decimal,
-    tenths_text,
 )
 
 
@@ -110,7 +109,7 @@ def convention_data(c) -> dict:
 # A bench run ---------------------------------------------------------------------------------
 def machine_text(m: dict) -> str:
     load = m["load_average_1min"]
-    shared = f" (load {hundredths_text(load)} at start)" if load is not None else ""
+    shared = f" (load {fixed(load, 2)} at start)" if load is not None else ""
     return (
         f"Machine: {m['cpu']}, {m['cpus']} CPUs{shared}, Python {m['python']}, "
         f"numpy {m['numpy']}; {m['threads']}."
@@ -168,9 +167,9 @@ def bench_text(report) -> list:
                 f"{t.size}²",
                 seconds_text(t.seconds),
                 seconds_text(t.median),
-                tenths_text(t.mpx_per_s),
-                tenths_text(t.times_obvious),
-                hundredths_text(t.cores),
+                fixed(t.mpx_per_s, 1),
+                fixed(t.times_obvious, 1),
+                fixed(t.cores, 2),
             )
         out.append(table)
     table = Table(
@@ -220,8 +219,8 @@ def bench_markdown(report) -> str:
         for t in report.throughput:
             lines.append(
                 f"| {t.path} | {t.size}² | {seconds_text(t.seconds)} | "
-                f"{seconds_text(t.median)} | {tenths_text(t.mpx_per_s)} | "
-                f"{tenths_text(t.times_obvious)} | {hundredths_text(t.cores)} |"
+                f"{seconds_text(t.median)} | {fixed(t.mpx_per_s, 1)} | "
+                f"{fixed(t.times_obvious, 1)} | {fixed(t.cores, 2)} |"
             )
     lines += [
         "",
