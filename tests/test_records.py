@@ -113,15 +113,19 @@ def test_the_protocol_of_every_solve_record():
 
 
 def test_the_csv_of_a_sweep_is_what_solve_csv_writes(tmp_path):
+    from typer.testing import CliRunner
+
     from phongcalc.answers.sweep import solve_sweep
+    from phongcalc.cli import app
     from phongcalc.input.toml import load_problem
-    from phongcalc.pictures.plot import write_csv
     from phongcalc.printers.base import printer_for
 
-    answer = solve_sweep(load_problem("problems/q09-grey-world-sweep.toml"), "exact")
-    write_csv(answer.run, tmp_path / "q9.csv")
-    assert printer_for("csv").doprint(answer) == (tmp_path / "q9.csv").read_text(
-        encoding="utf-8").replace("\n", "\r\n")
+    path = "problems/q09-grey-world-sweep.toml"
+    result = CliRunner().invoke(app, ["solve", path, "--csv", str(tmp_path / "q9.csv")])
+    assert result.exit_code == 0, result.output
+    answer = solve_sweep(load_problem(path), "exact")
+    written = (tmp_path / "q9.csv").read_bytes().decode("utf-8")
+    assert written == printer_for("csv").doprint(answer) and written.count("\r\n") == 202
 
 
 def test_csv_of_several_files_is_one_table_of_values():

@@ -170,25 +170,3 @@ def show_preview(rgb) -> None:
 
         # True colour in a terminal (rich would fall back to 256 colours without COLORTERM).
         Console(highlight=False, color_system="truecolor").print(preview(rgb))
-
-
-def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:
-    """``solve --plot/--csv``: the figure and the numbers of the one sweep among the outcomes."""
-    from phongcalc.answers.sweep import SweepAnswer
-    from phongcalc.output import current
-    from phongcalc.pictures.plot import plot_sweep, write_csv
-
-    outputs = outputs or current()
-    sweeps = [o for o in outcomes if isinstance(o, SweepAnswer)]
-    flag = "--plot" if plot else "--csv"
-    if len(sweeps) != 1:
-        found = "no sweep problem" if not sweeps else f"{len(sweeps)} sweep problems"
-        raise PhongError(f"{flag} needs exactly one sweep problem ([sweep]); got {found}.")
-    if plot:
-        if plot.suffix.lower() != ".png":  # matplotlib would fail on an unknown suffix
-            raise PhongError(f'--plot "{plot}": the figure is a PNG; choose a file ending in .png.')
-        outputs.write_with(plot, lambda tmp: plot_sweep(sweeps[0].run, tmp))
-        print(f"wrote {terminal(str(plot))}", file=sys.stderr)
-    if csv:
-        outputs.write_with(csv, lambda tmp: write_csv(sweeps[0].run, tmp))
-        print(f"wrote {terminal(str(csv))}", file=sys.stderr)

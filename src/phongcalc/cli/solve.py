@@ -11,6 +11,7 @@ import typer
 
 from phongcalc.cli.base import app, fail, problem_argument, warn
 from phongcalc.errors import PhongError
+from phongcalc.printers.escape import terminal
 
 
 class Format(StrEnum):
@@ -177,8 +178,6 @@ def solve(
         except PhongError as exc:
             raise fail(str(exc)) from None
     if plot or csv:  # a sweep's figure and numbers (cli/render.py)
-        from phongcalc.cli.render import write_sweep_outputs
-
         try:
             write_sweep_outputs(outcomes, plot, csv, outputs)
         except PhongError as exc:
@@ -190,3 +189,26 @@ def solve(
         raise typer.Exit(2)
     if any(not all(getattr(o, "checks", {}).values()) for o in outcomes):
         raise typer.Exit(1)  # a file's [expected] answer differs ("✗ differs from the expected")
+
+
+def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=None) -> None:
+    """``solve --plot/--csv``: the figure and the numbers of the one sweep among the outcomes."""
+    from phongcalc.answers.sweep import SweepAnswer
+    from phongcalc.output import current
+    from phongcalc.pictures.plot import plot_sweep
+    from phongcalc.printers.base import printer_for
+
+    outputs = outputs or current()
+    sweeps = [o for o in outcomes if isinstance(o, SweepAnswer)]
+    flag = "--plot" if plot else "--csv"
+    if len(sweeps) != 1:
+        found = "no sweep problem" if not sweeps else f"{len(sweeps)} sweep problems"
+        raise PhongError(f"{flag} needs exactly one sweep problem ([sweep]); got {found}.")
+    if plot:
+        if plot.suffix.lower() != ".png":  # matplotlib would fail on an unknown suffix
+            raise PhongError(f'--plot "{plot}": the figure is a PNG; choose a file ending in .png.')
+        outputs.write_with(plot, lambda tmp: plot_sweep(sweeps[0].run, tmp))
+        print(f"wrote {terminal(str(plot))}", file=sys.stderr)
+    if csv:
+        outputs.write_text(csv, printer_for("csv").doprint(sweeps[0]))  # one row a sample
+        print(f"wrote {terminal(str(csv))}", file=sys.stderr)

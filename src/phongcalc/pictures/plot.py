@@ -7,14 +7,10 @@ matplotlib is imported only inside :func:`plot_sweep`.
 
 from __future__ import annotations
 
-import csv
-from pathlib import Path
-
 import numpy as np
 
 from phongcalc.errors import PhongError
 from phongcalc.model.samples import SweepSamples, key_points
-from phongcalc.printers.escape import csv_row
 from phongcalc.printers.numbers import axis_text, general
 
 TERMS = ("ambient", "diffuse", "specular", "total")
@@ -89,36 +85,6 @@ def plot_sweep(run: SweepSamples, path, title: str | None = None) -> None:
     axes.legend(loc="upper right", fontsize="small", framealpha=0.95)
     try:
         figure.savefig(str(path))
-    except OSError as exc:
-        raise PhongError(f"{path}: cannot be written ({exc.strerror}); check the folder.") from None
-
-
-def write_csv(run: SweepSamples, path) -> None:
-    """The sweep's numbers, one row per sample: P, each term per channel, I, the dot products."""
-    header = ["s", "x", "y", "z"]
-    columns = [run.s, run.P[:, 0], run.P[:, 1], run.P[:, 2]]
-    for name, term in (
-        ("ambient", run.ambient),
-        ("diffuse", run.diffuse),
-        ("specular", run.specular),
-        ("I_unclamped", run.I_unclamped),
-        ("I", run.I),
-    ):
-        for c, channel in enumerate("rgb"):
-            header.append(f"{name}_{channel}")
-            columns.append(term[:, c])
-    spec = "R_dot_V" if run.problem.model == "phong" else "N_dot_H"
-    for i, (nl, sv) in enumerate(zip(run.N_dot_L, run.R_dot_V, strict=True)):
-        for name, values in (("N_dot_L", nl), (spec, sv)):
-            if values is not None:
-                header.append(f"light{i + 1}_{name}")
-                columns.append(values)
-    try:
-        with Path(path).open("w", newline="", encoding="utf-8") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(csv_row(header))  # no cell a spreadsheet reads as a formula
-            for row in np.column_stack(columns):
-                writer.writerow(csv_row(repr(float(v)) for v in row))
     except OSError as exc:
         raise PhongError(f"{path}: cannot be written ({exc.strerror}); check the folder.") from None
 
