@@ -238,6 +238,30 @@ def mesh_option(value: Path | None) -> Path | None:
     return None if value is None else mesh_file(value)
 
 
+
+# The one problem a command reads: a file, - for standard input, or a bundled problem's name.
+ProblemFile = Annotated[
+    Path,
+    typer.Argument(
+        help="A problem file (TOML), - for standard input, or a bundled problem's name.",
+        metavar="FILE",
+        show_default=False,
+        callback=problem_argument,
+    ),
+]
+
+
+def load(path: Path):
+    """The problem at ``path``, or the command's one-line error."""
+    from phongcalc.errors import PhongError
+    from phongcalc.input.toml import load_problem
+
+    try:
+        return load_problem(path)
+    except PhongError as exc:
+        raise fail(str(exc)) from None
+
+
 def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console

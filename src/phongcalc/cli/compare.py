@@ -9,8 +9,7 @@ from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import app, fail
-from phongcalc.cli.shader import FileArgument, load
+from phongcalc.cli.base import ProblemFile, app, fail, load
 from phongcalc.errors import PhongError
 
 
@@ -21,7 +20,7 @@ class CompareFormat(StrEnum):
 
 @app.command()
 def compare(
-    file: FileArgument,
+    file: ProblemFile,
     format: Annotated[CompareFormat, typer.Option("--format", "-f", help="Output format.")] = (
         CompareFormat.text
     ),

@@ -7,24 +7,14 @@ from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import app, fail, problem_argument, whole_number
+from phongcalc.cli.base import ProblemFile, app, fail, whole_number
 from phongcalc.errors import PhongError
 from phongcalc.printers.escape import terminal
-
-FileArgument = Annotated[
-    Path,
-    typer.Argument(
-        help="A problem file (TOML), - for standard input, or a bundled problem's name.",
-        metavar="FILE",
-        show_default=False,
-        callback=problem_argument,
-    ),
-]
 
 
 @app.command()
 def demo(
-    file: FileArgument,
+    file: ProblemFile,
     out: Annotated[
         Path, typer.Option("--out", "-o", metavar="FOLDER", help="Folder for index.html.")
     ],

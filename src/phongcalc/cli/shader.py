@@ -4,23 +4,12 @@ from __future__ import annotations
 
 import sys
 from enum import StrEnum
-from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import app, fail, problem_argument
+from phongcalc.cli.base import ProblemFile, app, fail, load
 from phongcalc.errors import PhongError
-
-FileArgument = Annotated[
-    Path,
-    typer.Argument(
-        help="A problem file (TOML), - for standard input, or a bundled problem's name.",
-        metavar="FILE",
-        show_default=False,
-        callback=problem_argument,
-    ),
-]
 
 
 class Effect(StrEnum):
@@ -33,18 +22,10 @@ class ShaderFormat(StrEnum):
     json = "json"
 
 
-def load(path: Path):
-    from phongcalc.input.toml import load_problem
-
-    try:
-        return load_problem(path)
-    except PhongError as exc:
-        raise fail(str(exc)) from None
-
 
 @app.command()
 def shader(
-    file: FileArgument,
+    file: ProblemFile,
     effect: Annotated[
         Effect,
         typer.Option("--effect", "-e", help="model: the problem's; n-dot-l: the grey N·L."),
