@@ -29,8 +29,6 @@ from __future__ import annotations
 import re
 import unicodedata
 
-from phongcalc.printers.numbers import hex_digits
-
 # Bidi embeddings, overrides and isolates, and the marks: they reorder what the reader sees.
 BIDI = "\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
 LINE_BREAKS = "\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029"
@@ -43,6 +41,8 @@ def is_control(ch: str) -> bool:
 
 def shown_as(ch: str) -> str:
     """A control character as visible text: ``\\x1b``, ``\\u202e``."""
+    from phongcalc.printers.numbers import hex_digits  # here: every command imports escape
+
     code = ord(ch)
     return f"\\x{hex_digits(code, 2)}" if code < 0x100 else f"\\u{hex_digits(code, 4)}"
 
@@ -169,6 +169,8 @@ def latex_char(ch: str) -> str:
     if ord(ch) < 0x80 or ch in LATEX_LATIN1:
         return ch
     # pdflatex has no glyph for it: name it rather than fail
+    from phongcalc.printers.numbers import hex_digits
+
     return f"(U+{hex_digits(ord(ch), 4, upper=True)})"
 
 
@@ -290,6 +292,8 @@ def json_text(text: str) -> str:
     >>> json_text('"a\x9b31mb"')
     '"a\\u009b31mb"'
     """
+    from phongcalc.printers.numbers import hex_digits
+
     return JSON_CONTROLS.sub(lambda m: f"\\u{hex_digits(ord(m.group(0)), 4)}", text)
 
 
