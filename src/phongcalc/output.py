@@ -27,7 +27,7 @@ from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 from pathlib import Path
 
-from phongcalc.errors import PhongError
+from phongcalc.errors import FORCE, PhongError
 
 
 class OutputError(PhongError):
@@ -125,8 +125,8 @@ class Outputs:
         if os.path.lexists(path) and not self.force:
             what = "is a symbolic link" if os.path.islink(path) else "exists"
             raise OutputError(
-                f"{path}: {what}; phongcalc does not replace files: give --force to replace it, "
-                "or choose another name."
+                f"{path}: {what}; phongcalc does not replace files: give ", FORCE,
+                " to replace it, or choose another name.",
             )
         return path
 
@@ -170,7 +170,7 @@ class Outputs:
             try:
                 save(tmp)
             except PhongError as exc:  # say the target's name, not the temporary one
-                raise type(exc)(str(exc).replace(str(tmp), str(target))) from None
+                raise exc.renamed(str(tmp), str(target)) from None
             os.chmod(tmp, 0o666 & ~umask())
             with uninterrupted():  # in place and counted, or neither: the summary is true
                 self.put(tmp, target)
@@ -193,13 +193,13 @@ class Outputs:
             os.link(tmp, target)  # fails if the name was taken since check(): no clobbering
         except FileExistsError:
             raise OutputError(
-                f"{target}: appeared while phongcalc was writing; give --force to replace it, "
-                "or choose another name."
+                f"{target}: appeared while phongcalc was writing; give ", FORCE,
+                " to replace it, or choose another name.",
             ) from None
         except OSError:  # a file system without hard links: check, then rename
             if os.path.lexists(target):
                 raise OutputError(
-                    f"{target}: exists; give --force to replace it, or choose another name."
+                    f"{target}: exists; give ", FORCE, " to replace it, or choose another name."
                 ) from None
             os.replace(tmp, target)
 

@@ -249,12 +249,33 @@ def warn(message: str) -> None:
     )
 
 
-def fail(message: str, code: int = 2) -> typer.Exit:
-    """Print a one-line error in red on stderr; return the Exit to raise."""
+# The library's settings as the command line says them: an error that names a setting (the
+# one at fault, or the one that fixes it) is worded with its flag (phongcalc.errors.Setting).
+FLAGS = {"precision": "--precision", "force": "--force", "answer": "--answer"}
+
+
+def said(error, words: dict[str, str] | None = None) -> str:
+    """A library error in the command line's words: each setting it names said as its flag
+    (``choose --precision mp:50 or float64``), and as ``words`` says where a command words
+    more (``solve``'s own list of precisions).
+
+    >>> from phongcalc.errors import PRECISION, PhongError
+    >>> said(PhongError("exact: out of reach; choose ", PRECISION, " mp:50 or float64."))
+    'exact: out of reach; choose --precision mp:50 or float64.'
+    """
+    return error.worded(FLAGS | (words or {}))
+
+
+def fail(message, code: int = 2) -> typer.Exit:
+    """Print a one-line error in red on stderr (a message, or a library error in the command
+    line's words: :func:`said`); return the Exit to raise."""
     from rich.console import Console
 
+    from phongcalc.errors import PhongError
     from phongcalc.printers.escape import terminal
 
+    if isinstance(message, PhongError):
+        message = said(message)
     console = Console(stderr=True, highlight=False, soft_wrap=True)
     console.print(terminal(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
     return typer.Exit(code)

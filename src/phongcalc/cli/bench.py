@@ -68,7 +68,7 @@ def parse_sizes(text: str) -> tuple[int, ...]:
         try:
             check_memory(None, s, "solve", f"--sizes {s}")
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
     return sizes
 
 
@@ -148,7 +148,7 @@ def bench(
         if plot is not None:
             outputs.plan([plot])  # refused before the long run, not after
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     from phongcalc.progress import working  # a line on a terminal only
 
     with working(f"bench: every precision on {problems}, sizes {sizes}"):
@@ -159,7 +159,7 @@ def bench(
         try:
             outputs.write_with(plot, lambda tmp: draw(report, tmp))
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
     from phongcalc.printers.base import printer_for
 
     show(printer_for(format.value).doprint(report))

@@ -143,7 +143,7 @@ def check(
             if out is not None:
                 outputs.plan([out])
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
         return grade_file(None, answers, key, tolerance, out, key_file=file)
     try:
         if out is not None:
@@ -162,10 +162,11 @@ def check(
             diffuse=diffuse, R_hat=R_hat, H_hat=H_hat, R_dot_V=R_dot_V, N_dot_H=N_dot_H,
             spec_factor=spec_factor, specular=specular,
         )
-        verdict = check_answers(problem, str(file), steps, STEP_FLAGS, answer, key, tolerance,
+        places = STEP_FLAGS | {"answer": "--answer"}
+        verdict = check_answers(problem, str(file), steps, places, answer, key, tolerance,
                                 light - 1)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     show(printer_for(format).doprint(verdict))
     raise typer.Exit(verdict.exit_status)
 
@@ -218,7 +219,7 @@ def grade_file(
         with working(f"grading {answers}"):
             report = grade_class(answers, key, tolerance, problem, key_file)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     show(printer_for("text").doprint(report))
     errors = report.unread
     for u in errors[:20]:
@@ -232,7 +233,7 @@ def grade_file(
         try:
             current().write_text(out, body)
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
         console().print(Text(f"Wrote {terminal(str(out))}.", style="dim"))
     raise typer.Exit(report.exit_status)
 

@@ -44,7 +44,7 @@ def compare(
     try:
         table = compare_table(problem, str(file))
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     sys.stdout.write(printer_for(format.value, width=terminal_width()).doprint(table))
 
 

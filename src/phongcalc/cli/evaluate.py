@@ -86,9 +86,9 @@ def eval_(
         try:
             return show_all_precisions([problem_from_flags(flags)], format.value)
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
     try:
         outcome = solve_point(problem_from_flags(flags), precision)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     emit([outcome], format)

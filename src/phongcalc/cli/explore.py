@@ -47,7 +47,7 @@ def explore(
     try:
         scene = Scene.open(resolve(problem))
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     if not (sys.stdin.isatty() and sys.stdout.isatty()):
         raise fail("explore: needs a terminal (stdin and stdout are not one); run it in one.")
     from phongcalc.explore.app import ExploreApp

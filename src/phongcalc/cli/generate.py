@@ -64,7 +64,7 @@ def generate(
     except UnicodeDecodeError:
         raise fail(f"{roster}: not UTF-8 text; save the roster as UTF-8.") from None
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     if count is None:
         count = len(ids) if ids else 1
     if count < 1:
@@ -86,7 +86,7 @@ def generate(
 
             written += [compile_pdf(p) for p in written if p.name.endswith("-question.tex")]
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     except OSError as exc:
         raise fail(f"{out}: cannot write there ({exc.strerror}); choose another folder.") from None
     for path in written:

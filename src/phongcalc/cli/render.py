@@ -104,7 +104,7 @@ def render(
     try:
         back = parse_background(background)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     if size > MAX_SIZE:
         raise fail(f"--size {size} is too large; give at most {MAX_SIZE} pixels a side.")
     outputs = begin(force, reads=[file, mesh])
@@ -117,7 +117,7 @@ def render(
             if out is not None:
                 outputs.write_with(out, lambda tmp: write_png(rgb, tmp))
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     if out is None:
         show_preview(rgb)
     else:

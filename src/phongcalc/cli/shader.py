@@ -39,7 +39,7 @@ def load(path: Path):
     try:
         return load_problem(path)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
 
 
 @app.command()
@@ -71,5 +71,5 @@ def shader(
     try:
         program = shader_program(problem, effect.value)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     sys.stdout.write(LISTINGS[format.value](program))

@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import app, fail, problem_argument, warn
+from phongcalc.cli.base import app, fail, problem_argument, said, warn
 from phongcalc.errors import PhongError
 
 
@@ -74,14 +74,14 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
 
 
 def check_precision(precision: str) -> None:
-    from phongcalc.model.arith import arith_for
+    from phongcalc.model.arith import PRECISIONS, arith_for
 
     if precision in ("all", "float64", "exact"):  # no backend made: numpy, sympy stay out
         return
     try:
         arith_for(precision)
-    except PhongError as exc:
-        raise fail(str(exc)) from None
+    except PhongError as exc:  # solve's and eval's --precision also take "all"
+        raise fail(said(exc, {"precision choices": ", ".join((*PRECISIONS, "all"))})) from None
 
 
 @app.command()
@@ -148,14 +148,14 @@ def solve(
     try:
         outputs.plan([p for p in (out, plot, csv) if p is not None])  # refused before solving
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     if precision == "all":  # one table of every precision (cli/bench.py)
         from phongcalc.cli.bench import show_all_precisions
 
         try:
             return show_all_precisions([load_problem(path) for path in files], format.value)
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
     from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     outcomes, failed = [], False
@@ -164,7 +164,7 @@ def solve(
             with working(f"solving {path} ({precision})"):
                 outcomes.append(solve_problem(load_problem(path), precision))
         except PhongError as exc:
-            outcomes.append(Failure(str(path), str(exc)))
+            outcomes.append(Failure(str(path), said(exc)))
             failed = True
     shown = (
         outcomes
@@ -175,14 +175,14 @@ def solve(
         try:
             emit(shown, format, out, outputs)
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
     if plot or csv:  # a sweep's figure and numbers (cli/render.py)
         from phongcalc.cli.render import write_sweep_outputs
 
         try:
             write_sweep_outputs(outcomes, plot, csv, outputs)
         except PhongError as exc:
-            raise fail(str(exc)) from None
+            raise fail(exc) from None
     for outcome in outcomes:
         if isinstance(outcome, Failure):
             fail(outcome.error)

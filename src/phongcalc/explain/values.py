@@ -95,8 +95,8 @@ class Formatter:
                 texts = [exact_text(p) for p in parts]
             except ValueError:  # an integer beyond Python's 4300-digit str limit
                 raise PrecisionError(
-                    "exact: a value has more than 4300 digits, beyond a readable derivation; "
-                    "choose --precision mp:50 or float64."
+                    "exact: a value has more than 4300 digits, beyond a readable derivation",
+                    instead="mp:50 or float64",
                 ) from None
             if fast:
                 latexes = [p.latex() for p in parts]

@@ -173,7 +173,7 @@ def given(
 ) -> Given:
     """A student's value for ``key``: three numbers, or one (a scalar, or a colour's every lit
     channel, see :func:`spread`)."""
-    place = place or f"--{key.replace('_', '-')}"
+    place = place or key
     parts = number_texts(text, place, FIXES[KINDS[key]])
     numbers = numbers_of(parts, text, place)
     stated = stated_rounding(parts)

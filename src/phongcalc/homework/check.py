@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from phongcalc.errors import ProblemError
+from phongcalc.errors import ANSWER, ProblemError
 from phongcalc.homework.answers import (  # noqa: F401 (the module's names before the split)
     KINDS,
     SYMBOLS,
@@ -68,8 +68,9 @@ def check_answers(
     light: int = 0,
 ) -> CheckVerdict:
     """Check the answers a student gave: ``steps`` maps a step key to its text (or None: not
-    given), ``places`` a step key to where it was given (``--N-dot-L``), ``answer`` is the final
-    colour (``answer_key``: ``I`` or ``I_unclamped``) and ``light`` counts from 0.
+    given), ``places`` a step key (and ``"answer"``) to where it was given, in the caller's terms
+    (the CLI's flags: ``--N-dot-L``; else the key), ``answer`` is the final colour
+    (``answer_key``: ``I`` or ``I_unclamped``) and ``light`` counts from 0.
 
     >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
@@ -87,9 +88,9 @@ def check_answers(
         given(key, text, tol, light, places[key]) for key, text in steps.items() if text is not None
     ]
     if answer is not None:
-        givens.append(given(answer_key, answer, tol, place="--answer"))
+        givens.append(given(answer_key, answer, tol, place=places.get("answer", "answer")))
     if not givens:
         raise ProblemError(
-            "check: nothing to check; give --answer r,g,b (or an intermediate value)."
+            "check: nothing to check; give ", ANSWER, " r,g,b (or an intermediate value)."
         )
     return CheckVerdict(file, check(problem, givens))

@@ -528,7 +528,7 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
     with working("a certified value instead (mpmath, until two evaluations agree)"):
         reference, failed = reference_shading(problem)
     if reference is None:
-        raise PrecisionError(f"exact: {why}, and {failed}; choose --precision mp:50 or float64.")
+        raise PrecisionError(f"exact: {why}, and {failed}", instead="mp:50 or float64")
     digits = reference.arith.digits
     note = (
         f"exact: {why}; shown instead: mpmath at {digits} digits, which agrees with a "

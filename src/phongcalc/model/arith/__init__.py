@@ -20,7 +20,7 @@ so no caller probes a backend's type.
 
 from __future__ import annotations
 
-from phongcalc.errors import PhongError
+from phongcalc.errors import PRECISION_NAMED, Setting, SettingError
 from phongcalc.model.arith.base import (
     RATIONAL_COSINES,
     Arith,
@@ -35,6 +35,8 @@ __all__ = [
 ]
 
 PRECISIONS = ("exact", "mp:DIGITS", "float64", "float32", "float16")
+# The list a message offers (the CLI's --precision takes "all" too, and says so).
+PRECISION_CHOICES = Setting("precision choices", ", ".join(PRECISIONS))
 
 
 def _exact(_=None):
@@ -101,20 +103,23 @@ def arith_for(precision: str):
 
     >>> arith_for("float32").name, arith_for("mp:30").name, arith_for("float64").name
     ('float32', 'mp:30', 'float64')
+    >>> arith_for("float8")
+    Traceback (most recent call last):
+    phongcalc.errors.SettingError: precision "float8" is not supported; choose one of exact, \
+mp:DIGITS, float64, float32, float16.
     """
-    if precision in PRECISIONS:  # the names a user may give (the others are the model's own)
+    if precision in PRECISIONS and precision in ARITHMETICS:  # a name a user may give
         return ARITHMETICS[precision]()
     family, colon, digits = precision.partition(":")
     if family == "mp" and colon:
         if digits.isdigit() and 5 <= int(digits) <= 10000:
             return ARITHMETICS[family](int(digits))
-        raise PhongError(
-            f'--precision "{precision}" needs a digit count from 5 to 10000; write mp:DIGITS, '
-            "e.g. mp:50."
+        raise SettingError(
+            PRECISION_NAMED,
+            f' "{precision}" needs a digit count from 5 to 10000; write mp:DIGITS, e.g. mp:50.',
         )
-    raise PhongError(
-        f'--precision "{precision}" is not supported; choose one of exact, mp:DIGITS, '
-        "float64, float32, float16, all."
+    raise SettingError(
+        PRECISION_NAMED, f' "{precision}" is not supported; choose one of ', PRECISION_CHOICES, "."
     )
 
 

@@ -42,8 +42,8 @@ def sympy_limits(name: str):
         yield
     except ValueError:
         raise PrecisionError(
-            f"{name}: sympy cannot simplify the square roots of numbers this large; "
-            "choose --precision mp:50 or float64."
+            f"{name}: sympy cannot simplify the square roots of numbers this large",
+            instead="mp:50 or float64",
         ) from None
 
 
@@ -253,8 +253,8 @@ class ExactArith(TupleArith):
         if isinstance(x, self.sp.Rational) and significant_digits(x) > MAX_ROOT_DIGITS:
             raise PrecisionError(
                 f"{self.name}: the square root of a {significant_digits(x)}-digit number "
-                f"(more than {MAX_ROOT_DIGITS}) is beyond sympy in reasonable time; "
-                "choose --precision mp:50 or float64."
+                f"(more than {MAX_ROOT_DIGITS}) is beyond sympy in reasonable time",
+                instead="mp:50 or float64",
             )
         with sympy_limits(self.name):
             return self.sp.sqrt(x)
