@@ -9,18 +9,24 @@ with the CLI's table of flags, ``phongcalc.cli.base.FLAGS``). The library never 
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass
 
-
-@dataclass(frozen=True)
 class Setting:
     """A setting of the call, as a message names it: ``name`` is the library's keyword
     (``precision``, ``force``), ``said`` the library's words for it in a sentence (``the
-    precision``, ``force=True``); a caller with other words for it (a flag) gives them by name."""
+    precision``, ``force=True``); a caller with other words for it (a flag) gives them by name.
 
-    name: str
-    said: str
+    A plain class, not a dataclass: every command imports this module, ``--help`` included, and
+    nothing else on that path loads :mod:`dataclasses` (the module imports nothing).
+    """
+
+    __slots__ = ("name", "said")
+
+    def __init__(self, name: str, said: str):
+        self.name = name
+        self.said = said
+
+    def __repr__(self) -> str:
+        return f"Setting({self.name!r}, {self.said!r})"
 
 
 PRECISION = Setting("precision", "the precision")  # shade(p, precision=...), solve(..., precision)
@@ -43,19 +49,19 @@ class PhongError(Exception):
 
     def __init__(self, *parts: str | Setting):
         self.parts = parts
-        super().__init__("".join(p if isinstance(p, str) else p.said for p in parts))
+        super().__init__("".join(p.said if isinstance(p, Setting) else str(p) for p in parts))
 
-    def worded(self, words: Mapping[str, str]) -> str:
+    def worded(self, words: dict[str, str]) -> str:
         """The message with each setting said as ``words`` says it (by the setting's name), the
         library's words where ``words`` has none."""
         return "".join(
-            p if isinstance(p, str) else words.get(p.name, p.said) for p in self.parts
+            words.get(p.name, p.said) if isinstance(p, Setting) else str(p) for p in self.parts
         )
 
     def renamed(self, old: str, new: str) -> PhongError:
         """The same error (type and settings) with ``old`` read as ``new`` in its text: a
         temporary file's name as the file it stands for (:mod:`phongcalc.output`)."""
-        parts = [p.replace(old, new) if isinstance(p, str) else p for p in self.parts]
+        parts = [p if isinstance(p, Setting) else str(p).replace(old, new) for p in self.parts]
         error = type(self).__new__(type(self))
         PhongError.__init__(error, *parts)
         error.__dict__.update({k: v for k, v in self.__dict__.items() if k != "parts"})
