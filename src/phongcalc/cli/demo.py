@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import app, fail, problem_argument, said, whole_number
+from phongcalc.cli.base import app, fail, problem_argument, whole_number
 from phongcalc.errors import PhongError
 from phongcalc.printers.escape import terminal
 
@@ -73,7 +73,7 @@ def demo(
         outputs = begin(force, reads=[file])
         page = write_demo(problem, out, three, outputs)
     except NotThreeError as exc:
-        raise fail(f"--three {said(exc)}") from None  # the folder the flag gave
+        raise fail(f"--three {exc}") from None  # the folder the flag gave
     except PhongError as exc:
         raise fail(exc) from None
     import shlex

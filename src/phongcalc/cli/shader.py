@@ -39,7 +39,7 @@ def load(path: Path):
     try:
         return load_problem(path)
     except PhongError as exc:
-        raise fail(exc) from None
+        raise fail(str(exc)) from None
 
 
 @app.command()
