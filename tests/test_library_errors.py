@@ -152,3 +152,20 @@ def test_an_error_without_settings_reads_the_same_everywhere():
     error = PhongError("plain: nothing to word.")
     assert str(error) == said(error) == "plain: nothing to word."
     assert error.args == ("plain: nothing to word.",)
+
+
+def test_a_failure_in_solves_json_says_the_flag(monkeypatch):
+    """solve's record of a file that failed holds the command line's words, as its stderr."""
+    import json
+
+    import phongcalc.api
+
+    def out_of_reach(problem, precision):
+        raise PrecisionError("exact: out of reach", instead="mp:50 or float64")
+
+    monkeypatch.setattr(phongcalc.api, "solve_problem", out_of_reach)
+    result = runner.invoke(app, ["solve", str(POINT_P), "--format", "json"])
+    assert result.exit_code == 2
+    line = "exact: out of reach; choose --precision mp:50 or float64."
+    assert json.loads(result.stdout)[0]["error"] == line
+    assert result.stderr.strip() == line
