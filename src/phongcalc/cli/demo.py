@@ -65,7 +65,7 @@ def demo(
     except NotThreeError as exc:
         raise fail(f"--three {exc}") from None  # the folder the flag gave
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     import shlex
 
     shown = terminal(shlex.quote(str(out)))

@@ -52,5 +52,5 @@ def shader(
     try:
         program = shader_program(problem, effect.value)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
     sys.stdout.write(LISTINGS[format.value](program))
