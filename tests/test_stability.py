@@ -1,12 +1,8 @@
 """Hard cases stay numerically stable: every precision against an independent mpmath reference.
 
-The reference (:func:`reference`) is a direct evaluation of the lecture's formula,
-
-    I = I_a·k_a + Σ_L [ I_L·k_d·max(0, N̂·L̂) + I_L·k_s·max(0, R̂·V̂)^n ],  R̂ = 2N̂(N̂·L̂) − L̂
-
-in mpmath at 60 significant digits from the exact decimal inputs, written here without any of
-phongcalc's code; its signs (the max guards, the gate) are the signs of the exact rational dot
-products N·L and r·V, r = 2(N·L)N − (N·N)L.
+The reference (:func:`reference`) is the shared oracle, ``tests/oracle.py``: the lecture's
+formula in mpmath at 60 significant digits from the exact decimal inputs, written without any of
+phongcalc's code, its signs (the max guards, the gate) decided on the exact rational dot products.
 
 Tolerances follow the error model of ``docs/numerics.md``: with u the unit roundoff of the
 precision (2⁻⁵³, 2⁻²⁴, 2⁻¹¹; 10⁻⁴⁹ for mp:50), a cosine is within K·u absolutely, the ambient
@@ -22,18 +18,16 @@ from __future__ import annotations
 from decimal import Decimal, localcontext
 from fractions import Fraction
 
-import mpmath
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import oracle
 from phongcalc.errors import PrecisionError
 from phongcalc.input.toml import Where, problem_from_mapping
 from phongcalc.model.engine import shade, shade_points
 
-CTX = mpmath.MPContext()
-CTX.dps = 60
 K = 8
 UNIT_ROUNDOFF = {"float64": 2.0**-53, "float32": 2.0**-24, "float16": 2.0**-11, "mp:50": 1e-49}
 PRECISIONS = tuple(UNIT_ROUNDOFF)
@@ -155,89 +149,34 @@ HARD = {
 }
 
 
-# The reference: the formula evaluated directly, at 60 digits ----------------------------------
-def mpf(q: Fraction):
-    return CTX.mpf(q.numerator) / q.denominator
-
-
-def unit(v):
-    w = [mpf(x) for x in v]
-    length = CTX.sqrt(CTX.fsum(x * x for x in w))
-    return [x / length for x in w]
-
-
-def mdot(a, b):
-    return CTX.fsum(x * y for x, y in zip(a, b, strict=True))
-
-
-def exact_dot(a, b) -> Fraction:
-    return sum((x * y for x, y in zip(a, b, strict=True)), Fraction(0))
-
-
-def sign(q) -> int:
-    return (q > 0) - (q < 0)
-
-
+# The reference: tests/oracle.py (the model at 60 digits), with the error model's tolerances ----
 def reference(p, u=2.0**-53):
-    """Per channel I_unclamped and its tolerance, and per light (N̂·L̂, factor, its tolerance)."""
-    N_hat, V_hat = unit(p.N), unit(p.V)
-    n = mpf(p.n)
-    I = [mpf(a) * mpf(k) for a, k in zip(p.I_a, p.k_a, strict=True)]
-    Ku = CTX.mpf(K * u)
-    tol = [Ku * x for x in I]
+    """Per channel I_unclamped and its tolerance, and per light (N̂·L̂, factor, its tolerance).
+
+    The values are the oracle's (:func:`oracle.shade`, 60 digits from the exact inputs); the
+    tolerances are this file's error model (K·u per term, plus the factor's sensitivity).
+    """
+    mp = oracle.mp
+    truth, exact = oracle.shade(p), oracle.from_problem(p)
+    Ku = mp.mpf(K * u)
+    tol = [Ku * x for x in truth.ambient]
     lights = []
-    for light in p.lights:
-        L = p.light_vector(light)
-        L_hat = unit(L)
-        NL_sign = sign(exact_dot(p.N, L))
-        NL = mdot(N_hat, L_hat) if NL_sign else CTX.mpf(0)
-        if p.model == "phong":
-            R_hat = [2 * a * NL - b for a, b in zip(N_hat, L_hat, strict=True)]
-            s = mdot(R_hat, V_hat)
-            r = [
-                2 * exact_dot(p.N, L) * a - exact_dot(p.N, p.N) * b
-                for a, b in zip(p.N, L, strict=True)
-            ]
-            s_sign = sign(exact_dot(r, p.V))
-        else:
-            H = [a + b for a, b in zip(L_hat, V_hat, strict=True)]
-            opposite = exact_dot(L, p.V) < 0 and all(
-                x == 0
-                for x in (
-                    L[1] * p.V[2] - L[2] * p.V[1],
-                    L[2] * p.V[0] - L[0] * p.V[2],
-                    L[0] * p.V[1] - L[1] * p.V[0],
-                )
-            )
-            if opposite:  # Ĥ undefined: phongcalc's stated convention is N̂·Ĥ = 0
-                s, s_sign = CTX.mpf(0), 0
-            else:
-                length = CTX.sqrt(mdot(H, H))
-                s = mdot(N_hat, [h / length for h in H])
-                s_sign = sign(s)
-        s = min(s, CTX.mpf(1))
+    for light, lamp, rec in zip(p.lights, exact.lights, truth.lights, strict=True):
+        lit = oracle.exact_dot(exact.N, exact.light_vector(lamp)) > 0
+        s = min(rec.R_dot_V if p.model == "phong" else rec.N_dot_H, mp.mpf(1))
         d = 1 - s
-        if p.gate_specular and NL_sign <= 0:
-            factor = CTX.mpf(0)
-        elif p.n == 0:
-            factor = CTX.mpf(1)
-        elif s_sign <= 0:
-            factor = CTX.mpf(0)
-        else:
-            factor = CTX.power(s, n)
+        factor = rec.spec_factor
         factor_tol = Ku * factor
         if factor and p.n != 0:
-            ds = Ku * (CTX.sqrt(2 * abs(d)) + abs(d))
-            moved = [CTX.power(min(max(s + e, CTX.mpf(0)), CTX.mpf(1)), n) for e in (ds, -ds)]
+            n = oracle.mpf(p.n)
+            ds = Ku * (mp.sqrt(2 * abs(d)) + abs(d))
+            moved = [mp.power(min(max(s + e, mp.mpf(0)), mp.mpf(1)), n) for e in (ds, -ds)]
             factor_tol += max(abs(m - factor) for m in moved)
-        diffuse = max(NL, CTX.mpf(0)) if NL_sign > 0 else CTX.mpf(0)
         for c in range(3):
-            dterm = mpf(light.I_L[c]) * mpf(p.k_d[c]) * diffuse
-            sterm = mpf(light.I_L[c]) * mpf(p.k_s[c]) * factor
-            I[c] += dterm + sterm
-            tol[c] += Ku * dterm + mpf(light.I_L[c]) * mpf(p.k_s[c]) * factor_tol
-        lights.append(dict(N_dot_L=diffuse, factor=factor, factor_tol=factor_tol, s=s, d=d))
-    return dict(I=I, tol=tol, lights=lights)
+            tol[c] += Ku * rec.diffuse[c] + oracle.mpf(light.I_L[c] * p.k_s[c]) * factor_tol
+        NL = max(rec.N_dot_L, mp.mpf(0)) if lit else mp.mpf(0)
+        lights.append(dict(N_dot_L=NL, factor=factor, factor_tol=factor_tol, s=s, d=d))
+    return dict(I=truth.I_unclamped, tol=tol, lights=lights)
 
 
 def floats(x):
