@@ -10,10 +10,10 @@ import io
 import json
 from fractions import Fraction
 
-import mpmath
 import pytest
 from typer.testing import CliRunner
 
+import oracle
 from phongcalc.cli import app
 from phongcalc.homework.check import check, given, read_answers, reference_derivation
 from phongcalc.homework.mistakes import CATALOGUE, evaluate
@@ -81,19 +81,9 @@ def test_every_mistake_changes_and_is_recognised_on_the_two_light_scene():
 
 
 def test_two_light_scene_answer_is_right_in_mpmath():
-    """Independent of the engine, in 30 digits: 0.1 + 2·0.7·N̂·L̂₁ + 2·0.5·(R̂₁·V̂)⁴."""
-    mp = mpmath.mp
-    mp.dps = 30
-
-    def unit(v):
-        n = mp.sqrt(sum(mp.mpf(x) ** 2 for x in v))
-        return [mp.mpf(x) / n for x in v]
-
-    N, V, L1 = unit([3, -3, 1]), unit([0, -2, -3]), unit([1, -1, 1])
-    c = sum(a * b for a, b in zip(N, L1, strict=True))
-    R = [2 * n * c - l for n, l in zip(N, L1, strict=True)]
-    s = sum(a * b for a, b in zip(R, V, strict=True))
-    I = mp.mpf("0.1") + 2 * mp.mpf("0.7") * c + 2 * mp.mpf("0.5") * s**4  # light 2 is behind
+    """Independent of the engine (the shared oracle, 30 digits): 0.1 + 2·0.7·N̂·L̂₁ +
+    2·0.5·(R̂₁·V̂)⁴, light 2 behind the surface."""
+    I = oracle.shade(TWO_LIGHTS, digits=30).I_unclamped[0]
     ref = reference_derivation(load_problem(TWO_LIGHTS))
     assert ref.value("I_unclamped").decimal[0] == pytest.approx(float(I), abs=1e-12)
 
@@ -191,7 +181,7 @@ def test_public_example_unnormalized_vectors_23_for_3_716(tmp_path):
     path = scene(tmp_path, "unnormalized", UNNORMALIZED)
     ref = reference_derivation(load_problem(path))
     assert ref.value("I_unclamped").decimal[0] == pytest.approx(
-        float(mpmath.mpf("0.63") + 10 * mpmath.sqrt(42) / 21), abs=1e-12
+        float(oracle.mp.mpf("0.63") + 10 * oracle.mp.sqrt(42) / 21), abs=1e-12
     )
     result = run("check", path, "--answer", "23", "--unclamped")
     assert result.exit_code == 1

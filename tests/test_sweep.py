@@ -5,11 +5,11 @@ import json
 from dataclasses import replace
 from fractions import Fraction
 
-import mpmath
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+import oracle
 from phongcalc import load_problem, shade
 from phongcalc.answers.sweep import solve_sweep
 from phongcalc.cli import app
@@ -23,22 +23,13 @@ Q9 = "problems/q09-grey-world-sweep.toml"
 
 
 def q9_by_hand(x: float):
-    """Lecture Q9, independently in mpmath: flat surface y = 0, N = ⟨0, 1, 0⟩, light at
-    (−2, 2, 0), eye at (2, 2, 0), k_a = 0.1, k_d = k_s = 0.7, n = 100, all intensities 1."""
-    mp = mpmath.mp
-    mp.dps = 40
-    P = [mp.mpf(x), 0, 0]
-    L = [mp.mpf(-2) - P[0], 2, 0]
-    V = [mp.mpf(2) - P[0], 2, 0]
-    lL, lV = mp.sqrt(L[0] ** 2 + 4), mp.sqrt(V[0] ** 2 + 4)
-    N_dot_L = 2 / lL
-    # R̂ = 2N̂(N̂·L̂) − L̂ with N̂ = ⟨0, 1, 0⟩ mirrors the x component of L̂.
-    R = [-L[0] / lL, 2 / lL, 0]
-    R_dot_V = (R[0] * V[0] + R[1] * V[1]) / lV
-    ambient = mp.mpf("0.1")
-    diffuse = mp.mpf("0.7") * max(N_dot_L, 0)
-    specular = mp.mpf("0.7") * max(R_dot_V, 0) ** 100
-    return float(ambient), float(diffuse), float(specular), float(R_dot_V)
+    """Lecture Q9 from the shared oracle at 40 digits (the file read by tomllib, not the loader):
+    flat surface y = 0, N = ⟨0, 1, 0⟩, light at (−2, 2, 0), eye at (2, 2, 0), k_a = 0.1,
+    k_d = k_s = 0.7, n = 100, all intensities 1; the sample at P = (x, 0, 0)."""
+    truth = oracle.shade(oracle.from_toml(Q9).at((x, 0, 0)), digits=40)
+    [light] = truth.lights
+    terms = (truth.ambient[0], truth.diffuse[0], truth.specular[0], light.R_dot_V)
+    return tuple(float(v) for v in terms)
 
 
 # Canonical: the lecture's scene ---------------------------------------------------------------
