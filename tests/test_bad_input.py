@@ -23,6 +23,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 from typer.testing import CliRunner
@@ -61,6 +62,12 @@ def refused(result, *pieces, line=None, quiet_stdout=True, warnings=False):
     if quiet_stdout:
         assert result.stdout == "", result.stdout
     return got
+
+
+def finished(proc):
+    """A finished process as refused() reads a CliRunner result (its exit, stdout, stderr)."""
+    return SimpleNamespace(exit_code=proc.returncode, exception=None, stdout=proc.stdout,
+                           stderr=proc.stderr)
 
 
 def located(line: str, paths) -> bool:

@@ -18,6 +18,7 @@ import pytest
 from conftest import ROOT
 from test_bad_input import (
     DATA,
+    FLAGS,
     NUL,
     POINT_P,
     POINT_P_TEXT,
@@ -61,6 +62,7 @@ EYE_AT_P = ("eval", "--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.
             "--N", "0,0,1", "--P", "0,0,-10")
 SPOT = "I_L=1 position=0,0,1 spot_direction=0,0,-1 spot_cutoff=90.0000000000000000001"
 CHECK = ("check", POINT_P)
+P_FLAGS = ("eval", *(x for flag_value in FLAGS.items() for x in flag_value))  # point P
 P_ABS = str(ROOT / POINT_P)  # for the rows run in an empty folder
 
 
@@ -220,6 +222,15 @@ TABLE = [
     *[Case(f"check a {section}", ("check", path, "--answer", "1"),
            (f"[{section}] problems cannot be checked",))
       for path, section in [(SWEEP, "sweep"), (SPHERE, "sphere")]],
+    # check: the options of one answer (these rows were tests/test_check.py's).
+    *[Case(f"check {' '.join(args) or 'nothing'}", (*CHECK, *args), (piece,)) for args, piece in [
+        (["--answer", "one"], '--answer: "one" is not an answer'),
+        (["--N-hat", "1,2"], "--N-hat: "),
+        (["--N-dot-L", "1,2,3"], "--N-dot-L: N̂·L̂ is one number"),
+        ([], "nothing to check"),
+        (["--answer", "1", "--tolerance", "0"], "--tolerance 0 must be above 0"),
+        (["--answers", "a.csv", "--out", "r.txt"], "choose a file ending in .csv or .json"),
+    ]],
     # check: a class's CSV and an answer key.
     *[Case(f"CSV {kind}", (*CHECK, "--answers", path), (words,)) for kind, path, words in [
         ("device", "/dev/zero", "not a regular file"),  # read until memory ran out
@@ -266,6 +277,20 @@ TABLE = [
         (["check", P_ABS, "--answer", "1", "--light", "-5"], "--light -5"),
         (["check", P_ABS, "--answer", "1", "--light", "9" * 30], "--light"),
         (["demo", P_ABS, "--out", "x", "--port", "1.5"], "--port"),
+    ]],
+    # solve and eval: a file, a format, an option, a flag (these rows were tests/test_cli.py's).
+    *[Case(name, tuple(args), (piece,)) for name, args, piece in [
+        ("solve nope.toml", ["solve", "nope.toml"], "nope.toml: no such file; check the path."),
+        ("solve --format html", ["solve", POINT_P, "--format", "html"], "'html' is not one of"),
+        ("solve --formt", ["solve", POINT_P, "--formt", "json"], "No such option: --formt"),
+        ("solve --precision float8", ["solve", POINT_P, "--precision", "float8"],
+         '--precision "float8" is not supported'),
+        ("eval --light Il=2", [*P_FLAGS[:-2], "--light", "I_L=1,1,1 Il=2"], 'unknown key "Il"'),
+        ("eval --N 0,0,0", [*P_FLAGS, "--N", "0,0,0"], "--N has zero length"),
+        ("eval --n -1", [*P_FLAGS, "--n", "-1"], "--n is negative"),
+        ("eval --k-d nan", [*P_FLAGS, "--k-d", "nan"], "--k-d is NaN; give a finite number"),
+        ("eval --model lambert", [*P_FLAGS, "--model", "lambert"],
+         '--model is the string "lambert"'),
     ]],
     # Other commands' paths and counts.
     Case("list an empty folder", ("list", Tmp("x", "folder")),

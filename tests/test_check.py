@@ -18,6 +18,7 @@ from phongcalc.cli import app
 from phongcalc.homework.check import check, given, read_answers, reference_derivation
 from phongcalc.homework.mistakes import CATALOGUE, evaluate
 from phongcalc.input.toml import load_problem
+from test_bad_input import finished, refused
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -128,24 +129,6 @@ def test_first_wrong_step_is_the_earliest_in_the_derivation():
     assert result.exit_code == 1
     assert "First wrong step: R̂ (Reflect L̂ about N̂)" in result.output
     assert "R_negated" in result.output and "V_reversed" not in result.output
-
-
-@pytest.mark.parametrize(
-    "args, message",
-    [
-        (["--answer", "one"], '--answer: "one" is not an answer'),
-        (["--N-hat", "1,2"], "--N-hat: "),
-        (["--N-dot-L", "1,2,3"], "--N-dot-L: N̂·L̂ is one number"),
-        ([], "nothing to check"),
-        (["--answer", "1", "--tolerance", "0"], "--tolerance 0 must be above 0"),
-        (["--answers", "a.csv", "--out", "r.txt"], "choose a file ending in .csv or .json"),
-    ],
-)
-def test_bad_input_is_one_line_exit_2(args, message):
-    result = run("check", POINT_P, *args)
-    assert result.exit_code == 2
-    assert message in result.output
-    assert "Traceback" not in result.output
 
 
 def test_a_step_the_derivation_skips_is_not_checked():
@@ -382,8 +365,7 @@ def test_installed_console_script_checks_and_exits_1_when_wrong():
     assert "L_reversed" in proc.stdout and proc.stderr == ""
     proc = subprocess.run([exe, "check", POINT_P, "--answer", "1", "--light", "2"],
                           capture_output=True, text=True, cwd=ROOT, check=False)
-    assert proc.returncode == 2 and "has 1 light(s)" in proc.stderr
-    assert "Traceback" not in proc.stderr
+    refused(finished(proc), "has 1 light(s)")
 
 
 def test_one_row_report_is_the_array_report():

@@ -10,6 +10,7 @@ from typer.testing import CliRunner
 
 from conftest import PROBLEMS, ROOT
 from phongcalc.cli import app
+from test_bad_input import finished, refused
 
 runner = CliRunner()
 
@@ -91,34 +92,11 @@ def test_a_bad_file_among_good_ones_is_reported_and_the_others_solved(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text((ROOT / POINT_P).read_text().replace("N = [-2, 0, 2]", "N = [0, 0, 0]"))
     result = run("solve", str(bad), POINT_P, "-f", "json")
-    assert result.exit_code == 2
+    refused(result, '[geometry] "N" has zero length', quiet_stdout=False)
     objs = json.loads(result.stdout)
     assert objs[0] == {"file": str(bad), "error": objs[0]["error"]}
     assert '[geometry] "N" has zero length' in objs[0]["error"]
     assert objs[1]["I"] == [1.0, 1.0, 0.0]
-    assert result.stderr.count("\n") == 1 and "zero length" in result.stderr
-
-
-@pytest.mark.parametrize(
-    ("args", "message"),
-    [
-        (["solve", "nope.toml"], "nope.toml: no such file; check the path."),
-        (["solve", POINT_P, "--format", "html"], "'html' is not one of"),
-        (["solve", POINT_P, "--formt", "json"], "No such option: --formt"),
-        (["solve", POINT_P, "--precision", "float8"], '--precision "float8" is not supported'),
-        ([*POINT_P_FLAGS[:-2], "--light", "I_L=1,1,1 Il=2"], 'unknown key "Il"'),
-        ([*POINT_P_FLAGS, "--N", "0,0,0"], '--N has zero length'),
-        ([*POINT_P_FLAGS, "--n", "-1"], "--n is negative"),
-        ([*POINT_P_FLAGS, "--k-d", "nan"], "--k-d is NaN; give a finite number"),
-        ([*POINT_P_FLAGS, "--model", "lambert"], '--model is the string "lambert"'),
-    ],
-)
-def test_bad_input_gets_one_line_and_a_nonzero_exit(args, message):
-    result = run(*args)
-    assert result.exit_code == 2
-    assert message in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1
-    assert "Traceback" not in result.output
 
 
 def console_script():
@@ -138,8 +116,7 @@ def test_installed_console_script_solves_point_p():
 def test_installed_console_script_refuses_a_typo_in_one_line():
     proc = subprocess.run([console_script(), "solve", POINT_P, "--formt", "json"],
                           capture_output=True, text=True, cwd=ROOT, check=False)
-    assert proc.returncode == 2
-    [line] = proc.stderr.strip().splitlines()
+    line = refused(finished(proc))
     assert line.startswith("phongcalc solve: No such option: --formt (Possible options: ")
     assert "--format" in line.split("(", 1)[1]  # beside --force, which solve also has
     assert line.endswith("; see phongcalc solve --help.")
