@@ -271,7 +271,7 @@ TABLE = [
         (["bench", "--sizes", "256,"], '--sizes "256,"'),
         (["render", "s03-sphere-darkest", "--size", "0"], "--size"),
         (["render", "s03-sphere-darkest", "--size", "9" * 30], "--size"),
-        (["generate", P_ABS, "--count", "0"], "--count 0"),
+        (["generate", P_ABS, "--count", "0"], "--count 0 must be 1 or more"),
         (["generate", P_ABS, "--count", "9" * 30], "--count"),
         (["check", P_ABS, "--answer", "1", "--light", "0"], "--light 0"),
         (["check", P_ABS, "--answer", "1", "--light", "-5"], "--light -5"),
@@ -292,6 +292,27 @@ TABLE = [
         ("eval --model lambert", [*P_FLAGS, "--model", "lambert"],
          '--model is the string "lambert"'),
     ]],
+    # Every other command's own bad input (these rows were in the commands' test files).
+    Case("compare nope.toml", ("compare", "problems/nope.toml"), ("problems/nope.toml: no such",)),
+    Case("shader nope.toml", ("shader", "problems/nope.toml"), ("problems/nope.toml: no such",)),
+    Case("shader --effect phong", ("shader", POINT_P, "--effect", "phong"), ("--effect",)),
+    Case("demo --three .", ("demo", POINT_P, "--out", Tmp("p"), "--three", "."),
+         ("has no build/three.module.js",), absent=(0,)),
+    *[Case(f"render {short(args)}", ("render", *args), (piece,)) for args, piece in [
+        ([POINT_P], "has no [sphere]"),
+        ([SPHERE, "--size", "100000"], "--size 100000 is too large"),
+        ([SPHERE, "--mesh", "missing.obj"], "missing.obj: no such file"),
+    ]],
+    Case("render a bad OBJ", ("render", SPHERE, "--mesh", File("bad.obj", "v 0 0 0\nf 1 2 3\n")),
+         ("bad.obj:2: vertex index 2 is out of range",)),
+    Case("solve --plot without a sweep", ("solve", POINT_P, "--plot", Tmp("x.png")),
+         ("--plot needs exactly one sweep problem",), absent=(0,),
+         quiet_stdout=False),  # the point is solved and printed before --plot is refused
+    Case("solve -p float8 names all", ("solve", P_ABS, "-p", "float8"), ("all",)),
+    Case("bench --sizes big", ("bench", "--sizes", "big"), ("--sizes",)),
+    Case("check --format html", (*CHECK, "--answer", "1", "--format", "html"), ("--format",)),
+    *[Case(f"check {flag} on Phong", (*CHECK, flag, value), ("uses the Phong model",))
+      for flag, value in [("--H-hat", "0,0,1"), ("--N-dot-H", "1")]],
     # Other commands' paths and counts.
     Case("list an empty folder", ("list", Tmp("x", "folder")),
          ("holds no .toml problem files",)),  # was an empty table and exit 0

@@ -162,12 +162,6 @@ def test_cli_compare_text_and_json():
     assert data["conventions"][0]["I_unclamped"][0] == pytest.approx(0.62 + 0.3 * R2)
 
 
-def test_cli_compare_bad_file_is_one_line():
-    result = runner.invoke(app, ["compare", "problems/nope.toml"])
-    assert result.exit_code == 2
-    assert "Traceback" not in result.output
-
-
 # The record and its printers -------------------------------------------------------------------
 @pytest.mark.parametrize(
     "path",

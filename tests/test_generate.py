@@ -102,11 +102,6 @@ def test_sphere_variants_keep_the_geometry_and_vary_the_colours():
                 original.I_a, original.k_a, original.k_d, original.k_s)
 
 
-def test_bad_count_is_refused(tmp_path):
-    result = runner.invoke(app, ["generate", POINT_P, "--count", "0", "--out", str(tmp_path)])
-    assert result.exit_code == 2 and "--count 0 must be 1 or more" in result.output
-
-
 def test_sheets_and_key_are_records_the_printers_write(tmp_path):
     """A variant's question sheets and the class's key, as generate writes them, are the
     printers' output for a QuestionSheet and an AnswerKey record."""

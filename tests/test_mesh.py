@@ -9,6 +9,7 @@ from phongcalc.cli import app
 from phongcalc.input.obj import ObjError, parse_obj
 from phongcalc.pictures.image import render_sphere
 from phongcalc.pictures.mesh import mesh_geometry, render_mesh
+from test_bad_input import refused
 
 S03 = "problems/s03-sphere-darkest.toml"
 
@@ -178,14 +179,6 @@ def test_bad_obj_files_name_the_line(text, message):
     assert message in str(err.value) and "\n" not in str(err.value)
 
 
-def test_a_bad_obj_through_the_cli_is_one_red_line(tmp_path):
-    obj = tmp_path / "bad.obj"
-    obj.write_text("v 0 0 0\nf 1 2 3\n")
-    result = CliRunner().invoke(app, ["render", S03, "--mesh", str(obj)])
-    assert result.exit_code == 2 and "bad.obj:2: vertex index 2 is out of range" in result.output
-    assert "Traceback" not in result.output
-
-
 def test_a_mesh_needs_a_sphere_problem():
     """The library names the problem, not render's flag (issue 22: library errors name the
     problem); the command's own message is unchanged."""
@@ -196,11 +189,10 @@ def test_a_mesh_needs_a_sphere_problem():
     with pytest.raises(ProblemError, match=place):
         mesh_geometry(load_problem("problems/q08-point-p.toml"), mesh, 8)
     result = CliRunner().invoke(app, ["render", "problems/q08-point-p.toml", "--mesh", "teapot"])
-    assert result.exit_code == 2
-    assert result.output == (
+    refused(result, line=(
         "problems/q08-point-p.toml: has no [sphere]; render needs a sphere problem (add [sphere] "
-        "center and radius).\n"
-    )
+        "center and radius)."
+    ))
 
 
 # The numpy reader against the line-by-line one: the same arrays, bit for bit, or the same

@@ -107,13 +107,6 @@ def test_eval_precision_all():
     assert "float16" in result.output
 
 
-def test_an_unknown_precision_names_all():
-    path = str(ROOT / "problems/q08-point-p.toml")
-    result = runner.invoke(app, ["solve", path, "-p", "float8"])
-    assert result.exit_code == 2
-    assert "all" in result.output and "Traceback" not in result.output
-
-
 def imported_by(*args: str) -> list[str]:
     """Which heavy modules a whole ``phongcalc ARGS`` process imports."""
     code = (
@@ -153,9 +146,3 @@ def test_bench_as_json_and_plot(tmp_path):
     assert all(s["robust_error"] < 1e-15 for s in robust.values())
     assert robust["P, vectors ×1e-200"]["obvious_error"] is None  # NaN in the obvious code
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-def test_bench_rejects_bad_sizes():
-    result = runner.invoke(app, ["bench", "--sizes", "big"])
-    assert result.exit_code == 2
-    assert "--sizes" in result.output and "Traceback" not in result.output

@@ -22,6 +22,7 @@ from phongcalc.errors import PhongError
 from phongcalc.gpu.demo import THREE_FILES, THREE_VERSION, demo_page
 from phongcalc.gpu.glsl import shader_program
 from phongcalc.input.toml import load_problem
+from test_bad_input import refused
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -207,8 +208,7 @@ def test_the_library_names_no_flag_and_the_cli_does(tmp_path):
         f"{path}: the n-dot-l shader needs a light; add a [[lights]] table."
     )
     result = runner.invoke(app, ["shader", str(path), "--effect", "n-dot-l"])
-    assert result.exit_code == 2
-    assert result.output == f"{path}: --effect n-dot-l needs a light; add a [[lights]] table.\n"
+    refused(result, line=f"{path}: --effect n-dot-l needs a light; add a [[lights]] table.")
 
 
 def test_a_folder_that_is_not_three_is_named_without_the_flag_by_the_library(tmp_path):
@@ -246,15 +246,6 @@ def test_cli_shader_glsl_prints_both_shaders_and_the_values():
     assert "// ---- vertex shader ----" in result.output
     assert "// ---- fragment shader ----" in result.output
     assert "//   L1 = [-10.0, 0.0, 0.0]" in result.output
-
-
-def test_cli_shader_bad_input_is_one_line():
-    result = runner.invoke(app, ["shader", "problems/nope.toml"])
-    assert result.exit_code == 2
-    assert "Traceback" not in result.output
-    result = runner.invoke(app, ["shader", POINT_P, "--effect", "phong"])
-    assert result.exit_code == 2
-    assert len(result.output.strip().splitlines()) == 1
 
 
 def test_demo_page_carries_the_shader_the_teapot_and_an_import_map():
@@ -337,14 +328,6 @@ def test_cli_demo_with_a_local_three_copies_the_modules_the_page_imports(tmp_pat
             "three/addons/": "./three/examples/jsm/",
         }
     }
-
-
-def test_cli_demo_with_a_folder_that_is_not_three_is_one_line(tmp_path):
-    result = runner.invoke(app, ["demo", POINT_P, "--out", str(tmp_path / "p"), "--three", "."])
-    assert result.exit_code == 2
-    assert "has no build/three.module.js" in result.output
-    assert len(result.output.strip().splitlines()) == 1
-    assert not (tmp_path / "p").exists()
 
 
 def test_the_shader_command_loads_no_numpy():

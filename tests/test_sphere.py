@@ -17,6 +17,7 @@ from phongcalc.input.toml import Where, problem_from_mapping
 from phongcalc.model.samples import shadow_masks
 from phongcalc.pictures.image import camera_for, render_sphere, shade_sphere, sphere_geometry
 from phongcalc.problem import POINT
+from test_bad_input import finished, refused
 
 SPHERES = sorted((ROOT / "problems").glob("s*.toml"))
 S03, S04 = "problems/s03-sphere-darkest.toml", "problems/s04-sphere-brightest.toml"
@@ -192,20 +193,6 @@ def test_render_without_out_draws_half_blocks():
     assert result.output.count("▀") == 32
 
 
-@pytest.mark.parametrize(
-    "args, message",
-    [
-        (["problems/q08-point-p.toml"], "has no [sphere]"),
-        ([S03, "--size", "100000"], "--size 100000 is too large"),
-        ([S03, "--mesh", "missing.obj"], "missing.obj: no such file"),
-    ],
-)
-def test_render_errors_are_one_line(args, message):
-    result = CliRunner().invoke(app, ["render", *args])
-    assert result.exit_code == 2 and message in result.output
-    assert "Traceback" not in result.output
-
-
 # Known-bad input: strict [sphere] -------------------------------------------------------------
 @pytest.mark.parametrize(
     "kwargs, message",
@@ -336,5 +323,4 @@ def test_installed_console_script_renders_and_fails_in_one_line(tmp_path):
     )
     assert proc.returncode == 0 and out.read_bytes()[:4] == b"\x89PNG", proc.stderr
     proc = subprocess.run([exe, "render", S04, "--background", "2"], capture_output=True, text=True)
-    assert proc.returncode == 2 and proc.stdout == ""
-    assert proc.stderr.strip() == "--background is above 1; give r,g,b (or one grey) from 0 to 1."
+    refused(finished(proc), line="--background is above 1; give r,g,b (or one grey) from 0 to 1.")

@@ -111,14 +111,6 @@ def test_json_keeps_the_point_contract_and_adds_the_sweep():
     assert "mirror point" in names and obj["sweep"]["peak"]["x"] == 0
 
 
-def test_plot_needs_a_sweep(tmp_path):
-    png = tmp_path / "x.png"
-    result = CliRunner().invoke(app, ["solve", "problems/q08-point-p.toml", "--plot", str(png)])
-    assert result.exit_code == 2
-    assert "--plot needs exactly one sweep problem" in result.output
-    assert not png.exists()
-
-
 # Known-bad input: strict [sweep] ---------------------------------------------------------------
 def sweep_scene(sweep, geometry=None):
     data = {

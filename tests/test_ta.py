@@ -308,17 +308,6 @@ def test_check_json_for_one_right_answer():
     assert result.exit_code == 0
     obj = json.loads(result.output)
     assert obj["right"] is True and obj["mistakes"] == []
-    bad = run("check", POINT_P, "--answer", "1", "--format", "html")
-    assert bad.exit_code == 2 and "Traceback" not in bad.output
-
-
-@pytest.mark.parametrize("flag", ["--H-hat", "--N-dot-H"])
-def test_a_blinn_phong_step_on_a_phong_problem_is_a_usage_error(flag):
-    value = "0,0,1" if flag == "--H-hat" else "1"
-    result = run("check", POINT_P, flag, value)
-    assert result.exit_code == 2
-    assert "uses the Phong model" in result.output and "Traceback" not in result.output
-    assert "✗" not in result.output
 
 
 def test_a_title_is_text_on_the_sheets(tmp_path):
