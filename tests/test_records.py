@@ -13,6 +13,7 @@ from typer.testing import CliRunner
 
 from conftest import PROBLEMS
 from phongcalc.cli import app
+from test_bad_input import refused
 
 runner = CliRunner()
 
@@ -55,8 +56,7 @@ def test_list_reports_a_bad_file_in_every_format(tmp_path):
     (tmp_path / "bad.toml").write_text("[problem]\ntitle = 'x'\n")
     for fmt in ("text", "markdown", "json"):
         result = runner.invoke(app, ["list", str(tmp_path), "--format", fmt])
-        assert result.exit_code == 2
-        assert "missing section [ambient]" in result.stderr
+        refused(result, "missing section [ambient]", quiet_stdout=False)
     data = json.loads(runner.invoke(app, ["list", str(tmp_path), "-f", "json"]).stdout)
     assert [p["file"] for p in data["problems"]] == ["bad.toml", "good.toml"]
     assert "error" in data["problems"][0] and "error" not in data["problems"][1]

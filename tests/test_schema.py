@@ -8,6 +8,7 @@ from typer.testing import CliRunner
 
 from conftest import PROBLEMS
 from phongcalc.cli import app
+from test_bad_input import refused
 
 jsonschema = pytest.importorskip("jsonschema")
 SCHEMA = json.loads(Path("docs/schema/solve.schema.json").read_text(encoding="utf-8"))
@@ -32,7 +33,7 @@ def test_a_failure_follows_the_schema(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[problem]\ntitle = 'x'\n", encoding="utf-8")
     result = CliRunner().invoke(app, ["solve", str(bad), "--format", "json"])
-    assert result.exit_code == 2
+    refused(result, "missing section [ambient]", quiet_stdout=False)
     data = json.loads(result.stdout)
     jsonschema.validate(data, SCHEMA)
     assert "error" in data[0]
