@@ -308,6 +308,11 @@ TABLE = [
     Case("solve --plot without a sweep", ("solve", POINT_P, "--plot", Tmp("x.png")),
          ("--plot needs exactly one sweep problem",), absent=(0,),
          quiet_stdout=False),  # the point is solved and printed before --plot is refused
+    Case("explore an unknown name", ("explore", "nothing-like-it"),
+         ("no such file or bundled problem",)),
+    Case("explore a bad file", ("explore", File("bad.toml", '[problem]\ntitle = "x"\n')),
+         ("missing section [ambient]",)),
+    Case("explore on a pipe", ("explore", "q08"), ("needs a terminal",)),
     Case("solve -p float8 names all", ("solve", P_ABS, "-p", "float8"), ("all",)),
     Case("bench --sizes big", ("bench", "--sizes", "big"), ("--sizes",)),
     Case("check --format html", (*CHECK, "--answer", "1", "--format", "html"), ("--format",)),
