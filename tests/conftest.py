@@ -18,6 +18,17 @@ def at_root(monkeypatch):
     monkeypatch.chdir(ROOT)
 
 
+@pytest.fixture(autouse=True)
+def global_mpmath_precision_kept():
+    """No test leaves mpmath's global context at another precision for the tests after it in
+    the worker (use tests/oracle.py's own context, or ``mp.workdps``). mpmath is not imported
+    here: a test that never loads it has nothing to check."""
+    yield
+    mpmath = sys.modules.get("mpmath")
+    if mpmath is not None:
+        assert mpmath.mp.prec == 53, f"mpmath.mp left at {mpmath.mp.dps} digits"
+
+
 @functools.cache
 def command_of(app):
     """The click command ``CliRunner().invoke(app, …)`` runs: built once per app, as the console
