@@ -157,7 +157,8 @@ def reference(p, u=2.0**-53):
     tolerances are this file's error model (K·u per term, plus the factor's sensitivity).
     """
     mp = oracle.mp
-    truth, exact = oracle.shade(p), oracle.from_problem(p)
+    exact = oracle.from_problem(p)
+    truth = oracle.shade(exact)
     Ku = mp.mpf(K * u)
     tol = [Ku * x for x in truth.ambient]
     lights = []
