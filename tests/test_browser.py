@@ -316,7 +316,7 @@ def test_lecture_brightest_pixel_on_the_gpu(cross_check):
 def test_demo_page_runs(server, tmp_path):
     """``phongcalc demo --three`` (offline): the page compiles its shader for the sphere and the
     teapot and draws, from nothing but its own folder. (Point P's folder, served by phongcalc's
-    own server, is drawn in test_output_safety: one browser run fewer here.)"""
+    own server, is drawn in test_output_files: one browser run fewer here.)"""
     from typer.testing import CliRunner
 
     from phongcalc.cli import app
