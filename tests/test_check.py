@@ -10,14 +10,15 @@ import io
 import json
 from fractions import Fraction
 
-import mpmath
 import pytest
 from typer.testing import CliRunner
 
+import oracle
 from phongcalc.cli import app
 from phongcalc.homework.check import check, given, read_answers, reference_derivation
 from phongcalc.homework.mistakes import CATALOGUE, evaluate
 from phongcalc.input.toml import load_problem
+from test_bad_input import finished, refused
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
@@ -81,19 +82,9 @@ def test_every_mistake_changes_and_is_recognised_on_the_two_light_scene():
 
 
 def test_two_light_scene_answer_is_right_in_mpmath():
-    """Independent of the engine, in 30 digits: 0.1 + 2·0.7·N̂·L̂₁ + 2·0.5·(R̂₁·V̂)⁴."""
-    mp = mpmath.mp
-    mp.dps = 30
-
-    def unit(v):
-        n = mp.sqrt(sum(mp.mpf(x) ** 2 for x in v))
-        return [mp.mpf(x) / n for x in v]
-
-    N, V, L1 = unit([3, -3, 1]), unit([0, -2, -3]), unit([1, -1, 1])
-    c = sum(a * b for a, b in zip(N, L1, strict=True))
-    R = [2 * n * c - l for n, l in zip(N, L1, strict=True)]
-    s = sum(a * b for a, b in zip(R, V, strict=True))
-    I = mp.mpf("0.1") + 2 * mp.mpf("0.7") * c + 2 * mp.mpf("0.5") * s**4  # light 2 is behind
+    """Independent of the engine (the shared oracle, 30 digits): 0.1 + 2·0.7·N̂·L̂₁ +
+    2·0.5·(R̂₁·V̂)⁴, light 2 behind the surface."""
+    I = oracle.shade(TWO_LIGHTS, digits=30).I_unclamped[0]
     ref = reference_derivation(load_problem(TWO_LIGHTS))
     assert ref.value("I_unclamped").decimal[0] == pytest.approx(float(I), abs=1e-12)
 
@@ -140,24 +131,6 @@ def test_first_wrong_step_is_the_earliest_in_the_derivation():
     assert "R_negated" in result.output and "V_reversed" not in result.output
 
 
-@pytest.mark.parametrize(
-    "args, message",
-    [
-        (["--answer", "one"], '--answer: "one" is not an answer'),
-        (["--N-hat", "1,2"], "--N-hat: "),
-        (["--N-dot-L", "1,2,3"], "--N-dot-L: N̂·L̂ is one number"),
-        ([], "nothing to check"),
-        (["--answer", "1", "--tolerance", "0"], "--tolerance 0 must be above 0"),
-        (["--answers", "a.csv", "--out", "r.txt"], "choose a file ending in .csv or .json"),
-    ],
-)
-def test_bad_input_is_one_line_exit_2(args, message):
-    result = run("check", POINT_P, *args)
-    assert result.exit_code == 2
-    assert message in result.output
-    assert "Traceback" not in result.output
-
-
 def test_a_step_the_derivation_skips_is_not_checked():
     """Light 2 of the two-light scene is gated: its R̂ is never computed."""
     p = load_problem(TWO_LIGHTS)
@@ -191,7 +164,7 @@ def test_public_example_unnormalized_vectors_23_for_3_716(tmp_path):
     path = scene(tmp_path, "unnormalized", UNNORMALIZED)
     ref = reference_derivation(load_problem(path))
     assert ref.value("I_unclamped").decimal[0] == pytest.approx(
-        float(mpmath.mpf("0.63") + 10 * mpmath.sqrt(42) / 21), abs=1e-12
+        float(oracle.mp.mpf("0.63") + 10 * oracle.mp.sqrt(42) / 21), abs=1e-12
     )
     result = run("check", path, "--answer", "23", "--unclamped")
     assert result.exit_code == 1
@@ -392,8 +365,7 @@ def test_installed_console_script_checks_and_exits_1_when_wrong():
     assert "L_reversed" in proc.stdout and proc.stderr == ""
     proc = subprocess.run([exe, "check", POINT_P, "--answer", "1", "--light", "2"],
                           capture_output=True, text=True, cwd=ROOT, check=False)
-    assert proc.returncode == 2 and "has 1 light(s)" in proc.stderr
-    assert "Traceback" not in proc.stderr
+    refused(finished(proc), "has 1 light(s)")
 
 
 def test_one_row_report_is_the_array_report():
