@@ -55,9 +55,10 @@ class Variation:
 MODEL = Variation()
 
 
-@dataclass
+@dataclass(slots=True)
 class LightShading:
-    """Every value computed for one light (None where the plan did not call for it)."""
+    """Every value computed for one light (None where the plan did not call for it; slots:
+    one is made per light and point)."""
 
     index: int
     plan: LightPlan
@@ -78,7 +79,7 @@ class LightShading:
     specular: object = None
 
 
-@dataclass
+@dataclass(slots=True)
 class Shading:
     """Every intermediate value of one shading, in the arithmetic it was computed in."""
 
@@ -238,7 +239,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
         if lp.diffuse:
             # Diffuse: I_L·k_d·max(0, N̂·L̂).
             factor = rec.N_dot_L if scale is None else rec.N_dot_L * scale
-            rec.diffuse = ar.color_scale(ar.color_product(I_L, k_d, channels), factor, channels)
+            rec.diffuse = ar.color_scale_product(I_L, k_d, factor, channels)
             diffuse_sum = ar.color_add(diffuse_sum, rec.diffuse)
         if lp.specular:
             rec.spec_factor = specular_factor(problem, ar, rec, N_hat, V_hat, lit, n, variation)
@@ -249,7 +250,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
             if variation.exponent == "k_s":  # the mistake (k_s·R̂·V̂)^n
                 # k_s^n in the arithmetic: the exact Fraction (1/2)^(10^18) would not fit memory.
                 k = ar.color_of([ar.power(ar.scalar(x, "k_s"), n) for x in problem.k_s])
-            rec.specular = ar.color_scale(ar.color_product(I_L, k, channels), factor, channels)
+            rec.specular = ar.color_scale_product(I_L, k, factor, channels)
             specular_sum = ar.color_add(specular_sum, rec.specular)
     terms = [ambient, diffuse_sum, specular_sum]
     if variation.clamp_terms:
@@ -330,6 +331,7 @@ def specular_factor(
         elif facts.spec_sign == 0:
             gap = ar.one() + ar.zero(gap)
     dot_raw = ar.simplify(ar.one() - gap)
+    point = facts is not None  # one point: every decision below is a Python bool
     far = None
     if not ar.exact:
         # Far from the mirror direction (u·v < 1/2) the dot product itself is the accurate one:
@@ -337,7 +339,7 @@ def specular_factor(
         far = gap > 0.5
         if ar.any(far):
             direct = ar.dot_raw(u, v)
-            dot_raw = ar.choose(far, lambda: direct, lambda: dot_raw)
+            dot_raw = direct if point else ar.choose(far, lambda: direct, lambda: dot_raw)
         else:
             far = None
     if facts is not None and facts.half_undefined:
@@ -349,6 +351,12 @@ def specular_factor(
         # Ĥ undefined where L̂ = −V̂: normalize() gave the zero vector there, so N̂·Ĥ = 0.
         positive = ar.both(positive, ar.nonzero(rec.H_hat))
     rec.spec_dot = ar.mask(dot_raw, positive)
+    if point:  # ar.choose below, decided in Python (no closures: a point's cost is calls)
+        if not positive:
+            return ar.one() + ar.zero(dot_raw) if n == 0 else ar.zero(dot_raw)
+        if far is None:
+            return ar.power_one_minus(gap, n)
+        return ar.power(ar.max0(dot_raw), n)
     if far is None:
         near_power = lambda: ar.power_one_minus(gap, n)  # noqa: E731
     else:  # (u·v)^n = exp(n·log(u·v)) where u·v < 1/2, exp(n·log1p(−gap)) elsewhere

@@ -164,16 +164,17 @@ def plan_scene(problem: Problem, point: bool = True) -> Plan:
         I_Ls.append(I_L)
         light_plans.append(plan_light(problem, i, light, point, (I_L, k_d, k_s)))
     # A channel is computed where some product in it is nonzero (x·y ≠ 0 iff x ≠ 0 and y ≠ 0).
-    on = [I_a[0] and k_a[0], I_a[1] and k_a[1], I_a[2] and k_a[2]]
+    r, g, b = I_a[0] and k_a[0], I_a[1] and k_a[1], I_a[2] and k_a[2]
     needs_V = False
     for lp, I_L in zip(light_plans, I_Ls, strict=True):
         if not lp.included:
             continue
-        needs_V = needs_V or lp.specular
-        for c in range(3):
-            if I_L[c] and ((lp.diffuse and k_d[c]) or (lp.specular and k_s[c])):
-                on[c] = True
-    return Plan(ambient, tuple(light_plans), (on[0], on[1], on[2]), needs_V, problem)
+        diffuse, specular = lp.diffuse, lp.specular
+        needs_V = needs_V or specular
+        r = r or (I_L[0] and ((diffuse and k_d[0]) or (specular and k_s[0])))
+        g = g or (I_L[1] and ((diffuse and k_d[1]) or (specular and k_s[1])))
+        b = b or (I_L[2] and ((diffuse and k_d[2]) or (specular and k_s[2])))
+    return Plan(ambient, tuple(light_plans), (bool(r), bool(g), bool(b)), needs_V, problem)
 
 
 def reason_for(light_plans, attr: str) -> str:

@@ -76,6 +76,7 @@ class Arith(Protocol):
     # Colours: channels the plan leaves out stay zero.
     def color_product(self, a, b, channels=(True, True, True)): ...
     def color_scale(self, c, s, channels=(True, True, True)): ...
+    def color_scale_product(self, a, b, s, channels=(True, True, True)): ...  # s·(a ⊙ b)
     def color_add(self, a, b): ...
     def color_zero(self, shape=()): ...
     def color_clamp(self, c): ...
@@ -194,6 +195,10 @@ class TupleArith:
         return tuple(
             self.simplify(x * s) if on else self.zero() for x, on in zip(c, channels, strict=True)
         )
+
+    def color_scale_product(self, a, b, s, channels=(True, True, True)):
+        """s·(a ⊙ b): the colour a light's term scales (I_L ⊙ k_d by max(0, N̂·L̂))."""
+        return self.color_scale(self.color_product(a, b, channels), s, channels)
 
     def color_add(self, a, b):
         return tuple(self.simplify(x + y) for x, y in zip(a, b, strict=True))

@@ -277,14 +277,10 @@ class PyFloatArith(TupleArith):
         return [float64_text(c) for c in x] if isinstance(x, tuple) else [float64_text(x)]
 
     # Vectors ------------------------------------------------------------------------------
-    def normalize(self, v):
-        return normalize(v)
-
-    def norm(self, v):
-        return norm(v)
-
-    def dot_raw(self, u, v) -> float:
-        return dot2(u, v)
+    # The module's functions themselves (a static method: no second frame on a point's path).
+    normalize = staticmethod(normalize)
+    norm = staticmethod(norm)
+    dot_raw = staticmethod(dot2)
 
     def dot(self, u, v) -> float:
         """û·v̂ of unit vectors, clamped to [−1, 1] (rounding can carry it past)."""
@@ -312,7 +308,8 @@ class PyFloatArith(TupleArith):
 
     def reflect(self, L_hat, N_hat, N_dot_L):
         """R̂ = 2N̂(N̂·L̂) − L̂: the mirror of L̂ about N̂ (GLSL's reflect(−L̂, N̂)), renormalized."""
-        return normalize(self.reflect_raw(L_hat, N_hat, N_dot_L))
+        return normalize((2 * N_hat[0] * N_dot_L - L_hat[0], 2 * N_hat[1] * N_dot_L - L_hat[1],
+                          2 * N_hat[2] * N_dot_L - L_hat[2]))
 
     def reflect_raw(self, L, N, N_dot_L):
         return (2 * N[0] * N_dot_L - L[0], 2 * N[1] * N_dot_L - L[1], 2 * N[2] * N_dot_L - L[2])
@@ -394,6 +391,12 @@ class PyFloatArith(TupleArith):
     def color_scale(self, c, s, channels=(True, True, True)):
         r, g, b = channels
         return (s * c[0] if r else 0.0, s * c[1] if g else 0.0, s * c[2] if b else 0.0)
+
+    def color_scale_product(self, a, b, s, channels=(True, True, True)):
+        """color_scale(color_product(a, b), s): s·(a⊙b), one call."""
+        r, g, b_ = channels
+        return (s * (a[0] * b[0]) if r else 0.0, s * (a[1] * b[1]) if g else 0.0,
+                s * (a[2] * b[2]) if b_ else 0.0)
 
     def color_add(self, a, b):
         return (a[0] + b[0], a[1] + b[1], a[2] + b[2])

@@ -292,6 +292,10 @@ class FloatArith:
                 np.multiply(s, c[i], out=out[..., i])
         return out
 
+    def color_scale_product(self, a, b, s, channels=(True, True, True)):
+        """s·(a ⊙ b), as color_scale(color_product(a, b), s)."""
+        return self.color_scale(self.color_product(a, b, channels), s, channels)
+
     def color_add(self, a, b):
         return a + b
 
