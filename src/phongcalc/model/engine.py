@@ -255,7 +255,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
     terms = [ambient, diffuse_sum, specular_sum]
     if variation.clamp_terms:
         terms = [ar.color_clamp(t) for t in terms]
-    I_unclamped = ar.color_add(ar.color_add(terms[0], terms[1]), terms[2])
+    I_unclamped = ar.color_sum(*terms)  # (ambient + diffuse) + specular
     ar.check_finite(I_unclamped, "the colour")
     I = ar.color_clamp(I_unclamped) if variation.clamp else I_unclamped
     return Shading(
@@ -353,7 +353,7 @@ def specular_factor(
     rec.spec_dot = ar.mask(dot_raw, positive)
     if point:  # ar.choose below, decided in Python (no closures: a point's cost is calls)
         if not positive:
-            return ar.one() + ar.zero(dot_raw) if n == 0 else ar.zero(dot_raw)
+            return ar.one() + ar.zero(dot_raw) if not n else ar.zero(dot_raw)
         if far is None:
             return ar.power_one_minus(gap, n)
         return ar.power(ar.max0(dot_raw), n)

@@ -221,12 +221,12 @@ def plan_light(problem: Problem, i: int, light: Light, point: bool, masks=None) 
     gated = gate_changes = zero_power_zero = False
     if specular and problem.gate_specular and facts.N_dot_L_sign <= 0:
         gated = True
-        gate_changes = (facts.spec_sign or 0) > 0 or problem.n == 0
+        gate_changes = (facts.spec_sign or 0) > 0 or not problem.n
         specular = False
         specular_reason = (
             f"light {i + 1} is behind the surface (N̂·L̂ ≤ 0) and the specular gate is on"
         )
-    elif specular and problem.n == 0 and (facts.spec_sign or 0) <= 0:
+    elif specular and not problem.n and (facts.spec_sign or 0) <= 0:
         zero_power_zero = True
     return LightPlan(i, True, None, diffuse, diffuse_reason, specular, specular_reason,
                      attenuation, spotlight, False, facts, gated, gate_changes, zero_power_zero)
@@ -273,22 +273,22 @@ def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
     n0, n1, n2, _ = N
     l0, l1, l2, _ = L
     v0, v1, v2, _ = V
-    p0, p1, p2 = n0 * l0, n1 * l1, n2 * l2
-    NL = p0 + p1 + p2
-    aNL = abs(p0) + abs(p1) + abs(p2)
-    if not abs(NL) > 32 * U * aNL + 1e-300:
+    # |x·y| is |x|·|y| exactly (rounding is symmetric): each |component| is taken once.
+    an0, an1, an2, al0, al1, al2 = abs(n0), abs(n1), abs(n2), abs(l0), abs(l1), abs(l2)
+    av0, av1, av2 = abs(v0), abs(v1), abs(v2)
+    NL = n0 * l0 + n1 * l1 + n2 * l2
+    aNL = an0 * al0 + an1 * al1 + an2 * al2
+    if not (NL if NL >= 0 else -NL) > 32 * U * aNL + 1e-300:
         return None
     sNL = 1 if NL > 0 else -1
-    q0, q1, q2 = n0 * v0, n1 * v1, n2 * v2
-    NV = q0 + q1 + q2
-    aNV = abs(q0) + abs(q1) + abs(q2)
+    NV = n0 * v0 + n1 * v1 + n2 * v2
+    aNV = an0 * av0 + an1 * av1 + an2 * av2
     if problem.model == "phong":
         # The sign of R̂·V̂ is the sign of r·V = 2(N·L)(N·V) − (N·N)(L·V).
         NN = n0 * n0 + n1 * n1 + n2 * n2
-        w0, w1, w2 = l0 * v0, l1 * v1, l2 * v2
-        LV = w0 + w1 + w2
+        LV = l0 * v0 + l1 * v1 + l2 * v2
         rV = 2 * NL * NV - NN * LV
-        scale = 2 * aNL * aNV + NN * (abs(w0) + abs(w1) + abs(w2))
+        scale = 2 * aNL * aNV + NN * (al0 * av0 + al1 * av1 + al2 * av2)
         if not abs(rV) > 48 * U * scale + 1e-300:  # (underflow counts far below 1e-300)
             return None
         if rV < 0:
@@ -296,8 +296,8 @@ def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
         # R̂ = V̂ exactly only when r ∥ V: unless r×V is far from 0, the exact test.
         r0, r1, r2 = 2 * NL * n0 - NN * l0, 2 * NL * n1 - NN * l1, 2 * NL * n2 - NN * l2
         c = max(abs(r1 * v2 - r2 * v1), abs(r2 * v0 - r0 * v2), abs(r0 * v1 - r1 * v0))
-        size = 2 * aNL * max(abs(n0), abs(n1), abs(n2)) + NN * max(abs(l0), abs(l1), abs(l2))
-        if c <= 256 * U * size * max(abs(v0), abs(v1), abs(v2)) + 1e-300:
+        size = 2 * aNL * max(an0, an1, an2) + NN * max(al0, al1, al2)
+        if c <= 256 * U * size * max(av0, av1, av2) + 1e-300:
             return None
         return PointFacts(sNL, 1)
     # Blinn-Phong: N̂·Ĥ > 0 needs an exact look at Ĥ ∥ N̂ and at L̂ = −V̂; only the case where

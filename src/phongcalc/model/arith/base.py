@@ -78,6 +78,7 @@ class Arith(Protocol):
     def color_scale(self, c, s, channels=(True, True, True)): ...
     def color_scale_product(self, a, b, s, channels=(True, True, True)): ...  # s·(a ⊙ b)
     def color_add(self, a, b): ...
+    def color_sum(self, a, b, c): ...  # (a + b) + c
     def color_zero(self, shape=()): ...
     def color_clamp(self, c): ...
     def color_of(self, parts): ...  # a colour from three scalars
@@ -202,6 +203,10 @@ class TupleArith:
 
     def color_add(self, a, b):
         return tuple(self.simplify(x + y) for x, y in zip(a, b, strict=True))
+
+    def color_sum(self, a, b, c):
+        """(a + b) + c, in that order."""
+        return self.color_add(self.color_add(a, b), c)
 
     def color_zero(self, shape=()):
         return (self.zero(), self.zero(), self.zero())

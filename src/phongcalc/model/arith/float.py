@@ -401,6 +401,9 @@ class PyFloatArith(TupleArith):
     def color_add(self, a, b):
         return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
+    def color_sum(self, a, b, c):
+        return (a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2])
+
     def color_zero(self, shape=()):
         return (0.0, 0.0, 0.0)
 

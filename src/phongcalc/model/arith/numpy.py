@@ -299,6 +299,10 @@ class FloatArith:
     def color_add(self, a, b):
         return a + b
 
+    def color_sum(self, a, b, c):
+        """(a + b) + c, in that order."""
+        return self.color_add(self.color_add(a, b), c)
+
     def color_zero(self, shape=()):
         """Zeros of shape (..., 3), stored channel by channel so each channel is contiguous."""
         z = np.zeros((3,) + tuple(shape), dtype=self.dtype)
