@@ -189,8 +189,9 @@ def reason_for(light_plans, attr: str) -> str:
 def plan_light(problem: Problem, i: int, light: Light, point: bool, masks=None) -> LightPlan:
     """One light's part of the plan (``masks``: :func:`nonzero` of I_L, k_d and k_s)."""
     I_L, k_d, k_s = masks or (nonzero(light.I_L), nonzero(problem.k_d), nonzero(problem.k_s))
-    diffuse = not product_zero(I_L, k_d)
-    specular = not product_zero(I_L, k_s)
+    # product_zero(), written out: a point's plan asks it of every light.
+    diffuse = bool((I_L[0] and k_d[0]) or (I_L[1] and k_d[1]) or (I_L[2] and k_d[2]))
+    specular = bool((I_L[0] and k_s[0]) or (I_L[1] and k_s[1]) or (I_L[2] and k_s[2]))
     if not diffuse and not specular:
         why = (
             "k_d = k_s = 0"

@@ -54,7 +54,7 @@ def at_least_power_of_two(q: Fraction, k: int) -> bool:
     return num >= den << k if k >= 0 else num << -k >= den
 
 
-RECENT: dict[int, tuple] = {}  # id(v) → (v, direction_floats(v)) for the last few vectors
+RECENT: dict[int, tuple] = {}  # id(v) → (v, direction_floats(v), its x, y, z) for the last few
 
 
 def direction_floats(v):
@@ -72,7 +72,7 @@ def direction_floats(v):
     out = scaled_floats(v)
     if len(RECENT) >= 32:
         RECENT.clear()
-    RECENT[id(v)] = (v, out)
+    RECENT[id(v)] = (v, out, None if out is None else out[:3])
     return out
 
 
@@ -227,6 +227,9 @@ class PyFloatArith(TupleArith):
     def vector(self, v, direction: bool = True):
         """A vector from exact components; a direction is first scaled by a power of two."""
         if direction:
+            seen = RECENT.get(id(v))  # the plan's conversion of this very vector
+            if seen is not None and seen[0] is v and seen[2] is not None:
+                return seen[2]
             quick = direction_floats(v)
             if quick is not None:
                 return quick[:3]
@@ -370,12 +373,11 @@ class PyFloatArith(TupleArith):
         return 0.0 if x < 0 else 1.0 if x > 1 else x
 
     def check_finite(self, x, what: str):
-        values = x if isinstance(x, tuple) else (x,)
-        for c in values:
-            if c - c:  # inf − inf and NaN − NaN are NaN (true); a finite x − x is 0
-                raise PrecisionError(
-                    f"{self.name} overflowed computing {what}; choose a wider precision."
-                )
+        # inf − inf and NaN − NaN are NaN (true); a finite x − x is 0
+        if (x[0] - x[0]) or (x[1] - x[1]) or (x[2] - x[2]) if isinstance(x, tuple) else x - x:
+            raise PrecisionError(
+                f"{self.name} overflowed computing {what}; choose a wider precision."
+            )
         return x
 
     def cos_degrees(self, degrees: Fraction) -> float:
