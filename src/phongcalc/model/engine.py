@@ -55,10 +55,13 @@ class Variation:
 MODEL = Variation()
 
 
-@dataclass(slots=True)
+@dataclass(init=False)
 class LightShading:
-    """Every value computed for one light (None where the plan did not call for it; slots:
-    one is made per light and point)."""
+    """Every value computed for one light (None where the plan did not call for it).
+
+    One is made per light and point, so ``LightShading(index, plan)`` sets those two and the
+    loop sets what it computes; every other value reads as its class default, None.
+    """
 
     index: int
     plan: LightPlan
@@ -77,6 +80,10 @@ class LightShading:
     spec_gap: object = None  # 1 − R̂·V̂ (or 1 − N̂·Ĥ) as raised where the dot product is near 1
     diffuse: object = None
     specular: object = None
+
+    def __init__(self, index: int, plan: LightPlan):
+        self.index = index
+        self.plan = plan
 
 
 @dataclass(slots=True)
