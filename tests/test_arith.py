@@ -100,3 +100,22 @@ def test_the_shown_numbers_are_the_same_for_every_backend_of_a_point():
         s = shade(problem, ar)
         assert s.arith.floats(s.I) == pytest.approx(want, abs=1e-6), ar.name
     assert json.dumps(want) == "[1.0, 1.0, 0.0]"
+
+
+@pytest.mark.parametrize("name", sorted(set(ARITHMETICS) - {"exact"}))
+def test_fused_colour_operations_are_their_compositions(name):
+    """color_scale_product and color_sum (one call on a point's path) give what the two calls
+    they replace give, value for value and channel for channel."""
+    from fractions import Fraction
+
+    ar = made(name)
+    a = ar.color((Fraction(1, 3), Fraction(2, 7), Fraction(5, 11)))
+    b = ar.color((Fraction(3, 5), Fraction(0), Fraction(7, 9)))
+    c = ar.color((Fraction(1, 10), Fraction(1, 6), Fraction(2, 3)))
+    s = ar.scalar(Fraction(5, 13))
+    for channels in ((True, True, True), (True, False, True), (False, False, False)):
+        fused = ar.color_scale_product(a, b, s, channels)
+        composed = ar.color_scale(ar.color_product(a, b, channels), s, channels)
+        assert repr(ar.floats(fused)) == repr(ar.floats(composed)), channels
+    want = ar.color_add(ar.color_add(a, b), c)
+    assert repr(ar.floats(ar.color_sum(a, b, c))) == repr(ar.floats(want))
