@@ -280,10 +280,14 @@ class PyFloatArith(TupleArith):
         return [float64_text(c) for c in x] if isinstance(x, tuple) else [float64_text(x)]
 
     # Vectors ------------------------------------------------------------------------------
-    # The module's functions themselves (a static method: no second frame on a point's path).
-    normalize = staticmethod(normalize)
-    norm = staticmethod(norm)
-    dot_raw = staticmethod(dot2)
+    def normalize(self, v):
+        return normalize(v)
+
+    def norm(self, v):
+        return norm(v)
+
+    def dot_raw(self, u, v) -> float:
+        return dot2(u, v)
 
     def dot(self, u, v) -> float:
         """û·v̂ of unit vectors, clamped to [−1, 1] (rounding can carry it past)."""
