@@ -13,6 +13,11 @@ counts the waits for a core), each the median over interleaved rounds:
   Problem, so nothing is cached between calls);
 - ``shade numpy float64``: ``shade(problem, FloatArith("float64"))``, the same loop on numpy.
 
+Two rows split the clear-sign float64 point into its stages: ``plan_scene`` (the scene's plan
+and the point's sign facts, including the float conversion of N, L and V the backend then
+reuses) and ``shade_vectors`` (the loop itself, on vectors already converted); the rest of
+``shade`` is the call around them.
+
 The scenes are seeded random point scenes restricted to one directional light with clear signs
 (no grazing light, no exact mirror: the plan's float filter decides them), plus the same count
 with their signs left to the exact fallback in integers (N·L = 0 exactly).
@@ -37,9 +42,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from phongcalc.input.toml import Where, problem_from_mapping  # noqa: E402
+from phongcalc.model.arith import arith_for  # noqa: E402
 from phongcalc.model.arith.numpy import FloatArith  # noqa: E402
-from phongcalc.model.engine import shade  # noqa: E402
-from phongcalc.model.plan import filtered_facts  # noqa: E402
+from phongcalc.model.engine import shade, shade_vectors  # noqa: E402
+from phongcalc.model.plan import filtered_facts, plan_scene  # noqa: E402
 
 
 def bare(N, L, V, I_a, k_a, k_d, k_s, I_L, n):
@@ -123,12 +129,23 @@ def main() -> None:
     for p in clear + doubt:  # Python floats give numpy's colour on every one
         got, want = shade(p, "float64").I, tuple(float(x) for x in shade(p, numpy64).I)
         assert all(abs(a - b) <= 1e-12 for a, b in zip(got, want, strict=True)), (got, want)
+    py64 = arith_for("float64")
+    ready = []  # the loop's inputs, made once: shade_vectors alone is timed on them
+    for p in clear:
+        Ls = [py64.vector(p.light_vector(light)) for light in p.lights]
+        ready.append((p, plan_scene(p), py64.vector(p.N), py64.vector(p.V), Ls))
     load_before = os.getloadavg()
     runs: dict[str, list[float]] = {}
     for _ in range(args.rounds):
         runs.setdefault("bare formula", []).append(per_point(lambda f: bare(*f), floats))
         runs.setdefault("shade float64, clear signs", []).append(
             per_point(lambda p: shade(p, "float64"), clear)
+        )
+        runs.setdefault("  clear: plan_scene (point facts)", []).append(
+            per_point(plan_scene, clear)
+        )
+        runs.setdefault("  clear: shade_vectors (the loop)", []).append(
+            per_point(lambda r: shade_vectors(r[0], py64, *r[1:], [None] * len(r[4])), ready)
         )
         runs.setdefault("shade float64, exact fallback", []).append(
             per_point(lambda p: shade(p, "float64"), doubt)
