@@ -54,7 +54,7 @@ def at_least_power_of_two(q: Fraction, k: int) -> bool:
     return num >= den << k if k >= 0 else num << -k >= den
 
 
-RECENT: dict[int, tuple] = {}  # id(v) → (v, direction_floats(v)) for the last few vectors
+RECENT: dict[int, tuple] = {}  # id(v) → (v, direction_floats(v), its x, y, z) for the last few
 
 
 def direction_floats(v):
@@ -72,7 +72,7 @@ def direction_floats(v):
     out = scaled_floats(v)
     if len(RECENT) >= 32:
         RECENT.clear()
-    RECENT[id(v)] = (v, out)
+    RECENT[id(v)] = (v, out, None if out is None else out[:3])
     return out
 
 
@@ -227,6 +227,9 @@ class PyFloatArith(TupleArith):
     def vector(self, v, direction: bool = True):
         """A vector from exact components; a direction is first scaled by a power of two."""
         if direction:
+            seen = RECENT.get(id(v))  # the plan's conversion of this very vector
+            if seen is not None and seen[0] is v and seen[2] is not None:
+                return seen[2]
             quick = direction_floats(v)
             if quick is not None:
                 return quick[:3]
@@ -312,7 +315,8 @@ class PyFloatArith(TupleArith):
 
     def reflect(self, L_hat, N_hat, N_dot_L):
         """R̂ = 2N̂(N̂·L̂) − L̂: the mirror of L̂ about N̂ (GLSL's reflect(−L̂, N̂)), renormalized."""
-        return normalize(self.reflect_raw(L_hat, N_hat, N_dot_L))
+        return normalize((2 * N_hat[0] * N_dot_L - L_hat[0], 2 * N_hat[1] * N_dot_L - L_hat[1],
+                          2 * N_hat[2] * N_dot_L - L_hat[2]))
 
     def reflect_raw(self, L, N, N_dot_L):
         return (2 * N[0] * N_dot_L - L[0], 2 * N[1] * N_dot_L - L[1], 2 * N[2] * N_dot_L - L[2])
@@ -373,12 +377,11 @@ class PyFloatArith(TupleArith):
         return 0.0 if x < 0 else 1.0 if x > 1 else x
 
     def check_finite(self, x, what: str):
-        values = x if isinstance(x, tuple) else (x,)
-        for c in values:
-            if c - c:  # inf − inf and NaN − NaN are NaN (true); a finite x − x is 0
-                raise PrecisionError(
-                    f"{self.name} overflowed computing {what}; choose a wider precision."
-                )
+        # inf − inf and NaN − NaN are NaN (true); a finite x − x is 0
+        if (x[0] - x[0]) or (x[1] - x[1]) or (x[2] - x[2]) if isinstance(x, tuple) else x - x:
+            raise PrecisionError(
+                f"{self.name} overflowed computing {what}; choose a wider precision."
+            )
         return x
 
     def cos_degrees(self, degrees: Fraction) -> float:
@@ -395,8 +398,17 @@ class PyFloatArith(TupleArith):
         r, g, b = channels
         return (s * c[0] if r else 0.0, s * c[1] if g else 0.0, s * c[2] if b else 0.0)
 
+    def color_scale_product(self, a, b, s, channels=(True, True, True)):
+        """color_scale(color_product(a, b), s): s·(a⊙b), one call."""
+        r, g, b_ = channels
+        return (s * (a[0] * b[0]) if r else 0.0, s * (a[1] * b[1]) if g else 0.0,
+                s * (a[2] * b[2]) if b_ else 0.0)
+
     def color_add(self, a, b):
         return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+    def color_sum(self, a, b, c):
+        return (a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2])
 
     def color_zero(self, shape=()):
         return (0.0, 0.0, 0.0)

@@ -292,8 +292,16 @@ class FloatArith:
                 np.multiply(s, c[i], out=out[..., i])
         return out
 
+    def color_scale_product(self, a, b, s, channels=(True, True, True)):
+        """s·(a ⊙ b), as color_scale(color_product(a, b), s)."""
+        return self.color_scale(self.color_product(a, b, channels), s, channels)
+
     def color_add(self, a, b):
         return a + b
+
+    def color_sum(self, a, b, c):
+        """(a + b) + c, in that order."""
+        return self.color_add(self.color_add(a, b), c)
 
     def color_zero(self, shape=()):
         """Zeros of shape (..., 3), stored channel by channel so each channel is contiguous."""
