@@ -19,7 +19,7 @@ from functools import cache
 
 import pytest
 import sympy
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from conftest import PROBLEMS, printed
@@ -29,7 +29,7 @@ from phongcalc.model.arith.exact import ExactArith, certified
 from phongcalc.model.arith.surds import FastExactArith
 from phongcalc.model.engine import shade, shade_fast_exact
 from phongcalc.model.surds import OutsideError, Surd, root_of_rational
-from phongcalc.printers.exact import exact_latex, exact_str
+from phongcalc.printers.exact import SympyOrderError, exact_latex, exact_str
 from phongcalc.printers.numbers import certified_text, exact_text
 
 SCENES = int(os.environ.get("PHONGCALC_EXACT_SCENES", "4"))
@@ -194,6 +194,8 @@ def test_certified_decimals_match_sympy(terms):
 
 
 @settings(max_examples=10, deadline=None)
+# A near-tie that sympy's float ordering decides: (−344/23 − 4√14)⁴, refused, left to sympy.
+@example(a=Fraction(-344, 23), b=Fraction(-4), c=Fraction(0), d=Fraction(0), s=14, t=2, n=4)
 @given(a=fractions, b=fractions, c=fractions, d=fractions, s=st.sampled_from(SQUAREFREE),
        t=st.sampled_from(SQUAREFREE), n=st.integers(0, 7))
 def test_arithmetic_matches_sympy(a, b, c, d, s, t, n):
@@ -205,7 +207,7 @@ def test_arithmetic_matches_sympy(a, b, c, d, s, t, n):
         theirs = sympy.radsimp(sympy.expand(theirs))
         try:
             assert str(mine) == str(theirs)
-        except OutsideError:
+        except (OutsideError, SympyOrderError):
             continue  # a near-tie in sympy's float ordering: left to sympy
         assert mine.sign() == sympy.sign(theirs)
     q = abs(a) + Fraction(1, 7)
@@ -307,3 +309,4 @@ def test_the_exact_printer_refuses_integers_past_pythons_digit_limit():
         integer_text(10**5000)
     with pytest.raises(ValueError):
         rational_piece(Fraction(1, 10**5000), latex=True)
+

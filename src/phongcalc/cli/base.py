@@ -259,7 +259,7 @@ def load(path: Path):
     try:
         return load_problem(path)
     except PhongError as exc:
-        raise fail(str(exc)) from None
+        raise fail(exc) from None
 
 
 def warn(message: str) -> None:
