@@ -8,8 +8,9 @@ digits, and LaTeX of 1 − δ that compiles.
 
 Where the truths come from: ``tests/oracle.py``, the suite's independent mpmath reference of the
 model, evaluated from each scene's exact decimals at 60 digits, or at 600 for the near-mirror
-files of ``tests/data`` (copies of ../shared/repro, whose README quotes the same truths from
-1500- and 3000-digit evaluations, checked against the oracle here). A few values are the
+files of ``tests/data`` (the scene files of the wrong-digit reports of issue 13, kept as they
+were reported; the reports quoted the same truths from 1500- and 3000-digit evaluations, checked
+against the oracle here). A few values are the
 lecture's exact forms (point P: I_unclamped = 31/50 + 3√2/10).
 """
 
@@ -149,7 +150,7 @@ def test_norm_of_L_shows_its_exact_radicand():
 
 # Near the mirror: the decimals of the answer, and of the power's input -------------------------
 def test_the_oracle_agrees_with_the_quoted_high_precision_truths():
-    """The oracle against ../shared/repro's README, its 1500/3000-digit values (20 digits each)."""
+    """The oracle against the reports' quoted 1500/3000-digit values (20 digits each)."""
     quoted = {"e12": "0.99451121518927986044", "big30": "0.57672463979555816155",
               "bo20": "0.52868316909113559963"}
     for name, text in quoted.items():

@@ -1,0 +1,110 @@
+"""The repository stands on its own: no path outside it, and docs/lecture.md stays true.
+
+The lecture page names each of the lecture's ten questions and the bundled problem that solves
+it, and every command in its ``sh`` blocks runs (through typer's runner, as tests/test_readme.py
+runs the README's) with the exit status the page gives (0 unless the line ends in ``# exit N``).
+"""
+
+import re
+import shlex
+import tomllib
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from phongcalc.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+LECTURE = ROOT / "docs" / "lecture.md"
+# The lecture's questions, in its order, by what each asks (docs/lecture.md's headings).
+QUESTIONS = {1: "the model", 2: "white light", 3: "darkest pixel", 4: "brightest pixel",
+             5: "blue light", 6: "red light", 7: "specular highlight", 8: "point P",
+             9: "grey world", 10: "shaders"}
+SHIPPED = ["README.md", "pyproject.toml", "MANIFEST.in", "docs", "tests", "problems", "src",
+           "demo/page.html", "demo/check.html", ".ci"]
+
+
+def shipped_files():
+    for name in SHIPPED:
+        path = ROOT / name
+        if path.is_file():
+            yield path
+        elif path.is_dir():
+            for file in sorted(path.rglob("*")):
+                skip = any(part == "__pycache__" or part.endswith(".egg-info")
+                           for part in file.parts)
+                if file.is_file() and not skip and file.suffix != ".png":
+                    yield file
+
+
+def test_nothing_in_the_repository_names_a_path_outside_it():
+    outside = re.compile(r"\.\./shared")
+    found = [f"{path.relative_to(ROOT)}:{number}"
+             for path in shipped_files()
+             for number, line in enumerate(path.read_text(encoding="utf-8", errors="replace")
+                                           .splitlines(), 1)
+             if outside.search(line) and path != Path(__file__).resolve()]
+    assert found == []
+
+
+def test_the_readme_starts_at_the_lecture_page_and_links_only_inside_the_repository():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    first = text.split("\n\n")[1]
+    assert "docs/lecture.md" in first
+    for target in re.findall(r"\]\(([^)]+)\)", text):
+        assert not target.startswith(("/", "..")), target
+        assert (ROOT / target.split("#")[0]).exists(), target
+
+
+def sections():
+    """docs/lecture.md's question sections: {number: (heading, body)}."""
+    text = LECTURE.read_text(encoding="utf-8")
+    parts = re.split(r"^## Question (\d+): (.*)$", text, flags=re.M)
+    return {int(number): (heading, body)
+            for number, heading, body in zip(parts[1::3], parts[2::3], parts[3::3], strict=True)}
+
+
+def test_the_lecture_page_names_every_question_in_order():
+    found = sections()
+    assert list(found) == list(QUESTIONS)
+    for number, what in QUESTIONS.items():
+        assert what.lower() in found[number][0].lower(), (number, found[number][0])
+
+
+def test_each_question_names_the_bundled_problems_that_solve_it():
+    found = sections()
+    bundled = {path.stem: tomllib.loads(path.read_text(encoding="utf-8"))["problem"]["source"]
+               for path in (ROOT / "problems").glob("*.toml")}
+    for name, source in bundled.items():
+        question = re.match(r"lecture, question (\d+)", source)
+        if question:
+            assert f"phongcalc solve {name}" in found[int(question[1])][1], (name, source)
+    for number, (_, body) in found.items():
+        names = re.findall(r"^phongcalc (?:solve|shader|eval) (\S+)", body, re.M)
+        assert names, f"question {number} has no command that solves it"
+        assert all(name in bundled or name.startswith("--") for name in names), names
+
+
+def commands():
+    text = LECTURE.read_text(encoding="utf-8")
+    for block in re.findall(r"^```sh\n(.*?)^```", text, re.S | re.M):
+        for line in block.splitlines():
+            line, _, comment = line.partition("   # ")
+            if line.strip():
+                exit_code = re.fullmatch(r"exit (\d+).*", comment.strip())
+                yield line.strip(), int(exit_code[1]) if exit_code else 0
+
+
+def test_the_lecture_page_shows_commands():
+    assert len(list(commands())) >= 20
+
+
+@pytest.mark.parametrize(("command", "exit_code"), list(commands()), ids=lambda c: str(c)[:60])
+def test_each_command_on_the_lecture_page_runs(command, exit_code, tmp_path, monkeypatch):
+    words = shlex.split(command)
+    assert words[0] == "phongcalc"
+    monkeypatch.chdir(tmp_path)  # commands that write files write them here
+    result = CliRunner().invoke(app, words[1:], env={"COLUMNS": "100"})
+    assert result.exit_code == exit_code, result.output
+    assert "Traceback" not in result.output
