@@ -86,8 +86,8 @@ def test_each_question_names_the_bundled_problems_that_solve_it():
         assert all(name in bundled or name.startswith("--") for name in names), names
 
 
-def commands():
-    text = LECTURE.read_text(encoding="utf-8")
+def commands(text=None):
+    text = LECTURE.read_text(encoding="utf-8") if text is None else text
     for block in re.findall(r"^```sh\n(.*?)^```", text, re.S | re.M):
         for line in block.splitlines():
             line, _, comment = line.partition("   # ")
@@ -108,3 +108,25 @@ def test_each_command_on_the_lecture_page_runs(command, exit_code, tmp_path, mon
     result = CliRunner().invoke(app, words[1:], env={"COLUMNS": "100"})
     assert result.exit_code == exit_code, result.output
     assert "Traceback" not in result.output
+
+
+def run(command):
+    result = CliRunner().invoke(app, shlex.split(command)[1:], env={"COLUMNS": "100"})
+    return " ".join(result.output.split())
+
+
+def test_the_values_the_lecture_page_quotes_are_what_its_commands_print(tmp_path, monkeypatch):
+    """Each value quoted in a question's text as code (`I = [1, 1, 0]`, `≈[4.04141e-12, 0, 0]`)
+    is printed, word for word, by that question's commands (line breaks aside)."""
+    monkeypatch.chdir(tmp_path)
+    quoted = 0
+    for number, (_, body) in sections().items():
+        prose = re.sub(r"^```.*?^```", "", body, flags=re.S | re.M)
+        values = [span for span in re.findall(r"`([^`]+)`", prose)
+                  if re.match(r"(I |I_unclamped|≈|\[|R̂|N̂)", span) and re.search(r"\d", span)]
+        printed = " ".join(run(command) for command, _ in commands(body)
+                           if "-o " not in command and "--out " not in command)
+        for value in values:
+            assert " ".join(value.split()) in printed, (number, value)
+        quoted += len(values)
+    assert quoted >= 15
