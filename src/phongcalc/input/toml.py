@@ -117,6 +117,10 @@ def read_toml(path: str | Path) -> dict:
     and line."""
     if str(path) == "-":
         path = STDIN
+        if sys.stdin is None:  # started with standard input closed (<&-)
+            raise ProblemError(
+                f"{path}: standard input is closed; give a problem file or pipe one in."
+            )
         raw = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
         if len(raw) > MAX_FILE_BYTES:
             raise ProblemError(f"{path}: is more than {MAX_FILE_BYTES >> 20} MiB; give a problem.")
