@@ -130,3 +130,18 @@ def test_the_values_the_lecture_page_quotes_are_what_its_commands_print(tmp_path
             assert " ".join(value.split()) in printed, (number, value)
         quoted += len(values)
     assert quoted >= 15
+
+
+@pytest.mark.parametrize("fmt", ["text", "markdown"])
+def test_list_of_the_lectures_problems_names_the_lecture_page(fmt, tmp_path):
+    """`list` of the lecture's problems points at docs/lecture.md (as a page of the docs); a
+    folder of one's own problems does not."""
+    page = "docs/lecture.md in phongcalc's documentation"
+    lecture = CliRunner().invoke(app, ["list", "problems", "-f", fmt], env={"COLUMNS": "100"})
+    assert lecture.exit_code == 0 and page in " ".join(lecture.output.split())
+    own = tmp_path / "own.toml"
+    text = (ROOT / "problems" / "q08-point-p.toml").read_text(encoding="utf-8")
+    own.write_text(re.sub(r'(?m)^source = .*\n', "", text), encoding="utf-8")
+    mine = CliRunner().invoke(app, ["list", str(tmp_path), "-f", fmt], env={"COLUMNS": "100"})
+    assert mine.exit_code == 0 and "own.toml" in mine.output
+    assert "docs/lecture.md" not in mine.output

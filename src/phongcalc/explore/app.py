@@ -198,7 +198,7 @@ class ExploreApp(App):
         if here in tour:
             text.append(
                 f"\nLecture question {tour.index(here) + 1} of {len(tour)} in problems/; "
-                "ctrl+n for the next.",
+                "ctrl+n for the next; every question, read and solved: docs/lecture.md.",
                 style="cyan",
             )
         if problem.reading:

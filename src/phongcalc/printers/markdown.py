@@ -127,7 +127,7 @@ class MarkdownPrinter(Printer, HomeworkMarkdown, TablesMarkdown):
         return self.handout(answer, lines)
 
     def _print_Listing(self, listing) -> str:
-        from phongcalc.printers.text import LISTING_HEAD, listing_cells
+        from phongcalc.printers.text import LISTING_HEAD, lecture_pointer, listing_cells
 
         def cell(text: str) -> str:
             return markdown(text).replace("|", "\\|")
@@ -139,4 +139,7 @@ class MarkdownPrinter(Printer, HomeworkMarkdown, TablesMarkdown):
             lines.append("| " + " | ".join([markdown_code(file), *map(cell, rest)]) + " |")
         for message in listing.errors:
             lines += ["", f"> **Error:** {markdown(message)}"]
+        pointer = lecture_pointer(listing)
+        if pointer is not None:
+            lines += ["", markdown(pointer)]
         return "\n".join(lines) + "\n"

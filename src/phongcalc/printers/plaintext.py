@@ -113,7 +113,7 @@ def listing_plain(listing) -> str | None:
     """What ``Console().print(ListingView(listing))`` writes to standard output, where that is
     plain text in the block layout (see the module's note); ``None`` where rich must print."""
     from phongcalc.printers.escape import terminal
-    from phongcalc.printers.text import LISTING_HEAD, listing_cells
+    from phongcalc.printers.text import LISTING_HEAD, lecture_pointer, listing_cells
 
     width = console_width()
     if width is None:
@@ -131,6 +131,9 @@ def listing_plain(listing) -> str | None:
         texts.append(name)
         texts += [f"  {head}: {cell}" for head, cell in zip(LISTING_HEAD[1:], rest, strict=True)
                   if cell]
+    pointer = lecture_pointer(listing)
+    if pointer is not None:
+        texts.append(pointer)
     out = []
     for text in texts:
         lines = folded(text, width)

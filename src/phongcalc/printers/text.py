@@ -31,6 +31,15 @@ INDENT = 4  # a step's lines hang under its title
 LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
 
 
+def lecture_pointer(listing) -> str | None:
+    """The page that tells the lecture's questions, for a listing that holds them (a problem
+    whose source is the lecture): a page of phongcalc's documentation, not a local path."""
+    if any((row.source or "").startswith("lecture") for row in listing.rows):
+        return ("The lecture's questions, how phongcalc reads them and the commands that solve "
+                "them: docs/lecture.md in phongcalc's documentation.")
+    return None
+
+
 class Hanging:
     """Lines that wrap under their own first character, ``indent`` columns in."""
 
@@ -100,6 +109,7 @@ class ListingView:
             for cells in rows:
                 table.add_row(*cells)
             yield table
+            yield from self.pointer()
             return
         for name, *rest in rows:  # narrow: the name on its own line, folded if need be, not cut
             name.stylize("bold")
@@ -107,6 +117,14 @@ class ListingView:
             for head, cell in zip(LISTING_HEAD[1:], rest, strict=True):
                 if cell.plain:
                     yield Text(f"  {head}: ", overflow="fold") + cell
+        yield from self.pointer()
+
+    def pointer(self):
+        from rich.text import Text
+
+        pointer = lecture_pointer(self.listing)
+        if pointer is not None:
+            yield Text(pointer, overflow="fold")
 
 
 def plain(renderable, width: int = 100) -> str:
