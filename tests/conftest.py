@@ -104,3 +104,23 @@ def printed(fmt: str, *outcomes, **settings):
     from phongcalc.printers.base import printer_for
 
     return printer_for(fmt, **settings).doprint(Outcomes(outcomes))
+
+
+@pytest.fixture
+def patient_exact_budget(monkeypatch):
+    """The exact budget is wall time (8 s): on a loaded machine a slower random file of the
+    reference tests (≤ 3 s idle) could cross it and come back certified, which they would read as
+    a wrong precision. They get 120 s (``pytestmark = usefixtures(...)``); elsewhere (fuzz: any
+    input) the budget stays 8 s."""
+    from phongcalc.model import engine
+
+    monkeypatch.setattr(engine, "EXACT_BUDGET", 120.0)
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    """The seeded random and known-hard problem files of tests/random_scenes.py, written once
+    per module."""
+    from random_scenes import write_files
+
+    return write_files(tmp_path_factory.mktemp("reference"))

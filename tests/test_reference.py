@@ -42,25 +42,12 @@ from random_scenes import (
     solve_json,
     tolerance,
     toml_of,
-    write_files,
 )
 
 runner = CliRunner()
 
-
-@pytest.fixture(autouse=True)
-def patient_exact_budget(monkeypatch):
-    """The exact budget is wall time (8 s): on a loaded machine a slower random file here
-    (≤ 3 s idle) could cross it and come back certified, which these tests would read as a
-    wrong precision. They get 120 s; elsewhere (fuzz: any input) the budget stays 8 s."""
-    from phongcalc.model import engine
-
-    monkeypatch.setattr(engine, "EXACT_BUDGET", 120.0)
-
-
-@pytest.fixture(scope="module")
-def files(tmp_path_factory):
-    return write_files(tmp_path_factory.mktemp("reference"))
+# The exact budget is patient here (conftest.patient_exact_budget); `files` is conftest's.
+pytestmark = pytest.mark.usefixtures("patient_exact_budget")
 
 
 # Group 1: seeded random and known-hard problem files, through the CLI and the library ----------
