@@ -118,6 +118,19 @@ class TupleArith:
 
     exact = False
 
+    def one_minus_dot(self, u, v):
+        """1 − û·v̂ as ‖û − v̂‖²/2, accurate near the mirror direction."""
+        w = tuple(a - b for a, b in zip(u, v, strict=True))
+        return self.dot_raw(w, w) / 2
+
+    def reflect(self, L_hat, N_hat, N_dot_L):
+        """R̂ = 2N̂(N̂·L̂) − L̂, renormalized."""
+        return self.normalize(self.reflect_raw(L_hat, N_hat, N_dot_L))
+
+    def reflect_raw(self, L, N, N_dot_L):
+        """2N(N·L) − L, as given."""
+        return tuple(2 * n * N_dot_L - l for n, l in zip(N, L, strict=True))
+
     def half_vector(self, L_hat, V_hat):
         """Ĥ = (L̂ + V̂)/‖L̂ + V̂‖ (the zero vector where L̂ = −V̂)."""
         return self.normalize(tuple(a + b for a, b in zip(L_hat, V_hat, strict=True)))

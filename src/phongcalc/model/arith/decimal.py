@@ -53,16 +53,6 @@ class DecimalArith(TupleArith):
         c = self.dot_raw(u, v) / (self.norm(u) * self.norm(v))
         return max(Decimal(-1), min(Decimal(1), c))
 
-    def one_minus_dot(self, u, v) -> Decimal:
-        w = tuple(a - b for a, b in zip(u, v, strict=True))
-        return self.dot_raw(w, w) / 2
-
-    def reflect(self, L_hat, N_hat, N_dot_L):
-        return self.normalize(self.reflect_raw(L_hat, N_hat, N_dot_L))
-
-    def reflect_raw(self, L, N, N_dot_L):
-        return tuple(2 * n * N_dot_L - l for n, l in zip(N, L, strict=True))
-
     def log1p_neg(self, d: Decimal) -> Decimal:
         """log(1 − d), with the digits 1 − d would lose carried."""
         extra = max(0, -d.adjusted()) + 5 if d else 0

@@ -51,16 +51,6 @@ class MpArith(TupleArith):
         c = self.dot_raw(u, v) / (self.norm(u) * self.norm(v))
         return max(self.mp.mpf(-1), min(self.mp.mpf(1), c))
 
-    def one_minus_dot(self, u, v):
-        w = tuple(a - b for a, b in zip(u, v, strict=True))
-        return self.dot_raw(w, w) / 2
-
-    def reflect(self, L_hat, N_hat, N_dot_L):
-        return self.normalize(self.reflect_raw(L_hat, N_hat, N_dot_L))
-
-    def reflect_raw(self, L, N, N_dot_L):
-        return tuple(2 * n * N_dot_L - l for n, l in zip(N, L, strict=True))
-
     def power_one_minus(self, d, n):
         if n == 0 or d == 0:
             return self.mp.mpf(1)

@@ -79,9 +79,6 @@ class FastExactArith(TupleArith):
     def reflect(self, L_hat, N_hat, N_dot_L):
         return self.reflect_raw(L_hat, N_hat, N_dot_L)
 
-    def reflect_raw(self, L, N, N_dot_L):
-        return tuple(2 * n * N_dot_L - l for n, l in zip(N, L, strict=True))
-
     def half_vector(self, L_hat, V_hat):
         raise OutsideError("a half vector (nested roots)")
 
