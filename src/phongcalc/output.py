@@ -99,8 +99,16 @@ class Outputs:
         """``path`` if the policy lets this command write it, else an :class:`OutputError`.
 
         ``folder`` is the folder the user gave (``--out DIR``); without it, the file's own folder.
+        A name the file system refuses (too long, a folder that cannot be searched) is refused
+        here, before anything is written.
         """
-        path = Path(path)
+        try:
+            return self.allowed(Path(path), folder)
+        except OSError as exc:
+            raise OutputError(f"{path}: {refusal(exc)}") from None
+
+    def allowed(self, path: Path, folder=None) -> Path:
+        """:meth:`check` without the file system's own errors."""
         base = Path(folder) if folder is not None else path.parent
         if path.name in ("", ".", ".."):
             raise OutputError(f"{path}: is not a file name; give a file to write.")
@@ -224,6 +232,15 @@ class Outputs:
             m = len(missing)
             said += f"; not written: {m} planned {files(m)} ({names(missing)})"
         return said + "; no partial file is left"
+
+
+def refusal(exc: OSError) -> str:
+    """The file system's refusal of a name, and the fix, for one line."""
+    import errno
+
+    if exc.errno == errno.ENAMETOOLONG:
+        return f"cannot be written ({exc.strerror}); choose a shorter name."
+    return f"cannot be written ({exc.strerror}); check the folder and its permissions."
 
 
 @contextmanager

@@ -28,6 +28,9 @@ from phongcalc.cli.base import ORDER, app, fail, lazy_group, mesh_option, proble
 
 # Errors of writing a standard stream: full, closed, a broken device.
 STREAM_ERRORS = {errno.ENOSPC, errno.EPIPE, errno.EIO, errno.EDQUOT, errno.EFBIG}
+# The widths phongcalc lays text out in: COLUMNS outside them is taken as the nearest one (a
+# derivation folded to 5 columns is no derivation; rich prints nothing at all at 0 columns).
+WIDTHS = (40, 10_000)
 
 __all__ = ["ORDER", "app", "fail", "main", "mesh_option", "problem_argument"]
 
@@ -40,10 +43,16 @@ def main() -> None:
     full or closed standard output (``> /dev/full``, a pipe closed early) gets one line on
     stderr and exit 1. (Every file a command writes goes through :mod:`phongcalc.output`,
     which words its own errors: an OSError of writing that reaches here is a standard stream's.)
+    ``COLUMNS`` and ``LINES`` of any value are read as a width phongcalc can lay text out in.
+    Any other error of the system that names a file (a name too long for the file system, a
+    folder that cannot be read) is one line naming that file, exit 1.
     """
+    sane_size()
     for stream in (sys.stdout, sys.stderr):
         if stream is not None and not unicode_capable(stream):
-            stream.reconfigure(errors="replace")
+            from phongcalc.printers.ascii import register
+
+            stream.reconfigure(errors=register())
     try:
         lazy_group(app)()
         sys.stdout.flush()
@@ -54,9 +63,43 @@ def main() -> None:
             stream_failed(exc)
         raise
     except OSError as exc:
-        if exc.errno not in STREAM_ERRORS:
+        if exc.errno in STREAM_ERRORS and exc.filename is None:
+            stream_failed(exc)
+        if exc.filename is None:
             raise
-        stream_failed(exc)
+        system_refused(exc)
+
+
+def sane_size() -> None:
+    """``COLUMNS``/``LINES`` that are no number, or 0 or less, are dropped (the terminal's own
+    size, or 80, is used); numbers outside :data:`WIDTHS` are taken as the nearest bound."""
+    import os
+
+    for name, (low, high) in (("COLUMNS", WIDTHS), ("LINES", (10, 10_000))):
+        value = os.environ.get(name)
+        if value is None:
+            continue
+        try:
+            number = int(value.strip())
+        except ValueError:
+            number = 0
+        if number <= 0:
+            del os.environ[name]
+        else:
+            os.environ[name] = str(min(max(number, low), high))
+
+
+def system_refused(exc: OSError) -> None:
+    """An error of the system about a file that no command words itself: one line, exit 1."""
+    from phongcalc.cli.base import fail
+
+    name = exc.filename if isinstance(exc.filename, str) else str(exc.filename)
+    fix = (
+        "choose a shorter name" if exc.errno == errno.ENAMETOOLONG
+        else "check the name and its permissions"
+    )
+    fail(f"{name}: {exc.strerror or exc}; {fix}.")
+    raise SystemExit(1) from None
 
 
 def unicode_capable(stream) -> bool:

@@ -266,10 +266,10 @@ def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console
 
-    from phongcalc.printers.escape import terminal
+    from phongcalc.printers.escape import message as one_line
 
     Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {terminal(message)}", style="yellow", markup=False, emoji=False
+        f"warning: {one_line(message)}", style="yellow", markup=False, emoji=False
     )
 
 
@@ -296,12 +296,12 @@ def fail(message, code: int = 2) -> typer.Exit:
     from rich.console import Console
 
     from phongcalc.errors import PhongError
-    from phongcalc.printers.escape import terminal
+    from phongcalc.printers.escape import message as one_line
 
     if isinstance(message, PhongError):
         message = said(message)
     console = Console(stderr=True, highlight=False, soft_wrap=True)
-    console.print(terminal(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
+    console.print(one_line(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
     return typer.Exit(code)
 
 

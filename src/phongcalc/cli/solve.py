@@ -11,7 +11,7 @@ import typer
 
 from phongcalc.cli.base import app, fail, problem_argument, said, warn
 from phongcalc.errors import PhongError
-from phongcalc.printers.escape import terminal
+from phongcalc.printers.escape import message as one_line
 
 
 class Format(StrEnum):
@@ -68,10 +68,9 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
 
         figures = write_figures(outcomes, out, outputs)
     outputs.write_text(out, printer_for(fmt.value, figures=figures).doprint(record))
-    from phongcalc.printers.escape import terminal
 
     said = f"wrote {out}" + "".join(f", {name}" for name in figures.values())
-    print(terminal(said), file=sys.stderr)
+    print(one_line(said), file=sys.stderr)
 
 
 def check_precision(precision: str) -> None:
@@ -208,7 +207,7 @@ def write_sweep_outputs(outcomes, plot: Path | None, csv: Path | None, outputs=N
         if plot.suffix.lower() != ".png":  # matplotlib would fail on an unknown suffix
             raise PhongError(f'--plot "{plot}": the figure is a PNG; choose a file ending in .png.')
         outputs.write_with(plot, lambda tmp: plot_sweep(sweeps[0].run, tmp))
-        print(f"wrote {terminal(str(plot))}", file=sys.stderr)
+        print(f"wrote {one_line(str(plot))}", file=sys.stderr)
     if csv:
         outputs.write_text(csv, printer_for("csv").doprint(sweeps[0]))  # one row a sample
-        print(f"wrote {terminal(str(csv))}", file=sys.stderr)
+        print(f"wrote {one_line(str(csv))}", file=sys.stderr)

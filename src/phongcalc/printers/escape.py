@@ -31,6 +31,7 @@ import unicodedata
 
 # Bidi embeddings, overrides and isolates, and the marks: they reorder what the reader sees.
 BIDI = "\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
+ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}  # as Python writes them
 LINE_BREAKS = "\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029"
 
 
@@ -43,6 +44,8 @@ def shown_as(ch: str) -> str:
     """A control character as visible text: ``\\x1b``, ``\\u202e``."""
     from phongcalc.printers.numbers import hex_digits  # here: every command imports escape
 
+    if ch in ESCAPES:
+        return ESCAPES[ch]
     code = ord(ch)
     return f"\\x{hex_digits(code, 2)}" if code < 0x100 else f"\\u{hex_digits(code, 4)}"
 
@@ -59,6 +62,16 @@ def visible(text: str, keep: str = "") -> str:
     if text.isascii() and text.isprintable():  # the common case, at C speed: nothing to show
         return text
     return "".join(shown_as(ch) if is_control(ch) and ch not in keep else ch for ch in text)
+
+
+def message(text: str) -> str:
+    r"""A message for one line of the terminal: every control character visible, line breaks
+    and tabs too (a file named ``a\nb.toml`` must not split an error in two).
+
+    >>> message("new\nline.toml: no such file")
+    'new\\nline.toml: no such file'
+    """
+    return visible(text)
 
 
 def one_line(text: str) -> str:
