@@ -48,6 +48,7 @@ def main() -> None:
     folder that cannot be read) is one line naming that file, exit 1.
     """
     sane_size()
+    quiet_floating_point()
     for stream in (sys.stdout, sys.stderr):
         if stream is not None and not unicode_capable(stream):
             from phongcalc.printers.ascii import register
@@ -68,6 +69,15 @@ def main() -> None:
         if exc.filename is None:
             raise
         system_refused(exc)
+
+
+def quiet_floating_point() -> None:
+    """numpy's own warnings of floating point (``divide by zero encountered in …``) stay out
+    of the output: the engine checks every result it shows for overflow, NaN and lost digits
+    and words its own error or warning (``float32 overflowed computing the attenuation``)."""
+    import warnings
+
+    warnings.filterwarnings("ignore", message=".* encountered in ", category=RuntimeWarning)
 
 
 def sane_size() -> None:

@@ -223,20 +223,30 @@ def root(
 
 
 def problem_argument(value):
-    """A FILE argument's callback: a bare name that is no file names a bundled problem."""
+    """A FILE argument's callback: a bare name that is no file names a bundled problem; a name
+    that is neither is one line with the nearest bundled names."""
     from phongcalc.input.bundled import problem_file
 
     if isinstance(value, list | tuple):
-        return [problem_file(v) for v in value]
-    return None if value is None else problem_file(value)
+        return [found(problem_file(v), v, "problems", ".toml", "problem") for v in value]
+    return None if value is None else found(problem_file(value), value, "problems", ".toml",
+                                            "problem")
 
 
 def mesh_option(value: Path | None) -> Path | None:
     """``--mesh``'s callback: a bare name that is no file names a bundled mesh."""
     from phongcalc.input.bundled import mesh_file
 
-    return None if value is None else mesh_file(value)
+    return None if value is None else found(mesh_file(value), value, "meshes", ".obj", "mesh")
 
+
+def found(path: Path, given, folder: str, suffix: str, what: str) -> Path:
+    """``path`` if it names something (or is ``-``), else the one line saying what is near."""
+    from phongcalc.input.bundled import exists, missing
+
+    if str(path) == "-" or exists(path) or len(str(given)) > 255:  # too long: said on reading
+        return path
+    raise fail(missing(given, folder, suffix, what, "check the path"))
 
 
 # The one problem a command reads: a file, - for standard input, or a bundled problem's name.

@@ -163,7 +163,7 @@ def check(
             spec_factor=spec_factor, specular=specular,
         )
         places = STEP_FLAGS | {"answer": "--answer"}
-        verdict = check_answers(problem, str(file), steps, places, answer, key, tolerance,
+        verdict = check_answers(problem, problem.path, steps, places, answer, key, tolerance,
                                 light - 1)
     except PhongError as exc:
         raise fail(exc) from None

@@ -31,6 +31,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
+from phongcalc.input.bundled import file_name
 from phongcalc.homework.pleasant import candidate, light_signs, signature
 from phongcalc.homework.problem_file import (  # noqa: F401 (compact_arrays: explore's too)
     colour,
@@ -406,7 +407,7 @@ def write_variants(
     outputs = outputs or current()
     out = Path(out)
     all_variants = variants(problem, seed, count)  # fails before the folder is made
-    stem = Path(problem.path).stem if problem.path != "<flags>" else "problem"
+    stem = Path(file_name(problem.path)).stem if problem.path != "<flags>" else "problem"
     names = [
         f"{stem}-v{numbered(k)}{ext}"
         for k in range(1, count + 1)
@@ -420,7 +421,7 @@ def write_variants(
     markdown, latex = printer_for("markdown"), printer_for("latex")
     for k, v in enumerate(all_variants, start=1):
         v = replace(v, title=f"{problem.title} (variant {k})")
-        source = f"phongcalc generate {Path(problem.path).name} --seed {seed}: variant {k}"
+        source = f"phongcalc generate {file_name(problem.path)} --seed {seed}: variant {k}"
         name = f"{stem}-v{numbered(k)}"
         toml_path = out / f"{name}.toml"
         text = problem_toml(v, source)
@@ -473,7 +474,7 @@ def write_variants(
         )
     if roster:
         rows = [replace(rows[i % len(rows)], id=student) for i, student in enumerate(roster)]
-    answer_key = AnswerKey(Path(problem.path).name, seed, d, float(tolerance_of(problem)), note,
+    answer_key = AnswerKey(file_name(problem.path), seed, d, float(tolerance_of(problem)), note,
                            tuple(rows))
     csv_path, json_path = out / f"{stem}-key.csv", out / f"{stem}-key.json"
     outputs.write_text(csv_path, printer_for("csv").doprint(answer_key), folder=out)

@@ -156,7 +156,9 @@ def load_problem(path: str | Path) -> Problem:
     >>> p.N, p.k_d[0]
     ((Fraction(-2, 1), Fraction(0, 1), Fraction(2, 1)), Fraction(3, 5))
     """
-    origin = STDIN if str(path) == "-" else str(path)
+    from phongcalc.input.bundled import shown
+
+    origin = STDIN if str(path) == "-" else shown(path)  # a bundled one by name, not folder
     return problem_from_mapping(read_toml(path), Where(origin))
 
 

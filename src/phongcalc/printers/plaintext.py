@@ -124,10 +124,11 @@ def listing_plain(listing) -> str | None:
     texts = []
     if listing.bundled:
         texts.append(terminal(
-            f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
+            "The lecture's problems, shipped with phongcalc (solve one by name: phongcalc solve "
+            "q08-point-p):"
         ))
     for row in listing.rows:
-        name, *rest = (terminal(c) for c in listing_cells(row))
+        name, *rest = (terminal(c) for c in listing_cells(row, width))
         texts.append(name)
         texts += [f"  {head}: {cell}" for head, cell in zip(LISTING_HEAD[1:], rest, strict=True)
                   if cell]

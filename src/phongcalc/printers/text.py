@@ -69,13 +69,28 @@ def hanging(*lines, indent: int = INDENT) -> Hanging:
     return Hanging(lines, indent)
 
 
-def listing_cells(row) -> tuple[str, ...]:
-    """file, title, source, expected I, phongcalc's I: the listing's columns as text."""
+def listing_cells(row, width: int = 100) -> tuple[str, ...]:
+    """file, title, source, expected I, phongcalc's I: the listing's columns as text; a title
+    or source longer than the ``width`` of the output is shortened to it (``solve`` shows it
+    whole), so a listing stays a listing whatever a file holds."""
     if row.error is not None:
         return (row.file, "(error: below)", "", "", "")
     want = floats_text(row.expected, 6) if row.expected else "—"
     got = approx(row.I) if row.I is not None else f"{row.kind}: see phongcalc solve"
-    return (row.file, row.title, row.source, want, got)
+    return (row.file, shortened(row.title, width), shortened(row.source, width), want, got)
+
+
+def shortened(text: str, width: int) -> str:
+    """``text`` cut to ``width`` cells, an ellipsis marking the cut.
+
+    >>> shortened("Colour of point P", 10)
+    'Colour of…'
+    """
+    from rich.cells import cell_len, set_cell_size
+
+    if len(text) <= width and cell_len(text) <= width:
+        return text
+    return set_cell_size(text[: width * 2], max(width - 1, 1)).rstrip() + "…"
 
 
 class ListingView:
@@ -92,12 +107,15 @@ class ListingView:
 
         listing = self.listing
         if listing.bundled:
-            head = f"The lecture's problems, shipped with phongcalc ({listing.folder}):"
+            head = "The lecture's problems, shipped with phongcalc (solve one by name: phongcalc solve "
+            "q08-point-p):"
             yield Text(terminal(head), overflow="fold")
         name_width = max([len(r.file) for r in listing.rows] + [4])
         rows = []
         for row in listing.rows:
-            cells = [Text(terminal(c), overflow="fold") for c in listing_cells(row)]  # no markup
+            cells = [  # as plain text, never as markup
+                Text(terminal(c), overflow="fold") for c in listing_cells(row, options.max_width)
+            ]
             if row.error is not None:
                 cells[1].stylize("red")
             rows.append(cells)
