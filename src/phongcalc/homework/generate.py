@@ -31,7 +31,6 @@ from fractions import Fraction
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
-from phongcalc.input.bundled import file_name
 from phongcalc.homework.pleasant import candidate, light_signs, signature
 from phongcalc.homework.problem_file import (  # noqa: F401 (compact_arrays: explore's too)
     colour,
@@ -43,6 +42,7 @@ from phongcalc.homework.problem_file import (  # noqa: F401 (compact_arrays: exp
     tolerance_of,
     triple,
 )
+from phongcalc.input.bundled import file_name
 from phongcalc.model.plan import plan_scene
 from phongcalc.printers.numbers import half_up_text, numbered, written_text
 from phongcalc.problem import Problem

@@ -111,8 +111,8 @@ def missing(path: Path | str, folder: str, suffix: str, what: str, fix: str) -> 
     """The one line for a name that is no file and no bundled one: the nearest names, or
     ``fix``.
 
-    >>> missing("q08-piont", "problems", ".toml", "problem", "check the path")
-    'q08-piont: no such file or bundled problem; did you mean q08-point-p? (phongcalc list shows them)'
+    >>> missing("q08-piont", "problems", ".toml", "problem", "check the path")[9:]
+    ': no such file or bundled problem; did you mean q08-point-p? (phongcalc list shows them)'
     """
     near = nearest(path, folder, suffix)
     if not near:

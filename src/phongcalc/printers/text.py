@@ -107,8 +107,10 @@ class ListingView:
 
         listing = self.listing
         if listing.bundled:
-            head = "The lecture's problems, shipped with phongcalc (solve one by name: phongcalc solve "
-            "q08-point-p):"
+            head = (
+                "The lecture's problems, shipped with phongcalc (solve one by name: phongcalc "
+                "solve q08-point-p):"
+            )
             yield Text(terminal(head), overflow="fold")
         name_width = max([len(r.file) for r in listing.rows] + [4])
         rows = []
