@@ -152,7 +152,7 @@ def test_terminal_text_has_no_control_characters(text):
     shown = terminal(text)
     no_control(shown)
     # Each control character becomes its visible escape, in order; other text is unchanged.
-    assert re.sub(r"\\x[0-9a-f]{2}|\\u[0-9a-f]{4}", "", shown) == "".join(
+    assert re.sub(r"\\x[0-9a-f]{2}|\\u[0-9a-f]{4}|\\[nrt]", "", shown) == "".join(
         c for c in text if not (is_control(c) and c not in "\n\t")
     )
 
@@ -165,8 +165,8 @@ def test_terminal_text_has_no_control_characters(text):
         ("-2+3", "'-2+3"),
         ("+1+1", "'+1+1"),
         ('=HYPERLINK("https://e.vil","x")', "'=HYPERLINK(\"https://e.vil\",\"x\")"),
-        ("\t=1", "'\\x09=1"),
-        ("\r=1", "'\\x0d=1"),
+        ("\t=1", "'\\t=1"),
+        ("\r=1", "'\\r=1"),
         ("-0.25", "-0.25"),  # a number stays a number
         ("1e-05", "1e-05"),
         ("-inf", "-inf"),

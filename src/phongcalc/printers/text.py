@@ -28,6 +28,7 @@ from phongcalc.printers.shown import relation
 from phongcalc.printers.tables import TablesText
 
 INDENT = 4  # a step's lines hang under its title
+LONGEST = 3  # lines of the width a listed title or source may take
 LISTING_HEAD = ("file", "title", "source", "expected I", "phongcalc I (float64)")
 
 
@@ -71,13 +72,14 @@ def hanging(*lines, indent: int = INDENT) -> Hanging:
 
 def listing_cells(row, width: int = 100) -> tuple[str, ...]:
     """file, title, source, expected I, phongcalc's I: the listing's columns as text; a title
-    or source longer than the ``width`` of the output is shortened to it (``solve`` shows it
-    whole), so a listing stays a listing whatever a file holds."""
+    or source longer than :data:`LONGEST` lines of the ``width`` (80 at least) is cut
+    (``solve`` shows it whole), so a listing stays a listing whatever a file holds."""
     if row.error is not None:
         return (row.file, "(error: below)", "", "", "")
     want = floats_text(row.expected, 6) if row.expected else "—"
     got = approx(row.I) if row.I is not None else f"{row.kind}: see phongcalc solve"
-    return (row.file, shortened(row.title, width), shortened(row.source, width), want, got)
+    cells = LONGEST * max(width, 80)
+    return (row.file, shortened(row.title, cells), shortened(row.source, cells), want, got)
 
 
 def shortened(text: str, width: int) -> str:
