@@ -27,7 +27,7 @@ from phongcalc.cli import (  # noqa: F401
 from phongcalc.cli.base import ORDER, app, fail, lazy_group, mesh_option, problem_argument
 
 # Errors of writing a standard stream: full, closed, a broken device.
-STREAM_ERRORS = {errno.ENOSPC, errno.EPIPE, errno.EIO, errno.EDQUOT, errno.EFBIG}
+STREAM_ERRORS = {errno.ENOSPC, errno.EPIPE, errno.EIO, errno.EDQUOT, errno.EFBIG, errno.EBADF}
 # The widths phongcalc lays text out in: COLUMNS outside them is taken as the nearest one (a
 # derivation folded to 5 columns is no derivation; rich prints nothing at all at 0 columns).
 WIDTHS = (40, 10_000)
@@ -49,11 +49,12 @@ def main() -> None:
     """
     sane_size()
     quiet_floating_point()
+    closed_streams()
     for stream in (sys.stdout, sys.stderr):
         if stream is not None and not unicode_capable(stream):
-            from phongcalc.printers.ascii import register
+            from phongcalc.printers.ascii import respell
 
-            stream.reconfigure(errors=register())
+            respell(stream)
     try:
         lazy_group(app)()
         sys.stdout.flush()
@@ -69,6 +70,29 @@ def main() -> None:
         if exc.filename is None:
             raise
         system_refused(exc)
+
+
+def closed_streams() -> None:
+    """A standard stream the command was started without (``>&-``: Python sets it to None)
+    stands in as one that refuses to be written: standard output then ends the command as a
+    full one does (one line, exit 1) when it is first written; a closed stderr takes nothing."""
+    import io
+
+    class Closed(io.TextIOBase):
+        encoding = "utf-8"
+
+        def __init__(self, refuse: bool):
+            self.refuse = refuse
+
+        def write(self, text: str) -> int:
+            if self.refuse and text:
+                raise OSError(errno.EBADF, "it is closed")
+            return len(text)
+
+    if sys.stdout is None:
+        sys.stdout = Closed(refuse=True)
+    if sys.stderr is None:
+        sys.stderr = Closed(refuse=False)
 
 
 def quiet_floating_point() -> None:

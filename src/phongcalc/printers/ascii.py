@@ -31,6 +31,7 @@ SPELLINGS = {
     "°": " deg", "²": "^2", "³": "^3", "ⁿ": "^n", "′": "'", "″": "''",
     "…": "...", "⋯": "...", "–": "-", "—": "--", "‘": "'", "’": "'", "“": '"', "”": '"',
     "✓": "ok", "✔": "ok", "✗": "x", "✘": "x", "⚠": "!", "•": "*", "▸": ">", "►": ">",
+    "§": "sec.", "¶": "par.", "©": "(c)", "®": "(R)", "™": "(TM)",
     "\u00a0": " ", "\u2009": " ", "\u202f": " ", "\u200b": "",
 }
 SUPERSCRIPTS = dict(zip("⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻", "0123456789+-", strict=True))
@@ -103,9 +104,27 @@ def fits(ch: str, encoding: str) -> bool:
 
 
 def plain(ch: str) -> str:
-    """A character the table lacks: its letters without accents, else ``?``."""
-    base = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode("ascii")
-    return base if base and base.isprintable() else "?"
+    """A character the table lacks: a line of a box or a plot as ``-``, ``|`` or ``+``, a block
+    as ``#``, a letter without its accent, else ``?``.
+
+    >>> "".join(map(plain, "┤─│└█éĤ"))
+    '|-|+#eH^'
+    """
+    if "\u2500" <= ch <= "\u257f":  # box drawing
+        name = unicodedata.name(ch, "")
+        if "HORIZONTAL" in name and "VERTICAL" not in name:
+            return "-"
+        if "VERTICAL" in name and "HORIZONTAL" not in name:
+            return "|"
+        return "+"
+    if "\u2580" <= ch <= "\u259f":  # block elements: shades and bars
+        return "#"
+    parts = unicodedata.normalize("NFKD", ch)
+    if parts != ch:  # Ĥ is H and a circumflex: H^; é is e and an accent the table lacks: e
+        return spell(parts)
+    if unicodedata.combining(ch):
+        return ""
+    return "?"
 
 
 def spelt(error: UnicodeError) -> tuple[str, int]:
@@ -123,7 +142,33 @@ def register() -> str:
         codecs.lookup_error(HANDLER)
     except LookupError:
         codecs.register_error(HANDLER, spelt)
+        codecs.register(search)
     return HANDLER
 
 
+def search(name: str) -> codecs.CodecInfo | None:
+    """ASCII under another name, :data:`CODEC`: click takes a stream whose encoding is
+    ``ascii`` for a misconfigured one and writes UTF-8 past it (its help would be bytes an
+    ASCII terminal cannot show); under this name it writes through the stream, spelt."""
+    if name != CODEC.replace("-", "_"):
+        return None
+    ascii_codec = codecs.lookup("ascii")
+    return codecs.CodecInfo(
+        ascii_codec.encode, ascii_codec.decode, name=CODEC,
+        incrementalencoder=ascii_codec.incrementalencoder,
+        incrementaldecoder=ascii_codec.incrementaldecoder,
+        streamreader=ascii_codec.streamreader, streamwriter=ascii_codec.streamwriter,
+    )
+
+
+def respell(stream) -> None:
+    """Make ``stream`` (a text stream that lacks phongcalc's symbols) spell them."""
+    handler = register()
+    if codecs.lookup(stream.encoding or "ascii").name == "ascii":
+        stream.reconfigure(encoding=CODEC, errors=handler)
+    else:
+        stream.reconfigure(errors=handler)
+
+
+CODEC = "ascii-spelt"
 register()
