@@ -223,20 +223,30 @@ def root(
 
 
 def problem_argument(value):
-    """A FILE argument's callback: a bare name that is no file names a bundled problem."""
+    """A FILE argument's callback: a bare name that is no file names a bundled problem; a name
+    that is neither is one line with the nearest bundled names."""
     from phongcalc.input.bundled import problem_file
 
     if isinstance(value, list | tuple):
-        return [problem_file(v) for v in value]
-    return None if value is None else problem_file(value)
+        return [found(problem_file(v), v, "problems", ".toml", "problem") for v in value]
+    return None if value is None else found(problem_file(value), value, "problems", ".toml",
+                                            "problem")
 
 
 def mesh_option(value: Path | None) -> Path | None:
     """``--mesh``'s callback: a bare name that is no file names a bundled mesh."""
     from phongcalc.input.bundled import mesh_file
 
-    return None if value is None else mesh_file(value)
+    return None if value is None else found(mesh_file(value), value, "meshes", ".obj", "mesh")
 
+
+def found(path: Path, given, folder: str, suffix: str, what: str) -> Path:
+    """``path`` if it names something (or is ``-``), else the one line saying what is near."""
+    from phongcalc.input.bundled import exists, missing
+
+    if str(path) == "-" or exists(path) or len(str(given)) > 255:  # too long: said on reading
+        return path
+    raise fail(missing(given, folder, suffix, what, "check the path"))
 
 
 # The one problem a command reads: a file, - for standard input, or a bundled problem's name.
@@ -266,10 +276,10 @@ def warn(message: str) -> None:
     """Print a one-line warning in yellow on stderr; the command goes on."""
     from rich.console import Console
 
-    from phongcalc.printers.escape import terminal
+    from phongcalc.printers.escape import message as one_line
 
     Console(stderr=True, highlight=False, soft_wrap=True).print(
-        f"warning: {terminal(message)}", style="yellow", markup=False, emoji=False
+        f"warning: {one_line(message)}", style="yellow", markup=False, emoji=False
     )
 
 
@@ -296,12 +306,12 @@ def fail(message, code: int = 2) -> typer.Exit:
     from rich.console import Console
 
     from phongcalc.errors import PhongError
-    from phongcalc.printers.escape import terminal
+    from phongcalc.printers.escape import message as one_line
 
     if isinstance(message, PhongError):
         message = said(message)
     console = Console(stderr=True, highlight=False, soft_wrap=True)
-    console.print(terminal(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
+    console.print(one_line(message), style="red", markup=False, emoji=False)  # nor ESC, :codes:
     return typer.Exit(code)
 
 
