@@ -145,3 +145,19 @@ def test_list_of_the_lectures_problems_names_the_lecture_page(fmt, tmp_path):
     mine = CliRunner().invoke(app, ["list", str(tmp_path), "-f", fmt], env={"COLUMNS": "100"})
     assert mine.exit_code == 0 and "own.toml" in mine.output
     assert "docs/lecture.md" not in mine.output
+
+
+def test_the_library_page_runs_as_written_from_any_folder(tmp_path, monkeypatch):
+    """docs/library.md's examples are doctests, run from a folder with no problems/ in it: the
+    bundled names are what makes them work there."""
+    import doctest
+
+    monkeypatch.chdir(tmp_path)
+    page = (ROOT / "docs" / "library.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"^```pycon\n(.*?)^```", page, re.S | re.M)
+    test = doctest.DocTestParser().get_doctest("\n".join(blocks), {}, "library.md",
+                                               "docs/library.md", 0)
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+    runner.run(test)
+    assert len(test.examples) >= 20
+    assert runner.failures == 0

@@ -1,9 +1,15 @@
-"""The library's front door: one call from a problem (a file or a mapping) to its record.
+"""The library's front door: one call from a problem to its record (docs/library.md).
+
+:func:`solve` takes what ``phongcalc solve`` takes (a file, a bundled name, ``-``), a string of
+TOML, a mapping with the file's sections, or a Problem. A bundled name works from any folder,
+so a notebook in ``docs/`` (where Jupyter starts its kernel) solves the lecture's problems:
 
 >>> from phongcalc import solve
->>> d = solve("problems/q08-point-p.toml")
->>> d.value("I").decimal, d.value("I_unclamped").exact
-((1.0, 1.0, 0.0), '[3√2/10 + 31/50, 3√2/10 + 31/50, 0]')
+>>> r = solve("q08-point-p")
+>>> r.I, r.I_unclamped
+((1.0, 1.0, 0.0), (1.0442640687119285, 1.0442640687119285, 0.0))
+>>> r.value("I_unclamped").exact
+'[3√2/10 + 31/50, 3√2/10 + 31/50, 0]'
 
 Every record :func:`solve` returns (a point's Derivation, a sweep's SweepAnswer, a sphere's
 SphereAnswer) shares one protocol: ``.I`` is the displayed colour (floats: the point's, the
@@ -11,7 +17,7 @@ brightest sample's, the brightest pixel's), ``.warnings`` what the reader should
 printers show it: Jupyter's ``_repr_markdown_`` and ``_repr_latex_``, ``print()``'s text.
 
 >>> for name in ("q08-point-p", "q09-grey-world-sweep", "s03-sphere-darkest"):
-...     r = solve(f"problems/{name}.toml")
+...     r = solve(name)
 ...     md, tex, text = r._repr_markdown_(), r._repr_latex_(), str(r)
 ...     print(type(r).__name__, r.I, r.warnings, md[:2], tex[:2], text.splitlines()[0][:11])
 Derivation (1.0, 1.0, 0.0) () ## $$ Colour of p
@@ -28,14 +34,32 @@ from phongcalc.problem import Problem
 
 
 def load(source: str | Path | Mapping | Problem) -> Problem:
-    """A Problem from a file path, a TOML-shaped mapping or a Problem."""
+    """A Problem from what :func:`solve` takes.
+
+    A string with a line break is the text of a problem file (errors name ``<string>``); any
+    other string or path is a file, ``-`` (standard input) or a bundled name, as the command
+    line reads it: ``q08-point-p``, ``q08-point-p.toml`` and ``problems/q08-point-p.toml`` name
+    the lecture's question 8 wherever no such file exists.
+
+    >>> load("[problem]\\ntitle = 'Point P'")
+    Traceback (most recent call last):
+    ...
+    phongcalc.errors.ProblemError: <string>: missing section [ambient]; add it.
+    """
     if isinstance(source, Problem):
         return source
-    from phongcalc.input.toml import Where, load_problem, problem_from_mapping
+    from phongcalc.input.toml import Where, load_problem, parse_toml, problem_from_mapping
 
     if isinstance(source, Mapping):
         return problem_from_mapping(source, Where("<mapping>"))
-    return load_problem(source)
+    if isinstance(source, str) and "\n" in source:
+        return problem_from_mapping(parse_toml(source, TEXT), Where(TEXT))
+    from phongcalc.input.bundled import problem_file
+
+    return load_problem(problem_file(source))
+
+
+TEXT = "<string>"  # how errors name a problem given as a string of TOML
 
 
 def solve_problem(problem: Problem, precision: str = "exact"):
@@ -106,5 +130,6 @@ def with_warnings(derivation, notes):
 
 
 def solve(source: str | Path | Mapping | Problem, precision: str = "exact"):
-    """Solve a problem file (or mapping) step by step; the record of ``phongcalc solve``."""
+    """Solve a problem step by step: the record ``phongcalc solve`` prints (:func:`load` says
+    what ``source`` may be; ``precision`` is the command's ``--precision``)."""
     return solve_problem(load(source), precision)

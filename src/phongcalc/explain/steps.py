@@ -106,6 +106,11 @@ class Derivation(Printable):
         """The colour on screen, clamped to [0, 1], as float64s."""
         return tuple(self.value("I").decimal)
 
+    @property
+    def I_unclamped(self) -> tuple[float, ...]:
+        """The sum of the terms before the clamp, as float64s (above 1 where the clamp cut)."""
+        return tuple(self.value("I_unclamped").decimal)
+
 
 
 # The derivation ---------------------------------------------------------------------------------

@@ -133,6 +133,12 @@ def read_toml(path: str | Path) -> dict:
         raise ProblemError(
             f"{path}: not UTF-8 (byte {exc.start}); save the file as UTF-8 text."
         ) from None
+    return parse_toml(text, path)
+
+
+def parse_toml(text: str, path: str | Path) -> dict:
+    """TOML text (a file's, or a string of one) as :func:`read_toml` reads it; errors name
+    ``path``."""
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark, as editors on Windows write
     try:
         return tomllib.loads(text, parse_float=Decimal)
