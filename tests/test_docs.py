@@ -48,13 +48,31 @@ def test_nothing_in_the_repository_names_a_path_outside_it():
     assert found == []
 
 
-def test_the_readme_starts_at_the_lecture_page_and_links_only_inside_the_repository():
+def test_the_readme_starts_at_the_lecture_page_and_names_only_pages_that_exist():
+    """The README is also the package's description on an index page, where a relative link
+    is dead: it names its pages as paths (in a checkout and in the sdist), each one real."""
     text = (ROOT / "README.md").read_text(encoding="utf-8")
     first = text.split("\n\n")[1]
     assert "docs/lecture.md" in first
-    for target in re.findall(r"\]\(([^)]+)\)", text):
-        assert not target.startswith(("/", "..")), target
-        assert (ROOT / target.split("#")[0]).exists(), target
+    assert re.findall(r"\]\((?!https?:)([^)]+)\)", text) == []  # no relative link
+    named = set(re.findall(r"\bdocs/[\w./-]*\w", text))
+    assert len(named) >= 15
+    for target in named:
+        assert (ROOT / target).exists(), target
+    manifest = (ROOT / "MANIFEST.in").read_text(encoding="utf-8")
+    assert re.search(r"^graft docs$", manifest, re.M)  # the sdist carries every page named
+
+
+def test_the_readme_installs_only_what_exists():
+    """No package index has phongcalc: the README builds a wheel and installs that file, and
+    the file it names is the one `python -m build` writes for this version."""
+    from phongcalc import __version__
+
+    text = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    assert "pipx install phongcalc" not in text
+    assert not re.search(r"pip install phongcalc\b(?!` finds nothing)", text)
+    assert "python -m build" in text
+    assert f"pip install dist/phongcalc-{__version__}-py3-none-any.whl" in text
 
 
 def sections():
@@ -161,3 +179,47 @@ def test_the_library_page_runs_as_written_from_any_folder(tmp_path, monkeypatch)
     runner.run(test)
     assert len(test.examples) >= 20
     assert runner.failures == 0
+
+
+# Words a student meets: a problem's text names no issue, test or piece of the code.
+DEVELOPER_WORDS = re.compile(r"\bissues?\b|\btests?/|\btest_\w+|\w\.py\b|\bTODO\b|\bFIXME\b|"
+                             r"\breview\w*\b|\bcommit\b|#\d+|\bpytest\b|\bdoctest", re.I)
+
+
+def student_texts(data, where=""):
+    """Every string of a problem file, by its place (the title, source, reading, notes, ...)."""
+    if isinstance(data, str):
+        yield where, data
+    elif isinstance(data, dict):
+        for key, value in data.items():
+            yield from student_texts(value, f"{where}.{key}".lstrip("."))
+    elif isinstance(data, list):
+        for k, value in enumerate(data):
+            yield from student_texts(value, f"{where}[{k}]")
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "problems").glob("*.toml")), ids=lambda p: p.name)
+def test_no_problem_speaks_to_developers(path):
+    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    found = [(where, m[0]) for where, text in student_texts(data)
+             for m in DEVELOPER_WORDS.finditer(text)]
+    assert found == []
+
+
+def test_developer_words_are_found_where_they_were():
+    """The check above finds what the homework problem used to say."""
+    old = ('source = "phongcalc homework checks (issue 7)"\n'
+           'reading = "exact; tests/test_check.py checks it again"')
+    found = [m[0] for _, text in student_texts(tomllib.loads(old))
+             for m in DEVELOPER_WORDS.finditer(text)]
+    assert found == ["issue", "tests/", "test_check"]
+
+
+def test_list_and_a_handout_speak_to_students():
+    """What `list` and a handout show of the problems' texts: none of those words."""
+    shown = [CliRunner().invoke(app, ["list", "problems"], env={"COLUMNS": "200"}),
+             CliRunner().invoke(app, ["solve", "hw-two-lights", "-f", "markdown"])]
+    for result in shown:
+        assert result.exit_code == 0, result.output
+        assert "Made for checking homework" in result.output or "hw-two-lights" in result.output
+        assert DEVELOPER_WORDS.findall(result.output) == []
