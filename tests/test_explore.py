@@ -318,8 +318,9 @@ def test_an_answer_gets_checks_verdict_and_a_saved_scene_reads_back(tmp_path, ex
         assert prompt.kind is None and app.fields.has_focus
         # Help: the keys, closed again by f1.
         await press(pilot, "f1")
-        keys = plain(app.query_one("#help"))
-        for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →"):
+        keys = plain(app.query_one("#help-text"))
+        for key in ("ctrl+t", "ctrl+s", "ctrl+z", "ctrl+n", "shift+← →", "PgUp PgDn",
+                    "Home End", "f2"):
             assert key in keys
         assert app.query_one("#help").is_open
         await press(pilot, "f1")
@@ -395,6 +396,131 @@ def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width(explo
     explorer.run(script, rest=None)
 
 
+# The layout at a terminal's sizes -----------------------------------------------------------------
+def screen_lines(app) -> list[str]:
+    """The screen as a terminal shows it, a line per row."""
+    return [strip.text for strip in app.screen._compositor.render_strips()]
+
+
+def cell_columns(line: str, char: str = "│") -> list[int]:
+    """The cells (not the characters) at which ``char`` stands in ``line``."""
+    return [cell_len(line[:k]) for k, c in enumerate(line) if c == char]
+
+
+def test_at_80_by_24_the_derivation_and_the_colour_are_on_screen_and_f2_shows_the_sphere(
+    explorer,
+):
+    app = explorer.app
+
+    async def script(pilot):
+        await pilot.resize_terminal(80, 24)
+        await app.settled()
+        await pilot.pause()
+        lines = screen_lines(app)
+        text = "\n".join(lines)
+        view = app.query_one("#derivation")
+        assert view.region.width >= 45 and view.region.height >= 12  # a pane, not a sliver
+        # Point P's first steps, as solve prints them at the view's width, and the colour.
+        assert " 1. Normalize the surface normal" in text
+        assert "N̂ = N / ‖N‖ = ⟨-2, 0, 2⟩ / √8" in text
+        assert "Colour on screen:" in text and "I = [1, 1, 0]  (#ffff00)" in text
+        assert "▶ model" in text  # the fields beside it
+        assert lines[-1].startswith("f1 help · f2 picture") and "ctrl+q quit" in lines[-1]
+        assert "▀" not in text  # the sphere waits behind f2
+        await press(pilot, "f2")
+        text = "\n".join(screen_lines(app))
+        assert "+ marks the point" in text and "▀" in text and "Normalize" not in text
+        await press(pilot, "pagedown")  # a scrolling key shows the derivation again
+        text = "\n".join(screen_lines(app))
+        assert "▀" not in text and "Colour on screen:" in text and view.scroll_offset.y > 0
+
+    explorer.run(script, rest=None)
+
+
+def test_at_120_by_40_the_colour_is_on_screen_and_the_page_keys_scroll_the_derivation(explorer):
+    app = explorer.app
+
+    async def script(pilot):
+        await pilot.resize_terminal(120, 40)
+        await app.settled()
+        await pilot.pause()
+        text = "\n".join(screen_lines(app))
+        assert "Colour on screen:" in text and "I = [1, 1, 0]  (#ffff00)" in text
+        assert "✓ matches the expected I = [1, 1, 0]" in text
+        assert "▀" in text and "sphere preview" in text  # the sphere, beside
+        view = app.query_one("#derivation")
+        page = view.scrollable_content_region.height
+        assert view.scroll_offset.y == 0 and view.max_scroll_y > page  # more than one page
+        await press(pilot, "pagedown")
+        assert view.scroll_offset.y == page
+        await press(pilot, "pageup")
+        assert view.scroll_offset.y == 0
+        await press(pilot, "end")
+        assert view.scroll_offset.y == view.max_scroll_y
+        assert "12. Clamp to [0, 1] for display" in "\n".join(screen_lines(app))
+        await press(pilot, "home")
+        assert view.scroll_offset.y == 0
+        assert app.fields.has_focus and app.fields.field.path == ("problem", "model")
+
+    explorer.run(script, rest=None)
+
+
+@pytest.mark.parametrize("size", [(80, 24), (120, 40)])
+def test_lines_with_hats_keep_the_border_columns(explorer, size):
+    """The hat of N̂, R̂, L̂, V̂ is a combining mark: no cell. Every line of the screen, with
+    hats or without, has its panel borders in the same cells."""
+    app = explorer.app
+
+    async def script(pilot):
+        await pilot.resize_terminal(*size)
+        await app.settled()
+        await pilot.pause()
+        lines = screen_lines(app)[:-1]  # the key line has no border
+        plain_lines = [line for line in lines if "\u0302" not in line]
+        hatted = [line for line in lines if "\u0302" in line]
+        assert len(hatted) >= 3
+        borders = cell_columns(plain_lines[0])
+        assert len(borders) == (1 if size[0] < 110 else 2)
+        for line in lines:
+            assert cell_len(line) == size[0]
+            assert cell_columns(line)[:len(borders)] == borders, line
+
+    explorer.run(script, rest=None)
+
+
+def test_in_tmux_lines_with_hats_keep_the_border_columns(tmp_path):
+    """The same, as tmux draws what the app sends it (skipped where tmux is not installed)."""
+    import shutil
+    import time
+
+    if shutil.which("tmux") is None:
+        pytest.skip("tmux is not installed")
+    socket = str(tmp_path / "tmux")
+    tmux = ["tmux", "-S", socket]
+    command = f"{sys.executable} -m phongcalc explore q08-point-p"
+    subprocess.run([*tmux, "-f", "/dev/null", "new-session", "-d", "-x", "80", "-y", "24",
+                    "-c", str(ROOT), command], check=True, env={"PATH": "/usr/bin:/bin",
+                                                                "TERM": "xterm-256color",
+                                                                "LANG": "C.UTF-8"})
+    try:
+        lines: list[str] = []
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            shown = subprocess.run([*tmux, "capture-pane", "-p"], capture_output=True,
+                                   text=True, encoding="utf-8")
+            lines = shown.stdout.splitlines()
+            if "shown in exact" in shown.stdout and "Colour on screen" in shown.stdout:
+                break
+            time.sleep(0.1)
+        hatted = [line for line in lines if "\u0302" in line]
+        assert hatted, "\n".join(lines)
+        borders = cell_columns(next(line for line in lines if "│" in line))
+        for line in lines[:-1]:
+            assert cell_columns(line) == borders, line
+    finally:
+        subprocess.run([*tmux, "kill-server"], capture_output=True)
+
+
 # Snapshots: one of each kind of lecture problem (a point and its sphere; a sweep's chart) ------
 @pytest.mark.parametrize("name", ["q08-point-p", "q09-grey-world-sweep"])
 def test_snapshot_of_a_lecture_problem(snap_compare, name):
@@ -404,6 +530,16 @@ def test_snapshot_of_a_lecture_problem(snap_compare, name):
         await pilot.app.settled()
 
     assert snap_compare(app, terminal_size=(140, 44), run_before=settled)
+
+
+def test_snapshot_at_80_by_24(snap_compare):
+    """Point P on a terminal of 80×24: the fields and the derivation, the colour under it."""
+    app = ExploreApp(model.Scene.open("problems/q08-point-p.toml"), rest=None)
+
+    async def settled(pilot):
+        await pilot.app.settled()
+
+    assert snap_compare(app, terminal_size=(80, 24), run_before=settled)
 
 
 # The command ------------------------------------------------------------------------------------

@@ -87,28 +87,46 @@ def svg_in_cells(svg: str) -> str:
     return SVG_TEXT.sub(fix, svg)
 
 
-KEY_LINE = ("ctrl+t answer · ctrl+s save · ctrl+z undo · ctrl+n next question · f1 help · "
-            "ctrl+q quit")
+# The keys in one line, as wide as the layout allows (the help, f1, lists them all).
+KEY_LINE = ("ctrl+t answer · ctrl+s save · ctrl+z undo · ctrl+n next question · PgUp PgDn "
+            "scroll · f1 help · ctrl+q quit")
+KEY_LINE_NARROW = "f1 help · f2 picture · ctrl+t answer · ctrl+z undo · PgUp PgDn · ctrl+q quit"
+NARROW = 110  # columns: below, the derivation and the picture take turns (f2)
+SIDE = 33  # the picture's columns beside the derivation (#side's width, less its frame)
+FIELDS_NARROW = 28  # below NARROW: the columns of the fields (#controls' width, with its frame)
 
 
 class ExploreApp(App):
-    """``phongcalc explore``: turn the knobs, watch the derivation, the colour and the sphere."""
+    """``phongcalc explore``: turn the knobs, watch the derivation, the colour and the sphere.
+
+    From :data:`NARROW` columns on: the fields, the question and derivation with the colour
+    pinned under it, the picture. Narrower (80×24, say) the fields and the derivation, and f2
+    shows the picture in the derivation's place.
+    """
 
     TITLE = "phongcalc explore"
     ENABLE_COMMAND_PALETTE = False
     CSS = """
     Screen { layout: horizontal; }
-    #controls { width: 34; border-right: solid $primary-darken-2; padding: 0 1; }
+    #controls { width: 32; border-right: solid $primary-darken-2; padding: 0 1; }
     #main { width: 1fr; padding: 0 1; }
-    #top { height: auto; max-height: 40%; }
+    #top { height: auto; max-height: 30%; }
     #question { height: auto; color: $text; margin-bottom: 1; }
     #derivation { height: 1fr; background: $background; }
     #status { height: auto; color: $text-muted; }
-    #side { width: 48; border-left: solid $primary-darken-2; padding: 0 1; }
+    #colour { height: auto; border-top: solid $primary-darken-2; }
+    #verdict { height: auto; max-height: 50%; display: none; }
+    #side { width: 36; border-left: solid $primary-darken-2; padding: 0 1; }
     #picture { height: auto; }
     #caption { height: auto; color: $text-muted; margin-bottom: 1; }
-    #verdict { height: auto; }
     #keys { dock: bottom; height: 1; width: 100%; background: $panel; color: $text-muted; }
+    .-narrow #controls { width: 28; }
+    .-narrow #top { max-height: 3; }
+    .-narrow #colour { border-top: none; }
+    .-narrow #question { margin-bottom: 0; }
+    .-narrow #side { display: none; width: 1fr; border-left: none; }
+    .-narrow.-picture #side { display: block; }
+    .-narrow.-picture #main { display: none; }
     """
     BINDINGS = [
         Binding("ctrl+t", "answer", "answer"),
@@ -116,6 +134,9 @@ class ExploreApp(App):
         Binding("ctrl+z", "undo", "undo"),
         Binding("ctrl+n", "next_question", "next question"),
         Binding("ctrl+r", "reopen", "reopen", show=False),
+        Binding("pageup", "scroll_derivation('page_up')", "scroll up", show=False),
+        Binding("pagedown", "scroll_derivation('page_down')", "scroll down", show=False),
+        Binding("f2", "picture", "picture", show=False),
         Binding("f1", "help", "help"),
         Binding("ctrl+q", "quit", "quit"),
     ]
@@ -152,15 +173,55 @@ class ExploreApp(App):
             yield Static(id="status")
             yield HelpPanel(id="help")
             yield DerivationView(id="derivation")
+            yield Static(id="colour")
+            yield Static(id="verdict")
             yield Prompt(id="prompt")
         with Vertical(id="side"):
             yield HalfBlocks(id="sphere")
             yield Static(id="picture")
             yield Static(id="caption")
-            yield Static(id="verdict")
         # The keys in one line: textual's Footer recomposes itself at every change of focus
         # (a prompt opening, the help), which costs the explorer a frame of a second.
         yield Static(KEY_LINE, id="keys", markup=False)
+
+    @property
+    def narrow(self) -> bool:
+        """True below :data:`NARROW` columns: the derivation and the picture take turns."""
+        return self.has_class("-narrow")
+
+    def on_resize(self, event) -> None:
+        narrow = event.size.width < NARROW
+        if narrow != self.narrow or not self.part("#keys").content:
+            self.set_class(narrow, "-narrow")
+            self.part("#keys").update(KEY_LINE_NARROW if narrow else KEY_LINE)
+            self.show_colour()
+            if self.picture_generation:  # a sweep's chart is as wide as its pane: drawn anew
+                self.picture_generation = -1
+                self.start_picture()
+
+    def show_colour(self) -> None:
+        """The colour on screen under the derivation (and the file's checks, where there is
+        room: they are at the derivation's end too)."""
+        if self.derivation is not None:
+            update(self.part("#colour"), views.colour_part(self.derivation, not self.narrow))
+
+    def action_picture(self) -> None:
+        """f2: the picture in the derivation's place, and back (on a narrow terminal)."""
+        if not self.narrow:
+            self.notify("The picture is on the right; f2 swaps it in below 110 columns.")
+            return
+        self.toggle_class("-picture")
+
+    def action_scroll_derivation(self, how: str) -> None:
+        """PageUp, PageDown, Home, End: scroll the derivation (shown first if the picture was)."""
+        view = self.part("#derivation")
+        scroll = {"page_up": view.scroll_page_up, "page_down": view.scroll_page_down,
+                  "home": view.scroll_home, "end": view.scroll_end}[how]
+        if self.has_class("-picture"):  # the view has no size until it is laid out again
+            self.remove_class("-picture")
+            self.call_after_refresh(scroll, animate=False)
+        else:
+            scroll(animate=False)
 
     @property
     def open(self) -> bool:
@@ -302,6 +363,7 @@ class ExploreApp(App):
             self.derivation = derivation
             self.shown_precision = precision
             view.show(views.derivation_parts(derivation))
+            self.show_colour()
             label = "exact (sympy)" if precision == "exact" else "float64"
             status.append(f"shown in {label}", style="bold")
             if precision != "exact" and self.rest is not None:
@@ -318,12 +380,15 @@ class ExploreApp(App):
             return
         self._picture_busy = True
         generation, problem = self.generation, self.scene.problem()
-        self.run_worker(lambda: self.picture_job(generation, problem), thread=True,
+        # A sweep's chart: its axis and its labels take 14 columns of the picture's pane.
+        pane = self.size.width - FIELDS_NARROW - 2 if self.narrow else SIDE
+        width = max(16, pane - 14)
+        self.run_worker(lambda: self.picture_job(generation, problem, width), thread=True,
                         group="picture")
 
-    def picture_job(self, generation: int, problem) -> None:
+    def picture_job(self, generation: int, problem, width: int) -> None:
         try:
-            pic = views.picture(problem, self.preview_size, width=38, text=False)
+            pic = views.picture(problem, self.preview_size, width=width, text=False)
             rows = half_block_rows(pic.rgb, pic.marked) if pic.rgb is not None else None
             error = None
         except Exception as exc:  # noqa: BLE001
@@ -420,6 +485,7 @@ class ExploreApp(App):
             return None
         verdict = self.part("#verdict")
         verdict.update(Text("checking …", style="dim"))
+        verdict.display = True
         problem = self.scene.problem()
         generation = self.generation
         self.checked_event = asyncio.Event()
@@ -482,6 +548,9 @@ class ExploreApp(App):
         self.history.clear()
         self.last_edit = None
         self.derivation = None
+        self.remove_class("-picture")
+        self.part("#derivation").scroll_home(animate=False)  # a new question from its top
         await self.build_controls()
         self.part("#verdict").update("")
+        self.part("#verdict").display = False
         self.redraw()

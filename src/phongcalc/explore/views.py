@@ -44,8 +44,34 @@ def derivation_text(derivation_):
 
 
 def derivation_parts(derivation_) -> list:
-    """The printer's parts of :func:`derivation_text`, in order: what the app's view wraps."""
-    return list(derivation_text(derivation_).renderables)
+    """The printer's parts of :func:`derivation_text`, in order: what the app's view wraps.
+
+    Groups are opened down to their parts (title, plan, each step), so that the view wraps
+    again only the parts a change of the scene changed.
+    """
+    from rich.console import Group
+
+    def parts(renderable):
+        if isinstance(renderable, Group):
+            for inner in renderable.renderables:
+                yield from parts(inner)
+        else:
+            yield renderable
+
+    return list(parts(derivation_text(derivation_)))
+
+
+def colour_part(derivation_, checks: bool = True):
+    """The colour on screen and (``checks``) the file's checks, as the text printer ends the
+    derivation (:meth:`phongcalc.printers.text.TextPrinter.answer`), as one Text: what the app
+    pins under the derivation."""
+    from rich.text import Text
+
+    from phongcalc.printers.base import printer_for
+
+    lines = [line for line in printer_for("text", terminal=True).answer(derivation_)
+             if line.plain]
+    return Text("\n").join(lines if checks else lines[:1])
 
 
 def final_colour(derivation_) -> tuple[float, ...]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+from rich.cells import cell_len
 from rich.color import Color as RichColor
 from rich.console import Console
 from rich.segment import Segment
@@ -20,7 +21,6 @@ from textual.widget import Widget
 from textual.widgets import Input, Label, Static
 
 from phongcalc.explore.model import Field
-from phongcalc.printers.numbers import padded
 
 # The keys, for the footer and the help screen: (key, what it does).
 KEYS = (
@@ -33,7 +33,10 @@ KEYS = (
     ("ctrl+z", "undo the last change"),
     ("ctrl+n", "the lecture's next question (problems/q*.toml in order)"),
     ("ctrl+r", "reopen the file as it was"),
-    ("f1", "this help"),
+    ("PgUp PgDn", "scroll the derivation a page up or down"),
+    ("Home End", "the derivation's first step, or its end"),
+    ("f2", "below 110 columns: the picture (and back to the derivation)"),
+    ("f1", "this help (↑ ↓ PgUp PgDn scroll it)"),
     ("ctrl+q", "quit"),
 )
 
@@ -60,6 +63,12 @@ class FieldList(Widget, can_focus=True):
         Binding("enter", "enter", "apply", show=False),
         Binding("escape", "cancel", "cancel typing", show=False),
         Binding("backspace", "backspace", "delete", show=False),
+        # The derivation's scrolling: bound here too, so that the field list's own scrolling
+        # container (which binds these keys) never takes them first.
+        Binding("pageup", "app.scroll_derivation('page_up')", "scroll up", show=False),
+        Binding("pagedown", "app.scroll_derivation('page_down')", "scroll down", show=False),
+        Binding("home", "app.scroll_derivation('home')", "first step", show=False),
+        Binding("end", "app.scroll_derivation('end')", "the end", show=False),
     ]
 
     def __init__(self, owner, id: str | None = None) -> None:
@@ -121,7 +130,7 @@ class FieldList(Widget, can_focus=True):
             here = k == self.cursor
             typing = here and self.buffer is not None
             row = Text("▶ " if here else "  ", style="bold" if here else "")
-            row.append(padded(field.label, 14), style="" if here else "dim")
+            row.append(in_cells(field.label, 14), style="" if here else "dim")
             shown = self.text_of(field) + ("▏" if typing else "")
             style = "reverse bold" if here and self.has_focus else "bold" if here else ""
             row.append(shown or " ", style=style)
@@ -517,28 +526,45 @@ SAVE_HINT = ("It is read back by the loader before it is written; an existing fi
              "replaced. Escape goes back.")
 
 
-def help_text() -> str:
-    """The keys, as the help panel lists them."""
-    lines = "\n".join(padded(key, 16) + what for key, what in KEYS)
-    return (f"phongcalc explore: the keys\n\n{lines}\n\nThe derivation is redrawn in float64 at "
-            "once and exactly (sympy) when the scene rests. f1 or escape closes this.")
+def in_cells(text: str, width: int) -> str:
+    """``text`` and spaces to fill ``width`` terminal cells, measured as the terminal draws it
+    (:func:`rich.cells.cell_len`: the hat of N̂ is no cell, a wide character two)."""
+    return text + " " * max(0, width - cell_len(text))
 
 
-class HelpPanel(Static, can_focus=True):
-    """The keys, over the derivation until f1 or escape (a panel, not a modal screen)."""
+def help_text():
+    """The keys, as the help panel lists them: a grid whose descriptions wrap in their column."""
+    from rich.console import Group
+    from rich.table import Table
+
+    grid = Table.grid(padding=(0, 2))
+    grid.add_column(no_wrap=True, style="bold")
+    grid.add_column()
+    for key, what in KEYS:
+        grid.add_row(key, what)
+    return Group(Text("phongcalc explore: the keys\n", style="bold"), grid,
+                 Text("\nThe derivation is redrawn in float64 at once and exactly (sympy) when "
+                      "the scene rests. f1 or escape closes this."))
+
+
+class HelpPanel(VerticalScroll, can_focus=True):
+    """The keys, over the derivation until f1 or escape (a panel, not a modal screen); it
+    scrolls where the terminal is too short for it."""
 
     DEFAULT_CSS = """
-    HelpPanel { dock: top; height: auto; display: none; border: solid $accent;
+    HelpPanel { dock: top; height: auto; max-height: 100%; display: none; border: solid $accent;
                 background: $surface; padding: 0 1; }
     HelpPanel.-open { display: block; }
+    HelpPanel > Static { height: auto; }
     """
     BINDINGS = [Binding("escape,f1,q", "close", "close", show=False)]
 
-    def __init__(self, id: str | None = None) -> None:
-        super().__init__(help_text(), id=id, markup=False)
+    def compose(self) -> ComposeResult:
+        yield Static(help_text(), id="help-text")
 
     def open(self) -> None:
         self.add_class("-open")
+        self.scroll_home(animate=False)
         self.focus()
 
     @property
