@@ -223,3 +223,19 @@ def test_list_and_a_handout_speak_to_students():
         assert result.exit_code == 0, result.output
         assert "Made for checking homework" in result.output or "hw-two-lights" in result.output
         assert DEVELOPER_WORDS.findall(result.output) == []
+
+
+def test_the_library_reads_standard_input_for_dash_as_the_command_does(monkeypatch, tmp_path):
+    """The one row of docs/library.md's table its doctests cannot show: "-" is standard input,
+    and its errors name "<stdin>", as `phongcalc solve -` does."""
+    import io
+
+    import phongcalc
+
+    monkeypatch.chdir(tmp_path)
+    text = (ROOT / "problems" / "q08-point-p.toml").read_bytes()
+    monkeypatch.setattr("sys.stdin", io.TextIOWrapper(io.BytesIO(text), encoding="utf-8"))
+    assert phongcalc.solve("-").value("I_unclamped").exact == "[3√2/10 + 31/50, 3√2/10 + 31/50, 0]"
+    monkeypatch.setattr("sys.stdin", io.TextIOWrapper(io.BytesIO(b"[problem]\n"), encoding="utf-8"))
+    with pytest.raises(phongcalc.ProblemError, match=r"^<stdin>: "):
+        phongcalc.solve("-")
