@@ -465,6 +465,28 @@ def test_at_120_by_40_the_colour_is_on_screen_and_the_page_keys_scroll_the_deriv
     explorer.run(script, rest=None)
 
 
+def test_a_sweeps_chart_fits_its_pane_beside_the_derivation_and_behind_f2(explorer):
+    app = explorer.app
+
+    async def script(pilot):
+        for size in ((120, 40), (80, 24)):
+            await pilot.resize_terminal(*size)
+            await pilot.pause()
+            await app.settled()
+            if size == (80, 24):
+                await press(pilot, "f2")
+            pane = app.query_one("#picture").content_region
+            shown = [line.rstrip() for line in plain(app.query_one("#picture")).splitlines()]
+            assert any("mirror point" in line for line in shown)  # the legend (it may wrap)
+            chart = [line for line in shown if any(c in line for c in "┤│└") or "(x)" in line]
+            assert len(chart) >= 14  # the plot's 12 rows and its axis: each whole on its line
+            assert pane.width >= 30 and max(cell_len(line) for line in chart) <= pane.width
+            assert "(x)" in "\n".join(screen_lines(app))  # the axis's label, not cut off
+        await press(pilot, "f2")
+
+    explorer.run(script, "problems/q09-grey-world-sweep.toml")
+
+
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])
 def test_lines_with_hats_keep_the_border_columns(explorer, size):
     """The hat of N̂, R̂, L̂, V̂ is a combining mark: no cell. Every line of the screen, with

@@ -191,7 +191,7 @@ class ExploreApp(App):
 
     def on_resize(self, event) -> None:
         narrow = event.size.width < NARROW
-        if narrow != self.narrow or not self.part("#keys").content:
+        if narrow != self.narrow:
             self.set_class(narrow, "-narrow")
             self.part("#keys").update(KEY_LINE_NARROW if narrow else KEY_LINE)
             self.show_colour()
@@ -379,12 +379,14 @@ class ExploreApp(App):
         if self._picture_busy or self.picture_generation == self.generation:
             return
         self._picture_busy = True
-        generation, problem = self.generation, self.scene.problem()
-        # A sweep's chart: its axis and its labels take 14 columns of the picture's pane.
-        pane = self.size.width - FIELDS_NARROW - 2 if self.narrow else SIDE
-        width = max(16, pane - 14)
+        generation, problem, width = self.generation, self.scene.problem(), self.chart_width()
         self.run_worker(lambda: self.picture_job(generation, problem, width), thread=True,
                         group="picture")
+
+    def chart_width(self) -> int:
+        """A sweep's chart's columns: its pane's, less 14 for its axis and labels."""
+        pane = self.size.width - FIELDS_NARROW - 2 if self.narrow else SIDE
+        return max(16, pane - 14)
 
     def picture_job(self, generation: int, problem, width: int) -> None:
         try:
@@ -393,9 +395,9 @@ class ExploreApp(App):
             error = None
         except Exception as exc:  # noqa: BLE001
             pic, rows, error = None, None, f"no picture: {trouble(exc)}"
-        self.from_thread(self.picture_done, generation, pic, rows, error)
+        self.from_thread(self.picture_done, generation, pic, rows, error, width)
 
-    def picture_done(self, generation: int, pic, rows, error) -> None:
+    def picture_done(self, generation: int, pic, rows, error, width: int) -> None:
         self._picture_busy = False
         if not self.open:
             return
@@ -404,7 +406,9 @@ class ExploreApp(App):
             self.show_picture(pic, rows, error)
             self.picture_generation = generation
             self.progress.set()
-        if generation != self.generation:  # the scene moved on meanwhile: its own picture
+        if width != self.chart_width():  # the layout changed meanwhile: drawn again for it
+            self.picture_generation = -1
+        if self.picture_generation != self.generation:  # the scene (or pane) moved on
             self.start_picture()
 
     def show_picture(self, pic, rows, error) -> None:
