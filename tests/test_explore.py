@@ -369,7 +369,12 @@ def test_the_steps_on_screen_are_the_printers_word_for_word_at_every_width(explo
         widths = []
         for size in (None, (170, 34), (220, 34)):
             if size is not None:
+                before = view.text_width
                 await pilot.resize_terminal(*size)
+                for _ in range(300):  # the new layout, however long a loaded machine takes
+                    if view.text_width != before:
+                        break
+                    await pilot.pause(0.01)
                 await app.settled()
             width = view.text_width
             widths.append(width)
