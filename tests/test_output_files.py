@@ -109,17 +109,18 @@ def test_ctrl_c_says_what_was_written_and_exits_130(tmp_path, monkeypatch):
     real = generate.problem_toml
     calls = []
 
-    def interrupted(problem, source):
+    def interrupted(problem, source, *shading):
         calls.append(source)
         if len(calls) == 3:
             raise KeyboardInterrupt
-        return real(problem, source)
+        return real(problem, source, *shading)
 
     monkeypatch.setattr(generate, "problem_toml", interrupted)
     out = tmp_path / "v"
     result = run("generate", POINT_P, "--count", "4", "--out", out)
     assert result.exit_code == 130
-    [line] = result.stderr.splitlines()
+    *progress, line = result.stderr.splitlines()
+    assert all(" % (" in p for p in progress)  # a line per 10 % once it takes long
     # Four files a variant (problem, question sheet in Markdown and LaTeX, solution), then the
     # class's key (CSV, JSON): 2 variants written, 2 and the key not.
     assert line.startswith("phongcalc: interrupted; wrote 8 files (")
@@ -154,7 +155,8 @@ def test_a_real_sigint_to_the_console_script(tmp_path):
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
-    [line] = stderr.splitlines()
+    *progress, line = stderr.splitlines()
+    assert all(" % (" in p for p in progress)  # generate's line per 10 % in a pipe
     written = sorted(p.name for p in out.iterdir())
     n = len(written)
     assert line.startswith(f"phongcalc: interrupted; wrote {n} file")

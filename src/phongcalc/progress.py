@@ -15,12 +15,18 @@ captured output never see a line. On a terminal the line appears once the work h
 output is not touched, so what a command prints is the same byte for byte with and without it.
 Nested work (a bar inside a command's status) shares one display, a line each. The budgets of
 each kind of long work are in docs/numerics.md.
+
+Work that may run for minutes with no terminal to watch it (``generate`` of 1,000 variants in
+a job's log) asks for ``lines=True``: where standard error is not a terminal, it gets a line
+per 10 % of ``total`` (``generate q08-point-p, 1,000 variants: 40 % (3.1 s)``), again only once
+the work has taken ``AFTER`` and never with ``PHONGCALC_PROGRESS=0``; on a terminal, the bar.
 """
 
 from __future__ import annotations
 
 import os
 import sys
+import time
 from contextlib import contextmanager
 
 AFTER = 0.5  # seconds of work before its line appears
@@ -29,7 +35,7 @@ AFTER = 0.5  # seconds of work before its line appears
 def terminal_console():
     """A rich Console on standard error if that is a terminal (and PHONGCALC_PROGRESS is not
     0); else None, and no progress is shown."""
-    if os.environ.get("PHONGCALC_PROGRESS", "") == "0":
+    if switched_off():
         return None
     try:
         if not sys.stderr.isatty():
@@ -39,6 +45,37 @@ def terminal_console():
     from rich.console import Console
 
     return Console(stderr=True)
+
+
+def switched_off() -> bool:
+    return os.environ.get("PHONGCALC_PROGRESS", "") == "0"
+
+
+def log_lines(what: str, total: int):
+    """The update of a ticker that writes a line to standard error per 10 % of ``total`` once
+    the work has taken :data:`AFTER` (None where lines are off or the stream cannot take them)."""
+    if switched_off() or not total or total < 1:
+        return None
+    from phongcalc.printers.escape import terminal
+    from phongcalc.printers.numbers import seconds_text
+
+    start, last = time.monotonic(), [0]
+    name = terminal(what)
+
+    def update(done: int) -> None:
+        tenths = min(done, total) * 10 // total
+        elapsed = time.monotonic() - start
+        if tenths <= last[0] or elapsed < AFTER:
+            return
+        last[0] = tenths
+        percent = min(done, total) * 100 // total
+        try:
+            sys.stderr.write(f"{name}: {percent} % ({seconds_text(elapsed)})\n")
+            sys.stderr.flush()
+        except (AttributeError, OSError, ValueError):  # a closed or full stream: no lines
+            last[0] = 10
+
+    return update
 
 
 class Ticker:
@@ -63,16 +100,22 @@ class Display:
 
 
 @contextmanager
-def working(what: str, total: int | None = None):
+def working(what: str, total: int | None = None, lines: bool = False):
     """Run the block as one piece of long work; yield its :class:`Ticker`.
 
     ``what`` says what is being done (plain text, not markup); ``total`` the amount the ticker
-    counts to (None: an elapsed-time line without a bar).
+    counts to (None: an elapsed-time line without a bar); ``lines``: with no terminal, a line
+    on standard error per 10 % of ``total``.
     """
     ticker = Ticker()
     console = terminal_console()
     if console is None:
-        yield ticker
+        if lines and total:
+            ticker.update = log_lines(what, total)
+        try:
+            yield ticker
+        finally:
+            ticker.update = None
         return
     import threading
 

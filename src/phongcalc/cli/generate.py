@@ -26,8 +26,8 @@ def generate(
                                      "student of --roster).")] = None,
     seed: Annotated[int, opt("--seed", "Random seed: the same seed gives the same files.")] = 0,
     out: Annotated[
-        Path, typer.Option("--out", metavar="FOLDER", help="Folder to write the variants into.")
-    ] = Path("variants"),
+        str, typer.Option("--out", metavar="FOLDER", help="Folder to write the variants into.")
+    ] = "variants",
     roster: Annotated[
         Path | None,
         opt("--roster", "Student ids, one a line: student i gets variant (i mod count) + 1, "
@@ -39,12 +39,17 @@ def generate(
     force: Annotated[bool, opt("--force", "Replace existing variant files of the same names.")] = (
         False
     ),
+    verbose: Annotated[
+        bool, opt("--verbose", "List every file written, after the summary.")
+    ] = False,
 ) -> None:
     """Write variants of a problem for a class: problems, question sheets, solutions, one key.
 
     Per variant a problem file with its answer key ([expected]), a question sheet without the
     answer (Markdown and LaTeX) and the worked solution (Markdown); for the class STEM-key.csv
-    and STEM-key.json, which `check STEM-key.csv --answers class.csv` grades against.
+    and STEM-key.json, which `check STEM-key.csv --answers class.csv` grades against. The same
+    seed gives the same files, byte for byte. Prints a summary (every file with --verbose); in
+    a pipe, a line per 10 % on stderr once it takes half a second.
 
     Examples:
 
@@ -53,7 +58,7 @@ def generate(
       phongcalc generate q08-point-p --roster students.txt --out week3 --pdf
       phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
-    from phongcalc.homework.generate import write_variants
+    from phongcalc.homework.generate import PER_VARIANT, origin, write_variants
     from phongcalc.homework.spreadsheet import read_roster
     from phongcalc.input.toml import load_problem
 
@@ -71,6 +76,9 @@ def generate(
         raise fail(f"--count {count} must be 1 or more; give how many variants to write.")
     if count > MAX_VARIANTS:  # each is solved exactly: 10⁵ would run for hours
         raise fail(f"--count {count} is too many; give at most {MAX_VARIANTS} variants.")
+    if not out.strip():  # Path("") is the current folder: refuse rather than fill it
+        raise fail(f"--out '{out}' names no folder; give the folder to write into, such as "
+                   "--out week3 (or --out . for this one).")
     from phongcalc.output import begin
 
     outputs = begin(force, reads=[file, roster])
@@ -80,7 +88,8 @@ def generate(
         if shutil.which("pdflatex") is None:
             raise fail("--pdf needs pdflatex, which is not on PATH; install it or drop --pdf.")
     try:
-        written = write_variants(load_problem(file), count, seed, out, ids, outputs)
+        problem = load_problem(file)
+        written = write_variants(problem, count, seed, out, ids, outputs)
         if pdf:
             from phongcalc.homework.sheets import compile_pdf
 
@@ -89,5 +98,15 @@ def generate(
         raise fail(exc) from None
     except OSError as exc:
         raise fail(f"{out}: cannot write there ({exc.strerror}); choose another folder.") from None
-    for path in written:
-        sys.stdout.write(f"{terminal(str(path))}\n")
+    from phongcalc.homework.sheets import Written
+    from phongcalc.printers.base import printer_for
+
+    keys = tuple(str(p) for p in written if p.name.endswith(("-key.csv", "-key.json")))
+    summary = Written(
+        origin(problem), count, seed, out, Path(problem.path).stem,
+        PER_VARIANT + (("-question.pdf",) if pdf else ()), keys,
+        tuple(str(p) for p in written), len(ids or ()), verbose,
+    )
+    sys.stdout.write(printer_for("text").doprint(summary))
+    sys.stdout.write(f"Grade the class with: phongcalc check {terminal(keys[0])} --answers "
+                     "class.csv\n")

@@ -25,13 +25,12 @@ problem, the seed and k (not on how many are written), so the same seed gives th
 from __future__ import annotations
 
 import random
-import tomllib
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
-from phongcalc.homework.pleasant import candidate, light_signs, signature
+from phongcalc.homework.pleasant import candidate, eye_side, light_signs, signature
 from phongcalc.homework.problem_file import (  # noqa: F401 (compact_arrays: explore's too)
     colour,
     compact_arrays,
@@ -48,6 +47,7 @@ from phongcalc.problem import Problem
 
 ATTEMPTS = 20000
 VALID = 400  # candidates with the right facts looked at before settling for a repeated answer
+VALID_EXHAUSTED = 40  # the same, once a draw has found no new answer (Seen.exhausted)
 LARGEST = 9  # no vector component beyond ±9 (a mirror direction can grow large)
 
 
@@ -213,10 +213,11 @@ def clamp_policy(problem: Problem) -> str:
     return "some" if lit >= 2 and mixable else "any"
 
 
-def clamp_ok(problem: Problem, policy: str) -> bool:
+def clamp_ok(problem: Problem, policy: str, s=None) -> bool:
+    """Whether the variant clamps as ``policy`` asks (``s``: its float64 shading, if made)."""
     if policy == "any":
         return True
-    s = float64_shading(problem)
+    s = s or float64_shading(problem)
     lit = [x for x, on in zip(s.I_unclamped, s.plan.channels, strict=True) if on]
     over = [float(x) > 1 for x in lit]
     if policy == "none":
@@ -224,9 +225,42 @@ def clamp_ok(problem: Problem, policy: str) -> bool:
     return any(over) and not all(over)
 
 
-def variants(problem: Problem, seed: int, count: int) -> list[Problem]:
+def shading_answers(s) -> Answers:
+    """The asked steps of a point's float64 shading, read from it as :func:`derive` reads them
+    (the same values, without the derivation's texts: a variant is chosen among hundreds of
+    candidates; tests/test_generate.py holds the two equal)."""
+    from phongcalc.explain.values import plain_floats
+
+    ar, steps = s.arith, {}
+    key = "R_dot_V" if s.problem.model == "phong" else "N_dot_H"
+    for rec in s.lights:
+        if not rec.plan.included:
+            continue
+        steps[column("N_dot_L", rec.index)] = plain_floats(ar, rec.N_dot_L_raw)[0]
+        if rec.plan.specular:
+            steps[column(key, rec.index)] = plain_floats(ar, rec.spec_dot_raw)[0]
+    steps["I_unclamped"] = plain_floats(ar, s.I_unclamped)
+    steps["I"] = plain_floats(ar, s.I)
+    return Answers(steps, tuple(steps))
+
+
+@dataclass
+class Seen:
+    """What the variants drawn so far answer: their displayed answers and their asked steps.
+
+    ``exhausted`` once a draw found no new displayed answer among :data:`VALID` candidates with
+    the question's facts: the pleasant numbers have few or none left (point P's clamped answer
+    [1, x, 0] has about 200), so later draws look at :data:`VALID_EXHAUSTED` only."""
+
+    final: set
+    shown: set
+    exhausted: bool = False
+
+
+def variants(problem: Problem, seed: int, count: int, tick=None) -> list[Problem]:
     """Variants 1..count of ``problem`` for ``seed``; each answers differently from those before
-    it and from the original, where the question's facts allow.
+    it and from the original, where the question's facts allow (``tick``: advanced by one for
+    each variant drawn, :mod:`phongcalc.progress`).
 
     >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
@@ -237,56 +271,58 @@ def variants(problem: Problem, seed: int, count: int) -> list[Problem]:
     fixed = fixed_answer(problem)
     policy = clamp_policy(problem)
     original = answers(problem, quick=True)
-    seen_final = {original.final(d)}
-    seen_all = {original.shown(d)}
+    seen = Seen({original.final(d)}, {original.shown(d)})
     out = []
     for k in range(1, count + 1):
         base = permuted(problem, PERMUTATIONS[k % 6]) if fixed else problem
-        v = draw(base, seed, k, d, policy, seen_final, seen_all, bool(fixed))
-        mine = answers(v, quick=True)
-        seen_final.add(mine.final(d))
-        seen_all.add(mine.shown(d))
+        v, mine = draw(base, seed, k, d, policy, seen, bool(fixed))
+        seen.final.add(mine.final(d))
+        seen.shown.add(mine.shown(d))
         out.append(v)
+        if tick is not None:
+            tick.advance()
     return out
 
 
-def draw(problem: Problem, seed: int, k: int, d: int, policy, seen_final, seen_all, fixed=False):
+def draw(problem: Problem, seed: int, k: int, d: int, policy, seen: Seen, fixed=False):
     """The first candidate with the problem's facts whose answer is new; failing that within
     :data:`VALID` such candidates, the best one seen (a new step, then any). Where the facts
-    fix the answer (``fixed``), the first candidate with them."""
+    fix the answer (``fixed``), the first candidate with them. The variant and its answers."""
     rng = random.Random(f"phongcalc {problem.title} {seed} {k}")
     want = signature(problem)
-    mirror = [bool(lp[-1] and lp[-1].mirror) for lp in want[2]]
-    signs = light_signs(problem)
+    mirror = [bool(lp[-1] and lp[-1].mirror) for lp in want[3]]
+    signs = light_signs(problem) if problem.is_point else None
+    eye = eye_side(problem)
     best, best_score, valid = None, (-1,), 0
     for _ in range(ATTEMPTS):
-        c = candidate(problem, rng, mirror, None if not problem.is_point else signs)
+        c = candidate(problem, rng, mirror, signs, eye, LARGEST)
         if c is None:
             continue
         if problem.is_point and (
             c.N == problem.N and c.V == problem.V and c.lights == problem.lights
         ):
             continue
-        if max(abs(x) for x in c.V) > LARGEST:
-            continue
         try:
-            if signature(c) != want:
+            s = float64_shading(c) if c.is_point else None
+            if signature(c, s and s.plan) != want:
                 continue
         except (ZeroDivisionError, ProblemError):  # a zero vector: draw again
             continue
         valid += 1
-        mine = answers(c, quick=True)
-        score = (int(clamp_ok(c, policy)), int(mine.final(d) not in seen_final))
-        score += (int(mine.shown(d) not in seen_all),)
+        mine = shading_answers(s) if s is not None else answers(c, quick=True)
+        new_final = mine.final(d) not in seen.final
+        score = (int(clamp_ok(c, policy, s)), int(new_final), int(mine.shown(d) not in seen.shown))
         if score > best_score:
-            best, best_score = c, score
-        if score == (1, 1, 1) or valid >= VALID or fixed:
+            best, best_score = (c, mine), score
+        if score == (1, 1, 1) or valid >= (VALID_EXHAUSTED if seen.exhausted else VALID) or fixed:
             break
     if best is None or best_score[0] == 0 and policy == "none":
         raise ProblemError(
             f"{problem.path}: no variant with the same facts (light in front, highlight, clamp) "
             f"in {ATTEMPTS} draws; vary this problem by hand."
         )
+    if not fixed and best_score[1] == 0:
+        seen.exhausted = True
     return best
 
 
@@ -302,8 +338,9 @@ def variant(problem: Problem, seed: int, k: int) -> Problem:
 
 
 # Writing problem files --------------------------------------------------------------------------
-def problem_toml(problem: Problem, source: str) -> str:
-    r"""The problem as a problem file, with its answer key under ``[expected]``.
+def problem_toml(problem: Problem, source: str, shading=None) -> str:
+    r"""The problem as a problem file, with its answer key under ``[expected]`` (from
+    ``shading``, the point's exact shading, where it is already made).
 
     Written with tomli-w, so any title (quotes, backslashes, newlines, control characters)
     becomes a TOML string that reads back as the same text.
@@ -362,7 +399,7 @@ def problem_toml(problem: Problem, source: str) -> str:
     if not problem.is_point:
         doc |= picture_sections(problem, answers(problem))
     else:
-        s = shade(problem, "mp:30")
+        s = shading or shade(problem, "exact")
         doc["expected"] = {
             "I": [key_number(x) for x in s.arith.to_float(s.I)],
             "I_unclamped": [key_number(x) for x in s.arith.to_float(s.I_unclamped)],
@@ -371,6 +408,22 @@ def problem_toml(problem: Problem, source: str) -> str:
     comment = "# Written by phongcalc generate; [expected] is the answer key, to 4 decimals.\n"
     return comment + compact_arrays(tomli_w.dumps(doc))
 
+
+
+def origin(problem: Problem) -> str:
+    """The original as a written file names it: ``q08-point-p (bundled)`` for a problem that
+    ships with phongcalc, else its file's name (never its folder: the files name no path)."""
+    from phongcalc.input.bundled import package_folder
+
+    path = Path(problem.path)
+    try:
+        inside = path.resolve().parent == package_folder("problems").resolve()
+    except OSError:  # pragma: no cover - an unreadable folder: not the package's
+        inside = False
+    return f"{path.stem} (bundled)" if inside else path.name
+
+
+PER_VARIANT = (".toml", "-question.md", "-question.tex", ".md")  # the files of variant K
 
 
 def write_variants(
@@ -386,98 +439,114 @@ def write_variants(
     Per variant ``STEM-vK.toml`` (the problem with its answer key), ``STEM-vK-question.md`` and
     ``.tex`` (the sheet to hand out, no answer), ``STEM-vK.md`` (the worked solution); for the
     class ``STEM-key.csv`` and ``STEM-key.json``. With a ``roster`` of student ids, student i
-    gets variant (i mod count) + 1 and the key names them. No written file names an absolute
-    path.
+    gets variant (i mod count) + 1 and the key names them. The same problem, seed and count
+    give the same bytes in every file wherever they are written: no written file names a
+    folder, a temporary file or the time.
 
     Every file goes through the output policy (:mod:`phongcalc.output`): all names are checked
     before the first is written (no existing file is replaced without ``--force``, no link is
     followed out of ``out``), and each is written atomically. Each problem file is read back
-    before it is kept, by tomllib and by phongcalc's loader, and solved: a variant that does
-    not read back as the same problem, or whose key does not replay, is never kept.
+    before it is kept, by phongcalc's loader: a variant that does not read back as the same
+    problem, or whose key does not replay, is never kept. Where standard error is not a
+    terminal, a line per 10 % says how far it is (:mod:`phongcalc.progress`).
     """
-    from phongcalc.answers.outcomes import Outcomes
-    from phongcalc.explain.steps import derive
-    from phongcalc.homework.sheets import AnswerKey, KeyRow, QuestionSheet
-    from phongcalc.input.toml import Where, problem_from_mapping, read_toml
-    from phongcalc.model.engine import shade
+    from phongcalc.homework.sheets import AnswerKey, KeyRow
     from phongcalc.output import current
-    from phongcalc.printers.base import printer_for
+    from phongcalc.printers.numbers import count_text
+    from phongcalc.progress import working
 
     outputs = outputs or current()
     out = Path(out)
-    all_variants = variants(problem, seed, count)  # fails before the folder is made
     stem = Path(problem.path).stem if problem.path != "<flags>" else "problem"
-    names = [
-        f"{stem}-v{numbered(k)}{ext}"
-        for k in range(1, count + 1)
-        for ext in (".toml", "-question.md", "-question.tex", ".md")
-    ] + [f"{stem}-key.csv", f"{stem}-key.json"]
-    outputs.plan([out / name for name in names], folder=out)  # all refused before any is written
-    outputs.folder(out)  # after the plan: an interrupt can name every file not written
-    d = places(problem)
-    note = fixed_answer(problem)
-    written, rows = [], []
-    markdown, latex = printer_for("markdown"), printer_for("latex")
-    for k, v in enumerate(all_variants, start=1):
-        v = replace(v, title=f"{problem.title} (variant {k})")
-        source = f"phongcalc generate {Path(problem.path).name} --seed {seed}: variant {k}"
-        name = f"{stem}-v{numbered(k)}"
-        toml_path = out / f"{name}.toml"
-        text = problem_toml(v, source)
-        solved_box: list = []
-
-        def read_back(tmp: Path, v=v, text=text, box=solved_box, final=toml_path) -> None:
-            tmp.write_text(text, encoding="utf-8")
-            try:
-                tomllib.loads(tmp.read_text(encoding="utf-8"))
-                # read as the final file: its warnings name it, not the temporary one
-                loaded = problem_from_mapping(read_toml(tmp), Where(final.name))
-            except (tomllib.TOMLDecodeError, ProblemError) as exc:  # pragma: no cover - a bug
-                raise ProblemError(
-                    f"{final}: phongcalc wrote a problem file it cannot read back ({exc}); "
-                    "not kept; report this bug."
-                ) from None
-            if not same_problem(loaded, v):  # pragma: no cover - a bug
-                raise ProblemError(f"{final}: reads back as another problem; not kept; report it.")
-            loaded = replace(loaded, path=final.name)  # the files name no folder
-            if not loaded.is_point:
-                from phongcalc.api import solve_extension
-
-                solved = solve_extension(loaded, "float64")
-                key = picture_answers(loaded, picture_expected(loaded))
-            else:
-                solved = derive(shade(loaded, "exact"))
-                key = point_answers(solved)
-            if not all(solved.checks.values()):  # pragma: no cover - the key is the engine's own
-                raise ProblemError(f"{final}: the answer key does not replay; report this bug.")
-            box += [solved, key]
-
-        outputs.write_with(toml_path, read_back, folder=out)
-        solved, key = solved_box
-        paths = {
-            "md": out / f"{name}.md",
-            "question": out / f"{name}-question.md",
-            "tex": out / f"{name}-question.tex",
-        }
-        solution = printer_for("markdown").doprint(Outcomes((solved,)))
-        if note:
-            solution += f"\n> {note}\n"
-        sheet = QuestionSheet(v, key.asked, d, note)
-        outputs.write_text(paths["question"], markdown.doprint(sheet), folder=out)
-        outputs.write_text(paths["tex"], latex.doprint(sheet), folder=out)
-        outputs.write_text(paths["md"], solution, folder=out)
-        written += [toml_path, paths["question"], paths["tex"], paths["md"]]
-        rows.append(
-            KeyRow(f"v{numbered(k)}", k, toml_path.name, paths["question"].name, key.steps,
-                   key.asked)
-        )
+    names = [f"{stem}-v{numbered(k)}{ext}" for k in range(1, count + 1) for ext in PER_VARIANT]
+    names += [f"{stem}-key.csv", f"{stem}-key.json"]
+    what = f"generate {origin(problem)}, {count_text(count)} variants"
+    with working(what, total=2 * count, lines=True) as tick:
+        all_variants = variants(problem, seed, count, tick)  # fails before the folder is made
+        outputs.plan([out / name for name in names], folder=out)  # all refused before any write
+        outputs.folder(out)  # after the plan: an interrupt can name every file not written
+        d = places(problem)
+        note = fixed_answer(problem)
+        written, rows = [], []
+        for k, v in enumerate(all_variants, start=1):
+            name = f"{stem}-v{numbered(k)}"
+            v = replace(v, title=f"{problem.title} (variant {k})")
+            source = f"variant {k} of {origin(problem)}, seed {seed} (phongcalc generate)"
+            key, paths = write_variant(v, source, out / name, d, note, outputs)
+            written += paths
+            rows.append(
+                KeyRow(f"v{numbered(k)}", k, paths[0].name, paths[1].name, key.steps, key.asked)
+            )
+            tick.advance()
     if roster:
         rows = [replace(rows[i % len(rows)], id=student) for i, student in enumerate(roster)]
     answer_key = AnswerKey(Path(problem.path).name, seed, d, float(tolerance_of(problem)), note,
                            tuple(rows))
+    from phongcalc.printers.base import printer_for
+
     csv_path, json_path = out / f"{stem}-key.csv", out / f"{stem}-key.json"
     outputs.write_text(csv_path, printer_for("csv").doprint(answer_key), folder=out)
     outputs.write_text(json_path, printer_for("json").doprint(answer_key), folder=out)
     return [*written, csv_path, json_path]
 
 
+def write_variant(v: Problem, source: str, base: Path, d: int, note, outputs):
+    """One variant's four files (``base`` + :data:`PER_VARIANT`): its problem file, read back
+    and solved, then its question sheets and its worked solution. Its answers and the paths."""
+    from phongcalc.answers.outcomes import Outcomes
+    from phongcalc.homework.sheets import QuestionSheet
+    from phongcalc.model.engine import shade
+    from phongcalc.printers.base import printer_for
+
+    folder = base.parent
+    toml_path, question, tex, md = (base.with_name(base.name + ext) for ext in PER_VARIANT)
+    shading = shade(v, "exact") if v.is_point else None
+    text = problem_toml(v, source, shading)
+    box: list = []
+
+    def read_back(tmp: Path) -> None:
+        tmp.write_text(text, encoding="utf-8")
+        box.extend(solve_written(tmp, toml_path.name, v, shading))
+
+    outputs.write_with(toml_path, read_back, folder=folder)
+    solved, key = box
+    solution = printer_for("markdown").doprint(Outcomes((solved,)))
+    if note:
+        solution += f"\n> {note}\n"
+    sheet = QuestionSheet(v, key.asked, d, note)
+    outputs.write_text(question, printer_for("markdown").doprint(sheet), folder=folder)
+    outputs.write_text(tex, printer_for("latex").doprint(sheet), folder=folder)
+    outputs.write_text(md, solution, folder=folder)
+    return key, [toml_path, question, tex, md]
+
+
+def solve_written(tmp: Path, name: str, v: Problem, shading) -> list:
+    """The problem file just written (``tmp``, to be ``name``) read back and solved: its
+    derivation (or picture's answer) and its :class:`Answers`; an error where it does not
+    read back as ``v`` or its key does not replay. A point's ``shading`` (exact, of ``v``) is
+    the loaded problem's too once the two are the same problem field by field."""
+    from phongcalc.explain.steps import derive
+    from phongcalc.input.toml import Where, problem_from_mapping, read_toml
+
+    try:
+        # read as the final file: its warnings name it, not the temporary one
+        loaded = problem_from_mapping(read_toml(tmp), Where(name))
+    except ProblemError as exc:  # pragma: no cover - a bug
+        raise ProblemError(
+            f"{name}: phongcalc wrote a problem file it cannot read back ({exc}); "
+            "not kept; report this bug."
+        ) from None
+    if not same_problem(loaded, v):  # pragma: no cover - a bug
+        raise ProblemError(f"{name}: reads back as another problem; not kept; report it.")
+    loaded = replace(loaded, path=name)  # the files name no folder
+    if not loaded.is_point:
+        from phongcalc.api import solve_extension
+
+        solved = solve_extension(loaded, "float64")
+        key = picture_answers(loaded, picture_expected(loaded))
+    else:
+        solved = derive(replace(shading, problem=loaded))
+        key = point_answers(solved)
+    if not all(solved.checks.values()):  # pragma: no cover - the key is the engine's own
+        raise ProblemError(f"{name}: the answer key does not replay; report this bug.")
+    return [solved, key]

@@ -3,7 +3,9 @@
 A candidate keeps what the question is about and changes only its numbers: small integers for
 vectors, one decimal for coefficients; the same channels absorbed (a grey stays grey), the
 mirror direction kept where the original looks along it. :func:`signature` is what a variant
-must keep: the plan's effects and every light's exact facts (:mod:`phongcalc.model.plan`).
+must keep: the plan's effects, every light's exact facts (:mod:`phongcalc.model.plan`) and the
+side of the surface the eye is on (a point seen from the front stays a front face: no variant of
+a lecture question is a back face, which a renderer would not show).
 :mod:`phongcalc.homework.generate` draws candidates until one also answers differently.
 """
 
@@ -37,6 +39,18 @@ def reduced(v) -> tuple[Fraction, ...]:
     for x in v:
         g = gcd(g, int(x))
     return tuple(Fraction(int(x) // g) for x in v) if g > 1 else tuple(v)
+
+
+def int_dot(a, b) -> int:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def int_mirror(n, m) -> tuple[int, int, int]:
+    """:func:`mirror_of` of two integer vectors, in ints (a candidate's, before it is kept)."""
+    NL, NN = int_dot(n, m), int_dot(n, n)
+    r = [2 * NL * a - NN * b for a, b in zip(n, m)]  # noqa: B905
+    g = gcd(*r)
+    return tuple(x // g for x in r) if g > 1 else tuple(r)
 
 
 def mirror_of(N, L) -> tuple[Fraction, ...]:
@@ -116,10 +130,13 @@ def pleasant_coefficients(rng: random.Random, problem: Problem) -> dict:
 
 
 def candidate(
-    problem: Problem, rng: random.Random, mirror: list[bool], signs: tuple[int, ...] | None = None
+    problem: Problem, rng: random.Random, mirror: list[bool], signs: tuple[int, ...] | None = None,
+    eye: int | None = None, largest: int | None = None,
 ) -> Problem | None:
     """New numbers in the shape of ``problem`` (not yet checked); None at once where the signs
-    of N·L differ from ``signs`` (a grazing light is rare: its draws must be cheap)."""
+    of N·L differ from ``signs`` (a grazing light is rare: its draws must be cheap), the sign
+    of N·V from ``eye`` (the eye on the other side of the surface) or V has a component beyond
+    ``largest`` (a mirror direction can grow large): before its colours are drawn."""
     coefficients = pleasant_coefficients(rng, problem) if not problem.is_point else None
     if not problem.is_point:  # a sphere or a sweep: its geometry is the question; vary the colours
         lights = tuple(
@@ -134,11 +151,15 @@ def candidate(
     if signs is not None and tuple(int_facts(n, x) for x in ls) != signs:
         return None
     mirrored = [i for i, m in enumerate(mirror) if m]
-    N = tuple(Fraction(x) for x in n)
-    if mirrored and dot(N, ls[mirrored[0]]) != 0:
-        V = mirror_of(N, tuple(Fraction(x) for x in ls[mirrored[0]]))
+    if mirrored and int_dot(n, ls[mirrored[0]]) != 0:
+        v = int_mirror(n, ls[mirrored[0]])
     else:
-        V = tuple(Fraction(x) for x in int_vector(rng))
+        v = int_vector(rng)
+    if eye is not None and sign(int_dot(n, v)) != eye:
+        return None
+    if largest is not None and max(abs(x) for x in v) > largest:
+        return None
+    N, V = tuple(Fraction(x) for x in n), tuple(Fraction(x) for x in v)
     P = tuple(Fraction(x) for x in p) if p is not None else None
     lights = []
     for light, L in zip(problem.lights, ls, strict=True):
@@ -159,10 +180,18 @@ def light_signs(problem: Problem) -> tuple[int, ...]:
     return tuple(int_facts(problem.N, problem.light_vector(light)) for light in problem.lights)
 
 
-def signature(problem: Problem):
-    """What a variant must keep: the plan's effects and every light's exact facts."""
-    plan = plan_scene(problem)
+def eye_side(problem: Problem) -> int | None:
+    """sign(N·V) of a point: 1 a front face, −1 a back face (None for a sphere or a sweep,
+    whose points face every way)."""
+    return sign(dot(problem.N, problem.V)) if problem.is_point else None
+
+
+def signature(problem: Problem, plan=None):
+    """What a variant must keep: the plan's effects, every light's exact facts and the side of
+    the surface the eye is on (``plan``: the problem's, if already made)."""
+    plan = plan or plan_scene(problem)
     return (
+        eye_side(problem),
         plan.effects,
         plan.channels,
         tuple(

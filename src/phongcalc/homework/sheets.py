@@ -49,6 +49,24 @@ class AnswerKey:
     rows: tuple[KeyRow, ...]
 
 
+@dataclass(frozen=True)
+class Written:
+    """What ``generate`` wrote, for its summary: how many variants of what (``origin``: the
+    original as the files name it), where, the files of each (``stem`` + ``per_variant``), the
+    key's files; ``paths`` every file, which the summary lists with ``verbose``."""
+
+    origin: str
+    count: int
+    seed: int
+    folder: str
+    stem: str
+    per_variant: tuple[str, ...]
+    key: tuple[str, ...]
+    paths: tuple[str, ...]
+    roster: int = 0  # the students of the roster the key names (0: none)
+    verbose: bool = False
+
+
 def compile_pdf(tex: Path) -> Path:
     """``pdflatex`` on a question sheet, in its folder (no shell escape); the PDF's path."""
     import subprocess

@@ -10,7 +10,7 @@ minutes). Every number comes from :mod:`phongcalc.printers.numbers`.
 from __future__ import annotations
 
 from phongcalc.printers.escape import terminal
-from phongcalc.printers.numbers import numbers_text, terminating_text, written_text
+from phongcalc.printers.numbers import numbers_text, written_text
 
 TABLE_ROWS = 500  # beyond, a plain listing
 
@@ -235,97 +235,6 @@ def batch_csv(graded, errors) -> str:
 
 
 # Question sheets and the answer key -------------------------------------------------------------
-QUESTION = {
-    "N_dot_L": "N̂·L̂, the cosine of the angle of incidence",
-    "R_dot_V": "R̂·V̂, with R̂ = 2N̂(N̂·L̂) − L̂",
-    "N_dot_H": "N̂·Ĥ, with Ĥ = normalize(L̂ + V̂)",
-    "I_unclamped": "I before the clamp to [0, 1], per channel",
-    "I": "I as displayed (clamped to [0, 1]), per channel",
-    "darkest": "the colour of the darkest pixel of the rendered sphere",
-    "brightest": "the colour of the brightest pixel of the rendered sphere",
-}
-
-
-def sheet_givens(problem) -> list[str]:
-    """The data of the question, one line each, as the lecture writes it."""
-
-    def vec(v):
-        return "⟨" + ", ".join(terminating_text(x) for x in v) + "⟩"
-
-    def col(c):
-        return "[" + ", ".join(terminating_text(x) for x in c) + "]"
-
-    out = [f"ambient light I_a = {col(problem.I_a)}"]
-    out.append(f"material k_a = {col(problem.k_a)}, k_d = {col(problem.k_d)}, "
-               f"k_s = {col(problem.k_s)}, n = {terminating_text(problem.n)}")
-    for i, light in enumerate(problem.lights, start=1):
-        where = (
-            f"at position {vec(light.position)}" if light.position is not None
-            else f"in direction L = {vec(light.L)} (from the surface toward the light)"
-        )
-        text = f"light {i}: I_L = {col(light.I_L)}, {where}"
-        if light.attenuation is not None:
-            text += f", attenuation {vec(light.attenuation)}"
-        if light.spot_direction is not None:
-            cutoff, e = terminating_text(light.spot_cutoff), terminating_text(light.spot_exponent)
-            toward = vec(light.spot_direction)
-            text += f", spotlight toward {toward}, cutoff {cutoff}°, exponent {e}"
-        if light.in_shadow:
-            text += ", in shadow"
-        out.append(text)
-    if problem.sphere is not None:
-        s = problem.sphere
-        out.append(f"a sphere of radius {terminating_text(s.radius)} at {vec(s.center)}, "
-                   f"rendered at {s.size}×{s.size} pixels")
-        for o in problem.occluders:
-            out.append(f"an occluding sphere of radius {terminating_text(o.radius)} at "
-                       f"{vec(o.center)}")
-    elif problem.sweep is not None:
-        s = problem.sweep
-        out.append(f"the point moves from {vec(s.start)} to {vec(s.stop)} ({s.steps} samples); "
-                   f"N = {vec(problem.N)}")
-    else:
-        out.append(f"surface normal N = {vec(problem.N)}")
-        if problem.P is not None:
-            out.append(f"surface point P = {vec(problem.P)}")
-    if problem.eye is not None:
-        out.append(f"eye at {vec(problem.eye)}")
-    else:
-        out.append(f"view direction V = {vec(problem.V)} (from the surface toward the eye)")
-    model = "Blinn-Phong (N̂·Ĥ)" if problem.model == "blinn-phong" else "Phong (R̂·V̂)"
-    gate = "on" if problem.gate_specular else "off (the bare formula)"
-    out.append(f"model: {model}; specular gate {gate}")
-    return out
-
-
-def sheet_questions(problem, asked) -> list[str]:
-    out = []
-    for name in asked:
-        base, _, light = name.partition("_light")
-        text = QUESTION.get(base, base)
-        if problem.sweep is not None:
-            text = f"{text}, at the brightest point of the sweep"
-        if base in ("N_dot_L", "R_dot_V", "N_dot_H") and len(problem.lights) > 1:
-            text += f" (light {light or 1})"
-        out.append(text)
-    return out
-
-
-def markdown_text(text: str) -> str:
-    """Text for Markdown: no raw HTML, no markup from its own characters, on one line."""
-    from phongcalc.printers.escape import markdown
-
-    return " ".join(markdown(text).split())  # a newline in a title must not end the heading
-
-
-def sheet_tex(text: str) -> str:
-    """Text for the LaTeX sheet: every character printed as itself (a title's ``\\input`` is
-    text, not a command), on one line."""
-    from phongcalc.printers.escape import latex as latex_text  # every special, the backslash too
-
-    return latex_text(" ".join(text.split()))
-
-
 KEY_FIXED = ("id", "variant", "file", "question")
 
 
@@ -412,44 +321,19 @@ class HomeworkMarkdown:
     """Markdown of homework's records."""
 
     def _print_QuestionSheet(self, sheet) -> str:
-        """A question sheet: the data and what to compute; no answer."""
-        problem = sheet.problem
-        lines = [f"## {markdown_text(problem.title)}", "", "**Given.**", ""]
-        lines += [f"- {markdown_text(g)}" for g in sheet_givens(problem)]
-        lines += ["", f"**Compute**, rounding to {sheet.places} decimals at the end:", ""]
-        questions = sheet_questions(problem, sheet.asked)
-        lines += [f"{i}. {markdown_text(q)}" for i, q in enumerate(questions, 1)]
-        if sheet.note:
-            lines += ["", f"> {markdown_text(sheet.note)}"]
-        return "\n".join(lines) + "\n"
+        """A question sheet: a name line, the data, what to compute with space for each
+        answer; no answer (:mod:`phongcalc.printers.sheets`)."""
+        from phongcalc.printers.sheets import markdown_sheet
+
+        return markdown_sheet(sheet)
 
 
 class HomeworkLatex:
     """LaTeX of homework's records."""
 
     def _print_QuestionSheet(self, sheet) -> str:
-        """The question sheet as a LaTeX document (compiles with pdflatex)."""
-        latex_text = sheet_tex
-        problem = sheet.problem
-        body = [rf"\section*{{{latex_text(problem.title)}}}", r"\paragraph{Given.}",
-                r"\begin{itemize}"]
-        body += [rf"\item {latex_text(g)}" for g in sheet_givens(problem)]
-        body += [r"\end{itemize}",
-                 rf"\paragraph{{Compute}} (rounding to {sheet.places} decimals at the end):"]
-        body += [r"\begin{enumerate}"]
-        body += [rf"\item {latex_text(q)}" for q in sheet_questions(problem, sheet.asked)]
-        body.append(r"\end{enumerate}")
-        if sheet.note:
-            body.append(r"\begin{quote}" + latex_text(sheet.note) + r"\end{quote}")
-        return "\n".join(
-            [
-                r"\documentclass{article}",
-                r"\usepackage[utf8]{inputenc}",
-                r"\usepackage{amsmath}",
-                r"\usepackage[margin=2cm]{geometry}",
-                r"\begin{document}",
-                *body,
-                r"\end{document}",
-                "",
-            ]
-        )
+        """The question sheet as a LaTeX document (compiles with pdflatex): a name line, the
+        data, what to compute with a box for each answer (:mod:`phongcalc.printers.sheets`)."""
+        from phongcalc.printers.sheets import latex_sheet
+
+        return latex_sheet(sheet)
