@@ -117,7 +117,7 @@ def test_question_sheets_carry_no_answer_and_files_name_no_folder(tmp_path):
                 if value not in (0, 1):
                     assert f"{float(value):.4f}".rstrip("0") not in text
         # The sheet gives the variant's own numbers: its normal and its light.
-        assert "⟨" + ", ".join(str(int(x)) for x in problem.N) + "⟩" in sheet
+        assert r"$N = \langle " + ", ".join(str(int(x)) for x in problem.N) + r" \rangle$" in sheet
         solution = (out / entry["file"].replace(".toml", ".md")).read_text(encoding="utf-8")
         assert "**Answer.**" in solution
     for f in out.iterdir():
