@@ -67,8 +67,16 @@ class Written:
     verbose: bool = False
 
 
+# pdfTeX stamps a PDF with the time it was made and an /ID from it; with these, both come from
+# SOURCE_DATE_EPOCH instead (https://reproducible-builds.org/specs/source-date-epoch/), so the
+# same sheet gives the same PDF, byte for byte, wherever and whenever it is compiled.
+REPRODUCIBLE = {"SOURCE_DATE_EPOCH": "0", "FORCE_SOURCE_DATE": "1"}
+
+
 def compile_pdf(tex: Path) -> Path:
-    """``pdflatex`` on a question sheet, in its folder (no shell escape); the PDF's path."""
+    """``pdflatex`` on a question sheet, in its folder (no shell escape); the PDF's path. The
+    same sheet gives the same bytes (:data:`REPRODUCIBLE`)."""
+    import os
     import subprocess
 
     run = subprocess.run(
@@ -77,6 +85,7 @@ def compile_pdf(tex: Path) -> Path:
         capture_output=True,
         text=True,
         timeout=120,
+        env={**os.environ, **REPRODUCIBLE},
     )
     pdf = tex.with_suffix(".pdf")
     if run.returncode != 0 or not pdf.exists():
