@@ -335,6 +335,8 @@ TABLE = [
     ]],
     Case("generate --count 100000", ("generate", POINT_P, "--count", "100000", "--out", Tmp()),
          ("at most 1000",)),  # ran for minutes writing files
+    Case("generate --out ''", ("generate", P_ABS, "--out", ""), ("names no folder", "--out week3"),
+         writes_nothing=True),  # wrote every variant into the current folder, exit 0
     Case("a typo in a command", ("sovle", POINT_P),
          ("Did you mean 'solve'? see phongcalc --help.",)),  # was "…'solve'?; see …"
     # A bad file among good ones: exit 2, even after a differing [expected] answer (exit 1).

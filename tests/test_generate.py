@@ -6,7 +6,11 @@ channels, unclamped where the original is (a clamped original's variants clamp i
 channels: tests/test_ta.py), and an answer key that replays.
 """
 
+import json
+import re
+import shutil
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -14,7 +18,7 @@ from typer.testing import CliRunner
 from conftest import PROBLEMS
 from phongcalc.cli import app
 from phongcalc.explain.steps import derive
-from phongcalc.homework.generate import clamped, fixed_answer, signature, variant
+from phongcalc.homework.generate import clamped, fixed_answer, signature, variant, variants
 from phongcalc.input.toml import load_problem
 from phongcalc.model.engine import shade
 
@@ -42,23 +46,150 @@ def test_variants_keep_the_question_and_have_pleasant_numbers(path):
         assert v.n.denominator == 1
 
 
-def test_same_seed_same_files_and_other_seed_other_files(tmp_path):
-    a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
-    for out, seed in ((a, 5), (b, 5), (c, 6)):
-        result = runner.invoke(
-            app, ["generate", POINT_P, "--count", "3", "--seed", str(seed), "--out", str(out)]
-        )
+def tree(folder):
+    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*"))}
+
+
+def test_same_seed_gives_the_same_bytes_wherever_written_and_names_no_path(tmp_path,
+                                                                          monkeypatch):
+    """Twice, into an absolute folder and into a relative one from elsewhere: the same files,
+    byte for byte (sheets, keys, solutions, TOML, CSV, JSON); no file names a folder, the
+    temporary file it was written through, or where phongcalc is installed. hw-two-lights: its
+    light behind the surface is the question (every variant keeps it); seed 7 once gave a back
+    face whose warning named /tmp/…/.hw-two-lights-v01.XXXXXXXX.toml."""
+    from phongcalc.input.bundled import package_folder
+
+    a = tmp_path / "a"
+    elsewhere = tmp_path / "deep" / "cwd"
+    elsewhere.mkdir(parents=True)
+    args = ["generate", "hw-two-lights", "--count", "5", "--seed", "7"]
+    assert runner.invoke(app, [*args, "--out", str(a)]).exit_code == 0
+    monkeypatch.chdir(elsewhere)
+    assert runner.invoke(app, [*args, "--out", "b"]).exit_code == 0
+    first, second = tree(a), tree(elsewhere / "b")
+    assert len(first) == 5 * 4 + 2 and first == second
+    places = [str(tmp_path), "/tmp", str(package_folder("problems")), str(Path.home())]
+    for name, data in first.items():
+        text = data.decode("utf-8")
+        assert not [p for p in places if p in text], name
+        assert not re.search(r"\.hw-two-lights-v\d+\.\w+\.toml", text), name  # a temporary
+    other = runner.invoke(app, [*args[:-1], "8", "--out", str(tmp_path / "c")])
+    assert other.exit_code == 0
+    assert tree(tmp_path / "c")["hw-two-lights-v01.toml"] != first["hw-two-lights-v01.toml"]
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex is not installed")
+def test_the_sheets_pdfs_are_the_same_bytes_in_two_folders(tmp_path):
+    for name in ("a", "b"):
+        result = runner.invoke(app, ["generate", POINT_P, "--count", "1", "--seed", "3", "--pdf",
+                                     "--out", str(tmp_path / name)])
         assert result.exit_code == 0, result.output
-    names = sorted(p.name for p in a.iterdir())
-    per_variant = ("-question.md", "-question.tex", ".md", ".toml")
-    assert names == sorted(
-        ["q08-point-p-key.csv", "q08-point-p-key.json"]
-        + [f"q08-point-p-v0{k}{ext}" for k in (1, 2, 3) for ext in per_variant]
-    )
-    for name in names:
-        assert (a / name).read_text() == (b / name).read_text().replace(str(b), str(a))
-    toml = "q08-point-p-v01.toml"
-    assert (a / toml).read_text() != (c / toml).read_text()
+    pdf = "q08-point-p-v01-question.pdf"
+    assert (tmp_path / "a" / pdf).read_bytes() == (tmp_path / "b" / pdf).read_bytes()
+    assert (tmp_path / "a" / pdf).read_bytes().startswith(b"%PDF")
+
+
+def test_a_variant_keeps_the_eyes_side_of_the_surface(tmp_path):
+    """A front face stays a front face (N·V > 0 in every variant of every lecture point); a
+    question about a back face (point P seen from behind) keeps its back face."""
+    from phongcalc.problem import dot
+
+    for path in ONE_POINT:
+        original = load_problem(path)
+        assert dot(original.N, original.V) > 0
+        for k in (1, 2, 3):
+            assert dot(variant(original, 7, k).N, variant(original, 7, k).V) > 0, path
+    back = tmp_path / "back.toml"
+    text = Path(POINT_P).read_text(encoding="utf-8").replace("V = [0, 0, 10]", "V = [0, 0, -10]")
+    back.write_text(text.replace("I = [1, 1, 0]\nI_unclamped = [1.04, 1.04, 0]\n", ""),
+                    encoding="utf-8")
+    behind = load_problem(back)
+    assert dot(behind.N, behind.V) < 0
+    for v in variants(behind, 7, 3):
+        assert dot(v.N, v.V) < 0 and signature(v) == signature(behind)
+
+
+def test_the_candidates_answers_are_the_derivations(tmp_path):
+    """generate scores a candidate by its asked steps read from its float64 shading; they are
+    the values, and the columns, that the derivation of the same shading gives."""
+    from phongcalc.homework.generate import point_answers, shading_answers
+
+    for path in ONE_POINT:
+        original = load_problem(path)
+        for p in (original, *variants(original, 5, 4)):
+            s = shade(p, "float64")
+            quick, full = shading_answers(s), point_answers(derive(s))
+            assert quick.asked == full.asked, path
+            assert quick.steps == {c: full.steps[c] for c in full.asked}, path
+
+
+def test_out_of_no_folder_is_refused_and_writes_nothing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for empty in ("", "  "):
+        result = runner.invoke(app, ["generate", "q08-point-p", "--out", empty])
+        assert result.exit_code == 2 and result.stdout == ""
+        [line] = result.stderr.splitlines()
+        assert line.startswith(f"--out '{empty}' names no folder") and "--out week3" in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_generate_prints_a_summary_and_every_name_only_when_verbose(tmp_path):
+    out = tmp_path / "week3"
+    args = ["generate", "q08-point-p", "--count", "3", "--seed", "5", "--out", str(out)]
+    summary = runner.invoke(app, args)
+    assert summary.exit_code == 0, summary.output
+    written = sorted(p.name for p in out.iterdir())
+    assert len(written) == 3 * 4 + 2
+    text = summary.stdout
+    assert text.startswith(f"Wrote 3 variants of q08-point-p (bundled), seed 5, into {out}: "
+                           "14 files.\n")
+    assert "q08-point-p-vK-question.tex: the question sheet" in text
+    assert f"The class's answer key: {out / 'q08-point-p-key.csv'} and " in text
+    assert f"phongcalc check {out / 'q08-point-p-key.csv'} --answers class.csv" in text
+    assert not [name for name in written if name in text.replace("-key.", "")]  # no name listed
+    assert len(text.splitlines()) == 8
+    verbose = runner.invoke(app, [*args, "--force", "--verbose"])
+    assert verbose.exit_code == 0, verbose.output
+    assert verbose.stdout.startswith(text.splitlines()[0])
+    listed = [line.strip() for line in verbose.stdout.splitlines() if line.startswith("  /")]
+    assert sorted(Path(line).name for line in listed) == written
+
+
+def test_question_sheets_have_a_name_line_answer_space_and_math(tmp_path):
+    """Markdown: name and id lines, a line per number asked (three for a colour), symbols as
+    $…$ math; it parses as CommonMark with no emphasis, link or HTML from the blanks. LaTeX: the
+    same with boxes; it compiles where pdflatex is installed."""
+    from markdown_it import MarkdownIt
+
+    out = tmp_path / "v"
+    result = runner.invoke(app, ["generate", "problems/hw-two-lights.toml", "--count", "1",
+                                 "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    md = (out / "hw-two-lights-v01-question.md").read_text(encoding="utf-8")
+    tex = (out / "hw-two-lights-v01-question.tex").read_text(encoding="utf-8")
+    key = json.loads((out / "hw-two-lights-key.json").read_text(encoding="utf-8"))
+    asked = key["variants"][0]["asked"]
+    assert asked == ["N_dot_L", "R_dot_V", "N_dot_L_light2", "I_unclamped", "I"]
+    numbers = 3 + 3 * 2  # three scalars, two colours
+    lines = md.splitlines()
+    assert lines[2].startswith("Name: ____") and lines[4].startswith("Student ID: ____")
+    compute = md.split("**Compute**")[1]
+    assert len(re.findall(r"(?<= )_{16}(?= |$)", compute, re.M)) == numbers
+    for math in (r"$I_a = [", r"$k_d = [", r"$I_L = [", r"$N = \langle ",
+                 r"$\hat{N} \cdot \hat{L}$", r"$\hat{R} \cdot \hat{V}$"):
+        assert math in md and math in tex, math
+    assert "I\\_a" not in md and "I\\_a" not in tex and "k\\_d" not in tex  # not as text
+    assert all(len(re.findall(r"(?<!\\)\$", line)) % 2 == 0 for line in lines)
+    tokens = MarkdownIt("commonmark").parse(md)
+    kinds = {t.type for t in tokens} | {c.type for t in tokens for c in t.children or []}
+    assert not kinds & {"em_open", "html_block", "html_inline", "link_open", "image", "hr"}
+    assert [t.tag for t in tokens if t.type == "heading_open"] == ["h2"]
+    assert r"\noindent Name: \rule" in tex and "Student ID:" in tex
+    assert tex.count(r"\answerbox") == numbers + 1  # and its definition
+    if shutil.which("pdflatex"):
+        from phongcalc.homework.sheets import compile_pdf
+
+        assert compile_pdf(out / "hw-two-lights-v01-question.tex").read_bytes()[:4] == b"%PDF"
 
 
 def test_generated_files_load_solve_and_replay_their_answer_key(tmp_path):

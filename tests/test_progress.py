@@ -142,3 +142,56 @@ def test_the_sympy_free_exact_point_is_quick_and_shows_no_line(fake_terminal):
     shading, notes = engine.shade_exact(load_problem("problems/q08-point-p.toml"))
     assert notes == () and type(shading.arith).__name__ == "FastExactArith"
     assert fake_terminal.getvalue() == ""
+
+
+def test_in_a_pipe_long_work_that_asks_for_lines_gets_one_per_tenth(monkeypatch):
+    """``lines=True`` (generate's): with no terminal, a line on stderr per 10 % of the total,
+    once the work has taken AFTER; none without ``lines``, none with PHONGCALC_PROGRESS=0."""
+    pipe = io.StringIO()
+    monkeypatch.setattr("sys.stderr", pipe)
+    monkeypatch.setattr(progress, "AFTER", 0)
+    monkeypatch.delenv("PHONGCALC_PROGRESS", raising=False)
+    with progress.working("counting sheep", total=40, lines=True) as tick:
+        for _ in range(40):
+            tick.advance()
+    lines = pipe.getvalue().splitlines()
+    assert [line.split(" (")[0] for line in lines] == [
+        f"counting sheep: {p} %" for p in range(10, 101, 10)
+    ]
+    assert all(line.endswith(" s)") or line.endswith(" ms)") or line.endswith(" µs)")
+               for line in lines)
+    pipe.seek(0), pipe.truncate()
+    with progress.working("quiet", total=40) as tick:
+        tick.advance(40)
+    monkeypatch.setenv("PHONGCALC_PROGRESS", "0")
+    with progress.working("off", total=40, lines=True) as tick:
+        tick.advance(40)
+    assert pipe.getvalue() == ""
+
+
+def test_lines_wait_for_the_work_to_take_half_a_second(monkeypatch):
+    pipe = io.StringIO()
+    monkeypatch.setattr("sys.stderr", pipe)
+    monkeypatch.delenv("PHONGCALC_PROGRESS", raising=False)
+    assert progress.AFTER == 0.5
+    with progress.working("quick", total=10, lines=True) as tick:
+        tick.advance(10)
+    assert pipe.getvalue() == ""
+
+
+def test_generate_in_a_pipe_shows_its_tenths_and_prints_the_same(monkeypatch, tmp_path):
+    """generate's lines go to stderr only: stdout and every file are the same without them."""
+    monkeypatch.setattr(progress, "AFTER", 0)
+    args = ["generate", "q08-point-p", "--count", "5", "--seed", "2"]
+    shown = runner.invoke(app, [*args, "--out", str(tmp_path / "a")], env={"COLUMNS": "200"})
+    assert shown.exit_code == 0, shown.output
+    lines = shown.stderr.splitlines()
+    assert lines[-1].startswith("generate q08-point-p (bundled), 5 variants: 100 % (")
+    assert len(lines) == 10  # drawing 5 and writing 5: a line per 10 %
+    plain = runner.invoke(app, [*args, "--out", str(tmp_path / "b")],
+                          env={"COLUMNS": "200", "PHONGCALC_PROGRESS": "0"})
+    assert plain.stderr == ""
+    assert shown.stdout.replace(str(tmp_path / "a"), "") == plain.stdout.replace(
+        str(tmp_path / "b"), "")
+    for f in (tmp_path / "a").iterdir():
+        assert f.read_bytes() == (tmp_path / "b" / f.name).read_bytes()
