@@ -47,7 +47,7 @@ from phongcalc.problem import Problem
 
 ATTEMPTS = 20000
 VALID = 400  # candidates with the right facts looked at before settling for a repeated answer
-VALID_EXHAUSTED = 40  # the same, once a draw has found no new answer (Seen.exhausted)
+VALID_EXHAUSTED = 10  # the same, once a draw has found no new answer (Seen.exhausted)
 LARGEST = 9  # no vector component beyond ±9 (a mirror direction can grow large)
 
 
@@ -314,8 +314,10 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen: Seen, fixed=
         score = (int(clamp_ok(c, policy, s)), int(new_final), int(mine.shown(d) not in seen.shown))
         if score > best_score:
             best, best_score = (c, mine), score
-        if score == (1, 1, 1) or valid >= (VALID_EXHAUSTED if seen.exhausted else VALID) or fixed:
+        if score == (1, 1, 1) or valid >= VALID or fixed:
             break
+        if seen.exhausted and valid >= VALID_EXHAUSTED and best_score[0] and best_score[2]:
+            break  # no new answer looked for beyond VALID_EXHAUSTED: it clamps right, steps new
     if best is None or best_score[0] == 0 and policy == "none":
         raise ProblemError(
             f"{problem.path}: no variant with the same facts (light in front, highlight, clamp) "
