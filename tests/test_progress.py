@@ -195,3 +195,12 @@ def test_generate_in_a_pipe_shows_its_tenths_and_prints_the_same(monkeypatch, tm
         str(tmp_path / "b"), "")
     for f in (tmp_path / "a").iterdir():
         assert f.read_bytes() == (tmp_path / "b" / f.name).read_bytes()
+
+
+def test_generate_on_a_terminal_shows_a_bar(fake_terminal, tmp_path):
+    from phongcalc import load_problem
+    from phongcalc.homework.generate import write_variants
+
+    write_variants(load_problem("problems/q08-point-p.toml"), 2, 1, tmp_path / "v")
+    assert "generate q08-point-p (bundled), 2 variants" in fake_terminal.getvalue()
+    assert progress.Display.progress is None  # erased, stopped

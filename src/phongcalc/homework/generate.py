@@ -462,7 +462,7 @@ def write_variants(
     stem = Path(problem.path).stem if problem.path != "<flags>" else "problem"
     names = [f"{stem}-v{numbered(k)}{ext}" for k in range(1, count + 1) for ext in PER_VARIANT]
     names += [f"{stem}-key.csv", f"{stem}-key.json"]
-    what = f"generate {origin(problem)}, {count_text(count)} variants"
+    what = f"generate {origin(problem)}, {count_text(count)} variant{'s' if count > 1 else ''}"
     with working(what, total=2 * count, lines=True) as tick:
         all_variants = variants(problem, seed, count, tick)  # fails before the folder is made
         outputs.plan([out / name for name in names], folder=out)  # all refused before any write
