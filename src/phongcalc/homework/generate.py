@@ -9,17 +9,21 @@ for) differs from every earlier variant's and from the original's wherever the f
 clamped answer is varied so that some channels clamp and others not (a grey one so that most
 do not clamp), and the sheet asks for the sum before the clamp too. A question whose point fixes
 the answer (a blue light on a yellow surface is black) varies which colours it asks about, and
-its sheet says why every variant has that answer. Sphere and sweep problems keep their geometry
+its sheet says why every variant has that answer. The eye stays on its side of the surface (no
+back-face variant of a front-facing question). Sphere and sweep problems keep their geometry
 and vary their colours, coefficients and exponent.
 
-Each variant is written as a problem file with its ``[expected]`` answer key, loaded back and
-solved exactly; beside it a question sheet without the answer (Markdown and LaTeX), the worked
-solution (Markdown), and for the class one answer key (CSV and JSON) that ``phongcalc check
-KEY --answers class.csv`` grades against. The candidates' pleasant numbers are drawn by
-:mod:`~phongcalc.homework.pleasant`, the file's TOML numbers come from
-:mod:`~phongcalc.homework.problem_file`, and the sheets and the key are records
-(:mod:`~phongcalc.homework.sheets`) that the printers write. Variant k depends only on the
-problem, the seed and k (not on how many are written), so the same seed gives the same files.
+Candidates are scored from their float64 shading (:func:`shading_answers`), never from a whole
+derivation: a variant is chosen among hundreds. Each variant is written as a problem file with
+its ``[expected]`` answer key from its exact shading, loaded back, checked to be the same
+problem field by field and derived from that shading; beside it a question sheet without the
+answer (Markdown and LaTeX), the worked solution (Markdown), and for the class one answer key
+(CSV and JSON) that ``phongcalc check KEY --answers class.csv`` grades against. The
+candidates' pleasant numbers are drawn by :mod:`~phongcalc.homework.pleasant`, the file's TOML
+numbers come from :mod:`~phongcalc.homework.problem_file`, and the sheets and the key are
+records (:mod:`~phongcalc.homework.sheets`) that the printers write. Variant k depends only on
+the problem, the seed and k (not on how many are written), so the same seed gives the same
+files, byte for byte, wherever they are written.
 """
 
 from __future__ import annotations
