@@ -202,5 +202,5 @@ def test_generate_on_a_terminal_shows_a_bar(fake_terminal, tmp_path):
     from phongcalc.homework.generate import write_variants
 
     write_variants(load_problem("problems/q08-point-p.toml"), 2, 1, tmp_path / "v")
-    assert "generate q08-point-p (bundled), 2 variants" in fake_terminal.getvalue()
+    assert "generate q08-point-p.toml, 2 variants" in fake_terminal.getvalue()  # as given
     assert progress.Display.progress is None  # erased, stopped

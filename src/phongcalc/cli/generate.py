@@ -58,7 +58,7 @@ def generate(
       phongcalc generate q08-point-p --roster students.txt --out week3 --pdf
       phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
-    from phongcalc.homework.generate import PER_VARIANT, origin, write_variants
+    from phongcalc.homework.generate import PER_VARIANT, file_stem, origin, write_variants
     from phongcalc.homework.spreadsheet import read_roster
     from phongcalc.input.toml import load_problem
 
@@ -103,7 +103,7 @@ def generate(
 
     keys = tuple(str(p) for p in written if p.name.endswith(("-key.csv", "-key.json")))
     summary = Written(
-        origin(problem), count, seed, out, Path(problem.path).stem,
+        origin(problem), count, seed, out, file_stem(problem),
         PER_VARIANT + (("-question.pdf",) if pdf else ()), keys,
         tuple(str(p) for p in written), len(ids or ()), verbose,
     )

@@ -417,6 +417,12 @@ def problem_toml(problem: Problem, source: str, shading=None) -> str:
 
 
 
+def file_stem(problem: Problem) -> str:
+    """What a variant's files are named after: the original's file name without ``.toml``
+    (``q08-point-p``, bundled or not)."""
+    return Path(file_name(problem.path)).stem if problem.path != "<flags>" else "problem"
+
+
 def origin(problem: Problem) -> str:
     """The original as a written file names it: ``q08-point-p (bundled)`` for a problem that
     ships with phongcalc (as the loader names it), else its file's name (never its folder:
@@ -458,7 +464,7 @@ def write_variants(
 
     outputs = outputs or current()
     out = Path(out)
-    stem = Path(file_name(problem.path)).stem if problem.path != "<flags>" else "problem"
+    stem = file_stem(problem)
     names = [f"{stem}-v{numbered(k)}{ext}" for k in range(1, count + 1) for ext in PER_VARIANT]
     names += [f"{stem}-key.csv", f"{stem}-key.json"]
     what = f"generate {origin(problem)}, {count_text(count)} variant{'s' if count > 1 else ''}"
