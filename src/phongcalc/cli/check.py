@@ -20,6 +20,7 @@ METAVARS = {
     **dict.fromkeys(["--N-dot-L", "--R-dot-V", "--N-dot-H", "--spec-factor"], "NUMBER"),
     **{"--tolerance": "NUMBER", "--light": "K", "--answers": "FILE.csv", "--out": "FILE"},
     **{"--count": "COUNT", "--seed": "SEED", "--format": "FORMAT", "--roster": "FILE"},
+    "--duplicates": "last|first|error",
 }
 
 
@@ -96,6 +97,14 @@ def check(
     out: Annotated[
         Path | None, opt("--out", "With --answers: write the report (.csv or .json).")
     ] = None,
+    duplicates: Annotated[
+        str,
+        opt(
+            "--duplicates",
+            "With --answers, a student id on several rows: grade the last row (a resubmission "
+            "counts), the first, or none (error).",
+        ),
+    ] = "last",
     force: Annotated[bool, opt("--force", "Replace an existing --out report (never an input).")] = (
         False
     ),
@@ -107,7 +116,7 @@ def check(
 
     Exit status: 0 when right, 1 when wrong, 2 for bad input. With --answers: 0 when every
     row was read and every student is right, 1 otherwise (someone wrong, a row unreadable, a
-    duplicate id).
+    repeated id with --duplicates error).
 
     Examples:
 
@@ -132,6 +141,11 @@ def check(
         raise fail(f'--format "{format}" is not supported; choose one of {", ".join(REPORTS)}.')
     if format != "text" and answers is not None:
         raise fail("--format is for one answer; with --answers write --out report.json.")
+    from phongcalc.homework.spreadsheet import DUPLICATES
+
+    if duplicates not in DUPLICATES:
+        raise fail(f'--duplicates "{terminal(duplicates)}" is not a choice; choose '
+                   f'{", ".join(DUPLICATES)}.')
     key = "I_unclamped" if unclamped else "I"
     from phongcalc.output import begin
 
@@ -144,7 +158,8 @@ def check(
                 outputs.plan([out])
         except PhongError as exc:
             raise fail(exc) from None
-        return grade_file(None, answers, key, tolerance, out, key_file=file)
+        return grade_file(None, answers, key, tolerance, out, key_file=file,
+                          duplicates=duplicates)
     try:
         if out is not None:
             outputs.plan([out])  # refused before grading, not after (never over --answers)
@@ -154,7 +169,7 @@ def check(
         if answers is not None:
             if answer is not None:
                 raise fail("--answer and --answers do not go together; give one of them.")
-            return grade_file(problem, answers, key, tolerance, out)
+            return grade_file(problem, answers, key, tolerance, out, duplicates=duplicates)
         from phongcalc.homework.check import check_answers
 
         steps = dict(
@@ -206,7 +221,8 @@ def tolerance_value(text: str) -> float:
 
 
 def grade_file(
-    problem, answers: Path, key: str, tolerance, out: Path | None, key_file: Path | None = None
+    problem, answers: Path, key: str, tolerance, out: Path | None, key_file: Path | None = None,
+    duplicates: str = "last",
 ) -> None:
     """Grade a class: the table and summary on stdout, every unreadable row on stderr, the
     report in ``out`` (CSV or JSON)."""
@@ -217,7 +233,7 @@ def grade_file(
 
     try:
         with working(f"grading {answers}"):
-            report = grade_class(answers, key, tolerance, problem, key_file)
+            report = grade_class(answers, key, tolerance, problem, key_file, duplicates)
     except PhongError as exc:
         raise fail(exc) from None
     show(printer_for("text").doprint(report))

@@ -46,6 +46,8 @@ class CheckVerdict:
 
     file: str
     report: Report
+    tolerance_from: str = "stated"  # "given" (asked for), "expected" (the problem's
+    # [expected] tolerance) or "stated" (half a unit in the last digit of each answer)
 
     @property
     def title(self) -> str:
@@ -93,4 +95,5 @@ def check_answers(
         raise ProblemError(
             "check: nothing to check; give ", ANSWER, " r,g,b (or an intermediate value)."
         )
-    return CheckVerdict(file, check(problem, givens))
+    source = "given" if tolerance is not None else "stated" if tol is None else "expected"
+    return CheckVerdict(file, check(problem, givens), source)

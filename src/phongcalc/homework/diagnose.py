@@ -24,7 +24,7 @@ from phongcalc.homework.answers import (
     Given,
     decimals_of,
 )
-from phongcalc.homework.mistakes import CATALOGUE, Mistake, evaluate
+from phongcalc.homework.mistakes import CATALOGUE, Mistake, evaluate, ungated
 from phongcalc.model.engine import Variation
 from phongcalc.printers.numbers import numbers_text, significant, vector_numbers_text
 from phongcalc.problem import Problem
@@ -44,10 +44,13 @@ class Verdict:
 
 @dataclass(frozen=True)
 class Match:
-    """A mistake whose numbers are the student's."""
+    """A mistake whose numbers are the student's (all of them; or, in a report's ``partial``,
+    those of ``explains`` and not those of ``misses``: step labels, N̂·L̂, I (unclamped))."""
 
     name: str
     explanation: str
+    explains: tuple[str, ...] = ()
+    misses: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -55,8 +58,10 @@ class Report:
     """The outcome of checking one student's answers."""
 
     verdicts: tuple[Verdict, ...]
-    mistakes: tuple[Match, ...] = ()
+    mistakes: tuple[Match, ...] = ()  # each explains every number given
     reference: Derivation | None = field(default=None, repr=False)
+    partial: tuple[Match, ...] = ()  # none explains all: those explaining the most, from the
+    # first wrong step on (the rest is then a slip)
 
     @cached_property  # a class of 10⁵ asks often
     def ok(self) -> bool:
@@ -198,17 +203,35 @@ def reference_derivation(problem: Problem, precision: str = "exact") -> Derivati
     return derive(shade(problem, precision))
 
 
-class Steps:
-    """A derivation's step values by (key, light), looked up once each."""
+GEOMETRY = ("L_hat", "N_dot_L", "R_hat", "H_hat", "R_dot_V", "N_dot_H")  # not the gate's
 
-    def __init__(self, derivation: Derivation):
+
+class Steps:
+    """A derivation's step values by (key, light), looked up once each.
+
+    ``ungated`` (a function, called at most once) gives the same mistake's derivation with the
+    specular gate off: a student computes R̂ and R̂·V̂ of a light behind the surface though the
+    gate then drops its term, and a reversed L̂ puts the light behind it. A geometric step the
+    derivation skipped is looked up there.
+    """
+
+    def __init__(self, derivation: Derivation, ungated=None):
         self.derivation = derivation
         self.cache: dict = {}
+        self.ungated = ungated
 
     def get(self, key: str, light: int | None):
         k = (key, light)
         if k not in self.cache:
-            self.cache[k] = step_value(self.derivation, key, light)
+            got = step_value(self.derivation, key, light)
+            if got[0] is None and key in GEOMETRY and self.ungated is not None:
+                if not isinstance(self.ungated, Steps):
+                    bare = self.ungated()
+                    self.ungated = None if bare is None else Steps(bare)
+                if self.ungated is not None:
+                    alt = self.ungated.get(key, light)
+                    got = got if alt[0] is None else alt
+            self.cache[k] = got
         return self.cache[k]
 
     def floats(self, key: str, light: int | None) -> tuple[float, ...] | None:
@@ -263,7 +286,10 @@ class Grader:
         if self._evaluated is None:
             self._evaluated = evaluate(self.problem, CATALOGUE)
         if self._evaluated and not isinstance(self._evaluated[0][1], Steps):
-            self._evaluated = [(m, Steps(d)) for m, d in self._evaluated]
+            problem = self.problem
+            self._evaluated = [
+                (m, Steps(d, lambda m=m: ungated(problem, m))) for m, d in self._evaluated
+            ]
         return self._evaluated
 
     def verdict(self, g: Given) -> Verdict:
@@ -286,21 +312,56 @@ class Grader:
             for j, (g, r) in enumerate(zip(row, rights, strict=True))
         ]
         wrong_any = any(has_right[j] and not ok[j] for j in range(len(shape)))
-        hits: list[Match] = []
-        if wrong_any and not all(ok):
-            for mistake, steps in self.evaluated:
-                if self.mistake_match(steps, row, has_right, ok):
-                    hits.append(Match(mistake.name, mistake.explanation))
         found = [
             Verdict(g, r[0], ok[j], r[2], r[1], r[3])
             for j, (g, r) in enumerate(zip(row, rights, strict=True))
         ]
         found.sort(key=lambda v: v.order)
         report = Report(tuple(found), reference=self.reference)
-        if not report.ok and wrong_any:
-            extra = self.carried_forward(found) + self.rounding(found)
-            report = replace(report, mistakes=merged(hits, extra))
-        return report
+        if report.ok or not wrong_any:
+            return report
+        wrong = [v for v in found if not v.ok and v.right is not None]
+        if all(close(v.given.value, v.right, v.given.rounding) for v in wrong):
+            # every wrong number is the right one to the digits given: rounding explains all
+            # of them, and no mistake the student may not have made is named
+            explained = self.rounding(found) or [under_rounded(v) for v in wrong]
+            return replace(report, mistakes=tuple(explained))
+        hits = [
+            Match(mistake.name, mistake.explanation)
+            for mistake, steps in self.evaluated
+            if self.mistake_match(steps, row, has_right, ok)
+        ]
+        extra = self.carried_forward(found) + self.rounding(found)
+        mistakes = merged(hits, extra)
+        if mistakes:
+            return replace(report, mistakes=mistakes)
+        return replace(report, partial=self.partial(row, has_right, ok, rights))
+
+    def partial(self, row, has_right, ok, rights) -> tuple[Match, ...]:
+        """The mistakes giving the most of the student's numbers, where none gives all: each
+        must give the first wrong one (the rest is then a slip)."""
+        wrong = [j for j in range(len(row)) if has_right[j] and not ok[j]]
+        first = min(wrong, key=lambda j: rights[j][2])
+        scored = []
+        for mistake, steps in self.evaluated:
+            hit = [self.step_match(steps, row[j], has_right[j] and not ok[j])
+                   for j in range(len(row))]
+            if hit[first] and sum(hit) < len(row):
+                scored.append((sum(hit), mistake, hit))
+        if not scored:
+            return ()
+        best = max(n for n, _, _ in scored)
+        order = sorted(range(len(row)), key=lambda j: rights[j][2])
+        return tuple(
+            Match(
+                mistake.name,
+                mistake.explanation,
+                tuple(row[j].label for j in order if hit[j]),
+                tuple(row[j].label for j in order if not hit[j]),
+            )
+            for n, mistake, hit in scored
+            if n == best
+        )
 
     def mistake_match(self, steps: Steps, row, has_right, ok) -> bool:
         """Whether this mistake's steps give every value of the row (within the student's
@@ -411,7 +472,7 @@ class Grader:
             return []
         rest = [w for w in found if w not in rounded]
         if not any(not w.ok and w.right is not None for w in rest):
-            return [Match(f"{rounded[0].given.key}_rounded", rounding_text(rounded, None))]
+            return [under_rounded(v) for v in rounded]
         for v in rounded:
             g = v.given
             candidates = []
@@ -431,6 +492,21 @@ class Grader:
 ROUNDABLE = ("N_hat", "L_hat", "N_dot_L")
 
 
+def under_rounded(v: Verdict) -> Match:
+    """A number that is right to the digits the student gave, but not within the tolerance:
+    "rounded to N decimals", and how many the tolerance asks for."""
+    d = decimals_of(v.given)
+    tol = v.given.tolerance
+    needed = max(d + 1, math.ceil(-math.log10(2 * tol) - 1e-9)) if tol > 0 else d + 1
+    text = vector_numbers_text if KINDS[v.given.key] == "vector" else numbers_text
+    return Match(
+        f"{v.given.key}_rounded",
+        f"{v.given.label} = {v.given.text.strip()} is the right value {text(v.right, 6)} rounded "
+        f"to {d} decimal{'s' if d != 1 else ''}: right to the digits given, but the tolerance "
+        f"(±{significant(tol, 3)}) asks for {needed} decimals; keep more digits.",
+    )
+
+
 def rounding_text(rounded: list[Verdict], rest, via_dot: bool = True) -> str:
     """What was rounded, the digits lost, and what carrying it through gave."""
     parts = []
@@ -444,8 +520,6 @@ def rounding_text(rounded: list[Verdict], rest, via_dot: bool = True) -> str:
             f"decimal{'s' if d != 1 else ''} ({significant(lost, 2)} lost)"
         )
     head = "; ".join(parts)
-    if rest is None:
-        return f"{head}: right to the digits given, but the tolerance asks for more digits."
     final = [w for w in rest if not w.ok and w.right is not None]
     tail = ""
     if final:

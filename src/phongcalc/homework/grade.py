@@ -118,14 +118,10 @@ def grade_by_key(key_path, rows: list[Row], path: str = "answers"):
         )
         if entry is None:
             what = f'variant "{row.variant}"' if row.variant is not None else f'id "{row.id}"'
-            unread.append(
-                Unread(
-                    row.line,
-                    f"{path}:{row.line}: the {what} is not in the key {key_path.name}; give the "
-                    "id the key names (or a variant column).",
-                    row.id,
-                )
-            )
+            reason = (f"the {what} is not in the key {key_path.name}; give the id the key names "
+                      "(or a variant column).")
+            unread.append(Unread(row.line, f"{path}:{row.line}: {reason}", row.id,
+                                 reason=reason))
             continue
         label = variant_label(entry.variant)
         chosen[label] = entry
@@ -145,11 +141,13 @@ def unread_list(errors) -> list[Unread]:
     return [e if isinstance(e, Unread) else Unread(e[0], e[1]) for e in errors]
 
 
-def summary(graded: list[Graded], errors) -> dict:
+def summary(graded: list[Graded], errors, policy: str = "last",
+            tolerance: float | None = None) -> dict:
     """How many are right, how often each mistake matched, which rows could not be read.
 
-    ``unreadable`` counts every row not graded (malformed, unknown id, duplicate), and
-    ``malformed`` lists each with its line (the key of the first release, kept).
+    ``unreadable`` counts the rows that could not be read (a repeated id's other rows are
+    ``duplicates``, not unreadable), and ``malformed`` lists every row not graded with its line
+    and kind (the key of the first release, kept).
     """
     from collections import Counter
 
@@ -167,7 +165,7 @@ def summary(graded: list[Graded], errors) -> dict:
                 counts[m.name] += times
         else:
             unexplained += times
-    rows = [u for u in unread if u.kind != "header"]
+    rows = [u for u in unread if u.kind == "unreadable"]
     return {
         "students": len(graded),
         "right": right,
@@ -176,16 +174,21 @@ def summary(graded: list[Graded], errors) -> dict:
         "unexplained": unexplained,
         "unreadable": len(rows),
         "duplicates": [
-            {"line": u.line, "id": u.id} for u in unread if u.kind == "duplicate"
+            {"line": u.line, "id": u.id, "counted_line": u.counted}
+            for u in unread if u.kind == "duplicate"
         ],
+        "duplicates_policy": policy,
+        "tolerance": tolerance,
         "malformed": [{"line": u.line, "error": u.message, "kind": u.kind} for u in unread],
     }
 
 
-def exit_status(graded: list[Graded], errors) -> int:
+def exit_status(graded: list[Graded], errors, policy: str = "last") -> int:
     """0 when every row was read and every student is right; 1 otherwise (someone wrong, a
-    row unreadable, a duplicate id)."""
-    return 0 if not errors and all(g.report.ok for g in graded) else 1
+    row unreadable, a repeated id under ``duplicates = "error"``). A repeated id whose row
+    the policy chose (the last or the first) is graded and reported, but is no failure."""
+    failing = [u for u in errors if u.kind != "duplicate" or policy == "error"]
+    return 0 if not failing and all(g.report.ok for g in graded) else 1
 
 
 @dataclass
@@ -197,26 +200,28 @@ class ClassReport:
     unread: list[Unread]
     by_variant: bool = False  # graded against an answer key's variants
     summary: dict = field(default_factory=dict)
+    duplicates: str = "last"  # which row of a repeated id was graded (spreadsheet.DUPLICATES)
 
     @property
     def exit_status(self) -> int:
-        return exit_status(self.graded, self.unread)
+        return exit_status(self.graded, self.unread, self.duplicates)
 
 
 def grade_class(
     answers, answer_key: str = "I", tolerance: float | None = None,
-    problem: Problem | None = None, key_file=None,
+    problem: Problem | None = None, key_file=None, duplicates: str = "last",
 ) -> ClassReport:
     """Grade the class in the file ``answers`` against ``problem``, or with ``key_file`` (an
     answer key) each row against its own variant (which share the original's tolerance and
-    model)."""
+    model). ``duplicates``: which row of a repeated id is graded ("last", "first", "error":
+    none)."""
     from phongcalc.input.toml import load_problem
 
     text = read_answers_file(answers)
     if key_file is not None:
         problem = load_problem(key_file.parent / read_key(key_file)[0].file)
     tol = default_tolerance(problem, tolerance)
-    rows, errors = read_table(str(answers), text, answer_key, tol, problem)
+    rows, errors = read_table(str(answers), text, answer_key, tol, problem, duplicates)
     if not rows and not errors:
         raise ProblemError(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
     if key_file is not None:
@@ -225,4 +230,4 @@ def grade_class(
     else:
         graded = grade(problem, rows)
     return ClassReport(str(answers), graded, errors, key_file is not None,
-                       summary(graded, errors))
+                       summary(graded, errors, duplicates, tol), duplicates)

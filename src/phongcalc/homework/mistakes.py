@@ -240,6 +240,22 @@ def shade_mistake(problem: Problem, mistake: Mistake, precision="float64") -> Sh
         return None
 
 
+def ungated(problem: Problem, mistake: Mistake, precision="float64"):
+    """The derivation of ``problem`` under ``mistake`` with the specular gate off, or None
+    where the gate is off already or the mistake cannot happen here: R̂, R̂·V̂ (Ĥ, N̂·Ĥ) of a
+    light behind the surface, which a student computes though the gate then drops its term
+    (a reversed L̂ puts light 1 of hw-two-lights behind it)."""
+    from phongcalc.explain.steps import derive
+
+    changed = mistake.apply(problem)
+    if changed is None or not changed.gate_specular:
+        return None
+    try:
+        return derive(shade(replace(changed, gate_specular=False), precision, mistake.variation))
+    except PhongError:
+        return None
+
+
 def evaluate(problem: Problem, mistakes=CATALOGUE, precision="float64"):
     """[(mistake, derivation)] for every mistake that can happen in ``problem``.
 

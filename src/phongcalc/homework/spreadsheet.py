@@ -28,19 +28,44 @@ from phongcalc.problem import Problem
 
 def read_answers_file(path) -> str:
     """The text of a class's CSV: a regular file of at most the loader's size, UTF-8 (a BOM is
-    dropped) or UTF-16 with its byte-order mark (Excel's "Unicode text" export)."""
-    from phongcalc.input.toml import read_regular_file, refuse_nul
+    dropped) or UTF-16 (Excel's "Unicode text": with its byte-order mark, or without one where
+    the file plainly is UTF-16, a NUL at every other byte).
+
+    Nothing in one row refuses the file: a byte that is not UTF-8 is kept (as a lone surrogate,
+    ``surrogateescape``) and :func:`read_table` reports that row.
+    """
+    from phongcalc.input.toml import read_regular_file
 
     data = read_regular_file(path, "a CSV file")  # /dev/zero or a FIFO is one line
-    utf16 = data.startswith((b"\xff\xfe", b"\xfe\xff"))
-    if not utf16:
-        refuse_nul(data, path, "the CSV")
+    encoding = "utf-16" if data.startswith((b"\xff\xfe", b"\xfe\xff")) else utf16_order(data)
+    if encoding is None:
+        return data.decode("utf-8-sig", errors="surrogateescape")
     try:
-        return data.decode("utf-16" if utf16 else "utf-8-sig")
+        return data.decode(encoding)
     except UnicodeDecodeError as exc:
         raise ProblemError(
-            f"{path}: not UTF-8 (byte {exc.start}); save the CSV as UTF-8 text."
+            f"{path}: not UTF-16 throughout (byte {exc.start}), though it starts as UTF-16; save "
+            "the CSV as UTF-8 text."
         ) from None
+
+
+def utf16_order(data: bytes) -> str | None:
+    """"utf-16-le" or "utf-16-be" where the bytes are plainly UTF-16 without a byte-order mark
+    (text in the first 256 code points: a NUL at nearly every odd byte, or every even one, and
+    almost none at the others), else None. One NUL in one student's id is that row's error.
+
+    >>> utf16_order("id,answer\\n".encode("utf-16-le")), utf16_order(b"s1,1\\ns\\x002,1\\n")
+    ('utf-16-le', None)
+    """
+    half = len(data) // 2
+    if half < 2 or b"\x00" not in data:
+        return None
+    even, odd = data[0::2].count(0), data[1::2].count(0)
+    if odd >= 0.6 * half and even <= 0.05 * half:
+        return "utf-16-le"
+    if even >= 0.6 * half and odd <= 0.05 * half:
+        return "utf-16-be"
+    return None
 
 
 # Rows ----------------------------------------------------------------------------------------
@@ -62,7 +87,13 @@ class Unread:
     line: int
     message: str
     id: str = ""
-    kind: str = "unreadable"  # or "duplicate"
+    kind: str = "unreadable"  # or "duplicate", "header"
+    reason: str = ""  # the message without its file and line: the table's short cell
+    counted: int | None = None  # a duplicate: the line graded for this id (None: none is)
+
+    @property
+    def short(self) -> str:
+        return self.reason or self.message
 
 
 DELIMITERS = ("\t", ";", ",")
@@ -144,6 +175,7 @@ def read_answers(
     answer_key: str = "I",
     tolerance: float | None = None,
     problem: Problem | None = None,
+    duplicates: str = "last",
 ) -> tuple[list[Row], list[tuple[int, str]]]:
     """Rows of ``id, answer`` and the rows that could not be read, with their lines.
 
@@ -153,7 +185,7 @@ def read_answers(
     columns name what they hold: ``answer`` (``I``, or ``I_unclamped`` with ``--unclamped``),
     ``r``/``g``/``b``, ``variant``, or any step key (``N_hat``, ``N_dot_L_light2``, ...). An
     answer may be quoted ("1,1,0"), written "1 1 0", or spread over three cells, with or
-    without a header. Duplicate ids are reported (the first row is graded).
+    without a header. A repeated id is reported; its last row is graded (``duplicates``).
 
     >>> rows, errors = read_answers("a.csv", 'id,answer\\ns1,"1,1,0"\\ns2,1.04\\ns3,abc\\n')
     >>> [(r.id, r.givens[0].value) for r in rows]
@@ -161,8 +193,12 @@ def read_answers(
     >>> errors
     [(4, 'a.csv:4: "abc" is not an answer; give one number or three, as 1.04,1.04,0.')]
     """
-    rows, unread = read_table(path, text, answer_key, tolerance, problem)
+    rows, unread = read_table(path, text, answer_key, tolerance, problem, duplicates)
     return rows, [(u.line, u.message) for u in unread]
+
+
+DUPLICATES = ("last", "first", "error")  # what a repeated student id means; the first is the
+# default: a resubmission counts
 
 
 def read_table(
@@ -171,69 +207,55 @@ def read_table(
     answer_key: str = "I",
     tolerance: float | None = None,
     problem: Problem | None = None,
+    duplicates: str = "last",
 ) -> tuple[list[Row], list[Unread]]:
-    """:func:`read_answers`, with each unreadable row's id and kind (unreadable, duplicate)."""
-    import csv
-    import io
+    """:func:`read_answers`, with each unreadable row's id and kind (unreadable, duplicate).
 
-    lines = text.splitlines()
+    Each line of the file is one row, read on its own: a cell no spreadsheet meant (a NUL, a
+    control character, a byte that is not UTF-8, a cell over 128 KiB, a quote that is not
+    closed on its line) is that row's error, never the file's. ``duplicates`` says which row of
+    a repeated id is graded: ``"last"`` (a resubmission replaces the earlier row), ``"first"``,
+    or ``"error"`` (none of them).
+    """
+    if duplicates not in DUPLICATES:
+        raise ProblemError(
+            f'duplicates = "{duplicates}" is not a choice; choose one of {", ".join(DUPLICATES)}.'
+        )
+    lines = text.split("\n", 1)
     declared = re.fullmatch(r"sep=(.)", lines[0].strip()) if lines else None
     if declared:  # Excel's "sep=;" first line names the delimiter
-        text = "\n" + "\n".join(lines[1:])  # line 1 blank: the line numbers stay
-        lines = ["", *lines[1:]]
-    delimiter = declared.group(1) if declared else sniff_delimiter(lines)
+        text = "\n" + (lines[1] if len(lines) > 1 else "")  # line 1 blank: the line numbers stay
+    delimiter = declared.group(1) if declared else sniff_delimiter(text.splitlines()[:400])
     comma_decimals = delimiter != ","
     rows: list[Row] = []
     unread: list[Unread] = []
     columns = None  # [(key, light) | "variant" | ("channel", c) | None] after the id
-    seen: dict[str, int] = {}
-    reader = csv.reader(io.StringIO(text), delimiter=delimiter)
     first = True
     parsed: dict = {}  # the cells after the id → (givens, variant): equal rows are read once
-    for cells in reader:
-        line = reader.line_num
+    for line, cells, bad in records(text, delimiter):
+        place = f"{path}:{line}"
+        if bad is not None:
+            id_ = readable_id(cells)
+            who = f' (id "{id_}")' if id_ else ""
+            unread.append(Unread(line, f"{place}{who}: {bad}", id_, reason=bad))
+            continue
         cells = [c.strip() for c in cells]
         if not any(cells) or cells[0].startswith("#"):
             continue
         id_ = cells[0]
-        if not first and id_ and id_ not in seen:
+        if not first and id_:
             hit = parsed.get(tuple(cells[1:]))
             if hit is not None:
-                seen[id_] = line
                 rows.append(Row(line, id_, hit[0], hit[1]))
                 continue
         answer_cells = tuple(cells[1:])
         if comma_decimals:
             cells = [decimal_points(c) for c in cells]
-        place = f"{path}:{line}"
         if first:
             first = False
-            rest = [c for c in cells[1:] if c]
-            named = cells[0].lower() in ID_COLUMNS or any(
-                header_key(c, answer_key) is not None for c in rest
-            )
-            if (rest and named and not any(is_answer(c) for c in rest)) or (
-                len(cells) == 1 and cells[0].lower() in ID_COLUMNS
-            ):
-                columns = []
-                for name in cells[1:]:
-                    key = header_key(name, answer_key)
-                    if key is None:
-                        unread.append(
-                            Unread(
-                                line,
-                                f'{place}: unknown column "{name}"; expected "answer", "variant", '
-                                f"r, g, b or one of {', '.join(KINDS)}.",
-                                kind="header",
-                            )
-                        )
-                    elif problem is not None and isinstance(key, tuple) and key[0] in KINDS:
-                        err = model_step_error(problem, key[0], f'{place}: column "{name}"')
-                        if err:
-                            unread.append(Unread(line, err, kind="header"))
-                            key = None
-                    columns.append(key)
-                duplicate_columns(place, cells[1:], columns, answer_key)
+            header = header_columns(cells, answer_key, problem, place, unread)
+            if header is not None:
+                columns = header
                 continue
         try:
             if not id_:
@@ -243,23 +265,169 @@ def read_table(
                 raise ProblemError(f"{place}: no answer; give one after the id.")
             givens = tuple(cached_given(k, c, tolerance, light, place) for k, light, c in pairs)
         except ProblemError as exc:
-            unread.append(Unread(line, str(exc), id_))
+            message = str(exc)
+            unread.append(Unread(line, message, id_, reason=message.removeprefix(f"{place}: ")))
             continue
-        if id_ in seen:
-            unread.append(
-                Unread(
-                    line,
-                    f'{place}: the id "{id_}" appears again (first on line {seen[id_]}); '
-                    "graded once, from that line: give each student one row.",
-                    id_,
-                    "duplicate",
-                )
-            )
-            continue
-        seen[id_] = line
         parsed[answer_cells] = (givens, variant)
         rows.append(Row(line, id_, givens, variant))
-    return rows, unread
+    rows, repeated = one_row_per_id(path, rows, duplicates)
+    return rows, sorted(unread + repeated, key=lambda u: u.line)
+
+
+def header_columns(cells, answer_key, problem, place, unread) -> list | None:
+    """The columns a first row names, or None where it is a student's row (its cells after the
+    first are numbers, or nothing in it names a column)."""
+    rest = [c for c in cells[1:] if c]
+    named = cells[0].lower() in ID_COLUMNS or any(
+        header_key(c, answer_key) is not None for c in rest
+    )
+    if not ((rest and named and not any(is_answer(c) for c in rest)) or (
+        len(cells) == 1 and cells[0].lower() in ID_COLUMNS
+    )):
+        return None
+    columns = []
+    for name in cells[1:]:
+        key = header_key(name, answer_key)
+        if key is None:
+            unread.append(
+                Unread(
+                    int(place.rsplit(":", 1)[1]),
+                    f'{place}: unknown column "{name}"; expected "answer", "variant", '
+                    f"r, g, b or one of {', '.join(KINDS)}.",
+                    kind="header",
+                )
+            )
+        elif problem is not None and isinstance(key, tuple) and key[0] in KINDS:
+            err = model_step_error(problem, key[0], f'{place}: column "{name}"')
+            if err:
+                unread.append(Unread(int(place.rsplit(":", 1)[1]), err, kind="header"))
+                key = None
+        columns.append(key)
+    duplicate_columns(place, cells[1:], columns, answer_key)
+    return columns
+
+
+def one_row_per_id(path: str, rows: list[Row], duplicates: str):
+    """The rows graded, one per student id, and a short report of each repeated id's other
+    rows (kind "duplicate"): the last row counts, or the first, or (``"error"``) none."""
+    lines: dict[str, list[int]] = {}
+    for row in rows:
+        lines.setdefault(row.id, []).append(row.line)
+    repeated = {i: ls for i, ls in lines.items() if len(ls) > 1}
+    if not repeated:
+        return rows, []
+    counted = {
+        i: None if duplicates == "error" else ls[-1] if duplicates == "last" else ls[0]
+        for i, ls in repeated.items()
+    }
+    kept, out = [], []
+    for row in rows:
+        if row.id not in repeated or counted[row.id] == row.line:
+            kept.append(row)
+            continue
+        others = [str(x) for x in repeated[row.id] if x != row.line]
+        also = f"line{'s' if len(others) > 1 else ''} {', '.join(others)}"
+        keep = counted[row.id]
+        why = (
+            f"also on {also}: no row of it graded (duplicates = error)" if keep is None
+            else f"also on {also}: line {keep} counts (duplicates = {duplicates})"
+        )
+        reason = f'the id "{row.id}" is {why}.'
+        out.append(Unread(row.line, f"{path}:{row.line}: {reason}", row.id, "duplicate", reason,
+                          keep))
+    return kept, out
+
+
+QUOTE_RUNS_ON = "a quote opened on this line is not closed on it; close it, or remove it."
+BAD_CHARACTER = re.compile("[\x00-\x08\x0b-\x0c\x0e-\x1f\x7f-\x9f\u061c\u200e\u200f"
+                           "\u202a-\u202e\u2066-\u2069\u2028\u2029\ud800-\udfff]")
+CELL_LIMIT = 128 * 1024  # the csv module's own field limit: 131,072 characters
+
+
+def records(text: str, delimiter: str):
+    """(line, cells, problem) for each line of ``text``, each read by :mod:`csv` on its own:
+    ``problem`` is None, or why the row cannot be read (then ``cells`` is what could be read).
+
+    A quoted cell never runs on to the next line (no answer holds a line break): the line that
+    opens it is that row's error and the lines after it are read as rows of their own, except a
+    line that closes that quote (its quotes are odd), which is the same cell's tail.
+    """
+    import csv
+    import io
+    from collections import deque
+
+    pending = deque(enumerate(io.StringIO(text), start=1))
+    taken: list = []
+    tail: dict[int, int] = {}  # a line that may close a quote opened earlier → that line
+
+    def source():
+        while pending:
+            item = pending.popleft()
+            taken.append(item)
+            yield item[1]
+
+    reader = csv.reader(source(), delimiter=delimiter)
+    while pending:
+        taken.clear()
+        try:
+            cells, problem = next(reader), None
+        except StopIteration:
+            return
+        except csv.Error as exc:
+            cells, problem = [], csv_problem(str(exc))
+        line, raw = taken[0]
+        if len(taken) > 1:  # a quote ran on: this line alone is the bad row
+            pending.extendleft(reversed(taken[1:]))
+            tail[taken[-1][0]] = line
+            reader = csv.reader(source(), delimiter=delimiter)
+            cells = next(csv.reader([raw.rstrip("\r\n") + '"'], delimiter=delimiter), [])
+            problem = problem or QUOTE_RUNS_ON
+        elif line in tail and raw.count('"') % 2:
+            problem = (f"continues the quoted cell opened on line {tail[line]}; keep each "
+                       "student's row on one line.")
+        if problem is None:
+            problem = cell_problem(cells)
+        yield line, cells, problem
+
+
+def csv_problem(message: str) -> str:
+    """The csv module's refusal of a line, in the words of the fix."""
+    if "field larger" in message:
+        return (f"a cell holds more than {CELL_LIMIT // 1024} KiB; an answer is one number or "
+                "three.")
+    if "new-line" in message:
+        return ("a cell holds a carriage return (a line break inside a cell); keep each "
+                "student's row on one line.")
+    return f"cannot be read as CSV ({message}); retype the row."
+
+
+def cell_problem(cells: list[str]) -> str | None:
+    """Why a row's cells are not text a spreadsheet meant (a NUL, a control character, a byte
+    that is not UTF-8), naming the cell; None where every cell is plain text."""
+    from phongcalc.printers.escape import shown_as
+
+    for k, c in enumerate(cells, start=1):
+        m = BAD_CHARACTER.search(c)
+        if m is None:
+            continue
+        ch = m.group(0)
+        what = "the id" if k == 1 else f"cell {k}"
+        if "\udc80" <= ch <= "\udcff":
+            byte = shown_as(chr(ord(ch) - 0xDC00))
+            return (f"{what} holds the byte {byte}, which is not UTF-8; save the CSV as UTF-8 "
+                    "text (or retype the cell).")
+        if ch == "\x00":
+            return f"{what} holds a NUL byte (\\x00); retype the cell."
+        return f"{what} holds the control character {shown_as(ch)}; retype the cell."
+    return None
+
+
+def readable_id(cells: list[str]) -> str:
+    """The row's id where it is plain text (for naming the row), else ""."""
+    if not cells:
+        return ""
+    id_ = cells[0].strip()
+    return "" if BAD_CHARACTER.search(id_) or len(id_) > 200 else id_
 
 
 def duplicate_columns(place: str, names: list[str], columns: list, answer_key: str) -> None:

@@ -10,7 +10,7 @@ minutes). Every number comes from :mod:`phongcalc.printers.numbers`.
 from __future__ import annotations
 
 from phongcalc.printers.escape import terminal
-from phongcalc.printers.numbers import numbers_text, terminating_text, written_text
+from phongcalc.printers.numbers import numbers_text, significant, terminating_text, written_text
 
 TABLE_ROWS = 500  # beyond, a plain listing
 
@@ -41,6 +41,30 @@ def summary_lines(s: dict) -> list[str]:
     return out
 
 
+TOLERANCE_FROM = {
+    "given": "as asked",
+    "expected": "the problem's [expected] tolerance",
+    "stated": "half a unit in the last digit you gave",
+}
+
+
+def tolerance_line(record) -> str:
+    """Which tolerance the verdicts used, and where it came from."""
+    tols = sorted({v.given.tolerance for v in record.report.verdicts})
+    shown = ", ".join(f"±{significant(t, 3)}" for t in tols)
+    return f"Tolerance {shown}: {TOLERANCE_FROM[record.tolerance_from]}."
+
+
+def partial_text(m) -> str:
+    """A mistake that gives some of the student's numbers, and where the slip then is."""
+    n, total = len(m.explains), len(m.explains) + len(m.misses)
+    return (
+        f"{m.name} gives your {', '.join(m.explains)} ({n} of your {total} numbers), not your "
+        f"{', '.join(m.misses)}: {m.explanation} After it, look for a slip in "
+        f"{m.misses[0]}."
+    )
+
+
 # Text ------------------------------------------------------------------------------------------
 class HomeworkText:
     """Terminal text of homework's records (parts: see the module's docstring)."""
@@ -55,7 +79,7 @@ class HomeworkText:
         ref = report.reference
         head = Text(terminal(ref.title), style="bold underline")
         out: list = [Text(" ").join([head, Text(f"  {terminal(record.file)}", style="dim")])]
-        table = Table("step", "your answer", "right value", "")
+        table = Table("step", "your answer", "right value", "within", "")
         for v in report.verdicts:
             right = ref.value(v.given.key, v.given.light)
             right_text = shown(right) if right is not None else (v.right_text or "—")
@@ -63,8 +87,10 @@ class HomeworkText:
                 mark = Text(f"not checked: {v.why_missing}", style="yellow")
             else:
                 mark = Text("✓", style="green") if v.ok else Text("✗", style="bold red")
-            table.add_row(Text(v.given.label), Text(terminal(v.given.text)), Text(right_text), mark)
+            table.add_row(Text(v.given.label), Text(terminal(v.given.text)), Text(right_text),
+                          Text(f"±{significant(v.given.tolerance, 3)}"), mark)
         out.append(table)
+        out.append(Text(tolerance_line(record), style="dim"))
         if report.ok:
             return [*out, Text("Right.", style="bold green")]
         first = report.first_wrong
@@ -77,6 +103,10 @@ class HomeworkText:
         if report.mistakes:
             out.append(Text("What explains your numbers:", style="bold"))
             out += [Text(f"  • {m.name}: {m.explanation}") for m in report.mistakes]
+        elif report.partial:
+            out.append(Text("No catalogued mistake gives all your numbers; what gives most:",
+                            style="bold"))
+            out += [Text(f"  • {partial_text(m)}") for m in report.partial]
         else:
             out.append(
                 Text(
@@ -171,6 +201,11 @@ def report_object(report, id: str | None = None) -> dict:
             ],
             "first_wrong_step": None if first is None else first.given.key,
             "mistakes": [{"name": m.name, "explanation": m.explanation} for m in report.mistakes],
+            "partial_mistakes": [
+                {"name": m.name, "explanation": m.explanation, "explains": list(m.explains),
+                 "misses": list(m.misses)}
+                for m in report.partial
+            ],
         }
     )
     return obj
@@ -379,7 +414,8 @@ class HomeworkJson:
 
     def _print_CheckVerdict(self, record) -> dict:
         """One student's report: the same object as a row of ``--answers --out x.json``."""
-        return {"file": record.file, "title": record.title, **report_object(record.report)}
+        return {"file": record.file, "title": record.title, **report_object(record.report),
+                "tolerance_from": record.tolerance_from}
 
     def _print_ClassReport(self, record) -> str:
         """The class report's JSON text, streamed (a dict of 10⁵ rows would be encoded twice)."""
