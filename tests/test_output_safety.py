@@ -346,10 +346,15 @@ def test_check_grades_a_class_of_hostile_ids(class_csv, tmp_path):
     assert rows[0][0] == "id" and len(rows) == len(IDS) + 1
     assert formula_cells(rows) == []
     ids = [s.strip() for s in IDS]  # the reader strips the spaces and tabs around an id
-    assert [r[0] for r in rows[1:]] == [csv_cell(s) for s in ids]
-    assert [r[0].lstrip("'") for r in rows[1:]] == [visible(s) for s in ids]
+    # An id holding a control character (ESC, BEL) is that row's error, reported after the
+    # graded rows; every other id is graded and reads back.
+    bad = [k for k, s in enumerate(ids) if any(is_control(c) for c in s)]
+    graded = [(k, s) for k, s in enumerate(ids) if k not in bad]
+    assert bad and [r[0] for r in rows[1:len(graded) + 1]] == [csv_cell(s) for _, s in graded]
+    assert [r[0].lstrip("'") for r in rows[1:len(graded) + 1]] == [visible(s) for _, s in graded]
     # 1,1,0 is right; 1.04 is the unclamped sum, wrong (the no_clamp mistake)
-    assert [r[2] for r in rows[1:]] == ["no", "yes"] * (len(IDS) // 2)
+    assert [r[2] for r in rows[1:len(graded) + 1]] == ["yes" if k % 2 else "no" for k, _ in graded]
+    assert [r[2] for r in rows[len(graded) + 1:]] == ["malformed"] * len(bad)
     js = tmp_path / "report.json"
     no_traceback(run("check", POINT_P, "--answers", class_csv, "--out", js), 1)
     data = json.loads(js.read_text(encoding="utf-8"))

@@ -10,6 +10,7 @@ duplicates, exit status) and the feedback on the lecture's own rounding of 1/√
 import csv
 import io
 import json
+import re
 import shutil
 from dataclasses import replace
 from decimal import ROUND_HALF_UP, Decimal
@@ -258,12 +259,40 @@ def test_every_unreadable_row_is_in_the_table_and_the_summary(tmp_path):
     assert result.output.count("could not be read") >= 17  # each row in the table, + summary
 
 
-def test_duplicate_ids_are_reported_and_graded_once(tmp_path):
-    result, obj = grade(tmp_path, "id,answer\ns1,1\ns2,1\ns1,0.5\n")
-    assert result.exit_code == 1
-    assert [r["id"] for r in obj["results"]] == ["s1", "s2"]
-    assert obj["summary"]["duplicates"] == [{"line": 4, "id": "s1"}]
-    assert "1 duplicate id" in result.output and "s1 (line 4)" in result.output
+@pytest.mark.parametrize(
+    "policy, graded, counted, status",
+    [(None, "0.5", 4, 1), ("last", "0.5", 4, 1), ("first", "1", 2, 0), ("error", None, None, 1)],
+)
+def test_a_repeated_id_is_graded_by_the_stated_policy(tmp_path, policy, graded, counted, status):
+    """s1 answers 1 (right: [1, 1, 0]) and resubmits 0.5 (wrong). The default is the last row
+    (a resubmission counts); the other row is reported, short, and is not "unreadable"."""
+    flags = [] if policy is None else ["--duplicates", policy]
+    result, obj = grade(tmp_path, "id,answer\ns1,1\ns2,1\ns1,0.5\n", *flags)
+    assert result.exit_code == status, result.output
+    by_id = {r["id"]: r for r in obj["results"]}
+    if graded is None:
+        assert set(by_id) == {"s2"}
+    else:
+        assert by_id["s1"]["answers"][0]["given"] == [float(graded), float(graded), 0.0]
+        assert by_id["s1"]["line"] == counted
+    s = obj["summary"]
+    assert s["unreadable"] == 0 and s["duplicates_policy"] == (policy or "last")
+    skipped = [2, 4] if graded is None else [4 if counted == 2 else 2]
+    assert s["duplicates"] == [{"line": n, "id": "s1", "counted_line": counted} for n in skipped]
+    out = result.stdout
+    assert "could not be read" not in out and f"(duplicates = {policy or 'last'}" in out
+    cell = "none graded" if counted is None else f"line {counted} counts"
+    assert cell in out  # the table's cell: a few words, not the message
+    assert (result.stderr != "") == (policy == "error")  # an error only when asked for one
+
+
+def test_an_unknown_duplicates_policy_is_refused(tmp_path):
+    answers = tmp_path / "class.csv"
+    answers.write_text("id,answer\ns1,1\n", encoding="utf-8")
+    from test_bad_input import refused
+
+    refused(run("check", POINT_P, "--answers", answers, "--duplicates", "both"),
+            '--duplicates "both" is not a choice')
 
 
 def test_exit_status_everyone_wrong_is_1_everyone_right_is_0(tmp_path):
@@ -323,3 +352,97 @@ def test_a_title_is_text_on_the_sheets(tmp_path):
     md = (out / "p-v01-question.md").read_text(encoding="utf-8")
     assert "<b>" not in md and md.splitlines()[0].endswith("second line (variant 1)")
     assert load_problem(out / "p-v01.toml").title.startswith("\\input secret <b>bold</b>\n")
+
+
+# What grading shows: tables that fit, a report and a key that read back ----------------------
+TWO_LIGHTS = "problems/hw-two-lights.toml"
+LONG_IDS = ("unnormalized_all", "N_dot_L_rounded_2", "exponent_on_k_s", "wrong_length_N")
+
+
+def mistake_class(tmp_path) -> tuple[Path, dict]:
+    """A class of hw-two-lights whose answers are the long-named mistakes' own numbers (6
+    digits, computed by the engine under each mistake), under student ids as long."""
+    from phongcalc.homework.mistakes import evaluate
+
+    problem = load_problem(TWO_LIGHTS)
+    found = {m.name: d for m, d in evaluate(problem)}
+    rows = {}
+    for name in LONG_IDS:
+        x = found[name].value("I_unclamped").decimal[0]
+        rows[f"student-{name}-2026-resubmitted"] = f"{x:.6g}"
+    answers = tmp_path / "class.csv"
+    answers.write_text("id,answer\n" + "".join(f"{i},{a}\n" for i, a in rows.items()), "utf-8")
+    return answers, rows
+
+
+@pytest.mark.parametrize("width", [80, 60, 40])
+def test_the_class_table_fits_the_width_and_never_cuts_a_mistake_id(tmp_path, width):
+    answers, rows = mistake_class(tmp_path)
+    result = runner.invoke(app, ["check", TWO_LIGHTS, "--answers", str(answers), "--unclamped",
+                                 "--tolerance", "0.001"], env={"COLUMNS": str(width)})
+    assert result.exit_code == 1, result.output
+    out = result.stdout
+    table = out[:out.index(" of 4 right.")]
+    from rich.cells import cell_len
+
+    assert max(cell_len(line) for line in table.splitlines()) <= width
+    assert "…" not in out
+    for name in LONG_IDS:  # each id whole, on one line, in its student's row
+        assert re.search(rf"(^|[ ,│]){name}($|[ ,│])", table, re.M), (name, table)
+
+
+def test_report_csv_carries_variant_verdict_explanation_and_first_wrong_step(tmp_path):
+    """Graded by key: one right, one with L reversed (the catalogue's number), one unread; the
+    first seven columns are those of the first report, in their order."""
+    from phongcalc.homework.mistakes import BY_NAME, evaluate
+
+    out = generate(tmp_path, POINT_P, "--count", "2", "--seed", "5")
+    key = out / "q08-point-p-key.csv"
+    entries = list(csv.DictReader(io.StringIO(key.read_text(encoding="utf-8"))))
+    v2 = load_problem(out / entries[1]["file"])
+    reversed_L = dict((m.name, d) for m, d in evaluate(v2))["L_reversed"]
+    wrong = " ".join(f"{x:.6g}" for x in reversed_L.value("I_unclamped").decimal)
+    answers = tmp_path / "class.csv"
+    answers.write_text(f"id,variant,answer\nana,1,{entries[0]['I_unclamped']}\n"
+                       f"ben,v02,{wrong}\ncho,1,abc\n", encoding="utf-8")
+    report = tmp_path / "report.csv"
+    result = run("check", key, "--answers", answers, "--unclamped", "--out", report)
+    assert result.exit_code == 1, result.output
+    rows = list(csv.DictReader(io.StringIO(report.read_text(encoding="utf-8"))))
+    assert list(rows[0])[:7] == ["id", "line", "right", "answer", "right_value",
+                                 "first_wrong_step", "mistakes"]
+    assert {"variant", "verdict", "explanation", "first_wrong_answer",
+            "first_wrong_right_value", "tolerance"} <= set(rows[0])
+    ana, ben, cho = rows
+    assert (ana["variant"], ana["verdict"], ana["explanation"]) == ("v01", "right", "")
+    assert (ben["variant"], ben["verdict"], ben["first_wrong_step"]) == ("v02", "wrong",
+                                                                        "I_unclamped")
+    assert "L_reversed" in ben["mistakes"].split(";")
+    assert BY_NAME["L_reversed"].explanation in ben["explanation"]
+    right = shade(v2, "float64").I_unclamped
+    shown = [float(x) for x in ben["first_wrong_right_value"].strip("[]").split(",")]
+    assert shown == pytest.approx([float(x) for x in right], abs=5e-4)
+    assert float(ben["tolerance"]) == float(v2.expected.tolerance)
+    assert cho["verdict"] == "unreadable" and cho["id"] == "cho" and '"abc"' in cho["explanation"]
+
+
+def test_the_key_csv_reads_back_as_numbers(tmp_path):
+    """Every step cell of the key is numbers (a vector "x y z" too: no formula guard on a
+    number), the key JSON's values to 6 decimals; phongcalc's own grader reads the key."""
+    out = generate(tmp_path, "problems/hw-two-lights.toml", "--count", "4", "--seed", "7")
+    key = out / "hw-two-lights-key.csv"
+    rows = list(csv.DictReader(io.StringIO(key.read_text(encoding="utf-8"))))
+    variants = json.loads((out / "hw-two-lights-key.json").read_text("utf-8"))["variants"]
+    negative = 0
+    for row, entry in zip(rows, variants, strict=True):
+        for name, value in entry["steps"].items():
+            numbers = [float(x) for x in row[name].split()]  # ValueError on "'-0.55 …"
+            want = value if isinstance(value, list) else [value]
+            assert numbers == pytest.approx(want, abs=5e-7), (name, row[name])
+            negative += row[name].startswith("-") and len(numbers) == 3
+    assert negative > 0  # the case that was prefixed: a vector starting with a minus
+    answers = tmp_path / "class.csv"
+    answers.write_text("id,answer\n" + "".join(f'{r["id"]},"{r["I_unclamped"]}"\n'
+                                                for r in rows), encoding="utf-8")
+    result = run("check", key, "--answers", answers, "--unclamped")
+    assert result.exit_code == 0, result.output

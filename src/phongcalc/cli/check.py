@@ -236,8 +236,8 @@ def grade_file(
             report = grade_class(answers, key, tolerance, problem, key_file, duplicates)
     except PhongError as exc:
         raise fail(exc) from None
-    show(printer_for("text").doprint(report))
-    errors = report.unread
+    show(printer_for("text", width=max(20, console().width)).doprint(report))
+    errors = [u for u in report.unread if u.kind != "duplicate" or report.duplicates == "error"]
     for u in errors[:20]:
         fail(u.message)
     if len(errors) > 20:

@@ -242,6 +242,8 @@ def markdown_url(path: str) -> str:
 # CSV --------------------------------------------------------------------------------------------
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 PLAIN_NUMBER = re.compile(r"[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf|nan)")
+# Numbers separated by single spaces (a vector "x y z" of an answer key): numbers, no formula.
+PLAIN_NUMBERS = re.compile(rf"{PLAIN_NUMBER.pattern}( {PLAIN_NUMBER.pattern})*")
 
 
 def csv_cell(value) -> str:
@@ -251,9 +253,11 @@ def csv_cell(value) -> str:
 
     >>> [csv_cell(x) for x in ("=1+1", "@SUM(A1:A9)", "-2+3", "-0.25", "s1", 3)]
     ["'=1+1", "'@SUM(A1:A9)", "'-2+3", '-0.25', 's1', '3']
+    >>> csv_cell("-0.557086 0.742781 0.371391"), csv_cell("-1 =2")  # numbers stay numbers
+    ('-0.557086 0.742781 0.371391', "'-1 =2")
     """
     text = str(value)
-    formula = text.startswith(FORMULA_START) and not PLAIN_NUMBER.fullmatch(text)
+    formula = text.startswith(FORMULA_START) and not PLAIN_NUMBERS.fullmatch(text)
     text = visible(text)  # an ESC in a cell would act on the terminal that shows the file
     return "'" + text if formula else text
 

@@ -21,13 +21,23 @@ def lines_text(lines: list[int], most: int = 20) -> str:
     return shown + (f" … and {len(lines) - most} more" if len(lines) > most else "")
 
 
+COUNTS = {
+    "last": "the last row of each is graded (duplicates = last: a resubmission replaces the "
+    "earlier row)",
+    "first": "the first row of each is graded (duplicates = first)",
+    "error": "no row of them is graded (duplicates = error)",
+}
+
+
 def summary_lines(s: dict) -> list[str]:
     """The summary in words, every row accounted for."""
     out = [f"{s['right']} of {s['students']} right."]
     if s["mistakes"]:
         out.append("Mistakes: " + ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items()) + ".")
     if s["unexplained"]:
-        out.append(f"{s['unexplained']} wrong answers match no catalogued mistake.")
+        n = s["unexplained"]
+        out.append(f"{n} wrong answer{'s match' if n != 1 else ' matches'} no catalogued "
+                   "mistake.")
     bad = [m["line"] for m in s["malformed"] if m["kind"] == "unreadable"]
     if bad:
         n = len(bad)
@@ -35,9 +45,17 @@ def summary_lines(s: dict) -> list[str]:
                    f"line{'s' if n != 1 else ''} {lines_text(bad)}.")
     dup = s["duplicates"]
     if dup:
-        which = ", ".join(f"{d['id']} (line {d['line']})" for d in dup[:20])
-        out.append(f"{len(dup)} duplicate id{'s' if len(dup) != 1 else ''} (graded once, from "
-                   f"the first row): {which}{'…' if len(dup) > 20 else ''}.")
+        ids = list(dict.fromkeys(d["id"] for d in dup))
+        which = ", ".join(ids[:20]) + ("…" if len(ids) > 20 else "")
+        n = len(ids)
+        policy = s.get("duplicates_policy", "last")
+        out.append(f"{n} id{'s' if n != 1 else ''} on more than one row ({which}): "
+                   f"{COUNTS[policy]}.")
+    tol = s.get("tolerance")
+    out.append(
+        "Tolerance: half a unit in the last digit each student gave." if tol is None
+        else f"Tolerance: ±{significant(tol, 3)}."
+    )
     return out
 
 
@@ -122,13 +140,25 @@ class HomeworkText:
         read), then the summary in words."""
         from rich.text import Text
 
-        out = class_rows(record)
+        out = class_rows(record, self.settings.get("width"))
         for line in summary_lines(record.summary):
-            out.append(Text(line, style="bold" if line.endswith("right.") else ""))
+            style = "bold" if line.endswith("right.") else "dim" if line.startswith("Tol") else ""
+            out.append(Text(terminal(line), style=style))
         return out
 
 
-def class_rows(record) -> list:
+def unread_cells(e) -> tuple[str, str]:
+    """The table's two cells of a row not graded: what it is, and why (short: the full
+    message, with the file, is on standard error)."""
+    if e.kind == "duplicate":
+        keep = "none graded" if e.counted is None else f"line {e.counted} counts"
+        return f"line {e.line}: repeated id", keep
+    return f"line {e.line}: could not be read", e.short
+
+
+def class_rows(record, width: int | None = None) -> list:
+    """The table of the class (a plain listing beyond :data:`TABLE_ROWS` rows); where even its
+    narrowest layout is wider than ``width`` (a terminal's columns), a block per student."""
     from rich.table import Table
     from rich.text import Text
 
@@ -139,13 +169,19 @@ def class_rows(record) -> list:
             "first wrong step", "mistakes"]
     rows = []
     memo: dict = {}  # a report shared by many students is formatted once
+    longest = len("mistakes")  # the widest mistake id: its column is never narrower
+    word = len("step")  # the widest word of a step's label ("(unclamped)"), likewise
     for _, e in entries:
         if hasattr(e, "report"):
             shown = memo.get(id(e.report))
             if shown is None:
                 final = e.report.verdicts[-1]
                 first = e.report.first_wrong
-                names = ", ".join(m.name for m in e.report.mistakes)
+                ids = [m.name for m in e.report.mistakes]
+                longest = max([longest, *map(len, ids)])
+                if first is not None:
+                    word = max([word, *map(len, first.given.label.split())])
+                names = ", ".join(ids)
                 if not e.report.ok and not names:
                     names = "none matched"
                 shown = memo[id(e.report)] = (
@@ -156,10 +192,10 @@ def class_rows(record) -> list:
             cells, ok, rest = shown
             rows.append(([e.row.id, *([e.variant or ""] if by_variant else []), *cells], ok, rest))
         else:
-            what = "duplicate" if e.kind == "duplicate" else "could not be read"
-            rows.append(
-                ([e.id, *([""] if by_variant else []), f"line {e.line}: {what}", ""], None,
-                 ["", e.message]))
+            what, why = unread_cells(e)
+            rows.append((
+                [e.id, *([""] if by_variant else []), what, ""], None, ["", why]
+            ))
     if len(rows) > TABLE_ROWS:
         marks = {None: "?", True: "✓", False: "✗"}
         return [  # in chunks: one string of 10⁵ lines is large
@@ -169,7 +205,13 @@ def class_rows(record) -> list:
             )
             for k in range(0, len(rows), 5000)
         ]
-    table = Table(*head)
+    cells_of = [[*cells, "✓", *rest] for cells, _, rest in rows]
+    widths = column_widths(head, cells_of, width, {"mistakes": longest, "first wrong step": word})
+    if widths is False:
+        return [stacked(head, rows, width)]
+    table = Table()
+    for k, name in enumerate(head):  # a cell wraps at spaces (folds a word wider than it)
+        table.add_column(name, overflow="fold", width=None if widths is None else widths[k])
     for cells, ok, rest in rows:
         if ok is None:
             mark = Text("?", style="yellow")
@@ -179,6 +221,50 @@ def class_rows(record) -> list:
             *(Text(terminal(c)) for c in cells), mark, *(Text(terminal(c)) for c in rest)
         )
     return [table]
+
+
+def column_widths(head, rows, width: int | None, least: dict) -> list[int] | None | bool:
+    """Widths for the table's columns within ``width`` (a terminal's columns): None where every
+    cell fits as it is, False where even the narrowest layout does not (then a block per
+    student). The mistakes column is never narrower than its longest id, the first wrong step
+    than the longest word of a label, so no id is cut; the others give way first."""
+    from rich.cells import cell_len
+
+    if width is None:
+        return None
+    natural = [max(cell_len(terminal(r[k])) for r in [head, *rows]) for k in range(len(head))]
+    room = width - (3 * len(head) + 1)  # a border and a space either side of every column
+    if sum(natural) <= room:
+        return None
+    floor = [min(n, least.get(name, 6)) for n, name in zip(natural, head, strict=True)]
+    if sum(floor) > room:
+        return False
+    widths = list(natural)
+    for _ in range(sum(widths) - room):  # the widest slack gives a column at a time
+        k = max(range(len(widths)), key=lambda j: widths[j] - floor[j])
+        widths[k] -= 1
+    return widths
+
+
+def stacked(head: list[str], rows, width: int) -> str:
+    """The class as a block per student, each line within ``width``: the mark and the id (folded
+    where longer), then each further column on a line of its own (mistake ids are whole words:
+    wrapped between them, never inside one)."""
+    import textwrap
+
+    marks = {None: "?", True: "✓", False: "✗"}
+    out = []
+    for cells, ok, rest in rows:
+        first_line = f"{marks[ok]} {cells[0]}"
+        out += textwrap.wrap(terminal(first_line), width) or [marks[ok]]  # a long id folds
+        names = [h for h in head[1:] if h]  # the mark's column has no name: it is on line 1
+        for name, value in zip(names, [*cells[1:], *rest], strict=True):
+            if not value:
+                continue
+            out += textwrap.wrap(terminal(f"{name}: {value}"), max(width, 20),
+                                 initial_indent="  ", subsequent_indent="    ",
+                                 break_long_words=False, break_on_hyphens=False)
+    return "\n".join(out) + "\n"
 
 
 def report_object(report, id: str | None = None) -> dict:
@@ -237,18 +323,36 @@ def batch_json(file: str, graded, errors, summary_: dict) -> str:
     return "".join(parts)
 
 
+REPORT_COLUMNS = ["id", "line", "right", "answer", "right_value", "first_wrong_step", "mistakes",
+                  "variant", "verdict", "explanation", "first_wrong_answer",
+                  "first_wrong_right_value", "tolerance"]  # the first seven as first written
+
+
+def explanation_text(report) -> str:
+    """What explains a wrong answer, in words: each matching mistake, else the mistakes giving
+    most of the numbers, else the slip."""
+    if report.ok:
+        return ""
+    if report.mistakes:
+        return " | ".join(f"{m.name}: {m.explanation}" for m in report.mistakes)
+    if report.partial:
+        return " | ".join(partial_text(m) for m in report.partial)
+    return ("None of the catalogued mistakes gives these numbers: a slip in the arithmetic of "
+            "the first wrong step.")
+
+
 def batch_csv(graded, errors) -> str:
-    """A row per student: id, line, right, answer, right value, first wrong step, mistakes;
-    then a row per unreadable line (right = "unreadable" or "duplicate")."""
+    """A row per student: id, line, right, answer, right value, first wrong step, mistakes, the
+    variant graded against, the verdict, its explanation, the first wrong step's answer and
+    right value, and the tolerance; then a row per row not graded (right and verdict =
+    "malformed"/"unreadable" or "duplicate", the message in mistakes and explanation)."""
     import io
 
     from phongcalc.printers.escape import csv_writer
 
     out = io.StringIO()
     writer = csv_writer(out, lineterminator="\n")  # "=1+1" as an id is no formula (OWASP)
-    writer.writerow(
-        ["id", "line", "right", "answer", "right_value", "first_wrong_step", "mistakes"]
-    )
+    writer.writerow(REPORT_COLUMNS)
     memo: dict[int, list] = {}
     for g in graded:
         tail = memo.get(id(g.report))
@@ -261,11 +365,18 @@ def batch_csv(graded, errors) -> str:
                 numbers_text(final.right),
                 "" if first is None else first.given.key,
                 ";".join(m.name for m in g.report.mistakes),
+                "right" if g.report.ok else "wrong",
+                explanation_text(g.report),
+                "" if first is None else first.given.text,
+                "" if first is None else numbers_text(first.right),
+                significant(final.given.tolerance, 3),
             ]
-        writer.writerow([g.row.id, g.row.line, *tail])
+        writer.writerow([g.row.id, g.row.line, *tail[:5], g.variant or "", *tail[5:]])
     for u in errors:
-        writer.writerow([u.id, u.line, "malformed" if u.kind == "unreadable" else u.kind,
-                         "", "", "", u.message])
+        kind = "malformed" if u.kind == "unreadable" else u.kind
+        verdict = "unreadable" if u.kind in ("unreadable", "header") else u.kind
+        writer.writerow([u.id, u.line, kind, "", "", "", u.message, "", verdict, u.message,
+                         "", "", ""])
     return out.getvalue()
 
 
