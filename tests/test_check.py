@@ -100,6 +100,114 @@ def test_the_lectures_rounding_is_named_when_the_tolerance_is_tight():
     assert run("check", POINT_P, "--answer", "1.04", "--unclamped").exit_code == 0
 
 
+# Diagnosis by consistency across the steps given ---------------------------------------------
+def reversed_L_numbers() -> tuple[str, str, str]:
+    """N̂·L̂ and R̂·V̂ of light 1 and I (unclamped) of the two-light scene with every L reversed,
+    from the oracle (4 decimals, as a student writes them): light 1 then lies behind the
+    surface (its terms gated), light 2 in front of it."""
+    from dataclasses import replace
+
+    truth = oracle.scene(TWO_LIGHTS)
+    lamps = tuple(replace(lamp, L=tuple(-x for x in lamp.L)) for lamp in truth.lights)
+    values = oracle.shade(replace(truth, lights=lamps))
+    light = values.lights[0]
+    return tuple(f"{float(x):.4f}"
+                 for x in (light["N_dot_L"], light["R_dot_V"], values.I_unclamped[0]))
+
+
+def test_a_reversed_L_carried_through_every_step_is_named_L_reversed():
+    """A reversed L explains both signs and the sum; the gate drops light 1's highlight, but the
+    student's R̂·V̂ of it is the reversed L's (R̂ reverses with L̂)."""
+    N_dot_L, R_dot_V, I = reversed_L_numbers()
+    assert (N_dot_L, R_dot_V, I) == ("-0.9272", "-0.5141", "0.4591")
+    result = run("check", TWO_LIGHTS, f"--N-dot-L={N_dot_L}", f"--R-dot-V={R_dot_V}",
+                 "--answer", I, "--unclamped")
+    assert result.exit_code == 1
+    assert "First wrong step: N̂·L̂" in result.output
+    assert "L_reversed" in result.output and "slip" not in result.output
+    p = load_problem(TWO_LIGHTS)
+    report = check(p, [given("N_dot_L", N_dot_L), given("R_dot_V", R_dot_V),
+                       given("I_unclamped", I)])
+    assert [m.name for m in report.mistakes] == ["L_reversed"]
+
+
+def test_a_mistake_giving_most_of_the_numbers_comes_before_a_slip():
+    """The same reversed L, then a slip of 0.01 in the sum: L_reversed gives two of the three
+    numbers; the slip is in I (unclamped)."""
+    N_dot_L, R_dot_V, I = reversed_L_numbers()
+    slipped = f"{float(I) + 0.01:.4f}"
+    result = run("check", TWO_LIGHTS, f"--N-dot-L={N_dot_L}", f"--R-dot-V={R_dot_V}",
+                 "--answer", slipped, "--unclamped")
+    assert result.exit_code == 1
+    out = " ".join(result.output.split())
+    assert "L_reversed gives your N̂·L̂, R̂·V̂ (2 of your 3 numbers), not your I (unclamped)" in out
+    assert "look for a slip in I (unclamped)" in out
+    obj = json.loads(run("check", TWO_LIGHTS, f"--N-dot-L={N_dot_L}", f"--R-dot-V={R_dot_V}",
+                         "--answer", slipped, "--unclamped", "--format", "json").output)
+    assert obj["mistakes"] == []
+    [partial] = obj["partial_mistakes"]
+    assert (partial["name"], partial["misses"]) == ("L_reversed", ["I (unclamped)"])
+
+
+ROUNDED_VARIANT = """\
+[problem]
+title = "One light along the normal: I = [0.42, 1, 0.03]"
+[ambient]
+I_a = 0.2
+[material]
+k_a = [0.5, 0.5, 0.1]
+k_d = [0.3, 0.9, 0.01]
+k_s = [0.02, 0.5, 0]
+n = 1
+[[lights]]
+I_L = 1
+L = [0, 0, 1]
+[geometry]
+N = [0, 0, 1]
+V = [0, 0, 1]
+[expected]
+I = [0.42, 1, 0.03]
+tolerance = 0.005
+"""
+
+
+def test_an_answer_right_to_the_digits_given_is_named_rounded_not_a_mistake(tmp_path):
+    """hw-two-lights: I (unclamped) = 1.4679 (the oracle), 1.47 to 2 decimals where the file
+    asks ±0.001; a variant's I = [0.42, 1, 0.03] (exactly: 0.1 + 0.3 + 0.02, clamped 1.5,
+    0.02 + 0.01) written to 1 decimal where it asks ±0.005. Named as rounding, with the
+    decimals it needs; no mistake the student may not have made (N̂·L̂ rounded, say)."""
+    I = oracle.shade(TWO_LIGHTS).I_unclamped[0]
+    assert oracle.mp.nstr(I, 3) == "1.47" and abs(I - oracle.mp.mpf("1.47")) > 0.001
+    result = run("check", TWO_LIGHTS, "--answer", "1.47", "--unclamped")
+    assert result.exit_code == 1
+    out = " ".join(result.output.split())
+    assert "I_unclamped_rounded" in out and "rounded to 2 decimals" in out
+    assert "(±0.001) asks for 3 decimals" in out
+    assert "N_dot_L_rounded" not in out and "slip" not in out
+    path = scene(tmp_path, "variant", ROUNDED_VARIANT)
+    truth = [float(x) for x in oracle.shade(path).I]
+    assert truth == pytest.approx([0.42, 1.0, 0.03], abs=1e-15)
+    result = run("check", path, "--answer", "0.4,1.0,0.0")
+    assert result.exit_code == 1
+    out = " ".join(result.output.split())
+    assert "I_rounded" in out and "rounded to 1 decimal:" in out and "asks for 2 decimals" in out
+    assert [m.name for m in check(load_problem(path), [given("I", "0.4,1.0,0.0", 0.005)])
+            .mistakes] == ["I_rounded"]
+    assert run("check", path, "--answer", "0.42,1.0,0.03").exit_code == 0
+
+
+def test_every_verdict_shows_the_tolerance_it_used():
+    """The file's [expected] tolerance (point P: 0.005), one asked for, or the digits given."""
+    out = run("check", POINT_P, "--answer", "1.04", "--unclamped").output
+    assert "±0.005" in out and "Tolerance ±0.005: the problem's [expected] tolerance." in out
+    out = run("check", POINT_P, "--answer", "1.04", "--unclamped", "--tolerance", "0.01").output
+    assert "Tolerance ±0.01: as asked." in out
+    obj = json.loads(run("check", TWO_LIGHTS, "--answer", "1.468", "--unclamped", "--format",
+                         "json").output)
+    assert obj["tolerance_from"] == "expected"
+    assert [a["tolerance"] for a in obj["answers"]] == [0.001]
+
+
 # The CLI for one student --------------------------------------------------------------------
 def test_right_answer_exits_0_and_shows_the_right_value():
     result = run("check", POINT_P, "--answer", "1,1,0")

@@ -72,3 +72,74 @@ def test_a_huge_answer_in_a_csv_row_is_that_rows_error(tmp_path):
     assert result.stderr.splitlines() == [f'{answers}:3: "1e400" is too large; give the value you '
                                           "computed."]
     assert "alice" in result.stdout
+
+
+# A bad row is one bad row -------------------------------------------------------------------
+GOOD_BEFORE = b'id,answer\ns1,"1,1,0"\n'  # line 2: right
+GOOD_AFTER = b's3,1 1 0\ns4,"0.5,0.5,0"\n'  # right and wrong, after the bad line(s)
+
+
+@pytest.mark.parametrize(
+    "bad, lines, who, reason",
+    [
+        (b"s\x002,1", [3], "", "the id holds a NUL byte"),
+        (b"s2,1.0\x004", [3], 's2', "cell 2 holds a NUL byte"),
+        (b"s2,1.04\x07", [3], "s2", "cell 2 holds the control character \\x07"),
+        (b"s2,\x1b[31m1", [3], "s2", "control character \\x1b"),
+        (b"s2,1 \xe2\x80\xae0", [3], "s2", "control character \\u202e"),
+        (b"\xe9mile,1", [3], "", "the id holds the byte \\xe9, which is not UTF-8"),
+        (b"s2," + b"1" * 140_000, [3], "s2", "a cell holds more than 128 KiB"),
+        (b's2,"' + b"1" * 140_000, [3], "s2", "a cell holds more than 128 KiB"),
+        (b"s2,1\r04", [3], "s2", "carriage return"),
+        (b's2,"1.04', [3], "s2", "a quote opened on this line is not closed"),
+        (b'"Ana\nSmith",1', [3, 4], "", "quote"),  # a line break inside a cell
+    ],
+    ids=["nul-id", "nul-cell", "bel", "csi", "bidi", "latin-1", "oversize", "oversize-quoted",
+         "cr", "open-quote", "multiline-cell"],
+)
+def test_an_unreadable_cell_is_that_rows_error_and_the_rest_is_graded(
+    tmp_path, bad, lines, who, reason
+):
+    """One line a student's cell ruins is reported with its line, its id where readable and
+    the reason; every other row is graded as before (point P: I = [1, 1, 0])."""
+    answers, out = tmp_path / "class.csv", tmp_path / "report.json"
+    answers.write_bytes(GOOD_BEFORE + bad + b"\n" + GOOD_AFTER)
+    result = run("check", POINT_P, "--answers", answers, "--out", out)
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    errors = result.stderr.splitlines()
+    assert [e.split(":")[1].split(" ")[0] for e in errors] == [str(n) for n in lines]
+    assert errors[0].startswith(f"{answers}:{lines[0]}")
+    assert reason in errors[0]
+    assert (f'(id "{who}")' in errors[0]) == bool(who)
+    assert all(len(e) < 300 for e in errors)  # one line each, not the cell
+    report = json.loads(out.read_text())
+    after = 3 + len(lines)
+    assert [(r["id"], r["line"], r["right"]) for r in report["results"]] == [
+        ("s1", 2, True), ("s3", after, True), ("s4", after + 1, False)]
+    assert [m["line"] for m in report["summary"]["malformed"]] == lines
+    assert report["summary"]["unreadable"] == len(lines)
+
+
+def test_a_utf16_csv_without_its_bom_is_read_and_one_nul_is_not_utf16(tmp_path):
+    """A NUL at every other byte is UTF-16 (Excel's "Unicode text" with its mark cut off)."""
+    csv = tmp_path / "u.csv"
+    csv.write_bytes("id,answer\ns1,1.04\ns2,0.5443\n".encode("utf-16-le"))
+    result = run("check", POINT_P, "--answers", csv, "--unclamped")
+    assert result.exit_code == 1 and "1 of 2 right." in result.stdout, result.output
+    assert result.stderr == ""
+    from phongcalc.homework.spreadsheet import utf16_order
+
+    assert utf16_order("id,answer\n".encode("utf-16-be")) == "utf-16-be"
+    assert utf16_order(b"id,answer\ns1,1\ns\x002,1\n") is None  # one student's NUL
+
+
+def test_a_quote_left_open_on_the_last_line_is_that_rows_error(tmp_path):
+    answers = tmp_path / "class.csv"
+    answers.write_bytes(GOOD_BEFORE + b's2,"1')  # no line end either
+    result = run("check", POINT_P, "--answers", answers)
+    assert result.exit_code == 1 and "1 of 1 right." in result.stdout
+    assert result.stderr.splitlines() == [
+        f'{answers}:3 (id "s2"): a quote opened on this line is not closed on it; close it, or '
+        "remove it."
+    ]

@@ -356,6 +356,8 @@ def records(text: str, delimiter: str):
     import io
     from collections import deque
 
+    if text and not text.endswith("\n"):
+        text += "\n"  # a quote left open on the last line runs into its line end: seen below
     pending = deque(enumerate(io.StringIO(text), start=1))
     taken: list = []
     tail: dict[int, int] = {}  # a line that may close a quote opened earlier → that line
@@ -374,14 +376,19 @@ def records(text: str, delimiter: str):
         except StopIteration:
             return
         except csv.Error as exc:
-            cells, problem = [], csv_problem(str(exc))
+            cells, problem = None, csv_problem(str(exc))
         line, raw = taken[0]
+        if cells is None:  # the id, for naming the row, where it is plain text before the cell
+            start = raw[:256]
+            cells = [start.split(delimiter, 1)[0]] if delimiter in start else []
         if len(taken) > 1:  # a quote ran on: this line alone is the bad row
             pending.extendleft(reversed(taken[1:]))
             tail[taken[-1][0]] = line
             reader = csv.reader(source(), delimiter=delimiter)
             cells = next(csv.reader([raw.rstrip("\r\n") + '"'], delimiter=delimiter), [])
             problem = problem or QUOTE_RUNS_ON
+        elif any("\n" in c for c in cells):  # the file ended inside the quote
+            cells, problem = [c.rstrip("\r\n") for c in cells], QUOTE_RUNS_ON
         elif line in tail and raw.count('"') % 2:
             problem = (f"continues the quoted cell opened on line {tail[line]}; keep each "
                        "student's row on one line.")
