@@ -508,7 +508,7 @@ HOMEWORK_MODULES = (
     "homework/answers.py", "homework/check.py", "homework/diagnose.py", "homework/generate.py",
     "homework/grade.py", "homework/mistakes.py", "homework/pleasant.py",
     "homework/problem_file.py", "homework/sheets.py", "homework/spreadsheet.py",
-    "cli/check.py", "cli/generate.py", "printers/homework.py",
+    "cli/check.py", "cli/generate.py", "printers/homework.py", "printers/grading.py",
 )
 
 

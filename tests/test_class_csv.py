@@ -121,17 +121,17 @@ def test_an_unreadable_cell_is_that_rows_error_and_the_rest_is_graded(
     assert report["summary"]["unreadable"] == len(lines)
 
 
-def test_a_utf16_csv_without_its_bom_is_read_and_one_nul_is_not_utf16(tmp_path):
-    """A NUL at every other byte is UTF-16 (Excel's "Unicode text" with its mark cut off)."""
-    csv = tmp_path / "u.csv"
-    csv.write_bytes("id,answer\ns1,1.04\ns2,0.5443\n".encode("utf-16-le"))
-    result = run("check", POINT_P, "--answers", csv, "--unclamped")
-    assert result.exit_code == 1 and "1 of 2 right." in result.stdout, result.output
-    assert result.stderr == ""
+def test_only_a_file_that_is_utf16_throughout_is_taken_for_utf16():
+    """A NUL at every other byte is UTF-16 whose mark was cut off (the whole file's encoding:
+    tests/test_bad_input_table.py refuses it); one NUL in one student's id is that row's."""
     from phongcalc.homework.spreadsheet import utf16_order
 
-    assert utf16_order("id,answer\n".encode("utf-16-be")) == "utf-16-be"
-    assert utf16_order(b"id,answer\ns1,1\ns\x002,1\n") is None  # one student's NUL
+    text = "id,answer\ns1,1.04\ns2,0.5443\n"
+    assert utf16_order(text.encode("utf-16-le")) == "utf-16-le"
+    assert utf16_order(text.encode("utf-16-be")) == "utf-16-be"
+    assert utf16_order(text.encode("utf-8")) is None
+    assert utf16_order(b"id,answer\ns1,1\ns\x002,1\n") is None
+    assert utf16_order(b"id,answer\n" + b"s\x00,1\n" * 3) is None  # NULs, all at one parity
 
 
 def test_a_quote_left_open_on_the_last_line_is_that_rows_error(tmp_path):

@@ -28,25 +28,26 @@ from phongcalc.problem import Problem
 
 def read_answers_file(path) -> str:
     """The text of a class's CSV: a regular file of at most the loader's size, UTF-8 (a BOM is
-    dropped) or UTF-16 (Excel's "Unicode text": with its byte-order mark, or without one where
-    the file plainly is UTF-16, a NUL at every other byte).
+    dropped) or UTF-16 with its byte-order mark (Excel's "Unicode text" export).
 
     Nothing in one row refuses the file: a byte that is not UTF-8 is kept (as a lone surrogate,
-    ``surrogateescape``) and :func:`read_table` reports that row.
+    ``surrogateescape``) and a NUL as it is, and :func:`read_table` reports that row. Only a
+    file that is UTF-16 throughout (:func:`utf16_order`) without its mark is refused as such.
     """
-    from phongcalc.input.toml import read_regular_file
+    from phongcalc.input.toml import read_regular_file, refuse_nul
 
     data = read_regular_file(path, "a CSV file")  # /dev/zero or a FIFO is one line
-    encoding = "utf-16" if data.startswith((b"\xff\xfe", b"\xfe\xff")) else utf16_order(data)
-    if encoding is None:
-        return data.decode("utf-8-sig", errors="surrogateescape")
-    try:
-        return data.decode(encoding)
-    except UnicodeDecodeError as exc:
-        raise ProblemError(
-            f"{path}: not UTF-16 throughout (byte {exc.start}), though it starts as UTF-16; save "
-            "the CSV as UTF-8 text."
-        ) from None
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        try:
+            return data.decode("utf-16")
+        except UnicodeDecodeError as exc:
+            raise ProblemError(
+                f"{path}: not UTF-8 (it starts with UTF-16's byte-order mark, but byte "
+                f"{exc.start} on is not UTF-16); save the CSV as UTF-8 text."
+            ) from None
+    if utf16_order(data) is not None:
+        refuse_nul(data, path, "the CSV")  # "UTF-16 without a byte-order mark?"
+    return data.decode("utf-8-sig", errors="surrogateescape")
 
 
 def utf16_order(data: bytes) -> str | None:
