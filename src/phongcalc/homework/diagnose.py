@@ -344,9 +344,11 @@ class Grader:
         first = min(wrong, key=lambda j: rights[j][2])
         scored = []
         for mistake, steps in self.evaluated:
-            hit = [self.step_match(steps, row[j], has_right[j] and not ok[j])
+            if not self.step_match(steps, row[first], True):  # most fail here: no more asked
+                continue
+            hit = [j == first or self.step_match(steps, row[j], has_right[j] and not ok[j])
                    for j in range(len(row))]
-            if hit[first] and sum(hit) < len(row):
+            if sum(hit) < len(row):
                 scored.append((sum(hit), mistake, hit))
         if not scored:
             return ()

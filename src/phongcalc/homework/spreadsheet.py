@@ -311,12 +311,15 @@ def header_columns(cells, answer_key, problem, place, unread) -> list | None:
 def one_row_per_id(path: str, rows: list[Row], duplicates: str):
     """The rows graded, one per student id, and a short report of each repeated id's other
     rows (kind "duplicate"): the last row counts, or the first, or (``"error"``) none."""
-    lines: dict[str, list[int]] = {}
-    for row in rows:
-        lines.setdefault(row.id, []).append(row.line)
-    repeated = {i: ls for i, ls in lines.items() if len(ls) > 1}
-    if not repeated:
+    from collections import Counter
+
+    twice = {i for i, n in Counter(row.id for row in rows).items() if n > 1}
+    if not twice:
         return rows, []
+    repeated: dict[str, list[int]] = {}
+    for row in rows:
+        if row.id in twice:
+            repeated.setdefault(row.id, []).append(row.line)
     counted = {
         i: None if duplicates == "error" else ls[-1] if duplicates == "last" else ls[0]
         for i, ls in repeated.items()
@@ -326,12 +329,12 @@ def one_row_per_id(path: str, rows: list[Row], duplicates: str):
         if row.id not in repeated or counted[row.id] == row.line:
             kept.append(row)
             continue
-        others = [str(x) for x in repeated[row.id] if x != row.line]
-        also = f"line{'s' if len(others) > 1 else ''} {', '.join(others)}"
-        keep = counted[row.id]
+        keep, n = counted[row.id], len(repeated[row.id])
+        a, b = repeated[row.id][0], repeated[row.id][-1]
+        rows_of = f"on lines {a} and {b}" if n == 2 else f"on {n} rows (lines {a}, …, {b})"
         why = (
-            f"also on {also}: no row of it graded (duplicates = error)" if keep is None
-            else f"also on {also}: line {keep} counts (duplicates = {duplicates})"
+            f"{rows_of}: none is graded (duplicates = error)" if keep is None
+            else f"{rows_of}: line {keep} counts (duplicates = {duplicates})"
         )
         reason = f'the id "{row.id}" is {why}.'
         out.append(Unread(row.line, f"{path}:{row.line}: {reason}", row.id, "duplicate", reason,
@@ -351,15 +354,50 @@ def records(text: str, delimiter: str):
 
     A quoted cell never runs on to the next line (no answer holds a line break): the line that
     opens it is that row's error and the lines after it are read as rows of their own, except a
-    line that closes that quote (its quotes are odd), which is the same cell's tail.
+    line that closes that quote (its quotes are odd), which is the same cell's tail. A file
+    with none of these is read in one pass; from the first, line by line (:func:`careful`).
     """
     import csv
     import io
-    from collections import deque
 
     if text and not text.endswith("\n"):
         text += "\n"  # a quote left open on the last line runs into its line end: seen below
-    pending = deque(enumerate(io.StringIO(text), start=1))
+    marked = bad_lines(text)
+    reader = csv.reader(io.StringIO(text), delimiter=delimiter)
+    line = 0
+    while True:
+        try:
+            cells = next(reader)
+        except StopIteration:
+            return
+        except csv.Error:
+            break
+        if reader.line_num != line + 1 or (cells and "\n" in cells[-1]):
+            break  # a quote ran on (or the file ended inside one)
+        line += 1
+        yield line, cells, cell_problem(cells) if marked and line in marked else None
+    yield from careful(text.split("\n")[line:], line, delimiter)
+
+
+def bad_lines(text: str) -> set[int]:
+    """The lines (from 1) holding a character no spreadsheet meant (NUL, a control, a byte
+    that is not UTF-8), found in one scan of the text."""
+    out, at, line = set(), 0, 1
+    for m in BAD_CHARACTER.finditer(text):
+        line += text.count("\n", at, m.start())
+        at = m.start()
+        out.add(line)
+    return out
+
+
+def careful(lines: list[str], before: int, delimiter: str):
+    """:func:`records` of ``lines`` (the file's from line ``before`` + 1), each line read
+    alone: a quote that runs on is that line's error; the rest are read again."""
+    import csv
+    from collections import deque
+
+    pending = deque((before + k, x + "\n") for k, x in enumerate(lines, start=1) if
+                    k < len(lines) or x)
     taken: list = []
     tail: dict[int, int] = {}  # a line that may close a quote opened earlier → that line
 
