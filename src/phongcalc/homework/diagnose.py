@@ -340,6 +340,8 @@ class Grader:
     def partial(self, row, has_right, ok, rights) -> tuple[Match, ...]:
         """The mistakes giving the most of the student's numbers, where none gives all: each
         must give the first wrong one (the rest is then a slip)."""
+        if len(row) < 2:  # one number: a mistake gives it, or not
+            return ()
         wrong = [j for j in range(len(row)) if has_right[j] and not ok[j]]
         first = min(wrong, key=lambda j: rights[j][2])
         scored = []
