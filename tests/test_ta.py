@@ -293,6 +293,8 @@ def test_an_unknown_duplicates_policy_is_refused(tmp_path):
 
     refused(run("check", POINT_P, "--answers", answers, "--duplicates", "both"),
             '--duplicates "both" is not a choice')
+    refused(run("check", POINT_P, "--answer", "1", "--duplicates", "first"),
+            "--duplicates says which row of a repeated id counts in --answers")
 
 
 def test_exit_status_everyone_wrong_is_1_everyone_right_is_0(tmp_path):

@@ -98,13 +98,13 @@ def check(
         Path | None, opt("--out", "With --answers: write the report (.csv or .json).")
     ] = None,
     duplicates: Annotated[
-        str,
+        str | None,
         opt(
             "--duplicates",
             "With --answers, a student id on several rows: grade the last row (a resubmission "
-            "counts), the first, or none (error).",
+            "counts; the default), the first, or none (error).",
         ),
-    ] = "last",
+    ] = None,
     force: Annotated[bool, opt("--force", "Replace an existing --out report (never an input).")] = (
         False
     ),
@@ -143,6 +143,10 @@ def check(
         raise fail("--format is for one answer; with --answers write --out report.json.")
     from phongcalc.homework.spreadsheet import DUPLICATES
 
+    if duplicates is not None and answers is None:
+        raise fail("--duplicates says which row of a repeated id counts in --answers; give "
+                   "--answers class.csv too.")
+    duplicates = duplicates or DUPLICATES[0]
     if duplicates not in DUPLICATES:
         raise fail(f'--duplicates "{terminal(duplicates)}" is not a choice; choose '
                    f'{", ".join(DUPLICATES)}.')
