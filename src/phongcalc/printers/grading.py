@@ -103,7 +103,14 @@ def class_rows(record, width: int | None = None) -> list:
                 if first is not None:
                     word = max([word, *map(len, first.given.label.split())])
                 names = ", ".join(ids)
-                if not e.report.ok and not names:
+                if not e.report.ok and not names and e.report.partial:  # then a slip
+                    partial = e.report.partial
+                    longest = max([longest, *(len(m.name) for m in partial)])
+                    names = ", ".join(
+                        f"{m.name} ({len(m.explains)} of {len(m.explains) + len(m.misses)})"
+                        for m in partial
+                    )
+                elif not e.report.ok and not names:
                     names = "none matched"
                 shown = memo[id(e.report)] = (
                     [final.given.text, numbers_text(final.right)],
