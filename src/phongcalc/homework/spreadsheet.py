@@ -254,7 +254,7 @@ def read_table(
             cells = [decimal_points(c) for c in cells]
         if first:
             first = False
-            header = header_columns(cells, answer_key, problem, place, unread)
+            header = header_columns(cells, answer_key, problem, path, line, unread)
             if header is not None:
                 columns = header
                 continue
@@ -275,9 +275,10 @@ def read_table(
     return rows, sorted(unread + repeated, key=lambda u: u.line)
 
 
-def header_columns(cells, answer_key, problem, place, unread) -> list | None:
+def header_columns(cells, answer_key, problem, path, line, unread) -> list | None:
     """The columns a first row names, or None where it is a student's row (its cells after the
     first are numbers, or nothing in it names a column)."""
+    place = f"{path}:{line}"
     rest = [c for c in cells[1:] if c]
     named = cells[0].lower() in ID_COLUMNS or any(
         header_key(c, answer_key) is not None for c in rest
@@ -292,7 +293,7 @@ def header_columns(cells, answer_key, problem, place, unread) -> list | None:
         if key is None:
             unread.append(
                 Unread(
-                    int(place.rsplit(":", 1)[1]),
+                    line,
                     f'{place}: unknown column "{name}"; expected "answer", "variant", '
                     f"r, g, b or one of {', '.join(KINDS)}.",
                     kind="header",
@@ -301,7 +302,7 @@ def header_columns(cells, answer_key, problem, place, unread) -> list | None:
         elif problem is not None and isinstance(key, tuple) and key[0] in KINDS:
             err = model_step_error(problem, key[0], f'{place}: column "{name}"')
             if err:
-                unread.append(Unread(int(place.rsplit(":", 1)[1]), err, kind="header"))
+                unread.append(Unread(line, err, kind="header"))
                 key = None
         columns.append(key)
     duplicate_columns(place, cells[1:], columns, answer_key)
