@@ -36,6 +36,7 @@ from phongcalc.model.plan import plan_scene
 from phongcalc.problem import Light, Problem
 
 EFFECTS = ("model", "n-dot-l")
+SHADINGS = ("phong", "gouraud")  # where the lighting runs: per fragment, or per vertex
 
 
 @dataclass(frozen=True)
@@ -43,32 +44,70 @@ class ShaderProgram:
     """A vertex and a fragment shader and the values of their uniforms.
 
     ``uniforms`` maps each uniform the shaders declare (three.js's built-ins aside) to a float
-    or an ``[x, y, z]`` list, in view coordinates.
+    or an ``[x, y, z]`` list, in view coordinates. ``shading`` is where the lighting runs:
+    "phong" in the fragment shader, "gouraud" in the vertex shader.
     """
 
     vertex: str
     fragment: str
     uniforms: dict[str, float | list[float]] = field(default_factory=dict)
+    shading: str = "phong"
 
     def to_json(self) -> str:
         return json.dumps(
-            {"vertex": self.vertex, "fragment": self.fragment, "uniforms": self.uniforms},
+            {
+                "vertex": self.vertex,
+                "fragment": self.fragment,
+                "uniforms": self.uniforms,
+                "shading": self.shading,
+            },
             indent=2,
             ensure_ascii=False,
         )
 
+    @property
+    def lighting_stage(self) -> str:
+        """The shader that declares the uniforms: the fragment shader, or Gouraud's vertex one."""
+        return self.vertex if self.shading == "gouraud" else self.fragment
+
+
+def uniform_values(program: ShaderProgram) -> str:
+    """The uniforms' values as GLSL comments (so a file or stream that ends with them is still
+    GLSL), or "" when the shaders have none."""
+    values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
+    return "// ---- uniform values (view coordinates) ----\n" + values + "\n" if values else ""
+
 
 def glsl_listing(program: ShaderProgram) -> str:
     """``phongcalc shader``'s GLSL output: both shaders, then the uniforms' values as comments
-    (so the text is still GLSL)."""
-    values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
+    (so the text is still GLSL). Each separator names the file ``shader --out`` writes."""
+    vert, frag = shader_files(program)
+    values = uniform_values(program)
     return (
-        "// ---- vertex shader ----\n"
+        f"// ---- vertex shader ({vert}) ----\n"
         + program.vertex
-        + "\n// ---- fragment shader ----\n"
+        + f"\n// ---- fragment shader ({frag}) ----\n"
         + program.fragment
-        + ("\n// ---- uniform values (view coordinates) ----\n" + values + "\n" if values else "")
+        + ("\n" + values if values else "")
     )
+
+
+def shader_files(program: ShaderProgram) -> dict[str, str]:
+    """``phongcalc shader --out DIR``'s files: ``phong.vert`` and ``phong.frag`` (or
+    ``gouraud.*``), the uniforms' values as comments at the end of the shader that declares them.
+
+    >>> from phongcalc.input.toml import load_problem
+    >>> files = shader_files(shader_program(load_problem("problems/q08-point-p.toml")))
+    >>> list(files), files["phong.frag"].endswith("//   L1 = [-10.0, 0.0, 0.0]\n")
+    (['phong.vert', 'phong.frag'], True)
+    """
+    values = uniform_values(program)
+    vertex, fragment = program.vertex, program.fragment
+    if values and program.shading == "gouraud":
+        vertex += "\n" + values
+    elif values:
+        fragment += "\n" + values
+    return {f"{program.shading}.vert": vertex, f"{program.shading}.frag": fragment}
 
 
 def json_listing(program: ShaderProgram) -> str:
@@ -85,19 +124,26 @@ def vec(v) -> list[float]:
     return [float(x) for x in v]
 
 
-VERTEX = """\
-#version 300 es
-// phongcalc: {title}
-// Vertex shader (GLSL ES 3.00 for WebGL 2; three.js RawShaderMaterial conventions).
-// It only carries P and N into view coordinates: the lighting is per pixel, in the fragment shader.
-
+BUILT_INS = """\
 // three.js's built-in uniforms and attributes (lecture, question 10).
 uniform mat4 modelViewMatrix;   // = camera.matrixWorldInverse * object.matrixWorld
 uniform mat4 projectionMatrix;  // = camera.projectionMatrix
 uniform mat3 normalMatrix;      // = inverse transpose of modelViewMatrix
 in vec3 position;               // vertex position, object coordinates
 in vec3 normal;                 // vertex normal, object coordinates
+"""
 
+VERTEX_PHONG = (
+    """\
+#version 300 es
+// phongcalc: {title}
+// Vertex shader (GLSL ES 3.00 for WebGL 2; three.js RawShaderMaterial conventions).
+// It only carries P and N into view coordinates: the lighting is per pixel, in the fragment shader
+// (Phong shading).
+
+"""
+    + BUILT_INS.replace("{", "{{").replace("}", "}}")
+    + """
 out vec3 vP;                    // the surface point P, view coordinates
 out vec3 vN;                    // the surface normal N, view coordinates (any length)
 
@@ -108,16 +154,28 @@ void main() {{
   gl_Position = projectionMatrix * P;
 }}
 """
+)
 
-FRAGMENT_HEAD = """\
+FRAGMENT_GOURAUD = """\
 #version 300 es
 precision highp float;
 // phongcalc: {title}
-// Fragment shader: {model} per pixel, in view coordinates (GLSL ES 3.00 for WebGL 2).
-//   {equation}
-// then clamped to [0, 1]; no sRGB encoding, no tone mapping.
-// L points from the surface point toward the light, V toward the eye.
+// Fragment shader of Gouraud shading: the colour the vertex shader computed at each vertex,
+// unclamped, interpolated across the triangle by the rasterizer, and clamped here for display.
+
+in vec3 vI;  // the interpolated colour, unclamped
+out vec4 fragColor;
+
+void main() {{
+  // Clamp to [0, 1] for display.
+  fragColor = vec4(clamp(vI, 0.0, 1.0), 1.0);
+}}
 """
+
+HEADS = {  # shading → the stage that lights, and how often
+    "phong": ("Fragment shader", "per pixel (Phong shading)"),
+    "gouraud": ("Vertex shader", "per vertex (Gouraud shading)"),
+}
 
 SPECULAR_TERMS = {
     "phong": ("I_L·k_s·max(0, R̂·V̂)^n", "R̂ = reflect(−L̂, N̂)"),
@@ -157,8 +215,14 @@ def title_line(problem: Problem) -> str:
     return re.sub(r"\\+$", lambda m: "∖" * len(m.group(0)), text)
 
 
-def shader_program(problem: Problem, effect: str = "model") -> ShaderProgram:
+def shader_program(
+    problem: Problem, effect: str = "model", shading: str = "phong"
+) -> ShaderProgram:
     """The problem's lighting as a vertex + fragment shader (``effect`` "model" or "n-dot-l").
+
+    ``shading`` "phong" lights each fragment (P and N interpolated, N renormalised); "gouraud"
+    lights each vertex in the vertex shader and passes the colour, unclamped, as a varying that
+    the rasterizer interpolates and the fragment shader clamps.
 
     >>> from phongcalc.input.toml import load_problem
     >>> program = shader_program(load_problem("problems/q08-point-p.toml"))
@@ -166,54 +230,145 @@ def shader_program(problem: Problem, effect: str = "model") -> ShaderProgram:
     (True, 50.0)
     >>> "reflect(" in shader_program(load_problem("problems/q05-blue-light.toml")).fragment
     False
+    >>> gouraud = shader_program(load_problem("problems/q08-point-p.toml"), shading="gouraud")
+    >>> "reflect(" in gouraud.vertex, "reflect(" in gouraud.fragment
+    (True, False)
     """
     if effect not in EFFECTS:
         raise PhongError(f'effect "{effect}" is not supported; choose one of {", ".join(EFFECTS)}.')
+    if shading not in SHADINGS:
+        raise PhongError(
+            f'shading "{shading}" is not supported; choose one of {", ".join(SHADINGS)}.'
+        )
     check_float32(problem)
-    vertex = VERTEX.format(title=title_line(problem))
-    if effect == "n-dot-l":
-        fragment, uniforms = n_dot_l_fragment(problem)
+    lighting = n_dot_l_lighting(problem) if effect == "n-dot-l" else model_lighting(problem)
+    title = title_line(problem)
+    if shading == "gouraud":
+        vertex, fragment = gouraud_vertex(title, lighting), FRAGMENT_GOURAUD.format(title=title)
     else:
-        fragment, uniforms = model_fragment(problem)
-    return ShaderProgram(vertex, fragment, uniforms)
+        vertex, fragment = VERTEX_PHONG.format(title=title), phong_fragment(title, lighting)
+    return ShaderProgram(vertex, fragment, lighting.uniforms, shading)
 
 
-def n_dot_l_fragment(problem: Problem) -> tuple[str, dict]:
+@dataclass(frozen=True)
+class Lighting:
+    """One effect's lighting as lines of GLSL, for whichever stage runs it.
+
+    ``body`` is the statements of ``main()`` that compute the colour from ``vP`` and ``N_hat``
+    (the point and the unit normal, view coordinates); ``colour`` is its expression after them;
+    ``clamped`` says whether the display clamp applies (the N·L grey is in [0, 1] already).
+    """
+
+    what: str  # "Phong", "Blinn-Phong", "the lecture's N·L shader"
+    head: list[str]  # comment lines: the equation and the conventions
+    declarations: list[str]  # the uniforms
+    helpers: list[str]  # functions (pow0)
+    body: list[str]
+    colour: str
+    clamped: bool
+    uniforms: dict
+
+
+NORMALIZE = {  # shading → N̂ from N, and why N is not unit length there
+    "phong": [
+        "// Normalize N (interpolation shortens it): N̂ = N/‖N‖.",
+        "vec3 N_hat = normalize(vN);",
+    ],
+    "gouraud": [
+        "// Normalize N (the normal matrix may change its length): N̂ = N/‖N‖.",
+        "vec3 N_hat = normalize(vN);",
+    ],
+}
+
+
+def indented(lines: list[str], by: str = "  ") -> list[str]:
+    return [by + x if x else x for x in lines]
+
+
+def stage_head(stage: str, lighting: Lighting, how: str, clamp: str) -> list[str]:
+    """The comment lines at the top of the stage that lights: what, how often, the equation."""
+    lines = [f"// {stage}: {lighting.what} {how}, in view coordinates (GLSL ES 3.00, WebGL 2)."]
+    if lighting.clamped:
+        lines += lighting.head[:1] + [f"// {clamp}; no sRGB encoding, no tone mapping."]
+        return lines + lighting.head[1:]
+    return lines + lighting.head + ["// No sRGB encoding, no tone mapping."]
+
+
+def phong_fragment(title: str, lighting: Lighting) -> str:
+    """Phong shading: the lighting in the fragment shader, on the interpolated P and N."""
+    lines = ["#version 300 es", "precision highp float;", f"// phongcalc: {title}"]
+    lines += stage_head("Fragment shader", lighting, "per pixel (Phong shading)",
+                        "then clamped to [0, 1]")
+    lines += ["// L points from the surface point toward the light, V toward the eye.", ""]
+    lines += lighting.declarations
+    lines += [
+        "",
+        "in vec3 vP;  // the surface point P, view coordinates",
+        "in vec3 vN;  // the surface normal N, view coordinates",
+        "out vec4 fragColor;",
+    ]
+    lines += lighting.helpers
+    lines += ["", "void main() {"] + indented(NORMALIZE["phong"] + lighting.body)
+    if lighting.clamped:
+        lines += [
+            "",
+            "  // Clamp to [0, 1] for display.",
+            f"  fragColor = vec4(clamp({lighting.colour}, 0.0, 1.0), 1.0);",
+        ]
+    else:
+        lines.append(f"  fragColor = vec4({lighting.colour}, 1.0);")
+    return "\n".join(lines + ["}", ""])
+
+
+def gouraud_vertex(title: str, lighting: Lighting) -> str:
+    """Gouraud shading: the lighting in the vertex shader, the colour out unclamped."""
+    lines = ["#version 300 es", f"// phongcalc: {title}"]
+    lines += stage_head(
+        "Vertex shader", lighting, "per vertex (Gouraud shading)",
+        "left unclamped: the rasterizer interpolates it across the triangle and the\n"
+        "// fragment shader clamps it to [0, 1]",
+    )
+    lines += ["// L points from the surface point toward the light, V toward the eye.", ""]
+    lines += BUILT_INS.splitlines() + [""] + lighting.declarations
+    lines += ["", "out vec3 vI;  // the colour at this vertex, unclamped"]
+    lines += lighting.helpers
+    lines += [
+        "",
+        "void main() {",
+        "  // P and N in view coordinates.",
+        "  vec4 P = modelViewMatrix * vec4(position, 1.0);",
+        "  vec3 vP = P.xyz;",
+        "  vec3 vN = normalMatrix * normal;",
+        "  gl_Position = projectionMatrix * P;",
+    ]
+    lines += indented(NORMALIZE["gouraud"] + lighting.body)
+    lines += ["", "  // Out unclamped: interpolated, then clamped in the fragment shader."]
+    lines += [f"  vI = {lighting.colour};", "}", ""]
+    return "\n".join(lines)
+
+
+def n_dot_l_lighting(problem: Problem) -> Lighting:
     """The lecture's first shader: max(0, N̂·L̂) of the first light, as a grey level."""
     if not problem.lights:
         raise PhongError(
             f"{problem.path}: the n-dot-l shader needs a light; add a [[lights]] table."
         )
     light = problem.lights[0]
-    lines = [
-        "#version 300 es",
-        "precision highp float;",
-        f"// phongcalc: {title_line(problem)}",
-        "// Fragment shader: the lecture's N·L shader, basic diffuse illumination as a grey level",
-        "// (question 10), for light 1. No sRGB encoding, no tone mapping.",
-        "",
+    body = light_vector_lines(light, 1, distance=False)
+    body += [
+        "// max(0, N̂·L̂): the cosine of the angle of incidence, as a grey level.",
+        "float N_dot_L = max(0.0, dot(N_hat, L_hat));",
     ]
-    lines += light_uniform_lines(light, 1, ambient_only=True)
-    lines += [
-        "",
-        "in vec3 vP;  // the surface point P, view coordinates",
-        "in vec3 vN;  // the surface normal N, view coordinates",
-        "out vec4 fragColor;",
-        "",
-        "void main() {",
-        "  // Normalize N (interpolation shortens it): N̂ = N/‖N‖.",
-        "  vec3 N_hat = normalize(vN);",
-    ]
-    lines += ["  " + x for x in light_vector_lines(light, 1, distance=False)]
-    lines += [
-        "  // max(0, N̂·L̂): the cosine of the angle of incidence, as a grey level.",
-        "  float N_dot_L = max(0.0, dot(N_hat, L_hat));",
-        "  fragColor = vec4(vec3(N_dot_L), 1.0);",
-        "}",
-        "",
-    ]
-    uniforms = light_uniforms(light, 1, with_colour=False)
-    return "\n".join(lines), uniforms
+    return Lighting(
+        what="the lecture's N·L shader",
+        head=["// Basic diffuse illumination as a grey level (question 10), for light 1."],
+        declarations=light_uniform_lines(light, 1, ambient_only=True),
+        helpers=[],
+        body=body,
+        colour="vec3(N_dot_L)",
+        clamped=False,
+        uniforms=light_uniforms(light, 1, with_colour=False),
+    )
 
 
 def light_uniform_lines(light: Light, i: int, ambient_only: bool = False) -> list[str]:
@@ -304,21 +459,18 @@ def check_float32(problem: Problem) -> None:
             )
 
 
-def model_fragment(problem: Problem) -> tuple[str, dict]:
-    """The model's fragment shader, with only the planned effects."""
+def model_lighting(problem: Problem) -> Lighting:
+    """The model's lighting, with only the planned effects."""
     plan = plan_scene(problem, point=False)
-    model = problem.model
-    lines = FRAGMENT_HEAD.format(
-        title=title_line(problem), model=MODEL_NAMES[model], equation=equation(problem, plan)
-    ).splitlines()
+    head = [f"//   {equation(problem, plan)}"]
     # The plan's sentences, but those about the derivation's bookkeeping (a shader works on vec3,
     # so a zero channel costs nothing; a dropped light is named where its uniforms would be).
-    lines += [f"// {s}" for s in plan.sentences if not s.startswith(("Channel", "Light "))]
+    head += [f"// {s}" for s in plan.sentences if not s.startswith(("Channel", "Light "))]
     if plan.needs_V and problem.gate_specular:
-        lines.append("// The specular gate is on: no highlight from a light behind the surface.")
+        head.append("// The specular gate is on: no highlight from a light behind the surface.")
     elif plan.needs_V:
-        lines.append("// The specular gate is off: the bare lecture formula.")
-    lines.append("")
+        head.append("// The specular gate is off: the bare lecture formula.")
+    lines: list[str] = []
     uniforms: dict[str, float | list[float]] = {}
     any_diffuse = any(lp.diffuse for lp in plan.lights if lp.included)
     if plan.needs_V:
@@ -348,42 +500,34 @@ def model_fragment(problem: Problem) -> tuple[str, dict]:
             continue
         lines += light_uniform_lines(light, lp.index + 1)
         uniforms.update(light_uniforms(light, lp.index + 1))
-    lines += [
-        "",
-        "in vec3 vP;  // the surface point P, view coordinates",
-        "in vec3 vN;  // the surface normal N, view coordinates",
-        "out vec4 fragColor;",
-    ]
+    helpers = []
     if plan.needs_V or any(lp.included and lp.spotlight for lp in plan.lights):
-        lines += POW0.splitlines()
-    lines += [
-        "",
-        "void main() {",
-        "  // Normalize N (interpolation shortens it): N̂ = N/‖N‖.",
-        "  vec3 N_hat = normalize(vN);",
-    ]
+        helpers = POW0.splitlines()
+    body = []
     if plan.needs_V:
-        lines += [
-            "  // V̂ toward the eye: the eye at the origin of view coordinates, or along +z for an",
-            "  // orthographic camera.",
-            "  vec3 V_hat = isOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vP);",
+        body += [
+            "// V̂ toward the eye: the eye at the origin of view coordinates, or along +z for an",
+            "// orthographic camera.",
+            "vec3 V_hat = isOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vP);",
         ]
     if plan.ambient:
-        lines += ["  // Ambient: I_a·k_a.", "  vec3 I = I_a * k_a;"]
+        body += ["// Ambient: I_a·k_a.", "vec3 I = I_a * k_a;"]
     else:
-        lines += [f"  // No ambient, since {plan.skipped['ambient']}.", "  vec3 I = vec3(0.0);"]
+        body += [f"// No ambient, since {plan.skipped['ambient']}.", "vec3 I = vec3(0.0);"]
     for lp, light in zip(plan.lights, problem.lights, strict=True):
         if lp.included:
-            body = light_lines(problem, lp, light, lp.index + 1)
-            lines += ["", f"  {{ // Light {lp.index + 1}"] + ["    " + x for x in body] + ["  }"]
-    lines += [
-        "",
-        "  // Clamp to [0, 1] for display.",
-        "  fragColor = vec4(clamp(I, 0.0, 1.0), 1.0);",
-        "}",
-        "",
-    ]
-    return "\n".join(lines), uniforms
+            terms = light_lines(problem, lp, light, lp.index + 1)
+            body += ["", f"{{ // Light {lp.index + 1}"] + indented(terms) + ["}"]
+    return Lighting(
+        what=f"the {MODEL_NAMES[problem.model]} model",
+        head=head,
+        declarations=lines,
+        helpers=helpers,
+        body=body,
+        colour="I",
+        clamped=True,
+        uniforms=uniforms,
+    )
 
 
 def light_lines(problem: Problem, lp, light: Light, i: int) -> list[str]:
