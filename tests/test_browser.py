@@ -2,11 +2,17 @@
 
 Headless Chromium (Debian's ``chromium``; WebGL 2 on the CPU through SwiftShader) draws sphere
 problems with the shaders of :mod:`phongcalc.gpu.glsl` through three.js (``demo/node_modules``,
-``npm ci`` in ``demo/``), reads the pixels back with ``readPixels`` (8 bits per channel) and
-writes them into the page, which ``--dump-dom`` prints. phongcalc renders the same scenes with
+``npm ci`` in ``demo/``), and again through plain WebGL 2 (``webgl2.js``, the offline demo's
+view), reads the pixels back with ``readPixels`` (8 bits per channel) and writes them into the
+page, which ``--dump-dom`` prints. phongcalc renders the same scenes with
 :func:`phongcalc.pictures.image.render_sphere` (float32, the batch path); every pixel the GPU drew
-must
-agree within 1/255 per channel.
+must agree within 1/255 per channel, and the two ways of drawing must agree with each other.
+
+A triangle facing an orthographic camera holds Phong and Gouraud shading to the engine at pixel
+centres whose barycentric weights are known exactly (with an orthographic camera, interpolation
+in screen space and perspective-correct interpolation are the same): Phong shading to the engine
+at the interpolated point and normal, Gouraud shading to the engine's unclamped colours at the
+three vertices, interpolated with the weights, then clamped.
 
 The mesh puts one vertex at each pixel centre inside the silhouette, at the sphere point that
 pixel sees (:func:`phongcalc.pictures.image.sphere_geometry`), with the exact normal there, and the
@@ -43,6 +49,7 @@ from conftest import PROBLEMS, ROOT
 from phongcalc.gpu.glsl import shader_program
 from phongcalc.input.bundled import template_text
 from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import shade
 from phongcalc.pictures.image import render_sphere, sphere_geometry
 from phongcalc.problem import Light
 
@@ -101,12 +108,17 @@ def server(tmp_path_factory):
     httpd.server_close()
 
 
-def dump_dom(url: str, tmp_path: Path) -> str:
+# No network: every host name but this machine's fails to resolve, as on a machine offline.
+OFFLINE = ["--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1"]
+
+
+def dump_dom(url: str, tmp_path: Path, offline: bool = False) -> str:
     """The page's DOM after it has run, from headless Chromium with a fresh profile."""
     profile = tmp_path / "profile"
     profile.mkdir(exist_ok=True)
+    flags = FLAGS + (OFFLINE if offline else [])
     run = subprocess.run(
-        [CHROMIUM, *FLAGS, f"--user-data-dir={profile}", "--dump-dom", url],
+        [CHROMIUM, *flags, f"--user-data-dir={profile}", "--dump-dom", url],
         capture_output=True,
         text=True,
         timeout=180,  # a guard against a hung browser, not a timing assertion
@@ -143,20 +155,27 @@ def sphere_mesh(problem, size: int = SIZE):
     }, mask
 
 
-def case(name: str, problem, mesh_of=None, effect: str = "model"):
-    program = shader_program(problem, effect)
+def case(name: str, problem, mesh_of=None, effect: str = "model", shading: str = "phong"):
+    program = shader_program(problem, effect, shading)
     mesh, mask = sphere_mesh(mesh_of or problem)
     data = {"name": name, "vertex": program.vertex, "fragment": program.fragment}
     return {**data, "uniforms": program.uniforms, **mesh}, mask
 
 
-def read_back(server, tmp_path, cases) -> dict:
+def read_back(server, tmp_path, cases, renderer: str = "three") -> dict:
+    """Every case drawn in one browser run, by three.js or by plain WebGL 2 (webgl2.js)."""
     root, base = server
     page = template_text("check.html")  # the packaged template, as an installed phongcalc has it
-    payload = json.dumps({"size": SIZE, "cases": cases}).replace("</", "<\\/")
-    name = f"check-{tmp_path.name}.html"
+    payload = json.dumps({"size": SIZE, "renderer": renderer, "cases": cases})
+    fill = {
+        "__IMPORTMAP__": IMPORTMAP,
+        "__CASES__": payload.replace("</", "<\\/"),
+        "__IMPORT__": "import * as THREE from 'three';" if renderer == "three" else "",
+        "__WEBGL2__": template_text("webgl2.js") if renderer == "webgl2" else "",
+    }
+    name = f"check-{renderer}-{tmp_path.name}.html"
     (root / name).write_text(
-        page.replace("__IMPORTMAP__", IMPORTMAP).replace("__CASES__", payload), encoding="utf-8"
+        re.sub("|".join(fill), lambda m: fill[m.group(0)], page), encoding="utf-8"
     )
     dom = dump_dom(f"{base}/{name}", tmp_path)
     found = re.search(r'<pre id="result">(.*?)</pre>', dom, re.S)
@@ -252,10 +271,112 @@ def grey_n_dot_l(problem):
     return replace(problem, I_a=zero, k_a=zero, k_d=one, k_s=zero, lights=(bare,))
 
 
+# A triangle facing the camera (z = −2), its corners at pixel centres of the SIZE × SIZE image
+# that the orthographic camera [−1, 1]² frames: A bottom left, B bottom right, C top left
+# (counter-clockwise on screen). Pixel (row r, column c) has its centre at
+# x = −1 + (2c + 1)/SIZE, y = 1 − (2r + 1)/SIZE, and the weights u = (c − 4)/57 of B and
+# v = (61 − r)/57 of C, 1 − u − v of A, exactly; the centroid is pixel (42, 23).
+CORNERS = ((61, 4), (61, 61), (4, 4))  # (row, column) of A, B, C
+TRIANGLE = """
+[problem]
+title = "A triangle: a highlight inside the face, a corner lit past 1"
+[ambient]
+I_a = 0.1
+[material]
+k_a = 0.3
+k_d = [0.6, 0.35, 0.2]
+k_s = [0.7, 0.7, 0.5]
+n = 30
+[[lights]]
+I_L = [1, 1, 1]
+L = [0, 0, 1]
+[[lights]]
+I_L = [3, 1, 0.5]
+position = [-1.5, -1.5, 0.5]
+attenuation = [0.6, 0.2, 0]
+[geometry]
+N = [0, 0, 1]
+P = [0, 0, -2]
+V = [0, 0, 1]
+"""
+
+
+def pixel_centre(row: int, col: int) -> tuple[Fraction, Fraction]:
+    return Fraction(-1) + Fraction(2 * col + 1, SIZE), Fraction(1) - Fraction(2 * row + 1, SIZE)
+
+
+def triangle_scene(tmp_path):
+    """The problem, the corners' positions and their normals (any length, tilted away from
+    the centroid so that the interpolated normal faces the camera at the centroid only)."""
+    problem = sphere_problem(tmp_path, "triangle", TRIANGLE)
+    positions = [(*pixel_centre(r, c), Fraction(-2)) for r, c in CORNERS]
+    centroid = [sum(p[i] for p in positions) / 3 for i in range(2)]
+    normals = [
+        (Fraction(3, 2) * (p[0] - centroid[0]), Fraction(3, 2) * (p[1] - centroid[1]),
+         Fraction(1 + k, 2))
+        for k, p in enumerate(positions)
+    ]
+    return problem, positions, normals
+
+
+def triangle_case(name, problem, positions, normals, shading):
+    program = shader_program(problem, shading=shading)
+    return {
+        "name": name,
+        "vertex": program.vertex,
+        "fragment": program.fragment,
+        "uniforms": program.uniforms,
+        "positions": [float(x) for p in positions for x in p],
+        "normals": [float(x) for n in normals for x in n],
+        "indices": [0, 1, 2],
+        "camera": [-1, 1, 1, -1, 0.5, 10],
+    }
+
+
+def weights_at(row: int, col: int) -> tuple[Fraction, Fraction, Fraction]:
+    (ra, ca), (_, cb), (rc, _) = CORNERS
+    u, v = Fraction(col - ca, cb - ca), Fraction(ra - row, ra - rc)
+    return 1 - u - v, u, v
+
+
+def engine_colour(problem, P, N) -> np.ndarray:
+    """The engine's unclamped colour at P with normal N, V toward the orthographic camera."""
+    at = replace(problem, P=tuple(P), N=tuple(N), V=(Fraction(0), Fraction(0), Fraction(1)))
+    return np.array([float(x) for x in shade(at, "float64").I_unclamped])
+
+
+# Interior pixels on a grid of every third pixel, at least two pixels inside each edge.
+INSIDE = [
+    (r, c) for r in range(3, 62, 3) for c in range(2, 62, 3)
+    if min(weights_at(r, c)) >= Fraction(2, 57)
+]
+
+
+def mixed(weights, colours) -> np.ndarray:
+    return sum(float(w) * x for w, x in zip(weights, colours, strict=True))
+
+
+def triangle_expected(problem, positions, normals):
+    """{(row, col): (Phong, Gouraud, Gouraud clamping first)}, phongcalc's colours in [0, 1]."""
+    corner = [engine_colour(problem, P, N) for P, N in zip(positions, normals, strict=True)]
+    expected = {}
+    for r, c in INSIDE:
+        w = weights_at(r, c)
+        P = [sum(wi * p[i] for wi, p in zip(w, positions, strict=True)) for i in range(3)]
+        N = [sum(wi * n[i] for wi, n in zip(w, normals, strict=True)) for i in range(3)]
+        expected[r, c] = (
+            np.clip(engine_colour(problem, P, N), 0, 1),
+            np.clip(mixed(w, corner), 0, 1),
+            mixed(w, [np.clip(x, 0, 1) for x in corner]),
+        )
+    return corner, expected
+
+
 @pytest.fixture(scope="module")
 def cross_check(server, tmp_path_factory):
-    """Every case drawn in one browser run: (results, {name: (mask, phongcalc image)}, the
-    number of distinct programs)."""
+    """Every case drawn in one browser run by three.js and in another by plain WebGL 2:
+    ({renderer: results}, {name: (mask, phongcalc image)}, the number of distinct programs,
+    the triangle's (corner colours, expected pixels))."""
     tmp_path = tmp_path_factory.mktemp("cross")
     problems = {
         "lecture Q4 (s04)": load_problem(ROOT / "problems" / "s04-sphere-brightest.toml"),
@@ -272,30 +393,56 @@ def cross_check(server, tmp_path_factory):
     data, mask = case("N·L grey", two, effect="n-dot-l")
     cases.append(data)
     expected["N·L grey"] = (mask, render_sphere(grey_n_dot_l(two), SIZE, "float32"))
-    # Every problem file's shader must compile and link too (drawn on the Q4 sphere); files
-    # whose program is the same text as one before are compiled once.
+    triangle, positions, normals = triangle_scene(tmp_path)
+    for shading in ("phong", "gouraud"):
+        cases.append(triangle_case(f"triangle, {shading}", triangle, positions, normals, shading))
+    # The files `shader --out` writes, read back as the GPU reads them: compiled and drawn.
+    from typer.testing import CliRunner
+
+    from phongcalc.cli import app
+
+    files = tmp_path / "shaders"
+    for shading in ("phong", "gouraud"):
+        result = CliRunner().invoke(
+            app, ["shader", str(tmp_path / "two.toml"), "--shading", shading, "--out", str(files)]
+        )
+        assert result.exit_code == 0, result.output
+        data, _ = case(f"files, {shading}", two, shading=shading)
+        data["vertex"] = (files / f"{shading}.vert").read_text(encoding="utf-8")
+        data["fragment"] = (files / f"{shading}.frag").read_text(encoding="utf-8")
+        cases.append(data)
+    # Every problem file's shaders, both shadings, must compile and link too (drawn on the Q4
+    # sphere); files whose program is the same text as one before are compiled once.
     seen = {(c["vertex"], c["fragment"]) for c in cases}
     for path in PROBLEMS:
-        data, _ = case(f"compile {path.name}", load_problem(path), problems["lecture Q4 (s04)"])
-        if (data["vertex"], data["fragment"]) not in seen:
-            seen.add((data["vertex"], data["fragment"]))
-            cases.append(data)
-    return read_back(server, tmp_path, cases), expected, len(seen)
+        for shading in ("phong", "gouraud"):
+            data, _ = case(f"compile {path.name} {shading}", load_problem(path),
+                           problems["lecture Q4 (s04)"], shading=shading)
+            if (data["vertex"], data["fragment"]) not in seen:
+                seen.add((data["vertex"], data["fragment"]))
+                cases.append(data)
+    results = {r: read_back(server, tmp_path, cases, r) for r in ("three", "webgl2")}
+    return results, expected, len(seen), triangle_expected(triangle, positions, normals)
 
 
-def test_every_shader_compiles_and_links(cross_check):
-    results, _, programs = cross_check
-    errors = {name: error for name, (error, _) in results.items() if error}
+RENDERERS = ["three", "webgl2"]
+
+
+@pytest.mark.parametrize("renderer", RENDERERS)
+def test_every_shader_compiles_and_links(cross_check, renderer):
+    results, _, programs, _ = cross_check
+    errors = {name: error for name, (error, _) in results[renderer].items() if error}
     assert not errors
-    assert len(results) == programs > 5
+    assert len(results[renderer]) == programs > 10
 
 
+@pytest.mark.parametrize("renderer", RENDERERS)
 @pytest.mark.parametrize(
     "name", ["lecture Q4 (s04)", "two lights", "spot, Blinn-Phong", "n = 0", "N·L grey"]
 )
-def test_gpu_pixels_match_phongcalc(cross_check, name):
-    results, expected, _ = cross_check
-    error, rgba = results[name]
+def test_gpu_pixels_match_phongcalc(cross_check, name, renderer):
+    results, expected, _, _ = cross_check
+    error, rgba = results[renderer][name]
     assert error is None
     mask, image = expected[name]
     drawn = rgba[..., 3] == 255
@@ -306,11 +453,42 @@ def test_gpu_pixels_match_phongcalc(cross_check, name):
     assert np.abs(gpu - ours).max() <= 1.0  # within 1/255 per channel
 
 
+def test_plain_webgl2_draws_what_three_js_draws(cross_check):
+    """The offline demo's WebGL 2 view against three.js: the same shaders on the same meshes give
+    the same bytes (measured: identical on every case), for every case of the cross-check."""
+    results, _, _, _ = cross_check
+    assert results["three"].keys() == results["webgl2"].keys()
+    for name, (_, three) in results["three"].items():
+        _, webgl2 = results["webgl2"][name]
+        assert np.abs(three.astype(int) - webgl2.astype(int)).max() <= 1, name
+
+
+@pytest.mark.parametrize("renderer", RENDERERS)
+def test_phong_and_gouraud_shading_on_a_triangle_match_phongcalc(cross_check, renderer):
+    """At pixel centres of known barycentric weights: Phong shading is the engine at the
+    interpolated P and renormalised N; Gouraud shading the engine's unclamped corner colours,
+    interpolated, then clamped (not clamped first: a corner is lit past 1)."""
+    results, _, _, (corner, expected) = cross_check
+    assert max(x.max() for x in corner) > 1.2  # a corner past 1: clamping first would differ
+    for k, shading in enumerate(("phong", "gouraud")):
+        error, rgba = results[renderer][f"triangle, {shading}"]
+        assert error is None
+        for (r, c), colours in expected.items():
+            assert rgba[r, c, 3] == 255
+            assert np.abs(rgba[r, c, :3] - 255 * colours[k]).max() <= 1.0, (shading, r, c)
+    # What the test tells apart: the highlight at the centroid that Gouraud shading misses, and
+    # clamping after the interpolation rather than before.
+    phong, gouraud, clamped_first = expected[42, 23]
+    assert (255 * (phong - gouraud)).max() > 40
+    assert max(255 * np.abs(g - f).max() for _, g, f in expected.values()) > 20
+
+
 def test_lecture_brightest_pixel_on_the_gpu(cross_check):
     """Lecture Q4: the centre pixel, N̂ = L̂ = V̂, I = 1.22 shown as [1, 1, 0]."""
-    results, _, _ = cross_check
-    _, rgba = results["lecture Q4 (s04)"]
-    assert rgba[SIZE // 2, SIZE // 2].tolist() == [255, 255, 0, 255]
+    results, _, _, _ = cross_check
+    for renderer in RENDERERS:
+        _, rgba = results[renderer]["lecture Q4 (s04)"]
+        assert rgba[SIZE // 2, SIZE // 2].tolist() == [255, 255, 0, 255]
 
 
 def test_demo_page_runs(server, tmp_path):
@@ -326,5 +504,46 @@ def test_demo_page_runs(server, tmp_path):
         out = root / f"demo-{name}"
         result = CliRunner().invoke(app, ["demo", name, "--out", str(out), "--three", str(THREE)])
         assert result.exit_code == 0, result.output
-        dom = dump_dom(f"{base}/demo-{name}/index.html", tmp_path)
+        dom = dump_dom(f"{base}/demo-{name}/index.html", tmp_path, offline=True)
         assert '<output id="status">ok</output>' in dom, dom[-1500:]
+        assert '<select id="shading">' in dom  # the shading switch
+
+
+def test_without_a_network_the_page_says_three_js_did_not_load(server, tmp_path):
+    """The CDN page on a machine offline: a visible message, not a blank canvas."""
+    from typer.testing import CliRunner
+
+    from phongcalc.cli import app
+
+    root, base = server
+    out = root / "demo-cdn"
+    result = CliRunner().invoke(app, ["demo", "q08-point-p", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    dom = dump_dom(f"{base}/demo-cdn/index.html", tmp_path, offline=True)
+    shown = re.search(r'<p id="problem" role="alert">(.*?)</p>', dom, re.S)
+    assert shown, dom[-1500:]
+    assert shown.group(1).startswith(
+        "three.js could not be loaded from https://cdn.jsdelivr.net/npm/three@"
+    )
+    assert "--offline" in shown.group(1)
+    assert '<output id="status">not drawn</output>' in dom
+
+
+def test_the_offline_page_draws_as_a_file_with_no_network(tmp_path):
+    """``demo --offline``: opened as a file (no server) with no network, it draws both shadings'
+    programs on the sphere and phongcalc's teapot; it names no host at all."""
+    from typer.testing import CliRunner
+
+    from phongcalc.cli import app
+
+    require_browser()
+    out = tmp_path / "offline"
+    result = CliRunner().invoke(app, ["demo", "q08-point-p", "--out", str(out), "--offline"])
+    assert result.exit_code == 0, result.output
+    page = (out / "index.html").read_text(encoding="utf-8")
+    assert "http://" not in page and "https://" not in page
+    assert list(out.iterdir()) == [out / "index.html"]
+    dom = dump_dom((out / "index.html").as_uri(), tmp_path, offline=True)
+    assert '<output id="status">ok</output>' in dom, dom[-1500:]
+    assert '<select id="shading">' in dom
+    assert '<p id="problem" role="alert" hidden=""></p>' in dom

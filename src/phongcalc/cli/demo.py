@@ -23,11 +23,20 @@ def demo(
         typer.Option(
             "--three",
             metavar="DIR",
-            help="A local copy of the three package (as demo/node_modules/three): its modules "
-            "are copied next to the page, which then works offline. Without it, three.js "
-            "loads from a CDN, pinned and integrity-checked.",
+            help="A local copy of the three package (its build/ and examples/ folders, as in "
+            "the three.js release zip or node_modules/three): its modules are copied next to "
+            "the page, which then loads no network. Without it, three.js loads from a CDN, "
+            "pinned and integrity-checked.",
         ),
     ] = None,
+    offline: Annotated[
+        bool,
+        typer.Option(
+            "--offline",
+            help="A page that needs no network, no server and no three.js: the shaders drawn "
+            "with plain WebGL 2 (open index.html as a file).",
+        ),
+    ] = False,
     force: Annotated[
         bool, typer.Option("--force", help="Replace an existing index.html and three.js copy.")
     ] = False,
@@ -51,18 +60,21 @@ def demo(
     \b
       phongcalc demo q08-point-p --out q08
       python3 -m http.server --bind 127.0.0.1 --directory q08 8000   # then open the page
-      phongcalc demo q08-point-p --out q08 --three demo/node_modules/three   # offline
+      phongcalc demo q08-point-p --out q08 --offline   # no network: open q08/index.html
+      phongcalc demo q08-point-p --out q08 --three three.js-r187   # a local copy of three.js
       phongcalc demo q08-point-p --out q08 --serve
     """
-    from phongcalc.gpu.demo import THREE_VERSION, NotThreeError, demo_server, write_demo
+    from phongcalc.gpu.demo import THREE_VERSION, ThreeFolderError, demo_server, write_demo
     from phongcalc.input.toml import load_problem
     from phongcalc.output import begin
 
+    if offline and three is not None:
+        raise fail("--offline draws without three.js; drop --three or --offline.")
     try:
         problem = load_problem(file)
         outputs = begin(force, reads=[file])
-        page = write_demo(problem, out, three, outputs)
-    except NotThreeError as exc:
+        page = write_demo(problem, out, three, outputs, offline=offline)
+    except ThreeFolderError as exc:
         raise fail(f"--three {exc}") from None  # the folder the flag gave
     except PhongError as exc:
         raise fail(exc) from None
@@ -70,11 +82,16 @@ def demo(
 
     shown = terminal(shlex.quote(str(out)))
     typer.echo(f"wrote {terminal(str(page))}")
-    if three is None:
-        typer.echo(f"three.js {THREE_VERSION}: from its CDN (online); --three DIR for offline")
+    if offline:
+        typer.echo("drawn with plain WebGL 2: no network, no server, no three.js needed")
+    elif three is None:
+        typer.echo(f"three.js {THREE_VERSION}: from its CDN (online); --offline for no network")
     else:
         where = terminal(str(out / "three"))
         typer.echo(f"three.js: copied from {terminal(str(three))} into {where} (works offline)")
+    if not serve and offline:
+        typer.echo(f"open it:  {terminal(str(page.resolve().as_uri()))}  (or --serve)")
+        return
     if not serve:
         typer.echo(
             f"serve it:  python3 -m http.server --bind 127.0.0.1 --directory {shown} {port}   "

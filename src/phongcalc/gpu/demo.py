@@ -1,21 +1,26 @@
 """The browser demo: a page that renders a problem's shader on a sphere and a teapot.
 
 :func:`demo_page` fills the page template (package data, ``phongcalc/templates/page.html``) with
-the shaders of :func:`phongcalc.gpu.glsl.shader_program`, their uniforms moved into the demo
-camera's view coordinates (:func:`demo_layout`), and an import map for three.js: the pinned CDN
-version, integrity-checked, or a local copy of the three package that :func:`write_demo` copies
-next to the page so the folder works offline. :func:`demo_server` serves the folder on
-127.0.0.1 only.
+the shaders of :func:`phongcalc.gpu.glsl.shader_program` (Phong and Gouraud shading, a control
+switches), their uniforms moved into the demo camera's view coordinates (:func:`demo_layout`),
+and a view that draws them: three.js through an import map (the pinned CDN version,
+integrity-checked, or a local copy of the three package that :func:`write_demo` copies next to
+the page), or, offline, plain WebGL 2 (``templates/webgl2.js`` inlined, phongcalc's teapot mesh
+carried in the page), which needs no network, no server and no three.js. :func:`demo_server`
+serves the folder on 127.0.0.1 only. Every file copied or served is a regular file of its
+folder, never reached through a link out of it (:func:`read_own_file`).
 
 References: three.js manual, "Installation" (import maps); W3C, Subresource Integrity.
 """
 
 from __future__ import annotations
 
+import base64
 import html
 import json
 import os
 import re
+import stat
 from pathlib import Path
 
 import numpy as np
@@ -141,21 +146,57 @@ def view_uniforms(uniforms: dict, R: np.ndarray, E: np.ndarray) -> dict:
     return moved
 
 
-def demo_page(problem: Problem, three_url: str | None = None) -> str:
+def teapot_arrays() -> dict:
+    """phongcalc's teapot (``meshes/teapot.obj``) for the WebGL 2 view: positions placed within a
+    unit reach of the origin, unit normals and triangle indices, as base64 of little-endian
+    float32 and uint32 arrays; ``reach`` is the teapot's size beside a sphere of radius 1."""
+    from phongcalc.input.bundled import mesh_file
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures.mesh import placed
+
+    mesh = read_obj(mesh_file("teapot"))
+    positions = placed(mesh, np.zeros(3), 1.0)
+    normals = mesh.normals / np.linalg.norm(mesh.normals, axis=-1, keepdims=True)
+    if np.array_equal(mesh.corner_normals, mesh.triangles):  # one normal per vertex: indexed
+        indices = mesh.triangles
+    else:  # a normal per corner: three vertices of its own per triangle
+        positions = positions[mesh.triangles].reshape(-1, 3)
+        normals = normals[mesh.corner_normals].reshape(-1, 3)
+        indices = np.arange(len(positions)).reshape(-1, 3)
+    b64 = lambda a, t: base64.b64encode(np.ascontiguousarray(a, t).tobytes()).decode()  # noqa: E731
+    return {
+        "positions": b64(positions, "<f4"),
+        "normals": b64(normals, "<f4"),
+        "indices": b64(indices, "<u4"),
+        "reach": 0.7,  # about TeapotGeometry(0.55 r)'s size beside the sphere of radius r
+    }
+
+
+def demo_page(problem: Problem, three_url: str | None = None, offline: bool = False) -> str:
     """The demo page for ``problem``; ``three_url`` is where a copy of the three package is
-    served (its ``build/`` and ``examples/``), or None for the pinned CDN version."""
+    served (its ``build/`` and ``examples/``), or None for the pinned CDN version; ``offline``
+    draws with plain WebGL 2 instead: no three.js, no network, and no server needed."""
     from phongcalc.input.bundled import template_text
 
-    program = shader_program(problem)
+    programs = {s: shader_program(problem, shading=s) for s in ("phong", "gouraud")}
     layout, R, E, notes = demo_layout(problem)
-    uniforms = view_uniforms(program.uniforms, R, E)
-    importmap = three_importmap(three_url)
     data = {
         "title": title_line(problem),
-        "program": {"vertex": program.vertex, "fragment": program.fragment, "uniforms": uniforms},
+        "programs": {s: {"vertex": p.vertex, "fragment": p.fragment} for s, p in programs.items()},
+        "uniforms": view_uniforms(programs["phong"].uniforms, R, E),
         "layout": layout,
         "notes": notes,
     }
+    if offline:
+        importmap = {"imports": {}}
+        data["teapot"] = teapot_arrays()
+        view, webgl2 = template_text("view-webgl2.html"), template_text("webgl2.js")
+        teapot = "phongcalc's teapot mesh"
+    else:
+        importmap = three_importmap(three_url)
+        data["three"] = importmap["imports"]["three"]
+        view, webgl2 = template_text("view-three.html"), ""
+        teapot = "three.js TeapotGeometry"
     # "</" would end the <script> element early, "<!--" change how it is parsed: every "<" as
     # the JSON escape \u003c (JSON.parse reads the same text).
     scene = json.dumps(data, ensure_ascii=False).replace("<", "\\u003c")
@@ -163,53 +204,116 @@ def demo_page(problem: Problem, three_url: str | None = None) -> str:
         "__IMPORTMAP__": json.dumps(importmap),
         "__SCENE__": scene,
         "__TITLE__": html.escape(title_line(problem)),
+        "__TEAPOT__": teapot,
+        "__WEBGL2__": webgl2,
+        "__VIEW__": view,
     }
     # One pass, so a title that reads "__SCENE__" stays a title.
     return re.sub("|".join(fill), lambda m: fill[m.group(0)], template_text("page.html"))
 
 
-class NotThreeError(PhongError):
-    """A folder given as the three package that is not one; ``folder`` is that folder."""
+class ThreeFolderError(PhongError):
+    """A folder given as the three package that cannot be used; ``folder`` is that folder."""
+
+    def __init__(self, folder: Path, message: str):
+        self.folder = folder
+        super().__init__(message)
+
+
+class NotThreeError(ThreeFolderError):
+    """A folder given as the three package that is not one."""
 
     def __init__(self, folder: Path):
-        self.folder = folder
         super().__init__(
+            folder,
             f"{folder}: has no build/three.module.js; give the three package's folder "
-            "(npm ci --prefix demo puts it in demo/node_modules/three)."
+            "(npm ci --prefix demo puts it in demo/node_modules/three, the three.js release "
+            "zip has the same layout), or write the page with offline drawing, which needs none.",
         )
 
 
-def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outputs=None) -> Path:
+class NotOwnFileError(ThreeFolderError):
+    """A file of the folder that is not the folder's own regular file (a link out, a FIFO)."""
+
+
+MAX_COPY_BYTES = 64 << 20  # three.core.js is 1.5 MB
+
+
+def read_own_file(folder: Path, name: str) -> bytes:
+    """The bytes of ``folder/name`` if it is a regular file inside ``folder``: a symbolic link
+    that resolves inside the folder is followed, one that leads out of it (to /etc/shadow, say)
+    is refused, and so are FIFOs, devices and folders. A hard link is a file of the folder.
+
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> (d / "out.js").symlink_to("/etc/hostname")
+    >>> read_own_file(d, "out.js")
+    Traceback (most recent call last):
+    ...
+    phongcalc.gpu.demo.NotOwnFileError: .../out.js: a link to /etc/hostname, outside ...
+    """
+    from phongcalc.input.toml import read_regular_file
+
+    path = Path(folder) / name
+    root, real = os.path.realpath(folder), os.path.realpath(path)
+    if os.path.commonpath([root, real]) != root:
+        raise NotOwnFileError(
+            folder,
+            f"{path}: a link to {real}, outside {folder}; phongcalc copies only the folder's "
+            "own files: put the file itself there.",
+        )
+    try:
+        info = os.stat(real)
+    except OSError:
+        info = None  # read_regular_file says what is wrong
+    if info is not None and not stat.S_ISREG(info.st_mode) and not stat.S_ISDIR(info.st_mode):
+        raise NotOwnFileError(
+            folder, f"{path}: is not a regular file (a device or a pipe); put the file there."
+        )
+    error = lambda message: NotOwnFileError(folder, message)  # noqa: E731
+    return read_regular_file(real, "the file itself", error, MAX_COPY_BYTES)
+
+
+def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outputs=None,
+               offline: bool = False) -> Path:
     """Write ``out/index.html``: three.js from the pinned CDN version, or, with ``three_dir`` (a
     three package folder, as ``node_modules/three``), from a copy of the modules the page loads
-    in ``out/three/``, so that the folder works offline and is all a server needs.
+    in ``out/three/``; or, ``offline``, a page that draws with plain WebGL 2 and needs nothing
+    but itself (not even a server: it opens as a file).
 
     Every file goes through the output policy (:mod:`phongcalc.output`): an existing
-    ``index.html`` is not replaced unless the policy allows it, no link is followed out of ``out``.
+    ``index.html`` is not replaced unless the policy allows it, no link is followed out of
+    ``out``. Every file copied from ``three_dir`` is its own regular file (:func:`read_own_file`),
+    all read before anything is written.
     """
     from phongcalc.output import current
 
+    if offline and three_dir is not None:
+        raise PhongError("an offline page draws without three.js; give a three.js folder or "
+                         "offline drawing, not both.")
     if three_dir is not None and not (three_dir / "build" / "three.module.js").is_file():
         raise NotThreeError(three_dir)
     outputs = outputs or current()
-    page_text = demo_page(problem, "./three" if three_dir is not None else None)
+    page_text = demo_page(problem, "./three" if three_dir is not None else None, offline)
     # three.core.js exists only since three.js r170.
-    files = [n for n in THREE_FILES if three_dir is not None and (three_dir / n).is_file()]
+    names = [n for n in THREE_FILES if three_dir is not None and (three_dir / n).exists()]
+    copies = {name: read_own_file(three_dir, name) for name in names}
     out = Path(out)
     page = out / "index.html"
-    outputs.plan([page] + [out / "three" / name for name in files], folder=out)
+    outputs.plan([page] + [out / "three" / name for name in copies], folder=out)
     out = outputs.folder(out)
-    for name in files:
+    for name, data in copies.items():
         target = out / "three" / name
         outputs.folder(target.parent)
-        outputs.write_bytes(target, (three_dir / name).read_bytes(), folder=out)
+        outputs.write_bytes(target, data, folder=out)
     return outputs.write_text(page, page_text, folder=out)
 
 
 def demo_server(folder: Path, port: int = 8000):
     """An HTTP server on 127.0.0.1 (this machine only) that serves ``folder`` and nothing else.
 
-    A path that leads out of the folder (``..``, a symbolic link) is answered 404. Call
+    Only the folder's own regular files are served: a path that leads out of the folder (``..``,
+    a symbolic link), a FIFO, a device or a folder (no listings) is answered 404. Call
     ``serve_forever()`` on the result; ``port`` 0 takes a free port (``server_address[1]``).
     """
     import functools
@@ -220,10 +324,21 @@ def demo_server(folder: Path, port: int = 8000):
     class Handler(http.server.SimpleHTTPRequestHandler):
         def send_head(self):
             local = os.path.realpath(self.translate_path(self.path))
-            if os.path.commonpath([local, root]) != root:  # "..", or a link out of the folder
+            if os.path.isdir(local) and self.path.split("?")[0].endswith("/"):
+                local = os.path.realpath(os.path.join(local, "index.html"))  # never a listing
+            try:
+                regular = stat.S_ISREG(os.stat(local).st_mode)
+            except OSError:
+                regular = False
+            # "..", a link out of the folder, a FIFO (whose open would hang) or a device
+            if os.path.commonpath([local, root]) != root or not (regular or os.path.isdir(local)):
                 self.send_error(404, "File not found")
                 return None
             return super().send_head()
+
+        def list_directory(self, path):
+            self.send_error(404, "File not found")  # the folder's pages, not its file names
+            return None
 
         def log_message(self, *args):
             pass
