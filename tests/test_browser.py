@@ -162,18 +162,17 @@ def case(name: str, problem, mesh_of=None, effect: str = "model", shading: str =
     return {**data, "uniforms": program.uniforms, **mesh}, mask
 
 
-def read_back(server, tmp_path, cases, renderer: str = "three") -> dict:
-    """Every case drawn in one browser run, by three.js or by plain WebGL 2 (webgl2.js)."""
+def read_back(server, tmp_path, cases) -> dict:
+    """Every case drawn in one browser run, by three.js and by plain WebGL 2 (webgl2.js): {renderer:
+    {name: (error, rgba)}}; a case with no mesh is only compiled (WebGL 2)."""
     root, base = server
     page = template_text("check.html")  # the packaged template, as an installed phongcalc has it
-    payload = json.dumps({"size": SIZE, "renderer": renderer, "cases": cases})
     fill = {
         "__IMPORTMAP__": IMPORTMAP,
-        "__CASES__": payload.replace("</", "<\\/"),
-        "__IMPORT__": "import * as THREE from 'three';" if renderer == "three" else "",
-        "__WEBGL2__": template_text("webgl2.js") if renderer == "webgl2" else "",
+        "__CASES__": json.dumps({"size": SIZE, "cases": cases}).replace("</", "<\\/"),
+        "__WEBGL2__": template_text("webgl2.js"),
     }
-    name = f"check-{renderer}-{tmp_path.name}.html"
+    name = f"check-{tmp_path.name}.html"
     (root / name).write_text(
         re.sub("|".join(fill), lambda m: fill[m.group(0)], page), encoding="utf-8"
     )
@@ -181,9 +180,11 @@ def read_back(server, tmp_path, cases, renderer: str = "three") -> dict:
     found = re.search(r'<pre id="result">(.*?)</pre>', dom, re.S)
     assert found and found.group(1) != "loading", dom[-2000:]
     results = {}
-    for r in json.loads(html.unescape(found.group(1))):
-        rgba = np.frombuffer(base64.b64decode(r["pixels"]), np.uint8).reshape(SIZE, SIZE, 4)
-        results[r["name"]] = (r["error"], rgba[::-1])  # readPixels' row 0 is the bottom
+    for renderer, drawn in json.loads(html.unescape(found.group(1))).items():
+        results[renderer] = {}
+        for r in drawn:
+            rgba = np.frombuffer(base64.b64decode(r["pixels"]), np.uint8).reshape(SIZE, SIZE, 4)
+            results[renderer][r["name"]] = (r["error"], rgba[::-1])  # row 0 is the bottom
     return results
 
 
@@ -374,7 +375,7 @@ def triangle_expected(problem, positions, normals):
 
 @pytest.fixture(scope="module")
 def cross_check(server, tmp_path_factory):
-    """Every case drawn in one browser run by three.js and in another by plain WebGL 2:
+    """Every case drawn in one browser run by three.js and by plain WebGL 2:
     ({renderer: results}, {name: (mask, phongcalc image)}, the number of distinct programs,
     the triangle's (corner colours, expected pixels))."""
     tmp_path = tmp_path_factory.mktemp("cross")
@@ -411,29 +412,31 @@ def cross_check(server, tmp_path_factory):
         data["vertex"] = (files / f"{shading}.vert").read_text(encoding="utf-8")
         data["fragment"] = (files / f"{shading}.frag").read_text(encoding="utf-8")
         cases.append(data)
-    # Every problem file's shaders, both shadings, must compile and link too (drawn on the Q4
-    # sphere); files whose program is the same text as one before are compiled once.
-    seen = {(c["vertex"], c["fragment"]) for c in cases}
+    # Every problem file's shaders, both shadings, must compile and link too (with WebGL 2 alone:
+    # three.js hands the same text to the same compiler); each program text is compiled once.
+    drawn = {(c["vertex"], c["fragment"]) for c in cases}
+    compiled = []
     for path in PROBLEMS:
         for shading in ("phong", "gouraud"):
-            data, _ = case(f"compile {path.name} {shading}", load_problem(path),
-                           problems["lecture Q4 (s04)"], shading=shading)
-            if (data["vertex"], data["fragment"]) not in seen:
-                seen.add((data["vertex"], data["fragment"]))
-                cases.append(data)
-    results = {r: read_back(server, tmp_path, cases, r) for r in ("three", "webgl2")}
-    return results, expected, len(seen), triangle_expected(triangle, positions, normals)
+            program = shader_program(load_problem(path), shading=shading)
+            if (program.vertex, program.fragment) not in drawn:
+                drawn.add((program.vertex, program.fragment))
+                compiled.append({"name": f"compile {path.name} {shading}",
+                                 "vertex": program.vertex, "fragment": program.fragment,
+                                 "uniforms": {}})
+    results = read_back(server, tmp_path, cases + compiled)
+    return results, expected, len(drawn), triangle_expected(triangle, positions, normals)
 
 
 RENDERERS = ["three", "webgl2"]
 
 
-@pytest.mark.parametrize("renderer", RENDERERS)
-def test_every_shader_compiles_and_links(cross_check, renderer):
+def test_every_shader_compiles_and_links(cross_check):
     results, _, programs, _ = cross_check
-    errors = {name: error for name, (error, _) in results[renderer].items() if error}
-    assert not errors
-    assert len(results[renderer]) == programs > 10
+    for renderer in RENDERERS:
+        errors = {name: error for name, (error, _) in results[renderer].items() if error}
+        assert not errors, renderer
+    assert len(results["webgl2"]) == programs > 2 * len(PROBLEMS)
 
 
 @pytest.mark.parametrize("renderer", RENDERERS)
@@ -457,7 +460,7 @@ def test_plain_webgl2_draws_what_three_js_draws(cross_check):
     """The offline demo's WebGL 2 view against three.js: the same shaders on the same meshes give
     the same bytes (measured: identical on every case), for every case of the cross-check."""
     results, _, _, _ = cross_check
-    assert results["three"].keys() == results["webgl2"].keys()
+    assert results["three"].keys() < results["webgl2"].keys()  # the rest only compiled
     for name, (_, three) in results["three"].items():
         _, webgl2 = results["webgl2"][name]
         assert np.abs(three.astype(int) - webgl2.astype(int)).max() <= 1, name
