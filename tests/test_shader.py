@@ -237,34 +237,44 @@ def test_cli_shader_json_gives_vertex_fragment_uniforms():
         "vertex": program.vertex,
         "fragment": program.fragment,
         "uniforms": program.uniforms,
+        "shading": "phong",
     }
 
 
 def test_cli_shader_glsl_prints_both_shaders_and_the_values():
     result = runner.invoke(app, ["shader", POINT_P, "--effect", "n-dot-l"])
     assert result.exit_code == 0, result.output
-    assert "// ---- vertex shader ----" in result.output
-    assert "// ---- fragment shader ----" in result.output
+    assert "// ---- vertex shader (phong.vert) ----" in result.output
+    assert "// ---- fragment shader (phong.frag) ----" in result.output
     assert "//   L1 = [-10.0, 0.0, 0.0]" in result.output
 
 
-def test_demo_page_carries_the_shader_the_teapot_and_an_import_map():
+def scene_of(page: str) -> dict:
+    return json.loads(re.search(r'id="scene">(.*?)</script>', page, re.S).group(1))
+
+
+def test_demo_page_carries_both_shadings_the_teapot_and_an_import_map():
     page = demo_page(load_problem(POINT_P), "../node_modules/three")
     importmap = json.loads(re.search(r'<script type="importmap">(.*?)</script>', page).group(1))
     assert importmap["imports"]["three"] == "../node_modules/three/build/three.module.js"
     assert "from 'three/addons/geometries/TeapotGeometry.js'" in page
     assert "readPixels" in page and "preserveDrawingBuffer: true" in page
-    scene = json.loads(re.search(r'id="scene">(.*?)</script>', page, re.S).group(1))
-    assert scene["program"]["uniforms"] == shader_program(load_problem(POINT_P)).uniforms
+    scene = scene_of(page)
+    for shading in ("phong", "gouraud"):
+        program = shader_program(load_problem(POINT_P), shading=shading)
+        texts = {"vertex": program.vertex, "fragment": program.fragment}
+        assert scene["programs"][shading] == texts
+        assert scene["uniforms"] == program.uniforms
+    assert "'Gouraud: lit per vertex'" in page  # the switch between them
     assert scene["layout"]["orthographic"] is True
+    assert "PhongGL" not in page  # the WebGL 2 view is the offline page's
 
 
 def test_demo_turns_the_scene_into_the_camera_view(tmp_path):
     """A pinhole at the eye looks at the sphere: the centre lands on −z, distances stay."""
     problem = replace(write(tmp_path, TWO_LIGHTS), eye=(Fraction(0), Fraction(0), Fraction(2)))
-    page = demo_page(problem, "x")
-    scene = json.loads(re.search(r'id="scene">(.*?)</script>', page, re.S).group(1))
-    layout, uniforms = scene["layout"], scene["program"]["uniforms"]
+    scene = scene_of(demo_page(problem, "x"))
+    layout, uniforms = scene["layout"], scene["uniforms"]
     assert layout["orthographic"] is False
     # P = (0, 0, −4) is 6 from the eye, so r = 6/5 and C = P − r·N̂.
     assert layout["radius"] == pytest.approx(1.2)
@@ -283,9 +293,8 @@ def test_demo_turns_the_scene_into_the_camera_view(tmp_path):
 
 def test_demo_of_a_view_coordinate_problem_keeps_the_uniforms():
     """Lecture Q8 is in view coordinates already (V along +z): the page's uniforms are the CLI's."""
-    page = demo_page(load_problem(POINT_P), "x")
-    scene = json.loads(re.search(r'id="scene">(.*?)</script>', page, re.S).group(1))
-    assert scene["program"]["uniforms"] == shader_program(load_problem(POINT_P)).uniforms
+    scene = scene_of(demo_page(load_problem(POINT_P), "x"))
+    assert scene["uniforms"] == shader_program(load_problem(POINT_P)).uniforms
 
 
 def importmap_of(page: str) -> dict:
@@ -342,5 +351,220 @@ def test_the_shader_command_loads_no_numpy():
     )
     run = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          timeout=120)
-    assert run.stdout.startswith("// ---- vertex shader ----\n")
+    assert run.stdout.startswith("// ---- vertex shader (phong.vert) ----\n")
     assert run.stderr.splitlines()[-1] == "[]"
+
+
+# Gouraud shading: the lighting in the vertex shader ---------------------------------------------
+def test_gouraud_lights_each_vertex_and_passes_the_colour_unclamped():
+    """The vertex shader computes the model (the same lines as Phong shading's fragment shader)
+    and passes I as a varying, unclamped; the fragment shader only clamps it."""
+    problem = load_problem(POINT_P)
+    phong, gouraud = shader_program(problem), shader_program(problem, shading="gouraud")
+    vertex, fragment = code_of(gouraud.vertex), code_of(gouraud.fragment)
+    assert gouraud.uniforms == phong.uniforms and gouraud.shading == "gouraud"
+    assert "out vec3 vI;" in vertex and "vI = I;" in vertex and "clamp(" not in vertex
+    assert "in vec3 vI;" in fragment
+    assert "fragColor = vec4(clamp(vI, 0.0, 1.0), 1.0);" in fragment
+    for line in ("vec3 R_hat = reflect(-L_hat, N_hat);", "I += I_in * k_d * max(0.0, N_dot_L);",
+                 "if (N_dot_L > 0.0) I += I_in * k_s * pow0(R_dot_V, n);"):
+        assert line in vertex and line in code_of(phong.fragment) and line not in fragment
+    for name in gouraud.uniforms:  # declared where they are used: the vertex shader
+        assert re.search(rf"uniform (vec3|float) {name};", gouraud.vertex)
+        assert f" {name};" not in gouraud.fragment
+    assert "vec3 vN = normalMatrix * normal;" in vertex
+    assert "gl_Position = projectionMatrix * P;" in vertex
+
+
+def test_gouraud_n_dot_l_is_the_grey_per_vertex():
+    program = shader_program(load_problem(POINT_P), "n-dot-l", "gouraud")
+    assert "float N_dot_L = max(0.0, dot(N_hat, L_hat));" in code_of(program.vertex)
+    assert "vI = vec3(N_dot_L);" in code_of(program.vertex)
+    assert program.uniforms == {"L1": [-10.0, 0.0, 0.0]}
+
+
+def test_an_unknown_shading_is_named():
+    with pytest.raises(PhongError, match='shading "flat" is not supported; choose one of phong'):
+        shader_program(load_problem(POINT_P), shading="flat")
+
+
+# shader --out DIR: the two files, read back ------------------------------------------------------
+def values_in(glsl: str) -> dict:
+    """The uniform values a shader file carries in its closing comments, read back."""
+    _, _, values = glsl.partition("// ---- uniform values (view coordinates) ----\n")
+    found = re.findall(r"^//   (\w+) = (.*)$", values, re.M)
+    return {name: json.loads(value) for name, value in found}
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud"])
+def test_shader_out_writes_the_vertex_and_fragment_files(tmp_path, shading):
+    out = tmp_path / "shaders"
+    result = runner.invoke(app, ["shader", POINT_P, "--shading", shading, "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    vert, frag = out / f"{shading}.vert", out / f"{shading}.frag"
+    assert result.output == f"wrote {vert}\nwrote {frag}\n"
+    assert sorted(out.iterdir()) == sorted([vert, frag])
+    program = shader_program(load_problem(POINT_P), shading=shading)
+    vertex, fragment = vert.read_text(encoding="utf-8"), frag.read_text(encoding="utf-8")
+    lighting, other = (vertex, fragment) if shading == "gouraud" else (fragment, vertex)
+    assert vertex.startswith(program.vertex) and fragment.startswith(program.fragment)
+    assert values_in(lighting) == program.uniforms and values_in(other) == {}
+    # Without --force an existing file stays; the stream listing is the two files' text.
+    before = vert.read_bytes()
+    refused(runner.invoke(app, ["shader", POINT_P, "--shading", shading, "--out", str(out)]),
+            "--force")
+    assert vert.read_bytes() == before
+    listing = runner.invoke(app, ["shader", POINT_P, "--shading", shading]).output
+    assert program.vertex in listing and program.fragment in listing
+    assert values_in(listing) == program.uniforms
+
+
+def test_shader_out_is_glsl_only(tmp_path):
+    result = runner.invoke(app, ["shader", POINT_P, "--out", str(tmp_path), "--format", "json"])
+    refused(result, line="--out writes GLSL files; drop --format json, or --out to print the JSON.")
+
+
+# demo --offline: plain WebGL 2 ----------------------------------------------------------------
+def test_the_offline_page_carries_webgl2_and_the_teapot_and_names_no_host(tmp_path):
+    import base64
+
+    from phongcalc.input.bundled import mesh_file, template_text
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures.mesh import placed
+
+    out = tmp_path / "off"
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--offline"])
+    assert result.exit_code == 0, result.output
+    assert f"open it:  {(out / 'index.html').resolve().as_uri()}" in result.output
+    page = (out / "index.html").read_text(encoding="utf-8")
+    assert "http://" not in page and "https://" not in page and "from 'three'" not in page
+    assert importmap_of(page) == {"imports": {}}
+    assert template_text("webgl2.js") in page
+    teapot = scene_of(page)["teapot"]
+    mesh = read_obj(mesh_file("teapot"))
+    decode = lambda key, t: np.frombuffer(base64.b64decode(teapot[key]), t)  # noqa: E731
+    positions = decode("positions", "<f4").reshape(-1, 3)
+    assert np.array_equal(positions, placed(mesh, np.zeros(3), 1.0).astype(np.float32))
+    assert np.array_equal(decode("indices", "<u4").reshape(-1, 3), mesh.triangles)
+    normals = decode("normals", "<f4").reshape(-1, 3)
+    assert np.allclose(np.linalg.norm(normals, axis=1), 1, atol=1e-6)
+    assert np.allclose(np.linalg.norm(positions, axis=1).max(), 1, atol=1e-6)  # unit reach
+
+
+def test_offline_and_a_three_folder_are_one_or_the_other(tmp_path):
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(tmp_path / "o"), "--offline",
+                                 "--three", str(tmp_path)])
+    refused(result, line="--offline draws without three.js; drop --three or --offline.")
+    assert not (tmp_path / "o").exists()
+
+
+# demo --three DIR: only the folder's own regular files are copied -------------------------------
+def three_folder(tmp_path):
+    three = tmp_path / "three"
+    for k, name in enumerate(THREE_FILES):
+        (three / name).parent.mkdir(parents=True, exist_ok=True)
+        (three / name).write_text(f"// module {k}\n", encoding="utf-8")
+    return three
+
+
+def test_a_link_out_of_the_three_folder_is_refused_and_nothing_is_written(tmp_path):
+    """A build/three.module.js that links to a file outside DIR (a secret) is not copied into the
+    folder a server then publishes: one line names the file, exit 2, no page."""
+    three = three_folder(tmp_path)
+    secret = tmp_path / "secret.txt"
+    secret.write_text("SECRET", encoding="utf-8")
+    module = three / "build" / "three.module.js"
+    module.unlink()
+    module.symlink_to(secret)
+    out = tmp_path / "page"
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(three)])
+    refused(result, line=f"--three {module}: a link to {secret}, outside {three}; phongcalc "
+            "copies only the folder's own files: put the file itself there.")
+    assert not out.exists()
+    # A link through a linked folder is refused the same way.
+    module.unlink()
+    module.write_text("// ok\n", encoding="utf-8")
+    addons = three / "examples" / "jsm" / "geometries"
+    for f in addons.iterdir():
+        f.unlink()
+    addons.rmdir()
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "elsewhere" / "TeapotGeometry.js").write_text("SECRET", encoding="utf-8")
+    addons.symlink_to(tmp_path / "elsewhere")
+    refused(runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(three)]),
+            "TeapotGeometry.js: a link to", "outside")
+    assert not out.exists()
+
+
+def test_links_inside_the_three_folder_and_hard_links_are_its_own_files(tmp_path):
+    three = three_folder(tmp_path)
+    module = three / "build" / "three.module.js"
+    (three / "build" / "real.js").write_text("// the module itself\n", encoding="utf-8")
+    module.unlink()
+    module.symlink_to("real.js")  # inside the folder: followed
+    core = three / "build" / "three.core.js"
+    core.unlink()
+    (tmp_path / "core.js").write_text("// core\n", encoding="utf-8")
+    import os
+
+    os.link(tmp_path / "core.js", core)  # a hard link is the folder's own file
+    linked = tmp_path / "linked-three"
+    linked.symlink_to(three)  # the folder given may itself be a link
+    out = tmp_path / "page"
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(linked)])
+    assert result.exit_code == 0, result.output
+    copied = out / "three" / "build"
+    assert (copied / "three.module.js").read_text(encoding="utf-8") == "// the module itself\n"
+    assert (copied / "three.core.js").read_text(encoding="utf-8") == "// core\n"
+    assert not (copied / "three.module.js").is_symlink()
+
+
+def test_a_fifo_in_the_three_folder_is_refused_without_waiting(tmp_path):
+    import os
+
+    three = three_folder(tmp_path)
+    core = three / "build" / "three.core.js"
+    core.unlink()
+    os.mkfifo(core)  # opening it would wait for a writer
+    out = tmp_path / "page"
+    result = runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(three)])
+    refused(result, line=f"--three {core}: is not a regular file (a device or a pipe); put the "
+            "file there.")
+    assert not out.exists()
+
+
+def test_the_demo_server_serves_the_folders_own_files_only(tmp_path):
+    """A FIFO (whose open would hang the server), a link out and a folder listing are all 404;
+    the page and a file reached through a link inside the folder are served."""
+    import os
+    import threading
+    import urllib.error
+    import urllib.request
+
+    from phongcalc.gpu.demo import demo_server
+
+    out = tmp_path / "site"
+    assert runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--offline"]).exit_code == 0
+    os.mkfifo(out / "pipe.js")
+    (tmp_path / "secret.txt").write_text("SECRET", encoding="utf-8")
+    (out / "leak.txt").symlink_to(tmp_path / "secret.txt")
+    (out / "sub").mkdir()
+    (out / "sub" / "a.js").write_text("// a\n", encoding="utf-8")
+    (out / "b.js").symlink_to("sub/a.js")
+    server = demo_server(out, 0)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    base = f"http://127.0.0.1:{server.server_address[1]}"
+    try:
+        for path in ("/pipe.js", "/leak.txt", "/sub/"):
+            with pytest.raises(urllib.error.HTTPError) as err:
+                urllib.request.urlopen(base + path, timeout=10)
+            assert err.value.code == 404, path
+        with urllib.request.urlopen(base + "/b.js", timeout=10) as r:
+            assert r.read() == b"// a\n"
+        with urllib.request.urlopen(base + "/", timeout=10) as r:
+            assert r.read() == (out / "index.html").read_bytes()
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=10)

@@ -98,8 +98,8 @@ def shader_files(program: ShaderProgram) -> dict[str, str]:
 
     >>> from phongcalc.input.toml import load_problem
     >>> files = shader_files(shader_program(load_problem("problems/q08-point-p.toml")))
-    >>> list(files), files["phong.frag"].endswith("//   L1 = [-10.0, 0.0, 0.0]\n")
-    (['phong.vert', 'phong.frag'], True)
+    >>> list(files), files["phong.frag"].splitlines()[-1]
+    (['phong.vert', 'phong.frag'], '//   L1 = [-10.0, 0.0, 0.0]')
     """
     values = uniform_values(program)
     vertex, fragment = program.vertex, program.fragment
