@@ -82,9 +82,6 @@ LIBRARY = [p for p in MODULES if is_library(p)]
 NOT_ERRORS = {
     # A variant's provenance line names the command line that made it.
     ("homework/generate.py", "phongcalc generate x --seed x: variant x"),
-    # npm's flag, in the way to get the three package (the CLI prefixes its own --three).
-    ("gpu/demo.py", "x: has no build/three.module.js; give the three package's folder "
-                    "(npm ci --prefix demo puts it in demo/node_modules/three)."),
 }
 
 

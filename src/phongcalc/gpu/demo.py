@@ -226,9 +226,9 @@ class NotThreeError(ThreeFolderError):
     def __init__(self, folder: Path):
         super().__init__(
             folder,
-            f"{folder}: has no build/three.module.js; give the three package's folder "
-            "(npm ci --prefix demo puts it in demo/node_modules/three, the three.js release "
-            "zip has the same layout), or write the page with offline drawing, which needs none.",
+            f"{folder}: has no build/three.module.js; give the folder of a three.js copy that has "
+            "build/ and examples/ (the three.js release zip, or npm's node_modules/three), or "
+            "draw the page offline, which needs no three.js.",
         )
 
 
