@@ -495,9 +495,9 @@ def test_lecture_brightest_pixel_on_the_gpu(cross_check):
 
 
 def test_demo_page_runs(server, tmp_path):
-    """``phongcalc demo --three`` (offline): the page compiles its shader for the sphere and the
-    teapot and draws, from nothing but its own folder. (Point P's folder, served by phongcalc's
-    own server, is drawn in test_output_files: one browser run fewer here.)"""
+    """``phongcalc demo --three`` (no network): the page compiles its shaders for the sphere and
+    the teapot and draws, in Gouraud shading, from nothing but its own folder. (Point P's folder,
+    served by phongcalc's own server, is drawn in test_output_files: one browser run fewer.)"""
     from typer.testing import CliRunner
 
     from phongcalc.cli import app
@@ -507,9 +507,10 @@ def test_demo_page_runs(server, tmp_path):
         out = root / f"demo-{name}"
         result = CliRunner().invoke(app, ["demo", name, "--out", str(out), "--three", str(THREE)])
         assert result.exit_code == 0, result.output
-        dom = dump_dom(f"{base}/demo-{name}/index.html", tmp_path, offline=True)
+        dom = dump_dom(f"{base}/demo-{name}/index.html#gouraud", tmp_path, offline=True)
         assert '<output id="status">ok</output>' in dom, dom[-1500:]
-        assert '<select id="shading">' in dom  # the shading switch
+        # The shading switch, opened in Gouraud shading by the address's #gouraud.
+        assert '<option value="gouraud" selected="">Gouraud: lit per vertex</option>' in dom
 
 
 def test_without_a_network_the_page_says_three_js_did_not_load(server, tmp_path):

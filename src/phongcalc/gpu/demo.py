@@ -168,7 +168,7 @@ def teapot_arrays() -> dict:
         "positions": b64(positions, "<f4"),
         "normals": b64(normals, "<f4"),
         "indices": b64(indices, "<u4"),
-        "reach": 0.7,  # about TeapotGeometry(0.55 r)'s size beside the sphere of radius r
+        "reach": 1.1,  # about TeapotGeometry(0.55 r)'s size beside the sphere of radius r
     }
 
 
