@@ -298,6 +298,11 @@ TABLE = [
     Case("shader --effect phong", ("shader", POINT_P, "--effect", "phong"), ("--effect",)),
     Case("demo --three .", ("demo", POINT_P, "--out", Tmp("p"), "--three", "."),
          ("has no build/three.module.js",), absent=(0,)),
+    Case("shader --shading flat", ("shader", POINT_P, "--shading", "flat"), ("--shading",)),
+    Case("shader --out --format json", ("shader", POINT_P, "--out", Tmp("s"), "-f", "json"),
+         ("--out writes GLSL files",), absent=(0,)),
+    Case("demo --offline --three", ("demo", POINT_P, "--out", Tmp("p"), "--offline", "--three",
+                                    "."), ("--offline draws without three.js",), absent=(0,)),
     *[Case(f"render {short(args)}", ("render", *args), (piece,)) for args, piece in [
         ([POINT_P], "has no [sphere]"),
         ([SPHERE, "--size", "100000"], "--size 100000 is too large"),

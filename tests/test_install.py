@@ -57,7 +57,7 @@ def test_the_package_carries_the_lecture_problems_and_the_demo_templates():
     assert [p.name for p in bundled_problems()] == [p.name for p in PROBLEMS]
     for p in bundled_problems():
         assert p.read_bytes() == (ROOT / "problems" / p.name).read_bytes()
-    for name in ("page.html", "check.html"):
+    for name in ("page.html", "check.html", "view-three.html", "view-webgl2.html", "webgl2.js"):
         assert template_text(name) == (ROOT / "demo" / name).read_text(encoding="utf-8")
     assert {p.name for p in bundled_meshes()} == {"teapot.obj", "torus.obj"}
 

@@ -296,7 +296,7 @@ def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outpu
     outputs = outputs or current()
     page_text = demo_page(problem, "./three" if three_dir is not None else None, offline)
     # three.core.js exists only since three.js r170.
-    names = [n for n in THREE_FILES if three_dir is not None and (three_dir / n).exists()]
+    names = [n for n in THREE_FILES if three_dir is not None and os.path.lexists(three_dir / n)]
     copies = {name: read_own_file(three_dir, name) for name in names}
     out = Path(out)
     page = out / "index.html"
