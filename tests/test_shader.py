@@ -494,6 +494,17 @@ def test_a_link_out_of_the_three_folder_is_refused_and_nothing_is_written(tmp_pa
     refused(runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(three)]),
             "TeapotGeometry.js: a link to", "outside")
     assert not out.exists()
+    # A link to nothing outside the folder is not skipped: refused as well.
+    core = three / "build" / "three.core.js"
+    core.unlink()
+    core.symlink_to(tmp_path / "missing.js")
+    addons.unlink()
+    addons.mkdir()
+    (addons / "TeapotGeometry.js").write_text("// teapot\n", encoding="utf-8")
+    refused(runner.invoke(app, ["demo", POINT_P, "--out", str(out), "--three", str(three)]),
+            line=f"--three {core}: a link to {tmp_path / 'missing.js'}, outside {three}; "
+            "phongcalc copies only the folder's own files: put the file itself there.")
+    assert not out.exists()
 
 
 def test_links_inside_the_three_folder_and_hard_links_are_its_own_files(tmp_path):
