@@ -25,7 +25,7 @@ def demo(
             metavar="DIR",
             help="A local copy of the three package (its build/ and examples/ folders, as in "
             "the three.js release zip or node_modules/three): its modules are copied next to "
-            "the page, which then loads no network. Without it, three.js loads from a CDN, "
+            "the page, which then needs no network (serve the folder: --serve). Without it, three.js loads from a CDN, "
             "pinned and integrity-checked.",
         ),
     ] = None,
@@ -53,7 +53,8 @@ def demo(
         ),
     ] = 8000,
 ) -> None:
-    """Write a browser page that renders the problem's shader on a sphere and a teapot.
+    """Write a browser page that renders the problem's shaders on a sphere and a teapot, with a
+    switch between Phong shading (lit per pixel) and Gouraud shading (lit per vertex).
 
     Examples:
 
