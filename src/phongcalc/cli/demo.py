@@ -25,8 +25,8 @@ def demo(
             metavar="DIR",
             help="A local copy of the three package (its build/ and examples/ folders, as in "
             "the three.js release zip or node_modules/three): its modules are copied next to "
-            "the page, which then needs no network (serve the folder: --serve). Without it, three.js loads from a CDN, "
-            "pinned and integrity-checked.",
+            "the page, which then needs no network (serve the folder: --serve). Without it, "
+            "three.js loads from a CDN, pinned and integrity-checked.",
         ),
     ] = None,
     offline: Annotated[
