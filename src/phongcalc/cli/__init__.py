@@ -27,7 +27,10 @@ from phongcalc.cli import (  # noqa: F401
 from phongcalc.cli.base import ORDER, app, fail, lazy_group, mesh_option, problem_argument
 
 # Errors of writing a standard stream: full, closed, a broken device.
-STREAM_ERRORS = {errno.ENOSPC, errno.EPIPE, errno.EIO, errno.EDQUOT, errno.EFBIG}
+STREAM_ERRORS = {errno.ENOSPC, errno.EPIPE, errno.EIO, errno.EDQUOT, errno.EFBIG, errno.EBADF}
+# The widths phongcalc lays text out in: COLUMNS outside them is taken as the nearest one (a
+# derivation folded to 5 columns is no derivation; rich prints nothing at all at 0 columns).
+WIDTHS = (40, 10_000)
 
 __all__ = ["ORDER", "app", "fail", "main", "mesh_option", "problem_argument"]
 
@@ -40,10 +43,18 @@ def main() -> None:
     full or closed standard output (``> /dev/full``, a pipe closed early) gets one line on
     stderr and exit 1. (Every file a command writes goes through :mod:`phongcalc.output`,
     which words its own errors: an OSError of writing that reaches here is a standard stream's.)
+    ``COLUMNS`` and ``LINES`` of any value are read as a width phongcalc can lay text out in.
+    Any other error of the system that names a file (a name too long for the file system, a
+    folder that cannot be read) is one line naming that file, exit 1.
     """
+    sane_size()
+    quiet_floating_point()
+    closed_streams()
     for stream in (sys.stdout, sys.stderr):
         if stream is not None and not unicode_capable(stream):
-            stream.reconfigure(errors="replace")
+            from phongcalc.printers.ascii import respell
+
+            respell(stream)
     try:
         lazy_group(app)()
         sys.stdout.flush()
@@ -54,9 +65,75 @@ def main() -> None:
             stream_failed(exc)
         raise
     except OSError as exc:
-        if exc.errno not in STREAM_ERRORS:
+        if exc.errno in STREAM_ERRORS and exc.filename is None:
+            stream_failed(exc)
+        if exc.filename is None:
             raise
-        stream_failed(exc)
+        system_refused(exc)
+
+
+def closed_streams() -> None:
+    """A standard stream the command was started without (``>&-``: Python sets it to None)
+    stands in as one that refuses to be written: standard output then ends the command as a
+    full one does (one line, exit 1) when it is first written; a closed stderr takes nothing."""
+    import io
+
+    class Closed(io.TextIOBase):
+        encoding = "utf-8"
+
+        def __init__(self, refuse: bool):
+            self.refuse = refuse
+
+        def write(self, text: str) -> int:
+            if self.refuse and text:
+                raise OSError(errno.EBADF, "it is closed")
+            return len(text)
+
+    if sys.stdout is None:
+        sys.stdout = Closed(refuse=True)
+    if sys.stderr is None:
+        sys.stderr = Closed(refuse=False)
+
+
+def quiet_floating_point() -> None:
+    """numpy's own warnings of floating point (``divide by zero encountered in …``) stay out
+    of the output: the engine checks every result it shows for overflow, NaN and lost digits
+    and words its own error or warning (``float32 overflowed computing the attenuation``)."""
+    import warnings
+
+    warnings.filterwarnings("ignore", message=".* encountered in ", category=RuntimeWarning)
+
+
+def sane_size() -> None:
+    """``COLUMNS``/``LINES`` that are no number, or 0 or less, are dropped (the terminal's own
+    size, or 80, is used); numbers outside :data:`WIDTHS` are taken as the nearest bound."""
+    import os
+
+    for name, (low, high) in (("COLUMNS", WIDTHS), ("LINES", (10, 10_000))):
+        value = os.environ.get(name)
+        if value is None:
+            continue
+        try:
+            number = int(value.strip())
+        except ValueError:
+            number = 0
+        if number <= 0:
+            del os.environ[name]
+        else:
+            os.environ[name] = str(min(max(number, low), high))
+
+
+def system_refused(exc: OSError) -> None:
+    """An error of the system about a file that no command words itself: one line, exit 1."""
+    from phongcalc.cli.base import fail
+
+    name = exc.filename if isinstance(exc.filename, str) else str(exc.filename)
+    fix = (
+        "choose a shorter name" if exc.errno == errno.ENAMETOOLONG
+        else "check the name and its permissions"
+    )
+    fail(f"{name}: {exc.strerror or exc}; {fix}.")
+    raise SystemExit(1) from None
 
 
 def unicode_capable(stream) -> bool:

@@ -133,6 +133,12 @@ def read_toml(path: str | Path) -> dict:
         raise ProblemError(
             f"{path}: not UTF-8 (byte {exc.start}); save the file as UTF-8 text."
         ) from None
+    return parse_toml(text, path)
+
+
+def parse_toml(text: str, path: str | Path) -> dict:
+    """TOML text (a file's, or a string of one) as :func:`read_toml` reads it; errors name
+    ``path``."""
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark, as editors on Windows write
     try:
         return tomllib.loads(text, parse_float=Decimal)
@@ -156,7 +162,9 @@ def load_problem(path: str | Path) -> Problem:
     >>> p.N, p.k_d[0]
     ((Fraction(-2, 1), Fraction(0, 1), Fraction(2, 1)), Fraction(3, 5))
     """
-    origin = STDIN if str(path) == "-" else str(path)
+    from phongcalc.input.bundled import shown
+
+    origin = STDIN if str(path) == "-" else shown(path)  # a bundled one by name, not folder
     return problem_from_mapping(read_toml(path), Where(origin))
 
 
