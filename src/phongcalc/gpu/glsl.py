@@ -1,7 +1,9 @@
 """From the calculator to the GPU: the problem's model as a GLSL ES 3.00 vertex + fragment shader.
 
-The fragment shader computes, per pixel and in view coordinates, the same model as
-:func:`phongcalc.model.engine.shade`:
+The shader that lights computes, in view coordinates, the same model as
+:func:`phongcalc.model.engine.shade`: the fragment shader per pixel for Phong shading (P and N
+interpolated, N renormalised), or the vertex shader per vertex for Gouraud shading (the colour
+passed unclamped as a varying, interpolated by the rasterizer and clamped in the fragment shader):
 
     I = I_a·k_a + Σ_L [ I_L·k_d·max(0, N̂·L̂) + I_L·k_s·max(0, R̂·V̂)^n ],  R̂ = reflect(−L̂, N̂)
 
@@ -171,11 +173,6 @@ void main() {{
   fragColor = vec4(clamp(vI, 0.0, 1.0), 1.0);
 }}
 """
-
-HEADS = {  # shading → the stage that lights, and how often
-    "phong": ("Fragment shader", "per pixel (Phong shading)"),
-    "gouraud": ("Vertex shader", "per vertex (Gouraud shading)"),
-}
 
 SPECULAR_TERMS = {
     "phong": ("I_L·k_s·max(0, R̂·V̂)^n", "R̂ = reflect(−L̂, N̂)"),
