@@ -79,11 +79,7 @@ def is_library(path: Path) -> bool:
 LIBRARY = [p for p in MODULES if is_library(p)]
 
 # Strings of the library that name a flag, each for a reason that is no error's fix.
-NOT_ERRORS = {
-    # npm's flag, in the way to get the three package (the CLI prefixes its own --three).
-    ("gpu/demo.py", "x: has no build/three.module.js; give the three package's folder "
-                    "(npm ci --prefix demo puts it in demo/node_modules/three)."),
-}
+NOT_ERRORS: set[tuple[str, str]] = set()  # none now; an entry needs its reason beside it
 
 
 @pytest.mark.parametrize("path", LIBRARY, ids=names(LIBRARY))
