@@ -96,12 +96,78 @@ def recompute(key: str, a: dict):
         return tuple(math.fsum(t[c] for t in a.values()) for c in range(3))
     if key == "I":
         return tuple(min(1.0, max(0.0, x)) for x in a["I_unclamped"])
+    if key in PIPELINE:  # eye space, the triangle's shading modes
+        return PIPELINE[key](a)
     raise AssertionError(f"no formula for step {key!r}")
 
 
+# Eye space and a triangle's shading modes (matrices row-major, acting on column vectors) -----
+def matmul(A, B):
+    return tuple(tuple(math.fsum(A[i][k] * B[k][j] for k in range(len(B)))
+                       for j in range(len(B[0]))) for i in range(len(A)))
+
+
+def inverse_transpose(A):
+    """(A⁻¹)ᵀ by Gauss–Jordan elimination with partial pivoting."""
+    n = len(A)
+    rows = [list(A[i]) + [1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]
+    for c in range(n):
+        pivot = max(range(c, n), key=lambda r: abs(rows[r][c]))
+        rows[c], rows[pivot] = rows[pivot], rows[c]
+        rows[c] = [x / rows[c][c] for x in rows[c]]
+        for r in range(n):
+            if r != c:
+                rows[r] = [x - rows[r][c] * y for x, y in zip(rows[r], rows[c], strict=True)]
+    return tuple(tuple(rows[j][n + i] for j in range(n)) for i in range(n))
+
+
+def apply(A, v):
+    """A·v for a 3×3 A, or A·(v, 1) for a 4×4 A."""
+    w = list(v) + ([1.0] if len(A) == 4 else [])
+    return tuple(math.fsum(A[i][k] * w[k] for k in range(len(w))) for i in range(3))
+
+
+def weighted(a, name):
+    """Σ wᵢ·name_i over the step's three vertices."""
+    return tuple(math.fsum(a[f"w{i}"] * a[f"{name}{i}"][c] for i in range(3)) for c in range(3))
+
+
+def face_normal(a):
+    p0, p1, p2 = (a[f"p{i}"] for i in range(3))
+    u = tuple(x - y for x, y in zip(p1, p0, strict=True))
+    v = tuple(x - y for x, y in zip(p2, p0, strict=True))
+    n = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+    return n if dot(n, a["n_sum"]) > 0 else scaled(n, -1.0)
+
+
+PIPELINE = {
+    "model_view": lambda a: matmul(a["view"], a["model"]),
+    "P_eye": lambda a: apply(a["model_view"], a["P"]),
+    "normal_matrix": lambda a: inverse_transpose(a["M3"]),
+    "N_eye": lambda a: apply(a["normal_matrix"], a["N"]),
+    "L_eye": lambda a: apply(a["view"], a["position"] if "position" in a else a["L"]),
+    "V_eye": lambda a: scaled(a["P_eye"], -1.0),
+    "N_by_M": lambda a: apply(a["M3"], a["N"]),
+    "I_by_M": lambda a: tuple(
+        min(1.0, max(0.0, math.fsum(t[c] for t in a.values()))) for c in range(3)
+    ),
+    "face_normal": face_normal,
+    "centroid": lambda a: tuple(math.fsum(a[f"p{i}"][c] for i in range(3)) / 3 for c in range(3)),
+    "P_interp": lambda a: weighted(a, "p"),
+    "N_interp": lambda a: weighted(a, "n"),
+    "gouraud": lambda a: weighted(a, "I"),
+}
+
+
+def flat(x):
+    """A matrix's rows, a vector's components, or a scalar, as one list of numbers."""
+    if isinstance(x, (tuple, list)):
+        return [y for item in x for y in flat(item)]
+    return [x]
+
+
 def close(got, want, n: float = 1.0) -> bool:
-    got = got if isinstance(got, (tuple, list)) else (got,)
-    want = want if isinstance(want, (tuple, list)) else (want,)
+    got, want = flat(got), flat(want)
     # Rounding of the shown inputs (float64 decimals of exact values) grows by n in x^n.
     tol = 1e-12 * max(1.0, n)
     return all(

@@ -77,6 +77,47 @@ class Occluder:
     radius: Fraction
 
 
+Matrix = tuple[tuple[Fraction, ...], ...]  # 4×4 or 3×3, row-major, acting on column vectors
+
+
+@dataclass(frozen=True)
+class Transform:
+    """``[transform]``: the geometry as given (object space, lights in world space) and the
+    matrices that took it to eye space, where :class:`Problem`'s vectors are.
+
+    ``model_view`` is M = V·M_model; ``normal_matrix`` is (M₃ₓ₃⁻¹)ᵀ. ``P`` and ``N`` are the
+    object-space point and normal, ``lights`` the world-space lights (as the file gives them).
+    """
+
+    model: Matrix
+    view: Matrix
+    model_view: Matrix
+    normal_matrix: Matrix
+    P: Vec
+    N: Vec
+    lights: tuple[Light, ...] = ()
+    look_at: tuple[Vec, Vec, Vec] | None = None  # (eye, target, up) the view was made from
+
+
+SHADINGS = ("all", "flat", "gouraud", "phong")
+
+
+@dataclass(frozen=True)
+class Triangle:
+    """``[triangle]``: three vertices, their normals (any length) and the barycentric weights
+    ``at`` of the point asked (summing to 1); ``shading`` is one of :data:`SHADINGS`."""
+
+    positions: tuple[Vec, Vec, Vec]
+    normals: tuple[Vec, Vec, Vec]
+    at: tuple[Fraction, Fraction, Fraction]
+    shading: str = "all"
+
+    @property
+    def modes(self) -> tuple[str, ...]:
+        """The shading modes asked, in the order they are derived."""
+        return ("flat", "gouraud", "phong") if self.shading == "all" else (self.shading,)
+
+
 @dataclass(frozen=True)
 class Problem:
     """One lighting question: material, lights and the geometry of one surface point.
@@ -107,10 +148,13 @@ class Problem:
     sweep: Sweep | None = None  # [sweep]: the point moves along a line
     sphere: Sphere | None = None  # [sphere]: a picture of a whole sphere
     occluders: tuple[Occluder, ...] = ()  # [[occluders]]: spheres that cast shadows in a picture
+    transform: Transform | None = None  # [transform]: the vectors above are in eye space
+    triangle: Triangle | None = None  # [triangle]: the point is Phong shading's, at the weights
 
     @property
     def is_point(self) -> bool:
-        """A question about one point (no sweep, no sphere)."""
+        """A question about one point (no sweep, no sphere; a triangle's point is its Phong
+        shading's, at the weights asked)."""
         return self.sweep is None and self.sphere is None
 
     def light_vector(self, light: Light) -> Vec:
@@ -122,7 +166,7 @@ class Problem:
 
 
 # A point problem made from a picture's (a sweep's sample, a sphere's pixel): replace(p, **POINT).
-POINT = {"sweep": None, "sphere": None, "occluders": ()}
+POINT = {"sweep": None, "sphere": None, "occluders": (), "triangle": None}
 
 
 def sub(a: Vec, b: Vec) -> Vec:

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from phongcalc.explain.lights import light_steps
+from phongcalc.explain.transform import aside_steps, transform_steps
 from phongcalc.explain.values import Arg, Formatter, Value, colour_warnings, plain_floats
 from phongcalc.model.engine import Shading
 from phongcalc.model.plan import CHANNELS
@@ -160,6 +161,8 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
     b = Builder(shading, reference)
     fmt, ref = b.fmt, reference
 
+    if p.transform is not None:  # [transform]: object and world space to eye space first
+        transform_steps(b, shading)
     # Normalize N and V: N̂ = N / ‖N‖, V̂ = V / ‖V‖
     b.add("N_hat", "Normalize the surface normal", shading.N_hat, "vector", ref and ref.N_hat,
           (Arg("N", "N", fmt.given(p.N, "vector")),
@@ -199,6 +202,8 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
     b.add("I", "Clamp to [0, 1] for display", shading.I, "colour", ref and ref.I,
           (Arg("I_unclamped", "I", b.value("I_unclamped")),), notes=notes)
 
+    if p.transform is not None:  # a non-uniform scale: the normal M itself would give, beside
+        aside_steps(b, shading)
     checks, expected = {}, {}
     if p.expected is not None:
         tol = float(p.expected.tolerance)

@@ -39,6 +39,8 @@ SECTIONS = (
     "sweep",
     "sphere",
     "occluders",
+    "transform",
+    "triangle",
 )
 KEYS = {
     "problem": ("title", "source", "reading", "model", "gate_specular"),

@@ -30,6 +30,15 @@ from phongcalc.input.sections import (
     read_lights,
     read_material,
 )
+from phongcalc.input.transform import (
+    check_transform_geometry,
+    check_triangle_lights,
+    eye_space,
+    read_transform,
+    read_triangle,
+    triangle_point,
+    world_point,
+)
 from phongcalc.input.values import to_vector
 from phongcalc.problem import Problem, Vec, dot, sub
 
@@ -176,6 +185,18 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
         if section in data:
             extra[section] = read(data[section], lambda key, s=section: where(s, key))
             stand_in.update(point(extra[section], data, where))
+    parts = read_transform(data["transform"], where) if "transform" in data else None
+    triangle = read_triangle(data["triangle"], where) if "triangle" in data else None
+    if triangle is not None:
+        if extra or parts is not None:
+            other = "[transform]" if parts is not None else f"[{next(iter(extra))}]"
+            raise ProblemError(
+                f"{where.origin}: [triangle] and {other} together; give the triangle in eye "
+                "coordinates on its own."
+            )
+        stand_in.update(triangle_point(triangle, geometry, where))
+    if parts is not None:
+        check_transform_geometry(geometry, extra, where)
     P = (
         to_vector(geometry["P"], where("geometry", "P"), "point", nonzero=False)
         if "P" in geometry
@@ -184,10 +205,13 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
     eye = (
         to_vector(geometry["eye"], where("geometry", "eye"), "eye position", nonzero=False)
         if "eye" in geometry
-        else None
+        else stand_in.get("eye")
     )
 
-    lights = read_lights(data.get("lights", []), where, P)
+    P_world = P if parts is None else world_point(parts, P)
+    lights = read_lights(data.get("lights", []), where, P_world)
+    if triangle is not None:
+        check_triangle_lights(triangle, lights, where)
     if extra:  # a picture or a sweep computes its points in float64: positions within ±1e30
         for i, light in enumerate(lights):
             if light.position is not None:
@@ -197,7 +221,12 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
 
     N = stand_in.get("N") or geometry_vector(geometry, "N", where, "surface normal", required=True)
 
-    V = view_direction(geometry, eye, P, where)
+    fields: dict = {"triangle": triangle}
+    if parts is None:
+        V = view_direction(geometry, eye, P, where)
+    else:  # the Problem's vectors in eye space; the transform records the way there
+        fields = eye_space(parts, P, N, lights, where)
+        P, N, V, eye, lights = (fields.pop(k) for k in ("P", "N", "V", "eye", "lights"))
 
     if not extra and dot(N, V) < 0:  # a sweep or sphere moves its point: no one N̂·V̂
         warnings += (
@@ -223,6 +252,7 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
         sweep=extra.get("sweep"),
         sphere=extra.get("sphere"),
         occluders=extra.get("occluders", ()),
+        **fields,
         **head,
         **material,
     )

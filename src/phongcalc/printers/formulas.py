@@ -131,6 +131,38 @@ FORMULAS = {
 }
 
 
+# Eye space and the triangle's shading modes (explain/transform.py, explain/triangle.py) ------
+def light_eye_fill(step, latex: bool) -> str:
+    """V·position for a point light, V₃ₓ₃·L for a direction."""
+    other = "position" if "position" in step.form else "L"
+    return "{view} " + (r"\cdot " if latex else "· ") + "{" + other + "}"
+
+
+FORMULAS.update({
+    "model_view": (constant("M = V·M_model", r"M = V M_{model}"),
+                   constant("{view} · {model}", r"{view} \cdot {model}")),
+    "P_eye": (constant("P_eye = M·P", r"P_{eye} = M P"),
+              constant("{model_view} · {P}", r"{model_view} \cdot {P}")),
+    "normal_matrix": (constant("(M₃ₓ₃⁻¹)ᵀ = cof(M₃ₓ₃) / det M₃ₓ₃",
+                               r"(M_{3\times3}^{-1})^T = \operatorname{cof}(M_{3\times3}) / "
+                               r"\det M_{3\times3}"),
+                      constant("cof({M3}) / {det}", r"\operatorname{{cof}}({M3}) / {det}")),
+    "N_eye": (constant("N_eye = (M₃ₓ₃⁻¹)ᵀ·N", r"N_{eye} = (M_{3\times3}^{-1})^T N"),
+              constant("{normal_matrix} · {N}", r"{normal_matrix} \cdot {N}")),
+    "L_eye": (lambda s, latex: (r"L_{eye} = V \cdot \text{position}" if latex
+                                else "L_eye = V·position") if "position" in s.form
+              else (r"L_{eye} = V_{3\times3} L" if latex else "L_eye = V₃ₓ₃·L"),
+              light_eye_fill),
+    "V_eye": (constant("V = −P_eye", r"V = -P_{eye}"), constant("−{P_eye}", "-{P_eye}")),
+    "N_by_M": (constant("N′ = M₃ₓ₃·N", r"N' = M_{3\times3} N"),
+               constant("{M3} · {N}", r"{M3} \cdot {N}")),
+    "I_by_M": (constant("I′ = min(1, ambient + Σ diffuse′ + Σ specular′)",
+                        r"I' = \min(1, I_a k_a + \sum_L (\text{diffuse}' + \text{specular}'))"),
+               lambda s, latex: (r"\min(1, " if latex else "min(1, ")
+               + " + ".join("{" + a.name + "}" for a in s.args) + ")"),
+})
+
+
 def formula(step, latex: bool = False) -> str:
     """The step's formula in symbols: ``N̂ = N / ‖N‖``."""
     return FORMULAS[step.key][0](step, latex)
