@@ -43,6 +43,10 @@ def solve_problem(problem: Problem, precision: str = "exact"):
 
     Approximate precisions carry each value's error against a 50-digit reference.
     """
+    if problem.triangle is not None:  # [triangle]: a derivation per shading mode
+        from phongcalc.explain.triangle import solve_triangle
+
+        return solve_triangle(problem, precision)
     if not problem.is_point:  # a sweep or a sphere: answered by phongcalc.model.scene
         return solve_extension(problem, precision)
     if precision == "float64":  # Python floats, a decimal reference: no numpy, no mpmath

@@ -31,7 +31,9 @@ def table_of(raw, keys, place, required=()) -> dict:
         raise ProblemError(f"{place(None)} is {describe(raw)}; make it a table.")
     for key in raw:
         if key not in keys:
-            raise ProblemError(f'{place(None)} unknown key "{key}"; expected one of {quoted(keys)}.')
+            raise ProblemError(
+                f'{place(None)} unknown key "{key}"; expected one of {quoted(keys)}.'
+            )
     for key in required:
         if key not in raw:
             raise ProblemError(f'{place(None)} is missing "{key}"; add it.')
@@ -106,7 +108,9 @@ def read_transform(raw, where) -> dict:
         view, look = read_look_at(table["look_at"], place("look_at"))
     M = tf.matmul(view, model)
     if tf.det3(tf.upper3(M)) == 0:  # cannot happen for invertible factors; kept as a guard
-        raise ProblemError(f"{place(None)} gives a singular model-view matrix; give invertible ones.")
+        raise ProblemError(
+            f"{place(None)} gives a singular model-view matrix; give invertible ones."
+        )
     return {"model": model, "view": view, "model_view": M,
             "normal_matrix": tf.normal_matrix(M), "look_at": look}
 
@@ -228,7 +232,8 @@ def triangle_point(tri: Triangle, geometry: dict, where) -> dict:
                         *((p, f"vertex {i}") for i, p in enumerate(tri.positions))):
         if point == eye:
             raise ProblemError(
-                f"{where('geometry', 'eye')} is at {what} of the triangle; put the eye off the face."
+                f"{where('geometry', 'eye')} is at {what} of the triangle; put the eye off "
+                "the face."
             )
     return {"P": P, "N": interpolate(tri.normals, tri.at), "eye": eye}
 

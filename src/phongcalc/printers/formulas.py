@@ -160,6 +160,22 @@ FORMULAS.update({
                         r"I' = \min(1, I_a k_a + \sum_L (\text{diffuse}' + \text{specular}'))"),
                lambda s, latex: (r"\min(1, " if latex else "min(1, ")
                + " + ".join("{" + a.name + "}" for a in s.args) + ")"),
+    "face_normal": (constant("N_face = ±(p1 − p0) × (p2 − p0), on the side of Σ nᵢ",
+                             r"N_{face} = \pm (p_1 - p_0) \times (p_2 - p_0)"),
+                    constant("±({p1} − {p0}) × ({p2} − {p0}), Σ nᵢ = {n_sum}",
+                             r"\pm ({p1} - {p0}) \times ({p2} - {p0}), \ \sum n_i = {n_sum}")),
+    "centroid": (constant("P = (p0 + p1 + p2) / 3", r"P = (p_0 + p_1 + p_2) / 3"),
+                 constant("({p0} + {p1} + {p2}) / 3")),
+    "P_interp": (constant("P = w0·p0 + w1·p1 + w2·p2", r"P = w_0 p_0 + w_1 p_1 + w_2 p_2"),
+                 constant("{w0}·{p0} + {w1}·{p1} + {w2}·{p2}",
+                          r"{w0} {p0} + {w1} {p1} + {w2} {p2}")),
+    "N_interp": (constant("N = w0·n0 + w1·n1 + w2·n2", r"N = w_0 n_0 + w_1 n_1 + w_2 n_2"),
+                 constant("{w0}·{n0} + {w1}·{n1} + {w2}·{n2}",
+                          r"{w0} {n0} + {w1} {n1} + {w2} {n2}")),
+    "gouraud": (constant("I = w0·I0 + w1·I1 + w2·I2 (unclamped)",
+                         r"I = w_0 I_0 + w_1 I_1 + w_2 I_2"),
+                constant("{w0}·{I0} + {w1}·{I1} + {w2}·{I2}",
+                         r"{w0} {I0} + {w1} {I1} + {w2} {I2}")),
 })
 
 

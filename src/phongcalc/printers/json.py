@@ -14,6 +14,7 @@ from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import json_text
 from phongcalc.printers.formulas import formula, inputs
 from phongcalc.printers.homework import HomeworkJson
+from phongcalc.printers.pipeline import PipelineJson, transform_object
 from phongcalc.printers.tables import TablesJson
 
 LIGHT_KEYS = (
@@ -97,7 +98,7 @@ def pixel_object(px, model: str) -> dict:
     }
 
 
-class JsonPrinter(Printer, HomeworkJson, TablesJson):
+class JsonPrinter(Printer, HomeworkJson, TablesJson, PipelineJson):
     """The json printer: one ``_print_<Record>`` method per record it prints."""
 
     format = "json"
@@ -183,6 +184,8 @@ class JsonPrinter(Printer, HomeworkJson, TablesJson):
         if errors:
             obj["errors"] = errors
         obj["warnings"] = list(out.warnings)
+        if (transform := transform_object(out)) is not None:  # [transform]: eye space
+            obj["transform"] = transform
         obj["steps"] = [step_object(s) for s in out.steps]
         return obj
 

@@ -16,6 +16,7 @@ from phongcalc.printers.formulas import formula, inputs
 from phongcalc.printers.handout import handout_digits, in_digits, out_point, scene_lines
 from phongcalc.printers.homework import HomeworkLatex
 from phongcalc.printers.numbers import g4, triple_text
+from phongcalc.printers.pipeline import PipelineLatex
 from phongcalc.printers.shown import to_digits, value_latex
 
 PREAMBLE = (
@@ -105,7 +106,7 @@ def display(rows: list[str]) -> str:
     return "$$\\begin{aligned}\n" + " \\\\\n".join(rows) + "\n\\end{aligned}$$"
 
 
-class LatexPrinter(Printer, HomeworkLatex):
+class LatexPrinter(Printer, HomeworkLatex, PipelineLatex):
     """The latex printer: one ``_print_<Record>`` method per record it prints.
 
     Settings: ``fragment=True`` for one display-math block (Jupyter), ``figures`` for the

@@ -13,6 +13,7 @@ from phongcalc.printers.formulas import formula, inputs
 from phongcalc.printers.handout import handout_digits, in_digits, out_point, scene_lines
 from phongcalc.printers.homework import HomeworkMarkdown
 from phongcalc.printers.numbers import g4, triple_text
+from phongcalc.printers.pipeline import PipelineMarkdown
 from phongcalc.printers.shown import hexcode, relation, to_digits, value_latex
 from phongcalc.printers.tables import TablesMarkdown
 
@@ -37,7 +38,7 @@ def picture_meta(p, precision: str) -> str:
     return " · ".join(meta + [f"model: {p.model}", f"precision: {precision}"])
 
 
-class MarkdownPrinter(Printer, HomeworkMarkdown, TablesMarkdown):
+class MarkdownPrinter(Printer, HomeworkMarkdown, TablesMarkdown, PipelineMarkdown):
     """The markdown printer: one ``_print_<Record>`` method per record it prints."""
 
     format = "markdown"

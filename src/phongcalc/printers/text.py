@@ -24,6 +24,7 @@ from phongcalc.printers.numbers import (
     triple_equals,
     triple_text,
 )
+from phongcalc.printers.pipeline import PipelineText
 from phongcalc.printers.shown import relation
 from phongcalc.printers.tables import TablesText
 
@@ -177,7 +178,7 @@ def pixel_text(model: str, px) -> str:
     )
 
 
-class TextPrinter(Printer, HomeworkText, TablesText):
+class TextPrinter(Printer, HomeworkText, TablesText, PipelineText):
     """The text printer: one ``_print_<Record>`` method per record it prints.
 
     Settings: ``terminal=True`` for a rich renderable, else plain text ``width`` columns wide.
