@@ -387,3 +387,158 @@ def _shade(s: Scene) -> Values:
     out["I_unclamped"] = [out["ambient"][c] + diffuse_sum[c] + specular_sum[c] for c in range(3)]
     out["I"] = [min(max(x, mp.mpf(0)), mp.mpf(1)) for x in out["I_unclamped"]]
     return out
+
+
+# Eye space and a triangle's three shading modes --------------------------------------------------
+# Read from the file's own TOML; every matrix exact (Fractions), inverted by Gauss–Jordan (not the
+# cofactors phongcalc uses), then lit by :func:`shade` above.
+def matrix(rows) -> tuple:
+    return tuple(tuple(exact(x) for x in row) for row in rows)
+
+
+def mat_mul(A, B) -> tuple:
+    return tuple(tuple(sum(A[i][k] * B[k][j] for k in range(len(B))) for j in range(len(B[0])))
+                 for i in range(len(A)))
+
+
+def inverse(A) -> tuple:
+    """A⁻¹ by Gauss–Jordan elimination, exactly."""
+    n = len(A)
+    rows = [list(A[i]) + [Fraction(int(i == j)) for j in range(n)] for i in range(n)]
+    for c in range(n):
+        pivot = next(r for r in range(c, n) if rows[r][c] != 0)
+        rows[c], rows[pivot] = rows[pivot], rows[c]
+        rows[c] = [x / rows[c][c] for x in rows[c]]
+        for r in range(n):
+            if r != c and rows[r][c] != 0:
+                rows[r] = [x - rows[r][c] * y for x, y in zip(rows[r], rows[c], strict=True)]
+    return tuple(tuple(row[n:]) for row in rows)
+
+
+def transposed(A) -> tuple:
+    return tuple(zip(*A, strict=True))
+
+
+def linear(A, v) -> Triple:
+    return tuple(sum(A[i][k] * v[k] for k in range(3)) for i in range(3))
+
+
+def affine(A, p) -> Triple:
+    return tuple(sum(A[i][k] * p[k] for k in range(3)) + A[i][3] for i in range(3))
+
+
+def rational_root(q: Fraction) -> Fraction:
+    """√q, which must be rational (the look_at cameras the tests use)."""
+    root = mp.sqrt(mpf(q))
+    guess = Fraction(mp.nstr(root, 40, strip_zeros=False)).limit_denominator(10**12)
+    assert guess * guess == q, q
+    return guess
+
+
+def look_at_matrix(eye, target, up) -> tuple:
+    """gluLookAt's view matrix: rows s, u, −f and the eye moved to the origin."""
+    f = sub(target, eye)
+    f = tuple(x / rational_root(exact_dot(f, f)) for x in f)
+    s = (f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0])
+    s = tuple(x / rational_root(exact_dot(s, s)) for x in s)
+    u = (s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2], s[0] * f[1] - s[1] * f[0])
+    rows = [(*a, -exact_dot(a, eye)) for a in (s, u, tuple(-x for x in f))]
+    return (*rows, (Fraction(0), Fraction(0), Fraction(0), Fraction(1)))
+
+
+@dataclass(frozen=True)
+class EyeSpace:
+    """The way to eye space, and the scene lit there."""
+
+    model_view: tuple
+    normal_matrix: tuple
+    P: Triple
+    N: Triple
+    V: Triple
+    lights: tuple
+    scene: Scene
+    N_by_model_view: Triple
+
+
+def eye_space(data: Mapping) -> EyeSpace:
+    """A TOML mapping with [transform]: P and N in object space, lights in world space."""
+    t, g = data["transform"], data["geometry"]
+    model = matrix(t.get("model", [[int(i == j) for j in range(4)] for i in range(4)]))
+    if "view" in t:
+        view = matrix(t["view"])
+    else:
+        look = t["look_at"]
+        view = look_at_matrix(*(vector(look[k]) for k in ("eye", "target", "up")))
+    M = mat_mul(view, model)
+    M3 = tuple(row[:3] for row in M[:3])
+    normal = transposed(inverse(M3))
+    P, N = affine(M, vector(g["P"])), linear(normal, vector(g["N"]))
+    lamps = []
+    for light in data.get("lights", []):
+        lamp = lamp_of(light)
+        lamps.append(replace(
+            lamp,
+            L=None if lamp.L is None else linear(view, lamp.L),
+            position=None if lamp.position is None else affine(view, lamp.position),
+            spot_direction=None if lamp.spot_direction is None
+            else linear(view, lamp.spot_direction),
+        ))
+    base = from_mapping(data, N=N, P=P, V=tuple(-x for x in P), lights=tuple(lamps))
+    return EyeSpace(M, normal, P, N, base.V, tuple(lamps), base, linear(M3, vector(g["N"])))
+
+
+def from_mapping(data: Mapping, **geometry) -> Scene:
+    """A scene from a TOML mapping's material, with the geometry given here."""
+    problem, material = data["problem"], data["material"]
+    fields = {"lights": tuple(lamp_of(light) for light in data.get("lights", []))} | geometry
+    return Scene(
+        I_a=colour(data["ambient"]["I_a"]),
+        **{k: colour(material[k]) for k in ("k_a", "k_d", "k_s")},
+        n=exact(material["n"]),
+        model=problem.get("model", "phong"),
+        gate=problem.get("gate_specular", True),
+        **fields,
+    )
+
+
+def triangle_modes(data: Mapping) -> dict:
+    """{mode: (I_unclamped, I)} of a [triangle] mapping: flat (the face normal turned to Σ nᵢ,
+    lit at the centroid), gouraud (Σ wᵢ·I_unclamped at the vertices, then the clamp), phong
+    (P and N interpolated, N renormalized by the model) and opengl (Σ wᵢ·clamp(Iᵢ); its flat
+    face the last vertex's clamped colour, as ``opengl_flat``)."""
+    tri, eye = data["triangle"], vector(data["geometry"]["eye"])
+    ps = [vector(p) for p in tri["positions"]]
+    ns = [vector(n) for n in tri["normals"]]
+    w = [exact(x) for x in tri["at"]]
+
+    def lit(P, N):
+        return shade(from_mapping(data, N=N, P=P, V=sub(eye, P)))
+
+    def mix(vs, weights):
+        return tuple(sum(wi * v[c] for wi, v in zip(weights, vs, strict=True)) for c in range(3))
+
+    u, v = sub(ps[1], ps[0]), sub(ps[2], ps[0])
+    face = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+    if exact_dot(face, mix(ns, [1, 1, 1])) < 0:
+        face = tuple(-x for x in face)
+    third = [Fraction(1, 3)] * 3
+    flat = lit(mix(ps, third), face)
+    vertices = [lit(p, n) for p, n in zip(ps, ns, strict=True)]
+    clamp = lambda c: tuple(min(mp.mpf(1), max(mp.mpf(0), x)) for x in c)  # noqa: E731
+    g = tuple(mp.fsum(wi * vx.I_unclamped[c] for wi, vx in zip(w, vertices, strict=True))
+              for c in range(3))
+    gl = tuple(mp.fsum(wi * vx.I[c] for wi, vx in zip(w, vertices, strict=True)) for c in range(3))
+    phong = lit(mix(ps, w), mix(ns, w))
+    return {
+        "flat": (flat.I_unclamped, flat.I),
+        "gouraud": (g, clamp(g)),
+        "phong": (phong.I_unclamped, phong.I),
+        "opengl": (gl, gl),
+        "opengl_flat": (vertices[2].I, vertices[2].I),
+        "vertex_colours": [vx.I_unclamped for vx in vertices],
+    }
+
+
+def read_mapping(path) -> dict:
+    """A problem file's TOML, numbers as Decimal (read here, not by phongcalc's loader)."""
+    return tomllib.loads(Path(path).read_text(encoding="utf-8-sig"), parse_float=Decimal)

@@ -18,8 +18,9 @@ import oracle
 from conftest import PROBLEMS
 from oracle import mp, mpf
 
-POINTS = [p for p in PROBLEMS if "[sweep]" not in p.read_text() and "[sphere]" not in
-          p.read_text()]
+POINTS = [p for p in PROBLEMS if not any(f"[{s}]" in p.read_text() for s in
+                                        ("sweep", "sphere", "transform", "triangle"))]
+PIPELINE = [p for p in PROBLEMS if "[transform]" in p.read_text() or "[triangle]" in p.read_text()]
 
 
 @pytest.mark.parametrize("path", POINTS, ids=lambda p: p.name)
@@ -109,3 +110,54 @@ def test_seeded_random_scenes_keep_the_formulas_invariants(seed):
         assert 0 <= light.spec_factor <= 1 + mpf(10) ** -50
         assert -1 - mpf(10) ** -50 <= light.N_dot_L <= 1 + mpf(10) ** -50
     assert all(0 <= x <= 1 for x in base.I)
+
+
+@pytest.mark.parametrize("path", PIPELINE, ids=lambda p: p.name)
+def test_the_oracle_replays_the_eye_space_and_triangle_files_expected_answers(path):
+    """Eye space (its own Gauss–Jordan normal matrix) and the triangle's modes (the one
+    [expected] is about: Phong shading's for all) against each file's [expected]."""
+    data = oracle.read_mapping(path)
+    expected = data["expected"]
+    if "transform" in data:
+        truth = oracle.shade(oracle.eye_space(data).scene)
+        got = {"I": truth.I, "I_unclamped": truth.I_unclamped}
+    else:
+        mode = data["triangle"].get("shading", "all")
+        unclamped, clamped = oracle.triangle_modes(data)["phong" if mode == "all" else mode]
+        got = {"I": clamped, "I_unclamped": unclamped}
+    for key in ("I", "I_unclamped"):
+        if key in expected:
+            for g, w in zip(got[key], expected[key], strict=True):
+                assert abs(g - mpf(str(w))) <= mpf(str(expected["tolerance"])), (key, g, w)
+
+
+def test_point_p_from_a_camera_is_question_8_in_eye_space():
+    """gluLookAt by hand: camera at (11, 2, 3) looking at (1, 2, 3), up +y: rows s = (0, 0, −1),
+    u = (0, 1, 0), −f = (1, 0, 0); the world normal (2, 0, 2) becomes (−2, 0, 2)."""
+    e = oracle.eye_space(oracle.read_mapping("problems/e02-point-p-from-camera.toml"))
+    assert e.N == (-2, 0, 2) and e.V == (0, 0, 10) and e.lights[0].L == (-10, 0, 0)
+    truth = oracle.shade(e.scene)
+    assert abs(truth.I_unclamped[0] - (mpf("0.62") + 3 * mp.sqrt(2) / 10)) < mpf(10) ** -55
+
+
+def test_the_normal_matrix_of_a_scale_is_its_reciprocal():
+    """diag(2, 1, 1): the inverse transpose is diag(1/2, 1, 1); M·N is the mistake."""
+    e = oracle.eye_space(oracle.read_mapping("problems/e01-scaled-sphere-normal-matrix.toml"))
+    assert e.normal_matrix[0][0] == Fraction(1, 2) and e.N == (1, 2, 1)
+    assert e.N_by_model_view == (4, 2, 1)
+
+
+def test_a_triangle_of_equal_normals_gives_flat_equal_to_phong_at_the_centroid():
+    """Known case: equal vertex normals along the face normal, a directional light and V the
+    same everywhere (a far eye is not needed: diffuse only): every mode is one colour."""
+    data = {"problem": {"title": "t"}, "ambient": {"I_a": "0.1"},
+            "material": {"k_a": "1", "k_d": "0.5", "k_s": "0", "n": "1"},
+            "lights": [{"I_L": "1", "L": ["1", "2", "2"]}],
+            "triangle": {"positions": [["0", "0", "0"], ["1", "0", "0"], ["0", "1", "0"]],
+                         "normals": [["0", "0", "3"]] * 3,
+                         "at": ["1/3", "1/3", "1/3"]},
+            "geometry": {"eye": ["0", "0", "5"]}}
+    modes = oracle.triangle_modes(data)
+    want = mpf("0.1") + mpf("0.5") * 2 / 3
+    for mode in ("flat", "gouraud", "phong", "opengl"):
+        assert all(abs(x - want) < mpf(10) ** -50 for x in modes[mode][0]), mode
