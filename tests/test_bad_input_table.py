@@ -56,6 +56,8 @@ def point_p_bytes(how):
     return POINT_P_TEXT.encode(how) if how != "nul" else POINT_P_TEXT.encode() + b"\x00"
 
 
+E02 = "problems/e02-point-p-from-camera.toml"
+T02 = "problems/t02-flat-black-phong-lit.toml"
 EVAL = ("eval", "--I-a", "0.2", "--k-a", "1", "--k-d", "0.6", "--k-s", "0.4", "--n", "10")
 EVAL_N = (*EVAL, "--N", "0,0,1")
 EYE_AT_P = ("eval", "--I-a", "0.2", "--k-a", "0.6", "--k-d", "0.6", "--k-s", "0.5", "--n", "50",
@@ -342,6 +344,54 @@ TABLE = [
                                                         name="wrong.toml"),
                                           File("broken.toml", "[problem]\n")),
          ("{1}",), quiet_stdout=False),
+    # Eye space ([transform]) and a triangle ([triangle]): each bad value names its key and fix.
+    *[Case(f"transform {name}", ("solve", Edit(E02, ((old, new),))), (f"{{0}}: {line}",))
+      for name, old, new, line in [
+        ("singular model", "[0, 0, 1, 3], [0, 0, 0, 1]]", "[0, 0, 0, 3], [0, 0, 0, 1]]",
+         '[transform] "model" is singular (its upper 3×3 has determinant 0), so no normal '
+         "matrix exists; give an invertible matrix."),
+        ("not 4x4", "model = [[1, 0, 0, 1], ", "model = [",
+         '[transform] "model" is a list of 3; give a 4×4 matrix'),
+        ("projective", "[0, 0, 1, 3], [0, 0, 0, 1]]", "[0, 0, 1, 3], [0, 0, 1, 1]]",
+         '[transform] "model"[3] is not [0, 0, 0, 1]; give an affine matrix'),
+        ("irrational look_at", "eye = [11, 2, 3]", "eye = [11, 3, 3]",
+         '[transform] "look_at" gives a camera whose axes have irrational lengths'),
+        ("up along the view", "up = [0, 1, 0]", "up = [1, 0, 0]",
+         '[transform] "look_at".up is parallel to target − eye; give an up direction'),
+        ("view and look_at", "look_at =", 'view = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], '
+         '[0, 0, 0, 1]]\nlook_at =',
+         '[transform] needs exactly one of "view" and "look_at"; keep one.'),
+        ("with an eye", "N = [2, 0, 2]", "N = [2, 0, 2]\neye = [0, 0, 1]",
+         '[geometry] "eye" is not used with [transform]'),
+        ("zero normal", "N = [2, 0, 2]", "N = [0, 0, 0]",
+         '[geometry] "N" has zero length; give a nonzero surface normal.'),
+        ("unknown key", "look_at =", "lookat =", '[transform] unknown key "lookat"'),
+      ]],
+    *[Case(f"triangle {name}", ("solve", Edit(T02, ((old, new),))), (f"{{0}}: {line}",))
+      for name, old, new, line in [
+        ("weights not summing to 1", "at = [0.25, 0.25, 0.5]", "at = [0.25, 0.25, 0.4]",
+         '[triangle] "at" sums to 0.9, not 1; give barycentric weights that sum to 1 exactly.'),
+        ("negative weight", "at = [0.25, 0.25, 0.5]", "at = [-0.25, 0.75, 0.5]",
+         '[triangle] "at" has a negative weight'),
+        ("degenerate", "[0, 4, 0]]", "[8, 0, 0]]",
+         '[triangle] "positions" lie on one line (a degenerate triangle)'),
+        ("zero normal", "[4, 1, 1]", "[0, 0, 0]",
+         '[triangle] "normals"[1] has zero length; give a nonzero vertex normal.'),
+        ("unknown shading", "at = [0.25, 0.25, 0.5]", 'at = [0.25, 0.25, 0.5]\nshading = "smooth"',
+         '[triangle] "shading" is the string "smooth"; choose one of "all", "flat", "gouraud", '
+         '"phong".'),
+        ("two positions", "positions = [[0, 0, 0], ", "positions = [",
+         '[triangle] "positions" is a list of 2; give three vertex positions'),
+        ("normals in the face", "[4, -1, 1]]", "[-8, 0, -2]]",
+         '[triangle] "normals" sum to a vector in the face\'s plane'),
+        ("with N", "eye = [1, 1, 6]", "eye = [1, 1, 6]\nN = [0, 0, 1]",
+         '[geometry] "N" is not used by a triangle'),
+        ("eye at a vertex", "eye = [1, 1, 6]", "eye = [4, 0, 0]",
+         '[geometry] "eye" is at vertex 1 of the triangle; put the eye off the face.'),
+        ("with a transform", "[geometry]", "[transform]\nview = [[1, 0, 0, 0], [0, 1, 0, 0], "
+         "[0, 0, 1, 0], [0, 0, 0, 1]]\n\n[geometry]",
+         "[triangle] and [transform] together"),
+      ]],
 ]
 
 

@@ -405,3 +405,18 @@ def test_spot_and_attenuation_appear_in_the_terms_they_scale():
     # I_L·k_d·1·(1/2)·1 = 0.3: the step's value is the product of what it shows.
     assert by_key["diffuse"].value.exact == "[3/10, 3/10, 3/10]"
     assert by_key["diffuse"].inputs == "[1, 1, 1] ⊙ [0.6, 0.6, 0.6] · max(0, 1) · 1/2 · 1"
+
+
+# A triangle's derivations (flat, the Gouraud vertices and interpolation, Phong shading) ------
+TRIANGLES = [p for p in PROBLEMS if "[triangle]" in p.read_text(encoding="utf-8")]
+
+
+@pytest.mark.parametrize("path", TRIANGLES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("precision", ["exact", "float64"])
+def test_triangle_derivations_add_up(path, precision):
+    from phongcalc.explain.triangle import solve_triangle
+
+    answer = solve_triangle(load_problem(path), precision)
+    for label, d in answer.derivations():
+        assert assert_adds_up(d, f"{path.name}: {label}") >= 2
+        assert_shown_everywhere(d, f"{path.name}: {label}")
