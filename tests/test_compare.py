@@ -212,3 +212,28 @@ def test_aligned_columns_are_as_wide_as_their_widest_cell():
             for r in rows
         ]
         assert aligned(rows) == want, rows
+
+
+def test_a_triangle_gets_opengls_row_clamped_per_vertex_then_interpolated():
+    """OpenGL's fixed function: Σ wᵢ·clamp(Iᵢ), against the oracle's vertices; its flat face is
+    the last vertex's colour. Vertex 0 faces a light of intensity 2 (its colour clips at 1.6),
+    the others lean away: clamping first gives (1 + 2·0.159…)/3, not (1.6 + 2·0.159…)/3."""
+    import oracle
+    from phongcalc.answers.compare import compare
+    from phongcalc.input.toml import Where, problem_from_mapping
+
+    data = {"problem": {"title": "one bright vertex"}, "ambient": {"I_a": 0},
+            "material": {"k_a": 1, "k_d": Fraction(4, 5), "k_s": 0, "n": 1},
+            "lights": [{"I_L": 2, "L": [0, 0, 1]}],
+            "triangle": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+                         "normals": [[0, 0, 1], [10, 0, 1], [0, 10, 1]],
+                         "at": [Fraction(1, 3)] * 3},
+            "geometry": {"eye": [0, 0, 4]}}
+    truth = oracle.triangle_modes(data)
+    row = compare(problem_from_mapping(data, Where("<one bright vertex>")))[-1]
+    assert row.name == "OpenGL fixed function, triangle"
+    for got, want in zip(row.shown, truth["opengl"][1], strict=True):
+        assert abs(got - float(want)) < 1e-14
+    assert row.shown[0] < float(truth["gouraud"][1][0]) - 0.1  # the clamp order shows
+    assert "[0.1592, 0.1592, 0.1592]" in row.notes[1]  # the last vertex: 2·0.8·1/√101
+    assert abs(float(truth["opengl_flat"][1][0]) - 1.6 / 101 ** 0.5) < 1e-15

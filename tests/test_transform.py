@@ -81,7 +81,8 @@ def text(M):
 def random_transform_scene(seed: int) -> dict:
     rng = random.Random(seed)
     R = cayley(rng)
-    S = tf.upper3(tf.scale(*(Fraction(rng.choice([1, 2, 3, -1, Fraction(1, 2)])) for _ in range(3))))
+    factors = (Fraction(rng.choice([1, 2, 3, -1, Fraction(1, 2)])) for _ in range(3))
+    S = tf.upper3(tf.scale(*factors))
     if seed % 4 == 0:  # a mirror: negative determinant
         S = tuple(tuple(-x if i == 0 else x for x in row) for i, row in enumerate(S))
     model = four(tf.matmul(R, S), tuple(rng.randint(-2, 2) for _ in range(3)))

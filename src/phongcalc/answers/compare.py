@@ -249,10 +249,42 @@ def compare(problem: Problem) -> list[Convention]:
     >>> [round(r.I_unclamped[0], 4) for r in rows]  # lecture Q8: 0.62 + 3√2/10 ≈ 1.0443
     [1.0443, 1.0443, 1.0443, 1.0443, 0.9082]
     """
-    return [
+    rows = [
         lecture_phong(problem),
         blinn_phong_4n(problem),
         opengl(problem, local_viewer=False),
         opengl(problem, local_viewer=True),
         threejs_phong(problem),
     ]
+    if problem.triangle is not None:  # a triangle: how OpenGL interpolates its vertices
+        rows.append(opengl_triangle(problem))
+    return rows
+
+
+def opengl_triangle(problem: Problem) -> Convention:
+    """OpenGL's fixed function on a triangle (OpenGL 2.1 §2.14, §2.19): each vertex lit by the
+    problem's model and its colour clamped to [0, 1] *before* it is interpolated, Σ wᵢ·clamp(Iᵢ)
+    (phongcalc's Gouraud interpolates the unclamped colours, then clamps); with
+    ``glShadeModel(GL_FLAT)`` the face takes its provoking vertex's colour, the last one."""
+    from phongcalc.model.triangle import interpolate_colours, shade_vertices
+    from phongcalc.printers.numbers import triple_text
+
+    shadings = shade_vertices(problem, "float64")
+    ar, w = shadings[0].arith, problem.triangle.at
+    terms = [interpolate_colours(ar, [getattr(s, key) for s in shadings], w)
+             for key in ("ambient", "diffuse", "specular")]
+    smooth = triple(interpolate_colours(ar, [s.I for s in shadings], w))
+    gouraud = interpolate_colours(ar, [s.I_unclamped for s in shadings], w)
+    return Convention(
+        "OpenGL fixed function, triangle",
+        "Σ wᵢ·clamp(Iᵢ) (each vertex clamped, then interpolated); flat: clamp(I₂)",
+        "OpenGL 2.1 §2.14 and §2.19 (the provoking vertex is the last)",
+        *(triple(t) for t in terms),
+        smooth,
+        smooth,
+        ("the vertices' colours clamped, then interpolated at the weights; phongcalc's Gouraud "
+         "interpolates them unclamped and clamps after: "
+         + triple_text(triple(ar.color_clamp(gouraud))),
+         f"glShadeModel(GL_FLAT): the face is its provoking (last) vertex's colour, "
+         f"{triple_text(triple(shadings[2].I))}"),
+    )
