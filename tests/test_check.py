@@ -9,6 +9,7 @@ import csv
 import io
 import json
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -63,12 +64,17 @@ def recognised(path):
 
 
 # The catalogue ------------------------------------------------------------------------------
+# Mistakes of eye space and of a triangle's modes: they cannot happen at a plain point.
+PIPELINE = {"normal_by_model_view", "normal_not_renormalised", "gouraud_for_phong",
+            "phong_for_gouraud"}
+
+
 def test_every_mistake_that_changes_point_p_is_recognised():
     found = recognised(POINT_P)
     assert all(found.values()), found
     # Point P cannot show these: L and V lie along an axis (so the largest component is the
     # length), both dot products are positive, R̂·V̂ = 1 = N̂·Ĥ, and no term exceeds 1.
-    unchanged = {m.name for m in CATALOGUE} - set(found)
+    unchanged = {m.name for m in CATALOGUE} - set(found) - PIPELINE
     assert unchanged == {
         "wrong_length_L", "wrong_length_V", "no_max0", "gate_toggled", "model_swapped",
         "exponent_dropped", "clamp_terms", "N_dot_L_rounded_2",
@@ -77,7 +83,7 @@ def test_every_mistake_that_changes_point_p_is_recognised():
 
 def test_every_mistake_changes_and_is_recognised_on_the_two_light_scene():
     found = recognised(TWO_LIGHTS)
-    assert set(found) == {m.name for m in CATALOGUE}
+    assert set(found) == {m.name for m in CATALOGUE} - PIPELINE
     assert all(found.values()), found
 
 
@@ -471,3 +477,41 @@ def test_check_verdict_and_class_report_print_through_the_printers(tmp_path):
         assert out.read_text(encoding="utf-8") == printer_for(format).doprint(report)
     for record in (verdict, report):
         assert not any(hasattr(record, name) for name in ("print", "show", "text", "to_json"))
+
+
+# The shader pipeline's mistakes: each named where its numbers are given --------------------
+def mistakes_named(path, *args):
+    result = run("check", path, *args, "--format", "json")
+    assert result.exit_code == 1, result.output
+    return {m["name"] for m in json.loads(result.stdout)["mistakes"]}
+
+
+def test_a_normal_carried_by_the_model_view_matrix_is_named():
+    """The stretched sphere with N = M·N = (4, 2, 1): N̂·L̂ = 2/√21, the oracle's colour."""
+    truth = oracle.eye_space(oracle.read_mapping("problems/e01-scaled-sphere-normal-matrix.toml"))
+    wrong = oracle.shade(oracle.replace(truth.scene, N=truth.N_by_model_view)).I
+    answer = ",".join(str(round(float(x), 4)) for x in wrong)
+    assert "normal_by_model_view" in mistakes_named(
+        "problems/e01-scaled-sphere-normal-matrix.toml", "--answer", answer)
+
+
+def test_gouraud_for_phong_and_an_unnormalised_normal_are_named():
+    """t01: Gouraud's colour for Phong shading's; and the interpolated N = (0, 0, 4) used at its
+    length, which makes N·L̂ = 4 (L̂ = (0, 0, 1) from the origin to the light)."""
+    modes = oracle.triangle_modes(oracle.read_mapping("problems/t01-gouraud-misses-highlight.toml"))
+    gouraud = ",".join(str(round(float(x), 4)) for x in modes["gouraud"][1])
+    assert "gouraud_for_phong" in mistakes_named(
+        "problems/t01-gouraud-misses-highlight.toml", "--answer", gouraud)
+    assert "normal_not_renormalised" in mistakes_named(
+        "problems/t01-gouraud-misses-highlight.toml", "--N-dot-L", "4")
+
+
+def test_phong_for_gouraud_is_named_where_gouraud_is_asked(tmp_path):
+    text = Path("problems/t01-gouraud-misses-highlight.toml").read_text(encoding="utf-8")
+    text = text.replace('shading = "all"', 'shading = "gouraud"')
+    text = text.split("[expected]")[0]
+    path = scene(tmp_path, "gouraud-asked", text)
+    modes = oracle.triangle_modes(oracle.read_mapping(path))
+    right = ",".join(str(round(float(x), 4)) for x in modes["gouraud"][1])
+    assert run("check", path, "--answer", right).exit_code == 0
+    assert "phong_for_gouraud" in mistakes_named(path, "--answer", "1,0.8,0.8")

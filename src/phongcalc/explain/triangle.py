@@ -247,3 +247,25 @@ def compare_modes(a: TriangleAnswer) -> tuple[str, ...]:
                    f"only by how the normal and V vary over the face ({spec} and N̂·L̂ change "
                    "smoothly).")
     return tuple(out)
+
+
+# What ``phongcalc check`` compares a triangle's answer with -----------------------------------
+def mode_answer(problem: Problem, mode: str, precision: str = "float64") -> Derivation:
+    """The derivation of one mode, for checking: flat's and Phong shading's as derived;
+    Gouraud's interpolation with its sum also under the key ``I_unclamped`` (the key a
+    student's ``--unclamped`` answer is looked up by)."""
+    if mode == "flat":
+        return flat_derivation(problem, precision)
+    if mode == "phong":
+        return phong_derivation(problem, precision)
+    _, d = gouraud_derivations(problem, precision)
+    total = next(s for s in d.steps if s.key == "gouraud")
+    return replace(d, steps=d.steps + (replace(total, key="I_unclamped"),))
+
+
+def checked_answer(problem: Problem, precision: str = "exact") -> Derivation:
+    """The mode a triangle's answer is checked against (the one asked; Phong shading's for
+    ``all``)."""
+    mode = tm.checked_mode(problem)
+    d = mode_answer(problem, mode, precision)
+    return replace(d, title=f"{problem.title} ({LABELS[mode]})")

@@ -192,6 +192,10 @@ def reference_derivation(problem: Problem, precision: str = "exact") -> Derivati
                 f"{problem.path}: [{section}] problems cannot be checked (their answer is not "
                 "one point's); give a one-point problem file."
             )
+    if problem.triangle is not None:  # the mode asked (Phong shading's for all)
+        from phongcalc.explain.triangle import checked_answer
+
+        return checked_answer(problem, precision)
     from phongcalc.explain.steps import derive
     from phongcalc.model.engine import shade
 

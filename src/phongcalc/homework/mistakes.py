@@ -37,6 +37,7 @@ class Mistake:
     explanation: str
     variation: Variation = MODEL
     transform: Transform | None = None
+    answer: Callable[[Problem], object] | None = None  # the mistake's derivation, made whole
 
     def apply(self, problem: Problem) -> Problem | None:
         return problem if self.transform is None else self.transform(problem)
@@ -222,7 +223,81 @@ def catalogue() -> tuple[Mistake, ...]:
             Variation(round_N_dot_L=2),
         ),
     ]
+    entries += pipeline_mistakes()
     return tuple(entries)
+
+
+# The shader pipeline's mistakes: eye space and a triangle's shading modes --------------------
+def normal_by_model_view(problem: Problem) -> Problem | None:
+    """N carried by M₃ₓ₃ itself, not its inverse transpose (where the two differ)."""
+    from phongcalc.model import transform as tf
+
+    t = problem.transform
+    if t is None or tf.is_similarity(t.model_view):
+        return None
+    return replace(problem, N=tf.apply_vector(tf.upper3(t.model_view), t.N), transform=None)
+
+
+def asked(mode: str) -> Transform:
+    """The problem, where its triangle's answer is ``mode``'s (None elsewhere)."""
+
+    def transform(problem: Problem) -> Problem | None:
+        from phongcalc.model.triangle import checked_mode
+
+        if problem.triangle is None or checked_mode(problem) != mode:
+            return None
+        return problem
+
+    return transform
+
+
+def other_mode(asked_mode: str, given: str):
+    """The answer of the mode ``given`` where ``asked_mode`` was asked."""
+
+    def answer(problem: Problem):
+        if asked(asked_mode)(problem) is None:
+            return None
+        from phongcalc.explain.triangle import mode_answer
+
+        return mode_answer(problem, given)
+
+    return answer
+
+
+def pipeline_mistakes() -> list[Mistake]:
+    return [
+        Mistake(
+            "normal_by_model_view",
+            "N was carried to eye space by the model-view matrix M itself; under a non-uniform "
+            "scale that tilts it off the surface's perpendicular: normals take the normal "
+            "matrix (M₃ₓ₃⁻¹)ᵀ.",
+            transform=normal_by_model_view,
+        ),
+        Mistake(
+            "normal_not_renormalised",
+            "Phong shading used the interpolated normal Σ wᵢnᵢ as it is: interpolation shortens "
+            "it (and the vertex normals need not be of unit length), so it must be normalized "
+            "again at the point.",
+            Variation(unnormalized=frozenset({"N"})),
+            asked("phong"),
+        ),
+        Mistake(
+            "gouraud_for_phong",
+            "Gouraud shading's answer was given for Phong shading: the colours were computed at "
+            "the vertices and interpolated, where Phong shading interpolates the normal and "
+            "lights the point itself (a highlight inside the face is lost).",
+            transform=asked("phong"),
+            answer=other_mode("phong", "gouraud"),
+        ),
+        Mistake(
+            "phong_for_gouraud",
+            "Phong shading's answer was given for Gouraud shading: the normal was interpolated "
+            "and the point lit, where Gouraud shading lights the three vertices and "
+            "interpolates their colours.",
+            transform=asked("gouraud"),
+            answer=other_mode("gouraud", "phong"),
+        ),
+    ]
 
 
 CATALOGUE = catalogue()
@@ -252,6 +327,14 @@ def evaluate(problem: Problem, mistakes=CATALOGUE, precision="float64"):
 
     out = []
     for mistake in mistakes:
+        if mistake.answer is not None:  # a whole other answer (a triangle's other mode)
+            try:
+                whole = mistake.answer(problem)
+            except PhongError:
+                whole = None
+            if whole is not None:
+                out.append((mistake, whole))
+            continue
         shading = shade_mistake(problem, mistake, precision)
         if shading is not None:
             out.append((mistake, derive(shading)))
