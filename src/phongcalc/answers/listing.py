@@ -52,8 +52,9 @@ def list_problems(folder: Path, bundled: bool = False) -> Listing:
             kind = "sweep" if problem.sweep is not None else (
                 "sphere" if problem.sphere is not None else "point"
             )
+            kind = "triangle" if problem.triangle is not None else kind  # a colour per mode
             colour = (
-                shade(problem, "float64").I if problem.is_point else None
+                shade(problem, "float64").I if problem.is_point and kind == "point" else None
             )
             want = problem.expected.I if problem.expected and problem.expected.I else None
             rows.append(
