@@ -202,7 +202,8 @@ def test_a_zero_view_direction_is_refused_even_without_lights(tmp_path):
          '[material] unknown key "shininess"; expected one of "k_a", "k_d", "k_s", "n".'),
         ("[ambient]", "[ambiant]\nI_a = 1\n[ambient]",
          'unknown section "[ambiant]"; expected one of "problem", "ambient", "material", '
-         '"lights", "geometry", "expected", "sweep", "sphere", "occluders".'),
+         '"lights", "geometry", "expected", "sweep", "sphere", "occluders", "transform", '
+         '"triangle".'),
         ("n = 50", "", '[material] is missing "n"; add it.'),
         ("I_L = [1, 1, 1]", "", '[[lights]][0] is missing "I_L"; add the light\'s colour.'),
         ("N = [-2, 0, 2]", "", '[geometry] is missing "N"; add the surface normal.'),
