@@ -105,7 +105,15 @@ def scene(seed: int) -> dict:
     return data
 
 
-POINT_PROBLEMS = [p for p in PROBLEMS if load(p).is_point]
+POINT_PROBLEMS = [p for p in PROBLEMS if load(p).is_point and load(p).triangle is None]
+TRIANGLES = [p for p in PROBLEMS if load(p).triangle is not None]
+
+
+@pytest.mark.parametrize("path", TRIANGLES, ids=lambda p: p.name)
+def test_triangle_files_print_as_sympy(path):
+    """A triangle's every mode, by the fast path and by sympy's: the same record, the same
+    output in every format (check's reference is the mode asked: tests/test_check.py)."""
+    assert_same(str(path))
 
 
 @pytest.mark.parametrize("path", POINT_PROBLEMS, ids=lambda p: p.name)

@@ -49,6 +49,10 @@ class TriangleAnswer(Printable):
         """The colour of the mode ``[expected]`` is checked against (Phong shading's for all)."""
         return self.mode(tm.checked_mode(self.problem)).I
 
+    def value(self, key: str, light: int | None = None):
+        """A value of the checked mode's derivation (as :meth:`Derivation.value`)."""
+        return self.mode(tm.checked_mode(self.problem)).value(key, light)
+
     def derivations(self):
         """(label, Derivation) in the order they are derived."""
         out = []

@@ -25,7 +25,7 @@ def bundled_problems() -> list[Path]:
     """The lecture's problem files that ship with phongcalc, sorted by name.
 
     >>> [p.name for p in bundled_problems()][:2]
-    ['hw-two-lights.toml', 'q03-darkest.toml']
+    ['e01-scaled-sphere-normal-matrix.toml', 'e02-point-p-from-camera.toml']
     """
     return sorted(package_folder("problems").glob("*.toml"))
 

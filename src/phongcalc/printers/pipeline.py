@@ -65,14 +65,13 @@ class PipelineText:
         from rich.console import Group
         from rich.text import Text
 
-        from phongcalc.printers.text import picture_head
-
         p = answer.problem
-        parts = picture_head(p, answer.precision)
-        parts[1] = Text(terminal("  ·  ".join([p.path] + ([p.source] if p.source else [])
-                                               + [f"model: {p.model}",
-                                                  f"precision: {answer.precision}"])),
-                        style="dim")
+        meta = [p.path] + ([p.source] if p.source else [])
+        meta += [f"model: {p.model}", f"precision: {answer.precision}"]
+        parts = [Text(terminal(p.title), style="bold underline"),
+                 Text(terminal("  ·  ".join(meta)), style="dim")]
+        if p.reading:
+            parts.append(Text(f"Reading: {terminal(p.reading)}", style="italic"))
         for message in answer.warnings:
             parts.append(Text(f"Warning: {terminal(message)}", style="yellow"))
         for label, d in answer.derivations():
