@@ -112,11 +112,13 @@ def test_random_triangles_in_float64_match_the_oracle(seed):
     assert_modes_match(answer, data, 1e-12)
 
 
-@pytest.mark.parametrize("seed", range(3))
-def test_random_triangles_exactly_match_the_oracle(seed):
-    data = random_triangle(seed, shading=("flat", "gouraud", "phong")[seed])
+# Seeds whose model is Phong's: exact without sympy (a Blinn-Phong seed takes sympy seconds).
+@pytest.mark.parametrize(("seed", "mode"), [(0, "flat"), (1, "gouraud"), (3, "phong"), (4, "all")])
+def test_random_triangles_exactly_match_the_oracle(seed, mode):
+    data = random_triangle(seed, shading=mode)
     answer = solve_triangle(loaded(data), "exact")
-    assert answer.modes == (data["triangle"]["shading"],)
+    assert answer.modes == ((mode,) if mode != "all" else ("flat", "gouraud", "phong"))
+    assert all(d.precision == "exact" for _, d in answer.derivations())
     assert_modes_match(answer, data, 1e-15)
 
 

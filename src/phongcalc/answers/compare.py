@@ -269,7 +269,7 @@ def opengl_triangle(problem: Problem) -> Convention:
     from phongcalc.model.triangle import interpolate_colours, shade_vertices
     from phongcalc.printers.numbers import triple_text
 
-    shadings = shade_vertices(problem, "float64")
+    shadings, _ = shade_vertices(problem, "float64")
     ar, w = shadings[0].arith, problem.triangle.at
     terms = [interpolate_colours(ar, [getattr(s, key) for s in shadings], w)
              for key in ("ambient", "diffuse", "specular")]

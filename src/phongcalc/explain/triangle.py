@@ -134,8 +134,8 @@ def gouraud_derivations(problem: Problem, precision: str):
     """The three vertex derivations, and the interpolation as a derivation of its own."""
     from phongcalc.model.engine import reference_shading
 
-    shadings = tm.shade_vertices(problem, precision)
-    refs, notes = [None] * 3, []
+    shadings, said = tm.shade_vertices(problem, precision)
+    refs, notes = [None] * 3, list(said)
     if precision != "exact":
         for i in range(3):
             refs[i], why = reference_shading(tm.vertex_problem(problem, i))

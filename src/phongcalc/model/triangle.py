@@ -99,27 +99,49 @@ def gouraud_of(shadings, w) -> Gouraud:
     return Gouraud(list(shadings), I_unclamped, ar.color_clamp(I_unclamped))
 
 
-def shade_vertices(problem: Problem, precision: str) -> list:
-    """The three vertex shadings in one arithmetic: for ``exact``, the surds where all three
-    stay in their class, else sympy for all three."""
-    from phongcalc.model.engine import shade, shade_fast_exact
+def shade_vertices(problem: Problem, precision: str) -> tuple[list, tuple[str, ...]]:
+    """The three vertex shadings in one arithmetic, and notes: for ``exact``, the surds where
+    all three stay in their class, else sympy for all three within the exact budget, else the
+    certified mpmath reference for all three (said in the note)."""
+    from phongcalc.errors import PrecisionError
+    from phongcalc.model.engine import (
+        EXACT_BUDGET,
+        BudgetExceeded,
+        reference_shading,
+        shade,
+        shade_fast_exact,
+        time_budget,
+    )
 
     problems = [vertex_problem(problem, i) for i in range(3)]
     if precision != "exact":
-        return [shade(p, precision) for p in problems]
+        return [shade(p, precision) for p in problems], ()
     fast = [shade_fast_exact(p) for p in problems]
     if all(s is not None for s in fast):
-        return fast
+        return fast, ()
     from phongcalc.model.arith import arith_for
 
     exact = arith_for("exact")
-    return [shade(p, exact) for p in problems]
+    try:
+        with time_budget(EXACT_BUDGET):
+            return [shade(p, exact) for p in problems], ()
+    except (BudgetExceeded, PrecisionError, RecursionError):
+        pass
+    references = [reference_shading(p)[0] for p in problems]
+    if any(r is None for r in references):
+        raise PrecisionError("exact: the vertices' colours are out of reach of exact arithmetic "
+                             "and of a certified reference", instead="mp:50 or float64")
+    return references, (
+        "exact: the vertices' exact forms took longer than their budget; shown instead: "
+        "mpmath until two evaluations agree to 25 significant digits, so each shown digit is "
+        "right",
+    )
 
 
 def opengl_colours(problem: Problem, precision: str = "float64") -> tuple[object, object]:
     """OpenGL's fixed function: (its flat colour, its smooth colour) at the weights asked: each
     vertex colour clamped before Σ wᵢ·clamp(Iᵢ); a flat face is its last vertex's colour."""
-    shadings = shade_vertices(problem, precision)
+    shadings, _ = shade_vertices(problem, precision)
     ar = shadings[0].arith
     smooth = interpolate_colours(ar, [s.I for s in shadings], problem.triangle.at)
     return shadings[2].I, smooth
