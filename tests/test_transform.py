@@ -15,6 +15,7 @@ from fractions import Fraction
 import pytest
 
 import oracle
+from phongcalc.answers.outcomes import Outcomes
 from phongcalc.api import solve
 from phongcalc.explain.steps import derive
 from phongcalc.input.toml import Where, load_problem, problem_from_mapping
@@ -43,12 +44,11 @@ def test_the_stretched_spheres_normal_matrix_and_the_mistake_beside_it():
     wrong = oracle.shade(oracle.replace(truth.scene, N=truth.N_by_model_view))
     for got, want in zip(d.value("I_by_M").decimal, wrong.I, strict=True):
         assert abs(got - float(want)) < 1e-15
-    assert "model_view" not in {s.key for s in solve(E02).steps if s.key == "N_by_M"}
+    assert solve(E02).value("N_by_M") is None  # a rotation: M·N points as the normal matrix's
 
 
 def test_the_json_transform_object():
-    (obj,) = json.loads(printer_for("json").doprint(
-        __import__("phongcalc.answers.outcomes", fromlist=["Outcomes"]).Outcomes((solve(E01),))))
+    (obj,) = json.loads(printer_for("json").doprint(Outcomes((solve(E01),))))
     t = obj["transform"]
     assert t["model_view"][2] == [0.0, 0.0, 1.0, -10.0]
     assert t["normal_matrix"][0] == [0.5, 0.0, 0.0]
@@ -145,8 +145,6 @@ def test_a_mirroring_model_keeps_the_normal_outside():
 
 @pytest.mark.parametrize("fmt", ["text", "markdown", "latex", "json"])
 def test_every_format_shows_the_eye_space_steps(fmt):
-    from phongcalc.answers.outcomes import Outcomes
-
     out = printer_for(fmt).doprint(Outcomes((solve(E01),)))
     assert "N_eye" in out or "N_{eye}" in out
     assert "M₃ₓ₃·N" in out or r"M_{3\times3} N" in out or "N_by_M" in out

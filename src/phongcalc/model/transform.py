@@ -36,15 +36,6 @@ def scale(x, y, z):
             (zero, zero, zero, one))
 
 
-def translation(t):
-    """The 4×4 translation by t."""
-    one, zero = identity(4)[0][0], identity(4)[0][1]
-    return tuple(
-        tuple(t[i] if j == 3 and i < 3 else one if i == j else zero for j in range(4))
-        for i in range(4)
-    )
-
-
 def matmul(A, B):
     """A·B."""
     return tuple(
