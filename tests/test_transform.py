@@ -134,6 +134,30 @@ def test_random_transforms_match_the_oracle(seed):
         assert d.value("N_by_M").decimal == tuple(float(x) for x in truth.N_by_model_view)
 
 
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize(("precision", "tol"), [("float64", 1e-13), ("float32", 2e-5)])
+def test_float_precisions_compute_eye_space_in_their_own_numbers(seed, precision, tol):
+    """The transform in float64 or float32 (the matrix products and the normal matrix rounded,
+    as a vertex shader's are) stays within the precision's rounding of the oracle, and the
+    eye-space steps show the rounded vectors with their error against the exact ones."""
+    data = random_transform_scene(seed)
+    problem = problem_from_mapping(fractions(data), Where(f"<random {seed}>"))
+    truth = oracle.eye_space(fractions(data))
+    d = derive(shade(problem, precision))
+    want = oracle.shade(truth.scene).I_unclamped
+    for got, w in zip(d.value("I_unclamped").decimal, want, strict=True):
+        assert abs(got - float(w)) <= tol * max(1.0, abs(float(w)))
+    N_eye = d.value("N_eye")
+    assert N_eye.exact is None and N_eye.error is not None
+    for got, w in zip(N_eye.decimal, truth.N, strict=True):
+        assert abs(got - float(w)) <= tol * max(1.0, abs(float(w)))
+    from phongcalc.model.arith import arith_for
+    from phongcalc.model.transform import eye_geometry
+
+    rounded = eye_geometry(problem.transform, arith_for(precision).scalar)["N"]
+    assert N_eye.decimal == tuple(float(x) for x in rounded)  # the shading's own numbers
+
+
 def test_a_mirroring_model_keeps_the_normal_outside():
     """det < 0: the inverse transpose is still what carries normals (its note says so)."""
     data = random_transform_scene(0)

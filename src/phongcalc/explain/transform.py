@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from phongcalc.explain.values import Arg, Value
+from phongcalc.explain.values import Arg, Formatter, Value
 from phongcalc.model import transform as tf
 from phongcalc.printers.numbers import fraction_text, latex_number
 
@@ -33,10 +33,28 @@ def matrix_value(fmt, M) -> Value:
     )
 
 
+def computed(shading):
+    """The eye-space vectors as the shading computed them, each beside its exact value: a
+    function (name, exact vector[, light]) → Value. Exact arithmetic shows the exact value; a
+    float precision its own (:func:`phongcalc.model.transform.eye_geometry` in its scalars),
+    with its error against the exact one."""
+    ar, fmt = shading.arith, Formatter(shading, None)
+    if ar.exact:
+        return lambda name, exact, i=None: fmt.given(exact, "vector")
+    g = tf.eye_geometry(shading.problem.transform, ar.scalar)
+
+    def value(name, exact, i=None):
+        x = g[name] if i is None else g[name][i]
+        return fmt.value(ar.color_of(x), "vector", exact)  # its error against the exact one
+
+    return value
+
+
 def transform_steps(b, shading) -> None:
     """The steps from the file's object-space geometry to the eye space the model is lit in."""
     p, fmt = shading.problem, b.fmt
     t = p.transform
+    eye = computed(shading)
     M, view = t.model_view, t.view
     rigid = tf.is_rigid(view)
     notes = [
@@ -52,7 +70,7 @@ def transform_steps(b, shading) -> None:
     b.add("model_view", "The model-view matrix", matrix_value(fmt, M), "matrix",
           args=(Arg("view", "V", matrix_value(fmt, view)),
                 Arg("model", "M_model", matrix_value(fmt, t.model))), notes=notes)
-    b.add("P_eye", "The point in eye space", fmt.given(p.P, "vector"), "vector",
+    b.add("P_eye", "The point in eye space", eye("P", p.P), "vector",
           args=(Arg("model_view", "M", b.value("model_view")),
                 Arg("P", "P", fmt.given(t.P, "vector"))))
     A = tf.upper3(M)
@@ -67,28 +85,27 @@ def transform_steps(b, shading) -> None:
                  "surface, so normals take the inverse transpose."]
           + (["det M₃ₓ₃ < 0: M mirrors, and the inverse transpose keeps N on the outside."]
              if det < 0 else []))
-    b.add("N_eye", "The normal in eye space", fmt.given(p.N, "vector"), "vector",
+    b.add("N_eye", "The normal in eye space", eye("N", p.N), "vector",
           args=(Arg("normal_matrix", "(M₃ₓ₃⁻¹)ᵀ", b.value("normal_matrix")),
                 Arg("N", "N", fmt.given(t.N, "vector"))))
     for i, (world, light) in enumerate(zip(t.lights, p.lights, strict=True)):
         tag = f" (light {i + 1})" if len(p.lights) > 1 else ""
         if light.position is not None:
             b.add("L_eye", "The light's position in eye space" + tag,
-                  fmt.given(light.position, "vector"), "vector", light=i, form=("position",),
+                  eye("positions", light.position, i), "vector", light=i, form=("position",),
                   args=(Arg("view", "V", matrix_value(fmt, view)),
                         Arg("position", "position", fmt.given(world.position, "vector"))))
         else:
             b.add("L_eye", "The light's direction in eye space" + tag,
-                  fmt.given(light.L, "vector"), "vector", light=i, form=("direction",),
+                  eye("L", light.L, i), "vector", light=i, form=("direction",),
                   args=(Arg("view", "V₃ₓ₃", matrix_value(fmt, tf.upper3(view))),
                         Arg("L", "L", fmt.given(world.L, "vector"))))
-    b.add("V_eye", "The direction toward the eye (at the origin)", fmt.given(p.V, "vector"),
+    b.add("V_eye", "The direction toward the eye (at the origin)", eye("V", p.V),
           "vector", args=(Arg("P_eye", "P", b.value("P_eye")),))
 
 
 def aside_steps(b, shading) -> None:
     """Where M₃ₓ₃ scales non-uniformly: N carried by M₃ₓ₃ itself, and the colour it gives."""
-    from phongcalc.explain.values import Formatter
     from phongcalc.model.engine import shade
 
     p, fmt = shading.problem, b.fmt

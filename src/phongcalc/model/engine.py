@@ -135,6 +135,11 @@ def shade(problem: Problem, precision="exact", variation: Variation = MODEL) -> 
             if lp.included and lp.attenuation
             else None
         )
+    if problem.transform is not None and not ar.exact and variation is MODEL:
+        # [transform]: eye space in this arithmetic itself, as a vertex shader computes it
+        from phongcalc.model.transform import eye_vectors
+
+        N, V, Ls = eye_vectors(problem, ar, plan)
     return shade_vectors(problem, ar, plan, N, V, Ls, distances, variation=variation)
 
 

@@ -151,3 +151,40 @@ def look_at(eye, target, up, sqrt=exact_sqrt):
     zero, one = eye[0] - eye[0], root / root
     rows = [(*axis, -dot(axis, eye)) for axis in (s, u, back)]
     return (*(tuple(r) for r in rows), (zero, zero, zero, one))
+
+
+def eye_geometry(t, s) -> dict:
+    """M, (M₃ₓ₃⁻¹)ᵀ, P_eye, N_eye, V = −P_eye and each light's eye-space ``positions`` (None for
+    a direction) and ``L`` (toward the light from P_eye), in the numbers ``s`` makes of the
+    file's exact ones (``t`` a :class:`phongcalc.problem.Transform`): exact for fractions, a
+    float precision's own rounding when ``s`` is its ``scalar``."""
+    def m(A):
+        return tuple(tuple(s(x) for x in row) for row in A)
+
+    def v(u):
+        return tuple(s(x) for x in u)
+
+    view = m(t.view)
+    M = matmul(view, m(t.model))
+    normal = normal_matrix(M)
+    P = apply_point(M, v(t.P))
+    positions, Ls = [], []
+    for world in t.lights:
+        if world.position is not None:
+            positions.append(apply_point(view, v(world.position)))
+            Ls.append(sub(positions[-1], P))
+        else:
+            positions.append(None)
+            Ls.append(apply_vector(view, v(world.L)))
+    return {"M": M, "normal_matrix": normal, "P": P, "N": apply_vector(normal, v(t.N)),
+            "V": tuple(-x for x in P), "positions": positions, "L": Ls}
+
+
+def eye_vectors(problem, ar, plan):
+    """N, V and the included lights' L of a ``[transform]`` problem, computed in the arithmetic
+    ``ar`` by :func:`eye_geometry` (a float precision rounds the matrix products and the normal
+    matrix as a vertex shader does), as vectors of ``ar``."""
+    g = eye_geometry(problem.transform, ar.scalar)
+    vec = ar.color_of  # a vector of ar from three of its scalars
+    return (vec(g["N"]), vec(g["V"]) if plan.needs_V else None,
+            [vec(L) if lp.included else None for L, lp in zip(g["L"], plan.lights, strict=True)])
