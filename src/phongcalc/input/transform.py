@@ -121,34 +121,29 @@ def world_point(parts: dict, P: Vec) -> Vec:
 
 
 def eye_space(parts: dict, P: Vec, N: Vec, lights: tuple[Light, ...], where) -> dict:
-    """The Problem's fields in eye space: P = M·P, N = (M₃ₓ₃⁻¹)ᵀ·N, V = −P, eye at the origin,
-    and each light through the view (a position by V, a direction and a spot direction by
-    V₃ₓ₃), with the :class:`~phongcalc.problem.Transform` that records the way there."""
-    M, view = parts["model_view"], parts["view"]
-    P_eye = tf.apply_point(M, P)
-    if not any(P_eye):
+    """The Problem's fields in eye space, exactly (:func:`phongcalc.model.transform.
+    eye_geometry` over fractions): P = M·P, N = (M₃ₓ₃⁻¹)ᵀ·N, V = −P, the eye at the origin, each
+    light through the view (a position by V, a direction and a spot direction by V₃ₓ₃), with
+    the :class:`~phongcalc.problem.Transform` that records the way there."""
+    record = Transform(
+        model=parts["model"], view=parts["view"], model_view=parts["model_view"],
+        normal_matrix=parts["normal_matrix"], P=P, N=N, lights=lights, look_at=parts["look_at"],
+    )
+    g = tf.eye_geometry(record, Fraction)
+    if not any(g["P"]):
         raise ProblemError(
             f'{where("geometry", "P")} is at the camera (the origin of eye space); move the '
             "camera or the point."
         )
-    N_eye = tf.apply_vector(parts["normal_matrix"], N)
     eye_lights = []
-    for light in lights:
-        change = {}
-        if light.position is not None:
-            change["position"] = tf.apply_point(view, light.position)
-        if light.L is not None:
-            change["L"] = tf.apply_vector(view, light.L)
+    for light, position, L in zip(lights, g["positions"], g["L"], strict=True):
+        change = {"position": position} if position is not None else {"L": L}
         if light.spot_direction is not None:
-            change["spot_direction"] = tf.apply_vector(view, light.spot_direction)
+            change["spot_direction"] = tf.apply_vector(record.view, light.spot_direction)
         eye_lights.append(replace(light, **change))
-    record = Transform(
-        model=parts["model"], view=view, model_view=M, normal_matrix=parts["normal_matrix"],
-        P=P, N=N, lights=lights, look_at=parts["look_at"],
-    )
     zero = (Fraction(0),) * 3
-    return {"P": P_eye, "N": N_eye, "V": tuple(-x for x in P_eye), "eye": zero,
-            "lights": tuple(eye_lights), "transform": record}
+    return {"P": g["P"], "N": g["N"], "V": g["V"], "eye": zero, "lights": tuple(eye_lights),
+            "transform": record}
 
 
 def read_triangle(raw, where) -> Triangle:
