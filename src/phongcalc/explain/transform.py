@@ -3,8 +3,11 @@
     M = V·M_model,  P_eye = M·P,  (M₃ₓ₃⁻¹)ᵀ,  N_eye = (M₃ₓ₃⁻¹)ᵀ·N,  L_eye = V·position (V₃ₓ₃·L),
     V = −P_eye
 
-Every value here is exact (the matrices are rational), whatever the precision of the shading
-that follows; :func:`transform_steps` adds them before the Phong derivation's first step, and
+The matrices are shown exactly (their entries are the file's fractions); the vectors as the
+shading computed them: exact in exact arithmetic, and in a float precision its own numbers
+(:func:`phongcalc.model.transform.eye_geometry` over its scalars, the vectors the engine then
+lights) with their error against the exact ones. :func:`transform_steps` adds the steps before
+the Phong derivation's first step, and
 :func:`aside_steps` after its last: where M₃ₓ₃ is no similarity (it scales non-uniformly), the
 normal M₃ₓ₃·N (the mistake of carrying normals by M itself) and the colour it would give.
 """
