@@ -131,6 +131,54 @@ FORMULAS = {
 }
 
 
+# Eye space and the triangle's shading modes (explain/transform.py, explain/triangle.py) ------
+def light_eye_fill(step, latex: bool) -> str:
+    """V·position for a point light, V₃ₓ₃·L for a direction."""
+    other = "position" if "position" in step.form else "L"
+    return "{view} " + (r"\cdot " if latex else "· ") + "{" + other + "}"
+
+
+FORMULAS.update({
+    "model_view": (constant("M = V·M_model", r"M = V M_{model}"),
+                   constant("{view} · {model}", r"{view} \cdot {model}")),
+    "P_eye": (constant("P_eye = M·P", r"P_{eye} = M P"),
+              constant("{model_view} · {P}", r"{model_view} \cdot {P}")),
+    "normal_matrix": (constant("(M₃ₓ₃⁻¹)ᵀ = cof(M₃ₓ₃) / det M₃ₓ₃",
+                               r"(M_{3\times3}^{-1})^T = \operatorname{cof}(M_{3\times3}) / "
+                               r"\det M_{3\times3}"),
+                      constant("cof({M3}) / {det}", r"\operatorname{{cof}}({M3}) / {det}")),
+    "N_eye": (constant("N_eye = (M₃ₓ₃⁻¹)ᵀ·N", r"N_{eye} = (M_{3\times3}^{-1})^T N"),
+              constant("{normal_matrix} · {N}", r"{normal_matrix} \cdot {N}")),
+    "L_eye": (lambda s, latex: (r"L_{eye} = V \cdot \text{position}" if latex
+                                else "L_eye = V·position") if "position" in s.form
+              else (r"L_{eye} = V_{3\times3} L" if latex else "L_eye = V₃ₓ₃·L"),
+              light_eye_fill),
+    "V_eye": (constant("V = −P_eye", r"V = -P_{eye}"), constant("−{P_eye}", "-{P_eye}")),
+    "N_by_M": (constant("N′ = M₃ₓ₃·N", r"N' = M_{3\times3} N"),
+               constant("{M3} · {N}", r"{M3} \cdot {N}")),
+    "I_by_M": (constant("I′ = min(1, ambient + Σ diffuse′ + Σ specular′)",
+                        r"I' = \min(1, I_a k_a + \sum_L (\text{diffuse}' + \text{specular}'))"),
+               lambda s, latex: (r"\min(1, " if latex else "min(1, ")
+               + " + ".join("{" + a.name + "}" for a in s.args) + ")"),
+    "face_normal": (constant("N_face = ±(p1 − p0) × (p2 − p0), on the side of Σ nᵢ",
+                             r"N_{face} = \pm (p_1 - p_0) \times (p_2 - p_0)"),
+                    constant("±({p1} − {p0}) × ({p2} − {p0}), Σ nᵢ = {n_sum}",
+                             r"\pm ({p1} - {p0}) \times ({p2} - {p0}), \ \sum n_i = {n_sum}")),
+    "centroid": (constant("P = (p0 + p1 + p2) / 3", r"P = (p_0 + p_1 + p_2) / 3"),
+                 constant("({p0} + {p1} + {p2}) / 3")),
+    "P_interp": (constant("P = w0·p0 + w1·p1 + w2·p2", r"P = w_0 p_0 + w_1 p_1 + w_2 p_2"),
+                 constant("{w0}·{p0} + {w1}·{p1} + {w2}·{p2}",
+                          r"{w0} {p0} + {w1} {p1} + {w2} {p2}")),
+    "N_interp": (constant("N = w0·n0 + w1·n1 + w2·n2", r"N = w_0 n_0 + w_1 n_1 + w_2 n_2"),
+                 constant("{w0}·{n0} + {w1}·{n1} + {w2}·{n2}",
+                          r"{w0} {n0} + {w1} {n1} + {w2} {n2}")),
+    "gouraud": (constant("I = w0·I0 + w1·I1 + w2·I2 (unclamped)",
+                         r"I = w_0 I_0 + w_1 I_1 + w_2 I_2"),
+                constant("{w0}·{I0} + {w1}·{I1} + {w2}·{I2}",
+                         r"{w0} {I0} + {w1} {I1} + {w2} {I2}")),
+})
+
+
 def formula(step, latex: bool = False) -> str:
     """The step's formula in symbols: ``N̂ = N / ‖N‖``."""
     return FORMULAS[step.key][0](step, latex)
