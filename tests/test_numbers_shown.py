@@ -133,7 +133,7 @@ def test_a_value_next_to_one_is_not_shown_as_one():
     text = d.value("R_dot_V", light=0).text
     with mp.workdps(FINE):
         gap = 1 - oracle.shade(path, FINE).lights[0].R_dot_V
-    assert text == f"1 − {mp.nstr(gap, 6)}"
+    assert text == f"1 − {mp.nstr(gap, 4)}"  # a long exact form: 4 digits, as beside one
 
 
 # A length whose radicand is a long terminating decimal -----------------------------------------

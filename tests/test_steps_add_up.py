@@ -62,6 +62,8 @@ def recompute(key: str, a: dict):
         return product(a["I_a"], a["k_a"])
     if key == "N_dot_L":
         return dot(a["N_hat"], a["L_hat"])
+    if key == "distance":
+        return math.sqrt(dot(a["L"], a["L"]))
     if key == "attenuation":
         d = a["d"]
         return 1 / (a["a"] + a["b"] * d + a["c"] * d * d)

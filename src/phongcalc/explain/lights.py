@@ -11,8 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from phongcalc.explain.values import Arg, Value
-from phongcalc.model.engine import LightShading, Shading
-from phongcalc.printers.numbers import fraction_text
+from phongcalc.model.engine import LightShading, Shading, spot
+from phongcalc.printers.numbers import fraction_text, triple_text
+from phongcalc.printers.shown import relation
 from phongcalc.problem import dot
 
 
@@ -56,7 +57,16 @@ def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None
     c = LightContext(b, shading, rec, ref)
     lp = rec.plan
     if not lp.included:
-        b.skip("light", f"Light {c.i + 1}", lp.reason, light=c.i)
+        why = lp.reason
+        if lp.facts is not None and lp.facts.inside_cone is False:
+            why += ": " + outside_cone_steps(c)
+        elif lp.shadow:
+            why += " (the problem marks it in_shadow)"
+        else:  # the material absorbs it: the products that are 0
+            p = shading.problem
+            why += (f" (I_L = {triple_text(c.light.I_L)}, k_d = {triple_text(p.k_d)}, "
+                    f"k_s = {triple_text(p.k_s)})")
+        b.skip("light", f"Light {c.i + 1}", why, light=c.i)
         return
     L_hat = direction_steps(c)
     N_dot_L = incidence_step(c, L_hat)
@@ -69,6 +79,9 @@ def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None
     diffuse_step(c, I_L, N_dot_L, factors)
     if not lp.specular:
         why = lp.specular_reason
+        if lp.gated:  # the number that closes the gate
+            why = (f"N̂·L̂ {relation(N_dot_L)} ≤ 0: light {c.i + 1} is behind the surface, "
+                   "and the specular gate is on")
         if lp.gated and lp.gate_changes:
             why += (
                 "; this changes the answer: the bare lecture formula (gate_specular = false) "
@@ -79,8 +92,9 @@ def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None
     specular_steps(c, I_L, L_hat, N_dot_L, factors)
 
 
-def direction_steps(c: LightContext) -> Value:
-    """L = position − P for a point light, then L̂ = L / ‖L‖."""
+def direction_steps(c: LightContext, L_hat=None) -> Value:
+    """L = position − P for a point light, then L̂ = L / ‖L‖ (``L_hat``: its Value, for a
+    light the engine computed nothing for)."""
     p, fmt, light = c.shading.problem, c.b.fmt, c.light
     L = p.light_vector(light)
     if light.position is not None:
@@ -90,39 +104,72 @@ def direction_steps(c: LightContext) -> Value:
                          Arg("P", "P", fmt.given(p.P, "vector"))))
     else:
         L_given = fmt.given(L, "vector")
-    return c.add("L_hat", "Normalize the direction toward the light", c.rec.L_hat, "vector",
+    return c.add("L_hat", "Normalize the direction toward the light",
+                 c.rec.L_hat if L_hat is None else L_hat, "vector",
                  (Arg("L", "L", L_given), Arg("norm_L", "‖L‖", fmt.root(dot(L, L)))))
 
 
 def incidence_step(c: LightContext, L_hat: Value) -> Value:
     """N̂·L̂, the cosine of the angle of incidence (before max(0, ·))."""
     facts = c.rec.plan.facts
+    value = c.b.fmt.value(c.rec.N_dot_L_raw, "scalar", c.ref_of("N_dot_L_raw"))
     notes = []
     sign = facts.N_dot_L_sign if facts else None
     if sign is not None and sign <= 0:
         where = "grazes the surface" if sign == 0 else "is behind the surface"
-        notes.append(f"max(0, N̂·L̂) = 0: the light {where}, so it gives no diffuse light.")
-    return c.add("N_dot_L", "Cosine of the angle of incidence", c.rec.N_dot_L_raw, "scalar",
-                 (Arg("N_hat", "N̂", c.b.value("N_hat")), Arg("L_hat", "L̂", L_hat)),
-                 notes, ref="N_dot_L_raw")
+        notes.append(f"N̂·L̂ {relation(value)} ≤ 0, so max(0, N̂·L̂) = 0: the light {where}, "
+                     "so it gives no diffuse light.")
+    return c.add("N_dot_L", "Cosine of the angle of incidence", value, "scalar",
+                 (Arg("N_hat", "N̂", c.b.value("N_hat")), Arg("L_hat", "L̂", L_hat)), notes)
 
 
 def attenuation_step(c: LightContext) -> Arg:
-    """f_att = 1/(a + b·d + c·d²), d = ‖L‖."""
+    """d = ‖L‖, the distance to the light; then f_att = 1/(a + b·d + c·d²)."""
     fmt, light = c.b.fmt, c.light
     L = c.shading.problem.light_vector(light)
+    d = c.add("distance", "Distance to the light", c.rec.distance, "scalar",
+              (Arg("L", "L", fmt.given(L, "vector")),))
     a, b, cc = light.attenuation
     f_att = c.add("attenuation", "Distance attenuation", c.rec.attenuation, "scalar",
                   (Arg("a", "a", fmt.given(a, "scalar")), Arg("b", "b", fmt.given(b, "scalar")),
-                   Arg("c", "c", fmt.given(cc, "scalar")), Arg("d", "d", fmt.root(dot(L, L)))))
+                   Arg("c", "c", fmt.given(cc, "scalar")), Arg("d", "d", d)))
     return Arg("f_att", "f_att", f_att)
 
 
-def spotlight_steps(c: LightContext, L_hat: Value) -> Arg:
+def outside_cone_steps(c: LightContext) -> str:
+    """The steps that drop a spotlight whose cone leaves P out (L̂, −L̂·D̂ and f_spot = 0),
+    and the comparison that does, for the skipped light's reason. The engine computes nothing
+    for a light the plan drops: its own :func:`~phongcalc.model.engine.spot` gives the numbers
+    shown, in the derivation's arithmetic (and the reference's, for their errors)."""
+    L = c.shading.problem.light_vector(c.light)
+
+    def spot_of(shading):
+        ar = shading.arith
+        with ar.context():
+            v = ar.vector(L, direction=True)
+            return (ar.normalize(v), *spot(ar, c.light, v, c.rec.plan.facts))
+
+    mine = spot_of(c.shading)
+    ref = spot_of(c.b.reference) if c.b.reference is not None else (None, None, None)
+    fmt = c.b.fmt
+    L_hat = direction_steps(c, fmt.value(mine[0], "vector", ref[0]))
+    spot_cos = fmt.value(mine[1], "scalar", ref[1])
+    spotlight_steps(c, L_hat, spot_cos, fmt.value(mine[2], "scalar", ref[2]))
+    shown = {a.name: a.value for a in c.b.steps[-1].args}  # the spot step's own numbers
+    return cone_comparison(shown["spot_cos"], c.light.spot_cutoff, shown["cos_cutoff"], "<")
+
+
+def cone_comparison(spot_cos: Value, cutoff, cos_cut: Value, op: str) -> str:
+    """``−L̂·D̂ ≈ 0.8944 < cos 20° ≈ 0.9397``: the comparison that puts P in or out of a cone."""
+    return f"−L̂·D̂ {relation(spot_cos)} {op} cos {fraction_text(cutoff)}° {relation(cos_cut)}"
+
+
+def spotlight_steps(c: LightContext, L_hat: Value, spot_cos=None, f_spot=None) -> Arg:
     """−L̂·D̂, then f_spot = max(0, −L̂·D̂)^e inside the cone (0 outside, 1 for 180°)."""
     fmt, light = c.b.fmt, c.light
     D = light.spot_direction
-    spot_cos = c.add("spot_cos", "Angle from the spotlight's axis", c.rec.spot_cos, "scalar",
+    spot_cos = c.add("spot_cos", "Angle from the spotlight's axis",
+                     c.rec.spot_cos if spot_cos is None else spot_cos, "scalar",
                      (Arg("L_hat", "L̂", L_hat), Arg("D", "D", fmt.given(D, "vector")),
                       Arg("norm_D", "‖D‖", fmt.root(dot(D, D)))))
     cutoff = light.spot_cutoff
@@ -138,14 +185,14 @@ def spotlight_steps(c: LightContext, L_hat: Value) -> Arg:
         note = "spot_cutoff = 180° is no spotlight (OpenGL): f_spot = 1 whatever −L̂·D̂ and e."
         case = "no_cone"
     elif inside is False:
-        note = (f"−L̂·D̂ = {spot_cos.text} < cos {fraction_text(cutoff)}° = {cos_cut.text}: "
-                "the point is outside the cone, so the spotlight gives it no light.")
+        note = (cone_comparison(spot_cos, cutoff, cos_cut, "<")
+                + ": the point is outside the cone, so the spotlight gives it no light.")
         case = "outside"
     else:
-        note = (f"−L̂·D̂ = {spot_cos.text} ≥ cos {fraction_text(cutoff)}° = {cos_cut.text}: "
-                "the point is inside the cone.")
+        note = cone_comparison(spot_cos, cutoff, cos_cut, "≥") + ": the point is inside the cone."
         case = "inside"
-    f_spot = c.add("spot", "Spotlight factor", c.rec.spot, "scalar", args, (note,), form=(case,))
+    f_spot = c.add("spot", "Spotlight factor", c.rec.spot if f_spot is None else f_spot,
+                   "scalar", args, (note,), form=(case,))
     return Arg("f_spot", "f_spot", f_spot)
 
 
@@ -169,16 +216,18 @@ def specular_steps(c, I_L: Arg, L_hat: Value, N_dot_L: Value, factors: list[Arg]
     else:
         key, sym, pair = half_vector_step(c, L_hat)
     notes = []
+    spec_value = fmt.near_one(rec.spec_dot_raw, getattr(rec, "spec_gap", None),
+                              c.ref_of("spec_dot_raw"))
+    if spec_value is None:
+        spec_value = fmt.value(rec.spec_dot_raw, "scalar", c.ref_of("spec_dot_raw"))
     if facts and facts.mirror:
         notes.append(f"{sym} = 1 exactly: the eye looks straight along the mirror direction.")
     elif facts and (facts.spec_sign or 0) <= 0:
-        notes.append(f"max(0, {sym}) = 0: the eye is outside the highlight's half-space.")
-    spec_value = fmt.near_one(rec.spec_dot_raw, getattr(rec, "spec_gap", None),
-                              c.ref_of("spec_dot_raw"))
+        notes.append(f"{sym} {relation(spec_value)} ≤ 0, so max(0, {sym}) = 0: the eye is "
+                     "outside the highlight's half-space.")
     title = ("Cosine of the angle to the mirror direction" if p.model == "phong"
              else "Cosine of the angle between N̂ and the half vector")
-    spec_cos = c.add(key, title, rec.spec_dot_raw if spec_value is None else spec_value,
-                     "scalar", pair, notes, ref="spec_dot_raw")
+    spec_cos = c.add(key, title, spec_value, "scalar", pair, notes)
     # Raise to the shininess n: max(0, R̂·V̂)^n
     notes = []
     if rec.plan.zero_power_zero:

@@ -14,10 +14,18 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from phongcalc.explain.lights import light_steps
-from phongcalc.explain.values import Arg, Formatter, Value, colour_warnings, plain_floats
+from phongcalc.explain.values import (
+    Arg,
+    Formatter,
+    Value,
+    colour_warnings,
+    digits_notes,
+    plain_floats,
+)
 from phongcalc.model.engine import Shading
 from phongcalc.model.plan import CHANNELS
 from phongcalc.printers.base import Printable
+from phongcalc.printers.numbers import triple_text
 from phongcalc.problem import dot
 
 
@@ -86,6 +94,8 @@ class Derivation(Printable):
     warnings: tuple[str, ...] = ()
     checks: dict[str, bool] = field(default_factory=dict)
     expected: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    # How the values are shown, where that needs saying once (an mp:D value's digits).
+    notes: tuple[str, ...] = ()
 
     def value(self, key: str, light: int | None = None) -> Value | None:
         """The value of the first step ``key`` (of light ``light``), or None."""
@@ -175,7 +185,8 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
               (Arg("I_a", "I_a", fmt.given(p.I_a, "colour")),
                Arg("k_a", "k_a", fmt.given(p.k_a, "colour"))))
     else:
-        b.skip("ambient", "Ambient term", plan.skipped["ambient"])
+        b.skip("ambient", "Ambient term", f"{plan.skipped['ambient']} (I_a = "
+               f"{triple_text(p.I_a)}, k_a = {triple_text(p.k_a)})")
 
     for i, rec in enumerate(shading.lights):
         light_steps(b, shading, rec, ref.lights[i] if ref else None)
@@ -223,6 +234,7 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
         warnings=p.warnings + colour_warnings(shading, reference),
         checks=checks,
         expected=expected,
+        notes=digits_notes(shading),
     )
 
 

@@ -15,16 +15,17 @@ from dataclasses import dataclass, replace
 from fractions import Fraction
 from math import isqrt
 
-from phongcalc.errors import PrecisionError
 from phongcalc.lazy import lazy_module
 from phongcalc.model.arith.exact import certified
 from phongcalc.model.engine import Shading
 from phongcalc.printers.numbers import (
     EXACT_TEXT_LIMIT,
+    EXACT_WRITTEN_DIGITS,
+    MP_SHOWN_DIGITS,
     ROOT_DIGITS,
     beside_exact,
     beside_join,
-    certified_text,
+    decimal_digits,
     exact_decimal,
     exact_text,
     float_text,
@@ -39,7 +40,6 @@ from phongcalc.printers.numbers import (
     root_decimal,
     root_text,
     shows_exactly,
-    tidy,
 )
 
 np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
@@ -62,7 +62,10 @@ class Value:
     # in every digit shown), decided on the exact value, never on its float64.
     beside: str | None = None
     beside_latex: str | None = None
-
+    # An exact form too long to write at all (an integer of it has more than
+    # EXACT_WRITTEN_DIGITS digits): how many digits its integers hold; ``exact`` and
+    # ``exact_code`` are then None.
+    exact_digits: int | None = None
 
 
 @dataclass(frozen=True)
@@ -89,29 +92,32 @@ class Formatter:
         rounded = False
         beside = (None, None)
         parts = list(x) if kind != "scalar" else [x]
+        digits_count = None  # the digits of an exact form too long to write (JSON)
         if self.ar.exact:
             fast = getattr(self.ar, "fast", False)  # phongcalc.model.surds: sympy's forms, no sympy
-            try:
-                texts = [exact_text(p) for p in parts]
-            except ValueError:  # an integer beyond Python's 4300-digit str limit
-                raise PrecisionError(
-                    "exact: a value has more than 4300 digits, beyond a readable derivation",
-                    instead="mp:50 or float64",
-                ) from None
-            if fast:
-                latexes = [p.latex() for p in parts]
+            counts = [exact_digits(p, fast) for p in parts]
+            if max(c[1] for c in counts) > EXACT_WRITTEN_DIGITS:  # no str() of such an integer:
+                exact = exact_latex = code = None  # the digits are counted, not written
+                digits_count = sum(c[0] for c in counts)
             else:
-                import sympy
+                texts = [exact_text(p) for p in parts]
+                exact = join(texts, kind)
+                if fast:
+                    latexes = [p.latex() for p in parts]
+                else:
+                    import sympy
 
-                latexes = [sympy.latex(p) for p in parts]
-            exact, exact_latex = join(texts, kind), join(latexes, kind, latex=True)
-            if len(exact) > EXACT_TEXT_LIMIT:  # the decimals, right in each shown digit
-                texts = [tidy(p.certified_text() if fast else certified_text(p, 6)) for p in parts]
-                latexes = [latex_number(t) for t in texts]
+                    latexes = [sympy.latex(p) for p in parts]
+                exact_latex = join(latexes, kind, latex=True)
+                code = tuple(str(p) for p in parts)
+                code = code[0] if kind == "scalar" else code
+            if exact is None or len(exact) > EXACT_TEXT_LIMIT:
+                # Too long to show: its decimal, certified in each digit shown, as beside an
+                # exact form (DIGITS significant digits, k − δ next to an integer).
+                texts, latexes = zip(*((t, x) for t, x, _ in map(
+                    lambda p: exact_beside(p, fast), parts)), strict=True)
                 rounded = True
-            code = tuple(str(p) for p in parts)
-            code = code[0] if kind == "scalar" else code
-            if not rounded:
+            else:
                 beside = beside_join([exact_beside(p, fast) for p in parts], kind)
         else:
             exact = exact_latex = code = None
@@ -119,10 +125,11 @@ class Formatter:
                 texts = self.ar.texts(x)
             elif self.dtype is not None:
                 texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
-            else:
-                shown_digits = min(self.ar.digits, 20)
+            else:  # mpmath: MP_SHOWN_DIGITS at most; ≈ where the text is not the value itself
+                shown_digits = min(self.ar.digits, MP_SHOWN_DIGITS)
                 texts = [mp_text(self.ar, p, shown_digits) for p in parts]
-                rounded = self.ar.digits > shown_digits
+                mpf = self.ar.mp.mpf
+                rounded = any(mpf(t) != p for t, p in zip(texts, parts, strict=True))
             latexes = [latex_number(t) for t in texts]
             if ref is not None:
                 refs = list(ref) if kind != "scalar" else [ref]
@@ -139,6 +146,7 @@ class Formatter:
             code,
             rounded,
             *beside,
+            exact_digits=digits_count,
         )
 
     def near_one(self, x, gap, ref) -> Value | None:
@@ -171,7 +179,10 @@ class Formatter:
             join([latex_number(t) for t in texts], kind, latex=True) if exact else None,
             kind=kind,
             exact_code=code[0] if kind == "scalar" else code,
-            rounded=not all(shows_exactly(p) for p in parts),
+            # A float64 value given to a float64 derivation (a pixel's point and normal) is
+            # shown as every float64 value: its shortest decimal that reads back as it.
+            rounded=not all(shows_exactly(p) or (self.ar.name == "float64" and is_float64(p))
+                            for p in parts),
             beside=beside[0],
             beside_latex=beside[1],
         )
@@ -206,6 +217,11 @@ class Formatter:
             beside=beside[0],
             beside_latex=beside[1],
         )
+
+
+def is_float64(q: Fraction) -> bool:
+    """Whether q is a float64 value (which its shortest round-trip decimal stands for)."""
+    return q == 0 or (1e-300 < abs(q) < 1e300 and Fraction(float(q)) == q)
 
 
 def reference_mpf(ctx, x):
@@ -321,6 +337,21 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
         return round_up(ctx, worst)
 
 
+def exact_digits(p, fast: bool) -> tuple[int, int]:
+    """(all, widest): the decimal digits of the integers of an exact value's form, in all and
+    of the widest one, counted without writing them (``str`` of an int stops at 4,300 digits)."""
+    if fast:
+        from phongcalc.model.surds import Surd
+
+        ints = [n for s, q in Surd.of(p).terms.items() for n in (q.numerator, q.denominator, s)]
+    else:
+        import sympy
+
+        ints = [n for a in p.atoms(sympy.Rational) for n in (a.p, a.q)]
+    counts = [decimal_digits(n) for n in ints] or [1]
+    return sum(counts), max(counts)
+
+
 def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
     """:func:`~phongcalc.printers.numbers.beside_exact` of one exact value (a Surd or sympy
     number)."""
@@ -347,6 +378,18 @@ def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
         return v, abs(v) / 10 ** (digits - 1) if c.ok else Fraction(0)
 
     return beside_exact(None, approx)
+
+
+def digits_notes(shading: Shading) -> tuple[str, ...]:
+    """The note, said once, that an mp:D derivation shows fewer digits than it computes with."""
+    ar = shading.arith
+    if ar.exact or getattr(ar, "mp", None) is None or ar.digits <= MP_SHOWN_DIGITS:
+        return ()
+    return (
+        f"{ar.name} computes with {ar.digits} significant digits; each value is shown to "
+        f"{MP_SHOWN_DIGITS} of them (≈ where that rounds it), and an error stated is that of "
+        "the digits shown.",
+    )
 
 
 def plain_floats(ar, x) -> tuple[float, ...]:
@@ -380,8 +423,11 @@ def colour_warnings(shading: Shading, reference: Shading | None) -> tuple[str, .
     if mine == true:
         return ()
     code, right = "#" + hex_colour(mine), "#" + hex_colour(true)
+    ref_name = reference.precision  # a precision known to give the true colour: the reference's
+    enough = "exact" if reference.arith.exact else (
+        f"exact or {ref_name} (the reference's precision, which shows the true colour)")
     return (
         f"{shading.precision}: the displayed colour {code} {list(mine)} is not the true one, "
-        f"{right} {list(true)} (from the reference): this precision's rounding changes the "
-        "colour shown; choose exact or mp:50.",
+        f"{right} {list(true)} (from a reference at {ref_name}): this precision's rounding "
+        f"changes the colour shown; choose {enough}.",
     )

@@ -206,3 +206,20 @@ def surd_certified_text(x, significant: int = 6) -> str:
         return certified_text6(x, significant)
     except ValueError:  # NotEmulatedError, or the Surd's own refusal (a rounding out of its reach)
         return certified_text(x._sympy_(), significant)
+
+
+def narrow_nstr(mp, x, digits: int) -> str:
+    """mpmath's ``nstr(x, digits)`` of an mpf x far from 1 (2^±3000 and beyond): nstr scales
+    by a power of ten found from the mantissa's last bit, not its first, so a wide mantissa
+    (mp:4400's 14,620 bits) makes it write an integer of thousands of digits, past Python's
+    4,300-digit limit. x is rounded down and up to a narrow mantissa first: where both give
+    the same digits, they are x's own (mpmath rounds the true digits); else a wider one."""
+    from mpmath.libmp import mpf_pos, round_ceiling, round_floor
+
+    prec = 4 * digits + 64
+    while True:
+        lo, hi = (mp.nstr(mp.make_mpf(mpf_pos(x._mpf_, prec, r)), digits)
+                  for r in (round_floor, round_ceiling))
+        if lo == hi or prec > 8000:  # (within 2^-8000 of a rounding edge: the lower reading)
+            return lo
+        prec *= 4

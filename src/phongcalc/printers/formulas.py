@@ -46,7 +46,7 @@ def spot_fill(step, latex: bool) -> str:
         return (r"1 \ (\cos 180^\circ = {cos_cutoff}\text{{: no cone}})" if latex
                 else "1 (cos 180° = {cos_cutoff}: no cone)")
     if case == "outside":
-        return (r"0 \ (\text{outside: } {spot_cos} < {cos_cutoff})" if latex
+        return (r"0 \ (\text{{outside: }} {spot_cos} < {cos_cutoff})" if latex
                 else "0 (outside: {spot_cos} < {cos_cutoff})")
     return r"\max(0, {spot_cos})^{{{e}}}" if latex else "max(0, {spot_cos})^{e}"
 
@@ -75,9 +75,10 @@ FORMULAS = {
     "L_hat": (constant("L̂ = L / ‖L‖", r"\hat{L} = L / \lVert L \rVert"),
               constant("{L} / {norm_L}")),
     "N_dot_L": (constant("N̂·L̂", r"\hat{N} \cdot \hat{L}"), pair_fill),
+    "distance": (constant("d = ‖L‖", r"d = \lVert L \rVert"),
+                 constant("‖{L}‖", r"\lVert {L} \rVert")),
     "attenuation": (
-        constant("f_att = 1/(a + b·d + c·d²), d = ‖L‖",
-                 r"f_{att} = 1/(a + b d + c d^2), \quad d = \lVert L \rVert"),
+        constant("f_att = 1/(a + b·d + c·d²)", r"f_{att} = 1/(a + b d + c d^2)"),
         constant("1/({a} + {b}·{d} + {c}·({d})²)", r"1/({a} + {b} \cdot {d} + {c} \cdot ({d})^2)"),
     ),
     "spot_cos": (
@@ -138,7 +139,7 @@ def formula(step, latex: bool = False) -> str:
 
 def inputs(step, latex: bool = False) -> str:
     """The formula with the step's numbers put in; an input shown rounded says so where it is
-    put in (``⟨1, 0, 1⟩ / ≈1.41421356237310``). Empty for a skipped step."""
+    put in (``⟨1, 0, 1⟩ / ≈ 1.41421356237310``). Empty for a skipped step."""
     if step.skipped is not None:
         return ""
     fill = FORMULAS[step.key][1](step, latex)
@@ -148,5 +149,5 @@ def inputs(step, latex: bool = False) -> str:
         numbers = {a.name: (r"\approx " if a.value.rounded else "") + a.value.latex
                    for a in step.args}
     else:
-        numbers = {a.name: ("≈" if a.value.rounded else "") + a.value.text for a in step.args}
+        numbers = {a.name: ("≈ " if a.value.rounded else "") + a.value.text for a in step.args}
     return fill.format(**numbers)

@@ -42,6 +42,8 @@ def put(target: dict, exact_target: dict, key: str, value) -> None:
         exact_target[key] = (
             value.exact_code if isinstance(value.exact_code, str) else list(value.exact_code)
         )
+    elif value is not None and value.exact_digits is not None:  # too long to write: its size
+        target.setdefault("exact_digits", {})[key] = value.exact_digits
 
 
 def step_object(step) -> dict:
@@ -53,12 +55,15 @@ def step_object(step) -> dict:
     obj["args"] = {
         a.name: {"symbol": a.symbol, "value": a.value.decimal, "text": a.value.text}
         | ({"exact": a.value.exact_code} if a.value.exact_code is not None else {})
+        | ({"exact_digits": a.value.exact_digits} if a.value.exact_digits is not None else {})
         for a in step.args
     }
     obj["value"] = step.value.decimal
     obj["text"] = step.value.text
     if step.value.exact is not None:
         obj["exact"] = step.value.exact
+    elif step.value.exact_digits is not None:
+        obj["exact_digits"] = step.value.exact_digits
     if step.value.error is not None:
         obj["error"] = step.value.error
     obj["rounded"] = step.value.rounded
@@ -183,6 +188,8 @@ class JsonPrinter(Printer, HomeworkJson, TablesJson):
         if errors:
             obj["errors"] = errors
         obj["warnings"] = list(out.warnings)
+        if out.notes:
+            obj["notes"] = list(out.notes)
         obj["steps"] = [step_object(s) for s in out.steps]
         return obj
 

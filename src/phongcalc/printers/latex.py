@@ -165,6 +165,8 @@ class LatexPrinter(Printer, HomeworkLatex):
         body.append(r"\noindent\textbf{Plan.} " + latex_text(" ".join(out.plan)))
         for message in out.warnings:
             body.append(r"\par\noindent\textbf{Warning.} " + latex_text(message))
+        for note in out.notes:
+            body.append(r"\par\noindent\textit{Digits.} " + latex_text(note))
         body.append(r"\begin{enumerate}")
         for step in out.steps:
             if step.skipped is not None:

@@ -68,6 +68,8 @@ class MarkdownPrinter(Printer, HomeworkMarkdown, TablesMarkdown):
         lines += ["**Plan.** " + " ".join(out.plan), ""]
         for message in out.warnings:
             lines += [f"> **Warning.** {markdown_text(message)}", ""]
+        for note in out.notes:
+            lines += [f"*Digits.* {markdown_text(note)}", ""]
         for number, step in enumerate(out.steps, start=1):
             if step.skipped is not None:
                 lines.append(f"{number}. **{step.title}:** skipped, since {step.skipped}.")

@@ -19,14 +19,17 @@ from math import isqrt
 from phongcalc.printers.digits import (  # noqa: F401  # noqa: F401
     certified_text,
     decimal_digits,
+    narrow_nstr,
     root_approx,
     shortest_digits,
     surd_certified_text,
     terminating,
 )
 
-DIGITS = 4  # significant digits of a decimal shown beside an exact form
+DIGITS = 4  # significant digits of a decimal beside an exact form, or in place of a long one
 EXACT_TEXT_LIMIT = 60  # longer exact forms are shown as decimals in text (JSON keeps them)
+EXACT_WRITTEN_DIGITS = 4000  # ... unless an integer of it is wider: JSON counts its digits
+MP_SHOWN_DIGITS = 20  # an mp:D value is shown to at most this many significant digits
 ROOT_DIGITS = 40  # a length's radicand is shown exactly, √1.000000000000000001, up to this
 
 
@@ -34,7 +37,7 @@ def exact_text(expr) -> str:
     """sympy's str with √ and ·: ``3*sqrt(2)/10 + 31/50`` → ``3√2/10 + 31/50``."""
     s = str(expr)
     s = re.sub(r"sqrt\((\d+)\)", r"√\1", s)
-    s = re.sub(r"(\d)\*√", r"\1√", s)
+    s = re.sub(r"\bpi\b", "π", re.sub(r"(\d)\*√", r"\1√", s))
     return s.replace("**", "^").replace("*", "·")
 
 
@@ -187,11 +190,7 @@ def short(x: float, digits: int = DIGITS) -> str:
 
 
 def general(x: float) -> str:
-    """A float as ``%g`` shows it (six significant digits): an expected answer, a cutoff.
-
-    >>> general(1.04), general(0.0), general(180.0)
-    ('1.04', '0', '180')
-    """
+    """A float as ``%g`` shows it (six significant digits): an expected answer, a cutoff."""
     return f"{x:g}"
 
 
@@ -422,6 +421,8 @@ def mp_text(ar, x, digits: int) -> str:
             digits = min(digits, int(mp.floor(mp.log10(abs(x) / bound))))
             if digits < 1:
                 return "0"
+    if x and abs(ar.mp.mag(x)) > 3000:  # nstr of a wide mantissa this far from 1 writes a
+        return tidy(narrow_nstr(ar.mp, x, digits))  # 10^|e|-digit integer: narrow it first
     return tidy(ar.mp.nstr(x, digits))
 
 
@@ -446,9 +447,6 @@ def float64_text(x: float) -> str:
     e = exponent - 1
     mantissa = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
     return f"{sign}{mantissa}e{'-' if e < 0 else '+'}{abs(e):02d}"
-
-
-# Certified decimals of exact values, as mpmath prints them ------------------------------------
 
 
 # Homework, comparisons, benchmarks and tables ---------------------------------------------------
@@ -505,7 +503,7 @@ def half_up_text(x, places: int) -> str:
 def terminating_text(q: Fraction) -> str:
     """A Fraction with a finite decimal expansion as written on a sheet: 0.6, 50, -2."""
     if q.denominator == 1:
-        return str(q.numerator)
+        return int_text(q.numerator)
     return format((Decimal(q.numerator) / Decimal(q.denominator)).normalize(), "f")
 
 

@@ -229,6 +229,8 @@ class TextPrinter(Printer, HomeworkText, TablesText):
             parts.append(Text(sentence, style="cyan"))
         for message in out.warnings:
             parts.append(Text(f"Warning: {terminal(message)}", style="yellow"))
+        for note in out.notes:
+            parts.append(Text(f"Digits: {note}", style="dim"))
         for number, step in enumerate(out.steps, start=1):
             parts.extend(self.step(number, step))
         parts.extend(self.answer(out))
