@@ -139,8 +139,8 @@ def test_csv_of_several_files_is_one_table_of_values():
     d = solve("problems/q08-point-p.toml", "float64")
     text = printer_for("csv").doprint(Outcomes((d, Failure("bad.toml", "bad.toml: no [ambient]"))))
     rows = list(csv.reader(io.StringIO(text)))
-    assert rows[0] == ["file", "key", "light", "r_or_value", "g", "b", "error"]
-    assert ["problems/q08-point-p.toml", "I", "", "1.0", "1.0", "0.0", "0.0"] in rows
+    assert rows[0] == ["file", "key", "light", "r_or_value", "g", "b", "error", "text"]
+    assert ["problems/q08-point-p.toml", "I", "", "1.0", "1.0", "0.0", "0.0", "[1, 1, 0]"] in rows
     assert rows[-1][:2] == ["bad.toml", "error"]
 
 

@@ -13,10 +13,12 @@ from __future__ import annotations
 import json
 import math
 import random
+import re
 from pathlib import Path
 
 import pytest
 
+import oracle
 from phongcalc.answers.outcomes import Outcomes
 from phongcalc.explain.steps import derive
 from phongcalc.input.toml import Where, load_problem, problem_from_mapping
@@ -183,10 +185,12 @@ def assert_json_light_terms(derivation, label: str) -> None:
 @pytest.mark.parametrize("precision", ["exact", "float64"])
 def test_problem_files_add_up(path, precision):
     """Every problem file: the point it stands for, exactly and in float64."""
-    d = derive(shade(load_problem(path), precision))
+    problem = load_problem(path)
+    d = derive(shade(problem, precision))
     assert assert_adds_up(d, path.name) >= 3
     assert_shown_everywhere(d, path.name)
     assert_json_light_terms(d, path.name)
+    assert_reasons_add_up(d, problem, path.name)
 
 
 # Seeded random scenes with every effect ------------------------------------------------------
@@ -270,6 +274,148 @@ def effects_seen(problems) -> set[str]:
     return seen
 
 
+# The numbers that say why a term is zero or a light is skipped --------------------------------
+# "N̂·L̂ = -1 ≤ 0", "R̂·V̂ ≈ -0.6332 ≤ 0", "−L̂·D̂ = 2√5/5 ≈ 0.8944 < cos 20° = cos(π/9) ≈ 0.9397"
+REASON = re.compile(
+    r"(?P<sym>−L̂·D̂|N̂·L̂|R̂·V̂|N̂·Ĥ) (?P<rel>[=≈] [^<≥≤]+?) (?P<op>[<≥≤]) "
+    r"(?:0|cos (?P<deg>[\d.]+)° (?P<cos>[=≈] [^:;]+?))(?=[:;,]|$| so)"
+)
+ORACLE_KEY = {"N̂·L̂": "N_dot_L", "R̂·V̂": "R_dot_V", "N̂·Ĥ": "N_dot_H", "−L̂·D̂": "spot_cos"}
+
+
+def reads(relation: str) -> float:
+    """The decimal a relation ends in: ``= 2√5/5 ≈ 0.8944`` → 0.8944, ``= 1/2 = 0.5`` → 0.5,
+    ``≈ 1 − 5e-17`` → 1 − 5e-17."""
+    last = re.split(r"[=≈] ", relation)[-1].strip()
+    m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", last)
+    if m:
+        k, delta = float(m.group(1)), float(m.group(3))
+        return k - delta if m.group(2) == "−" else k + delta
+    return float(last)
+
+
+def truth(problem, light: int, symbol: str):
+    """The oracle's value of a light's dot product (−L̂·D̂ from its L̂ and D)."""
+    rec = oracle.shade(problem).lights[light]
+    if symbol != "−L̂·D̂":
+        return rec[ORACLE_KEY[symbol]]
+    D = [oracle.mpf(x) for x in problem.lights[light].spot_direction]
+    length = oracle.mp.sqrt(sum(x * x for x in D))
+    return -sum(a * b for a, b in zip(rec.L_hat, D, strict=True)) / length
+
+
+def close_to_shown(shown: float, value, digits_shown: int) -> bool:
+    """A decimal shown to ``digits_shown`` significant digits reads as ``value``."""
+    value = float(value)
+    return abs(shown - value) <= 0.51 * 10.0 ** (1 - digits_shown) * max(abs(value), 1e-300)
+
+
+def assert_reasons_add_up(derivation, problem, label: str) -> list[str]:
+    """Each number a note or a skipped step gives as its reason is the oracle's value, to the
+    digits shown, and the comparison it states holds for the numbers shown. Returns the
+    symbols checked."""
+    checked = []
+    for step in derivation.steps:
+        for text in (*step.notes, step.skipped or ""):
+            for m in REASON.finditer(text):
+                shown = reads(m["rel"])
+                digits = len(re.sub(r"e.*|[^\d]", "", m["rel"].split(" ")[-1]).lstrip("0"))
+                want = truth(problem, step.light, m["sym"])
+                value = derivation.value(ORACLE_KEY[m["sym"]], step.light)
+                if derivation.precision == "exact":  # right in every digit shown
+                    ok = close_to_shown(shown, want, max(digits, 1))
+                else:  # the step's own number, within its arithmetic's rounding
+                    ok = m["rel"].endswith(value.text) and abs(shown - float(want)) <= (
+                        (value.error or 0.0) + 1e-12 * max(1.0, abs(float(want))))
+                assert ok, f"{label}: {text!r} shows {m['sym']} as {shown}, the oracle: {want}"
+                if m["deg"] is None:
+                    other = 0.0
+                else:
+                    other = reads(m["cos"])
+                    cosine = math.cos(math.radians(float(m["deg"])))  # |cos| ≤ 1: 4 decimals
+                    assert abs(other - cosine) <= 5.1e-5, f"{label}: {text!r}"
+                holds = {"≤": shown <= other, "<": shown < other, "≥": shown >= other}[m["op"]]
+                assert holds, f"{label}: {text!r} does not hold for the numbers it shows"
+                checked.append(m["sym"] + m["op"])
+    return checked
+
+
+def test_every_reason_for_a_zero_shows_its_number():
+    """Across the seeded scenes, each kind of zero says why with its number: a light behind
+    the surface (N̂·L̂ ≤ 0, in the diffuse note and the gate's skipped specular), an eye outside
+    the highlight (R̂·V̂ or N̂·Ĥ ≤ 0), a point outside a spotlight's cone (−L̂·D̂ < cos)."""
+    seen: dict[str, int] = {}
+    for seed, problem in scenes(120):
+        d = derive(shade(problem, "float64"))
+        for kind in assert_reasons_add_up(d, problem, f"seed {seed}"):
+            seen[kind] = seen.get(kind, 0) + 1
+        skipped = [s for s in d.steps if s.skipped and "outside the cone" in s.skipped]
+        for s in skipped:  # the light's own steps before it: L̂, −L̂·D̂, f_spot = 0
+            keys = [t.key for t in d.steps if t.light == s.light and t.skipped is None]
+            assert keys[-3:] == ["L_hat", "spot_cos", "spot"], (seed, keys)
+            assert d.value("spot", s.light).decimal == 0.0
+    assert seen.get("N̂·L̂≤", 0) >= 20 and seen.get("−L̂·D̂<", 0) >= 5, seen
+    assert seen.get("R̂·V̂≤", 0) + seen.get("N̂·Ĥ≤", 0) >= 5, seen
+
+
+SPOT_OUTSIDE = {
+    "problem": {"title": "a spotlight that misses P"},
+    "ambient": {"I_a": 0.2},
+    "material": {"k_a": 0.5, "k_d": 0.6, "k_s": 0.5, "n": 10},
+    "lights": [
+        {"I_L": 1, "position": [1, 0, 2], "attenuation": [1, 0.1, 0.25],
+         "spot_direction": [0, 0, -1], "spot_cutoff": 20, "spot_exponent": 1},
+        {"I_L": 1, "L": [0, 0, -1]},  # behind the surface
+        {"I_L": 1, "L": [1, 0, 0.1]},  # lit, the eye outside its highlight: R̂·V̂ < 0
+    ],
+    "geometry": {"N": [0, 0, 1], "P": [0, 0, 0], "eye": [3, 0, 1]},
+}
+
+
+@pytest.mark.parametrize("precision", ["exact", "float64", "mp:30"])
+def test_a_spotlight_that_misses_the_point_shows_the_comparison(precision):
+    """P = 0, light at (1, 0, 2) aimed down −z with a 20° cone: −L̂·D̂ = 2/√5 ≈ 0.8944 <
+    cos 20° ≈ 0.9397, so f_spot = 0 and light 1 is skipped, saying so with both numbers.
+    Light 2 is behind (N̂·L̂ = −1); light 3 lights P but R̂·V̂ = (−10·3 + 1)/(√101·√10) < 0."""
+    problem = problem_from_mapping(SPOT_OUTSIDE, Where("<spot outside>"))
+    d = derive(shade(problem, precision))
+    assert_adds_up(d, precision)
+    assert_shown_everywhere(d, precision)
+    kinds = assert_reasons_add_up(d, problem, precision)
+    assert sorted(kinds) == sorted(["−L̂·D̂<", "−L̂·D̂<", "N̂·L̂≤", "N̂·L̂≤", "R̂·V̂≤"])
+    skip = next(s for s in d.steps if s.key == "light")
+    assert "−L̂·D̂" in skip.skipped and "< cos 20°" in skip.skipped
+    assert "0.8944" in skip.skipped or "0.894427" in skip.skipped
+    assert d.value("spot", 0).decimal == 0.0
+    assert d.value("spot_cos", 0).decimal == pytest.approx(2 / math.sqrt(5), rel=1e-15)
+    specular = next(s for s in d.steps if s.key == "specular" and s.light == 1)
+    assert specular.skipped.startswith("N̂·L̂ = -1 ≤ 0")
+    for fmt, said in (("text", skip.skipped), ("markdown", skip.skipped),
+                      ("latex", r"\textless{} cos 20$^\circ$")):
+        out = printer_for(fmt, width=10_000).doprint(Outcomes((d,)))
+        assert said in out, fmt
+
+
+def test_the_distance_and_the_attenuation_are_two_steps():
+    """Light at (1, 0, 2) over P = 0: d = ‖L‖ = √5 ≈ 2.236, then
+    f_att = 1/(1 + 0.1·√5 + 0.25·5) = 1/(2.25 + √5/10) ≈ 0.4043, each its own step."""
+    problem = problem_from_mapping(SPOT_OUTSIDE | {"lights": [
+        SPOT_OUTSIDE["lights"][0] | {"spot_cutoff": 60}]}, Where("<attenuation>"))
+    for precision in ("exact", "float64"):
+        d = derive(shade(problem, precision))
+        assert_adds_up(d, precision)
+        distance, attenuation = (next(s for s in d.steps if s.key == k)
+                                 for k in ("distance", "attenuation"))
+        assert distance.formula == "d = ‖L‖" and "d =" not in attenuation.formula
+        assert distance.value.decimal == pytest.approx(math.sqrt(5), rel=1e-15)
+        assert attenuation.value.decimal == pytest.approx(1 / (2.25 + math.sqrt(5) / 10),
+                                                          rel=1e-15)
+        assert [a.name for a in attenuation.args] == ["a", "b", "c", "d"]
+        assert attenuation.args[3].value == distance.value  # the d it uses is the d shown
+    text = printer_for("text", width=10_000).doprint(d)
+    assert "d = ‖L‖ = ‖⟨1, 0, 2⟩‖ = 2.23606797749979" in text
+
+
 def test_random_scenes_cover_every_effect():
     seen = effects_seen(p for _, p in scenes(240))
     assert {
@@ -286,6 +432,7 @@ def test_random_scenes_add_up_in_float64(chunk):
         assert_adds_up(d, f"seed {seed}")
         assert_shown_everywhere(d, f"seed {seed}")
         assert_json_light_terms(d, f"seed {seed}")
+        assert_reasons_add_up(d, problem, f"seed {seed}")
 
 
 def test_the_scenes_hold_spotlights_inside_and_outside_their_cone():
@@ -310,6 +457,7 @@ def test_random_scenes_add_up_exactly(chunk):
         d = derive(shade(problem, "exact"))
         assert_adds_up(d, f"seed {seed} exact")
         assert_shown_everywhere(d, f"seed {seed} exact")
+        assert_reasons_add_up(d, problem, f"seed {seed} exact")
 
 
 def test_spot_and_attenuation_appear_in_the_terms_they_scale():

@@ -15,8 +15,10 @@ from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import csv_row
 from phongcalc.printers.homework import HomeworkCsv
 from phongcalc.printers.numbers import cell
+from phongcalc.printers.shown import shown
 
 CHANNELS = "rgb"
+VALUE_HEAD = ["file", "key", "light", "r_or_value", "g", "b", "error", "text"]
 
 
 def table(header, rows) -> str:
@@ -65,22 +67,23 @@ class CsvPrinter(Printer, HomeworkCsv):
             if hasattr(out, "steps"):
                 rows += self.value_rows(out)
             elif isinstance(out, Failure):
-                rows.append([out.file, "error", None, None, None, None, out.error])
+                rows.append([out.file, "error", None, None, None, None, out.error, None])
             else:
                 tables.append(self.doprint(out))
-        head = ["file", "key", "light", "r_or_value", "g", "b", "error"]
-        return "".join([table(head, rows)] * bool(rows) + tables)
+        return "".join([table(VALUE_HEAD, rows)] * bool(rows) + tables)
 
     def value_rows(self, out) -> list:
+        """A row per value: its float64s, its error, and its text as the derivation shows it
+        (the certified decimal of a value beyond float64 or of an exact form too long)."""
         return [
-            [out.file, s.key, s.light, *components(s.value), s.value.error]
+            [out.file, s.key, s.light, *components(s.value), s.value.error,
+             shown(s.value, error=False)]
             for s in out.steps
             if s.value is not None
         ]
 
     def _print_Derivation(self, out) -> str:
-        return table(["file", "key", "light", "r_or_value", "g", "b", "error"],
-                     self.value_rows(out))
+        return table(VALUE_HEAD, self.value_rows(out))
 
     def _print_Failure(self, failure) -> str:
         return table(["file", "error"], [[failure.file, failure.error]])

@@ -120,6 +120,7 @@ LATEX_UNICODE = {
     "V̂": r"$\hat V$",
     "R̂": r"$\hat R$",
     "Ĥ": r"$\hat H$",
+    "D̂": r"$\hat D$",
     "²": r"$^2$",
     "³": r"$^3$",
     "°": r"$^\circ$",

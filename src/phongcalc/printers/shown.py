@@ -39,10 +39,11 @@ def approx_text(value, digits: int = DIGITS) -> str:
     return f"≈ {text}" if rounds(value_decimals(value), digits) else f"= {text}"
 
 
-def shown(value) -> str:
-    """``exact ≈ decimal`` when the two read differently, ``≈ decimal`` for a rounded value."""
+def shown(value, error: bool = True) -> str:
+    """``exact ≈ decimal`` when the two read differently, ``≈ decimal`` for a rounded value
+    (and ``(error …)`` after an approximate one, unless ``error`` is False)."""
     if value.exact is None:
-        err = f"   (error {significant(value.error, 2)})" if value.error else ""
+        err = f"   (error {significant(value.error, 2)})" if value.error and error else ""
         return ("≈ " if value.rounded else "") + value.text + err
     if value.rounded:  # the exact form is too long to show: text is its rounded decimal
         return f"≈ {value.text}"
