@@ -14,6 +14,8 @@ against the oracle here). A few values are the
 lecture's exact forms (point P: I_unclamped = 31/50 + 3√2/10).
 """
 
+import csv
+import io
 import json
 import random
 import re
@@ -352,6 +354,111 @@ def test_an_exact_value_beyond_4300_digits_is_answered_certified(tmp_path, monke
     assert out["I"] == [1, 1, 0]  # the exact I_unclamped is 31/50 + Σ > 1 in r and g
     assert any("shown instead: mpmath" in w for w in out["warnings"])
     assert "Traceback" not in result.output
+
+
+def wide_scene(digits: int = 60, lights: int = 4, seed: int = 1) -> dict:
+    """Lights whose directions have ``digits``-digit components: the exact sum I_unclamped
+    has integers of about 950 digits (60 digits, 4 lights), its other values far fewer."""
+    rng = random.Random(seed)
+
+    def number() -> float | str:
+        return "0." + "".join(rng.choice("123456789") for _ in range(digits))
+
+    return {
+        "problem": {"title": "long exact forms"},
+        "ambient": {"I_a": 0.2},
+        "material": {"k_a": 0.5, "k_d": 0.5, "k_s": 0.5, "n": 3},
+        "lights": [{"I_L": 1, "L": [number(), number(), 1]} for _ in range(lights)],
+        "geometry": {"N": [0, 0, 1], "V": [0.25, 0.5, 1]},
+    }
+
+
+@pytest.fixture(scope="module")
+def wide():
+    """The wide scene, its exact shading (sympy: the surds leave numbers this long to it) and
+    the oracle's I_unclamped (grey: one number)."""
+    from phongcalc.input.toml import Where, problem_from_mapping
+
+    data = wide_scene()
+    for light in data["lights"]:  # the loader reads decimal strings of a TOML file as numbers
+        light["L"] = [Decimal(x) if isinstance(x, str) else x for x in light["L"]]
+    problem = problem_from_mapping(data, Where("<wide>"))
+    return problem, shade(problem), oracle.shade(problem).I_unclamped[0]
+
+
+def test_an_exact_form_too_long_to_write_is_its_certified_decimal_in_every_format(
+        wide, monkeypatch):
+    """With Python's limit on str() of an int at its least (640 digits) and the written cap
+    below the sum's ~950-digit integers, every format prints: the sum is shown as its decimal
+    right in each of 4 digits, JSON carries the count of its digits in place of its form."""
+    import sys
+
+    import phongcalc.explain.values as values
+
+    problem, shading, truth = wide
+    assert shading.precision == "exact"
+    monkeypatch.setattr(values, "EXACT_WRITTEN_DIGITS", 640)
+    limit = sys.get_int_max_str_digits()
+    sys.set_int_max_str_digits(640)  # str() of a wider integer raises ValueError from here on
+    try:
+        d = derive(shading)
+        outputs = {fmt: printed(fmt, d) for fmt in ("text", "markdown", "latex", "json", "csv")}
+    finally:
+        sys.set_int_max_str_digits(limit)
+    value = d.value("I_unclamped")
+    assert value.exact is None and value.exact_code is None and value.exact_digits > 3 * 640
+    assert value.rounded and shown(value).startswith("≈ [")
+    decimal = value.text.split(",")[0].lstrip("[")
+    assert_right_digits(f"≈ {decimal}", truth)
+    assert len(decimal.replace(".", "").lstrip("0")) == 4
+    text = " ".join(outputs["text"].split())
+    assert f"I = ambient + Σ diffuse + Σ specular = [1/10, 1/10, 1/10] + " in text
+    assert f"≈ {value.text}" in text
+    assert f"\\approx {value.latex}" in outputs["markdown"] and value.latex in outputs["latex"]
+    (obj,) = json.loads(outputs["json"])
+    step_json = next(s for s in obj["steps"] if s["key"] == "I_unclamped")
+    assert "exact" not in step_json and step_json["exact_digits"] == value.exact_digits
+    assert obj["exact_digits"] == {"I_unclamped": value.exact_digits}
+    assert "I_unclamped" not in obj["exact"] and "N_hat" in obj["exact"]
+    rows = [r for r in csv.reader(io.StringIO(outputs["csv"])) if r[1] == "I_unclamped"]
+    assert rows[0][7] == f"≈ {value.text}" and float(rows[0][3]) == pytest.approx(
+        float(truth), rel=1e-15)
+
+
+def test_an_exact_form_that_can_be_written_stays_in_json(wide):
+    """Below the cap the JSON keeps the sum's exact form, which reads back as the value."""
+    import sympy
+
+    problem, shading, truth = wide
+    d = derive(shading)
+    (obj,) = json.loads(printed("json", d))
+    code = obj["exact"]["I_unclamped"][0]
+    assert len(code) > 2000 and "exact_digits" not in obj
+    with mp.workdps(40):
+        assert mp.almosteq(mp.mpf(str(sympy.N(sympy.sympify(code), 40))), truth, 1e-35)
+
+
+@pytest.mark.parametrize("fmt", ["text", "markdown", "latex", "json"])
+def test_a_shininess_of_a_million_is_answered_in_every_format(fmt, monkeypatch):
+    """shininess_1e6.toml, exact: the highlight max(0, R̂·V̂)^(10^6) with R̂·V̂ ≈ 0.1692 is about
+    3.5·10^-771637. Past the exact budget (here 0.5 s: the exact form takes a minute) the
+    certified value answers; every format prints, I as the oracle's to the digits shown."""
+    import phongcalc.model.engine
+
+    monkeypatch.setattr(phongcalc.model.engine, "EXACT_BUDGET", 0.5)
+    path = DATA / "shininess_1e6.toml"
+    result = runner.invoke(app, ["solve", str(path), "-f", fmt])
+    assert result.exit_code == 0, result.output
+    assert "Traceback" not in result.output
+    truth = oracle.shade(path)
+    assert mp.almosteq(truth.lights[0].spec_factor * mp.mpf(10) ** 771637, 3.505, 1e-3)
+    if fmt == "json":
+        (doc,) = json.loads(result.stdout)
+        I = next(s for s in doc["steps"] if s["key"] == "I")["text"]
+        for text, want in zip(I.strip("[]").split(", "), truth.I, strict=True):
+            assert_right_digits(f"≈ {text}" if want else "= 0", want)
+    else:
+        assert "1000000" in result.stdout
 
 
 def test_mp_digits_past_pythons_int_str_limit():

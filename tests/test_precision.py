@@ -107,6 +107,69 @@ def test_eval_precision_all():
     assert "float16" in result.output
 
 
+# mp:D of any D: every digit shown is right, at most 20 of them, and the derivation says so ----
+def decimal_of_mpf(x, digits: int) -> str:
+    """An mpf's decimal to ``digits`` significant digits, by the standard library's decimal
+    from its exact mantissa and exponent (not mpmath's printer)."""
+    from decimal import Context, Decimal
+
+    sign, man, exp, _ = x._mpf_
+    ctx = Context(prec=digits + 30, Emin=-(10**9), Emax=10**9)
+    exact = ctx.multiply(Decimal(man), ctx.power(Decimal(2), exp))
+    text = format(Context(prec=digits).plus(exact), "e")  # 8.73903…e-4402
+    mantissa, e = text.split("e")
+    return ("-" if sign else "") + mantissa.rstrip("0").rstrip(".") + "e" + e
+
+
+@pytest.mark.parametrize("fmt", ["text", "markdown", "latex", "json"])
+def test_mp_digits_past_pythons_limit_print_every_value_in_every_format(fmt):
+    """Point P at mp:4400: R̂'s x component is a rounding residue near 2^-14619; mpmath's
+    own nstr of such a 14,620-bit number writes a 4,400-digit integer (Python refuses it).
+    Every format prints, R̂ to the 20 digits its mantissa gives, I_unclamped to 20 digits of
+    the lecture's 31/50 + 3√2/10 (tests/oracle.py)."""
+    import oracle
+
+    result = runner.invoke(app, ["solve", str(ROOT / "problems/q08-point-p.toml"),
+                                 "-p", "mp:4400", "-f", fmt])
+    assert result.exit_code == 0, result.output
+    assert "Traceback" not in result.output
+    residue = shade(load_problem(ROOT / "problems/q08-point-p.toml"), "mp:4400").lights[0].R_hat[0]
+    assert residue != 0 and -14700 < residue.context.mag(residue) < -14000  # 10^-4402
+    digits = decimal_of_mpf(residue, 20)
+    with oracle.mp.workdps(40):
+        I = oracle.mp.nstr(oracle.mp.mpf("0.62") + 3 * oracle.mp.sqrt(2) / 10, 20)
+    out = " ".join(result.stdout.split())
+    if fmt == "json":
+        (doc,) = json.loads(result.stdout)
+        R = next(s for s in doc["steps"] if s["key"] == "R_hat")
+        assert R["text"].startswith(f"⟨{digits}, 0, 1⟩"[:-6]) and R["rounded"]
+        assert doc["notes"] == [
+            "mp:4400 computes with 4400 significant digits; each value is shown to 20 of them "
+            "(≈ where that rounds it), and an error stated is that of the digits shown."]
+        assert next(s for s in doc["steps"] if s["key"] == "I")["args"]["I_unclamped"][
+            "text"].startswith(f"[{I}, ")
+    elif fmt in ("latex", "markdown"):  # numbers in math: 8.739… \times 10^{-4402}
+        mantissa, e = digits.split("e")
+        assert rf"{mantissa} \times 10^{{{int(e)}}}" in out
+        assert out.count("computes with 4400 significant digits") == 1
+    else:
+        assert digits in out and f"[{I}, {I}, 0]" in out
+        assert out.count("computes with 4400 significant digits") == 1
+
+
+def test_mp_digits_up_to_twenty_need_no_note():
+    """mp:20 shows every digit it computes with: no note; mp:80 says once that it shows 20."""
+    from phongcalc.api import solve
+
+    assert solve(ROOT / "problems/q08-point-p.toml", "mp:20").notes == ()
+    d = solve(ROOT / "problems/q08-point-p.toml", "mp:80")
+    assert len(d.notes) == 1 and d.notes[0].startswith("mp:80 computes with 80 significant")
+    N_hat = d.value("N_hat")  # ⟨−1/√2, 0, 1/√2⟩, shown to 20 digits (the error beside it)
+    assert N_hat.rounded and N_hat.text == "⟨-0.7071067811865475244, 0, 0.7071067811865475244⟩"
+    V_hat = d.value("V_hat")  # ⟨0, 0, 1⟩ is the mp:80 value itself: no ≈
+    assert V_hat.text == "⟨0, 0, 1⟩" and not V_hat.rounded
+
+
 def imported_by(*args: str) -> list[str]:
     """Which heavy modules a whole ``phongcalc ARGS`` process imports."""
     code = (
