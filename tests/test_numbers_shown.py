@@ -412,7 +412,7 @@ def test_an_exact_form_too_long_to_write_is_its_certified_decimal_in_every_forma
     assert_right_digits(f"≈ {decimal}", truth)
     assert len(decimal.replace(".", "").lstrip("0")) == 4
     text = " ".join(outputs["text"].split())
-    assert f"I = ambient + Σ diffuse + Σ specular = [1/10, 1/10, 1/10] + " in text
+    assert "I = ambient + Σ diffuse + Σ specular = [1/10, 1/10, 1/10] + " in text
     assert f"≈ {value.text}" in text
     assert f"\\approx {value.latex}" in outputs["markdown"] and value.latex in outputs["latex"]
     (obj,) = json.loads(outputs["json"])
