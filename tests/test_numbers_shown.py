@@ -461,6 +461,27 @@ def test_a_shininess_of_a_million_is_answered_in_every_format(fmt, monkeypatch):
         assert "1000000" in result.stdout
 
 
+def test_a_sphere_pixel_derivation_shows_its_floats_as_every_float64_value():
+    """s03's darkest pixel is float64 data (P and N̂ from the raster): its derivation, in
+    float64, shows them as every float64 value, by the shortest decimal that reads back as
+    the number (no ≈: it is the value), in JSON; the handout shows its numbers to 4 digits."""
+    from phongcalc.api import solve
+
+    answer = solve("problems/s03-sphere-darkest.toml")
+    (label, d), _ = answer.derivations()
+    px = answer.darkest
+    N = d.steps[0].args[0].value
+    assert d.precision == "float64" and not N.rounded
+    assert N.text == "⟨" + ", ".join(repr(x) for x in px.N_hat) + "⟩"
+    assert [float(t) for t in N.text.strip("⟨⟩").split(", ")] == list(px.N_hat)
+    (obj,) = json.loads(printed("json", answer))
+    step_json = obj["derivations"][0]["steps"][0]
+    assert step_json["inputs"].startswith(N.text + " / ")
+    markdown = printed("markdown", answer)
+    assert "\\approx \\langle 0.7264, 0.6866, 0.03186 \\rangle" in markdown
+    assert repr(px.N_hat[0]) not in markdown
+
+
 def test_mp_digits_past_pythons_int_str_limit():
     """mp:N for N from ~4320 to 10000 crashed on Python's 4300-digit int-to-str limit."""
     out = solve_json("problems/q08-point-p.toml", "-p", "mp:6000")

@@ -46,3 +46,35 @@ def test_the_schema_rejects_a_renamed_key():
     data[0]["colour"] = data[0].pop("I")
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(data, SCHEMA)
+
+
+def test_the_keys_of_distances_digit_notes_and_digit_counts_follow_the_schema(tmp_path):
+    """A light's distance (a point light with attenuation), the digits note of mp:80 and the
+    digit count of an exact form too long to write are in the schema, with their types."""
+    import phongcalc.explain.values as values
+    from phongcalc.answers.outcomes import Outcomes
+    from phongcalc.api import solve
+    from phongcalc.printers.base import printer_for
+
+    scene = {
+        "problem": {"title": "attenuated"},
+        "ambient": {"I_a": 0.2},
+        "material": {"k_a": 0.5, "k_d": 0.6, "k_s": 0.5, "n": 3},
+        "lights": [{"I_L": 1, "position": [1, 0, 2], "attenuation": [1, 0.1, 0.25]}],
+        "geometry": {"N": [0, 0, 1], "P": [0, 0, 0], "eye": [0, 0, 5]},
+    }
+    mp80 = solve("problems/q08-point-p.toml", "mp:80")
+    exact = solve(scene)
+    cap = values.EXACT_WRITTEN_DIGITS
+    values.EXACT_WRITTEN_DIGITS = 1  # every exact form counted: the keys in place of exact
+    try:
+        counted = solve(scene)
+    finally:
+        values.EXACT_WRITTEN_DIGITS = cap
+    data = json.loads(printer_for("json").doprint(Outcomes((mp80, exact, counted))))
+    jsonschema.validate(data, SCHEMA)
+    assert data[0]["notes"] and data[1]["lights"][0]["distance"] == pytest.approx(5**0.5)
+    assert data[2]["exact_digits"]["I"] >= 1 and "exact" not in data[2]["steps"][-1]
+    data[2]["exact_digits"]["I"] = "many"  # the schema holds the type: a count is an integer
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(data, SCHEMA)

@@ -124,3 +124,27 @@ def test_a_coefficient_above_one_is_allowed_with_a_one_line_warning(tmp_path, ho
         "receives."
     ]
     assert result.stdout.lstrip().startswith("[")  # the JSON on stdout stays clean
+
+
+def test_a_wrong_colour_names_a_precision_that_is_enough():
+    """big60 (R̂·V̂ = 1 − ε with ε ≈ 1e-120, n = 1e122): mp:50 rounds the highlight to black;
+    the true colour (the oracle's, 8 bits a channel) is #939393. The warning names a precision
+    that gives that colour, and solving at it gives it with no warning (the old wording sent
+    the reader to mp:50, the precision that was wrong)."""
+    import re
+
+    import oracle
+    from conftest import ROOT as root
+
+    path = str(root / "tests/data/big60.toml")
+    truth = oracle.shade(path, 600).I
+    true_code = "".join(f"{round(255 * float(x)):02x}" for x in truth)
+    result = runner.invoke(app, ["solve", path, "-p", "mp:50", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    (warning,) = json.loads(result.stdout)[0]["warnings"]
+    assert f"is not the true one, #{true_code}" in warning and "mp:50." not in warning
+    suggested = re.search(r"choose exact or (mp:\d+)", warning).group(1)
+    assert int(suggested[3:]) > 50
+    again = json.loads(runner.invoke(app, ["solve", path, "-p", suggested, "-f", "json"]).stdout)
+    assert again[0]["warnings"] == []
+    assert [round(255 * x) for x in again[0]["I"]] == [round(255 * float(x)) for x in truth]

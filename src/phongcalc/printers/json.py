@@ -19,6 +19,7 @@ from phongcalc.printers.tables import TablesJson
 LIGHT_KEYS = (
     "L_hat",
     "N_dot_L",
+    "distance",
     "attenuation",
     "spot",
     "R_hat",
@@ -153,7 +154,7 @@ class JsonPrinter(Printer, HomeworkJson, TablesJson):
                 if key in ("H_hat", "N_dot_H") and out.model == "phong":
                     continue
                 value = out.value(key, i)
-                if value is None and key in ("attenuation", "spot"):
+                if value is None and key in ("distance", "attenuation", "spot"):
                     continue
                 put(entry, entry_exact, key, value)
             if entry["diffuse"] is None and not dropped:
