@@ -489,3 +489,29 @@ def test_spot_and_attenuation_appear_in_the_terms_they_scale():
     # I_L·k_d·1·(1/2)·1 = 0.3: the step's value is the product of what it shows.
     assert by_key["diffuse"].value.exact == "[3/10, 3/10, 3/10]"
     assert by_key["diffuse"].inputs == "[1, 1, 1] ⊙ [0.6, 0.6, 0.6] · max(0, 1) · 1/2 · 1"
+
+
+def test_a_shadowed_light_says_where_its_ray_meets_the_occluder():
+    """s08's darkest pixel is shadowed: the ray P + t·L̂ meets the occluder (centre
+    (−0.866, 0.866, 0.866), radius 0.3) at the t the reason gives, the nearer root of
+    |P + t·L̂ − C|² = r² (in mpmath here). A point problem that says in_shadow says so."""
+    from phongcalc.api import solve
+
+    answer = solve("problems/s08-sphere-shadow.toml")
+    (_, d), _ = answer.derivations()
+    (skip,) = [s for s in d.steps if s.key == "light"]
+    t_shown = float(re.search(r"meets occluder 1 at t = (\S+)$", skip.skipped).group(1))
+    mp = oracle.mp
+    P = [mp.mpf(x) for x in answer.darkest.P]
+    L = [mp.mpf(-1), mp.mpf(1), mp.mpf(1)]
+    u = [x / mp.sqrt(3) for x in L]
+    C, r = [mp.mpf("-0.866"), mp.mpf("0.866"), mp.mpf("0.866")], mp.mpf("0.3")
+    b = sum(ui * (pi - ci) for ui, pi, ci in zip(u, P, C, strict=True))
+    c = sum((pi - ci) ** 2 for pi, ci in zip(P, C, strict=True)) - r * r
+    roots = sorted([-b - mp.sqrt(b * b - c), -b + mp.sqrt(b * b - c)])
+    t = next(x for x in roots if x > 1e-9)
+    assert close_to_shown(t_shown, t, 4)
+    data = dict(SPOT_OUTSIDE, lights=[{"I_L": 1, "L": [0, 0, 1], "in_shadow": True}])
+    d = derive(shade(problem_from_mapping(data, Where("<shadow>")), "float64"))
+    (skip,) = [s for s in d.steps if s.key == "light"]
+    assert skip.skipped == "light 1 is in shadow (the problem gives in_shadow = true)"

@@ -124,7 +124,8 @@ def pixel_problem(problem: Problem, px: Pixel) -> Problem:
     )
     title = f"{problem.title}, at pixel (row {px.row}, col {px.col})"
     N = tuple(Fraction(x) for x in px.N_hat)
-    return replace(problem, P=P, N=N, V=V, lights=lights, title=title, **POINT, expected=None)
+    return replace(problem, P=P, N=N, V=V, lights=lights, title=title,  # its occluders kept:
+                   **(POINT | {"occluders": problem.occluders}), expected=None)  # a shadow's why
 
 
 def sphere_pixel(k: int, mask, P, shading) -> Pixel:

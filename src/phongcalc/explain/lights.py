@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from phongcalc.explain.values import Arg, Value
 from phongcalc.model.engine import LightShading, Shading, spot
-from phongcalc.printers.numbers import fraction_text, triple_text
+from phongcalc.printers.numbers import fraction_text, g4, triple_text
 from phongcalc.printers.shown import relation
 from phongcalc.problem import dot
 
@@ -61,7 +61,7 @@ def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None
         if lp.facts is not None and lp.facts.inside_cone is False:
             why += ": " + outside_cone_steps(c)
         elif lp.shadow:
-            why += " (the problem marks it in_shadow)"
+            why += shadow_reason(c)
         else:  # the material absorbs it: the products that are 0
             p = shading.problem
             why += (f" (I_L = {triple_text(c.light.I_L)}, k_d = {triple_text(p.k_d)}, "
@@ -90,6 +90,33 @@ def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None
         c.skip("specular", "Specular term", why)
         return
     specular_steps(c, I_L, L_hat, N_dot_L, factors)
+
+
+def shadow_reason(c: LightContext) -> str:
+    """Why a light is in shadow at P: the occluder the ray from P toward it meets first and
+    where (t along L̂, in float64 as the picture's shadow test takes it), or the problem's
+    own ``in_shadow = true``."""
+    import math
+
+    p = c.shading.problem
+    hits = []
+    if p.occluders:
+        import numpy as np
+
+        from phongcalc.model.samples import ray_sphere
+
+        L = [float(x) for x in p.light_vector(c.light)]
+        length = math.sqrt(sum(x * x for x in L))
+        P, d = np.array([[float(x) for x in p.P]]), np.array([[x / length for x in L]])
+        for k, occ in enumerate(p.occluders):
+            t = float(ray_sphere(P, d, [float(x) for x in occ.center], float(occ.radius))[0])
+            if math.isfinite(t):
+                hits.append((t, k))
+    if not hits:
+        return " (the problem gives in_shadow = true)"
+    t, k = min(hits)
+    before = f", before the light at ‖L‖ = {g4(length)}" if c.light.position is not None else ""
+    return f": the ray from P toward it meets occluder {k + 1} at t = {g4(t)}{before}"
 
 
 def direction_steps(c: LightContext, L_hat=None) -> Value:
