@@ -134,9 +134,8 @@ def test_a_wrong_colour_names_a_precision_that_is_enough():
     import re
 
     import oracle
-    from conftest import ROOT as root
 
-    path = str(root / "tests/data/big60.toml")
+    path = str(ROOT / "tests/data/big60.toml")
     truth = oracle.shade(path, 600).I
     true_code = "".join(f"{round(255 * float(x)):02x}" for x in truth)
     result = runner.invoke(app, ["solve", path, "-p", "mp:50", "-f", "json"])
