@@ -128,8 +128,9 @@ class Formatter:
             else:  # mpmath: MP_SHOWN_DIGITS at most; ≈ where the text is not the value itself
                 shown_digits = min(self.ar.digits, MP_SHOWN_DIGITS)
                 texts = [mp_text(self.ar, p, shown_digits) for p in parts]
-                mpf = self.ar.mp.mpf
-                rounded = any(mpf(t) != p for t, p in zip(texts, parts, strict=True))
+                rounded = self.ar.digits > shown_digits and any(
+                    mp_rounds(self.ar.mp, t, p, shown_digits)
+                    for t, p in zip(texts, parts, strict=True))
             latexes = [latex_number(t) for t in texts]
             if ref is not None:
                 refs = list(ref) if kind != "scalar" else [ref]
@@ -217,6 +218,15 @@ class Formatter:
             beside=beside[0],
             beside_latex=beside[1],
         )
+
+
+def mp_rounds(mp, text: str, x, digits: int) -> bool:
+    """Whether an mp value's text of at most ``digits`` digits is not the value itself (all
+    ``digits`` of them shown: taken as rounded, which ≈ says truly either way)."""
+    if text.lstrip("-").isdigit():  # 0, 1, -1: no decimal to read (a few digits: text is
+        return x != int(text)  # bounded by ``digits``)
+    shown = sum(ch.isdigit() for ch in text.split("e")[0].lstrip("-0."))
+    return shown >= digits or mp.mpf(text) != x
 
 
 def is_float64(q: Fraction) -> bool:
