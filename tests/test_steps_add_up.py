@@ -515,3 +515,70 @@ def test_a_shadowed_light_says_where_its_ray_meets_the_occluder():
     d = derive(shade(problem_from_mapping(data, Where("<shadow>")), "float64"))
     (skip,) = [s for s in d.steps if s.key == "light"]
     assert skip.skipped == "light 1 is in shadow (the problem gives in_shadow = true)"
+
+
+# What the reader sees: the shown inputs give the shown value, to the digits shown -------------
+def shown_number(text: str):
+    """A shown number or triple as floats: ``0.383``, ``≈ 1 − 5e-17``, ``3√101/505``,
+    ``[1/10, 1/10, 1/10]``, ``⟨-√26/26, 0, 5√26/26⟩`` (√ forms through sympy)."""
+    text = text.removeprefix("≈ ").strip()
+    if text[0] in "[⟨":
+        return tuple(shown_number(t) for t in re.split(r", (?![^(]*\))", text[1:-1]))
+    m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", text)
+    if m:
+        k, delta = float(m.group(1)), float(m.group(3))
+        return k - delta if m.group(2) == "−" else k + delta
+    if "√" in text or "/" in text or "^" in text:
+        import sympy
+
+        code = re.sub(r"(\d)√", r"\1*√", text).replace("√", "sqrt").replace("^", "**")
+        code = re.sub(r"sqrt(\d+(?:\.\d+)?)", r"sqrt(\1)", code).replace("·", "*")
+        code = code.replace("π", "pi")
+        return float(sympy.sympify(code))
+    return float(text)
+
+
+def digits_of(text: str) -> int:
+    """The fewest significant digits among the decimals of a shown value (17 for exact forms)."""
+    decimals = re.findall(r"(?<![\d/√])-?(\d+\.\d+|\d+)(?:e[+-]?\d+)?(?![\d/√])", text)
+    counts = [len(d.replace(".", "").lstrip("0")) for d in decimals if d.strip("0.")]
+    return min([17, *counts]) if "≈" in text else 17
+
+
+def test_the_shown_inputs_give_the_shown_value_to_the_digits_shown():
+    """Every step of the spotlight scene and of a scene whose exact forms are too long to show
+    (4-digit decimals in their place), read back from the text alone: its formula over the
+    numbers as shown gives the value as shown, within the rounding of the digits shown."""
+    from test_numbers_shown import wide_scene
+
+    data = wide_scene(digits=20, lights=2)
+    for light in data["lights"]:
+        light["L"] = [float(x) if isinstance(x, str) else x for x in light["L"]]
+    problems = [problem_from_mapping(SPOT_OUTSIDE, Where("<spot>")),
+                problem_from_mapping(data, Where("<wide>"))]
+    checked = 0
+    for problem in problems:
+        d = derive(shade(problem, "exact"))
+        for step in d.steps:
+            if step.skipped is not None or step.key in ("light",):
+                continue
+            args = {a.name: shown_number(a.value.text) for a in step.args}
+            want = recompute(step.key, args)
+            if want is None:
+                continue
+            got = shown_number(step.value.text)
+            texts = [a.value.text for a in step.args] + [step.value.text]
+            digits = min(digits_of(("≈ " if a.value.rounded else "") + a.value.text)
+                         for a in step.args) if step.args else 17
+            digits = min(digits, digits_of(("≈ " if step.value.rounded else "")
+                                           + step.value.text))
+            n = args.get("n", 1.0) if step.key == "spec_factor" else 1.0
+            tol = (len(step.args) + 1) * max(1.0, n) * 0.6 * 10.0 ** (1 - digits)
+            size = max([1e-300] + [abs(x) for v in args.values()
+                                   for x in (v if isinstance(v, tuple) else (v,))])
+            for g, w in zip(*(x if isinstance(x, tuple) else (x,) for x in (got, want)),
+                            strict=True):
+                assert abs(g - w) <= tol * max(abs(w), size if step.key == "I_unclamped"
+                                               else abs(w)) + 1e-300, (step.key, texts, want)
+            checked += 1
+    assert checked >= 20
