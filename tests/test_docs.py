@@ -116,7 +116,7 @@ def run(command):
 
 
 def test_the_values_the_lecture_page_quotes_are_what_its_commands_print(tmp_path, monkeypatch):
-    """Each value quoted in a question's text as code (`I = [1, 1, 0]`, `≈[4.04141e-12, 0, 0]`)
+    """Each value quoted in a question's text as code (`I = [1, 1, 0]`, `≈ [4.041e-12, 0, 0]`)
     is printed, word for word, by that question's commands (line breaks aside)."""
     monkeypatch.chdir(tmp_path)
     quoted = 0
