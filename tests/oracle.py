@@ -333,7 +333,7 @@ def _shade(s: Scene) -> Values:
         if lamp.attenuation is not None:
             a, b, c = mp_vector(lamp.attenuation)
             d = norm(mp_vector(L))
-            rec["attenuation"] = 1 / (a + b * d + c * d * d)
+            rec["distance"], rec["attenuation"] = d, 1 / (a + b * d + c * d * d)
             scale *= rec["attenuation"]
         if lamp.spot_direction is not None:
             if lamp.spot_cutoff is None:
