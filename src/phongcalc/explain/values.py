@@ -114,8 +114,8 @@ class Formatter:
             if exact is None or len(exact) > EXACT_TEXT_LIMIT:
                 # Too long to show: its decimal, certified in each digit shown, as beside an
                 # exact form (DIGITS significant digits, k − δ next to an integer).
-                texts, latexes = zip(*((t, x) for t, x, _ in map(
-                    lambda p: exact_beside(p, fast), parts)), strict=True)
+                decimals = [exact_beside(p, fast) for p in parts]
+                texts, latexes = [d[0] for d in decimals], [d[1] for d in decimals]
                 rounded = True
             else:
                 beside = beside_join([exact_beside(p, fast) for p in parts], kind)
