@@ -13,10 +13,12 @@ from __future__ import annotations
 import json
 import math
 import random
+import re
 from pathlib import Path
 
 import pytest
 
+import oracle
 from phongcalc.answers.outcomes import Outcomes
 from phongcalc.explain.steps import derive
 from phongcalc.input.toml import Where, load_problem, problem_from_mapping
@@ -62,6 +64,8 @@ def recompute(key: str, a: dict):
         return product(a["I_a"], a["k_a"])
     if key == "N_dot_L":
         return dot(a["N_hat"], a["L_hat"])
+    if key == "distance":
+        return math.sqrt(dot(a["L"], a["L"]))
     if key == "attenuation":
         d = a["d"]
         return 1 / (a["a"] + a["b"] * d + a["c"] * d * d)
@@ -247,10 +251,12 @@ def assert_json_light_terms(derivation, label: str) -> None:
 @pytest.mark.parametrize("precision", ["exact", "float64"])
 def test_problem_files_add_up(path, precision):
     """Every problem file: the point it stands for, exactly and in float64."""
-    d = derive(shade(load_problem(path), precision))
+    problem = load_problem(path)
+    d = derive(shade(problem, precision))
     assert assert_adds_up(d, path.name) >= 3
     assert_shown_everywhere(d, path.name)
     assert_json_light_terms(d, path.name)
+    assert_reasons_add_up(d, problem, path.name)
 
 
 # Seeded random scenes with every effect ------------------------------------------------------
@@ -334,6 +340,148 @@ def effects_seen(problems) -> set[str]:
     return seen
 
 
+# The numbers that say why a term is zero or a light is skipped --------------------------------
+# "N̂·L̂ = -1 ≤ 0", "R̂·V̂ ≈ -0.6332 ≤ 0", "−L̂·D̂ = 2√5/5 ≈ 0.8944 < cos 20° = cos(π/9) ≈ 0.9397"
+REASON = re.compile(
+    r"(?P<sym>−L̂·D̂|N̂·L̂|R̂·V̂|N̂·Ĥ) (?P<rel>[=≈] [^<≥≤]+?) (?P<op>[<≥≤]) "
+    r"(?:0|cos (?P<deg>[\d.]+)° (?P<cos>[=≈] [^:;]+?))(?=[:;,]|$| so)"
+)
+ORACLE_KEY = {"N̂·L̂": "N_dot_L", "R̂·V̂": "R_dot_V", "N̂·Ĥ": "N_dot_H", "−L̂·D̂": "spot_cos"}
+
+
+def reads(relation: str) -> float:
+    """The decimal a relation ends in: ``= 2√5/5 ≈ 0.8944`` → 0.8944, ``= 1/2 = 0.5`` → 0.5,
+    ``≈ 1 − 5e-17`` → 1 − 5e-17."""
+    last = re.split(r"[=≈] ", relation)[-1].strip()
+    m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", last)
+    if m:
+        k, delta = float(m.group(1)), float(m.group(3))
+        return k - delta if m.group(2) == "−" else k + delta
+    return float(last)
+
+
+def truth(problem, light: int, symbol: str):
+    """The oracle's value of a light's dot product (−L̂·D̂ from its L̂ and D)."""
+    rec = oracle.shade(problem).lights[light]
+    if symbol != "−L̂·D̂":
+        return rec[ORACLE_KEY[symbol]]
+    D = [oracle.mpf(x) for x in problem.lights[light].spot_direction]
+    length = oracle.mp.sqrt(sum(x * x for x in D))
+    return -sum(a * b for a, b in zip(rec.L_hat, D, strict=True)) / length
+
+
+def close_to_shown(shown: float, value, digits_shown: int) -> bool:
+    """A decimal shown to ``digits_shown`` significant digits reads as ``value``."""
+    value = float(value)
+    return abs(shown - value) <= 0.51 * 10.0 ** (1 - digits_shown) * max(abs(value), 1e-300)
+
+
+def assert_reasons_add_up(derivation, problem, label: str) -> list[str]:
+    """Each number a note or a skipped step gives as its reason is the oracle's value, to the
+    digits shown, and the comparison it states holds for the numbers shown. Returns the
+    symbols checked."""
+    checked = []
+    for step in derivation.steps:
+        for text in (*step.notes, step.skipped or ""):
+            for m in REASON.finditer(text):
+                shown = reads(m["rel"])
+                digits = len(re.sub(r"e.*|[^\d]", "", m["rel"].split(" ")[-1]).lstrip("0"))
+                want = truth(problem, step.light, m["sym"])
+                value = derivation.value(ORACLE_KEY[m["sym"]], step.light)
+                if derivation.precision == "exact":  # right in every digit shown
+                    ok = close_to_shown(shown, want, max(digits, 1))
+                else:  # the step's own number, within its arithmetic's rounding
+                    ok = m["rel"].endswith(value.text) and abs(shown - float(want)) <= (
+                        (value.error or 0.0) + 1e-12 * max(1.0, abs(float(want))))
+                assert ok, f"{label}: {text!r} shows {m['sym']} as {shown}, the oracle: {want}"
+                if m["deg"] is None:
+                    other = 0.0
+                else:
+                    other = reads(m["cos"])
+                    cosine = math.cos(math.radians(float(m["deg"])))  # |cos| ≤ 1: 4 decimals
+                    assert abs(other - cosine) <= 5.1e-5, f"{label}: {text!r}"
+                holds = {"≤": shown <= other, "<": shown < other, "≥": shown >= other}[m["op"]]
+                assert holds, f"{label}: {text!r} does not hold for the numbers it shows"
+                checked.append(m["sym"] + m["op"])
+    return checked
+
+
+def test_every_reason_for_a_zero_shows_its_number():
+    """Across the seeded scenes, each kind of zero says why with its number: a light behind
+    the surface (N̂·L̂ ≤ 0, in the diffuse note and the gate's skipped specular), an eye outside
+    the highlight (R̂·V̂ or N̂·Ĥ ≤ 0), a point outside a spotlight's cone (−L̂·D̂ < cos)."""
+    seen: dict[str, int] = {}
+    for seed, problem in scenes(120):
+        d = derive(shade(problem, "float64"))
+        for kind in assert_reasons_add_up(d, problem, f"seed {seed}"):
+            seen[kind] = seen.get(kind, 0) + 1
+        skipped = [s for s in d.steps if s.skipped and "outside the cone" in s.skipped]
+        for s in skipped:  # the light's own steps before it: L̂, −L̂·D̂, f_spot = 0
+            keys = [t.key for t in d.steps if t.light == s.light and t.skipped is None]
+            assert keys[-3:] == ["L_hat", "spot_cos", "spot"], (seed, keys)
+            assert d.value("spot", s.light).decimal == 0.0
+    assert seen.get("N̂·L̂≤", 0) >= 20 and seen.get("−L̂·D̂<", 0) >= 5, seen
+    assert seen.get("R̂·V̂≤", 0) + seen.get("N̂·Ĥ≤", 0) >= 5, seen
+
+
+SPOT_OUTSIDE = {
+    "problem": {"title": "a spotlight that misses P"},
+    "ambient": {"I_a": 0.2},
+    "material": {"k_a": 0.5, "k_d": 0.6, "k_s": 0.5, "n": 10},
+    "lights": [
+        {"I_L": 1, "position": [1, 0, 2], "attenuation": [1, 0.1, 0.25],
+         "spot_direction": [0, 0, -1], "spot_cutoff": 20, "spot_exponent": 1},
+        {"I_L": 1, "L": [0, 0, -1]},  # behind the surface
+        {"I_L": 1, "L": [1, 0, 0.1]},  # lit, the eye outside its highlight: R̂·V̂ < 0
+    ],
+    "geometry": {"N": [0, 0, 1], "P": [0, 0, 0], "eye": [3, 0, 1]},
+}
+
+
+@pytest.mark.parametrize("precision", ["exact", "float64", "mp:30"])
+def test_a_spotlight_that_misses_the_point_shows_the_comparison(precision):
+    """P = 0, light at (1, 0, 2) aimed down −z with a 20° cone: −L̂·D̂ = 2/√5 ≈ 0.8944 <
+    cos 20° ≈ 0.9397, so f_spot = 0 and light 1 is skipped, saying so with both numbers.
+    Light 2 is behind (N̂·L̂ = −1); light 3 lights P but R̂·V̂ = (−10·3 + 1)/(√101·√10) < 0."""
+    problem = problem_from_mapping(SPOT_OUTSIDE, Where("<spot outside>"))
+    d = derive(shade(problem, precision))
+    assert_adds_up(d, precision)
+    assert_shown_everywhere(d, precision)
+    kinds = assert_reasons_add_up(d, problem, precision)
+    assert sorted(kinds) == sorted(["−L̂·D̂<", "−L̂·D̂<", "N̂·L̂≤", "N̂·L̂≤", "R̂·V̂≤"])
+    skip = next(s for s in d.steps if s.key == "light")
+    assert "−L̂·D̂" in skip.skipped and "< cos 20°" in skip.skipped
+    assert "0.8944" in skip.skipped or "0.894427" in skip.skipped
+    assert d.value("spot", 0).decimal == 0.0
+    assert d.value("spot_cos", 0).decimal == pytest.approx(2 / math.sqrt(5), rel=1e-15)
+    specular = next(s for s in d.steps if s.key == "specular" and s.light == 1)
+    assert specular.skipped.startswith("N̂·L̂ = -1 ≤ 0")
+    for fmt, said in (("text", skip.skipped), ("markdown", skip.skipped),
+                      ("latex", r"\textless{} cos 20$^\circ$")):
+        out = printer_for(fmt, width=10_000).doprint(Outcomes((d,)))
+        assert said in out, fmt
+
+
+def test_the_distance_and_the_attenuation_are_two_steps():
+    """Light at (1, 0, 2) over P = 0: d = ‖L‖ = √5 ≈ 2.236, then
+    f_att = 1/(1 + 0.1·√5 + 0.25·5) = 1/(2.25 + √5/10) ≈ 0.4043, each its own step."""
+    problem = problem_from_mapping(SPOT_OUTSIDE | {"lights": [
+        SPOT_OUTSIDE["lights"][0] | {"spot_cutoff": 60}]}, Where("<attenuation>"))
+    for precision in ("exact", "float64"):
+        d = derive(shade(problem, precision))
+        assert_adds_up(d, precision)
+        distance, attenuation = (next(s for s in d.steps if s.key == k)
+                                 for k in ("distance", "attenuation"))
+        assert distance.formula == "d = ‖L‖" and "d =" not in attenuation.formula
+        assert distance.value.decimal == pytest.approx(math.sqrt(5), rel=1e-15)
+        assert attenuation.value.decimal == pytest.approx(1 / (2.25 + math.sqrt(5) / 10),
+                                                          rel=1e-15)
+        assert [a.name for a in attenuation.args] == ["a", "b", "c", "d"]
+        assert attenuation.args[3].value == distance.value  # the d it uses is the d shown
+    text = printer_for("text", width=10_000).doprint(d)
+    assert "d = ‖L‖ = ‖⟨1, 0, 2⟩‖ = 2.23606797749979" in text
+
+
 def test_random_scenes_cover_every_effect():
     seen = effects_seen(p for _, p in scenes(240))
     assert {
@@ -350,6 +498,7 @@ def test_random_scenes_add_up_in_float64(chunk):
         assert_adds_up(d, f"seed {seed}")
         assert_shown_everywhere(d, f"seed {seed}")
         assert_json_light_terms(d, f"seed {seed}")
+        assert_reasons_add_up(d, problem, f"seed {seed}")
 
 
 def test_the_scenes_hold_spotlights_inside_and_outside_their_cone():
@@ -374,6 +523,7 @@ def test_random_scenes_add_up_exactly(chunk):
         d = derive(shade(problem, "exact"))
         assert_adds_up(d, f"seed {seed} exact")
         assert_shown_everywhere(d, f"seed {seed} exact")
+        assert_reasons_add_up(d, problem, f"seed {seed} exact")
 
 
 def test_spot_and_attenuation_appear_in_the_terms_they_scale():
@@ -420,3 +570,96 @@ def test_triangle_derivations_add_up(path, precision):
     for label, d in answer.derivations():
         assert assert_adds_up(d, f"{path.name}: {label}") >= 2
         assert_shown_everywhere(d, f"{path.name}: {label}")
+
+
+def test_a_shadowed_light_says_where_its_ray_meets_the_occluder():
+    """s08's darkest pixel is shadowed: the ray P + t·L̂ meets the occluder (centre
+    (−0.866, 0.866, 0.866), radius 0.3) at the t the reason gives, the nearer root of
+    |P + t·L̂ − C|² = r² (in mpmath here). A point problem that says in_shadow says so."""
+    from phongcalc.api import solve
+
+    answer = solve("problems/s08-sphere-shadow.toml")
+    (_, d), _ = answer.derivations()
+    (skip,) = [s for s in d.steps if s.key == "light"]
+    t_shown = float(re.search(r"meets occluder 1 at t = (\S+)$", skip.skipped).group(1))
+    mp = oracle.mp
+    P = [mp.mpf(x) for x in answer.darkest.P]
+    L = [mp.mpf(-1), mp.mpf(1), mp.mpf(1)]
+    u = [x / mp.sqrt(3) for x in L]
+    C, r = [mp.mpf("-0.866"), mp.mpf("0.866"), mp.mpf("0.866")], mp.mpf("0.3")
+    b = sum(ui * (pi - ci) for ui, pi, ci in zip(u, P, C, strict=True))
+    c = sum((pi - ci) ** 2 for pi, ci in zip(P, C, strict=True)) - r * r
+    roots = sorted([-b - mp.sqrt(b * b - c), -b + mp.sqrt(b * b - c)])
+    t = next(x for x in roots if x > 1e-9)
+    assert close_to_shown(t_shown, t, 4)
+    data = dict(SPOT_OUTSIDE, lights=[{"I_L": 1, "L": [0, 0, 1], "in_shadow": True}])
+    d = derive(shade(problem_from_mapping(data, Where("<shadow>")), "float64"))
+    (skip,) = [s for s in d.steps if s.key == "light"]
+    assert skip.skipped == "light 1 is in shadow (the problem gives in_shadow = true)"
+
+
+# What the reader sees: the shown inputs give the shown value, to the digits shown -------------
+def shown_number(text: str):
+    """A shown number or triple as floats: ``0.383``, ``≈ 1 − 5e-17``, ``3√101/505``,
+    ``[1/10, 1/10, 1/10]``, ``⟨-√26/26, 0, 5√26/26⟩`` (√ forms through sympy)."""
+    text = text.removeprefix("≈ ").strip()
+    if text[0] in "[⟨":
+        return tuple(shown_number(t) for t in re.split(r", (?![^(]*\))", text[1:-1]))
+    m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", text)
+    if m:
+        k, delta = float(m.group(1)), float(m.group(3))
+        return k - delta if m.group(2) == "−" else k + delta
+    if "√" in text or "/" in text or "^" in text:
+        import sympy
+
+        code = re.sub(r"(\d)√", r"\1*√", text).replace("√", "sqrt").replace("^", "**")
+        code = re.sub(r"sqrt(\d+(?:\.\d+)?)", r"sqrt(\1)", code).replace("·", "*")
+        code = code.replace("π", "pi")
+        return float(sympy.sympify(code))
+    return float(text)
+
+
+def digits_of(text: str) -> int:
+    """The fewest significant digits among the decimals of a shown value (17 for exact forms)."""
+    decimals = re.findall(r"(?<![\d/√])-?(\d+\.\d+|\d+)(?:e[+-]?\d+)?(?![\d/√])", text)
+    counts = [len(d.replace(".", "").lstrip("0")) for d in decimals if d.strip("0.")]
+    return min([17, *counts]) if "≈" in text else 17
+
+
+def test_the_shown_inputs_give_the_shown_value_to_the_digits_shown():
+    """Every step of the spotlight scene and of a scene whose exact forms are too long to show
+    (4-digit decimals in their place), read back from the text alone: its formula over the
+    numbers as shown gives the value as shown, within the rounding of the digits shown."""
+    from test_numbers_shown import wide_scene
+
+    data = wide_scene(digits=20, lights=2)
+    for light in data["lights"]:
+        light["L"] = [float(x) if isinstance(x, str) else x for x in light["L"]]
+    problems = [problem_from_mapping(SPOT_OUTSIDE, Where("<spot>")),
+                problem_from_mapping(data, Where("<wide>"))]
+    checked = 0
+    for problem in problems:
+        d = derive(shade(problem, "exact"))
+        for step in d.steps:
+            if step.skipped is not None or step.key in ("light",):
+                continue
+            args = {a.name: shown_number(a.value.text) for a in step.args}
+            want = recompute(step.key, args)
+            if want is None:
+                continue
+            got = shown_number(step.value.text)
+            texts = [a.value.text for a in step.args] + [step.value.text]
+            digits = min(digits_of(("≈ " if a.value.rounded else "") + a.value.text)
+                         for a in step.args) if step.args else 17
+            digits = min(digits, digits_of(("≈ " if step.value.rounded else "")
+                                           + step.value.text))
+            n = args.get("n", 1.0) if step.key == "spec_factor" else 1.0
+            tol = (len(step.args) + 1) * max(1.0, n) * 0.6 * 10.0 ** (1 - digits)
+            size = max([1e-300] + [abs(x) for v in args.values()
+                                   for x in (v if isinstance(v, tuple) else (v,))])
+            for g, w in zip(*(x if isinstance(x, tuple) else (x,) for x in (got, want)),
+                            strict=True):
+                assert abs(g - w) <= tol * max(abs(w), size if step.key == "I_unclamped"
+                                               else abs(w)) + 1e-300, (step.key, texts, want)
+            checked += 1
+    assert checked >= 20

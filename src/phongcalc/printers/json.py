@@ -20,6 +20,7 @@ from phongcalc.printers.tables import TablesJson
 LIGHT_KEYS = (
     "L_hat",
     "N_dot_L",
+    "distance",
     "attenuation",
     "spot",
     "R_hat",
@@ -43,6 +44,8 @@ def put(target: dict, exact_target: dict, key: str, value) -> None:
         exact_target[key] = (
             value.exact_code if isinstance(value.exact_code, str) else list(value.exact_code)
         )
+    elif value is not None and value.exact_digits is not None:  # too long to write: its size
+        target.setdefault("exact_digits", {})[key] = value.exact_digits
 
 
 def step_object(step) -> dict:
@@ -54,12 +57,15 @@ def step_object(step) -> dict:
     obj["args"] = {
         a.name: {"symbol": a.symbol, "value": a.value.decimal, "text": a.value.text}
         | ({"exact": a.value.exact_code} if a.value.exact_code is not None else {})
+        | ({"exact_digits": a.value.exact_digits} if a.value.exact_digits is not None else {})
         for a in step.args
     }
     obj["value"] = step.value.decimal
     obj["text"] = step.value.text
     if step.value.exact is not None:
         obj["exact"] = step.value.exact
+    elif step.value.exact_digits is not None:
+        obj["exact_digits"] = step.value.exact_digits
     if step.value.error is not None:
         obj["error"] = step.value.error
     obj["rounded"] = step.value.rounded
@@ -149,7 +155,7 @@ class JsonPrinter(Printer, HomeworkJson, TablesJson, PipelineJson):
                 if key in ("H_hat", "N_dot_H") and out.model == "phong":
                     continue
                 value = out.value(key, i)
-                if value is None and key in ("attenuation", "spot"):
+                if value is None and key in ("distance", "attenuation", "spot"):
                     continue
                 put(entry, entry_exact, key, value)
             if entry["diffuse"] is None and not dropped:
@@ -184,6 +190,8 @@ class JsonPrinter(Printer, HomeworkJson, TablesJson, PipelineJson):
         if errors:
             obj["errors"] = errors
         obj["warnings"] = list(out.warnings)
+        if out.notes:
+            obj["notes"] = list(out.notes)
         if (transform := transform_object(out)) is not None:  # [transform]: eye space
             obj["transform"] = transform
         obj["steps"] = [step_object(s) for s in out.steps]
