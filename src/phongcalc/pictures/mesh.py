@@ -1,31 +1,50 @@
-"""Meshes in a picture: a z-buffer rasterizer that feeds the batch path.
+"""Meshes in a picture: the z-buffer feeds the batch path, in flat, Gouraud or Phong shading.
 
 The mesh (read by :func:`phongcalc.input.obj.read_obj`) takes the place of a sphere problem's
 sphere: it is centred on the sphere's centre and scaled so that its farthest vertex lies on the
 sphere, then seen by the same camera (:func:`phongcalc.pictures.image.camera_for`). Each pixel
-keeps the nearest triangle (the z-buffer); its point and normal are interpolated from the
-triangle's corners, perspective-correct for a perspective view, and the pixels are shaded by the
-batch path as a sphere's are (:func:`phongcalc.model.samples.shade_colours`).
+keeps the nearest triangle (:func:`phongcalc.pictures.raster.zbuffer`) and its barycentric
+weights there, perspective-correct in a perspective view. Shading, as in ``docs/model.md``:
 
-References: the rasterizer of ssloy/tinyrenderer, lesson 3 (barycentric coordinates and the
-z-buffer).
+- **phong** (the default): position and normal interpolated with the weights, the normal
+  renormalized, the full model at that point;
+- **flat**: the face normal (p₁ − p₀) × (p₂ − p₀), turned to the side of the sum of the vertex
+  normals (kept as wound where it is perpendicular to that sum), lit at the centroid with V from
+  the eye to the centroid: one colour per face;
+- **gouraud**: the full model at each vertex (its position, its normal, V from the eye to it),
+  the unclamped colours interpolated with the weights, then clamped for display.
+
+Every colour comes from the batch path (:func:`phongcalc.model.batch.shade_image`, the engine's
+model); nothing here computes a term of the model. A sphere problem's own sphere can be drawn the
+same way as a mesh (:func:`uv_sphere`, ``render --tessellate N``).
+
+References: the rasterizer of ssloy/tinyrenderer, lessons 2 and 3; H. Gouraud, "Continuous
+shading of curved surfaces", IEEE Trans. Computers C-20 (1971); B. T. Phong, "Illumination for
+computer generated pictures", CACM 18 (1975).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from phongcalc.errors import ProblemError
 from phongcalc.input.obj import Mesh, ObjError, power_of_two_exponent, scale_by_power_of_two
-from phongcalc.model.samples import light_arrays, shade_colours, shadow_masks
-from phongcalc.pictures.image import camera_for, check_memory, compose
+from phongcalc.model.samples import batch_precision, light_arrays, shadow_masks
+from phongcalc.pictures.image import Camera, camera_for, check_memory, compose
+from phongcalc.pictures.raster import zbuffer
 from phongcalc.printers.numbers import count_text
 from phongcalc.problem import Problem
+
+SHADINGS = ("flat", "gouraud", "phong")
 
 
 def placed(mesh: Mesh, center: np.ndarray, radius: float) -> np.ndarray:
     """The mesh's vertices moved and scaled into the sphere (centre, radius)."""
-    used = mesh.vertices[np.unique(mesh.triangles)]
+    used = np.zeros(len(mesh.vertices), dtype=bool)
+    used[mesh.triangles.ravel()] = True  # the vertices of some triangle, in order
+    used = mesh.vertices[used]
     e = power_of_two_exponent(used)  # exact: huge or tiny coordinates stay finite below
     used = scale_by_power_of_two(used, e)
     middle = (used.min(axis=0) + used.max(axis=0)) / 2
@@ -35,65 +54,69 @@ def placed(mesh: Mesh, center: np.ndarray, radius: float) -> np.ndarray:
     return center + (scale_by_power_of_two(mesh.vertices, e) - middle) * (radius / reach)
 
 
-def rasterise(which, B, xs_all, ys_all, c0, c1, r0, r1, depth, T, perspective, size,
-              zbuf, owner, weights) -> None:
-    """Triangles ``which`` (bounding boxes at most B×B pixels) into the z-buffer, in place.
+def uv_sphere(center, radius: float, bands: int) -> Mesh:
+    """A sphere as a mesh: ``bands`` bands of latitude, 2·bands segments of longitude, its
+    vertices on the sphere and each vertex normal the sphere's (the unit radius there).
 
-    Each pixel centre of each box gets barycentric coordinates from the edge functions;
-    the fragments inside are sorted by pixel, depth and triangle, and the first of each pixel
-    replaces the buffer's where it is nearer (or as near and from an earlier triangle).
+    Counter-clockwise seen from outside, as OBJ has it; the poles are fans of triangles.
+
+    >>> m = uv_sphere([0, 0, 0], 1.0, 2)
+    >>> m.vertices.shape, m.triangles.shape  # 2 poles and a ring of 4; 8 triangles
+    ((6, 3), (8, 3))
     """
-    xs, ys = xs_all[which], ys_all[which]  # (t, 3)
-    oy, ox = np.divmod(np.arange(B * B), B)
-    gx = c0[which][:, None] + ox[None, :]  # (t, B²) pixel columns, as floats
-    gy = r0[which][:, None] + oy[None, :]
-    valid = (gx <= c1[which][:, None]) & (gy <= r1[which][:, None])
-    x0, x1, x2 = (xs[:, k : k + 1] for k in range(3))
-    y0, y1, y2 = (ys[:, k : k + 1] for k in range(3))
-    area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        b0 = ((x1 - gx) * (y2 - gy) - (x2 - gx) * (y1 - gy)) / area
-        b1 = ((x2 - gx) * (y0 - gy) - (x0 - gx) * (y2 - gy)) / area
-    b2 = 1 - b0 - b1
-    inside = valid & (area != 0) & (b0 >= 0) & (b1 >= 0) & (b2 >= 0)
-    ti, ki = np.nonzero(inside)
-    if ti.size == 0:
-        return
-    b = np.stack([b0[ti, ki], b1[ti, ki], b2[ti, ki]], axis=-1)  # (f, 3)
-    d = depth[T[which[ti]]]  # (f, 3)
-    if perspective:
-        # Perspective-correct weights: b_i/z_i, renormalized; depth z = 1/Σ b_i/z_i.
-        w = b / d
-        z = 1 / w.sum(axis=-1)
-        w = w * z[:, None]
-    else:
-        w, z = b, np.einsum("fc,fc->f", b, d)
-    pix = (gy[ti, ki] * size + gx[ti, ki]).astype(np.int64)
-    tri = which[ti]
-    order = np.lexsort((tri, z, pix))
-    pix, z, tri, w = pix[order], z[order], tri[order], w[order]
-    first = np.ones(pix.size, dtype=bool)
-    first[1:] = pix[1:] != pix[:-1]
-    pix, z, tri, w = pix[first], z[first], tri[first], w[first]
-    zb, ob = zbuf[pix], owner[pix]
-    nearer = (z < zb) | ((z == zb) & (tri < ob))
-    pix = pix[nearer]
-    zbuf[pix], owner[pix], weights[pix] = z[nearer], tri[nearer], w[nearer]
+    bands = max(2, int(bands))
+    around = 2 * bands
+    theta = np.pi * np.arange(1, bands) / bands  # the rings, from the north pole
+    phi = 2 * np.pi * np.arange(around) / around
+    T, F = np.meshgrid(theta, phi, indexing="ij")
+    ring = np.stack([np.sin(T) * np.cos(F), np.cos(T), -np.sin(T) * np.sin(F)], -1).reshape(-1, 3)
+    unit = np.concatenate([[[0.0, 1.0, 0.0]], ring, [[0.0, -1.0, 0.0]]])
+    at = 1 + np.arange(ring.shape[0]).reshape(bands - 1, around)
+    nxt = np.roll(at, -1, axis=1)
+    south = len(unit) - 1
+    north_fan = np.stack([np.zeros(around, np.int64), at[0], nxt[0]], -1)
+    quads = [np.stack([at[:-1], at[1:], nxt[1:]], -1), np.stack([at[:-1], nxt[1:], nxt[:-1]], -1)]
+    body = np.concatenate([q.reshape(-1, 3) for q in quads])
+    south_fan = np.stack([np.full(around, south), nxt[-1], at[-1]], -1)
+    triangles = np.concatenate([north_fan, body, south_fan]).astype(np.int64)
+    vertices = np.asarray(center, dtype=np.float64) + radius * unit
+    return Mesh(vertices, triangles, unit, triangles.copy())
 
 
-def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
-    """``(mask, P, N, V, Ls, distances)`` of the pixels that see the mesh, as for a sphere.
+@dataclass(frozen=True)
+class MeshView:
+    """A mesh seen by a sphere problem's camera: for each pixel that sees it (row-major, as
+    ``mask``), its triangle ``tri`` (k,) and barycentric weights ``w`` (k, 3)."""
 
-    The same pixel mapping and camera as :func:`phongcalc.pictures.image.sphere_geometry`; N is the
-    interpolated corner normal (not unit).
-    """
+    problem: Problem
+    mesh: Mesh
+    camera: Camera
+    X: np.ndarray  # the vertices, placed in the scene
+    mask: np.ndarray  # (size, size)
+    tri: np.ndarray
+    w: np.ndarray
+
+    @property
+    def corners(self) -> np.ndarray:
+        """The placed corners of each visible pixel's triangle (k, 3, 3)."""
+        return self.X[self.mesh.triangles[self.tri]]
+
+    def pixel(self, row: int, col: int) -> int | None:
+        """The index among the visible pixels of (row, col), or None where the mesh is not."""
+        if not self.mask[row, col]:
+            return None
+        return int(np.count_nonzero(self.mask.ravel()[: row * self.mask.shape[1] + col]))
+
+
+def mesh_view(problem: Problem, mesh: Mesh, size: int, place: bool = True) -> MeshView:
+    """Rasterize the mesh (placed in the sphere unless ``place`` is False) at ``size``²."""
     if problem.sphere is None:
         raise ProblemError(
             f"{problem.path}: has no [sphere], whose place a mesh takes; add [sphere] center "
             "and radius."
         )
     camera = camera_for(problem)
-    X = placed(mesh, camera.center, camera.radius)
+    X = placed(mesh, camera.center, camera.radius) if place else mesh.vertices
     origin = camera.eye if camera.perspective else camera.center
     rel = X - origin
     depth = rel @ camera.forward
@@ -105,59 +128,115 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     # Pixel coordinates of the vertices: column from the left, row from the top (centres at k).
     col = (sx + 1) / 2 * size - 0.5
     row = (1 - sy) / 2 * size - 0.5
-    zbuf = np.full(size * size, np.inf)
-    owner = np.full(size * size, -1, dtype=np.int64)
-    weights = np.zeros((size * size, 3))
     T = mesh.triangles
-    xs_all, ys_all = col[T], row[T]  # (t, 3): each triangle's corners in pixel coordinates
-    c0 = np.maximum(np.ceil(xs_all.min(axis=1)), 0)
-    c1 = np.minimum(np.floor(xs_all.max(axis=1)), size - 1)
-    r0 = np.maximum(np.ceil(ys_all.min(axis=1)), 0)
-    r1 = np.minimum(np.floor(ys_all.max(axis=1)), size - 1)
-    with np.errstate(invalid="ignore"):  # NaN corners (none expected) fail every test below
-        span = np.maximum(c1 - c0, r1 - r0) + 1  # the bounding box's longer side, in pixels
-        live = (c0 <= c1) & (r0 <= r1)
-    # Triangles are rasterised in batches by the size of their bounding box (all the pixel
-    # centres of a B×B box at once, in numpy): a million small triangles no longer cost a
-    # Python loop each. A nearer fragment wins; at equal depth the earlier triangle, as OpenGL's
-    # GL_LESS draws them in order.
     from phongcalc.progress import working  # a line on a terminal only, for a large mesh
 
-    triangles = int(live.sum())
-    with working(f"rasterising {count_text(triangles)} triangles", total=triangles) as tick:
-        for B in (1, 2, 4, 8, 16, 32):
-            which = np.flatnonzero(live & (span <= B) & (span > B // 2))
-            per = max(1, (1 << 21) // (B * B))  # about 2M candidate pixels per batch
-            for s0 in range(0, which.size, per):
-                rasterise(which[s0 : s0 + per], B, xs_all, ys_all, c0, c1, r0, r1, depth, T,
-                          camera.perspective, size, zbuf, owner, weights)
-                tick.advance(which[s0 : s0 + per].size)
-        big = np.flatnonzero(live & (span > 32))
-        for t in big:  # few: one box each
-            rasterise(np.array([t]), int(span[t]), xs_all, ys_all, c0, c1, r0, r1, depth, T,
-                      camera.perspective, size, zbuf, owner, weights)
-            tick.advance()
-    owner = owner.reshape(size, size)
-    weights = weights.reshape(size, size, 3)
-    mask = owner >= 0
-    tri = owner[mask]
-    w = weights[mask]
-    P = np.einsum("kc,kcx->kx", w, X[mesh.triangles[tri]])
+    with working(f"rasterising {count_text(len(T))} triangles", total=len(T)) as tick:
+        owner, weights = zbuffer(col[T], row[T], depth[T], camera.perspective, size, tick,
+                                 (col, row))
+    mask = (owner >= 0).reshape(size, size)
+    visible = owner >= 0
+    return MeshView(problem, mesh, camera, X, mask, owner[visible], weights[visible])
+
+
+def phong_inputs(view: MeshView):
+    """``(P, N)`` at each visible pixel: the interpolated position and corner normal (not unit;
+    where opposite corner normals cancel, the face's own (b − a) × (c − a))."""
+    mesh, tri, w = view.mesh, view.tri, view.w
+    P = np.einsum("kc,kcx->kx", w, view.corners)
     N = np.einsum("kc,kcx->kx", w, mesh.normals[mesh.corner_normals[tri]])
-    flat = np.all(N == 0, axis=-1)  # opposite corner normals cancelled: use the face's own
-    if np.any(flat):
-        a, b, c = (X[mesh.triangles[tri[flat], k]] for k in range(3))
-        N[flat] = np.cross(b - a, c - a)
-    V = camera.view(P)
+    cancel = np.all(N == 0, axis=-1)
+    if np.any(cancel):
+        a, b, c = (view.X[mesh.triangles[tri[cancel], k]] for k in range(3))
+        N[cancel] = np.cross(b - a, c - a)
+    return P, N
+
+
+def flat_normals(X: np.ndarray, mesh: Mesh, faces: np.ndarray) -> np.ndarray:
+    """Each face's (p₁ − p₀) × (p₂ − p₀), turned to the side of its vertex normals' sum (as
+    wound where the two are perpendicular)."""
+    a, b, c = (X[mesh.triangles[faces, k]] for k in range(3))
+    face = np.cross(b - a, c - a)
+    total = mesh.normals[mesh.corner_normals[faces]].sum(axis=1)
+    turn = np.einsum("kx,kx->k", face, total) < 0
+    face[turn] = -face[turn]
+    return face
+
+
+def centroids(X: np.ndarray, mesh: Mesh, faces: np.ndarray) -> np.ndarray:
+    """(p₀ + p₁ + p₂)/3 of each face."""
+    return X[mesh.triangles[faces]].sum(axis=1) / 3
+
+
+def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
+    """``(mask, P, N, V, Ls, distances)`` of the pixels that see the mesh, as for a sphere
+    (Phong shading's inputs: N is the interpolated corner normal, not unit)."""
+    view = mesh_view(problem, mesh, size)
+    P, N = phong_inputs(view)
+    V = view.camera.view(P)
     Ls, distances = light_arrays(problem, P)
-    return mask, P, N, V, Ls, distances
+    return view.mask, P, N, V, Ls, distances
 
 
-def render_mesh(problem: Problem, mesh: Mesh, size: int, precision="float32", background=(0, 0, 0)):
+def colours_at(problem: Problem, precision: str, P, N, V, unclamped: bool = False):
+    """The batch path's colour (k, 3) at points P with normals N and V toward the eye, each
+    light's L, distance and shadow there: ``I``, or ``I_unclamped``."""
+    from phongcalc.model.batch import shade_image
+
+    Ls, distances = light_arrays(problem, P)
+    lit = shadow_masks(problem, P, Ls)
+
+    def one(a):  # a broadcast vector goes in as one vector: no array of copies
+        broadcast = a is not None and a.ndim == 2 and len(a) and a.strides[0] == 0
+        return a[0] if broadcast else a
+
+    return np.asarray(
+        shade_image(problem, batch_precision(precision), N, one(V), [one(L) for L in Ls],
+                    distances, lit, unclamped=unclamped),
+        dtype=np.float64,
+    )
+
+
+def flat_inputs(view: MeshView):
+    """``(faces, P, N)``: the visible faces, their centroids and turned face normals."""
+    faces = np.unique(view.tri)
+    return faces, centroids(view.X, view.mesh, faces), flat_normals(view.X, view.mesh, faces)
+
+
+def gouraud_corners(view: MeshView):
+    """``(corner, P, N)``: for each visible pixel the index (k, 3) of its triangle's corners
+    among the distinct (vertex, normal) pairs, and those pairs' positions and normals."""
+    mesh = view.mesh
+    pairs = np.stack([mesh.triangles[view.tri], mesh.corner_normals[view.tri]], -1)  # (k, 3, 2)
+    unique, corner = np.unique(pairs.reshape(-1, 2), axis=0, return_inverse=True)
+    return corner.reshape(-1, 3), view.X[unique[:, 0]], mesh.normals[unique[:, 1]]
+
+
+def shaded_colours(view: MeshView, shading: str, precision: str) -> np.ndarray:
+    """The displayed colour (k, 3) of each visible pixel in ``shading``, clamped to [0, 1]."""
+    problem, camera = view.problem, view.camera
+    if view.tri.size == 0:
+        return np.zeros((0, 3))
+    if shading == "flat":
+        faces, P, N = flat_inputs(view)
+        per_face = colours_at(problem, precision, P, N, camera.view(P))
+        return per_face[np.searchsorted(faces, view.tri)]
+    if shading == "gouraud":
+        corner, P, N = gouraud_corners(view)
+        at_vertex = colours_at(problem, precision, P, N, camera.view(P), unclamped=True)
+        I_unclamped = np.einsum("kc,kcx->kx", view.w, at_vertex[corner])
+        return np.clip(I_unclamped, 0, 1)
+    P, N = phong_inputs(view)
+    return colours_at(problem, precision, P, N, camera.view(P))
+
+
+def render_mesh(problem: Problem, mesh: Mesh, size: int, precision="float32", background=(0, 0, 0),
+                shading: str = "phong", place: bool = True):
     """The shaded mesh as an rgb float array (size, size, 3), colours clamped to [0, 1]."""
+    if shading not in SHADINGS:
+        raise ProblemError(
+            f'shading "{shading}" is not known; choose one of {", ".join(SHADINGS)}.'
+        )
     check_memory(problem, size, "render")
-    mask, P, N, V, Ls, distances = mesh_geometry(problem, mesh, size)
-    if not np.any(mask):
-        return compose(mask, np.zeros((0, 3)), background)
-    colours = shade_colours(problem, precision, N, V, Ls, distances, shadow_masks(problem, P, Ls))
-    return compose(mask, np.asarray(colours, dtype=np.float64), background)
+    view = mesh_view(problem, mesh, size, place)
+    return compose(view.mask, shaded_colours(view, shading, precision), background)
