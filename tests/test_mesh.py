@@ -327,3 +327,86 @@ def test_a_large_obj_reads_in_numpy_without_the_line_by_line_reader(monkeypatch)
     fields = ("vertices", "triangles", "normals", "corner_normals")
     for a, b in ((getattr(got, f), getattr(want, f)) for f in fields):
         assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+# The z-buffer against a plain loop over the triangles -----------------------------------------
+def zbuffer_by_loop(xs, ys, depth, perspective, size):
+    """Each pixel's (depth, triangle, weights), triangle by triangle over its box of pixel
+    centres: the edge functions and the depth written out as in phongcalc.pictures.raster's
+    docstring, the nearer fragment kept (at equal depth the earlier triangle)."""
+    z = np.full(size * size, np.inf)
+    owner = np.full(size * size, -1)
+    weights = np.zeros((size * size, 3))
+    for t in range(len(xs)):
+        (x0, x1, x2), (y0, y1, y2), d = xs[t], ys[t], depth[t]
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        if area == 0:
+            continue
+        c0, c1 = max(np.ceil(min(x0, x1, x2)), 0), min(np.floor(max(x0, x1, x2)), size - 1)
+        r0, r1 = max(np.ceil(min(y0, y1, y2)), 0), min(np.floor(max(y0, y1, y2)), size - 1)
+        if c0 > c1 or r0 > r1:
+            continue
+        gy, gx = np.mgrid[r0 : r1 + 1, c0 : c1 + 1].astype(np.float64)
+        b0 = ((x1 - gx) * (y2 - gy) - (x2 - gx) * (y1 - gy)) / area
+        b1 = ((x2 - gx) * (y0 - gy) - (x0 - gx) * (y2 - gy)) / area
+        b2 = 1 - b0 - b1
+        inside = (b0 >= 0) & (b1 >= 0) & (b2 >= 0)
+        b = np.stack([b0[inside], b1[inside], b2[inside]], axis=-1)
+        if perspective:
+            w = b / d
+            zt = 1 / w.sum(axis=-1)
+            w = w * zt[:, None]
+        else:
+            w, zt = b, b @ d
+        pix = (gy[inside] * size + gx[inside]).astype(np.int64)
+        nearer = zt < z[pix]  # an earlier triangle keeps a tie
+        z[pix[nearer]], owner[pix[nearer]], weights[pix[nearer]] = zt[nearer], t, w[nearer]
+    return owner, weights
+
+
+def projected(problem, mesh, size):
+    """The corners' pixel coordinates and depths, as mesh_view computes them."""
+    from phongcalc.pictures.image import camera_for
+    from phongcalc.pictures.mesh import placed
+
+    camera = camera_for(problem)
+    X = placed(mesh, camera.center, camera.radius)
+    rel = X - (camera.eye if camera.perspective else camera.center)
+    depth = rel @ camera.forward
+    scale = depth * camera.tan_half if camera.perspective else camera.radius
+    col = ((rel @ camera.right) / scale + 1) / 2 * size - 0.5
+    row = (1 - (rel @ camera.up) / scale) / 2 * size - 0.5
+    T = mesh.triangles
+    return col[T], row[T], depth[T], camera.perspective
+
+
+def soup(count=300, seed=5):
+    """Large random triangles that overlap many times over (and two that share a plane)."""
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(-1, 1, (3 * count, 3))
+    points[3:6] = points[:3]  # triangle 1 is triangle 0 again: a tie at every pixel
+    faces = np.arange(3 * count).reshape(count, 3)
+    return parse_obj(obj_text(points, faces.tolist()), "soup.obj")
+
+
+@pytest.mark.parametrize("problem_file", [S03, "problems/s04-sphere-brightest.toml"],
+                         ids=["orthographic", "perspective"])
+@pytest.mark.parametrize("name, size", [("teapot", 48), ("torus", 37), ("soup", 40)])
+def test_the_zbuffer_equals_a_loop_over_the_triangles(problem_file, name, size, monkeypatch):
+    from phongcalc.input.bundled import package_folder
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures import raster
+    from phongcalc.pictures.mesh import mesh_view
+
+    monkeypatch.setattr(raster, "FIRST_CHUNK", 4)  # many chunks: most pieces meet a full buffer
+
+    problem = load_problem(problem_file)
+    mesh = soup() if name == "soup" else read_obj(package_folder("meshes") / f"{name}.obj")
+    xs, ys, depth, perspective = projected(problem, mesh, size)
+    owner, weights = zbuffer_by_loop(xs, ys, depth, perspective, size)
+    view = mesh_view(problem, mesh, size)
+    assert np.array_equal(view.mask.ravel(), owner >= 0)
+    assert np.array_equal(view.tri, owner[owner >= 0])  # the same triangle at every pixel
+    assert np.array_equal(view.w, weights[owner >= 0])  # and the same weights, bit for bit
+    if name == "soup":
+        assert 1 not in view.tri  # the copy of triangle 0 loses every tie
