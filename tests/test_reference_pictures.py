@@ -35,8 +35,9 @@ SPHERES = sorted(Path(__file__).resolve().parents[1].glob("problems/s0*.toml"))
 def sphere_brute_force(data: dict):
     """Every pixel of a sphere problem (orthographic along −V = −z), shaded by the formula.
 
-    Pixel centres x = (col + 0.5)/size·2 − 1, y = 1 − (row + 0.5)/size·2 on [−r, r]² around the
-    centre (README, Spheres); each pixel shows the nearest of the sphere and the occluders; a
+    Pixel centres x = (col + 0.5)/size·2 − 1, y = 1 − (row + 0.5)/size·2 on [−h, h]² around the
+    centre, h = r or, with occluders, the least half-width that holds each of them too
+    (docs/pictures.md, Spheres); each pixel shows the nearest of the sphere and the occluders; a
     point whose ray toward a light meets another sphere is in its shadow. float64 numpy, written
     here from the formula, not phongcalc's batch path.
     """
@@ -51,9 +52,10 @@ def sphere_brute_force(data: dict):
     sphere = data["sphere"]
     size, C, r = sphere["size"], arr(sphere["center"]), float(sphere["radius"])
     balls = [(C, r)] + [(arr(o["center"]), float(o["radius"])) for o in data.get("occluders", [])]
+    h = max(np.hypot(*(c - C)[:2]) + rho for c, rho in balls)
     col, row = np.meshgrid(np.arange(size), np.arange(size))
-    x = C[0] + r * ((col + 0.5) / size * 2 - 1)
-    y = C[1] + r * (1 - (row + 0.5) / size * 2)
+    x = C[0] + h * ((col + 0.5) / size * 2 - 1)
+    y = C[1] + h * (1 - (row + 0.5) / size * 2)
     z = np.full(x.shape, -np.inf)
     owner = np.full(x.shape, -1)
     for k, (c, rho) in enumerate(balls):

@@ -8,7 +8,7 @@ at ``(col + 0.5, row + 0.5)``. Its screen coordinates, both in [−1, 1],
 are mapped into the scene by the camera (:class:`Camera`):
 
 - **orthographic** (``[geometry] V``): the view runs along −V̂; the image is the square
-  [−r, r]² around the centre, so the pixel looks at C + r·x·right + r·y·up and sees the sphere
+  [−r, r]² around the centre (wider where ``[[occluders]]`` must fit in: :func:`camera_for`), so the pixel looks at C + r·x·right + r·y·up and sees the sphere
   point P = C + r·x·right + r·y·up + √(r² − r²x² − r²y²)·V̂; V is the same at every pixel.
 - **perspective** (``[geometry] eye``): a pinhole at the eye E looks at the centre C; the field of
   view is the cone that just holds the sphere (half-angle α, sin α = r/‖C − E‖), so the
@@ -56,6 +56,12 @@ class Camera:
     eye: np.ndarray | None = None  # None: orthographic
     tan_half: float = 0.0  # tan α of the perspective view's half-angle
     eye_offset: np.ndarray | None = None  # E − C, rounded once from the exact decimals
+    frame: float | None = None  # the orthographic image's half-width, if not the radius
+
+    @property
+    def half_width(self) -> float:
+        """Half the orthographic image's side: r, or more where occluders must fit in."""
+        return self.radius if self.frame is None else self.frame
 
     @property
     def perspective(self) -> bool:
@@ -66,8 +72,13 @@ class Camera:
         return self.eye - P if self.perspective else np.broadcast_to(-self.forward, P.shape)
 
 
-def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
-    """The camera of a sphere problem (see the module docstring for the mapping)."""
+def camera_for(problem: Problem, sphere: Sphere | None = None, occluders: bool = True) -> Camera:
+    """The camera of a sphere problem (see the module docstring for the mapping).
+
+    With ``[[occluders]]`` (and ``occluders`` True) the frame widens, about the same centre, to
+    hold every occluder too: the square's half-width (orthographic) or the field of view
+    (perspective) is the least that holds every sphere.
+    """
     sphere = sphere or problem.sphere
     C = np.array([float(x) for x in sphere.center])
     r = float(sphere.radius)
@@ -90,8 +101,24 @@ def camera_for(problem: Problem, sphere: Sphere | None = None) -> Camera:
     right = np.cross(forward, world_up)
     right /= np.linalg.norm(right)
     up = np.cross(right, forward)
+    frame = None
+    if occluders and problem.occluders and sphere is problem.sphere:
+        balls = [(np.array([float(x) for x in o.center]), float(o.radius))
+                 for o in problem.occluders]
+        if eye is None:
+            reach = [math.hypot(float((c - C) @ right), float((c - C) @ up)) + rho
+                     for c, rho in balls]
+            frame = max([r, *reach])
+        else:
+            half = math.atan(tan_half)
+            for c, rho in balls:
+                to = c - eye
+                dist = float(np.linalg.norm(to))
+                off = math.acos(max(-1.0, min(1.0, float(to @ forward) / dist)))
+                half = max(half, off + math.asin(min(1.0, rho / dist)))
+            tan_half = math.tan(min(half, math.radians(80)))  # no wider than 160°
     return Camera(C, r, forward, right, up, eye, tan_half,
-                  eye_offset if problem.eye is not None else None)
+                  eye_offset if problem.eye is not None else None, frame)
 
 
 def screen_coordinates(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -211,7 +238,7 @@ def pixel_rays(camera: Camera, size: int) -> tuple[np.ndarray, np.ndarray]:
         d = camera.forward + camera.tan_half * (x * camera.right + y * camera.up)
         d = d / np.linalg.norm(d, axis=-1, keepdims=True)
         return np.broadcast_to(camera.eye, d.shape), d
-    r = camera.radius
+    r = camera.half_width
     O = camera.center + r * (x * camera.right + y * camera.up)
     return O, np.broadcast_to(camera.forward, O.shape)
 

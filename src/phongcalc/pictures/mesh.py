@@ -115,7 +115,7 @@ def mesh_view(problem: Problem, mesh: Mesh, size: int, place: bool = True) -> Me
             f"{problem.path}: has no [sphere], whose place a mesh takes; add [sphere] center "
             "and radius."
         )
-    camera = camera_for(problem)
+    camera = camera_for(problem, occluders=False)  # occluders only cast shadows here
     X = placed(mesh, camera.center, camera.radius) if place else mesh.vertices
     origin = camera.eye if camera.perspective else camera.center
     rel = X - origin
