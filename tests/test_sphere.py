@@ -255,15 +255,37 @@ def test_a_shadowed_pixel_is_shade_with_the_light_in_shadow():
 
 
 def test_a_pixel_on_an_occluder_reports_the_occluders_normal():
-    # s08's darkest pixel (row 0) lies on the small sphere: its N̂ is (P − that centre)/0.3,
-    # the normal the engine shaded with, so the N̂·L̂ printed beside it is N̂·L̂ of that N̂.
-    answer = solve_sphere(load_problem(S08), "float64")
-    px = answer.darkest
+    # A pixel on the small sphere of s08: its N̂ is (P − that centre)/0.3, the normal the engine
+    # shaded with, so the N̂·L̂ printed beside it is N̂·L̂ of that N̂.
+    from phongcalc.answers.sphere import sphere_pixel
+
+    mask, P, shading = shade_sphere(load_problem(S08), 101, "float64")
     centre = np.array([-0.866, 0.866, 0.866])
-    assert np.linalg.norm(np.array(px.P) - centre) == pytest.approx(0.3)
+    on_it = np.flatnonzero(np.abs(np.linalg.norm(P - centre, axis=-1) - 0.3) < 1e-9)
+    assert on_it.size > 50  # framed to hold the occluder, which shows
+    px = sphere_pixel(int(on_it[on_it.size // 2]), mask, P, shading)
     assert np.allclose(px.N_hat, (np.array(px.P) - centre) / 0.3, atol=1e-12)
     L_hat = np.array([-1, 1, 1]) / np.sqrt(3)
     assert np.dot(px.N_hat, L_hat) == pytest.approx(px.N_dot_L[0], abs=1e-12)
+
+
+def test_the_darkest_pixel_stands_for_its_ties_on_the_main_sphere():
+    """The darkest colour of s03 and s08 (ambient only) is shared by thousands of pixels; the
+    answer counts them and picks the deepest inside them, on the main sphere: lower right, as
+    the reading says, not a pixel on the rim or on the occluder."""
+    for path in (S03, S08):
+        problem = load_problem(path)
+        answer = solve_sphere(problem, "float64")
+        mask, P, shading = shade_sphere(problem, problem.sphere.size, "float64")
+        total = np.asarray(shading.I_unclamped).sum(axis=-1)
+        assert answer.darkest.ties == int(np.sum(total == total.min())) > 1000
+        px = answer.darkest
+        size = problem.sphere.size
+        assert px.row > size / 2 and px.col > size / 2  # lower right
+        assert np.linalg.norm(px.P) == pytest.approx(1, abs=1e-12)  # on the unit sphere
+        assert px.N_hat[2] > 0.5  # not at the rim: facing the eye
+        assert px.N_dot_L[0] < -0.1  # well past the terminator
+        assert answer.brightest.ties <= 2  # the highlight's peak: one pixel, or two by symmetry
 
 
 def test_without_occluders_nothing_is_shadowed_and_the_picture_is_s03s():

@@ -33,6 +33,7 @@ class Pixel:
     I: tuple[float, ...]
     N_dot_L: tuple  # per light, raw (before max(0, ·)); None for a light the plan drops
     R_dot_V: tuple  # per light, raw; N̂·Ĥ for Blinn-Phong
+    ties: int = 1  # the pixels as dark (or as bright) as this one, itself included
 
 
 @dataclass(frozen=True)
@@ -113,21 +114,63 @@ class SphereAnswer(Printable):
 def pixel_problem(problem: Problem, px: Pixel) -> Problem:
     """The point problem a pixel shows: its float64 point P and the normal N̂ of the sphere it
     sees there (the main one or an occluder), each light in shadow there marked so."""
-    P = tuple(Fraction(x) for x in px.P)
+    return point_problem(problem, px.P, px.N_hat, f"at pixel (row {px.row}, col {px.col})")
+
+
+def point_problem(problem: Problem, P, N, where: str) -> Problem:
+    """The point problem of a scene's point P (floats, taken exactly) with normal N: V toward
+    the eye there, each light in shadow there (an occluder in the way) marked so."""
+    Pa = np.array([[float(x) for x in P]])
+    P = tuple(Fraction(float(x)) for x in P)
     V = sub(problem.eye, P) if problem.eye is not None else problem.V
-    Pa = np.array([px.P])
     Ls, _ = light_arrays(problem, Pa)
     lit = shadow_masks(problem, Pa, Ls)
     lights = tuple(
         replace(light, in_shadow=True) if lit is not None and not lit[i][0] else light
         for i, light in enumerate(problem.lights)
     )
-    title = f"{problem.title}, at pixel (row {px.row}, col {px.col})"
-    N = tuple(Fraction(x) for x in px.N_hat)
+    title = f"{problem.title}, {where}"
+    N = tuple(Fraction(float(x)) for x in N)
     return replace(problem, P=P, N=N, V=V, lights=lights, title=title, **POINT, expected=None)
 
 
-def sphere_pixel(k: int, mask, P, shading) -> Pixel:
+def representative(score, mask, P, sphere: Sphere, darkest: bool, eps: float):
+    """``(k, ties)``: the pixel (index among the mask's) that stands for the darkest (or the
+    brightest) and how many pixels tie with it.
+
+    Pixels tie whose score is within 4·ε·max(1, |score|) of the extreme (ε of the shading's
+    arithmetic: the same colour computed by the same steps). Of the ties on the main sphere (on
+    an occluder only where none is on it), the most central is the one deepest inside them:
+    the region is worn away one pixel at a time from its edge (a pixel goes when one of its four
+    neighbours is not a tie) and the last pixels left are the deepest; of those, the one
+    nearest their centre of mass, and the first in reading order among as near.
+    """
+    best = float(score.min() if darkest else score.max())
+    tied = np.abs(score - best) <= 4 * eps * max(1.0, abs(best))
+    C = np.array([float(x) for x in sphere.center])
+    r = float(sphere.radius)
+    on_main = np.abs(np.linalg.norm(P - C, axis=-1) - r) <= 1e-9 * r
+    pool = tied & on_main if np.any(tied & on_main) else tied
+    region = np.zeros(mask.shape, dtype=bool)
+    region[mask] = pool
+    while True:  # wear one pixel off the edge of every tied region
+        inner = region.copy()
+        inner[1:] &= region[:-1]
+        inner[:-1] &= region[1:]
+        inner[:, 1:] &= region[:, :-1]
+        inner[:, :-1] &= region[:, 1:]
+        inner[0], inner[-1], inner[:, 0], inner[:, -1] = False, False, False, False
+        if not inner.any():
+            break
+        region = inner
+    rows, cols = np.nonzero(region)
+    far = (rows - rows.mean()) ** 2 + (cols - cols.mean()) ** 2
+    k = int(np.argmin(far))
+    index = np.cumsum(mask.ravel()) - 1  # each pixel's index among the mask's
+    return int(index[rows[k] * mask.shape[1] + cols[k]]), int(tied.sum())
+
+
+def sphere_pixel(k: int, mask, P, shading, ties: int = 1) -> Pixel:
     """Pixel k of the mask's pixels with the engine's values there (N̂ of the sphere it sees)."""
     rows, cols = np.nonzero(mask)
 
@@ -143,6 +186,7 @@ def sphere_pixel(k: int, mask, P, shading) -> Pixel:
         tuple(float(x) for x in np.asarray(shading.I)[k]),
         at([rec.N_dot_L_raw for rec in shading.lights]),
         at([rec.spec_dot_raw for rec in shading.lights]),
+        ties,
     )
 
 
@@ -164,11 +208,21 @@ def analytic_extremes(problem: Problem, precision: str = "mp:50"):
     return shade(dark, precision), shade(bright, precision)
 
 
+def representative_of(mask, P, shading, problem: Problem, darkest: bool):
+    """The arguments of :func:`sphere_pixel` for the darkest (or brightest) pixel."""
+    I_unclamped = np.asarray(shading.I_unclamped)
+    eps = float(np.finfo(I_unclamped.dtype).eps) if I_unclamped.dtype.kind == "f" else 2.0**-52
+    score = I_unclamped.astype(np.float64).sum(axis=-1)
+    k, ties = representative(score, mask, P, problem.sphere, darkest, eps)
+    return k, mask, P, shading, ties
+
+
 def solve_sphere(problem: Problem, precision: str) -> SphereAnswer:
     """Render the sphere at its ``size`` and find its darkest and brightest pixel.
 
-    A pixel's brightness is the sum of its channels before clamping; ties go to the first pixel
-    in reading order (row by row from the top).
+    A pixel's brightness is the sum of its channels before clamping; of pixels that tie, the
+    answer takes the most central one on the main sphere (:func:`representative`) and says how
+    many tie.
     """
     from phongcalc.pictures.image import shade_sphere
 
@@ -179,9 +233,8 @@ def solve_sphere(problem: Problem, precision: str) -> SphereAnswer:
             f"{problem.path}: [sphere] covers no pixel centre at size {sphere.size}; "
             "give a larger size."
         )
-    score = np.asarray(shading.I_unclamped, dtype=np.float64).sum(axis=-1)
-    darkest = sphere_pixel(int(np.argmin(score)), mask, P, shading)
-    brightest = sphere_pixel(int(np.argmax(score)), mask, P, shading)
+    darkest, brightest = (sphere_pixel(*representative_of(mask, P, shading, problem, dark),
+                                       ) for dark in (True, False))
     dark, bright = analytic_extremes(problem)
     low, high = dark.I_unclamped, bright.I_unclamped
     eps = 1e-6 if batch_precision(precision) == "float64" else 1e-3

@@ -8,7 +8,8 @@ at ``(col + 0.5, row + 0.5)``. Its screen coordinates, both in [−1, 1],
 are mapped into the scene by the camera (:class:`Camera`):
 
 - **orthographic** (``[geometry] V``): the view runs along −V̂; the image is the square
-  [−r, r]² around the centre (wider where ``[[occluders]]`` must fit in: :func:`camera_for`), so the pixel looks at C + r·x·right + r·y·up and sees the sphere
+  [−r, r]² around the centre (wider where ``[[occluders]]`` must fit in: :func:`camera_for`),
+  so the pixel looks at C + r·x·right + r·y·up and sees the sphere
   point P = C + r·x·right + r·y·up + √(r² − r²x² − r²y²)·V̂; V is the same at every pixel.
 - **perspective** (``[geometry] eye``): a pinhole at the eye E looks at the centre C; the field of
   view is the cone that just holds the sphere (half-angle α, sin α = r/‖C − E‖), so the

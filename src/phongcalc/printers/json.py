@@ -94,6 +94,7 @@ def pixel_object(px, model: str) -> dict:
         spec: list(px.R_dot_V),
         "I_unclamped": list(px.I_unclamped),
         "I": list(px.I),
+        "ties": px.ties,  # the pixels as dark (or bright), this one the most central of them
     }
 
 

@@ -13,6 +13,7 @@ from phongcalc.printers.escape import terminal
 from phongcalc.printers.homework import HomeworkText
 from phongcalc.printers.numbers import (
     approx,
+    count_text,
     eight_bit,
     floats_text,
     g4,
@@ -171,8 +172,10 @@ def pixel_text(model: str, px) -> str:
     def dots(values):
         return ", ".join("dropped" if v is None else g4(v) for v in values) or "no light"
 
+    tied = getattr(px, "ties", 1)
+    among = f" (the most central of {count_text(tied)} that tie)" if tied > 1 else ""
     return (
-        f"pixel (row {px.row}, col {px.col}), N̂·L̂ = {dots(px.N_dot_L)}, "
+        f"pixel (row {px.row}, col {px.col}){among}, N̂·L̂ = {dots(px.N_dot_L)}, "
         f"{spec} = {dots(px.R_dot_V)}"
     )
 
