@@ -22,6 +22,17 @@ class Precision(StrEnum):
     float16 = "float16"
 
 
+class Shading(StrEnum):
+    flat = "flat"
+    gouraud = "gouraud"
+    phong = "phong"
+    all = "all"
+
+
+LABELS = {"flat": "flat", "gouraud": "Gouraud", "phong": "Phong"}
+MAX_BANDS = 512  # --tessellate: 4·512² ≈ 1M triangles
+
+
 @app.command()
 def render(
     file: Annotated[
@@ -81,6 +92,42 @@ def render(
             show_default=False,
         ),
     ] = None,
+    shading: Annotated[
+        Shading | None,
+        typer.Option(
+            "--shading",
+            help="A mesh's shading: flat (one colour a face), gouraud (vertex colours "
+            "interpolated), phong (normals interpolated; the default), or all three side by side.",
+            show_default=False,
+        ),
+    ] = None,
+    tessellate: Annotated[
+        int | None,
+        typer.Option(
+            "--tessellate",
+            metavar="N",
+            help="Draw the sphere as a mesh of N bands of latitude and 2N of longitude "
+            f"(2 to {MAX_BANDS}), to compare the shadings on it.",
+            min=2,
+            max=MAX_BANDS,
+        ),
+    ] = None,
+    explain: Annotated[
+        str | None,
+        typer.Option(
+            "--explain",
+            metavar="ROW,COL",
+            help="Print the derivation of the pixel at ROW,COL (row 0 at the top): its point, "
+            "its normal, its shading.",
+        ),
+    ] = None,
+    marks: Annotated[
+        bool,
+        typer.Option(
+            "--marks/--no-marks",
+            help="Mark a sphere's darkest and brightest pixel in the PNG, with a caption.",
+        ),
+    ] = True,
     force: Annotated[bool, typer.Option("--force", help=FORCE_HELP)] = False,
 ) -> None:
     """Render a sphere problem: every pixel shaded by the same engine as solve.
@@ -91,11 +138,13 @@ def render(
       phongcalc render s03-sphere-darkest                    # a preview in the terminal
       phongcalc render s03-sphere-darkest --out s03.png --size 256
       phongcalc render s03-sphere-darkest --mesh teapot.obj --out teapot.png
+      phongcalc render s03-sphere-darkest --mesh teapot --shading all --out three.png
+      phongcalc render s03-sphere-darkest --tessellate 8 --shading gouraud --explain 20,24
     """
     from phongcalc.input.flags import parse_background
     from phongcalc.input.sections import MAX_SIZE
     from phongcalc.output import begin
-    from phongcalc.pictures.image import write_png
+    from phongcalc.pictures.explain import parse_pixel
     from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     size = size or (512 if out else 48)
@@ -107,21 +156,103 @@ def render(
         raise fail(exc) from None
     if size > MAX_SIZE:
         raise fail(f"--size {size} is too large; give at most {MAX_SIZE} pixels a side.")
+    if mesh is not None and tessellate is not None:
+        raise fail("--mesh and --tessellate both take the sphere's place; choose one.")
+    if shading is not None and mesh is None and tessellate is None:
+        raise fail("--shading shades a mesh; give --mesh FILE.obj, or --tessellate N for the "
+                   "sphere as a mesh.")
     outputs = begin(force, reads=[file, mesh])
     try:
         if out is not None:
             outputs.plan([out])  # refused before the render, not after it
         problem = sphere_problem(file, gate_specular)
+        pixel = None if explain is None else parse_pixel(explain, size)
         with working(f"rendering {file} at {size}×{size}"):
-            rgb = picture(problem, mesh, size, precision.value, back)
+            panels, modes, view, subject = pictures(problem, mesh, tessellate, shading, size,
+                                                    precision.value, back)
+            found = []
+            if view is None and marks and out is not None:
+                from phongcalc.pictures.figure import sphere_marks
+
+                found = sphere_marks(problem, size, precision.value)
+            records = [] if pixel is None else explanations(problem, view, modes, subject,
+                                                            size, pixel, precision.value)
             if out is not None:
-                outputs.write_with(out, lambda tmp: write_png(rgb, tmp))
+                outputs.write_with(out, lambda tmp: write_picture(tmp, panels, modes, found, back))
     except PhongError as exc:
         raise fail(exc) from None
-    if out is None:
-        show_preview(rgb)
+    if records:
+        from rich.console import Console
+
+        from phongcalc.printers.base import printer_for
+
+        printer, console = printer_for("text", terminal=True), Console(highlight=False)
+        for k, record in enumerate(records):
+            if k:
+                console.print()
+            console.print(printer.doprint(record))
+    if out is None and not records:
+        import numpy as np
+
+        gap = np.broadcast_to(np.asarray(back, dtype=np.float64), (size, 2, 3))
+        joined = [part for k, rgb in enumerate(panels) for part in ((gap,) if k else ()) + (rgb,)]
+        show_preview(np.concatenate(joined, axis=1))
+    if out is not None:
+        said = f"wrote {terminal(str(out))} ({size}×{size}"
+        said += f", {' | '.join(LABELS[m] for m in modes)})" if len(modes) > 1 else ")"
+        print(said + "".join(f"; {m.caption[2:]}" for m in found), file=sys.stderr)
+
+
+def pictures(problem, mesh: Path | None, tessellate: int | None, shading, size: int,
+             precision: str, background):
+    """``(panels, modes, view, subject)``: the rgb image of each shading asked, the shadings,
+    the mesh's view (None for the sphere itself) and what the picture shows."""
+    if mesh is None and tessellate is None:
+        from phongcalc.pictures.image import render_sphere
+
+        return [render_sphere(problem, size, precision, background)], ["phong"], None, \
+            "the sphere"
+    from phongcalc.pictures.image import check_memory, compose
+    from phongcalc.pictures.mesh import SHADINGS, mesh_view, shaded_colours, uv_sphere
+
+    check_memory(problem, size, "render")
+    if mesh is not None:
+        from phongcalc.input.obj import read_obj
+
+        shape, place, subject = read_obj(mesh), True, f"the mesh {mesh.name}"
     else:
-        print(f"wrote {terminal(str(out))} ({size}×{size})", file=sys.stderr)
+        sphere = problem.sphere
+        shape = uv_sphere([float(x) for x in sphere.center], float(sphere.radius), tessellate)
+        place = False
+        subject = (f"the sphere as a mesh of {tessellate} bands "
+                   f"({len(shape.triangles)} triangles)")
+    view = mesh_view(problem, shape, size, place)
+    modes = list(SHADINGS) if shading is Shading.all else [(shading or Shading.phong).value]
+    panels = [compose(view.mask, shaded_colours(view, m, precision), background) for m in modes]
+    return panels, modes, view, subject
+
+
+def explanations(problem, view, modes, subject: str, size: int, pixel, precision: str):
+    """The pixel's explanation in each shading drawn."""
+    from phongcalc.pictures.explain import explain_mesh_pixel, explain_sphere_pixel
+
+    row, col = pixel
+    if view is None:
+        return [explain_sphere_pixel(problem, size, row, col, precision)]
+    return [explain_mesh_pixel(view, m, row, col, precision, subject) for m in modes]
+
+
+def write_picture(path, panels, modes, marks, background) -> None:
+    """One picture as it is drawn, or a figure: panels labelled side by side, marked pixels."""
+    if len(panels) == 1 and not marks:
+        from phongcalc.pictures.image import write_png
+
+        write_png(panels[0], path)
+        return
+    from phongcalc.pictures.figure import write_figure
+
+    labels = [LABELS[m] for m in modes] if len(panels) > 1 else None
+    write_figure(path, panels, labels, marks, background)
 
 
 def sphere_problem(file: Path, gate_specular: bool | None):
@@ -139,18 +270,6 @@ def sphere_problem(file: Path, gate_specular: bool | None):
     from dataclasses import replace
 
     return replace(problem, gate_specular=gate_specular)
-
-
-def picture(problem, mesh: Path | None, size: int, precision: str, background):
-    """The rgb image: the sphere, or the mesh in its place."""
-    if mesh is None:
-        from phongcalc.pictures.image import render_sphere
-
-        return render_sphere(problem, size, precision, background)
-    from phongcalc.input.obj import read_obj
-    from phongcalc.pictures.mesh import render_mesh
-
-    return render_mesh(problem, read_obj(mesh), size, precision, background)
 
 
 def show_preview(rgb) -> None:

@@ -286,6 +286,26 @@ def render_sphere(problem: Problem, size: int, precision="float32", background=(
     return compose(mask, np.asarray(colours, dtype=np.float64), background)
 
 
+def colours_at(problem: Problem, precision: str, P, N, V, unclamped: bool = False):
+    """The batch path's colour (k, 3) at points P with normals N and V toward the eye, each
+    light's L, distance and shadow there: ``I``, or ``I_unclamped`` (float64 arrays)."""
+    from phongcalc.model.batch import shade_image
+    from phongcalc.model.samples import batch_precision
+
+    Ls, distances = light_arrays(problem, P)
+    lit = shadow_masks(problem, P, Ls)
+
+    def one(a):  # a broadcast vector goes in as one vector: no array of copies
+        broadcast = a is not None and a.ndim == 2 and len(a) and a.strides[0] == 0
+        return a[0] if broadcast else a
+
+    return np.asarray(
+        shade_image(problem, batch_precision(precision), N, one(V), [one(L) for L in Ls],
+                    distances, lit, unclamped=unclamped),
+        dtype=np.float64,
+    )
+
+
 def compose(mask: np.ndarray, colours: np.ndarray, background=(0, 0, 0)) -> np.ndarray:
     """An image: ``colours`` (k, 3) at the mask's pixels, the background elsewhere."""
     rgb = np.empty(mask.shape + (3,), dtype=np.float64)

@@ -31,8 +31,8 @@ import numpy as np
 
 from phongcalc.errors import ProblemError
 from phongcalc.input.obj import Mesh, ObjError, power_of_two_exponent, scale_by_power_of_two
-from phongcalc.model.samples import batch_precision, light_arrays, shadow_masks
-from phongcalc.pictures.image import Camera, camera_for, check_memory, compose
+from phongcalc.model.samples import light_arrays
+from phongcalc.pictures.image import Camera, camera_for, check_memory, colours_at, compose
 from phongcalc.pictures.raster import zbuffer
 from phongcalc.printers.numbers import count_text
 from phongcalc.problem import Problem
@@ -176,25 +176,6 @@ def mesh_geometry(problem: Problem, mesh: Mesh, size: int):
     V = view.camera.view(P)
     Ls, distances = light_arrays(problem, P)
     return view.mask, P, N, V, Ls, distances
-
-
-def colours_at(problem: Problem, precision: str, P, N, V, unclamped: bool = False):
-    """The batch path's colour (k, 3) at points P with normals N and V toward the eye, each
-    light's L, distance and shadow there: ``I``, or ``I_unclamped``."""
-    from phongcalc.model.batch import shade_image
-
-    Ls, distances = light_arrays(problem, P)
-    lit = shadow_masks(problem, P, Ls)
-
-    def one(a):  # a broadcast vector goes in as one vector: no array of copies
-        broadcast = a is not None and a.ndim == 2 and len(a) and a.strides[0] == 0
-        return a[0] if broadcast else a
-
-    return np.asarray(
-        shade_image(problem, batch_precision(precision), N, one(V), [one(L) for L in Ls],
-                    distances, lit, unclamped=unclamped),
-        dtype=np.float64,
-    )
 
 
 def flat_inputs(view: MeshView):

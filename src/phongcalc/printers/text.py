@@ -25,6 +25,7 @@ from phongcalc.printers.numbers import (
     triple_equals,
     triple_text,
 )
+from phongcalc.printers.pictures import PicturesText
 from phongcalc.printers.shown import relation
 from phongcalc.printers.tables import TablesText
 
@@ -180,7 +181,7 @@ def pixel_text(model: str, px) -> str:
     )
 
 
-class TextPrinter(Printer, HomeworkText, TablesText):
+class TextPrinter(Printer, HomeworkText, TablesText, PicturesText):
     """The text printer: one ``_print_<Record>`` method per record it prints.
 
     Settings: ``terminal=True`` for a rich renderable, else plain text ``width`` columns wide.
