@@ -166,7 +166,7 @@ def render(
         if out is not None:
             outputs.plan([out])  # refused before the render, not after it
         problem = sphere_problem(file, gate_specular)
-        pixel = None if explain is None else parse_pixel(explain, size)
+        pixel = None if explain is None else explain_flag(explain, parse_pixel, explain, size)
         with working(f"rendering {file} at {size}×{size}"):
             panels, modes, view, subject = pictures(problem, mesh, tessellate, shading, size,
                                                     precision.value, back)
@@ -175,8 +175,8 @@ def render(
                 from phongcalc.pictures.figure import sphere_marks
 
                 found = sphere_marks(problem, size, precision.value)
-            records = [] if pixel is None else explanations(problem, view, modes, subject,
-                                                            size, pixel, precision.value)
+            records = [] if pixel is None else explain_flag(
+                explain, explanations, problem, view, modes, subject, size, pixel, precision.value)
             if out is not None:
                 outputs.write_with(out, lambda tmp: write_picture(tmp, panels, modes, found, back))
     except PhongError as exc:
@@ -230,6 +230,14 @@ def pictures(problem, mesh: Path | None, tessellate: int | None, shading, size: 
     modes = list(SHADINGS) if shading is Shading.all else [(shading or Shading.phong).value]
     panels = [compose(view.mask, shaded_colours(view, m, precision), background) for m in modes]
     return panels, modes, view, subject
+
+
+def explain_flag(text: str, function, *args):
+    """``function(*args)``, its error worded for ``--explain``."""
+    try:
+        return function(*args)
+    except PhongError as exc:
+        raise PhongError(f'--explain "{text}": {exc}') from None
 
 
 def explanations(problem, view, modes, subject: str, size: int, pixel, precision: str):

@@ -59,7 +59,7 @@ def parse_pixel(text: str, size: int) -> tuple[int, int]:
     except ValueError:
         row = col = None
     if row is None:
-        raise PhongError(f'pixel "{text}" is not ROW,COL; give two whole numbers, e.g. 24,31.')
+        raise PhongError(f'the pixel "{text}" is not ROW,COL; give two whole numbers, e.g. 24,31.')
     if not (0 <= row < size and 0 <= col < size):
         raise PhongError(
             f"pixel ({row}, {col}) is outside the {size}×{size} picture; give a row and a "
