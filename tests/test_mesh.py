@@ -1,5 +1,7 @@
 """Meshes: OBJ files the tests generate (a sphere, a torus), and bad OBJ files."""
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
 from typer.testing import CliRunner
@@ -389,24 +391,115 @@ def soup(count=300, seed=5):
     return parse_obj(obj_text(points, faces.tolist()), "soup.obj")
 
 
-@pytest.mark.parametrize("problem_file", [S03, "problems/s04-sphere-brightest.toml"],
-                         ids=["orthographic", "perspective"])
+PERSPECTIVE = """[problem]
+title = "s03's sphere seen from an eye at (1, 1.5, 4), lit by a point light"
+[ambient]
+I_a = 0.2
+[material]
+k_a = [0.6, 0.6, 0]
+k_d = [0.6, 0.6, 0]
+k_s = [0.5, 0.5, 0]
+n = 20
+[[lights]]
+I_L = 1
+position = [-3, 3, 3]
+[geometry]
+eye = [1, 1.5, 4]
+[sphere]
+center = [0, 0, 0]
+radius = 1
+"""
+
+
+@pytest.fixture(scope="module")
+def perspective(tmp_path_factory):
+    path = tmp_path_factory.mktemp("perspective") / "eye.toml"
+    path.write_text(PERSPECTIVE)
+    return load_problem(path)
+
+
+@pytest.mark.parametrize("view", ["orthographic", "perspective"])
 @pytest.mark.parametrize("name, size", [("teapot", 48), ("torus", 37), ("soup", 40)])
-def test_the_zbuffer_equals_a_loop_over_the_triangles(problem_file, name, size, monkeypatch):
+def test_the_zbuffer_equals_a_loop_over_the_triangles(view, name, size, monkeypatch,
+                                                      perspective):
     from phongcalc.input.bundled import package_folder
     from phongcalc.input.obj import read_obj
     from phongcalc.pictures import raster
     from phongcalc.pictures.mesh import mesh_view
 
     monkeypatch.setattr(raster, "FIRST_CHUNK", 4)  # many chunks: most pieces meet a full buffer
-
-    problem = load_problem(problem_file)
+    problem = perspective if view == "perspective" else load_problem(S03)
+    assert (problem.eye is not None) == (view == "perspective")
     mesh = soup() if name == "soup" else read_obj(package_folder("meshes") / f"{name}.obj")
-    xs, ys, depth, perspective = projected(problem, mesh, size)
-    owner, weights = zbuffer_by_loop(xs, ys, depth, perspective, size)
-    view = mesh_view(problem, mesh, size)
-    assert np.array_equal(view.mask.ravel(), owner >= 0)
-    assert np.array_equal(view.tri, owner[owner >= 0])  # the same triangle at every pixel
-    assert np.array_equal(view.w, weights[owner >= 0])  # and the same weights, bit for bit
+    xs, ys, depth, is_perspective = projected(problem, mesh, size)
+    owner, weights = zbuffer_by_loop(xs, ys, depth, is_perspective, size)
+    seen = mesh_view(problem, mesh, size)
+    assert np.array_equal(seen.mask.ravel(), owner >= 0)
+    assert np.array_equal(seen.tri, owner[owner >= 0])  # the same triangle at every pixel
+    assert np.array_equal(seen.w, weights[owner >= 0])  # and the same weights, bit for bit
     if name == "soup":
-        assert 1 not in view.tri  # the copy of triangle 0 loses every tie
+        assert 1 not in seen.tri  # the copy of triangle 0 loses every tie
+
+
+# Flat, Gouraud and Phong shading against the reference ----------------------------------------
+TRIANGLES = (  # two triangles facing the eye, vertex normals of different lengths
+    "v -0.8 -0.6 0.3\nv 0.7 -0.5 0.2\nv -0.1 0.8 0.5\nv 0.9 0.7 0.1\n"
+    "vn -1 0.8 2\nvn 0.3 -0.1 0.5\nvn 0.3 2.7 2.4\nvn 0.2 0.1 0.3\n"
+    "f 1//1 2//2 3//3\nf 2//2 4//4 3//3\n"
+)
+
+
+def oracle_colour(problem, P, N, unclamped=False):
+    """tests/oracle.py's colour at the point P (floats, taken exactly) with normal N."""
+    import oracle
+
+    exact = [str(Fraction(float(x))) for x in P]
+    spec = {
+        "I_a": [str(x) for x in problem.I_a], "k_a": [str(x) for x in problem.k_a],
+        "k_d": [str(x) for x in problem.k_d], "k_s": [str(x) for x in problem.k_s],
+        "n": str(problem.n), "N": [str(Fraction(float(x))) for x in N], "P": exact,
+        "lights": [{"I_L": [str(x) for x in light.I_L],
+                    **({"L": [str(x) for x in light.L]} if light.position is None else
+                       {"position": [str(x) for x in light.position]})}
+                   for light in problem.lights],
+    }
+    if problem.eye is None:
+        spec["V"] = [str(x) for x in problem.V]
+    else:
+        spec["eye"] = [str(x) for x in problem.eye]
+    values = oracle.shade(spec)
+    return np.array([float(x) for x in (values.I_unclamped if unclamped else values.I)])
+
+
+@pytest.mark.parametrize("view", ["orthographic", "perspective"])
+def test_flat_gouraud_and_phong_shading_agree_with_the_reference(view, perspective):
+    """At pixels inside each triangle: flat is the model at the centroid with the face normal
+    turned toward the vertex normals; Gouraud the vertex colours (unclamped) interpolated with
+    the pixel's weights, then clamped; Phong the model at the interpolated point and normal."""
+    from phongcalc.pictures.mesh import mesh_view, shaded_colours
+
+    problem = perspective if view == "perspective" else load_problem(S03)
+    mesh = parse_obj(TRIANGLES)
+    seen = mesh_view(problem, mesh, 40)
+    colours = {m: shaded_colours(seen, m, "float64") for m in ("flat", "gouraud", "phong")}
+    rng = np.random.default_rng(3)
+    picked = []
+    for tri in (0, 1):
+        inside = np.flatnonzero((seen.tri == tri) & (seen.w.min(axis=1) > 0.05))
+        picked += list(rng.choice(inside, 3, replace=False))
+    differ = 0
+    for k in picked:
+        tri, w = int(seen.tri[k]), seen.w[k]
+        X = seen.X[mesh.triangles[tri]]
+        normals = mesh.normals[mesh.corner_normals[tri]]
+        face = np.cross(X[1] - X[0], X[2] - X[0])
+        face = face if face @ normals.sum(axis=0) >= 0 else -face
+        flat = oracle_colour(problem, X.mean(axis=0), face)
+        vertex = [oracle_colour(problem, X[c], normals[c], unclamped=True) for c in range(3)]
+        gouraud = np.clip(sum(w[c] * vertex[c] for c in range(3)), 0, 1)
+        phong = oracle_colour(problem, w @ X, w @ normals)
+        for mode, want in (("flat", flat), ("gouraud", gouraud), ("phong", phong)):
+            assert np.allclose(colours[mode][k], want, rtol=0, atol=1e-12), (mode, k)
+        differ += not np.allclose(gouraud, phong, atol=1e-3) and not np.allclose(flat, phong,
+                                                                                   atol=1e-3)
+    assert differ >= 3  # the three modes give three colours at most of these pixels
