@@ -503,3 +503,67 @@ def test_flat_gouraud_and_phong_shading_agree_with_the_reference(view, perspecti
         differ += not np.allclose(gouraud, phong, atol=1e-3) and not np.allclose(flat, phong,
                                                                                    atol=1e-3)
     assert differ >= 3  # the three modes give three colours at most of these pixels
+
+
+# render --shading all and --explain ------------------------------------------------------------
+def test_shading_all_puts_the_three_pictures_side_by_side_with_labels(tmp_path):
+    """The PNG holds each mode's picture unscaled at its place (read back, 8-bit), labels above."""
+    from matplotlib.image import imread
+
+    from phongcalc.input.bundled import package_folder
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures.figure import panel_origin
+
+    out = tmp_path / "all.png"
+    result = CliRunner().invoke(app, ["render", S03, "--mesh", "teapot", "--shading", "all",
+                                      "--size", "40", "--out", str(out), "-p", "float64"])
+    assert result.exit_code == 0, result.output
+    assert "flat | Gouraud | Phong" in result.stderr
+    png = np.rint(imread(str(out))[..., :3] * 255)
+    mesh = read_obj(package_folder("meshes") / "teapot.obj")
+    problem = load_problem(S03)
+    pictures = [render_mesh(problem, mesh, 40, "float64", shading=m)
+                for m in ("flat", "gouraud", "phong")]
+    assert not np.array_equal(pictures[0], pictures[2])
+    for k, rgb in enumerate(pictures):
+        top, left = panel_origin(k, 40, labelled=True)
+        # matplotlib writes a channel x in [0, 1] as the byte ⌊255·x⌋.
+        assert np.array_equal(png[top : top + 40, left : left + 40], np.floor(rgb * 255)), k
+        assert png[:top, left : left + 40].max() > 128  # its label, in white on black
+
+
+def test_a_pixels_explanation_adds_up_in_each_shading(tmp_path):
+    """--explain: the point and normal of each mode, and for Gouraud the interpolation, whose
+    shown weights and vertex colours give the shown colour; it is the rendered pixel's."""
+    import re
+
+    from phongcalc.pictures.mesh import mesh_view, shaded_colours, uv_sphere
+
+    problem = load_problem(S03)
+    args = ["render", S03, "--tessellate", "6", "--size", "64", "-p", "float64"]
+    mesh = uv_sphere([0, 0, 0], 1.0, 6)
+    seen = mesh_view(problem, mesh, 64, place=False)
+    k = seen.pixel(20, 24)
+    for mode in ("flat", "gouraud", "phong"):
+        result = CliRunner().invoke(app, [*args, "--shading", mode, "--explain", "20,24"],
+                                    env={"COLUMNS": "400"})
+        assert result.exit_code == 0, result.output
+        text = result.stdout
+        assert "Pixel (row 20, col 24) of the sphere as a mesh of 6 bands" in text
+        assert f"triangle {int(seen.tri[k]) + 1} of the mesh" in text
+        colour = shaded_colours(seen, mode, "float64")[k]
+        shown = [float(x) for x in re.findall(r"Colour on screen:\s+I = \[([^\]]+)\]",
+                                                text)[-1].split(",")]
+        if mode == "gouraud":
+            rows = re.findall(r"w(\d) = ([^,]+),  I\1 = \[([^\]]+)\]", text)
+            w = [float(r[1]) for r in rows]
+            I = [[float(x) for x in r[2].split(",")] for r in rows]
+            assert np.array_equal(w, seen.w[k])
+            got = re.search(r"I unclamped = w1·I1 \+ w2·I2 \+ w3·I3 = \[([^\]]+)\]", text)
+            total = [float(x) for x in got.group(1).split(",")]
+            assert total == [sum(w[c] * I[c][j] for c in range(3)) for j in range(3)]
+            assert I[2] == shown  # the last vertex's derivation ends in its colour
+            assert np.allclose(np.clip(total, 0, 1), colour, rtol=0, atol=1e-12)
+        else:
+            assert np.allclose(shown, colour, rtol=0, atol=1e-12)
+        assert text.count("Colour on screen") == (3 if mode == "gouraud" else 1)

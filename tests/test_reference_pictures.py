@@ -204,3 +204,30 @@ def test_sweep_key_points_agree_with_the_reference():
     assert len(above) == round((above[-1] - above[0]) / 0.04) + 1  # one interval
     # The lecture's Q9 answer at the mirror point: 0.8 + 0.35√2.
     assert points["total peak"]["value"] == pytest.approx(0.8 + 0.35 * 2**0.5, abs=1e-12)
+
+
+def test_sweep_figure_marks_the_darkest_and_brightest_sample_of_the_reference():
+    """q09's figure marks the samples of least and greatest Σ I_unclamped: by the reference,
+    x = 4 (the far end, ambient and a little diffuse) and x = 0 (the mirror point)."""
+    import tomllib
+
+    import numpy as np
+
+    from phongcalc.input.toml import load_problem
+    from phongcalc.model.samples import shade_sweep
+    from phongcalc.pictures.plot import lines_sweep
+
+    path = Path(__file__).resolve().parents[1] / "problems/q09-grey-world-sweep.toml"
+    data = tomllib.loads(path.read_text())
+    sweep = data["sweep"]
+    a, b = [Fraction(str(x)) for x in sweep["from"]], [Fraction(str(x)) for x in sweep["to"]]
+    steps = sweep["steps"]
+    xs, totals = [], []
+    for k in range(steps):
+        P = [a[i] + (b[i] - a[i]) * Fraction(k, steps - 1) for i in range(3)]
+        xs.append(float(P[0]))
+        totals.append(float(sum(reference(sweep_spec(data, P))["I_unclamped"])))
+    lines = lines_sweep(shade_sweep(load_problem(path)))
+    assert lines["darkest"][0] == xs[int(np.argmin(totals))] == 4.0
+    assert lines["brightest"][0] == xs[int(np.argmax(totals))] == 0.0
+    assert lines["brightest"][1] == pytest.approx(0.8 + 0.35 * 2**0.5, abs=1e-12)

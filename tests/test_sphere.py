@@ -346,3 +346,44 @@ def test_installed_console_script_renders_and_fails_in_one_line(tmp_path):
     assert proc.returncode == 0 and out.read_bytes()[:4] == b"\x89PNG", proc.stderr
     proc = subprocess.run([exe, "render", S04, "--background", "2"], capture_output=True, text=True)
     refused(finished(proc), line="--background is above 1; give r,g,b (or one grey) from 0 to 1.")
+
+
+# The figure marks the darkest and the brightest pixel -------------------------------------------
+@pytest.mark.parametrize("path", [S03, S08])
+def test_the_png_marks_the_darkest_and_brightest_pixel_where_it_says(path, tmp_path):
+    """Read back: a hollow square of the mark's colour around each pixel named on stderr, the
+    pixel itself as the picture has it; the darkest is ambient only and in the lower right."""
+    import re
+
+    from matplotlib.image import imread
+
+    from phongcalc.pictures.figure import MARK_COLOURS, mark_size
+    from phongcalc.pictures.image import render_sphere
+
+    size, out = 96, tmp_path / "marked.png"
+    result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out", str(out),
+                                      "-p", "float64"])
+    assert result.exit_code == 0, result.output
+    said = dict((name, (int(r), int(c))) for name, r, c in
+                re.findall(r"(darkest|brightest) pixel: row (\d+), col (\d+)", result.stderr))
+    assert set(said) == {"darkest", "brightest"}
+    assert re.search(r"darkest pixel: row \d+, col \d+, the most central of [\d,]+ that tie",
+                     result.stderr)
+    png = np.floor(imread(str(out))[..., :3] * 255 + 0.5)  # the bytes written
+    rgb = render_sphere(load_problem(path), size, "float64")
+    m = mark_size(size)
+    for name, (row, col) in said.items():
+        ring = np.floor(np.array(MARK_COLOURS[name]) * 255)
+        for r, c in ((row - m, col), (row + m, col), (row, col - m), (row, col + m),
+                     (row - m, col - m), (row + m, col + m)):
+            assert np.array_equal(png[r, c], ring), (name, r, c)
+        assert np.array_equal(png[row, col], np.floor(rgb[row, col] * 255))  # left as drawn
+    row, col = said["darkest"]
+    assert row > size / 2 and col > size / 2  # lower right, as the reading says
+    assert np.allclose(rgb[row, col], [0.12, 0.12, 0], atol=1e-12)  # ambient only
+    assert "brightest pixel" in result.stderr
+    bare = tmp_path / "bare.png"
+    result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out", str(bare),
+                                      "-p", "float64", "--no-marks"])
+    assert np.array_equal(np.floor(imread(str(bare))[..., :3] * 255 + 0.5),
+                          np.floor(rgb * 255))  # the picture alone, as before

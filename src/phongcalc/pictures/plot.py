@@ -21,8 +21,9 @@ def lines_sweep(run: SweepSamples) -> dict:
     """The curves of a sweep: each term's largest channel against x, and the marks.
 
     Returns ``{"x": x, "ambient": y, "diffuse": y, "specular": y, "total": y, "shown": y,
-    "clamp": 1.0, "mirror": [x, ...], "xlabel": text}``; "total" is I before clamping, "shown"
-    after it.
+    "darkest": (x, y), "brightest": (x, y), "clamp": 1.0, "mirror": [x, ...], "xlabel": text}``;
+    "total" is I before clamping, "shown" after it; "darkest" and "brightest" are the samples of
+    least and greatest I (the sum of its channels, before clamping), on the total's curve.
 
     >>> from phongcalc.input.toml import load_problem
     >>> from phongcalc.model.samples import shade_sweep
@@ -36,6 +37,11 @@ def lines_sweep(run: SweepSamples) -> dict:
     ):
         lines[name] = term.max(axis=-1)
     lines["shown"] = run.I.max(axis=-1)
+    # The darkest and the brightest sample, by the sum of the channels before clamping (as a
+    # sphere's pixels are ranked), marked on the total's curve; ties go to the first sample.
+    score = run.I_unclamped.sum(axis=-1)
+    for name, k in (("darkest", int(np.argmin(score))), ("brightest", int(np.argmax(score)))):
+        lines[name] = (float(run.x[k]), float(lines["total"][k]))
     lines["clamp"] = 1.0
     lines["mirror"] = [p.x for p in key_points(run) if p.name.startswith("mirror point")]
     return lines
@@ -66,6 +72,12 @@ def plot_sweep(run: SweepSamples, path, title: str | None = None) -> None:
         label="total on screen (clamped)",
     )
     axes.axhline(lines["clamp"], color="#555555", ls="--", lw=1, label="clamp at 1")
+    for name, marker, colour in (("darkest", "v", "#17becf"), ("brightest", "^", "#e377c2")):
+        x, y = lines[name]
+        axes.plot([x], [y], ls="none", marker=marker, ms=9, mec="black", mfc=colour, clip_on=False,
+                  zorder=5,
+                  label=f"{name} sample ({lines['xlabel'][:1] if run.axis else 's'} = "
+                  f"{general(x)})")
     for x in lines["mirror"]:
         axes.axvline(x, color="#d62728", ls=":", lw=1)
         axes.annotate(
