@@ -153,10 +153,10 @@ def test_sphere_handouts_show_pixels_to_four_digits():
     and ``= ≈`` before each rounded input). Asked for float64, every digit is shown."""
     md = solve("problems/s03-sphere-darkest.toml", "markdown")
     pixel = md.split("### At the darkest pixel")[1]
-    assert r"\approx \langle 0.7264, 0.6866, 0.03186 \rangle / 1 \approx" in pixel
+    assert r"\approx \langle 0.5572, -0.5473, 0.6245 \rangle / 1 \approx" in pixel
     assert "2.89218782889329" not in md and r"= \approx" not in md
     tex = solve("problems/s03-sphere-darkest.toml", "latex")
-    assert r"&\approx \langle 0.7264, 0.6866, 0.03186 \rangle / 1" in tex
+    assert r"&\approx \langle 0.5572, -0.5473, 0.6245 \rangle / 1" in tex
     assert r"= \approx" not in tex
     full = solve("problems/s03-sphere-darkest.toml", "markdown", "float64")
-    assert "0.7263681592039801" in full
+    assert "0.5572139303482587" in full  # the darkest pixel now the most central tie

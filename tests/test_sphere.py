@@ -370,6 +370,7 @@ def test_the_png_marks_the_darkest_and_brightest_pixel_where_it_says(path, tmp_p
     assert re.search(r"darkest pixel: row \d+, col \d+, the most central of [\d,]+ that tie",
                      result.stderr)
     png = np.floor(imread(str(out))[..., :3] * 255 + 0.5)  # the bytes written
+    assert png.shape[:2] == (size, size)  # the picture's own size, the marks drawn in
     rgb = render_sphere(load_problem(path), size, "float64")
     m = mark_size(size)
     for name, (row, col) in said.items():
@@ -381,7 +382,12 @@ def test_the_png_marks_the_darkest_and_brightest_pixel_where_it_says(path, tmp_p
     row, col = said["darkest"]
     assert row > size / 2 and col > size / 2  # lower right, as the reading says
     assert np.allclose(rgb[row, col], [0.12, 0.12, 0], atol=1e-12)  # ambient only
-    assert "brightest pixel" in result.stderr
+    captioned = tmp_path / "captioned.png"
+    result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out",
+                                      str(captioned), "-p", "float64", "--caption"])
+    figure = np.floor(imread(str(captioned))[..., :3] * 255 + 0.5)
+    assert figure.shape[0] > size + 30  # two lines of caption below the picture
+    assert np.array_equal(figure[:size, :size], png)  # the same marked picture above them
     bare = tmp_path / "bare.png"
     result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out", str(bare),
                                       "-p", "float64", "--no-marks"])

@@ -125,9 +125,17 @@ def render(
         bool,
         typer.Option(
             "--marks/--no-marks",
-            help="Mark a sphere's darkest and brightest pixel in the PNG, with a caption.",
+            help="Mark a sphere's darkest and brightest pixel in the PNG (a square around each).",
         ),
     ] = True,
+    caption: Annotated[
+        bool,
+        typer.Option(
+            "--caption",
+            help="Write under the marked picture where the marks are and how many pixels tie "
+            "(the PNG grows by the caption).",
+        ),
+    ] = False,
     force: Annotated[bool, typer.Option("--force", help=FORCE_HELP)] = False,
 ) -> None:
     """Render a sphere problem: every pixel shaded by the same engine as solve.
@@ -178,7 +186,8 @@ def render(
             records = [] if pixel is None else explain_flag(
                 explain, explanations, problem, view, modes, subject, size, pixel, precision.value)
             if out is not None:
-                outputs.write_with(out, lambda tmp: write_picture(tmp, panels, modes, found, back))
+                outputs.write_with(out, lambda tmp: write_picture(tmp, panels, modes, found, back,
+                                                                   caption))
     except PhongError as exc:
         raise fail(exc) from None
     if records:
@@ -250,15 +259,16 @@ def explanations(problem, view, modes, subject: str, size: int, pixel, precision
     return [explain_mesh_pixel(view, m, row, col, precision, subject) for m in modes]
 
 
-def write_picture(path, panels, modes, marks, background) -> None:
-    """One picture as it is drawn, or a figure: panels labelled side by side, marked pixels."""
-    if len(panels) == 1 and not marks:
+def write_picture(path, panels, modes, marks, background, caption: bool) -> None:
+    """One picture, its size² pixels (its marks drawn in), or a figure: panels labelled side by
+    side, or the marked picture with its caption below."""
+    from phongcalc.pictures.figure import draw_marks, write_figure
+
+    if len(panels) == 1 and not (marks and caption):
         from phongcalc.pictures.image import write_png
 
-        write_png(panels[0], path)
+        write_png(draw_marks(panels[0], marks) if marks else panels[0], path)
         return
-    from phongcalc.pictures.figure import write_figure
-
     labels = [LABELS[m] for m in modes] if len(panels) > 1 else None
     write_figure(path, panels, labels, marks, background)
 
