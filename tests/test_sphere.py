@@ -177,7 +177,8 @@ def test_render_writes_a_png_of_the_requested_size(tmp_path):
     from matplotlib.image import imread
 
     out = tmp_path / "s03.png"
-    result = CliRunner().invoke(app, ["render", S03, "--out", str(out), "--size", "40"])
+    result = CliRunner().invoke(app, ["render", S03, "--out", str(out), "--size", "40",
+                                      "--no-marks"])  # the marks: the test of marks below
     assert result.exit_code == 0, result.output
     image = imread(out)
     assert image.shape[:2] == (40, 40)
