@@ -9,8 +9,8 @@ of a mesh in its place (``--meshes``).
 number of faces (``benchmarks/mesh_read.sphere_obj``: small triangles, as a scanned or modelled
 mesh has them) and a soup of as many random triangles over as many random vertices (large
 triangles over one another hundreds of times: the rasterizer's worst case), and times reading
-(``read_obj``) and ``render_mesh`` at 64² and 256² apart (best of the repeats, Phong shading,
-float32 as ``phongcalc render``), and the whole at 256².
+(``read_obj``) and ``render_mesh`` at 64² and 256² apart (best of the repeats, wall / CPU
+seconds, Phong shading, float32 as ``phongcalc render``), and the whole at 256².
 
 Times, as medians of repeats: the pixel geometry (``image.sphere_geometry``), the shading of the
 visible pixels by the batch path (``scene.shade_colours``, i.e. ``batch.shade_image`` and its
@@ -58,12 +58,17 @@ def meshes(problem, faces: list[int], repeats: int) -> None:
     from phongcalc.pictures.mesh import render_mesh
 
     def best(fn):
+        """The best (wall, CPU) seconds of the repeats: CPU time says what the work costs on
+        a machine shared with other work."""
         times = []
         for _ in range(repeats):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             fn()
-            times.append(time.perf_counter() - t)
+            times.append((time.perf_counter() - t, time.process_time() - c))
         return min(times)
+
+    def cell(t):
+        return f"{t[0]:.2f} s / {t[1]:.2f} s"
 
     print("| mesh | triangles | file | read | render 64² | render 256² | read + render 256² |")
     print("|---|---|---|---|---|---|---|")
@@ -76,8 +81,9 @@ def meshes(problem, faces: list[int], repeats: int) -> None:
                 t_read = best(lambda p=path: read_obj(p))
                 t64 = best(lambda m=mesh: render_mesh(problem, m, 64))
                 t256 = best(lambda m=mesh: render_mesh(problem, m, 256))
+                both = (t_read[0] + t256[0], t_read[1] + t256[1])
                 print(f"| {kind} | {len(mesh.triangles):,} | {path.stat().st_size / 1e6:.0f} MB "
-                      f"| {t_read:.2f} s | {t64:.2f} s | {t256:.2f} s | {t_read + t256:.2f} s |",
+                      f"| {cell(t_read)} | {cell(t64)} | {cell(t256)} | {cell(both)} |",
                       flush=True)
 
 
