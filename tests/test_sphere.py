@@ -394,3 +394,24 @@ def test_the_png_marks_the_darkest_and_brightest_pixel_where_it_says(path, tmp_p
                                       "-p", "float64", "--no-marks"])
     assert np.array_equal(np.floor(imread(str(bare))[..., :3] * 255 + 0.5),
                           np.floor(rgb * 255))  # the picture alone, as before
+
+
+def test_explain_derives_a_sphere_pixel_at_its_point_and_normal():
+    """render --explain ROW,COL on the sphere itself: the point the pixel sees and the sphere's
+    normal there, derived as a point; its colour is the rendered pixel's."""
+    import re
+
+    from phongcalc.pictures.image import render_sphere, sphere_geometry
+
+    result = CliRunner().invoke(app, ["render", S03, "--size", "32", "--explain", "9,11",
+                                      "-p", "float64"], env={"COLUMNS": "300"})
+    assert result.exit_code == 0, result.output
+    text = result.stdout
+    assert "Pixel (row 9, col 11) of the sphere" in text
+    mask, P, N, *_ = sphere_geometry(load_problem(S03), 32)
+    k = int(np.count_nonzero(mask.ravel()[: 9 * 32 + 11]))
+    shown_P = re.search(r"P = ⟨([^⟩]+)⟩", text).group(1)
+    assert [float(x) for x in shown_P.split(",")] == P[k].tolist()
+    shown = re.search(r"Colour on screen:\s+I = \[([^\]]+)\]", text).group(1)
+    rgb = render_sphere(load_problem(S03), 32, "float64")
+    assert np.allclose([float(x) for x in shown.split(",")], rgb[9, 11], rtol=0, atol=1e-12)

@@ -3,8 +3,9 @@
 A sphere's figure marks its darkest and brightest pixel (:func:`sphere_marks`, by the rule of
 the sphere's answer, :func:`phongcalc.answers.sphere.representative`) with a hollow square of
 the mark's colour around the pixel, the pixel itself left as drawn (:func:`draw_marks`), and,
-asked for, says in a caption under the picture where each is and how many pixels tie. ``render --shading all`` puts the flat,
-Gouraud and Phong pictures side by side, each labelled above. The picture's pixels are placed
+asked for, says in a caption under the picture where each is and how many pixels tie.
+``render --shading all`` puts the flat, Gouraud and Phong pictures side by side, each labelled
+above. The picture's pixels are placed
 unscaled (matplotlib's ``figimage``): pixel (row, col) of a panel is pixel (top + row,
 left + col) of the file, :func:`panel_origin` says where each panel starts. The labels and the
 caption are matplotlib's text.
