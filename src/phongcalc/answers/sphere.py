@@ -233,8 +233,8 @@ def solve_sphere(problem: Problem, precision: str) -> SphereAnswer:
             f"{problem.path}: [sphere] covers no pixel centre at size {sphere.size}; "
             "give a larger size."
         )
-    darkest, brightest = (sphere_pixel(*representative_of(mask, P, shading, problem, dark),
-                                       ) for dark in (True, False))
+    darkest, brightest = (sphere_pixel(*representative_of(mask, P, shading, problem, dark))
+                          for dark in (True, False))
     dark, bright = analytic_extremes(problem)
     low, high = dark.I_unclamped, bright.I_unclamped
     eps = 1e-6 if batch_precision(precision) == "float64" else 1e-3
