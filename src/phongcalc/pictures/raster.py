@@ -82,14 +82,21 @@ def outside_hull(x, y, size: int) -> np.ndarray:
         part = np.stack([x[s0 : s0 + step], y[s0 : s0 + step]], axis=1) @ d
         reach = np.maximum(reach, part.max(axis=0))
     reach = reach + 1e-6 * (1 + np.abs(reach))  # the rounding of the products, and more
-    out = np.empty(size * size, dtype=bool)
+    # Row by row, the half-planes leave an interval of columns: x·dx ≤ reach − y·dy.
     g = np.arange(size, dtype=np.float64)
-    rows = max(1, (1 << 16) // size)  # about 64k pixel centres × 64 directions at once
-    for y0 in range(0, size, rows):
-        gy, gx = np.meshgrid(g[y0 : y0 + rows], g, indexing="ij")
-        centres = np.stack([gx.ravel(), gy.ravel()], axis=1)
-        out[y0 * size : y0 * size + centres.shape[0]] = np.any(centres @ d > reach, axis=1)
-    return out
+    room = reach[None, :] - g[:, None] * d[1][None, :]  # (rows, K)
+    lo, hi = np.full(size, -np.inf), np.full(size, np.inf)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for k in range(HULL_DIRECTIONS):
+            dx = d[0, k]
+            if dx > 0:
+                hi = np.minimum(hi, room[:, k] / dx)
+            elif dx < 0:
+                lo = np.maximum(lo, room[:, k] / dx)
+            else:
+                hi = np.where(room[:, k] < 0, -np.inf, hi)  # the whole row is outside
+    out = (g[None, :] < lo[:, None]) | (g[None, :] > hi[:, None])
+    return out.ravel()
 
 
 def edge_weights(xs, ys, gx, gy):
