@@ -1,5 +1,7 @@
 """Meshes: OBJ files the tests generate (a sphere, a torus), and bad OBJ files."""
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
 from typer.testing import CliRunner
@@ -327,3 +329,241 @@ def test_a_large_obj_reads_in_numpy_without_the_line_by_line_reader(monkeypatch)
     fields = ("vertices", "triangles", "normals", "corner_normals")
     for a, b in ((getattr(got, f), getattr(want, f)) for f in fields):
         assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+# The z-buffer against a plain loop over the triangles -----------------------------------------
+def zbuffer_by_loop(xs, ys, depth, perspective, size):
+    """Each pixel's (depth, triangle, weights), triangle by triangle over its box of pixel
+    centres: the edge functions and the depth written out as in phongcalc.pictures.raster's
+    docstring, the nearer fragment kept (at equal depth the earlier triangle)."""
+    z = np.full(size * size, np.inf)
+    owner = np.full(size * size, -1)
+    weights = np.zeros((size * size, 3))
+    for t in range(len(xs)):
+        (x0, x1, x2), (y0, y1, y2), d = xs[t], ys[t], depth[t]
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        if area == 0:
+            continue
+        c0, c1 = max(np.ceil(min(x0, x1, x2)), 0), min(np.floor(max(x0, x1, x2)), size - 1)
+        r0, r1 = max(np.ceil(min(y0, y1, y2)), 0), min(np.floor(max(y0, y1, y2)), size - 1)
+        if c0 > c1 or r0 > r1:
+            continue
+        gy, gx = np.mgrid[r0 : r1 + 1, c0 : c1 + 1].astype(np.float64)
+        b0 = ((x1 - gx) * (y2 - gy) - (x2 - gx) * (y1 - gy)) / area
+        b1 = ((x2 - gx) * (y0 - gy) - (x0 - gx) * (y2 - gy)) / area
+        b2 = 1 - b0 - b1
+        inside = (b0 >= 0) & (b1 >= 0) & (b2 >= 0)
+        b = np.stack([b0[inside], b1[inside], b2[inside]], axis=-1)
+        if perspective:
+            w = b / d
+            zt = 1 / w.sum(axis=-1)
+            w = w * zt[:, None]
+        else:
+            w, zt = b, b @ d
+        pix = (gy[inside] * size + gx[inside]).astype(np.int64)
+        nearer = zt < z[pix]  # an earlier triangle keeps a tie
+        z[pix[nearer]], owner[pix[nearer]], weights[pix[nearer]] = zt[nearer], t, w[nearer]
+    return owner, weights
+
+
+def projected(problem, mesh, size):
+    """The corners' pixel coordinates and depths, as mesh_view computes them."""
+    from phongcalc.pictures.image import camera_for
+    from phongcalc.pictures.mesh import placed
+
+    camera = camera_for(problem)
+    X = placed(mesh, camera.center, camera.radius)
+    rel = X - (camera.eye if camera.perspective else camera.center)
+    depth = rel @ camera.forward
+    scale = depth * camera.tan_half if camera.perspective else camera.radius
+    col = ((rel @ camera.right) / scale + 1) / 2 * size - 0.5
+    row = (1 - (rel @ camera.up) / scale) / 2 * size - 0.5
+    T = mesh.triangles
+    return col[T], row[T], depth[T], camera.perspective
+
+
+def soup(count=300, seed=5):
+    """Large random triangles that overlap many times over (and two that share a plane)."""
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(-1, 1, (3 * count, 3))
+    points[3:6] = points[:3]  # triangle 1 is triangle 0 again: a tie at every pixel
+    faces = np.arange(3 * count).reshape(count, 3)
+    return parse_obj(obj_text(points, faces.tolist()), "soup.obj")
+
+
+PERSPECTIVE = """[problem]
+title = "s03's sphere seen from an eye at (1, 1.5, 4), lit by a point light"
+[ambient]
+I_a = 0.2
+[material]
+k_a = [0.6, 0.6, 0]
+k_d = [0.6, 0.6, 0]
+k_s = [0.5, 0.5, 0]
+n = 20
+[[lights]]
+I_L = 1
+position = [-3, 3, 3]
+[geometry]
+eye = [1, 1.5, 4]
+[sphere]
+center = [0, 0, 0]
+radius = 1
+"""
+
+
+@pytest.fixture(scope="module")
+def perspective(tmp_path_factory):
+    path = tmp_path_factory.mktemp("perspective") / "eye.toml"
+    path.write_text(PERSPECTIVE)
+    return load_problem(path)
+
+
+@pytest.mark.parametrize("view", ["orthographic", "perspective"])
+@pytest.mark.parametrize("name, size", [("teapot", 48), ("torus", 37), ("soup", 40)])
+def test_the_zbuffer_equals_a_loop_over_the_triangles(view, name, size, monkeypatch,
+                                                      perspective):
+    from phongcalc.input.bundled import package_folder
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures import raster
+    from phongcalc.pictures.mesh import mesh_view
+
+    monkeypatch.setattr(raster, "FIRST_CHUNK", 4)  # many chunks: most pieces meet a full buffer
+    problem = perspective if view == "perspective" else load_problem(S03)
+    assert (problem.eye is not None) == (view == "perspective")
+    mesh = soup() if name == "soup" else read_obj(package_folder("meshes") / f"{name}.obj")
+    xs, ys, depth, is_perspective = projected(problem, mesh, size)
+    owner, weights = zbuffer_by_loop(xs, ys, depth, is_perspective, size)
+    seen = mesh_view(problem, mesh, size)
+    assert np.array_equal(seen.mask.ravel(), owner >= 0)
+    assert np.array_equal(seen.tri, owner[owner >= 0])  # the same triangle at every pixel
+    assert np.array_equal(seen.w, weights[owner >= 0])  # and the same weights, bit for bit
+    if name == "soup":
+        assert 1 not in seen.tri  # the copy of triangle 0 loses every tie
+
+
+# Flat, Gouraud and Phong shading against the reference ----------------------------------------
+TRIANGLES = (  # two triangles facing the eye, vertex normals of different lengths
+    "v -0.8 -0.6 0.3\nv 0.7 -0.5 0.2\nv -0.1 0.8 0.5\nv 0.9 0.7 0.1\n"
+    "vn -1 0.8 2\nvn 0.3 -0.1 0.5\nvn 0.3 2.7 2.4\nvn 0.2 0.1 0.3\n"
+    "f 1//1 2//2 3//3\nf 2//2 4//4 3//3\n"
+)
+
+
+def oracle_colour(problem, P, N, unclamped=False):
+    """tests/oracle.py's colour at the point P (floats, taken exactly) with normal N."""
+    import oracle
+
+    exact = [str(Fraction(float(x))) for x in P]
+    spec = {
+        "I_a": [str(x) for x in problem.I_a], "k_a": [str(x) for x in problem.k_a],
+        "k_d": [str(x) for x in problem.k_d], "k_s": [str(x) for x in problem.k_s],
+        "n": str(problem.n), "N": [str(Fraction(float(x))) for x in N], "P": exact,
+        "lights": [{"I_L": [str(x) for x in light.I_L],
+                    **({"L": [str(x) for x in light.L]} if light.position is None else
+                       {"position": [str(x) for x in light.position]})}
+                   for light in problem.lights],
+    }
+    if problem.eye is None:
+        spec["V"] = [str(x) for x in problem.V]
+    else:
+        spec["eye"] = [str(x) for x in problem.eye]
+    values = oracle.shade(spec)
+    return np.array([float(x) for x in (values.I_unclamped if unclamped else values.I)])
+
+
+@pytest.mark.parametrize("view", ["orthographic", "perspective"])
+def test_flat_gouraud_and_phong_shading_agree_with_the_reference(view, perspective):
+    """At pixels inside each triangle: flat is the model at the centroid with the face normal
+    turned toward the vertex normals; Gouraud the vertex colours (unclamped) interpolated with
+    the pixel's weights, then clamped; Phong the model at the interpolated point and normal."""
+    from phongcalc.pictures.mesh import mesh_view, shaded_colours
+
+    problem = perspective if view == "perspective" else load_problem(S03)
+    mesh = parse_obj(TRIANGLES)
+    seen = mesh_view(problem, mesh, 40)
+    colours = {m: shaded_colours(seen, m, "float64") for m in ("flat", "gouraud", "phong")}
+    rng = np.random.default_rng(3)
+    picked = []
+    for tri in (0, 1):
+        inside = np.flatnonzero((seen.tri == tri) & (seen.w.min(axis=1) > 0.05))
+        picked += list(rng.choice(inside, 3, replace=False))
+    differ = 0
+    for k in picked:
+        tri, w = int(seen.tri[k]), seen.w[k]
+        X = seen.X[mesh.triangles[tri]]
+        normals = mesh.normals[mesh.corner_normals[tri]]
+        face = np.cross(X[1] - X[0], X[2] - X[0])
+        face = face if face @ normals.sum(axis=0) >= 0 else -face
+        flat = oracle_colour(problem, X.mean(axis=0), face)
+        vertex = [oracle_colour(problem, X[c], normals[c], unclamped=True) for c in range(3)]
+        gouraud = np.clip(sum(w[c] * vertex[c] for c in range(3)), 0, 1)
+        phong = oracle_colour(problem, w @ X, w @ normals)
+        for mode, want in (("flat", flat), ("gouraud", gouraud), ("phong", phong)):
+            assert np.allclose(colours[mode][k], want, rtol=0, atol=1e-12), (mode, k)
+        differ += not np.allclose(gouraud, phong, atol=1e-3) and not np.allclose(flat, phong,
+                                                                                   atol=1e-3)
+    assert differ >= 3  # the three modes give three colours at most of these pixels
+
+
+# render --shading all and --explain ------------------------------------------------------------
+def test_shading_all_puts_the_three_pictures_side_by_side_with_labels(tmp_path):
+    """The PNG holds each mode's picture unscaled at its place (read back, 8-bit), labels above."""
+    from matplotlib.image import imread
+
+    from phongcalc.input.bundled import package_folder
+    from phongcalc.input.obj import read_obj
+    from phongcalc.pictures.figure import panel_origin
+
+    out = tmp_path / "all.png"
+    result = CliRunner().invoke(app, ["render", S03, "--mesh", "teapot", "--shading", "all",
+                                      "--size", "40", "--out", str(out), "-p", "float64"])
+    assert result.exit_code == 0, result.output
+    assert "flat | Gouraud | Phong" in result.stderr
+    png = np.rint(imread(str(out))[..., :3] * 255)
+    mesh = read_obj(package_folder("meshes") / "teapot.obj")
+    problem = load_problem(S03)
+    pictures = [render_mesh(problem, mesh, 40, "float64", shading=m)
+                for m in ("flat", "gouraud", "phong")]
+    assert not np.array_equal(pictures[0], pictures[2])
+    for k, rgb in enumerate(pictures):
+        top, left = panel_origin(k, 40, labelled=True)
+        # matplotlib writes a channel x in [0, 1] as the byte ⌊255·x⌋.
+        assert np.array_equal(png[top : top + 40, left : left + 40], np.floor(rgb * 255)), k
+        assert png[:top, left : left + 40].max() > 128  # its label, in white on black
+
+
+def test_a_pixels_explanation_adds_up_in_each_shading(tmp_path):
+    """--explain: the point and normal of each mode, and for Gouraud the interpolation, whose
+    shown weights and vertex colours give the shown colour; it is the rendered pixel's."""
+    import re
+
+    from phongcalc.pictures.mesh import mesh_view, shaded_colours, uv_sphere
+
+    problem = load_problem(S03)
+    args = ["render", S03, "--tessellate", "6", "--size", "64", "-p", "float64"]
+    mesh = uv_sphere([0, 0, 0], 1.0, 6)
+    seen = mesh_view(problem, mesh, 64, place=False)
+    k = seen.pixel(20, 24)
+    for mode in ("flat", "gouraud", "phong"):
+        result = CliRunner().invoke(app, [*args, "--shading", mode, "--explain", "20,24"],
+                                    env={"COLUMNS": "400"})
+        assert result.exit_code == 0, result.output
+        text = result.stdout
+        assert "Pixel (row 20, col 24) of the sphere as a mesh of 6 bands" in text
+        assert f"triangle {int(seen.tri[k]) + 1} of the mesh" in text
+        colour = shaded_colours(seen, mode, "float64")[k]
+        shown = [float(x) for x in re.findall(r"Colour on screen:\s+I = \[([^\]]+)\]",
+                                                text)[-1].split(",")]
+        if mode == "gouraud":
+            rows = re.findall(r"w(\d) = ([^,]+),  I\1 = \[([^\]]+)\]", text)
+            w = [float(r[1]) for r in rows]
+            I = [[float(x) for x in r[2].split(",")] for r in rows]
+            assert np.array_equal(w, seen.w[k])
+            got = re.search(r"I unclamped = w1·I1 \+ w2·I2 \+ w3·I3 = \[([^\]]+)\]", text)
+            total = [float(x) for x in got.group(1).split(",")]
+            assert total == [sum(w[c] * I[c][j] for c in range(3)) for j in range(3)]
+            assert I[2] == shown  # the last vertex's derivation ends in its colour
+            assert np.allclose(np.clip(total, 0, 1), colour, rtol=0, atol=1e-12)
+        else:
+            assert np.allclose(shown, colour, rtol=0, atol=1e-12)
+        assert text.count("Colour on screen") == (3 if mode == "gouraud" else 1)

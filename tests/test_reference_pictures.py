@@ -35,8 +35,9 @@ SPHERES = sorted(Path(__file__).resolve().parents[1].glob("problems/s0*.toml"))
 def sphere_brute_force(data: dict):
     """Every pixel of a sphere problem (orthographic along −V = −z), shaded by the formula.
 
-    Pixel centres x = (col + 0.5)/size·2 − 1, y = 1 − (row + 0.5)/size·2 on [−r, r]² around the
-    centre (README, Spheres); each pixel shows the nearest of the sphere and the occluders; a
+    Pixel centres x = (col + 0.5)/size·2 − 1, y = 1 − (row + 0.5)/size·2 on [−h, h]² around the
+    centre, h = r or, with occluders, the least half-width that holds each of them too
+    (docs/pictures.md, Spheres); each pixel shows the nearest of the sphere and the occluders; a
     point whose ray toward a light meets another sphere is in its shadow. float64 numpy, written
     here from the formula, not phongcalc's batch path.
     """
@@ -51,9 +52,10 @@ def sphere_brute_force(data: dict):
     sphere = data["sphere"]
     size, C, r = sphere["size"], arr(sphere["center"]), float(sphere["radius"])
     balls = [(C, r)] + [(arr(o["center"]), float(o["radius"])) for o in data.get("occluders", [])]
+    h = max(np.hypot(*(c - C)[:2]) + rho for c, rho in balls)
     col, row = np.meshgrid(np.arange(size), np.arange(size))
-    x = C[0] + r * ((col + 0.5) / size * 2 - 1)
-    y = C[1] + r * (1 - (row + 0.5) / size * 2)
+    x = C[0] + h * ((col + 0.5) / size * 2 - 1)
+    y = C[1] + h * (1 - (row + 0.5) / size * 2)
     z = np.full(x.shape, -np.inf)
     owner = np.full(x.shape, -1)
     for k, (c, rho) in enumerate(balls):
@@ -202,3 +204,30 @@ def test_sweep_key_points_agree_with_the_reference():
     assert len(above) == round((above[-1] - above[0]) / 0.04) + 1  # one interval
     # The lecture's Q9 answer at the mirror point: 0.8 + 0.35√2.
     assert points["total peak"]["value"] == pytest.approx(0.8 + 0.35 * 2**0.5, abs=1e-12)
+
+
+def test_sweep_figure_marks_the_darkest_and_brightest_sample_of_the_reference():
+    """q09's figure marks the samples of least and greatest Σ I_unclamped: by the reference,
+    x = 4 (the far end, ambient and a little diffuse) and x = 0 (the mirror point)."""
+    import tomllib
+
+    import numpy as np
+
+    from phongcalc.input.toml import load_problem
+    from phongcalc.model.samples import shade_sweep
+    from phongcalc.pictures.plot import lines_sweep
+
+    path = Path(__file__).resolve().parents[1] / "problems/q09-grey-world-sweep.toml"
+    data = tomllib.loads(path.read_text())
+    sweep = data["sweep"]
+    a, b = [Fraction(str(x)) for x in sweep["from"]], [Fraction(str(x)) for x in sweep["to"]]
+    steps = sweep["steps"]
+    xs, totals = [], []
+    for k in range(steps):
+        P = [a[i] + (b[i] - a[i]) * Fraction(k, steps - 1) for i in range(3)]
+        xs.append(float(P[0]))
+        totals.append(float(sum(reference(sweep_spec(data, P))["I_unclamped"])))
+    lines = lines_sweep(shade_sweep(load_problem(path)))
+    assert lines["darkest"][0] == xs[int(np.argmin(totals))] == 4.0
+    assert lines["brightest"][0] == xs[int(np.argmax(totals))] == 0.0
+    assert lines["brightest"][1] == pytest.approx(0.8 + 0.35 * 2**0.5, abs=1e-12)

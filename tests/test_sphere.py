@@ -177,7 +177,8 @@ def test_render_writes_a_png_of_the_requested_size(tmp_path):
     from matplotlib.image import imread
 
     out = tmp_path / "s03.png"
-    result = CliRunner().invoke(app, ["render", S03, "--out", str(out), "--size", "40"])
+    result = CliRunner().invoke(app, ["render", S03, "--out", str(out), "--size", "40",
+                                      "--no-marks"])  # the marks: the test of marks below
     assert result.exit_code == 0, result.output
     image = imread(out)
     assert image.shape[:2] == (40, 40)
@@ -255,15 +256,37 @@ def test_a_shadowed_pixel_is_shade_with_the_light_in_shadow():
 
 
 def test_a_pixel_on_an_occluder_reports_the_occluders_normal():
-    # s08's darkest pixel (row 0) lies on the small sphere: its N̂ is (P − that centre)/0.3,
-    # the normal the engine shaded with, so the N̂·L̂ printed beside it is N̂·L̂ of that N̂.
-    answer = solve_sphere(load_problem(S08), "float64")
-    px = answer.darkest
+    # A pixel on the small sphere of s08: its N̂ is (P − that centre)/0.3, the normal the engine
+    # shaded with, so the N̂·L̂ printed beside it is N̂·L̂ of that N̂.
+    from phongcalc.answers.sphere import sphere_pixel
+
+    mask, P, shading = shade_sphere(load_problem(S08), 101, "float64")
     centre = np.array([-0.866, 0.866, 0.866])
-    assert np.linalg.norm(np.array(px.P) - centre) == pytest.approx(0.3)
+    on_it = np.flatnonzero(np.abs(np.linalg.norm(P - centre, axis=-1) - 0.3) < 1e-9)
+    assert on_it.size > 50  # framed to hold the occluder, which shows
+    px = sphere_pixel(int(on_it[on_it.size // 2]), mask, P, shading)
     assert np.allclose(px.N_hat, (np.array(px.P) - centre) / 0.3, atol=1e-12)
     L_hat = np.array([-1, 1, 1]) / np.sqrt(3)
     assert np.dot(px.N_hat, L_hat) == pytest.approx(px.N_dot_L[0], abs=1e-12)
+
+
+def test_the_darkest_pixel_stands_for_its_ties_on_the_main_sphere():
+    """The darkest colour of s03 and s08 (ambient only) is shared by thousands of pixels; the
+    answer counts them and picks the deepest inside them, on the main sphere: lower right, as
+    the reading says, not a pixel on the rim or on the occluder."""
+    for path in (S03, S08):
+        problem = load_problem(path)
+        answer = solve_sphere(problem, "float64")
+        mask, P, shading = shade_sphere(problem, problem.sphere.size, "float64")
+        total = np.asarray(shading.I_unclamped).sum(axis=-1)
+        assert answer.darkest.ties == int(np.sum(total == total.min())) > 1000
+        px = answer.darkest
+        size = problem.sphere.size
+        assert px.row > size / 2 and px.col > size / 2  # lower right
+        assert np.linalg.norm(px.P) == pytest.approx(1, abs=1e-12)  # on the unit sphere
+        assert px.N_hat[2] > 0.5  # not at the rim: facing the eye
+        assert px.N_dot_L[0] < -0.1  # well past the terminator
+        assert answer.brightest.ties <= 2  # the highlight's peak: one pixel, or two by symmetry
 
 
 def test_without_occluders_nothing_is_shadowed_and_the_picture_is_s03s():
@@ -324,3 +347,71 @@ def test_installed_console_script_renders_and_fails_in_one_line(tmp_path):
     assert proc.returncode == 0 and out.read_bytes()[:4] == b"\x89PNG", proc.stderr
     proc = subprocess.run([exe, "render", S04, "--background", "2"], capture_output=True, text=True)
     refused(finished(proc), line="--background is above 1; give r,g,b (or one grey) from 0 to 1.")
+
+
+# The figure marks the darkest and the brightest pixel -------------------------------------------
+@pytest.mark.parametrize("path", [S03, S08])
+def test_the_png_marks_the_darkest_and_brightest_pixel_where_it_says(path, tmp_path):
+    """Read back: a hollow square of the mark's colour around each pixel named on stderr, the
+    pixel itself as the picture has it; the darkest is ambient only and in the lower right."""
+    import re
+
+    from matplotlib.image import imread
+
+    from phongcalc.pictures.figure import MARK_COLOURS, mark_size
+    from phongcalc.pictures.image import render_sphere
+
+    size, out = 96, tmp_path / "marked.png"
+    result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out", str(out),
+                                      "-p", "float64"])
+    assert result.exit_code == 0, result.output
+    said = dict((name, (int(r), int(c))) for name, r, c in
+                re.findall(r"(darkest|brightest) pixel: row (\d+), col (\d+)", result.stderr))
+    assert set(said) == {"darkest", "brightest"}
+    assert re.search(r"darkest pixel: row \d+, col \d+, the most central of [\d,]+ that tie",
+                     result.stderr)
+    png = np.floor(imread(str(out))[..., :3] * 255 + 0.5)  # the bytes written
+    assert png.shape[:2] == (size, size)  # the picture's own size, the marks drawn in
+    rgb = render_sphere(load_problem(path), size, "float64")
+    m = mark_size(size)
+    for name, (row, col) in said.items():
+        ring = np.floor(np.array(MARK_COLOURS[name]) * 255)
+        for r, c in ((row - m, col), (row + m, col), (row, col - m), (row, col + m),
+                     (row - m, col - m), (row + m, col + m)):
+            assert np.array_equal(png[r, c], ring), (name, r, c)
+        assert np.array_equal(png[row, col], np.floor(rgb[row, col] * 255))  # left as drawn
+    row, col = said["darkest"]
+    assert row > size / 2 and col > size / 2  # lower right, as the reading says
+    assert np.allclose(rgb[row, col], [0.12, 0.12, 0], atol=1e-12)  # ambient only
+    captioned = tmp_path / "captioned.png"
+    result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out",
+                                      str(captioned), "-p", "float64", "--caption"])
+    figure = np.floor(imread(str(captioned))[..., :3] * 255 + 0.5)
+    assert figure.shape[0] > size + 30  # two lines of caption below the picture
+    assert np.array_equal(figure[:size, :size], png)  # the same marked picture above them
+    bare = tmp_path / "bare.png"
+    result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out", str(bare),
+                                      "-p", "float64", "--no-marks"])
+    assert np.array_equal(np.floor(imread(str(bare))[..., :3] * 255 + 0.5),
+                          np.floor(rgb * 255))  # the picture alone, as before
+
+
+def test_explain_derives_a_sphere_pixel_at_its_point_and_normal():
+    """render --explain ROW,COL on the sphere itself: the point the pixel sees and the sphere's
+    normal there, derived as a point; its colour is the rendered pixel's."""
+    import re
+
+    from phongcalc.pictures.image import render_sphere, sphere_geometry
+
+    result = CliRunner().invoke(app, ["render", S03, "--size", "32", "--explain", "9,11",
+                                      "-p", "float64"], env={"COLUMNS": "300"})
+    assert result.exit_code == 0, result.output
+    text = result.stdout
+    assert "Pixel (row 9, col 11) of the sphere" in text
+    mask, P, N, *_ = sphere_geometry(load_problem(S03), 32)
+    k = int(np.count_nonzero(mask.ravel()[: 9 * 32 + 11]))
+    shown_P = re.search(r"P = ⟨([^⟩]+)⟩", text).group(1)
+    assert [float(x) for x in shown_P.split(",")] == P[k].tolist()
+    shown = re.search(r"Colour on screen:\s+I = \[([^\]]+)\]", text).group(1)
+    rgb = render_sphere(load_problem(S03), 32, "float64")
+    assert np.allclose([float(x) for x in shown.split(",")], rgb[9, 11], rtol=0, atol=1e-12)
