@@ -573,17 +573,20 @@ def test_triangle_derivations_add_up(path, precision):
 
 
 def test_a_shadowed_light_says_where_its_ray_meets_the_occluder():
-    """s08's darkest pixel is shadowed: the ray P + t·L̂ meets the occluder (centre
-    (−0.866, 0.866, 0.866), radius 0.3) at the t the reason gives, the nearer root of
-    |P + t·L̂ − C|² = r² (in mpmath here). A point problem that says in_shadow says so."""
-    from phongcalc.api import solve
+    """s08's point facing the light (N̂ = L̂ on the unit sphere) is shadowed: the ray P + t·L̂
+    meets the occluder (centre (−0.866, 0.866, 0.866), radius 0.3) at the t the reason gives,
+    the nearer root of |P + t·L̂ − C|² = r² (in mpmath here). A point problem that says
+    in_shadow says so."""
+    from phongcalc.answers.sphere import point_derivation, point_problem
 
-    answer = solve("problems/s08-sphere-shadow.toml")
-    (_, d), _ = answer.derivations()
+    facing = [-(3 ** -0.5), 3 ** -0.5, 3 ** -0.5]
+    problem = point_problem(load_problem("problems/s08-sphere-shadow.toml"), facing, facing,
+                            "facing the light")
+    d = point_derivation(problem, "float64")
     (skip,) = [s for s in d.steps if s.key == "light"]
     t_shown = float(re.search(r"meets occluder 1 at t = (\S+)$", skip.skipped).group(1))
     mp = oracle.mp
-    P = [mp.mpf(x) for x in answer.darkest.P]
+    P = [mp.mpf(x) for x in facing]
     L = [mp.mpf(-1), mp.mpf(1), mp.mpf(1)]
     u = [x / mp.sqrt(3) for x in L]
     C, r = [mp.mpf("-0.866"), mp.mpf("0.866"), mp.mpf("0.866")], mp.mpf("0.3")
