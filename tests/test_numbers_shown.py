@@ -478,7 +478,8 @@ def test_a_sphere_pixel_derivation_shows_its_floats_as_every_float64_value():
     step_json = obj["derivations"][0]["steps"][0]
     assert step_json["inputs"].startswith(N.text + " / ")
     markdown = printed("markdown", answer)
-    assert "\\approx \\langle 0.7264, 0.6866, 0.03186 \\rangle" in markdown
+    four = ", ".join(f"{x:.4g}" for x in px.N_hat)  # 4 significant digits, as a handout shows
+    assert f"\\approx \\langle {four} \\rangle" in markdown
     assert repr(px.N_hat[0]) not in markdown
 
 
