@@ -64,7 +64,7 @@ def test_bundled_names_resolve_and_ambiguous_or_unknown_ones_are_one_line_errors
     assert model.resolve(POINT_P).name == "q08-point-p.toml"
     with pytest.raises(ProblemError, match="q09-grey-world-point.toml, q09-grey-world-sweep"):
         model.resolve("q09")
-    with pytest.raises(ProblemError, match="no such file or bundled problem") as info:
+    with pytest.raises(ProblemError, match="no such file") as info:
         model.resolve("nothing-like-it")
     assert "\n" not in str(info.value)
     tour = [p.name for p in model.lecture_problems()]
@@ -75,12 +75,11 @@ def test_bundled_names_resolve_and_ambiguous_or_unknown_ones_are_one_line_errors
 def test_an_absolute_path_that_is_no_file_is_one_line_not_a_traceback(tmp_path):
     """It was pathlib's NotImplementedError ("Non-relative patterns are unsupported")."""
     missing = tmp_path / "nothing.toml"
-    with pytest.raises(ProblemError, match="no such file or bundled problem"):
+    with pytest.raises(ProblemError, match="no such file"):
         model.resolve(str(missing))
     result = CliRunner().invoke(cli, ["explore", str(missing)])
     refused(result, line=(
-        f"{missing}: no such file or bundled problem; give a .toml file or a name from "
-        "problems/, as q08."
+        f"{missing}: no such file; give a .toml file or a name from problems/, as q08."
     ))
 
 

@@ -80,10 +80,10 @@ def resolve(name: str | None) -> Path:
         if len(matches) > 1:
             names = ", ".join(m.name for m in matches)
             raise ProblemError(f'"{name}" matches {names}; give more of the name.')
-    raise ProblemError(
-        f"{name}: no such file or bundled problem; give a .toml file or a name from problems/, "
-        "as q08."
-    )
+    from phongcalc.input.bundled import missing
+
+    raise ProblemError(missing(name, "problems", ".toml", "problem",
+                               "give a .toml file or a name from problems/, as q08"))
 
 
 def glob_escape(text: str) -> str:
