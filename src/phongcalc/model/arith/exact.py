@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from contextlib import contextmanager
 from fractions import Fraction
+from functools import lru_cache
 
 from phongcalc.errors import PrecisionError
 from phongcalc.model.arith.base import TupleArith
@@ -131,13 +132,23 @@ def certified(expr, digits: int = 20) -> Certified:
     >>> str(certified(x, 15).value)[:17]
     '0.243116734434214'
     """
+    import sympy as sp
+
+    return certified_once(sp.sympify(expr), int(digits))
+
+
+@lru_cache(maxsize=2048)
+def certified_once(expr, digits: int) -> Certified:
+    """:func:`certified` of a sympy expression, computed once per (expression, digits): a
+    derivation asks for the same value's decimals many times (its float64, its shown text,
+    its sign), and each asking is two adaptive evaluations of a nested form (five 80-digit
+    Blinn-Phong lights: 191 calls, 118 distinct). The result is the same object each time."""
     import mpmath
     import sympy as sp
     from sympy.core.evalf import PrecisionExhausted
 
     ctx = mpmath.MPContext()
     ctx.dps = digits + 5
-    expr = sp.sympify(expr)
     if expr.is_Rational:
         return Certified(ctx.mpf(int(expr.p)) / int(expr.q), digits)
     if expr.is_zero:
