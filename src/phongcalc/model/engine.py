@@ -207,7 +207,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
     n = problem.n
     if plan.needs_V:
         ar.scalar(n, "the exponent n")  # a precision that cannot hold n says so here
-    diffuse_sum, specular_sum = ar.color_zero(shape), ar.color_zero(shape)
+    diffuse_terms, specular_terms = [], []  # summed once after the loop: O(L) in exact sums
     records = []
     masks = lit_masks if lit_masks is not None else [None] * len(Ls)
     for lp, light, L, d, mask in zip(
@@ -247,7 +247,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
             # Diffuse: I_L·k_d·max(0, N̂·L̂).
             factor = rec.N_dot_L if scale is None else rec.N_dot_L * scale
             rec.diffuse = ar.color_scale_product(I_L, k_d, factor, channels)
-            diffuse_sum = ar.color_add(diffuse_sum, rec.diffuse)
+            diffuse_terms.append(rec.diffuse)
         if lp.specular:
             rec.spec_factor = specular_factor(problem, ar, rec, N_hat, V_hat, lit, n, variation)
             if mask is not None:  # a shadowed point gets no highlight, gate or no gate
@@ -258,7 +258,10 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
                 # k_s^n in the arithmetic: the exact Fraction (1/2)^(10^18) would not fit memory.
                 k = ar.color_of([ar.power(ar.scalar(x, "k_s"), n) for x in problem.k_s])
             rec.specular = ar.color_scale_product(I_L, k, factor, channels)
-            specular_sum = ar.color_add(specular_sum, rec.specular)
+            specular_terms.append(rec.specular)
+    # Σ over the lights, light 1 first (floats add in that order, as a running sum would).
+    diffuse_sum = ar.color_total(diffuse_terms, shape)
+    specular_sum = ar.color_total(specular_terms, shape)
     terms = [ambient, diffuse_sum, specular_sum]
     if variation.clamp_terms:
         terms = [ar.color_clamp(t) for t in terms]

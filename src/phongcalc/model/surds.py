@@ -192,6 +192,26 @@ class Surd:
 
     __radd__ = __add__
 
+    @staticmethod
+    def total(values) -> Surd:
+        """Σ values in one pass: each square root's coefficients gathered once (a running
+        ``+`` copies the whole sum at every term). The same number, so the same Surd.
+
+        >>> half = root_of_rational(Fraction(1, 2))
+        >>> str(Surd.total([half, Fraction(1, 3), half, Fraction(2, 3)]))
+        'sqrt(2) + 1'
+        """
+        parts: dict[int, list[Fraction]] = {}
+        for x in values:
+            for s, q in Surd.of(x).terms.items():
+                parts.setdefault(s, []).append(q)
+        out = {}
+        for s, qs in parts.items():
+            q = fraction_total(qs)
+            if q:
+                out[s] = q
+        return Surd(out)
+
     def __neg__(self):
         return Surd({s: -q for s, q in self.terms.items()})
 
@@ -410,6 +430,18 @@ class Surd:
 
 ZERO = Surd({})
 ONE = Surd({1: Fraction(1)})
+
+
+def fraction_total(qs: list[Fraction]) -> Fraction:
+    """Σ qs, halves summed first (a balanced tree): unrelated denominators make a running
+    sum's denominator grow with every term, so its additions cost O(k) each, O(k²) in all;
+    the tree's cost is that of its last few additions."""
+    while len(qs) > 1:
+        pairs = [a + b for a, b in zip(qs[::2], qs[1::2], strict=False)]
+        if len(qs) % 2:
+            pairs.append(qs[-1])
+        qs = pairs
+    return qs[0] if qs else Fraction(0)
 
 
 def round_fraction_int(v: Fraction) -> int:

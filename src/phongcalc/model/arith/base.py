@@ -79,6 +79,7 @@ class Arith(Protocol):
     def color_scale_product(self, a, b, s, channels=(True, True, True)): ...  # s·(a ⊙ b)
     def color_add(self, a, b): ...
     def color_sum(self, a, b, c): ...  # (a + b) + c
+    def color_total(self, colours, shape=()): ...  # Σ colours, first to last (0 if none)
     def color_zero(self, shape=()): ...
     def color_clamp(self, c): ...
     def color_of(self, parts): ...  # a colour from three scalars
@@ -220,6 +221,14 @@ class TupleArith:
     def color_sum(self, a, b, c):
         """(a + b) + c, in that order."""
         return self.color_add(self.color_add(a, b), c)
+
+    def color_total(self, colours, shape=()):
+        """0 + c₁ + c₂ + …, added in that order (a float's running sum): linear in the count
+        where each addition costs the same; the exact backends sum each channel in one go."""
+        total = self.color_zero(shape)
+        for c in colours:
+            total = self.color_add(total, c)
+        return total
 
     def color_zero(self, shape=()):
         return (self.zero(), self.zero(), self.zero())

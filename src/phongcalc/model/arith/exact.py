@@ -201,6 +201,15 @@ class ExactArith(TupleArith):
         with sympy_limits(self.name):
             return self.sp.radsimp(self.sp.expand(x))
 
+    def color_total(self, colours, shape=()):
+        """Σ colours, each channel one sympy sum simplified once: a running sum simplified at
+        every light (radsimp of a sum that grows by a term a light) is quadratic in the lights.
+        radsimp(expand(·)) of the flat sum is the form the running sum ends in."""
+        colours = list(colours)
+        if not colours:
+            return self.color_zero()
+        return tuple(self.simplify(self.sp.Add(*(c[i] for c in colours))) for i in range(3))
+
     def dot_raw(self, u, v):
         return self.simplify(sum((a * b for a, b in zip(u, v, strict=True)), self.sp.Integer(0)))
 

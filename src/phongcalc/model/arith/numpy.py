@@ -303,6 +303,13 @@ class FloatArith:
         """(a + b) + c, in that order."""
         return self.color_add(self.color_add(a, b), c)
 
+    def color_total(self, colours, shape=()):
+        """0 + c₁ + c₂ + …, in that order (one array addition a light)."""
+        total = self.color_zero(shape)
+        for c in colours:
+            total = self.color_add(total, c)
+        return total
+
     def color_zero(self, shape=()):
         """Zeros of shape (..., 3), stored channel by channel so each channel is contiguous."""
         z = np.zeros((3,) + tuple(shape), dtype=self.dtype)

@@ -127,6 +127,12 @@ class FastExactArith(TupleArith):
     def color_add(self, a, b):
         return tuple(x + y for x, y in zip(a, b, strict=True))
 
+    def color_total(self, colours, shape=()):
+        """Σ colours, each channel's terms gathered in one pass (:meth:`Surd.total`): a running
+        sum would copy the growing sum once a light, quadratic in the lights."""
+        colours = list(colours)
+        return tuple(Surd.total(c[i] for c in colours) for i in range(3))
+
     def color_zero(self, shape=()):
         return (ZERO, ZERO, ZERO)
 
