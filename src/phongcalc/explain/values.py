@@ -240,7 +240,8 @@ def round_up(ctx, x) -> float:
     """x rounded up to 2 significant digits, as a float: the error shown is never too small."""
     if x <= 0:
         return 0.0
-    e = int(ctx.floor(ctx.log10(x))) - 1
+    adjusted = getattr(x, "adjusted", None)  # a Decimal's ⌊log10⌋, exactly and at once
+    e = (adjusted() if adjusted else int(ctx.floor(ctx.log10(x)))) - 1
     m = int(ctx.ceil(x / ctx.mpf(10) ** e))
     up = float(ctx.mpf(m) * ctx.mpf(10) ** e)
     return up if up > 0 else 5e-324  # below float64's range: its least value bounds it

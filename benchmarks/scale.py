@@ -1,0 +1,160 @@
+"""How phongcalc's cost grows with the work: lights of one point, variants, faces of a mesh.
+
+    .venv/bin/python benchmarks/scale.py [--only lights|variants|faces] [--quick]
+
+Each row runs the console script as a user would, in a temporary folder, and reports its wall
+time and its CPU time (the child's user + system time: on a shared machine the wall time
+counts the waits for a core):
+
+- lights: ``phongcalc solve FILE -p float64`` and ``-p exact`` (the text derivation, printed to
+  a file) for a point lit by 1, 10, 100, 1,000 and 10,000 directional lights (seeded: one-decimal
+  directions in front of the surface, so the exact form stays in Q(√r₁, √r₂, …));
+- variants: ``phongcalc generate q08-point-p --count N`` for 10, 100 and 1,000 variants;
+- faces: ``phongcalc render s03-sphere-darkest --mesh FILE.obj --size 256`` for a generated
+  sphere of 10k, 100k and 1M triangles.
+
+Under each table, the fitted growth: the least-squares slope of log(CPU time) against
+log(size) (1 is linear; the start-up, about 0.25 s, pulls it below 1 at small sizes, so the
+slope is also given over the larger half of the rows, and for the time beyond the first row's
+against the size beyond it). ``--quick`` stops at 1,000 lights,
+100 variants and 100k faces. docs/performance.md ("Scale") quotes the lights table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+PHONGCALC = shutil.which("phongcalc", path=str(Path(sys.executable).parent)) or "phongcalc"
+
+
+def lights_problem(count: int, seed: int = 0) -> str:
+    """A point problem (TOML) lit by ``count`` directional lights, seeded: directions with one
+    decimal, every light in front of the surface (N = ⟨0, 0, 1⟩), intensities 0.001 to 0.009."""
+    rng = random.Random(seed)
+    lines = [
+        "[problem]", f'title = "One point, {count} lights"', "",
+        "[ambient]", "I_a = 0.1", "",
+        "[material]", "k_a = 0.5", "k_d = 0.6", "k_s = 0.4", "n = 8", "",
+        "[geometry]", "N = [0, 0, 1]", "V = [0.3, -0.2, 1]", "",
+    ]
+    for _ in range(count):
+        x, y, z = rng.randint(-9, 9), rng.randint(-9, 9), rng.randint(1, 10)
+        lines += ["[[lights]]", f"I_L = 0.00{rng.randint(1, 9)}",
+                  f"L = [{x / 10}, {y / 10}, {z / 10}]", ""]
+    return "\n".join(lines)
+
+
+def run(args: list[str], cwd: Path) -> tuple[float, float]:
+    """(wall, CPU) seconds of one run of the console script; its output goes to a file."""
+    before = os.times()
+    start = time.perf_counter()
+    with open(cwd / "stdout.txt", "wb") as out:
+        done = subprocess.run([PHONGCALC, *args], cwd=cwd, stdout=out, stderr=subprocess.PIPE,
+                              check=False)
+    wall = time.perf_counter() - start
+    after = os.times()
+    if done.returncode != 0:
+        raise SystemExit(f"phongcalc {' '.join(args)}: exit {done.returncode}\n"
+                         + done.stderr.decode(errors="replace"))
+    cpu = (after.children_user - before.children_user) + (
+        after.children_system - before.children_system)
+    return wall, cpu
+
+
+def slope(rows: list[tuple[int, float]]) -> float:
+    """The least-squares slope of log(time) against log(size)."""
+    xs = [math.log(n) for n, _ in rows]
+    ys = [math.log(max(t, 1e-6)) for _, t in rows]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sxx
+
+
+def growth(rows: list[tuple[int, float]]) -> str:
+    """The fitted exponent over all rows and over the larger half."""
+    if len(rows) < 3:
+        return "growth: too few rows to fit"
+    upper = rows[-max(2, (len(rows) + 1) // 2):]
+    n0, t0 = rows[0]
+    beyond = [(n - n0, t - t0) for n, t in rows[1:]]  # the start-up (the first row) taken off
+    return (f"fitted growth (CPU time ∝ size^k): k = {slope(rows):.2f} over every row, "
+            f"{slope(upper):.2f} over the largest {len(upper)}; the time beyond the first "
+            f"row's ∝ (size − {n0:,})^{slope(beyond):.2f}")
+
+
+def table(title: str, unit: str, rows: list[tuple[int, float, float]]) -> None:
+    print(f"\n{title}\n")
+    n0, _, cpu0 = rows[0]
+    one = unit.removesuffix("s")
+    print(f"| {unit} | wall (s) | CPU (s) | CPU per {one} beyond the first row (ms) |")
+    print("|---:|---:|---:|---:|")
+    for n, wall, cpu in rows:
+        each = f"{1000 * (cpu - cpu0) / (n - n0):.3f}" if n > n0 else "—"
+        print(f"| {n:,} | {wall:.2f} | {cpu:.2f} | {each} |")
+    print("\n" + growth([(n, cpu) for n, _, cpu in rows]), flush=True)
+
+
+def bench_lights(work: Path, quick: bool) -> None:
+    sizes = [1, 10, 100, 1000] if quick else [1, 10, 100, 1000, 10000]
+    for precision in ("float64", "exact"):
+        rows = []
+        for n in sizes:
+            path = work / f"lights-{n}.toml"
+            path.write_text(lights_problem(n, seed=n), encoding="utf-8")
+            wall, cpu = run(["solve", path.name, "-p", precision], work)
+            rows.append((n, wall, cpu))
+        table(f"phongcalc solve FILE -p {precision} (text, to a file)", "lights", rows)
+
+
+def bench_variants(work: Path, quick: bool) -> None:
+    rows = []
+    for n in [10, 100] if quick else [10, 100, 1000]:
+        out = work / f"variants-{n}"
+        wall, cpu = run(["generate", "q08-point-p", "--count", str(n), "--seed", "7",
+                         "--out", out.name], work)
+        rows.append((n, wall, cpu))
+    table("phongcalc generate q08-point-p --count N", "variants", rows)
+
+
+def bench_faces(work: Path, quick: bool) -> None:
+    sys.path.insert(0, str(HERE))
+    from mesh_read import sphere_obj  # the benchmarks' generated sphere
+
+    rows = []
+    for n in [10_000, 100_000] if quick else [10_000, 100_000, 1_000_000]:
+        path = work / f"sphere-{n}.obj"
+        path.write_text(sphere_obj(n, normals=False), encoding="utf-8")
+        wall, cpu = run(["render", "s03-sphere-darkest", "--mesh", path.name, "--size", "256",
+                         "--out", f"sphere-{n}.png", "--force"], work)
+        rows.append((n, wall, cpu))
+    table("phongcalc render s03-sphere-darkest --mesh FILE.obj --size 256", "faces", rows)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", choices=("lights", "variants", "faces"))
+    parser.add_argument("--quick", action="store_true", help="smaller sizes only")
+    args = parser.parse_args()
+    print(f"phongcalc scale benchmark: {platform.python_implementation()} "
+          f"{platform.python_version()}, {os.cpu_count()} cores, load average "
+          f"{os.getloadavg()[0]:.1f}; {PHONGCALC}")
+    benches = {"lights": bench_lights, "variants": bench_variants, "faces": bench_faces}
+    with tempfile.TemporaryDirectory(prefix="phongcalc-scale-") as tmp:
+        for name, bench in benches.items():
+            if args.only in (None, name):
+                bench(Path(tmp), args.quick)
+
+
+if __name__ == "__main__":
+    main()
