@@ -480,18 +480,32 @@ def reference_shading(problem: Problem) -> tuple[Shading | None, str | None]:
 
 
 # Exact within a time budget, else a certified value ------------------------------------------
-EXACT_BUDGET = 8.0  # seconds for the exact form and its certified decimals (docs/numerics.md)
+EXACT_BUDGET = 8.0  # seconds of CPU time for the exact form and its certified decimals
+WALL_FACTOR = 4  # and at most this many budgets of wall time, however busy the machine
 
 
 class BudgetExceeded(BaseException):
     """The exact computation ran past its budget (a BaseException: sympy's ``except
-    Exception`` clauses must not swallow it)."""
+    Exception`` clauses must not swallow it). ``wall`` is True where the wall-time bound
+    fired first (a machine too busy to give the computation its CPU time)."""
+
+    wall = False
+
+
+class WallBudgetExceeded(BudgetExceeded):
+    wall = True
 
 
 @contextmanager
 def time_budget(seconds: float | None):
-    """Raise BudgetExceeded in this block after ``seconds`` of wall time (main thread, POSIX;
-    elsewhere the block runs unbounded)."""
+    """Raise BudgetExceeded in this block after ``seconds`` of the process's CPU time
+    (ITIMER_PROF), or WallBudgetExceeded after ``WALL_FACTOR`` times as much wall time (main
+    thread, POSIX; elsewhere the block runs unbounded).
+
+    CPU time, not wall time: the same file gets the same answer on an idle machine and on a
+    loaded one (a wall-time budget of 8 s gave five 80-digit Blinn-Phong lights, 1.8 s of
+    work, their exact form idle and the certified fallback at a load of 9 on 2 cores).
+    """
     import signal
     import threading
 
@@ -503,23 +517,36 @@ def time_budget(seconds: float | None):
         yield
         return
 
-    def on_alarm(signum, frame):
+    def on_cpu(signum, frame):
         raise BudgetExceeded
 
-    previous = signal.signal(signal.SIGALRM, on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    def on_wall(signum, frame):
+        raise WallBudgetExceeded
+
+    previous = signal.getsignal(signal.SIGPROF), signal.getsignal(signal.SIGALRM)
     try:
+        signal.signal(signal.SIGPROF, on_cpu)
+        signal.signal(signal.SIGALRM, on_wall)
+        signal.setitimer(signal.ITIMER_PROF, seconds)
+        signal.setitimer(signal.ITIMER_REAL, seconds * WALL_FACTOR)
         yield
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        while True:  # a signal on its way must not cut the clean-up short
+            try:
+                signal.setitimer(signal.ITIMER_PROF, 0)
+                signal.setitimer(signal.ITIMER_REAL, 0)
+                signal.signal(signal.SIGPROF, previous[0])
+                signal.signal(signal.SIGALRM, previous[1])
+                break
+            except BudgetExceeded:
+                continue
 
 
 def shade_exact(problem: Problem, then=None, budget: float | None = None):
     """The exact shading (``then(shading)`` if given, e.g. its derivation) and no notes; where
     the exact form is out of reach (a root sympy cannot take in reasonable time, a value past
-    Python's digit limits, or ``budget`` seconds spent) the certified reference instead, with a
-    note saying so. Every valid scene gets an answer.
+    Python's digit limits, or ``budget`` seconds of CPU time spent: :func:`time_budget`) the
+    certified reference instead, with a note saying so. Every valid scene gets an answer.
 
     >>> from phongcalc.input.toml import load_problem
     >>> s, notes = shade_exact(load_problem("problems/q08-point-p.toml"))
@@ -539,8 +566,10 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
             return then(shade(problem, exact)), ()
     except PrecisionError as exc:
         why = str(exc).removeprefix("exact: ").split("; choose")[0]
-    except BudgetExceeded:
+    except BudgetExceeded as exc:
         why = f"the exact form took longer than its budget of {general(budget)} s"
+        if exc.wall:
+            why += f" ({general(WALL_FACTOR * budget)} s of wall time on a busy machine)"
     except RecursionError:
         why = "the exact form is nested too deeply for sympy"
     with working("a certified value instead (mpmath, until two evaluations agree)"):
