@@ -13,6 +13,7 @@ from __future__ import annotations
 from contextlib import nullcontext
 from dataclasses import dataclass, replace
 from fractions import Fraction
+from functools import lru_cache
 from math import isqrt
 
 from phongcalc.errors import PrecisionError
@@ -288,11 +289,18 @@ def number_context(refs, dps: int):
     if all(map(plain_reference, refs)):
         ctx = DecimalContext(dps)
         return ctx, ctx.context
+    return mp_context(dps), None
+
+
+@lru_cache(maxsize=64)
+def mp_context(dps: int):
+    """An mpmath context at ``dps`` digits, made once (making one costs 5 ms: a value's error
+    each made its own, half of a float32 derivation's time); only read, never changed."""
     import mpmath
 
     ctx = mpmath.MPContext()
     ctx.dps = dps
-    return ctx, None
+    return ctx
 
 
 def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
