@@ -83,24 +83,27 @@ def slope(rows: list[tuple[int, float]]) -> float:
 
 def growth(rows: list[tuple[int, float]]) -> str:
     """The fitted exponent over all rows and over the larger half."""
-    if len(rows) < 3:
+    if len(rows) < 2:
         return "growth: too few rows to fit"
+    said = f"fitted growth (CPU time ∝ size^k): k = {slope(rows):.2f} over every row"
+    if len(rows) < 3:
+        return said
     upper = rows[-max(2, (len(rows) + 1) // 2):]
     n0, t0 = rows[0]
     beyond = [(n - n0, t - t0) for n, t in rows[1:]]  # the start-up (the first row) taken off
-    return (f"fitted growth (CPU time ∝ size^k): k = {slope(rows):.2f} over every row, "
-            f"{slope(upper):.2f} over the largest {len(upper)}; the time beyond the first "
-            f"row's ∝ (size − {n0:,})^{slope(beyond):.2f}")
+    return (f"{said}, {slope(upper):.2f} over the largest {len(upper)}; the time beyond the "
+            f"first row's ∝ (size − {n0:,})^{slope(beyond):.2f}")
 
 
-def table(title: str, unit: str, rows: list[tuple[int, float, float]]) -> None:
+def table(title: str, unit: str, rows: list[tuple[int, float, float]], micro=False) -> None:
     print(f"\n{title}\n")
     n0, _, cpu0 = rows[0]
-    one = unit.removesuffix("s")
-    print(f"| {unit} | wall (s) | CPU (s) | CPU per {one} beyond the first row (ms) |")
+    one, scale = unit.removesuffix("s"), 1e6 if micro else 1e3
+    print(f"| {unit} | wall (s) | CPU (s) | CPU per {one} beyond the first row "
+          f"({'µs' if micro else 'ms'}) |")
     print("|---:|---:|---:|---:|")
     for n, wall, cpu in rows:
-        each = f"{1000 * (cpu - cpu0) / (n - n0):.3f}" if n > n0 else "—"
+        each = f"{scale * (cpu - cpu0) / (n - n0):.3f}" if n > n0 else "—"
         print(f"| {n:,} | {wall:.2f} | {cpu:.2f} | {each} |")
     print("\n" + growth([(n, cpu) for n, _, cpu in rows]), flush=True)
 
@@ -138,7 +141,8 @@ def bench_faces(work: Path, quick: bool) -> None:
         wall, cpu = run(["render", "s03-sphere-darkest", "--mesh", path.name, "--size", "256",
                          "--out", f"sphere-{n}.png", "--force"], work)
         rows.append((n, wall, cpu))
-    table("phongcalc render s03-sphere-darkest --mesh FILE.obj --size 256", "faces", rows)
+    table("phongcalc render s03-sphere-darkest --mesh FILE.obj --size 256", "faces", rows,
+          micro=True)
 
 
 def main() -> None:
