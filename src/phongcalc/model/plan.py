@@ -141,8 +141,28 @@ def product_zero(a, b) -> bool:
     return not ((a[0] and b[0]) or (a[1] and b[1]) or (a[2] and b[2]))
 
 
+NAMED_ONE_BY_ONE = 5  # more lights than this are named in runs: "lights 1 to 2000"
+
+
 def names(indices) -> str:
-    items = [f"light {i + 1}" for i in indices]
+    """The lights of 0-based ``indices`` (ascending) in words: each by name up to
+    NAMED_ONE_BY_ONE of them, else as runs of consecutive lights (a scene of 10,000 lights
+    says "lights 1 to 10000", not 10,000 names).
+
+    >>> names([0, 2]), names([0, 1, 2, 3, 4, 5, 9]), names(range(7))
+    ('light 1 and light 3', 'lights 1 to 6 and light 10', 'lights 1 to 7')
+    """
+    indices = list(indices)
+    if len(indices) <= NAMED_ONE_BY_ONE:
+        items = [f"light {i + 1}" for i in indices]
+    else:
+        runs: list[list[int]] = []
+        for i in indices:
+            if runs and i == runs[-1][1] + 1:
+                runs[-1][1] = i
+            else:
+                runs.append([i, i])
+        items = [f"light {a + 1}" if a == b else f"lights {a + 1} to {b + 1}" for a, b in runs]
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
