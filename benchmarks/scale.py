@@ -11,7 +11,10 @@ counts the waits for a core):
   directions in front of the surface, so the exact form stays in Q(√r₁, √r₂, …));
 - variants: ``phongcalc generate q08-point-p --count N`` for 10, 100 and 1,000 variants;
 - faces: ``phongcalc render s03-sphere-darkest --mesh FILE.obj --size 256`` for a generated
-  sphere of 10k, 100k and 1M triangles.
+  sphere of 10k, 100k and 1M triangles;
+- stages: the lights' rows taken apart, in-process: the CPU time per light of reading the
+  file, the engine, the float64 point's decimal reference, the derivation, and each printer,
+  at 1,000 and 10,000 lights.
 
 Under each table, the fitted growth: the least-squares slope of log(CPU time) against
 log(size) (1 is linear; the start-up, about 0.25 s, pulls it below 1 at small sizes, so the
@@ -145,15 +148,67 @@ def bench_faces(work: Path, quick: bool) -> None:
           micro=True)
 
 
+class Clock:
+    """CPU times of calls, in order."""
+
+    def __init__(self):
+        self.times: list[float] = []
+
+    def time(self, fn, *args):
+        start = time.process_time()
+        result = fn(*args)
+        self.times.append(time.process_time() - start)
+        return result
+
+
+def bench_stages(work: Path, quick: bool) -> None:
+    """In-process CPU time of each stage of one float64 and one exact solve, per light: what
+    the lights' rows above are made of."""
+    import rich.console  # noqa: F401  (imported before the clock: its import is start-up)
+    import rich.text  # noqa: F401
+
+    from phongcalc.api import solve_problem
+    from phongcalc.explain.steps import derive
+    from phongcalc.input.toml import load_problem
+    from phongcalc.model.engine import shade
+    from phongcalc.model.reference import decimal_reference
+    from phongcalc.printers.base import printer_for
+
+    formats = ("text", "json", "markdown", "latex")
+    print("\nStages in-process, CPU ms per light (float64: the engine, its decimal reference, "
+          "the derivation with each value's error; exact: shade and derive together)\n")
+    print("| lights | precision | load | shade | reference | derive | "
+          + " | ".join(formats) + " |")
+    print("|---:|---|" + "---:|" * (4 + len(formats)))
+    for n in [1000] if quick else [1000, 10000]:
+        path = work / f"stages-{n}.toml"
+        path.write_text(lights_problem(n, seed=n), encoding="utf-8")
+        for precision in ("float64", "exact"):
+            clock = Clock()
+            problem = clock.time(load_problem, path)
+            if precision == "float64":
+                shading = clock.time(shade, problem, "float64")
+                reference = clock.time(decimal_reference, problem)
+                record = clock.time(derive, shading, reference)
+            else:
+                clock.times += [math.nan, math.nan]
+                record = clock.time(solve_problem, problem, "exact")
+            for fmt in formats:
+                clock.time(printer_for(fmt).doprint, record)
+            cells = ["—" if math.isnan(x) else f"{1000 * x / n:.3f}" for x in clock.times]
+            print(f"| {n:,} | {precision} | " + " | ".join(cells) + " |", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", choices=("lights", "variants", "faces"))
+    parser.add_argument("--only", choices=("lights", "variants", "faces", "stages"))
     parser.add_argument("--quick", action="store_true", help="smaller sizes only")
     args = parser.parse_args()
     print(f"phongcalc scale benchmark: {platform.python_implementation()} "
           f"{platform.python_version()}, {os.cpu_count()} cores, load average "
           f"{os.getloadavg()[0]:.1f}; {PHONGCALC}")
-    benches = {"lights": bench_lights, "variants": bench_variants, "faces": bench_faces}
+    benches = {"lights": bench_lights, "variants": bench_variants, "faces": bench_faces,
+               "stages": bench_stages}
     with tempfile.TemporaryDirectory(prefix="phongcalc-scale-") as tmp:
         for name, bench in benches.items():
             if args.only in (None, name):
