@@ -14,7 +14,7 @@ counts the waits for a core):
   sphere of 10k, 100k and 1M triangles;
 - stages: the lights' rows taken apart, in-process: the CPU time per light of reading the
   file, the engine, the float64 point's decimal reference, the derivation, and each printer,
-  at 1,000 and 10,000 lights.
+  at 1,000 and 10,000 lights (``--no-gc``: with the garbage collector off).
 
 Under each table, the fitted growth: the least-squares slope of log(CPU time) against
 log(size) (1 is linear; the start-up, about 0.25 s, pulls it below 1 at small sizes, so the
@@ -26,6 +26,7 @@ against the size beyond it). ``--quick`` stops at 1,000 lights,
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import os
 import platform
@@ -203,12 +204,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", choices=("lights", "variants", "faces", "stages"))
     parser.add_argument("--quick", action="store_true", help="smaller sizes only")
+    parser.add_argument("--no-gc", action="store_true",
+                        help="stages: with Python's garbage collector off")
     args = parser.parse_args()
     print(f"phongcalc scale benchmark: {platform.python_implementation()} "
           f"{platform.python_version()}, {os.cpu_count()} cores, load average "
           f"{os.getloadavg()[0]:.1f}; {PHONGCALC}")
     benches = {"lights": bench_lights, "variants": bench_variants, "faces": bench_faces,
                "stages": bench_stages}
+    if args.no_gc:
+        gc.disable()
     with tempfile.TemporaryDirectory(prefix="phongcalc-scale-") as tmp:
         for name, bench in benches.items():
             if args.only in (None, name):
