@@ -145,10 +145,11 @@ def test_a_point_with_many_lights_is_derived_right_light_by_light(count, precisi
     truth = oracle.shade(spec)
     d = solve_problem(many_lights_problem(spec), precision)
     assert d.precision == precision and not d.warnings
-    tol = 2e-16 if precision == "exact" else 1e-13
+    # Relative, down to a floor: an exact 0 (R̂ ⟂ V̂) is the oracle's 60-digit residue, 1e-62.
+    tol, floor = (2e-16, 1e-30) if precision == "exact" else (1e-13, 1e-3)
 
     def close(got, want):
-        assert abs(got - float(want)) <= tol * max(abs(float(want)), 1e-300), (got, want)
+        assert abs(got - float(want)) <= tol * max(abs(float(want)), floor), (got, want)
 
     assert len([s for s in d.steps if s.key == "diffuse"]) == count
     for i, light in enumerate(truth.lights):
