@@ -199,7 +199,7 @@ class Surd:
 
         >>> half = root_of_rational(Fraction(1, 2))
         >>> str(Surd.total([half, Fraction(1, 3), half, Fraction(2, 3)]))
-        'sqrt(2) + 1'
+        '1 + sqrt(2)'
         """
         parts: dict[int, list[Fraction]] = {}
         for x in values:
