@@ -119,3 +119,29 @@ def test_fused_colour_operations_are_their_compositions(name):
         assert repr(ar.floats(fused)) == repr(ar.floats(composed)), channels
     want = ar.color_add(ar.color_add(a, b), c)
     assert repr(ar.floats(ar.color_sum(a, b, c))) == repr(ar.floats(want))
+
+
+@pytest.mark.parametrize(
+    ("d", "n"),
+    [("0.25", 8), ("0.5", 997), ("0.999", 3),
+     ("1.23456789012345678901234567890123456789012345678901234567891e-30", 10**6)],
+)
+def test_decimal_whole_powers_by_squaring_are_right_to_their_digits(d, n):
+    # (1 − d)^n and x^n, n whole, against mpmath at twice the digits (an independent
+    # evaluation: exp(n·log1p(−d))); 1 − d for a 60-digit d ≈ 1.2e-30 needs 90 digits, and a
+    # million squarings' worth of exponent multiplies any digit it loses.
+    from decimal import Decimal
+
+    import mpmath
+
+    from phongcalc.model.arith.decimal import DecimalArith
+
+    ar = DecimalArith(60)
+    ctx = mpmath.MPContext()
+    ctx.dps = 120
+    want = ctx.exp(n * ctx.log1p(-ctx.mpf(d)))
+    with ar.context():
+        got = ar.power_one_minus(Decimal(d), n)
+        got_x = ar.power(1 - Decimal(d), n) if Decimal(d) >= Decimal("1e-6") else got
+    for value in (got, got_x):
+        assert abs(ctx.mpf(str(value)) - want) <= abs(want) * ctx.mpf(10) ** -58

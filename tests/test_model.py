@@ -225,3 +225,19 @@ def test_exact_sums_of_many_distinct_roots_build_terms_linear_in_the_lights(monk
 
     t40, t80, t160 = terms_built(40), terms_built(80), terms_built(160)
     assert t160 - t80 <= 2.2 * (t80 - t40)  # linear: 2; a running sum: 4
+
+
+def test_the_exact_budget_counts_cpu_time_not_waiting():
+    # A block that waits (sleeps) 0.3 s spends no CPU time: a 0.1 s budget does not end it;
+    # a block that computes is ended by the same budget (BudgetExceeded, CPU or the wall-time
+    # backstop of 4 budgets, whichever a busy machine reaches first).
+    import time
+
+    from phongcalc.model.engine import BudgetExceeded, time_budget
+
+    with time_budget(0.1):
+        time.sleep(0.3)
+    with pytest.raises(BudgetExceeded), time_budget(0.1):
+        end = time.monotonic() + 30
+        while time.monotonic() < end:
+            sum(range(1000))
