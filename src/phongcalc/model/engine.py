@@ -503,7 +503,7 @@ def time_budget(seconds: float | None):
     thread, POSIX; elsewhere the block runs unbounded).
 
     CPU time, not wall time: the same file gets the same answer on an idle machine and on a
-    loaded one (a wall-time budget of 8 s gave five 80-digit Blinn-Phong lights, 1.8 s of
+    loaded one (a wall-time budget of 8 s gave five 80-digit Blinn-Phong lights, 2 s of
     work, their exact form idle and the certified fallback at a load of 9 on 2 cores).
     """
     import signal
