@@ -93,10 +93,13 @@ def growth(rows: list[tuple[int, float]]) -> str:
     if len(rows) < 3:
         return said
     upper = rows[-max(2, (len(rows) + 1) // 2):]
+    said += f", {slope(upper):.2f} over the largest {len(upper)}"
     n0, t0 = rows[0]
-    beyond = [(n - n0, t - t0) for n, t in rows[1:]]  # the start-up (the first row) taken off
-    return (f"{said}, {slope(upper):.2f} over the largest {len(upper)}; the time beyond the "
-            f"first row's ∝ (size − {n0:,})^{slope(beyond):.2f}")
+    # The start-up (the first row) taken off, where the row lies above it by more than noise.
+    beyond = [(n - n0, t - t0) for n, t in rows[1:] if t - t0 > 0.05]
+    if len(beyond) < 2:
+        return said
+    return f"{said}; the time beyond the first row's ∝ (size − {n0:,})^{slope(beyond):.2f}"
 
 
 def table(title: str, unit: str, rows: list[tuple[int, float, float]], micro=False) -> None:
