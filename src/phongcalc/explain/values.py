@@ -13,6 +13,7 @@ from __future__ import annotations
 from contextlib import nullcontext
 from dataclasses import dataclass, replace
 from fractions import Fraction
+from functools import lru_cache
 from math import isqrt
 
 from phongcalc.lazy import lazy_module
@@ -266,7 +267,8 @@ def round_up(ctx, x) -> float:
     """x rounded up to 2 significant digits, as a float: the error shown is never too small."""
     if x <= 0:
         return 0.0
-    e = int(ctx.floor(ctx.log10(x))) - 1
+    adjusted = getattr(x, "adjusted", None)  # a Decimal's ⌊log10⌋, exactly and at once
+    e = (adjusted() if adjusted else int(ctx.floor(ctx.log10(x)))) - 1
     m = int(ctx.ceil(x / ctx.mpf(10) ** e))
     up = float(ctx.mpf(m) * ctx.mpf(10) ** e)
     return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
@@ -313,11 +315,18 @@ def number_context(refs, dps: int):
     if all(map(plain_reference, refs)):
         ctx = DecimalContext(dps)
         return ctx, ctx.context
+    return mp_context(dps), None
+
+
+@lru_cache(maxsize=64)
+def mp_context(dps: int):
+    """An mpmath context at ``dps`` digits, made once (making one costs 5 ms: a value's error
+    each made its own, half of a float32 derivation's time); only read, never changed."""
     import mpmath
 
     ctx = mpmath.MPContext()
     ctx.dps = dps
-    return ctx, None
+    return ctx
 
 
 def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:

@@ -212,7 +212,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
     n = problem.n
     if plan.needs_V:
         ar.scalar(n, "the exponent n")  # a precision that cannot hold n says so here
-    diffuse_sum, specular_sum = ar.color_zero(shape), ar.color_zero(shape)
+    diffuse_terms, specular_terms = [], []  # summed once after the loop: O(L) in exact sums
     records = []
     masks = lit_masks if lit_masks is not None else [None] * len(Ls)
     for lp, light, L, d, mask in zip(
@@ -252,7 +252,7 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
             # Diffuse: I_L·k_d·max(0, N̂·L̂).
             factor = rec.N_dot_L if scale is None else rec.N_dot_L * scale
             rec.diffuse = ar.color_scale_product(I_L, k_d, factor, channels)
-            diffuse_sum = ar.color_add(diffuse_sum, rec.diffuse)
+            diffuse_terms.append(rec.diffuse)
         if lp.specular:
             rec.spec_factor = specular_factor(problem, ar, rec, N_hat, V_hat, lit, n, variation)
             if mask is not None:  # a shadowed point gets no highlight, gate or no gate
@@ -263,7 +263,10 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
                 # k_s^n in the arithmetic: the exact Fraction (1/2)^(10^18) would not fit memory.
                 k = ar.color_of([ar.power(ar.scalar(x, "k_s"), n) for x in problem.k_s])
             rec.specular = ar.color_scale_product(I_L, k, factor, channels)
-            specular_sum = ar.color_add(specular_sum, rec.specular)
+            specular_terms.append(rec.specular)
+    # Σ over the lights, light 1 first (floats add in that order, as a running sum would).
+    diffuse_sum = ar.color_total(diffuse_terms, shape)
+    specular_sum = ar.color_total(specular_terms, shape)
     terms = [ambient, diffuse_sum, specular_sum]
     if variation.clamp_terms:
         terms = [ar.color_clamp(t) for t in terms]
@@ -482,18 +485,32 @@ def reference_shading(problem: Problem) -> tuple[Shading | None, str | None]:
 
 
 # Exact within a time budget, else a certified value ------------------------------------------
-EXACT_BUDGET = 8.0  # seconds for the exact form and its certified decimals (docs/numerics.md)
+EXACT_BUDGET = 8.0  # seconds of CPU time for the exact form and its certified decimals
+WALL_FACTOR = 4  # and at most this many budgets of wall time, however busy the machine
 
 
 class BudgetExceeded(BaseException):
     """The exact computation ran past its budget (a BaseException: sympy's ``except
-    Exception`` clauses must not swallow it)."""
+    Exception`` clauses must not swallow it). ``wall`` is True where the wall-time bound
+    fired first (a machine too busy to give the computation its CPU time)."""
+
+    wall = False
+
+
+class WallBudgetExceeded(BudgetExceeded):
+    wall = True
 
 
 @contextmanager
 def time_budget(seconds: float | None):
-    """Raise BudgetExceeded in this block after ``seconds`` of wall time (main thread, POSIX;
-    elsewhere the block runs unbounded)."""
+    """Raise BudgetExceeded in this block after ``seconds`` of the process's CPU time
+    (ITIMER_PROF), or WallBudgetExceeded after ``WALL_FACTOR`` times as much wall time (main
+    thread, POSIX; elsewhere the block runs unbounded).
+
+    CPU time, not wall time: the same file gets the same answer on an idle machine and on a
+    loaded one (a wall-time budget of 8 s gave five 80-digit Blinn-Phong lights, 2 s of
+    work, their exact form idle and the certified fallback at a load of 9 on 2 cores).
+    """
     import signal
     import threading
 
@@ -505,23 +522,36 @@ def time_budget(seconds: float | None):
         yield
         return
 
-    def on_alarm(signum, frame):
+    def on_cpu(signum, frame):
         raise BudgetExceeded
 
-    previous = signal.signal(signal.SIGALRM, on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    def on_wall(signum, frame):
+        raise WallBudgetExceeded
+
+    previous = signal.getsignal(signal.SIGPROF), signal.getsignal(signal.SIGALRM)
     try:
+        signal.signal(signal.SIGPROF, on_cpu)
+        signal.signal(signal.SIGALRM, on_wall)
+        signal.setitimer(signal.ITIMER_PROF, seconds)
+        signal.setitimer(signal.ITIMER_REAL, seconds * WALL_FACTOR)
         yield
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        while True:  # a signal on its way must not cut the clean-up short
+            try:
+                signal.setitimer(signal.ITIMER_PROF, 0)
+                signal.setitimer(signal.ITIMER_REAL, 0)
+                signal.signal(signal.SIGPROF, previous[0])
+                signal.signal(signal.SIGALRM, previous[1])
+                break
+            except BudgetExceeded:
+                continue
 
 
 def shade_exact(problem: Problem, then=None, budget: float | None = None):
     """The exact shading (``then(shading)`` if given, e.g. its derivation) and no notes; where
     the exact form is out of reach (a root sympy cannot take in reasonable time, a value past
-    Python's digit limits, or ``budget`` seconds spent) the certified reference instead, with a
-    note saying so. Every valid scene gets an answer.
+    Python's digit limits, or ``budget`` seconds of CPU time spent: :func:`time_budget`) the
+    certified reference instead, with a note saying so. Every valid scene gets an answer.
 
     >>> from phongcalc.input.toml import load_problem
     >>> s, notes = shade_exact(load_problem("problems/q08-point-p.toml"))
@@ -541,8 +571,10 @@ def shade_exact(problem: Problem, then=None, budget: float | None = None):
             return then(shade(problem, exact)), ()
     except PrecisionError as exc:
         why = str(exc).removeprefix("exact: ").split("; choose")[0]
-    except BudgetExceeded:
+    except BudgetExceeded as exc:
         why = f"the exact form took longer than its budget of {general(budget)} s"
+        if exc.wall:
+            why += f" ({general(WALL_FACTOR * budget)} s of wall time on a busy machine)"
     except RecursionError:
         why = "the exact form is nested too deeply for sympy"
     with working("a certified value instead (mpmath, until two evaluations agree)"):
