@@ -323,7 +323,7 @@ TABLE = [
          ("--plot needs exactly one sweep problem",), absent=(0,),
          quiet_stdout=False),  # the point is solved and printed before --plot is refused
     Case("explore an unknown name", ("explore", "nothing-like-it"),
-         ("no such file or bundled problem",)),
+         ("no such file; give a .toml file",)),
     Case("explore a bad file", ("explore", File("bad.toml", '[problem]\ntitle = "x"\n')),
          ("missing section [ambient]",)),
     Case("explore on a pipe", ("explore", "q08"), ("needs a terminal",)),
