@@ -66,6 +66,8 @@ SPOT = "I_L=1 position=0,0,1 spot_direction=0,0,-1 spot_cutoff=90.00000000000000
 CHECK = ("check", POINT_P)
 P_FLAGS = ("eval", *(x for flag_value in FLAGS.items() for x in flag_value))  # point P
 P_ABS = str(ROOT / POINT_P)  # for the rows run in an empty folder
+TRIANGLE = str(ROOT / "problems/t01-gouraud-misses-highlight.toml")
+STRETCHED = str(ROOT / "problems/e01-scaled-sphere-normal-matrix.toml")
 
 
 def short(args) -> str:
@@ -351,6 +353,11 @@ TABLE = [
          ("at most 1000",)),  # ran for minutes writing files
     Case("generate --out ''", ("generate", P_ABS, "--out", ""), ("names no folder", "--out week3"),
          writes_nothing=True),  # wrote every variant into the current folder, exit 0
+    Case("generate a triangle", ("generate", TRIANGLE, "--out", Tmp()),
+         ("[triangle] problems have no variants",),
+         writes_nothing=True),  # wrote bare eye-space points, the triangle lost
+    Case("generate a transform", ("generate", STRETCHED, "--out", Tmp()),
+         ("[transform] problems have no variants",), writes_nothing=True),
     Case("a typo in a command", ("sovle", POINT_P),
          ("Did you mean 'solve'? see phongcalc --help.",)),  # was "…'solve'?; see …"
     # A bad file among good ones: exit 2, even after a differing [expected] answer (exit 1).

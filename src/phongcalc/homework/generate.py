@@ -272,6 +272,14 @@ def variants(problem: Problem, seed: int, count: int, tick=None) -> list[Problem
     >>> len({answers(v).final(2) for v in variants(p, 2026, 5)})
     5
     """
+    section = "transform" if problem.transform is not None else (
+        "triangle" if problem.triangle is not None else None)
+    if section is not None:  # its variants would be plain points: the question lost
+        raise ProblemError(
+            f"{problem.path}: [{section}] problems have no variants yet (a variant would be the "
+            "bare point in eye space, without the question); generate from a point, sweep or "
+            "sphere problem."
+        )
     d = places(problem)
     fixed = fixed_answer(problem)
     policy = clamp_policy(problem)
