@@ -16,6 +16,7 @@ from dataclasses import replace
 from fractions import Fraction
 
 from phongcalc.errors import ProblemError
+from phongcalc.input.sections import check_section
 from phongcalc.input.values import describe, quoted, to_fraction, to_vector
 from phongcalc.model import transform as tf
 from phongcalc.printers.numbers import fraction_text
@@ -24,20 +25,6 @@ from phongcalc.problem import SHADINGS, Light, Transform, Triangle, Vec, cross, 
 TRANSFORM_KEYS = ("model", "view", "look_at")
 LOOK_AT_KEYS = ("eye", "target", "up")
 TRIANGLE_KEYS = ("positions", "normals", "at", "shading")
-
-
-def table_of(raw, keys, place, required=()) -> dict:
-    if not isinstance(raw, dict):
-        raise ProblemError(f"{place(None)} is {describe(raw)}; make it a table.")
-    for key in raw:
-        if key not in keys:
-            raise ProblemError(
-                f'{place(None)} unknown key "{key}"; expected one of {quoted(keys)}.'
-            )
-    for key in required:
-        if key not in raw:
-            raise ProblemError(f'{place(None)} is missing "{key}"; add it.')
-    return raw
 
 
 def read_matrix(value, place: str) -> tuple:
@@ -66,7 +53,7 @@ def read_matrix(value, place: str) -> tuple:
 
 def read_look_at(value, place) -> tuple[tuple, tuple[Vec, Vec, Vec]]:
     """``look_at = { eye, target, up }``: the view matrix (gluLookAt), exact."""
-    table = table_of(value, LOOK_AT_KEYS, lambda key: place, LOOK_AT_KEYS)
+    table = check_section(value, LOOK_AT_KEYS, lambda key: place, LOOK_AT_KEYS)
     eye, target, up = (
         to_vector(table[k], f"{place}.{k}", what, nonzero=k == "up")
         for k, what in zip(LOOK_AT_KEYS, ("camera position", "point looked at", "up direction"),
@@ -96,7 +83,7 @@ def read_transform(raw, where) -> dict:
     def place(key):
         return where("transform", key)
 
-    table = table_of(raw, TRANSFORM_KEYS, place)
+    table = check_section(raw, TRANSFORM_KEYS, place, ())
     if ("view" in table) == ("look_at" in table):
         fix = "keep one" if "view" in table else 'add "view" (4×4) or "look_at"'
         raise ProblemError(f'{place(None)} needs exactly one of "view" and "look_at"; {fix}.')
@@ -152,7 +139,7 @@ def read_triangle(raw, where) -> Triangle:
     def place(key):
         return where("triangle", key)
 
-    table = table_of(raw, TRIANGLE_KEYS, place, ("positions", "normals", "at"))
+    table = check_section(raw, TRIANGLE_KEYS, place, ("positions", "normals", "at"))
     three = {}
     for key, what in (("positions", "vertex position"), ("normals", "vertex normal")):
         value = table[key]
