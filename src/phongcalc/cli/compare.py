@@ -41,7 +41,7 @@ def compare(
     for message in problem.warnings:  # a back face, k above 1: on stderr, as solve says them
         warn(message)
     try:
-        table = compare_table(problem, str(file))
+        table = compare_table(problem, problem.path)
     except PhongError as exc:
         raise fail(exc) from None
     sys.stdout.write(printer_for(format.value, width=terminal_width()).doprint(table))
