@@ -101,12 +101,12 @@ def flat_derivation(problem: Problem, precision: str):
     b = Builder(shading, ref)
     tri = problem.triangle
     N, turned = tm.face_normal(problem)
-    total = tm.weighted(tri.normals, (1, 1, 1))
+    total = b.fmt.given(tm.weighted(tri.normals, (1, 1, 1)), "vector")
     b.add("face_normal", "The face normal", b.fmt.given(N, "vector"), "vector",
-          args=(*vertex_args(b, tri.positions, "p"),
-                Arg("n_sum", "Σ nᵢ", b.fmt.given(total, "vector"))),
-          notes=["Turned to the side of the vertex normals' sum: −(p1 − p0) × (p2 − p0)."
-                 if turned else "On the side of the vertex normals' sum already."])
+          args=(*vertex_args(b, tri.positions, "p"), Arg("n_sum", "Σ nᵢ", total)),
+          notes=[f"Turned to the side of the vertex normals' sum Σ nᵢ = {total.text}: "
+                 "−(p1 − p0) × (p2 − p0)." if turned else
+                 f"On the side of the vertex normals' sum Σ nᵢ = {total.text} already."])
     b.add("centroid", "The centroid, where the face is lit", b.fmt.given(sub.P, "vector"),
           "vector", args=tuple(vertex_args(b, tri.positions, "p")),
           notes=["V = eye − centroid; one colour for the whole face."])

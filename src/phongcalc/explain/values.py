@@ -165,7 +165,7 @@ class Formatter:
     def given(self, q, kind: str) -> Value:
         """A number of the problem itself (a fraction, or a triple of them), as given."""
         parts = list(q) if kind != "scalar" else [q]
-        texts = [fraction_text(p) for p in parts]
+        texts = [ratio_text(p) if self.small_ratio(p) else fraction_text(p) for p in parts]
         code = tuple(ratio_text(p) for p in parts)
         dec = tuple(given_float(p) for p in parts) if kind != "scalar" else given_float(q)
         text = join(texts, kind)
@@ -183,11 +183,17 @@ class Formatter:
             exact_code=code[0] if kind == "scalar" else code,
             # A float64 value given to a float64 derivation (a pixel's point and normal) is
             # shown as every float64 value: its shortest decimal that reads back as it.
-            rounded=not all(shows_exactly(p) or (self.ar.name == "float64" and is_float64(p))
-                            for p in parts),
+            rounded=not all(shows_exactly(p) or self.small_ratio(p)
+                            or (self.ar.name == "float64" and is_float64(p)) for p in parts),
             beside=beside[0],
             beside_latex=beside[1],
         )
+
+    def small_ratio(self, q: Fraction) -> bool:
+        """Whether an exact derivation shows q as p/q: a short ratio with no short decimal
+        (1/3, the centroid's; a float64's binary fraction is no short ratio)."""
+        return (self.ar.exact and not shows_exactly(q) and q.denominator < 10**6
+                and abs(q.numerator) < 10**12)
 
     def root(self, q: Fraction) -> Value:
         """√q, a length given by the problem: ‖N‖ = √(N·N)."""
@@ -196,6 +202,9 @@ class Formatter:
         inside = None if square or shows_exactly(q) else exact_decimal(q, ROOT_DIGITS)
         if square or shows_exactly(q):  # q shows exactly: √q as such
             text, latex = root_text(q)
+            rounded = False
+        elif self.small_ratio(q):  # √(226/9): the ratio under the root, exactly
+            text, latex = f"√({ratio_text(q)})", rf"\sqrt{{{num}/{den}}}"
             rounded = False
         elif inside is not None:  # q a terminating decimal, short enough to show: √q exactly
             text, latex = f"√{inside}", rf"\sqrt{{{inside}}}"

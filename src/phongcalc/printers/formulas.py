@@ -161,10 +161,10 @@ FORMULAS.update({
                         r"I' = \min(1, I_a k_a + \sum_L (\text{diffuse}' + \text{specular}'))"),
                lambda s, latex: (r"\min(1, " if latex else "min(1, ")
                + " + ".join("{" + a.name + "}" for a in s.args) + ")"),
-    "face_normal": (constant("N_face = ±(p1 − p0) × (p2 − p0), on the side of Σ nᵢ",
+    "face_normal": (constant("N_face = ±(p1 − p0) × (p2 − p0)",
                              r"N_{face} = \pm (p_1 - p_0) \times (p_2 - p_0)"),
-                    constant("±({p1} − {p0}) × ({p2} − {p0}), Σ nᵢ = {n_sum}",
-                             r"\pm ({p1} - {p0}) \times ({p2} - {p0}), \ \sum n_i = {n_sum}")),
+                    constant("±({p1} − {p0}) × ({p2} − {p0})",
+                             r"\pm ({p1} - {p0}) \times ({p2} - {p0})")),
     "centroid": (constant("P = (p0 + p1 + p2) / 3", r"P = (p_0 + p_1 + p_2) / 3"),
                  constant("({p0} + {p1} + {p2}) / 3")),
     "P_interp": (constant("P = w0·p0 + w1·p1 + w2·p2", r"P = w_0 p_0 + w_1 p_1 + w_2 p_2"),
