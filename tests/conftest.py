@@ -10,6 +10,10 @@ import typer.testing
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = sorted((ROOT / "problems").glob("*.toml"))
+# The problems generate makes variants of: all but [transform] and [triangle] ones, which it
+# refuses in one line (the bad-input table holds that).
+VARIED = [p for p in PROBLEMS
+          if not {"[transform]", "[triangle]"} & set(p.read_text(encoding="utf-8").split())]
 
 
 @pytest.fixture(autouse=True)

@@ -66,7 +66,7 @@ def recognised(path):
 # The catalogue ------------------------------------------------------------------------------
 # Mistakes of eye space and of a triangle's modes: they cannot happen at a plain point.
 PIPELINE = {"normal_by_model_view", "normal_not_renormalised", "gouraud_for_phong",
-            "phong_for_gouraud"}
+            "phong_for_gouraud", "flat_for_phong", "flat_for_gouraud"}
 
 
 def test_every_mistake_that_changes_point_p_is_recognised():
@@ -612,6 +612,16 @@ def test_gouraud_for_phong_and_an_unnormalised_normal_are_named():
         "problems/t01-gouraud-misses-highlight.toml", "--answer", gouraud)
     assert "normal_not_renormalised" in mistakes_named(
         "problems/t01-gouraud-misses-highlight.toml", "--N-dot-L", "4")
+
+
+@pytest.mark.parametrize("name", ["t01-gouraud-misses-highlight", "t02-flat-black-phong-lit"])
+def test_flat_shadings_colour_for_phong_shading_is_named(name):
+    """t02 exists to show a face that flat shading leaves black while Phong shading lights the
+    point: the black answer is flat shading's, not a reversed L; t01's flat colour the same."""
+    path = f"problems/{name}.toml"
+    modes = oracle.triangle_modes(oracle.read_mapping(path))
+    flat = ",".join(str(round(float(x), 4)) for x in modes["flat"][1])
+    assert "flat_for_phong" in mistakes_named(path, "--answer", flat)
 
 
 def test_phong_for_gouraud_is_named_where_gouraud_is_asked(tmp_path):

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from conftest import PROBLEMS
+from conftest import PROBLEMS, VARIED
 from phongcalc.cli import app
 from phongcalc.explain.steps import derive
 from phongcalc.homework.generate import clamped, fixed_answer, signature, variant, variants
@@ -24,7 +24,7 @@ from phongcalc.model.engine import shade
 
 runner = CliRunner()
 POINT_P = "problems/q08-point-p.toml"
-ONE_POINT = [p for p in PROBLEMS if load_problem(p).is_point]
+ONE_POINT = [p for p in VARIED if load_problem(p).is_point]
 
 
 def pleasant(q: Fraction, places: int) -> bool:

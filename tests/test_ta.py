@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from conftest import PROBLEMS
+from conftest import VARIED
 from phongcalc.cli import app
 from phongcalc.homework.generate import fixed_answer, variants
 from phongcalc.input.toml import load_problem
@@ -64,7 +64,7 @@ def displayed(problem, places: int) -> tuple:
 
 
 # Variants -----------------------------------------------------------------------------------
-@pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", VARIED, ids=lambda p: p.stem)
 def test_30_variants_have_distinct_displayed_answers(path):
     """At least 27 of 30 distinct (90 %), none the original's; or the point fixes the answer."""
     original = load_problem(path)

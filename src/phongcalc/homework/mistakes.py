@@ -297,6 +297,22 @@ def pipeline_mistakes() -> list[Mistake]:
             transform=asked("gouraud"),
             answer=other_mode("gouraud", "phong"),
         ),
+        Mistake(
+            "flat_for_phong",
+            "Flat shading's answer was given for Phong shading: the face normal lit at the "
+            "centroid, one colour for the whole face, where Phong shading interpolates the "
+            "vertex normals and lights the point asked.",
+            transform=asked("phong"),
+            answer=other_mode("phong", "flat"),
+        ),
+        Mistake(
+            "flat_for_gouraud",
+            "Flat shading's answer was given for Gouraud shading: the face normal lit at the "
+            "centroid, where Gouraud shading lights the three vertices with their own normals "
+            "and interpolates their colours.",
+            transform=asked("gouraud"),
+            answer=other_mode("gouraud", "flat"),
+        ),
     ]
 
 
