@@ -387,6 +387,14 @@ TABLE = [
         ("zero normal", "N = [2, 0, 2]", "N = [0, 0, 0]",
          '[geometry] "N" has zero length; give a nonzero surface normal.'),
         ("unknown key", "look_at =", "lookat =", '[transform] unknown key "lookat"'),
+        # A determinant or an eye-space point that float64 cannot hold: a traceback before.
+        ("tiny entries", "[[1, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3]",
+         "[[1e-308, 0, 0, 1], [0, 1e-308, 0, 2], [0, 0, 1e-308, 3]",
+         '[transform] "model"[0] is out of range; give entries of 0 or of size 1e-30 to 1e30'),
+        ("huge entries", "[[1, 0, 0, 1]", "[[2e308, 0, 0, 1]",
+         '[transform] "model"[0] is out of range; give entries of 0 or of size 1e-30 to 1e30'),
+        ("eye space beyond float64", "P = [0, 0, 0]", "P = [1e308, 0, 0]",
+         "[transform] puts P beyond float64's range in eye space"),
       ]],
     *[Case(f"triangle {name}", ("solve", Edit(T02, ((old, new),))), (f"{{0}}: {line}",))
       for name, old, new, line in [
@@ -398,6 +406,8 @@ TABLE = [
          '[triangle] "positions" lie on one line (a degenerate triangle)'),
         ("zero normal", "[4, 1, 1]", "[0, 0, 0]",
          '[triangle] "normals"[1] has zero length; give a nonzero vertex normal.'),
+        ("huge normal", "[4, 1, 1]", "[4e308, 1, 1]",
+         '[triangle] "normals"[1] is out of range; give coordinates of 0 or of size 1e-30'),
         ("unknown shading", "at = [0.25, 0.25, 0.5]", 'at = [0.25, 0.25, 0.5]\nshading = "smooth"',
          '[triangle] "shading" is the string "smooth"; choose one of "all", "flat", "gouraud", '
          '"phong".'),

@@ -12,6 +12,7 @@ to 1 exactly) and ``shading`` (:data:`phongcalc.problem.SHADINGS`); the eye is
 
 from __future__ import annotations
 
+import sys
 from dataclasses import replace
 from fractions import Fraction
 
@@ -27,6 +28,19 @@ LOOK_AT_KEYS = ("eye", "target", "up")
 TRIANGLE_KEYS = ("positions", "normals", "at", "shading")
 
 
+def in_range(numbers, place: str, what: str) -> None:
+    """Matrix entries and a triangle's vertices within the sphere's range: 0, or 1e-30 to 1e30
+    in size. Their products (a determinant, a cross product, an eye-space point) must stay
+    finite and nonzero in float64, where each precision but exact computes them."""
+    from phongcalc.input.sections import GEOMETRY_LIMIT
+
+    if any(x and not 1 / GEOMETRY_LIMIT <= abs(x) <= GEOMETRY_LIMIT for x in numbers):
+        raise ProblemError(
+            f"{place} is out of range; give {what} of 0 or of size 1e-30 to 1e30 (scale the "
+            "scene)."
+        )
+
+
 def read_matrix(value, place: str) -> tuple:
     """A 4×4 affine matrix, row-major: four rows of four numbers, the last 0, 0, 0, 1."""
     shape = "a 4×4 matrix as four rows of four numbers, [[…], […], […], [0, 0, 0, 1]]"
@@ -37,6 +51,7 @@ def read_matrix(value, place: str) -> tuple:
         if not isinstance(row, list) or len(row) != 4:
             raise ProblemError(f"{place}[{i}] is {describe(row)}; give {shape}.")
         rows.append(tuple(to_fraction(x, f"{place}[{i}][{j}]") for j, x in enumerate(row)))
+        in_range(rows[-1], f"{place}[{i}]", "entries")
     M = tuple(rows)
     if not tf.is_affine(M):
         raise ProblemError(
@@ -117,6 +132,14 @@ def eye_space(parts: dict, P: Vec, N: Vec, lights: tuple[Light, ...], where) -> 
         normal_matrix=parts["normal_matrix"], P=P, N=N, lights=lights, look_at=parts["look_at"],
     )
     g = tf.eye_geometry(record, Fraction)
+    limit = Fraction(sys.float_info.max) / 4  # room for V = −P and a light's P − position
+    for name, vectors in (("P", [g["P"]]), ("N", [g["N"]]),
+                          ("lights", [v for v in (*g["positions"], *g["L"]) if v is not None])):
+        if any(abs(x) > limit for v in vectors for x in v):
+            raise ProblemError(
+                f"{where('transform', None)} puts {name} beyond float64's range in eye space "
+                "(±4e307); scale the scene or the matrices down."
+            )
     if not any(g["P"]):
         raise ProblemError(
             f'{where("geometry", "P")} is at the camera (the origin of eye space); move the '
@@ -151,6 +174,8 @@ def read_triangle(raw, where) -> Triangle:
             to_vector(v, f"{place(key)}[{i}]", what, nonzero=key == "normals")
             for i, v in enumerate(value)
         )
+        for i, v in enumerate(three[key]):
+            in_range(v, f"{place(key)}[{i}]", "coordinates")
     at = table["at"]
     if not isinstance(at, list) or len(at) != 3:
         raise ProblemError(f"{place('at')} is {describe(at)}; give three weights [w0, w1, w2].")
