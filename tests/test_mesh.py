@@ -528,7 +528,8 @@ def test_shading_all_puts_the_three_pictures_side_by_side_with_labels(tmp_path):
     for k, rgb in enumerate(pictures):
         top, left = panel_origin(k, 40, labelled=True)
         # matplotlib writes a channel x in [0, 1] as the byte ⌊255·x⌋.
-        assert np.array_equal(png[top : top + 40, left : left + 40], np.floor(rgb * 255)), k
+        want = np.rint(np.clip(rgb, 0, 1) * 255)  # each channel rounded to its level
+        assert np.array_equal(png[top : top + 40, left : left + 40], want), k
         assert png[:top, left : left + 40].max() > 128  # its label, in white on black
 
 

@@ -375,11 +375,11 @@ def test_the_png_marks_the_darkest_and_brightest_pixel_where_it_says(path, tmp_p
     rgb = render_sphere(load_problem(path), size, "float64")
     m = mark_size(size)
     for name, (row, col) in said.items():
-        ring = np.floor(np.array(MARK_COLOURS[name]) * 255)
+        ring = np.rint(np.array(MARK_COLOURS[name]) * 255)
         for r, c in ((row - m, col), (row + m, col), (row, col - m), (row, col + m),
                      (row - m, col - m), (row + m, col + m)):
             assert np.array_equal(png[r, c], ring), (name, r, c)
-        assert np.array_equal(png[row, col], np.floor(rgb[row, col] * 255))  # left as drawn
+        assert np.array_equal(png[row, col], np.rint(rgb[row, col] * 255))  # as drawn, rounded
     row, col = said["darkest"]
     assert row > size / 2 and col > size / 2  # lower right, as the reading says
     assert np.allclose(rgb[row, col], [0.12, 0.12, 0], atol=1e-12)  # ambient only
@@ -393,7 +393,7 @@ def test_the_png_marks_the_darkest_and_brightest_pixel_where_it_says(path, tmp_p
     result = CliRunner().invoke(app, ["render", path, "--size", str(size), "--out", str(bare),
                                       "-p", "float64", "--no-marks"])
     assert np.array_equal(np.floor(imread(str(bare))[..., :3] * 255 + 0.5),
-                          np.floor(rgb * 255))  # the picture alone, as before
+                          np.rint(np.clip(rgb, 0, 1) * 255))  # the picture alone
 
 
 def test_explain_derives_a_sphere_pixel_at_its_point_and_normal():

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from phongcalc.errors import PhongError
+from phongcalc.pictures.image import levels
 from phongcalc.printers.numbers import count_text
 from phongcalc.problem import Problem
 
@@ -116,7 +117,7 @@ def write_figure(path, panels, labels=None, marks=(), background=(0, 0, 0)) -> N
             rgb = draw_marks(rgb, list(marks))
         top, left = panel_origin(k, size, labelled)
         # figimage counts from the bottom left; origin="upper" keeps row 0 at the top.
-        figure.figimage(np.clip(rgb, 0, 1), xo=left, yo=height - top - size, origin="upper")
+        figure.figimage(levels(rgb), xo=left, yo=height - top - size, origin="upper")
         if labelled:
             figure.text((left + size / 2) / width, 1 - (LINE / 2) / height,
                         matplotlib_text(labels[k]), ha="center", va="center", color=ink,

@@ -315,13 +315,20 @@ def compose(mask: np.ndarray, colours: np.ndarray, background=(0, 0, 0)) -> np.n
 
 
 def write_png(rgb: np.ndarray, path) -> None:
-    """Write an rgb float image in [0, 1] as an 8-bit PNG (matplotlib's imsave)."""
+    """Write an rgb float image in [0, 1] as an 8-bit PNG (matplotlib's imsave), each channel
+    rounded to the nearest of the 256 levels, as the hex colour of ``solve`` and the terminal
+    preview round it (imsave itself truncates a float image: 0.6117 · 255 = 155.99 → 155)."""
     from matplotlib.image import imsave
 
     try:
-        imsave(str(path), np.clip(rgb, 0, 1), format="png")
+        imsave(str(path), levels(rgb), format="png")
     except OSError as exc:
         raise PhongError(f"{path}: cannot be written ({exc.strerror}); check the folder.") from None
+
+
+def levels(rgb: np.ndarray) -> np.ndarray:
+    """An rgb float image as 8-bit levels, each channel rounded to the nearest."""
+    return np.rint(np.clip(rgb, 0, 1) * 255).astype(np.uint8)
 
 
 PREVIEW_COLUMNS = 256
