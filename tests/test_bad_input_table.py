@@ -353,6 +353,10 @@ TABLE = [
          ("at most 1000",)),  # ran for minutes writing files
     Case("generate --out ''", ("generate", P_ABS, "--out", ""), ("names no folder", "--out week3"),
          writes_nothing=True),  # wrote every variant into the current folder, exit 0
+    Case("shader --out ''", ("shader", P_ABS, "--out", ""), ("names no folder", "--out week3"),
+         writes_nothing=True),  # wrote phong.vert and phong.frag into the current folder
+    Case("demo --out ''", ("demo", P_ABS, "--out", "", "--offline"), ("names no folder",),
+         writes_nothing=True),
     Case("generate a triangle", ("generate", TRIANGLE, "--out", Tmp()),
          ("[triangle] problems have no variants",),
          writes_nothing=True),  # wrote bare eye-space points, the triangle lost

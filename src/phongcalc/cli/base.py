@@ -315,6 +315,17 @@ def fail(message, code: int = 2) -> typer.Exit:
     return typer.Exit(code)
 
 
+def folder_named(value: str | None) -> Path | None:
+    """A FOLDER option's callback (``--out``): the folder, or one line for a name that names
+    none (``--out ''``: a Path of it would be the current folder, filled without a word)."""
+    if value is None:
+        return None
+    if not value.strip():
+        raise fail(f"--out '{value}' names no folder; give the folder to write into, such as "
+                   "--out week3 (or --out . for this one).")
+    return Path(value)
+
+
 def whole_number(flag: str, low: int, high: int | None, what: str):
     """An integer option's callback: a value outside [low, high] is one line and exit 2, said
     while the flags are read (before a file is written or a server started).

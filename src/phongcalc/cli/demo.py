@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import ProblemFile, app, fail, whole_number
+from phongcalc.cli.base import ProblemFile, app, fail, folder_named, whole_number
 from phongcalc.errors import PhongError
 from phongcalc.printers.escape import terminal
 
@@ -16,7 +16,9 @@ from phongcalc.printers.escape import terminal
 def demo(
     file: ProblemFile,
     out: Annotated[
-        Path, typer.Option("--out", "-o", metavar="FOLDER", help="Folder for index.html.")
+        str,  # read as typed, then a Path (folder_named): "" is refused, not "."
+        typer.Option("--out", "-o", metavar="FOLDER", help="Folder for index.html.",
+                     callback=folder_named),
     ],
     three: Annotated[
         Path | None,

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import app, fail
+from phongcalc.cli.base import app, fail, folder_named
 from phongcalc.cli.check import FILE_ARGUMENT, opt
 from phongcalc.errors import PhongError
 from phongcalc.printers.escape import terminal
@@ -76,9 +76,7 @@ def generate(
         raise fail(f"--count {count} must be 1 or more; give how many variants to write.")
     if count > MAX_VARIANTS:  # each is solved exactly: 10⁵ would run for hours
         raise fail(f"--count {count} is too many; give at most {MAX_VARIANTS} variants.")
-    if not out.strip():  # Path("") is the current folder: refuse rather than fill it
-        raise fail(f"--out '{out}' names no folder; give the folder to write into, such as "
-                   "--out week3 (or --out . for this one).")
+    folder_named(out)  # Path("") is the current folder: refused rather than filled
     from phongcalc.output import begin
 
     outputs = begin(force, reads=[file, roster])

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import sys
 from enum import StrEnum
-from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from phongcalc.cli.base import ProblemFile, app, fail, load
+from phongcalc.cli.base import ProblemFile, app, fail, folder_named, load
 from phongcalc.errors import PhongError
 from phongcalc.printers.escape import terminal
 
@@ -49,11 +48,12 @@ def shader(
         typer.Option("--format", "-f", help="glsl: both shaders; json: with uniforms."),
     ] = ShaderFormat.glsl,
     out: Annotated[
-        Path | None,
+        str | None,  # read as typed, then a Path (folder_named): "" is refused, not "."
         typer.Option(
             "--out",
             "-o",
             metavar="FOLDER",
+            callback=folder_named,
             help="Write the shaders as files there (phong.vert and phong.frag, or gouraud.*) "
             "instead of printing them.",
         ),
