@@ -220,6 +220,18 @@ def test_a_folder_that_is_not_three_is_named_without_the_flag_by_the_library(tmp
     assert not (tmp_path / "p").exists()
 
 
+def test_a_three_folder_without_the_teapot_module_the_page_imports_is_refused(tmp_path):
+    """A copy of three.js with build/ but not examples/: the page would fail to import its
+    teapot; refused before anything is written."""
+    from phongcalc.gpu.demo import ThreeFolderError, write_demo
+
+    (tmp_path / "three" / "build").mkdir(parents=True)
+    (tmp_path / "three" / "build" / "three.module.js").write_text("export {};\n")
+    with pytest.raises(ThreeFolderError, match="has no examples/jsm/geometries/TeapotGeometry.js"):
+        write_demo(load_problem(POINT_P), tmp_path / "p", tmp_path / "three")
+    assert not (tmp_path / "p").exists()
+
+
 @pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.name)
 def test_every_problem_gets_a_shader_with_its_uniforms(path):
     program = shader_program(load_problem(path))

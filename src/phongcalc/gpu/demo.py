@@ -293,6 +293,11 @@ def write_demo(problem: Problem, out: Path, three_dir: Path | None = None, outpu
                          "offline drawing, not both.")
     if three_dir is not None and not (three_dir / "build" / "three.module.js").is_file():
         raise NotThreeError(three_dir)
+    teapot = "examples/jsm/geometries/TeapotGeometry.js"  # the page imports it (the teapot)
+    if three_dir is not None and not os.path.lexists(three_dir / teapot):
+        raise ThreeFolderError(three_dir, f"{three_dir}: has no {teapot}, which the page "
+                               "imports; give the whole three.js folder (build/ and examples/), "
+                               "or draw the page offline, which needs no three.js.")
     outputs = outputs or current()
     page_text = demo_page(problem, "./three" if three_dir is not None else None, offline)
     # three.core.js exists only since three.js r170.
