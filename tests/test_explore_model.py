@@ -11,6 +11,7 @@ import math
 import tomllib
 from decimal import Decimal
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 from rich.console import Console
@@ -70,6 +71,19 @@ def test_bundled_names_resolve_and_ambiguous_or_unknown_ones_are_one_line_errors
     tour = [p.name for p in model.lecture_problems()]
     assert tour == sorted(p.name for p in (ROOT / "problems").glob("q*.toml"))
     assert tour[0].startswith("q03") and len(tour) == 8
+
+
+def test_a_name_is_found_as_every_command_finds_it_whatever_folder_is_current(tmp_path,
+                                                                            monkeypatch):
+    """explore looked in ./problems first: a folder there shadowed the bundled q08."""
+    from phongcalc.input.bundled import problem_file
+
+    (tmp_path / "problems").mkdir()
+    (tmp_path / "problems" / "q08-mine.toml").write_text("[problem]\n", encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    assert model.resolve("q08") == problem_file("q08")
+    assert model.resolve("q08").name == "q08-point-p.toml"
+    assert model.resolve("problems/q08-mine.toml") == Path("problems/q08-mine.toml")
 
 
 def test_an_absolute_path_that_is_no_file_is_one_line_not_a_traceback(tmp_path):

@@ -30,64 +30,37 @@ from phongcalc.input.toml import Where, problem_from_mapping, read_toml
 from phongcalc.printers.numbers import places_decimal
 from phongcalc.problem import Problem
 
+
 # Problems ---------------------------------------------------------------------------------------
-REPO_PROBLEMS = Path(__file__).resolve().parents[3] / "problems"
-
-
-def problem_folders() -> list[Path]:
-    """Where bundled names are looked up: ./problems, the checkout's, the package's."""
-    from phongcalc.input.bundled import package_folder
-
-    folders = []
-    for folder in (Path("problems"), REPO_PROBLEMS, package_folder("problems")):
-        if folder.is_dir() and all(folder.resolve() != f.resolve() for f in folders):
-            folders.append(folder)
-    return folders
-
-
 def lecture_problems() -> list[Path]:
-    """The lecture's questions in order: ``problems/q*.toml``, sorted by name."""
-    for folder in problem_folders():
-        found = sorted(folder.glob("q*.toml"))
-        if found:
-            return found
-    return []
+    """The lecture's questions in order: the bundled ``q*.toml``, sorted by name."""
+    from phongcalc.input.bundled import bundled_problems
+
+    return [p for p in bundled_problems() if p.name.startswith("q")]
 
 
 def resolve(name: str | None) -> Path:
-    """A problem file from a path or a bundled name (``q08``, ``q08-point-p``, ``…toml``).
+    """A problem file from a path or a bundled name (``q08``, ``q08-point-p``, ``…toml``), found
+    as every command finds one (:func:`phongcalc.input.bundled.problem_file`).
 
     No name: the lecture's first question.
     """
+    from phongcalc.input.bundled import exists, missing, nearest, problem_file
+
     if name is None:
-        tour = lecture_problems()
-        if not tour:
-            raise ProblemError("explore: no problems/ folder here; give a problem file (TOML).")
-        return tour[0]
-    path = Path(name)
+        return lecture_problems()[0]
+    path = problem_file(name)
     if path.is_file():
         return path
     if path.is_dir():
         raise ProblemError(f"{name}: is a directory; give a .toml problem file.")
-    # An absolute path that is no file is no bundled name either (and pathlib globs none).
-    for folder in () if path.is_absolute() else problem_folders():
-        for candidate in (folder / name, folder / f"{name}.toml"):
-            if candidate.is_file():
-                return candidate
-        matches = sorted(folder.glob(f"{glob_escape(name)}*.toml"))
-        if len(matches) == 1:
-            return matches[0]
-        if len(matches) > 1:
-            names = ", ".join(m.name for m in matches)
-            raise ProblemError(f'"{name}" matches {names}; give more of the name.')
-    from phongcalc.input.bundled import missing
-
+    starting = [n for n in nearest(name, "problems", ".toml", count=100)
+                if n.startswith(Path(name).name.removesuffix(".toml"))]
+    if len(starting) > 1 and not exists(path):
+        names = ", ".join(f"{n}.toml" for n in starting)
+        raise ProblemError(f'"{name}" matches {names}; give more of the name.')
     raise ProblemError(missing(name, "problems", ".toml", "problem",
                                "give a .toml file or a name from problems/, as q08"))
-
-
-def glob_escape(text: str) -> str:
-    return re.sub(r"([*?\[])", r"[\1]", text)
 
 
 # The scene and its fields ---------------------------------------------------------------------
