@@ -289,6 +289,27 @@ def test_the_darkest_pixel_stands_for_its_ties_on_the_main_sphere():
         assert answer.brightest.ties <= 2  # the highlight's peak: one pixel, or two by symmetry
 
 
+@pytest.mark.parametrize("size", [201, 64, 33])
+def test_mirror_image_pixels_of_a_symmetric_sphere_all_tie(size):
+    """s04 (orthographic, the light along the view, a unit sphere at the origin) is symmetric
+    under x ↔ −x, y ↔ −y and x ↔ y, and its brightness falls with the pixel centre's distance
+    from the axis: exactly, the darkest pixels are those of largest a² + b² (a = 2·col + 1 −
+    size, b = 2·row + 1 − size, inside when a² + b² < size²) and the brightest those of the
+    smallest. Each is a set of mirror images, and every one of them ties (float noise at the
+    rim reaches 200·ε, past a fixed threshold of 4·ε: only 2 of them tied)."""
+    problem = replace(load_problem(S04), sphere=replace(load_problem(S04).sphere, size=size))
+    answer = solve_sphere(problem, "float64")
+    rows, cols = np.mgrid[0:size, 0:size]
+    r2 = (2 * cols + 1 - size) ** 2 + (2 * rows + 1 - size) ** 2
+    inside = r2 < size * size
+    mask, _, _ = shade_sphere(problem, size, "float64")
+    assert np.array_equal(mask, inside)
+    for px, extreme in ((answer.darkest, r2[inside].max()), (answer.brightest, r2.min())):
+        assert r2[px.row, px.col] == extreme
+    assert answer.darkest.ties == int(np.sum(inside & (r2 == r2[inside].max())))
+    assert answer.brightest.ties == (1 if size % 2 else 4)
+
+
 def test_without_occluders_nothing_is_shadowed_and_the_picture_is_s03s():
     problem = load_problem(S08)
     plain = replace(problem, occluders=())

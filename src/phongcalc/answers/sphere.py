@@ -135,19 +135,40 @@ def point_problem(problem: Problem, P, N, where: str) -> Problem:
                    **(POINT | {"occluders": problem.occluders}), expected=None)  # a shadow's why
 
 
-def representative(score, mask, P, sphere: Sphere, darkest: bool, eps: float):
+def score_noise(problem: Problem, N, V, eps: float):
+    """A bound on each pixel's brightness error from its geometry alone (one per pixel).
+
+    Where a pixel's ray meets the sphere at the angle θ to the normal, the rounding of the ray
+    and of the intersection moves N̂ by about ε/cos θ (near the rim z = √(1 − x² − y²) takes
+    the rounding of 1 − x² − y², so two mirror-image pixels differ by up to 200·ε at s04's
+    rim); the brightness changes by at most G = Σ lights Σ channels I_L·(k_d + 2n·k_s) per unit
+    change of N̂. The bound is 4·G·ε/cos θ (cos θ at least √ε: a grazing ray)."""
+    N, V = np.asarray(N, dtype=np.float64), np.asarray(V, dtype=np.float64)
+    cos = np.abs(np.sum(N * V, axis=-1)) / (
+        np.linalg.norm(N, axis=-1) * np.linalg.norm(V, axis=-1))
+    n = float(problem.n)
+    G = sum(float(light.I_L[c]) * (float(problem.k_d[c]) + 2 * n * float(problem.k_s[c]))
+            for light in problem.lights for c in range(3))
+    return 4 * G * eps / np.maximum(cos, np.sqrt(eps))
+
+
+def representative(score, mask, P, sphere: Sphere, darkest: bool, eps: float, noise=0.0):
     """``(k, ties)``: the pixel (index among the mask's) that stands for the darkest (or the
     brightest) and how many pixels tie with it.
 
     Pixels tie whose score is within 4·ε·max(1, |score|) of the extreme (ε of the shading's
-    arithmetic: the same colour computed by the same steps). Of the ties on the main sphere (on
+    arithmetic: the same colour computed by the same steps), widened by the error bound of
+    each pixel's geometry and of the extreme's (``noise``, :func:`score_noise`): mirror-image
+    pixels of a symmetric scene, whose true colours are equal, tie. Of the ties on the main sphere (on
     an occluder only where none is on it), the most central is the one deepest inside them:
     the region is worn away one pixel at a time from its edge (a pixel goes when one of its four
     neighbours is not a tie) and the last pixels left are the deepest; of those, the one
     nearest their centre of mass, and the first in reading order among as near.
     """
-    best = float(score.min() if darkest else score.max())
-    tied = np.abs(score - best) <= 4 * eps * max(1.0, abs(best))
+    at = int(np.argmin(score) if darkest else np.argmax(score))
+    best = float(score[at])
+    noise = np.broadcast_to(np.asarray(noise, dtype=np.float64), score.shape)
+    tied = np.abs(score - best) <= 4 * eps * max(1.0, abs(best)) + noise + noise[at]
     C = np.array([float(x) for x in sphere.center])
     r = float(sphere.radius)
     on_main = np.abs(np.linalg.norm(P - C, axis=-1) - r) <= 1e-9 * r
@@ -214,7 +235,8 @@ def representative_of(mask, P, shading, problem: Problem, darkest: bool):
     I_unclamped = np.asarray(shading.I_unclamped)
     eps = float(np.finfo(I_unclamped.dtype).eps) if I_unclamped.dtype.kind == "f" else 2.0**-52
     score = I_unclamped.astype(np.float64).sum(axis=-1)
-    k, ties = representative(score, mask, P, problem.sphere, darkest, eps)
+    noise = score_noise(problem, shading.N_hat, shading.V_hat, eps)
+    k, ties = representative(score, mask, P, problem.sphere, darkest, eps, noise)
     return k, mask, P, shading, ties
 
 

@@ -50,7 +50,7 @@ def mark_size(size: int) -> int:
 def sphere_marks(problem: Problem, size: int, precision: str) -> list[Mark]:
     """The darkest and the brightest pixel of the sphere's picture at ``size``², by the sum of
     the channels before clamping (the rule of ``solve``'s answer)."""
-    from phongcalc.answers.sphere import representative
+    from phongcalc.answers.sphere import representative, score_noise
     from phongcalc.pictures.image import colours_at, sphere_geometry
 
     mask, P, N, V, _, _ = sphere_geometry(problem, size)
@@ -61,10 +61,11 @@ def sphere_marks(problem: Problem, size: int, precision: str) -> list[Mark]:
     if precision == "float16":
         eps = float(np.finfo(np.float16).eps)
     score = I_unclamped.sum(axis=-1)
+    noise = score_noise(problem, N, V, eps)
     rows, cols = np.nonzero(mask)
     marks = []
     for name in ("darkest", "brightest"):
-        k, ties = representative(score, mask, P, problem.sphere, name == "darkest", eps)
+        k, ties = representative(score, mask, P, problem.sphere, name == "darkest", eps, noise)
         marks.append(Mark(name, int(rows[k]), int(cols[k]), ties))
     return marks
 
