@@ -160,10 +160,10 @@ def representative(score, mask, P, sphere: Sphere, darkest: bool, eps: float, no
     arithmetic: the same colour computed by the same steps), widened by the error bound of
     each pixel's geometry and of the extreme's (``noise``, :func:`score_noise`): mirror-image
     pixels of a symmetric scene, whose true colours are equal, tie. Of the ties on the main
-    sphere (on an occluder only where none is on it), the most central is the one deepest inside them:
-    the region is worn away one pixel at a time from its edge (a pixel goes when one of its four
-    neighbours is not a tie) and the last pixels left are the deepest; of those, the one
-    nearest their centre of mass, and the first in reading order among as near.
+    sphere (on an occluder only where none is on it), the most central is the one deepest
+    inside them: the region is worn away one pixel at a time from its edge (a pixel goes when
+    one of its four neighbours is not a tie) and the last pixels left are the deepest; of
+    those, the one nearest their centre of mass, and the first in reading order among as near.
     """
     at = int(np.argmin(score) if darkest else np.argmax(score))
     best = float(score[at])
