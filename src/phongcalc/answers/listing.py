@@ -67,6 +67,8 @@ def list_problems(folder: Path, bundled: bool = False) -> Listing:
                     colour,
                 )
             )
-        except PhongError as exc:
-            rows.append(Row(path.name, error=str(exc)))
+        except PhongError as exc:  # every error names its file (the model's do not)
+            text = str(exc)
+            rows.append(Row(path.name, error=text if text.startswith(f"{path}:") else
+                            f"{path}: {text}"))
     return Listing(str(folder), bundled, tuple(rows))
