@@ -426,7 +426,29 @@ TABLE = [
         ("with a transform", "[geometry]", "[transform]\nview = [[1, 0, 0, 0], [0, 1, 0, 0], "
          "[0, 0, 1, 0], [0, 0, 0, 1]]\n\n[geometry]",
          "[triangle] and [transform] together"),
+        ("light at the point asked", "L = [10, 0, -1]", "position = [1, 2, 0]",  # Σ wᵢpᵢ
+         '[[lights]][0] "position" is at the triangle\'s point asked (Σ wᵢpᵢ at the weights '
+         '[triangle] "at"); move the light off the surface point.'),
       ]],
+    # A point the file does not give as P is named as the file gives it.
+    *[Case(f"light at {name}", ("solve", Edit(source, edits)), (f"{{0}}: {line}",))
+      for name, source, edits, line in [
+        ("a sweep's first point", SWEEP, (("position = [-2, 2, 0]", "position = [-4, 0, 0]"),),
+         '[[lights]][0] "position" is at the sweep\'s first point ([sweep] "from"); move the '
+         "light off the surface point."),
+        ("a sphere's front point", SPHERE, (("L = [-1, 1, 1]", "position = [0, 0, 1]"),),
+         '[[lights]][0] "position" is at the sphere\'s point nearest the eye'),
+        ("P in world space", E02, (("L = [0, 0, 10]", "position = [1, 2, 3]"),),  # M_model·0
+         '[[lights]][0] "position" is at [geometry] "P" (in world space: M_model·P); move the '
+         "light off the surface point."),
+        ("a file's P", POINT_P, (("V = [0, 0, 10]", "P = [1, 1, 1]\nV = [0, 0, 10]"),
+                        ("L = [-10, 0, 0]", "position = [1, 1, 1]")),
+         '[[lights]][0] "position" is at [geometry] "P"; move the light off the surface point.'),
+      ]],
+    Case("eye at a sweep's first point", ("solve", Edit(SWEEP, (("eye = [2, 2, 0]",
+                                                                 "eye = [-4, 0, 0]"),))),
+         ('{0}: [geometry] "eye" is at the sweep\'s first point ([sweep] "from"); put the eye '
+          "off the surface point.",)),
 ]
 
 

@@ -144,16 +144,17 @@ def read_material(raw: object, where: Where) -> tuple[dict, tuple[str, ...]]:
     return {**k, "n": n}, warnings
 
 
-def read_lights(raw: object, where: Where, P: Vec | None) -> tuple[Light, ...]:
-    """``[[lights]]``: each light by :func:`read_light` (a point light needs the point P)."""
+def read_lights(raw: object, where: Where, P: Vec | None, P_name: str = "P") -> tuple[Light, ...]:
+    """``[[lights]]``: each light by :func:`read_light` (a point light needs the point P;
+    ``P_name`` is what the file calls it: a triangle's point asked, a sweep's first point)."""
     if not isinstance(raw, list):
         raise ProblemError(
             f"{where.origin}: [lights] must be an array of tables; write [[lights]]."
         )
-    return tuple(read_light(table, i, where, P) for i, table in enumerate(raw))
+    return tuple(read_light(table, i, where, P, P_name) for i, table in enumerate(raw))
 
 
-def read_light(raw: object, i: int, where: Where, P: Vec | None) -> Light:
+def read_light(raw: object, i: int, where: Where, P: Vec | None, P_name: str = "P") -> Light:
     table = check_keys(raw, "lights", where, i)
 
     def at(key: str) -> str:
@@ -177,7 +178,9 @@ def read_light(raw: object, i: int, where: Where, P: Vec | None) -> Light:
                 f'{at("position")} needs the surface point; {where.add("geometry", "P")}.'
             )
         if position == P:
-            raise ProblemError(f"{at('position')} is at P; move the light off the surface point.")
+            raise ProblemError(
+                f"{at('position')} is at {P_name}; move the light off the surface point."
+            )
     attenuation = None
     if "attenuation" in table:
         if not has_pos:

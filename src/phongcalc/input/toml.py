@@ -34,6 +34,7 @@ from phongcalc.input.transform import (
     check_transform_geometry,
     check_triangle_lights,
     eye_space,
+    point_name,
     read_transform,
     read_triangle,
     triangle_point,
@@ -217,7 +218,8 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
     )
 
     P_world = P if parts is None else world_point(parts, P)
-    lights = read_lights(data.get("lights", []), where, P_world)
+    P_name = point_name(where, triangle, extra, "P" in geometry, parts is not None)
+    lights = read_lights(data.get("lights", []), where, P_world, P_name)
     if triangle is not None:
         check_triangle_lights(triangle, lights, where)
     if extra:  # a picture or a sweep computes its points in float64: positions within ±1e30
@@ -231,7 +233,7 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
 
     fields: dict = {"triangle": triangle}
     if parts is None:
-        V = view_direction(geometry, eye, P, where)
+        V = view_direction(geometry, eye, P, where, P_name)
     else:  # the Problem's vectors in eye space; the transform records the way there
         fields = eye_space(parts, P, N, lights, where)
         P, N, V, eye, lights = (fields.pop(k) for k in ("P", "N", "V", "eye", "lights"))
@@ -266,7 +268,9 @@ def problem_from_mapping(data: Mapping, where: Where) -> Problem:
     )
 
 
-def view_direction(geometry: dict, eye: Vec | None, P: Vec | None, where: Where) -> Vec:
+def view_direction(
+    geometry: dict, eye: Vec | None, P: Vec | None, where: Where, P_name: str = "P"
+) -> Vec:
     """V, toward the eye: ``[geometry] V``, or eye − P; either one, never both."""
 
     def named(key: str) -> str:
@@ -288,7 +292,7 @@ def view_direction(geometry: dict, eye: Vec | None, P: Vec | None, where: Where)
         V = sub(eye, P)
         if not any(V):
             raise ProblemError(
-                f"{where('geometry', 'eye')} is at P; put the eye off the surface point."
+                f"{where('geometry', 'eye')} is at {P_name}; put the eye off the surface point."
             )
         return V
     raise ProblemError(

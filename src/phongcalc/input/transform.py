@@ -245,6 +245,26 @@ def triangle_point(tri: Triangle, geometry: dict, where) -> dict:
     return {"P": P, "N": interpolate(tri.normals, tri.at), "eye": eye}
 
 
+def point_name(where, triangle, extra: dict, has_P: bool, transformed: bool) -> str:
+    """The surface point as the file gives it, for a message about it ("is at …"): its
+    ``[geometry] P`` (with a transform, M_model·P in world space, where the lights are), or,
+    in a file without P, what stands for it: the triangle's point asked, the sweep's first
+    point, the sphere's point nearest the eye."""
+    def key(section: str, name: str) -> str:  # a file's [section] "key", or P's flag
+        said = where.name(section, name)
+        return f"{name} ({said})" if said.startswith("-") else f"[{section}] {said}"
+
+    if triangle is not None:
+        return f"the triangle's point asked (Σ wᵢpᵢ at the weights {key('triangle', 'at')})"
+    if "sweep" in extra:
+        return f"the sweep's first point ({key('sweep', 'from')})"
+    if "sphere" in extra:
+        return "the sphere's point nearest the eye (the point a [sphere] file stands for)"
+    if transformed:
+        return f"{key('geometry', 'P')} (in world space: M_model·P)"
+    return key("geometry", "P") if has_P else "P"
+
+
 def check_transform_geometry(geometry: dict, extra: dict, where) -> None:
     """With ``[transform]``, [geometry] gives P and N in object space; the eye is the camera."""
     if extra:
