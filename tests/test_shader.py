@@ -22,6 +22,7 @@ from phongcalc.errors import PhongError
 from phongcalc.gpu.demo import THREE_FILES, THREE_VERSION, demo_page
 from phongcalc.gpu.glsl import shader_program
 from phongcalc.input.toml import load_problem
+from phongcalc.model.engine import shade
 from test_bad_input import refused
 
 runner = CliRunner()
@@ -250,7 +251,75 @@ def test_cli_shader_json_gives_vertex_fragment_uniforms():
         "fragment": program.fragment,
         "uniforms": program.uniforms,
         "shading": "phong",
+        "view_matrix": program.view_matrix,
     }
+
+
+def eye_space_twin(problem):
+    """The problem's lights in the shader's view coordinates as model/transform computes eye
+    space, exactly: a Transform record with the shader's view matrix (its entries as fractions:
+    a translation by −eye has the eye's own) and the identity model."""
+    from phongcalc.model import transform as tf
+    from phongcalc.problem import Transform
+
+    view = tuple(tuple(Fraction(x) for x in row) for row in shader_program(problem).view_matrix)
+    record = Transform(model=tf.identity(), view=view, model_view=view,
+                       normal_matrix=tf.normal_matrix(view), P=problem.P or (Fraction(0),) * 3,
+                       N=problem.N, lights=problem.lights)
+    return tf.eye_geometry(record, Fraction), view
+
+
+EYES = [p for p in PROBLEMS if (lambda q: q.eye is not None and q.transform is None)(
+    load_problem(p))]
+
+
+@pytest.mark.parametrize("path", EYES, ids=lambda p: p.name)
+def test_uniforms_are_the_eye_space_values_of_a_problem_with_an_eye(path):
+    """A problem with an eye off the origin (t01: the eye and its point light at (0, 0, 5)) is
+    lit on the GPU in view coordinates, the camera at the origin: light_position was the
+    problem's own, so t01's light sat 5 units behind the GPU's eye and its highlight was lost.
+    The uniforms must be model/transform's eye-space positions and directions under the view
+    matrix the output states (the translation by −eye), and shading there gives the engine's
+    colour."""
+    problem = load_problem(path)
+    program = shader_program(problem)
+    eye = [float(x) for x in problem.eye]
+    assert program.view_matrix == [[1.0, 0.0, 0.0, -eye[0] + 0.0], [0.0, 1.0, 0.0, -eye[1] + 0.0],
+                                   [0.0, 0.0, 1.0, -eye[2] + 0.0], [0.0, 0.0, 0.0, 1.0]]
+    g, view = eye_space_twin(problem)
+    from phongcalc.model import transform as tf
+
+    moved = []
+    for i, light in enumerate(problem.lights, start=1):
+        if light.position is not None:
+            want, name = g["positions"][i - 1], f"light_position{i}"
+        else:
+            want, name = tf.apply_vector(view, light.L), f"L{i}"
+        moved.append(replace(light, **({"position": want} if light.position is not None
+                                       else {"L": want})))
+        if name in program.uniforms:
+            assert program.uniforms[name] == [float(x) for x in want]
+    if problem.is_point and problem.triangle is None:  # the engine in eye space: the same colour
+        P = tf.apply_point(view, problem.P)
+        there = replace(problem, P=P, V=tuple(-x for x in P), eye=(Fraction(0),) * 3,
+                        lights=tuple(moved))
+        assert shade(there, "exact").I == shade(problem, "exact").I
+    if path.name.startswith("t01"):
+        assert program.uniforms["light_position1"] == [0.0, 0.0, 0.0]  # at the GPU's eye
+
+
+def test_an_orthographic_problem_is_turned_so_that_V_is_plus_z(tmp_path):
+    """With V alone (no eye) the GPU's V̂ is (0, 0, 1): the view turns V there, and every
+    direction with it, so N̂·L̂, R̂·V̂ are the engine's (a rotation keeps dot products)."""
+    problem = replace(write(tmp_path, TWO_LIGHTS), eye=None, P=None,
+                      V=(Fraction(1), Fraction(2), Fraction(2)))
+    problem = replace(problem, lights=(replace(problem.lights[0], position=None, attenuation=None,
+                                               L=(Fraction(0), Fraction(1), Fraction(1))),))
+    program = shader_program(problem)
+    R = np.array(program.view_matrix)[:3, :3]
+    assert R @ np.array([1, 2, 2]) / 3 == pytest.approx([0, 0, 1], abs=1e-15)
+    assert np.array(program.uniforms["L1"]) == pytest.approx(R @ [0, 1, 1], abs=1e-15)
+    assert np.allclose(R @ R.T, np.eye(3), atol=1e-15, rtol=0)
 
 
 def test_cli_shader_glsl_prints_both_shaders_and_the_values():
@@ -408,6 +477,12 @@ def values_in(glsl: str) -> dict:
     return {name: json.loads(value) for name, value in found}
 
 
+def view_in(glsl: str) -> list:
+    """The view matrix the uniform values are stated in, read back."""
+    return json.loads(re.search(r"^// view_matrix = (.*) \(problem → view coordinates\)$", glsl,
+                                re.M).group(1))
+
+
 @pytest.mark.parametrize("shading", ["phong", "gouraud"])
 def test_shader_out_writes_the_vertex_and_fragment_files(tmp_path, shading):
     out = tmp_path / "shaders"
@@ -421,6 +496,7 @@ def test_shader_out_writes_the_vertex_and_fragment_files(tmp_path, shading):
     lighting, other = (vertex, fragment) if shading == "gouraud" else (fragment, vertex)
     assert vertex.startswith(program.vertex) and fragment.startswith(program.fragment)
     assert values_in(lighting) == program.uniforms and values_in(other) == {}
+    assert view_in(lighting) == program.view_matrix
     # Without --force an existing file stays; the stream listing is the two files' text.
     before = vert.read_bytes()
     refused(runner.invoke(app, ["shader", POINT_P, "--shading", shading, "--out", str(out)]),

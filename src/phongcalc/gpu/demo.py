@@ -70,18 +70,10 @@ def three_importmap(three_url: str | None = None) -> dict:
 
 
 def look_frame(forward: np.ndarray) -> np.ndarray:
-    """The rotation into a camera's view coordinates: rows right, up and −forward.
+    """:func:`phongcalc.gpu.view.look_frame` as an array."""
+    from phongcalc.gpu.view import look_frame as frame
 
-    right = forward × ŷ and up = right × forward (−ẑ in ŷ's place when looking along ±y), as
-    :func:`phongcalc.pictures.image.camera_for` has them, so a view along −z keeps x, y and z.
-    """
-    forward = forward / np.linalg.norm(forward)
-    world_up = np.array([0.0, 1.0, 0.0])
-    if abs(forward[1]) > 1 - 1e-12:
-        world_up = np.array([0.0, 0.0, -1.0])
-    right = np.cross(forward, world_up)
-    right /= np.linalg.norm(right)
-    return np.array([right, np.cross(right, forward), -forward])
+    return np.array(frame(forward))
 
 
 def demo_layout(problem: Problem) -> tuple[dict, np.ndarray, np.ndarray, list[str]]:
@@ -135,17 +127,6 @@ def demo_layout(problem: Problem) -> tuple[dict, np.ndarray, np.ndarray, list[st
     return layout, R, E, notes
 
 
-def view_uniforms(uniforms: dict, R: np.ndarray, E: np.ndarray) -> dict:
-    """The uniforms in the demo camera's view coordinates: positions R·(x − E), directions R·d."""
-    moved = dict(uniforms)
-    for name, value in uniforms.items():
-        if name.startswith("light_position"):
-            moved[name] = (R @ (np.asarray(value) - E)).tolist()
-        elif re.fullmatch(r"(L|spot_direction)\d+", name):
-            moved[name] = (R @ np.asarray(value)).tolist()
-    return moved
-
-
 def teapot_arrays() -> dict:
     """phongcalc's teapot (``meshes/teapot.obj``) for the WebGL 2 view: positions placed within a
     unit reach of the origin, unit normals and triangle indices, as base64 of little-endian
@@ -178,12 +159,13 @@ def demo_page(problem: Problem, three_url: str | None = None, offline: bool = Fa
     draws with plain WebGL 2 instead: no three.js, no network, and no server needed."""
     from phongcalc.input.bundled import template_text
 
-    programs = {s: shader_program(problem, shading=s) for s in ("phong", "gouraud")}
     layout, R, E, notes = demo_layout(problem)
+    view = (R.tolist(), E.tolist())  # the demo's camera, looking at its sphere
+    programs = {s: shader_program(problem, shading=s, view=view) for s in ("phong", "gouraud")}
     data = {
         "title": title_line(problem),
         "programs": {s: {"vertex": p.vertex, "fragment": p.fragment} for s, p in programs.items()},
-        "uniforms": view_uniforms(programs["phong"].uniforms, R, E),
+        "uniforms": programs["phong"].uniforms,
         "layout": layout,
         "notes": notes,
     }

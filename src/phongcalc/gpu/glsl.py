@@ -54,6 +54,7 @@ class ShaderProgram:
     fragment: str
     uniforms: dict[str, float | list[float]] = field(default_factory=dict)
     shading: str = "phong"
+    view_matrix: list = field(default_factory=list)  # problem → view coordinates (gpu.view)
 
     def to_json(self) -> str:
         return json.dumps(
@@ -62,6 +63,7 @@ class ShaderProgram:
                 "fragment": self.fragment,
                 "uniforms": self.uniforms,
                 "shading": self.shading,
+                "view_matrix": self.view_matrix,
             },
             indent=2,
             ensure_ascii=False,
@@ -77,7 +79,9 @@ def uniform_values(program: ShaderProgram) -> str:
     """The uniforms' values as GLSL comments (so a file or stream that ends with them is still
     GLSL), or "" when the shaders have none."""
     values = "\n".join(f"//   {k} = {json.dumps(v)}" for k, v in program.uniforms.items())
-    return "// ---- uniform values (view coordinates) ----\n" + values + "\n" if values else ""
+    view = f"// view_matrix = {json.dumps(program.view_matrix)} (problem → view coordinates)\n"
+    head = "// ---- uniform values (view coordinates) ----\n" + view
+    return head + values + "\n" if values else ""
 
 
 def glsl_listing(program: ShaderProgram) -> str:
@@ -213,13 +217,14 @@ def title_line(problem: Problem) -> str:
 
 
 def shader_program(
-    problem: Problem, effect: str = "model", shading: str = "phong"
+    problem: Problem, effect: str = "model", shading: str = "phong", view=None
 ) -> ShaderProgram:
     """The problem's lighting as a vertex + fragment shader (``effect`` "model" or "n-dot-l").
 
     ``shading`` "phong" lights each fragment (P and N interpolated, N renormalised); "gouraud"
     lights each vertex in the vertex shader and passes the colour, unclamped, as a varying that
-    the rasterizer interpolates and the fragment shader clamps.
+    the rasterizer interpolates and the fragment shader clamps. The uniforms are in the view
+    coordinates of ``view`` (R, E), by default :func:`phongcalc.gpu.view.shader_view`.
 
     >>> from phongcalc.input.toml import load_problem
     >>> program = shader_program(load_problem("problems/q08-point-p.toml"))
@@ -244,7 +249,11 @@ def shader_program(
         vertex, fragment = gouraud_vertex(title, lighting), FRAGMENT_GOURAUD.format(title=title)
     else:
         vertex, fragment = VERTEX_PHONG.format(title=title), phong_fragment(title, lighting)
-    return ShaderProgram(vertex, fragment, lighting.uniforms, shading)
+    from phongcalc.gpu.view import shader_view, view_matrix, view_uniforms
+
+    R, E = view if view is not None else shader_view(problem)
+    return ShaderProgram(vertex, fragment, view_uniforms(lighting.uniforms, R, E), shading,
+                         view_matrix(R, E))
 
 
 @dataclass(frozen=True)

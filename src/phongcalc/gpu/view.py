@@ -1,0 +1,91 @@
+"""The view coordinates a shader's uniforms are in: where the camera is, and how a problem's
+scene is moved there.
+
+A GPU lights in view (eye) coordinates: the camera at the origin looking along −z, V̂ =
+normalize(−P) for a perspective camera and (0, 0, 1) for an orthographic one. The engine shades
+a problem in the problem's own coordinates, with V = eye − P (or the file's V). The two agree
+once every position is moved by the view, x ↦ R·(x − E), and every direction turned by it,
+d ↦ R·d: a rigid motion, which changes no dot product the model takes. The view is, for
+
+- a problem with a ``[transform]``: the identity: its vectors are in eye space already
+  (:mod:`phongcalc.model.transform`, M = V·M_model, the eye at the origin);
+- a problem with an eye: the translation by −eye (R the identity: a camera at the eye looking
+  along −z, as three.js's camera with no rotation);
+- a problem with V alone (an orthographic view along −V): the rotation that turns V to +z.
+
+The demo (:mod:`phongcalc.gpu.demo`) turns its camera to look at its sphere instead, and passes
+its own view. Pure Python, so ``phongcalc shader`` loads no numpy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from phongcalc.problem import Problem
+
+IDENTITY = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+ORIGIN = (0.0, 0.0, 0.0)
+
+
+def unit(v: Sequence[float]) -> tuple[float, ...]:
+    """v/‖v‖, scaled to a largest component of 1 first (1e300 and 1e-300 stay in range)."""
+    top = max(abs(float(x)) for x in v)
+    s = [float(x) / top for x in v]
+    length = math.sqrt(sum(x * x for x in s))
+    return tuple(x / length for x in s)
+
+
+def cross(a, b) -> tuple[float, float, float]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def look_frame(forward: Sequence[float]) -> tuple[tuple[float, ...], ...]:
+    """The rotation into a camera's view coordinates: rows right, up and −forward.
+
+    right = forward × ŷ and up = right × forward (−ẑ in ŷ's place when looking along ±y), as
+    :func:`phongcalc.pictures.image.camera_for` has them, so a view along −z keeps x, y and z.
+
+    >>> look_frame((0, 0, -1))
+    ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    """
+    f = unit(forward)
+    world_up = (0.0, 0.0, -1.0) if abs(f[1]) > 1 - 1e-12 else (0.0, 1.0, 0.0)
+    right = unit(cross(f, world_up))
+    rows = (right, cross(right, f), tuple(-x for x in f))
+    return tuple(tuple(x + 0.0 for x in row) for row in rows)  # + 0.0: no −0 in a uniform
+
+
+def shader_view(problem: Problem) -> tuple[tuple, tuple]:
+    """``(R, E)``: the view of ``phongcalc shader``'s uniforms (the module's docstring)."""
+    if problem.transform is not None:
+        return IDENTITY, ORIGIN
+    if problem.eye is not None:
+        return IDENTITY, tuple(float(x) for x in problem.eye)
+    return look_frame(tuple(-float(x) for x in unit(problem.V))), ORIGIN
+
+
+def turned(R, v) -> list[float]:
+    return [sum(float(R[r][c]) * float(v[c]) for c in range(3)) + 0.0 for r in range(3)]
+
+
+def view_uniforms(uniforms: dict, R, E) -> dict:
+    """The uniforms in view coordinates: positions R·(x − E), directions (L, the spot's) R·d;
+    the rest (colours, exponents, cosines) as they are."""
+    if R == IDENTITY and not any(E):
+        return dict(uniforms)
+    moved = dict(uniforms)
+    for name, value in uniforms.items():
+        if name.startswith("light_position"):
+            moved[name] = turned(R, [x - float(e) for x, e in zip(value, E, strict=True)])
+        elif name.rstrip("0123456789") in ("L", "spot_direction"):
+            moved[name] = turned(R, value)
+    return moved
+
+
+def view_matrix(R, E) -> list[list[float]]:
+    """The 4×4 view matrix [R | −R·E] (rows) that takes the problem's coordinates to the
+    uniforms': a three.js ``modelViewMatrix`` is this times the model's own matrix."""
+    t = turned(R, E)
+    rows = [[float(x) + 0.0 for x in R[r]] + [-t[r] + 0.0] for r in range(3)]
+    return rows + [[0.0, 0.0, 0.0, 1.0]]
