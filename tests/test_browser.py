@@ -357,20 +357,67 @@ def mixed(weights, colours) -> np.ndarray:
     return sum(float(w) * x for w, x in zip(weights, colours, strict=True))
 
 
-def triangle_expected(problem, positions, normals):
+def triangle_expected(problem, positions, normals, colour=engine_colour):
     """{(row, col): (Phong, Gouraud, Gouraud clamping first)}, phongcalc's colours in [0, 1]."""
-    corner = [engine_colour(problem, P, N) for P, N in zip(positions, normals, strict=True)]
+    corner = [colour(problem, P, N) for P, N in zip(positions, normals, strict=True)]
     expected = {}
     for r, c in INSIDE:
         w = weights_at(r, c)
         P = [sum(wi * p[i] for wi, p in zip(w, positions, strict=True)) for i in range(3)]
         N = [sum(wi * n[i] for wi, n in zip(w, normals, strict=True)) for i in range(3)]
         expected[r, c] = (
-            np.clip(engine_colour(problem, P, N), 0, 1),
+            np.clip(colour(problem, P, N), 0, 1),
             np.clip(mixed(w, corner), 0, 1),
             mixed(w, [np.clip(x, 0, 1) for x in corner]),
         )
     return corner, expected
+
+
+# The triangle again, in a problem whose eye is not at the origin: the eye at (0, 0, 5), the face
+# at z = 3 and a point light near it, as t01 has them (the file's coordinates are not the GPU's
+# view coordinates). The GPU draws the face at view_matrix·p, as a modelViewMatrix puts it, with
+# the uniforms `shader` states in those coordinates; the engine shades the file's own points.
+# No specular (k_s = 0), so an orthographic camera's V̂ changes nothing.
+EYE_TRIANGLE = """
+[problem]
+title = "A triangle seen from an eye off the origin, lit by a point light near its face"
+[ambient]
+I_a = 0.1
+[material]
+k_a = 0.3
+k_d = [0.9, 0.6, 0.3]
+k_s = 0
+n = 1
+[[lights]]
+I_L = [2, 1.5, 1]
+position = [-0.6, -0.4, 3.7]
+attenuation = [0.3, 0.4, 0]
+[[lights]]
+I_L = [0.2, 0.3, 0.4]
+L = [1, 0, 1]
+[geometry]
+N = [0, 0, 1]
+P = [0, 0, 3]
+eye = [0, 0, 5]
+"""
+
+
+def eye_triangle(tmp_path):
+    """(problem, the file's corner positions, normals, the positions view_matrix gives)."""
+    problem = sphere_problem(tmp_path, "eye", EYE_TRIANGLE)
+    _, view_positions, normals = triangle_scene(tmp_path)
+    eye = problem.eye
+    positions = [tuple(p + e for p, e in zip(q, eye, strict=True)) for q in view_positions]
+    view = np.array(shader_program(problem).view_matrix)
+    drawn = [tuple(view @ [*map(float, p), 1.0])[:3] for p in positions]
+    return problem, positions, normals, drawn
+
+
+def eye_colour(problem, P, N) -> np.ndarray:
+    """The engine's unclamped colour at the file's P with normal N, V = eye − P."""
+    at = replace(problem, P=tuple(P), N=tuple(N),
+                 V=tuple(e - p for e, p in zip(problem.eye, P, strict=True)))
+    return np.array([float(x) for x in shade(at, "float64").I_unclamped])
 
 
 @pytest.fixture(scope="module")
@@ -397,6 +444,10 @@ def cross_check(server, tmp_path_factory):
     triangle, positions, normals = triangle_scene(tmp_path)
     for shading in ("phong", "gouraud"):
         cases.append(triangle_case(f"triangle, {shading}", triangle, positions, normals, shading))
+    eyed, eye_positions, eye_normals, eye_drawn = eye_triangle(tmp_path)
+    for shading in ("phong", "gouraud"):
+        cases.append(triangle_case(f"eye off the origin, {shading}", eyed, eye_drawn, eye_normals,
+                                   shading))
     # The files `shader --out` writes, read back as the GPU reads them: compiled and drawn.
     from typer.testing import CliRunner
 
@@ -425,6 +476,8 @@ def cross_check(server, tmp_path_factory):
                                  "vertex": program.vertex, "fragment": program.fragment,
                                  "uniforms": {}})
     results = read_back(server, tmp_path, cases + compiled)
+    expected["eye off the origin"] = (eyed, eye_positions, eye_normals, *triangle_expected(
+        eyed, eye_positions, eye_normals, eye_colour))
     return results, expected, len(drawn), triangle_expected(triangle, positions, normals)
 
 
@@ -484,6 +537,33 @@ def test_phong_and_gouraud_shading_on_a_triangle_match_phongcalc(cross_check, re
     phong, gouraud, clamped_first = expected[42, 23]
     assert (255 * (phong - gouraud)).max() > 40
     assert max(255 * np.abs(g - f).max() for _, g, f in expected.values()) > 20
+
+
+@pytest.mark.parametrize("renderer", RENDERERS)
+def test_a_problem_whose_eye_is_off_the_origin_is_lit_on_the_gpu_as_phongcalc_lights_it(
+        cross_check, renderer):
+    """The file's eye at (0, 0, 5), its face at z = 3 and a point light near it: the GPU draws
+    in view coordinates (the face at view_matrix·p, z = −2) with `shader`'s uniforms, and each
+    pixel of known weights is the engine's colour at the file's own point. Its point light was
+    left at the file's (−0.6, −0.4, 3.7), 5.7 units in front of the face instead of 0.7."""
+    results, expected, _, _ = cross_check
+    problem, positions, normals, corner, pixels = expected["eye off the origin"]
+    for k, shading in enumerate(("phong", "gouraud")):
+        error, rgba = results[renderer][f"eye off the origin, {shading}"]
+        assert error is None
+        for (r, c), colours in pixels.items():
+            assert rgba[r, c, 3] == 255
+            assert np.abs(rgba[r, c, :3] - 255 * colours[k]).max() <= 1.0, (shading, r, c)
+    # What the test tells apart: the light left at the file's position, in view coordinates
+    # (the uniform unmoved), lights the face otherwise.
+    assert shader_program(problem).uniforms["light_position1"] == pytest.approx([-0.6, -0.4, -1.3])
+    w = weights_at(42, 23)  # the centroid
+    P = [sum(wi * p[i] for wi, p in zip(w, positions, strict=True)) for i in range(3)]
+    N = [sum(wi * n[i] for wi, n in zip(w, normals, strict=True)) for i in range(3)]
+    eye = problem.eye
+    unmoved = replace(problem, eye=(Fraction(0),) * 3)  # the face at z = −2, the lights kept
+    wrong = eye_colour(unmoved, [p - e for p, e in zip(P, eye, strict=True)], N)
+    assert (255 * np.abs(np.clip(wrong, 0, 1) - pixels[42, 23][0])).max() > 20
 
 
 def test_lecture_brightest_pixel_on_the_gpu(cross_check):
