@@ -16,9 +16,11 @@ from phongcalc.printers.escape import terminal
 # What each option's value looks like, for the help (an option not named here reads TEXT).
 METAVARS = {
     **dict.fromkeys(["--N-hat", "--V-hat", "--L-hat", "--R-hat", "--H-hat"], "X,Y,Z"),
-    **dict.fromkeys(["--answer", "--ambient", "--diffuse", "--specular"], "R,G,B"),
+    **dict.fromkeys(["--answer", "--ambient", "--diffuse", "--specular", "--vertex-colour"],
+                    "R,G,B"),
     **dict.fromkeys(["--N-dot-L", "--R-dot-V", "--N-dot-H", "--spec-factor"], "NUMBER"),
     **{"--tolerance": "NUMBER", "--light": "K", "--answers": "FILE.csv", "--out": "FILE"},
+    "--vertex": "0|1|2",
     **{"--count": "COUNT", "--seed": "SEED", "--format": "FORMAT", "--roster": "FILE"},
     "--duplicates": "last|first|error",
 }
@@ -45,6 +47,7 @@ STEP_FLAGS = {
     "N_dot_H": "--N-dot-H",
     "spec_factor": "--spec-factor",
     "specular": "--specular",
+    "vertex_I": "--vertex-colour",
 }
 
 
@@ -82,7 +85,14 @@ def check(
     N_dot_H: Annotated[str | None, opt("--N-dot-H", "Your N̂·Ĥ (Blinn-Phong).")] = None,
     spec_factor: Annotated[str | None, opt("--spec-factor", "Your max(0, R̂·V̂)^n.")] = None,
     specular: Annotated[str | None, opt("--specular", "Your specular term (of --light).")] = None,
+    vertex_colour: Annotated[
+        str | None, opt("--vertex-colour", "Gouraud: your unclamped colour at --vertex.")
+    ] = None,
     light: Annotated[int, opt("--light", "The light the per-light answers are for (1, 2, …).")] = 1,
+    vertex: Annotated[
+        int | None,
+        opt("--vertex", "Gouraud shading: the vertex your steps are for (0, 1, 2: p0, p1, p2)."),
+    ] = None,
     tolerance: Annotated[
         str | None,  # read here, not by typer: its messages quote the text as typed
         opt(
@@ -124,6 +134,7 @@ def check(
       phongcalc check q08-point-p --answer 1,1,0
       phongcalc check q08-point-p --N-dot-L 0.7 --answer 0.98,0.98,0
       phongcalc check q08-point-p --answer 1.04 --unclamped --format json
+      phongcalc check gouraud.toml --vertex 1 --N-dot-L 0.41 --vertex-colour 0.3,0.1,0.1
       phongcalc check q08-point-p --answers class.csv --out report.csv
       phongcalc check week3/q08-point-p-key.csv --answers class.csv
     """
@@ -179,11 +190,11 @@ def check(
         steps = dict(
             N_hat=N_hat, V_hat=V_hat, ambient=ambient, L_hat=L_hat, N_dot_L=N_dot_L,
             diffuse=diffuse, R_hat=R_hat, H_hat=H_hat, R_dot_V=R_dot_V, N_dot_H=N_dot_H,
-            spec_factor=spec_factor, specular=specular,
+            spec_factor=spec_factor, specular=specular, vertex_I=vertex_colour,
         )
-        places = STEP_FLAGS | {"answer": "--answer"}
+        places = STEP_FLAGS | {"answer": "--answer", "vertex": "--vertex"}
         verdict = check_answers(problem, problem.path, steps, places, answer, key, tolerance,
-                                light - 1)
+                                light - 1, vertex)
     except PhongError as exc:
         raise fail(exc) from None
     show(printer_for(format).doprint(verdict))

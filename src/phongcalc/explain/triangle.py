@@ -143,6 +143,12 @@ def gouraud_derivations(problem: Problem, precision: str):
     if any(r is None for r in refs):
         refs = [None] * 3
     vertices = tuple(derive(s, r) for s, r in zip(shadings, refs, strict=True))
+    return vertices, interpolation(problem, shadings, refs, vertices, notes)
+
+
+def interpolation(problem: Problem, shadings, refs, vertices, notes) -> Derivation:
+    """Gouraud's interpolation of the vertices' unclamped colours and the clamp, as a
+    derivation of its own (``refs`` the vertices' reference shadings, or Nones)."""
     w = problem.triangle.at
     mixed = tm.gouraud_of(shadings, w)
     ref = tm.gouraud_of(refs, w) if refs[0] is not None else None
@@ -161,7 +167,7 @@ def gouraud_derivations(problem: Problem, precision: str):
         plan=("I = Σ wᵢIᵢ of the vertices' unclamped colours, then the clamp.",),
         effects=(), skipped={}, warnings=tuple(notes), checks=checks, expected=expected,
     )
-    return vertices, d
+    return d
 
 
 def replay(problem: Problem, mode: str, I, I_unclamped):
@@ -254,22 +260,61 @@ def compare_modes(a: TriangleAnswer) -> tuple[str, ...]:
 
 
 # What ``phongcalc check`` compares a triangle's answer with -----------------------------------
-def mode_answer(problem: Problem, mode: str, precision: str = "float64") -> Derivation:
+# A mode's steps are those of the points it lights: flat shading's at the centroid (after the
+# face normal), Phong shading's at the interpolated point; Gouraud shading's at each vertex, one
+# vertex at a time (``vertex``: its N̂, L̂, … and its unclamped colour, the key ``vertex_I``),
+# then the interpolation of the three colours and the clamp.
+def gouraud_steps(d: Derivation, vertices, vertex: int | None = None) -> Derivation:
+    """The interpolation ``d`` with its sum also under ``I_unclamped`` (the key a student's
+    unclamped answer is looked up by), after vertex ``vertex``'s own steps where one is
+    named (its colour as ``vertex_I``; its clamp left out: Gouraud interpolates before it)."""
+    total = next(s for s in d.steps if s.key == "gouraud")
+    steps = d.steps + (replace(total, key="I_unclamped"),)
+    if vertex is None:
+        return replace(d, steps=steps)
+    own = tuple(
+        replace(s, key="vertex_I", title=f"The colour at vertex {vertex}, unclamped")
+        if s.key == "I_unclamped" else s
+        for s in vertices[vertex].steps if s.key != "I"
+    )
+    return replace(d, steps=own + steps)
+
+
+def mode_answer(problem: Problem, mode: str, precision: str = "float64",
+                vertex: int | None = None) -> Derivation:
     """The derivation of one mode, for checking: flat's and Phong shading's as derived;
-    Gouraud's interpolation with its sum also under the key ``I_unclamped`` (the key a
-    student's ``--unclamped`` answer is looked up by)."""
+    Gouraud's as :func:`gouraud_steps` has it."""
     if mode == "flat":
         return flat_derivation(problem, precision)
     if mode == "phong":
         return phong_derivation(problem, precision)
-    _, d = gouraud_derivations(problem, precision)
-    total = next(s for s in d.steps if s.key == "gouraud")
-    return replace(d, steps=d.steps + (replace(total, key="I_unclamped"),))
+    vertices, d = gouraud_derivations(problem, precision)
+    return gouraud_steps(d, vertices, vertex)
 
 
-def checked_answer(problem: Problem, precision: str = "exact") -> Derivation:
+def checked_answer(problem: Problem, precision: str = "exact",
+                   vertex: int | None = None) -> Derivation:
     """The mode a triangle's answer is checked against (the one asked; Phong shading's for
-    ``all``)."""
+    ``all``), with Gouraud's vertex ``vertex``'s steps where one is named."""
     mode = tm.checked_mode(problem)
-    d = mode_answer(problem, mode, precision)
-    return replace(d, title=f"{problem.title} ({LABELS[mode]})")
+    d = mode_answer(problem, mode, precision, vertex)
+    label = LABELS[mode] + (f", vertex {vertex}" if vertex is not None else "")
+    return replace(d, title=f"{problem.title} ({label})")
+
+
+def point_answer(problem: Problem, shade_point, vertex: int | None = None) -> Derivation | None:
+    """The checked mode's steps with each of its points shaded by ``shade_point(sub, which)``
+    (``which``: "flat", "phong" or a vertex's index; it returns a Shading, or None where it
+    gives none): a mistake made at every point of the mode, or a student's own vector at the
+    point it is given for. None where a point gives none."""
+    mode = tm.checked_mode(problem)
+    if mode != "gouraud":
+        sub = tm.flat_problem(problem) if mode == "flat" else tm.phong_problem(problem)
+        shading = shade_point(sub, mode)
+        return None if shading is None else derive(shading)
+    shadings = [shade_point(tm.vertex_problem(problem, i), i) for i in range(3)]
+    if any(s is None for s in shadings):
+        return None
+    vertices = [derive(s) for s in shadings]
+    return gouraud_steps(interpolation(problem, shadings, [None] * 3, vertices, ()), vertices,
+                         vertex)

@@ -31,6 +31,7 @@ KINDS = {
     "N_dot_H": "scalar",
     "spec_factor": "scalar",
     "specular": "colour",
+    "vertex_I": "colour",  # Gouraud shading: a vertex's colour, before the interpolation
     "I_unclamped": "colour",
     "I": "colour",
 }
@@ -59,6 +60,7 @@ SYMBOLS = {
     "N_dot_H": "N̂·Ĥ",
     "spec_factor": "max(0, R̂·V̂)^n",
     "specular": "specular",
+    "vertex_I": "I at the vertex (unclamped)",
     "I_unclamped": "I (unclamped)",
     "I": "I",
 }

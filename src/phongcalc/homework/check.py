@@ -68,11 +68,14 @@ def check_answers(
     answer_key: str = "I",
     tolerance: float | None = None,
     light: int = 0,
+    vertex: int | None = None,
 ) -> CheckVerdict:
     """Check the answers a student gave: ``steps`` maps a step key to its text (or None: not
-    given), ``places`` a step key (and ``"answer"``) to where it was given, in the caller's terms
-    (the CLI's flags: ``--N-dot-L``; else the key), ``answer`` is the final colour
-    (``answer_key``: ``I`` or ``I_unclamped``) and ``light`` counts from 0.
+    given), ``places`` a step key (and ``"answer"``, ``"vertex"``) to where it was given, in the
+    caller's terms (the CLI's flags: ``--N-dot-L``; else the key), ``answer`` is the final
+    colour (``answer_key``: ``I`` or ``I_unclamped``) and ``light`` counts from 0. ``vertex``
+    (0, 1 or 2) names the vertex of a Gouraud triangle the steps are for: its N̂, L̂, … and its
+    colour ``vertex_I``; without it, only the answer of a Gouraud triangle is checked.
 
     >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
@@ -85,6 +88,9 @@ def check_answers(
         error = text is not None and model_step_error(problem, key, places[key])
         if error:
             raise ProblemError(error)
+    vertex_place = places.get("vertex", "vertex")
+    if vertex is not None:
+        vertex_error(problem, vertex, vertex_place)
     tol = default_tolerance(problem, tolerance)
     givens = [
         given(key, text, tol, light, places[key]) for key, text in steps.items() if text is not None
@@ -96,4 +102,29 @@ def check_answers(
             "check: nothing to check; give ", ANSWER, " r,g,b (or an intermediate value)."
         )
     source = "given" if tolerance is not None else "stated" if tol is None else "expected"
-    return CheckVerdict(file, check(problem, givens), source)
+    report = check(problem, givens, vertex=vertex, vertex_place=vertex_place)
+    if not any(v.right is not None for v in report.verdicts):  # nothing to be right or wrong
+        why = "; ".join(dict.fromkeys(f"{v.given.label}: {v.why_missing}"
+                                      for v in report.verdicts))
+        raise ProblemError("check: none of the values given can be checked here (", why,
+                           "); give ", ANSWER, " r,g,b, or the steps that can be.")
+    return CheckVerdict(file, report, source)
+
+
+def vertex_error(problem: Problem, vertex: int, place: str) -> None:
+    """A vertex named where the answer has none to check: one line, naming the fix."""
+    from phongcalc.model.triangle import checked_mode
+
+    if problem.triangle is None:
+        raise ProblemError(f"{place} {vertex}: {problem.path} has no [triangle]; a vertex's "
+                           "steps are a triangle's; leave the vertex out.")
+    mode = checked_mode(problem)
+    if mode != "gouraud":
+        what = ("Phong shading's (the interpolated point's)" if mode == "phong" else
+                "flat shading's (the face normal at the centroid)")
+        raise ProblemError(
+            f"{place} {vertex}: {problem.path} asks for {what} steps, which no vertex has; the "
+            'vertices\' are Gouraud shading\'s (shading = "gouraud" in [triangle]).')
+    if vertex not in (0, 1, 2):
+        raise ProblemError(f"{place} {vertex}: a triangle's vertices are 0, 1 and 2 (p0, p1 "
+                           "and p2 of the derivation); give one of them.")

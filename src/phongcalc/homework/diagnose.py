@@ -12,17 +12,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from fractions import Fraction
 from functools import cached_property
 
 from phongcalc.errors import ProblemError
 from phongcalc.explain.steps import Derivation
-from phongcalc.homework.answers import (
-    KINDS,
-    SPECULAR_KEYS,
-    SYMBOLS,
-    Given,
-    decimals_of,
+from phongcalc.homework.answers import KINDS, Given, decimals_of
+from phongcalc.homework.lookup import (  # noqa: F401 (step_value: this module's name before)
+    Steps,
+    close,
+    distance,
+    lit_channels,
+    own_vector,
+    spread,
+    step_value,
+    unchecked_steps,
 )
 from phongcalc.homework.mistakes import CATALOGUE, Mistake, evaluate, ungated
 from phongcalc.model.engine import Variation
@@ -65,131 +68,27 @@ class Report:
 
     @cached_property  # a class of 10⁵ asks often
     def ok(self) -> bool:
-        return all(v.ok for v in self.verdicts)
+        """Every step checked is right, and one at least is checked (a step that cannot be
+        checked is neither right nor wrong: it is said so, never blamed)."""
+        checked = [v for v in self.verdicts if v.right is not None]
+        return bool(checked) and all(v.ok for v in checked)
 
     @cached_property
     def first_wrong(self) -> Verdict | None:
-        """The earliest wrong step; a step the derivation does not have only if nothing else."""
+        """The earliest wrong step checked; a step that cannot be checked only where no step
+        is (then nothing is right or wrong)."""
         wrong = [v for v in self.verdicts if not v.ok and v.right is not None]
-        wrong = wrong or [v for v in self.verdicts if not v.ok]
+        if not wrong and not any(v.right is not None for v in self.verdicts):
+            wrong = list(self.verdicts)
         return min(wrong, key=lambda v: v.order) if wrong else None
 
 
-# Comparing ------------------------------------------------------------------------------------
-def step_value(derivation: Derivation, key: str, light: int | None):
-    """(numbers, text, order, why-missing) of a step; a skipped term counts as 0."""
-    for order, step in enumerate(derivation.steps):
-        if step.key != key or step.light != light:
-            continue
-        if step.value is not None:
-            dec = step.value.decimal
-            return (dec if isinstance(dec, tuple) else (dec,)), step.value.text, order, None
-        if KINDS[key] == "colour":
-            return (0.0, 0.0, 0.0), "[0, 0, 0]", order, None
-        return None, "", order, step.skipped
-    if light is not None and not any(s.light == light for s in derivation.steps):
-        return None, "", len(derivation.steps), f"the problem has no light {light + 1}"
-    if key in ("diffuse", "specular") or (key == "ambient"):
-        return (0.0, 0.0, 0.0), "[0, 0, 0]", len(derivation.steps), None
-    owner = "specular" if key in SPECULAR_KEYS else "diffuse" if key == "N_dot_L" else None
-    for order, step in enumerate(derivation.steps):
-        if step.light == light and step.skipped and step.key in (owner, "light"):
-            return None, "", order, f"skipped, since {step.skipped}"
-    return None, "", len(derivation.steps), f"the derivation has no step {SYMBOLS[key]}"
-
-
-def close(a, b, tol) -> bool:
-    """|a − b| ≤ tol componentwise; ``tol`` one number or one per component."""
-    tols = tol if isinstance(tol, tuple) else (tol,) * len(a)
-    return len(a) == len(b) and all(
-        abs(x - y) <= t + 1e-12 for x, y, t in zip(a, b, tols, strict=True)
-    )
-
-
-def lit_channels(reference: Derivation) -> tuple[bool, bool, bool]:
-    """The channels the answer has light in (all three for a black answer)."""
-    final = reference.value("I_unclamped")
-    lit = tuple(x != 0 for x in final.decimal) if final is not None else (True,) * 3
-    return lit if any(lit) else (True,) * 3
-
-
-def spread(g: Given, lit) -> Given:
-    """One number for a colour: that number in every channel the answer has light in.
-
-    So "1.04" answers point P's [1.04, 1.04, 0] (its material absorbs blue) and "0.5" a grey
-    problem's [0.5, 0.5, 0.5].
-    """
-    if KINDS[g.key] != "colour" or len(g.value) != 1:
-        return g
-    value = tuple(g.value[0] if on else 0.0 for on in lit)
-    return replace(g, value=value, rounding=g.rounding * 3)
-
-
-def distance(a, b) -> float:
-    return max(abs(x - y) for x, y in zip(a, b, strict=True))
-
-
-def own_vector(
-    problem: Problem, g: Given, within: bool = False
-) -> tuple[Problem, Variation, str] | None:
-    """The problem with the student's N̂, L̂ or V̂ in place of the vector, used as given."""
-    v = tuple(Fraction(str(x)) for x in g.value)
-    if not any(v):
-        return None
-    if g.key == "N_hat":
-        changed, which, raw = replace(problem, N=v), "N", problem.N
-    elif g.key == "V_hat":
-        changed, which, raw = replace(problem, V=v), "V", problem.V
-    elif g.key == "L_hat" and g.light is not None and g.light < len(problem.lights):
-        light = problem.lights[g.light]
-        raw = problem.light_vector(light)
-        lights = list(problem.lights)
-        lights[g.light] = replace(light, L=v, position=None)
-        changed, which = replace(problem, lights=tuple(lights)), "L"
-    else:
-        return None
-    why = vector_diagnosis(which, raw, g, within)
-    return changed, Variation(unnormalized=frozenset({which})), why
-
-
-def vector_diagnosis(which: str, raw, g: Given, within: bool = False) -> str:
-    """What is wrong with a student's unit vector: its length, or its direction."""
-    x = [float(c) for c in raw]
-    length = math.hypot(*x)  # scaled internally: no overflow for components near 1e300
-    right = [c / length for c in x]
-    given_len = math.hypot(*g.value)
-    shown = "⟨" + ", ".join(significant(c) for c in g.value) + "⟩"
-    raw_text = "⟨" + ", ".join(significant(c) for c in x) + "⟩"
-    right_text = "⟨" + ", ".join(significant(c, 4) for c in right) + "⟩"
-    if within:
-        return (
-            f"{which}̂ = {shown} is right to the digits given, yet carried through the rest it "
-            f"gives your numbers: keep more digits, {which}̂ = {raw_text}/"
-            f"{significant(length, 4)} = {right_text}."
-        )
-    head = f"{which}̂ = {shown} was carried through the rest correctly, but"
-    parallel = all(
-        abs(r * given_len - v) <= g.tolerance for r, v in zip(right, g.value, strict=True)
-    )
-    if parallel:
-        return (
-            f"{head} it has length {significant(given_len, 4)}, not 1: {which} = {raw_text} was "
-            "divided by "
-            f"{significant(length / given_len, 4)} instead of ‖{which}‖ = "
-            f"{significant(length, 4)}; "
-            f"{which}̂ = {right_text}."
-        )
-    unit = " (it has length 1, but points elsewhere)" if abs(given_len - 1) <= g.tolerance else ""
-    return (
-        f"{head} it is not parallel to {which} = {raw_text}{unit}: {which}/‖{which}‖ = "
-        f"{raw_text}/{significant(length, 4)} = {right_text}."
-    )
-
-
 # The check ------------------------------------------------------------------------------------
-def reference_derivation(problem: Problem, precision: str = "exact") -> Derivation:
+def reference_derivation(problem: Problem, precision: str = "exact",
+                         vertex: int | None = None) -> Derivation:
     """The right steps, computed exactly (sympy), or in ``precision`` ("mp:50" for a class:
-    the same decimals without loading sympy)."""
+    the same decimals without loading sympy); a triangle's are its checked mode's (Gouraud's
+    vertex ``vertex``'s steps first, where one is named)."""
     for section in ("sweep", "sphere"):
         # check compares one point's steps: say so, not "wrong"
         if getattr(problem, section) is not None:
@@ -200,51 +99,11 @@ def reference_derivation(problem: Problem, precision: str = "exact") -> Derivati
     if problem.triangle is not None:  # the mode asked (Phong shading's for all)
         from phongcalc.explain.triangle import checked_answer
 
-        return checked_answer(problem, precision)
+        return checked_answer(problem, precision, vertex)
     from phongcalc.explain.steps import derive
     from phongcalc.model.engine import shade
 
     return derive(shade(problem, precision))
-
-
-GEOMETRY = ("L_hat", "N_dot_L", "R_hat", "H_hat", "R_dot_V", "N_dot_H")  # not the gate's
-
-
-class Steps:
-    """A derivation's step values by (key, light), looked up once each.
-
-    ``ungated`` (a function, called at most once) gives the same mistake's derivation with the
-    specular gate off: a student computes R̂ and R̂·V̂ of a light behind the surface though the
-    gate then drops its term, and a reversed L̂ puts the light behind it. A geometric step the
-    derivation skipped is looked up there.
-    """
-
-    def __init__(self, derivation: Derivation, ungated=None):
-        self.derivation = derivation
-        self.cache: dict = {}
-        self.ungated = ungated
-
-    def get(self, key: str, light: int | None):
-        k = (key, light)
-        if k not in self.cache:
-            got = step_value(self.derivation, key, light)
-            if got[0] is None and key in GEOMETRY and self.ungated is not None:
-                if not isinstance(self.ungated, Steps):
-                    bare = self.ungated()
-                    self.ungated = None if bare is None else Steps(bare)
-                if self.ungated is not None:
-                    alt = self.ungated.get(key, light)
-                    got = got if alt[0] is None else alt
-            self.cache[k] = got
-        return self.cache[k]
-
-    def floats(self, key: str, light: int | None) -> tuple[float, ...] | None:
-        """The step's value as floats (None: no such step), converted once."""
-        k = ("floats", key, light)
-        if k not in self.cache:
-            got = self.get(key, light)[0]
-            self.cache[k] = None if got is None else tuple(float(x) for x in got)
-        return self.cache[k]
 
 
 def matches_steps(steps: Steps, found: list[Verdict]) -> bool:
@@ -276,9 +135,12 @@ class Grader:
     same answers share its report.
     """
 
-    def __init__(self, problem: Problem, reference=None, evaluated=None, precision="exact"):
+    def __init__(self, problem: Problem, reference=None, evaluated=None, precision="exact",
+                 vertex: int | None = None, vertex_place: str = "vertex"):
         self.problem = problem
-        self.reference = reference or reference_derivation(problem, precision)
+        self.vertex = vertex  # a Gouraud triangle's vertex the point steps are for
+        self.reference = reference or reference_derivation(problem, precision, vertex)
+        self.unchecked = unchecked_steps(problem, vertex, vertex_place)
         self.steps = Steps(self.reference)
         self.lit = lit_channels(self.reference)
         self._evaluated = evaluated
@@ -288,16 +150,24 @@ class Grader:
     @property
     def evaluated(self) -> list[tuple[Mistake, Steps]]:
         if self._evaluated is None:
-            self._evaluated = evaluate(self.problem, CATALOGUE)
+            self._evaluated = evaluate(self.problem, CATALOGUE, vertex=self.vertex)
         if self._evaluated and not isinstance(self._evaluated[0][1], Steps):
-            problem = self.problem
+            problem, vertex = self.problem, self.vertex
             self._evaluated = [
-                (m, Steps(d, lambda m=m: ungated(problem, m))) for m, d in self._evaluated
+                (m, Steps(d, lambda m=m: ungated(problem, m, vertex=vertex)))
+                for m, d in self._evaluated
             ]
         return self._evaluated
 
+    def right(self, key: str, light: int | None):
+        """(numbers, text, order, why-missing) of the right step, as :func:`step_value`; a
+        step the answer asked cannot check (:func:`unchecked_steps`) has none."""
+        if key in self.unchecked:
+            return None, "", len(self.reference.steps), self.unchecked[key]
+        return self.steps.get(key, light)
+
     def verdict(self, g: Given) -> Verdict:
-        right, text, order, why = self.steps.get(g.key, g.light)
+        right, text, order, why = self.right(g.key, g.light)
         ok = right is not None and close(g.value, right, g.tolerance)
         return Verdict(g, right, ok, order, text, why)
 
@@ -305,7 +175,7 @@ class Grader:
         """One row's report: right or wrong per step, and the mistakes that give its numbers."""
         row = tuple(spread(g, self.lit) for g in givens)
         shape = tuple((g.key, g.light, len(g.value)) for g in row)
-        rights = [self.steps.get(key, light) for key, light, _ in shape]
+        rights = [self.right(key, light) for key, light, _ in shape]
         has_right = [r[0] is not None and len(r[0]) == shape[j][2] for j, r in enumerate(rights)]
         ok = [
             has_right[j]
@@ -432,23 +302,60 @@ class Grader:
         if k in self._carried:
             return self._carried[k]
         from phongcalc.errors import PhongError
-        from phongcalc.explain.steps import derive
         from phongcalc.model.engine import shade
 
         out = None
         try:
             if key == "round":
                 variation = Variation(round_N_dot_L=variation_or_given)
-                out = (Steps(derive(shade(self.problem, "float64", variation))), None)
+                d = self.answer_of(lambda sub, _: shade(sub, "float64", variation))
+                out = None if d is None else (Steps(d), None)
             else:
-                own = own_vector(self.problem, variation_or_given, within)
-                if own is not None:
-                    changed, variation, why = own
-                    out = (Steps(derive(shade(changed, "float64", variation))), why)
+                out = self.carried_vector(variation_or_given, within)
         except PhongError:
             out = None
         self._carried[k] = out
         return out
+
+    def answer_of(self, shade_point):
+        """The answer's derivation with its point (a triangle's: each point of its checked
+        mode) shaded by ``shade_point(problem, which)``."""
+        if self.problem.triangle is None:
+            from phongcalc.explain.steps import derive
+
+            shading = shade_point(self.problem, None)
+            return None if shading is None else derive(shading)
+        from phongcalc.explain.triangle import point_answer
+
+        return point_answer(self.problem, shade_point, self.vertex)
+
+    def carried_vector(self, g: Given, within: bool):
+        """A student's own N̂, L̂ or V̂ carried through the rest, at the point it is given for
+        (a triangle's: the checked mode's point, Gouraud's named vertex); (Steps, why)."""
+        from phongcalc.model.engine import shade
+
+        made: dict = {}
+
+        def shade_point(sub, which):
+            if which != self.own_point():
+                return shade(sub, "float64")
+            own = own_vector(sub, g, within)
+            if own is None:
+                return None
+            changed, variation, made["why"] = own
+            return shade(changed, "float64", variation)
+
+        d = self.answer_of(shade_point)
+        return None if d is None or "why" not in made else (Steps(d), made["why"])
+
+    def own_point(self):
+        """Which point of the answer a student's vector is for (see :meth:`answer_of`)."""
+        if self.problem.triangle is None:
+            return None
+        from phongcalc.model.triangle import checked_mode
+
+        mode = checked_mode(self.problem)
+        return self.vertex if mode == "gouraud" else mode
 
     def carried_forward(self, found: list[Verdict]) -> list[Match]:
         """The student's wrong N̂, L̂ or V̂, carried through the model, explains the rest."""
@@ -557,6 +464,8 @@ def check(
     givens: list[Given],
     reference: Derivation | None = None,
     evaluated: list[tuple[Mistake, Derivation]] | None = None,
+    vertex: int | None = None,
+    vertex_place: str = "vertex",
 ) -> Report:
     """Check ``givens`` against the problem; diagnose the mistakes a wrong answer matches.
 
@@ -572,6 +481,7 @@ def check(
     >>> r.ok, [m.name for m in r.mistakes]
     (False, ['V_reversed', 'R_negated', 'exponent_on_k_s'])
     """
-    return Grader(problem, reference, evaluated).report(list(givens))
+    return Grader(problem, reference, evaluated, vertex=vertex,
+                  vertex_place=vertex_place).report(list(givens))
 
 

@@ -38,9 +38,19 @@ class Mistake:
     variation: Variation = MODEL
     transform: Transform | None = None
     answer: Callable[[Problem], object] | None = None  # the mistake's derivation, made whole
+    mode: str | None = None  # a triangle's shading mode it belongs to (None: any point)
 
     def apply(self, problem: Problem) -> Problem | None:
         return problem if self.transform is None else self.transform(problem)
+
+    def belongs(self, problem: Problem) -> bool:
+        """Whether the mistake can be made in ``problem``'s answer: one of a mode is made only
+        where the triangle's answer is that mode's."""
+        if self.mode is None:
+            return True
+        from phongcalc.model.triangle import checked_mode
+
+        return problem.triangle is not None and checked_mode(problem) == self.mode
 
 
 # Problem transforms -----------------------------------------------------------------------------
@@ -279,7 +289,7 @@ def pipeline_mistakes() -> list[Mistake]:
             "it (and the vertex normals need not be of unit length), so it must be normalized "
             "again at the point.",
             Variation(unnormalized=frozenset({"N"})),
-            asked("phong"),
+            mode="phong",
         ),
         Mistake(
             "gouraud_for_phong",
@@ -320,43 +330,59 @@ CATALOGUE = catalogue()
 BY_NAME = {m.name: m for m in CATALOGUE}
 
 
-def shade_mistake(problem: Problem, mistake: Mistake, precision="float64") -> Shading | None:
-    """The problem shaded under ``mistake``; None where the mistake cannot happen here."""
+def shade_mistake(problem: Problem, mistake: Mistake, precision="float64",
+                  gate: bool | None = None) -> Shading | None:
+    """The problem (one point) shaded under ``mistake``; None where the mistake cannot happen
+    here. ``gate`` False: with the specular gate off (None where it is off already)."""
     changed = mistake.apply(problem)
-    if changed is None:
+    if changed is None or (gate is False and not changed.gate_specular):
         return None
+    if gate is not None:
+        changed = replace(changed, gate_specular=gate)
     try:
         return shade(changed, precision, mistake.variation)
     except PhongError:  # a mistake that gives no number (a zero vector, overflow) matches nothing
         return None
 
 
-def ungated(problem: Problem, mistake: Mistake, precision="float64"):
+def mistaken(problem: Problem, mistake: Mistake, precision="float64", vertex=None, gate=None):
+    """The derivation of ``problem``'s answer under ``mistake``, or None where it cannot happen
+    here: one point's; a triangle's checked mode's with the mistake made at each of the mode's
+    points (Gouraud's three vertices, then their interpolation; vertex ``vertex``'s steps
+    first where one is named: :func:`phongcalc.explain.triangle.point_answer`)."""
+    from phongcalc.explain.steps import derive
+
+    if not mistake.belongs(problem):
+        return None
+    if problem.triangle is None:
+        shading = shade_mistake(problem, mistake, precision, gate)
+        return None if shading is None else derive(shading)
+    from phongcalc.explain.triangle import point_answer
+
+    return point_answer(problem, lambda sub, _: shade_mistake(sub, mistake, precision, gate),
+                        vertex)
+
+
+def ungated(problem: Problem, mistake: Mistake, precision="float64", vertex=None):
     """The derivation of ``problem`` under ``mistake`` with the specular gate off, or None
     where the gate is off already or the mistake cannot happen here: R̂, R̂·V̂ (Ĥ, N̂·Ĥ) of a
     light behind the surface, which a student computes though the gate then drops its term
     (a reversed L̂ puts light 1 of hw-two-lights behind it)."""
-    from phongcalc.explain.steps import derive
-
-    changed = mistake.apply(problem)
-    if changed is None or not changed.gate_specular:
+    if mistake.answer is not None:
         return None
-    try:
-        return derive(shade(replace(changed, gate_specular=False), precision, mistake.variation))
-    except PhongError:
-        return None
+    return mistaken(problem, mistake, precision, vertex, gate=False)
 
 
-def evaluate(problem: Problem, mistakes=CATALOGUE, precision="float64"):
-    """[(mistake, derivation)] for every mistake that can happen in ``problem``.
+def evaluate(problem: Problem, mistakes=CATALOGUE, precision="float64", vertex=None):
+    """[(mistake, derivation)] for every mistake that can happen in ``problem`` (for a
+    triangle: in its checked mode, at each of its points; Gouraud's vertex ``vertex``'s
+    steps first where one is named).
 
     >>> from phongcalc.input.toml import load_problem
     >>> found = dict(evaluate(load_problem("problems/q08-point-p.toml")))
     >>> round(found[BY_NAME["ambient_dropped"]].value("I_unclamped").decimal[0], 4)
     0.9243
     """
-    from phongcalc.explain.steps import derive
-
     out = []
     for mistake in mistakes:
         if mistake.answer is not None:  # a whole other answer (a triangle's other mode)
@@ -367,7 +393,7 @@ def evaluate(problem: Problem, mistakes=CATALOGUE, precision="float64"):
             if whole is not None:
                 out.append((mistake, whole))
             continue
-        shading = shade_mistake(problem, mistake, precision)
-        if shading is not None:
-            out.append((mistake, derive(shading)))
+        d = mistaken(problem, mistake, precision, vertex)
+        if d is not None:
+            out.append((mistake, d))
     return out
