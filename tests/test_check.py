@@ -65,7 +65,7 @@ def recognised(path):
 
 # The catalogue ------------------------------------------------------------------------------
 # Mistakes of eye space and of a triangle's modes: they cannot happen at a plain point.
-PIPELINE = {"normal_by_model_view", "normal_not_renormalised", "gouraud_for_phong",
+PIPELINE = {"normal_by_model_view", "world_space", "normal_not_renormalised", "gouraud_for_phong",
             "phong_for_gouraud", "flat_for_phong", "flat_for_gouraud"}
 
 

@@ -248,6 +248,22 @@ def normal_by_model_view(problem: Problem) -> Problem | None:
     return replace(problem, N=tf.apply_vector(tf.upper3(t.model_view), t.N), transform=None)
 
 
+def in_world_space(problem: Problem) -> Problem | None:
+    """The ``[transform]`` problem lit in world space (None where that is eye space already,
+    the view a translation): P = M_model·P, N by the model's normal matrix, the lights as the
+    file gives them, the eye at V⁻¹·0 and V = eye − P."""
+    from phongcalc.model import transform as tf
+
+    t = problem.transform
+    if t is None or tf.upper3(t.view) == tf.upper3(tf.identity()):
+        return None
+    inverse = tf.transpose(tf.normal_matrix(t.view))  # (V₃ₓ₃⁻¹)ᵀ transposed: V₃ₓ₃⁻¹
+    eye = tuple(-x for x in tf.apply_vector(inverse, tuple(row[3] for row in t.view[:3])))
+    P = tf.apply_point(t.model, t.P)
+    return replace(problem, P=P, N=tf.apply_vector(tf.normal_matrix(t.model), t.N),
+                   V=tf.sub(eye, P), eye=eye, lights=t.lights, transform=None)
+
+
 def asked(mode: str) -> Transform:
     """The problem, where its triangle's answer is ``mode``'s (None elsewhere)."""
 
@@ -282,6 +298,14 @@ def pipeline_mistakes() -> list[Mistake]:
             "scale that tilts it off the surface's perpendicular: normals take the normal "
             "matrix (M₃ₓ₃⁻¹)ᵀ.",
             transform=normal_by_model_view,
+        ),
+        Mistake(
+            "world_space",
+            "The vectors were taken in world space (P by the model matrix, N by its normal "
+            "matrix, V toward the camera's world position): this problem's steps are in eye "
+            "space, after the view V·M_model, which turns every vector. Under a rigid view the "
+            "colour is the same; the vectors are not.",
+            transform=in_world_space,
         ),
         Mistake(
             "normal_not_renormalised",
