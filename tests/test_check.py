@@ -633,3 +633,156 @@ def test_phong_for_gouraud_is_named_where_gouraud_is_asked(tmp_path):
     right = ",".join(str(round(float(x), 4)) for x in modes["gouraud"][1])
     assert run("check", path, "--answer", right).exit_code == 0
     assert "phong_for_gouraud" in mistakes_named(path, "--answer", "1,0.8,0.8")
+
+
+# Which steps a triangle's check compares: the points of the mode asked ----------------------------
+def mode_asked(tmp_path, name, mode):
+    """The bundled triangle ``name`` with ``mode`` asked and no [expected]: (path, mapping)."""
+    text = Path(f"problems/{name}.toml").read_text(encoding="utf-8").split("[expected]")[0]
+    text = text.replace('shading = "all"\n', "").replace(
+        "at = [0.25, 0.25, 0.5]", f'at = [0.25, 0.25, 0.5]\nshading = "{mode}"')
+    path = scene(tmp_path, f"{name}-{mode}", text)
+    return path, oracle.read_mapping(path)
+
+
+def lit_at(data, P, N):
+    """The oracle's every value at the point P with normal N (V toward the file's eye)."""
+    eye = oracle.vector(data["geometry"]["eye"])
+    return oracle.shade(oracle.from_mapping(data, N=N, P=P, V=oracle.sub(eye, P)))
+
+
+def vertex_of(data, k):
+    tri = data["triangle"]
+    return lit_at(data, oracle.vector(tri["positions"][k]), oracle.vector(tri["normals"][k]))
+
+
+def text_of(values) -> str:
+    return ",".join(f"{float(x):.9f}" for x in (values if isinstance(values, list | tuple)
+                                                 else [values]))
+
+
+def point_flags(values) -> list[str]:
+    """Every step of one point as check's flags, the oracle's values to 9 decimals."""
+    light = values.lights[0]
+    out = ["--N-hat", text_of(values.N_hat), "--V-hat", text_of(values.V_hat), "--ambient",
+           text_of(values.ambient), "--L-hat", text_of(light.L_hat), "--N-dot-L",
+           text_of(light.N_dot_L), "--diffuse", text_of(light.diffuse), "--specular",
+           text_of(light.specular), "--spec-factor", text_of(light.spec_factor)]
+    if "R_hat" in light:
+        out += ["--R-hat", text_of(light.R_hat), "--R-dot-V", text_of(light.R_dot_V)]
+    return out
+
+
+def answers_of(result) -> dict:
+    assert result.exit_code in (0, 1), result.output
+    return {a["key"]: a for a in json.loads(result.stdout)["answers"]}
+
+
+@pytest.mark.parametrize("name", ["t01-gouraud-misses-highlight", "t02-flat-black-phong-lit"])
+@pytest.mark.parametrize("k", [0, 1, 2])
+def test_a_gouraud_answers_steps_are_its_vertexs(tmp_path, name, k):
+    """Gouraud shading lights each vertex and interpolates: vertex k's N̂, V̂, L̂, N̂·L̂, …, its
+    unclamped colour, and the interpolated colour, each the oracle's (t01's ambient is 0.1 at
+    every vertex: it was shown as [0, 0, 0], and R̂·V̂ said the problem had no light 1)."""
+    path, data = mode_asked(tmp_path, name, "gouraud")
+    v = vertex_of(data, k)
+    g = oracle.triangle_modes(data)["gouraud"][0]
+    result = run("check", path, "--vertex", k, *point_flags(v), "--vertex-colour",
+                 text_of(v.I_unclamped), "--answer", text_of(g), "--unclamped",
+                 "--tolerance", "1e-7", "--format", "json")
+    assert result.exit_code == 0, result.output
+    got = answers_of(result)
+    assert got["ambient"]["right_value"] == pytest.approx([float(x) for x in v.ambient],
+                                                          abs=1e-12)
+    assert got["vertex_I"]["right_value"] == pytest.approx([float(x) for x in v.I_unclamped],
+                                                           abs=1e-12)
+    assert got["N_dot_L"]["right_value"] == pytest.approx([float(v.lights[0].N_dot_L)],
+                                                          abs=1e-12)
+
+
+def test_without_its_vertex_a_gouraud_step_is_not_checked_nor_blamed(tmp_path):
+    """t01, Gouraud asked: N̂ and R̂·V̂ given without --vertex are neither right nor wrong (the
+    oracle's interpolated colour is right: exit 0; N̂ was the first wrong step); a wrong colour
+    is the first wrong step, not them; nothing but unchecked steps is refused in one line."""
+    path, data = mode_asked(tmp_path, "t01-gouraud-misses-highlight", "gouraud")
+    right = text_of(oracle.triangle_modes(data)["gouraud"][1])
+    steps = ("--N-hat", "0,0,1", "--R-dot-V", "0.5", "--ambient", "0.1")
+    result = run("check", path, *steps, "--answer", right, "--format", "json")
+    assert result.exit_code == 0, result.output
+    got = answers_of(result)
+    for key in ("N_hat", "R_dot_V", "ambient"):
+        assert got[key]["right_value"] is None  # the ambient was shown as [0, 0, 0]
+        assert got[key]["not_checked"].startswith("Gouraud shading computes")
+        assert got[key]["not_checked"].endswith("(--vertex 0, 1 or 2)")  # not "no light 1"
+    assert got["I"]["ok"] and json.loads(result.stdout)["right"]
+    wrong = run("check", path, *steps, "--answer", "0.2", "--format", "json")
+    assert wrong.exit_code == 1
+    assert json.loads(wrong.stdout)["first_wrong_step"] == "I"
+    line = refused(run("check", path, "--R-dot-V", "0.5"), "none of the values given can be "
+                   "checked here")
+    assert "--vertex 0, 1 or 2" in line and "--answer" in line
+
+
+def test_a_mistake_of_a_gouraud_answer_is_made_at_its_three_vertices(tmp_path):
+    """t01, Gouraud asked, n left out at each vertex: I = Σ wₖ(I_a·k_a + diffuseₖ +
+    I_L·k_s·max(0, R̂·V̂ₖ)) (the oracle's vertex values). At the Phong point R̂·V̂ = 1, where
+    leaving n out changes nothing: the catalogue evaluated there never named it."""
+    path, data = mode_asked(tmp_path, "t01-gouraud-misses-highlight", "gouraud")
+    w = [oracle.exact(x) for x in data["triangle"]["at"]]
+    k_s = [oracle.exact(x) for x in data["material"]["k_s"]]
+    total = [0, 0, 0]
+    for k in range(3):
+        v = vertex_of(data, k)
+        rv = max(0, v.lights[0].R_dot_V)
+        for c in range(3):  # I_L = 1
+            total[c] += w[k] * (v.ambient[c] + v.lights[0].diffuse[c] + k_s[c] * rv)
+    assert "exponent_dropped" in mistakes_named(path, "--answer", text_of(total), "--unclamped",
+                                                "--tolerance", "1e-6")
+    right = oracle.triangle_modes(data)["gouraud"][0]
+    assert max(abs(a - b) for a, b in zip(total, right, strict=True)) > 0.1
+
+
+def test_a_flat_answers_steps_are_the_centroids_with_the_face_normal(tmp_path):
+    """t02, flat asked: N̂ = (0, 0, 1) (the face normal), L̂ and N̂·L̂ = −1/√101 at the centroid,
+    the oracle's; max(0, ·) dropped there gives 0.8·(−1/√101) and is named (at the Phong
+    point N̂·L̂ > 0, where dropping it changes nothing)."""
+    path, data = mode_asked(tmp_path, "t02-flat-black-phong-lit", "flat")
+    third = [Fraction(1, 3)] * 3
+    ps = [oracle.vector(p) for p in data["triangle"]["positions"]]
+    centroid = tuple(sum(t * p[c] for t, p in zip(third, ps, strict=True)) for c in range(3))
+    v = lit_at(data, centroid, (0, 0, 16))
+    result = run("check", path, *point_flags(v), "--answer", text_of(v.I), "--tolerance",
+                 "1e-7", "--format", "json")
+    assert result.exit_code == 0, result.output
+    assert answers_of(result)["N_hat"]["right_value"] == [0, 0, 1]
+    assert float(v.lights[0].N_dot_L) == pytest.approx(-1 / 101 ** 0.5, abs=1e-15)
+    dropped = 0.8 * float(v.lights[0].N_dot_L)
+    assert "no_max0" in mistakes_named(path, "--answer", text_of([dropped, dropped, dropped]),
+                                       "--unclamped", "--tolerance", "1e-6")
+
+
+def test_a_vertex_is_refused_where_the_answer_has_no_vertex_steps(tmp_path):
+    path, _ = mode_asked(tmp_path, "t02-flat-black-phong-lit", "flat")
+    refused(run("check", path, "--vertex", "1", "--N-hat", "0,0,1"), "flat shading's")
+    refused(run("check", "problems/t01-gouraud-misses-highlight.toml", "--vertex", "0",
+                "--N-hat", "0,0,1"), "Phong shading's")
+    refused(run("check", POINT_P, "--vertex", "0", "--answer", "1,1,0"), "has no [triangle]")
+    path, _ = mode_asked(tmp_path, "t01-gouraud-misses-highlight", "gouraud")
+    refused(run("check", path, "--vertex", "3", "--N-hat", "0,0,1"), "vertices are 0, 1 and 2")
+
+
+def test_eye_space_steps_and_world_space_vectors_of_a_transform_problem():
+    """e02 (point P seen by a camera at (11, 2, 3)): its steps are in eye space, the oracle's
+    N̂ = (M₃ₓ₃⁻¹)ᵀN normalized; the world-space N̂ = N/‖N‖ and L̂ are named world_space."""
+    path = "problems/e02-point-p-from-camera.toml"
+    data = oracle.read_mapping(path)
+    truth = oracle.eye_space(data)
+    N_eye = oracle.unit(truth.N)
+    result = run("check", path, "--N-hat", text_of(N_eye), "--answer", "1,1,0", "--format",
+                 "json")
+    assert result.exit_code == 0, result.output
+    N_world = oracle.unit(oracle.vector(data["geometry"]["N"]))  # the model is a translation
+    L_world = oracle.unit(oracle.vector(data["lights"][0]["L"]))
+    assert max(abs(a - b) for a, b in zip(N_world, N_eye, strict=True)) > 1
+    assert "world_space" in mistakes_named(path, "--N-hat", text_of(N_world), "--L-hat",
+                                           text_of(L_world))

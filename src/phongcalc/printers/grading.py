@@ -210,6 +210,7 @@ def report_object(report, id: str | None = None) -> dict:
                     "right_value": None if v.right is None else list(v.right),
                     "ok": v.ok,
                     "tolerance": v.given.tolerance,
+                    **({"not_checked": v.why_missing} if v.right is None else {}),
                 }
                 for v in report.verdicts
             ],
