@@ -428,7 +428,7 @@ def test_explain_derives_a_sphere_pixel_at_its_point_and_normal():
                                       "-p", "float64"], env={"COLUMNS": "300"})
     assert result.exit_code == 0, result.output
     text = result.stdout
-    assert "Pixel (row 9, col 11) of the sphere" in text
+    assert "Pixel (row 9, col 11) of the sphere, in its 32×32 picture" in text
     mask, P, N, *_ = sphere_geometry(load_problem(S03), 32)
     k = int(np.count_nonzero(mask.ravel()[: 9 * 32 + 11]))
     shown_P = re.search(r"P = ⟨([^⟩]+)⟩", text).group(1)
@@ -436,3 +436,25 @@ def test_explain_derives_a_sphere_pixel_at_its_point_and_normal():
     shown = re.search(r"Colour on screen:\s+I = \[([^\]]+)\]", text).group(1)
     rgb = render_sphere(load_problem(S03), 32, "float64")
     assert np.allclose([float(x) for x in shown.split(",")], rgb[9, 11], rtol=0, atol=1e-12)
+
+
+def test_explain_without_a_size_counts_pixels_as_solve_names_them():
+    """solve names s04's darkest pixel at the file's [sphere] size (201); render --explain with
+    that ROW,COL and no --size derives the same pixel (it was counted at the preview's 48),
+    and the heading says the picture's size."""
+    import re
+
+    problem = load_problem(S04)
+    darkest = solve_sphere(problem, "float64").darkest
+    row, col = darkest.row, darkest.col
+    result = CliRunner().invoke(app, ["render", S04, "--explain", f"{row},{col}", "-p",
+                                      "float64"], env={"COLUMNS": "300"})
+    assert result.exit_code == 0, result.output
+    text = result.stdout
+    size = problem.sphere.size
+    assert f"Pixel (row {row}, col {col}) of the sphere, in its {size}×{size} picture" in text
+    shown_P = re.search(r"P = ⟨([^⟩]+)⟩", text).group(1)
+    assert [float(x) for x in shown_P.split(",")] == list(darkest.P)
+    sized = CliRunner().invoke(app, ["render", S04, "--size", "48", "--explain", "20,24"],
+                               env={"COLUMNS": "300"})
+    assert "of the sphere, in its 48×48 picture" in sized.stdout

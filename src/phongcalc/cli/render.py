@@ -118,7 +118,8 @@ def render(
             "--explain",
             metavar="ROW,COL",
             help="Print the derivation of the pixel at ROW,COL (row 0 at the top): its point, "
-            "its normal, its shading.",
+            "its normal, its shading. Pixels are counted at --size; without it, at the file's "
+            "[sphere] size, where solve names its darkest and brightest pixels.",
         ),
     ] = None,
     marks: Annotated[
@@ -155,6 +156,7 @@ def render(
     from phongcalc.pictures.explain import parse_pixel
     from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
+    asked_size = size
     size = size or (512 if out else 48)
     if out is not None and out.suffix.lower() != ".png":  # the file is always a PNG
         raise fail(f'--out "{out}": render writes a PNG; choose a file ending in .png.')
@@ -174,6 +176,8 @@ def render(
         if out is not None:
             outputs.plan([out])  # refused before the render, not after it
         problem = sphere_problem(file, gate_specular)
+        if explain is not None and asked_size is None:  # solve's pixels: the [sphere] size
+            size = problem.sphere.size
         pixel = None if explain is None else explain_flag(explain, parse_pixel, explain, size)
         with working(f"rendering {file} at {size}×{size}"):
             panels, modes, view, subject = pictures(problem, mesh, tessellate, shading, size,
@@ -256,6 +260,7 @@ def explanations(problem, view, modes, subject: str, size: int, pixel, precision
     row, col = pixel
     if view is None:
         return [explain_sphere_pixel(problem, size, row, col, precision)]
+    subject += f", in its {size}×{size} picture"
     return [explain_mesh_pixel(view, m, row, col, precision, subject) for m in modes]
 
 

@@ -86,7 +86,8 @@ def explain_sphere_pixel(problem: Problem, size: int, row: int, col: int, precis
     k = int(np.count_nonzero(mask.ravel()[: row * size + col]))
     point = point_problem(problem, P[k], N[k], f"at pixel (row {row}, col {col})")
     derivation = point_derivation(point, precision)
-    return PixelExplanation(row, col, "sphere", "the sphere", None, None, floats(P[k]),
+    return PixelExplanation(row, col, "sphere", f"the sphere, in its {size}×{size} picture",
+                            None, None, floats(P[k]),
                             floats(N[k]), (("the pixel's point", derivation),))
 
 
