@@ -786,3 +786,23 @@ def test_eye_space_steps_and_world_space_vectors_of_a_transform_problem():
     assert max(abs(a - b) for a, b in zip(N_world, N_eye, strict=True)) > 1
     assert "world_space" in mistakes_named(path, "--N-hat", text_of(N_world), "--L-hat",
                                            text_of(L_world))
+
+
+def test_a_class_of_a_gouraud_triangle_is_graded_on_what_can_be_checked(tmp_path):
+    """A class's N̂·L̂ column on a Gouraud triangle (no vertex named) is not checked: the row
+    with the oracle's colour is right, and the table shows that colour as the answer, not the
+    unchecked N̂·L̂ (it showed the last step, 0.3, with no right value)."""
+    path, data = mode_asked(tmp_path, "t01-gouraud-misses-highlight", "gouraud")
+    right = text_of(oracle.triangle_modes(data)["gouraud"][1])
+    answers = tmp_path / "class.csv"
+    answers.write_text(f'id,answer,N_dot_L\ns1,"{right}",0.3\ns2,0.2,0.3\n', encoding="utf-8")
+    out = tmp_path / "report.json"
+    result = runner.invoke(app, ["check", str(path), "--answers", str(answers), "--out",
+                                 str(out)], env={"COLUMNS": "200"})
+    assert result.exit_code == 1, result.output
+    [s1] = [line for line in result.stdout.splitlines() if "s1" in line]
+    assert right[:6] in s1 and "✓" in s1 and "0.3 " not in s1
+    report = json.loads(out.read_text(encoding="utf-8"))
+    rows = {r["id"]: r for r in report["results"]}
+    assert rows["s1"]["right"] and not rows["s2"]["right"]
+    assert rows["s2"]["first_wrong_step"] == "I"

@@ -74,6 +74,13 @@ class Report:
         return bool(checked) and all(v.ok for v in checked)
 
     @cached_property
+    def answer(self) -> Verdict:
+        """The verdict a class's table shows as the answer: the last step checked (the final
+        colour where it is given), not a step that cannot be checked."""
+        checked = [v for v in self.verdicts if v.right is not None]
+        return (checked or list(self.verdicts))[-1]
+
+    @cached_property
     def first_wrong(self) -> Verdict | None:
         """The earliest wrong step checked; a step that cannot be checked only where no step
         is (then nothing is right or wrong)."""

@@ -96,7 +96,7 @@ def class_rows(record, width: int | None = None) -> list:
         if hasattr(e, "report"):
             shown = memo.get(id(e.report))
             if shown is None:
-                final = e.report.verdicts[-1]
+                final = e.report.answer  # the last step checked
                 first = e.report.first_wrong
                 ids = [m.name for m in e.report.mistakes]
                 longest = max([longest, *map(len, ids)])
@@ -286,7 +286,7 @@ def batch_csv(graded, errors) -> str:
     for g in graded:
         tail = memo.get(id(g.report))
         if tail is None:
-            final = g.report.verdicts[-1]
+            final = g.report.answer
             first = g.report.first_wrong
             tail = memo[id(g.report)] = [
                 "yes" if g.report.ok else "no",
