@@ -289,8 +289,9 @@ def test_the_darkest_pixel_stands_for_its_ties_on_the_main_sphere():
         assert answer.brightest.ties <= 2  # the highlight's peak: one pixel, or two by symmetry
 
 
-@pytest.mark.parametrize("size", [201, 64, 33])
-def test_mirror_image_pixels_of_a_symmetric_sphere_all_tie(size):
+@pytest.mark.parametrize("size, precision", [(201, "float64"), (64, "float64"),
+                                             (33, "float64"), (201, "float32")])
+def test_mirror_image_pixels_of_a_symmetric_sphere_all_tie(size, precision):
     """s04 (orthographic, the light along the view, a unit sphere at the origin) is symmetric
     under x ↔ −x, y ↔ −y and x ↔ y, and its brightness falls with the pixel centre's distance
     from the axis: exactly, the darkest pixels are those of largest a² + b² (a = 2·col + 1 −
@@ -298,7 +299,7 @@ def test_mirror_image_pixels_of_a_symmetric_sphere_all_tie(size):
     smallest. Each is a set of mirror images, and every one of them ties (float noise at the
     rim reaches 200·ε, past a fixed threshold of 4·ε: only 2 of them tied)."""
     problem = replace(load_problem(S04), sphere=replace(load_problem(S04).sphere, size=size))
-    answer = solve_sphere(problem, "float64")
+    answer = solve_sphere(problem, precision)
     rows, cols = np.mgrid[0:size, 0:size]
     r2 = (2 * cols + 1 - size) ** 2 + (2 * rows + 1 - size) ** 2
     inside = r2 < size * size

@@ -135,14 +135,16 @@ def point_problem(problem: Problem, P, N, where: str) -> Problem:
                    **(POINT | {"occluders": problem.occluders}), expected=None)  # a shadow's why
 
 
-def score_noise(problem: Problem, N, V, eps: float):
+def score_noise(problem: Problem, N, V, eps: float = 2.0**-52):
     """A bound on each pixel's brightness error from its geometry alone (one per pixel).
 
     Where a pixel's ray meets the sphere at the angle θ to the normal, the rounding of the ray
     and of the intersection moves N̂ by about ε/cos θ (near the rim z = √(1 − x² − y²) takes
     the rounding of 1 − x² − y², so two mirror-image pixels differ by up to 200·ε at s04's
     rim); the brightness changes by at most G = Σ lights Σ channels I_L·(k_d + 2n·k_s) per unit
-    change of N̂. The bound is 4·G·ε/cos θ (cos θ at least √ε: a grazing ray)."""
+    change of N̂. The bound is 4·G·ε/cos θ (cos θ at least √ε: a grazing ray), ε float64's:
+    the geometry is float64's in every precision (a shading's own rounding is the 4·ε of
+    :func:`representative`)."""
     N, V = np.asarray(N, dtype=np.float64), np.asarray(V, dtype=np.float64)
     cos = np.abs(np.sum(N * V, axis=-1)) / (
         np.linalg.norm(N, axis=-1) * np.linalg.norm(V, axis=-1))
@@ -235,7 +237,7 @@ def representative_of(mask, P, shading, problem: Problem, darkest: bool):
     I_unclamped = np.asarray(shading.I_unclamped)
     eps = float(np.finfo(I_unclamped.dtype).eps) if I_unclamped.dtype.kind == "f" else 2.0**-52
     score = I_unclamped.astype(np.float64).sum(axis=-1)
-    noise = score_noise(problem, shading.N_hat, shading.V_hat, eps)
+    noise = score_noise(problem, shading.N_hat, shading.V_hat)
     k, ties = representative(score, mask, P, problem.sphere, darkest, eps, noise)
     return k, mask, P, shading, ties
 

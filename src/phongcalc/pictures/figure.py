@@ -61,7 +61,7 @@ def sphere_marks(problem: Problem, size: int, precision: str) -> list[Mark]:
     if precision == "float16":
         eps = float(np.finfo(np.float16).eps)
     score = I_unclamped.sum(axis=-1)
-    noise = score_noise(problem, N, V, eps)
+    noise = score_noise(problem, N, V)
     rows, cols = np.nonzero(mask)
     marks = []
     for name in ("darkest", "brightest"):
