@@ -806,3 +806,35 @@ def test_a_class_of_a_gouraud_triangle_is_graded_on_what_can_be_checked(tmp_path
     rows = {r["id"]: r for r in report["results"]}
     assert rows["s1"]["right"] and not rows["s2"]["right"]
     assert rows["s2"]["first_wrong_step"] == "I"
+
+
+def test_a_phong_answers_steps_are_the_interpolated_points():
+    """t01 asks for every mode, so its answer is Phong shading's: the steps at P = Σ wᵢpᵢ with
+    N = Σ wᵢnᵢ renormalized, each the oracle's (R̂·V̂ = 1 there: the full highlight)."""
+    path = "problems/t01-gouraud-misses-highlight.toml"
+    data = oracle.read_mapping(path)
+    tri = data["triangle"]
+    w = [oracle.exact(x) for x in tri["at"]]
+    P, N = ([sum(wi * oracle.vector(v)[c] for wi, v in zip(w, tri[key], strict=True))
+             for c in range(3)] for key in ("positions", "normals"))
+    v = lit_at(data, P, N)
+    assert float(v.lights[0].R_dot_V) == pytest.approx(1, abs=1e-15)
+    result = run("check", path, *point_flags(v), "--answer", text_of(v.I), "--tolerance",
+                 "1e-7", "--format", "json")
+    assert result.exit_code == 0, result.output
+    assert answers_of(result)["N_hat"]["right_value"] == [0, 0, 1]
+
+
+@pytest.mark.parametrize("name", ["e01-scaled-sphere-normal-matrix", "e02-point-p-from-camera"])
+def test_a_transform_problems_steps_are_in_eye_space(name):
+    """Each step of e01 (a stretched sphere: N̂ after the normal matrix, (1, 2, 1)/√6) and of
+    e02 (point P seen from (11, 2, 3)) is the oracle's in eye space (its own inverse, by
+    Gauss–Jordan)."""
+    path = f"problems/{name}.toml"
+    truth = oracle.eye_space(oracle.read_mapping(path))
+    v = oracle.shade(truth.scene)
+    result = run("check", path, *point_flags(v), "--answer", text_of(v.I), "--tolerance",
+                 "1e-7", "--format", "json")
+    assert result.exit_code == 0, result.output
+    got = answers_of(result)["N_hat"]["right_value"]
+    assert got == pytest.approx([float(x) for x in oracle.unit(truth.N)], abs=1e-15)
