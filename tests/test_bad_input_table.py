@@ -151,6 +151,12 @@ TABLE = [
       for old, new, what in [("n = 50", "n = 1e400", '"n"'), ("n = 50", "n = 1e308", '"n"'),
                              ("k_d = [0.6, 0.6, 0]", "k_d = [1e39, 1, 1]", '"k_d"')]
       for command, extra in [("shader", ()), ("demo", ("--out", Tmp("demo")))]],
+    # In view coordinates, the eye at the origin, a light at 3e38 seen from −3e38 is at 6e38.
+    Case("shader light beyond float32 from the eye", ("shader", Edit(POINT_P, (
+        ("V = [0, 0, 10]", "P = [0, 0, 0]\neye = [-3e38, 0, 1]"),
+        ("L = [-10, 0, 0]", "position = [3e38, 0, 1]")))),
+         ('{0}: [[lights]][0] "position" is beyond a shader\'s 32-bit float (largest 3.4e38) in '
+          "view coordinates",)),
     *[Case(f"{command} sphere {new}", (command, edit(old, new, SPHERE, "s.toml"), *extra),
            (piece,))
       for old, new, piece in [

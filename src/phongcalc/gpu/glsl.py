@@ -249,11 +249,12 @@ def shader_program(
         vertex, fragment = gouraud_vertex(title, lighting), FRAGMENT_GOURAUD.format(title=title)
     else:
         vertex, fragment = VERTEX_PHONG.format(title=title), phong_fragment(title, lighting)
-    from phongcalc.gpu.view import shader_view, view_matrix, view_uniforms
+    from phongcalc.gpu.view import check_fits, shader_view, view_matrix, view_uniforms
 
     R, E = view if view is not None else shader_view(problem)
-    return ShaderProgram(vertex, fragment, view_uniforms(lighting.uniforms, R, E), shading,
-                         view_matrix(R, E))
+    moved = view_uniforms(lighting.uniforms, R, E)
+    check_fits(lighting.uniforms, moved, float(FLOAT32_MAX), problem.path)
+    return ShaderProgram(vertex, fragment, moved, shading, view_matrix(R, E))
 
 
 @dataclass(frozen=True)

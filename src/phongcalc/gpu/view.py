@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from phongcalc.errors import PhongError
 from phongcalc.problem import Problem
 
 IDENTITY = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
@@ -89,3 +90,17 @@ def view_matrix(R, E) -> list[list[float]]:
     t = turned(R, E)
     rows = [[float(x) + 0.0 for x in R[r]] + [-t[r] + 0.0] for r in range(3)]
     return rows + [[0.0, 0.0, 0.0, 1.0]]
+
+
+def check_fits(uniforms: dict, moved: dict, limit: float, path: str) -> None:
+    """A uniform the view moved past a shader's 32-bit float (``limit``) is refused: the GPU
+    would light with inf (a light at 3e38 seen from an eye at −3e38 is at 6e38 from it)."""
+    keys = {"light_position": "position", "L": "L", "spot_direction": "spot_direction"}
+    for name, value in moved.items():
+        if value != uniforms[name] and any(abs(x) > limit for x in value):
+            stem = name.rstrip("0123456789")
+            place = f'[[lights]][{int(name[len(stem):]) - 1}] "{keys[stem]}"'
+            raise PhongError(
+                f"{path}: {place} is beyond a shader's 32-bit float (largest 3.4e38) in view "
+                "coordinates, the eye at the origin; move the eye or the light nearer the scene."
+            )
