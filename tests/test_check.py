@@ -715,6 +715,12 @@ def test_without_its_vertex_a_gouraud_step_is_not_checked_nor_blamed(tmp_path):
         assert got[key]["not_checked"].startswith("Gouraud shading computes")
         assert got[key]["not_checked"].endswith("(--vertex 0, 1 or 2)")  # not "no light 1"
     assert got["I"]["ok"] and json.loads(result.stdout)["right"]
+    colour = answers_of(run("check", path, "--vertex-colour", "0.3", "--answer", right,
+                            "--format", "json"))["vertex_I"]
+    assert colour["right_value"] is None and "(--vertex 0, 1 or 2)" in colour["not_checked"]
+    plain = answers_of(run("check", POINT_P, "--vertex-colour", "0.3", "--answer", "1,1,0",
+                           "--format", "json"))["vertex_I"]
+    assert plain["not_checked"].startswith("only Gouraud shading lights the vertices")
     wrong = run("check", path, *steps, "--answer", "0.2", "--format", "json")
     assert wrong.exit_code == 1
     assert json.loads(wrong.stdout)["first_wrong_step"] == "I"

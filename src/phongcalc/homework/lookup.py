@@ -141,13 +141,20 @@ def unchecked_steps(problem: Problem, vertex: int | None, vertex_place: str = "v
     steps belong to a vertex, so without the vertex named only the answer is checked."""
     from phongcalc.model.triangle import checked_mode
 
-    if problem.triangle is None or checked_mode(problem) != "gouraud" or vertex is not None:
+    gouraud = problem.triangle is not None and checked_mode(problem) == "gouraud"
+    if not gouraud:  # a vertex's colour is Gouraud's alone
+        return {"vertex_I": "only Gouraud shading lights the vertices and interpolates their "
+                            "colours; this answer has no vertex colour"}
+    if vertex is not None:
         return {}
-    return {
+    out = {
         key: f"Gouraud shading computes {SYMBOLS[key]} at each vertex; give the vertex your "
              f"steps are for ({vertex_place} 0, 1 or 2)"
         for key in KINDS if key not in ANSWER_KEYS
     }
+    out["vertex_I"] = (f"a vertex's colour is one vertex's; give the vertex it is for "
+                       f"({vertex_place} 0, 1 or 2)")
+    return out
 
 
 class Steps:
