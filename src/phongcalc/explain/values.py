@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from contextlib import nullcontext
 from dataclasses import dataclass, replace
+from decimal import ROUND_CEILING
 from fractions import Fraction
 from functools import lru_cache
 from math import isqrt
@@ -29,6 +30,7 @@ from phongcalc.printers.numbers import (
     decimal_digits,
     exact_decimal,
     exact_text,
+    float64_text,
     float_text,
     fraction_text,
     given_float,
@@ -86,8 +88,33 @@ class Formatter:
         self.reference = reference
         self.dtype = getattr(self.ar, "dtype", None)
         self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
+        # The float64 point path (Python floats): its values take float64_value.
+        self.float64_point = hasattr(self.ar, "texts")
+        # A derivation shows the same givens (k_d, k_s, n, a light's I_L) at every light:
+        # each made once, by identity (the object kept, so its id is not reused) ...
+        self.givens: dict[int, tuple] = {}
+        # ... and each number of them, and each root, by its integers (a cheap hash).
+        self.parts: dict[tuple[int, int], tuple] = {}
+        self.roots: dict[tuple[int, int], Value] = {}
+
+    def float64_value(self, x, kind: str, ref) -> Value:
+        """:meth:`value` on the float64 point path: Python floats, shown as their shortest
+        decimals, each error against a reference (decimal, as a rule) by :func:`shown_error`."""
+        if kind == "scalar":
+            dec = float(x)
+            texts = [float64_text(dec)]
+            refs = None if ref is None else [ref]
+        else:
+            dec = tuple(float(c) for c in x)
+            texts = [float64_text(c) for c in dec]
+            refs = None if ref is None else list(ref)
+        error = None if refs is None else shown_error(texts, refs, self.ref_digits)
+        return Value(dec, join(texts, kind), join([latex_number(t) for t in texts], kind, True),
+                     None, None, error, kind)
 
     def value(self, x, kind: str, ref=None) -> Value:
+        if self.float64_point:
+            return self.float64_value(x, kind, ref)
         decimal = plain_floats(self.ar, x)
         error = None  # |value − reference|, for approximate precisions with a reference
         rounded = False
@@ -163,31 +190,57 @@ class Formatter:
         return replace(value, text=text, latex=latex_number(text), error=error)
 
     def given(self, q, kind: str) -> Value:
-        """A number of the problem itself (a fraction, or a triple of them), as given."""
-        parts = list(q) if kind != "scalar" else [q]
-        texts = [ratio_text(p) if self.small_ratio(p) else fraction_text(p) for p in parts]
-        code = tuple(ratio_text(p) for p in parts)
-        dec = tuple(given_float(p) for p in parts) if kind != "scalar" else given_float(q)
+        """A number of the problem itself (a fraction, or a triple of them), as given: made
+        once for each object (a frozen Value, shared by the steps that show it)."""
+        seen = self.givens.get(id(q))
+        if seen is not None and seen[0] is q and seen[1] == kind:
+            return seen[2]
+        value = self.given_value(q, kind)
+        self.givens[id(q)] = (q, kind, value)
+        return value
+
+    def given_value(self, q, kind: str) -> Value:
+        """:meth:`given`, computed."""
+        parts = [self.given_part(p) for p in q] if kind != "scalar" else [self.given_part(q)]
+        texts = [part[0] for part in parts]
         text = join(texts, kind)
+        latex = join([part[1] for part in parts], kind, latex=True)
         exact = text if self.ar.exact else None
         beside = (
-            beside_join([beside_exact(p, None) for p in parts], kind) if exact else (None, None)
+            beside_join([part[5] for part in parts], kind) if exact else (None, None)
         )
         return Value(
-            dec,
+            tuple(part[3] for part in parts) if kind != "scalar" else parts[0][3],
             text,
-            join([latex_number(t) for t in texts], kind, latex=True),
+            latex,
             exact,
-            join([latex_number(t) for t in texts], kind, latex=True) if exact else None,
+            latex if exact else None,
             kind=kind,
-            exact_code=code[0] if kind == "scalar" else code,
+            exact_code=parts[0][2] if kind == "scalar" else tuple(part[2] for part in parts),
             # A float64 value given to a float64 derivation (a pixel's point and normal) is
             # shown as every float64 value: its shortest decimal that reads back as it.
-            rounded=not all(shows_exactly(p) or self.small_ratio(p)
-                            or (self.ar.name == "float64" and is_float64(p)) for p in parts),
+            rounded=not all(part[4] for part in parts),
             beside=beside[0],
             beside_latex=beside[1],
         )
+
+    def given_part(self, p) -> tuple:
+        """(text, LaTeX, code, float64, shown as is, the decimal beside it in an exact
+        derivation) of one given number, made once for each value."""
+        key = (p.numerator, p.denominator)
+        part = self.parts.get(key)
+        if part is None:
+            small = self.small_ratio(p)
+            text = ratio_text(p) if small else fraction_text(p)
+            part = self.parts[key] = (
+                text,
+                latex_number(text),
+                ratio_text(p),
+                given_float(p),
+                shows_exactly(p) or small or (self.ar.name == "float64" and is_float64(p)),
+                beside_exact(p, None) if self.ar.exact else None,
+            )
+        return part
 
     def small_ratio(self, q: Fraction) -> bool:
         """Whether an exact derivation shows q as p/q: a short ratio with no short decimal
@@ -196,8 +249,15 @@ class Formatter:
                 and abs(q.numerator) < 10**12)
 
     def root(self, q: Fraction) -> Value:
-        """√q, a length given by the problem: ‖N‖ = √(N·N)."""
+        """√q, a length given by the problem: ‖N‖ = √(N·N) (made once for each q)."""
         num, den = q.numerator, q.denominator
+        value = self.roots.get((num, den))
+        if value is None:
+            value = self.roots[num, den] = self.root_value(q, num, den)
+        return value
+
+    def root_value(self, q: Fraction, num: int, den: int) -> Value:
+        """:meth:`root`, computed."""
         square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
         inside = None if square or shows_exactly(q) else exact_decimal(q, ROOT_DIGITS)
         if square or shows_exactly(q):  # q shows exactly: √q as such
@@ -349,10 +409,13 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
     >>> shown_error(["0.120000005"], [Fraction(3, 25)]), shown_error(["0.8"], [Fraction(4, 5)])
     (5e-09, 0.0)
     """
-    from decimal import localcontext
+    from decimal import Decimal, localcontext
 
     digits = ref_digits or 30
-    ctx, decimal_context = number_context(refs, min(max(60, digits + 20), 3000))
+    dps = min(max(60, digits + 20), 3000)
+    if all(type(r) is Decimal for r in refs) and not any(" " in t for t in texts):
+        return decimal_shown_error(texts, refs, dps, digits)
+    ctx, decimal_context = number_context(refs, dps)
     with localcontext(decimal_context) if decimal_context else nullcontext():
         relative = ctx.mpf(10) ** -max(0, digits - 10)
         worst = ctx.mpf(0)
@@ -363,6 +426,37 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
             if distance > err:  # rounded up above the reference's resolution, not for it
                 worst = max(worst, distance - err)
         return round_up(ctx, worst)
+
+
+def decimal_shown_error(texts: list[str], refs, dps: int, digits: int) -> float:
+    """:func:`shown_error` of plain decimals (no ``k − δ``) against Decimal references (the
+    float64 point's): the same operations in the same decimal context, each its method (no
+    thread context entered, no conversion through text), so the same error to the last digit."""
+    context, relative = decimal_setting(dps, max(0, digits - 10))
+    worst = None
+    for text, r in zip(texts, refs, strict=True):
+        v = context.create_decimal(r)
+        err = context.multiply(context.abs(v), relative)
+        distance = context.abs(context.subtract(context.create_decimal(text), v))
+        if distance > err:
+            miss = context.subtract(distance, err)
+            if worst is None or miss > worst:
+                worst = miss
+    if worst is None or worst <= 0:
+        return 0.0
+    # round_up: 2 significant digits, up (scaling by a power of ten is exact)
+    e = worst.adjusted() - 1
+    m = worst.scaleb(-e, context).to_integral_value(ROUND_CEILING, context)
+    up = float(m.scaleb(e, context))
+    return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
+
+
+@lru_cache(maxsize=64)
+def decimal_setting(dps: int, places: int):
+    """(the decimal context :class:`DecimalContext` computes in at ``dps`` digits, 10^−places
+    in it): made once."""
+    context = DecimalContext(dps).context
+    return context, context.power(10, -places)
 
 
 def exact_digits(p, fast: bool) -> tuple[int, int]:

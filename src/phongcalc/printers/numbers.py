@@ -77,6 +77,8 @@ def tidy(text: str) -> str:
 def latex_number(text: str) -> str:
     """``1.5e-12`` → ``1.5 \\times 10^{-12}``, ``1 − 5e-17`` → ``1 - 5 \\times 10^{-17}``
     (ASCII minus: pdflatex has no U+2212 in math); other numbers unchanged."""
+    if "e" not in text and " " not in text:  # neither form: most values, at once
+        return text
     m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", text)
     if m:  # k − δ, a value within rounding of an integer
         sign = "-" if m.group(2) == "−" else "+"
@@ -436,14 +438,10 @@ def float64_text(x: float) -> str:
     """
     if x == 0:
         return "0"
+    if 1e-4 <= abs(x) < 1e6:  # where repr is positional too: repr, without a trailing .0
+        return short_repr(float(x))
     sign = "-" if x < 0 else ""
     digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
-    if 1e-4 <= abs(x) < 1e6:
-        if exponent <= 0:
-            return f"{sign}0.{'0' * -exponent}{digits}"
-        if len(digits) <= exponent:
-            return sign + digits + "0" * (exponent - len(digits))
-        return f"{sign}{digits[:exponent]}.{digits[exponent:]}"
     e = exponent - 1
     mantissa = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
     return f"{sign}{mantissa}e{'-' if e < 0 else '+'}{abs(e):02d}"
