@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from contextlib import nullcontext
 from dataclasses import dataclass, replace
-from decimal import ROUND_CEILING
+from decimal import ROUND_CEILING, Context, Decimal
 from fractions import Fraction
 from functools import lru_cache
 from math import isqrt
@@ -46,6 +46,8 @@ from phongcalc.printers.numbers import (
 )
 
 np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
+# The context :func:`decimal_shown_error` takes a distance to 40 digits in.
+NARROW = Context(prec=40, Emin=-(10**9), Emax=10**9)
 
 
 @dataclass(frozen=True)
@@ -409,7 +411,7 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
     >>> shown_error(["0.120000005"], [Fraction(3, 25)]), shown_error(["0.8"], [Fraction(4, 5)])
     (5e-09, 0.0)
     """
-    from decimal import Decimal, localcontext
+    from decimal import localcontext
 
     digits = ref_digits or 30
     dps = min(max(60, digits + 20), 3000)
@@ -430,9 +432,34 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
 
 def decimal_shown_error(texts: list[str], refs, dps: int, digits: int) -> float:
     """:func:`shown_error` of plain decimals (no ``k − δ``) against Decimal references (the
-    float64 point's): the same operations in the same decimal context, each its method (no
-    thread context entered, no conversion through text), so the same error to the last digit."""
-    context, relative = decimal_setting(dps, max(0, digits - 10))
+    float64 point's), to the same last digit.
+
+    Its 2 digits need the distance d = |text − reference| to far fewer digits than the
+    general rule computes with: d is taken to 40 significant digits, and where it lies so far
+    above the reference's resolution (10^−places of the largest reference), and its 2-digit
+    ceiling so far from a rounding edge, that the general rule's d (less that resolution,
+    each step rounded to ``dps`` digits) has the same ceiling, that ceiling is the answer.
+    Anywhere else (d = 0, d near the resolution, d within 10⁻⁹ of an edge) the general rule,
+    in the same operations and context as :class:`DecimalContext`'s (:func:`decimal_setting`).
+    """
+    places = max(0, digits - 10)
+    if dps - places >= 25:  # each rounding at dps digits lies far below the resolution
+        worst = top = None
+        for text, r in zip(texts, refs, strict=True):
+            d = NARROW.subtract(Decimal(text), r).copy_abs()
+            if worst is None or d > worst:
+                worst = d
+            a = r.adjusted()
+            if top is None or a > top:
+                top = a
+        if worst and worst.adjusted() >= top + 20 - places:  # the resolution moves d < 10⁻¹⁹
+            e = worst.adjusted() - 1
+            # d / 10^e in [10, 100), to 12 decimals (int() truncates): its ceiling, unless
+            # an edge lies within 10⁻⁹ of it
+            m, below = divmod(int(worst.scaleb(12 - e, NARROW)), 10**12)
+            if 10**3 < below < 10**12 - 10**3:
+                return power_of_ten_times(m + 1, e)
+    context, relative = decimal_setting(dps, places)
     worst = None
     for text, r in zip(texts, refs, strict=True):
         v = context.create_decimal(r)
@@ -447,7 +474,13 @@ def decimal_shown_error(texts: list[str], refs, dps: int, digits: int) -> float:
     # round_up: 2 significant digits, up (scaling by a power of ten is exact)
     e = worst.adjusted() - 1
     m = worst.scaleb(-e, context).to_integral_value(ROUND_CEILING, context)
-    up = float(m.scaleb(e, context))
+    return power_of_ten_times(int(m), e)
+
+
+@lru_cache(maxsize=4096)
+def power_of_ten_times(m: int, e: int) -> float:
+    """m·10^e as the nearest float64 (an error rounded up to 2 digits, m of them)."""
+    up = float(Decimal(m).scaleb(e, NARROW))
     return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
 
 
