@@ -9,12 +9,12 @@ Each function adds the steps of one part of the lecture's formula for one light 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 from phongcalc.explain.values import Arg, Value
 from phongcalc.model.engine import LightShading, Shading, spot
 from phongcalc.printers.numbers import fraction_text, g4, triple_text
 from phongcalc.printers.shown import relation
-from phongcalc.problem import dot
 
 
 @dataclass
@@ -30,11 +30,11 @@ class LightContext:
     def i(self) -> int:
         return self.rec.index
 
-    @property
+    @cached_property
     def light(self):
         return self.shading.problem.lights[self.i]
 
-    @property
+    @cached_property
     def tag(self) -> str:
         """`` (light 2)`` after each title where there is more than one light."""
         return f" (light {self.i + 1})" if len(self.shading.problem.lights) > 1 else ""
@@ -133,7 +133,7 @@ def direction_steps(c: LightContext, L_hat=None) -> Value:
         L_given = fmt.given(L, "vector")
     return c.add("L_hat", "Normalize the direction toward the light",
                  c.rec.L_hat if L_hat is None else L_hat, "vector",
-                 (Arg("L", "L", L_given), Arg("norm_L", "‖L‖", fmt.root(dot(L, L)))))
+                 (Arg("L", "L", L_given), Arg("norm_L", "‖L‖", fmt.norm(L))))
 
 
 def incidence_step(c: LightContext, L_hat: Value) -> Value:
@@ -198,7 +198,7 @@ def spotlight_steps(c: LightContext, L_hat: Value, spot_cos=None, f_spot=None) -
     spot_cos = c.add("spot_cos", "Angle from the spotlight's axis",
                      c.rec.spot_cos if spot_cos is None else spot_cos, "scalar",
                      (Arg("L_hat", "L̂", L_hat), Arg("D", "D", fmt.given(D, "vector")),
-                      Arg("norm_D", "‖D‖", fmt.root(dot(D, D)))))
+                      Arg("norm_D", "‖D‖", fmt.norm(D))))
     cutoff = light.spot_cutoff
     cos_cut = fmt.value(c.shading.arith.cos_degrees(cutoff), "scalar")
     facts = c.rec.plan.facts

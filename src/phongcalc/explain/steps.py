@@ -27,7 +27,6 @@ from phongcalc.model.engine import Shading
 from phongcalc.model.plan import CHANNELS
 from phongcalc.printers.base import Printable
 from phongcalc.printers.numbers import triple_text
-from phongcalc.problem import dot
 
 
 @dataclass(frozen=True)
@@ -181,12 +180,12 @@ def derive(shading: Shading, reference: Shading | None = None) -> Derivation:
     # Normalize N and V: N̂ = N / ‖N‖, V̂ = V / ‖V‖
     b.add("N_hat", "Normalize the surface normal", shading.N_hat, "vector", ref and ref.N_hat,
           (Arg("N", "N", fmt.given(p.N, "vector")),
-           Arg("norm_N", "‖N‖", fmt.root(dot(p.N, p.N)))))
+           Arg("norm_N", "‖N‖", fmt.norm(p.N))))
     if shading.V_hat is not None:
         b.add("V_hat", "Normalize the direction toward the eye", shading.V_hat, "vector",
               ref and ref.V_hat,
               (Arg("V", "V", fmt.given(p.V, "vector")),
-               Arg("norm_V", "‖V‖", fmt.root(dot(p.V, p.V)))))
+               Arg("norm_V", "‖V‖", fmt.norm(p.V))))
     # The ambient term: I_a·k_a
     if plan.ambient:
         b.add("ambient", "Ambient term", shading.ambient, "colour", ref and ref.ambient,

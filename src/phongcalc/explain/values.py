@@ -92,6 +92,7 @@ class Formatter:
         self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
         # The float64 point path (Python floats): its values take float64_value.
         self.float64_point = hasattr(self.ar, "texts")
+        self.digits, self.dps = error_digits(self.ref_digits)  # shown_error's, made once
         # A derivation shows the same givens (k_d, k_s, n, a light's I_L) at every light:
         # each made once, by identity (the object kept, so its id is not reused) ...
         self.givens: dict[int, tuple] = {}
@@ -110,7 +111,12 @@ class Formatter:
             dec = tuple(float(c) for c in x)
             texts = [float64_text(c) for c in dec]
             refs = None if ref is None else list(ref)
-        error = None if refs is None else shown_error(texts, refs, self.ref_digits)
+        if refs is None:
+            error = None
+        elif all(type(r) is Decimal for r in refs):  # the decimal reference: texts are plain
+            error = decimal_shown_error(texts, refs, self.dps, self.digits)
+        else:
+            error = shown_error(texts, refs, self.ref_digits)
         return Value(dec, join(texts, kind), join([latex_number(t) for t in texts], kind, True),
                      None, None, error, kind)
 
@@ -250,6 +256,10 @@ class Formatter:
         return (self.ar.exact and not shows_exactly(q) and q.denominator < 10**6
                 and abs(q.numerator) < 10**12)
 
+    def norm(self, v) -> Value:
+        """‖v‖ = √(v·v) of a vector of the problem (v·v in integers: :func:`squared_norm`)."""
+        return self.root(squared_norm(v))
+
     def root(self, q: Fraction) -> Value:
         """√q, a length given by the problem: ‖N‖ = √(N·N) (made once for each q)."""
         num, den = q.numerator, q.denominator
@@ -261,8 +271,9 @@ class Formatter:
     def root_value(self, q: Fraction, num: int, den: int) -> Value:
         """:meth:`root`, computed."""
         square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
-        inside = None if square or shows_exactly(q) else exact_decimal(q, ROOT_DIGITS)
-        if square or shows_exactly(q):  # q shows exactly: √q as such
+        shown = square or shows_exactly(q)
+        inside = None if shown else exact_decimal(q, ROOT_DIGITS)
+        if shown:  # q shows exactly: √q as such
             text, latex = root_text(q)
             rounded = False
         elif self.small_ratio(q):  # √(226/9): the ratio under the root, exactly
@@ -290,6 +301,18 @@ class Formatter:
             beside=beside[0],
             beside_latex=beside[1],
         )
+
+
+def squared_norm(v) -> Fraction:
+    """v·v of a vector of fractions (or integers), exactly, in integers: the sum of
+    (p/q)² over a common denominator (five Fraction operations cost five times as much).
+
+    >>> squared_norm((Fraction(3, 10), Fraction(-2, 5), 1))
+    Fraction(5, 4)
+    """
+    (a, b), (c, d), (e, f) = ((x.numerator, x.denominator) for x in v)
+    bb, dd, ff = b * b, d * d, f * f
+    return Fraction(a * a * dd * ff + c * c * bb * ff + e * e * bb * dd, bb * dd * ff)
 
 
 def mp_rounds(mp, text: str, x, digits: int) -> bool:
@@ -413,8 +436,7 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
     """
     from decimal import localcontext
 
-    digits = ref_digits or 30
-    dps = min(max(60, digits + 20), 3000)
+    digits, dps = error_digits(ref_digits)
     if all(type(r) is Decimal for r in refs) and not any(" " in t for t in texts):
         return decimal_shown_error(texts, refs, dps, digits)
     ctx, decimal_context = number_context(refs, dps)
@@ -428,6 +450,12 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
             if distance > err:  # rounded up above the reference's resolution, not for it
                 worst = max(worst, distance - err)
         return round_up(ctx, worst)
+
+
+def error_digits(ref_digits: int | None) -> tuple[int, int]:
+    """(the reference's working digits, the digits :func:`shown_error` computes with)."""
+    digits = ref_digits or 30
+    return digits, min(max(60, digits + 20), 3000)
 
 
 def decimal_shown_error(texts: list[str], refs, dps: int, digits: int) -> float:
