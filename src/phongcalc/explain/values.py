@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from contextlib import nullcontext
 from dataclasses import dataclass, replace
-from decimal import ROUND_CEILING, Context, Decimal
+from decimal import Context, Decimal
 from fractions import Fraction
 from functools import lru_cache
 from math import isqrt
@@ -46,8 +46,9 @@ from phongcalc.printers.numbers import (
 )
 
 np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
-# The context :func:`decimal_shown_error` takes a distance to 40 digits in.
-NARROW = Context(prec=40, Emin=-(10**9), Emax=10**9)
+# The context :func:`settled_error` takes a distance to 60 digits in.
+WIDE = Context(prec=60, Emin=-(10**9), Emax=10**9)
+LEAST = -(10**8)  # ... a distance above 10^LEAST, references of binary exponents within ±10⁸
 
 
 @dataclass(frozen=True)
@@ -113,10 +114,10 @@ class Formatter:
             refs = None if ref is None else list(ref)
         if refs is None:
             error = None
-        elif all(type(r) is Decimal for r in refs):  # the decimal reference: texts are plain
-            error = decimal_shown_error(texts, refs, self.dps, self.digits)
         else:
-            error = shown_error(texts, refs, self.ref_digits)
+            error = settled_error(texts, refs, self.dps, self.digits)
+            if error is None:
+                error = resolved_error(texts, refs, self.dps, self.digits)
         return Value(dec, join(texts, kind), join([latex_number(t) for t in texts], kind, True),
                      None, None, error, kind)
 
@@ -425,20 +426,32 @@ def mp_context(dps: int):
 
 def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
     """The largest distance of a shown decimal from its reference value, computed well beyond
-    float64 (mpmath, or decimal for plain references), rounded up to 2 significant digits
-    (docs/accuracy.md). A reference computed with ``ref_digits`` working digits counts as
-    exact to 10^−(ref_digits − 10) relative: a distance within that is no error the reference
-    can tell (0), and a distance is rounded up from the least it can be at that resolution
-    (0.120000005 vs 0.12: 5e-09).
+    the precision shown, rounded up to 2 significant digits (docs/accuracy.md). A reference
+    computed with ``ref_digits`` working digits counts as exact to 10^−(ref_digits − 10)
+    relative: a distance within that is no error the reference can tell (0), and a distance is
+    rounded up from the least it can be at that resolution (0.120000005 vs 0.12: 5e-09).
+
+    Where the distance settles its 2 digits at 60 (:func:`settled_error`, as a rule), they are
+    taken from there; elsewhere from :func:`resolved_error`, the rule itself at many digits.
 
     >>> shown_error(["0.120000005"], [Fraction(3, 25)]), shown_error(["0.8"], [Fraction(4, 5)])
     (5e-09, 0.0)
     """
+    digits, dps = error_digits(ref_digits)
+    quick = settled_error(texts, refs, dps, digits)
+    return resolved_error(texts, refs, dps, digits) if quick is None else quick
+
+
+def error_digits(ref_digits: int | None) -> tuple[int, int]:
+    """(the reference's working digits, the digits :func:`resolved_error` computes with)."""
+    digits = ref_digits or 30
+    return digits, min(max(60, digits + 20), 3000)
+
+
+def resolved_error(texts: list[str], refs, dps: int, digits: int) -> float:
+    """:func:`shown_error` at ``dps`` digits: mpmath, or decimal for plain references."""
     from decimal import localcontext
 
-    digits, dps = error_digits(ref_digits)
-    if all(type(r) is Decimal for r in refs) and not any(" " in t for t in texts):
-        return decimal_shown_error(texts, refs, dps, digits)
     ctx, decimal_context = number_context(refs, dps)
     with localcontext(decimal_context) if decimal_context else nullcontext():
         relative = ctx.mpf(10) ** -max(0, digits - 10)
@@ -452,72 +465,85 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
         return round_up(ctx, worst)
 
 
-def error_digits(ref_digits: int | None) -> tuple[int, int]:
-    """(the reference's working digits, the digits :func:`shown_error` computes with)."""
-    digits = ref_digits or 30
-    return digits, min(max(60, digits + 20), 3000)
+def settled_error(texts: list[str], refs, dps: int, digits: int) -> float | None:
+    """:func:`shown_error` of plain decimals (no ``k − δ``) against Decimal or mpmath
+    references (every float derivation's), where its 2 digits are settled without
+    :func:`resolved_error`'s many digits; None elsewhere.
 
-
-def decimal_shown_error(texts: list[str], refs, dps: int, digits: int) -> float:
-    """:func:`shown_error` of plain decimals (no ``k − δ``) against Decimal references (the
-    float64 point's), to the same last digit.
-
-    Its 2 digits need the distance d = |text − reference| to far fewer digits than the
-    general rule computes with: d is taken to 40 significant digits, and where it lies so far
-    above the reference's resolution (10^−places of the largest reference), and its 2-digit
-    ceiling so far from a rounding edge, that the general rule's d (less that resolution,
-    each step rounded to ``dps`` digits) has the same ceiling, that ceiling is the answer.
-    Anywhere else (d = 0, d near the resolution, d within 10⁻⁹ of an edge) the general rule,
-    in the same operations and context as :class:`DecimalContext`'s (:func:`decimal_setting`).
+    The distance d = |text − reference| is taken to 60 significant digits (a Decimal reference
+    as it is, an mpmath one rounded to 60 digits on the way). Where d lies so far above what
+    that and the reference's resolution (10^−places of the largest reference) can move, and its
+    2-digit ceiling so far from a rounding edge (10⁻⁹ of the last digit), that
+    :func:`resolved_error`'s distance (less that resolution, each step rounded to ``dps``
+    digits) has the same ceiling, that ceiling is the answer: the same digits at a fifth of
+    the cost. d = 0, d near the resolution and d near an edge are left to the rule.
     """
     places = max(0, digits - 10)
-    if dps - places >= 25:  # each rounding at dps digits lies far below the resolution
-        worst = top = None
-        for text, r in zip(texts, refs, strict=True):
-            d = NARROW.subtract(Decimal(text), r).copy_abs()
-            if worst is None or d > worst:
-                worst = d
-            a = r.adjusted()
-            if top is None or a > top:
-                top = a
-        if worst and worst.adjusted() >= top + 20 - places:  # the resolution moves d < 10⁻¹⁹
-            e = worst.adjusted() - 1
-            # d / 10^e in [10, 100), to 12 decimals (int() truncates): its ceiling, unless
-            # an edge lies within 10⁻⁹ of it
-            m, below = divmod(int(worst.scaleb(12 - e, NARROW)), 10**12)
-            if 10**3 < below < 10**12 - 10**3:
-                return power_of_ten_times(m + 1, e)
-    context, relative = decimal_setting(dps, places)
-    worst = None
-    for text, r in zip(texts, refs, strict=True):
-        v = context.create_decimal(r)
-        err = context.multiply(context.abs(v), relative)
-        distance = context.abs(context.subtract(context.create_decimal(text), v))
-        if distance > err:
-            miss = context.subtract(distance, err)
-            if worst is None or miss > worst:
-                worst = miss
-    if worst is None or worst <= 0:
-        return 0.0
-    # round_up: 2 significant digits, up (scaling by a power of ten is exact)
+    if dps - places < 25:  # a rounding at dps digits could reach the resolution
+        return None
+    try:  # a text or a reference past decimal's exponents (an mp:30 underflow): the rule's
+        worst, top, settled = distance_of(texts, refs, places)
+    except (ArithmeticError, TypeError):
+        return None
+    if not worst or worst.adjusted() < max(top + 20 - settled, LEAST):  # what d is right to
+        return None  # moves it by 10⁻¹⁹ of itself at most here (no subnormal d)
     e = worst.adjusted() - 1
-    m = worst.scaleb(-e, context).to_integral_value(ROUND_CEILING, context)
-    return power_of_ten_times(int(m), e)
+    # d / 10^e in [10, 100), to 12 decimals (int() truncates): its ceiling, unless an edge
+    # lies within 10⁻⁹ of it
+    m, below = divmod(int(worst.scaleb(12 - e, WIDE)), 10**12)
+    if not 10**3 < below < 10**12 - 10**3:
+        return None
+    return power_of_ten_times(m + 1, e)
+
+
+def distance_of(texts: list[str], refs, places: int):
+    """(the largest distance to 60 digits, the largest reference's decimal exponent, the digits
+    below it the distance is right to) for :func:`settled_error`; TypeError where a
+    reference is neither a Decimal nor an mpmath value."""
+    worst = top = None
+    settled = places
+    for text, r in zip(texts, refs, strict=True):
+        if type(r) is not Decimal:
+            r = decimal_of_mpf(getattr(r, "_mpf_", None))
+            if r is None:  # a Fraction, a float, a sympy value: the rule's
+                raise TypeError("no Decimal or mpmath reference")
+            settled = min(settled, 55)
+        if " " in text:  # k − δ
+            raise TypeError("no plain decimal")
+        d = WIDE.subtract(Decimal(text), r).copy_abs()
+        if not d.is_finite():
+            raise ArithmeticError("no finite distance")
+        if worst is None or d > worst:
+            worst = d
+        a = r.adjusted()
+        if top is None or a > top:
+            top = a
+    return worst, top, settled
+
+
+def decimal_of_mpf(mpf_tuple) -> Decimal | None:
+    """An mpmath value (its ``_mpf_``: sign, mantissa, exponent) as a Decimal to 60 digits;
+    None for none, an infinity or a NaN."""
+    if mpf_tuple is None:
+        return None
+    sign, man, exp, _ = mpf_tuple
+    if (not man and exp) or not LEAST < exp < -LEAST:  # mpmath's infinities and NaN (no
+        return None  # mantissa, a special exponent); a value past 2^±(10⁸): the rule's
+    man = int(man)
+    return WIDE.multiply(Decimal(-man if sign else man), power_of_two(exp))
+
+
+@lru_cache(maxsize=4096)
+def power_of_two(exp: int) -> Decimal:
+    """2^exp to 60 significant digits."""
+    return WIDE.power(2, exp)
 
 
 @lru_cache(maxsize=4096)
 def power_of_ten_times(m: int, e: int) -> float:
     """m·10^e as the nearest float64 (an error rounded up to 2 digits, m of them)."""
-    up = float(Decimal(m).scaleb(e, NARROW))
+    up = float(Decimal(m).scaleb(e, WIDE))
     return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
-
-
-@lru_cache(maxsize=64)
-def decimal_setting(dps: int, places: int):
-    """(the decimal context :class:`DecimalContext` computes in at ``dps`` digits, 10^−places
-    in it): made once."""
-    context = DecimalContext(dps).context
-    return context, context.power(10, -places)
 
 
 def exact_digits(p, fast: bool) -> tuple[int, int]:
