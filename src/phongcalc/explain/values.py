@@ -97,7 +97,8 @@ class Formatter:
         # A derivation shows the same givens (k_d, k_s, n, a light's I_L) at every light:
         # each made once, by identity (the object kept, so its id is not reused) ...
         self.givens: dict[int, tuple] = {}
-        # ... and each number of them, and each root, by its integers (a cheap hash).
+        self.given_values: dict[tuple, Value] = {}  # ... and by their integers
+        # Each number of them, and each root, by its integers (a cheap hash).
         self.parts: dict[tuple[int, int], tuple] = {}
         self.roots: dict[tuple[int, int], Value] = {}
 
@@ -204,7 +205,11 @@ class Formatter:
         seen = self.givens.get(id(q))
         if seen is not None and seen[0] is q and seen[1] == kind:
             return seen[2]
-        value = self.given_value(q, kind)
+        key = (kind, q.numerator, q.denominator) if kind == "scalar" else (
+            kind, *(n for p in q for n in (p.numerator, p.denominator)))
+        value = self.given_values.get(key)
+        if value is None:
+            value = self.given_values[key] = self.given_value(q, kind)
         self.givens[id(q)] = (q, kind, value)
         return value
 
@@ -481,9 +486,24 @@ def settled_error(texts: list[str], refs, dps: int, digits: int) -> float | None
     places = max(0, digits - 10)
     if dps - places < 25:  # a rounding at dps digits could reach the resolution
         return None
+    worst = top = None
+    settled = places  # the digits below the largest reference that the distance is right to
     try:  # a text or a reference past decimal's exponents (an mp:30 underflow): the rule's
-        worst, top, settled = distance_of(texts, refs, places)
-    except (ArithmeticError, TypeError):
+        for text, r in zip(texts, refs, strict=True):
+            if type(r) is not Decimal:
+                r = decimal_of_mpf(getattr(r, "_mpf_", None))
+                if r is None:  # a Fraction, a float, a sympy value: the rule's
+                    return None
+                settled = min(settled, 55)
+            d = WIDE.subtract(Decimal(text), r).copy_abs()  # k − δ: no Decimal (the rule's)
+            if not d.is_finite():
+                return None
+            if worst is None or d > worst:
+                worst = d
+            a = r.adjusted()
+            if top is None or a > top:
+                top = a
+    except ArithmeticError:
         return None
     if not worst or worst.adjusted() < max(top + 20 - settled, LEAST):  # what d is right to
         return None  # moves it by 10⁻¹⁹ of itself at most here (no subnormal d)
@@ -494,31 +514,6 @@ def settled_error(texts: list[str], refs, dps: int, digits: int) -> float | None
     if not 10**3 < below < 10**12 - 10**3:
         return None
     return power_of_ten_times(m + 1, e)
-
-
-def distance_of(texts: list[str], refs, places: int):
-    """(the largest distance to 60 digits, the largest reference's decimal exponent, the digits
-    below it the distance is right to) for :func:`settled_error`; TypeError where a
-    reference is neither a Decimal nor an mpmath value."""
-    worst = top = None
-    settled = places
-    for text, r in zip(texts, refs, strict=True):
-        if type(r) is not Decimal:
-            r = decimal_of_mpf(getattr(r, "_mpf_", None))
-            if r is None:  # a Fraction, a float, a sympy value: the rule's
-                raise TypeError("no Decimal or mpmath reference")
-            settled = min(settled, 55)
-        if " " in text:  # k − δ
-            raise TypeError("no plain decimal")
-        d = WIDE.subtract(Decimal(text), r).copy_abs()
-        if not d.is_finite():
-            raise ArithmeticError("no finite distance")
-        if worst is None or d > worst:
-            worst = d
-        a = r.adjusted()
-        if top is None or a > top:
-            top = a
-    return worst, top, settled
 
 
 def decimal_of_mpf(mpf_tuple) -> Decimal | None:

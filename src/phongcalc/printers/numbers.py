@@ -439,7 +439,8 @@ def float64_text(x: float) -> str:
     if x == 0:
         return "0"
     if 1e-4 <= abs(x) < 1e6:  # where repr is positional too: repr, without a trailing .0
-        return short_repr(float(x))
+        text = repr(float(x))
+        return text[:-2] if text[-2:] == ".0" else text
     sign = "-" if x < 0 else ""
     digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
     e = exponent - 1
