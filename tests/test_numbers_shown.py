@@ -150,6 +150,21 @@ def test_norm_of_L_shows_its_exact_radicand():
     assert arg["text"] == "√1.000000000000000001"
 
 
+
+def test_a_length_shown_is_the_root_of_the_exact_squared_length():
+    """‖v‖'s radicand (explain/values.squared_norm, in integers) is the oracle's exact v·v, for
+    seeded vectors of fractions of every size and sign, and integers."""
+    from fractions import Fraction
+
+    from phongcalc.explain.values import squared_norm
+
+    rng = random.Random(3)
+    for _ in range(300):
+        v = tuple(Fraction(rng.randint(-10**rng.randint(0, 30), 10**12), rng.randint(1, 10**9))
+                  for _ in range(3))
+        assert squared_norm(v) == oracle.exact_dot(v, v)
+    assert squared_norm((3, 0, 4)) == 25
+
 # Near the mirror: the decimals of the answer, and of the power's input -------------------------
 def test_the_oracle_agrees_with_the_quoted_high_precision_truths():
     """The oracle against the reports' quoted 1500/3000-digit values (20 digits each)."""
@@ -257,6 +272,110 @@ def test_float64_cosine_error_is_not_zero():
     assert mp.nstr(truth, 20) == "0.92717264994553066457"
     assert v.error == pytest.approx(float(abs(truth - mp.mpf(v.text))), rel=0.1)
     assert json.loads(printed("json", d))[0]["errors"]["lights[0].N_dot_L"] == v.error
+
+
+def many_lights(model: str, count: int, seed: int):
+    """A point lit by ``count`` seeded lights: directional and point lights (some attenuated),
+    most in front of the surface, a few behind it; decimals of one to three places."""
+    rng = random.Random(seed)
+
+    def num(low, high):
+        return Decimal(str(round(rng.uniform(low, high), rng.randint(1, 3))))
+
+    lights = []
+    for _ in range(count):
+        light = {"I_L": [num(0.01, 0.1) for _ in range(3)]}
+        direction = [num(-1, 1), num(-1, 1), num(-0.3, 1)]
+        if rng.random() < 0.5:
+            light["L"] = direction
+        else:
+            light["position"] = [5 * x for x in direction]
+            if rng.random() < 0.6:
+                light["attenuation"] = [num(0.5, 1), num(0, 0.5), num(0, 0.2)]
+        lights.append(light)
+    D = Decimal
+    return load({
+        "problem": {"title": f"{count} lights", "model": model},
+        "ambient": {"I_a": D("0.1")},
+        "material": {"k_a": D("0.3"), "k_d": [D("0.6"), D("0.5"), D("0.4")], "k_s": D("0.4"),
+                     "n": 12},
+        "lights": lights,
+        "geometry": {"N": [D("0.1"), D("0.2"), 1], "V": [D("0.3"), D("-0.2"), 1],
+                     "P": [0, 0, 0]},
+    })
+
+
+def rounded_up(distance):
+    """The distance rounded up to 2 significant digits, as the float nearest that decimal (the
+    rule of docs/accuracy.md, in the oracle's mpmath)."""
+    with mp.workdps(80):
+        e = int(mp.floor(mp.log10(distance))) - 1
+        return float(mp.ceil(distance / mp.mpf(10) ** e) * mp.mpf(10) ** e)
+
+
+@pytest.mark.parametrize(("model", "count", "seed"), [("phong", 60, 1), ("blinn-phong", 20, 2)])
+def test_many_lights_float64_errors_are_the_oracles_distances_rounded_up(model, count, seed):
+    """Every error a float64 derivation of many lights states is |shown decimal − true value|
+    rounded up to 2 significant digits, the true value the oracle's (60 digits), to the last
+    digit: 60 lights make some 400 values, each a distance at the float64 rounding's scale."""
+    problem = many_lights(model, count, seed)
+    d = solve_problem(problem, "float64")
+    truth = oracle.shade(problem)
+    checked = 0
+    for st in d.steps:
+        if st.value is None or st.value.error is None:
+            continue
+        want = truth[st.key] if st.light is None else truth.lights[st.light][st.key]
+        want = want if isinstance(want, list) else [want]
+        texts = re.findall(r"-?\d+(?:\.\d+)?(?:e[+-]?\d+)?(?: [−+] \S+?(?=[,⟩\]]|$))?",
+                           st.value.text)
+        assert len(texts) == len(want), st.value.text
+        distance = max(abs(reads(t) - x) for t, x in zip(texts, want, strict=True))
+        scale = max(abs(x) for x in want)
+        expected = 0.0 if distance <= scale * mp.mpf(10) ** -50 else rounded_up(distance)
+        assert st.value.error == expected, (st.key, st.light, st.value.text, st.value.error)
+        checked += 1
+    assert checked > 6 * count  # every light's steps were checked, not a few
+
+
+def test_an_error_settled_at_60_digits_is_the_rules_at_many():
+    """The stated error is taken from the distance to 60 digits where its 2 digits are settled
+    there (explain/values.settled_error), else by the rule at the reference's digits and more
+    (resolved_error): the two give the same error wherever the first answers, for Decimal and
+    mpmath references, float64, float32 and 20-digit texts, and references a 2-digit
+    distance from the text exactly (a rounding edge) or within the reference's resolution."""
+    from decimal import Context
+
+    import numpy as np
+
+    from phongcalc.explain.values import error_digits, resolved_error, settled_error
+    from phongcalc.printers.numbers import float64_text, float_text
+
+    rng = random.Random(5)
+    settled = 0
+    for case in range(1500):
+        digits = rng.choice([30, 82, 142, 290])
+        ctx = Context(prec=digits)
+        size = 10 ** rng.uniform(-20, 20) if case % 5 == 0 else rng.uniform(0.01, 1.5)
+        refs = [ctx.divide(Decimal(repr(size * rng.uniform(-1, 1))), rng.choice([3, 7, 9, 1]))
+                for _ in range(rng.choice([1, 3]))]
+        text_of = rng.choice([float64_text, lambda x: float_text(x, np.dtype(np.float32)),
+                              lambda x: mp.nstr(mp.mpf(x), 20)])
+        texts = [text_of(float(r)) for r in refs]
+        if case % 4 == 1:  # the reference a 2-digit distance from its text, or just past it
+            t = Decimal(texts[0])
+            step = Decimal(rng.randint(10, 99)).scaleb(t.adjusted() - rng.randint(15, 19))
+            nudge = Decimal(rng.choice([0, 1, -1])).scaleb(t.adjusted() - digits + 12)
+            refs[0] = Context(prec=digits + 40).add(t, step + nudge)
+        if case % 2:  # the reference in mpmath, at its digits
+            with mp.workdps(digits):
+                refs = [mp.mpf(str(r)) for r in refs]
+        dps_digits = error_digits(digits)[::-1]
+        quick = settled_error(texts, refs, *dps_digits)
+        if quick is not None:
+            settled += 1
+            assert quick == resolved_error(texts, refs, *dps_digits), (texts, refs, digits)
+    assert settled > 600  # most cases settle at 60 digits: the comparison is not empty
 
 
 @pytest.mark.parametrize("name", ["big60", "bo20"])
