@@ -259,6 +259,9 @@ def test_float64_text_is_numpys():
     values = [0.1, 1.0, 100000.0, 999999.9999999999, 1e6, 1e-4, 9.999999999999999e-05, 5e-324,
               1.7976931348623157e308, 123456.7, 0.30000000000000004, 1e22, 1.5e-7]
     values += [rng.uniform(-1, 1) * 10.0 ** rng.randint(-12, 12) for _ in range(3000)]
+    # where repr's own layout changes (1e16) and float64's ends (subnormals, the largest)
+    values += [1e16, 9999999999999998.0, -1e16, 2.2250738585072014e-308, 1.5e-310, -5e-324]
+    values += [rng.uniform(-1, 1) * 10.0 ** rng.randint(-320, 307) for _ in range(3000)]
     for x in values:
         if 1e-4 <= abs(x) < 1e6:
             want = np.format_float_positional(np.float64(x), unique=True, trim="-")

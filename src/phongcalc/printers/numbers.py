@@ -48,9 +48,9 @@ def float_text(x, dtype) -> str:
     x = dtype.type(x)
     if x == 0:
         return "0"
-    if not 1e-4 <= abs(float(x)) < 1e6:
-        return np.format_float_scientific(x, unique=True, trim="-")
-    return np.format_float_positional(x, unique=True, trim="-")
+    layout = (np.format_float_positional if 1e-4 <= abs(float(x)) < 1e6
+              else np.format_float_scientific)
+    return layout(x, unique=True, trim="-")
 
 
 NSTR_NUMBER = re.compile(r"(\d+\.\d+)(?:e([+-]?\d+))?")
@@ -438,8 +438,8 @@ def float64_text(x: float) -> str:
     """
     if x == 0:
         return "0"
-    if 1e-4 <= abs(x) < 1e6:  # where repr is positional too: repr, without a trailing .0
-        text = repr(float(x))
+    if abs(x) < 1e6 or 1e16 <= abs(x) < math.inf:  # where repr has that layout: positional
+        text = repr(float(x))  # from 1e-4, else scientific; an integer's .0 dropped
         return text[:-2] if text[-2:] == ".0" else text
     sign = "-" if x < 0 else ""
     digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
