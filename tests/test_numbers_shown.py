@@ -340,7 +340,7 @@ def test_many_lights_float64_errors_are_the_oracles_distances_rounded_up(model, 
 
 def test_an_error_settled_at_60_digits_is_the_rules_at_many():
     """The stated error is taken from the distance to 60 digits where its 2 digits are settled
-    there (explain/values.settled_error), else by the rule at the reference's digits and more
+    there (explain/errors.settled_error), else by the rule at the reference's digits and more
     (resolved_error): the two give the same error wherever the first answers, for Decimal and
     mpmath references, float64, float32 and 20-digit texts, and references a 2-digit
     distance from the text exactly (a rounding edge) or within the reference's resolution."""
@@ -348,7 +348,7 @@ def test_an_error_settled_at_60_digits_is_the_rules_at_many():
 
     import numpy as np
 
-    from phongcalc.explain.values import error_digits, resolved_error, settled_error
+    from phongcalc.explain.errors import error_digits, resolved_error, settled_error
     from phongcalc.printers.numbers import float64_text, float_text
 
     rng = random.Random(5)
