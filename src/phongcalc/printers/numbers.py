@@ -48,9 +48,9 @@ def float_text(x, dtype) -> str:
     x = dtype.type(x)
     if x == 0:
         return "0"
-    if not 1e-4 <= abs(float(x)) < 1e6:
-        return np.format_float_scientific(x, unique=True, trim="-")
-    return np.format_float_positional(x, unique=True, trim="-")
+    layout = (np.format_float_positional if 1e-4 <= abs(float(x)) < 1e6
+              else np.format_float_scientific)
+    return layout(x, unique=True, trim="-")
 
 
 NSTR_NUMBER = re.compile(r"(\d+\.\d+)(?:e([+-]?\d+))?")
@@ -77,6 +77,8 @@ def tidy(text: str) -> str:
 def latex_number(text: str) -> str:
     """``1.5e-12`` → ``1.5 \\times 10^{-12}``, ``1 − 5e-17`` → ``1 - 5 \\times 10^{-17}``
     (ASCII minus: pdflatex has no U+2212 in math); other numbers unchanged."""
+    if "e" not in text and " " not in text:  # neither form: most values, at once
+        return text
     m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", text)
     if m:  # k − δ, a value within rounding of an integer
         sign = "-" if m.group(2) == "−" else "+"
@@ -436,14 +438,11 @@ def float64_text(x: float) -> str:
     """
     if x == 0:
         return "0"
+    if abs(x) < 1e6 or 1e16 <= abs(x) < math.inf:  # where repr has that layout: positional
+        text = repr(float(x))  # from 1e-4, else scientific; an integer's .0 dropped
+        return text[:-2] if text[-2:] == ".0" else text
     sign = "-" if x < 0 else ""
     digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
-    if 1e-4 <= abs(x) < 1e6:
-        if exponent <= 0:
-            return f"{sign}0.{'0' * -exponent}{digits}"
-        if len(digits) <= exponent:
-            return sign + digits + "0" * (exponent - len(digits))
-        return f"{sign}{digits[:exponent]}.{digits[exponent:]}"
     e = exponent - 1
     mantissa = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
     return f"{sign}{mantissa}e{'-' if e < 0 else '+'}{abs(e):02d}"
