@@ -113,20 +113,6 @@ def short_repr(x: float) -> str:
     return text[:-2] if text.endswith(".0") else text
 
 
-def decimal_of_fraction(q: Fraction, digits: int) -> str:
-    """q rounded to ``digits`` significant digits, any magnitude (no float overflow)."""
-    if q == 0:
-        return "0"
-    if 1e-300 < abs(q) < 1e300:
-        return f"{float(q):.{digits}g}"
-    with localcontext() as ctx:
-        ctx.prec = digits + 5
-        mantissa, exponent = f"{Decimal(q.numerator) / q.denominator:.{digits - 1}e}".split("e")
-    if "." in mantissa:
-        mantissa = mantissa.rstrip("0").rstrip(".")
-    return f"{mantissa}e{int(exponent):+03d}"
-
-
 @lru_cache(maxsize=4096)
 def shows_exactly(q: Fraction) -> bool:
     """Whether :func:`fraction_text` shows q itself, not a rounded decimal of it.
@@ -137,9 +123,8 @@ def shows_exactly(q: Fraction) -> bool:
     if q.denominator == 1:
         # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
         return abs(q.numerator) < 10**21 or Fraction(Decimal(fraction_text(q))) == q
-    return terminating(q) and fraction_text(q) == fraction_text(q, digits=10**6) and (
-        "e" not in fraction_text(q)
-    )
+    text = fraction_text(q)
+    return terminating(q) and text == fraction_text(q, digits=10**6) and "e" not in text
 
 
 def exact_decimal(q: Fraction, digits: int) -> str | None:
@@ -153,9 +138,8 @@ def exact_decimal(q: Fraction, digits: int) -> str | None:
     with localcontext() as ctx:
         ctx.prec = digits + 5
         text = format(Decimal(q.numerator) / q.denominator, "f")
-    if len(text.replace("-", "").replace(".", "").lstrip("0")) > digits:
-        return None
-    return text if Fraction(text) == q else None
+    short_enough = len(text.replace("-", "").replace(".", "").lstrip("0")) <= digits
+    return text if short_enough and Fraction(text) == q else None
 
 
 def root_text(q: Fraction) -> tuple[str, str]:
@@ -224,36 +208,56 @@ def approx(xs, digits: int = DIGITS, kind: str = "colour") -> str:
 
 
 # The decimal beside an exact form, decided on the exact value ---------------------------------
-def round_significant(q: Fraction, digits: int = DIGITS) -> Fraction:
-    """q rounded to ``digits`` significant digits, exactly (ties to even).
+def significant_ints(n: int, d: int, digits: int = DIGITS) -> tuple[int, int]:
+    """(m, e): |n/d| (n ≠ 0 < d, not reduced) to ``digits`` significant digits, ties to even,
+    is m·10^(e − digits), 10^(e−1) ≤ |n/d| < 10^e, in integers (no Fraction is made)."""
+    n = abs(n)
+    e = decimal_digits(n) - decimal_digits(d)  # 10^(e−1) < |n/d| < 10^(e+1)
+    e += n >= d * 10**e if e >= 0 else n * 10**-e >= d
+    k = digits - e
+    m, rest = divmod(n * 10**k, d) if k >= 0 else divmod(n, d := d * 10**-k)
+    m += 2 * rest > d or 2 * rest == d and m & 1
+    return (m // 10, e + 1) if m == 10**digits else (m, e)  # 9.9996 → 10.00: 1.000·10^1
 
-    >>> round_significant(Fraction(2, 3)), round_significant(Fraction(-12345, 1), 2)
-    (Fraction(6667, 10000), Fraction(-12000, 1))
-    """
-    if q == 0:
+
+def round_significant(q: Fraction, digits: int = DIGITS) -> Fraction:
+    """q rounded to ``digits`` significant digits, exactly (ties to even): 2/3 → 6667/10000."""
+    if not q:
         return Fraction(0)
-    a = abs(q)
-    e = decimal_digits(a.numerator) - decimal_digits(a.denominator)  # 10^(e−1) ≤ a < 10^(e+1)
-    while Fraction(10) ** e <= a:
-        e += 1
-    while Fraction(10) ** (e - 1) > a:
-        e -= 1
-    scale = Fraction(10) ** (digits - e)
-    r = round(a * scale) / scale
+    m, e = significant_ints(q.numerator, q.denominator, digits)
+    r = Fraction(m, 10 ** (digits - e)) if e <= digits else Fraction(m * 10 ** (e - digits))
     return r if q > 0 else -r
 
 
 def significant_text(q: Fraction, digits: int = DIGITS) -> str:
-    """q rounded to ``digits`` significant digits, printed as :func:`short` prints a float."""
-    r = round_significant(q, digits)
-    if r == 0:
+    """q rounded to ``digits`` significant digits (ties to even), any magnitude, printed as
+    :func:`short` prints a float: the exact value rounded once, never a float's or Decimal's."""
+    return ints_text(q.numerator, q.denominator, digits)
+
+
+decimal_of_fraction = significant_text  # (fraction_text's name for it)
+
+
+def ints_text(n: int, d: int, digits: int = DIGITS) -> str:
+    """:func:`significant_text` of n/d (d > 0, not reduced)."""
+    if not n:
         return "0"
-    if 1e-300 < abs(r) < 1e300:
-        return short(float(r), digits)  # a decimal of ``digits`` digits reads back as itself
-    return decimal_of_fraction(r, digits)
+    m, e = significant_ints(n, d, digits)
+    if -290 < e < 290:  # 10^-290 ≤ |r| ≤ 10^289: float(r), m / 10^k, within 1e-300..1e300
+        x = m / 10 ** (digits - e) if e <= digits else float(m * 10 ** (e - digits))
+        return short(x if n > 0 else -x, digits)  # ``digits`` digits read back as themselves
+    text = str(m)  # ``digits`` digits: m·10^(e − digits) is text[0].text[1:]·10^(e − 1)
+    mantissa = text[0] + ("." + text[1:]).rstrip("0").rstrip(".")
+    return f"{'-' if n < 0 else ''}{mantissa}e{e - 1:+03d}"
 
 
 BESIDE_MAX_BITS = 1536  # the precision beside_exact goes up to (96 → 384 → 1536 bits)
+
+
+@lru_cache(maxsize=4096)  # the givens of a class's variants are a few pleasant numbers
+def beside_rational(q: Fraction, digits: int) -> tuple[str, str, bool]:
+    text = significant_text(q, digits)  # and whether it is q itself
+    return text, latex_number(text), round_significant(q, digits) == q
 
 
 def beside_exact(rational: Fraction | None, approx, digits: int = DIGITS) -> tuple[str, str, bool]:
@@ -263,7 +267,7 @@ def beside_exact(rational: Fraction | None, approx, digits: int = DIGITS) -> tup
     exactly), else None and ``approx(bits)`` gives (v, err): a Fraction within err of the
     value, err shrinking as bits grow. ``equal`` is True only when the decimal is the value.
     A value within float64 rounding of an integer k that is not k is shown ``k − δ``, so a
-    cosine of 1 − 5·10⁻¹⁷ does not read as 1.
+    cosine of 1 − 5·10⁻¹⁷ does not read as 1. In integers: v ± err = (a·f ± c)/(b·f).
 
     >>> beside_exact(Fraction(1, 2), None)
     ('0.5', '0.5', True)
@@ -271,35 +275,31 @@ def beside_exact(rational: Fraction | None, approx, digits: int = DIGITS) -> tup
     '1 − 5e-17'
     """
     if rational is not None:
-        text = significant_text(rational, digits)
-        return text, latex_number(text), round_significant(rational, digits) == rational
+        return beside_rational(rational, digits)
     bits = 96
     while True:
         v, err = approx(bits)
-        k = round(v)
-        gap = v - k
-        if k != 0 and abs(gap) <= abs(k) * Fraction(1, 2**52):  # float64 would read k
-            if abs(gap) > err:
-                lo = significant_text(abs(gap) - err, digits)
-                if lo == significant_text(abs(gap) + err, digits):
-                    text = f"{k} {'−' if gap < 0 else '+'} {lo}"
-                    return text, latex_number(text), False
-        else:
-            lo = significant_text(v - err, digits)
-            if lo == significant_text(v + err, digits):
-                return lo, latex_number(lo), False
+        a, b, c, f = v.numerator, v.denominator, err.numerator * v.denominator, err.denominator
+        k, gap = divmod(a, b)  # k = round(v), ties to even; gap = (v − k)·b
+        if 2 * gap > b or 2 * gap == b and k & 1:
+            k, gap = k + 1, gap - b
+        near = k != 0 and abs(gap) << 52 <= abs(k) * b  # float64 would read k: k ± δ shown
+        x = abs(gap) * f if near else a * f  # |v − k| or v, times b·f
+        if not near or x > c:
+            lo = ints_text(x - c, b * f, digits)
+            if lo == ints_text(x + c, b * f, digits):
+                text = f"{k} {'−' if gap < 0 else '+'} {lo}" if near else lo
+                return text, latex_number(text), False
         if bits >= BESIDE_MAX_BITS:  # a rounding edge (or k itself) beyond ~460 digits: the
-            text = significant_text(v, digits)  # nearer reading, still marked ≈
-            return text, latex_number(text), False
+            return (*beside_rational(v, digits)[:2], False)  # nearer reading, still marked ≈
         bits *= 4
 
 
 def beside_join(parts: list[tuple[str, str, bool]], kind: str) -> tuple[str, str]:
     """``= 0.5`` or ``≈ 0.7071``, text and LaTeX, for the components of one value."""
-    equal = all(p[2] for p in parts)
-    text = join([p[0] for p in parts], kind)
-    latex = join([p[1] for p in parts], kind, latex=True)
-    return ("= " if equal else "≈ ") + text, ("= " if equal else r"\approx ") + latex
+    equal, latex = all(p[2] for p in parts), join([p[1] for p in parts], kind, latex=True)
+    return ("= " if equal else "≈ ") + join([p[0] for p in parts], kind), (
+        "= " if equal else r"\approx ") + latex
 
 
 # Unbounded integers: no str(int) beyond Python's 4,300-digit limit -----------------------------
