@@ -34,7 +34,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
-from phongcalc.homework.pleasant import candidate, eye_side, light_signs, signature
+from phongcalc.homework.pleasant import Draws, eye_side, light_signs, signature
 from phongcalc.homework.problem_file import (  # noqa: F401 (compact_arrays: explore's too)
     colour,
     compact_arrays,
@@ -306,9 +306,10 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen: Seen, fixed=
     mirror = [bool(lp[-1] and lp[-1].mirror) for lp in want[3]]
     signs = light_signs(problem) if problem.is_point else None
     eye = eye_side(problem)
+    draws = Draws(problem, mirror, signs, eye, LARGEST)
     best, best_score, valid = None, (-1,), 0
     for _ in range(ATTEMPTS):
-        c = candidate(problem, rng, mirror, signs, eye, LARGEST)
+        c = draws.candidate(rng)
         if c is None:
             continue
         if problem.is_point and (

@@ -24,13 +24,30 @@ SHININESS = (2, 4, 5, 8, 10, 16, 20, 25, 32, 40, 50, 64, 80, 100, 128)
 ONE_DECIMAL = tuple(Fraction(k, 10) for k in range(1, 10))
 
 
+# Random draws -------------------------------------------------------------------------------
+# ``rng.randint(a, b)`` is a + below(rng, b − a + 1) and ``rng.choice(s)`` is s[below(rng, len(s))]
+# (CPython 3.11 to 3.13 draw them so: tests/test_generate.py holds the streams equal). Drawn here
+# from ``getrandbits``, a candidate costs a third of what randint's three calls per number did
+# (a variant is chosen among hundreds of candidates), and a seed's variants depend on no
+# version's randint.
+def below(rng: random.Random, n: int) -> int:
+    """A uniform integer in [0, n): k = n.bit_length() random bits, until they are below n."""
+    k = n.bit_length()
+    r = rng.getrandbits(k)
+    while r >= n:
+        r = rng.getrandbits(k)
+    return r
+
+
+def pick(rng: random.Random, choices):
+    """One of ``choices``, uniformly (``rng.choice``)."""
+    return choices[below(rng, len(choices))]
+
+
 # Pleasant numbers ---------------------------------------------------------------------------------
 def small_vector(rng: random.Random, bound: int = 4) -> tuple[Fraction, ...]:
     """Integer components in [−bound, bound], not all zero."""
-    while True:
-        v = tuple(Fraction(rng.randint(-bound, bound)) for _ in range(3))
-        if any(v):
-            return v
+    return tuple(Fraction(x) for x in int_vector(rng, bound))
 
 
 def reduced(v) -> tuple[Fraction, ...]:
@@ -64,19 +81,37 @@ def mirror_of(N, L) -> tuple[Fraction, ...]:
     return reduced(mirror_direction(N, L))
 
 
-def pleasant_colour(rng: random.Random, c, choices) -> tuple[Fraction, ...]:
+ZERO = Fraction(0)
+AMBIENT = tuple(Fraction(k, 10) for k in range(1, 6))
+SMALL = tuple(Fraction(i) for i in range(-40, 41))  # the ints of a candidate's vectors, made once
+
+
+def exact(v) -> tuple[Fraction, ...]:
+    """An integer vector as Fractions."""
+    return tuple(SMALL[x + 40] if -40 <= x <= 40 else Fraction(x) for x in v)
+
+
+def colour_shape(c) -> tuple[bool, ...]:
+    """How :func:`pleasant_colour` varies ``c``: () for a grey (one number for the three
+    channels), else which channels get a number each (none: black stays black)."""
+    lit = [x for x in c if x != 0]
+    if len(lit) == 3 and all(x == lit[0] for x in lit):
+        return ()
+    return tuple(x != 0 for x in c)
+
+
+def pleasant_colour(rng: random.Random, c, choices, shape=None) -> tuple[Fraction, ...]:
     """A colour like ``c``: zero channels stay zero; a grey stays grey (white light stays white).
 
     A coloured one (some channel zero, as the lecture's yellow [0.6, 0.6, 0]) gets a number per
     lit channel, so that its channels can differ in the answer: one clamped, another not.
+    (``shape``: :func:`colour_shape` of c, if already made.)
     """
-    lit = [x for x in c if x != 0]
-    if not lit:
-        return tuple(c)
-    if len(lit) == 3 and all(x == lit[0] for x in lit):
-        x = rng.choice(choices)
+    shape = colour_shape(c) if shape is None else shape
+    if not shape:
+        x = pick(rng, choices)
         return (x, x, x)
-    return tuple(rng.choice(choices) if y != 0 else Fraction(0) for y in c)
+    return tuple(pick(rng, choices) if lit else ZERO for lit in shape)
 
 
 @lru_cache(maxsize=64)
@@ -84,12 +119,6 @@ def light_choices(c) -> tuple[Fraction, ...]:
     top = max(c)
     scale = max(1, int(-(-top // 1)))  # ⌈max I_L⌉: a light brighter than 1 stays bright
     return tuple(Fraction(k, 10) * scale for k in range(5, 11))
-
-
-def shininess(rng: random.Random, n: Fraction) -> Fraction:
-    if n == 0:
-        return n
-    return rng.choice(near_shininess(n))
 
 
 @lru_cache(maxsize=64)
@@ -100,11 +129,23 @@ def near_shininess(n: Fraction) -> tuple[Fraction, ...]:
 
 # One variant ----------------------------------------------------------------------------------
 def int_vector(rng: random.Random, bound: int = 4) -> tuple[int, int, int]:
-    """Integer components in [−bound, bound], not all zero (ints: quick to test)."""
+    """Integer components in [−bound, bound], not all zero (ints: quick to test); each is
+    ``rng.randint(-bound, bound)``, :func:`below` written out (most candidates are turned down
+    on these alone)."""
+    width = 2 * bound + 1
+    k, bits = width.bit_length(), rng.getrandbits
     while True:
-        v = (rng.randint(-bound, bound), rng.randint(-bound, bound), rng.randint(-bound, bound))
-        if any(v):
-            return v
+        x = bits(k)
+        while x >= width:
+            x = bits(k)
+        y = bits(k)
+        while y >= width:
+            y = bits(k)
+        z = bits(k)
+        while z >= width:
+            z = bits(k)
+        if x != bound or y != bound or z != bound:
+            return x - bound, y - bound, z - bound
 
 
 def sign(x) -> int:
@@ -117,62 +158,76 @@ def int_facts(n, x) -> tuple[int, bool]:
     return sign(n[0] * x[0] + n[1] * x[1] + n[2] * x[2]), along
 
 
-def pleasant_coefficients(rng: random.Random, problem: Problem) -> dict:
-    """New I_a, k_a, k_d, k_s and n for a variant (and no answer key yet)."""
-    return dict(
-        I_a=pleasant_colour(rng, problem.I_a, tuple(Fraction(k, 10) for k in range(1, 6))),
-        k_a=pleasant_colour(rng, problem.k_a, ONE_DECIMAL),
-        k_d=pleasant_colour(rng, problem.k_d, ONE_DECIMAL),
-        k_s=pleasant_colour(rng, problem.k_s, ONE_DECIMAL),
-        n=shininess(rng, problem.n),
-        expected=None,
-    )
+class Draws:
+    """The candidates of one problem: what :meth:`candidate` draws, worked out once (each
+    colour's shape and choices, the shininess's, the light the eye looks along), since a
+    variant is chosen among hundreds of candidates.
+
+    A candidate is new numbers in the shape of ``problem`` (not yet checked); None at once
+    where the signs of N·L differ from ``signs`` (a grazing light is rare: its draws must be
+    cheap), the sign of N·V from ``eye`` (the eye on the other side of the surface) or V has a
+    component beyond ``largest`` (a mirror direction can grow large): before its colours are
+    drawn. The draws, in order: N, P, each light's L, V (unless along a mirror direction), each
+    light's colour, I_a, k_a, k_d, k_s, n (a sphere or a sweep: the colours only, I_a … n
+    first)."""
+
+    def __init__(self, problem: Problem, mirror: list[bool], signs: tuple | None = None,
+                 eye: int | None = None, largest: int | None = None):
+        self.problem, self.signs, self.eye, self.largest = problem, signs, eye, largest
+        self.colours = [(c, colour_shape(c), choices) for c, choices in (
+            (problem.I_a, AMBIENT), (problem.k_a, ONE_DECIMAL), (problem.k_d, ONE_DECIMAL),
+            (problem.k_s, ONE_DECIMAL))]
+        self.lights = [(light, colour_shape(light.I_L), light_choices(light.I_L))
+                       for light in problem.lights]
+        self.shininess = near_shininess(problem.n) if problem.n != 0 else None
+        self.mirrored = next((i for i, m in enumerate(mirror) if m), None)
+
+    def coefficients(self, rng: random.Random) -> dict:
+        """New I_a, k_a, k_d, k_s and n for a variant (and no answer key yet)."""
+        I_a, k_a, k_d, k_s = (pleasant_colour(rng, c, choices, shape)
+                              for c, shape, choices in self.colours)
+        n = pick(rng, self.shininess) if self.shininess else self.problem.n
+        return dict(I_a=I_a, k_a=k_a, k_d=k_d, k_s=k_s, n=n, expected=None)
+
+    def candidate(self, rng: random.Random) -> Problem | None:
+        problem = self.problem
+        if not problem.is_point:  # a sphere or a sweep: its geometry is the question
+            coefficients = self.coefficients(rng)
+            lights = tuple(replace(light, I_L=pleasant_colour(rng, light.I_L, choices, shape))
+                           for light, shape, choices in self.lights)
+            return replace(problem, lights=lights, **coefficients)
+        # Geometry first, in ints, so that a draw with other signs costs little.
+        n = int_vector(rng)
+        p = int_vector(rng, 3) if problem.P is not None else None
+        ls = [int_vector(rng) for _ in self.lights]
+        if self.signs is not None and tuple(int_facts(n, x) for x in ls) != self.signs:
+            return None
+        m = self.mirrored
+        v = int_mirror(n, ls[m]) if m is not None and int_dot(n, ls[m]) != 0 else int_vector(rng)
+        if self.eye is not None and sign(int_dot(n, v)) != self.eye:
+            return None
+        if self.largest is not None and max(abs(v[0]), abs(v[1]), abs(v[2])) > self.largest:
+            return None
+        lights = []
+        for (light, shape, choices), L in zip(self.lights, ls, strict=True):
+            colour = pleasant_colour(rng, light.I_L, choices, shape)
+            if light.position is not None:
+                lights.append(replace(light, I_L=colour, position=exact(
+                    (p[0] + L[0], p[1] + L[1], p[2] + L[2]))))
+            else:
+                lights.append(replace(light, I_L=colour, L=exact(L)))
+        coefficients = self.coefficients(rng)
+        eye = exact((p[0] + v[0], p[1] + v[1], p[2] + v[2])) if problem.eye is not None else None
+        return replace(problem, N=exact(n), V=exact(v), P=exact(p) if p is not None else None,
+                       eye=eye, lights=tuple(lights), **coefficients)
 
 
 def candidate(
     problem: Problem, rng: random.Random, mirror: list[bool], signs: tuple[int, ...] | None = None,
     eye: int | None = None, largest: int | None = None,
 ) -> Problem | None:
-    """New numbers in the shape of ``problem`` (not yet checked); None at once where the signs
-    of N·L differ from ``signs`` (a grazing light is rare: its draws must be cheap), the sign
-    of N·V from ``eye`` (the eye on the other side of the surface) or V has a component beyond
-    ``largest`` (a mirror direction can grow large): before its colours are drawn."""
-    coefficients = pleasant_coefficients(rng, problem) if not problem.is_point else None
-    if not problem.is_point:  # a sphere or a sweep: its geometry is the question; vary the colours
-        lights = tuple(
-            replace(light, I_L=pleasant_colour(rng, light.I_L, light_choices(light.I_L)))
-            for light in problem.lights
-        )
-        return replace(problem, lights=lights, **coefficients)
-    # Geometry first, in ints, so that a draw with other signs costs little.
-    n = int_vector(rng)
-    p = int_vector(rng, 3) if problem.P is not None else None
-    ls = [int_vector(rng) for _ in problem.lights]
-    if signs is not None and tuple(int_facts(n, x) for x in ls) != signs:
-        return None
-    mirrored = [i for i, m in enumerate(mirror) if m]
-    if mirrored and int_dot(n, ls[mirrored[0]]) != 0:
-        v = int_mirror(n, ls[mirrored[0]])
-    else:
-        v = int_vector(rng)
-    if eye is not None and sign(int_dot(n, v)) != eye:
-        return None
-    if largest is not None and max(abs(x) for x in v) > largest:
-        return None
-    N, V = tuple(Fraction(x) for x in n), tuple(Fraction(x) for x in v)
-    P = tuple(Fraction(x) for x in p) if p is not None else None
-    lights = []
-    for light, L in zip(problem.lights, ls, strict=True):
-        L = tuple(Fraction(x) for x in L)
-        colour = pleasant_colour(rng, light.I_L, light_choices(light.I_L))
-        if light.position is not None:
-            position = tuple(a + x for a, x in zip(P, L, strict=True))
-            lights.append(replace(light, I_L=colour, position=position))
-        else:
-            lights.append(replace(light, I_L=colour, L=L))
-    coefficients = pleasant_coefficients(rng, problem)
-    eye = tuple(a + v for a, v in zip(P, V, strict=True)) if problem.eye is not None else None
-    return replace(problem, N=N, V=V, P=P, eye=eye, lights=tuple(lights), **coefficients)
+    """One candidate of :class:`Draws` (made for this one draw)."""
+    return Draws(problem, mirror, signs, eye, largest).candidate(rng)
 
 
 def light_signs(problem: Problem) -> tuple[int, ...]:
