@@ -15,7 +15,7 @@ and vary their colours, coefficients and exponent.
 
 Candidates are scored from their float64 shading (:func:`shading_answers`), never from a whole
 derivation: a variant is chosen among hundreds. Each variant is written as a problem file with
-its ``[expected]`` answer key from its exact shading, loaded back, checked to be the same
+its ``[expected]`` answer key from its exact shading, read back, checked to be the same
 problem field by field and derived from that shading; beside it a question sheet without the
 answer (Markdown and LaTeX), the worked solution (Markdown), and for the class one answer key
 (CSV and JSON) that ``phongcalc check KEY --answers class.csv`` grades against. The
@@ -31,6 +31,7 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass, replace
 from fractions import Fraction
+from functools import lru_cache
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
@@ -129,13 +130,21 @@ class Answers:
     point: bool = True  # one point's derivation (False: a sphere's or a sweep's answers)
 
     def shown(self, d: int) -> tuple[str, ...]:
-        return tuple(shown(self.steps[c], d) for c in self.asked)
+        return tuple(written(self.steps[c], d) for c in self.asked)
 
     def final(self, d: int) -> str:
         """The answer itself: I for one point; every asked colour for a sphere or sweep."""
         if self.point:
-            return shown(self.steps["I"], d)
+            return written(self.steps["I"], d)
         return " | ".join(self.shown(d))
+
+
+@lru_cache(maxsize=1 << 16)
+def written(value, d: int) -> str:
+    """:func:`shown` of a step's value (a float or a tuple of floats), kept: the candidates of
+    a class's variants answer a few hundred numbers between them (a clamped 1, a 0, …).
+    (−0.0 and 0.0, one key, are both written 0.)"""
+    return shown(value, d)
 
 
 def point_answers(derivation) -> Answers:
@@ -318,7 +327,7 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen: Seen, fixed=
             continue
         try:
             s = float64_shading(c) if c.is_point else None
-            if signature(c, s and s.plan) != want:
+            if signature(c, s and s.plan, eye) != want:  # (c's eye side is eye: Draws)
                 continue
         except (ZeroDivisionError, ProblemError):  # a zero vector: draw again
             continue
@@ -461,10 +470,11 @@ def write_variants(
 
     Every file goes through the output policy (:mod:`phongcalc.output`): all names are checked
     before the first is written (no existing file is replaced without ``--force``, no link is
-    followed out of ``out``), and each is written atomically. Each problem file is read back
-    before it is kept, by phongcalc's loader: a variant that does not read back as the same
-    problem, or whose key does not replay, is never kept. Where standard error is not a
-    terminal, a line per 10 % says how far it is (:mod:`phongcalc.progress`).
+    followed out of ``out``), and each is written atomically. Each problem file's text is read
+    by phongcalc's loader before any file of its variant is written: a variant that does not
+    read back as the same problem, or whose key does not replay, is never written. Where
+    standard error is not a terminal, a line per 10 % says how far it is
+    (:mod:`phongcalc.progress`).
     """
     from phongcalc.homework.sheets import AnswerKey, KeyRow
     from phongcalc.output import current
@@ -507,53 +517,47 @@ def write_variants(
 
 
 def write_variant(v: Problem, source: str, base: Path, d: int, note, outputs):
-    """One variant's four files (``base`` + :data:`PER_VARIANT`): its problem file, read back
-    and solved, then its question sheets and its worked solution. Its answers and the paths."""
+    """One variant's four files (``base`` + :data:`PER_VARIANT`): its problem file's text, read
+    by phongcalc's loader and solved before anything of it is written, then its question
+    sheets and its worked solution. Its answers and the paths."""
     from phongcalc.answers.outcomes import Outcomes
     from phongcalc.homework.sheets import QuestionSheet
     from phongcalc.model.engine import shade
     from phongcalc.printers.base import printer_for
 
     folder = base.parent
-    toml_path, question, tex, md = (base.with_name(base.name + ext) for ext in PER_VARIANT)
+    paths = [base.with_name(base.name + ext) for ext in PER_VARIANT]
     shading = shade(v, "exact") if v.is_point else None
     text = problem_toml(v, source, shading)
-    box: list = []
-
-    def read_back(tmp: Path) -> None:
-        tmp.write_text(text, encoding="utf-8")
-        box.extend(solve_written(tmp, toml_path.name, v, shading))
-
-    outputs.write_with(toml_path, read_back, folder=folder)
-    solved, key = box
+    solved, key = solve_written(text, paths[0].name, v, shading)
     solution = printer_for("markdown").doprint(Outcomes((solved,)))
     if note:
         solution += f"\n> {note}\n"
     sheet = QuestionSheet(v, key.asked, d, note)
-    outputs.write_text(question, printer_for("markdown").doprint(sheet), folder=folder)
-    outputs.write_text(tex, printer_for("latex").doprint(sheet), folder=folder)
-    outputs.write_text(md, solution, folder=folder)
-    return key, [toml_path, question, tex, md]
+    texts = (text, printer_for("markdown").doprint(sheet), printer_for("latex").doprint(sheet),
+             solution)
+    for path, body in zip(paths, texts, strict=True):
+        outputs.write_text(path, body, folder=folder)
+    return key, paths
 
 
-def solve_written(tmp: Path, name: str, v: Problem, shading) -> list:
-    """The problem file just written (``tmp``, to be ``name``) read back and solved: its
-    derivation (or picture's answer) and its :class:`Answers`; an error where it does not
-    read back as ``v`` or its key does not replay. A point's ``shading`` (exact, of ``v``) is
-    the loaded problem's too once the two are the same problem field by field."""
+def solve_written(text: str, name: str, v: Problem, shading) -> list:
+    """The problem file ``name`` (its ``text``, as written) read by phongcalc's loader and
+    solved: its derivation (or picture's answer) and its :class:`Answers`; an error where it
+    does not read back as ``v`` or its key does not replay. A point's ``shading`` (exact, of
+    ``v``) is the loaded problem's too once the two are the same problem field by field."""
     from phongcalc.explain.steps import derive
-    from phongcalc.input.toml import Where, problem_from_mapping, read_toml
+    from phongcalc.input.toml import Where, parse_toml, problem_from_mapping
 
     try:
-        # read as the final file: its warnings name it, not the temporary one
-        loaded = problem_from_mapping(read_toml(tmp), Where(name))
+        loaded = problem_from_mapping(parse_toml(text, name), Where(name))
     except ProblemError as exc:  # pragma: no cover - a bug
         raise ProblemError(
-            f"{name}: phongcalc wrote a problem file it cannot read back ({exc}); "
-            "not kept; report this bug."
+            f"{name}: phongcalc made a problem file it cannot read back ({exc}); "
+            "not written; report this bug."
         ) from None
     if not same_problem(loaded, v):  # pragma: no cover - a bug
-        raise ProblemError(f"{name}: reads back as another problem; not kept; report it.")
+        raise ProblemError(f"{name}: reads back as another problem; not written; report it.")
     loaded = replace(loaded, path=name)  # the files name no folder
     if not loaded.is_point:
         from phongcalc.api import solve_extension

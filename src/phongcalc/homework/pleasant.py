@@ -241,12 +241,12 @@ def eye_side(problem: Problem) -> int | None:
     return sign(dot(problem.N, problem.V)) if problem.is_point else None
 
 
-def signature(problem: Problem, plan=None):
+def signature(problem: Problem, plan=None, side=None):
     """What a variant must keep: the plan's effects, every light's exact facts and the side of
-    the surface the eye is on (``plan``: the problem's, if already made)."""
+    the surface the eye is on (``plan``, ``side``: the problem's, if already known)."""
     plan = plan or plan_scene(problem)
     return (
-        eye_side(problem),
+        eye_side(problem) if side is None else side,
         plan.effects,
         plan.channels,
         tuple(
