@@ -360,10 +360,10 @@ class Surd:
                 if alo.bit_length() == ahi.bit_length():
                     shift = alo.bit_length() - prec  # M = round(|x|·2^(bits−shift)/2^bits)
                     if shift >= 2:
-                        m_lo = round_fraction_int(Fraction(alo, 1 << shift))
-                        m_hi = round_fraction_int(Fraction(ahi, 1 << shift))
-                        if m_lo == m_hi:
-                            v = Fraction(m_lo) * Fraction(2) ** (shift - bits)
+                        m_lo, m_hi = shifted_half_even(alo, shift), shifted_half_even(ahi, shift)
+                        if m_lo == m_hi:  # x·2^(bits−shift) rounds to m: x ≈ m·2^(shift−bits)
+                            e = shift - bits
+                            v = Fraction(m_lo << e) if e >= 0 else Fraction(m_lo, 1 << -e)
                             return -v if neg else v
             bits *= 2
             if bits > 1 << 16:
@@ -444,9 +444,10 @@ def fraction_total(qs: list[Fraction]) -> Fraction:
     return qs[0] if qs else Fraction(0)
 
 
-def round_fraction_int(v: Fraction) -> int:
-    """round(v) to nearest, ties to even (Python's round of a Fraction)."""
-    return round(v)
+def shifted_half_even(a: int, shift: int) -> int:
+    """round(a / 2^shift), ties to even (shift ≥ 1), in integers: no Fraction made."""
+    q, r, half = a >> shift, a & ((1 << shift) - 1), 1 << (shift - 1)
+    return q + 1 if r > half or r == half and q & 1 else q
 
 
 def round_fraction(v: Fraction, prec: int) -> Fraction:
