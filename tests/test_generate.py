@@ -270,3 +270,28 @@ def test_sheets_and_key_are_records_the_printers_write(tmp_path):
         (out / "q08-point-p-key.csv").read_text(encoding="utf-8").splitlines()
     ))
     assert cells[0][:4] == ["id", "variant", "file", "question"] and cells[0][-1] == "I"
+
+
+def test_candidate_draws_are_the_streams_of_randint_and_choice():
+    """pleasant draws its numbers from getrandbits as ``randint`` and ``choice`` draw them:
+    the same numbers from the same seed, and the generator left in the same state (so the
+    variants of a seed are the files they were)."""
+    import random
+
+    from phongcalc.homework.pleasant import below, int_vector, pick
+
+    for seed in range(50):
+        mine, theirs = random.Random(seed), random.Random(seed)
+        for _ in range(200):
+            for bound in (3, 4, 9):
+                got = int_vector(mine, bound)
+                while True:
+                    want = tuple(theirs.randint(-bound, bound) for _ in range(3))
+                    if any(want):
+                        break
+                assert got == want
+            choices = tuple(range(mine.randrange(1, 20) + 1))
+            assert theirs.randrange(1, 20) + 1 == len(choices)
+            assert pick(mine, choices) == theirs.choice(choices)
+            assert below(mine, 1000) == theirs.randrange(1000)
+        assert mine.random() == theirs.random()

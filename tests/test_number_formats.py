@@ -127,3 +127,105 @@ def test_digit_counts_and_integers_of_any_size():
         assert 10 ** (d - 1) <= max(n, 1) < 10**d
     assert numbers.int_text(-(10**5000)) == "-1" + "0" * 5000
     assert numbers.cell(10**5000).startswith("1000")
+
+
+# The decimal beside an exact value: rounded once, right in every digit ------------------------
+def decimal_reference(q: Fraction, digits: int) -> Decimal:
+    """q to ``digits`` significant digits, ties to even, by :mod:`decimal` at 100 digits (an
+    independent computation; no value below is within 10^-90 of a tie unless it is one)."""
+    from decimal import ROUND_HALF_EVEN, localcontext
+
+    with localcontext() as ctx:
+        ctx.prec, ctx.Emax, ctx.Emin = 100, 10**6, -(10**6)
+        x = Decimal(q.numerator) / Decimal(q.denominator)
+        if not x:
+            return x
+        return x.quantize(Decimal(1).scaleb(x.adjusted() - digits + 1), ROUND_HALF_EVEN)
+
+
+def seeded_fractions(count: int = 3000):
+    """Seeded fractions of every kind: ratios of small integers, long decimals, ties at the
+    rounding digit (and a hair beside them), huge and tiny ones, negative ones, integers."""
+    import random
+
+    rng = random.Random(2026)
+    for _ in range(count):
+        sign = rng.choice((1, -1))
+        kind = rng.randrange(7)
+        if kind == 0:
+            yield sign * Fraction(rng.randint(1, 10**6), rng.randint(1, 10**6))
+        elif kind == 1:
+            yield sign * Fraction(rng.randint(1, 10**40), 10 ** rng.randint(0, 45))
+        elif kind == 2:  # a tie: 5 right after the kept digits
+            yield sign * Fraction(rng.randint(1000, 9999) * 10 + 5, 10 ** rng.randint(0, 12))
+        elif kind == 3:  # a hair beside a tie
+            tie = Fraction(rng.randint(1000, 9999) * 10 + 5, 10 ** rng.randint(0, 12))
+            yield sign * (tie + rng.choice((1, -1)) * tie / 10 ** rng.randint(10, 60))
+        elif kind == 4:  # beyond float64's range, both ways
+            big = Fraction(rng.randint(1, 10**30), rng.randint(1, 10**30)) * 10 ** rng.randint(
+                300, 900)
+            yield sign * (big if rng.random() < 0.5 else 1 / big)
+        elif kind == 5:
+            yield Fraction(sign * rng.randint(0, 10**25))
+        else:  # 9.9995…: rounds up to the next power of ten
+            yield sign * Fraction(10**rng.randint(4, 30) - rng.randint(1, 5), 10 ** rng.randint(
+                0, 40))
+
+
+@pytest.mark.parametrize("digits", [1, 4, 6, 15])
+def test_significant_decimals_are_the_exact_value_rounded_once(digits):
+    for q in seeded_fractions():
+        want = decimal_reference(q, digits)
+        assert numbers.round_significant(q, digits) == Fraction(want), (q, digits)
+        text = numbers.significant_text(q, digits)
+        assert Decimal(text) == want, (q, digits, text)
+        assert numbers.decimal_of_fraction(q, digits) == text
+        assert numbers.beside_exact(q, None, digits) == (
+            text, numbers.latex_number(text), Fraction(want) == q)
+
+
+def test_a_decimal_beyond_floats_or_beside_a_tie_is_rounded_once():
+    """A value just below a tie rounds down, whatever its size (no rounding through a float
+    or a 9-digit Decimal first, which read 1.23349999…e400 as the tie and showed 1.234e+400)."""
+    assert numbers.decimal_of_fraction(Fraction(12335 * 10**396 - 1), 4) == "1.233e+400"
+    assert numbers.fraction_text(Fraction(1234565 * 10**23 + 1, 10**30)) == "0.123457"
+    assert numbers.significant_text(Fraction(-99996 * 10**400), 4) == "-1e+405"
+
+
+def test_the_decimal_beside_a_surd_is_certified_in_every_digit():
+    """beside_exact of a·√s + b (from Surd.rounded) against mpmath at 100 digits; k ± δ where
+    float64 would read the integer k."""
+    import random
+
+    import mpmath
+
+    from phongcalc.model.surds import Surd
+
+    rng = random.Random(7)
+    ctx = mpmath.MPContext()
+    ctx.dps = 100
+    for _ in range(1500):
+        a = Fraction(rng.randint(-10**9, 10**9) or 1, rng.randint(1, 10**9)) * Fraction(10) ** (
+            rng.randint(-30, 30))
+        s = rng.choice((2, 3, 5, 6, 7, 10, 11, 13, 57, 1001))
+        b = Fraction(rng.randint(-10**6, 10**6), rng.randint(1, 10**6))
+        x = Surd({s: a, 1: b}) if b else Surd({s: a})
+
+        def approx(bits, x=x):
+            v = x.rounded(bits)
+            return v, abs(v) / 2 ** (bits - 1)
+
+        text = numbers.beside_exact(None, approx)[0]
+        value = ctx.mpf(a.numerator) / a.denominator * ctx.sqrt(s) + ctx.mpf(b.numerator) / (
+            b.denominator)
+        v = Fraction(Decimal(ctx.nstr(value, 100, strip_zeros=False)))
+        if " " in text:  # k ± δ: v within float64's rounding of the integer k, and not k
+            k, op, delta = text.split(" ")
+            gap = v - int(k)
+            assert abs(gap) <= abs(int(k)) / Fraction(2**52) and op == ("+" if gap > 0 else "−")
+            assert Decimal(delta) == decimal_reference(abs(gap), 4), (a, s, b, text)
+        else:
+            assert Decimal(text) == decimal_reference(v, 4), (a, s, b, text)
+    near = Surd({2: Fraction(1, 10**20)}) + Surd.rational(Fraction(3))  # 3 + 1.4142e-20
+    assert numbers.beside_exact(None, lambda bits: (near.rounded(bits), Fraction(1, 2**bits)))[
+        0] == "3 + 1.414e-20"
