@@ -181,6 +181,7 @@ class Draws:
                        for light in problem.lights]
         self.shininess = near_shininess(problem.n) if problem.n != 0 else None
         self.mirrored = next((i for i, m in enumerate(mirror) if m), None)
+        self.point, self.has_P = problem.is_point, problem.P is not None
 
     def coefficients(self, rng: random.Random) -> dict:
         """New I_a, k_a, k_d, k_s and n for a variant (and no answer key yet)."""
@@ -191,17 +192,19 @@ class Draws:
 
     def candidate(self, rng: random.Random) -> Problem | None:
         problem = self.problem
-        if not problem.is_point:  # a sphere or a sweep: its geometry is the question
+        if not self.point:  # a sphere or a sweep: its geometry is the question
             coefficients = self.coefficients(rng)
             lights = tuple(replace(light, I_L=pleasant_colour(rng, light.I_L, choices, shape))
                            for light, shape, choices in self.lights)
             return replace(problem, lights=lights, **coefficients)
         # Geometry first, in ints, so that a draw with other signs costs little.
         n = int_vector(rng)
-        p = int_vector(rng, 3) if problem.P is not None else None
+        p = int_vector(rng, 3) if self.has_P else None
         ls = [int_vector(rng) for _ in self.lights]
-        if self.signs is not None and tuple(int_facts(n, x) for x in ls) != self.signs:
-            return None
+        if self.signs is not None:
+            for x, want in zip(ls, self.signs, strict=True):
+                if int_facts(n, x) != want:
+                    return None
         m = self.mirrored
         v = int_mirror(n, ls[m]) if m is not None and int_dot(n, ls[m]) != 0 else int_vector(rng)
         if self.eye is not None and sign(int_dot(n, v)) != self.eye:
