@@ -332,9 +332,14 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen: Seen, fixed=
         except (ZeroDivisionError, ProblemError):  # a zero vector: draw again
             continue
         valid += 1
-        mine = shading_answers(s) if s is not None else answers(c, quick=True)
-        new_final = mine.final(d) not in seen.final
-        score = (int(clamp_ok(c, policy, s)), int(new_final), int(mine.shown(d) not in seen.shown))
+        # The score, (clamps right, new answer, new steps), made only as far as it can beat the
+        # best so far: a candidate behind it in its first places needs none of its texts.
+        score = (int(clamp_ok(c, policy, s)),)
+        if score >= best_score[:1]:
+            mine = shading_answers(s) if s is not None else answers(c, quick=True)
+            score += (int(mine.final(d) not in seen.final),)
+            if score >= best_score[:2]:
+                score += (int(mine.shown(d) not in seen.shown),)
         if score > best_score:
             best, best_score = (c, mine), score
         if score == (1, 1, 1) or valid >= VALID or fixed:
