@@ -26,10 +26,10 @@ ONE_DECIMAL = tuple(Fraction(k, 10) for k in range(1, 10))
 
 # Random draws -------------------------------------------------------------------------------
 # ``rng.randint(a, b)`` is a + below(rng, b − a + 1) and ``rng.choice(s)`` is s[below(rng, len(s))]
-# (CPython 3.11 to 3.13 draw them so: tests/test_generate.py holds the streams equal). Drawn here
-# from ``getrandbits``, a candidate costs a third of what randint's three calls per number did
-# (a variant is chosen among hundreds of candidates), and a seed's variants depend on no
-# version's randint.
+# (CPython draws them so; tests/test_generate.py holds the streams equal). Drawn here from
+# ``getrandbits``, a candidate's integers cost a third of what randint's three calls a number
+# did (a variant is chosen among hundreds of candidates), and a seed's variants depend on no
+# Python version's randint.
 def below(rng: random.Random, n: int) -> int:
     """A uniform integer in [0, n): k = n.bit_length() random bits, until they are below n."""
     k = n.bit_length()
