@@ -197,6 +197,39 @@ def test_latex_escapes_every_special_character():
     assert latex("中") == "(U+4E2D)"
 
 
+def test_latex_takes_plain_ascii_runs_as_the_characters_one_by_one_would_give():
+    """latex() takes a run of printable ASCII whole; seeded strings over letters, digits, the
+    specials, the keys with a combining mark (N̂: a letter the mark follows is no plain letter)
+    and other characters give what the character-by-character rule gives."""
+    import random
+
+    from phongcalc.printers.escape import LATEX_UNICODE, latex_char
+
+    def by_character(text: str) -> str:
+        out, k = [], 0
+        keys = sorted(LATEX_UNICODE, key=len, reverse=True)
+        while k < len(text):
+            root = re.match(r"√(\d+(?:\.\d+)?)", text[k:])
+            key = next((key for key in keys if text.startswith(key, k)), None)
+            if root:
+                out.append(rf"$\sqrt{{{root.group(1)}}}$")
+                k += len(root.group(0))
+            elif key:
+                out.append(LATEX_UNICODE[key])
+                k += len(key)
+            else:
+                out.append(latex_char(text[k]))
+                k += 1
+        return "".join(out)
+
+    rng = random.Random(5)
+    alphabet = list("aDNLRVfz09 .,-+=()'\"") + list("\\{}$&#^_~%<>|`") + [
+        "\u0302", "√", "√2", "·", "中", "\n", "\x1b", "é", "⟨", "N̂"]
+    for _ in range(3000):
+        text = "".join(rng.choice(alphabet) for _ in range(rng.randint(0, 12)))
+        assert latex(text) == by_character(text), text
+
+
 # solve: every format -----------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def hostile_files(tmp_path_factory):

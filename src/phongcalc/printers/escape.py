@@ -170,7 +170,10 @@ LATEX_UNICODE = {
 LATEX_TOKEN = re.compile(
     r"√(\d+(?:\.\d+)?)|"
     + "|".join(re.escape(k) for k in sorted(LATEX_UNICODE, key=len, reverse=True))
-    + r"|.",
+    # A run of printable ASCII that LaTeX prints as it is, taken whole (not a letter that a
+    # combining mark follows: N̂ is a key above), then any other character alone.
+    + "|([" + re.escape("".join(c for c in map(chr, range(0x20, 0x7F)) if c not in LATEX_SPECIALS))
+    + r"]+(?![\u0300-\u036f]))|.",
     re.S,
 )
 # Latin-1 letters and signs that inputenc's utf8 prints with the default OT1 fonts.
@@ -202,6 +205,8 @@ def latex(text: str) -> str:
     """
 
     def one(m: re.Match) -> str:
+        if m.group(2) is not None:
+            return m.group(2)
         if m.group(1) is not None:
             return rf"$\sqrt{{{m.group(1)}}}$"  # √2 → $\sqrt{2}$, not an empty root
         token = m.group(0)
