@@ -60,6 +60,7 @@ class Outputs:
         self.reads: list[Path] = []
         self.written: list[Path] = []
         self.planned: list[Path] = []
+        self.mask = umask()  # the files' mode, as open() would make them
         self.read(*reads)
 
     # What the command reads and means to write ----------------------------------------------
@@ -75,9 +76,10 @@ class Outputs:
         paths = [self.check(p, folder) for p in paths]
         seen = set()
         for p in paths:
-            if real(p) in seen:
+            where = real(p)
+            if where in seen:
                 raise OutputError(f"{p}: would be written twice; give distinct names.")
-            seen.add(real(p))
+            seen.add(where)
         self.planned = paths
         return paths
 
@@ -122,7 +124,7 @@ class Outputs:
                 )
         if folder is not None and os.path.isdir(base):
             inside = real(path.parent)
-            top = real(base)
+            top = inside if path.parent == base else real(base)
             if os.path.commonpath([inside, top]) != top:
                 raise OutputError(
                     f"{path}: a link leads out of {base} (to {inside}); phongcalc writes only "
@@ -179,7 +181,7 @@ class Outputs:
                 save(tmp)
             except PhongError as exc:  # say the target's name, not the temporary one
                 raise exc.renamed(str(tmp), str(target)) from None
-            os.chmod(tmp, 0o666 & ~umask())
+            os.chmod(tmp, 0o666 & ~self.mask)
             with uninterrupted():  # in place and counted, or neither: the summary is true
                 self.put(tmp, target)
                 self.written.append(target)
