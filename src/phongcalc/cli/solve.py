@@ -56,6 +56,12 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
     record = Outcomes(tuple(outcomes))
     if out is None:
         if fmt is Format.text:
+            from phongcalc.printers.plaintext import console_width
+
+            width = console_width()  # a pipe or a file: plain text, rich's characters
+            if width is not None:
+                sys.stdout.write(printer_for("text", width=width).doprint(record))
+                return
             from rich.console import Console
 
             Console(highlight=False).print(printer_for("text", terminal=True).doprint(record))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import terminal
+from phongcalc.printers.formulas import formula, inputs
 from phongcalc.printers.homework import HomeworkText
 from phongcalc.printers.numbers import (
     approx,
@@ -205,6 +206,96 @@ def pixel_text(model: str, px) -> str:
     )
 
 
+# A derivation's text as parts, for rich (:func:`rich_part`) and for plain text without rich
+# (:func:`phongcalc.printers.plaintext.record_plain`): a line is its pieces ``((text, style),
+# …)``, the first piece's style the line's own and each later one a span (None: unstyled); a
+# :class:`Hang` is lines that hang.
+class Hang(tuple):
+    """``Hang((indent, lines))``: lines (each its pieces) that hang ``indent`` columns in, a
+    :class:`Hanging` (a tuple: made in C, as a derivation makes one a step)."""
+
+    __slots__ = ()
+
+
+def rich_line(pieces):
+    """A line's pieces as a :class:`rich.text.Text`."""
+    from rich.text import Text
+
+    (first, style), *rest = pieces
+    text = Text(first, style=style or "")
+    for piece, span in rest:
+        text.append(piece, style=span)
+    return text
+
+
+def rich_part(part):
+    """A part as a rich renderable: a Text, or a :class:`Hanging` of Texts."""
+    if isinstance(part, Hang):
+        indent, lines = part
+        return Hanging(tuple(map(rich_line, lines)), indent)
+    return rich_line(part)
+
+
+def failure_line(failure) -> tuple:
+    return ((terminal(failure.error), "bold red"),)
+
+
+def outcome_parts(each):
+    """The parts of several outcomes, an empty line between two."""
+    for k, parts in enumerate(each):
+        if k:
+            yield (("", None),)
+        yield from parts
+
+
+def derivation_parts(out):
+    """Title, meta line, reading, plan, warnings, notes, the steps and the answer, one part at
+    a time (a derivation of 10,000 lights holds none of them for long)."""
+    yield ((terminal(out.title), "bold underline"),)
+    meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
+    if out.source:
+        meta.insert(1, out.source)
+    yield ((terminal("  ·  ".join(meta)), "dim"),)
+    if out.reading:
+        yield ((f"Reading: {terminal(out.reading)}", "italic"),)
+    for sentence in out.plan:
+        yield ((sentence, "cyan"),)
+    for message in out.warnings:
+        yield ((f"Warning: {terminal(message)}", "yellow"),)
+    for note in out.notes:
+        yield ((f"Digits: {note}", "dim"),)
+    for number, step in enumerate(out.steps, start=1):
+        yield from step_parts(number, step)
+    yield from answer_parts(out)
+
+
+def step_parts(number: int, step) -> list:
+    """A step's title, then its formula, the numbers put in and its value, hanging."""
+    head = f"{step_number(number)} {step.title}"
+    if step.skipped is not None:
+        return [Hang((0, (((head, "bold"), (f": skipped, since {step.skipped}.", "dim")),)))]
+    filled = inputs(step)
+    line = formula(step) + (" = " + filled if filled else "") + " "
+    lines = ((line, None), (relation(step.value), "bold green")),
+    if step.notes:
+        lines += tuple(((f"→ {note}", "yellow"),) for note in step.notes)
+    return ((head, "bold"),), Hang((INDENT, lines))
+
+
+def answer_parts(out) -> list:
+    """The colour on screen (a swatch, its value, its hex code) and the checks."""
+    final = out.value("I")
+    r, g, b = swatch_rgb(final)
+    swatch = (("Colour on screen: ", None), ("      ", f"on rgb({r},{g},{b})"),
+              (f"  I {relation(final)}  (#{hex_colour((r, g, b))})", "bold"))
+    lines = [(("", None),), swatch]
+    for key, ok in out.checks.items():
+        want = "[" + ", ".join(general(x) for x in out.expected[key]) + "]"
+        mark, style = ("✓ matches", "green") if ok else ("✗ differs from", "bold red")
+        lines.append(((f"{mark} the expected {key} = {want}", style),))
+    return lines
+
+
 class TextPrinter(Printer, HomeworkText, TablesText, SheetsText, PipelineText, PicturesText):
     """The text printer: one ``_print_<Record>`` method per record it prints.
 
@@ -214,13 +305,34 @@ class TextPrinter(Printer, HomeworkText, TablesText, SheetsText, PipelineText, P
     format = "text"
 
     def doprint(self, record):
-        """The record as a rich renderable (``terminal=True``) or as plain text."""
+        """The record as a rich renderable (``terminal=True``) or as plain text (a derivation
+        laid out without rich where it can be: :func:`phongcalc.printers.plaintext.parts_plain`,
+        the same characters)."""
+        if not self.settings.get("terminal") and self.parts(record) is not None:
+            from phongcalc.printers.plaintext import parts_plain
+
+            text = parts_plain(lambda: self.parts(record), self.settings.get("width", 100))
+            if text is not None:
+                return text
         renderable = self.renderable(record)
         if isinstance(renderable, str | list):  # text already, or parts the command prints
             return renderable  # in order (homework and tables: :func:`phongcalc.cli.base.show`)
         if self.settings.get("terminal"):
             return renderable
         return plain(renderable, self.settings.get("width", 100))
+
+    def parts(self, record):
+        """The record's lines, as an iterator of parts (:func:`rich_part`), where its text is
+        made of lines only (a derivation, a failure, outcomes of those); else ``None``."""
+        name = next((cls.__name__ for cls in type(record).__mro__  # the method doprint calls
+                     if getattr(self, f"_print_{cls.__name__}", None) is not None), None)
+        if name == "Derivation":
+            return derivation_parts(record)
+        if name == "Failure":
+            return iter([failure_line(record)])
+        if name != "Outcomes" or any(self.parts(out) is None for out in record):
+            return None
+        return outcome_parts(self.parts(out) for out in record)
 
     def renderable(self, record):
         """The record as a rich renderable, whatever the settings."""
@@ -238,66 +350,20 @@ class TextPrinter(Printer, HomeworkText, TablesText, SheetsText, PipelineText, P
         return Group(*parts)
 
     def _print_Failure(self, failure):
-        from rich.text import Text
-
-        return Text(terminal(failure.error), style="bold red")
+        return rich_part(failure_line(failure))
 
     def _print_Derivation(self, out):
         from rich.console import Group
-        from rich.text import Text
 
-        parts = [Text(terminal(out.title), style="bold underline")]
-        meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
-        if out.source:
-            meta.insert(1, out.source)
-        parts.append(Text(terminal("  ·  ".join(meta)), style="dim"))
-        if out.reading:
-            parts.append(Text(f"Reading: {terminal(out.reading)}", style="italic"))
-        for sentence in out.plan:
-            parts.append(Text(sentence, style="cyan"))
-        for message in out.warnings:
-            parts.append(Text(f"Warning: {terminal(message)}", style="yellow"))
-        for note in out.notes:
-            parts.append(Text(f"Digits: {note}", style="dim"))
-        for number, step in enumerate(out.steps, start=1):
-            parts.extend(self.step(number, step))
-        parts.extend(self.answer(out))
-        return Group(*parts)
+        return Group(*map(rich_part, derivation_parts(out)))
 
     def step(self, number: int, step) -> list:
         """A step's title, then its formula, the numbers put in and its value, hanging."""
-        from rich.text import Text
-
-        from phongcalc.printers.formulas import formula, inputs
-
-        head = Text(f"{step_number(number)} {step.title}", style="bold")
-        if step.skipped is not None:
-            head.append(f": skipped, since {step.skipped}.", style="dim")
-            return [hanging(head, indent=0)]
-        line = Text(formula(step))
-        filled = inputs(step)
-        if filled:
-            line.append(" = " + filled)
-        line.append(" ")
-        line.append(relation(step.value), style="bold green")
-        lines = [line] + [Text(f"→ {note}", style="yellow") for note in step.notes]
-        return [head, hanging(*lines)]
+        return [rich_part(part) for part in step_parts(number, step)]
 
     def answer(self, out) -> list:
         """The colour on screen (a swatch, its value, its hex code) and the checks."""
-        from rich.text import Text
-
-        final = out.value("I")
-        r, g, b = swatch_rgb(final)
-        line = Text("Colour on screen: ")
-        line.append("      ", style=f"on rgb({r},{g},{b})")
-        line.append(f"  I {relation(final)}  (#{hex_colour((r, g, b))})", style="bold")
-        lines = [Text(""), line]
-        for key, ok in out.checks.items():
-            want = "[" + ", ".join(general(x) for x in out.expected[key]) + "]"
-            mark, style = ("✓ matches", "green") if ok else ("✗ differs from", "bold red")
-            lines.append(Text(f"{mark} the expected {key} = {want}", style=style))
-        return lines
+        return [rich_part(part) for part in answer_parts(out)]
 
     def _print_SweepAnswer(self, answer):
         from rich.console import Group
