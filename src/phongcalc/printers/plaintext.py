@@ -156,8 +156,7 @@ def listing_plain(listing) -> str | None:
 MARK = "\u0302"  # the combining circumflex of N̂, L̂, R̂, V̂: no cell of its own
 SYMBOLS = "·⟨⟩‖∥√∛⊙−→↦≈≤≥≠±×÷…—–°§µΣθπλγδ′ⁿ²³⁶⁷⁻¹ᵀᵢ₀₁₂₃ₓ✓✗⌊⌋‘’“”•ĤŝûéèàüöäçñØ"
 _counted: set[str] = set()  # characters found one cell wide, not whitespace (beside ASCII)
-_other: list = []  # the pattern of a character not (yet) known to be counted
-ASCII = bytes(range(0x20, 0x7F)) + b"\n"  # printable, and the line break between lines
+_known: list = []  # the pattern of a run of characters known to be counted
 
 
 def one_cell(char: str) -> bool:
@@ -170,30 +169,36 @@ def one_cell(char: str) -> bool:
 
 
 def learn(chars: str) -> None:
-    """Count ``chars`` that are one cell wide: the pattern of the others made again."""
+    """Count ``chars`` that are one cell wide: the pattern of the known ones made again."""
     _counted.update(c for c in chars if c > "~" and one_cell(c))
     known = "".join(re.escape(c) for c in sorted(_counted))
-    _other[:] = [re.compile(f"[^ -~\n{MARK}{known}]")]
+    _known[:] = [re.compile(f"[ -~\n{MARK}{known}]*")]
 
 
 def counted(text: str) -> bool:
     """Whether the lines of ``text`` fold by counting their characters: each one cell wide in
-    rich's table, the space the only whitespace (line breaks part lines), a combining
-    circumflex (no cell) only after a character that is not a space."""
-    if not _other:
+    rich's table (a combining circumflex none: :func:`hanging_lines`), the space the only
+    whitespace; line breaks part lines."""
+    if not _known:
         learn(SYMBOLS)
-    if not text.isascii():  # what is not printable ASCII, each kind once
-        rest = set(text.encode("utf-8").translate(None, ASCII).decode("utf-8"))
-        rest.difference_update(_counted)
-        rest.discard(MARK)
-        if len(rest) + len(_counted) > 600 or not all(map(one_cell, rest)):
+    start = 0
+    while (end := _known[0].match(text, start).end()) < len(text):
+        if len(_counted) > 600 or not one_cell(text[end]):
             return False  # a wide or zero-width character (or too many kinds): cell by cell
-        if rest:
-            learn("".join(rest))
-    elif _other[0].search(text) is not None:
-        return False  # a control character
-    return MARK not in text or (f" {MARK}" not in text and f"\n{MARK}" not in text
-                                and not text.startswith(MARK))
+        learn(text[end])
+        start = end
+    return True
+
+
+def counted_line(text: str) -> bool:
+    """:func:`counted`, for one line."""
+    return "\n" not in text and counted(text)
+
+
+def lone_mark(text: str) -> bool:
+    """Whether a circumflex of ``text`` starts it or follows a space (rich then counts it
+    apart from the character before it)."""
+    return text.startswith(MARK) or f" {MARK}" in text
 
 
 @lru_cache(maxsize=256)
@@ -214,7 +219,7 @@ def hanging_lines(text: str, width: int) -> list[str] | None:
     if marks:
         last = text.rfind(MARK)
         window += marks
-        if last >= window:
+        if last >= window or lone_mark(text):
             return None
     lines, start = [], 0
     while size - start > window:
@@ -248,6 +253,8 @@ def counted_lines(text: str, width: int) -> list[str] | None:
         return [text]
     if text.isspace():  # no word: one line
         return [text]
+    if marks and lone_mark(text):
+        return None
     lines, start = marked_lines(text, width) if marks else ([], 0)
     if lines is None:
         return None
@@ -302,11 +309,6 @@ def parts_plain(make_parts, width: int) -> str | None:
     if text is not None:
         return text
     return laid_out(make_parts(), width, counted_line)
-
-
-def counted_line(text: str) -> bool:
-    """:func:`counted`, for one line."""
-    return "\n" not in text and counted(text)
 
 
 def laid_out(parts, width: int, check) -> str | None:
