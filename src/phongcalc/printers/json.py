@@ -9,6 +9,10 @@ controls escaped), and
 from __future__ import annotations
 
 import json
+from functools import partial
+from json.encoder import INFINITY, encode_basestring
+from math import isfinite
+from operator import is_
 
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import json_text
@@ -31,6 +35,98 @@ LIGHT_KEYS = (
     "diffuse",
     "specular",
 )
+
+
+is_float = partial(is_, float)  # type(x) is float, in C
+
+
+class UnwrittenError(Exception):
+    """A value :func:`dumped` does not write: json.dumps decides (it raises)."""
+
+
+def dumped(obj) -> str:
+    """``json.dumps(obj, indent=2, ensure_ascii=False)``, character for character, written by
+    joining strings: the standard library indents in its pure-Python encoder, a generator per
+    container (0.55 ms a light for a derivation of 10,000 lights, 7 s in all); its strings
+    are escaped by its own C function here. A value it does not know (or a cycle) is left to
+    json.dumps."""
+    out: list[str] = []
+    try:
+        dump(obj, out, "\n")
+    except (UnwrittenError, RecursionError):
+        return json.dumps(obj, indent=2, ensure_ascii=False)
+    return "".join(out)
+
+
+def leaf(value) -> str | None:
+    """A value that is no container as json writes it; ``None`` for a container."""
+    if isinstance(value, str):
+        return encode_basestring(value)
+    if value is None:
+        return "null"
+    if value is True:
+        return "true"
+    if value is False:
+        return "false"
+    if isinstance(value, int):
+        return int.__repr__(value)
+    if isinstance(value, float):
+        if value != value:
+            return "NaN"
+        if value in (INFINITY, -INFINITY):
+            return "Infinity" if value > 0 else "-Infinity"
+        return float.__repr__(value)
+    if isinstance(value, list | tuple | dict):
+        return None
+    raise UnwrittenError
+
+
+def dump(obj, out: list[str], newline: str) -> None:
+    """``obj`` onto ``out``, its lines after ``newline`` (a line break and its indent)."""
+    text = leaf(obj)
+    if text is not None:
+        out.append(text)
+        return
+    if not obj:
+        out.append("{}" if isinstance(obj, dict) else "[]")
+        return
+    inner = newline + "  "
+    if isinstance(obj, dict):
+        first = "{" + inner
+        for key, value in obj.items():
+            if not isinstance(key, str):
+                key = json_key(key)
+            text = leaf(value)
+            out.append(f"{first}{encode_basestring(key)}: ")
+            first = "," + inner
+            if text is None:
+                dump(value, out, inner)
+            else:
+                out.append(text)
+        out.append(newline + "}")
+        return
+    if all(map(is_float, map(type, obj))) and all(map(isfinite, obj)):
+        out.append("[" + inner + ("," + inner).join(map(float.__repr__, obj)) + newline + "]")
+        return  # a vector: its floats written in C
+    first = "[" + inner
+    for value in obj:
+        out.append(first)
+        first = "," + inner
+        text = leaf(value)
+        if text is None:
+            dump(value, out, inner)
+        else:
+            out.append(text)
+    out.append(newline + "]")
+
+
+def json_key(key) -> str:
+    """A dict key that is no str, as json.dumps turns it into one."""
+    if isinstance(key, float) or key is True or key is False or key is None:
+        return leaf(key)
+    if isinstance(key, int):
+        return int.__repr__(key)
+    raise UnwrittenError
 
 
 def colour_list(c) -> list[float]:
@@ -116,7 +212,7 @@ class JsonPrinter(Printer, HomeworkJson, TablesJson, PipelineJson):
         obj = self.object(record)
         if isinstance(obj, str):
             return obj
-        return json_text(json.dumps(obj, indent=2, ensure_ascii=False)) + "\n"
+        return json_text(dumped(obj)) + "\n"
 
     def object(self, record):
         """The record's JSON value (a dict or a list), for a document or another value."""

@@ -30,9 +30,16 @@ PREAMBLE = (
 LINE = 64  # characters of visible math that fit a line of the handout
 
 
+# Printable ASCII that LaTeX prints as it is (no special, no line break): escape.latex keeps it.
+PLAIN_LATEX = re.compile(r"[ !\"'()*+,\-./0-9:;=?@A-Z\[\]a-z]*")
+
+
 def latex_text(text: str) -> str:
     """Text (user text included) as LaTeX that prints it:
-    :func:`phongcalc.printers.escape.latex`."""
+    :func:`phongcalc.printers.escape.latex` (a text it would keep as it is, as it is: a step's
+    title, once a step)."""
+    if type(text) is str and PLAIN_LATEX.fullmatch(text):
+        return text
     return latex(text)
 
 
@@ -47,23 +54,26 @@ def visible(tex: str) -> int:
     return len(re.sub(r"\\[a-zA-Z]+|[{}]", "", tex).replace("  ", " "))
 
 
+# Where operands() looks: a bracket that opens or closes, or the start of an operator.
+OPERAND_MARKS = re.compile(
+    r"(\\left|\\langle|[{(])|\\right|\\rangle|[})]|(?= (?:\+|-|\\odot|\\cdot|\\approx|=) )"
+)
+
+
 def operands(tex: str) -> list[str]:
-    """``tex`` cut before each top-level operator (+, −, ⊙, ·, ≈, =), kept with what follows."""
-    parts, depth, start, i = [], 0, 0, 0
-    ops = (" + ", " - ", r" \odot ", r" \cdot ", r" \approx ", " = ")
-    while i < len(tex):
-        if tex.startswith((r"\left", r"\langle"), i):
+    """``tex`` cut before each top-level operator (+, −, ⊙, ·, ≈, =), kept with what follows
+    (each ``\\left``, ``\\langle``, ``{``, ``(`` opens a level, each ``\\right``, ``\\rangle``,
+    ``}``, ``)`` closes one)."""
+    parts, depth, start = [], 0, 0
+    for found in OPERAND_MARKS.finditer(tex):
+        i = found.start()
+        if found.group(1) is not None:
             depth += 1
-        elif tex.startswith((r"\right", r"\rangle"), i):
+        elif found.end() > i:
             depth -= 1
-        elif tex[i] in "{(":
-            depth += 1
-        elif tex[i] in "})":
-            depth -= 1
-        elif depth == 0 and i > start and any(tex.startswith(op, i) for op in ops):
+        elif depth == 0 and i > start:  # an operator at the top level
             parts.append(tex[start:i])
             start = i + 1
-        i += 1
     parts.append(tex[start:])
     return parts
 
