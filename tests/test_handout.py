@@ -160,3 +160,46 @@ def test_sphere_handouts_show_pixels_to_four_digits():
     assert r"= \approx" not in tex
     full = solve("problems/s03-sphere-darkest.toml", "markdown", "float64")
     assert "0.5572139303482587" in full  # the darkest pixel now the most central tie
+
+
+def per_character_operands(tex: str) -> list[str]:
+    """The rule printers/latex.operands follows, one character at a time: a level opens at
+    \\left, \\langle, { and ( and closes at \\right, \\rangle, } and ); a top-level operator
+    (+, -, \\odot, \\cdot, \\approx, =, spaced) starts a new operand."""
+    parts, depth, start, i = [], 0, 0, 0
+    ops = (" + ", " - ", r" \odot ", r" \cdot ", r" \approx ", " = ")
+    while i < len(tex):
+        if tex.startswith((r"\left", r"\langle"), i):
+            depth += 1
+        elif tex.startswith((r"\right", r"\rangle"), i):
+            depth -= 1
+        elif tex[i] in "{(":
+            depth += 1
+        elif tex[i] in "})":
+            depth -= 1
+        elif depth == 0 and i > start and any(tex.startswith(op, i) for op in ops):
+            parts.append(tex[start:i])
+            start = i + 1
+        i += 1
+    parts.append(tex[start:])
+    return parts
+
+
+def test_latex_operands_follow_the_per_character_rule():
+    """Seeded random math: the operands found by one regular expression are the rule's."""
+    import random
+
+    from phongcalc.printers.escape import latex
+    from phongcalc.printers.latex import latex_text, operands
+
+    pieces = [" + ", " - ", r" \odot ", r" \cdot ", r" \approx ", " = ", r"\left(", r"\right)",
+              r"\langle ", r"\rangle", "{", "}", "(", ")", "x", "0.5", r"\frac{1}{2}", " ", "+",
+              r"\leftarrow", r"\sqrt{2}", " = = ", "  +  "]
+    rng = random.Random(3)
+    for _ in range(3000):
+        tex = "".join(rng.choice(pieces) for _ in range(rng.randint(0, 30)))
+        assert operands(tex) == per_character_operands(tex), tex
+    for _ in range(2000):  # latex_text keeps what escape.latex would keep, and escapes the rest
+        chars = "aZ09 .,;:()[]'\"!?/+-=@*#$%&_{}~^\\<>|`\t\nü√"
+        text = "".join(rng.choice(chars) for _ in range(12))
+        assert latex_text(text) == latex(text), text

@@ -78,3 +78,22 @@ def test_the_keys_of_distances_digit_notes_and_digit_counts_follow_the_schema(tm
     data[2]["exact_digits"]["I"] = "many"  # the schema holds the type: a count is an integer
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(data, SCHEMA)
+
+
+def test_the_json_printer_writes_what_json_dumps_writes():
+    """printers/json.dumped joins strings where json.dumps indents in pure Python: the same
+    characters, for every problem file's record and for values JSON writes unusually."""
+    from phongcalc.api import solve_problem
+    from phongcalc.input.toml import load_problem
+    from phongcalc.printers.json import JsonPrinter, dumped
+
+    printer = JsonPrinter()
+    odd = {"nan": float("nan"), "inf": [float("inf"), -float("inf"), 1e308, 5e-324, -0.0],
+           "keys": {1: 0, 2.5: 1, None: 2, False: 3}, "empty": [[], {}, ()], "nested": [[[1]]],
+           "text": "\u2028 \x1b \" \\ 漢 😀", "bools": [True, False, None, 0, 10**30]}
+    for obj in (odd, [], {}, "a", 1.5, [1.0, 2, True], (0.5, 0.25)):
+        assert dumped(obj) == json.dumps(obj, indent=2, ensure_ascii=False)
+    exact = [p for p in PROBLEMS if p.stem in ("q08-point-p", "hw-two-lights", "t01-gouraud-misses-highlight")]
+    for path, precision in [(p, "float32") for p in PROBLEMS] + [(p, "exact") for p in exact]:
+        obj = printer.object(solve_problem(load_problem(path), precision))
+        assert dumped(obj) == json.dumps(obj, indent=2, ensure_ascii=False), path
