@@ -11,7 +11,13 @@ block layout, the output is plain text that rich's own word wrapping decides:
 rule for ``overflow="fold"``, written here: no private API of rich), ``rich.cells`` (a
 hundredth of the import) and the steps of ``rich.text.Text.wrap``. Anything else (a
 terminal, the table, a cell with a line break or a tab, Windows, Jupyter) returns ``None``,
-and rich prints it. ``tests/test_plaintext.py`` holds the two to the same characters.
+and rich prints it.
+
+``solve``'s text derivation into a pipe or a file (and ``-o FILE``, ``print()``) is laid out
+the same way (:func:`parts_plain`, from the parts that :mod:`phongcalc.printers.text` makes
+for rich too), and fast: a text of characters one cell wide folds by counting them
+(:func:`hanging_lines`, :func:`counted_lines`), any other by rich's rule cell by cell
+(:func:`folded`). ``tests/test_plaintext.py`` holds both to rich's characters.
 """
 
 from __future__ import annotations

@@ -207,9 +207,9 @@ def pixel_text(model: str, px) -> str:
 
 
 # A derivation's text as parts, for rich (:func:`rich_part`) and for plain text without rich
-# (:func:`phongcalc.printers.plaintext.record_plain`): a line is its pieces ``((text, style),
+# (:func:`phongcalc.printers.plaintext.parts_plain`): a line is its pieces ``((text, style),
 # …)``, the first piece's style the line's own and each later one a span (None: unstyled); a
-# :class:`Hang` is lines that hang.
+# :class:`Hang` is lines that hang. The words are written once, here, for both.
 class Hang(tuple):
     """``Hang((indent, lines))``: lines (each its pieces) that hang ``indent`` columns in, a
     :class:`Hanging` (a tuple: made in C, as a derivation makes one a step)."""
@@ -269,14 +269,15 @@ def derivation_parts(out):
     yield from answer_parts(out)
 
 
-def step_parts(number: int, step) -> list:
+def step_parts(number: int, step) -> tuple:
     """A step's title, then its formula, the numbers put in and its value, hanging."""
     head = f"{step_number(number)} {step.title}"
     if step.skipped is not None:
-        return [Hang((0, (((head, "bold"), (f": skipped, since {step.skipped}.", "dim")),)))]
+        skipped = ((head, "bold"), (f": skipped, since {step.skipped}.", "dim"))
+        return (Hang((0, (skipped,))),)
     filled = inputs(step)
     line = formula(step) + (" = " + filled if filled else "") + " "
-    lines = ((line, None), (relation(step.value), "bold green")),
+    lines = (((line, None), (relation(step.value), "bold green")),)
     if step.notes:
         lines += tuple(((f"→ {note}", "yellow"),) for note in step.notes)
     return ((head, "bold"),), Hang((INDENT, lines))
