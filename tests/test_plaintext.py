@@ -28,7 +28,7 @@ from phongcalc.answers.listing import Listing, Row, list_problems
 from phongcalc.answers.outcomes import Failure, Outcomes
 from phongcalc.api import solve_problem
 from phongcalc.input.toml import load_problem
-from phongcalc.printers import plaintext
+from phongcalc.printers import plainlayout, plaintext
 from phongcalc.printers.text import ListingView, TextPrinter, plain
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -145,7 +145,7 @@ def laid_out(record, width: int) -> str | None:
     """The plain layout alone (no fallback to rich)."""
     printer = TextPrinter(width=width)
     assert printer.parts(record) is not None
-    return plaintext.parts_plain(lambda: printer.parts(record), width)
+    return plainlayout.parts_plain(lambda: printer.parts(record), width)
 
 
 @pytest.mark.parametrize("precision", PRECISIONS)
@@ -207,8 +207,8 @@ def test_line_break_or_tab_in_a_derivation_is_left_to_rich(title):
 @pytest.mark.parametrize("text", ["bell\x07", "carriage\rreturn", "delete\x7f", "nul\x00"])
 def test_a_control_character_is_left_to_rich(text):
     """rich drops some control characters from a Text: a line holding one is rich's."""
-    assert plaintext.parts_plain(lambda: iter([((text, None),)]), 80) is None
-    assert plaintext.parts_plain(lambda: iter([((text.upper(), None),)]), 80) is None
+    assert plainlayout.parts_plain(lambda: iter([((text, None),)]), 80) is None
+    assert plainlayout.parts_plain(lambda: iter([((text.upper(), None),)]), 80) is None
 
 
 def many_lights(count: int) -> str:
@@ -248,14 +248,14 @@ def test_counting_rule_is_richs_cell_rule():
         text = "".join(rng.choice(PLAIN_PIECES) + rng.choice(("", " ", " ", "  "))
                        for _ in range(rng.randint(1, 40)))
         width = rng.randint(1, 100)
-        assert plaintext.counted(text)
-        want = plaintext.folded(text, width)
-        lines = plaintext.counted_lines(text, width)
+        assert plainlayout.counted(text)
+        want = plainlayout.folded(text, width)
+        lines = plainlayout.counted_lines(text, width)
         if lines is not None:
-            assert [plaintext.cut(line, width) for line in lines] == want, (text, width)
+            assert [plainlayout.cut(line, width) for line in lines] == want, (text, width)
             taken += 1
         if not text.startswith(" "):
-            hanging = plaintext.hanging_lines(text, width)
+            hanging = plainlayout.hanging_lines(text, width)
             if hanging is not None:
                 assert hanging == [line.rstrip() for line in want], (text, width)
                 taken += 1

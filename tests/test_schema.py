@@ -93,7 +93,8 @@ def test_the_json_printer_writes_what_json_dumps_writes():
            "text": "\u2028 \x1b \" \\ 漢 😀", "bools": [True, False, None, 0, 10**30]}
     for obj in (odd, [], {}, "a", 1.5, [1.0, 2, True], (0.5, 0.25)):
         assert dumped(obj) == json.dumps(obj, indent=2, ensure_ascii=False)
-    exact = [p for p in PROBLEMS if p.stem in ("q08-point-p", "hw-two-lights", "t01-gouraud-misses-highlight")]
+    exact = [p for p in PROBLEMS
+             if p.stem in ("q08-point-p", "hw-two-lights", "t01-gouraud-misses-highlight")]
     for path, precision in [(p, "float32") for p in PROBLEMS] + [(p, "exact") for p in exact]:
         obj = printer.object(solve_problem(load_problem(path), precision))
         assert dumped(obj) == json.dumps(obj, indent=2, ensure_ascii=False), path

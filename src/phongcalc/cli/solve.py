@@ -56,7 +56,7 @@ def emit(outcomes, fmt: Format, out: Path | None = None, outputs=None) -> None:
     record = Outcomes(tuple(outcomes))
     if out is None:
         if fmt is Format.text:
-            from phongcalc.printers.plaintext import console_width
+            from phongcalc.printers.plainlayout import console_width
 
             width = console_width()  # a pipe or a file: plain text, rich's characters
             if width is not None:

@@ -28,6 +28,7 @@ from phongcalc.printers.numbers import (
 )
 from phongcalc.printers.pictures import PicturesText
 from phongcalc.printers.pipeline import PipelineText
+from phongcalc.printers.plainlayout import Hang
 from phongcalc.printers.sheets import SheetsText
 from phongcalc.printers.shown import relation
 from phongcalc.printers.tables import TablesText
@@ -207,16 +208,9 @@ def pixel_text(model: str, px) -> str:
 
 
 # A derivation's text as parts, for rich (:func:`rich_part`) and for plain text without rich
-# (:func:`phongcalc.printers.plaintext.parts_plain`): a line is its pieces ``((text, style),
+# (:func:`phongcalc.printers.plainlayout.parts_plain`): a line is its pieces ``((text, style),
 # …)``, the first piece's style the line's own and each later one a span (None: unstyled); a
 # :class:`Hang` is lines that hang. The words are written once, here, for both.
-class Hang(tuple):
-    """``Hang((indent, lines))``: lines (each its pieces) that hang ``indent`` columns in, a
-    :class:`Hanging` (a tuple: made in C, as a derivation makes one a step)."""
-
-    __slots__ = ()
-
-
 def rich_line(pieces):
     """A line's pieces as a :class:`rich.text.Text`."""
     from rich.text import Text
@@ -307,10 +301,10 @@ class TextPrinter(Printer, HomeworkText, TablesText, SheetsText, PipelineText, P
 
     def doprint(self, record):
         """The record as a rich renderable (``terminal=True``) or as plain text (a derivation
-        laid out without rich where it can be: :func:`phongcalc.printers.plaintext.parts_plain`,
+        laid out without rich where it can be: :func:`phongcalc.printers.plainlayout.parts_plain`,
         the same characters)."""
         if not self.settings.get("terminal") and self.parts(record) is not None:
-            from phongcalc.printers.plaintext import parts_plain
+            from phongcalc.printers.plainlayout import parts_plain
 
             text = parts_plain(lambda: self.parts(record), self.settings.get("width", 100))
             if text is not None:

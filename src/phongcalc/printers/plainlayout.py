@@ -1,0 +1,355 @@
+"""rich's word wrapping without rich's console, where the two give the same characters.
+
+rich folds a ``Text`` (``overflow="fold"``) by :func:`break_offsets` (its rule, written here:
+no private API of rich), ``rich.cells`` and the steps of ``rich.text.Text.wrap``
+(:func:`folded`); :func:`console_width` is the width ``Console()`` gives standard output where
+it would print no styles. ``list`` (:func:`phongcalc.printers.plaintext.listing_plain`) and the
+text derivation (:func:`parts_plain`) are laid out with them where the output is plain.
+
+``solve``'s text derivation into a pipe or a file (and ``-o FILE``, ``print()``) comes from the
+parts that :mod:`phongcalc.printers.text` makes for rich too, and is laid out fast: a text of
+characters one cell wide folds by counting them (:func:`hanging_lines`, :func:`counted_lines`),
+any other by rich's rule cell by cell (:func:`folded`); a line break, a tab or a control
+character is left to rich (``None``). ``tests/test_plaintext.py`` holds it to rich's
+characters.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from functools import lru_cache
+
+WHITESPACE_END = re.compile(r"\s+$")  # rich.text's _re_whitespace
+WORD = re.compile(r"\s*\S+\s*")  # a word with the whitespace around it, as rich cuts words
+CONTROL = re.compile("[\x00-\x1f\x7f-\x9f]")
+
+
+def break_offsets(text: str, width: int) -> list[int]:
+    """Where a line of ``text`` breaks to fit ``width`` cells, words longer than a line folded
+    across lines: a word goes on the current line if it fits there without its trailing
+    spaces, else it starts the next; a word wider than a line is chopped into lines of
+    ``width`` cells (:func:`rich.cells.chop_cells`).
+
+    >>> break_offsets("12345 abcdefghij 12", 8)
+    [6, 14]
+    """
+    from rich.cells import cell_len, chop_cells
+
+    breaks: list[int] = []
+    offset = 0  # cells used on the current line
+    for match in WORD.finditer(text):
+        start, word = match.start(), match.group(0)
+        length = cell_len(word.rstrip())
+        if width - offset >= length:  # the word fits on this line
+            offset += cell_len(word)
+        elif length > width:  # wider than any line: folded, its pieces each a line
+            pieces = chop_cells(word, width)
+            for k, piece in enumerate(pieces):
+                if start:
+                    breaks.append(start)
+                if k == len(pieces) - 1:
+                    offset = cell_len(piece)
+                else:
+                    start += len(piece)
+        elif offset and start:  # fits on the next line
+            breaks.append(start)
+            offset = cell_len(word)
+    return breaks
+
+
+def console_width() -> int | None:
+    """The width ``rich.console.Console()`` would give standard output, where it would print
+    no styles there; ``None`` where it might print styles or its width is rich's to decide."""
+    environ = os.environ
+    if sys.platform == "win32" or "IPython" in sys.modules or "idlelib" in sys.modules:
+        return None  # rich's legacy Windows console, Jupyter and IDLE rules
+    if "FORCE_COLOR" in environ or "TTY_COMPATIBLE" in environ:
+        return None
+    isatty = getattr(sys.stdout, "isatty", None)
+    try:
+        if isatty is None or isatty():
+            return None
+    except ValueError:  # a closed stream: rich's to report
+        return None
+    columns = environ.get("COLUMNS")
+    if columns is not None and columns.isdigit():
+        width = int(columns)
+    else:  # Console.size: the first standard stream that is a terminal, else 80
+        width = None
+        for fd in (0, 1, 2):
+            try:
+                width = os.get_terminal_size(fd)[0]
+            except (AttributeError, ValueError, OSError):
+                continue
+            break
+        width = width or 80
+    return width if width >= 1 else None
+
+
+def folded(text: str, width: int) -> list[str] | None:
+    """The lines of ``rich.text.Text(text, overflow="fold")`` printed ``width`` cells wide
+    (``Text.wrap``: :func:`break_offsets`, then ``rstrip_end`` and ``truncate`` of each line);
+    ``None`` for a text with a line break, a tab or another control character (rich splits,
+    expands or drops those)."""
+    if CONTROL.search(text) is not None:
+        return None
+    from rich.cells import cell_len, set_cell_size
+
+    offsets = break_offsets(text, width)
+    bounds = [0, *offsets, len(text)]
+    lines = []
+    for start, end in zip(bounds, bounds[1:], strict=False):
+        line = text[start:end]
+        if len(line) > width:  # rstrip_end: whitespace beyond the width goes
+            match = WHITESPACE_END.search(line)
+            if match is not None:
+                line = line[: len(line) - min(len(match.group(0)), len(line) - width)]
+        if cell_len(line) > width:  # truncate(overflow="fold")
+            line = set_cell_size(line, width)
+        lines.append(line)
+    return lines
+
+
+# A derivation's text without rich ------------------------------------------------------------
+# ``solve`` prints a derivation of 10,000 lights as 270,000 lines (16 MB); rich's wrapping (a
+# cell_len per word, Text.divide, Segments) took 2.6 ms a light, 30 s in all. Its text is of
+# characters one cell wide, where rich's rule is a count of characters: a line takes the words
+# whose last character falls within the width (:func:`counted_lines`: a regular expression over
+# the line, not a loop over words). Any other text takes the rule cell by cell (:func:`folded`).
+MARK = "\u0302"  # the combining circumflex of N̂, L̂, R̂, V̂: no cell of its own
+SYMBOLS = "·⟨⟩‖∥√∛⊙−→↦≈≤≥≠±×÷…—–°§µΣθπλγδ′ⁿ²³⁶⁷⁻¹ᵀᵢ₀₁₂₃ₓ✓✗⌊⌋‘’“”•ĤŝûéèàüöäçñØ"
+_counted: set[str] = set()  # characters found one cell wide, not whitespace (beside ASCII)
+_known: list = []  # the pattern of a run of characters known to be counted
+
+
+def one_cell(char: str) -> bool:
+    """Whether rich gives ``char`` one cell on its own and no other rule (no whitespace, no
+    joiner or variation selector)."""
+    from rich.cells import get_character_cell_size
+
+    return (get_character_cell_size(char) == 1 and not char.isspace()
+            and char not in "\u200d\ufe0f")
+
+
+def learn(chars: str) -> None:
+    """Count ``chars`` that are one cell wide: the pattern of the known ones made again."""
+    _counted.update(c for c in chars if c > "~" and one_cell(c))
+    known = "".join(re.escape(c) for c in sorted(_counted))
+    _known[:] = [re.compile(f"[ -~\n{MARK}{known}]*")]
+
+
+def counted(text: str) -> bool:
+    """Whether the lines of ``text`` fold by counting their characters: each one cell wide in
+    rich's table (a combining circumflex none: :func:`hanging_lines`), the space the only
+    whitespace; line breaks part lines."""
+    if not _known:
+        learn(SYMBOLS)
+    start = 0
+    while (end := _known[0].match(text, start).end()) < len(text):
+        if len(_counted) > 600 or not one_cell(text[end]):
+            return False  # a wide or zero-width character (or too many kinds): cell by cell
+        learn(text[end])
+        start = end
+    return True
+
+
+def counted_line(text: str) -> bool:
+    """:func:`counted`, for one line."""
+    return "\n" not in text and counted(text)
+
+
+def lone_mark(text: str) -> bool:
+    """Whether a circumflex of ``text`` starts it or follows a space (rich then counts it
+    apart from the character before it)."""
+    return text.startswith(MARK) or f" {MARK}" in text
+
+
+@lru_cache(maxsize=256)
+def line_rule(width: int) -> re.Pattern:
+    """One line of rich's fold of a counted text: the most characters, up to ``width``, that
+    end a word, then the spaces after it."""
+    return re.compile(f".{{0,{width - 1}}}[^ ](?![^ ]) *")
+
+
+def hanging_lines(text: str, width: int) -> list[str] | None:
+    """The lines of a counted text (:func:`counted`) that does not start with a space, as a
+    Hanging prints them (each stripped at its end): a line ends at the last space within the
+    width, and the next starts at the word after it. ``None`` where a word is wider than the
+    line, or circumflexes fall beyond the first line (:func:`counted_lines` takes those)."""
+    text = text.rstrip(" ")  # the last line's spaces: stripped in any case
+    size, marks = len(text), text.count(MARK)
+    window = width  # the characters of the line's cells: a circumflex has no cell
+    if marks:
+        last = text.rfind(MARK)
+        window += marks
+        if last >= window or lone_mark(text):
+            return None
+    lines, start = [], 0
+    while size - start > window:
+        space = text.rfind(" ", start, start + window + 1)
+        if space < 0:
+            return None  # a word wider than the line: folded cell by cell
+        end = space
+        while text[end - 1] == " ":
+            end -= 1
+        lines.append(text[start:end])
+        start = space + 1
+        while text[start] == " ":
+            start += 1
+        if window != width:  # past the first line: no circumflex may be left
+            if start <= last:
+                return None
+            window = width
+    lines.append(text[start:])
+    return lines
+
+
+def counted_lines(text: str, width: int) -> list[str] | None:
+    """rich's lines of a counted text (:func:`counted`) ``width`` cells wide, by counting its
+    characters, each with the spaces after it (Text.rstrip_end and truncate not yet done:
+    :func:`cut`); ``None`` where a word is wider than the line (rich folds it cell by cell:
+    :func:`folded`)."""
+    if len(text) <= width:
+        return [text]
+    marks = text.count(MARK)
+    if marks and len(text) - marks <= width:
+        return [text]
+    if text.isspace():  # no word: one line
+        return [text]
+    if marks and lone_mark(text):
+        return None
+    lines, start = marked_lines(text, width) if marks else ([], 0)
+    if lines is None:
+        return None
+    lines += line_rule(width).findall(text, start)
+    return lines if sum(map(len, lines)) == len(text) else None
+
+
+def marked_lines(text: str, width: int) -> tuple[list[str] | None, int]:
+    """The lines of a counted text up to its last circumflex, and where the rest starts: each
+    the rule of :func:`line_rule` over as many characters as make ``width`` cells."""
+    last, size = text.rfind(MARK), len(text)
+    lines, start = [], 0
+    while start <= last:
+        end = start + width  # where the line's cells reach the width: its marks take none
+        while True:
+            after = start + width + text.count(MARK, start, end)
+            while after < size and text[after] == MARK:
+                after += 1
+            if after == end:
+                break
+            end = after
+        found = line_rule(end - start).match(text, start)
+        if found is None:
+            return None, start
+        lines.append(found.group())
+        start = found.end()
+    return lines, start
+
+
+def cut(line: str, width: int) -> str:
+    """Text.rstrip_end then truncate of a line: spaces beyond ``width`` characters go, then
+    what is beyond ``width`` cells (a circumflex has none)."""
+    if len(line) <= width:
+        return line
+    line = line[: max(len(line.rstrip(" ")), width)]
+    marks = line.count(MARK)
+    return line if len(line) - marks <= width else line[: width + marks]
+
+
+class Hang(tuple):
+    """``Hang((indent, lines))``: lines (each its pieces, :mod:`phongcalc.printers.text`) that
+    hang ``indent`` columns in, as rich's ``Hanging`` prints them (a tuple: made in C, as a
+    derivation makes one a step)."""
+
+    __slots__ = ()
+
+
+def parts_plain(make_parts, width: int) -> str | None:
+    """What ``Console(width=width, color_system=None).print(Group(*map(rich_part, parts)))``
+    writes for the parts that ``make_parts()`` yields
+    (:func:`phongcalc.printers.text.rich_part`): a line folded at the width, each line of a
+    Hang folded at ``max(20, width - indent)``, stripped at its end and indented (where that is
+    still wider than the width, folded again, as the console folds it). ``None`` where rich must
+    lay a text out (a line break, a tab, a control character).
+
+    First every text is taken as counted and the whole checked once (:func:`laid_out`); where
+    that fails, each text is checked on its own, and one that is not counted (or has a word
+    wider than its line) is folded cell by cell."""
+    text = laid_out(make_parts(), width, None)
+    if text is not None:
+        return text
+    return laid_out(make_parts(), width, counted_line)
+
+
+def laid_out(parts, width: int, check) -> str | None:
+    """The lines of :func:`parts_plain`, each text counted where ``check(text)`` says so.
+    Without ``check``, every text is taken as counted, and the output is checked at the end:
+    every character counted, no line break but those between lines; ``None`` if not."""
+    out: list[str] = []
+    append = out.append
+    count = True
+    lines = 0  # lines in ``out``, to check that no text held a line break
+    for part in parts:
+        if not isinstance(part, Hang):
+            text = part[0][0] if len(part) == 1 else "".join([p for p, _ in part])
+            if check is not None:
+                count = check(text)
+            if count and len(text) <= width:
+                append(text)
+                lines += 1
+                continue
+            found = counted_lines(text, width) if count else None
+            found = [cut(line, width) for line in found] if found else folded(text, width)
+            if found is None:
+                return None
+            out += found
+            lines += len(found)
+            continue
+        indent, hanging = part
+        inner = max(20, width - indent)
+        pad = " " * indent
+        for line in hanging:
+            text = line[0][0] if len(line) == 1 else "".join([p for p, _ in line])
+            if check is not None:
+                count = check(text)
+            found = None
+            if count and inner + indent <= width:
+                if len(text) <= inner:
+                    append(pad + text.rstrip())
+                    lines += 1
+                    continue
+                if text[0] != " ":
+                    found = hanging_lines(text, inner)
+            if found is None:
+                found = (counted_lines(text, inner) if count else None) or folded(text, inner)
+                if found is None:
+                    return None
+                found = [line.rstrip() for line in found]
+            if inner + indent > width:  # too narrow even for 20 columns: the console folds
+                found = narrowed([pad + line for line in found], width)
+                if found is None:
+                    return None
+                out += found
+            else:
+                append(pad + ("\n" + pad).join(found))
+            lines += len(found)
+    whole = "\n".join(out) + "\n"
+    if check is None and (whole.count("\n") != lines or not counted(whole)):
+        return None
+    return whole
+
+
+def narrowed(lines: list[str], width: int) -> list[str] | None:
+    """Hanging lines wider than ``width``, folded as the console folds a Text it is given."""
+    from rich.cells import cell_len
+
+    out = []
+    for line in lines:
+        again = [line] if cell_len(line) <= width else folded(line, width)
+        if again is None:
+            return None
+        out += again
+    return out
