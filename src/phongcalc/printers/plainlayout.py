@@ -292,6 +292,7 @@ def laid_out(parts, width: int, check) -> str | None:
     append = out.append
     count = True
     lines = 0  # lines in ``out``, to check that no text held a line break
+    shapes: dict = {}  # indent → the lines' width, the indent, its line break, whether it fits
     for part in parts:
         if not isinstance(part, Hang):
             text = part[0][0] if len(part) == 1 else "".join([p for p, _ in part])
@@ -309,14 +310,19 @@ def laid_out(parts, width: int, check) -> str | None:
             lines += len(found)
             continue
         indent, hanging = part
-        inner = max(20, width - indent)
-        pad = " " * indent
+        shape = shapes.get(indent)
+        if shape is None:
+            inner = max(20, width - indent)
+            shape = shapes[indent] = (inner, " " * indent, "\n" + " " * indent,
+                                      inner + indent <= width)
+        inner, pad, newline, fits = shape
         for line in hanging:
-            text = line[0][0] if len(line) == 1 else "".join([p for p, _ in line])
+            text = (line[0][0] if len(line) == 1 else line[0][0] + line[1][0] if len(line) == 2
+                    else "".join([p for p, _ in line]))
             if check is not None:
                 count = check(text)
             found = None
-            if count and inner + indent <= width:
+            if count and fits:
                 if len(text) <= inner:
                     append(pad + text.rstrip())
                     lines += 1
@@ -328,13 +334,13 @@ def laid_out(parts, width: int, check) -> str | None:
                 if found is None:
                     return None
                 found = [line.rstrip() for line in found]
-            if inner + indent > width:  # too narrow even for 20 columns: the console folds
+            if not fits:  # too narrow even for 20 columns: the console folds the line
                 found = narrowed([pad + line for line in found], width)
                 if found is None:
                     return None
                 out += found
             else:
-                append(pad + ("\n" + pad).join(found))
+                append(pad + newline.join(found))
             lines += len(found)
     whole = "\n".join(out) + "\n"
     if check is None and (whole.count("\n") != lines or not counted(whole)):
