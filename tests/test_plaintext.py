@@ -254,11 +254,10 @@ def test_counting_rule_is_richs_cell_rule():
         if lines is not None:
             assert [plainlayout.cut(line, width) for line in lines] == want, (text, width)
             taken += 1
-        if not text.startswith(" "):
-            hanging = plainlayout.hanging_lines(text, width)
-            if hanging is not None:
-                assert hanging == [line.rstrip() for line in want], (text, width)
-                taken += 1
+        hanging = plainlayout.hanging_lines(text, width)
+        if hanging is not None:
+            assert hanging == [line.rstrip() for line in want], (text, width)
+            taken += 1
     assert taken > 2500  # the rules take most texts (a word wider than the line: cell by cell)
 
 

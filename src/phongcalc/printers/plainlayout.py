@@ -19,7 +19,6 @@ from __future__ import annotations
 import os
 import re
 import sys
-from functools import lru_cache
 
 WHITESPACE_END = re.compile(r"\s+$")  # rich.text's _re_whitespace
 WORD = re.compile(r"\s*\S+\s*")  # a word with the whitespace around it, as rich cuts words
@@ -166,87 +165,66 @@ def lone_mark(text: str) -> bool:
     return text.startswith(MARK) or f" {MARK}" in text
 
 
-@lru_cache(maxsize=256)
-def line_rule(width: int) -> re.Pattern:
-    """One line of rich's fold of a counted text: the most characters, up to ``width``, that
-    end a word, then the spaces after it."""
-    return re.compile(f".{{0,{width - 1}}}[^ ](?![^ ]) *")
-
-
-def hanging_lines(text: str, width: int) -> list[str] | None:
-    """The lines of a counted text (:func:`counted`) that does not start with a space, as a
-    Hanging prints them (each stripped at its end): a line ends at the last space within the
-    width, and the next starts at the word after it. ``None`` where a word is wider than the
-    line, or circumflexes fall beyond the first line (:func:`counted_lines` takes those)."""
-    text = text.rstrip(" ")  # the last line's spaces: stripped in any case
-    size, marks = len(text), text.count(MARK)
-    window = width  # the characters of the line's cells: a circumflex has no cell
-    if marks:
-        last = text.rfind(MARK)
-        window += marks
-        if last >= window or lone_mark(text):
-            return None
-    lines, start = [], 0
-    while size - start > window:
-        space = text.rfind(" ", start, start + window + 1)
+def word_spans(text: str, width: int) -> list[tuple[int, int]] | None:
+    """Where each line of a counted text (:func:`counted`) ``width`` cells wide starts and
+    where its words end, by rich's rule: a line takes the words whose last character falls
+    within the width, so it ends at the last space there (``str.rfind``, not a loop over
+    words), and the next starts at the word after it (the text's leading spaces are its first
+    word's). ``None`` where a word is wider than the line or a circumflex stands apart."""
+    if MARK in text and lone_mark(text):
+        return None
+    size = len(text.rstrip(" "))  # the last line's spaces: the caller's (rstrip_end) to keep
+    last = text.rfind(MARK)
+    lead = len(text) - len(text.lstrip(" "))
+    spans, start = [], 0
+    while True:
+        window = width if start > last else marked_window(text, start, width)
+        if size - start <= window:
+            spans.append((start, size))
+            return spans
+        space = text.rfind(" ", start or lead, start + window + 1)
         if space < 0:
             return None  # a word wider than the line: folded cell by cell
         end = space
         while text[end - 1] == " ":
             end -= 1
-        lines.append(text[start:end])
+        spans.append((start, end))
         start = space + 1
         while text[start] == " ":
             start += 1
-        if window != width:  # past the first line: no circumflex may be left
-            if start <= last:
-                return None
-            window = width
-    lines.append(text[start:])
-    return lines
+
+
+def marked_window(text: str, start: int, width: int) -> int:
+    """How many characters from ``start`` make ``width`` cells, where circumflexes (no cell)
+    are among them; a character's circumflexes stay with it."""
+    end = start + width
+    while True:
+        after = start + width + text.count(MARK, start, end)
+        while after < len(text) and text[after] == MARK:
+            after += 1
+        if after == end:
+            return end - start
+        end = after
+
+
+def hanging_lines(text: str, width: int) -> list[str] | None:
+    """The lines of a counted text as a Hanging prints them (each stripped at its end);
+    ``None`` where :func:`word_spans` leaves it to rich's rule cell by cell."""
+    spans = word_spans(text, width)
+    return None if spans is None else [text[start:end] for start, end in spans]
 
 
 def counted_lines(text: str, width: int) -> list[str] | None:
-    """rich's lines of a counted text (:func:`counted`) ``width`` cells wide, by counting its
-    characters, each with the spaces after it (Text.rstrip_end and truncate not yet done:
-    :func:`cut`); ``None`` where a word is wider than the line (rich folds it cell by cell:
-    :func:`folded`)."""
-    if len(text) <= width:
+    """rich's lines of a counted text ``width`` cells wide, each with the spaces after its
+    words (Text.rstrip_end and truncate not yet done: :func:`cut`); ``None`` where
+    :func:`word_spans` leaves it to rich's rule cell by cell (:func:`folded`)."""
+    if len(text) <= width or text.isspace():  # one line (no word: one line too)
         return [text]
-    marks = text.count(MARK)
-    if marks and len(text) - marks <= width:
-        return [text]
-    if text.isspace():  # no word: one line
-        return [text]
-    if marks and lone_mark(text):
+    spans = word_spans(text, width)
+    if spans is None:
         return None
-    lines, start = marked_lines(text, width) if marks else ([], 0)
-    if lines is None:
-        return None
-    lines += line_rule(width).findall(text, start)
-    return lines if sum(map(len, lines)) == len(text) else None
-
-
-def marked_lines(text: str, width: int) -> tuple[list[str] | None, int]:
-    """The lines of a counted text up to its last circumflex, and where the rest starts: each
-    the rule of :func:`line_rule` over as many characters as make ``width`` cells."""
-    last, size = text.rfind(MARK), len(text)
-    lines, start = [], 0
-    while start <= last:
-        end = start + width  # where the line's cells reach the width: its marks take none
-        while True:
-            after = start + width + text.count(MARK, start, end)
-            while after < size and text[after] == MARK:
-                after += 1
-            if after == end:
-                break
-            end = after
-        found = line_rule(end - start).match(text, start)
-        if found is None:
-            return None, start
-        lines.append(found.group())
-        start = found.end()
-    return lines, start
+    starts = [start for start, _ in spans]
+    return [text[a:b] for a, b in zip(starts, starts[1:], strict=False)] + [text[starts[-1]:]]
 
 
 def cut(line: str, width: int) -> str:
@@ -327,8 +305,7 @@ def laid_out(parts, width: int, check) -> str | None:
                     append(pad + text.rstrip())
                     lines += 1
                     continue
-                if text[0] != " ":
-                    found = hanging_lines(text, inner)
+                found = hanging_lines(text, inner)
             if found is None:
                 found = (counted_lines(text, inner) if count else None) or folded(text, inner)
                 if found is None:
