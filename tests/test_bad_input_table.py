@@ -171,16 +171,18 @@ TABLE = [
     Case("render 8192²", ("render", SPHERE, "--size", "8192"), ("GiB",),
          unlocated='says "size 8192 needs …", not "--size 8192" as bench says "--sizes"'),
     Case("bench 8192²", ("bench", "--sizes", "8192"), ("GiB",)),
-    # Values a precision cannot hold. Known faults: float16's line names no place, and float64
-    # and exact name an internal precision ("mp:363") instead of the file or --precision (mp:50
-    # names the precision as typed); UNLOCATED lets tests/test_fuzz.py meet them.
+    # Values a precision cannot hold: solve names the file it was solving first. Known faults:
+    # eval's float16 line names no place (no flag), and exact names an internal precision
+    # ("mp:363") after the file (mp:50 names the precision as typed); UNLOCATED lets
+    # tests/test_fuzz.py meet them.
     *[Case(f"{command} float16 k_s 70000", (*argv, "-p", "float16"),
            ("float16 cannot represent k_s = 70000 (largest 65504); choose a wider precision.",),
-           warnings=True, unlocated='names neither [material] "k_s" nor --precision')
-      for command, argv in [
-          ("solve", ("solve", edit("k_s = [0.5, 0.5, 0]", "k_s = [70000, 0.5, 0]"))),
+           warnings=True, unlocated=why)
+      for command, argv, why in [
+          ("solve", ("solve", edit("k_s = [0.5, 0.5, 0]", "k_s = [70000, 0.5, 0]")), ""),
           ("eval", ("eval", "--I-a", "0.2", "--k-a", "1", "--k-d", "1", "--k-s", "70000", "--n",
-                    "1", "--N", "0,0,1", "--V", "0,0,1", "--light", "I_L=1 L=0,0,1"))]],
+                    "1", "--N", "0,0,1", "--V", "0,0,1", "--light", "I_L=1 L=0,0,1"),
+           'names neither --k-s nor --precision')]],
     Case("float16 overflow", ("eval", "--I-a", "0", "--k-a", "0", "--k-d", "300", "--k-s", "0",
                               "--n", "1", "--N", "0,0,1", "--V", "0,0,1", "--light",
                               "I_L=300 L=0,0,1", "-p", "float16"),
@@ -188,12 +190,12 @@ TABLE = [
          warnings=True, unlocated="names neither the flags nor --precision"),
     # float64 says what float16 says of its own overflow (the one loop, Python floats).
     Case("colour beyond float64, float64", ("solve", BEYOND, "-p", "float64"),
-         line="float64 overflowed computing the colour; choose a wider precision.",
-         warnings=True, unlocated="names neither the file nor --precision"),
+         line="{0}: float64 overflowed computing the colour; choose a wider precision.",
+         warnings=True),
     *[Case(f"colour beyond float64, {p}", ("solve", BEYOND, "-p", p),
            (f"{shown}: the colour lies beyond float64 (about 1.8e308), the range of the output",),
            warnings=True, unlocated=why)
-      for p, shown, why in [("exact", "mp:363", "starts with mp:363, an internal precision"),
+      for p, shown, why in [("exact", "mp:363", ""),
                             ("mp:50", "mp:50", "")]],
     # Precisions.
     *[Case(f"precision {p}", ("solve", POINT_P, "-p", p), (f'--precision "{p}"',))

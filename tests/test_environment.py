@@ -258,5 +258,5 @@ def test_numpy_warnings_stay_out_of_a_refusal(tmp_path, monkeypatch):
     code, out, err = run_main(["solve", str(problem), "--precision", "float32"], tmp_path,
                               monkeypatch)
     assert code == 2 and err.splitlines() == [
-        "float32 overflowed computing the attenuation; choose a wider precision."
+        f"{problem}: float32 overflowed computing the attenuation; choose a wider precision."
     ]

@@ -167,10 +167,16 @@ def solve(
     outcomes, failed = [], False
     for path in files:
         try:
-            with working(f"solving {path} ({precision})"):
-                outcomes.append(solve_problem(load_problem(path), precision))
+            problem = load_problem(path)  # its errors name the file and the place
         except PhongError as exc:
             outcomes.append(Failure(str(path), said(exc)))
+            failed = True
+            continue
+        try:
+            with working(f"solving {path} ({precision})"):
+                outcomes.append(solve_problem(problem, precision))
+        except PhongError as exc:  # the model's: the file it was solving is said first
+            outcomes.append(Failure(str(path), f"{problem.path}: {said(exc)}"))
             failed = True
     shown = (
         outcomes
