@@ -3,8 +3,17 @@
 The errors a float64 derivation shows are measured against a reference known right; this one
 runs the mpmath reference's formulas (:mod:`phongcalc.model.arith.mp`) in Decimal, so a float64
 point's derivation loads neither numpy nor mpmath (:func:`phongcalc.model.reference.derivation`).
-Every operation runs in the backend's context (:meth:`DecimalArith.context`: the engine enters
-it around the whole loop, so the loop's own ``+`` and ``×`` round to the same digits).
+Every operation rounds to the backend's digits: the methods call its context (``self.ctx``)
+or run inside it (:meth:`DecimalArith.context`: the engine enters it around the whole loop, so
+the loop's own ``+`` and ``×`` round to the same digits; :func:`phongcalc.model.reference.
+decimal_reference` enters it around the whole shading, the vectors' conversion included).
+
+A point with thousands of lights calls each operation thousands of times, so the methods are
+written for three components without generators, each distinct exact number is divided out
+once (:meth:`DecimalArith.scalar`), a vector's norm is taken once however often it is asked
+for (N̂ for every light's N̂·L̂), and the contexts of the guard digits are made once: the same
+operations on the same operands in the same order, so the same Decimals, at a fraction of the
+calls (docs/performance.md).
 """
 
 from __future__ import annotations
@@ -15,6 +24,8 @@ from fractions import Fraction
 from phongcalc.model.arith.base import RATIONAL_COSINES, TupleArith
 
 WHOLE_POWER_MAX = 10**6  # integer exponents up to this are raised by squaring
+ZERO, ONE, MINUS_ONE = Decimal(0), Decimal(1), Decimal(-1)
+CACHE_MAX = 1 << 16  # remembered scalars and norms, per backend (cleared when full)
 
 
 def whole_exponent(n) -> int | None:
@@ -34,61 +45,122 @@ class DecimalArith(TupleArith):
         self.name = f"decimal:{digits}"
         self.digits = digits
         self.ctx = Context(prec=digits, Emax=10**18 - 1, Emin=-(10**18) + 1)
+        self.scalars: dict = {}  # (numerator, denominator) → its Decimal
+        self.norms: dict = {}  # id(v) → (v, ‖v‖): v is kept, so its id is not reused
+        self.wide: dict = {}  # guard digits → the context with them
+        self.last_exponent: tuple | None = None  # (n, whole_exponent(n)) of the last n asked
 
     def context(self):
         return localcontext(self.ctx)
+
+    def wider(self, extra: int) -> Context:
+        """This backend's context with ``extra`` guard digits (made once)."""
+        ctx = self.wide.get(extra)
+        if ctx is None:
+            ctx = self.wide[extra] = self.ctx.copy()
+            ctx.prec = self.digits + extra
+        return ctx
 
     @staticmethod
     def float_of(c) -> float:
         return float(c)
 
     def scalar(self, q, what: str = "a value") -> Decimal:
-        q = Fraction(q)
-        return self.ctx.divide(Decimal(q.numerator), Decimal(q.denominator))
+        try:
+            key = (q._numerator, q._denominator)  # a Fraction's own integers, as float.py
+        except AttributeError:
+            q = Fraction(q)
+            key = (q.numerator, q.denominator)
+        x = self.scalars.get(key)
+        if x is None:
+            if len(self.scalars) >= CACHE_MAX:
+                self.scalars.clear()
+            x = self.scalars[key] = self.ctx.divide(Decimal(key[0]), Decimal(key[1]))
+        return x
+
+    def vector(self, v, direction: bool = True):
+        scalar = self.scalar
+        return (scalar(v[0]), scalar(v[1]), scalar(v[2]))
+
+    def color(self, c, what: str = "a colour"):
+        scalar = self.scalar
+        return (scalar(c[0]), scalar(c[1]), scalar(c[2]))
 
     def dot_raw(self, u, v) -> Decimal:
         return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
 
     def norm(self, v) -> Decimal:
-        return self.dot_raw(v, v).sqrt(self.ctx)
+        seen = self.norms.get(id(v))
+        if seen is not None and seen[0] is v:
+            return seen[1]
+        n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(self.ctx)
+        if len(self.norms) >= CACHE_MAX:
+            self.norms.clear()
+        self.norms[id(v)] = (v, n)
+        return n
 
     def normalize(self, v):
         n = self.norm(v)
-        return tuple(Decimal(0) for _ in v) if n == 0 else tuple(x / n for x in v)
+        if n == 0:
+            return (ZERO, ZERO, ZERO)
+        return (v[0] / n, v[1] / n, v[2] / n)
 
     def dot(self, u, v) -> Decimal:
         return self.dot_raw(u, v)
 
     def cosine(self, u, v) -> Decimal:
-        c = self.dot_raw(u, v) / (self.norm(u) * self.norm(v))
-        return max(Decimal(-1), min(Decimal(1), c))
+        c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / (self.norm(u) * self.norm(v))
+        return c if MINUS_ONE < c < ONE else ONE if c >= ONE else MINUS_ONE
+
+    def one_minus_dot(self, u, v):
+        """1 − û·v̂ as ‖û − v̂‖²/2, accurate near the mirror direction."""
+        x, y, z = u[0] - v[0], u[1] - v[1], u[2] - v[2]
+        return (x * x + y * y + z * z) / 2
+
+    def reflect(self, L_hat, N_hat, N_dot_L):
+        """R̂ = 2N̂(N̂·L̂) − L̂, renormalized."""
+        return self.normalize(self.reflect_raw(L_hat, N_hat, N_dot_L))
+
+    def reflect_raw(self, L, N, N_dot_L):
+        return (2 * N[0] * N_dot_L - L[0], 2 * N[1] * N_dot_L - L[1], 2 * N[2] * N_dot_L - L[2])
+
+    def half_vector(self, L_hat, V_hat):
+        return self.normalize((L_hat[0] + V_hat[0], L_hat[1] + V_hat[1], L_hat[2] + V_hat[2]))
+
+    def negated(self, v):
+        return (-v[0], -v[1], -v[2])
 
     def log1p_neg(self, d: Decimal) -> Decimal:
         """log(1 − d), with the digits 1 − d would lose carried."""
         extra = max(0, -d.adjusted()) + 5 if d else 0
-        with localcontext(self.ctx) as c:
-            c.prec = self.digits + extra
-            return (1 - d).ln()
+        return self.wider(extra).subtract(ONE, d).ln(self.wider(extra))
+
+    def exponent(self, n) -> int | None:
+        """:func:`whole_exponent` of n, worked out once per exponent."""
+        last = self.last_exponent
+        if last is not None and last[0] is n:
+            return last[1]
+        k = whole_exponent(n)
+        self.last_exponent = (n, k)
+        return k
 
     def power_one_minus(self, d: Decimal, n) -> Decimal:
         if n == 0 or d == 0:
-            return Decimal(1)
+            return ONE
         if d >= 1:
-            return Decimal(0)
-        k = whole_exponent(n)
+            return ZERO
+        k = self.exponent(n)
         if k is not None:  # 1 − d held exactly, raised by squaring
-            with localcontext(self.ctx) as c:
-                c.prec = self.digits + max(0, -d.adjusted()) + 5
-                base = 1 - d
+            base = self.wider(max(0, -d.adjusted()) + 5).subtract(ONE, d)
             return self.whole_power(base, k)
         return (self.scalar(n) * self.log1p_neg(d)).exp(self.ctx)
 
     def power(self, x: Decimal, n) -> Decimal:
         if n == 0:
-            return Decimal(1)
+            return ONE
         if x <= 0:
-            return Decimal(0)
-        k = whole_exponent(n)
+            return ZERO
+        k = self.exponent(n)
         if k is not None:
             return self.whole_power(x, k)
         return (self.scalar(n) * x.ln(self.ctx)).exp(self.ctx)
@@ -97,19 +169,62 @@ class DecimalArith(TupleArith):
         """x^k by squaring, with guard digits for its log2(k) roundings, to the context's
         digits: a tenth of the time of exp(k·ln x) at a reference's 150 digits, the same value
         to far beyond the 25 digits a reference is settled to."""
-        with localcontext(self.ctx) as c:
-            c.prec = self.digits + len(str(k)) + 5
-            y = x**k
-        return self.ctx.plus(y)
+        return self.ctx.plus(self.wider(len(str(k)) + 5).power(x, k))
 
     def sqrt(self, x):
         return x.sqrt(self.ctx)
 
     def zero(self, like=None) -> Decimal:
-        return Decimal(0)
+        return ZERO
 
     def one(self) -> Decimal:
-        return Decimal(1)
+        return ONE
+
+    def max0(self, x):
+        return x if x > 0 else ZERO
+
+    def max0_where(self, x, cond):
+        return (x if x > 0 else ZERO) if cond else ZERO
+
+    def mask(self, x, cond):
+        return x if cond else ZERO
+
+    def clamp_unit(self, x):
+        return ZERO if x < 0 else ONE if x > 1 else x
+
+    def color_product(self, a, b, channels=(True, True, True)):
+        r, g, b_ = channels
+        return (a[0] * b[0] if r else ZERO, a[1] * b[1] if g else ZERO,
+                a[2] * b[2] if b_ else ZERO)
+
+    def color_scale(self, c, s, channels=(True, True, True)):
+        r, g, b = channels
+        return (c[0] * s if r else ZERO, c[1] * s if g else ZERO, c[2] * s if b else ZERO)
+
+    def color_scale_product(self, a, b, s, channels=(True, True, True)):
+        """s·(a ⊙ b): the colour a light's term scales (I_L ⊙ k_d by max(0, N̂·L̂))."""
+        r, g, b_ = channels
+        return ((a[0] * b[0]) * s if r else ZERO, (a[1] * b[1]) * s if g else ZERO,
+                (a[2] * b[2]) * s if b_ else ZERO)
+
+    def color_add(self, a, b):
+        return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+    def color_sum(self, a, b, c):
+        return ((a[0] + b[0]) + c[0], (a[1] + b[1]) + c[1], (a[2] + b[2]) + c[2])
+
+    def color_total(self, colours, shape=()):
+        """0 + c₁ + c₂ + …, added in that order."""
+        r = g = b = ZERO
+        for c in colours:
+            r, g, b = r + c[0], g + c[1], b + c[2]
+        return (r, g, b)
+
+    def color_zero(self, shape=()):
+        return (ZERO, ZERO, ZERO)
+
+    def color_clamp(self, c):
+        return (self.clamp_unit(c[0]), self.clamp_unit(c[1]), self.clamp_unit(c[2]))
 
     def cos_degrees(self, degrees: Fraction) -> Decimal:
         """cos(degrees) where it is rational; others are mpmath's (the engine's reference)."""
