@@ -397,16 +397,24 @@ def input_digits(problem: Problem) -> int:
     """About how many decimal digits the problem's widest exact number has (p and q of p/q)."""
     numbers = [*problem.N, *problem.V, *problem.I_a, *problem.k_a, *problem.k_d, *problem.k_s]
     numbers.append(problem.n)
+    light_vector = problem.light_vector
     for light in problem.lights:
-        numbers += [*problem.light_vector(light), *light.I_L]
-        for extra in (light.attenuation, light.spot_direction):
-            numbers += list(extra or ())
-    widest = 1
+        numbers += light_vector(light)
+        numbers += light.I_L
+        if light.attenuation is not None:
+            numbers += light.attenuation
+        if light.spot_direction is not None:
+            numbers += light.spot_direction
+    bits = 0  # the widest p and q together, in bits (the digits grow with the bits)
     for q in numbers:
-        q = Fraction(q)
-        bits = abs(q.numerator).bit_length() + q.denominator.bit_length()
-        widest = max(widest, bits * 30103 // 100000 + 1)
-    return widest
+        try:
+            b = abs(q._numerator).bit_length() + q._denominator.bit_length()
+        except AttributeError:  # an int in a Problem made by hand
+            q = Fraction(q)
+            b = abs(q.numerator).bit_length() + q.denominator.bit_length()
+        if b > bits:
+            bits = b
+    return max(1, bits * 30103 // 100000 + 1)
 
 
 def reference_digits(problem: Problem) -> int:
@@ -416,22 +424,31 @@ def reference_digits(problem: Problem) -> int:
     return min(REFERENCE_MAX_DIGITS, 60 + input_digits(problem) + n_digits)
 
 
-def shading_values(s: Shading):
+def shading_values(s: Shading) -> list:
     """Every number a shading records, in a fixed order (for comparing two of them)."""
-    def flat(x):
-        if x is None:
-            return []
-        if isinstance(x, tuple | list):
-            return [v for item in x for v in flat(item)]
-        return [x]
-
-    out = flat([s.N_hat, s.V_hat, s.ambient, s.diffuse, s.specular, s.I_unclamped, s.I])
-    for rec in s.lights:
-        out += flat([
-            rec.L_hat, rec.N_dot_L_raw, rec.attenuation, rec.spot, rec.R_hat, rec.H_hat,
-            rec.spec_dot_raw, rec.spec_factor, rec.diffuse, rec.specular,
-        ])
+    out: list = []
+    flat(out, (s.N_hat, s.V_hat, s.ambient, s.diffuse, s.specular, s.I_unclamped, s.I))
+    for rec in s.lights:  # a point's values are scalars and 3-tuples of them: no recursion
+        for x in (rec.L_hat, rec.N_dot_L_raw, rec.attenuation, rec.spot, rec.R_hat, rec.H_hat,
+                  rec.spec_dot_raw, rec.spec_factor, rec.diffuse, rec.specular):
+            if x is None:
+                continue
+            if type(x) is tuple and x and not isinstance(x[0], tuple | list):
+                out += x
+            else:
+                flat(out, (x,))
     return out
+
+
+def flat(out: list, xs) -> None:
+    """The numbers of ``xs`` (nested tuples and lists of them, None for none) onto ``out``."""
+    for x in xs:
+        if x is None:
+            continue
+        if isinstance(x, tuple | list):
+            flat(out, x)
+        else:
+            out.append(x)
 
 
 def agree(a: Shading, b: Shading, digits: int = REFERENCE_AGREE) -> bool:

@@ -166,8 +166,15 @@ def names(indices) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
+RECENT_PLANS: dict[tuple[int, bool], tuple[Problem, Plan]] = {}  # the last few, by identity
+
+
 def plan_scene(problem: Problem, point: bool = True) -> Plan:
     """Derive the plan; with ``point`` also the exact facts of the problem's one point.
+
+    A problem's plan is made once: the float64 point and its reference (two more shadings)
+    ask for the same one, and a plan of 10,000 lights costs 75 ms. The last few are kept by
+    identity (the Problem is immutable and kept with its plan, so its id is not reused).
 
     >>> from phongcalc.input.toml import load_problem
     >>> plan_scene(load_problem("problems/q05-blue-light.toml")).effects
@@ -175,6 +182,19 @@ def plan_scene(problem: Problem, point: bool = True) -> Plan:
     >>> plan_scene(load_problem("problems/q08-point-p.toml")).effects
     ('ambient', 'diffuse', 'specular')
     """
+    key = (id(problem), point)
+    seen = RECENT_PLANS.get(key)
+    if seen is not None and seen[0] is problem:
+        return seen[1]
+    plan = make_plan(problem, point)
+    if len(RECENT_PLANS) >= 8:
+        RECENT_PLANS.clear()
+    RECENT_PLANS[key] = (problem, plan)
+    return plan
+
+
+def make_plan(problem: Problem, point: bool) -> Plan:
+    """:func:`plan_scene`, worked out."""
     I_a, k_a = nonzero(problem.I_a), nonzero(problem.k_a)
     k_d, k_s = nonzero(problem.k_d), nonzero(problem.k_s)
     ambient = not product_zero(I_a, k_a)

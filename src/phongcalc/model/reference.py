@@ -3,16 +3,34 @@
 The errors a float64 derivation shows are measured against a reference known right. The
 engine's (:func:`phongcalc.model.engine.reference_shading`) is mpmath at D and 2D + 10 digits;
 this one runs the same loop in :mod:`decimal` (:class:`~phongcalc.model.arith.decimal.
-DecimalArith`, the mp backend's formulas), settled the same way, so ``solve --precision
-float64`` loads neither numpy nor mpmath. Where the decimal backend cannot follow the mpmath
-one (a spotlight whose cutoff has an irrational cosine, or 180°, which the derivation shows
-through mpmath), or the two evaluations disagree, :func:`decimal_reference` returns None and
-the caller takes the engine's.
+DecimalArith`, the mp backend's formulas), so ``solve --precision float64`` loads neither numpy
+nor mpmath. Where the decimal backend cannot follow the mpmath one (a spotlight whose cutoff
+has an irrational cosine, or 180°, which the derivation shows through mpmath), or the
+evaluations disagree, :func:`decimal_reference` returns None and the caller takes the engine's.
+
+**How it is settled.** A reference is known right when two evaluations of the one loop, which
+differ only in how each operation rounds, agree far beyond what the shown errors need. To first
+order a value's rounding error is a sum of the roundings of the operations behind it, each
+multiplied by a factor the loop and the point fix (large where a difference cancels: N̂·L̂ near
+0, R̂ near V̂, a large n), the same factors whatever the precision. The first evaluation is at D
+digits (:func:`~phongcalc.model.engine.reference_digits`: 60 + the inputs' digits + n's). The
+second is the float64 shading the reference is for, where it agrees with the first to
+``FLOAT_AGREE`` = 10⁻⁹ relatively in every value (a value below ``FLOAT_FLOOR`` = 10⁻⁶ to within
+10⁻¹⁵): then no factor exceeds about 10⁻⁹/2⁻¹⁰⁶ ≈ 10²³ (2⁻¹⁰⁶: float64's compensated dot
+product rounds as if in twice its precision), so the D-digit values are right to within
+10²³·10¹⁻ᴰ ≤ 10⁻³⁷ relatively (D ≥ 61), and within 10⁻ᴰ⁺² near 0: beyond the
+``REFERENCE_AGREE`` = 25 digits, and the 10^−(D − 10) near 0, that two decimal evaluations
+vouch for. Where float64 strays further (an ill-conditioned point, where the errors shown are
+large and what they are measured against matters most), the second evaluation is the decimal
+one at 2D + 10 digits, as the engine settles its mpmath reference, and that one is returned.
+Either way the shading runs inside its backend's context, the vectors' conversion included.
 """
 
 from __future__ import annotations
 
-from decimal import Decimal
+from decimal import Context, Decimal
+from itertools import repeat
+from operator import le, mul, sub
 
 from phongcalc.errors import PrecisionError
 from phongcalc.model.arith.decimal import DecimalArith
@@ -27,6 +45,10 @@ from phongcalc.model.engine import (
 from phongcalc.model.plan import RATIONAL_COS_SQUARED
 from phongcalc.problem import Problem
 
+FLOAT_AGREE = 1e-9  # the float64 shading's relative agreement that settles a reference
+FLOAT_FLOOR = 1e-6  # below it, agreement to within FLOAT_AGREE·FLOAT_FLOOR = 1e-15
+TO_FLOAT = Context(prec=20, Emax=10**18 - 1, Emin=-(10**18) + 1)  # a value's digits for float()
+
 
 def covered(problem: Problem) -> bool:
     """Whether the decimal reference follows the mpmath one on this point: every spotlight's
@@ -38,24 +60,42 @@ def covered(problem: Problem) -> bool:
     )
 
 
-def decimal_reference(problem: Problem) -> Shading | None:
-    """The decimal reference as :func:`~phongcalc.model.engine.reference_shading` settles its
-    mpmath one: at D digits (:func:`~phongcalc.model.engine.reference_digits`) and at 2D + 10,
-    every value agreeing to ``REFERENCE_AGREE`` digits (a value near 0 to within
-    10^−(D − 10)); the wider one is returned. None where it is not covered or they disagree
-    (the engine raises the digits further, or says that no reference could be had).
+def decimal_shading(problem: Problem, digits: int) -> Shading:
+    """The problem's shading in decimal at ``digits`` digits, every operation in its context
+    (the vectors' conversion, a light's distance and a transform's eye space too)."""
+    ar = DecimalArith(digits)
+    with ar.context():
+        return shade(problem, ar)
+
+
+def decimal_reference(problem: Problem, check: Shading | None = None) -> Shading | None:
+    """The decimal reference, settled as the module says: at D digits where the float64
+    shading ``check`` (made here when not given) agrees with it, else at 2D + 10 where that
+    agrees with the D-digit one to ``REFERENCE_AGREE`` digits (a value near 0 to within
+    10^−(D − 10)). None where it is not covered or they disagree (the engine raises the digits
+    further, or says that no reference could be had).
 
     >>> from phongcalc.input.toml import load_problem
     >>> decimal_reference(load_problem("problems/q08-point-p.toml")).arith.name
-    'decimal:140'
+    'decimal:65'
     """
     if not covered(problem):
         return None
     digits = reference_digits(problem)
+    try:
+        a = decimal_shading(problem, digits)
+    except (ArithmeticError, PrecisionError):
+        return None
+    if check is None:
+        try:
+            check = shade(problem, "float64")
+        except PrecisionError:  # beyond float64: only the decimal evaluations can settle it
+            check = None
+    if check is not None and float_agrees(check, a):
+        return a
     wider = min(2 * digits + 10, REFERENCE_MAX_DIGITS)
     try:
-        a = shade(problem, DecimalArith(digits))
-        b = shade(problem, DecimalArith(wider))
+        b = decimal_shading(problem, wider)
     except (ArithmeticError, PrecisionError):
         return None
     tol = Decimal(10) ** -REFERENCE_AGREE
@@ -66,3 +106,16 @@ def decimal_reference(problem: Problem) -> Shading | None:
     ):
         return None
     return b
+
+
+def float_agrees(check: Shading, shading: Shading) -> bool:
+    """Whether every value of the float64 shading ``check`` lies within ``FLOAT_AGREE`` of the
+    decimal ``shading``'s, relatively (within ``FLOAT_AGREE·FLOAT_FLOOR`` below
+    ``FLOAT_FLOOR``): compared in floats, the decimal values rounded to 20 digits first (their
+    rounding, 10⁻¹⁶, is nothing beside 10⁻⁹). A NaN or an infinity agrees with nothing."""
+    xs, values = shading_values(check), shading_values(shading)
+    if len(xs) != len(values):
+        return False
+    ys = list(map(float, map(TO_FLOAT.plus, values)))
+    bounds = map(mul, repeat(FLOAT_AGREE), map(max, map(abs, ys), repeat(FLOAT_FLOOR)))
+    return all(map(le, map(abs, map(sub, xs, ys)), bounds))
