@@ -9,12 +9,14 @@ value the shading records, on every point problem file.
 from __future__ import annotations
 
 import json
+import random
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+import oracle
 from phongcalc.input.toml import load_problem
 from phongcalc.model.arith import ARITHMETICS, arith_for, array_arith_for
 from phongcalc.model.arith.base import Arith
@@ -145,3 +147,115 @@ def test_decimal_whole_powers_by_squaring_are_right_to_their_digits(d, n):
         got_x = ar.power(1 - Decimal(d), n) if Decimal(d) >= Decimal("1e-6") else got
     for value in (got, got_x):
         assert abs(ctx.mpf(str(value)) - want) <= abs(want) * ctx.mpf(10) ** -58
+
+
+# The float64 point's reference: settled by the float64 shading where it agrees ----------------
+def many_lights(count: int, model: str = "phong", seed: int = 7) -> dict:
+    """A point lit by ``count`` seeded directional lights, in the oracle's spec (decimal
+    strings): three-decimal directions, every light in front of the surface, some behind the
+    highlight (R̂·V̂ < 0) and some far from it (R̂·V̂ < 1/2, where the dot product is taken
+    directly)."""
+    rng = random.Random(seed)
+    lights = []
+    for _ in range(count):
+        L = [rng.randint(-999, 999) / 1000, rng.randint(-999, 999) / 1000,
+             rng.randint(1, 1000) / 1000]
+        lights.append({"I_L": [str(rng.choice((0.001, 0.3, 1)))] * 3,
+                       "L": [repr(x) for x in L]})
+    return {"I_a": ["0.1"] * 3, "k_a": ["0.5"] * 3, "k_d": ["0.6"] * 3, "k_s": ["0.4"] * 3,
+            "n": "8", "N": ["0", "0.1", "1"], "V": ["0.3", "-0.2", "1"], "lights": lights,
+            "model": model}
+
+
+def spec_problem(spec: dict):
+    from decimal import Decimal
+
+    from phongcalc.input.toml import Where, problem_from_mapping
+
+    def number(s):
+        return Decimal(s)
+
+    data = {
+        "problem": {"title": "many", "model": spec.get("model", "phong")},
+        "ambient": {"I_a": [number(x) for x in spec["I_a"]]},
+        "material": {k: [number(x) for x in spec[k]] for k in ("k_a", "k_d", "k_s")}
+        | {"n": number(spec["n"])},
+        "lights": [{"I_L": [number(x) for x in light["I_L"]],
+                    "L": [number(x) for x in light["L"]]} for light in spec["lights"]],
+        "geometry": {"N": [number(x) for x in spec["N"]], "V": [number(x) for x in spec["V"]]},
+    }
+    return problem_from_mapping(data, Where("many.toml"))
+
+
+def assert_right_to_the_claimed_digits(reference, truth, digits: int):
+    """Every value of the decimal ``reference`` within 10^−REFERENCE_AGREE of the oracle's,
+    relatively; a value near 0 within 10^−(D − 10), D the digits the reference was settled at
+    (the two-evaluation contract: an exact 0 reached as a rounding residue)."""
+    mp = oracle.mp
+    tol, floor = mp.mpf(10) ** -REFERENCE_AGREE, mp.mpf(10) ** -(digits - REFERENCE_AGREE - 10)
+    phong = reference.problem.model == "phong"
+    pairs = [(reference.N_hat, truth.N_hat), (reference.V_hat, truth.V_hat),
+             (reference.diffuse, truth.diffuse), (reference.specular, truth.specular),
+             (reference.I_unclamped, truth.I_unclamped)]
+    for rec, want in zip(reference.lights, truth.lights, strict=True):
+        pairs += [(rec.L_hat, want.L_hat), ((rec.N_dot_L_raw,), (want.N_dot_L,)),
+                  (rec.diffuse, want.diffuse), (rec.specular, want.specular),
+                  ((rec.spec_factor,), (want.spec_factor,)),
+                  (rec.R_hat if phong else rec.H_hat, want.R_hat if phong else want.H_hat),
+                  ((rec.spec_dot_raw,), (want.R_dot_V if phong else want.N_dot_H,))]
+    checked = 0
+    for got, want in pairs:
+        if got is None or None in got:  # not computed: the plan left it out (a gated light)
+            continue
+        for x, y in zip(got, want, strict=True):
+            x = mp.mpf(str(x))
+            assert abs(x - y) <= tol * max(abs(y), floor), (x, y)
+            checked += 1
+    assert checked > 10 * len(truth.lights)
+
+
+@pytest.mark.parametrize("model", ["phong", "blinn-phong"])
+def test_the_reference_of_many_lights_is_right_to_the_digits_it_claims(model):
+    # 300 lights: the float64 shading agrees with the D-digit evaluation, which is returned;
+    # every one of its values against the oracle (mpmath at 80 digits, nothing of phongcalc).
+    from phongcalc.model.engine import reference_digits
+
+    spec = many_lights(300, model)
+    problem = spec_problem(spec)
+    reference = decimal_reference(problem, shade(problem, "float64"))
+    digits = reference_digits(problem)
+    assert reference.arith.name == f"decimal:{digits}"
+    assert_right_to_the_claimed_digits(reference, oracle.shade(spec, 80), digits)
+    assert decimal_reference(problem).arith.name == reference.arith.name  # check made inside
+
+
+def test_where_float64_strays_the_reference_is_settled_at_2d_plus_10_digits():
+    # bo20: Blinn-Phong with V̂ within 1e-20 of −L̂, float64's half vector is O(1) off (its
+    # stated error 9.8e-4): float64 agrees with nothing, and the D- and (2D + 10)-digit
+    # evaluations settle the reference, right against the oracle as the file's others.
+    from phongcalc.model.engine import reference_digits
+    from phongcalc.model.reference import decimal_shading, float_agrees
+
+    path = ROOT / "tests" / "data" / "bo20.toml"
+    problem = load_problem(path)
+    digits = reference_digits(problem)
+    assert not float_agrees(shade(problem, "float64"), decimal_shading(problem, digits))
+    reference = decimal_reference(problem)
+    assert reference.arith.name == f"decimal:{2 * digits + 10}"
+    assert_right_to_the_claimed_digits(reference, oracle.shade(path, 160), digits)
+
+
+def test_a_backend_reused_for_another_problem_gives_the_values_of_a_fresh_one():
+    # DecimalArith remembers each exact number's Decimal and each vector's norm: the values
+    # must be those a fresh backend computes, whatever it shaded before.
+    from phongcalc.model.arith.decimal import DecimalArith
+
+    first, second = spec_problem(many_lights(40, seed=1)), spec_problem(many_lights(40, seed=2))
+    shared = DecimalArith(70)
+    with shared.context():
+        shade(first, shared)
+        again = shading_values(shade(second, shared))
+    fresh = DecimalArith(70)
+    with fresh.context():
+        want = shading_values(shade(second, fresh))
+    assert [x.as_tuple() for x in again] == [x.as_tuple() for x in want]

@@ -348,3 +348,53 @@ def test_an_image_past_the_memory_bound_is_refused_up_front():
     need = 8192**2 * BYTES_PER_PIXEL["solve"] / 2**30
     refused(run("solve", DATA / "sphere_size_8192.toml"), f"needs about {need:.1f} GiB")
     assert 8192**2 * BYTES_PER_PIXEL["solve"] > MEMORY_BOUND
+
+
+def light_tables():
+    """[[lights]] tables as tomllib reads them (numbers as Decimal), good and bad."""
+    from decimal import Decimal as D  # noqa: N817  (the tables read as TOML does)
+
+    good = [
+        {"I_L": D("1"), "L": [D("-10"), 0, 0]},
+        {"I_L": [D("0.5"), 0, D("1E+2")], "L": [D("0.1"), D("-0.0"), D("1e-400")]},
+        {"I_L": 0, "L": [1, 2, 3], "in_shadow": True},
+        {"I_L": [1, 1, 1], "L": [D("0." + "1" * 98), D("1e400"), 0], "in_shadow": False},
+        {"L": [D("0.0000" + "1" * 96), 1, 1], "I_L": D("0.25")},  # 101 characters, 96 digits
+        {"I_L": 1, "L": [10**17, -(10**17), 1]},
+        {"I_L": 1, "L": [10**18, 0, 0]},  # an int beyond the quick reader's: the full one
+        {"I_L": 1, "position": [1, 2, 3]},
+    ]
+    bad = [
+        {"I_L": 1, "L": [0, D("-0.0"), 0]}, {"I_L": 1, "L": [D("NaN"), 0, 0]},
+        {"I_L": 1, "L": [D("Infinity"), 0, 0]}, {"I_L": 1, "L": [1, 0, 0, 0]},
+        {"I_L": 1, "L": [1, 0]}, {"I_L": [1, -1, 1], "L": [1, 0, 0]},
+        {"I_L": D("-0.5"), "L": [1, 0, 0]}, {"I_L": "white", "L": [1, 0, 0]},
+        {"I_L": True, "L": [1, 0, 0]}, {"I_L": 1, "L": [True, 0, 0]},
+        {"I_L": 1, "L": [1, 0, 0], "Il": 2}, {"L": [1, 0, 0]}, {"I_L": 1},
+        {"I_L": 1, "L": [D("1e401"), 0, 0]}, {"I_L": 1, "L": [D("0." + "1" * 101), 0, 0]},
+        {"I_L": 1, "L": [1, 0, 0], "in_shadow": 1}, {"I_L": 1, "L": "up"},
+        {"I_L": 1, "L": [1, 0, 0], "position": [1, 2, 3]}, [1, 2, 3], "light",
+    ]
+    return good, bad
+
+
+def test_a_light_read_in_one_pass_is_the_light_the_full_reader_reads():
+    # sections.quick_light reads a plain directional light without building messages; it must
+    # give the full reader's Light, or None where anything is unusual or wrong (then the full
+    # reader reads it, and its message is the one the tests above hold).
+    from phongcalc.errors import ProblemError
+    from phongcalc.input.sections import quick_light, read_light
+    from phongcalc.input.toml import Where
+
+    where, P = Where("t.toml"), (0, 0, 0)
+    good, bad = light_tables()
+    quick = 0
+    for table in good:
+        fast = quick_light(table)
+        assert fast is None or fast == read_light(table, 0, where, P), table
+        quick += fast is not None
+    assert quick == 5
+    for table in bad:
+        assert quick_light(table) is None, table
+        with pytest.raises(ProblemError):
+            read_light(table, 0, where, P)
