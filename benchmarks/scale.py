@@ -192,7 +192,7 @@ def bench_stages(work: Path, quick: bool) -> None:
             problem = clock.time(load_problem, path)
             if precision == "float64":
                 shading = clock.time(shade, problem, "float64")
-                reference = clock.time(decimal_reference, problem)
+                reference = clock.time(decimal_reference, problem, shading)
                 record = clock.time(derive, shading, reference)
             else:
                 clock.times += [math.nan, math.nan]

@@ -117,7 +117,7 @@ def float64_derivation(problem: Problem):
     from phongcalc.model.reference import decimal_reference
 
     shading = shade(problem, "float64")
-    reference = decimal_reference(problem)
+    reference = decimal_reference(problem, shading)  # the float64 shading settles it
     if reference is not None:
         return derive(shading, reference)
     from phongcalc.model.engine import reference_shading
