@@ -55,6 +55,7 @@ def at_least_power_of_two(q: Fraction, k: int) -> bool:
 
 
 RECENT: dict[int, tuple] = {}  # id(v) → (v, direction_floats(v), its x, y, z) for the last few
+RECENT_MAX = 1 << 14  # a point's every light, from its plan to its shading
 
 
 def direction_floats(v):
@@ -70,7 +71,7 @@ def direction_floats(v):
     if seen is not None and seen[0] is v:
         return seen[1]
     out = scaled_floats(v)
-    if len(RECENT) >= 32:
+    if len(RECENT) >= RECENT_MAX:
         RECENT.clear()
     RECENT[id(v)] = (v, out, None if out is None else out[:3])
     return out
