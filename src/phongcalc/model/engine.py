@@ -215,6 +215,11 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
     diffuse_terms, specular_terms = [], []  # summed once after the loop: O(L) in exact sums
     records = []
     masks = lit_masks if lit_masks is not None else [None] * len(Ls)
+    color, normalize, cosine = ar.color, ar.normalize, ar.cosine  # looked up once, not a light
+    scale_product, max0_where = ar.color_scale_product, ar.max0_where
+    keep_L, guards, rounding = "L" in keep, variation.guards, variation.round_N_dot_L
+    k_s_mistake = variation.exponent == "k_s"
+    add_diffuse, add_specular = diffuse_terms.append, specular_terms.append
     for lp, light, L, d, mask in zip(
         plan.lights, problem.lights, Ls, distances, masks, strict=True
     ):
@@ -223,23 +228,23 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
         if not lp.included:
             continue
         facts = lp.facts
-        I_L = ar.color(light.I_L, "I_L")
+        I_L = color(light.I_L, "I_L")
         # Normalize L: L̂ = L/‖L‖.
-        rec.L_hat = L if "L" in keep else ar.normalize(L)
+        rec.L_hat = L if keep_L else normalize(L)
         # N̂·L̂, the cosine of the angle of incidence; its sign is decided exactly for a point.
-        raw = ar.cosine(N, L) if not keep else ar.dot_raw(N_hat, rec.L_hat)
+        raw = cosine(N, L) if not keep else ar.dot_raw(N_hat, rec.L_hat)
         if facts is not None and facts.N_dot_L_sign == 0:
             raw = ar.zero(raw)
-        if variation.round_N_dot_L is not None:  # the lecture's 0.7 for 1/√2, used from here on
-            raw = ar.rounded(raw, variation.round_N_dot_L)
+        if rounding is not None:  # the lecture's 0.7 for 1/√2, used from here on
+            raw = ar.rounded(raw, rounding)
         rec.N_dot_L_raw = raw
         lit = raw > 0 if facts is None else facts.N_dot_L_sign > 0
         if mask is not None:
             lit = ar.both(lit, mask)
-        if not variation.guards:
+        if not guards:
             rec.N_dot_L = raw
         else:
-            rec.N_dot_L = ar.max0_where(raw, lit)  # max(0, N̂·L̂) where lit, else 0
+            rec.N_dot_L = max0_where(raw, lit)  # max(0, N̂·L̂) where lit, else 0
         # Light reaching the point: I_L · attenuation · spot factor.
         scale = None
         if lp.attenuation:
@@ -251,19 +256,19 @@ def shade_loop(problem, ar, plan, N, V, Ls, distances, lit_masks, variation) -> 
         if lp.diffuse:
             # Diffuse: I_L·k_d·max(0, N̂·L̂).
             factor = rec.N_dot_L if scale is None else rec.N_dot_L * scale
-            rec.diffuse = ar.color_scale_product(I_L, k_d, factor, channels)
-            diffuse_terms.append(rec.diffuse)
+            rec.diffuse = scale_product(I_L, k_d, factor, channels)
+            add_diffuse(rec.diffuse)
         if lp.specular:
             rec.spec_factor = specular_factor(problem, ar, rec, N_hat, V_hat, lit, n, variation)
             if mask is not None:  # a shadowed point gets no highlight, gate or no gate
                 rec.spec_factor = ar.mask(rec.spec_factor, mask)
             factor = rec.spec_factor if scale is None else rec.spec_factor * scale
             k = k_s
-            if variation.exponent == "k_s":  # the mistake (k_s·R̂·V̂)^n
+            if k_s_mistake:  # the mistake (k_s·R̂·V̂)^n
                 # k_s^n in the arithmetic: the exact Fraction (1/2)^(10^18) would not fit memory.
                 k = ar.color_of([ar.power(ar.scalar(x, "k_s"), n) for x in problem.k_s])
-            rec.specular = ar.color_scale_product(I_L, k, factor, channels)
-            specular_terms.append(rec.specular)
+            rec.specular = scale_product(I_L, k, factor, channels)
+            add_specular(rec.specular)
     # Σ over the lights, light 1 first (floats add in that order, as a running sum would).
     diffuse_sum = ar.color_total(diffuse_terms, shape)
     specular_sum = ar.color_total(specular_terms, shape)
@@ -299,16 +304,8 @@ def spot(ar, light, L, facts=None):
     return cos, ar.choose(inside, lambda: ar.power(ar.max0(cos), e), lambda: ar.zero(cos))
 
 
-def specular_factor(
-    problem: Problem,
-    ar,
-    rec: LightShading,
-    N_hat,
-    V_hat,
-    lit,
-    n: Fraction,
-    variation: Variation = MODEL,
-):
+def specular_factor(problem: Problem, ar, rec: LightShading, N_hat, V_hat, lit, n: Fraction,
+                    variation: Variation = MODEL):
     """max(0, R̂·V̂)^n (Phong) or max(0, N̂·Ĥ)^n (Blinn-Phong), recording the vectors."""
     facts = rec.plan.facts
     if problem.model == "phong":
@@ -395,23 +392,18 @@ REFERENCE_MAX_DIGITS = 10000
 
 def input_digits(problem: Problem) -> int:
     """About how many decimal digits the problem's widest exact number has (p and q of p/q)."""
-    numbers = [*problem.N, *problem.V, *problem.I_a, *problem.k_a, *problem.k_d, *problem.k_s]
-    numbers.append(problem.n)
-    light_vector = problem.light_vector
+    numbers = [*problem.N, *problem.V, *problem.I_a, *problem.k_a, *problem.k_d, *problem.k_s,
+               problem.n]
     for light in problem.lights:
-        numbers += light_vector(light)
+        numbers += problem.light_vector(light)
         numbers += light.I_L
-        if light.attenuation is not None:
-            numbers += light.attenuation
-        if light.spot_direction is not None:
-            numbers += light.spot_direction
+        numbers += light.attenuation or ()
+        numbers += light.spot_direction or ()
     bits = 0  # the widest p and q together, in bits (the digits grow with the bits)
     for q in numbers:
-        try:
-            b = abs(q._numerator).bit_length() + q._denominator.bit_length()
-        except AttributeError:  # an int in a Problem made by hand
+        if type(q) is not Fraction:  # an int in a Problem made by hand
             q = Fraction(q)
-            b = abs(q.numerator).bit_length() + q.denominator.bit_length()
+        b = abs(q._numerator).bit_length() + q._denominator.bit_length()
         if b > bits:
             bits = b
     return max(1, bits * 30103 // 100000 + 1)
@@ -431,11 +423,9 @@ def shading_values(s: Shading) -> list:
     for rec in s.lights:  # a point's values are scalars and 3-tuples of them: no recursion
         for x in (rec.L_hat, rec.N_dot_L_raw, rec.attenuation, rec.spot, rec.R_hat, rec.H_hat,
                   rec.spec_dot_raw, rec.spec_factor, rec.diffuse, rec.specular):
-            if x is None:
-                continue
             if type(x) is tuple and x and not isinstance(x[0], tuple | list):
                 out += x
-            else:
+            elif x is not None:
                 flat(out, (x,))
     return out
 
@@ -443,11 +433,9 @@ def shading_values(s: Shading) -> list:
 def flat(out: list, xs) -> None:
     """The numbers of ``xs`` (nested tuples and lists of them, None for none) onto ``out``."""
     for x in xs:
-        if x is None:
-            continue
         if isinstance(x, tuple | list):
             flat(out, x)
-        else:
+        elif x is not None:
             out.append(x)
 
 
