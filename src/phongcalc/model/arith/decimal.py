@@ -48,7 +48,7 @@ class DecimalArith(TupleArith):
         self.scalars: dict = {}  # (numerator, denominator) → its Decimal
         self.norms: dict = {}  # id(v) → (v, ‖v‖): v is kept, so its id is not reused
         self.wide: dict = {}  # guard digits → the context with them
-        self.last_exponent: tuple | None = None  # (n, whole_exponent(n)) of the last n asked
+        self.last_exponent: tuple | None = None  # exponent()'s answer for the last n asked
 
     def context(self):
         return localcontext(self.ctx)
@@ -135,34 +135,35 @@ class DecimalArith(TupleArith):
         extra = max(0, -d.adjusted()) + 5 if d else 0
         return self.wider(extra).subtract(ONE, d).ln(self.wider(extra))
 
-    def exponent(self, n) -> int | None:
-        """:func:`whole_exponent` of n, worked out once per exponent."""
+    def exponent(self, n) -> tuple:
+        """(n, :func:`whole_exponent` of n, whether n = 0, the context :meth:`whole_power`
+        raises to it in), worked out once for the exponent of every light."""
         last = self.last_exponent
-        if last is not None and last[0] is n:
-            return last[1]
-        k = whole_exponent(n)
-        self.last_exponent = (n, k)
-        return k
+        if last is None or last[0] is not n:
+            k = whole_exponent(n)
+            wide = None if k is None else self.wider(len(str(k)) + 5)
+            last = self.last_exponent = (n, k, n == 0, wide)
+        return last
 
     def power_one_minus(self, d: Decimal, n) -> Decimal:
-        if n == 0 or d == 0:
+        _, k, zero, wide = self.exponent(n)
+        if zero or d == 0:
             return ONE
         if d >= 1:
             return ZERO
-        k = self.exponent(n)
-        if k is not None:  # 1 − d held exactly, raised by squaring
+        if k is not None:  # 1 − d held exactly, raised by squaring (whole_power's steps)
             base = self.wider(max(0, -d.adjusted()) + 5).subtract(ONE, d)
-            return self.whole_power(base, k)
+            return self.ctx.plus(wide.power(base, k))
         return (self.scalar(n) * self.log1p_neg(d)).exp(self.ctx)
 
     def power(self, x: Decimal, n) -> Decimal:
-        if n == 0:
+        _, k, zero, wide = self.exponent(n)
+        if zero:
             return ONE
         if x <= 0:
             return ZERO
-        k = self.exponent(n)
         if k is not None:
-            return self.whole_power(x, k)
+            return self.ctx.plus(wide.power(x, k))
         return (self.scalar(n) * x.ln(self.ctx)).exp(self.ctx)
 
     def whole_power(self, x: Decimal, k: int) -> Decimal:
