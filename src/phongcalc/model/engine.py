@@ -423,10 +423,15 @@ def shading_values(s: Shading) -> list:
     for rec in s.lights:  # a point's values are scalars and 3-tuples of them: no recursion
         for x in (rec.L_hat, rec.N_dot_L_raw, rec.attenuation, rec.spot, rec.R_hat, rec.H_hat,
                   rec.spec_dot_raw, rec.spec_factor, rec.diffuse, rec.specular):
-            if type(x) is tuple and x and not isinstance(x[0], tuple | list):
-                out += x
+            if type(x) is tuple:
+                if x and isinstance(x[0], tuple | list):
+                    flat(out, x)
+                else:
+                    out += x
+            elif isinstance(x, list):
+                flat(out, x)
             elif x is not None:
-                flat(out, (x,))
+                out.append(x)
     return out
 
 
