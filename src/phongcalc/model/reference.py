@@ -47,7 +47,7 @@ from phongcalc.problem import Problem
 
 FLOAT_AGREE = 1e-9  # the float64 shading's relative agreement that settles a reference
 FLOAT_FLOOR = 1e-6  # below it, agreement to within FLOAT_AGREE·FLOAT_FLOOR = 1e-15
-TO_FLOAT = Context(prec=20, Emax=10**18 - 1, Emin=-(10**18) + 1)  # a value's digits for float()
+TO_FLOAT = Context(prec=17, Emax=10**18 - 1, Emin=-(10**18) + 1)  # a value's digits for float()
 
 
 def covered(problem: Problem) -> bool:
@@ -111,8 +111,9 @@ def decimal_reference(problem: Problem, check: Shading | None = None) -> Shading
 def float_agrees(check: Shading, shading: Shading) -> bool:
     """Whether every value of the float64 shading ``check`` lies within ``FLOAT_AGREE`` of the
     decimal ``shading``'s, relatively (within ``FLOAT_AGREE·FLOAT_FLOOR`` below
-    ``FLOAT_FLOOR``): compared in floats, the decimal values rounded to 20 digits first (their
-    rounding, 10⁻¹⁶, is nothing beside 10⁻⁹). A NaN or an infinity agrees with nothing."""
+    ``FLOAT_FLOOR``): compared in floats, the decimal values rounded to 17 digits first (that
+    rounding and float's, 2·10⁻¹⁶, are nothing beside 10⁻⁹). A NaN or an infinity agrees with
+    nothing."""
     xs, values = shading_values(check), shading_values(shading)
     if len(xs) != len(values):
         return False

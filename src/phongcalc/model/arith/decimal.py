@@ -109,7 +109,12 @@ class DecimalArith(TupleArith):
         return self.dot_raw(u, v)
 
     def cosine(self, u, v) -> Decimal:
-        c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / (self.norm(u) * self.norm(v))
+        norms = self.norms  # ‖N‖ and ‖L‖ taken before (N for every light, L by L̂): looked up
+        seen = norms.get(id(u))
+        nu = seen[1] if seen is not None and seen[0] is u else self.norm(u)
+        seen = norms.get(id(v))
+        nv = seen[1] if seen is not None and seen[0] is v else self.norm(v)
+        c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / (nu * nv)
         return c if MINUS_ONE < c < ONE else ONE if c >= ONE else MINUS_ONE
 
     def one_minus_dot(self, u, v):
