@@ -175,8 +175,17 @@ def sub(a: Vec, b: Vec) -> Vec:
 
 
 def dot(a: Vec, b: Vec) -> Fraction:
-    """a·b, exact."""
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    """a·b, exact: for Fractions in integers, over one common denominator (the Fraction that
+    five Fraction operations give, in a fifth of the time: a derivation asks it of every
+    light's ‖L‖)."""
+    try:
+        (x, y, z), (u, v, w) = a, b
+        n0, d0 = x._numerator * u._numerator, x._denominator * u._denominator
+        n1, d1 = y._numerator * v._numerator, y._denominator * v._denominator
+        n2, d2 = z._numerator * w._numerator, z._denominator * w._denominator
+    except AttributeError:  # ints or floats, in a Problem made by hand
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    return Fraction((n0 * d1 + n1 * d0) * d2 + n2 * d0 * d1, d0 * d1 * d2)
 
 
 def cross(a: Vec, b: Vec) -> Vec:
