@@ -398,3 +398,61 @@ def test_a_light_read_in_one_pass_is_the_light_the_full_reader_reads():
         assert quick_light(table) is None, table
         with pytest.raises(ProblemError):
             read_light(table, 0, where, P)
+
+
+def toml_texts():
+    """Problem files, and each changed a line at a time: spacing, comments, and what the plain
+    reader leaves to tomllib (escapes, dotted keys, duplicates, numbers TOML refuses, CRLF)."""
+    import random
+
+    texts = [p.read_text(encoding="utf-8") for p in sorted((ROOT / "problems").glob("*.toml"))]
+    texts += [p.read_text(encoding="utf-8") for p in sorted(DATA.glob("*.toml"))]
+    plain = [t for t in texts if "\\" not in t and '"""' not in t and "'" not in t]
+    edits = [
+        lambda s: s.replace(" = ", "=", 1), lambda s: s.replace("=", " \t= ", 1),
+        lambda s: s.replace("\n", "  # a comment = [1, 2]\n", 1), lambda s: s + "\n\n   \n",
+        lambda s: s.replace("[[lights]]", "[ [lights]]", 1), lambda s: s.replace("]\n", ",]\n", 1),
+        lambda s: s.replace("[problem]", "[ problem ] # head", 1),
+        lambda s: s.replace("1", "01", 1),
+        lambda s: s.replace("0.", ".", 1), lambda s: s.replace("0.", "0._", 1),
+        lambda s: s.replace("\n", "\r\n"), lambda s: s.replace("[problem]", "[problem]\nx.y = 1"),
+        lambda s: s + "\n[problem]\n", lambda s: s + "\n[[lights]]\nI_L = 1\nI_L = 2\n",
+        lambda s: s.replace("title", '"title"', 1), lambda s: s.replace('"', "'", 2),
+        lambda s: s + '\n[expected]\nI = [1e3, +2.5, -0]\ntolerance = 1E-2\n',
+        lambda s: s + "\n[sweep]\nfrom = [inf, nan, 1]\n", lambda s: s + "\n[[lights]]\nL = []\n",
+        lambda s: s.replace("[[lights]]", "[lights]", 1), lambda s: s + "\nlights = 1\n",
+        lambda s: s.replace("]", "] x", 1), lambda s: s + "\n\x01", lambda s: s + "\na = 1 2\n",
+        lambda s: s + "\n[more]\nn = " + "9" * 101 + "\n", lambda s: s + '\n[t]\ns = "a # b"#c\n',
+    ]
+    rng = random.Random(5)
+    out = list(texts)
+    for text in plain:
+        for edit in edits:
+            out.append(edit(text))
+        for _ in range(5):
+            a, b = rng.sample(edits, 2)
+            out.append(b(a(text)))
+    return out
+
+
+def test_a_plain_problem_file_reads_as_tomllib_reads_it():
+    # input.toml.plain_toml reads a file of the plain form a line at a time; it must give what
+    # tomllib gives (numbers as Decimal), or None where the file is of another form or wrong
+    # (then tomllib reads it and its message is the one given).
+    import tomllib
+    from decimal import Decimal
+
+    from phongcalc.input.toml import plain_toml
+
+    read = 0
+    for text in toml_texts():
+        quick = plain_toml(text)
+        try:
+            want = tomllib.loads(text, parse_float=Decimal)
+        except tomllib.TOMLDecodeError:
+            assert quick is None, text
+            continue
+        if quick is not None:
+            assert quick == want and repr(quick) == repr(want), text
+            read += 1
+    assert read > 60  # the plain reader read most of the plain files and their variants
