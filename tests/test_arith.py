@@ -259,3 +259,35 @@ def test_a_backend_reused_for_another_problem_gives_the_values_of_a_fresh_one():
     with fresh.context():
         want = shading_values(shade(second, fresh))
     assert [x.as_tuple() for x in again] == [x.as_tuple() for x in want]
+
+
+def test_float64_settles_the_reference_only_where_it_agrees_in_every_value():
+    # One value moved by 2e-9 relatively, or a residue of an exact 0 in float64 beyond 1e-15,
+    # or a tiny value that is no residue (1e-40, agreeing only absolutely): the check fails.
+    import copy
+    from decimal import Decimal
+
+    from phongcalc.model.engine import reference_digits
+    from phongcalc.model.reference import decimal_shading, float_agrees
+
+    problem = spec_problem(many_lights(5))
+    check = shade(problem, "float64")
+    shading = decimal_shading(problem, reference_digits(problem))
+    assert float_agrees(check, shading)
+
+    def with_value(s, i, value):
+        s = copy.copy(s)
+        s.lights = list(s.lights)
+        s.lights[i] = copy.copy(s.lights[i])
+        s.lights[i].spec_factor = value
+        return s
+
+    i = next(k for k, rec in enumerate(check.lights) if rec.spec_factor)
+    assert not float_agrees(with_value(check, i, check.lights[i].spec_factor * (1 + 2e-9)),
+                            shading)
+    zero = with_value(shading, i, Decimal(0))
+    assert float_agrees(with_value(check, i, 1e-16), zero)
+    assert not float_agrees(with_value(check, i, 1e-14), zero)
+    tiny = with_value(shading, i, Decimal("1e-40"))
+    assert not float_agrees(with_value(check, i, 2e-40), tiny)
+    assert float_agrees(with_value(check, i, 1e-40), tiny)

@@ -15,14 +15,16 @@ multiplied by a factor the loop and the point fix (large where a difference canc
 0, R̂ near V̂, a large n), the same factors whatever the precision. The first evaluation is at D
 digits (:func:`~phongcalc.model.engine.reference_digits`: 60 + the inputs' digits + n's). The
 second is the float64 shading the reference is for, where it agrees with the first to
-``FLOAT_AGREE`` = 10⁻⁹ relatively in every value (a value below ``FLOAT_FLOOR`` = 10⁻⁶ to within
-10⁻¹⁵): then no factor exceeds about 10⁻⁹/2⁻¹⁰⁶ ≈ 10²³ (2⁻¹⁰⁶: float64's compensated dot
-product rounds as if in twice its precision), so the D-digit values are right to within
-10²³·10¹⁻ᴰ ≤ 10⁻³⁷ relatively (D ≥ 61), and within 10⁻ᴰ⁺² near 0: beyond the
-``REFERENCE_AGREE`` = 25 digits, and the 10^−(D − 10) near 0, that two decimal evaluations
-vouch for. Where float64 strays further (an ill-conditioned point, where the errors shown are
-large and what they are measured against matters most), the second evaluation is the decimal
-one at 2D + 10 digits, as the engine settles its mpmath reference, and that one is returned.
+``FLOAT_AGREE`` = 10⁻⁹ relatively in every value (a rounding residue of an exact 0, the D-digit
+value below 10^(20 − D), where float64's lies within 10⁻¹⁵ of 0): then no factor exceeds about
+10⁻⁹/2⁻¹⁰⁶ ≈ 10²³ (2⁻¹⁰⁶: float64's compensated dot product rounds as if in twice its
+precision), so the D-digit values are right to within 10²³·10¹⁻ᴰ ≤ 10⁻³⁷ relatively (D ≥ 61),
+beyond the ``REFERENCE_AGREE`` = 25 digits that two decimal evaluations vouch for; a residue
+is 0 to within 10^(18 − D) absolutely (where two decimal evaluations vouch for 10^−(D − 10)),
+far below float64's own residue, the error shown there. Where float64 strays further (an
+ill-conditioned point, where the errors shown are large and what they are measured against
+matters most), the second evaluation is the decimal one at 2D + 10 digits, as the engine
+settles its mpmath reference, and that one is returned.
 Either way the shading runs inside its backend's context, the vectors' conversion included.
 """
 
@@ -46,7 +48,7 @@ from phongcalc.model.plan import RATIONAL_COS_SQUARED
 from phongcalc.problem import Problem
 
 FLOAT_AGREE = 1e-9  # the float64 shading's relative agreement that settles a reference
-FLOAT_FLOOR = 1e-6  # below it, agreement to within FLOAT_AGREE·FLOAT_FLOOR = 1e-15
+RESIDUE = 1e-15  # a rounding residue of an exact 0: float64's value within this of 0
 TO_FLOAT = Context(prec=17, Emax=10**18 - 1, Emin=-(10**18) + 1)  # a value's digits for float()
 
 
@@ -110,13 +112,17 @@ def decimal_reference(problem: Problem, check: Shading | None = None) -> Shading
 
 def float_agrees(check: Shading, shading: Shading) -> bool:
     """Whether every value of the float64 shading ``check`` lies within ``FLOAT_AGREE`` of the
-    decimal ``shading``'s, relatively (within ``FLOAT_AGREE·FLOAT_FLOOR`` below
-    ``FLOAT_FLOOR``): compared in floats, the decimal values rounded to 17 digits first (that
-    rounding and float's, 2·10⁻¹⁶, are nothing beside 10⁻⁹). A NaN or an infinity agrees with
-    nothing."""
+    decimal ``shading``'s, relatively, but for a rounding residue of an exact 0 (the decimal
+    value below 10^(20 − D), D its digits, and float64's within ``RESIDUE`` = 10⁻¹⁵ of 0).
+    Compared in floats, the decimal values rounded to 17 digits first (that rounding and
+    float's, 2·10⁻¹⁶, are nothing beside 10⁻⁹). A NaN or an infinity agrees with nothing."""
     xs, values = shading_values(check), shading_values(shading)
     if len(xs) != len(values):
         return False
     ys = list(map(float, map(TO_FLOAT.plus, values)))
-    bounds = map(mul, repeat(FLOAT_AGREE), map(max, map(abs, ys), repeat(FLOAT_FLOOR)))
+    sizes = list(map(abs, ys))
+    digits = shading.arith.digits
+    below = 10.0 ** (20 - digits) if digits < 320 else 0.0  # a residue at D digits, in float
+    slack = map(mul, map(le, sizes, repeat(below)), repeat(RESIDUE))  # RESIDUE there, else 0
+    bounds = map(max, map(mul, repeat(FLOAT_AGREE), sizes), slack)
     return all(map(le, map(abs, map(sub, xs, ys)), bounds))
