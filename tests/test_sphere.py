@@ -289,6 +289,28 @@ def test_the_darkest_pixel_stands_for_its_ties_on_the_main_sphere():
         assert answer.brightest.ties <= 2  # the highlight's peak: one pixel, or two by symmetry
 
 
+@pytest.mark.parametrize("size, precision", [(201, "float64"), (64, "float64"),
+                                             (33, "float64"), (201, "float32")])
+def test_mirror_image_pixels_of_a_symmetric_sphere_all_tie(size, precision):
+    """s04 (orthographic, the light along the view, a unit sphere at the origin) is symmetric
+    under x ↔ −x, y ↔ −y and x ↔ y, and its brightness falls with the pixel centre's distance
+    from the axis: exactly, the darkest pixels are those of largest a² + b² (a = 2·col + 1 −
+    size, b = 2·row + 1 − size, inside when a² + b² < size²) and the brightest those of the
+    smallest. Each is a set of mirror images, and every one of them ties (float noise at the
+    rim reaches 200·ε, past a fixed threshold of 4·ε: only 2 of them tied)."""
+    problem = replace(load_problem(S04), sphere=replace(load_problem(S04).sphere, size=size))
+    answer = solve_sphere(problem, precision)
+    rows, cols = np.mgrid[0:size, 0:size]
+    r2 = (2 * cols + 1 - size) ** 2 + (2 * rows + 1 - size) ** 2
+    inside = r2 < size * size
+    mask, _, _ = shade_sphere(problem, size, "float64")
+    assert np.array_equal(mask, inside)
+    for px, extreme in ((answer.darkest, r2[inside].max()), (answer.brightest, r2.min())):
+        assert r2[px.row, px.col] == extreme
+    assert answer.darkest.ties == int(np.sum(inside & (r2 == r2[inside].max())))
+    assert answer.brightest.ties == (1 if size % 2 else 4)
+
+
 def test_without_occluders_nothing_is_shadowed_and_the_picture_is_s03s():
     problem = load_problem(S08)
     plain = replace(problem, occluders=())
@@ -407,7 +429,7 @@ def test_explain_derives_a_sphere_pixel_at_its_point_and_normal():
                                       "-p", "float64"], env={"COLUMNS": "300"})
     assert result.exit_code == 0, result.output
     text = result.stdout
-    assert "Pixel (row 9, col 11) of the sphere" in text
+    assert "Pixel (row 9, col 11) of the sphere, in its 32×32 picture" in text
     mask, P, N, *_ = sphere_geometry(load_problem(S03), 32)
     k = int(np.count_nonzero(mask.ravel()[: 9 * 32 + 11]))
     shown_P = re.search(r"P = ⟨([^⟩]+)⟩", text).group(1)
@@ -415,3 +437,25 @@ def test_explain_derives_a_sphere_pixel_at_its_point_and_normal():
     shown = re.search(r"Colour on screen:\s+I = \[([^\]]+)\]", text).group(1)
     rgb = render_sphere(load_problem(S03), 32, "float64")
     assert np.allclose([float(x) for x in shown.split(",")], rgb[9, 11], rtol=0, atol=1e-12)
+
+
+def test_explain_without_a_size_counts_pixels_as_solve_names_them():
+    """solve names s04's darkest pixel at the file's [sphere] size (201); render --explain with
+    that ROW,COL and no --size derives the same pixel (it was counted at the preview's 48),
+    and the heading says the picture's size."""
+    import re
+
+    problem = load_problem(S04)
+    darkest = solve_sphere(problem, "float64").darkest
+    row, col = darkest.row, darkest.col
+    result = CliRunner().invoke(app, ["render", S04, "--explain", f"{row},{col}", "-p",
+                                      "float64"], env={"COLUMNS": "300"})
+    assert result.exit_code == 0, result.output
+    text = result.stdout
+    size = problem.sphere.size
+    assert f"Pixel (row {row}, col {col}) of the sphere, in its {size}×{size} picture" in text
+    shown_P = re.search(r"P = ⟨([^⟩]+)⟩", text).group(1)
+    assert [float(x) for x in shown_P.split(",")] == list(darkest.P)
+    sized = CliRunner().invoke(app, ["render", S04, "--size", "48", "--explain", "20,24"],
+                               env={"COLUMNS": "300"})
+    assert "of the sphere, in its 48×48 picture" in sized.stdout

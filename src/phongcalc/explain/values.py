@@ -13,9 +13,16 @@ from __future__ import annotations
 from contextlib import nullcontext
 from dataclasses import dataclass, replace
 from fractions import Fraction
-from functools import lru_cache
 from math import isqrt
 
+from phongcalc.explain.errors import (
+    error_digits,
+    number_context,
+    reference_mpf,
+    resolved_error,
+    settled_error,
+    shown_error,
+)
 from phongcalc.lazy import lazy_module
 from phongcalc.model.arith.exact import certified
 from phongcalc.model.engine import Shading
@@ -29,6 +36,7 @@ from phongcalc.printers.numbers import (
     decimal_digits,
     exact_decimal,
     exact_text,
+    float64_text,
     float_text,
     fraction_text,
     given_float,
@@ -86,8 +94,40 @@ class Formatter:
         self.reference = reference
         self.dtype = getattr(self.ar, "dtype", None)
         self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
+        # The float64 point path (Python floats): its values take float64_value.
+        self.float64_point = hasattr(self.ar, "texts")
+        self.digits, self.dps = error_digits(self.ref_digits)  # shown_error's, made once
+        # A derivation shows the same givens (k_d, k_s, n, a light's I_L) at every light:
+        # each made once, by identity (the object kept, so its id is not reused) ...
+        self.givens: dict[int, tuple] = {}
+        self.given_values: dict[tuple, Value] = {}  # ... and by their integers
+        # Each number of them, and each root, by its integers (a cheap hash).
+        self.parts: dict[tuple[int, int], tuple] = {}
+        self.roots: dict[tuple[int, int], Value] = {}
+
+    def float64_value(self, x, kind: str, ref) -> Value:
+        """:meth:`value` on the float64 point path: Python floats, shown as their shortest
+        decimals, each error against a reference (decimal, as a rule) by :func:`shown_error`."""
+        if kind == "scalar":
+            dec = float(x)
+            texts = [float64_text(dec)]
+            refs = None if ref is None else [ref]
+        else:
+            dec = tuple(float(c) for c in x)
+            texts = [float64_text(c) for c in dec]
+            refs = None if ref is None else list(ref)
+        if refs is None:
+            error = None
+        else:
+            error = settled_error(texts, refs, self.dps, self.digits)
+            if error is None:
+                error = resolved_error(texts, refs, self.dps, self.digits)
+        return Value(dec, join(texts, kind), join([latex_number(t) for t in texts], kind, True),
+                     None, None, error, kind)
 
     def value(self, x, kind: str, ref=None) -> Value:
+        if self.float64_point:
+            return self.float64_value(x, kind, ref)
         decimal = plain_floats(self.ar, x)
         error = None  # |value − reference|, for approximate precisions with a reference
         rounded = False
@@ -163,31 +203,61 @@ class Formatter:
         return replace(value, text=text, latex=latex_number(text), error=error)
 
     def given(self, q, kind: str) -> Value:
-        """A number of the problem itself (a fraction, or a triple of them), as given."""
-        parts = list(q) if kind != "scalar" else [q]
-        texts = [ratio_text(p) if self.small_ratio(p) else fraction_text(p) for p in parts]
-        code = tuple(ratio_text(p) for p in parts)
-        dec = tuple(given_float(p) for p in parts) if kind != "scalar" else given_float(q)
+        """A number of the problem itself (a fraction, or a triple of them), as given: made
+        once for each object (a frozen Value, shared by the steps that show it)."""
+        seen = self.givens.get(id(q))
+        if seen is not None and seen[0] is q and seen[1] == kind:
+            return seen[2]
+        key = (kind, q.numerator, q.denominator) if kind == "scalar" else (
+            kind, *(n for p in q for n in (p.numerator, p.denominator)))
+        value = self.given_values.get(key)
+        if value is None:
+            value = self.given_values[key] = self.given_value(q, kind)
+        self.givens[id(q)] = (q, kind, value)
+        return value
+
+    def given_value(self, q, kind: str) -> Value:
+        """:meth:`given`, computed."""
+        parts = [self.given_part(p) for p in q] if kind != "scalar" else [self.given_part(q)]
+        texts = [part[0] for part in parts]
         text = join(texts, kind)
+        latex = join([part[1] for part in parts], kind, latex=True)
         exact = text if self.ar.exact else None
         beside = (
-            beside_join([beside_exact(p, None) for p in parts], kind) if exact else (None, None)
+            beside_join([part[5] for part in parts], kind) if exact else (None, None)
         )
         return Value(
-            dec,
+            tuple(part[3] for part in parts) if kind != "scalar" else parts[0][3],
             text,
-            join([latex_number(t) for t in texts], kind, latex=True),
+            latex,
             exact,
-            join([latex_number(t) for t in texts], kind, latex=True) if exact else None,
+            latex if exact else None,
             kind=kind,
-            exact_code=code[0] if kind == "scalar" else code,
+            exact_code=parts[0][2] if kind == "scalar" else tuple(part[2] for part in parts),
             # A float64 value given to a float64 derivation (a pixel's point and normal) is
             # shown as every float64 value: its shortest decimal that reads back as it.
-            rounded=not all(shows_exactly(p) or self.small_ratio(p)
-                            or (self.ar.name == "float64" and is_float64(p)) for p in parts),
+            rounded=not all(part[4] for part in parts),
             beside=beside[0],
             beside_latex=beside[1],
         )
+
+    def given_part(self, p) -> tuple:
+        """(text, LaTeX, code, float64, shown as is, the decimal beside it in an exact
+        derivation) of one given number, made once for each value."""
+        key = (p.numerator, p.denominator)
+        part = self.parts.get(key)
+        if part is None:
+            small = self.small_ratio(p)
+            text = ratio_text(p) if small else fraction_text(p)
+            part = self.parts[key] = (
+                text,
+                latex_number(text),
+                ratio_text(p),
+                given_float(p),
+                shows_exactly(p) or small or (self.ar.name == "float64" and is_float64(p)),
+                beside_exact(p, None) if self.ar.exact else None,
+            )
+        return part
 
     def small_ratio(self, q: Fraction) -> bool:
         """Whether an exact derivation shows q as p/q: a short ratio with no short decimal
@@ -195,12 +265,24 @@ class Formatter:
         return (self.ar.exact and not shows_exactly(q) and q.denominator < 10**6
                 and abs(q.numerator) < 10**12)
 
+    def norm(self, v) -> Value:
+        """‖v‖ = √(v·v) of a vector of the problem (v·v in integers: :func:`squared_norm`)."""
+        return self.root(squared_norm(v))
+
     def root(self, q: Fraction) -> Value:
-        """√q, a length given by the problem: ‖N‖ = √(N·N)."""
+        """√q, a length given by the problem: ‖N‖ = √(N·N) (made once for each q)."""
         num, den = q.numerator, q.denominator
+        value = self.roots.get((num, den))
+        if value is None:
+            value = self.roots[num, den] = self.root_value(q, num, den)
+        return value
+
+    def root_value(self, q: Fraction, num: int, den: int) -> Value:
+        """:meth:`root`, computed."""
         square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
-        inside = None if square or shows_exactly(q) else exact_decimal(q, ROOT_DIGITS)
-        if square or shows_exactly(q):  # q shows exactly: √q as such
+        shown = square or shows_exactly(q)
+        inside = None if shown else exact_decimal(q, ROOT_DIGITS)
+        if shown:  # q shows exactly: √q as such
             text, latex = root_text(q)
             rounded = False
         elif self.small_ratio(q):  # √(226/9): the ratio under the root, exactly
@@ -230,6 +312,18 @@ class Formatter:
         )
 
 
+def squared_norm(v) -> Fraction:
+    """v·v of a vector of fractions (or integers), exactly, in integers: the sum of
+    (p/q)² over a common denominator (five Fraction operations cost five times as much).
+
+    >>> squared_norm((Fraction(3, 10), Fraction(-2, 5), 1))
+    Fraction(5, 4)
+    """
+    (a, b), (c, d), (e, f) = ((x.numerator, x.denominator) for x in v)
+    bb, dd, ff = b * b, d * d, f * f
+    return Fraction(a * a * dd * ff + c * c * bb * ff + e * e * bb * dd, bb * dd * ff)
+
+
 def mp_rounds(mp, text: str, x, digits: int) -> bool:
     """Whether an mp value's text of at most ``digits`` digits is not the value itself (all
     ``digits`` of them shown: taken as rounded, which ≈ says truly either way)."""
@@ -242,127 +336,6 @@ def mp_rounds(mp, text: str, x, digits: int) -> bool:
 def is_float64(q: Fraction) -> bool:
     """Whether q is a float64 value (which its shortest round-trip decimal stands for)."""
     return q == 0 or (1e-300 < abs(q) < 1e300 and Fraction(float(q)) == q)
-
-
-def reference_mpf(ctx, x):
-    """A reference value (mpmath, Decimal, Surd, sympy, Fraction or float) in context ``ctx``."""
-    from decimal import Decimal
-
-    if isinstance(x, Fraction | int):
-        x = Fraction(x)
-        return ctx.mpf(x.numerator) / x.denominator
-    if isinstance(x, Decimal):
-        return ctx.mpf(str(x))
-    if isinstance(x, float) or hasattr(x, "_mpf_"):
-        return ctx.mpf(x)
-    if hasattr(x, "rounded"):  # a Surd: exact, rounded here to the context's precision
-        q = x.rounded(ctx.prec + 10)
-        return ctx.mpf(q.numerator) / q.denominator
-    if getattr(x, "is_Rational", False):
-        return ctx.mpf(int(x.p)) / int(x.q)
-    return ctx.mpf(certified(x, ctx.dps).value)
-
-
-def shown_mpf(ctx, text: str):
-    """The number a shown decimal reads as: ``0.9271726499455306``, ``1e-08``, ``1 − 5e-17``."""
-    parts = text.split(" ")
-    if len(parts) == 3:
-        k, sign, delta = parts
-        return ctx.mpf(k) - ctx.mpf(delta) if sign == "−" else ctx.mpf(k) + ctx.mpf(delta)
-    return ctx.mpf(text)
-
-
-def round_up(ctx, x) -> float:
-    """x rounded up to 2 significant digits, as a float: the error shown is never too small."""
-    if x <= 0:
-        return 0.0
-    adjusted = getattr(x, "adjusted", None)  # a Decimal's ⌊log10⌋, exactly and at once
-    e = (adjusted() if adjusted else int(ctx.floor(ctx.log10(x)))) - 1
-    m = int(ctx.ceil(x / ctx.mpf(10) ** e))
-    up = float(ctx.mpf(m) * ctx.mpf(10) ** e)
-    return up if up > 0 else 5e-324  # below float64's range: its least value bounds it
-
-
-class DecimalContext:
-    """The few operations of an mpmath context that :func:`shown_error` and
-    :func:`colour_warnings` use, in the standard library's decimal: the float64 point path's
-    references are Decimals and fractions, and that path loads no mpmath (test_imports)."""
-
-    def __init__(self, dps: int):
-        import decimal
-
-        self.decimal = decimal
-        self.dps, self.prec = dps, 4 * dps  # prec: bits, as mpmath's (a Surd's rounding)
-        self.context = decimal.Context(prec=dps, Emin=-(10**9), Emax=10**9)
-
-    def mpf(self, x):
-        return self.context.create_decimal(x)
-
-    def log10(self, x):
-        return x.log10(self.context)
-
-    def floor(self, x):
-        return x.to_integral_value(self.decimal.ROUND_FLOOR, self.context)
-
-    def ceil(self, x):
-        return x.to_integral_value(self.decimal.ROUND_CEILING, self.context)
-
-    def nint(self, x):
-        return x.to_integral_value(self.decimal.ROUND_HALF_EVEN, self.context)
-
-
-def plain_reference(r) -> bool:
-    """Whether decimal holds reference ``r`` as well as mpmath (no mpmath or sympy value)."""
-    from decimal import Decimal
-
-    return isinstance(r, Fraction | int | float | Decimal) or hasattr(r, "rounded")
-
-
-def number_context(refs, dps: int):
-    """(context, the decimal context to compute in or None): decimal where every reference is
-    plain (:func:`plain_reference`), else mpmath, at ``dps`` digits."""
-    if all(map(plain_reference, refs)):
-        ctx = DecimalContext(dps)
-        return ctx, ctx.context
-    return mp_context(dps), None
-
-
-@lru_cache(maxsize=64)
-def mp_context(dps: int):
-    """An mpmath context at ``dps`` digits, made once (making one costs 5 ms: a value's error
-    each made its own, half of a float32 derivation's time); only read, never changed."""
-    import mpmath
-
-    ctx = mpmath.MPContext()
-    ctx.dps = dps
-    return ctx
-
-
-def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
-    """The largest distance of a shown decimal from its reference value, computed well beyond
-    float64 (mpmath, or decimal for plain references), rounded up to 2 significant digits
-    (docs/accuracy.md). A reference computed with ``ref_digits`` working digits counts as
-    exact to 10^−(ref_digits − 10) relative: a distance within that is no error the reference
-    can tell (0), and a distance is rounded up from the least it can be at that resolution
-    (0.120000005 vs 0.12: 5e-09).
-
-    >>> shown_error(["0.120000005"], [Fraction(3, 25)]), shown_error(["0.8"], [Fraction(4, 5)])
-    (5e-09, 0.0)
-    """
-    from decimal import localcontext
-
-    digits = ref_digits or 30
-    ctx, decimal_context = number_context(refs, min(max(60, digits + 20), 3000))
-    with localcontext(decimal_context) if decimal_context else nullcontext():
-        relative = ctx.mpf(10) ** -max(0, digits - 10)
-        worst = ctx.mpf(0)
-        for text, r in zip(texts, refs, strict=True):
-            v = reference_mpf(ctx, r)
-            err = abs(v) * relative
-            distance = abs(shown_mpf(ctx, text) - v)
-            if distance > err:  # rounded up above the reference's resolution, not for it
-                worst = max(worst, distance - err)
-        return round_up(ctx, worst)
 
 
 def exact_digits(p, fast: bool) -> tuple[int, int]:
