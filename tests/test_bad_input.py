@@ -348,3 +348,111 @@ def test_an_image_past_the_memory_bound_is_refused_up_front():
     need = 8192**2 * BYTES_PER_PIXEL["solve"] / 2**30
     refused(run("solve", DATA / "sphere_size_8192.toml"), f"needs about {need:.1f} GiB")
     assert 8192**2 * BYTES_PER_PIXEL["solve"] > MEMORY_BOUND
+
+
+def light_tables():
+    """[[lights]] tables as tomllib reads them (numbers as Decimal), good and bad."""
+    from decimal import Decimal as D  # noqa: N817  (the tables read as TOML does)
+
+    good = [
+        {"I_L": D("1"), "L": [D("-10"), 0, 0]},
+        {"I_L": [D("0.5"), 0, D("1E+2")], "L": [D("0.1"), D("-0.0"), D("1e-400")]},
+        {"I_L": 0, "L": [1, 2, 3], "in_shadow": True},
+        {"I_L": [1, 1, 1], "L": [D("0." + "1" * 98), D("1e400"), 0], "in_shadow": False},
+        {"L": [D("0.0000" + "1" * 96), 1, 1], "I_L": D("0.25")},  # 101 characters, 96 digits
+        {"I_L": 1, "L": [10**17, -(10**17), 1]},
+        {"I_L": 1, "L": [10**18, 0, 0]},  # an int beyond the quick reader's: the full one
+        {"I_L": 1, "position": [1, 2, 3]},
+    ]
+    bad = [
+        {"I_L": 1, "L": [0, D("-0.0"), 0]}, {"I_L": 1, "L": [D("NaN"), 0, 0]},
+        {"I_L": 1, "L": [D("Infinity"), 0, 0]}, {"I_L": 1, "L": [1, 0, 0, 0]},
+        {"I_L": 1, "L": [1, 0]}, {"I_L": [1, -1, 1], "L": [1, 0, 0]},
+        {"I_L": D("-0.5"), "L": [1, 0, 0]}, {"I_L": "white", "L": [1, 0, 0]},
+        {"I_L": True, "L": [1, 0, 0]}, {"I_L": 1, "L": [True, 0, 0]},
+        {"I_L": 1, "L": [1, 0, 0], "Il": 2}, {"L": [1, 0, 0]}, {"I_L": 1},
+        {"I_L": 1, "L": [D("1e401"), 0, 0]}, {"I_L": 1, "L": [D("0." + "1" * 101), 0, 0]},
+        {"I_L": 1, "L": [1, 0, 0], "in_shadow": 1}, {"I_L": 1, "L": "up"},
+        {"I_L": 1, "L": [1, 0, 0], "position": [1, 2, 3]}, [1, 2, 3], "light",
+    ]
+    return good, bad
+
+
+def test_a_light_read_in_one_pass_is_the_light_the_full_reader_reads():
+    # sections.quick_light reads a plain directional light without building messages; it must
+    # give the full reader's Light, or None where anything is unusual or wrong (then the full
+    # reader reads it, and its message is the one the tests above hold).
+    from phongcalc.errors import ProblemError
+    from phongcalc.input.sections import quick_light, read_light
+    from phongcalc.input.toml import Where
+
+    where, P = Where("t.toml"), (0, 0, 0)
+    good, bad = light_tables()
+    quick = 0
+    for table in good:
+        fast = quick_light(table)
+        assert fast is None or fast == read_light(table, 0, where, P), table
+        quick += fast is not None
+    assert quick == 5
+    for table in bad:
+        assert quick_light(table) is None, table
+        with pytest.raises(ProblemError):
+            read_light(table, 0, where, P)
+
+
+def toml_texts():
+    """Problem files, and each changed a line at a time: spacing, comments, and what the plain
+    reader leaves to tomllib (escapes, dotted keys, duplicates, numbers TOML refuses, CRLF)."""
+    import random
+
+    texts = [p.read_text(encoding="utf-8") for p in sorted((ROOT / "problems").glob("*.toml"))]
+    texts += [p.read_text(encoding="utf-8") for p in sorted(DATA.glob("*.toml"))]
+    plain = [t for t in texts if "\\" not in t and '"""' not in t and "'" not in t]
+    edits = [
+        lambda s: s.replace(" = ", "=", 1), lambda s: s.replace("=", " \t= ", 1),
+        lambda s: s.replace("\n", "  # a comment = [1, 2]\n", 1), lambda s: s + "\n\n   \n",
+        lambda s: s.replace("[[lights]]", "[ [lights]]", 1), lambda s: s.replace("]\n", ",]\n", 1),
+        lambda s: s.replace("[problem]", "[ problem ] # head", 1),
+        lambda s: s.replace("1", "01", 1),
+        lambda s: s.replace("0.", ".", 1), lambda s: s.replace("0.", "0._", 1),
+        lambda s: s.replace("\n", "\r\n"), lambda s: s.replace("[problem]", "[problem]\nx.y = 1"),
+        lambda s: s + "\n[problem]\n", lambda s: s + "\n[[lights]]\nI_L = 1\nI_L = 2\n",
+        lambda s: s.replace("title", '"title"', 1), lambda s: s.replace('"', "'", 2),
+        lambda s: s + '\n[expected]\nI = [1e3, +2.5, -0]\ntolerance = 1E-2\n',
+        lambda s: s + "\n[sweep]\nfrom = [inf, nan, 1]\n", lambda s: s + "\n[[lights]]\nL = []\n",
+        lambda s: s.replace("[[lights]]", "[lights]", 1), lambda s: s + "\nlights = 1\n",
+        lambda s: s.replace("]", "] x", 1), lambda s: s + "\n\x01", lambda s: s + "\na = 1 2\n",
+        lambda s: s + "\n[more]\nn = " + "9" * 101 + "\n", lambda s: s + '\n[t]\ns = "a # b"#c\n',
+    ]
+    rng = random.Random(5)
+    out = list(texts)
+    for text in plain:
+        for edit in edits:
+            out.append(edit(text))
+        for _ in range(5):
+            a, b = rng.sample(edits, 2)
+            out.append(b(a(text)))
+    return out
+
+
+def test_a_plain_problem_file_reads_as_tomllib_reads_it():
+    # input.toml.plain_toml reads a file of the plain form a line at a time; it must give what
+    # tomllib gives (numbers as Decimal), or None where the file is of another form or wrong
+    # (then tomllib reads it and its message is the one given).
+    import tomllib
+    from decimal import Decimal
+
+    from phongcalc.input.toml import plain_toml
+
+    read = 0
+    for text in toml_texts():
+        quick = plain_toml(text)
+        try:
+            want = tomllib.loads(text, parse_float=Decimal)
+        except tomllib.TOMLDecodeError:
+            assert quick is None, text
+            continue
+        if quick is not None:
+            assert quick == want and repr(quick) == repr(want), text
+            read += 1
+    assert read > 60  # the plain reader read most of the plain files and their variants
