@@ -23,16 +23,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING
 
 from phongcalc.errors import ProblemError
-from phongcalc.input.values import (
-    describe,
-    quick_fraction,
-    quick_triple,
-    quoted,
-    to_color,
-    to_fraction,
-    to_triple,
-    to_vector,
-)
+from phongcalc.input.values import describe, quoted, to_color, to_fraction, to_triple, to_vector
 from phongcalc.problem import MODELS, Color, Expected, Light, Occluder, Sphere, Sweep, Vec, dot, sub
 
 if TYPE_CHECKING:
@@ -160,38 +151,7 @@ def read_lights(raw: object, where: Where, P: Vec | None, P_name: str = "P") -> 
         raise ProblemError(
             f"{where.origin}: [lights] must be an array of tables; write [[lights]]."
         )
-    return tuple(quick_light(table) or read_light(table, i, where, P, P_name)
-                 for i, table in enumerate(raw))
-
-
-QUICK_LIGHT_KEYS = frozenset({"I_L", "L", "in_shadow"})
-
-
-def quick_light(raw: object) -> Light | None:
-    """A directional light (``I_L``, ``L`` and perhaps ``in_shadow``) read as
-    :func:`read_light` reads it where every check passes, else None: then
-    :func:`read_light` reads it and says what is wrong. Its checks, made in one pass without
-    building the place of a message that is not needed."""
-    if type(raw) is not dict or "L" not in raw or not QUICK_LIGHT_KEYS.issuperset(raw):
-        return None
-    value = raw.get("I_L")
-    if type(value) is list:
-        I_L = quick_triple(value)
-        if I_L is None or value[0] < 0 or value[1] < 0 or value[2] < 0:  # plain numbers
-            return None
-    else:
-        grey = quick_fraction(value)
-        if grey is None or value < 0:
-            return None
-        I_L = (grey, grey, grey)
-    v = raw["L"]
-    L = quick_triple(v)
-    if L is None or not (v[0] or v[1] or v[2]):
-        return None
-    in_shadow = raw.get("in_shadow", False)
-    if type(in_shadow) is not bool:
-        return None
-    return Light(I_L=I_L, L=L, in_shadow=in_shadow)
+    return tuple(read_light(table, i, where, P, P_name) for i, table in enumerate(raw))
 
 
 def read_light(raw: object, i: int, where: Where, P: Vec | None, P_name: str = "P") -> Light:

@@ -11,7 +11,6 @@ names the place and the fix. The command line's flags become the same mapping in
 
 from __future__ import annotations
 
-import re
 import sys
 import tomllib
 from collections.abc import Mapping
@@ -151,9 +150,6 @@ def parse_toml(text: str, path: str | Path) -> dict:
     """TOML text (a file's, or a string of one) as :func:`read_toml` reads it; errors name
     ``path``."""
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark, as editors on Windows write
-    quick = plain_toml(text)
-    if quick is not None:
-        return quick
     try:
         return tomllib.loads(text, parse_float=Decimal)
     except tomllib.TOMLDecodeError as exc:
@@ -167,72 +163,6 @@ def parse_toml(text: str, path: str | Path) -> dict:
         raise ProblemError(
             f"{path}: a number is too long or too large to read; give numbers of a workable size."
         ) from None
-
-
-# A problem file of the plain form, read a line at a time --------------------------------------
-NUMBER = r"[+-]?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?"
-PLAIN_VALUE = (  # a number, one line's array of numbers, a string without escapes, a boolean
-    rf'({NUMBER})|\[[ \t]*((?:{NUMBER}[ \t]*,[ \t]*)*{NUMBER})[ \t]*,?[ \t]*\]'
-    r'|"([^"\\]*)"|(true|false)'
-)
-PLAIN_LINE = re.compile(
-    rf"[ \t]*(?:(\[\[)[ \t]*lights[ \t]*\]\]|\[[ \t]*([A-Za-z0-9_-]+)[ \t]*\]"
-    rf"|([A-Za-z0-9_-]+)[ \t]*=[ \t]*(?:{PLAIN_VALUE}))?[ \t]*(?:#.*)?"
-)
-SPLIT_ITEMS = re.compile(r"[ \t]*,[ \t]*")
-NOT_PLAIN = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")  # a control character but tab and newline
-
-
-def plain_number(text: str):
-    """A TOML number as tomllib reads it with ``parse_float=Decimal``: an int, or a Decimal."""
-    return int(text) if text.isdigit() or text[1:].isdigit() else Decimal(text)
-
-
-def plain_toml(text: str) -> dict | None:
-    """The TOML of a file in the plain form a problem file takes (``[section]``s, ``[[lights]]``,
-    ``key = value`` with a value a number, one line's array of numbers, a string without
-    escapes, true or false; comments, blank lines), as ``tomllib.loads(text,
-    parse_float=Decimal)`` reads it, or None for anything else (then tomllib reads it, and
-    says what is wrong). tomllib reads a 10,000-light file a character at a time, 0.027 ms a
-    light; this, a line at a time, in a fraction of that (docs/performance.md)."""
-    if NOT_PLAIN.search(text):
-        return None
-    root: dict = {}
-    table, lights = root, None
-    match = PLAIN_LINE.fullmatch
-    for line in text.split("\n"):
-        m = match(line)
-        if m is None:
-            return None
-        lights_header, section, key, number, items, string, boolean = m.groups()
-        if lights_header:
-            if lights is None:
-                if "lights" in root:
-                    return None
-                lights = root["lights"] = []
-            table = {}
-            lights.append(table)
-        elif section:
-            if section in root:
-                return None
-            table = root[section] = {}
-        elif key:
-            if key in table:
-                return None
-            if number is not None:
-                if len(number) > 100:  # tomllib's own refusal of a long integer
-                    return None
-                table[key] = plain_number(number)
-            elif items is not None:
-                values = SPLIT_ITEMS.split(items)
-                if any(len(v) > 100 for v in values):
-                    return None
-                table[key] = [plain_number(v) for v in values]
-            elif string is not None:
-                table[key] = string
-            else:
-                table[key] = boolean == "true"
-    return root
 
 
 def load_problem(path: str | Path) -> Problem:

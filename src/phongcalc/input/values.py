@@ -50,48 +50,6 @@ MAX_EXPONENT = 400
 MAX_DIGITS = 100
 
 
-FRACTIONS: dict = {}  # a number's Fraction, by value: a file repeats its 0.5s and 1s
-FRACTIONS_MAX = 4096
-
-
-def quick_fraction(value: object) -> Fraction | None:
-    """``to_fraction(value, …)`` for a plain number that passes every one of its checks (a
-    finite Decimal of order within 1E±MAX_EXPONENT and at most MAX_DIGITS digits, or an int
-    below 10^18), else None: then :func:`to_fraction` says why, in its own words. The checks
-    are the same, made without building a message: a light of a 10,000-light file is read in a
-    tenth of the time. A Fraction is made once for each value (equal numbers give equal
-    Fractions: the digits are checked on each number itself)."""
-    kind = type(value)
-    if kind is Decimal:
-        if not value.is_finite():
-            return None
-        if value and not -MAX_EXPONENT <= value.adjusted() <= MAX_EXPONENT:
-            return None
-        if len(str(value)) > MAX_DIGITS:  # as many characters as digits at least: check them
-            return None
-    elif kind is int:
-        if not -(10**18) < value < 10**18:
-            return None
-    else:
-        return None
-    q = FRACTIONS.get(value)
-    if q is None:
-        if len(FRACTIONS) >= FRACTIONS_MAX:
-            FRACTIONS.clear()
-        q = FRACTIONS[value] = Fraction(value)
-    return q
-
-
-def quick_triple(value: object) -> tuple[Fraction, Fraction, Fraction] | None:
-    """A list of three plain numbers as :func:`quick_fraction` reads them, else None."""
-    if type(value) is not list or len(value) != 3:
-        return None
-    a, b, c = quick_fraction(value[0]), quick_fraction(value[1]), quick_fraction(value[2])
-    if a is None or b is None or c is None:
-        return None
-    return (a, b, c)
-
-
 def exponent10(value: int | Decimal | Fraction | float) -> int:
     """The decimal exponent of a nonzero number: 2 for 345, -3 for 0.00123."""
     if isinstance(value, Fraction):
