@@ -166,6 +166,6 @@ def test_a_failure_in_solves_json_says_the_flag(monkeypatch):
     monkeypatch.setattr(phongcalc.api, "solve_problem", out_of_reach)
     result = runner.invoke(app, ["solve", str(POINT_P), "--format", "json"])
     assert result.exit_code == 2
-    line = "exact: out of reach; choose --precision mp:50 or float64."
+    line = f"{POINT_P}: exact: out of reach; choose --precision mp:50 or float64."
     assert json.loads(result.stdout)[0]["error"] == line
     assert result.stderr.strip() == line

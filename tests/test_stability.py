@@ -303,6 +303,25 @@ def test_gate_decided_on_the_exact_sign_not_on_rounding():
     assert float(got.I_unclamped[0]) == pytest.approx(0.62, abs=1e-15)
 
 
+@pytest.mark.parametrize("precision", FLOATS)
+def test_a_mirror_cosine_of_exactly_zero_is_zero_and_its_power_is_of_zero(precision):
+    """R̂ ⟂ V̂ exactly: R̂ = ⟨−2, 2, 1⟩/3 for L = ⟨0.4, −0.4, 0.2⟩ and N = ẑ, V ∝ ⟨0.3, −0.2, 1⟩,
+    R·V ∝ −0.2 − 0.4/3 + 1/3 = 0. float32's dot of the rounded vectors is +6.6e-08: the
+    derivation showed that, said it was ≤ 0 and raised it to n = 1 to give 0."""
+    from phongcalc.explain.steps import derive
+
+    problem = scene([0, 0, 1], [Fraction(3, 10), Fraction(-2, 10), 1],
+                    [(WHITE, [Fraction(4, 10), Fraction(-4, 10), Fraction(2, 10)])], n="1")
+    assert oracle.exact_dot((-2, 2, 1), (Fraction(3, 10), Fraction(-2, 10), 1)) == 0
+    shading = shade(problem, precision)
+    [light] = shading.lights
+    assert light.spec_dot_raw == 0 and light.spec_factor == 0
+    steps = {s.key: s for s in derive(shading).steps if s.key}
+    assert steps["R_dot_V"].value.text == "0"
+    [cosine, _] = steps["spec_factor"].args
+    assert cosine.value.text == "0"  # max(0, 0)^1 = 0: the power's input is the cosine shown
+
+
 def test_blinn_phong_with_undefined_half_vector_is_a_stated_zero_never_nan():
     for name, factor in (("Blinn-Phong, L̂ = −V̂", 0), ("Blinn-Phong, L̂ = −V̂, n = 0", 1)):
         for precision in PRECISIONS:

@@ -130,8 +130,27 @@ def shown_error(texts: list[str], refs, ref_digits: int | None = None) -> float:
     (5e-09, 0.0)
     """
     digits, dps = error_digits(ref_digits)
+    refs = [zero_residue(t, r, digits) for t, r in zip(texts, refs, strict=True)]
     quick = settled_error(texts, refs, dps, digits)
     return resolved_error(texts, refs, dps, digits) if quick is None else quick
+
+
+def zero_residue(text: str, r, digits: int):
+    """The reference ``r`` of a shown 0, or 0 where ``r`` is a rounding residue of an exact 0
+    at ``digits`` digits (below 10^(20 − digits), as the reference is settled:
+    :mod:`phongcalc.model.reference`): a 0 shown for R̂·V̂ of orthogonal vectors is no error,
+    though the reference kept 1e-66 of it.
+
+    >>> zero_residue("0", Decimal("1e-66"), 65), zero_residue("0", Decimal("1e-40"), 65)
+    (Decimal('0E-66'), Decimal('1E-40'))
+    """
+    if text not in ("0", "-0", "0.0", "-0.0"):
+        return r
+    try:
+        small = bool(abs(r) * 10 ** max(0, digits - 20) < 1)
+    except TypeError:  # a reference of no ordered kind (sympy's): as it is
+        return r
+    return r * 0 if small else r  # the reference's own kind of 0
 
 
 def error_digits(ref_digits: int | None) -> tuple[int, int]:

@@ -354,8 +354,8 @@ def specular_factor(problem: Problem, ar, rec: LightShading, N_hat, V_hat, lit, 
             dot_raw = direct if point else ar.choose(far, lambda: direct, lambda: dot_raw)
         else:
             far = None
-    if facts is not None and facts.half_undefined:
-        dot_raw = ar.zero(dot_raw)
+    if facts is not None and (facts.half_undefined or facts.spec_sign == 0):
+        dot_raw = ar.zero(dot_raw)  # R̂·V̂ = 0 exactly: 0 (the direct dot's rounding is no sign)
     rec.spec_dot_raw = dot_raw
     rec.spec_gap = gap if far is None else None  # what power_one_minus raises, shown 1 − gap
     positive = dot_raw > 0 if facts is None else (facts.spec_sign or 0) > 0
