@@ -308,6 +308,31 @@ def test_uniforms_are_the_eye_space_values_of_a_problem_with_an_eye(path):
         assert program.uniforms["light_position1"] == [0.0, 0.0, 0.0]  # at the GPU's eye
 
 
+def test_a_far_scene_is_moved_to_the_eye_before_its_numbers_are_rounded():
+    """P at 10^19, its light 1 above it and the eye 5 above: float64 holds neither 10^19 + 1
+    nor 10^19 + 5, so moving the rounded light by the rounded eye gave (0, 3, 0); the exact
+    move R·(x − E) is (0, 3, −4)."""
+    far = 10**19
+    problem = replace(load_problem(POINT_P), P=(0, 0, Fraction(far)), N=(0, 0, 1),
+                      eye=(0, 0, Fraction(far + 5)), V=(0, 0, 5))
+    problem = replace(problem, lights=(replace(problem.lights[0], L=None,
+                                               position=(0, 3, Fraction(far + 1))),))
+    assert shader_program(problem).uniforms["light_position1"] == [0.0, 3.0, -4.0]
+
+
+def test_a_surface_point_past_float32_in_view_coordinates_is_refused_in_one_line(tmp_path):
+    """The eye at 2e38 and P at −2e38 each fit a 32-bit float; P seen from the eye, 4e38 away,
+    does not: the GPU would draw it at inf."""
+    text = (ROOT / POINT_P).read_text(encoding="utf-8").replace(
+        "[geometry]\n", "[geometry]\nP = [0, 0, -2e38]\neye = [0, 0, 2e38]\n")
+    text = re.sub(r"(?m)^V = .*\n", "", text).replace("L = [-10, 0, 0]", "position = [0, 3, 0]")
+    path = tmp_path / "far.toml"
+    path.write_text(text, encoding="utf-8")
+    refused(runner.invoke(app, ["shader", str(path)]),
+            line=f'{path}: [geometry] "P" is beyond a shader\'s 32-bit float (largest 3.4e38) in '
+                 "view coordinates, the eye at the origin; move the eye nearer the scene.")
+
+
 def test_an_orthographic_problem_is_turned_so_that_V_is_plus_z(tmp_path):
     """With V alone (no eye) the GPU's V̂ is (0, 0, 1): the view turns V there, and every
     direction with it, so N̂·L̂, R̂·V̂ are the engine's (a rotation keeps dot products)."""

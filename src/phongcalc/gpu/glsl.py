@@ -249,12 +249,15 @@ def shader_program(
         vertex, fragment = gouraud_vertex(title, lighting), FRAGMENT_GOURAUD.format(title=title)
     else:
         vertex, fragment = VERTEX_PHONG.format(title=title), phong_fragment(title, lighting)
-    from phongcalc.gpu.view import check_fits, shader_view, view_matrix, view_uniforms
+    from phongcalc.gpu import view as camera
 
-    R, E = view if view is not None else shader_view(problem)
-    moved = view_uniforms(lighting.uniforms, R, E)
-    check_fits(lighting.uniforms, moved, float(FLOAT32_MAX), problem.path)
-    return ShaderProgram(vertex, fragment, moved, shading, view_matrix(R, E))
+    R, E = view if view is not None else camera.shader_view(problem)
+    positions = {f"light_position{k}": light.position
+                 for k, light in enumerate(problem.lights, start=1) if light.is_point}
+    moved = camera.view_uniforms(lighting.uniforms, R, E, positions)
+    points = [(place, camera.moved_point(R, x, E)) for place, x in camera.surface_points(problem)]
+    camera.check_fits(lighting.uniforms, moved, float(FLOAT32_MAX), problem.path, points)
+    return ShaderProgram(vertex, fragment, moved, shading, camera.view_matrix(R, E))
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from fractions import Fraction
 
 from phongcalc.errors import PhongError
 from phongcalc.problem import Problem
@@ -62,7 +63,7 @@ def shader_view(problem: Problem) -> tuple[tuple, tuple]:
     if problem.transform is not None:
         return IDENTITY, ORIGIN
     if problem.eye is not None:
-        return IDENTITY, tuple(float(x) for x in problem.eye)
+        return IDENTITY, tuple(problem.eye)  # exact: x − E is taken before any rounding
     return look_frame(tuple(-float(x) for x in unit(problem.V))), ORIGIN
 
 
@@ -70,15 +71,23 @@ def turned(R, v) -> list[float]:
     return [sum(float(R[r][c]) * float(v[c]) for c in range(3)) + 0.0 for r in range(3)]
 
 
-def view_uniforms(uniforms: dict, R, E) -> dict:
-    """The uniforms in view coordinates: positions R·(x − E), directions (L, the spot's) R·d;
-    the rest (colours, exponents, cosines) as they are."""
+def moved_point(R, x, E) -> list[float]:
+    """R·(x − E), the difference taken exactly (a light 1 above a point at 1e19, seen from an
+    eye 5 above it, is 4 below the eye, not 0: float64 holds neither 1e19 + 1 nor 1e19 + 5)."""
+    return turned(R, [Fraction(a) - Fraction(e) for a, e in zip(x, E, strict=True)])
+
+
+def view_uniforms(uniforms: dict, R, E, positions: dict | None = None) -> dict:
+    """The uniforms in view coordinates: positions R·(x − E) (of the exact ``positions`` by
+    uniform name, where given), directions (L, the spot's) R·d; the rest (colours, exponents,
+    cosines) as they are."""
     if R == IDENTITY and not any(E):
         return dict(uniforms)
     moved = dict(uniforms)
+    positions = positions or {}
     for name, value in uniforms.items():
         if name.startswith("light_position"):
-            moved[name] = turned(R, [x - float(e) for x, e in zip(value, E, strict=True)])
+            moved[name] = moved_point(R, positions.get(name, value), E)
         elif name.rstrip("0123456789") in ("L", "spot_direction"):
             moved[name] = turned(R, value)
     return moved
@@ -92,9 +101,28 @@ def view_matrix(R, E) -> list[list[float]]:
     return rows + [[0.0, 0.0, 0.0, 1.0]]
 
 
-def check_fits(uniforms: dict, moved: dict, limit: float, path: str) -> None:
+def surface_points(problem: Problem) -> list[tuple[str, tuple]]:
+    """The points of the surface a problem states, with their places: P, a triangle's
+    vertices, a sphere's center."""
+    points = [('[geometry] "P"', problem.P)] if problem.P is not None else []
+    if problem.triangle is not None:
+        points += [(f'[triangle] "positions"[{k}]', x)
+                   for k, x in enumerate(problem.triangle.positions)]
+    if problem.sphere is not None:
+        points.append(('[sphere] "center"', problem.sphere.center))
+    return points
+
+
+def check_fits(uniforms: dict, moved: dict, limit: float, path: str, points=()) -> None:
     """A uniform the view moved past a shader's 32-bit float (``limit``) is refused: the GPU
-    would light with inf (a light at 3e38 seen from an eye at −3e38 is at 6e38 from it)."""
+    would light with inf (a light at 3e38 seen from an eye at −3e38 is at 6e38 from it); so is
+    a surface point (``points``: (place, R·(x − E)) pairs) the GPU would see there."""
+    for place, x in points:
+        if any(abs(c) > limit for c in x):
+            raise PhongError(
+                f"{path}: {place} is beyond a shader's 32-bit float (largest 3.4e38) in view "
+                "coordinates, the eye at the origin; move the eye nearer the scene."
+            )
     keys = {"light_position": "position", "L": "L", "spot_direction": "spot_direction"}
     for name, value in moved.items():
         if value != uniforms[name] and any(abs(x) > limit for x in value):
