@@ -412,6 +412,8 @@ TABLE = [
       for name, old, new, line in [
         ("weights not summing to 1", "at = [0.25, 0.25, 0.5]", "at = [0.25, 0.25, 0.4]",
          '[triangle] "at" sums to 0.9, not 1; give barycentric weights that sum to 1 exactly.'),
+        ("weights a hair over 1", "at = [0.25, 0.25, 0.5]", "at = [1e-300, 0.5, 0.5]",
+         '[triangle] "at" sums to 1 + 1e-300, not 1; give'),  # "sums to 1, not 1" said nothing
         ("negative weight", "at = [0.25, 0.25, 0.5]", "at = [-0.25, 0.75, 0.5]",
          '[triangle] "at" has a negative weight'),
         ("degenerate", "[0, 4, 0]]", "[8, 0, 0]]",

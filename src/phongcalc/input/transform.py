@@ -185,9 +185,13 @@ def read_triangle(raw, where) -> Triangle:
             f"{place('at')} has a negative weight; give weights from 0 to 1 (a point of the face)."
         )
     if sum(w) != 1:
+        total = fraction_text(sum(w))
+        if total in ("1", "1.0"):  # a sum within 17 digits of 1: how far off it is
+            off = sum(w) - 1
+            total = f"1 {'+' if off > 0 else '−'} {fraction_text(abs(off))}"
         raise ProblemError(
-            f"{place('at')} sums to {fraction_text(sum(w))}, not 1; give barycentric weights "
-            "that sum to 1 exactly."
+            f"{place('at')} sums to {total}, not 1; give barycentric weights that sum to 1 "
+            "exactly."
         )
     shading = table.get("shading", "all")
     if shading not in SHADINGS:
