@@ -61,6 +61,7 @@ class Outputs:
         self.written: list[Path] = []
         self.planned: list[Path] = []
         self.mask = umask()  # the files' mode, as open() would make them
+        self.real_reads: dict[Path, str] = {}  # each input's real path, resolved once
         self.read(*reads)
 
     # What the command reads and means to write ----------------------------------------------
@@ -114,8 +115,11 @@ class Outputs:
         base = Path(folder) if folder is not None else path.parent
         if path.name in ("", ".", ".."):
             raise OutputError(f"{path}: is not a file name; give a file to write.")
+        where = real(path) if self.reads else None
         for source in self.reads:
-            if real(path) == real(source) or (
+            if source not in self.real_reads:  # an input is read before anything is written
+                self.real_reads[source] = real(source)
+            if where == self.real_reads[source] or (
                 path.exists() and source.exists() and os.path.samefile(path, source)
             ):
                 raise OutputError(
