@@ -162,6 +162,13 @@ def check(
         raise fail(f'--duplicates "{terminal(duplicates)}" is not a choice; choose '
                    f'{", ".join(DUPLICATES)}.')
     key = "I_unclamped" if unclamped else "I"
+    steps = dict(
+        N_hat=N_hat, V_hat=V_hat, ambient=ambient, L_hat=L_hat, N_dot_L=N_dot_L,
+        diffuse=diffuse, R_hat=R_hat, H_hat=H_hat, R_dot_V=R_dot_V, N_dot_H=N_dot_H,
+        spec_factor=spec_factor, specular=specular, vertex_I=vertex_colour,
+    )
+    if answers is not None:
+        class_flags_error(steps, answer, light)
     from phongcalc.output import begin
 
     outputs = begin(force, reads=[file, answers])
@@ -174,7 +181,7 @@ def check(
         except PhongError as exc:
             raise fail(exc) from None
         return grade_file(None, answers, key, tolerance, out, key_file=file,
-                          duplicates=duplicates)
+                          duplicates=duplicates, vertex=vertex)
     try:
         if out is not None:
             outputs.plan([out])  # refused before grading, not after (never over --answers)
@@ -182,16 +189,10 @@ def check(
         if light > max(1, len(problem.lights)):
             raise fail(f"--light {light}: {file} has {len(problem.lights)} light(s); choose one.")
         if answers is not None:
-            if answer is not None:
-                raise fail("--answer and --answers do not go together; give one of them.")
-            return grade_file(problem, answers, key, tolerance, out, duplicates=duplicates)
+            return grade_file(problem, answers, key, tolerance, out, duplicates=duplicates,
+                              vertex=vertex)
         from phongcalc.homework.check import check_answers
 
-        steps = dict(
-            N_hat=N_hat, V_hat=V_hat, ambient=ambient, L_hat=L_hat, N_dot_L=N_dot_L,
-            diffuse=diffuse, R_hat=R_hat, H_hat=H_hat, R_dot_V=R_dot_V, N_dot_H=N_dot_H,
-            spec_factor=spec_factor, specular=specular, vertex_I=vertex_colour,
-        )
         places = STEP_FLAGS | {"answer": "--answer", "vertex": "--vertex"}
         verdict = check_answers(problem, problem.path, steps, places, answer, key, tolerance,
                                 light - 1, vertex)
@@ -235,28 +236,46 @@ def tolerance_value(text: str) -> float:
     return float(value)
 
 
+def class_flags_error(steps: dict, answer: str | None, light: int) -> None:
+    """One line where a flag of one student's check is given with --answers (it was dropped
+    silently): a class's answers and steps are the CSV's columns."""
+    given = [STEP_FLAGS[k] for k, text in steps.items() if text is not None]
+    if answer is not None:
+        raise fail("--answer and --answers do not go together; give one of them.")
+    if given:
+        raise fail(f"{', '.join(given)} with --answers: give the class's steps as columns of "
+                   f"the CSV (a header row naming them, as id,N_dot_L,answer), not as flags.")
+    if light != 1:
+        raise fail(f"--light {light} with --answers: name a light's steps in the CSV's header, "
+                   "as N_dot_L_light2, not with --light.")
+
+
 def grade_file(
     problem, answers: Path, key: str, tolerance, out: Path | None, key_file: Path | None = None,
-    duplicates: str = "last",
+    duplicates: str = "last", vertex: int | None = None,
 ) -> None:
-    """Grade a class: the table and summary on stdout, every unreadable row on stderr, the
-    report in ``out`` (CSV or JSON)."""
+    """Grade a class: the table and summary on stdout, every unreadable row (and every row
+    none of whose values can be checked) on stderr, the report in ``out`` (CSV or JSON)."""
     from rich.text import Text
 
-    from phongcalc.homework.grade import grade_class
+    from phongcalc.homework.grade import grade_class, not_checked_lines
     from phongcalc.progress import working  # a line on a terminal only, after 0.5 s
 
     try:
         with working(f"grading {answers}"):
-            report = grade_class(answers, key, tolerance, problem, key_file, duplicates)
+            report = grade_class(answers, key, tolerance, problem, key_file, duplicates,
+                                 vertex, "--vertex")
     except PhongError as exc:
         raise fail(exc) from None
     show(printer_for("text", width=max(20, console().width)).doprint(report))
-    errors = [u for u in report.unread if u.kind != "duplicate" or report.duplicates == "error"]
-    for u in errors[:20]:
-        fail(u.message)
+    errors = [(u.line, u.message) for u in report.unread
+              if u.kind != "duplicate" or report.duplicates == "error"]
+    errors = [m for _, m in sorted(errors + not_checked_lines(report.graded, str(answers)),
+                                   key=lambda e: e[0])]
+    for message in errors[:20]:
+        fail(message)
     if len(errors) > 20:
-        fail(f"… and {len(errors) - 20} more rows that could not be read (see the table).")
+        fail(f"… and {len(errors) - 20} more rows not read or not checked (see the table).")
     if out is not None:
         body = printer_for("json" if out.suffix.lower() == ".json" else "csv").doprint(report)
         from phongcalc.output import current

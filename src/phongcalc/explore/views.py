@@ -265,7 +265,7 @@ def report_text(report):
         else:
             out.append(f"✗ Wrong: {v.given.label} = {v.given.text}; the right value is "
                        f"{right_text}.\n", style="bold red")
-    if report.ok:
+    if report.ok or report.first_wrong is None:  # right, or nothing could be checked
         return out
     first = report.first_wrong
     title = next((s.title for s in ref.steps

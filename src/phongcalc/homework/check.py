@@ -35,6 +35,7 @@ from phongcalc.homework.diagnose import (  # noqa: F401
     reference_derivation,
 )
 from phongcalc.homework.grade import grade, grade_by_key, read_key, summary  # noqa: F401
+from phongcalc.homework.lookup import vertex_error
 from phongcalc.homework.spreadsheet import read_answers, read_table  # noqa: F401
 from phongcalc.printers.homework import report_object  # noqa: F401
 from phongcalc.problem import Problem
@@ -109,22 +110,3 @@ def check_answers(
         raise ProblemError("check: none of the values given can be checked here (", why,
                            "); give ", ANSWER, " r,g,b, or the steps that can be.")
     return CheckVerdict(file, report, source)
-
-
-def vertex_error(problem: Problem, vertex: int, place: str) -> None:
-    """A vertex named where the answer has none to check: one line, naming the fix."""
-    from phongcalc.model.triangle import checked_mode
-
-    if problem.triangle is None:
-        raise ProblemError(f"{place} {vertex}: {problem.path} has no [triangle]; a vertex's "
-                           "steps are a triangle's; leave the vertex out.")
-    mode = checked_mode(problem)
-    if mode != "gouraud":
-        what = ("Phong shading's (the interpolated point's)" if mode == "phong" else
-                "flat shading's (the face normal at the centroid)")
-        raise ProblemError(
-            f"{place} {vertex}: {problem.path} asks for {what} steps, which no vertex has; the "
-            'vertices\' are Gouraud shading\'s (shading = "gouraud" in [triangle]).')
-    if vertex not in (0, 1, 2):
-        raise ProblemError(f"{place} {vertex}: a triangle's vertices are 0, 1 and 2 (p0, p1 "
-                           "and p2 of the derivation); give one of them.")

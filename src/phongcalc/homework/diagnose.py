@@ -81,12 +81,25 @@ class Report:
         return (checked or list(self.verdicts))[-1]
 
     @cached_property
+    def checked(self) -> bool:
+        """Whether one value at least can be checked here (else the row is neither right nor
+        wrong: :attr:`not_checked` says why)."""
+        return any(v.right is not None for v in self.verdicts)
+
+    @cached_property
+    def not_checked(self) -> str | None:
+        """Why none of the values can be checked ("N̂·L̂: Gouraud shading computes …"); None
+        where one is."""
+        if self.checked:
+            return None
+        return "; ".join(dict.fromkeys(f"{v.given.label}: {v.why_missing}"
+                                       for v in self.verdicts))
+
+    @cached_property
     def first_wrong(self) -> Verdict | None:
-        """The earliest wrong step checked; a step that cannot be checked only where no step
-        is (then nothing is right or wrong)."""
+        """The earliest wrong step checked; never a step that cannot be checked (where none
+        can, nothing is right or wrong)."""
         wrong = [v for v in self.verdicts if not v.ok and v.right is not None]
-        if not wrong and not any(v.right is not None for v in self.verdicts):
-            wrong = list(self.verdicts)
         return min(wrong, key=lambda v: v.order) if wrong else None
 
 
@@ -143,11 +156,12 @@ class Grader:
     """
 
     def __init__(self, problem: Problem, reference=None, evaluated=None, precision="exact",
-                 vertex: int | None = None, vertex_place: str = "vertex"):
+                 vertex: int | None = None, vertex_place: str = "vertex",
+                 vertex_hint: str | None = None):
         self.problem = problem
         self.vertex = vertex  # a Gouraud triangle's vertex the point steps are for
         self.reference = reference or reference_derivation(problem, precision, vertex)
-        self.unchecked = unchecked_steps(problem, vertex, vertex_place)
+        self.unchecked = unchecked_steps(problem, vertex, vertex_place, vertex_hint)
         self.steps = Steps(self.reference)
         self.lit = lit_channels(self.reference)
         self._evaluated = evaluated

@@ -25,11 +25,48 @@ class Graded:
     variant: str | None = None  # the key's variant this row was graded against
 
 
-def grade(problem: Problem, rows: list[Row], grader: Grader | None = None) -> list[Graded]:
-    """Check every row, computing the right steps (in 50 digits) and the catalogue once."""
-    grader = grader or Grader(problem, precision="mp:50")
-    reports = grader.reports([row.givens for row in rows])
-    return [Graded(row, report) for row, report in zip(rows, reports, strict=True)]
+def grade(problem: Problem, rows: list[Row], grader: Grader | None = None,
+          vertex: int | None = None, vertices: dict[int, int] | None = None,
+          vertex_hint: str | None = None) -> list[Graded]:
+    """Check every row, computing the right steps (in 50 digits) and the catalogue once per
+    vertex: a Gouraud triangle's steps are the vertex's each row names (``vertices``: line →
+    vertex, from its "vertex" column), else ``vertex``'s."""
+    vertices = vertices or {}
+    groups: dict[int | None, list[int]] = {}
+    for j, row in enumerate(rows):
+        groups.setdefault(vertices.get(row.line, vertex), []).append(j)
+    out: list = [None] * len(rows)
+    for v, members in groups.items():
+        by = grader if grader is not None and grader.vertex == v else Grader(
+            problem, precision="mp:50", vertex=v, vertex_hint=vertex_hint)
+        for j, report in zip(members, by.reports([rows[j].givens for j in members]),
+                             strict=True):
+            out[j] = Graded(rows[j], report)
+    return out
+
+
+def row_vertices(problem: Problem, rows: list[Row], path: str):
+    """({line: vertex} of the rows whose "vertex" column names one, [Unread] of the rows whose
+    vertex is not 0, 1 or 2). A vertex column where the answer has no vertex steps (no
+    Gouraud triangle) refuses the file in one line."""
+    from phongcalc.homework.lookup import vertex_error
+    from phongcalc.model.triangle import checked_mode
+
+    named = [row for row in rows if row.vertex is not None]
+    if not named:
+        return {}, []
+    if problem.triangle is None or checked_mode(problem) != "gouraud":  # the file's error
+        vertex_error(problem, named[0].vertex.strip(), f"{path}:{named[0].line}: vertex")
+    out, unread = {}, []
+    for row in named:
+        text = row.vertex.strip()
+        if text in ("0", "1", "2"):
+            out[row.line] = int(text)
+            continue
+        reason = (f'vertex "{text}": a triangle\'s vertices are 0, 1 and 2 (p0, p1 and p2 of '
+                  "the derivation); give one of them.")
+        unread.append(Unread(row.line, f"{path}:{row.line}: {reason}", row.id, reason=reason))
+    return out, unread
 
 
 # Grading against a class's answer key (written by ``phongcalc generate``) ---------------------
@@ -97,9 +134,11 @@ def variant_label(text: str) -> str:
     return m.group(1) if m else text.strip()
 
 
-def grade_by_key(key_path, rows: list[Row], path: str = "answers"):
+def grade_by_key(key_path, rows: list[Row], path: str = "answers", vertex: int | None = None,
+                 vertices: dict[int, int] | None = None, vertex_hint: str | None = None):
     """Grade each row against its own variant: by its "variant" column, else by its id in the
-    key. Returns (graded, unread): a row whose id or variant the key lacks is unread."""
+    key (a Gouraud triangle's steps at the vertex as :func:`grade`). Returns (graded, unread):
+    a row whose id or variant the key lacks is unread."""
     from pathlib import Path
 
     from phongcalc.input.toml import load_problem
@@ -129,7 +168,8 @@ def grade_by_key(key_path, rows: list[Row], path: str = "answers"):
     graded: list[Graded] = []
     for label, members in groups.items():
         problem = load_problem(key_path.parent / chosen[label].file)
-        for g in grade(problem, members):
+        for g in grade(problem, members, vertex=vertex, vertices=vertices,
+                       vertex_hint=vertex_hint):
             graded.append(Graded(g.row, g.report, f"v{numbered(int(label))}" if label.isdigit()
                                  else label))
     graded.sort(key=lambda g: g.row.line)
@@ -153,13 +193,15 @@ def summary(graded: list[Graded], errors, policy: str = "last",
 
     unread = unread_list(errors)
     counts: Counter = Counter()
-    unexplained = right = 0
+    unexplained = right = unchecked = 0
     shared = Counter(id(g.report) for g in graded)  # a report shared by many: counted once
     reports = {id(g.report): g.report for g in graded}
     for key, times in shared.items():
         report = reports[key]
         if report.ok:
             right += times
+        elif not report.checked:  # neither right nor wrong: never counted as wrong
+            unchecked += times
         elif report.mistakes:
             for m in report.mistakes:
                 counts[m.name] += times
@@ -169,7 +211,7 @@ def summary(graded: list[Graded], errors, policy: str = "last",
     return {
         "students": len(graded),
         "right": right,
-        "wrong": len(graded) - right,
+        "wrong": len(graded) - right - unchecked,
         "mistakes": dict(counts.most_common()),
         "unexplained": unexplained,
         "unreadable": len(rows),
@@ -180,14 +222,32 @@ def summary(graded: list[Graded], errors, policy: str = "last",
         "duplicates_policy": policy,
         "tolerance": tolerance,
         "malformed": [{"line": u.line, "error": u.message, "kind": u.kind} for u in unread],
+        "not_checked": [
+            {"line": g.row.line, "id": g.row.id, "reason": g.report.not_checked}
+            for g in graded if not g.report.checked
+        ],
     }
 
 
+def not_checked_lines(graded: list[Graded], path: str) -> list[tuple[int, str]]:
+    """(line, message) per row none of whose values can be checked here: the row, and why."""
+    return [
+        (g.row.line, f"{path}:{g.row.line}: {g.row.id}: none of the row's values can be "
+                     f"checked here ({g.report.not_checked}); it is neither right nor wrong.")
+        for g in graded if not g.report.checked
+    ]
+
+
 def exit_status(graded: list[Graded], errors, policy: str = "last") -> int:
-    """0 when every row was read and every student is right; 1 otherwise (someone wrong, a
-    row unreadable, a repeated id under ``duplicates = "error"``). A repeated id whose row
-    the policy chose (the last or the first) is graded and reported, but is no failure."""
+    """0 when every row was read and every student is right; 2 when rows were graded but
+    none of their values can be checked here (the class's columns are the wrong steps for
+    this answer, as a single check of them is refused); 1 otherwise (someone wrong, a row
+    unreadable or not checked, a repeated id under ``duplicates = "error"``). A repeated id
+    whose row the policy chose (the last or the first) is graded and reported, but is no
+    failure."""
     failing = [u for u in errors if u.kind != "duplicate" or policy == "error"]
+    if graded and not any(g.report.checked for g in graded):
+        return 2
     return 0 if not failing and all(g.report.ok for g in graded) else 1
 
 
@@ -210,24 +270,35 @@ class ClassReport:
 def grade_class(
     answers, answer_key: str = "I", tolerance: float | None = None,
     problem: Problem | None = None, key_file=None, duplicates: str = "last",
+    vertex: int | None = None, vertex_place: str = "vertex",
 ) -> ClassReport:
     """Grade the class in the file ``answers`` against ``problem``, or with ``key_file`` (an
     answer key) each row against its own variant (which share the original's tolerance and
     model). ``duplicates``: which row of a repeated id is graded ("last", "first", "error":
-    none)."""
+    none). ``vertex``: a Gouraud triangle's vertex the class's steps are for, where a row
+    names none in a "vertex" column (``vertex_place``: where it was given, for errors)."""
+    from phongcalc.homework.lookup import vertex_error
     from phongcalc.input.toml import load_problem
 
     text = read_answers_file(answers)
     if key_file is not None:
         problem = load_problem(key_file.parent / read_key(key_file)[0].file)
+    if vertex is not None:
+        vertex_error(problem, vertex, vertex_place)
     tol = default_tolerance(problem, tolerance)
     rows, errors = read_table(str(answers), text, answer_key, tol, problem, duplicates)
     if not rows and not errors:
         raise ProblemError(f"{answers}: holds no answers; give one row per student, as s1,1.04.")
+    vertices, bad = row_vertices(problem, rows, str(answers))
+    if bad:
+        lines = {u.line for u in bad}
+        rows = [row for row in rows if row.line not in lines]
+        errors = sorted(errors + bad, key=lambda u: u.line)
+    hint = f'a column "vertex" of 0, 1 or 2, or {vertex_place}'
     if key_file is not None:
-        graded, unknown = grade_by_key(key_file, rows, str(answers))
+        graded, unknown = grade_by_key(key_file, rows, str(answers), vertex, vertices, hint)
         errors = sorted(errors + unknown, key=lambda u: u.line)
     else:
-        graded = grade(problem, rows)
+        graded = grade(problem, rows, vertex=vertex, vertices=vertices, vertex_hint=hint)
     return ClassReport(str(answers), graded, errors, key_file is not None,
                        summary(graded, errors, duplicates, tol), duplicates)

@@ -13,6 +13,7 @@ import math
 from dataclasses import replace
 from fractions import Fraction
 
+from phongcalc.errors import ProblemError
 from phongcalc.explain.steps import Derivation
 from phongcalc.homework.answers import KINDS, SPECULAR_KEYS, SYMBOLS, Given
 from phongcalc.model.engine import Variation
@@ -136,9 +137,12 @@ GEOMETRY = ("L_hat", "N_dot_L", "R_hat", "H_hat", "R_dot_V", "N_dot_H")  # not t
 ANSWER_KEYS = ("I", "I_unclamped")
 
 
-def unchecked_steps(problem: Problem, vertex: int | None, vertex_place: str = "vertex"):
+def unchecked_steps(problem: Problem, vertex: int | None, vertex_place: str = "vertex",
+                    hint: str | None = None):
     """{step key: why it cannot be checked} for the answer asked: a Gouraud triangle's point
-    steps belong to a vertex, so without the vertex named only the answer is checked."""
+    steps belong to a vertex, so without the vertex named only the answer is checked. ``hint``
+    says where to name it (default: ``vertex_place`` 0, 1 or 2)."""
+    hint = hint or f"{vertex_place} 0, 1 or 2"
     from phongcalc.model.triangle import checked_mode
 
     gouraud = problem.triangle is not None and checked_mode(problem) == "gouraud"
@@ -149,12 +153,30 @@ def unchecked_steps(problem: Problem, vertex: int | None, vertex_place: str = "v
         return {}
     out = {
         key: f"Gouraud shading computes {SYMBOLS[key]} at each vertex; give the vertex your "
-             f"steps are for ({vertex_place} 0, 1 or 2)"
+             f"steps are for ({hint})"
         for key in KINDS if key not in ANSWER_KEYS
     }
-    out["vertex_I"] = (f"a vertex's colour is one vertex's; give the vertex it is for "
-                       f"({vertex_place} 0, 1 or 2)")
+    out["vertex_I"] = f"a vertex's colour is one vertex's; give the vertex it is for ({hint})"
     return out
+
+
+def vertex_error(problem: Problem, vertex: int, place: str) -> None:
+    """A vertex named where the answer has none to check: one line, naming the fix."""
+    from phongcalc.model.triangle import checked_mode
+
+    if problem.triangle is None:
+        raise ProblemError(f"{place} {vertex}: {problem.path} has no [triangle]; a vertex's "
+                           "steps are a triangle's; leave the vertex out.")
+    mode = checked_mode(problem)
+    if mode != "gouraud":
+        what = ("Phong shading's (the interpolated point's)" if mode == "phong" else
+                "flat shading's (the face normal at the centroid)")
+        raise ProblemError(
+            f"{place} {vertex}: {problem.path} asks for {what} steps, which no vertex has; the "
+            'vertices\' are Gouraud shading\'s (shading = "gouraud" in [triangle]).')
+    if vertex not in (0, 1, 2):
+        raise ProblemError(f"{place} {vertex}: a triangle's vertices are 0, 1 and 2 (p0, p1 "
+                           "and p2 of the derivation); give one of them.")
 
 
 class Steps:

@@ -347,6 +347,22 @@ def pipeline_mistakes() -> list[Mistake]:
             transform=asked("gouraud"),
             answer=other_mode("gouraud", "flat"),
         ),
+        Mistake(
+            "phong_for_flat",
+            "Phong shading's answer was given for flat shading: the vertex normals were "
+            "interpolated and the point asked lit, where flat shading lights the face normal "
+            "at the centroid, one colour for the whole face.",
+            transform=asked("flat"),
+            answer=other_mode("flat", "phong"),
+        ),
+        Mistake(
+            "gouraud_for_flat",
+            "Gouraud shading's answer was given for flat shading: the three vertices were lit "
+            "with their own normals and their colours interpolated, where flat shading lights "
+            "the face normal at the centroid, one colour for the whole face.",
+            transform=asked("flat"),
+            answer=other_mode("flat", "gouraud"),
+        ),
     ]
 
 

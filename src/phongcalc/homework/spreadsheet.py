@@ -78,6 +78,7 @@ class Row:
     id: str
     givens: tuple[Given, ...]
     variant: str | None = None  # the variant named in the row (a "variant" column)
+    vertex: str | None = None  # a Gouraud triangle's vertex its steps are for, as written
 
 
 
@@ -150,7 +151,7 @@ def is_answer(cell: str) -> bool:
 ID_COLUMNS = ("id", "student", "student_id", "name", "student id", "login", "matrikel")
 COLOUR_COLUMNS = {"r": 0, "red": 0, "g": 1, "green": 1, "b": 2, "blue": 2}
 ANSWER_COLUMNS = ("answer", "final", "result", "colour", "color", "i")
-VARIANT_COLUMNS = ("variant", "version")
+ROW_COLUMNS = {"variant": "variant", "version": "variant", "vertex": "vertex"}  # not answers
 
 
 def header_key(name: str, answer_key: str):
@@ -158,8 +159,8 @@ def header_key(name: str, answer_key: str):
     low = name.strip().lower()
     if low in ANSWER_COLUMNS:
         return (answer_key, None)
-    if low in VARIANT_COLUMNS:
-        return "variant"
+    if low in ROW_COLUMNS:
+        return ROW_COLUMNS[low]
     if low in COLOUR_COLUMNS:
         return ("channel", COLOUR_COLUMNS[low])
     m = re.fullmatch(r"(\w+?)_light(\d+)", name.strip())
@@ -247,7 +248,7 @@ def read_table(
         if not first and id_:
             hit = parsed.get(tuple(cells[1:]))
             if hit is not None:
-                rows.append(Row(line, id_, hit[0], hit[1]))
+                rows.append(Row(line, id_, hit[0], *hit[1]))
                 continue
         answer_cells = tuple(cells[1:])
         if comma_decimals:
@@ -270,7 +271,7 @@ def read_table(
             unread.append(Unread(line, message, id_, reason=message.removeprefix(f"{place}: ")))
             continue
         parsed[answer_cells] = (givens, variant)
-        rows.append(Row(line, id_, givens, variant))
+        rows.append(Row(line, id_, givens, *variant))
     rows, repeated = one_row_per_id(path, rows, duplicates)
     return rows, sorted(unread + repeated, key=lambda u: u.line)
 
@@ -294,7 +295,7 @@ def header_columns(cells, answer_key, problem, path, line, unread) -> list | Non
             unread.append(
                 Unread(
                     line,
-                    f'{place}: unknown column "{name}"; expected "answer", "variant", '
+                    f'{place}: unknown column "{name}"; expected "answer", "variant", "vertex", '
                     f"r, g, b or one of {', '.join(KINDS)}.",
                     kind="header",
                 )
@@ -509,8 +510,8 @@ def duplicate_columns(place: str, names: list[str], columns: list, answer_key: s
 
 
 def column_what(column) -> str:
-    if column == "variant":
-        return "the variant"
+    if column in ROW_COLUMNS.values():
+        return f"the {column}"
     if column[0] == "channel":
         return f"the {'rgb'[column[1]]} channel of the answer"
     light = f" of light {column[1] + 1}" if column[1] is not None else ""
@@ -534,10 +535,11 @@ def cached_given(key, text, tolerance, light, place) -> Given:
 
 
 def row_pairs(cells: list[str], columns, answer_key: str, place: str):
-    """[(key, light, text)] and the row's variant, by the header's columns or without one."""
+    """[(key, light, text)] and the row's (variant, vertex), by the header's columns or
+    without one."""
     if columns is None:
         if len(cells) in (1, 3):
-            return [(answer_key, None, " ".join(cells))], None
+            return [(answer_key, None, " ".join(cells))], (None, None)
         raise ProblemError(
             f"{place}: {len(cells) + 1} fields; give id,answer or id,r,g,b."
         )
@@ -558,14 +560,14 @@ def row_pairs(cells: list[str], columns, answer_key: str, place: str):
             f"{place}: {len(cells)} values for {len(columns)} column(s); quote an answer that "
             'holds commas, as "1,1,0", or give one value per column.'
         )
-    pairs, variant, channels, at = [], None, {}, 0
+    pairs, named, channels, at = [], {}, {}, 0
     for column, span in zip(columns, spans, strict=True):
         text = " ".join(cells[at:at + span])
         at += span
         if column is None or not text:
             continue
-        if column == "variant":
-            variant = text
+        if column in ROW_COLUMNS.values():
+            named[column] = text
         elif column[0] == "channel":
             channels[column[1]] = text
         else:
@@ -574,7 +576,7 @@ def row_pairs(cells: list[str], columns, answer_key: str, place: str):
         if len(channels) != 3:
             raise ProblemError(f"{place}: give all of r, g and b, or one answer column.")
         pairs.append((answer_key, None, " ".join(channels[c] for c in range(3))))
-    return pairs, variant
+    return pairs, (named.get("variant"), named.get("vertex"))
 
 
 def read_roster(path) -> list[str]:

@@ -37,6 +37,13 @@ def summary_lines(s: dict) -> list[str]:
         n = s["unexplained"]
         out.append(f"{n} wrong answer{'s match' if n != 1 else ' matches'} no catalogued "
                    "mistake.")
+    unchecked = [m["line"] for m in s.get("not_checked", [])]
+    if unchecked:
+        n = len(unchecked)
+        their = "their" if n != 1 else "its"
+        out.append(f"{n} row{'s' if n != 1 else ''} not checked (none of {their} values can be "
+                   f"checked for this answer; each row says why): "
+                   f"line{'s' if n != 1 else ''} {lines_text(unchecked)}.")
     bad = [m["line"] for m in s["malformed"] if m["kind"] == "unreadable"]
     if bad:
         n = len(bad)
@@ -110,11 +117,13 @@ def class_rows(record, width: int | None = None) -> list:
                         f"{m.name} ({len(m.explains)} of {len(m.explains) + len(m.misses)})"
                         for m in partial
                     )
+                elif not e.report.checked:  # neither right nor wrong: say why, in the row
+                    names = f"not checked: {e.report.not_checked}"
                 elif not e.report.ok and not names:
                     names = "none matched"
                 shown = memo[id(e.report)] = (
                     [final.given.text, numbers_text(final.right)],
-                    e.report.ok,
+                    e.report.ok if e.report.checked else None,
                     ["" if first is None else first.given.label, names],
                 )
             cells, ok, rest = shown
@@ -201,14 +210,15 @@ def report_object(report, id: str | None = None) -> dict:
     obj = {} if id is None else {"id": id}
     obj.update(
         {
-            "right": report.ok,
+            "right": report.ok if report.checked else None,  # None: nothing could be checked
+            **({"not_checked": report.not_checked} if not report.checked else {}),
             "answers": [
                 {
                     "key": v.given.key,
                     "light": v.given.light,
                     "given": list(v.given.value),
                     "right_value": None if v.right is None else list(v.right),
-                    "ok": v.ok,
+                    "ok": v.ok if v.right is not None else None,
                     "tolerance": v.given.tolerance,
                     **({"not_checked": v.why_missing} if v.right is None else {}),
                 }
@@ -262,6 +272,8 @@ def explanation_text(report) -> str:
     most of the numbers, else the slip."""
     if report.ok:
         return ""
+    if not report.checked:
+        return f"Not checked: {report.not_checked}."
     if report.mistakes:
         return " | ".join(f"{m.name}: {m.explanation}" for m in report.mistakes)
     if report.partial:
@@ -288,13 +300,15 @@ def batch_csv(graded, errors) -> str:
         if tail is None:
             final = g.report.answer
             first = g.report.first_wrong
+            verdict = ("right" if g.report.ok else "wrong" if g.report.checked
+                       else "not checked")
             tail = memo[id(g.report)] = [
-                "yes" if g.report.ok else "no",
+                {"right": "yes", "wrong": "no"}.get(verdict, verdict),
                 final.given.text,
                 numbers_text(final.right),
                 "" if first is None else first.given.key,
                 ";".join(m.name for m in g.report.mistakes),
-                "right" if g.report.ok else "wrong",
+                verdict,
                 explanation_text(g.report),
                 "" if first is None else first.given.text,
                 "" if first is None else numbers_text(first.right),
