@@ -66,7 +66,8 @@ def recognised(path):
 # The catalogue ------------------------------------------------------------------------------
 # Mistakes of eye space and of a triangle's modes: they cannot happen at a plain point.
 PIPELINE = {"normal_by_model_view", "world_space", "normal_not_renormalised", "gouraud_for_phong",
-            "phong_for_gouraud", "flat_for_phong", "flat_for_gouraud"}
+            "phong_for_gouraud", "flat_for_phong", "flat_for_gouraud", "phong_for_flat",
+            "gouraud_for_flat"}
 
 
 def test_every_mistake_that_changes_point_p_is_recognised():
@@ -844,3 +845,147 @@ def test_a_transform_problems_steps_are_in_eye_space(name):
     assert result.exit_code == 0, result.output
     got = answers_of(result)["N_hat"]["right_value"]
     assert got == pytest.approx([float(x) for x in oracle.unit(truth.N)], abs=1e-15)
+
+
+# A class of a Gouraud triangle: steps at the vertex each row names, never blamed unchecked -------
+def gouraud_t01(tmp_path):
+    """t01 with Gouraud shading asked: (path, mapping, vertex 0's N̂·L̂ = 15/√630 = √70/14)."""
+    path, data = mode_asked(tmp_path, "t01-gouraud-misses-highlight", "gouraud")
+    dot = vertex_of(data, 0).lights[0].N_dot_L
+    assert float(dot) == pytest.approx(70 ** 0.5 / 14, abs=1e-15)
+    return path, data, dot
+
+
+def grade_class_cli(tmp_path, path, text, *flags):
+    """``check PATH --answers class.csv --out report.json`` and the JSON report (or None)."""
+    answers, out = tmp_path / "class.csv", tmp_path / "report.json"
+    answers.write_text(text, encoding="utf-8")
+    out.unlink(missing_ok=True)
+    result = runner.invoke(app, ["check", str(path), *map(str, flags), "--answers", str(answers),
+                                 "--out", str(out)], env={"COLUMNS": "200"})
+    report = json.loads(out.read_text(encoding="utf-8")) if out.exists() else None
+    return result, report
+
+
+@pytest.mark.parametrize("column, cells", [
+    ("N_dot_L", ["0.3", "0.5976"]),  # s2's 0.5976 is vertex 0's right √70/14
+    ("vertex_I", ['"0.3988 0.2195 0.2195"', '"0.1 0.1 0.1"']),
+])
+def test_a_class_row_of_only_unchecked_gouraud_steps_is_not_checked_nor_blamed(
+        tmp_path, column, cells):
+    """Without a vertex, a Gouraud triangle's N̂·L̂ (or a vertex colour) cannot be checked: each
+    row says so in the table (?) and in a line on standard error naming the row and "give the
+    vertex", is neither right nor wrong in the summary and the reports (JSON null), and a class
+    of nothing checkable exits 2, as a single check of it is refused."""
+    path, _, _ = gouraud_t01(tmp_path)
+    text = f"id,{column}\n" + "".join(f"s{k},{c}\n" for k, c in enumerate(cells, start=1))
+    result, report = grade_class_cli(tmp_path, path, text)
+    assert result.exit_code == 2, result.output
+    assert "✗" not in result.stdout and "none matched" not in result.stdout
+    table = [line for line in result.stdout.splitlines() if line.startswith("│ s")]
+    assert len(table) == 2 and all("?" in line and "not checked" in line for line in table)
+    errors = result.stderr.splitlines()
+    assert [e.split(":")[1:3] for e in errors] == [["2", " s1"], ["3", " s2"]]
+    assert all("give the vertex" in e and "--vertex" in e for e in errors)
+    assert "2 rows not checked" in result.stdout
+    for row in report["results"]:
+        assert row["right"] is None and row["first_wrong_step"] is None
+        assert "give the vertex" in row["not_checked"]
+        [answer] = row["answers"]
+        assert answer["ok"] is None and answer["right_value"] is None
+    s = report["summary"]
+    assert (s["right"], s["wrong"], s["unexplained"]) == (0, 0, 0)
+    assert [r["line"] for r in s["not_checked"]] == [2, 3]
+    csv_out = tmp_path / "report.csv"
+    runner.invoke(app, ["check", str(path), "--answers", str(tmp_path / "class.csv"), "--out",
+                        str(csv_out)])
+    rows = list(csv.DictReader(io.StringIO(csv_out.read_text(encoding="utf-8"))))
+    assert [(r["right"], r["verdict"]) for r in rows] == [("not checked", "not checked")] * 2
+
+
+def test_a_class_with_a_row_not_checked_beside_a_right_one_exits_1(tmp_path):
+    """The oracle's interpolated colour is right; a row of only N̂·L̂ beside it is not checked
+    (not wrong): 1 of 2 right, 0 wrong, exit 1 (not every row could be graded right)."""
+    path, data, _ = gouraud_t01(tmp_path)
+    right = text_of(oracle.triangle_modes(data)["gouraud"][1])
+    result, report = grade_class_cli(tmp_path, path, f'id,answer,N_dot_L\ns1,"{right}",0.3\n'
+                                     "s2,,0.3\n")
+    assert result.exit_code == 1, result.output
+    s = report["summary"]
+    assert (s["students"], s["right"], s["wrong"]) == (2, 1, 0)
+    assert [r["id"] for r in s["not_checked"]] == ["s2"]
+    assert len(result.stderr.splitlines()) == 1 and ":3: s2:" in result.stderr
+
+
+def test_a_class_is_graded_at_the_vertex_each_row_names(tmp_path):
+    """--vertex with --answers was ignored (a wrong N̂·L̂ graded "1 of 1 right"). Now each row's
+    "vertex" column names its vertex, --vertex the default: vertex 0's √70/14 and vertex 2's
+    19/√442 (the oracle's) are right at their own vertex, √70/14 is wrong at vertex 2, and a
+    row without a vertex takes the flag's."""
+    path, data, dot = gouraud_t01(tmp_path)
+    interpolated = text_of(oracle.triangle_modes(data)["gouraud"][1])
+    result, report = grade_class_cli(
+        tmp_path, path, f'id,N_dot_L,I\ns2,0.3,"{interpolated}"\n', "--vertex", "0")
+    assert result.exit_code == 1, result.output
+    [row] = report["results"]
+    assert row["first_wrong_step"] == "N_dot_L"
+    assert row["answers"][0]["right_value"] == pytest.approx([float(dot)], abs=1e-15)
+    two = vertex_of(data, 2).lights[0].N_dot_L
+    assert float(two) == pytest.approx(19 / 442 ** 0.5, abs=1e-15)
+    text = (f"id,vertex,N_dot_L\ns1,0,{text_of(dot)}\ns2,2,{text_of(two)}\ns3,2,{text_of(dot)}\n"
+            f"s4,,{text_of(dot)}\n")
+    result, report = grade_class_cli(tmp_path, path, text, "--vertex", "0")
+    assert result.exit_code == 1, result.output
+    assert {r["id"]: r["right"] for r in report["results"]} == {
+        "s1": True, "s2": True, "s3": False, "s4": True}
+    assert report["results"][2]["first_wrong_step"] == "N_dot_L"
+
+
+def test_a_class_vertex_is_refused_as_a_single_checks_is(tmp_path):
+    """--vertex 7, --vertex on a problem without a [triangle], a vertex column there: one line,
+    exit 2, as a single check refuses; a row's vertex 7 is that row's error."""
+    path, _, dot = gouraud_t01(tmp_path)
+    answers = tmp_path / "c.csv"
+    answers.write_text("id,N_dot_L,I\ns2,0.3,\"0.4753,0.2501,0.2501\"\n", encoding="utf-8")
+    refused(run("check", path, "--vertex", "7", "--answers", answers),
+            "--vertex 7: a triangle's vertices are 0, 1 and 2")
+    refused(run("check", "q08-point-p", "--vertex", "1", "--answers", answers),
+            "--vertex 1:", "has no [triangle]")
+    columns = tmp_path / "v.csv"
+    columns.write_text("id,vertex,N_dot_L\ns1,1,0.5\n", encoding="utf-8")
+    refused(run("check", POINT_P, "--answers", columns), "v.csv:2: vertex 1:", "no [triangle]")
+    result, report = grade_class_cli(tmp_path, path, f"id,vertex,N_dot_L\ns1,7,0.5\n"
+                                     f"s2,0,{text_of(dot)}\n")
+    assert result.exit_code == 1
+    assert [r["id"] for r in report["results"]] == ["s2"] and report["results"][0]["right"]
+    [bad] = report["summary"]["malformed"]
+    assert bad["line"] == 2 and 'vertex "7"' in bad["error"]
+
+
+@pytest.mark.parametrize("flags, piece", [
+    (["--N-dot-L", "0.5976"], "--N-dot-L with --answers: give the class's steps as columns"),
+    (["--vertex-colour", "0.3"], "--vertex-colour with --answers"),
+    (["--answer", "1,1,0"], "--answer and --answers do not go together"),
+    (["--light", "2"], "--light 2 with --answers"),
+])
+def test_a_single_checks_flags_with_answers_are_refused_not_dropped(tmp_path, flags, piece):
+    answers = tmp_path / "c.csv"
+    answers.write_text("id,answer\ns1,1.04\n", encoding="utf-8")
+    refused(run("check", POINT_P, *flags, "--answers", answers), piece)
+    key = tmp_path / "k-key.csv"  # graded by a key, likewise
+    key.write_text("id,variant,file\ns1,1,x.toml\n", encoding="utf-8")
+    refused(run("check", key, *flags, "--answers", answers), piece)
+
+
+@pytest.mark.parametrize("name", ["t01-gouraud-misses-highlight", "t02-flat-black-phong-lit"])
+@pytest.mark.parametrize("given_mode", ["phong", "gouraud"])
+def test_another_modes_answer_for_flat_shading_is_named(tmp_path, name, given_mode):
+    """Flat shading asked, Phong shading's (or Gouraud's) colour given, the oracle's to 4
+    decimals: phong_for_flat (gouraud_for_flat), never "no catalogued mistake" (t02's 0.7516
+    and 0.737) nor only exponent_dropped (t01's [1, 0.8, 0.8])."""
+    path, data = mode_asked(tmp_path, name, "flat")
+    modes = oracle.triangle_modes(data)
+    answer = ",".join(str(round(float(x), 4)) for x in modes[given_mode][1])
+    assert max(abs(a - b) for a, b in zip(modes[given_mode][1], modes["flat"][1],
+                                          strict=True)) > 0.01
+    assert f"{given_mode}_for_flat" in mistakes_named(path, "--answer", answer)

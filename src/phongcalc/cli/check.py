@@ -91,7 +91,8 @@ def check(
     light: Annotated[int, opt("--light", "The light the per-light answers are for (1, 2, …).")] = 1,
     vertex: Annotated[
         int | None,
-        opt("--vertex", "Gouraud shading: the vertex your steps are for (0, 1, 2: p0, p1, p2)."),
+        opt("--vertex", "Gouraud shading: the vertex your steps are for (0, 1, 2: p0, p1, p2); "
+            "with --answers, of each row without a vertex column."),
     ] = None,
     tolerance: Annotated[
         str | None,  # read here, not by typer: its messages quote the text as typed
@@ -125,8 +126,8 @@ def check(
     """Check homework answers; name the first wrong step and the mistake that explains it.
 
     Exit status: 0 when right, 1 when wrong, 2 for bad input. With --answers: 0 when every
-    row was read and every student is right, 1 otherwise (someone wrong, a row unreadable, a
-    repeated id with --duplicates error).
+    row was read and every student is right, 1 otherwise (someone wrong, a row unreadable or
+    not checked, a repeated id with --duplicates error), 2 when no row can be checked.
 
     Examples:
 
