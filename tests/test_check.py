@@ -939,6 +939,7 @@ def test_a_class_is_graded_at_the_vertex_each_row_names(tmp_path):
     assert {r["id"]: r["right"] for r in report["results"]} == {
         "s1": True, "s2": True, "s3": False, "s4": True}
     assert report["results"][2]["first_wrong_step"] == "N_dot_L"
+    assert [r["vertex"] for r in report["results"]] == [0, 2, 2, 0]  # the vertex checked at
 
 
 def test_a_class_vertex_is_refused_as_a_single_checks_is(tmp_path):

@@ -23,6 +23,7 @@ class Graded:
     row: Row
     report: Report
     variant: str | None = None  # the key's variant this row was graded against
+    vertex: int | None = None  # a Gouraud triangle's vertex its steps were checked at
 
 
 def grade(problem: Problem, rows: list[Row], grader: Grader | None = None,
@@ -41,7 +42,7 @@ def grade(problem: Problem, rows: list[Row], grader: Grader | None = None,
             problem, precision="mp:50", vertex=v, vertex_hint=vertex_hint)
         for j, report in zip(members, by.reports([rows[j].givens for j in members]),
                              strict=True):
-            out[j] = Graded(rows[j], report)
+            out[j] = Graded(rows[j], report, None, v)
     return out
 
 
@@ -171,7 +172,7 @@ def grade_by_key(key_path, rows: list[Row], path: str = "answers", vertex: int |
         for g in grade(problem, members, vertex=vertex, vertices=vertices,
                        vertex_hint=vertex_hint):
             graded.append(Graded(g.row, g.report, f"v{numbered(int(label))}" if label.isdigit()
-                                 else label))
+                                 else label, g.vertex))
     graded.sort(key=lambda g: g.row.line)
     return graded, unread
 

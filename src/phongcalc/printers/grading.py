@@ -256,6 +256,8 @@ def batch_json(file: str, graded, errors, summary_: dict) -> str:
         parts.append(f'{sep}{{"id": {quote(g.row.id)}, "line": {g.row.line}, ')
         if g.variant is not None:
             parts.append(f'"variant": {quote(g.variant)}, ')
+        if g.vertex is not None:
+            parts.append(f'"vertex": {g.vertex}, ')
         parts.append(body)
         sep = ",\n    "
     parts.append(f'\n  ],\n  "summary": {json.dumps(summary_, indent=2)}\n}}\n')
@@ -264,7 +266,8 @@ def batch_json(file: str, graded, errors, summary_: dict) -> str:
 
 REPORT_COLUMNS = ["id", "line", "right", "answer", "right_value", "first_wrong_step", "mistakes",
                   "variant", "verdict", "explanation", "first_wrong_answer",
-                  "first_wrong_right_value", "tolerance"]  # the first seven as first written
+                  "first_wrong_right_value", "tolerance", "vertex"]  # the first seven as first
+# written; vertex: a Gouraud triangle's the row's steps were checked at
 
 
 def explanation_text(report) -> str:
@@ -314,10 +317,11 @@ def batch_csv(graded, errors) -> str:
                 "" if first is None else numbers_text(first.right),
                 significant(final.given.tolerance, 3),
             ]
-        writer.writerow([g.row.id, g.row.line, *tail[:5], g.variant or "", *tail[5:]])
+        writer.writerow([g.row.id, g.row.line, *tail[:5], g.variant or "", *tail[5:],
+                         "" if g.vertex is None else g.vertex])
     for u in errors:
         kind = "malformed" if u.kind == "unreadable" else u.kind
         verdict = "unreadable" if u.kind in ("unreadable", "header") else u.kind
         writer.writerow([u.id, u.line, kind, "", "", "", u.message, "", verdict, u.message,
-                         "", "", ""])
+                         "", "", "", ""])
     return out.getvalue()
