@@ -226,6 +226,19 @@ def test_check_answers_through_check():
         views.check_answer(problem, "yellow")
 
 
+def test_a_step_that_cannot_be_checked_is_shown_so_not_blamed(tmp_path):
+    """A Gouraud triangle's N̂·L̂ typed without a vertex is not checked (never a first wrong
+    step: the report named none, and the view looked it up)."""
+    text = (ROOT / "problems/t01-gouraud-misses-highlight.toml").read_text(encoding="utf-8")
+    path = tmp_path / "gouraud.toml"
+    path.write_text(text.replace('shading = "all"', 'shading = "gouraud"'), encoding="utf-8")
+    report = views.check_answer(load_problem(path), "N_dot_L = 0.3")
+    assert not report.checked and report.first_wrong is None
+    shown = views.report_text(report).plain
+    assert "not checked" in shown and "give the vertex" in shown
+    assert "First wrong step" not in shown and "✗" not in shown
+
+
 def test_a_saved_scene_is_read_back_by_the_loader_and_replays_its_key(tmp_path):
     scene = model.Scene.open(POINT_P)
     scene = scene.nudged(field(scene, "lights", 0, "L", 2), 1)  # L = ⟨−10, 0, 1⟩
