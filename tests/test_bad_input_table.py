@@ -260,6 +260,14 @@ TABLE = [
     *[Case(f"CSV header {header}", (*CHECK, "--answers", File("d.csv", f"{header}\n" + (
         ";" if ";" in header else ",").join(["s1", "0.7", "0.8"]) + "\n")),
         (f"{{0}}:1: {piece}", "keep one")) for header, piece in DUPLICATE_COLUMNS],
+    # a single check's flags with a class, and a vertex where the answer has none: never ignored
+    *[Case(f"CSV with {' '.join(args)}", (*CHECK, *args, "--answers",
+                                         File("c.csv", "id,answer\ns1,1.04\n")), (piece,))
+      for args, piece in [(("--N-dot-L", "0.7"), "give the class's steps as columns"),
+                          (("--vertex", "1"), "has no [triangle]"),
+                          (("--light", "2"), "--light 2 with --answers")]],
+    Case("CSV vertex column, no triangle", (*CHECK, "--answers", File(
+        "v.csv", "id,vertex,answer\ns1,0,1.04\n")), ("{0}:2: vertex 0:", "has no [triangle]")),
     Case("answer key duplicate column", ("check", File("k-key.csv", "id,variant,file,file\nv01,1,"
                                                        "a.toml,b.toml\n"),
                                          "--answers", File("c.csv", "id,answer\nv01,1\n")),

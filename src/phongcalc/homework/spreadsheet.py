@@ -3,7 +3,7 @@
 The dialect is sniffed: comma, semicolon or tab between cells (Excel's ``sep=;`` first line
 names it), decimal commas where the delimiter is not a comma ("s1;1,04"), UTF-8 with or
 without a byte-order mark, or Excel's UTF-16 "Unicode text". A header row names what each
-column holds (``answer``, ``r``/``g``/``b``, ``variant`` or any step key); without one a row is
+column holds (``answer``, ``r``/``g``/``b``, ``variant``, ``vertex``, a step key); else a row is
 ``id, answer``. Every row that cannot be read is kept with its line and a one-line reason.
 """
 
@@ -185,7 +185,7 @@ def read_answers(
     delimiter is not a comma ("s1;1,04"). A first row is a header when its cells after the
     first are not numbers (``id,answer``, ``student,r,g,b``, ``id,N_dot_L,answer``); its
     columns name what they hold: ``answer`` (``I``, or ``I_unclamped`` with ``--unclamped``),
-    ``r``/``g``/``b``, ``variant``, or any step key (``N_hat``, ``N_dot_L_light2``, ...). An
+    ``r``/``g``/``b``, ``variant``, ``vertex``, a step key (``N_hat``, ``N_dot_L_light2``). An
     answer may be quoted ("1,1,0"), written "1 1 0", or spread over three cells, with or
     without a header. A repeated id is reported; its last row is graded (``duplicates``).
 
