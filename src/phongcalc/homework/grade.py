@@ -295,7 +295,7 @@ def grade_class(
         lines = {u.line for u in bad}
         rows = [row for row in rows if row.line not in lines]
         errors = sorted(errors + bad, key=lambda u: u.line)
-    hint = f'a column "vertex" of 0, 1 or 2, or {vertex_place}'
+    hint = f'a column "vertex" of 0, 1 or 2, or {vertex_place} for every row'
     if key_file is not None:
         graded, unknown = grade_by_key(key_file, rows, str(answers), vertex, vertices, hint)
         errors = sorted(errors + unknown, key=lambda u: u.line)
