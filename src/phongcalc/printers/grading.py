@@ -37,6 +37,13 @@ def summary_lines(s: dict) -> list[str]:
         n = s["unexplained"]
         out.append(f"{n} wrong answer{'s match' if n != 1 else ' matches'} no catalogued "
                    "mistake.")
+    unchecked = [m["line"] for m in s.get("not_checked", [])]
+    if unchecked:
+        n = len(unchecked)
+        their = "their" if n != 1 else "its"
+        out.append(f"{n} row{'s' if n != 1 else ''} not checked (none of {their} values can be "
+                   f"checked for this answer; each row says why): "
+                   f"line{'s' if n != 1 else ''} {lines_text(unchecked)}.")
     bad = [m["line"] for m in s["malformed"] if m["kind"] == "unreadable"]
     if bad:
         n = len(bad)
@@ -110,11 +117,13 @@ def class_rows(record, width: int | None = None) -> list:
                         f"{m.name} ({len(m.explains)} of {len(m.explains) + len(m.misses)})"
                         for m in partial
                     )
+                elif not e.report.checked:  # neither right nor wrong: say why, in the row
+                    names = f"not checked: {e.report.not_checked}"
                 elif not e.report.ok and not names:
                     names = "none matched"
                 shown = memo[id(e.report)] = (
                     [final.given.text, numbers_text(final.right)],
-                    e.report.ok,
+                    e.report.ok if e.report.checked else None,
                     ["" if first is None else first.given.label, names],
                 )
             cells, ok, rest = shown
@@ -201,14 +210,15 @@ def report_object(report, id: str | None = None) -> dict:
     obj = {} if id is None else {"id": id}
     obj.update(
         {
-            "right": report.ok,
+            "right": report.ok if report.checked else None,  # None: nothing could be checked
+            **({"not_checked": report.not_checked} if not report.checked else {}),
             "answers": [
                 {
                     "key": v.given.key,
                     "light": v.given.light,
                     "given": list(v.given.value),
                     "right_value": None if v.right is None else list(v.right),
-                    "ok": v.ok,
+                    "ok": v.ok if v.right is not None else None,
                     "tolerance": v.given.tolerance,
                     **({"not_checked": v.why_missing} if v.right is None else {}),
                 }
@@ -246,6 +256,8 @@ def batch_json(file: str, graded, errors, summary_: dict) -> str:
         parts.append(f'{sep}{{"id": {quote(g.row.id)}, "line": {g.row.line}, ')
         if g.variant is not None:
             parts.append(f'"variant": {quote(g.variant)}, ')
+        if g.vertex is not None:
+            parts.append(f'"vertex": {g.vertex}, ')
         parts.append(body)
         sep = ",\n    "
     parts.append(f'\n  ],\n  "summary": {json.dumps(summary_, indent=2)}\n}}\n')
@@ -254,7 +266,8 @@ def batch_json(file: str, graded, errors, summary_: dict) -> str:
 
 REPORT_COLUMNS = ["id", "line", "right", "answer", "right_value", "first_wrong_step", "mistakes",
                   "variant", "verdict", "explanation", "first_wrong_answer",
-                  "first_wrong_right_value", "tolerance"]  # the first seven as first written
+                  "first_wrong_right_value", "tolerance", "vertex"]  # the first seven as first
+# written; vertex: a Gouraud triangle's the row's steps were checked at
 
 
 def explanation_text(report) -> str:
@@ -262,6 +275,8 @@ def explanation_text(report) -> str:
     most of the numbers, else the slip."""
     if report.ok:
         return ""
+    if not report.checked:
+        return f"Not checked: {report.not_checked}."
     if report.mistakes:
         return " | ".join(f"{m.name}: {m.explanation}" for m in report.mistakes)
     if report.partial:
@@ -288,22 +303,25 @@ def batch_csv(graded, errors) -> str:
         if tail is None:
             final = g.report.answer
             first = g.report.first_wrong
+            verdict = ("right" if g.report.ok else "wrong" if g.report.checked
+                       else "not checked")
             tail = memo[id(g.report)] = [
-                "yes" if g.report.ok else "no",
+                {"right": "yes", "wrong": "no"}.get(verdict, verdict),
                 final.given.text,
                 numbers_text(final.right),
                 "" if first is None else first.given.key,
                 ";".join(m.name for m in g.report.mistakes),
-                "right" if g.report.ok else "wrong",
+                verdict,
                 explanation_text(g.report),
                 "" if first is None else first.given.text,
                 "" if first is None else numbers_text(first.right),
                 significant(final.given.tolerance, 3),
             ]
-        writer.writerow([g.row.id, g.row.line, *tail[:5], g.variant or "", *tail[5:]])
+        writer.writerow([g.row.id, g.row.line, *tail[:5], g.variant or "", *tail[5:],
+                         "" if g.vertex is None else g.vertex])
     for u in errors:
         kind = "malformed" if u.kind == "unreadable" else u.kind
         verdict = "unreadable" if u.kind in ("unreadable", "header") else u.kind
         writer.writerow([u.id, u.line, kind, "", "", "", u.message, "", verdict, u.message,
-                         "", "", ""])
+                         "", "", "", ""])
     return out.getvalue()
