@@ -887,6 +887,7 @@ def test_a_class_row_of_only_unchecked_gouraud_steps_is_not_checked_nor_blamed(
     errors = result.stderr.splitlines()
     assert [e.split(":")[1:3] for e in errors] == [["2", " s1"], ["3", " s2"]]
     assert all("give the vertex" in e and "--vertex" in e for e in errors)
+    assert "0 of 2 right (2 not checked)." in result.stdout
     assert "2 rows not checked" in result.stdout
     for row in report["results"]:
         assert row["right"] is None and row["first_wrong_step"] is None

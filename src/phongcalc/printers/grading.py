@@ -30,14 +30,15 @@ COUNTS = {
 
 def summary_lines(s: dict) -> list[str]:
     """The summary in words, every row accounted for."""
-    out = [f"{s['right']} of {s['students']} right."]
+    unchecked = [m["line"] for m in s.get("not_checked", [])]
+    out = [f"{s['right']} of {s['students']} right"
+           + (f" ({len(unchecked)} not checked)." if unchecked else ".")]
     if s["mistakes"]:
         out.append("Mistakes: " + ", ".join(f"{n} ×{c}" for n, c in s["mistakes"].items()) + ".")
     if s["unexplained"]:
         n = s["unexplained"]
         out.append(f"{n} wrong answer{'s match' if n != 1 else ' matches'} no catalogued "
                    "mistake.")
-    unchecked = [m["line"] for m in s.get("not_checked", [])]
     if unchecked:
         n = len(unchecked)
         their = "their" if n != 1 else "its"
