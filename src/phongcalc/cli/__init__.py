@@ -47,6 +47,7 @@ def main() -> None:
     Any other error of the system that names a file (a name too long for the file system, a
     folder that cannot be read) is one line naming that file, exit 1.
     """
+    collect_seldom()
     sane_size()
     quiet_floating_point()
     closed_streams()
@@ -93,6 +94,19 @@ def closed_streams() -> None:
         sys.stdout = Closed(refuse=True)
     if sys.stderr is None:
         sys.stderr = Closed(refuse=False)
+
+
+def collect_seldom() -> None:
+    """Python's cycle collector runs a young collection every 700 new objects, and each one
+    walks what survived the last: a derivation of 10,000 lights (2 million objects, none of them
+    in a cycle that outlives a step) spent 0.7 s of 5 s in 1,380 collections. One young
+    collection every 100,000 objects (8 collections, 0.15 s) frees the same cycles, later; the
+    modules imported so far are frozen out of every collection (they live as long as the
+    command). docs/performance.md, "Scale"."""
+    import gc
+
+    gc.freeze()
+    gc.set_threshold(100_000, 10, 10)
 
 
 def quiet_floating_point() -> None:
