@@ -11,8 +11,9 @@ laid out with ``.ljust``/``.rjust``/``.center``. And numbers.py shows a fraction
 from __future__ import annotations
 
 import ast
+import random
 import re
-from decimal import Decimal
+from decimal import Decimal, localcontext
 from fractions import Fraction
 from pathlib import Path
 
@@ -182,6 +183,52 @@ def test_significant_decimals_are_the_exact_value_rounded_once(digits):
         assert numbers.decimal_of_fraction(q, digits) == text
         assert numbers.beside_exact(q, None, digits) == (
             text, numbers.latex_number(text), Fraction(want) == q)
+
+
+def given_fractions(count=6000, seed=11):
+    """Given numbers of every kind fraction_text meets: decimals of up to 30 places, dyadic
+    fractions, float64 values of every size, near 1e-6 and 1e21, repeating decimals."""
+    rng = random.Random(seed)
+    for _ in range(count):
+        kind, sign = rng.randrange(7), rng.choice((1, -1))
+        if kind == 0:
+            yield sign * Fraction(rng.randint(0, 10**18), 10 ** rng.randint(0, 30))
+        elif kind == 1:
+            yield sign * Fraction(rng.random() * 10.0 ** rng.randint(-320, 300))
+        elif kind == 2:
+            yield sign * Fraction(rng.randint(1, 99), 2 ** rng.randint(0, 80) * 5 ** rng.randint(
+                0, 40))
+        elif kind == 3:  # about 1e-6 and 1e21, the ends of a whole decimal
+            edge = rng.choice((Fraction(1e-6), Fraction(10**21)))
+            yield sign * (edge + Fraction(rng.randint(-9, 9), 10 ** rng.randint(6, 30)))
+        elif kind == 4:  # terminating, over 17 digits and over 391
+            yield sign * Fraction(rng.randint(1, 10 ** rng.choice((20, 400))), 2 ** rng.randint(
+                1, 1400))
+        elif kind == 5:
+            yield sign * Fraction(rng.randint(1, 10**12), rng.randint(1, 10**6))
+        else:
+            yield Fraction(sign * rng.randint(0, 10**25))
+
+
+def test_a_given_number_shows_whole_exactly_when_it_says_so():
+    """fraction_text writes a number whole (it reads back as itself, with no exponent) where it
+    terminates within 17 digits and lies in [1e-6, 1e21) (or is an integer below 10^21), and
+    shows_exactly says so; elsewhere a float64 value's shortest decimal or 6 digits."""
+    for q in given_fractions():
+        text, exact = numbers.fraction_text(q), numbers.shows_exactly(q)
+        whole = "e" not in text and Fraction(text) == q
+        if q.denominator > 1:  # an integer's text is whole where it is below 10^21
+            assert exact == whole, (q, text)
+        with localcontext() as ctx:  # q's significant digits, where it terminates
+            ctx.prec = 2000
+            digits = len((Decimal(q.numerator) / q.denominator).normalize().as_tuple().digits)
+        fits = (numbers.terminating(q) and q and Fraction(1e-6) <= abs(q) < 10**21
+                and digits <= 17)
+        assert whole == (fits or (q.denominator == 1 and abs(q) < 10**21)), (q, text)
+        if not whole:  # a float64 value's shortest decimal, or q to 6 significant digits
+            short = 1e-300 < abs(q) < 1e300 and Fraction(float(q)) == q
+            want = repr(float(q)).removesuffix(".0") if short else numbers.significant_text(q, 6)
+            assert text == want, (q, text)
 
 
 def test_a_decimal_beyond_floats_or_beside_a_tie_is_rounded_once():

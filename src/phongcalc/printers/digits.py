@@ -26,6 +26,52 @@ def terminating(q: Fraction) -> bool:
     return d == 1
 
 
+# The floats 1e-6 (the least plain_decimal writes), 1e-300 and 1e300, as integer ratios
+MICRO, TINY, VAST = (x.as_integer_ratio() for x in (1e-6, 1e-300, 1e300))
+
+
+def float64_of(n: int, d: int) -> float | None:
+    """The float64 that is n/d (d > 0, in lowest terms) exactly, where |n/d| lies in
+    (1e-300, 1e300); None elsewhere.
+
+    >>> float64_of(3, 4), float64_of(1, 10), float64_of(1, 2**1070)
+    (0.75, None, None)
+    """
+    m = abs(n)
+    if m * TINY[1] <= TINY[0] * d or m * VAST[1] >= VAST[0] * d:
+        return None
+    x = n / d  # int / int: correctly rounded
+    return x if x.as_integer_ratio() == (n, d) else None
+
+
+def plain_decimal(n: int, d: int) -> tuple[str, int] | None:
+    """(n/d's whole decimal, as ``format(Decimal, "f")`` writes it, its significant digits)
+    where n/d ≠ 0 terminates within 391 digits and lies in [1e-6, 1e21); None elsewhere. Made
+    in integers: n/d = N/10^s, s the least that holds (so N ends in no 0).
+
+    >>> plain_decimal(-3, 8), plain_decimal(123, 10**6), plain_decimal(1, 3)
+    (('-0.375', 3), ('0.000123', 3), None)
+    """
+    m = abs(n)
+    if not n or m * MICRO[1] < MICRO[0] * d or m >= 10**21 * d:
+        return None
+    twos = (d & -d).bit_length() - 1
+    fives, rest = 0, d >> twos
+    while rest % 5 == 0:
+        rest //= 5
+        fives += 1
+    if rest != 1:  # no terminating decimal
+        return None
+    s = max(twos, fives)
+    big = m * (2 ** (s - twos) * 5 ** (s - fives))  # = |n/d|·10^s
+    if big.bit_length() > 1300:  # over 391 digits: shown rounded, as any long decimal
+        return None
+    ds = str(big)
+    whole = ds[:-s] if len(ds) > s else "0"
+    text = whole + "." + "0" * (s - len(ds)) + ds[-s:]
+    return ("-" + text if n < 0 else text), len(ds)
+
+
 def decimal_digits(n: int) -> int:
     """How many decimal digits |n| has (1 for 0), without converting it to a string.
 

@@ -19,7 +19,9 @@ from math import isqrt
 from phongcalc.printers.digits import (  # noqa: F401  # noqa: F401
     certified_text,
     decimal_digits,
+    float64_of,
     narrow_nstr,
+    plain_decimal,
     root_approx,
     shortest_digits,
     surd_certified_text,
@@ -89,23 +91,22 @@ def latex_number(text: str) -> str:
     return text
 
 
-@lru_cache(maxsize=4096)  # a derivation shows the same givens many times (≈60% of derive)
 def fraction_text(q: Fraction, digits: int = 17) -> str:
-    """A given number as a decimal: exact when it has at most ``digits`` significant digits.
+    """A given number as a decimal: exact when it has at most ``digits`` (≤ 391) significant
+    digits and lies in [1e-6, 1e21); else a float64 value's shortest decimal, or 6 digits.
 
     >>> fraction_text(Fraction(3, 5)), fraction_text(Fraction(-10)), fraction_text(Fraction(1, 3))
     ('0.6', '-10', '0.333333')
     """
-    if q.denominator == 1 and abs(q.numerator) < 10**21:
-        return str(q.numerator)
-    if q and terminating(q) and 1e-6 <= abs(q) < 1e21:
-        with localcontext() as ctx:
-            ctx.prec = 400
-            text = format(Decimal(q.numerator) / q.denominator, "f")
-        if len(text.replace("-", "").replace(".", "").lstrip("0")) <= digits:
-            return text
-    if 1e-300 < abs(q) < 1e300 and Fraction(float(q)) == q:  # a float64 value: its shortest
-        return short_repr(float(q))  # decimal that reads back as it
+    n, d = q.numerator, q.denominator
+    if d == 1 and abs(n) < 10**21:
+        return str(n)
+    plain = plain_decimal(n, d)
+    if plain is not None and plain[1] <= digits:
+        return plain[0]
+    x = float64_of(n, d)  # a float64 value: its shortest decimal that reads back as it
+    if x is not None:
+        return short_repr(x)
     return decimal_of_fraction(q, 6)
 
 
@@ -115,18 +116,18 @@ def short_repr(x: float) -> str:
     return text[:-2] if text.endswith(".0") else text
 
 
-@lru_cache(maxsize=4096)
 def shows_exactly(q: Fraction) -> bool:
     """Whether :func:`fraction_text` shows q itself, not a rounded decimal of it.
 
     >>> shows_exactly(Fraction(3, 5)), shows_exactly(Fraction(1, 3)), shows_exactly(Fraction(0.1))
     (True, False, False)
     """
-    if q.denominator == 1:
+    n, d = q.numerator, q.denominator
+    if d == 1:
         # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
-        return abs(q.numerator) < 10**21 or Fraction(Decimal(fraction_text(q))) == q
-    text = fraction_text(q)
-    return terminating(q) and text == fraction_text(q, digits=10**6) and "e" not in text
+        return abs(n) < 10**21 or Fraction(Decimal(fraction_text(q))) == q
+    plain = plain_decimal(n, d)  # a terminating decimal of 17 digits at most, written whole
+    return plain is not None and plain[1] <= 17
 
 
 def exact_decimal(q: Fraction, digits: int) -> str | None:
