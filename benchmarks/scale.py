@@ -8,7 +8,8 @@ counts the waits for a core):
 
 - lights: ``phongcalc solve FILE -p float64`` and ``-p exact`` (the text derivation, printed to
   a file) for a point lit by 1, 10, 100, 1,000 and 10,000 directional lights (seeded: one-decimal
-  directions in front of the surface, so the exact form stays in Q(√r₁, √r₂, …));
+  directions in front of the surface, so the exact form stays in Q(√r₁, √r₂, …)), and float64
+  again with six-decimal directions, none alike (nothing a repeated number saves);
 - variants: ``phongcalc generate q08-point-p --count N`` for 10, 100 and 1,000 variants;
 - faces: ``phongcalc render s03-sphere-darkest --mesh FILE.obj --size 256`` for a generated
   sphere of 10k, 100k and 1M triangles;
@@ -42,9 +43,11 @@ HERE = Path(__file__).resolve().parent
 PHONGCALC = shutil.which("phongcalc", path=str(Path(sys.executable).parent)) or "phongcalc"
 
 
-def lights_problem(count: int, seed: int = 0) -> str:
+def lights_problem(count: int, seed: int = 0, distinct: bool = False) -> str:
     """A point problem (TOML) lit by ``count`` directional lights, seeded: directions with one
-    decimal, every light in front of the surface (N = ⟨0, 0, 1⟩), intensities 0.001 to 0.009."""
+    decimal, every light in front of the surface (N = ⟨0, 0, 1⟩), intensities 0.001 to 0.009.
+    One-decimal directions repeat (there are 3,610 of them): ``distinct`` draws directions and
+    intensities of six decimals instead (no two directions alike at 10,000 lights)."""
     rng = random.Random(seed)
     lines = [
         "[problem]", f'title = "One point, {count} lights"', "",
@@ -53,6 +56,12 @@ def lights_problem(count: int, seed: int = 0) -> str:
         "[geometry]", "N = [0, 0, 1]", "V = [0.3, -0.2, 1]", "",
     ]
     for _ in range(count):
+        if distinct:
+            x, y, z = (rng.randint(-10**6, 10**6), rng.randint(-10**6, 10**6),
+                       rng.randint(50_000, 10**6))
+            lines += ["[[lights]]", f"I_L = {rng.randint(500, 9000) / 10**6}",
+                      f"L = [{x / 10**6}, {y / 10**6}, {z / 10**6}]", ""]
+            continue
         x, y, z = rng.randint(-9, 9), rng.randint(-9, 9), rng.randint(1, 10)
         lines += ["[[lights]]", f"I_L = 0.00{rng.randint(1, 9)}",
                   f"L = [{x / 10}, {y / 10}, {z / 10}]", ""]
@@ -117,14 +126,15 @@ def table(title: str, unit: str, rows: list[tuple[int, float, float]], micro=Fal
 
 def bench_lights(work: Path, quick: bool) -> None:
     sizes = [1, 10, 100, 1000] if quick else [1, 10, 100, 1000, 10000]
-    for precision in ("float64", "exact"):
+    for precision, distinct in (("float64", False), ("float64", True), ("exact", False)):
         rows = []
         for n in sizes:
             path = work / f"lights-{n}.toml"
-            path.write_text(lights_problem(n, seed=n), encoding="utf-8")
+            path.write_text(lights_problem(n, seed=n, distinct=distinct), encoding="utf-8")
             wall, cpu = run(["solve", path.name, "-p", precision], work)
             rows.append((n, wall, cpu))
-        table(f"phongcalc solve FILE -p {precision} (text, to a file)", "lights", rows)
+        kind = ", every light's numbers distinct" if distinct else ""
+        table(f"phongcalc solve FILE -p {precision} (text, to a file{kind})", "lights", rows)
 
 
 def bench_variants(work: Path, quick: bool) -> None:
