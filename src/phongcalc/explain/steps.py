@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import NamedTuple
 
 from phongcalc.explain.lights import light_steps
 from phongcalc.explain.transform import aside_steps, transform_steps
@@ -29,12 +30,13 @@ from phongcalc.printers.base import Printable
 from phongcalc.printers.numbers import triple_text
 
 
-@dataclass(frozen=True)
-class Step:
+class Step(NamedTuple):
     """One step: what it does in words, the numbers put in (by name), and its value.
 
     Its formula is the printers' (:mod:`phongcalc.printers.formulas`, keyed by :attr:`key`;
     :attr:`form` names a variant: the specular cosine of Blinn-Phong, a spotlight's case).
+    Immutable, as :class:`~phongcalc.explain.values.Value`: a changed copy is
+    ``step._replace(notes=…)``.
     """
 
     key: str  # the JSON name of the value: "N_hat", "N_dot_L", "I", ...

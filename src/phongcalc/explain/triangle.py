@@ -83,7 +83,7 @@ def with_steps(d: Derivation, before: list, notes: dict | None = None) -> Deriva
     steps = list(d.steps)
     for k, step in enumerate(steps):
         if notes and step.key in notes and step.value is not None:
-            steps[k] = replace(step, notes=step.notes + (notes.pop(step.key),))
+            steps[k] = step._replace(notes=step.notes + (notes.pop(step.key),))
     return replace(d, steps=tuple(before) + tuple(steps))
 
 
@@ -269,11 +269,11 @@ def gouraud_steps(d: Derivation, vertices, vertex: int | None = None) -> Derivat
     unclamped answer is looked up by), after vertex ``vertex``'s own steps where one is
     named (its colour as ``vertex_I``; its clamp left out: Gouraud interpolates before it)."""
     total = next(s for s in d.steps if s.key == "gouraud")
-    steps = d.steps + (replace(total, key="I_unclamped"),)
+    steps = d.steps + (total._replace(key="I_unclamped"),)
     if vertex is None:
         return replace(d, steps=steps)
     own = tuple(
-        replace(s, key="vertex_I", title=f"The colour at vertex {vertex}, unclamped")
+        s._replace(key="vertex_I", title=f"The colour at vertex {vertex}, unclamped")
         if s.key == "I_unclamped" else s
         for s in vertices[vertex].steps if s.key != "I"
     )

@@ -11,9 +11,9 @@ decimals (:func:`shown_error`) and the colour check of approximate precisions
 from __future__ import annotations
 
 from contextlib import nullcontext
-from dataclasses import dataclass, replace
 from fractions import Fraction
 from math import isqrt
+from typing import NamedTuple
 
 from phongcalc.explain.errors import (
     error_digits,
@@ -54,9 +54,12 @@ from phongcalc.printers.numbers import (
 np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
 
 
-@dataclass(frozen=True)
-class Value:
-    """A step's value: float64 for programs, its text in its precision, and its exact form."""
+class Value(NamedTuple):
+    """A step's value: float64 for programs, its text in its precision, and its exact form.
+
+    Immutable (a named tuple: a float64 derivation of 10,000 lights makes 70,000 of them, and
+    a frozen dataclass's field-by-field ``__init__`` cost a fifth of its time); a changed copy
+    is ``value._replace(text=…)``."""
 
     decimal: float | tuple[float, ...]
     text: str
@@ -77,9 +80,9 @@ class Value:
     exact_digits: int | None = None
 
 
-@dataclass(frozen=True)
-class Arg:
-    """A number a step puts in: its name (a JSON key), its symbol as shown, and its value."""
+class Arg(NamedTuple):
+    """A number a step puts in: its name (a JSON key), its symbol as shown, and its value
+    (immutable, as :class:`Value`)."""
 
     name: str
     symbol: str
@@ -200,7 +203,7 @@ class Formatter:
         gap_text = self.value(gap, "scalar").text
         text = f"1 − {gap_text}"
         error = None if ref is None else shown_error([text], [ref], self.ref_digits)
-        return replace(value, text=text, latex=latex_number(text), error=error)
+        return value._replace(text=text, latex=latex_number(text), error=error)
 
     def given(self, q, kind: str) -> Value:
         """A number of the problem itself (a fraction, or a triple of them), as given: made

@@ -130,10 +130,8 @@ def handout_digits(answer) -> int | None:
 def in_digits(step, digits: int):
     """(the step with its value and inputs to ``digits`` digits, whether an input rounds):
     the printers then write ``≈`` before the inputs, not ``= ≈`` before each rounded one."""
-    from dataclasses import replace
-
-    args = [replace(a, value=to_digits(a.value, digits)) for a in step.args]
+    args = [a._replace(value=to_digits(a.value, digits)) for a in step.args]
     rounded = any(a.value.rounded for a in args)
-    args = [replace(a, value=replace(a.value, rounded=False)) for a in args]
+    args = [a._replace(value=a.value._replace(rounded=False)) for a in args]
     value = None if step.value is None else to_digits(step.value, digits)
-    return replace(step, value=value, args=tuple(args)), rounded
+    return step._replace(value=value, args=tuple(args)), rounded

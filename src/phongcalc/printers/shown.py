@@ -81,13 +81,11 @@ def to_digits(value, digits: int = DIGITS):
     """The value shown as its decimal to ``digits`` significant digits, marked rounded where
     that rounds it (a handout's float64 pixel: 0.7264, not 0.7263681592039801); a value with a
     component beyond float64's range stays as it is."""
-    from dataclasses import replace
-
     xs = value_decimals(value)
     if any(x is None for x in xs):
         return value
-    return replace(
-        value, text=decimal_text(value, digits), latex=decimal_latex(value, digits), exact=None,
+    return value._replace(
+        text=decimal_text(value, digits), latex=decimal_latex(value, digits), exact=None,
         exact_latex=None, beside=None, beside_latex=None, rounded=rounds(xs, digits),
     )
 
