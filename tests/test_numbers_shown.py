@@ -378,6 +378,55 @@ def test_an_error_settled_at_60_digits_is_the_rules_at_many():
     assert settled > 600  # most cases settle at 60 digits: the comparison is not empty
 
 
+@pytest.mark.parametrize("family", ["zero reference", "exact text", "subnormal", "tie"])
+def test_a_settled_error_at_the_edges_is_the_rules(family):
+    """settled_error at the edges of its rule, held to resolved_error wherever it answers:
+    a reference 0 of any exponent (0E+65: no resolution, the other components decide), texts
+    that are their references exactly (the rule's 0), float64's subnormal texts, and a distance
+    a 2-digit edge exactly (a tie, left to the rule) or a hair from one."""
+    from decimal import Context
+
+    from phongcalc.explain.errors import error_digits, resolved_error, settled_error
+    from phongcalc.printers.numbers import float64_text
+
+    rng = random.Random(family)
+    answered = 0
+    for _ in range(300):
+        digits = rng.choice([30, 66, 142])
+        ctx = Context(prec=digits, Emin=-(10**6), Emax=10**6)
+        xs = [rng.uniform(-1.5, 1.5) for _ in range(1 if family == "tie" else rng.choice([1, 3]))]
+        if family == "subnormal":
+            xs = [rng.randint(1, 2**20) * 5e-324 * rng.choice([1, -1]) for _ in xs]
+        texts = [float64_text(x) for x in xs]
+        # each a float64's rounding from its value (a distance of 10⁻¹⁷ of it or so)
+        refs = [ctx.add(Decimal(x), ctx.divide(Decimal(x).scaleb(-17) * rng.randint(1, 99), 7))
+                for x in xs]
+        if family == "zero reference":
+            k = rng.randrange(len(xs))
+            texts[k] = rng.choice(["0", texts[k]])
+            refs[k] = Decimal(0).scaleb(rng.randint(-70, 70))
+        elif family == "exact text":
+            refs = [Decimal(t).quantize(Decimal(1).scaleb(Decimal(t).adjusted() - 40),
+                                        context=Context(prec=100))  # 0s after the digits
+                    for t in texts]
+        elif family == "tie":
+            t = Decimal(texts[0])
+            step = Decimal(rng.randint(10, 99)).scaleb(t.adjusted() - rng.randint(15, 19))
+            nudge = Decimal(rng.choice([0, 1, -1])).scaleb(step.adjusted() - 7)  # 10⁻⁷ of it
+            refs[0] = Context(prec=digits + 40).add(t, step + nudge)
+        dps, digits_ = error_digits(digits)[::-1]
+        quick = settled_error(texts, refs, dps, digits_)
+        if quick is not None:
+            answered += 1
+            assert quick == resolved_error(texts, refs, dps, digits_), (texts, refs, digits)
+        if family == "exact text":
+            assert quick == 0.0, (texts, refs)
+        if family == "tie" and not nudge:
+            assert quick is None, (texts, refs)  # an edge exactly: the rule's to decide
+    # each family's cases settle at 60 digits, but for a tie's: the comparison is not empty
+    assert answered > (40 if family == "tie" else 100)
+
+
 @pytest.mark.parametrize("name", ["big60", "bo20"])
 @pytest.mark.parametrize("precision", ["float64", "mp:50"])
 def test_stated_errors_are_the_true_errors(name, precision):

@@ -20,6 +20,8 @@ from phongcalc.model.arith.exact import certified
 # The context :func:`settled_error` takes a distance to 60 digits in ...
 WIDE = Context(prec=60, Emin=-(10**9), Emax=10**9)
 LEAST = -(10**8)  # ... a distance above 10^LEAST, references of binary exponents within ±10⁸
+subtract = WIDE.subtract  # (bound once: a third of the cost of WIDE.subtract at each call)
+ZERO = Decimal(0)
 
 
 def reference_mpf(ctx, x):
@@ -187,12 +189,17 @@ def settled_error(texts: list[str], refs, dps: int, digits: int) -> float | None
     2-digit ceiling so far from a rounding edge (10⁻⁹ of the last digit), that
     :func:`resolved_error`'s distance (less that resolution, each step rounded to ``dps``
     digits) has the same ceiling, that ceiling is the answer: the same digits at a fifth of
-    the cost. d = 0, d near the resolution and d near an edge are left to the rule.
+    the cost. A reference 0 has no resolution (it is exact, whatever its exponent: 0E+65),
+    and texts that are their Decimal references exactly are the rule's 0 (no distance);
+    other d = 0 (an mpmath reference's 60 digits), d near the resolution and d near an edge
+    are left to the rule.
     """
-    places = max(0, digits - 10)
+    places = digits - 10 if digits > 10 else 0
     if dps - places < 25:  # a rounding at dps digits could reach the resolution
         return None
-    worst = top = None
+    worst = ZERO
+    top = None  # the exponent of the largest reference other than 0
+    plain = True  # every reference a Decimal (as it is)
     settled = places  # the digits below the largest reference that the distance is right to
     try:  # a text or a reference past decimal's exponents (an mp:30 underflow): the rule's
         for text, r in zip(texts, refs, strict=True):
@@ -200,20 +207,27 @@ def settled_error(texts: list[str], refs, dps: int, digits: int) -> float | None
                 r = decimal_of_mpf(getattr(r, "_mpf_", None))
                 if r is None:  # a Fraction, a float, a sympy value: the rule's
                     return None
-                settled = min(settled, 55)
-            d = WIDE.subtract(Decimal(text), r).copy_abs()  # k − δ: no Decimal (the rule's)
+                plain = False
+                if settled > 55:
+                    settled = 55
+            d = subtract(Decimal(text), r).copy_abs()  # k − δ: no Decimal (the rule's)
             if not d.is_finite():
                 return None
-            if worst is None or d > worst:
+            if d > worst:
                 worst = d
-            a = r.adjusted()
-            if top is None or a > top:
-                top = a
+            if r:
+                a = r.adjusted()
+                if top is None or a > top:
+                    top = a
+        if not worst:  # each text its Decimal reference exactly (compared, not subtracted)
+            same = plain and all(map(Decimal.__eq__, map(Decimal, texts), refs))
+            return 0.0 if same else None
     except ArithmeticError:
         return None
-    if not worst or worst.adjusted() < max(top + 20 - settled, LEAST):  # what d is right to
+    e = worst.adjusted()
+    if (top is not None and e < top + 20 - settled) or e < LEAST:  # what d is right to
         return None  # moves it by 10⁻¹⁹ of itself at most here (no subnormal d)
-    e = worst.adjusted() - 1
+    e -= 1
     # d / 10^e in [10, 100), to 12 decimals (int() truncates): its ceiling, unless an edge
     # lies within 10⁻⁹ of it
     m, below = divmod(int(worst.scaleb(12 - e, WIDE)), 10**12)

@@ -99,6 +99,8 @@ class Formatter:
         self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
         # The float64 point path (Python floats): its values take float64_value.
         self.float64_point = hasattr(self.ar, "texts")
+        if self.float64_point:  # each value made at once, without value()'s dispatch
+            self.value = self.float64_value
         self.digits, self.dps = error_digits(self.ref_digits)  # shown_error's, made once
         # A derivation shows the same givens (k_d, k_s, n, a light's I_L) at every light:
         # each made once, by identity (the object kept, so its id is not reused) ...
@@ -108,29 +110,33 @@ class Formatter:
         self.parts: dict[tuple[int, int], tuple] = {}
         self.roots: dict[tuple[int, int], Value] = {}
 
-    def float64_value(self, x, kind: str, ref) -> Value:
+    def float64_value(self, x, kind: str, ref=None) -> Value:
         """:meth:`value` on the float64 point path: Python floats, shown as their shortest
         decimals, each error against a reference (decimal, as a rule) by :func:`shown_error`."""
         if kind == "scalar":
             dec = float(x)
-            texts = [float64_text(dec)]
-            refs = None if ref is None else [ref]
+            text = float64_text(dec)
+            texts = (text,)
+            latex = latex_number(text)
+            refs = (ref,)
         else:
-            dec = tuple(float(c) for c in x)
-            texts = [float64_text(c) for c in dec]
-            refs = None if ref is None else list(ref)
-        if refs is None:
+            dec = tuple(map(float, x))
+            texts = tuple(map(float64_text, dec))
+            text = join(texts, kind)
+            latex = join(tuple(map(latex_number, texts)), kind, True)
+            refs = ref
+        if ref is None:
             error = None
         else:
             error = settled_error(texts, refs, self.dps, self.digits)
             if error is None:
                 error = resolved_error(texts, refs, self.dps, self.digits)
-        return Value(dec, join(texts, kind), join([latex_number(t) for t in texts], kind, True),
-                     None, None, error, kind)
+        return Value(dec, text, latex, None, None, error, kind)
 
     def value(self, x, kind: str, ref=None) -> Value:
-        if self.float64_point:
-            return self.float64_value(x, kind, ref)
+        """A native value of the arithmetic (a scalar, or a vector or colour of them) as a
+        :class:`Value`, its error against ``ref`` where given (the float64 point path's
+        values are :meth:`float64_value`'s)."""
         decimal = plain_floats(self.ar, x)
         error = None  # |value − reference|, for approximate precisions with a reference
         rounded = False
