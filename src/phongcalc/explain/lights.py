@@ -52,6 +52,10 @@ class LightContext:
         self.b.skip(key, title + self.tag, why, light=self.i)
 
 
+# The symbol of max(0, ·)^n of each cosine (a string made once, not at each light)
+SPEC_FACTOR_SYMBOLS = {sym: f"max(0, {sym})^n" for sym in ("R̂·V̂", "N̂·Ĥ")}
+
+
 def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None):
     """The steps of one light, in the lecture's order; a light the plan drops is one step."""
     c = LightContext(b, shading, rec, ref)
@@ -68,19 +72,20 @@ def light_steps(b, shading: Shading, rec: LightShading, ref: LightShading | None
                     f"k_s = {triple_text(p.k_s)})")
         b.skip("light", f"Light {c.i + 1}", why, light=c.i)
         return
-    L_hat = direction_steps(c)
-    N_dot_L = incidence_step(c, L_hat)
-    factors: list[Arg] = []  # f_att, f_spot: they scale the diffuse and the specular term
+    # L̂ and N̂·L̂ are put into several steps: each Arg made once
+    L_hat = Arg("L_hat", "L̂", direction_steps(c))
+    N_dot_L = Arg("N_dot_L", "N̂·L̂", incidence_step(c, L_hat))
+    factors: tuple[Arg, ...] = ()  # f_att, f_spot: they scale the diffuse and the specular term
     if lp.attenuation:
-        factors.append(attenuation_step(c))
+        factors += (attenuation_step(c),)
     if lp.spotlight:
-        factors.append(spotlight_steps(c, L_hat))
-    I_L = Arg("I_L", "I_L", b.fmt.given(c.light.I_L, "colour"))
+        factors += (spotlight_steps(c, L_hat),)
+    I_L = b.given_arg("I_L", "I_L", c.light.I_L, "colour")
     diffuse_step(c, I_L, N_dot_L, factors)
     if not lp.specular:
         why = lp.specular_reason
         if lp.gated:  # the number that closes the gate
-            why = (f"N̂·L̂ {relation(N_dot_L)} ≤ 0: light {c.i + 1} is behind the surface, "
+            why = (f"N̂·L̂ {relation(N_dot_L.value)} ≤ 0: light {c.i + 1} is behind the surface, "
                    "and the specular gate is on")
         if lp.gated and lp.gate_changes:
             why += (
@@ -136,7 +141,7 @@ def direction_steps(c: LightContext, L_hat=None) -> Value:
                  (Arg("L", "L", L_given), Arg("norm_L", "‖L‖", fmt.norm(L))))
 
 
-def incidence_step(c: LightContext, L_hat: Value) -> Value:
+def incidence_step(c: LightContext, L_hat: Arg) -> Value:
     """N̂·L̂, the cosine of the angle of incidence (before max(0, ·))."""
     facts = c.rec.plan.facts
     value = c.b.fmt.value(c.rec.N_dot_L_raw, "scalar", c.ref_of("N_dot_L_raw"))
@@ -147,7 +152,7 @@ def incidence_step(c: LightContext, L_hat: Value) -> Value:
         notes.append(f"N̂·L̂ {relation(value)} ≤ 0, so max(0, N̂·L̂) = 0: the light {where}, "
                      "so it gives no diffuse light.")
     return c.add("N_dot_L", "Cosine of the angle of incidence", value, "scalar",
-                 (Arg("N_hat", "N̂", c.b.value("N_hat")), Arg("L_hat", "L̂", L_hat)), notes)
+                 (c.b.shared_arg("N_hat", "N̂"), L_hat), notes)
 
 
 def attenuation_step(c: LightContext) -> Arg:
@@ -179,7 +184,7 @@ def outside_cone_steps(c: LightContext) -> str:
     mine = spot_of(c.shading)
     ref = spot_of(c.b.reference) if c.b.reference is not None else (None, None, None)
     fmt = c.b.fmt
-    L_hat = direction_steps(c, fmt.value(mine[0], "vector", ref[0]))
+    L_hat = Arg("L_hat", "L̂", direction_steps(c, fmt.value(mine[0], "vector", ref[0])))
     spot_cos = fmt.value(mine[1], "scalar", ref[1])
     spotlight_steps(c, L_hat, spot_cos, fmt.value(mine[2], "scalar", ref[2]))
     shown = {a.name: a.value for a in c.b.steps[-1].args}  # the spot step's own numbers
@@ -191,13 +196,13 @@ def cone_comparison(spot_cos: Value, cutoff, cos_cut: Value, op: str) -> str:
     return f"−L̂·D̂ {relation(spot_cos)} {op} cos {fraction_text(cutoff)}° {relation(cos_cut)}"
 
 
-def spotlight_steps(c: LightContext, L_hat: Value, spot_cos=None, f_spot=None) -> Arg:
+def spotlight_steps(c: LightContext, L_hat: Arg, spot_cos=None, f_spot=None) -> Arg:
     """−L̂·D̂, then f_spot = max(0, −L̂·D̂)^e inside the cone (0 outside, 1 for 180°)."""
     fmt, light = c.b.fmt, c.light
     D = light.spot_direction
     spot_cos = c.add("spot_cos", "Angle from the spotlight's axis",
                      c.rec.spot_cos if spot_cos is None else spot_cos, "scalar",
-                     (Arg("L_hat", "L̂", L_hat), Arg("D", "D", fmt.given(D, "vector")),
+                     (L_hat, Arg("D", "D", fmt.given(D, "vector")),
                       Arg("norm_D", "‖D‖", fmt.norm(D))))
     cutoff = light.spot_cutoff
     cos_cut = fmt.value(c.shading.arith.cos_degrees(cutoff), "scalar")
@@ -223,18 +228,17 @@ def spotlight_steps(c: LightContext, L_hat: Value, spot_cos=None, f_spot=None) -
     return Arg("f_spot", "f_spot", f_spot)
 
 
-def diffuse_step(c: LightContext, I_L: Arg, N_dot_L: Value, factors: list[Arg]) -> None:
+def diffuse_step(c: LightContext, I_L: Arg, N_dot_L: Arg, factors: tuple[Arg, ...]) -> None:
     """I_L·k_d·max(0, N̂·L̂), times f_att and f_spot where the light has them."""
     lp = c.rec.plan
     if not lp.diffuse:
         c.skip("diffuse", "Diffuse term", lp.diffuse_reason)
         return
-    k_d = Arg("k_d", "k_d", c.b.fmt.given(c.shading.problem.k_d, "colour"))
-    c.add("diffuse", "Diffuse term", c.rec.diffuse, "colour",
-          (I_L, k_d, Arg("N_dot_L", "N̂·L̂", N_dot_L), *factors))
+    k_d = c.b.given_arg("k_d", "k_d", c.shading.problem.k_d, "colour")
+    c.add("diffuse", "Diffuse term", c.rec.diffuse, "colour", (I_L, k_d, N_dot_L, *factors))
 
 
-def specular_steps(c, I_L: Arg, L_hat: Value, N_dot_L: Value, factors: list[Arg]) -> None:
+def specular_steps(c, I_L: Arg, L_hat: Arg, N_dot_L: Arg, factors: tuple[Arg, ...]) -> None:
     """R̂ (or Ĥ), the cosine R̂·V̂ (or N̂·Ĥ), its power and the specular term."""
     p, fmt, rec = c.shading.problem, c.b.fmt, c.rec
     facts = rec.plan.facts
@@ -269,25 +273,25 @@ def specular_steps(c, I_L: Arg, L_hat: Value, N_dot_L: Value, factors: list[Arg]
             "gate_specular = false: the bare lecture formula gives a highlight even though "
             "the light is behind the surface."
         )
+    form = (key,)
     factor = c.add("spec_factor", "Raise to the shininess n", rec.spec_factor, "scalar",
-                   (Arg(key, sym, spec_cos), Arg("n", "n", fmt.given(p.n, "scalar"))), notes,
-                   form=(key,))
+                   (Arg(key, sym, spec_cos), c.b.given_arg("n", "n", p.n, "scalar")), notes,
+                   form=form)
     # The specular term: I_L·k_s·max(0, R̂·V̂)^n
     c.add("specular", "Specular term", rec.specular, "colour",
-          (I_L, Arg("k_s", "k_s", fmt.given(p.k_s, "colour")),
-           Arg("spec_factor", f"max(0, {sym})^n", factor), *factors), form=(key,))
+          (I_L, c.b.given_arg("k_s", "k_s", p.k_s, "colour"),
+           Arg("spec_factor", SPEC_FACTOR_SYMBOLS[sym], factor), *factors), form=form)
 
 
-def mirror_step(c: LightContext, L_hat: Value, N_dot_L: Value):
+def mirror_step(c: LightContext, L_hat: Arg, N_dot_L: Arg):
     """Reflect L̂ about N̂: R̂ = 2N̂(N̂·L̂) − L̂; the cosine to take is then R̂·V̂."""
-    N_hat = c.b.value("N_hat")
+    b = c.b
     R_hat = c.add("R_hat", "Reflect L̂ about N̂", c.rec.R_hat, "vector",
-                  (Arg("N_hat", "N̂", N_hat), Arg("N_dot_L", "N̂·L̂", N_dot_L),
-                   Arg("L_hat", "L̂", L_hat)))
-    return "R_dot_V", "R̂·V̂", (Arg("R_hat", "R̂", R_hat), Arg("V_hat", "V̂", c.b.value("V_hat")))
+                  (b.shared_arg("N_hat", "N̂"), N_dot_L, L_hat))
+    return "R_dot_V", "R̂·V̂", (Arg("R_hat", "R̂", R_hat), b.shared_arg("V_hat", "V̂"))
 
 
-def half_vector_step(c: LightContext, L_hat: Value):
+def half_vector_step(c: LightContext, L_hat: Arg):
     """Blinn-Phong's half vector Ĥ = (L̂ + V̂) / ‖L̂ + V̂‖; the cosine to take is then N̂·Ĥ."""
     facts = c.rec.plan.facts
     notes = []
@@ -296,5 +300,5 @@ def half_vector_step(c: LightContext, L_hat: Value):
             "L̂ = −V̂, so L̂ + V̂ = 0 and Ĥ is undefined; phongcalc takes N̂·Ĥ = 0 (no highlight)."
         )
     H_hat = c.add("H_hat", "Half vector between L̂ and V̂", c.rec.H_hat, "vector",
-                  (Arg("L_hat", "L̂", L_hat), Arg("V_hat", "V̂", c.b.value("V_hat"))), notes)
-    return "N_dot_H", "N̂·Ĥ", (Arg("N_hat", "N̂", c.b.value("N_hat")), Arg("H_hat", "Ĥ", H_hat))
+                  (L_hat, c.b.shared_arg("V_hat", "V̂")), notes)
+    return "N_dot_H", "N̂·Ĥ", (c.b.shared_arg("N_hat", "N̂"), Arg("H_hat", "Ĥ", H_hat))

@@ -134,6 +134,7 @@ class Builder:
         self.fmt = Formatter(shading, reference)
         self.steps: list[Step] = []
         self.latest: dict = {}  # (key, light) → the value of its latest step: value() in O(1)
+        self.args: dict = {}  # (name, symbol, id(value)) → its Arg: arg()
 
     def add(self, key, title, x, kind, ref_x=None, args=(), notes=(), light=None,
             form=()) -> Value:
@@ -145,6 +146,25 @@ class Builder:
         if value is not None:
             self.latest[key, light] = value
         return value
+
+    def arg(self, name: str, symbol: str, value: Value) -> Arg:
+        """``Arg(name, symbol, value)``, made once for a value that many steps put in (the
+        Arg kept holds the value, so its id is not reused)."""
+        key = (name, symbol, id(value))
+        arg = self.args.get(key)
+        if arg is None:
+            arg = self.args[key] = Arg(name, symbol, value)
+        return arg
+
+    def given_arg(self, name: str, symbol: str, q, kind: str) -> Arg:
+        """The Arg of a number of the problem (k_d, n, a light's I_L): :meth:`arg` of
+        :meth:`~phongcalc.explain.values.Formatter.given`."""
+        return self.arg(name, symbol, self.fmt.given(q, kind))
+
+    def shared_arg(self, key: str, symbol: str) -> Arg:
+        """The Arg of the latest value of step ``key`` of no light (N̂, V̂: put into each
+        light's steps): :meth:`arg` of :meth:`value`."""
+        return self.arg(key, symbol, self.value(key))
 
     def skip(self, key, title, why, light=None):
         self.steps.append(Step(key, title, light=light, skipped=why))
