@@ -8,36 +8,24 @@ Each function adds the steps of one part of the lecture's formula for one light 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
-
 from phongcalc.explain.values import Arg, Value
 from phongcalc.model.engine import LightShading, Shading, spot
 from phongcalc.printers.numbers import fraction_text, g4, triple_text
 from phongcalc.printers.shown import relation
 
 
-@dataclass
 class LightContext:
-    """What the steps of one light share: the builder, the light and its records."""
+    """What the steps of one light share: the builder, the light and its records, and the tag
+    after each title (`` (light 2)`` where there is more than one light)."""
 
-    b: object  # the Builder
-    shading: Shading
-    rec: LightShading
-    ref: LightShading | None
+    __slots__ = ("b", "shading", "rec", "ref", "i", "light", "tag")
 
-    @property
-    def i(self) -> int:
-        return self.rec.index
-
-    @cached_property
-    def light(self):
-        return self.shading.problem.lights[self.i]
-
-    @cached_property
-    def tag(self) -> str:
-        """`` (light 2)`` after each title where there is more than one light."""
-        return f" (light {self.i + 1})" if len(self.shading.problem.lights) > 1 else ""
+    def __init__(self, b, shading: Shading, rec: LightShading, ref: LightShading | None):
+        self.b, self.shading, self.rec, self.ref = b, shading, rec, ref
+        self.i = rec.index
+        lights = shading.problem.lights
+        self.light = lights[self.i]
+        self.tag = f" (light {self.i + 1})" if len(lights) > 1 else ""
 
     def ref_of(self, name: str):
         return self.ref and getattr(self.ref, name, None)
@@ -45,8 +33,8 @@ class LightContext:
     def add(self, key, title, x, kind, args=(), notes=(), ref=None, form=()) -> Value:
         """A step of this light, titled with its tag, its error against ``ref`` (a name of
         the reference's LightShading, ``key``'s own by default)."""
-        return self.b.add(key, title + self.tag, x, kind, self.ref_of(ref or key), args,
-                          notes=notes, light=self.i, form=form)
+        ref_x = None if self.ref is None else getattr(self.ref, ref or key, None)
+        return self.b.add(key, title + self.tag, x, kind, ref_x, args, notes, self.i, form)
 
     def skip(self, key, title, why):
         self.b.skip(key, title + self.tag, why, light=self.i)

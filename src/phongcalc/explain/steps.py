@@ -140,9 +140,8 @@ class Builder:
             form=()) -> Value:
         """A computed step: its value from ``x`` (or a Value), its inputs ``args`` by name."""
         value = x if isinstance(x, Value) else self.fmt.value(x, kind, ref_x)
-        self.steps.append(
-            Step(key, title, value, tuple(notes), light, args=tuple(args), form=tuple(form))
-        )
+        self.steps.append(Step(key, title, value, tuple(notes), light, None, tuple(args),
+                               tuple(form)))
         if value is not None:
             self.latest[key, light] = value
         return value

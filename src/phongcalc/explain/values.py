@@ -123,7 +123,9 @@ class Formatter:
             dec = tuple(map(float, x))
             texts = tuple(map(float64_text, dec))
             text = join(texts, kind)
-            latex = join(tuple(map(latex_number, texts)), kind, True)
+            # LaTeX writes a float64 text as it is but for an exponent (no text has a space)
+            latex = join(texts if "e" not in text else tuple(map(latex_number, texts)), kind,
+                         True)
             refs = ref
         if ref is None:
             error = None
@@ -217,8 +219,14 @@ class Formatter:
         seen = self.givens.get(id(q))
         if seen is not None and seen[0] is q and seen[1] == kind:
             return seen[2]
-        key = (kind, q.numerator, q.denominator) if kind == "scalar" else (
-            kind, *(n for p in q for n in (p.numerator, p.denominator)))
+        if kind == "scalar":
+            key = (kind, q.numerator, q.denominator)
+        elif len(q) == 3:  # a vector or a colour, as a rule: its integers without a generator
+            a, b, c = q
+            key = (kind, a.numerator, a.denominator, b.numerator, b.denominator, c.numerator,
+                   c.denominator)
+        else:
+            key = (kind, *(n for p in q for n in (p.numerator, p.denominator)))
         value = self.given_values.get(key)
         if value is None:
             value = self.given_values[key] = self.given_value(q, kind)
