@@ -173,9 +173,7 @@ class Formatter:
                 beside = beside_join([exact_beside(p, fast) for p in parts], kind)
         else:
             exact = exact_latex = code = None
-            if hasattr(self.ar, "texts"):  # the float64 point path formats its own floats
-                texts = self.ar.texts(x)
-            elif self.dtype is not None:
+            if self.dtype is not None:
                 texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
             else:  # mpmath: MP_SHOWN_DIGITS at most; ≈ where the text is not the value itself
                 shown_digits = min(self.ar.digits, MP_SHOWN_DIGITS)
@@ -336,7 +334,10 @@ def squared_norm(v) -> Fraction:
     >>> squared_norm((Fraction(3, 10), Fraction(-2, 5), 1))
     Fraction(5, 4)
     """
-    (a, b), (c, d), (e, f) = ((x.numerator, x.denominator) for x in v)
+    x, y, z = v
+    a, b = x.numerator, x.denominator
+    c, d = y.numerator, y.denominator
+    e, f = z.numerator, z.denominator
     bb, dd, ff = b * b, d * d, f * f
     return Fraction(a * a * dd * ff + c * c * bb * ff + e * e * bb * dd, bb * dd * ff)
 
