@@ -157,3 +157,22 @@ def test_the_text_printer_gives_plain_text_or_a_renderable():
     assert hasattr(printer_for("text", terminal=True).doprint(d), "__rich_console__")
     narrow = printer_for("text", width=60).doprint(d)
     assert max(cell_len(line) for line in narrow.splitlines()) <= 60
+
+
+@pytest.mark.parametrize("precision", ["exact", "float64"])
+def test_a_derivations_steps_and_values_cannot_change_and_copy_when_changed(precision):
+    """A Step, its Args and its Value are immutable (a value a given shares between steps
+    cannot be changed under another step); ``_replace`` makes a changed copy, as the handout
+    printer's rounded inputs and a triangle's renamed steps are made."""
+    import phongcalc
+
+    d = phongcalc.solve("problems/q08-point-p.toml", precision)
+    step = next(s for s in d.steps if s.key == "N_dot_L")
+    for record, name in ((step, "key"), (step.args[0], "value"), (step.value, "text")):
+        with pytest.raises(AttributeError):
+            setattr(record, name, None)
+    shown = step.value.text  # the lecture's √2/2: exactly, or its float64 to 10⁻¹⁵
+    assert (shown == "√2/2") if precision == "exact" else abs(float(shown) - 0.5**0.5) < 1e-15
+    copy = step._replace(value=step.value._replace(text="0.7071"))
+    assert (copy.value.text, copy.key, copy.args) == ("0.7071", "N_dot_L", step.args)
+    assert step.value.text == shown == d.value("N_dot_L", light=0).text
