@@ -201,8 +201,10 @@ def settled_error(texts: list[str], refs, dps: int, digits: int) -> float | None
     top = None  # the exponent of the largest reference other than 0
     plain = True  # every reference a Decimal (as it is)
     settled = places  # the digits below the largest reference that the distance is right to
+    if len(texts) != len(refs):  # (zip's strict=True costs a third of a scalar's time)
+        raise ValueError(f"{len(texts)} texts for {len(refs)} references")
     try:  # a text or a reference past decimal's exponents (an mp:30 underflow): the rule's
-        for text, r in zip(texts, refs, strict=True):
+        for text, r in zip(texts, refs):  # noqa: B905 - the lengths compared above
             if type(r) is not Decimal:
                 r = decimal_of_mpf(getattr(r, "_mpf_", None))
                 if r is None:  # a Fraction, a float, a sympy value: the rule's
