@@ -11,9 +11,9 @@ decimals (:func:`shown_error`) and the colour check of approximate precisions
 from __future__ import annotations
 
 from contextlib import nullcontext
-from dataclasses import dataclass, replace
 from fractions import Fraction
 from math import isqrt
+from typing import NamedTuple
 
 from phongcalc.explain.errors import (
     error_digits,
@@ -54,9 +54,12 @@ from phongcalc.printers.numbers import (
 np = lazy_module("numpy", globals(), "np")  # only the float backends' values need it
 
 
-@dataclass(frozen=True)
-class Value:
-    """A step's value: float64 for programs, its text in its precision, and its exact form."""
+class Value(NamedTuple):
+    """A step's value: float64 for programs, its text in its precision, and its exact form.
+
+    Immutable (a named tuple: a float64 derivation of 10,000 lights makes 70,000 of them, and
+    a frozen dataclass's field-by-field ``__init__`` cost a fifth of its time); a changed copy
+    is ``value._replace(text=…)``."""
 
     decimal: float | tuple[float, ...]
     text: str
@@ -77,9 +80,9 @@ class Value:
     exact_digits: int | None = None
 
 
-@dataclass(frozen=True)
-class Arg:
-    """A number a step puts in: its name (a JSON key), its symbol as shown, and its value."""
+class Arg(NamedTuple):
+    """A number a step puts in: its name (a JSON key), its symbol as shown, and its value
+    (immutable, as :class:`Value`)."""
 
     name: str
     symbol: str
@@ -96,6 +99,8 @@ class Formatter:
         self.ref_digits = getattr(reference.arith, "digits", None) if reference else None
         # The float64 point path (Python floats): its values take float64_value.
         self.float64_point = hasattr(self.ar, "texts")
+        if self.float64_point:  # each value made at once, without value()'s dispatch
+            self.value = self.float64_value
         self.digits, self.dps = error_digits(self.ref_digits)  # shown_error's, made once
         # A derivation shows the same givens (k_d, k_s, n, a light's I_L) at every light:
         # each made once, by identity (the object kept, so its id is not reused) ...
@@ -105,29 +110,35 @@ class Formatter:
         self.parts: dict[tuple[int, int], tuple] = {}
         self.roots: dict[tuple[int, int], Value] = {}
 
-    def float64_value(self, x, kind: str, ref) -> Value:
+    def float64_value(self, x, kind: str, ref=None) -> Value:
         """:meth:`value` on the float64 point path: Python floats, shown as their shortest
         decimals, each error against a reference (decimal, as a rule) by :func:`shown_error`."""
         if kind == "scalar":
             dec = float(x)
-            texts = [float64_text(dec)]
-            refs = None if ref is None else [ref]
+            text = float64_text(dec)
+            texts = (text,)
+            latex = latex_number(text)
+            refs = (ref,)
         else:
-            dec = tuple(float(c) for c in x)
-            texts = [float64_text(c) for c in dec]
-            refs = None if ref is None else list(ref)
-        if refs is None:
+            dec = tuple(map(float, x))
+            texts = tuple(map(float64_text, dec))
+            text = join(texts, kind)
+            # LaTeX writes a float64 text as it is but for an exponent (no text has a space)
+            latex = join(texts if "e" not in text else tuple(map(latex_number, texts)), kind,
+                         True)
+            refs = ref
+        if ref is None:
             error = None
         else:
             error = settled_error(texts, refs, self.dps, self.digits)
             if error is None:
                 error = resolved_error(texts, refs, self.dps, self.digits)
-        return Value(dec, join(texts, kind), join([latex_number(t) for t in texts], kind, True),
-                     None, None, error, kind)
+        return Value(dec, text, latex, None, None, error, kind)
 
     def value(self, x, kind: str, ref=None) -> Value:
-        if self.float64_point:
-            return self.float64_value(x, kind, ref)
+        """A native value of the arithmetic (a scalar, or a vector or colour of them) as a
+        :class:`Value`, its error against ``ref`` where given (the float64 point path's
+        values are :meth:`float64_value`'s)."""
         decimal = plain_floats(self.ar, x)
         error = None  # |value − reference|, for approximate precisions with a reference
         rounded = False
@@ -162,9 +173,7 @@ class Formatter:
                 beside = beside_join([exact_beside(p, fast) for p in parts], kind)
         else:
             exact = exact_latex = code = None
-            if hasattr(self.ar, "texts"):  # the float64 point path formats its own floats
-                texts = self.ar.texts(x)
-            elif self.dtype is not None:
+            if self.dtype is not None:
                 texts = [float_text(p, self.dtype) for p in np.ravel(np.asarray(x))]
             else:  # mpmath: MP_SHOWN_DIGITS at most; ≈ where the text is not the value itself
                 shown_digits = min(self.ar.digits, MP_SHOWN_DIGITS)
@@ -200,7 +209,7 @@ class Formatter:
         gap_text = self.value(gap, "scalar").text
         text = f"1 − {gap_text}"
         error = None if ref is None else shown_error([text], [ref], self.ref_digits)
-        return replace(value, text=text, latex=latex_number(text), error=error)
+        return value._replace(text=text, latex=latex_number(text), error=error)
 
     def given(self, q, kind: str) -> Value:
         """A number of the problem itself (a fraction, or a triple of them), as given: made
@@ -208,8 +217,14 @@ class Formatter:
         seen = self.givens.get(id(q))
         if seen is not None and seen[0] is q and seen[1] == kind:
             return seen[2]
-        key = (kind, q.numerator, q.denominator) if kind == "scalar" else (
-            kind, *(n for p in q for n in (p.numerator, p.denominator)))
+        if kind == "scalar":
+            key = (kind, q.numerator, q.denominator)
+        elif len(q) == 3:  # a vector or a colour, as a rule: its integers without a generator
+            a, b, c = q
+            key = (kind, a.numerator, a.denominator, b.numerator, b.denominator, c.numerator,
+                   c.denominator)
+        else:
+            key = (kind, *(n for p in q for n in (p.numerator, p.denominator)))
         value = self.given_values.get(key)
         if value is None:
             value = self.given_values[key] = self.given_value(q, kind)
@@ -319,7 +334,10 @@ def squared_norm(v) -> Fraction:
     >>> squared_norm((Fraction(3, 10), Fraction(-2, 5), 1))
     Fraction(5, 4)
     """
-    (a, b), (c, d), (e, f) = ((x.numerator, x.denominator) for x in v)
+    x, y, z = v
+    a, b = x.numerator, x.denominator
+    c, d = y.numerator, y.denominator
+    e, f = z.numerator, z.denominator
     bb, dd, ff = b * b, d * d, f * f
     return Fraction(a * a * dd * ff + c * c * bb * ff + e * e * bb * dd, bb * dd * ff)
 
