@@ -22,10 +22,12 @@ command with :func:`begin`. The policy is described for users in ``docs/outputs.
 
 from __future__ import annotations
 
+import errno
 import os
 from collections.abc import Callable, Iterable
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
+from stat import S_ISDIR, S_ISLNK
 
 from phongcalc.errors import FORCE, PhongError
 
@@ -60,8 +62,9 @@ class Outputs:
         self.reads: list[Path] = []
         self.written: list[Path] = []
         self.planned: list[Path] = []
-        self.mask = umask()  # the files' mode, as open() would make them
-        self.real_reads: dict[Path, str] = {}  # each input's real path, resolved once
+        self.real_reads: dict[Path, tuple[str, tuple | None]] = {}  # an input's real path, file
+        self.folders: dict[Path, str] = {}  # a folder known to exist, and its real path
+        self.inside: set[tuple[Path, Path]] = set()  # (folder, folder given) checked inside
         self.read(*reads)
 
     # What the command reads and means to write ----------------------------------------------
@@ -111,38 +114,61 @@ class Outputs:
             raise OutputError(f"{path}: {refusal(exc)}") from None
 
     def allowed(self, path: Path, folder=None) -> Path:
-        """:meth:`check` without the file system's own errors."""
+        """:meth:`check` without the file system's own errors.
+
+        One ``lstat`` of the name a file (whether it exists, is a link or a folder); what its
+        folder resolves to, and that it lies inside the folder given, once a run for each folder
+        (a command that writes many files into one folder, ``generate``, checks it once)."""
         base = Path(folder) if folder is not None else path.parent
         if path.name in ("", ".", ".."):
             raise OutputError(f"{path}: is not a file name; give a file to write.")
-        where = real(path) if self.reads else None
-        for source in self.reads:
-            if source not in self.real_reads:  # an input is read before anything is written
-                self.real_reads[source] = real(source)
-            if where == self.real_reads[source] or (
-                path.exists() and source.exists() and os.path.samefile(path, source)
-            ):
-                raise OutputError(
-                    f"{path}: is also an input of this command ({source}); write the output "
-                    "to another file."
-                )
-        if folder is not None and os.path.isdir(base):
-            inside = real(path.parent)
-            top = inside if path.parent == base else real(base)
+        st = lstat(path)
+        link = st is not None and S_ISLNK(st.st_mode)
+        if self.reads:
+            where = real(path) if link else os.path.join(self.real_folder(path.parent), path.name)
+            ident = None if st is None else identity(path) if link else file_id(st)
+            for source in self.reads:
+                source_real, source_id = self.real_read(source)
+                if where == source_real or (ident and ident == source_id):
+                    raise OutputError(
+                        f"{path}: is also an input of this command ({source}); write the output "
+                        "to another file."
+                    )
+        if folder is not None and (path.parent, base) not in self.inside and os.path.isdir(base):
+            inside = self.real_folder(path.parent)
+            top = inside if path.parent == base else self.real_folder(base)
             if os.path.commonpath([inside, top]) != top:
                 raise OutputError(
                     f"{path}: a link leads out of {base} (to {inside}); phongcalc writes only "
                     "inside the folder given; remove the link or choose another folder."
                 )
-        if os.path.isdir(path) and not os.path.islink(path):
+            if path.parent in self.folders:  # it exists: a link made in its place is the user's
+                self.inside.add((path.parent, base))
+        if st is not None and S_ISDIR(st.st_mode):
             raise OutputError(f"{path}: is a folder; give a file name to write.")
-        if os.path.lexists(path) and not self.force:
-            what = "is a symbolic link" if os.path.islink(path) else "exists"
+        if st is not None and not self.force:
+            what = "is a symbolic link" if link else "exists"
             raise OutputError(
                 f"{path}: {what}; phongcalc does not replace files: give ", FORCE,
                 " to replace it, or choose another name.",
             )
         return path
+
+    def real_folder(self, path: Path) -> str:
+        """The real path of the folder ``path``, resolved once it exists."""
+        where = self.folders.get(path)
+        if where is None:
+            where = real(path)
+            if os.path.isdir(path):
+                self.folders[path] = where
+        return where
+
+    def real_read(self, source: Path) -> tuple[str, tuple | None]:
+        """An input's real path and its file's identity (None while there is no such file)."""
+        known = self.real_reads.get(source)
+        if known is None or known[1] is None:
+            known = self.real_reads[source] = (real(source), identity(source))
+        return known
 
     # Writing ----------------------------------------------------------------------------------
     def write_text(self, path, text: str, folder=None) -> Path:
@@ -151,41 +177,38 @@ class Outputs:
 
     def write_bytes(self, path, data: bytes, folder=None) -> Path:
         """Write ``data`` to ``path`` under the policy."""
+        return self.write_with(path, data, folder)
 
-        def save(tmp: Path) -> None:
-            with open(tmp, "wb") as handle:
-                handle.write(data)
+    def write_with(self, path, save: Callable[[Path], None] | bytes, folder=None) -> Path:
+        """Let ``save(tmp)`` write a temporary file beside ``path`` (or write the bytes ``save``
+        into it), then put it in its place.
 
-        return self.write_with(path, save, folder)
-
-    def write_with(self, path, save: Callable[[Path], None], folder=None) -> Path:
-        """Let ``save(tmp)`` write a temporary file beside ``path``, then put it in its place.
-
-        The temporary file keeps the target's suffix (matplotlib reads the format from it) and
-        starts with a dot; it is removed on any error or interrupt.
+        The temporary file keeps the target's suffix (matplotlib reads the format from it),
+        starts with a dot and is made with ``O_EXCL`` and mode 0666, so the umask gives the
+        file the mode open() gives any new file; it is removed on any error or interrupt.
         """
         target = self.check(path, folder)
         parent = target.parent
-        if not parent.is_dir():
+        if parent not in self.folders and not parent.is_dir():
             raise OutputError(f"{target}: its folder does not exist; make it or choose another.")
-        import tempfile  # here: every command imports this module, few write a file
-
         try:
-            fd, name = tempfile.mkstemp(
-                dir=parent, prefix=f".{target.stem}.", suffix=target.suffix or ".tmp"
-            )
+            fd, tmp = temporary(target)
         except OSError as exc:
             raise OutputError(
                 f"{target}: cannot be written ({exc.strerror}); choose another folder."
             ) from None
-        os.close(fd)
-        tmp = Path(name)
         try:
             try:
-                save(tmp)
+                if isinstance(save, bytes | bytearray | memoryview):
+                    with open(fd, "wb") as handle:
+                        fd = None
+                        handle.write(save)
+                else:
+                    os.close(fd)
+                    fd = None
+                    save(tmp)
             except PhongError as exc:  # say the target's name, not the temporary one
                 raise exc.renamed(str(tmp), str(target)) from None
-            os.chmod(tmp, 0o666 & ~self.mask)
             with uninterrupted():  # in place and counted, or neither: the summary is true
                 self.put(tmp, target)
                 self.written.append(target)
@@ -194,8 +217,10 @@ class Outputs:
                 f"{target}: cannot be written ({exc.strerror}); check the folder."
             ) from None
         finally:
-            if os.path.lexists(tmp):
-                os.unlink(tmp)
+            if fd is not None:
+                os.close(fd)
+            with suppress(FileNotFoundError):
+                os.unlink(tmp)  # still there after a link, or after an error
         return target
 
     def put(self, tmp: Path, target: Path) -> None:
@@ -240,10 +265,52 @@ class Outputs:
         return said + "; no partial file is left"
 
 
+def lstat(path: Path) -> os.stat_result | None:
+    """``os.lstat(path)``, or None where there is no such file (a missing folder on the way
+    too, or a loop of links, as pathlib's ``exists`` counts them): any other refusal of the
+    name (too long, a folder that cannot be searched) is raised."""
+    try:
+        return os.lstat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+    except OSError as exc:
+        if exc.errno in (errno.ELOOP, errno.EBADF):
+            return None
+        raise
+    except ValueError:  # a NUL in the name: no such file can exist
+        return None
+
+
+def file_id(st: os.stat_result) -> tuple[int, int]:
+    """The identity of the file a stat describes (``os.path.samefile`` compares these)."""
+    return st.st_dev, st.st_ino
+
+
+def identity(path) -> tuple[int, int] | None:
+    """The identity of the file ``path`` names, through links; None where there is none."""
+    try:
+        return file_id(os.stat(path))
+    except (OSError, ValueError):
+        return None
+
+
+def temporary(target: Path) -> tuple[int, Path]:
+    """A new hidden file beside ``target``, ``.STEM.XXXXXXXXXX.SUFFIX``, open for writing: made
+    with ``O_EXCL`` (never an existing name or a link) and mode 0666 less the umask."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+    flags |= getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
+    suffix = target.suffix or ".tmp"
+    for _ in range(100):
+        tmp = target.with_name(f".{target.stem}.{os.urandom(5).hex()}{suffix}")
+        try:
+            return os.open(tmp, flags, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no free temporary name", str(target))
+
+
 def refusal(exc: OSError) -> str:
     """The file system's refusal of a name, and the fix, for one line."""
-    import errno
-
     if exc.errno == errno.ENAMETOOLONG:
         return f"cannot be written ({exc.strerror}); choose a shorter name."
     return f"cannot be written ({exc.strerror}); check the folder and its permissions."
