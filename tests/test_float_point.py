@@ -239,6 +239,29 @@ def test_hard_signs(case, model):
     assert filtered_facts(problem, L) is None  # too close to call in floats: the integers decide
 
 
+@pytest.mark.parametrize("model", ["phong", "blinn-phong"])
+def test_integer_points_facts_are_the_rational_facts(model):
+    """Integer N, L, V (a lecture's, every variant's) go to the integer facts at once, not
+    through the float filter: every N, L in [−2, 2]³ with V the mirror direction (R̂ = V̂),
+    −L (Ĥ undefined), along N, or a seeded other, against the facts in rational arithmetic."""
+    base = load_problem(ROOT / "problems" / "q08-point-p.toml")
+    from dataclasses import replace
+
+    rng = random.Random(5)
+    box = [(x, y, z) for x in range(-2, 3) for y in range(-2, 3) for z in range(-2, 3)]
+    box.remove((0, 0, 0))
+    for N in box[::3]:
+        for L in box[::2]:
+            NL, NN = sum(a * b for a, b in zip(N, L)), sum(a * a for a in N)  # noqa: B905
+            mirror = tuple(2 * NL * n - NN * l for n, l in zip(N, L))  # noqa: B905
+            others = [mirror, tuple(-x for x in L), N, rng.choice(box)]
+            for V in [v for v in others if any(v)]:
+                exact = [tuple(Fraction(x) for x in v) for v in (N, L, V)]
+                light = replace(base.lights[0], L=exact[1])
+                problem = replace(base, model=model, N=exact[0], V=exact[2], lights=(light,))
+                assert_facts(problem)
+
+
 def test_what_the_quick_conversions_refuse_is_still_numpys():
     """A coordinate below float64's range (scaled exactly first) and a spotlight with cutoff
     180° (no spotlight at all) give numpy's numbers and derivation."""

@@ -290,7 +290,11 @@ def point_facts(problem: Problem, light: Light) -> PointFacts:
     PointFacts(N_dot_L_sign=1, spec_sign=1, mirror=True, half_undefined=False, inside_cone=None)
     """
     L = problem.light_vector(light)
-    facts = filtered_facts(problem, L) or integer_facts(problem, L)
+    whole = integers_of(problem.N, L, problem.V)
+    if whole is not None:  # small integers (a lecture's, a variant's): exact at once
+        facts = integer_facts(problem, L, whole)
+    else:
+        facts = filtered_facts(problem, L) or integer_facts(problem, L)
     if light.spot_direction is None:
         return facts
     inside = inside_cone(L, light.spot_direction, light.spot_cutoff)
@@ -352,6 +356,27 @@ def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
     return None
 
 
+WHOLE = 1 << 60  # integer components below this: the integer facts cost less than the filter
+
+
+def integers_of(*vectors) -> tuple | None:
+    """The vectors' components as ints where every one is a Fraction with denominator 1 and
+    below :data:`WHOLE` in size (a few products of such ints cost less than the float filter's
+    roundings and bounds), else None."""
+    out = []
+    try:
+        for a, b, c in vectors:
+            if a._denominator != 1 or b._denominator != 1 or c._denominator != 1:
+                return None
+            x, y, z = a._numerator, b._numerator, c._numerator
+            if not (-WHOLE < x < WHOLE and -WHOLE < y < WHOLE and -WHOLE < z < WHOLE):
+                return None
+            out.append((x, y, z))
+    except (AttributeError, TypeError, ValueError):  # ints, floats or None (made by hand)
+        return None
+    return tuple(out)
+
+
 def integers(v) -> tuple[int, int, int]:
     """v times the positive integer that clears its denominators: the same direction, so
     every sign and parallelism test is unchanged (each is homogeneous)."""
@@ -361,24 +386,35 @@ def integers(v) -> tuple[int, int, int]:
     return (a.numerator * (m // da), b.numerator * (m // db), c.numerator * (m // dc))
 
 
-def integer_facts(problem: Problem, L_exact) -> PointFacts:
+def integer_facts(problem: Problem, L_exact, whole=None) -> PointFacts:
     """The facts in integers (exact, and many times faster than fractions): the sign of N̂·L̂
     is the sign of N·L, of R̂·V̂ that of r·V with r = 2(N·L)N − (N·N)L (R̂ = r/‖r‖), of N̂·Ĥ that
-    of N·L/‖L‖ + N·V/‖V‖; R̂ = V̂ exactly when r ∥ V, Ĥ ∥ N̂ when L×N/‖L‖ + V×N/‖V‖ = 0."""
-    N, V, L = integers(problem.N), integers(problem.V), integers(L_exact)
-    NL = dot(N, L)
+    of N·L/‖L‖ + N·V/‖V‖; R̂ = V̂ exactly when r ∥ V, Ĥ ∥ N̂ when L×N/‖L‖ + V×N/‖V‖ = 0.
+    (``whole``: N, L and V already as ints, :func:`integers_of`.)"""
+    if whole is not None:
+        N, L, V = whole
+    else:
+        N, V, L = integers(problem.N), integers(problem.V), integers(L_exact)
+    NL = int_dot(N, L)
     if problem.model == "phong":
-        r = mirror_direction(N, L)  # R̂ = r/‖r‖
-        rV = dot(r, V)
+        NN = int_dot(N, N)
+        r = (2 * NL * N[0] - NN * L[0], 2 * NL * N[1] - NN * L[1], 2 * NL * N[2] - NN * L[2])
+        rV = int_dot(r, V)  # R̂ = r/‖r‖
         mirror = rV > 0 and not any(cross(r, V))
         return PointFacts(sign(NL), sign(rV), mirror, False)
-    LV, LL, VV, NV = dot(L, V), dot(L, L), dot(V, V), dot(N, V)
+    LV, LL, VV, NV = int_dot(L, V), int_dot(L, L), int_dot(V, V), int_dot(N, V)
     if LV < 0 and not any(cross(L, V)):
         return PointFacts(sign(NL), 0, False, True)
     s = sign_of_sum_of_roots(NL, LL, NV, VV)
     c1, c2 = cross(L, N), cross(V, N)
-    parallel = not any(cross(c1, c2)) and dot(c1, c2) <= 0 and dot(c1, c1) * VV == dot(c2, c2) * LL
+    parallel = (not any(cross(c1, c2)) and int_dot(c1, c2) <= 0
+                and int_dot(c1, c1) * VV == int_dot(c2, c2) * LL)
     return PointFacts(sign(NL), s, parallel and s > 0, False)
+
+
+def int_dot(a, b) -> int:
+    """a·b of integer vectors (:func:`phongcalc.problem.dot` is for Fractions)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 # cos² of the cutoffs whose cosine is a square root of a rational (Niven's theorem: no others).
