@@ -318,3 +318,33 @@ def test_the_exact_printer_refuses_integers_past_pythons_digit_limit():
     with pytest.raises(ValueError):
         rational_piece(Fraction(1, 10**5000), latex=True)
 
+
+
+def test_rationals_round_and_convert_as_mpmath_does():
+    """The integer roundings (``round_fraction``, ``float_of``) against mpmath's own: a
+    rational to p bits, nearest with ties to even (``from_rational``), and the float64 of
+    mpf(p)/q at 86 bits (mpmath at 25 digits); seeded fractions of every size, exact ties,
+    powers of two and their neighbours, subnormal and overflowing floats."""
+    import mpmath
+    from mpmath.libmp import from_rational
+
+    from phongcalc.model.surds import round_fraction
+
+    rng = random.Random(11)
+    cases = [Fraction(1), Fraction(-3, 2), Fraction(2**60 + 1), Fraction(1, 3), Fraction(5, 2**54),
+             Fraction(2**53 + 1), Fraction(-(2**53 + 3)), Fraction(1, 10**330), Fraction(10**400),
+             Fraction(2**86 - 1, 2**40), Fraction(2**87 - 1)]
+    for _ in range(400):
+        digits = rng.choice((1, 3, 17, 40, 120))
+        q = Fraction(rng.randrange(1, 10**digits), rng.randrange(1, 10**rng.choice((1, 5, 30))))
+        q *= Fraction(2) ** rng.randrange(-80, 80)
+        cases += [q, -q, q + Fraction(1, 2**rng.randrange(1, 90))]
+    for q in cases:
+        for prec in (2, 53, 86, 120):
+            man, exp = from_rational(q.numerator, q.denominator, prec, "n")[1:3] if q else (0, 0)
+            sign = -1 if q < 0 else 1
+            want = sign * Fraction(man) * Fraction(2) ** exp
+            assert round_fraction(q, prec) == want, (q, prec)
+        with mpmath.workprec(86):
+            want = float(mpmath.mpf(q.numerator) / q.denominator)
+        assert Surd.rational(q).float_of() == want, q

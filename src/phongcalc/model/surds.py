@@ -374,13 +374,9 @@ class Surd:
         digits), then to 53 bits (both to nearest)."""
         if self._float is None:
             if self.is_rational:
-                q = self.rational_value()
-                v = round_fraction(
-                    Fraction(round_fraction(Fraction(q.numerator), 86)) / q.denominator, 86
-                ) if q else Fraction(0)
+                self._float = rational_float(self.rational_value())
             else:
-                v = self.rounded(86)
-            self._float = mp_to_float(v)
+                self._float = mp_to_float(self.rounded(86))
         return self._float
 
     def __float__(self):
@@ -450,36 +446,69 @@ def shifted_half_even(a: int, shift: int) -> int:
     return q + 1 if r > half or r == half and q & 1 else q
 
 
+def round_bits(n: int, d: int, prec: int) -> tuple[int, int]:
+    """n/d (n, d > 0) to ``prec`` significant bits, nearest, ties to even, as (m, e): the
+    value m·2^e, m of ``prec`` bits (or 2^prec where it rounded up across a power of two).
+    In integers: a Fraction's every operation would reduce by a gcd."""
+    e = n.bit_length() - d.bit_length()  # 2^(e−1) < n/d < 2^(e+1)
+    if (n << -e if e < 0 else n) < (d << e if e > 0 else d):
+        e -= 1  # n/d in [2^e, 2^(e+1)): m = round(n/d·2^(prec−1−e))
+    k = prec - 1 - e
+    if k >= 0:
+        q, r = divmod(n << k, d)
+    else:
+        d <<= -k
+        q, r = divmod(n, d)
+    r <<= 1
+    if r > d or r == d and q & 1:
+        q += 1
+    return q, -k
+
+
 def round_fraction(v: Fraction, prec: int) -> Fraction:
     """v to ``prec`` significant bits, nearest, ties to even (mpmath's rounding 'n')."""
-    if v == 0:
+    n, d = v.numerator, v.denominator
+    if n == 0:
         return Fraction(0)
-    a = abs(v)
-    e = a.numerator.bit_length() - a.denominator.bit_length()  # 2^e ≤ a < 2^(e+2)
-    if Fraction(2) ** e > a:
-        e -= 1
-    # a in [2^e, 2^(e+1)): M = round(a·2^(prec−1−e))
-    k = prec - 1 - e
-    m = round(a * (Fraction(2) ** k))
-    out = Fraction(m) / Fraction(2) ** k
-    return out if v > 0 else -out
+    m, e = round_bits(abs(n), d, prec)
+    if n < 0:
+        m = -m
+    return Fraction(m << e) if e >= 0 else Fraction(m, 1 << -e)
+
+
+def bits_to_float(m: int, e: int) -> float:
+    """float() of an mpf m·2^e (m > 0): m rounded to 53 bits (nearest, ties to even, the
+    context's rounding), then ldexp, as mpmath's to_float does."""
+    if m.bit_length() > 53:
+        m, k = round_bits(m, 1, 53)
+        e += k
+    try:
+        return math.ldexp(m, e)
+    except OverflowError:
+        return math.inf
 
 
 def mp_to_float(v: Fraction) -> float:
     """float() of an mpf of value v: its mantissa rounded to 53 bits (nearest, ties to even,
     the context's rounding), then ldexp, as mpmath's to_float does."""
-    if v == 0:
+    n, d = v.numerator, v.denominator
+    if n == 0:
         return 0.0
-    r = round_fraction(abs(v), 53)
-    den = r.denominator
-    man, exp = r.numerator, 0
-    if den > 1:
-        exp = -(den.bit_length() - 1)
-    try:
-        x = math.ldexp(man, exp)
-    except OverflowError:
-        x = math.inf
-    return -x if v < 0 else x
+    m, e = round_bits(abs(n), d, 53)
+    x = bits_to_float(m, e)
+    return -x if n < 0 else x
+
+
+def rational_float(q: Fraction, prec: int = 86) -> float:
+    """float(mpf(p)/q) for the rational p/q at ``prec`` bits (mpmath at 25 digits): p rounded
+    to prec bits, divided by q rounded to prec bits, then to float64."""
+    n, d = q.numerator, q.denominator
+    if n == 0:
+        return 0.0
+    m, e = round_bits(abs(n), 1, prec)  # mpf(p)
+    m, k = round_bits(m << e, d, prec) if e >= 0 else round_bits(m, d << -e, prec)
+    x = bits_to_float(m, k)
+    return -x if n < 0 else x
 
 
 # certified(x, digits).value, as mpmath computes it ---------------------------------------------
