@@ -136,8 +136,8 @@ class Surd:
     __slots__ = ("terms", "_str", "_latex", "_float", "_text6")
 
     def __init__(self, terms: dict[int, Fraction]):
-        for q in terms.values():
-            if q.numerator.bit_length() > MAX_BITS or q.denominator.bit_length() > MAX_BITS:
+        for q in terms.values():  # (a Fraction's own integers: its properties are calls)
+            if q._numerator.bit_length() > MAX_BITS or q._denominator.bit_length() > MAX_BITS:
                 raise OutsideError("numbers too large")
         self.terms = terms
         self._str = self._latex = self._float = self._text6 = None
@@ -183,11 +183,13 @@ class Surd:
             return NotImplemented
         out = dict(self.terms)
         for s, q in other.terms.items():
-            v = out.get(s, 0) + q
-            if v:
+            v = out.get(s)
+            if v is None:
+                out[s] = q
+            elif v := v + q:
                 out[s] = v
             else:
-                out.pop(s, None)
+                del out[s]
         return Surd(out)
 
     __radd__ = __add__
@@ -227,15 +229,22 @@ class Surd:
         other = Surd.peer(other)
         if other is None:
             return NotImplemented
+        a, b = self.terms, other.terms
+        if len(b) == 1 and 1 in b:  # times a nonzero rational: each term scaled, none cancels
+            q = b[1]
+            return Surd({s: x * q for s, x in a.items()})
         out: dict[int, Fraction] = {}
-        for s1, q1 in self.terms.items():
-            for s2, q2 in other.terms.items():
+        for s1, q1 in a.items():
+            for s2, q2 in b.items():
                 g, s = root_product(s1, s2)
-                v = out.get(s, 0) + q1 * q2 * g
-                if v:
+                v = q1 * q2 if g == 1 else q1 * q2 * g
+                w = out.get(s)
+                if w is None:
                     out[s] = v
+                elif w := w + v:
+                    out[s] = w
                 else:
-                    out.pop(s, None)
+                    del out[s]
         return Surd(out)
 
     __rmul__ = __mul__
