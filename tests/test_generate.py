@@ -295,3 +295,27 @@ def test_candidate_draws_are_the_streams_of_randint_and_choice():
             assert pick(mine, choices) == theirs.choice(choices)
             assert below(mine, 1000) == theirs.randrange(1000)
         assert mine.random() == theirs.random()
+
+
+def test_a_candidates_records_are_those_replace_makes():
+    """``changed`` (a candidate's Problem and Light, copied with new fields) makes what
+    ``dataclasses.replace`` makes: the records keep nothing beside their fields (no cached
+    value that a copy would carry over) and have no ``__post_init__`` that replace would run;
+    a name that is no field is refused, as replace refuses it."""
+    from dataclasses import fields, replace
+
+    from phongcalc.homework.pleasant import changed
+    from phongcalc.problem import Light, Problem
+
+    p = load_problem(POINT_P)
+    v = variant(p, 7, 1)
+    for record in (p, v, p.lights[0], v.lights[0]):
+        assert set(vars(record)) == {f.name for f in fields(record)}
+        assert not hasattr(type(record), "__post_init__")
+    new = {"N": v.N, "V": v.V, "lights": v.lights, "k_d": v.k_d, "title": "t"}
+    assert changed(p, **new) == replace(p, **new) and type(changed(p, **new)) is Problem
+    light = changed(p.lights[0], I_L=v.lights[0].I_L)
+    assert light == replace(p.lights[0], I_L=v.lights[0].I_L) and type(light) is Light
+    assert changed(p, N=v.N).N is v.N and p.N != v.N  # the original unchanged
+    with pytest.raises(TypeError):
+        changed(p, colour=1)

@@ -197,13 +197,18 @@ class Draws:
             lights = tuple(replace(light, I_L=pleasant_colour(rng, light.I_L, choices, shape))
                            for light, shape, choices in self.lights)
             return replace(problem, lights=lights, **coefficients)
-        # Geometry first, in ints, so that a draw with other signs costs little.
+        # Geometry first, in ints, so that a draw with other signs costs little: each light's
+        # sign of N·L, then whether it lies along N (int_facts, written out), before the next.
         n = int_vector(rng)
         p = int_vector(rng, 3) if self.has_P else None
         ls = [int_vector(rng) for _ in self.lights]
         if self.signs is not None:
-            for x, want in zip(ls, self.signs, strict=True):
-                if int_facts(n, x) != want:
+            n0, n1, n2 = n
+            for (x0, x1, x2), (want, along) in zip(ls, self.signs, strict=True):
+                d = n0 * x0 + n1 * x1 + n2 * x2
+                if (d > 0) - (d < 0) != want or along != (
+                    n1 * x2 == n2 * x1 and n2 * x0 == n0 * x2 and n0 * x1 == n1 * x0
+                ):
                     return None
         m = self.mirrored
         v = int_mirror(n, ls[m]) if m is not None and int_dot(n, ls[m]) != 0 else int_vector(rng)
@@ -215,14 +220,28 @@ class Draws:
         for (light, shape, choices), L in zip(self.lights, ls, strict=True):
             colour = pleasant_colour(rng, light.I_L, choices, shape)
             if light.position is not None:
-                lights.append(replace(light, I_L=colour, position=exact(
+                lights.append(changed(light, I_L=colour, position=exact(
                     (p[0] + L[0], p[1] + L[1], p[2] + L[2]))))
             else:
-                lights.append(replace(light, I_L=colour, L=exact(L)))
+                lights.append(changed(light, I_L=colour, L=exact(L)))
         coefficients = self.coefficients(rng)
         eye = exact((p[0] + v[0], p[1] + v[1], p[2] + v[2])) if problem.eye is not None else None
-        return replace(problem, N=exact(n), V=exact(v), P=exact(p) if p is not None else None,
+        return changed(problem, N=exact(n), V=exact(v), P=exact(p) if p is not None else None,
                        eye=eye, lights=tuple(lights), **coefficients)
+
+
+def changed(record, **fields):
+    """``dataclasses.replace(record, **fields)`` for the frozen scene records (a Problem, a
+    Light: every field in ``__init__``, no ``__post_init__``), made as a copy of the record's
+    fields with these set: a fifth of replace's cost, and a candidate makes two."""
+    new = object.__new__(type(record))
+    state = new.__dict__
+    state.update(record.__dict__)
+    for name in fields:
+        if name not in state:
+            raise TypeError(f"{type(record).__name__} has no field {name}")
+    state.update(fields)
+    return new
 
 
 def candidate(
