@@ -102,6 +102,34 @@ def test_a_link_out_of_the_folder_is_refused(tmp_path):
     assert list(outside.iterdir()) == []
 
 
+def test_a_plan_refuses_one_file_under_two_names(tmp_path):
+    """Two names of one file in a plan (through a link to the folder, or a folder not made yet
+    and its ``..``) are refused before anything is written; distinct names pass, and each is
+    then written under the policy."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "alias").symlink_to(out, target_is_directory=True)
+    with pytest.raises(OutputError, match="written twice"):
+        Outputs().plan([out / "a.txt", out / "alias" / "a.txt"])
+    later = tmp_path / "later"
+    with pytest.raises(OutputError, match="written twice"):
+        Outputs().plan([later / "a.txt", later / "x" / ".." / "a.txt"], folder=later)
+    policy = Outputs()
+    names = [later / "a.txt", later / "b.txt"]
+    assert policy.plan(names, folder=later) == names
+    policy.folder(later)
+    for name in names:
+        policy.write_text(name, name.name, folder=later)
+    assert sorted(p.name for p in later.iterdir()) == ["a.txt", "b.txt"]
+    assert (later / "b.txt").read_text(encoding="utf-8") == "b.txt"
+    with pytest.raises(OutputError, match="exists"):
+        policy.write_text(later / "a.txt", "again", folder=later)
+    drawn = policy.write_with(later / "c.png", lambda tmp: tmp.write_bytes(b"png"), folder=later)
+    for p in (drawn, later / "a.txt"):  # a drawing's file, and a text's: open()'s mode
+        assert p.stat().st_mode & 0o777 == 0o666 & ~output.umask()
+    assert drawn.read_bytes() == b"png" and not [p for p in later.iterdir() if p.name[0] == "."]
+
+
 def test_ctrl_c_says_what_was_written_and_exits_130(tmp_path, monkeypatch):
     """An interrupt after two variants: one line, the files written, the files not; no partial."""
     import phongcalc.homework.generate as generate

@@ -65,6 +65,7 @@ class Outputs:
         self.real_reads: dict[Path, tuple[str, tuple | None]] = {}  # an input's real path, file
         self.folders: dict[Path, str] = {}  # a folder known to exist, and its real path
         self.inside: set[tuple[Path, Path]] = set()  # (folder, folder given) checked inside
+        self.pending: dict[Path, str] | None = None  # (in plan) folders to be made, resolved
         self.read(*reads)
 
     # What the command reads and means to write ----------------------------------------------
@@ -77,13 +78,17 @@ class Outputs:
 
         A command that writes many files (``generate``) refuses at once, not half way through.
         """
-        paths = [self.check(p, folder) for p in paths]
-        seen = set()
-        for p in paths:
-            where = real(p)
-            if where in seen:
-                raise OutputError(f"{p}: would be written twice; give distinct names.")
-            seen.add(where)
+        self.pending = {}  # folders not made yet, resolved once for all their files
+        try:
+            paths = [self.check(p, folder) for p in paths]
+            seen = set()
+            for p in paths:
+                where = real(p) if os.path.islink(p) else self.real_name(p)
+                if where in seen:
+                    raise OutputError(f"{p}: would be written twice; give distinct names.")
+                seen.add(where)
+        finally:
+            self.pending = None
         self.planned = paths
         return paths
 
@@ -125,7 +130,7 @@ class Outputs:
         st = lstat(path)
         link = st is not None and S_ISLNK(st.st_mode)
         if self.reads:
-            where = real(path) if link else os.path.join(self.real_folder(path.parent), path.name)
+            where = real(path) if link else self.real_name(path)
             ident = None if st is None else identity(path) if link else file_id(st)
             for source in self.reads:
                 source_real, source_id = self.real_read(source)
@@ -155,13 +160,22 @@ class Outputs:
         return path
 
     def real_folder(self, path: Path) -> str:
-        """The real path of the folder ``path``, resolved once it exists."""
+        """The real path of the folder ``path``, resolved once it exists (and, while a plan is
+        checked, once for the plan where it does not exist yet)."""
         where = self.folders.get(path)
         if where is None:
+            if self.pending is not None and path in self.pending:
+                return self.pending[path]
             where = real(path)
             if os.path.isdir(path):
                 self.folders[path] = where
+            elif self.pending is not None:
+                self.pending[path] = where
         return where
+
+    def real_name(self, path: Path) -> str:
+        """:func:`real` of a name that is not a link: its folder's real path, then the name."""
+        return os.path.join(self.real_folder(path.parent), path.name)
 
     def real_read(self, source: Path) -> tuple[str, tuple | None]:
         """An input's real path and its file's identity (None while there is no such file)."""
