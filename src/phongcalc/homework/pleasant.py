@@ -62,12 +62,17 @@ def int_dot(a, b) -> int:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def int_mirror(n, m) -> tuple[int, int, int]:
-    """:func:`mirror_of` of two integer vectors, in ints (a candidate's, before it is kept)."""
-    NL, NN = int_dot(n, m), int_dot(n, n)
-    r = [2 * NL * a - NN * b for a, b in zip(n, m)]  # noqa: B905
-    g = gcd(*r)
-    return tuple(x // g for x in r) if g > 1 else tuple(r)
+def int_mirror(n, m, NL: int | None = None) -> tuple[int, int, int]:
+    """:func:`mirror_of` of two integer vectors, in ints (a candidate's, before it is kept;
+    ``NL``: n·m, if already made)."""
+    n0, n1, n2 = n
+    m0, m1, m2 = m
+    if NL is None:
+        NL = n0 * m0 + n1 * m1 + n2 * m2
+    NN, NL2 = n0 * n0 + n1 * n1 + n2 * n2, 2 * NL
+    a, b, c = NL2 * n0 - NN * m0, NL2 * n1 - NN * m1, NL2 * n2 - NN * m2
+    g = gcd(a, b, c)
+    return (a // g, b // g, c // g) if g > 1 else (a, b, c)
 
 
 def mirror_of(N, L) -> tuple[Fraction, ...]:
@@ -211,10 +216,15 @@ class Draws:
                 ):
                     return None
         m = self.mirrored
-        v = int_mirror(n, ls[m]) if m is not None and int_dot(n, ls[m]) != 0 else int_vector(rng)
-        if self.eye is not None and sign(int_dot(n, v)) != self.eye:
-            return None
-        if self.largest is not None and max(abs(v[0]), abs(v[1]), abs(v[2])) > self.largest:
+        NL = None if m is None else int_dot(n, ls[m])
+        v = int_mirror(n, ls[m], NL) if NL else int_vector(rng)
+        if self.eye is not None:
+            d = n[0] * v[0] + n[1] * v[1] + n[2] * v[2]
+            if (d > 0) - (d < 0) != self.eye:
+                return None
+        top = self.largest
+        if top is not None and not (-top <= v[0] <= top and -top <= v[1] <= top
+                                    and -top <= v[2] <= top):
             return None
         lights = []
         for (light, shape, choices), L in zip(self.lights, ls, strict=True):

@@ -97,8 +97,14 @@ class Plan:
     @cached_property
     def effects(self) -> tuple[str, ...]:
         """The effects called for, in EFFECTS order."""
-        called = [e for e in EFFECTS[1:] if any(getattr(lp, e) for lp in self.lights)]
-        return (("ambient",) if self.ambient else ()) + tuple(called)
+        on = [self.ambient, False, False, False, False, False]  # in EFFECTS order
+        for lp in self.lights:  # (a field a light: no getattr by name, no generator a light)
+            on[1] = on[1] or lp.diffuse
+            on[2] = on[2] or lp.specular
+            on[3] = on[3] or lp.attenuation
+            on[4] = on[4] or lp.spotlight
+            on[5] = on[5] or lp.shadow
+        return tuple(e for e, called in zip(EFFECTS, on, strict=True) if called)
 
     @cached_property
     def skipped(self) -> dict[str, str]:
