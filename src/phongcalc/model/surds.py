@@ -144,13 +144,15 @@ class Surd:
 
     @staticmethod
     def rational(q) -> Surd:
-        q = Fraction(q)
-        return Surd({1: q} if q else {})
+        if type(q) is not Fraction:  # (a Fraction of a Fraction is a copy made for nothing)
+            q = Fraction(q)
+        return Surd({1: q} if q._numerator else {})
 
     # Structure ---------------------------------------------------------------------------
     @property
     def is_rational(self) -> bool:
-        return all(s == 1 for s in self.terms)
+        terms = self.terms  # no root among the keys: none, or the rational part's 1 alone
+        return not terms or len(terms) == 1 and 1 in terms
 
     def rational_value(self) -> Fraction:
         return self.terms.get(1, Fraction(0))
