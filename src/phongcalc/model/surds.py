@@ -384,23 +384,43 @@ class Surd:
         """The float64 that ``float(certified(x, 20))`` gives: x to 86 bits (mpmath at 25
         digits), then to 53 bits (both to nearest)."""
         if self._float is None:
-            if self.is_rational:
-                self._float = rational_float(self.rational_value())
-            else:
-                self._float = mp_to_float(self.rounded(86))
+            forms = self.shared()
+            if forms[2] is None:
+                if self.is_rational:
+                    forms[2] = rational_float(self.rational_value())
+                else:
+                    forms[2] = mp_to_float(self.rounded(86))
+            self._float = forms[2]
         return self._float
 
     def __float__(self):
         return self.float_of()
 
+    def shared(self) -> list:
+        """The forms of this number ([str, latex, float64, 6-digit text], each None until
+        made), shared by every Surd of the same value: a class's variants have many numbers
+        in common (0, 1/√2, a colour's channels), each formatted once. Kept for the last
+        :data:`FORMS_KEPT` numbers."""
+        key = frozenset([(s, q._numerator, q._denominator) for s, q in self.terms.items()])
+        forms = FORMS.get(key)
+        if forms is None:
+            if len(FORMS) >= FORMS_KEPT:
+                FORMS.clear()
+            forms = FORMS[key] = [None, None, None, None]
+        return forms
+
     # Printing ------------------------------------------------------------------------------
     # (The forms are the printers' (:mod:`phongcalc.printers.exact`, :mod:`phongcalc.printers.
-    # numbers`); a Surd keeps each once made, for the derivation that shows it many times.)
+    # numbers`); a Surd keeps each once made, for the derivation that shows it many times, and
+    # equal Surds share them: :meth:`shared`.)
     def __str__(self):
         if self._str is None:
-            from phongcalc.printers.exact import exact_str
+            forms = self.shared()
+            if forms[0] is None:
+                from phongcalc.printers.exact import exact_str
 
-            self._str = exact_str(self)
+                forms[0] = exact_str(self)
+            self._str = forms[0]
         return self._str
 
     def __repr__(self):
@@ -408,17 +428,23 @@ class Surd:
 
     def latex(self) -> str:
         if self._latex is None:
-            from phongcalc.printers.exact import exact_latex
+            forms = self.shared()
+            if forms[1] is None:
+                from phongcalc.printers.exact import exact_latex
 
-            self._latex = exact_latex(self)
+                forms[1] = exact_latex(self)
+            self._latex = forms[1]
         return self._latex
 
     def certified_text(self) -> str:
         """:func:`phongcalc.printers.numbers.certified_text` (6 significant digits) of x."""
         if self._text6 is None:
-            from phongcalc.printers.numbers import surd_certified_text
+            forms = self.shared()
+            if forms[3] is None:
+                from phongcalc.printers.numbers import surd_certified_text
 
-            self._text6 = surd_certified_text(self)
+                forms[3] = surd_certified_text(self)
+            self._text6 = forms[3]
         return self._text6
 
     def certified_value(self, digits: int) -> Fraction:
@@ -437,6 +463,8 @@ class Surd:
 
 ZERO = Surd({})
 ONE = Surd({1: Fraction(1)})
+FORMS: dict[frozenset, list] = {}  # a number's terms (as ints) → its forms (Surd.shared)
+FORMS_KEPT = 1 << 15
 
 
 def fraction_total(qs: list[Fraction]) -> Fraction:
