@@ -319,3 +319,40 @@ def test_a_candidates_records_are_those_replace_makes():
     assert changed(p, N=v.N).N is v.N and p.N != v.N  # the original unchanged
     with pytest.raises(TypeError):
         changed(p, colour=1)
+
+
+def test_a_candidate_that_never_clamps_does_not_clamp_in_float64():
+    """``never_clamps`` (I_a·k_a + Σ I_L·(k_d + k_s) below 1 in every computed channel) turns a
+    candidate down unshaded where a clamped answer is wanted: the float64 shading of every such
+    candidate of every one-point problem (and of point P with its light doubled, whose sums
+    straddle 1) shades without error and clamps in no channel; one with attenuation, whose
+    factor can exceed 1, makes no promise."""
+    import random
+    from dataclasses import replace
+
+    from phongcalc.homework.generate import never_clamps
+    from phongcalc.homework.pleasant import Draws, eye_side, light_signs
+    from phongcalc.model.plan import plan_scene
+
+    p = load_problem(POINT_P)
+    bright = replace(p, lights=(replace(p.lights[0], I_L=(2, 2, 2)),))
+    promised = 0
+    for problem in [load_problem(path) for path in ONE_POINT] + [bright]:
+        want = signature(problem)
+        mirror = [bool(lp[-1] and lp[-1].mirror) for lp in want[3]]
+        draws = Draws(problem, mirror, light_signs(problem), eye_side(problem), 9)
+        rng = random.Random(f"never clamps {problem.title}")
+        for _ in range(3000):
+            c = draws.candidate(rng)
+            if c is None or not never_clamps(c, plan_scene(c)):
+                continue
+            promised += 1
+            s = shade(c, "float64")
+            assert not any(float(x) > 1 for x, on in zip(s.I_unclamped, s.plan.channels,
+                                                         strict=True) if on), c
+    assert promised > 500  # the promise was put to the test
+    lit = replace(p.lights[0], position=(0, 0, 1), L=None, attenuation=(Fraction(1, 10), 0, 0))
+    near = replace(p, P=(0, 0, 0), lights=(lit,), k_a=(0, 0, 0), k_s=(0, 0, 0),
+                   k_d=(Fraction(1, 2), 0, 0))
+    assert float(shade(near, "float64").I_unclamped[0]) > 1 and not never_clamps(
+        near, plan_scene(near))

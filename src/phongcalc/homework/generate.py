@@ -239,6 +239,30 @@ def clamp_ok(problem: Problem, policy: str, s=None) -> bool:
     return any(over) and not all(over)
 
 
+NEVER_CLAMPS = 1 - 1e-6  # far beyond float64's rounding of a sum of a few products
+
+
+def never_clamps(problem: Problem, plan) -> bool:
+    """Whether no channel the plan computes can exceed 1 at all: I_a·k_a + Σ I_L·(k_d + k_s)
+    below 1 in each (every cosine and every highlight's factor max(0, ·)^n is at most 1; a
+    light with attenuation, which can exceed 1, or a negative n makes no such promise). Its
+    float64 shading does not clamp either (:data:`NEVER_CLAMPS` is far below its rounding):
+    a candidate whose variant must clamp is turned down without it (tests/test_generate.py
+    holds the promise against the shadings)."""
+    if problem.n < 0 or any(light.attenuation is not None for light in problem.lights):
+        return False
+    I_a, k_a, k_d, k_s = problem.I_a, problem.k_a, problem.k_d, problem.k_s
+    for c, on in enumerate(plan.channels):
+        if not on:
+            continue
+        k = float(k_d[c]) + float(k_s[c])
+        total = float(I_a[c]) * float(k_a[c]) + sum(float(light.I_L[c]) * k
+                                                    for light in problem.lights)
+        if not total < NEVER_CLAMPS:
+            return False
+    return True
+
+
 def shading_answers(s) -> Answers:
     """The asked steps of a point's float64 shading, read from it as :func:`derive` reads them
     (the same values, without the derivation's texts: a variant is chosen among hundreds of
@@ -326,15 +350,19 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen: Seen, fixed=
         ):
             continue
         try:
-            s = float64_shading(c) if c.is_point else None
-            if signature(c, s and s.plan, eye) != want:  # (c's eye side is eye: Draws)
+            plan = plan_scene(c) if c.is_point else None
+            if signature(c, plan, eye) != want:  # (c's eye side is eye: Draws)
                 continue
+            # Behind a best that clamps right, one that must clamp and cannot needs no shading.
+            behind = (policy == "some" and best_score[0] == 1 and plan is not None
+                      and never_clamps(c, plan))
+            s = float64_shading(c) if c.is_point and not behind else None
         except (ZeroDivisionError, ProblemError):  # a zero vector: draw again
             continue
         valid += 1
         # The score, (clamps right, new answer, new steps), made only as far as it can beat the
         # best so far: a candidate behind it in its first places needs none of its texts.
-        score = (int(clamp_ok(c, policy, s)),)
+        score = (0,) if behind else (int(clamp_ok(c, policy, s)),)
         if score >= best_score[:1]:
             mine = shading_answers(s) if s is not None else answers(c, quick=True)
             score += (int(mine.final(d) not in seen.final),)
