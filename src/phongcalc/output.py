@@ -213,13 +213,13 @@ class Outputs:
             ) from None
         try:
             try:
-                if isinstance(save, bytes | bytearray | memoryview):
-                    with open(fd, "wb") as handle:
-                        fd = None
-                        handle.write(save)
-                else:
-                    os.close(fd)
-                    fd = None
+                given = isinstance(save, bytes | bytearray | memoryview)
+                left = memoryview(save) if given else b""
+                while left:  # (no file object: its fstat, isatty and seek are for nothing)
+                    left = left[os.write(fd, left):]
+                closing, fd = fd, None
+                os.close(closing)
+                if not given:
                     save(tmp)
             except PhongError as exc:  # say the target's name, not the temporary one
                 raise exc.renamed(str(tmp), str(target)) from None
