@@ -330,8 +330,7 @@ def test_a_candidate_that_never_clamps_does_not_clamp_in_float64():
     import random
     from dataclasses import replace
 
-    from phongcalc.homework.generate import never_clamps
-    from phongcalc.homework.pleasant import Draws, eye_side, light_signs
+    from phongcalc.homework.pleasant import Draws, eye_side, light_signs, never_clamps
     from phongcalc.model.plan import plan_scene
 
     p = load_problem(POINT_P)

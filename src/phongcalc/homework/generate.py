@@ -35,7 +35,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
-from phongcalc.homework.pleasant import Draws, eye_side, light_signs, signature
+from phongcalc.homework.pleasant import Draws, eye_side, light_signs, never_clamps, signature
 from phongcalc.homework.problem_file import (  # noqa: F401 (compact_arrays: explore's too)
     colour,
     compact_arrays,
@@ -237,30 +237,6 @@ def clamp_ok(problem: Problem, policy: str, s=None) -> bool:
     if policy == "none":
         return not any(over)
     return any(over) and not all(over)
-
-
-NEVER_CLAMPS = 1 - 1e-6  # far beyond float64's rounding of a sum of a few products
-
-
-def never_clamps(problem: Problem, plan) -> bool:
-    """Whether no channel the plan computes can exceed 1 at all: I_a·k_a + Σ I_L·(k_d + k_s)
-    below 1 in each (every cosine and every highlight's factor max(0, ·)^n is at most 1; a
-    light with attenuation, which can exceed 1, or a negative n makes no such promise). Its
-    float64 shading does not clamp either (:data:`NEVER_CLAMPS` is far below its rounding):
-    a candidate whose variant must clamp is turned down without it (tests/test_generate.py
-    holds the promise against the shadings)."""
-    if problem.n < 0 or any(light.attenuation is not None for light in problem.lights):
-        return False
-    I_a, k_a, k_d, k_s = problem.I_a, problem.k_a, problem.k_d, problem.k_s
-    for c, on in enumerate(plan.channels):
-        if not on:
-            continue
-        k = float(k_d[c]) + float(k_s[c])
-        total = float(I_a[c]) * float(k_a[c]) + sum(float(light.I_L[c]) * k
-                                                    for light in problem.lights)
-        if not total < NEVER_CLAMPS:
-            return False
-    return True
 
 
 def shading_answers(s) -> Answers:
