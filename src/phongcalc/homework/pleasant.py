@@ -17,6 +17,7 @@ from fractions import Fraction
 from functools import lru_cache
 from math import gcd
 
+from phongcalc.model.arith.float import as_float
 from phongcalc.model.plan import mirror_direction, plan_scene
 from phongcalc.problem import Problem, dot
 
@@ -274,13 +275,14 @@ def never_clamps(problem: Problem, plan) -> bool:
     holds the promise against the shadings)."""
     if problem.n < 0 or any(light.attenuation is not None for light in problem.lights):
         return False
+    f = as_float  # (a Fraction's own integers: float() goes through its properties)
     I_a, k_a, k_d, k_s = problem.I_a, problem.k_a, problem.k_d, problem.k_s
     for c, on in enumerate(plan.channels):
         if not on:
             continue
-        k = float(k_d[c]) + float(k_s[c])
-        total = float(I_a[c]) * float(k_a[c]) + sum(float(light.I_L[c]) * k
-                                                    for light in problem.lights)
+        total, k = f(I_a[c]) * f(k_a[c]), f(k_d[c]) + f(k_s[c])
+        for light in problem.lights:
+            total += f(light.I_L[c]) * k
         if not total < NEVER_CLAMPS:
             return False
     return True
