@@ -35,7 +35,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
-from phongcalc.homework.pleasant import Draws, eye_side, light_signs, signature
+from phongcalc.homework.pleasant import Draws, eye_side, light_signs, never_clamps, signature
 from phongcalc.homework.problem_file import (  # noqa: F401 (compact_arrays: explore's too)
     colour,
     compact_arrays,
@@ -326,15 +326,19 @@ def draw(problem: Problem, seed: int, k: int, d: int, policy, seen: Seen, fixed=
         ):
             continue
         try:
-            s = float64_shading(c) if c.is_point else None
-            if signature(c, s and s.plan, eye) != want:  # (c's eye side is eye: Draws)
+            plan = plan_scene(c) if c.is_point else None
+            if signature(c, plan, eye) != want:  # (c's eye side is eye: Draws)
                 continue
+            # Behind a best that clamps right, one that must clamp and cannot needs no shading.
+            behind = (policy == "some" and best_score[0] == 1 and plan is not None
+                      and never_clamps(c, plan))
+            s = float64_shading(c) if c.is_point and not behind else None
         except (ZeroDivisionError, ProblemError):  # a zero vector: draw again
             continue
         valid += 1
         # The score, (clamps right, new answer, new steps), made only as far as it can beat the
         # best so far: a candidate behind it in its first places needs none of its texts.
-        score = (int(clamp_ok(c, policy, s)),)
+        score = (0,) if behind else (int(clamp_ok(c, policy, s)),)
         if score >= best_score[:1]:
             mine = shading_answers(s) if s is not None else answers(c, quick=True)
             score += (int(mine.final(d) not in seen.final),)
