@@ -68,13 +68,18 @@ def lights_problem(count: int, seed: int = 0, distinct: bool = False) -> str:
     return "\n".join(lines)
 
 
+# The children's environment: bytecode cached as an installed phongcalc has it (a shell with
+# PYTHONDONTWRITEBYTECODE=1 recompiles every changed module at each run: 0.1 s or more).
+CHILD_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def run(args: list[str], cwd: Path) -> tuple[float, float]:
     """(wall, CPU) seconds of one run of the console script; its output goes to a file."""
     before = os.times()
     start = time.perf_counter()
     with open(cwd / "stdout.txt", "wb") as out:
         done = subprocess.run([PHONGCALC, *args], cwd=cwd, stdout=out, stderr=subprocess.PIPE,
-                              check=False)
+                              check=False, env=CHILD_ENV)
     wall = time.perf_counter() - start
     after = os.times()
     if done.returncode != 0:
@@ -228,6 +233,7 @@ def main() -> None:
     if args.no_gc:
         gc.disable()
     with tempfile.TemporaryDirectory(prefix="phongcalc-scale-") as tmp:
+        run(["solve", "q08-point-p"], Path(tmp))  # the bytecode written once, before any row
         for name, bench in benches.items():
             if args.only in (None, name):
                 bench(Path(tmp), args.quick)
