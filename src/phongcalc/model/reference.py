@@ -120,6 +120,8 @@ def float_agrees(check: Shading, shading: Shading) -> bool:
     if len(xs) != len(values):
         return False
     ys = list(map(float, map(TO_FLOAT.plus, values)))
+    if all(map(le, map(abs, map(sub, xs, ys)), map(mul, repeat(FLOAT_AGREE), map(abs, ys)))):
+        return True  # every value within FLOAT_AGREE relatively: no residue's slack is needed
     sizes = list(map(abs, ys))
     digits = shading.arith.digits
     below = 10.0 ** (20 - digits) if digits < 320 else 0.0  # a residue at D digits, in float
