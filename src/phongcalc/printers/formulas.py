@@ -5,7 +5,9 @@ by name) and the variant of its formula (:attr:`Step.form`: the specular cosine 
 step uses, a spotlight's case); the printers turn that into symbols here, so a new format is a
 new column of this table, not an edit of the derivation. Each entry is (formula, fill): the
 formula in symbols and the same formula with ``{name}`` where the number of the step's
-argument ``name`` goes.
+argument ``name`` goes. An entry reads only the step's key, form and its arguments' names, so
+the two are made once for each such shape of step (:func:`shape`: a derivation of 10,000
+lights has a dozen shapes), and the numbers put in by position.
 
 >>> from phongcalc.explain.steps import Step
 >>> formula(Step("N_hat", "Normalize the surface normal")), formula(Step("I", "Clamp"), latex=True)
@@ -13,6 +15,8 @@ argument ``name`` goes.
 """
 
 from __future__ import annotations
+
+from string import Formatter
 
 # The specular cosine of each model: (text, LaTeX).
 SPEC_SYMBOLS = {
@@ -180,9 +184,43 @@ FORMULAS.update({
 })
 
 
+SHAPES: dict = {}  # (key, form, argument names, latex) → [formula, fill by position]
+SHAPES_KEPT = 4096  # shapes kept at once (a long session of many problems starts again)
+UNMADE = object()  # a shape's fill not yet asked for (a skipped step has none to make)
+
+
+def shape(step, latex: bool = False, filled: bool = True) -> list:
+    """``[formula, fill]``: the step's formula and, where ``filled``, its fill with each
+    ``{name}`` numbered by the argument's place (``{0} / {1}``; None where nothing is filled
+    in), each made once per shape of step."""
+    key = (step.key, step.form, tuple([a.name for a in step.args]), latex)
+    found = SHAPES.get(key)
+    if found is None:
+        if len(SHAPES) >= SHAPES_KEPT:
+            SHAPES.clear()
+        found = SHAPES[key] = [FORMULAS[step.key][0](step, latex), UNMADE]
+    if filled and found[1] is UNMADE:
+        fill = FORMULAS[step.key][1](step, latex)
+        found[1] = by_place(fill, key[2]) if fill else None
+    return found
+
+
+def by_place(fill: str, names: tuple) -> str:
+    """``fill`` with each ``{name}`` as ``{k}``, the place of the (last) argument so named,
+    its text kept (a name no argument has stays, and str.format says so)."""
+    place = {name: k for k, name in enumerate(names)}
+    out = []
+    for text, field, spec, conversion in Formatter().parse(fill):
+        out.append(text.replace("{", "{{").replace("}", "}}"))
+        if field is not None:
+            out.append("{" + str(place.get(field, field)) + ("!" + conversion if conversion else "")
+                       + (":" + spec if spec else "") + "}")
+    return "".join(out)
+
+
 def formula(step, latex: bool = False) -> str:
     """The step's formula in symbols: ``N̂ = N / ‖N‖``."""
-    return FORMULAS[step.key][0](step, latex)
+    return shape(step, latex, filled=False)[0]
 
 
 def inputs(step, latex: bool = False) -> str:
@@ -190,12 +228,14 @@ def inputs(step, latex: bool = False) -> str:
     put in (``⟨1, 0, 1⟩ / ≈ 1.41421356237310``). Empty for a skipped step."""
     if step.skipped is not None:
         return ""
-    fill = FORMULAS[step.key][1](step, latex)
-    if not fill:
-        return ""
+    fill = shape(step, latex)[1]
+    return "" if fill is None else fill.format(*put_in(step, latex))
+
+
+def put_in(step, latex: bool = False) -> list[str]:
+    """The numbers of the step's arguments as they are put in, in order: ``≈ `` before one
+    shown rounded."""
     if latex:
-        numbers = {a.name: (r"\approx " if a.value.rounded else "") + a.value.latex
-                   for a in step.args}
-    else:
-        numbers = {a.name: ("≈ " if a.value.rounded else "") + a.value.text for a in step.args}
-    return fill.format(**numbers)
+        return [r"\approx " + a.value.latex if a.value.rounded else a.value.latex
+                for a in step.args]
+    return ["≈ " + a.value.text if a.value.rounded else a.value.text for a in step.args]

@@ -165,33 +165,33 @@ def lone_mark(text: str) -> bool:
     return text.startswith(MARK) or f" {MARK}" in text
 
 
-def word_spans(text: str, width: int) -> list[tuple[int, int]] | None:
-    """Where each line of a counted text (:func:`counted`) ``width`` cells wide starts and
-    where its words end, by rich's rule: a line takes the words whose last character falls
-    within the width, so it ends at the last space there (``str.rfind``, not a loop over
-    words), and the next starts at the word after it (the text's leading spaces are its first
-    word's). ``None`` where a word is wider than the line or a circumflex stands apart."""
-    if MARK in text and lone_mark(text):
-        return None
-    size = len(text.rstrip(" "))  # the last line's spaces: the caller's (rstrip_end) to keep
+def wrapped(text: str, width: int, keep: bool = False) -> list[str] | None:
+    """The lines of a counted text (:func:`counted`) ``width`` cells wide by rich's rule: a
+    line takes the words whose last character falls within the width, so it ends at the last
+    space there (``str.rfind``, not a loop over words), and the next starts at the word after
+    it (the text's leading spaces are its first word's). Each line is stripped at its end, as a
+    Hanging prints it, or with ``keep`` has the spaces after its words (the last line the
+    text's own: Text.rstrip_end and truncate not yet done, :func:`cut`). ``None`` where a word
+    is wider than the line or a circumflex stands apart."""
     last = text.rfind(MARK)
-    lead = len(text) - len(text.lstrip(" "))
-    spans, start = [], 0
+    if last >= 0 and (text[:1] == MARK or " " + MARK in text):
+        return None  # a circumflex that starts the text or follows a space: rich's rule
+    size = len(text) if text[-1:] != " " else len(text.rstrip(" "))  # the words' end
+    lead = 0 if text[:1] != " " else len(text) - len(text.lstrip(" "))
+    lines: list[str] = []
+    start = 0
     while True:
         window = width if start > last else marked_window(text, start, width)
         if size - start <= window:
-            spans.append((start, size))
-            return spans
+            lines.append(text[start:] if keep else text[start:size])
+            return lines
         space = text.rfind(" ", start or lead, start + window + 1)
         if space < 0:
             return None  # a word wider than the line: folded cell by cell
-        end = space
-        while text[end - 1] == " ":
-            end -= 1
-        spans.append((start, end))
-        start = space + 1
-        while text[start] == " ":
-            start += 1
+        line, start = start, space + 1
+        if text[start] == " ":  # a run of spaces: the next line starts at the next word
+            start = size - len(text[start:size].lstrip(" "))
+        lines.append(text[line:start] if keep else text[line:space].rstrip(" "))
 
 
 def marked_window(text: str, start: int, width: int) -> int:
@@ -209,22 +209,17 @@ def marked_window(text: str, start: int, width: int) -> int:
 
 def hanging_lines(text: str, width: int) -> list[str] | None:
     """The lines of a counted text as a Hanging prints them (each stripped at its end);
-    ``None`` where :func:`word_spans` leaves it to rich's rule cell by cell."""
-    spans = word_spans(text, width)
-    return None if spans is None else [text[start:end] for start, end in spans]
+    ``None`` where :func:`wrapped` leaves it to rich's rule cell by cell."""
+    return wrapped(text, width)
 
 
 def counted_lines(text: str, width: int) -> list[str] | None:
     """rich's lines of a counted text ``width`` cells wide, each with the spaces after its
-    words (Text.rstrip_end and truncate not yet done: :func:`cut`); ``None`` where
-    :func:`word_spans` leaves it to rich's rule cell by cell (:func:`folded`)."""
+    words (:func:`wrapped` with ``keep``); ``None`` where it leaves the text to rich's rule cell
+    by cell (:func:`folded`)."""
     if len(text) <= width or text.isspace():  # one line (no word: one line too)
         return [text]
-    spans = word_spans(text, width)
-    if spans is None:
-        return None
-    starts = [start for start, _ in spans]
-    return [text[a:b] for a, b in zip(starts, starts[1:], strict=False)] + [text[starts[-1]:]]
+    return wrapped(text, width, keep=True)
 
 
 def cut(line: str, width: int) -> str:
@@ -269,23 +264,21 @@ def laid_out(parts, width: int, check) -> str | None:
     out: list[str] = []
     append = out.append
     count = True
-    lines = 0  # lines in ``out``, to check that no text held a line break
+    breaks = 0  # line breaks within the items of ``out`` (a Hang's folded line), to check
     shapes: dict = {}  # indent → the lines' width, the indent, its line break, whether it fits
     for part in parts:
-        if not isinstance(part, Hang):
+        if part.__class__ is not Hang:
             text = part[0][0] if len(part) == 1 else "".join([p for p, _ in part])
             if check is not None:
                 count = check(text)
             if count and len(text) <= width:
                 append(text)
-                lines += 1
                 continue
             found = counted_lines(text, width) if count else None
             found = [cut(line, width) for line in found] if found else folded(text, width)
             if found is None:
                 return None
             out += found
-            lines += len(found)
             continue
         indent, hanging = part
         shape = shapes.get(indent)
@@ -295,22 +288,23 @@ def laid_out(parts, width: int, check) -> str | None:
                                       inner + indent <= width)
         inner, pad, newline, fits = shape
         for line in hanging:
-            text = (line[0][0] if len(line) == 1 else line[0][0] + line[1][0] if len(line) == 2
+            text = (line[0][0] + line[1][0] if len(line) == 2 else line[0][0] if len(line) == 1
                     else "".join([p for p, _ in line]))
             if check is not None:
                 count = check(text)
-            found = None
             if count and fits:
                 if len(text) <= inner:
                     append(pad + text.rstrip())
-                    lines += 1
                     continue
-                found = hanging_lines(text, inner)
+                found = wrapped(text, inner)
+                if found is not None:
+                    append(pad + newline.join(found))
+                    breaks += len(found) - 1
+                    continue
+            found = (counted_lines(text, inner) if count else None) or folded(text, inner)
             if found is None:
-                found = (counted_lines(text, inner) if count else None) or folded(text, inner)
-                if found is None:
-                    return None
-                found = [line.rstrip() for line in found]
+                return None
+            found = [line.rstrip() for line in found]
             if not fits:  # too narrow even for 20 columns: the console folds the line
                 found = narrowed([pad + line for line in found], width)
                 if found is None:
@@ -318,8 +312,10 @@ def laid_out(parts, width: int, check) -> str | None:
                 out += found
             else:
                 append(pad + newline.join(found))
-            lines += len(found)
-    whole = "\n".join(out) + "\n"
+                breaks += len(found) - 1
+    lines = len(out) + breaks
+    append("")
+    whole = "\n".join(out)
     if check is None and (whole.count("\n") != lines or not counted(whole)):
         return None
     return whole

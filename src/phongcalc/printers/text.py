@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import terminal
-from phongcalc.printers.formulas import formula, inputs
+from phongcalc.printers.formulas import put_in, shape
 from phongcalc.printers.homework import HomeworkText
 from phongcalc.printers.numbers import (
     approx,
@@ -269,8 +269,9 @@ def step_parts(number: int, step) -> tuple:
     if step.skipped is not None:
         skipped = ((head, "bold"), (f": skipped, since {step.skipped}.", "dim"))
         return (Hang((0, (skipped,))),)
-    filled = inputs(step)
-    line = formula(step) + (" = " + filled if filled else "") + " "
+    formula_, fill = shape(step)
+    filled = fill.format(*put_in(step)) if fill is not None else ""
+    line = formula_ + " = " + filled + " " if filled else formula_ + " "
     lines = (((line, None), (relation(step.value), "bold green")),)
     if step.notes:
         lines += tuple(((f"→ {note}", "yellow"),) for note in step.notes)
