@@ -207,8 +207,8 @@ def test_line_break_or_tab_in_a_derivation_is_left_to_rich(title):
 @pytest.mark.parametrize("text", ["bell\x07", "carriage\rreturn", "delete\x7f", "nul\x00"])
 def test_a_control_character_is_left_to_rich(text):
     """rich drops some control characters from a Text: a line holding one is rich's."""
-    assert plainlayout.parts_plain(lambda: iter([((text, None),)]), 80) is None
-    assert plainlayout.parts_plain(lambda: iter([((text.upper(), None),)]), 80) is None
+    assert plainlayout.parts_plain(lambda: iter([(text, None)]), 80) is None
+    assert plainlayout.parts_plain(lambda: iter([(text.upper(), None)]), 80) is None
 
 
 def many_lights(count: int) -> str:

@@ -226,16 +226,23 @@ def formula(step, latex: bool = False) -> str:
 def inputs(step, latex: bool = False) -> str:
     """The formula with the step's numbers put in; an input shown rounded says so where it is
     put in (``⟨1, 0, 1⟩ / ≈ 1.41421356237310``). Empty for a skipped step."""
-    if step.skipped is not None:
-        return ""
-    fill = shape(step, latex)[1]
-    return "" if fill is None else fill.format(*put_in(step, latex))
+    return "" if step.skipped is not None else written(step, latex)[1]
 
 
-def put_in(step, latex: bool = False) -> list[str]:
-    """The numbers of the step's arguments as they are put in, in order: ``≈ `` before one
-    shown rounded."""
+def written(step, latex: bool = False) -> tuple[str, str]:
+    """The formula of a step (not skipped) and :func:`inputs`: its fill with the numbers of its
+    arguments put in by place, an input shown rounded with ``≈`` before it (the one loop over
+    the arguments that a derivation of 10,000 lights makes 70,000 times)."""
+    args = step.args
+    key = (step.key, step.form, tuple([a.name for a in args]), latex)
+    found = SHAPES.get(key)
+    if found is None or found[1] is UNMADE:
+        found = shape(step, latex)
+    fill = found[1]
+    if fill is None:
+        return found[0], ""
     if latex:
-        return [r"\approx " + a.value.latex if a.value.rounded else a.value.latex
-                for a in step.args]
-    return ["≈ " + a.value.text if a.value.rounded else a.value.text for a in step.args]
+        return found[0], fill.format(*[r"\approx " + a.value.latex if a.value.rounded
+                                       else a.value.latex for a in args])
+    return found[0], fill.format(*["≈ " + a.value.text if a.value.rounded else a.value.text
+                                   for a in args])

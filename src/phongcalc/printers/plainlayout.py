@@ -118,6 +118,7 @@ def folded(text: str, width: int) -> list[str] | None:
 # whose last character falls within the width (:func:`counted_lines`: a regular expression over
 # the line, not a loop over words). Any other text takes the rule cell by cell (:func:`folded`).
 MARK = "\u0302"  # the combining circumflex of N̂, L̂, R̂, V̂: no cell of its own
+SPACE_MARK = " " + MARK  # one that follows a space: rich counts it apart
 SYMBOLS = "·⟨⟩‖∥√∛⊙−→↦≈≤≥≠±×÷…—–°§µΣθπλγδ′ⁿ²³⁶⁷⁻¹ᵀᵢ₀₁₂₃ₓ✓✗⌊⌋‘’“”•ĤŝûéèàüöäçñØ"
 _counted: set[str] = set()  # characters found one cell wide, not whitespace (beside ASCII)
 _known: list = []  # the pattern of a run of characters known to be counted
@@ -159,12 +160,6 @@ def counted_line(text: str) -> bool:
     return "\n" not in text and counted(text)
 
 
-def lone_mark(text: str) -> bool:
-    """Whether a circumflex of ``text`` starts it or follows a space (rich then counts it
-    apart from the character before it)."""
-    return text.startswith(MARK) or f" {MARK}" in text
-
-
 def wrapped(text: str, width: int, keep: bool = False) -> list[str] | None:
     """The lines of a counted text (:func:`counted`) ``width`` cells wide by rich's rule: a
     line takes the words whose last character falls within the width, so it ends at the last
@@ -174,17 +169,17 @@ def wrapped(text: str, width: int, keep: bool = False) -> list[str] | None:
     text's own: Text.rstrip_end and truncate not yet done, :func:`cut`). ``None`` where a word
     is wider than the line or a circumflex stands apart."""
     last = text.rfind(MARK)
-    if last >= 0 and (text[:1] == MARK or " " + MARK in text):
-        return None  # a circumflex that starts the text or follows a space: rich's rule
+    window = width  # the first line's characters
+    if last >= 0:
+        if text[0] == MARK or SPACE_MARK in text:
+            return None  # a circumflex that starts the text or follows a space: rich's rule
+        marks = text.count(MARK)  # all of them within the first line: that many more
+        window = width + marks if last < width + marks else marked_window(text, 0, width)
     size = len(text) if text[-1:] != " " else len(text.rstrip(" "))  # the words' end
     lead = 0 if text[:1] != " " else len(text) - len(text.lstrip(" "))
     lines: list[str] = []
     start = 0
-    while True:
-        window = width if start > last else marked_window(text, start, width)
-        if size - start <= window:
-            lines.append(text[start:] if keep else text[start:size])
-            return lines
+    while size - start > window:
         space = text.rfind(" ", start or lead, start + window + 1)
         if space < 0:
             return None  # a word wider than the line: folded cell by cell
@@ -192,6 +187,9 @@ def wrapped(text: str, width: int, keep: bool = False) -> list[str] | None:
         if text[start] == " ":  # a run of spaces: the next line starts at the next word
             start = size - len(text[start:size].lstrip(" "))
         lines.append(text[line:start] if keep else text[line:space].rstrip(" "))
+        window = width if start > last else marked_window(text, start, width)
+    lines.append(text[start:] if keep else text[start:size])
+    return lines
 
 
 def marked_window(text: str, start: int, width: int) -> int:
@@ -232,21 +230,14 @@ def cut(line: str, width: int) -> str:
     return line if len(line) - marks <= width else line[: width + marks]
 
 
-class Hang(tuple):
-    """``Hang((indent, lines))``: lines (each its pieces, :mod:`phongcalc.printers.text`) that
-    hang ``indent`` columns in, as rich's ``Hanging`` prints them (a tuple: made in C, as a
-    derivation makes one a step)."""
-
-    __slots__ = ()
-
-
 def parts_plain(make_parts, width: int) -> str | None:
     """What ``Console(width=width, color_system=None).print(Group(*map(rich_part, parts)))``
     writes for the parts that ``make_parts()`` yields
     (:func:`phongcalc.printers.text.rich_part`): a line folded at the width, each line of a
-    Hang folded at ``max(20, width - indent)``, stripped at its end and indented (where that is
-    still wider than the width, folded again, as the console folds it). ``None`` where rich must
-    lay a text out (a line break, a tab, a control character).
+    hanging part ``(indent, lines)`` folded at ``max(20, width - indent)``, stripped at its
+    end and indented (where that is still wider than the width, folded again, as the console
+    folds it). ``None`` where rich must lay a text out (a line break, a tab, a control
+    character).
 
     First every text is taken as counted and the whole checked once (:func:`laid_out`); where
     that fails, each text is checked on its own, and one that is not counted (or has a word
@@ -264,11 +255,11 @@ def laid_out(parts, width: int, check) -> str | None:
     out: list[str] = []
     append = out.append
     count = True
-    breaks = 0  # line breaks within the items of ``out`` (a Hang's folded line), to check
-    shapes: dict = {}  # indent → the lines' width, the indent, its line break, whether it fits
+    breaks = 0  # line breaks within the items of ``out`` (a hanging line folded), to check
+    indent = inner = pad = newline = fits = None  # a hanging part's: made again as it changes
     for part in parts:
-        if part.__class__ is not Hang:
-            text = part[0][0] if len(part) == 1 else "".join([p for p, _ in part])
+        if part[0].__class__ is not int:  # a line: (text, style, …)
+            text = part[0] if len(part) == 2 else "".join(part[::2])
             if check is not None:
                 count = check(text)
             if count and len(text) <= width:
@@ -280,16 +271,13 @@ def laid_out(parts, width: int, check) -> str | None:
                 return None
             out += found
             continue
-        indent, hanging = part
-        shape = shapes.get(indent)
-        if shape is None:
+        if part[0] != indent:  # the lines' width, the indent, its line break, whether it fits
+            indent = part[0]
             inner = max(20, width - indent)
-            shape = shapes[indent] = (inner, " " * indent, "\n" + " " * indent,
-                                      inner + indent <= width)
-        inner, pad, newline, fits = shape
-        for line in hanging:
-            text = (line[0][0] + line[1][0] if len(line) == 2 else line[0][0] if len(line) == 1
-                    else "".join([p for p, _ in line]))
+            pad, newline, fits = " " * indent, "\n" + " " * indent, inner + indent <= width
+        for line in part[1]:
+            text = (line[0] + line[2] if len(line) == 4 else line[0] if len(line) == 2
+                    else "".join(line[::2]))
             if check is not None:
                 count = check(text)
             if count and fits:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import terminal
-from phongcalc.printers.formulas import put_in, shape
+from phongcalc.printers.formulas import written
 from phongcalc.printers.homework import HomeworkText
 from phongcalc.printers.numbers import (
     approx,
@@ -28,7 +28,6 @@ from phongcalc.printers.numbers import (
 )
 from phongcalc.printers.pictures import PicturesText
 from phongcalc.printers.pipeline import PipelineText
-from phongcalc.printers.plainlayout import Hang
 from phongcalc.printers.sheets import SheetsText
 from phongcalc.printers.shown import relation
 from phongcalc.printers.tables import TablesText
@@ -208,87 +207,100 @@ def pixel_text(model: str, px) -> str:
 
 
 # A derivation's text as parts, for rich (:func:`rich_part`) and for plain text without rich
-# (:func:`phongcalc.printers.plainlayout.parts_plain`): a line is its pieces ``((text, style),
-# …)``, the first piece's style the line's own and each later one a span (None: unstyled); a
-# :class:`Hang` is lines that hang. The words are written once, here, for both.
-def rich_line(pieces):
+# (:func:`phongcalc.printers.plainlayout.parts_plain`): a line is its pieces and their styles in
+# one tuple ``(text, style, text, style, …)``, the first style the line's own and each later one
+# a span (None: unstyled); a part ``(indent, lines)`` (its first item a number) is lines that
+# hang. The words are written once, here, for both. Tuples, as few as a step needs: a
+# derivation of 10,000 lights makes 70,000 steps' parts.
+def rich_line(line):
     """A line's pieces as a :class:`rich.text.Text`."""
     from rich.text import Text
 
-    (first, style), *rest = pieces
-    text = Text(first, style=style or "")
-    for piece, span in rest:
-        text.append(piece, style=span)
+    text = Text(line[0], style=line[1] or "")
+    for k in range(2, len(line), 2):
+        text.append(line[k], style=line[k + 1])
     return text
 
 
 def rich_part(part):
     """A part as a rich renderable: a Text, or a :class:`Hanging` of Texts."""
-    if isinstance(part, Hang):
+    if part[0].__class__ is int:
         indent, lines = part
         return Hanging(tuple(map(rich_line, lines)), indent)
     return rich_line(part)
 
 
 def failure_line(failure) -> tuple:
-    return ((terminal(failure.error), "bold red"),)
+    return (terminal(failure.error), "bold red")
 
 
 def outcome_parts(each):
     """The parts of several outcomes, an empty line between two."""
     for k, parts in enumerate(each):
         if k:
-            yield (("", None),)
+            yield ("", None)
         yield from parts
 
 
 def derivation_parts(out):
     """Title, meta line, reading, plan, warnings, notes, the steps and the answer, one part at
     a time (a derivation of 10,000 lights holds none of them for long)."""
-    yield ((terminal(out.title), "bold underline"),)
+    yield (terminal(out.title), "bold underline")
     meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
     if out.source:
         meta.insert(1, out.source)
-    yield ((terminal("  ·  ".join(meta)), "dim"),)
+    yield (terminal("  ·  ".join(meta)), "dim")
     if out.reading:
-        yield ((f"Reading: {terminal(out.reading)}", "italic"),)
+        yield (f"Reading: {terminal(out.reading)}", "italic")
     for sentence in out.plan:
-        yield ((sentence, "cyan"),)
+        yield (sentence, "cyan")
     for message in out.warnings:
-        yield ((f"Warning: {terminal(message)}", "yellow"),)
+        yield (f"Warning: {terminal(message)}", "yellow")
     for note in out.notes:
-        yield ((f"Digits: {note}", "dim"),)
+        yield (f"Digits: {note}", "dim")
     for number, step in enumerate(out.steps, start=1):
         yield from step_parts(number, step)
     yield from answer_parts(out)
 
 
+NUMBERED: list[str] = []  # step_number(k) at k: the same at every derivation, made once
+NUMBERED_KEPT = 100_000  # numbers kept (a longer derivation numbers its further steps anew)
+
+
+def numbered(number: int) -> str:
+    """:func:`step_number`, kept for the numbers up to ``number`` (to :data:`NUMBERED_KEPT`)."""
+    if len(NUMBERED) <= number < NUMBERED_KEPT:
+        NUMBERED.extend(map(step_number, range(len(NUMBERED), min(2 * number, NUMBERED_KEPT))))
+    return step_number(number)
+
+
 def step_parts(number: int, step) -> tuple:
     """A step's title, then its formula, the numbers put in and its value, hanging."""
-    head = f"{step_number(number)} {step.title}"
+    try:
+        head = NUMBERED[number] + " " + step.title
+    except IndexError:
+        head = numbered(number) + " " + step.title
     if step.skipped is not None:
-        skipped = ((head, "bold"), (f": skipped, since {step.skipped}.", "dim"))
-        return (Hang((0, (skipped,))),)
-    formula_, fill = shape(step)
-    filled = fill.format(*put_in(step)) if fill is not None else ""
+        return ((0, ((head, "bold", f": skipped, since {step.skipped}.", "dim"),)),)
+    formula_, filled = written(step)
     line = formula_ + " = " + filled + " " if filled else formula_ + " "
-    lines = (((line, None), (relation(step.value), "bold green")),)
+    lines = ((line, None, relation(step.value), "bold green"),)
     if step.notes:
-        lines += tuple(((f"→ {note}", "yellow"),) for note in step.notes)
-    return ((head, "bold"),), Hang((INDENT, lines))
+        lines += tuple((f"→ {note}", "yellow") for note in step.notes)
+    return (head, "bold"), (INDENT, lines)
 
 
 def answer_parts(out) -> list:
     """The colour on screen (a swatch, its value, its hex code) and the checks."""
     final = out.value("I")
     r, g, b = swatch_rgb(final)
-    swatch = (("Colour on screen: ", None), ("      ", f"on rgb({r},{g},{b})"),
-              (f"  I {relation(final)}  (#{hex_colour((r, g, b))})", "bold"))
-    lines = [(("", None),), swatch]
+    swatch = ("Colour on screen: ", None, "      ", f"on rgb({r},{g},{b})",
+              f"  I {relation(final)}  (#{hex_colour((r, g, b))})", "bold")
+    lines = [("", None), swatch]
     for key, ok in out.checks.items():
         want = "[" + ", ".join(general(x) for x in out.expected[key]) + "]"
         mark, style = ("✓ matches", "green") if ok else ("✗ differs from", "bold red")
-        lines.append(((f"{mark} the expected {key} = {want}", style),))
+        lines.append((f"{mark} the expected {key} = {want}", style))
     return lines
 
 
