@@ -1,8 +1,9 @@
-"""Write every output a speed-up must keep byte for byte into a folder; diff two such folders.
+r"""Write every output a speed-up must keep byte for byte into a folder; diff two such folders.
 
     .venv/bin/python benchmarks/same_bytes.py write DIR      # before the change
     .venv/bin/python benchmarks/same_bytes.py write DIR2     # after it
-    diff -r DIR DIR2                                         # nothing: the same bytes
+    diff -r -I "^wrote \|: exists;" DIR DIR2   # nothing: the same bytes (but the folder named)
+    .venv/bin/python benchmarks/same_bytes.py texts DIR      # the in-process part alone
 
 It writes, through the console script (stdout a pipe, no colours asked for): ``phongcalc
 list`` at three widths and ``phongcalc solve NAME -p P -f F -o FILE`` of every bundled problem
@@ -42,13 +43,6 @@ def console(args: list[str], out: Path, columns: int | None = None) -> None:
 
 
 def write(folder: Path) -> None:
-    sys.path.insert(0, str(HERE))
-    from scale import lights_problem
-
-    from phongcalc.api import solve_problem
-    from phongcalc.input.toml import load_problem
-    from phongcalc.printers.text import TextPrinter
-
     folder.mkdir(parents=True, exist_ok=False)
     names = sorted(p.stem for p in (ROOT / "problems").glob("*.toml"))
     for columns in (50, 80, 300):
@@ -62,6 +56,20 @@ def write(folder: Path) -> None:
     for columns in (20, 57, 137):
         console(["solve", "q08-point-p", "hw-two-lights", "-p", "float64"],
                 folder / f"stdout-{columns}.txt", columns)
+    write_texts(folder)
+
+
+def write_texts(folder: Path) -> None:
+    """The in-process part: the text printer's plain layout at many widths."""
+    sys.path.insert(0, str(HERE))
+    from scale import lights_problem
+
+    from phongcalc.api import solve_problem
+    from phongcalc.input.toml import load_problem
+    from phongcalc.printers.text import TextPrinter
+
+    folder.mkdir(parents=True, exist_ok=True)
+    names = sorted(p.stem for p in (ROOT / "problems").glob("*.toml"))
     lights = Path(tempfile.gettempdir()) / "phongcalc-same-bytes"  # named in the output: fixed
     lights.mkdir(exist_ok=True)
     for count in (1000, 10000):
@@ -79,12 +87,9 @@ def write(folder: Path) -> None:
                 out.write(TextPrinter(width=width).doprint(record))
     record = solve_problem(load_problem(lights / "l10000.toml"), "float64")
     (folder / "l10000.txt").write_text(TextPrinter().doprint(record), encoding="utf-8")
-    for path in lights.iterdir():
-        path.unlink()
-    lights.rmdir()
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] != "write":
+    if len(sys.argv) != 3 or sys.argv[1] not in ("write", "texts"):
         sys.exit(__doc__)
-    write(Path(sys.argv[2]))
+    (write if sys.argv[1] == "write" else write_texts)(Path(sys.argv[2]))

@@ -184,7 +184,7 @@ FORMULAS.update({
 })
 
 
-SHAPES: dict = {}  # (key, form, argument names, latex) → [formula, fill by position]
+SHAPES: tuple[dict, dict] = ({}, {})  # text, LaTeX: (key, form, *argument names) → [formula, fill]
 SHAPES_KEPT = 4096  # shapes kept at once (a long session of many problems starts again)
 UNMADE = object()  # a shape's fill not yet asked for (a skipped step has none to make)
 
@@ -193,15 +193,16 @@ def shape(step, latex: bool = False, filled: bool = True) -> list:
     """``[formula, fill]``: the step's formula and, where ``filled``, its fill with each
     ``{name}`` numbered by the argument's place (``{0} / {1}``; None where nothing is filled
     in), each made once per shape of step."""
-    key = (step.key, step.form, tuple([a.name for a in step.args]), latex)
-    found = SHAPES.get(key)
+    shapes = SHAPES[latex]
+    key = (step.key, step.form, *[a.name for a in step.args])
+    found = shapes.get(key)
     if found is None:
-        if len(SHAPES) >= SHAPES_KEPT:
-            SHAPES.clear()
-        found = SHAPES[key] = [FORMULAS[step.key][0](step, latex), UNMADE]
+        if len(shapes) >= SHAPES_KEPT:
+            shapes.clear()
+        found = shapes[key] = [FORMULAS[step.key][0](step, latex), UNMADE]
     if filled and found[1] is UNMADE:
         fill = FORMULAS[step.key][1](step, latex)
-        found[1] = by_place(fill, key[2]) if fill else None
+        found[1] = by_place(fill, key[2:]) if fill else None
     return found
 
 
@@ -231,18 +232,18 @@ def inputs(step, latex: bool = False) -> str:
 
 def written(step, latex: bool = False) -> tuple[str, str]:
     """The formula of a step (not skipped) and :func:`inputs`: its fill with the numbers of its
-    arguments put in by place, an input shown rounded with ``≈`` before it (the one loop over
-    the arguments that a derivation of 10,000 lights makes 70,000 times)."""
-    args = step.args
-    key = (step.key, step.form, tuple([a.name for a in args]), latex)
-    found = SHAPES.get(key)
+    arguments put in by place, an input shown rounded with ``≈`` before it (one loop over the
+    arguments, for the shape's key and the numbers: a derivation of 10,000 lights fills 70,000
+    steps)."""
+    key = [step.key, step.form]
+    numbers = []
+    mark = r"\approx " if latex else "≈ "
+    for arg in step.args:
+        key.append(arg.name)
+        value = arg.value
+        number = value.latex if latex else value.text
+        numbers.append(mark + number if value.rounded else number)
+    found = SHAPES[latex].get(tuple(key))
     if found is None or found[1] is UNMADE:
         found = shape(step, latex)
-    fill = found[1]
-    if fill is None:
-        return found[0], ""
-    if latex:
-        return found[0], fill.format(*[r"\approx " + a.value.latex if a.value.rounded
-                                       else a.value.latex for a in args])
-    return found[0], fill.format(*["≈ " + a.value.text if a.value.rounded else a.value.text
-                                   for a in args])
+    return found[0], "" if found[1] is None else found[1].format(*numbers)
