@@ -280,3 +280,41 @@ def test_solve_command_prints_richs_text(env, monkeypatch):
     renderable = TextPrinter(terminal=True).doprint(record)
     Console(file=out, width=width, highlight=False).print(renderable)
     assert run.stdout == out.getvalue()
+
+
+def random_parts(rng: random.Random) -> list:
+    """Seeded parts as the text printer makes them: lines ``(text, style, …)`` and hanging
+    parts ``(indent, lines)``, their texts of one-cell characters and circumflexes (counted: a
+    formula's first line, long words, runs of spaces), now and then a wide or zero-width one."""
+    def text() -> str:
+        pieces = PLAIN_PIECES if rng.random() < 0.8 else PIECES
+        return "".join(rng.choice(pieces) + rng.choice(("", " ", " ", "  "))
+                       for _ in range(rng.randint(1, 30)))
+
+    parts = []
+    for _ in range(rng.randint(1, 6)):
+        line = (text(), rng.choice((None, "bold")))
+        if rng.random() < 0.4:
+            line += (text(), "bold green")
+        if rng.random() < 0.4:
+            parts.append(line)
+        else:
+            notes = ((text(), "yellow"),) * rng.randint(0, 1)
+            parts.append((rng.choice((0, 4, 4, 9)), (line, *notes)))
+    return parts
+
+
+def test_random_parts_plain_are_richs():
+    """The plain layout of seeded parts at widths 20 to 137 (one line, folded lines, lines that
+    hang; counted, or cell by cell where a character is wide or a word wider than the line),
+    rich's characters; none is left to rich (no line break, tab or control character)."""
+    from rich.console import Group
+
+    from phongcalc.printers.text import rich_part
+
+    rng = random.Random(11)
+    for _ in range(400):
+        parts = random_parts(rng)
+        width = rng.randint(20, 137)
+        got = plainlayout.parts_plain(lambda p=parts: iter(p), width)
+        assert got == plain(Group(*map(rich_part, parts)), width), (parts, width)
