@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import NamedTuple
 
 from phongcalc.explain.lights import light_steps
 from phongcalc.explain.transform import aside_steps, transform_steps
@@ -29,12 +30,13 @@ from phongcalc.printers.base import Printable
 from phongcalc.printers.numbers import triple_text
 
 
-@dataclass(frozen=True)
-class Step:
+class Step(NamedTuple):
     """One step: what it does in words, the numbers put in (by name), and its value.
 
     Its formula is the printers' (:mod:`phongcalc.printers.formulas`, keyed by :attr:`key`;
     :attr:`form` names a variant: the specular cosine of Blinn-Phong, a spotlight's case).
+    Immutable, as :class:`~phongcalc.explain.values.Value`: a changed copy is
+    ``step._replace(notes=…)``.
     """
 
     key: str  # the JSON name of the value: "N_hat", "N_dot_L", "I", ...
@@ -132,17 +134,36 @@ class Builder:
         self.fmt = Formatter(shading, reference)
         self.steps: list[Step] = []
         self.latest: dict = {}  # (key, light) → the value of its latest step: value() in O(1)
+        self.args: dict = {}  # (name, symbol, id(value)) → its Arg: arg()
 
     def add(self, key, title, x, kind, ref_x=None, args=(), notes=(), light=None,
             form=()) -> Value:
         """A computed step: its value from ``x`` (or a Value), its inputs ``args`` by name."""
         value = x if isinstance(x, Value) else self.fmt.value(x, kind, ref_x)
-        self.steps.append(
-            Step(key, title, value, tuple(notes), light, args=tuple(args), form=tuple(form))
-        )
+        self.steps.append(Step(key, title, value, tuple(notes), light, None, tuple(args),
+                               tuple(form)))
         if value is not None:
             self.latest[key, light] = value
         return value
+
+    def arg(self, name: str, symbol: str, value: Value) -> Arg:
+        """``Arg(name, symbol, value)``, made once for a value that many steps put in (the
+        Arg kept holds the value, so its id is not reused)."""
+        key = (name, symbol, id(value))
+        arg = self.args.get(key)
+        if arg is None:
+            arg = self.args[key] = Arg(name, symbol, value)
+        return arg
+
+    def given_arg(self, name: str, symbol: str, q, kind: str) -> Arg:
+        """The Arg of a number of the problem (k_d, n, a light's I_L): :meth:`arg` of
+        :meth:`~phongcalc.explain.values.Formatter.given`."""
+        return self.arg(name, symbol, self.fmt.given(q, kind))
+
+    def shared_arg(self, key: str, symbol: str) -> Arg:
+        """The Arg of the latest value of step ``key`` of no light (N̂, V̂: put into each
+        light's steps): :meth:`arg` of :meth:`value`."""
+        return self.arg(key, symbol, self.value(key))
 
     def skip(self, key, title, why, light=None):
         self.steps.append(Step(key, title, light=light, skipped=why))

@@ -17,6 +17,7 @@ from fractions import Fraction
 from functools import lru_cache
 from math import gcd
 
+from phongcalc.model.arith.float import as_float
 from phongcalc.model.plan import mirror_direction, plan_scene
 from phongcalc.problem import Problem, dot
 
@@ -62,12 +63,17 @@ def int_dot(a, b) -> int:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def int_mirror(n, m) -> tuple[int, int, int]:
-    """:func:`mirror_of` of two integer vectors, in ints (a candidate's, before it is kept)."""
-    NL, NN = int_dot(n, m), int_dot(n, n)
-    r = [2 * NL * a - NN * b for a, b in zip(n, m)]  # noqa: B905
-    g = gcd(*r)
-    return tuple(x // g for x in r) if g > 1 else tuple(r)
+def int_mirror(n, m, NL: int | None = None) -> tuple[int, int, int]:
+    """:func:`mirror_of` of two integer vectors, in ints (a candidate's, before it is kept;
+    ``NL``: n·m, if already made)."""
+    n0, n1, n2 = n
+    m0, m1, m2 = m
+    if NL is None:
+        NL = n0 * m0 + n1 * m1 + n2 * m2
+    NN, NL2 = n0 * n0 + n1 * n1 + n2 * n2, 2 * NL
+    a, b, c = NL2 * n0 - NN * m0, NL2 * n1 - NN * m1, NL2 * n2 - NN * m2
+    g = gcd(a, b, c)
+    return (a // g, b // g, c // g) if g > 1 else (a, b, c)
 
 
 def mirror_of(N, L) -> tuple[Fraction, ...]:
@@ -197,32 +203,56 @@ class Draws:
             lights = tuple(replace(light, I_L=pleasant_colour(rng, light.I_L, choices, shape))
                            for light, shape, choices in self.lights)
             return replace(problem, lights=lights, **coefficients)
-        # Geometry first, in ints, so that a draw with other signs costs little.
+        # Geometry first, in ints, so that a draw with other signs costs little: each light's
+        # sign of N·L, then whether it lies along N (int_facts, written out), before the next.
         n = int_vector(rng)
         p = int_vector(rng, 3) if self.has_P else None
         ls = [int_vector(rng) for _ in self.lights]
         if self.signs is not None:
-            for x, want in zip(ls, self.signs, strict=True):
-                if int_facts(n, x) != want:
+            n0, n1, n2 = n
+            for (x0, x1, x2), (want, along) in zip(ls, self.signs, strict=True):
+                d = n0 * x0 + n1 * x1 + n2 * x2
+                if (d > 0) - (d < 0) != want or along != (
+                    n1 * x2 == n2 * x1 and n2 * x0 == n0 * x2 and n0 * x1 == n1 * x0
+                ):
                     return None
         m = self.mirrored
-        v = int_mirror(n, ls[m]) if m is not None and int_dot(n, ls[m]) != 0 else int_vector(rng)
-        if self.eye is not None and sign(int_dot(n, v)) != self.eye:
-            return None
-        if self.largest is not None and max(abs(v[0]), abs(v[1]), abs(v[2])) > self.largest:
+        NL = None if m is None else int_dot(n, ls[m])
+        v = int_mirror(n, ls[m], NL) if NL else int_vector(rng)
+        if self.eye is not None:
+            d = n[0] * v[0] + n[1] * v[1] + n[2] * v[2]
+            if (d > 0) - (d < 0) != self.eye:
+                return None
+        top = self.largest
+        if top is not None and not (-top <= v[0] <= top and -top <= v[1] <= top
+                                    and -top <= v[2] <= top):
             return None
         lights = []
         for (light, shape, choices), L in zip(self.lights, ls, strict=True):
             colour = pleasant_colour(rng, light.I_L, choices, shape)
             if light.position is not None:
-                lights.append(replace(light, I_L=colour, position=exact(
+                lights.append(changed(light, I_L=colour, position=exact(
                     (p[0] + L[0], p[1] + L[1], p[2] + L[2]))))
             else:
-                lights.append(replace(light, I_L=colour, L=exact(L)))
+                lights.append(changed(light, I_L=colour, L=exact(L)))
         coefficients = self.coefficients(rng)
         eye = exact((p[0] + v[0], p[1] + v[1], p[2] + v[2])) if problem.eye is not None else None
-        return replace(problem, N=exact(n), V=exact(v), P=exact(p) if p is not None else None,
+        return changed(problem, N=exact(n), V=exact(v), P=exact(p) if p is not None else None,
                        eye=eye, lights=tuple(lights), **coefficients)
+
+
+def changed(record, **fields):
+    """``dataclasses.replace(record, **fields)`` for the frozen scene records (a Problem, a
+    Light: every field in ``__init__``, no ``__post_init__``), made as a copy of the record's
+    fields with these set: a fifth of replace's cost, and a candidate makes two."""
+    new = object.__new__(type(record))
+    state = new.__dict__
+    state.update(record.__dict__)
+    for name in fields:
+        if name not in state:
+            raise TypeError(f"{type(record).__name__} has no field {name}")
+    state.update(fields)
+    return new
 
 
 def candidate(
@@ -231,6 +261,31 @@ def candidate(
 ) -> Problem | None:
     """One candidate of :class:`Draws` (made for this one draw)."""
     return Draws(problem, mirror, signs, eye, largest).candidate(rng)
+
+
+NEVER_CLAMPS = 1 - 1e-6  # far beyond float64's rounding of a sum of a few products
+
+
+def never_clamps(problem: Problem, plan) -> bool:
+    """Whether no channel the plan computes can exceed 1 at all: I_a·k_a + Σ I_L·(k_d + k_s)
+    below 1 in each (every cosine and every highlight's factor max(0, ·)^n is at most 1; a
+    light with attenuation, which can exceed 1, or a negative n makes no such promise). Its
+    float64 shading does not clamp either (:data:`NEVER_CLAMPS` is far below its rounding):
+    a candidate whose variant must clamp is turned down without it (tests/test_generate.py
+    holds the promise against the shadings)."""
+    if problem.n < 0 or any(light.attenuation is not None for light in problem.lights):
+        return False
+    f = as_float  # (a Fraction's own integers: float() goes through its properties)
+    I_a, k_a, k_d, k_s = problem.I_a, problem.k_a, problem.k_d, problem.k_s
+    for c, on in enumerate(plan.channels):
+        if not on:
+            continue
+        total, k = f(I_a[c]) * f(k_a[c]), f(k_d[c]) + f(k_s[c])
+        for light in problem.lights:
+            total += f(light.I_L[c]) * k
+        if not total < NEVER_CLAMPS:
+            return False
+    return True
 
 
 def light_signs(problem: Problem) -> tuple[int, ...]:

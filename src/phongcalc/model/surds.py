@@ -136,21 +136,23 @@ class Surd:
     __slots__ = ("terms", "_str", "_latex", "_float", "_text6")
 
     def __init__(self, terms: dict[int, Fraction]):
-        for q in terms.values():
-            if q.numerator.bit_length() > MAX_BITS or q.denominator.bit_length() > MAX_BITS:
+        for q in terms.values():  # (a Fraction's own integers: its properties are calls)
+            if q._numerator.bit_length() > MAX_BITS or q._denominator.bit_length() > MAX_BITS:
                 raise OutsideError("numbers too large")
         self.terms = terms
         self._str = self._latex = self._float = self._text6 = None
 
     @staticmethod
     def rational(q) -> Surd:
-        q = Fraction(q)
-        return Surd({1: q} if q else {})
+        if type(q) is not Fraction:  # (a Fraction of a Fraction is a copy made for nothing)
+            q = Fraction(q)
+        return Surd({1: q} if q._numerator else {})
 
     # Structure ---------------------------------------------------------------------------
     @property
     def is_rational(self) -> bool:
-        return all(s == 1 for s in self.terms)
+        terms = self.terms  # no root among the keys: none, or the rational part's 1 alone
+        return not terms or len(terms) == 1 and 1 in terms
 
     def rational_value(self) -> Fraction:
         return self.terms.get(1, Fraction(0))
@@ -183,11 +185,13 @@ class Surd:
             return NotImplemented
         out = dict(self.terms)
         for s, q in other.terms.items():
-            v = out.get(s, 0) + q
-            if v:
+            v = out.get(s)
+            if v is None:
+                out[s] = q
+            elif v := v + q:
                 out[s] = v
             else:
-                out.pop(s, None)
+                del out[s]
         return Surd(out)
 
     __radd__ = __add__
@@ -227,15 +231,22 @@ class Surd:
         other = Surd.peer(other)
         if other is None:
             return NotImplemented
+        a, b = self.terms, other.terms
+        if len(b) == 1 and 1 in b:  # times a nonzero rational: each term scaled, none cancels
+            q = b[1]
+            return Surd({s: x * q for s, x in a.items()})
         out: dict[int, Fraction] = {}
-        for s1, q1 in self.terms.items():
-            for s2, q2 in other.terms.items():
+        for s1, q1 in a.items():
+            for s2, q2 in b.items():
                 g, s = root_product(s1, s2)
-                v = out.get(s, 0) + q1 * q2 * g
-                if v:
+                v = q1 * q2 if g == 1 else q1 * q2 * g
+                w = out.get(s)
+                if w is None:
                     out[s] = v
+                elif w := w + v:
+                    out[s] = w
                 else:
-                    out.pop(s, None)
+                    del out[s]
         return Surd(out)
 
     __rmul__ = __mul__
@@ -373,27 +384,43 @@ class Surd:
         """The float64 that ``float(certified(x, 20))`` gives: x to 86 bits (mpmath at 25
         digits), then to 53 bits (both to nearest)."""
         if self._float is None:
-            if self.is_rational:
-                q = self.rational_value()
-                v = round_fraction(
-                    Fraction(round_fraction(Fraction(q.numerator), 86)) / q.denominator, 86
-                ) if q else Fraction(0)
-            else:
-                v = self.rounded(86)
-            self._float = mp_to_float(v)
+            forms = self.shared()
+            if forms[2] is None:
+                if self.is_rational:
+                    forms[2] = rational_float(self.rational_value())
+                else:
+                    forms[2] = mp_to_float(self.rounded(86))
+            self._float = forms[2]
         return self._float
 
     def __float__(self):
         return self.float_of()
 
+    def shared(self) -> list:
+        """The forms of this number ([str, latex, float64, 6-digit text], each None until
+        made), shared by every Surd of the same value: a class's variants have many numbers
+        in common (0, 1/√2, a colour's channels), each formatted once. Kept for the last
+        :data:`FORMS_KEPT` numbers."""
+        key = frozenset([(s, q._numerator, q._denominator) for s, q in self.terms.items()])
+        forms = FORMS.get(key)
+        if forms is None:
+            if len(FORMS) >= FORMS_KEPT:
+                FORMS.clear()
+            forms = FORMS[key] = [None, None, None, None]
+        return forms
+
     # Printing ------------------------------------------------------------------------------
     # (The forms are the printers' (:mod:`phongcalc.printers.exact`, :mod:`phongcalc.printers.
-    # numbers`); a Surd keeps each once made, for the derivation that shows it many times.)
+    # numbers`); a Surd keeps each once made, for the derivation that shows it many times, and
+    # equal Surds share them: :meth:`shared`.)
     def __str__(self):
         if self._str is None:
-            from phongcalc.printers.exact import exact_str
+            forms = self.shared()
+            if forms[0] is None:
+                from phongcalc.printers.exact import exact_str
 
-            self._str = exact_str(self)
+                forms[0] = exact_str(self)
+            self._str = forms[0]
         return self._str
 
     def __repr__(self):
@@ -401,17 +428,23 @@ class Surd:
 
     def latex(self) -> str:
         if self._latex is None:
-            from phongcalc.printers.exact import exact_latex
+            forms = self.shared()
+            if forms[1] is None:
+                from phongcalc.printers.exact import exact_latex
 
-            self._latex = exact_latex(self)
+                forms[1] = exact_latex(self)
+            self._latex = forms[1]
         return self._latex
 
     def certified_text(self) -> str:
         """:func:`phongcalc.printers.numbers.certified_text` (6 significant digits) of x."""
         if self._text6 is None:
-            from phongcalc.printers.numbers import surd_certified_text
+            forms = self.shared()
+            if forms[3] is None:
+                from phongcalc.printers.numbers import surd_certified_text
 
-            self._text6 = surd_certified_text(self)
+                forms[3] = surd_certified_text(self)
+            self._text6 = forms[3]
         return self._text6
 
     def certified_value(self, digits: int) -> Fraction:
@@ -430,6 +463,8 @@ class Surd:
 
 ZERO = Surd({})
 ONE = Surd({1: Fraction(1)})
+FORMS: dict[frozenset, list] = {}  # a number's terms (as ints) → its forms (Surd.shared)
+FORMS_KEPT = 1 << 15
 
 
 def fraction_total(qs: list[Fraction]) -> Fraction:
@@ -450,36 +485,69 @@ def shifted_half_even(a: int, shift: int) -> int:
     return q + 1 if r > half or r == half and q & 1 else q
 
 
+def round_bits(n: int, d: int, prec: int) -> tuple[int, int]:
+    """n/d (n, d > 0) to ``prec`` significant bits, nearest, ties to even, as (m, e): the
+    value m·2^e, m of ``prec`` bits (or 2^prec where it rounded up across a power of two).
+    In integers: a Fraction's every operation would reduce by a gcd."""
+    e = n.bit_length() - d.bit_length()  # 2^(e−1) < n/d < 2^(e+1)
+    if (n << -e if e < 0 else n) < (d << e if e > 0 else d):
+        e -= 1  # n/d in [2^e, 2^(e+1)): m = round(n/d·2^(prec−1−e))
+    k = prec - 1 - e
+    if k >= 0:
+        q, r = divmod(n << k, d)
+    else:
+        d <<= -k
+        q, r = divmod(n, d)
+    r <<= 1
+    if r > d or r == d and q & 1:
+        q += 1
+    return q, -k
+
+
 def round_fraction(v: Fraction, prec: int) -> Fraction:
     """v to ``prec`` significant bits, nearest, ties to even (mpmath's rounding 'n')."""
-    if v == 0:
+    n, d = v.numerator, v.denominator
+    if n == 0:
         return Fraction(0)
-    a = abs(v)
-    e = a.numerator.bit_length() - a.denominator.bit_length()  # 2^e ≤ a < 2^(e+2)
-    if Fraction(2) ** e > a:
-        e -= 1
-    # a in [2^e, 2^(e+1)): M = round(a·2^(prec−1−e))
-    k = prec - 1 - e
-    m = round(a * (Fraction(2) ** k))
-    out = Fraction(m) / Fraction(2) ** k
-    return out if v > 0 else -out
+    m, e = round_bits(abs(n), d, prec)
+    if n < 0:
+        m = -m
+    return Fraction(m << e) if e >= 0 else Fraction(m, 1 << -e)
+
+
+def bits_to_float(m: int, e: int) -> float:
+    """float() of an mpf m·2^e (m > 0): m rounded to 53 bits (nearest, ties to even, the
+    context's rounding), then ldexp, as mpmath's to_float does."""
+    if m.bit_length() > 53:
+        m, k = round_bits(m, 1, 53)
+        e += k
+    try:
+        return math.ldexp(m, e)
+    except OverflowError:
+        return math.inf
 
 
 def mp_to_float(v: Fraction) -> float:
     """float() of an mpf of value v: its mantissa rounded to 53 bits (nearest, ties to even,
     the context's rounding), then ldexp, as mpmath's to_float does."""
-    if v == 0:
+    n, d = v.numerator, v.denominator
+    if n == 0:
         return 0.0
-    r = round_fraction(abs(v), 53)
-    den = r.denominator
-    man, exp = r.numerator, 0
-    if den > 1:
-        exp = -(den.bit_length() - 1)
-    try:
-        x = math.ldexp(man, exp)
-    except OverflowError:
-        x = math.inf
-    return -x if v < 0 else x
+    m, e = round_bits(abs(n), d, 53)
+    x = bits_to_float(m, e)
+    return -x if n < 0 else x
+
+
+def rational_float(q: Fraction, prec: int = 86) -> float:
+    """float(mpf(p)/q) for the rational p/q at ``prec`` bits (mpmath at 25 digits): p rounded
+    to prec bits, divided by q rounded to prec bits, then to float64."""
+    n, d = q.numerator, q.denominator
+    if n == 0:
+        return 0.0
+    m, e = round_bits(abs(n), 1, prec)  # mpf(p)
+    m, k = round_bits(m << e, d, prec) if e >= 0 else round_bits(m, d << -e, prec)
+    x = bits_to_float(m, k)
+    return -x if n < 0 else x
 
 
 # certified(x, digits).value, as mpmath computes it ---------------------------------------------
