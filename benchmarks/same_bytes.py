@@ -10,7 +10,7 @@ list`` at three widths and ``phongcalc solve NAME -p P -f F -o FILE`` of every b
 in float64, float32 and exact, as text, json, markdown and latex; ``solve`` of two problems to
 standard output at ``COLUMNS`` 20, 57 and 137; and, in-process, the text printer's plain layout
 (``TextPrinter(width=W).doprint``) of every bundled derivation and of 1,000 lights at widths 20
-to 137, and of the 10,000 lights that ``/work/brief3/stage10k.py``-style benchmarks solve.
+to 137, and of 10,000 lights (``benchmarks/scale.py``'s problem, seeded).
 """
 
 from __future__ import annotations
