@@ -95,6 +95,7 @@ def test_an_encoding_without_the_symbols_spells_them(encoding, args):
 # COLUMNS and its input replaced (a subprocess each would cost the suite half a minute); the
 # tests above run the real console script for each kind of stream.
 import errno  # noqa: E402
+import gc  # noqa: E402
 import io  # noqa: E402
 
 COMMANDS = {
@@ -150,12 +151,15 @@ def run_main(args, tmp, monkeypatch, encoding="utf-8", stdout="pipe", env=()):
     monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(), encoding=encoding))
     for name, value in env:
         monkeypatch.setenv(name, value)
+    collector = gc.get_threshold()  # main() tunes the collector for its process: put back
     try:
         main()
         code = 0
     except SystemExit as exc:
         code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     finally:
+        gc.unfreeze()
+        gc.set_threshold(*collector)
         text = raw.getvalue().decode(encoding) if isinstance(raw, io.BytesIO) else ""
         monkeypatch.undo()
     err = err_raw.getvalue().decode(encoding)
@@ -260,3 +264,29 @@ def test_numpy_warnings_stay_out_of_a_refusal(tmp_path, monkeypatch):
     assert code == 2 and err.splitlines() == [
         f"{problem}: float32 overflowed computing the attenuation; choose a wider precision."
     ]
+
+
+def test_the_console_scripts_collector_still_frees_cycles():
+    """main() makes the cycle collector run seldom (a young collection every 100,000 new
+    objects, the imports frozen out), never off: a cycle made after it is freed."""
+    import weakref
+
+    from phongcalc.cli import collect_seldom
+
+    class Node:
+        pass
+
+    saved = gc.get_threshold()
+    try:
+        collect_seldom()
+        assert gc.isenabled() and gc.get_threshold()[0] == 100_000
+        node = Node()
+        node.self = node
+        gone = weakref.ref(node)
+        del node
+        assert gone() is not None  # not yet: 5 objects since the last collection
+        kept = [[] for _ in range(120_000)]  # live new objects: one young collection
+        assert gone() is None and len(kept) > 100_000
+    finally:
+        gc.unfreeze()
+        gc.set_threshold(*saved)
