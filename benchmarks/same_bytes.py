@@ -4,13 +4,17 @@ r"""Write every output a speed-up must keep byte for byte into a folder; diff tw
     .venv/bin/python benchmarks/same_bytes.py write DIR2     # after it
     diff -r -I "^wrote \|: exists;" DIR DIR2   # nothing: the same bytes (but the folder named)
     .venv/bin/python benchmarks/same_bytes.py texts DIR      # the in-process part alone
+    .venv/bin/python benchmarks/same_bytes.py generate DIR   # generate's files alone
 
 It writes, through the console script (stdout a pipe, no colours asked for): ``phongcalc
 list`` at three widths and ``phongcalc solve NAME -p P -f F -o FILE`` of every bundled problem
 in float64, float32 and exact, as text, json, markdown and latex; ``solve`` of two problems to
 standard output at ``COLUMNS`` 20, 57 and 137; and, in-process, the text printer's plain layout
 (``TextPrinter(width=W).doprint``) of every bundled derivation and of 1,000 lights at widths 20
-to 137, and of 10,000 lights (``benchmarks/scale.py``'s problem, seeded).
+to 137, and of 10,000 lights (``benchmarks/scale.py``'s problem, seeded); and the files of
+``phongcalc generate`` for every bundled problem (``--count 6 --seed 11``; point P's 60 of seed
+11 and 200 of seed 7, the benchmark's), with what it printed and its exit status (a problem
+that has no variants says so, and must go on saying it).
 """
 
 from __future__ import annotations
@@ -57,6 +61,23 @@ def write(folder: Path) -> None:
         console(["solve", "q08-point-p", "hw-two-lights", "-p", "float64"],
                 folder / f"stdout-{columns}.txt", columns)
     write_texts(folder)
+    write_variants(folder)
+
+
+def write_variants(folder: Path) -> None:
+    """Every bundled problem's ``generate`` files, and what it printed (no progress lines)."""
+    runs = [(p.stem, 60 if p.stem == "q08-point-p" else 6, 11)
+            for p in sorted((ROOT / "problems").glob("*.toml"))] + [("q08-point-p", 200, 7)]
+    out = folder / "generate"
+    out.mkdir(parents=True, exist_ok=True)
+    for stem, count, seed in runs:
+        name = f"{stem}-n{count}-s{seed}"
+        run = subprocess.run([PHONGCALC, "generate", stem, "--count", str(count), "--seed",
+                              str(seed), "--out", name, "--verbose"], cwd=out,
+                             capture_output=True, text=True, check=False)
+        printed = "".join(line + "\n" for line in run.stderr.splitlines() if " % (" not in line)
+        (out / f"{name}.printed").write_text(
+            f"exit {run.returncode}\n--- stdout\n{run.stdout}--- stderr\n{printed}", "utf-8")
 
 
 def write_texts(folder: Path) -> None:
@@ -90,6 +111,7 @@ def write_texts(folder: Path) -> None:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("write", "texts"):
+    parts = {"write": write, "texts": write_texts, "generate": write_variants}
+    if len(sys.argv) != 3 or sys.argv[1] not in parts:
         sys.exit(__doc__)
-    (write if sys.argv[1] == "write" else write_texts)(Path(sys.argv[2]))
+    parts[sys.argv[1]](Path(sys.argv[2]))
