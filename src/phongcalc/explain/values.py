@@ -213,7 +213,7 @@ class Formatter:
 
     def given(self, q, kind: str) -> Value:
         """A number of the problem itself (a fraction, or a triple of them), as given: made
-        once for each object (a frozen Value, shared by the steps that show it)."""
+        once for each object (an immutable Value, shared by the steps that show it)."""
         seen = self.givens.get(id(q))
         if seen is not None and seen[0] is q and seen[1] == kind:
             return seen[2]
