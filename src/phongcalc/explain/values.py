@@ -374,18 +374,10 @@ def exact_digits(p, fast: bool) -> tuple[int, int]:
 def exact_beside(p, fast: bool) -> tuple[str, str, bool]:
     """:func:`~phongcalc.printers.numbers.beside_exact` of one exact value (a Surd or sympy
     number)."""
-    if fast:
+    if fast:  # a Surd's, made once for each number (Surd.shared)
         from phongcalc.model.surds import Surd
 
-        x = Surd.of(p)
-        if x.is_rational:
-            return beside_exact(x.rational_value(), None)
-
-        def approx(bits):
-            v = x.rounded(bits)
-            return v, abs(v) / 2 ** (bits - 1)
-
-        return beside_exact(None, approx)
+        return Surd.of(p).beside()
     if getattr(p, "is_Rational", False):
         return beside_exact(Fraction(int(p.p), int(p.q)), None)
 

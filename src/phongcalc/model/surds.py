@@ -397,16 +397,16 @@ class Surd:
         return self.float_of()
 
     def shared(self) -> list:
-        """The forms of this number ([str, latex, float64, 6-digit text], each None until
-        made), shared by every Surd of the same value: a class's variants have many numbers
-        in common (0, 1/√2, a colour's channels), each formatted once. Kept for the last
-        :data:`FORMS_KEPT` numbers."""
+        """The forms of this number ([str, latex, float64, 6-digit text, the decimal beside
+        it], each None until made), shared by every Surd of the same value: a class's variants
+        have many numbers in common (0, 1/√2, a colour's channels), each formatted once. Kept
+        for the last :data:`FORMS_KEPT` numbers."""
         key = frozenset([(s, q._numerator, q._denominator) for s, q in self.terms.items()])
         forms = FORMS.get(key)
         if forms is None:
             if len(FORMS) >= FORMS_KEPT:
                 FORMS.clear()
-            forms = FORMS[key] = [None, None, None, None]
+            forms = FORMS[key] = [None, None, None, None, None]
         return forms
 
     # Printing ------------------------------------------------------------------------------
@@ -446,6 +446,23 @@ class Surd:
                 forms[3] = surd_certified_text(self)
             self._text6 = forms[3]
         return self._text6
+
+    def beside(self) -> tuple[str, str, bool]:
+        """:func:`phongcalc.printers.numbers.beside_exact` of x: the decimal shown beside its
+        exact form (text, LaTeX, whether it is x itself), right in every digit."""
+        forms = self.shared()
+        if forms[4] is None:
+            from phongcalc.printers.numbers import beside_exact
+
+            if self.is_rational:
+                forms[4] = beside_exact(self.rational_value(), None)
+            else:
+                def approx(bits):
+                    v = self.rounded(bits)
+                    return v, abs(v) / 2 ** (bits - 1)
+
+                forms[4] = beside_exact(None, approx)
+        return forms[4]
 
     def certified_value(self, digits: int) -> Fraction:
         """certified(x, digits).value: x at mpmath precision digits + 5, exactly."""
