@@ -240,6 +240,17 @@ def test_a_name_too_long_for_the_file_system_is_one_line(args, tmp_path, monkeyp
     assert "shorter name" in lines[0] or "check the path" in lines[0], err
 
 
+@pytest.mark.parametrize("name", ["a" * 252 + ".md", "é" * 126 + ".md", "b" * 200 + "." + "x" * 54])
+def test_a_name_the_file_system_takes_is_written_however_long(name, tmp_path, monkeypatch):
+    """A name of 255 bytes, the file system's most (ASCII, two-byte characters, a long
+    suffix): written whole, and its hidden temporary file, a shortened name, gone."""
+    code, out, err = run_main(["solve", POINT_P, "-o", f"{{tmp}}/{name}"], tmp_path, monkeypatch)
+    folder = next(tmp_path.iterdir())
+    assert code == 0 and len(name.encode()) == 255, err
+    assert [p.name for p in folder.iterdir()] == [name]
+    assert "Colour on screen" in (folder / name).read_text(encoding="utf-8")
+
+
 @pytest.mark.parametrize("args", [
     ["solve", "new\nline.toml"],
     ["solve", POINT_P, "-o", "{tmp}/a\nb/c.md"],

@@ -208,9 +208,7 @@ class Outputs:
         try:
             fd, tmp = temporary(target)
         except OSError as exc:
-            raise OutputError(
-                f"{target}: cannot be written ({exc.strerror}); choose another folder."
-            ) from None
+            raise OutputError(f"{target}: {refusal(exc)}") from None
         try:
             try:
                 given = isinstance(save, bytes | bytearray | memoryview)
@@ -308,14 +306,21 @@ def identity(path) -> tuple[int, int] | None:
         return None
 
 
+NAME_MAX = 255  # the bytes of a file name on common file systems (ext4, XFS, tmpfs, APFS)
+
+
 def temporary(target: Path) -> tuple[int, Path]:
     """A new hidden file beside ``target``, ``.STEM.XXXXXXXXXX.SUFFIX``, open for writing: made
-    with ``O_EXCL`` (never an existing name or a link) and mode 0666 less the umask."""
+    with ``O_EXCL`` (never an existing name or a link) and mode 0666 less the umask. STEM is
+    cut where the temporary name would be longer than :data:`NAME_MAX` bytes, so any name the
+    file system takes can be written."""
     flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
     flags |= getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
     suffix = target.suffix or ".tmp"
+    room = NAME_MAX - 12 - len(os.fsencode(suffix))  # the dots and 10 random characters
+    stem = os.fsencode(target.stem)[:max(0, room)].decode("utf-8", "ignore")  # whole chars
     for _ in range(100):
-        tmp = target.with_name(f".{target.stem}.{os.urandom(5).hex()}{suffix}")
+        tmp = target.with_name(f".{stem}.{os.urandom(5).hex()}{suffix}")
         try:
             return os.open(tmp, flags, 0o666), tmp
         except FileExistsError:
