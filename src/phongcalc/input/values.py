@@ -23,6 +23,8 @@ def quoted(names) -> str:
 
 def to_fraction(value: object, place: str, what: str = "a number") -> Fraction:
     """An exact Fraction from a TOML number (read as Decimal) or an int; else a located error."""
+    if (x := plain_fraction(value)) is not None:
+        return x
     if isinstance(value, bool) or not isinstance(value, int | Decimal | Fraction | float):
         raise ProblemError(f"{place} is {describe(value)}; give {what}.")
     if isinstance(value, float | Decimal) and not Decimal(value).is_finite():
@@ -43,11 +45,48 @@ def to_fraction(value: object, place: str, what: str = "a number") -> Fraction:
     return Fraction(value)
 
 
+def plain_fraction(value: object) -> Fraction | None:
+    """The Fraction :func:`to_fraction` gives a Decimal or an int that passes all its checks
+    (finite, of order within 1E±400, at most 100 digits), found by a shortcut; None for any
+    other value, which :func:`to_fraction` then reads and refuses, if it must, as before.
+
+    A file's every number comes this way (a 10,000-light file has 40,000): the checks in C
+    methods, not in isinstance tests against unions and ABCs (Fraction(Decimal) asks
+    ``isinstance(x, numbers.Rational)``). ``str`` shows every digit of the coefficient, so a
+    text of at most 100 characters has at most 100 digits. tests/test_input_values.py holds it
+    to the general reading on seeded numbers."""
+    if type(value) is Decimal:
+        if (
+            value.is_finite()
+            and len(str(value)) <= MAX_DIGITS
+            and (not value or -MAX_EXPONENT <= value.adjusted() <= MAX_EXPONENT)
+        ):
+            return coprime_fraction(*value.as_integer_ratio())
+    elif type(value) is int and -INT_LIMIT < value < INT_LIMIT:
+        return coprime_fraction(value, 1)
+    return None
+
+
+def coprime_fraction(numerator: int, denominator: int) -> Fraction:
+    """Fraction(numerator, denominator) of two coprime ints, the denominator positive (as
+    ``as_integer_ratio`` gives them), without Fraction's gcd and type dispatch: a third of the
+    time. It sets the two slots Fraction.__new__ sets (CPython's _numerator, _denominator, which
+    3.12's Fraction._from_coprime_ints sets the same way)."""
+    q = _new_object(Fraction)
+    q._numerator = numerator
+    q._denominator = denominator
+    return q
+
+
+_new_object = object.__new__
+
+
 # Decimal exponents beyond this are refused: 10^400 already lies past every IEEE range (float64
 # ends near 1.8E+308 and 4.9E-324), and exact arithmetic on 10^(10^9) would not finish; nor
 # would it print the squares and products of numbers of thousands of digits.
 MAX_EXPONENT = 400
 MAX_DIGITS = 100
+INT_LIMIT = 10 ** (MAX_EXPONENT + 1)  # an int of order 1E+400 is below it
 
 
 def exponent10(value: int | Decimal | Fraction | float) -> int:
@@ -77,6 +116,11 @@ def to_triple(value: object, place: str, what: str, grey: bool) -> tuple[Fractio
     if grey and not isinstance(value, list):
         x = to_fraction(value, place, f"{what} as [r, g, b] or one number for grey")
         return (x, x, x)
+    if type(value) is list and len(value) == 3:  # a file's vector: no place made for each number
+        x, y, z = value
+        x, y, z = plain_fraction(x), plain_fraction(y), plain_fraction(z)
+        if x is not None and y is not None and z is not None:
+            return (x, y, z)
     if not isinstance(value, list) or len(value) != 3:
         shape = "[r, g, b] or one number for grey" if grey else "[x, y, z]"
         raise ProblemError(f"{place} is {describe(value)}; give {what} as {shape}.")
@@ -92,7 +136,7 @@ def to_vector(value: object, place: str, what: str = "a vector", nonzero: bool =
 
 def to_color(value: object, place: str, what: str = "a colour") -> Color:
     c = to_triple(value, place, what, grey=True)
-    if any(x < 0 for x in c):
+    if c[0]._numerator < 0 or c[1]._numerator < 0 or c[2]._numerator < 0:  # x < 0, in ints
         raise ProblemError(f"{place} is negative; give {what} of 0 or more in every channel.")
     return c  # type: ignore[return-value]
 
