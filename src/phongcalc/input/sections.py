@@ -162,14 +162,14 @@ def read_light(raw: object, i: int, where: Where, P: Vec | None, P_name: str = "
 
     if "I_L" not in table:
         raise ProblemError(f'{where("lights", None, i)} is missing "I_L"; add the light\'s colour.')
-    I_L = to_color(table["I_L"], at("I_L"), "a light intensity")
+    I_L = to_color(table["I_L"], where("lights", "I_L", i), "a light intensity")
     has_L, has_pos = "L" in table, "position" in table
     if has_L == has_pos:
         fix = "keep one" if has_L else 'add "L" (toward the light) or "position"'
         raise ProblemError(
             f'{where("lights", None, i)} needs exactly one of "L" and "position"; {fix}.'
         )
-    L = to_vector(table["L"], at("L"), "light direction") if has_L else None
+    L = to_vector(table["L"], where("lights", "L", i), "light direction") if has_L else None
     position = None
     if has_pos:
         position = to_vector(table["position"], at("position"), "light position", nonzero=False)

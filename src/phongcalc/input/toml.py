@@ -12,10 +12,11 @@ names the place and the fix. The command line's flags become the same mapping in
 from __future__ import annotations
 
 import sys
-import tomllib
 from collections.abc import Mapping
 from decimal import Decimal
 from pathlib import Path
+
+import tomli
 
 from phongcalc.errors import ProblemError
 from phongcalc.input.sections import (
@@ -54,9 +55,11 @@ class Where:
         self.origin = origin
 
     def __call__(self, section: str, key: str | None = None, index: int | None = None) -> str:
-        head = f"[[{section}]][{index}]" if index is not None else f"[{section}]"
-        place = f'{head} "{key}"' if key else head
-        return f"{self.origin}: {place}"
+        if index is None:
+            return f'{self.origin}: [{section}] "{key}"' if key else f"{self.origin}: [{section}]"
+        if key:
+            return f'{self.origin}: [[{section}]][{index}] "{key}"'
+        return f"{self.origin}: [[{section}]][{index}]"
 
     def name(self, section: str, key: str) -> str:
         """A key as the reader wrote it: ``"P"`` in a file, ``--P`` as flags."""
@@ -148,11 +151,15 @@ def read_toml(path: str | Path) -> dict:
 
 def parse_toml(text: str, path: str | Path) -> dict:
     """TOML text (a file's, or a string of one) as :func:`read_toml` reads it; errors name
-    ``path``."""
+    ``path``.
+
+    Read by tomli 2.3, the TOML 1.0 parser that the standard library's tomllib is a copy of,
+    from its compiled wheel (pyproject.toml says why): the same mapping and the same syntax
+    errors, in half the time."""
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark, as editors on Windows write
     try:
-        return tomllib.loads(text, parse_float=Decimal)
-    except tomllib.TOMLDecodeError as exc:
+        return tomli.loads(text, parse_float=Decimal)
+    except tomli.TOMLDecodeError as exc:
         raise ProblemError(f"{path}: TOML syntax error: {exc}; fix the syntax there.") from None
     except RecursionError:
         raise ProblemError(

@@ -61,7 +61,9 @@ def plain_fraction(value: object) -> Fraction | None:
             and len(str(value)) <= MAX_DIGITS
             and (not value or -MAX_EXPONENT <= value.adjusted() <= MAX_EXPONENT)
         ):
-            return coprime_fraction(*value.as_integer_ratio())
+            q = _new_object(Fraction)  # coprime_fraction, inline: each call is a tenth of it
+            q._numerator, q._denominator = value.as_integer_ratio()
+            return q
     elif type(value) is int and -INT_LIMIT < value < INT_LIMIT:
         return coprime_fraction(value, 1)
     return None
@@ -114,7 +116,9 @@ def describe(value: object) -> str:
 
 def to_triple(value: object, place: str, what: str, grey: bool) -> tuple[Fraction, ...]:
     if grey and not isinstance(value, list):
-        x = to_fraction(value, place, f"{what} as [r, g, b] or one number for grey")
+        x = plain_fraction(value)
+        if x is None:
+            x = to_fraction(value, place, f"{what} as [r, g, b] or one number for grey")
         return (x, x, x)
     if type(value) is list and len(value) == 3:  # a file's vector: no place made for each number
         x, y, z = value
@@ -129,7 +133,7 @@ def to_triple(value: object, place: str, what: str, grey: bool) -> tuple[Fractio
 
 def to_vector(value: object, place: str, what: str = "a vector", nonzero: bool = True) -> Vec:
     v = to_triple(value, place, what, grey=False)
-    if nonzero and not any(v):
+    if nonzero and not (v[0]._numerator or v[1]._numerator or v[2]._numerator):  # any(v)
         raise ProblemError(f"{place} has zero length; give a nonzero {what}.")
     return v  # type: ignore[return-value]
 
