@@ -19,14 +19,13 @@ import copy
 import math
 import os
 import re
-import tomllib
 from dataclasses import dataclass, replace
 from decimal import Context, Decimal, InvalidOperation, localcontext
 from fractions import Fraction
 from pathlib import Path
 
 from phongcalc.errors import ProblemError
-from phongcalc.input.toml import Where, problem_from_mapping, read_toml
+from phongcalc.input.toml import Where, parse_toml, problem_from_mapping, read_toml
 from phongcalc.printers.numbers import places_decimal
 from phongcalc.problem import Problem
 
@@ -411,7 +410,7 @@ def save_scene(scene: Scene, path: str | Path) -> Path:
     if path.suffix.lower() != ".toml":
         raise ProblemError(f"{path}: a problem file ends in .toml; give a name like scene.toml.")
     text = scene_toml(scene)
-    problem_from_mapping(tomllib.loads(text, parse_float=Decimal), Where(str(path)))
+    problem_from_mapping(parse_toml(text, path), Where(str(path)))
     if not path.parent.is_dir():
         raise ProblemError(
             f"{path}: no such folder {path.parent}; give a path in an existing folder."
