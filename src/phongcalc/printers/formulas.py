@@ -184,7 +184,8 @@ FORMULAS.update({
 })
 
 
-SHAPES: tuple[dict, dict] = ({}, {})  # text, LaTeX: (key, form, *argument names) → [formula, fill]
+# text, LaTeX: (key, form, *argument names) → [formula, fill] (and text's line: text_line)
+SHAPES: tuple[dict, dict] = ({}, {})
 SHAPES_KEPT = 4096  # shapes kept at once (a long session of many problems starts again)
 UNMADE = object()  # a shape's fill not yet asked for (a skipped step has none to make)
 
@@ -228,6 +229,51 @@ def inputs(step, latex: bool = False) -> str:
     """The formula with the step's numbers put in; an input shown rounded says so where it is
     put in (``⟨1, 0, 1⟩ / ≈ 1.41421356237310``). Empty for a skipped step."""
     return "" if step.skipped is not None else written(step, latex)[1]
+
+
+def text_line(step) -> str:
+    """``formula = inputs `` (a space after), the start of a step's text line (the formula alone
+    where nothing is filled in): :func:`written` as one %-format of a template made once per
+    shape (:func:`line_template`)."""
+    key = [step.key, step.form]
+    numbers = []
+    for name, _, value in step.args:  # (an Arg: name, symbol, value)
+        key.append(name)
+        numbers.append("≈ " + value.text if value.rounded else value.text)
+    found = SHAPES[False].get(tuple(key))
+    if found is None or len(found) < 3:
+        found = shape(step)
+        found[2:] = [line_template(found[0], found[1], len(numbers))]
+    template = found[2]
+    if template is None:
+        formula_, filled = written(step)
+        return formula_ + " = " + filled + " " if filled else formula_ + " "
+    if template[1] is None:  # each number once, in the arguments' order
+        return template[0] % tuple(numbers)
+    return template[0] % tuple([numbers[k] for k in template[1]])
+
+
+def line_template(formula_: str, fill: str | None, count: int) -> tuple | None:
+    """``formula = fill `` as a %-template and the places (of ``count`` numbers) it takes, in
+    order (None: each once, in order); None for a fill that has nothing but numbers (empty
+    where they are) or a field str.format would convert (:func:`text_line` then writes it as
+    :func:`written` does)."""
+    pieces = [formula_.replace("%", "%%"), " " if fill is None else " = "]
+    places = []
+    words = False  # whether the fill has characters of its own
+    for text, field, spec, conversion in Formatter().parse(fill or ""):
+        pieces.append(text.replace("%", "%%"))
+        words = words or bool(text)
+        if field is not None:
+            if spec or conversion or not field.isdigit():
+                return None
+            pieces.append("%s")
+            places.append(int(field))
+    if fill is not None:
+        if not words:
+            return None
+        pieces.append(" ")
+    return "".join(pieces), None if places == list(range(count)) else tuple(places)
 
 
 def written(step, latex: bool = False) -> tuple[str, str]:

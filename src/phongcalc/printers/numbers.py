@@ -355,7 +355,7 @@ def hex_digits(n: int, width: int, upper: bool = False) -> str:
 
 def step_number(number: int) -> str:
     """A step's number in the terminal, right-aligned in two columns: `` 1.`` … ``12.``."""
-    return f"{number:>2}."
+    return str(number).rjust(2) + "."
 
 
 def padded(text: str, width: int) -> str:
@@ -460,7 +460,7 @@ def significant(x, digits: int = 6) -> str:
     >>> significant(0.70710678, 4), significant(200.0), significant(-0.0)
     ('0.7071', '200', '-0')
     """
-    return format(x, f".{digits}g")
+    return "%.*g" % (digits, x) if x.__class__ is float else f"{x:.{digits}g}"  # noqa: UP031
 
 
 def numbers_text(xs, digits: int = DIGITS) -> str:

@@ -176,20 +176,24 @@ def wrapped(text: str, width: int, keep: bool = False) -> list[str] | None:
         marks = text.count(MARK)  # all of them within the first line: that many more
         window = width + marks if last < width + marks else marked_window(text, 0, width)
     size = len(text) if text[-1:] != " " else len(text.rstrip(" "))  # the words' end
-    lead = 0 if text[:1] != " " else len(text) - len(text.lstrip(" "))
+    if size <= window:
+        return [text if keep else text[:size]]
+    begin = 0 if text[0] != " " else len(text) - len(text.lstrip(" "))  # where a break may be
     lines: list[str] = []
-    start = 0
-    while size - start > window:
-        space = text.rfind(" ", start or lead, start + window + 1)
+    line = 0  # where the line starts
+    while True:
+        space = text.rfind(" ", begin, line + window + 1)
         if space < 0:
             return None  # a word wider than the line: folded cell by cell
-        line, start = start, space + 1
-        if text[start] == " ":  # a run of spaces: the next line starts at the next word
-            start = size - len(text[start:size].lstrip(" "))
-        lines.append(text[line:start] if keep else text[line:space].rstrip(" "))
-        window = width if start > last else marked_window(text, start, width)
-    lines.append(text[start:] if keep else text[start:size])
-    return lines
+        begin = space + 1
+        if text[begin] == " ":  # a run of spaces: the next line starts at the next word
+            begin = size - len(text[begin:size].lstrip(" "))
+        lines.append(text[line:begin] if keep else text[line:space].rstrip(" "))
+        line = begin
+        window = width if begin > last else marked_window(text, begin, width)
+        if size - begin <= window:
+            lines.append(text[begin:] if keep else text[begin:size])
+            return lines
 
 
 def marked_window(text: str, start: int, width: int) -> int:

@@ -8,9 +8,11 @@ rich is imported only when a record is printed.
 
 from __future__ import annotations
 
+from itertools import chain, count
+
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import terminal
-from phongcalc.printers.formulas import written
+from phongcalc.printers.formulas import text_line
 from phongcalc.printers.homework import HomeworkText
 from phongcalc.printers.numbers import (
     approx,
@@ -244,7 +246,14 @@ def outcome_parts(each):
 
 def derivation_parts(out):
     """Title, meta line, reading, plan, warnings, notes, the steps and the answer, one part at
-    a time (a derivation of 10,000 lights holds none of them for long)."""
+    a time (a derivation of 10,000 lights holds none of them for long): the steps' parts are
+    chained (:func:`step_parts` of each in turn), the answer's made after them."""
+    steps = chain.from_iterable(map(step_parts, count(1), out.steps))
+    return chain(head_parts(out), steps, chain.from_iterable(map(answer_parts, (out,))))
+
+
+def head_parts(out):
+    """Title, meta line, reading, plan, warnings and notes."""
     yield (terminal(out.title), "bold underline")
     meta = [out.file, f"model: {out.model}", f"precision: {out.precision}"]
     if out.source:
@@ -258,33 +267,31 @@ def derivation_parts(out):
         yield (f"Warning: {terminal(message)}", "yellow")
     for note in out.notes:
         yield (f"Digits: {note}", "dim")
-    for number, step in enumerate(out.steps, start=1):
-        yield from step_parts(number, step)
-    yield from answer_parts(out)
 
 
-NUMBERED: list[str] = []  # step_number(k) at k: the same at every derivation, made once
+NUMBERED: list[str] = []  # step_number(k) + " " at k: the same at every derivation, made once
 NUMBERED_KEPT = 100_000  # numbers kept (a longer derivation numbers its further steps anew)
+NUMBERED_MORE = 4096  # numbers made at once, beyond the one asked for
 
 
 def numbered(number: int) -> str:
-    """:func:`step_number`, kept for the numbers up to ``number`` (to :data:`NUMBERED_KEPT`)."""
+    """:func:`step_number` and a space, kept for the numbers up to ``number`` (to
+    :data:`NUMBERED_KEPT`)."""
     if len(NUMBERED) <= number < NUMBERED_KEPT:
-        NUMBERED.extend(map(step_number, range(len(NUMBERED), min(2 * number, NUMBERED_KEPT))))
-    return step_number(number)
+        more = range(len(NUMBERED), min(number + NUMBERED_MORE, NUMBERED_KEPT))
+        NUMBERED.extend([step_number(k) + " " for k in more])
+    return step_number(number) + " "
 
 
 def step_parts(number: int, step) -> tuple:
     """A step's title, then its formula, the numbers put in and its value, hanging."""
     try:
-        head = NUMBERED[number] + " " + step.title
+        head = NUMBERED[number] + step.title
     except IndexError:
-        head = numbered(number) + " " + step.title
+        head = numbered(number) + step.title
     if step.skipped is not None:
         return ((0, ((head, "bold", f": skipped, since {step.skipped}.", "dim"),)),)
-    formula_, filled = written(step)
-    line = formula_ + " = " + filled + " " if filled else formula_ + " "
-    lines = ((line, None, relation(step.value), "bold green"),)
+    lines = ((text_line(step), None, relation(step.value), "bold green"),)
     if step.notes:
         lines += tuple((f"→ {note}", "yellow") for note in step.notes)
     return (head, "bold"), (INDENT, lines)
