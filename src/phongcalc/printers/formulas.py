@@ -242,8 +242,8 @@ def text_line(step) -> str:
         numbers.append("≈ " + value.text if value.rounded else value.text)
     found = SHAPES[False].get(tuple(key))
     if found is None or len(found) < 3:
-        found = shape(step)
-        found[2:] = [line_template(found[0], found[1], len(numbers))]
+        found = shape(step, filled=False)
+        found[2:] = [line_template(found[0], FORMULAS[step.key][1](step, False), key[2:])]
     template = found[2]
     if template is None:
         formula_, filled = written(step)
@@ -253,27 +253,29 @@ def text_line(step) -> str:
     return template[0] % tuple([numbers[k] for k in template[1]])
 
 
-def line_template(formula_: str, fill: str | None, count: int) -> tuple | None:
-    """``formula = fill `` as a %-template and the places (of ``count`` numbers) it takes, in
-    order (None: each once, in order); None for a fill that has nothing but numbers (empty
-    where they are) or a field str.format would convert (:func:`text_line` then writes it as
-    :func:`written` does)."""
-    pieces = [formula_.replace("%", "%%"), " " if fill is None else " = "]
+def line_template(formula_: str, fill: str, names: list) -> tuple | None:
+    """``formula = fill `` as a %-template and the places of the numbers it takes (of the
+    arguments ``names``, the last so named: :func:`by_place`), in order (None: each once, in
+    order); None for a fill that has nothing but numbers (empty where they are) or a field
+    str.format would read otherwise (:func:`text_line` then writes it as :func:`written`)."""
+    if not fill:
+        return formula_.replace("%", "%%") + " ", None
+    place = {name: k for k, name in enumerate(names)}
+    pieces = [formula_.replace("%", "%%"), " = "]
     places = []
     words = False  # whether the fill has characters of its own
-    for text, field, spec, conversion in Formatter().parse(fill or ""):
+    for text, field, spec, conversion in Formatter().parse(fill):
         pieces.append(text.replace("%", "%%"))
         words = words or bool(text)
         if field is not None:
-            if spec or conversion or not field.isdigit():
+            if spec or conversion or field not in place:
                 return None
             pieces.append("%s")
-            places.append(int(field))
-    if fill is not None:
-        if not words:
-            return None
-        pieces.append(" ")
-    return "".join(pieces), None if places == list(range(count)) else tuple(places)
+            places.append(place[field])
+    if not words:
+        return None
+    pieces.append(" ")
+    return "".join(pieces), None if places == list(range(len(names))) else tuple(places)
 
 
 def written(step, latex: bool = False) -> tuple[str, str]:

@@ -262,8 +262,9 @@ def laid_out(parts, width: int, check) -> str | None:
     breaks = 0  # line breaks within the items of ``out`` (a hanging line folded), to check
     indent = inner = pad = newline = fits = None  # a hanging part's: made again as it changes
     for part in parts:
-        if part[0].__class__ is not int:  # a line: (text, style, …)
-            text = part[0] if len(part) == 2 else "".join(part[::2])
+        first = part[0]
+        if first.__class__ is not int:  # a line: (text, style, …)
+            text = first if len(part) == 2 else "".join(part[::2])
             if check is not None:
                 count = check(text)
             if count and len(text) <= width:
@@ -275,8 +276,8 @@ def laid_out(parts, width: int, check) -> str | None:
                 return None
             out += found
             continue
-        if part[0] != indent:  # the lines' width, the indent, its line break, whether it fits
-            indent = part[0]
+        if first != indent:  # the lines' width, the indent, its line break, whether it fits
+            indent = first
             inner = max(20, width - indent)
             pad, newline, fits = " " * indent, "\n" + " " * indent, inner + indent <= width
         for line in part[1]:
