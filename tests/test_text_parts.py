@@ -17,10 +17,9 @@ from phongcalc.printers.text import answer_parts, derivation_parts, step_parts
 
 @pytest.mark.parametrize("precision", ["exact", "float64", "float32"])
 def test_answer_is_the_first_I_steps_value(precision):
-    from test_formulas import ROOT, derivations
-
     from phongcalc.api import solve_problem
     from phongcalc.input.toml import load_problem
+    from test_formulas import ROOT, derivations
 
     for path in sorted((ROOT / "problems").glob("*.toml")):
         for d in derivations(solve_problem(load_problem(path), precision)):
