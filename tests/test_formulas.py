@@ -88,9 +88,12 @@ def test_text_line_templates_keep_what_str_format_would_read():
         return Arg(name, name, Value(0.5, text, text))
 
     table = {"odd": (lambda s, latex: "100% {x}", lambda s, latex: "{{{b}}} % {a}·{b}"),
-             "bare": (lambda s, latex: "b", lambda s, latex: "{a}")}
+             "bare": (lambda s, latex: "b", lambda s, latex: "{a}"),
+             "swap": (lambda s, latex: "s", lambda s, latex: "{b} % {a}·{b}"),
+             "sum": (lambda s, latex: "u", lambda s, latex: "{a} + {c}")}
     for key, args in (("odd", (arg("a", "1%"), arg("b", "{2}"))), ("bare", (arg("a", ""),)),
-                      ("bare", (arg("a", "7"),))):
+                      ("bare", (arg("a", "7"),)), ("swap", (arg("a", "%s"), arg("b", "2"))),
+                      ("sum", (arg("a", "1"), arg("c", "3")))):
         step = Step(key, "t", Value(0.5, "0.5", "0.5"), args=args)
         formulas.SHAPES[False].clear()
         with pytest.MonkeyPatch.context() as mp:

@@ -16,6 +16,7 @@ lights has a dozen shapes), and the numbers put in by position.
 
 from __future__ import annotations
 
+import re
 from string import Formatter
 
 # The specular cosine of each model: (text, LaTeX).
@@ -187,6 +188,7 @@ FORMULAS.update({
 # text, LaTeX: (key, form, *argument names) → [formula, fill] (and text's line: text_line)
 SHAPES: tuple[dict, dict] = ({}, {})
 SHAPES_KEPT = 4096  # shapes kept at once (a long session of many problems starts again)
+FIELD = re.compile(r"\{(\w+)\}")  # a fill's field by name, nothing but the name
 UNMADE = object()  # a shape's fill not yet asked for (a skipped step has none to make)
 
 
@@ -261,7 +263,16 @@ def line_template(formula_: str, fill: str, names: list) -> tuple | None:
     if not fill:
         return formula_.replace("%", "%%") + " ", None
     place = {name: k for k, name in enumerate(names)}
-    pieces = [formula_.replace("%", "%%"), " = "]
+    head = formula_.replace("%", "%%") + " = "
+    fields = FIELD.findall(fill)
+    if fill.count("{") == fill.count("}") == len(fields):  # each brace a field's: {name}
+        # (a sum of 20,001 terms: its fields found at once, not one by one)
+        if not FIELD.sub("", fill) or not all(name in place for name in fields):
+            return None
+        places = [place[name] for name in fields]
+        return (head + FIELD.sub("%s", fill.replace("%", "%%")) + " ",
+                None if places == list(range(len(names))) else tuple(places))
+    pieces = [head]
     places = []
     words = False  # whether the fill has characters of its own
     for text, field, spec, conversion in Formatter().parse(fill):
