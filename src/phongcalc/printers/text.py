@@ -291,11 +291,10 @@ def step_parts(number: int, step) -> tuple:
         head = numbered(number) + step.title
     if step.skipped is not None:
         return ((0, ((head, "bold", f": skipped, since {step.skipped}.", "dim"),)),)
+    line = (text_line(step), None, relation(step.value), "bold green")
     if step.notes:
-        return (head, "bold"), (INDENT, ((text_line(step), None, relation(step.value),
-                                          "bold green"),
-                                         *((f"→ {note}", "yellow") for note in step.notes)))
-    return (head, "bold"), (INDENT, ((text_line(step), None, relation(step.value), "bold green"),))
+        return (head, "bold"), (INDENT, (line, *((f"→ {note}", "yellow") for note in step.notes)))
+    return (head, "bold"), (INDENT, (line,))
 
 
 def answer_parts(out) -> list:
