@@ -276,3 +276,27 @@ def test_the_decimal_beside_a_surd_is_certified_in_every_digit():
     near = Surd({2: Fraction(1, 10**20)}) + Surd.rational(Fraction(3))  # 3 + 1.4142e-20
     assert numbers.beside_exact(None, lambda bits: (near.rounded(bits), Fraction(1, 2**bits)))[
         0] == "3 + 1.414e-20"
+
+
+def test_a_plain_decimal_is_the_decimal_modules_whole_decimal():
+    """plain_decimal (integers, powers of 5 looked up) against decimal's own division at 2,000
+    digits, on seeded fractions of every kind of denominator (2^a·5^b, with other factors,
+    integers) and magnitude around its limits (10⁻⁶, 10²¹, 391 digits)."""
+    from phongcalc.printers.digits import plain_decimal
+
+    rng = random.Random(20261222)
+    for _ in range(4000):
+        den = rng.choice((1, 2**rng.randint(0, 1400), 5**rng.randint(0, 420),
+                          2**rng.randint(0, 60) * 5**rng.randint(0, 60), 10**rng.randint(0, 30),
+                          3 * 10**rng.randint(0, 9), rng.randint(1, 10**6)))
+        q = Fraction(rng.choice((-1, 1)) * rng.randint(0, 10 ** rng.randint(0, 420)), den)
+        n, d = q.numerator, q.denominator
+        with localcontext() as ctx:
+            ctx.prec = 2000
+            exact = Decimal(n) / d
+            text = format(exact, "f")
+            digits = len(text.replace("-", "").replace(".", "").lstrip("0"))  # written
+            whole = (numbers.terminating(q) and q and Fraction(1, 10**6) <= abs(q) < 10**21
+                     and digits <= 391 and Fraction(exact) == q)
+            want = (text, digits) if whole else None
+        assert plain_decimal(n, d) == want, q

@@ -38,7 +38,7 @@ from phongcalc.printers.numbers import (
     exact_text,
     float64_text,
     float_text,
-    fraction_text,
+    fraction_shown,
     given_float,
     hex_colour,
     join,
@@ -262,23 +262,27 @@ class Formatter:
         key = (p.numerator, p.denominator)
         part = self.parts.get(key)
         if part is None:
-            small = self.small_ratio(p)
-            text = ratio_text(p) if small else fraction_text(p)
+            text, exactly = fraction_shown(p)  # (fraction_text, shows_exactly) at once
+            code = ratio_text(p)
+            small = self.small_ratio(p, exactly)
+            if small:
+                text = code
             part = self.parts[key] = (
                 text,
                 latex_number(text),
-                ratio_text(p),
+                code,
                 given_float(p),
-                shows_exactly(p) or small or (self.ar.name == "float64" and is_float64(p)),
+                exactly or small or (self.ar.name == "float64" and is_float64(p)),
                 beside_exact(p, None) if self.ar.exact else None,
             )
         return part
 
-    def small_ratio(self, q: Fraction) -> bool:
+    def small_ratio(self, q: Fraction, exactly: bool | None = None) -> bool:
         """Whether an exact derivation shows q as p/q: a short ratio with no short decimal
-        (1/3, the centroid's; a float64's binary fraction is no short ratio)."""
-        return (self.ar.exact and not shows_exactly(q) and q.denominator < 10**6
-                and abs(q.numerator) < 10**12)
+        (1/3, the centroid's; a float64's binary fraction is no short ratio); ``exactly``:
+        :func:`shows_exactly` of q, where known."""
+        return (self.ar.exact and not (shows_exactly(q) if exactly is None else exactly)
+                and q.denominator < 10**6 and abs(q.numerator) < 10**12)
 
     def norm(self, v) -> Value:
         """‖v‖ = √(v·v) of a vector of the problem (v·v in integers: :func:`squared_norm`)."""
@@ -294,13 +298,12 @@ class Formatter:
 
     def root_value(self, q: Fraction, num: int, den: int) -> Value:
         """:meth:`root`, computed."""
-        square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
-        shown = square or shows_exactly(q)
+        shown = root_text(q)  # q (or √q) shows exactly: √q as such
         inside = None if shown else exact_decimal(q, ROOT_DIGITS)
-        if shown:  # q shows exactly: √q as such
-            text, latex = root_text(q)
+        if shown:
+            text, latex = shown
             rounded = False
-        elif self.small_ratio(q):  # √(226/9): the ratio under the root, exactly
+        elif self.small_ratio(q, False):  # √(226/9): the ratio under the root, exactly
             text, latex = f"√({ratio_text(q)})", rf"\sqrt{{{num}/{den}}}"
             rounded = False
         elif inside is not None:  # q a terminating decimal, short enough to show: √q exactly
@@ -312,19 +315,11 @@ class Formatter:
         exact = text if self.ar.exact and not rounded else None
         beside = (None, None)
         if exact:
-            r = Fraction(isqrt(num), isqrt(den)) if square else None
+            a, b = isqrt(num), isqrt(den)
+            r = Fraction(a, b) if a * a == num and b * b == den else None
             beside = beside_join([beside_exact(r, root_approx(q))], "scalar")
-        return Value(
-            root_decimal(q),
-            text,
-            latex_number(latex),
-            exact,
-            latex if exact else None,
-            exact_code=f"sqrt({ratio_text(q)})",
-            rounded=rounded,
-            beside=beside[0],
-            beside_latex=beside[1],
-        )
+        return Value(root_decimal(q), text, latex_number(latex), exact, latex if exact else None,
+                     None, "scalar", f"sqrt({ratio_text(q)})", rounded, *beside)
 
 
 def squared_norm(v) -> Fraction:

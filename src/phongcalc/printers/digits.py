@@ -44,32 +44,38 @@ def float64_of(n: int, d: int) -> float | None:
     return x if x.as_integer_ratio() == (n, d) else None
 
 
+# 5^k → k, for the k a terminating decimal plain_decimal writes can have (k ≤ 397: a decimal
+# of n/d ≥ 10⁻⁶ with s > 397 places has over 391 digits)
+FIVES = {5**k: k for k in range(1, 398)}
+
+
 def plain_decimal(n: int, d: int) -> tuple[str, int] | None:
     """(n/d's whole decimal, as ``format(Decimal, "f")`` writes it, its significant digits)
     where n/d ≠ 0 terminates within 391 digits and lies in [1e-6, 1e21); None elsewhere. Made
-    in integers: n/d = N/10^s, s the least that holds (so N ends in no 0).
+    in integers: n/d = N/10^s, s the least that holds (N ends in no 0 but for an integer).
 
-    >>> plain_decimal(-3, 8), plain_decimal(123, 10**6), plain_decimal(1, 3)
-    (('-0.375', 3), ('0.000123', 3), None)
+    >>> plain_decimal(-3, 8), plain_decimal(123, 10**6), plain_decimal(1, 3), plain_decimal(40, 1)
+    (('-0.375', 3), ('0.000123', 3), None, ('40', 2))
     """
-    m = abs(n)
+    m = -n if n < 0 else n
     if not n or m * MICRO[1] < MICRO[0] * d or m >= 10**21 * d:
         return None
-    twos = (d & -d).bit_length() - 1
-    fives, rest = 0, d >> twos
-    while rest % 5 == 0:
-        rest //= 5
-        fives += 1
-    if rest != 1:  # no terminating decimal
-        return None
-    s = max(twos, fives)
-    big = m * (2 ** (s - twos) * 5 ** (s - fives))  # = |n/d|·10^s
-    if big.bit_length() > 1300:  # over 391 digits: shown rounded, as any long decimal
+    twos = (d & -d).bit_length() - 1  # d = 2^twos · 5^fives, or no terminating decimal
+    rest = d >> twos
+    fives = FIVES.get(rest, 0) if rest != 1 else 0
+    if rest != 1 and not fives or twos > 397:  # (over 391 digits: shown rounded, as any long
+        return None  # decimal)
+    if twos >= fives:  # big = |n/d|·10^s
+        s, big = twos, m * 5 ** (twos - fives)
+    else:
+        s, big = fives, m << (fives - twos)
+    if big.bit_length() > 1300:
         return None
     ds = str(big)
-    whole = ds[:-s] if len(ds) > s else "0"
-    text = whole + "." + "0" * (s - len(ds)) + ds[-s:]
-    return ("-" + text if n < 0 else text), len(ds)
+    k = len(ds)
+    point = k - s  # the digits before the decimal point (none: 0.000ds)
+    text = (ds[:point] + "." + ds[point:] if s else ds) if point > 0 else "0." + "0" * -point + ds
+    return ("-" + text if n < 0 else text), k
 
 
 def decimal_digits(n: int) -> int:

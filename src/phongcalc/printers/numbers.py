@@ -16,7 +16,7 @@ from functools import lru_cache
 from math import isqrt
 
 # The digit work under these formats (re-exported: callers ask numbers.py for every number).
-from phongcalc.printers.digits import (  # noqa: F401  # noqa: F401
+from phongcalc.printers.digits import (  # noqa: F401
     certified_text,
     decimal_digits,
     float64_of,
@@ -98,16 +98,22 @@ def fraction_text(q: Fraction, digits: int = 17) -> str:
     >>> fraction_text(Fraction(3, 5)), fraction_text(Fraction(-10)), fraction_text(Fraction(1, 3))
     ('0.6', '-10', '0.333333')
     """
+    return fraction_shown(q, digits)[0]
+
+
+def fraction_shown(q: Fraction, digits: int = 17) -> tuple[str, bool]:
+    """(:func:`fraction_text`, whether that is q itself: :func:`shows_exactly`, at 17 digits),
+    the decimal made once for both (a given number's text and its ≈)."""
     n, d = q.numerator, q.denominator
     if d == 1 and abs(n) < 10**21:
-        return str(n)
-    plain = plain_decimal(n, d)
+        return str(n), True
+    plain = plain_decimal(n, d) if d != 1 else None  # a terminating decimal, written whole
     if plain is not None and plain[1] <= digits:
-        return plain[0]
+        return plain[0], True
     x = float64_of(n, d)  # a float64 value: its shortest decimal that reads back as it
-    if x is not None:
-        return short_repr(x)
-    return decimal_of_fraction(q, 6)
+    text = short_repr(x) if x is not None else decimal_of_fraction(q, 6)
+    # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
+    return text, d == 1 and Fraction(Decimal(text)) == q
 
 
 def short_repr(x: float) -> str:
@@ -122,12 +128,7 @@ def shows_exactly(q: Fraction) -> bool:
     >>> shows_exactly(Fraction(3, 5)), shows_exactly(Fraction(1, 3)), shows_exactly(Fraction(0.1))
     (True, False, False)
     """
-    n, d = q.numerator, q.denominator
-    if d == 1:
-        # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
-        return abs(n) < 10**21 or Fraction(Decimal(fraction_text(q))) == q
-    plain = plain_decimal(n, d)  # a terminating decimal of 17 digits at most, written whole
-    return plain is not None and plain[1] <= 17
+    return fraction_shown(q)[1]
 
 
 def exact_decimal(q: Fraction, digits: int) -> str | None:
@@ -145,14 +146,16 @@ def exact_decimal(q: Fraction, digits: int) -> str | None:
     return text if short_enough and Fraction(text) == q else None
 
 
-def root_text(q: Fraction) -> tuple[str, str]:
-    """√q as text and LaTeX, simplified when q is a perfect square."""
+def root_text(q: Fraction) -> tuple[str, str] | None:
+    """√q as text and LaTeX: simplified when q is a perfect square, else √ of q's decimal where
+    that shows q exactly (:func:`fraction_shown`); None elsewhere."""
     num, den = q.numerator, q.denominator
-    if isqrt(num) ** 2 == num and isqrt(den) ** 2 == den:
-        r = Fraction(isqrt(num), isqrt(den))
-        return fraction_text(r), fraction_text(r)
-    t = fraction_text(q)
-    return f"√{t}", rf"\sqrt{{{t}}}"
+    r, s = isqrt(num), isqrt(den)
+    if r * r == num and s * s == den:
+        t = fraction_text(Fraction(r, s))
+        return t, t
+    t, exactly = fraction_shown(q)
+    return (f"√{t}", rf"\sqrt{{{t}}}") if exactly else None
 
 
 def root_decimal(q: Fraction) -> float | None:
