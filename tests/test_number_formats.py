@@ -279,9 +279,10 @@ def test_the_decimal_beside_a_surd_is_certified_in_every_digit():
 
 
 def test_a_plain_decimal_is_the_decimal_modules_whole_decimal():
-    """plain_decimal (integers, powers of 5 looked up) against decimal's own division at 2,000
-    digits, on seeded fractions of every kind of denominator (2^a·5^b, with other factors,
-    integers) and magnitude around its limits (10⁻⁶, 10²¹, 391 digits)."""
+    """plain_decimal (integers, powers of 5 looked up), and exact_decimal at 40 digits, against
+    decimal's own division at 2,000 digits, on seeded fractions of every kind of denominator
+    (2^a·5^b, with other factors, integers) and magnitude around its limits (10⁻⁶, 10²¹, 391
+    digits)."""
     from phongcalc.printers.digits import plain_decimal
 
     rng = random.Random(20261222)
@@ -300,3 +301,4 @@ def test_a_plain_decimal_is_the_decimal_modules_whole_decimal():
                      and digits <= 391 and Fraction(exact) == q)
             want = (text, digits) if whole else None
         assert plain_decimal(n, d) == want, q
+        assert numbers.exact_decimal(q, 40) == (text if whole and digits <= 40 else None), q

@@ -233,28 +233,18 @@ class Formatter:
 
     def given_value(self, q, kind: str) -> Value:
         """:meth:`given`, computed."""
-        parts = [self.given_part(p) for p in q] if kind != "scalar" else [self.given_part(q)]
-        texts = [part[0] for part in parts]
+        parts = map(self.given_part, q) if kind != "scalar" else (self.given_part(q),)
+        texts, latexes, codes, floats, shown, besides = zip(*parts, strict=True)  # by field
         text = join(texts, kind)
-        latex = join([part[1] for part in parts], kind, latex=True)
+        latex = join(latexes, kind, latex=True)
         exact = text if self.ar.exact else None
-        beside = (
-            beside_join([part[5] for part in parts], kind) if exact else (None, None)
-        )
-        return Value(
-            tuple(part[3] for part in parts) if kind != "scalar" else parts[0][3],
-            text,
-            latex,
-            exact,
-            latex if exact else None,
-            kind=kind,
-            exact_code=parts[0][2] if kind == "scalar" else tuple(part[2] for part in parts),
-            # A float64 value given to a float64 derivation (a pixel's point and normal) is
-            # shown as every float64 value: its shortest decimal that reads back as it.
-            rounded=not all(part[4] for part in parts),
-            beside=beside[0],
-            beside_latex=beside[1],
-        )
+        beside = beside_join(besides, kind) if exact else (None, None)
+        scalar = kind == "scalar"
+        # A float64 value given to a float64 derivation (a pixel's point and normal) is shown
+        # as every float64 value: its shortest decimal that reads back as it.
+        return Value(floats[0] if scalar else floats, text, latex, exact,
+                     latex if exact else None, None, kind, codes[0] if scalar else codes,
+                     not all(shown), *beside)
 
     def given_part(self, p) -> tuple:
         """(text, LaTeX, code, float64, shown as is, the decimal beside it in an exact

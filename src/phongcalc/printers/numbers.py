@@ -76,16 +76,19 @@ def tidy(text: str) -> str:
     return NSTR_NUMBER.sub(one, text)
 
 
+NEAR_INTEGER, SCIENTIFIC = re.compile(r"(-?\d+) ([−+]) (\S+)"), re.compile(r"(-?[\d.]+)e([+-]?\d+)")
+
+
 def latex_number(text: str) -> str:
     """``1.5e-12`` → ``1.5 \\times 10^{-12}``, ``1 − 5e-17`` → ``1 - 5 \\times 10^{-17}``
     (ASCII minus: pdflatex has no U+2212 in math); other numbers unchanged."""
     if "e" not in text and " " not in text:  # neither form: most values, at once
         return text
-    m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", text)
+    m = NEAR_INTEGER.fullmatch(text)
     if m:  # k − δ, a value within rounding of an integer
         sign = "-" if m.group(2) == "−" else "+"
         return f"{m.group(1)} {sign} {latex_number(m.group(3))}"
-    m = re.fullmatch(r"(-?[\d.]+)e([+-]?\d+)", text)
+    m = SCIENTIFIC.fullmatch(text)
     if m:
         return rf"{m.group(1)} \times 10^{{{int(m.group(2))}}}"
     return text
@@ -132,18 +135,14 @@ def shows_exactly(q: Fraction) -> bool:
 
 
 def exact_decimal(q: Fraction, digits: int) -> str | None:
-    """q's whole decimal when it terminates within ``digits`` significant digits, else None.
+    """q's whole decimal when it terminates within ``digits`` (≤ 391) significant digits and
+    lies in [1e-6, 1e21) (:func:`plain_decimal`), else None.
 
     >>> exact_decimal(Fraction(10**18 + 1, 10**18), 40), exact_decimal(Fraction(1, 3), 40)
     ('1.000000000000000001', None)
     """
-    if not terminating(q) or not 1e-6 <= abs(q) < 1e21:
-        return None
-    with localcontext() as ctx:
-        ctx.prec = digits + 5
-        text = format(Decimal(q.numerator) / q.denominator, "f")
-    short_enough = len(text.replace("-", "").replace(".", "").lstrip("0")) <= digits
-    return text if short_enough and Fraction(text) == q else None
+    plain = plain_decimal(q.numerator, q.denominator)
+    return plain[0] if plain is not None and plain[1] <= digits else None
 
 
 def root_text(q: Fraction) -> tuple[str, str] | None:
