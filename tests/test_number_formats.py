@@ -302,3 +302,36 @@ def test_a_plain_decimal_is_the_decimal_modules_whole_decimal():
             want = (text, digits) if whole else None
         assert plain_decimal(n, d) == want, q
         assert numbers.exact_decimal(q, 40) == (text if whole and digits <= 40 else None), q
+
+
+def test_a_root_certain_at_once_is_the_40_digit_decimals():
+    """root_decimal's quick float64 (digits.float64_root, kept only far from a rounding edge)
+    against the rule, √ of the 40-digit quotient in decimal, on seeded fractions: squared
+    lengths of six-decimal vectors, any size, and squares of float64 midpoints and their
+    neighbours (which the quick path must leave to the rule)."""
+    import math
+
+    from phongcalc.printers.digits import float64_root
+
+    def rule(q):
+        with localcontext() as ctx:
+            ctx.prec = 40
+            x = float((Decimal(q.numerator) / Decimal(q.denominator)).sqrt())
+        return x if math.isfinite(x) else None
+
+    rng = random.Random(1222)
+    cases = [Fraction(sum(rng.randint(-10**6, 10**6) ** 2 for _ in range(3)), 10**12)
+             for _ in range(2000)]
+    cases += [Fraction(rng.randint(1, 10**30), rng.randint(1, 10**30)) * Fraction(10) ** rng
+              .randint(-700, 700) for _ in range(2000)]
+    for _ in range(1000):  # (2M ± 1)/2^54 · 2^e: a midpoint of two float64s, squared, ± a hair
+        mid = Fraction(2 * rng.randint(2**52, 2**53 - 1) + 1, 2**54) * Fraction(2) ** rng.randint(
+            -300, 300)
+        cases += [mid * mid, mid * mid * (1 + Fraction(rng.choice((-1, 1)), 10**rng.randint(
+            28, 45)))]
+    cases += [Fraction(0), Fraction(1, 4), Fraction(4), Fraction(10**700), Fraction(1, 10**700)]
+    quick = []
+    for q in cases:
+        assert numbers.root_decimal(q) == rule(q), q
+        quick.append(float64_root(q.numerator, q.denominator) is not None)
+    assert sum(quick[:2000]) > 1990  # a squared length's root: at once

@@ -78,6 +78,39 @@ def plain_decimal(n: int, d: int) -> tuple[str, int] | None:
     return ("-" + text if n < 0 else text), k
 
 
+def float64_root(n: int, d: int) -> float | None:
+    """√(n/d) (n ≥ 0 < d) as the nearest float64 where that is certain from far: math.sqrt of
+    n/d (or its neighbour: n/d was rounded first), kept where √(n/d) lies inside the midpoints
+    to its neighbours by over 2⁻¹⁰¹ of itself, so that any number within 10⁻³⁰ of √(n/d) (a
+    40-digit decimal root) rounds to it too; None elsewhere (near a midpoint, a power of two,
+    beyond 10^±300).
+
+    >>> float64_root(2, 1), float64_root(9, 4), float64_root(1, 4)
+    (1.4142135623730951, 1.5, None)
+    """
+    try:
+        x = math.sqrt(n / d)
+    except (OverflowError, ValueError):
+        return None
+    if not 1e-300 < x < 1e300:
+        return None
+    m, e = math.frexp(x)  # x = M·2^(e − 53), M = m·2^53 of 53 bits
+    big = int(m * 2**53)
+    k = 108 - 2 * e  # the midpoints (2M ± 1)·2^(e − 54), squared, against n/d: ·d·2^k
+    top, bottom = (n << k, d) if k >= 0 else (n, d << -k)
+    for _ in range(2):
+        if not 2**52 < big < 2**53:  # (a power of two: the neighbour below is nearer)
+            return None
+        lo, hi = (2 * big - 1) ** 2 * bottom, (2 * big + 1) ** 2 * bottom
+        if top <= lo or top >= hi:  # √(n/d) is nearer a neighbour: that one, checked
+            big += 1 if top >= hi else -1
+        elif (top - lo) << 101 > lo and (hi - top) << 101 > hi:
+            return math.ldexp(big, e - 53)
+        else:
+            return None
+    return None
+
+
 def decimal_digits(n: int) -> int:
     """How many decimal digits |n| has (1 for 0), without converting it to a string.
 

@@ -20,6 +20,7 @@ from phongcalc.printers.digits import (  # noqa: F401
     certified_text,
     decimal_digits,
     float64_of,
+    float64_root,
     narrow_nstr,
     plain_decimal,
     root_approx,
@@ -114,15 +115,8 @@ def fraction_shown(q: Fraction, digits: int = 17) -> tuple[str, bool]:
     if plain is not None and plain[1] <= digits:
         return plain[0], True
     x = float64_of(n, d)  # a float64 value: its shortest decimal that reads back as it
-    text = short_repr(x) if x is not None else decimal_of_fraction(q, 6)
-    # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
-    return text, d == 1 and Fraction(Decimal(text)) == q
-
-
-def short_repr(x: float) -> str:
-    """Python's shortest round-trip decimal, without a trailing ``.0``."""
-    text = repr(x)
-    return text[:-2] if text.endswith(".0") else text
+    text = repr(x).removesuffix(".0") if x is not None else decimal_of_fraction(q, 6)
+    return text, d == 1 and Fraction(Decimal(text)) == q  # a large integer: 10^5000 + 7 is not
 
 
 def shows_exactly(q: Fraction) -> bool:
@@ -158,7 +152,11 @@ def root_text(q: Fraction) -> tuple[str, str] | None:
 
 
 def root_decimal(q: Fraction) -> float | None:
-    """√q as the nearest float64 (None beyond float64's range), without overflow on the way."""
+    """√q as the nearest float64 (None beyond float64's range), without overflow on the way:
+    its 40-digit decimal's, where :func:`float64_root` is not certain of it at once."""
+    x = float64_root(q.numerator, q.denominator)
+    if x is not None:
+        return x
     with localcontext() as ctx:
         ctx.prec = 40
         x = float((Decimal(q.numerator) / Decimal(q.denominator)).sqrt())
@@ -452,7 +450,6 @@ def float64_text(x: float) -> str:
 
 
 # Homework, comparisons, benchmarks and tables ---------------------------------------------------
-#
 # The numbers of a check, a class report, a question sheet and its key, a comparison of
 # conventions and a bench run. Each says which record shows it; none is used for a derivation.
 def significant(x, digits: int = 6) -> str:
