@@ -135,6 +135,7 @@ class Builder:
         self.steps: list[Step] = []
         self.latest: dict = {}  # (key, light) → the value of its latest step: value() in O(1)
         self.args: dict = {}  # (name, symbol, id(value)) → its Arg: arg()
+        self.given_args: dict = {}  # (name, symbol, id(q), kind) → (q, its Arg): given_arg()
 
     def add(self, key, title, x, kind, ref_x=None, args=(), notes=(), light=None,
             form=()) -> Value:
@@ -157,13 +158,21 @@ class Builder:
 
     def given_arg(self, name: str, symbol: str, q, kind: str) -> Arg:
         """The Arg of a number of the problem (k_d, n, a light's I_L): :meth:`arg` of
-        :meth:`~phongcalc.explain.values.Formatter.given`."""
-        return self.arg(name, symbol, self.fmt.given(q, kind))
+        :meth:`~phongcalc.explain.values.Formatter.given`, kept for each object ``q`` (k_d,
+        k_s and n are put into every light's steps; ``given`` of one object is one Value)."""
+        key = (name, symbol, id(q), kind)
+        seen = self.given_args.get(key)
+        if seen is not None and seen[0] is q:
+            return seen[1]
+        arg = self.arg(name, symbol, self.fmt.given(q, kind))
+        self.given_args[key] = (q, arg)  # (q kept: its id is not reused)
+        return arg
 
     def shared_arg(self, key: str, symbol: str) -> Arg:
         """The Arg of the latest value of step ``key`` of no light (N̂, V̂: put into each
         light's steps): :meth:`arg` of :meth:`value`."""
-        return self.arg(key, symbol, self.value(key))
+        value = self.latest.get((key, None))
+        return self.arg(key, symbol, self.value(key) if value is None else value)
 
     def skip(self, key, title, why, light=None):
         self.steps.append(Step(key, title, light=light, skipped=why))

@@ -117,7 +117,7 @@ class Formatter:
             dec = float(x)
             text = float64_text(dec)
             texts = (text,)
-            latex = latex_number(text)
+            latex = text if "e" not in text else latex_number(text)  # (no text has a space)
             refs = (ref,)
         else:
             dec = tuple(map(float, x))

@@ -437,10 +437,10 @@ def float64_text(x: float) -> str:
     >>> float64_text(0.7071067811865476), float64_text(1.0), float64_text(1.5e-07)
     ('0.7071067811865476', '1', '1.5e-07')
     """
-    if x == 0:
-        return "0"
-    if abs(x) < 1e6 or 1e16 <= abs(x) < math.inf:  # where repr has that layout: positional
-        text = repr(float(x))  # from 1e-4, else scientific; an integer's .0 dropped
+    if -1e6 < x < 1e6 or 1e16 <= abs(x) < math.inf:  # where repr has that layout: positional
+        if not x:  # from 1e-4, else scientific; an integer's .0 dropped, and 0's sign
+            return "0"
+        text = repr(float(x))
         return text[:-2] if text[-2:] == ".0" else text
     sign = "-" if x < 0 else ""
     digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
