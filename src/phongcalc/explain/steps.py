@@ -23,6 +23,7 @@ from phongcalc.explain.values import (
     colour_warnings,
     digits_notes,
     plain_floats,
+    record,
 )
 from phongcalc.model.engine import Shading
 from phongcalc.model.plan import CHANNELS
@@ -141,8 +142,8 @@ class Builder:
             form=()) -> Value:
         """A computed step: its value from ``x`` (or a Value), its inputs ``args`` by name."""
         value = x if isinstance(x, Value) else self.fmt.value(x, kind, ref_x)
-        self.steps.append(Step(key, title, value, tuple(notes), light, None, tuple(args),
-                               tuple(form)))
+        self.steps.append(record(Step, (key, title, value, tuple(notes), light, None,
+                                        tuple(args), tuple(form))))
         if value is not None:
             self.latest[key, light] = value
         return value
@@ -153,7 +154,7 @@ class Builder:
         key = (name, symbol, id(value))
         arg = self.args.get(key)
         if arg is None:
-            arg = self.args[key] = Arg(name, symbol, value)
+            arg = self.args[key] = record(Arg, (name, symbol, value))
         return arg
 
     def given_arg(self, name: str, symbol: str, q, kind: str) -> Arg:

@@ -80,6 +80,12 @@ class Value(NamedTuple):
     exact_digits: int | None = None
 
 
+# A Value, Arg or Step made of all its fields at once, in order: ``record(Value, (…))`` is
+# ``Value(…)`` without the named tuple's own ``__new__`` (a Python function filling in the
+# defaults: 0.4 µs of each of the derivation's 200,000 records of 10,000 lights, 0.16 at once).
+record = tuple.__new__
+
+
 class Arg(NamedTuple):
     """A number a step puts in: its name (a JSON key), its symbol as shown, and its value
     (immutable, as :class:`Value`)."""
@@ -133,7 +139,8 @@ class Formatter:
             error = settled_error(texts, refs, self.dps, self.digits)
             if error is None:
                 error = resolved_error(texts, refs, self.dps, self.digits)
-        return Value(dec, text, latex, None, None, error, kind)
+        return record(Value, (dec, text, latex, None, None, error, kind, None, False, None, None,
+                              None))
 
     def value(self, x, kind: str, ref=None) -> Value:
         """A native value of the arithmetic (a scalar, or a vector or colour of them) as a
@@ -242,9 +249,9 @@ class Formatter:
         scalar = kind == "scalar"
         # A float64 value given to a float64 derivation (a pixel's point and normal) is shown
         # as every float64 value: its shortest decimal that reads back as it.
-        return Value(floats[0] if scalar else floats, text, latex, exact,
-                     latex if exact else None, None, kind, codes[0] if scalar else codes,
-                     not all(shown), *beside)
+        return record(Value, (floats[0] if scalar else floats, text, latex, exact,
+                              latex if exact else None, None, kind, codes[0] if scalar else codes,
+                              not all(shown), *beside, None))
 
     def given_part(self, p) -> tuple:
         """(text, LaTeX, code, float64, shown as is, the decimal beside it in an exact
@@ -308,8 +315,9 @@ class Formatter:
             a, b = isqrt(num), isqrt(den)
             r = Fraction(a, b) if a * a == num and b * b == den else None
             beside = beside_join([beside_exact(r, root_approx(q))], "scalar")
-        return Value(root_decimal(q), text, latex_number(latex), exact, latex if exact else None,
-                     None, "scalar", f"sqrt({ratio_text(q)})", rounded, *beside)
+        return record(Value, (root_decimal(q), text, latex_number(latex), exact,
+                              latex if exact else None, None, "scalar", f"sqrt({ratio_text(q)})",
+                              rounded, *beside, None))
 
 
 def squared_norm(v) -> Fraction:
