@@ -165,8 +165,8 @@ def root_decimal(q: Fraction) -> float | None:
 
 def given_float(q: Fraction) -> float | None:
     """A given number as the nearest float64, or None beyond float64's range."""
-    try:
-        return float(q)
+    try:  # (a Fraction's float is its integers' quotient: at once, not through numbers.Rational)
+        return q.numerator / q.denominator if type(q) is Fraction else float(q)
     except OverflowError:
         return None
 
@@ -322,9 +322,10 @@ def int_text(n: int) -> str:
 
 def ratio_text(q: Fraction) -> str:
     """A fraction as ``p/q`` (``str(Fraction)``), whatever the size of its terms."""
-    if q.denominator == 1:
-        return int_text(q.numerator)
-    return f"{int_text(q.numerator)}/{int_text(q.denominator)}"
+    n, d = q.numerator, q.denominator
+    if n.bit_length() <= STR_SAFE_BITS and d.bit_length() <= STR_SAFE_BITS:  # int_text's str
+        return f"{n}/{d}" if d != 1 else str(n)
+    return int_text(n) if d == 1 else f"{int_text(n)}/{int_text(d)}"
 
 
 # Errors and colours -------------------------------------------------------------------------
