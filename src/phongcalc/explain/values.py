@@ -82,7 +82,7 @@ class Value(NamedTuple):
 
 # A Value, Arg or Step made of all its fields at once, in order: ``record(Value, (…))`` is
 # ``Value(…)`` without the named tuple's own ``__new__`` (a Python function filling in the
-# defaults: 0.4 µs of each of the derivation's 200,000 records of 10,000 lights, 0.16 at once).
+# defaults: 0.4 µs a record, 0.16 at once; a float64 point of 10,000 lights makes 170,000).
 record = tuple.__new__
 
 
