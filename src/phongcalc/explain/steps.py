@@ -23,6 +23,7 @@ from phongcalc.explain.values import (
     colour_warnings,
     digits_notes,
     plain_floats,
+    record,
 )
 from phongcalc.model.engine import Shading
 from phongcalc.model.plan import CHANNELS
@@ -135,13 +136,14 @@ class Builder:
         self.steps: list[Step] = []
         self.latest: dict = {}  # (key, light) → the value of its latest step: value() in O(1)
         self.args: dict = {}  # (name, symbol, id(value)) → its Arg: arg()
+        self.given_args: dict = {}  # (name, symbol, id(q), kind) → (q, its Arg): given_arg()
 
     def add(self, key, title, x, kind, ref_x=None, args=(), notes=(), light=None,
             form=()) -> Value:
         """A computed step: its value from ``x`` (or a Value), its inputs ``args`` by name."""
         value = x if isinstance(x, Value) else self.fmt.value(x, kind, ref_x)
-        self.steps.append(Step(key, title, value, tuple(notes), light, None, tuple(args),
-                               tuple(form)))
+        self.steps.append(record(Step, (key, title, value, tuple(notes), light, None,
+                                        tuple(args), tuple(form))))
         if value is not None:
             self.latest[key, light] = value
         return value
@@ -152,18 +154,26 @@ class Builder:
         key = (name, symbol, id(value))
         arg = self.args.get(key)
         if arg is None:
-            arg = self.args[key] = Arg(name, symbol, value)
+            arg = self.args[key] = record(Arg, (name, symbol, value))
         return arg
 
     def given_arg(self, name: str, symbol: str, q, kind: str) -> Arg:
         """The Arg of a number of the problem (k_d, n, a light's I_L): :meth:`arg` of
-        :meth:`~phongcalc.explain.values.Formatter.given`."""
-        return self.arg(name, symbol, self.fmt.given(q, kind))
+        :meth:`~phongcalc.explain.values.Formatter.given`, kept for each object ``q`` (k_d,
+        k_s and n are put into every light's steps; ``given`` of one object is one Value)."""
+        key = (name, symbol, id(q), kind)
+        seen = self.given_args.get(key)
+        if seen is not None and seen[0] is q:
+            return seen[1]
+        arg = self.arg(name, symbol, self.fmt.given(q, kind))
+        self.given_args[key] = (q, arg)  # (q kept: its id is not reused)
+        return arg
 
     def shared_arg(self, key: str, symbol: str) -> Arg:
         """The Arg of the latest value of step ``key`` of no light (N̂, V̂: put into each
         light's steps): :meth:`arg` of :meth:`value`."""
-        return self.arg(key, symbol, self.value(key))
+        value = self.latest.get((key, None))
+        return self.arg(key, symbol, self.value(key) if value is None else value)
 
     def skip(self, key, title, why, light=None):
         self.steps.append(Step(key, title, light=light, skipped=why))

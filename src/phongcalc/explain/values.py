@@ -38,7 +38,7 @@ from phongcalc.printers.numbers import (
     exact_text,
     float64_text,
     float_text,
-    fraction_text,
+    fraction_shown,
     given_float,
     hex_colour,
     join,
@@ -80,6 +80,12 @@ class Value(NamedTuple):
     exact_digits: int | None = None
 
 
+# A Value, Arg or Step made of all its fields at once, in order: ``record(Value, (…))`` is
+# ``Value(…)`` without the named tuple's own ``__new__`` (a Python function filling in the
+# defaults: 0.4 µs a record, 0.16 at once; a float64 point of 10,000 lights makes 170,000).
+record = tuple.__new__
+
+
 class Arg(NamedTuple):
     """A number a step puts in: its name (a JSON key), its symbol as shown, and its value
     (immutable, as :class:`Value`)."""
@@ -117,7 +123,7 @@ class Formatter:
             dec = float(x)
             text = float64_text(dec)
             texts = (text,)
-            latex = latex_number(text)
+            latex = text if "e" not in text else latex_number(text)  # (no text has a space)
             refs = (ref,)
         else:
             dec = tuple(map(float, x))
@@ -133,7 +139,8 @@ class Formatter:
             error = settled_error(texts, refs, self.dps, self.digits)
             if error is None:
                 error = resolved_error(texts, refs, self.dps, self.digits)
-        return Value(dec, text, latex, None, None, error, kind)
+        return record(Value, (dec, text, latex, None, None, error, kind, None, False, None, None,
+                              None))
 
     def value(self, x, kind: str, ref=None) -> Value:
         """A native value of the arithmetic (a scalar, or a vector or colour of them) as a
@@ -233,28 +240,18 @@ class Formatter:
 
     def given_value(self, q, kind: str) -> Value:
         """:meth:`given`, computed."""
-        parts = [self.given_part(p) for p in q] if kind != "scalar" else [self.given_part(q)]
-        texts = [part[0] for part in parts]
+        parts = map(self.given_part, q) if kind != "scalar" else (self.given_part(q),)
+        texts, latexes, codes, floats, shown, besides = zip(*parts, strict=True)  # by field
         text = join(texts, kind)
-        latex = join([part[1] for part in parts], kind, latex=True)
+        latex = join(latexes, kind, latex=True)
         exact = text if self.ar.exact else None
-        beside = (
-            beside_join([part[5] for part in parts], kind) if exact else (None, None)
-        )
-        return Value(
-            tuple(part[3] for part in parts) if kind != "scalar" else parts[0][3],
-            text,
-            latex,
-            exact,
-            latex if exact else None,
-            kind=kind,
-            exact_code=parts[0][2] if kind == "scalar" else tuple(part[2] for part in parts),
-            # A float64 value given to a float64 derivation (a pixel's point and normal) is
-            # shown as every float64 value: its shortest decimal that reads back as it.
-            rounded=not all(part[4] for part in parts),
-            beside=beside[0],
-            beside_latex=beside[1],
-        )
+        beside = beside_join(besides, kind) if exact else (None, None)
+        scalar = kind == "scalar"
+        # A float64 value given to a float64 derivation (a pixel's point and normal) is shown
+        # as every float64 value: its shortest decimal that reads back as it.
+        return record(Value, (floats[0] if scalar else floats, text, latex, exact,
+                              latex if exact else None, None, kind, codes[0] if scalar else codes,
+                              not all(shown), *beside, None))
 
     def given_part(self, p) -> tuple:
         """(text, LaTeX, code, float64, shown as is, the decimal beside it in an exact
@@ -262,23 +259,27 @@ class Formatter:
         key = (p.numerator, p.denominator)
         part = self.parts.get(key)
         if part is None:
-            small = self.small_ratio(p)
-            text = ratio_text(p) if small else fraction_text(p)
+            text, exactly = fraction_shown(p)  # (fraction_text, shows_exactly) at once
+            code = ratio_text(p)
+            small = self.small_ratio(p, exactly)
+            if small:
+                text = code
             part = self.parts[key] = (
                 text,
                 latex_number(text),
-                ratio_text(p),
+                code,
                 given_float(p),
-                shows_exactly(p) or small or (self.ar.name == "float64" and is_float64(p)),
+                exactly or small or (self.ar.name == "float64" and is_float64(p)),
                 beside_exact(p, None) if self.ar.exact else None,
             )
         return part
 
-    def small_ratio(self, q: Fraction) -> bool:
+    def small_ratio(self, q: Fraction, exactly: bool | None = None) -> bool:
         """Whether an exact derivation shows q as p/q: a short ratio with no short decimal
-        (1/3, the centroid's; a float64's binary fraction is no short ratio)."""
-        return (self.ar.exact and not shows_exactly(q) and q.denominator < 10**6
-                and abs(q.numerator) < 10**12)
+        (1/3, the centroid's; a float64's binary fraction is no short ratio); ``exactly``:
+        :func:`shows_exactly` of q, where known."""
+        return (self.ar.exact and not (shows_exactly(q) if exactly is None else exactly)
+                and q.denominator < 10**6 and abs(q.numerator) < 10**12)
 
     def norm(self, v) -> Value:
         """‖v‖ = √(v·v) of a vector of the problem (v·v in integers: :func:`squared_norm`)."""
@@ -294,13 +295,12 @@ class Formatter:
 
     def root_value(self, q: Fraction, num: int, den: int) -> Value:
         """:meth:`root`, computed."""
-        square = isqrt(num) ** 2 == num and isqrt(den) ** 2 == den
-        shown = square or shows_exactly(q)
+        shown = root_text(q)  # q (or √q) shows exactly: √q as such
         inside = None if shown else exact_decimal(q, ROOT_DIGITS)
-        if shown:  # q shows exactly: √q as such
-            text, latex = root_text(q)
+        if shown:
+            text, latex = shown
             rounded = False
-        elif self.small_ratio(q):  # √(226/9): the ratio under the root, exactly
+        elif self.small_ratio(q, False):  # √(226/9): the ratio under the root, exactly
             text, latex = f"√({ratio_text(q)})", rf"\sqrt{{{num}/{den}}}"
             rounded = False
         elif inside is not None:  # q a terminating decimal, short enough to show: √q exactly
@@ -312,19 +312,12 @@ class Formatter:
         exact = text if self.ar.exact and not rounded else None
         beside = (None, None)
         if exact:
-            r = Fraction(isqrt(num), isqrt(den)) if square else None
+            a, b = isqrt(num), isqrt(den)
+            r = Fraction(a, b) if a * a == num and b * b == den else None
             beside = beside_join([beside_exact(r, root_approx(q))], "scalar")
-        return Value(
-            root_decimal(q),
-            text,
-            latex_number(latex),
-            exact,
-            latex if exact else None,
-            exact_code=f"sqrt({ratio_text(q)})",
-            rounded=rounded,
-            beside=beside[0],
-            beside_latex=beside[1],
-        )
+        return record(Value, (root_decimal(q), text, latex_number(latex), exact,
+                              latex if exact else None, None, "scalar", f"sqrt({ratio_text(q)})",
+                              rounded, *beside, None))
 
 
 def squared_norm(v) -> Fraction:

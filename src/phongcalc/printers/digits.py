@@ -44,32 +44,71 @@ def float64_of(n: int, d: int) -> float | None:
     return x if x.as_integer_ratio() == (n, d) else None
 
 
+# 5^k → k, for the k a terminating decimal plain_decimal writes can have (k ≤ 397: a decimal
+# of n/d ≥ 10⁻⁶ with s > 397 places has over 391 digits)
+FIVES = {5**k: k for k in range(1, 398)}
+
+
 def plain_decimal(n: int, d: int) -> tuple[str, int] | None:
     """(n/d's whole decimal, as ``format(Decimal, "f")`` writes it, its significant digits)
     where n/d ≠ 0 terminates within 391 digits and lies in [1e-6, 1e21); None elsewhere. Made
-    in integers: n/d = N/10^s, s the least that holds (so N ends in no 0).
+    in integers: n/d = N/10^s, s the least that holds (N ends in no 0 but for an integer).
 
-    >>> plain_decimal(-3, 8), plain_decimal(123, 10**6), plain_decimal(1, 3)
-    (('-0.375', 3), ('0.000123', 3), None)
+    >>> plain_decimal(-3, 8), plain_decimal(123, 10**6), plain_decimal(1, 3), plain_decimal(40, 1)
+    (('-0.375', 3), ('0.000123', 3), None, ('40', 2))
     """
-    m = abs(n)
+    m = -n if n < 0 else n
     if not n or m * MICRO[1] < MICRO[0] * d or m >= 10**21 * d:
         return None
-    twos = (d & -d).bit_length() - 1
-    fives, rest = 0, d >> twos
-    while rest % 5 == 0:
-        rest //= 5
-        fives += 1
-    if rest != 1:  # no terminating decimal
-        return None
-    s = max(twos, fives)
-    big = m * (2 ** (s - twos) * 5 ** (s - fives))  # = |n/d|·10^s
-    if big.bit_length() > 1300:  # over 391 digits: shown rounded, as any long decimal
+    twos = (d & -d).bit_length() - 1  # d = 2^twos · 5^fives, or no terminating decimal
+    rest = d >> twos
+    fives = FIVES.get(rest, 0) if rest != 1 else 0
+    if rest != 1 and not fives or twos > 397:  # (over 391 digits: shown rounded, as any long
+        return None  # decimal)
+    if twos >= fives:  # big = |n/d|·10^s
+        s, big = twos, m * 5 ** (twos - fives)
+    else:
+        s, big = fives, m << (fives - twos)
+    if big.bit_length() > 1300:
         return None
     ds = str(big)
-    whole = ds[:-s] if len(ds) > s else "0"
-    text = whole + "." + "0" * (s - len(ds)) + ds[-s:]
-    return ("-" + text if n < 0 else text), len(ds)
+    k = len(ds)
+    point = k - s  # the digits before the decimal point (none: 0.000ds)
+    text = (ds[:point] + "." + ds[point:] if s else ds) if point > 0 else "0." + "0" * -point + ds
+    return ("-" + text if n < 0 else text), k
+
+
+def float64_root(n: int, d: int) -> float | None:
+    """√(n/d) (n ≥ 0 < d) as the nearest float64 where that is certain from far: math.sqrt of
+    n/d (or its neighbour: n/d was rounded first), kept where √(n/d) lies inside the midpoints
+    to its neighbours by over 2⁻¹⁰¹ of itself, so that any number within 10⁻³⁰ of √(n/d) (a
+    40-digit decimal root) rounds to it too; None elsewhere (near a midpoint, a power of two,
+    beyond 10^±300).
+
+    >>> float64_root(2, 1), float64_root(9, 4), float64_root(1, 4)
+    (1.4142135623730951, 1.5, None)
+    """
+    try:
+        x = math.sqrt(n / d)
+    except (OverflowError, ValueError):
+        return None
+    if not 1e-300 < x < 1e300:
+        return None
+    m, e = math.frexp(x)  # x = M·2^(e − 53), M = m·2^53 of 53 bits
+    big = int(m * 2**53)
+    k = 108 - 2 * e  # the midpoints (2M ± 1)·2^(e − 54), squared, against n/d: ·d·2^k
+    top, bottom = (n << k, d) if k >= 0 else (n, d << -k)
+    for _ in range(2):
+        if not 2**52 < big < 2**53:  # (a power of two: the neighbour below is nearer)
+            return None
+        lo, hi = (2 * big - 1) ** 2 * bottom, (2 * big + 1) ** 2 * bottom
+        if top <= lo or top >= hi:  # √(n/d) is nearer a neighbour: that one, checked
+            big += 1 if top >= hi else -1
+        elif (top - lo) << 101 > lo and (hi - top) << 101 > hi:
+            return math.ldexp(big, e - 53)
+        else:
+            return None
+    return None
 
 
 def decimal_digits(n: int) -> int:

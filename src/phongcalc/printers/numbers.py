@@ -16,10 +16,11 @@ from functools import lru_cache
 from math import isqrt
 
 # The digit work under these formats (re-exported: callers ask numbers.py for every number).
-from phongcalc.printers.digits import (  # noqa: F401  # noqa: F401
+from phongcalc.printers.digits import (  # noqa: F401
     certified_text,
     decimal_digits,
     float64_of,
+    float64_root,
     narrow_nstr,
     plain_decimal,
     root_approx,
@@ -76,16 +77,19 @@ def tidy(text: str) -> str:
     return NSTR_NUMBER.sub(one, text)
 
 
+NEAR_INTEGER, SCIENTIFIC = re.compile(r"(-?\d+) ([−+]) (\S+)"), re.compile(r"(-?[\d.]+)e([+-]?\d+)")
+
+
 def latex_number(text: str) -> str:
     """``1.5e-12`` → ``1.5 \\times 10^{-12}``, ``1 − 5e-17`` → ``1 - 5 \\times 10^{-17}``
     (ASCII minus: pdflatex has no U+2212 in math); other numbers unchanged."""
     if "e" not in text and " " not in text:  # neither form: most values, at once
         return text
-    m = re.fullmatch(r"(-?\d+) ([−+]) (\S+)", text)
+    m = NEAR_INTEGER.fullmatch(text)
     if m:  # k − δ, a value within rounding of an integer
         sign = "-" if m.group(2) == "−" else "+"
         return f"{m.group(1)} {sign} {latex_number(m.group(3))}"
-    m = re.fullmatch(r"(-?[\d.]+)e([+-]?\d+)", text)
+    m = SCIENTIFIC.fullmatch(text)
     if m:
         return rf"{m.group(1)} \times 10^{{{int(m.group(2))}}}"
     return text
@@ -98,22 +102,21 @@ def fraction_text(q: Fraction, digits: int = 17) -> str:
     >>> fraction_text(Fraction(3, 5)), fraction_text(Fraction(-10)), fraction_text(Fraction(1, 3))
     ('0.6', '-10', '0.333333')
     """
+    return fraction_shown(q, digits)[0]
+
+
+def fraction_shown(q: Fraction, digits: int = 17) -> tuple[str, bool]:
+    """(:func:`fraction_text`, whether that is q itself: :func:`shows_exactly`, at 17 digits),
+    the decimal made once for both (a given number's text and its ≈)."""
     n, d = q.numerator, q.denominator
     if d == 1 and abs(n) < 10**21:
-        return str(n)
-    plain = plain_decimal(n, d)
+        return str(n), True
+    plain = plain_decimal(n, d) if d != 1 else None  # a terminating decimal, written whole
     if plain is not None and plain[1] <= digits:
-        return plain[0]
+        return plain[0], True
     x = float64_of(n, d)  # a float64 value: its shortest decimal that reads back as it
-    if x is not None:
-        return short_repr(x)
-    return decimal_of_fraction(q, 6)
-
-
-def short_repr(x: float) -> str:
-    """Python's shortest round-trip decimal, without a trailing ``.0``."""
-    text = repr(x)
-    return text[:-2] if text.endswith(".0") else text
+    text = repr(x).removesuffix(".0") if x is not None else decimal_of_fraction(q, 6)
+    return text, d == 1 and Fraction(Decimal(text)) == q  # a large integer: 10^5000 + 7 is not
 
 
 def shows_exactly(q: Fraction) -> bool:
@@ -122,41 +125,38 @@ def shows_exactly(q: Fraction) -> bool:
     >>> shows_exactly(Fraction(3, 5)), shows_exactly(Fraction(1, 3)), shows_exactly(Fraction(0.1))
     (True, False, False)
     """
-    n, d = q.numerator, q.denominator
-    if d == 1:
-        # a large integer shows exactly when its decimal reads back as it (10^5000 + 7 does not)
-        return abs(n) < 10**21 or Fraction(Decimal(fraction_text(q))) == q
-    plain = plain_decimal(n, d)  # a terminating decimal of 17 digits at most, written whole
-    return plain is not None and plain[1] <= 17
+    return fraction_shown(q)[1]
 
 
 def exact_decimal(q: Fraction, digits: int) -> str | None:
-    """q's whole decimal when it terminates within ``digits`` significant digits, else None.
+    """q's whole decimal when it terminates within ``digits`` (≤ 391) significant digits and
+    lies in [1e-6, 1e21) (:func:`plain_decimal`), else None.
 
     >>> exact_decimal(Fraction(10**18 + 1, 10**18), 40), exact_decimal(Fraction(1, 3), 40)
     ('1.000000000000000001', None)
     """
-    if not terminating(q) or not 1e-6 <= abs(q) < 1e21:
-        return None
-    with localcontext() as ctx:
-        ctx.prec = digits + 5
-        text = format(Decimal(q.numerator) / q.denominator, "f")
-    short_enough = len(text.replace("-", "").replace(".", "").lstrip("0")) <= digits
-    return text if short_enough and Fraction(text) == q else None
+    plain = plain_decimal(q.numerator, q.denominator)
+    return plain[0] if plain is not None and plain[1] <= digits else None
 
 
-def root_text(q: Fraction) -> tuple[str, str]:
-    """√q as text and LaTeX, simplified when q is a perfect square."""
+def root_text(q: Fraction) -> tuple[str, str] | None:
+    """√q as text and LaTeX: simplified when q is a perfect square, else √ of q's decimal where
+    that shows q exactly (:func:`fraction_shown`); None elsewhere."""
     num, den = q.numerator, q.denominator
-    if isqrt(num) ** 2 == num and isqrt(den) ** 2 == den:
-        r = Fraction(isqrt(num), isqrt(den))
-        return fraction_text(r), fraction_text(r)
-    t = fraction_text(q)
-    return f"√{t}", rf"\sqrt{{{t}}}"
+    r, s = isqrt(num), isqrt(den)
+    if r * r == num and s * s == den:
+        t = fraction_text(Fraction(r, s))
+        return t, t
+    t, exactly = fraction_shown(q)
+    return (f"√{t}", rf"\sqrt{{{t}}}") if exactly else None
 
 
 def root_decimal(q: Fraction) -> float | None:
-    """√q as the nearest float64 (None beyond float64's range), without overflow on the way."""
+    """√q as the nearest float64 (None beyond float64's range), without overflow on the way:
+    its 40-digit decimal's, where :func:`float64_root` is not certain of it at once."""
+    x = float64_root(q.numerator, q.denominator)
+    if x is not None:
+        return x
     with localcontext() as ctx:
         ctx.prec = 40
         x = float((Decimal(q.numerator) / Decimal(q.denominator)).sqrt())
@@ -165,8 +165,8 @@ def root_decimal(q: Fraction) -> float | None:
 
 def given_float(q: Fraction) -> float | None:
     """A given number as the nearest float64, or None beyond float64's range."""
-    try:
-        return float(q)
+    try:  # (a Fraction's float is its integers' quotient: at once, not through numbers.Rational)
+        return q.numerator / q.denominator if type(q) is Fraction else float(q)
     except OverflowError:
         return None
 
@@ -322,9 +322,10 @@ def int_text(n: int) -> str:
 
 def ratio_text(q: Fraction) -> str:
     """A fraction as ``p/q`` (``str(Fraction)``), whatever the size of its terms."""
-    if q.denominator == 1:
-        return int_text(q.numerator)
-    return f"{int_text(q.numerator)}/{int_text(q.denominator)}"
+    n, d = q.numerator, q.denominator
+    if n.bit_length() <= STR_SAFE_BITS and d.bit_length() <= STR_SAFE_BITS:  # int_text's str
+        return f"{n}/{d}" if d != 1 else str(n)
+    return int_text(n) if d == 1 else f"{int_text(n)}/{int_text(d)}"
 
 
 # Errors and colours -------------------------------------------------------------------------
@@ -437,10 +438,10 @@ def float64_text(x: float) -> str:
     >>> float64_text(0.7071067811865476), float64_text(1.0), float64_text(1.5e-07)
     ('0.7071067811865476', '1', '1.5e-07')
     """
-    if x == 0:
-        return "0"
-    if abs(x) < 1e6 or 1e16 <= abs(x) < math.inf:  # where repr has that layout: positional
-        text = repr(float(x))  # from 1e-4, else scientific; an integer's .0 dropped
+    if -1e6 < x < 1e6 or 1e16 <= abs(x) < math.inf:  # where repr has that layout: positional
+        if not x:  # from 1e-4, else scientific; an integer's .0 dropped, and 0's sign
+            return "0"
+        text = repr(float(x))
         return text[:-2] if text[-2:] == ".0" else text
     sign = "-" if x < 0 else ""
     digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
@@ -450,7 +451,6 @@ def float64_text(x: float) -> str:
 
 
 # Homework, comparisons, benchmarks and tables ---------------------------------------------------
-#
 # The numbers of a check, a class report, a question sheet and its key, a comparison of
 # conventions and a bench run. Each says which record shows it; none is used for a derivation.
 def significant(x, digits: int = 6) -> str:
