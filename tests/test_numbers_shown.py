@@ -274,9 +274,10 @@ def test_float64_cosine_error_is_not_zero():
     assert json.loads(printed("json", d))[0]["errors"]["lights[0].N_dot_L"] == v.error
 
 
-def many_lights(model: str, count: int, seed: int):
+def many_lights(model: str, count: int, seed: int, grey: bool = False):
     """A point lit by ``count`` seeded lights: directional and point lights (some attenuated),
-    most in front of the surface, a few behind it; decimals of one to three places."""
+    most in front of the surface, a few behind it; decimals of one to three places. ``grey``:
+    white lights (one number each) on a grey material, every colour's channels alike."""
     rng = random.Random(seed)
 
     def num(low, high):
@@ -284,7 +285,7 @@ def many_lights(model: str, count: int, seed: int):
 
     lights = []
     for _ in range(count):
-        light = {"I_L": [num(0.01, 0.1) for _ in range(3)]}
+        light = {"I_L": num(0.01, 0.1) if grey else [num(0.01, 0.1) for _ in range(3)]}
         direction = [num(-1, 1), num(-1, 1), num(-0.3, 1)]
         if rng.random() < 0.5:
             light["L"] = direction
@@ -297,7 +298,8 @@ def many_lights(model: str, count: int, seed: int):
     return load({
         "problem": {"title": f"{count} lights", "model": model},
         "ambient": {"I_a": D("0.1")},
-        "material": {"k_a": D("0.3"), "k_d": [D("0.6"), D("0.5"), D("0.4")], "k_s": D("0.4"),
+        "material": {"k_a": D("0.3"), "k_d": D("0.6") if grey else [D("0.6"), D("0.5"), D("0.4")],
+                     "k_s": D("0.4"),
                      "n": 12},
         "lights": lights,
         "geometry": {"N": [D("0.1"), D("0.2"), 1], "V": [D("0.3"), D("-0.2"), 1],
@@ -313,12 +315,15 @@ def rounded_up(distance):
         return float(mp.ceil(distance / mp.mpf(10) ** e) * mp.mpf(10) ** e)
 
 
-@pytest.mark.parametrize(("model", "count", "seed"), [("phong", 60, 1), ("blinn-phong", 20, 2)])
-def test_many_lights_float64_errors_are_the_oracles_distances_rounded_up(model, count, seed):
+@pytest.mark.parametrize(("model", "count", "seed", "grey"),
+                         [("phong", 60, 1, False), ("blinn-phong", 20, 2, False),
+                          ("phong", 40, 3, True)])
+def test_many_lights_float64_errors_are_the_oracles_distances_rounded_up(model, count, seed, grey):
     """Every error a float64 derivation of many lights states is |shown decimal − true value|
     rounded up to 2 significant digits, the true value the oracle's (60 digits), to the last
-    digit: 60 lights make some 400 values, each a distance at the float64 rounding's scale."""
-    problem = many_lights(model, count, seed)
+    digit: 60 lights make some 400 values, each a distance at the float64 rounding's scale.
+    Grey lights on a grey material too (each colour's channels formatted once: values.grey)."""
+    problem = many_lights(model, count, seed, grey)
     d = solve_problem(problem, "float64")
     truth = oracle.shade(problem)
     checked = 0

@@ -122,23 +122,27 @@ class Formatter:
         if kind == "scalar":
             dec = float(x)
             text = float64_text(dec)
-            texts = (text,)
+            texts = shown = (text,)
             latex = text if "e" not in text else latex_number(text)  # (no text has a space)
             refs = (ref,)
         else:
             dec = tuple(map(float, x))
-            texts = tuple(map(float64_text, dec))
+            if kind == "colour" and grey(dec, ref):  # one channel's text and error are all 3's
+                texts = (float64_text(dec[0]),) * 3
+                shown, refs = texts[:1], (None if ref is None else ref[:1])
+            else:
+                texts = shown = tuple(map(float64_text, dec))
+                refs = ref
             text = join(texts, kind)
             # LaTeX writes a float64 text as it is but for an exponent (no text has a space)
             latex = join(texts if "e" not in text else tuple(map(latex_number, texts)), kind,
                          True)
-            refs = ref
         if ref is None:
             error = None
         else:
-            error = settled_error(texts, refs, self.dps, self.digits)
+            error = settled_error(shown, refs, self.dps, self.digits)
             if error is None:
-                error = resolved_error(texts, refs, self.dps, self.digits)
+                error = resolved_error(shown, refs, self.dps, self.digits)
         return record(Value, (dec, text, latex, None, None, error, kind, None, False, None, None,
                               None))
 
@@ -318,6 +322,21 @@ class Formatter:
         return record(Value, (root_decimal(q), text, latex_number(latex), exact,
                               latex if exact else None, None, "scalar", f"sqrt({ratio_text(q)})",
                               rounded, *beside, None))
+
+
+def grey(channels: tuple[float, ...], refs) -> bool:
+    """Whether a float64 colour is a grey: its three channels the same float and their
+    references (None, or three) the same number of one kind. Then its three texts are one
+    text and its error one channel's (the worst of three equal distances): a grey light on a
+    grey material, the lecture's usual light, is formatted and measured once, not three times
+    (tests/test_numbers_shown.py holds grey lights' errors to the oracle's distances)."""
+    a, b, c = channels
+    if not a == b == c:  # (a NaN is no grey)
+        return False
+    if refs is None:
+        return True
+    r, s, t = refs
+    return type(r) is type(s) is type(t) and r == s == t
 
 
 def squared_norm(v) -> Fraction:
