@@ -12,6 +12,7 @@ import json
 import random
 import subprocess
 import sys
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -291,3 +292,55 @@ def test_float64_settles_the_reference_only_where_it_agrees_in_every_value():
     tiny = with_value(shading, i, Decimal("1e-40"))
     assert not float_agrees(with_value(check, i, 2e-40), tiny)
     assert float_agrees(with_value(check, i, 1e-40), tiny)
+
+
+@pytest.mark.parametrize("digits", [28, 45, 61, 66, 74, 151, 400])
+def test_decimal_sqrt_is_decimals_own_root_near_1_and_elsewhere(digits):
+    # DecimalArith.sqrt takes √(1 + δ) as 1 + δ/2 rounded down where δ is tiny (‖R̂‖² of a
+    # reflected unit vector) and remembers an exact 1's root by its exponent: the very Decimal
+    # x.sqrt(ctx) gives, exponent and trailing zeros included, on seeded values (near 1 on
+    # either side and at the edge of the shortcut, exact 1s written with any zeros, squares,
+    # and the norms of unit vectors made in the backend).
+    from decimal import Decimal, localcontext
+
+    from phongcalc.model.arith.decimal import DecimalArith
+
+    rng = random.Random(digits)
+    ar = DecimalArith(digits)
+    ctx = ar.ctx
+    values = []
+    for _ in range(3000):
+        e = rng.randint(digits // 2, digits + 3)
+        k = rng.randint(-(10 ** rng.randint(0, 8)), 10 ** rng.randint(0, 8))
+        values.append(ctx.add(Decimal(1), Decimal(k).scaleb(-e)))
+    values += [Decimal("1." + "0" * z) for z in range(digits + 3)]
+    values += [Decimal(rng.randint(1, 10**digits)).scaleb(rng.randint(-80, 80), ctx)
+               for _ in range(500)]
+    values += [Decimal(m * m).scaleb(2 * rng.randint(-9, 9)) for m in range(1, 300)]
+    for _ in range(500):
+        v = [Decimal(rng.randint(-999999, 999999)).scaleb(-6) for _ in range(3)]
+        with localcontext(ctx):
+            n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(ctx)
+            u = [x / n for x in v]
+            values.append(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    values += [Decimal(0), Decimal("0.000"), Decimal("0.1"), Decimal("9.99")]
+    for x in values:
+        assert ar.sqrt(x).as_tuple() == x.sqrt(ctx).as_tuple(), x
+
+
+def test_decimal_scalars_are_the_quotients_divided_out():
+    # DecimalArith.scalar multiplies p by the exact Decimal 1/q of a decimal's denominator:
+    # the Decimal p/q divided gives, exponent included, rounded or exact, and divides where
+    # 1/q has no exact Decimal (a third).
+    from decimal import Decimal
+
+    from phongcalc.model.arith.decimal import DecimalArith
+
+    rng = random.Random(3)
+    for digits in (10, 30, 66):
+        ar = DecimalArith(digits)
+        for _ in range(3000):
+            q = Fraction(rng.randint(-10**rng.randint(0, 40), 10**rng.randint(0, 40)),
+                         rng.choice((1, 3, 7, 2**rng.randint(0, 80) * 5**rng.randint(0, 80))))
+            want = ar.ctx.divide(Decimal(q.numerator), Decimal(q.denominator))
+            assert ar.scalar(q).as_tuple() == want.as_tuple(), q

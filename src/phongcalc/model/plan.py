@@ -205,10 +205,11 @@ def make_plan(problem: Problem, point: bool) -> Plan:
     k_d, k_s = nonzero(problem.k_d), nonzero(problem.k_s)
     ambient = not product_zero(I_a, k_a)
     light_plans, I_Ls = [], []
+    frame = point_frame(problem) if point else None  # N and V, the same for every light
     for i, light in enumerate(problem.lights):
         I_L = nonzero(light.I_L)
         I_Ls.append(I_L)
-        light_plans.append(plan_light(problem, i, light, point, (I_L, k_d, k_s)))
+        light_plans.append(plan_light(problem, i, light, point, (I_L, k_d, k_s), frame))
     # A channel is computed where some product in it is nonzero (x·y ≠ 0 iff x ≠ 0 and y ≠ 0).
     r, g, b = I_a[0] and k_a[0], I_a[1] and k_a[1], I_a[2] and k_a[2]
     needs_V = False
@@ -232,8 +233,10 @@ def reason_for(light_plans, attr: str) -> str:
     return "; ".join(reasons) if reasons else "no light calls for it"
 
 
-def plan_light(problem: Problem, i: int, light: Light, point: bool, masks=None) -> LightPlan:
-    """One light's part of the plan (``masks``: :func:`nonzero` of I_L, k_d and k_s)."""
+def plan_light(problem: Problem, i: int, light: Light, point: bool, masks=None,
+               frame=None) -> LightPlan:
+    """One light's part of the plan (``masks``: :func:`nonzero` of I_L, k_d and k_s;
+    ``frame``: :func:`point_frame`, made here when not given)."""
     I_L, k_d, k_s = masks or (nonzero(light.I_L), nonzero(problem.k_d), nonzero(problem.k_s))
     # product_zero(), written out: a point's plan asks it of every light.
     diffuse = bool((I_L[0] and k_d[0]) or (I_L[1] and k_d[1]) or (I_L[2] and k_d[2]))
@@ -261,7 +264,7 @@ def plan_light(problem: Problem, i: int, light: Light, point: bool, masks=None) 
     if not point:
         return LightPlan(i, True, None, diffuse, diffuse_reason, specular, specular_reason,
                          attenuation, spotlight)
-    facts = point_facts(problem, light)
+    facts = point_facts(problem, light, frame)
     if facts.inside_cone is False:
         return LightPlan(i, False, f"P lies outside the cone of spotlight {i + 1}",
                          attenuation=attenuation, spotlight=spotlight, facts=facts)
@@ -285,22 +288,23 @@ def mirror_direction(N, L) -> tuple:
     return tuple(2 * NL * n - NN * l for n, l in zip(N, L, strict=True))
 
 
-def point_facts(problem: Problem, light: Light) -> PointFacts:
+def point_facts(problem: Problem, light: Light, frame=None) -> PointFacts:
     """Exact signs at the problem's point: the float filter where its error bound settles them,
     the integers where it does not; a spotlight's cone in rational arithmetic (mpmath for a
-    cutoff whose cosine is irrational).
+    cutoff whose cosine is irrational). ``frame``: :func:`point_frame` (made when not given).
 
     >>> from phongcalc.input.toml import load_problem
     >>> p = load_problem("problems/q08-point-p.toml")
     >>> point_facts(p, p.lights[0])
     PointFacts(N_dot_L_sign=1, spec_sign=1, mirror=True, half_undefined=False, inside_cone=None)
     """
+    frame = frame or point_frame(problem)
     L = problem.light_vector(light)
-    whole = integers_of(problem.N, L, problem.V)
+    whole = None if frame.whole is None else integers_of(L)
     if whole is not None:  # small integers (a lecture's, a variant's): exact at once
-        facts = integer_facts(problem, L, whole)
+        facts = integer_facts(problem, L, (frame.whole[0], whole[0], frame.whole[1]))
     else:
-        facts = filtered_facts(problem, L) or integer_facts(problem, L)
+        facts = filtered_facts(problem, L, frame) or integer_facts(problem, L)
     if light.spot_direction is None:
         return facts
     inside = inside_cone(L, light.spot_direction, light.spot_cutoff)
@@ -308,7 +312,37 @@ def point_facts(problem: Problem, light: Light) -> PointFacts:
                       inside)
 
 
-def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
+class Frame(NamedTuple):
+    """What the facts of every light at one point share: N and V as the float filter takes
+    them (:func:`~phongcalc.model.arith.float.direction_floats`, None where that cannot be
+    had), their absolute values and products, and both as small integers where they are."""
+
+    N: tuple | None
+    V: tuple | None
+    abs_N: tuple = ()
+    abs_V: tuple = ()
+    NN: float = 0.0  # N·N
+    NV: float = 0.0  # N·V
+    aNV: float = 0.0  # |N|·|V|
+    VV: float = 0.0  # V·V
+    whole: tuple | None = None  # (N, V) as ints: :func:`integers_of`
+
+
+def point_frame(problem: Problem) -> Frame:
+    """:class:`Frame` of the problem's point: made once for its every light."""
+    whole = integers_of(problem.N, problem.V)
+    N, V = direction_floats(problem.N), direction_floats(problem.V)
+    if N is None or V is None:
+        return Frame(None, None, whole=whole)
+    n0, n1, n2, _ = N
+    v0, v1, v2, _ = V
+    an0, an1, an2, av0, av1, av2 = abs(n0), abs(n1), abs(n2), abs(v0), abs(v1), abs(v2)
+    return Frame(N, V, (an0, an1, an2), (av0, av1, av2), n0 * n0 + n1 * n1 + n2 * n2,
+                 n0 * v0 + n1 * v1 + n2 * v2, an0 * av0 + an1 * av1 + an2 * av2,
+                 v0 * v0 + v1 * v1 + v2 * v2, whole)
+
+
+def filtered_facts(problem: Problem, L_exact, frame: Frame | None = None) -> PointFacts | None:
     """The facts decided in float64 with a rigorous error bound, or None where it does not
     settle them.
 
@@ -318,25 +352,26 @@ def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
     value, and its float evaluation adds γ_k·Σ|monomials| (Higham, Thm. 3.1): a value beyond
     32u (degree 2) or 48u (degree 4) of Σ|monomials| has the sign of the exact value.
     """
-    N, L, V = direction_floats(problem.N), direction_floats(L_exact), direction_floats(problem.V)
-    if N is None or L is None or V is None:
+    frame = frame or point_frame(problem)
+    L = direction_floats(L_exact)
+    if L is None or frame.N is None:
         return None
-    n0, n1, n2, _ = N
+    n0, n1, n2, _ = frame.N
     l0, l1, l2, _ = L
-    v0, v1, v2, _ = V
+    v0, v1, v2, _ = frame.V
     # |x·y| is |x|·|y| exactly (rounding is symmetric): each |component| is taken once.
-    an0, an1, an2, al0, al1, al2 = abs(n0), abs(n1), abs(n2), abs(l0), abs(l1), abs(l2)
-    av0, av1, av2 = abs(v0), abs(v1), abs(v2)
+    an0, an1, an2 = frame.abs_N
+    av0, av1, av2 = frame.abs_V
+    al0, al1, al2 = abs(l0), abs(l1), abs(l2)
     NL = n0 * l0 + n1 * l1 + n2 * l2
     aNL = an0 * al0 + an1 * al1 + an2 * al2
     if not (NL if NL >= 0 else -NL) > 32 * U * aNL + 1e-300:
         return None
     sNL = 1 if NL > 0 else -1
-    NV = n0 * v0 + n1 * v1 + n2 * v2
-    aNV = an0 * av0 + an1 * av1 + an2 * av2
+    NV, aNV = frame.NV, frame.aNV
     if problem.model == "phong":
         # The sign of R̂·V̂ is the sign of r·V = 2(N·L)(N·V) − (N·N)(L·V).
-        NN = n0 * n0 + n1 * n1 + n2 * n2
+        NN = frame.NN
         LV = l0 * v0 + l1 * v1 + l2 * v2
         rV = 2 * NL * NV - NN * LV
         scale = 2 * aNL * aNV + NN * (al0 * av0 + al1 * av1 + al2 * av2)
@@ -356,7 +391,7 @@ def filtered_facts(problem: Problem, L_exact) -> PointFacts | None:
     if sNL < 0 and NV < 0 and abs(NV) > 32 * U * aNV + 1e-300:
         LV = l0 * v0 + l1 * v1 + l2 * v2
         cross_size = max(abs(l1 * v2 - l2 * v1), abs(l2 * v0 - l0 * v2), abs(l0 * v1 - l1 * v0))
-        LL, VV = l0 * l0 + l1 * l1 + l2 * l2, v0 * v0 + v1 * v1 + v2 * v2
+        LL, VV = l0 * l0 + l1 * l1 + l2 * l2, frame.VV
         if not (LV < 0 and cross_size <= 64 * U * math.sqrt(LL * VV)):
             return PointFacts(-1, -1)
     return None

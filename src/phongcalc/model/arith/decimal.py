@@ -18,14 +18,15 @@ calls (docs/performance.md).
 
 from __future__ import annotations
 
-from decimal import Context, Decimal, localcontext
+from decimal import ROUND_FLOOR, Context, Decimal, localcontext
 from fractions import Fraction
 
 from phongcalc.model.arith.base import RATIONAL_COSINES, TupleArith
 
 WHOLE_POWER_MAX = 10**6  # integer exponents up to this are raised by squaring
-ZERO, ONE, MINUS_ONE = Decimal(0), Decimal(1), Decimal(-1)
-CACHE_MAX = 1 << 16  # remembered scalars and norms, per backend (cleared when full)
+ZERO, ONE, TWO, MINUS_ONE, HALF = (Decimal(0), Decimal(1), Decimal(2), Decimal(-1),
+                                  Decimal("0.5"))
+CACHE_MAX = 1 << 16  # remembered reciprocals and norms, per backend (cleared when full)
 
 
 def whole_exponent(n) -> int | None:
@@ -45,10 +46,18 @@ class DecimalArith(TupleArith):
         self.name = f"decimal:{digits}"
         self.digits = digits
         self.ctx = Context(prec=digits, Emax=10**18 - 1, Emin=-(10**18) + 1)
-        self.scalars: dict = {}  # (numerator, denominator) → its Decimal
+        self.floor = self.ctx.copy()  # the same digits, rounding toward −∞ (sqrt() near 1)
+        self.floor.rounding = ROUND_FLOOR
+        self.reciprocals: dict = {}  # a denominator q → 1/q exactly, or None where it is not
         self.norms: dict = {}  # id(v) → (v, ‖v‖): v is kept, so its id is not reused
+        self.unit_roots: dict = {}  # the exponent of an exact 1 → its square root
         self.wide: dict = {}  # guard digits → the context with them
         self.last_exponent: tuple | None = None  # exponent()'s answer for the last n asked
+        # sqrt(): x = 1 + δ is near 1 where δ < 10^near, and the grids of 1 ≤ x < 10 and
+        # 0.1 ≤ x < 1 at these digits.
+        self.near = -(digits // 2) - 2
+        self.grid_above = Decimal(1).scaleb(1 - digits)
+        self.grid_below = Decimal(1).scaleb(-digits)
 
     def context(self):
         return localcontext(self.ctx)
@@ -66,25 +75,43 @@ class DecimalArith(TupleArith):
         return float(c)
 
     def scalar(self, q, what: str = "a value") -> Decimal:
+        """p/q rounded to the digits: p·(1/q) where 1/q is an exact Decimal (q = 2^a·5^b, every
+        decimal a problem gives), the same Decimal as p/q divided (p·(10^m/q) has no trailing
+        zero to strip at exponent −m, m = max(a, b), and either is the exact quotient rounded
+        once), else divided."""
         try:
-            key = (q._numerator, q._denominator)  # a Fraction's own integers, as float.py
+            p, d = q._numerator, q._denominator  # a Fraction's own integers, as float.py
         except AttributeError:
             q = Fraction(q)
-            key = (q.numerator, q.denominator)
-        x = self.scalars.get(key)
-        if x is None:
-            if len(self.scalars) >= CACHE_MAX:
-                self.scalars.clear()
-            x = self.scalars[key] = self.ctx.divide(Decimal(key[0]), Decimal(key[1]))
-        return x
+            p, d = q.numerator, q.denominator
+        if not p:
+            return ZERO  # 0/q: exponent 0, as divided
+        inv = self.reciprocals.get(d, ONE)
+        if inv is ONE:  # not seen yet (1/q is never the constant ONE itself)
+            inv = self.inverse_of(d)
+        if inv is None:
+            return self.ctx.divide(Decimal(p), Decimal(d))
+        return self.ctx.multiply(Decimal(p), inv)
+
+    def inverse_of(self, d: int) -> Decimal | None:
+        """1/q of a denominator q as an exact Decimal (remembered), or None where it has none
+        within the digits."""
+        inv = self.ctx.divide(ONE, Decimal(d))
+        if Fraction(inv) != Fraction(1, d):
+            inv = None
+        if len(self.reciprocals) >= CACHE_MAX:
+            self.reciprocals.clear()
+        self.reciprocals[d] = inv
+        return inv
 
     def vector(self, v, direction: bool = True):
         scalar = self.scalar
-        return (scalar(v[0]), scalar(v[1]), scalar(v[2]))
+        x = scalar(v[0])
+        y = x if v[1] is v[0] else scalar(v[1])
+        return (x, y, y if v[2] is v[1] else scalar(v[2]))
 
     def color(self, c, what: str = "a colour"):
-        scalar = self.scalar
-        return (scalar(c[0]), scalar(c[1]), scalar(c[2]))
+        return self.vector(c)  # a grey colour's one number is converted once
 
     def dot_raw(self, u, v) -> Decimal:
         return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
@@ -93,7 +120,7 @@ class DecimalArith(TupleArith):
         seen = self.norms.get(id(v))
         if seen is not None and seen[0] is v:
             return seen[1]
-        n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(self.ctx)
+        n = self.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
         if len(self.norms) >= CACHE_MAX:
             self.norms.clear()
         self.norms[id(v)] = (v, n)
@@ -101,7 +128,14 @@ class DecimalArith(TupleArith):
 
     def normalize(self, v):
         n = self.norm(v)
-        if n == 0:
+        if not n:
+            return (ZERO, ZERO, ZERO)
+        return (v[0] / n, v[1] / n, v[2] / n)
+
+    def unit(self, v):
+        """:meth:`normalize` of a vector made here (R̂, Ĥ): no norm is asked of it again."""
+        n = self.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        if not n:
             return (ZERO, ZERO, ZERO)
         return (v[0] / n, v[1] / n, v[2] / n)
 
@@ -120,17 +154,18 @@ class DecimalArith(TupleArith):
     def one_minus_dot(self, u, v):
         """1 − û·v̂ as ‖û − v̂‖²/2, accurate near the mirror direction."""
         x, y, z = u[0] - v[0], u[1] - v[1], u[2] - v[2]
-        return (x * x + y * y + z * z) / 2
+        return (x * x + y * y + z * z) / TWO
 
     def reflect(self, L_hat, N_hat, N_dot_L):
         """R̂ = 2N̂(N̂·L̂) − L̂, renormalized."""
-        return self.normalize(self.reflect_raw(L_hat, N_hat, N_dot_L))
+        return self.unit(self.reflect_raw(L_hat, N_hat, N_dot_L))
 
     def reflect_raw(self, L, N, N_dot_L):
-        return (2 * N[0] * N_dot_L - L[0], 2 * N[1] * N_dot_L - L[1], 2 * N[2] * N_dot_L - L[2])
+        return (TWO * N[0] * N_dot_L - L[0], TWO * N[1] * N_dot_L - L[1],
+                TWO * N[2] * N_dot_L - L[2])
 
     def half_vector(self, L_hat, V_hat):
-        return self.normalize((L_hat[0] + V_hat[0], L_hat[1] + V_hat[1], L_hat[2] + V_hat[2]))
+        return self.unit((L_hat[0] + V_hat[0], L_hat[1] + V_hat[1], L_hat[2] + V_hat[2]))
 
     def negated(self, v):
         return (-v[0], -v[1], -v[2])
@@ -177,8 +212,29 @@ class DecimalArith(TupleArith):
         to far beyond the 25 digits a reference is settled to."""
         return self.ctx.plus(self.wider(len(str(k)) + 5).power(x, k))
 
-    def sqrt(self, x):
-        return x.sqrt(self.ctx)
+    def sqrt(self, x: Decimal) -> Decimal:
+        """√x to the digits, ties to even: the very Decimal ``x.sqrt(self.ctx)`` gives, in a
+        fraction of its time (``tests/test_arith.py`` holds the two alike).
+
+        Near 1, ‖R̂‖² of a reflected unit vector (every light's), x = 1 + δ with δ on the grid
+        g of its digits and |δ| < 10^−(digits//2 + 2): √x = t − ε, t = 1 + δ/2, 0 < ε < δ²/7 far
+        below g/2, and t is on the grid or midway between two points of it, so √x rounds to
+        t rounded down (written with every digit, as an inexact root is). An exact 1's root
+        depends on its exponent alone (remembered). Elsewhere decimal's own.
+        """
+        a = x.adjusted()
+        ctx = self.ctx
+        if a == 0 or a == -1:  # 0.1 ≤ |x| < 10
+            d = ctx.subtract(x, ONE)
+            if not d:  # x = 1 exactly: d keeps x's exponent
+                root = self.unit_roots.get(d.adjusted())
+                if root is None:
+                    root = self.unit_roots[d.adjusted()] = x.sqrt(ctx)
+                return root
+            if d.adjusted() < self.near and ctx.plus(x) == x:
+                root = self.floor.add(ONE, ctx.multiply(d, HALF))
+                return root.quantize(self.grid_above if a == 0 else self.grid_below, context=ctx)
+        return x.sqrt(ctx)
 
     def zero(self, like=None) -> Decimal:
         return ZERO
