@@ -9,6 +9,7 @@ value the shading records, on every point problem file.
 from __future__ import annotations
 
 import json
+import math
 import random
 import subprocess
 import sys
@@ -344,3 +345,54 @@ def test_decimal_scalars_are_the_quotients_divided_out():
                          rng.choice((1, 3, 7, 2**rng.randint(0, 80) * 5**rng.randint(0, 80))))
             want = ar.ctx.divide(Decimal(q.numerator), Decimal(q.denominator))
             assert ar.scalar(q).as_tuple() == want.as_tuple(), q
+
+
+def test_the_float64_check_gives_its_answer_as_written_at_15_digits_first():
+    # floats_agree tries the 15-digit shortcut first (within 0.99e-9 of each value rounded to
+    # 15 digits, every one a normal float): seeded lists of values within 0.98e-9 and at
+    # 1e-9 ± 3e-12 from their decimals, residues of an exact 0, zeros, NaN, infinities and values beyond float64's
+    # normal range get the answer of the check without it.
+    from decimal import Decimal
+
+    from phongcalc.model.reference import floats_agree
+
+    rng = random.Random(11)
+    kinds = ("close", "near", "far", "zero", "residue", "tiny", "huge", "subnormal", "nan", "inf")
+    seen = {True: 0, False: 0}
+    for _ in range(3000):
+        digits = rng.choice((61, 66, 74))
+        xs, values = [], []
+        for _ in range(rng.randint(1, 6)):
+            kind = rng.choices(kinds, (200, 20, 5, 10, 6, 4, 3, 3, 2, 2))[0]
+            y = Decimal(rng.randint(1, 10**30)).scaleb(-30 + rng.randint(-12, 12))
+            y = -y if rng.random() < 0.3 else y
+            x = float(y)
+            if kind == "close":
+                x = float(y) * (1 + rng.uniform(-0.98e-9, 0.98e-9))
+            elif kind == "near":
+                x = float(y) * (1 + rng.choice((1, -1)) * (1e-9 + rng.uniform(-3e-12, 3e-12)))
+            elif kind == "far":
+                x = float(y) * (1 + rng.uniform(-1e-6, 1e-6))
+            elif kind == "zero":
+                y, x = Decimal(0), rng.choice((0.0, 1e-300, -0.0))
+            elif kind == "residue":
+                y, x = Decimal(rng.randint(1, 9)).scaleb(-digits), rng.uniform(-2e-15, 2e-15)
+            elif kind == "tiny":
+                y = y.scaleb(-300)
+                x = float(y) * (1 + rng.uniform(-2e-9, 2e-9))
+            elif kind == "huge":
+                y = y.scaleb(rng.choice((295, 308, 320)))
+                x = float(y) * (1 + rng.uniform(-2e-9, 2e-9))
+            elif kind == "subnormal":
+                y = y.scaleb(-315)
+                x = float(y) + rng.choice((0.0, 5e-324))
+            elif kind == "nan":
+                x = float("nan")
+            else:
+                x = rng.choice((math.inf, -math.inf))
+            xs.append(x)
+            values.append(y)
+        want = floats_agree(xs, values, digits, quick=False)
+        assert floats_agree(xs, values, digits) == want, (xs, values)
+        seen[want] += 1
+    assert min(seen.values()) > 300

@@ -30,7 +30,7 @@ Either way the shading runs inside its backend's context, the vectors' conversio
 
 from __future__ import annotations
 
-from decimal import Context, Decimal
+from decimal import Context, Decimal, Overflow, Subnormal, Underflow
 from itertools import repeat
 from operator import le, mul, sub
 
@@ -50,6 +50,10 @@ from phongcalc.problem import Problem
 FLOAT_AGREE = 1e-9  # the float64 shading's relative agreement that settles a reference
 RESIDUE = 1e-15  # a rounding residue of an exact 0: float64's value within this of 0
 TO_FLOAT = Context(prec=17, Emax=10**18 - 1, Emin=-(10**18) + 1)  # a value's digits for float()
+# float_agrees() first at 15 digits (float() reads them several times faster than 17), within
+# 0.99·FLOAT_AGREE, where every value is 0 or lies in [1e-290, 1e290] (else it signals).
+QUICK_FLOAT = Context(prec=15, Emax=290, Emin=-290, traps=[Overflow, Underflow, Subnormal])
+QUICK_AGREE = 0.99 * FLOAT_AGREE
 
 
 def covered(problem: Problem) -> bool:
@@ -115,15 +119,31 @@ def float_agrees(check: Shading, shading: Shading) -> bool:
     decimal ``shading``'s, relatively, but for a rounding residue of an exact 0 (the decimal
     value below 10^(20 − D), D its digits, and float64's within ``RESIDUE`` = 10⁻¹⁵ of 0).
     Compared in floats, the decimal values rounded to 17 digits first (that rounding and
-    float's, 2·10⁻¹⁶, are nothing beside 10⁻⁹). A NaN or an infinity agrees with nothing."""
+    float's, 2·10⁻¹⁶, are nothing beside 10⁻⁹). A NaN or an infinity agrees with nothing.
+
+    The same answer, sooner: every value within 0.99·10⁻⁹ of its decimal rounded to 15 digits
+    (all of them normal floats) lies within 0.991·10⁻⁹ of the 17-digit one (the two roundings
+    differ by 5.4·10⁻¹⁵ relatively), so then it agrees; else the check as written."""
     xs, values = shading_values(check), shading_values(shading)
-    if len(xs) != len(values):
-        return False
+    return len(xs) == len(values) and floats_agree(xs, values, shading.arith.digits)
+
+
+def floats_agree(xs: list, values: list, digits: int, quick: bool = True) -> bool:
+    """:func:`float_agrees` of the floats ``xs`` and the decimals ``values`` at ``digits``
+    (``quick=False``: without the 15-digit shortcut, which tests hold to the same answer)."""
+    if quick:
+        try:
+            ys = list(map(float, map(QUICK_FLOAT.plus, values)))
+        except ArithmeticError:  # a value beyond [1e-290, 1e290]: the check as written decides
+            ys = None
+        if ys is not None and all(
+            map(le, map(abs, map(sub, xs, ys)), map(mul, repeat(QUICK_AGREE), map(abs, ys)))
+        ):
+            return True
     ys = list(map(float, map(TO_FLOAT.plus, values)))
     if all(map(le, map(abs, map(sub, xs, ys)), map(mul, repeat(FLOAT_AGREE), map(abs, ys)))):
         return True  # every value within FLOAT_AGREE relatively: no residue's slack is needed
     sizes = list(map(abs, ys))
-    digits = shading.arith.digits
     below = 10.0 ** (20 - digits) if digits < 320 else 0.0  # a residue at D digits, in float
     slack = map(mul, map(le, sizes, repeat(below)), repeat(RESIDUE))  # RESIDUE there, else 0
     bounds = map(max, map(mul, repeat(FLOAT_AGREE), sizes), slack)
