@@ -350,8 +350,8 @@ def test_decimal_scalars_are_the_quotients_divided_out():
 def test_the_float64_check_gives_its_answer_as_written_at_15_digits_first():
     # floats_agree tries the 15-digit shortcut first (within 0.99e-9 of each value rounded to
     # 15 digits, every one a normal float): seeded lists of values within 0.98e-9 and at
-    # 1e-9 ± 3e-12 from their decimals, residues of an exact 0, zeros, NaN, infinities and values beyond float64's
-    # normal range get the answer of the check without it.
+    # 1e-9 ± 3e-12 from their decimals, residues of an exact 0, zeros, NaN, infinities and
+    # values beyond float64's normal range get the answer of the check without it.
     from decimal import Decimal
 
     from phongcalc.model.reference import floats_agree
