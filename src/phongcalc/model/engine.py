@@ -342,18 +342,17 @@ def specular_factor(problem: Problem, ar, rec: LightShading, N_hat, V_hat, lit, 
             gap = ar.zero(gap)
         elif facts.spec_sign == 0:
             gap = ar.one() + ar.zero(gap)
-    dot_raw = ar.simplify(ar.one() - gap)
     point = facts is not None  # one point: every decision below is a Python bool
-    far = None
-    if not ar.exact:
-        # Far from the mirror direction (u·v < 1/2) the dot product itself is the accurate one:
-        # 1 − (1 − u·v) loses u·v = 2⁻⁶⁰ entirely, and with it a tiny n's factor 0.99996.
-        far = gap > 0.5
-        if ar.any(far):
-            direct = ar.dot_raw(u, v)
-            dot_raw = direct if point else ar.choose(far, lambda: direct, lambda: dot_raw)
-        else:
-            far = None
+    # Far from the mirror direction (u·v < 1/2) the dot product itself is the accurate one:
+    # 1 − (1 − u·v) loses u·v = 2⁻⁶⁰ entirely, and with it a tiny n's factor 0.99996.
+    far = None if ar.exact else gap > 0.5
+    if far is None or not ar.any(far):
+        far, dot_raw = None, ar.simplify(ar.one() - gap)
+    elif point:
+        dot_raw = ar.dot_raw(u, v)
+    else:  # the direct dot product where u·v < 1/2, 1 − gap elsewhere
+        direct, near = ar.dot_raw(u, v), ar.simplify(ar.one() - gap)
+        dot_raw = ar.choose(far, lambda: direct, lambda: near)
     if facts is not None and (facts.half_undefined or facts.spec_sign == 0):
         dot_raw = ar.zero(dot_raw)  # R̂·V̂ = 0 exactly: 0 (the direct dot's rounding is no sign)
     rec.spec_dot_raw = dot_raw

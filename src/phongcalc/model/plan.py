@@ -326,6 +326,8 @@ class Frame(NamedTuple):
     aNV: float = 0.0  # |N|·|V|
     VV: float = 0.0  # V·V
     whole: tuple | None = None  # (N, V) as ints: :func:`integers_of`
+    max_N: float = 0.0  # max |N|
+    max_V: float = 0.0  # max |V|
 
 
 def point_frame(problem: Problem) -> Frame:
@@ -339,7 +341,7 @@ def point_frame(problem: Problem) -> Frame:
     an0, an1, an2, av0, av1, av2 = abs(n0), abs(n1), abs(n2), abs(v0), abs(v1), abs(v2)
     return Frame(N, V, (an0, an1, an2), (av0, av1, av2), n0 * n0 + n1 * n1 + n2 * n2,
                  n0 * v0 + n1 * v1 + n2 * v2, an0 * av0 + an1 * av1 + an2 * av2,
-                 v0 * v0 + v1 * v1 + v2 * v2, whole)
+                 v0 * v0 + v1 * v1 + v2 * v2, whole, max(an0, an1, an2), max(av0, av1, av2))
 
 
 def filtered_facts(problem: Problem, L_exact, frame: Frame | None = None) -> PointFacts | None:
@@ -378,14 +380,14 @@ def filtered_facts(problem: Problem, L_exact, frame: Frame | None = None) -> Poi
         if not abs(rV) > 48 * U * scale + 1e-300:  # (underflow counts far below 1e-300)
             return None
         if rV < 0:
-            return PointFacts(sNL, -1)
+            return SETTLED[sNL, -1]
         # R̂ = V̂ exactly only when r ∥ V: unless r×V is far from 0, the exact test.
         r0, r1, r2 = 2 * NL * n0 - NN * l0, 2 * NL * n1 - NN * l1, 2 * NL * n2 - NN * l2
         c = max(abs(r1 * v2 - r2 * v1), abs(r2 * v0 - r0 * v2), abs(r0 * v1 - r1 * v0))
-        size = 2 * aNL * max(an0, an1, an2) + NN * max(al0, al1, al2)
-        if c <= 256 * U * size * max(av0, av1, av2) + 1e-300:
+        size = 2 * aNL * frame.max_N + NN * max(al0, al1, al2)
+        if c <= 256 * U * size * frame.max_V + 1e-300:
             return None
-        return PointFacts(sNL, 1)
+        return SETTLED[sNL, 1]
     # Blinn-Phong: N̂·Ĥ > 0 needs an exact look at Ĥ ∥ N̂ and at L̂ = −V̂; only the case where
     # both cosines are clearly negative (no highlight) is decided here.
     if sNL < 0 and NV < 0 and abs(NV) > 32 * U * aNV + 1e-300:
@@ -393,8 +395,12 @@ def filtered_facts(problem: Problem, L_exact, frame: Frame | None = None) -> Poi
         cross_size = max(abs(l1 * v2 - l2 * v1), abs(l2 * v0 - l0 * v2), abs(l0 * v1 - l1 * v0))
         LL, VV = l0 * l0 + l1 * l1 + l2 * l2, frame.VV
         if not (LV < 0 and cross_size <= 64 * U * math.sqrt(LL * VV)):
-            return PointFacts(-1, -1)
+            return SETTLED[-1, -1]
     return None
+
+
+# The facts the float filter settles, made once (a named tuple is immutable: one serves all).
+SETTLED = {(a, b): PointFacts(a, b) for a in (1, -1) for b in (1, -1)}
 
 
 WHOLE = 1 << 60  # integer components below this: the integer facts cost less than the filter

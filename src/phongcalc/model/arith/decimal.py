@@ -26,7 +26,7 @@ from phongcalc.model.arith.base import RATIONAL_COSINES, TupleArith
 WHOLE_POWER_MAX = 10**6  # integer exponents up to this are raised by squaring
 ZERO, ONE, TWO, MINUS_ONE, HALF = (Decimal(0), Decimal(1), Decimal(2), Decimal(-1),
                                   Decimal("0.5"))
-CACHE_MAX = 1 << 16  # remembered reciprocals and norms, per backend (cleared when full)
+CACHE_MAX = 1 << 16  # remembered reciprocals, norms, exponents (cleared when full)
 
 
 def whole_exponent(n) -> int | None:
@@ -52,7 +52,7 @@ class DecimalArith(TupleArith):
         self.norms: dict = {}  # id(v) → (v, ‖v‖): v is kept, so its id is not reused
         self.unit_roots: dict = {}  # the exponent of an exact 1 → its square root
         self.wide: dict = {}  # guard digits → the context with them
-        self.last_exponent: tuple | None = None  # exponent()'s answer for the last n asked
+        self.exponents: dict = {}  # id(n) → exponent()'s answer for n (n kept with it)
         # sqrt(): x = 1 + δ is near 1 where δ < 10^near, and the grids of 1 ≤ x < 10 and
         # 0.1 ≤ x < 1 at these digits.
         self.near = -(digits // 2) - 2
@@ -177,34 +177,37 @@ class DecimalArith(TupleArith):
 
     def exponent(self, n) -> tuple:
         """(n, :func:`whole_exponent` of n, whether n = 0, the context :meth:`whole_power`
-        raises to it in), worked out once for the exponent of every light."""
-        last = self.last_exponent
-        if last is None or last[0] is not n:
+        raises to it in, n as a Decimal), worked out once for the exponent of every light."""
+        seen = self.exponents.get(id(n))
+        if seen is None or seen[0] is not n:
             k = whole_exponent(n)
             wide = None if k is None else self.wider(len(str(k)) + 5)
-            last = self.last_exponent = (n, k, n == 0, wide)
-        return last
+            if len(self.exponents) >= CACHE_MAX:
+                self.exponents.clear()
+            seen = self.exponents[id(n)] = (n, k, n == 0, wide, self.scalar(n))
+        return seen
 
     def power_one_minus(self, d: Decimal, n) -> Decimal:
-        _, k, zero, wide = self.exponent(n)
-        if zero or d == 0:
+        _, k, zero, wide, exponent = self.exponent(n)
+        if zero or not d:
             return ONE
-        if d >= 1:
+        if d >= ONE:
             return ZERO
         if k is not None:  # 1 − d held exactly, raised by squaring (whole_power's steps)
-            base = self.wider(max(0, -d.adjusted()) + 5).subtract(ONE, d)
+            extra = -d.adjusted()
+            base = self.wider(extra + 5 if extra > 0 else 5).subtract(ONE, d)
             return self.ctx.plus(wide.power(base, k))
-        return (self.scalar(n) * self.log1p_neg(d)).exp(self.ctx)
+        return (exponent * self.log1p_neg(d)).exp(self.ctx)
 
     def power(self, x: Decimal, n) -> Decimal:
-        _, k, zero, wide = self.exponent(n)
+        _, k, zero, wide, exponent = self.exponent(n)
         if zero:
             return ONE
         if x <= 0:
             return ZERO
         if k is not None:
             return self.ctx.plus(wide.power(x, k))
-        return (self.scalar(n) * x.ln(self.ctx)).exp(self.ctx)
+        return (exponent * x.ln(self.ctx)).exp(self.ctx)
 
     def whole_power(self, x: Decimal, k: int) -> Decimal:
         """x^k by squaring, with guard digits for its log2(k) roundings, to the context's

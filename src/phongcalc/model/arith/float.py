@@ -411,6 +411,13 @@ class PyFloatArith(TupleArith):
     def color_sum(self, a, b, c):
         return (a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2])
 
+    def color_total(self, colours, shape=()):
+        """0 + c₁ + c₂ + …, added in that order (TupleArith's sums, without a call a light)."""
+        r = g = b = 0.0
+        for c in colours:
+            r, g, b = r + c[0], g + c[1], b + c[2]
+        return (r, g, b)
+
     def color_zero(self, shape=()):
         return (0.0, 0.0, 0.0)
 
