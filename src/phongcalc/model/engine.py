@@ -423,7 +423,7 @@ def shading_values(s: Shading) -> list:
         for x in (rec.L_hat, rec.N_dot_L_raw, rec.attenuation, rec.spot, rec.R_hat, rec.H_hat,
                   rec.spec_dot_raw, rec.spec_factor, rec.diffuse, rec.specular):
             if type(x) is tuple:
-                if x and isinstance(x[0], tuple | list):
+                if x and isinstance(x[0], (tuple, list)):
                     flat(out, x)
                 else:
                     out += x
@@ -437,7 +437,7 @@ def shading_values(s: Shading) -> list:
 def flat(out: list, xs) -> None:
     """The numbers of ``xs`` (nested tuples and lists of them, None for none) onto ``out``."""
     for x in xs:
-        if isinstance(x, tuple | list):
+        if isinstance(x, (tuple, list)):
             flat(out, x)
         elif x is not None:
             out.append(x)
