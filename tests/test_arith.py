@@ -248,7 +248,7 @@ def test_where_float64_strays_the_reference_is_settled_at_2d_plus_10_digits():
 
 
 def test_a_backend_reused_for_another_problem_gives_the_values_of_a_fresh_one():
-    # DecimalArith remembers each exact number's Decimal and each vector's norm: the values
+    # DecimalArith remembers denominators' reciprocals and each vector's norm: the values
     # must be those a fresh backend computes, whatever it shaded before.
     from phongcalc.model.arith.decimal import DecimalArith
 

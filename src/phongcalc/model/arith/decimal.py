@@ -9,11 +9,12 @@ the loop's own ``+`` and ``×`` round to the same digits; :func:`phongcalc.model
 decimal_reference` enters it around the whole shading, the vectors' conversion included).
 
 A point with thousands of lights calls each operation thousands of times, so the methods are
-written for three components without generators, each distinct exact number is divided out
-once (:meth:`DecimalArith.scalar`), a vector's norm is taken once however often it is asked
-for (N̂ for every light's N̂·L̂), and the contexts of the guard digits are made once: the same
-operations on the same operands in the same order, so the same Decimals, at a fraction of the
-calls (docs/performance.md).
+written for three components without generators, an exact number p/q is p times the exact
+Decimal 1/q of its denominator (:meth:`DecimalArith.scalar`), a vector's norm is taken once
+however often it is asked for (N̂ for every light's N̂·L̂), a square root near 1 or of a short
+decimal takes a shortcut to decimal's own root (:meth:`DecimalArith.sqrt`), and the contexts
+of the guard digits are made once: the same Decimals as the operations written plainly, at a
+fraction of the calls (docs/performance.md; tests/test_arith.py holds the shortcuts to them).
 """
 
 from __future__ import annotations
