@@ -11,17 +11,16 @@ decimal_reference` enters it around the whole shading, the vectors' conversion i
 A point with thousands of lights calls each operation thousands of times, so the methods are
 written for three components without generators, an exact number p/q is p times the exact
 Decimal 1/q of its denominator (:meth:`DecimalArith.scalar`), a vector's norm is taken once
-however often it is asked for (N̂ for every light's N̂·L̂), a square root near 1 or of a short
-decimal takes a shortcut to decimal's own root (:meth:`DecimalArith.sqrt`), and the contexts
-of the guard digits are made once: the same Decimals as the operations written plainly, at a
-fraction of the calls (docs/performance.md; tests/test_arith.py holds the shortcuts to them).
+however often it is asked for (N̂ for every light's N̂·L̂), a square root near 1 takes a
+shortcut to decimal's own root (:meth:`DecimalArith.sqrt`), and the contexts of the guard
+digits are made once: the same Decimals as the operations written plainly, at a fraction of
+the calls (docs/performance.md; tests/test_arith.py holds the shortcuts to them).
 """
 
 from __future__ import annotations
 
 from decimal import ROUND_FLOOR, Context, Decimal, localcontext
 from fractions import Fraction
-from math import isqrt
 
 from phongcalc.model.arith.base import RATIONAL_COSINES, TupleArith
 
@@ -60,7 +59,6 @@ class DecimalArith(TupleArith):
         self.near = -(digits // 2) - 2
         self.grid_above = Decimal(1).scaleb(1 - digits)
         self.grid_below = Decimal(1).scaleb(-digits)
-        self.tens = [10**k for k in range(2 * digits + 3)]
 
     def context(self):
         return localcontext(self.ctx)
@@ -226,10 +224,8 @@ class DecimalArith(TupleArith):
         g of its digits and |δ| < 10^−(digits//2 + 2): √x = t − ε, t = 1 + δ/2, 0 < ε < δ²/7 far
         below g/2, and t is on the grid or midway between two points of it, so √x rounds to
         t rounded down (written with every digit, as an inexact root is). An exact 1's root
-        depends on its exponent alone (remembered). Elsewhere, for x written without an
-        exponent (‖L‖² of a light's short decimals), the root of its digits in integers
-        (:func:`math.isqrt`) to one digit more, rounded; an exact root or any other x is
-        decimal's own.
+        depends on its exponent alone (remembered). Elsewhere decimal's own (a root of the
+        digits by math.isqrt, tried for ‖L‖², was slower in the loop than decimal's).
         """
         a = x.adjusted()
         ctx = self.ctx
@@ -243,29 +239,7 @@ class DecimalArith(TupleArith):
             if d.adjusted() < self.near and ctx.plus(x) == x:
                 root = self.floor.add(ONE, ctx.multiply(d, HALF))
                 return root.quantize(self.grid_above if a == 0 else self.grid_below, context=ctx)
-        # x = c·10^e from its digits; M = c·10^h of 2p + 1 or 2p + 2 digits, e − h even, so
-        # √x = √M·10^g with √M of p + 1 digits: its floor rounded half even (above half way
-        # where the last digit is 5, as the root is inexact there).
-        text = str(x)
-        if "E" in text or text[0] == "-" or x.is_nan():  # (an infinity: no digits below)
-            return x.sqrt(ctx)
-        whole, _, fraction = text.partition(".")
-        c, e, p = int(whole + fraction), -len(fraction), self.digits
-        k = a - e + 1  # the digits of c
-        if not c or k > p:
-            return x.sqrt(ctx)
-        h = 2 * p + 1 - k + ((1 - k - e) & 1)
-        M = c * self.tens[h]
-        r = isqrt(M)
-        if r * r == M:  # exact: decimal's own, at the ideal exponent ⌊e/2⌋
-            return x.sqrt(ctx)
-        q, last = divmod(r, 10)
-        g = (e - h) // 2 + 1
-        if last >= 5:
-            q += 1
-            if q == self.tens[p]:
-                q, g = self.tens[p - 1], g + 1
-        return Decimal(q).scaleb(g, ctx)
+        return x.sqrt(ctx)
 
     def zero(self, like=None) -> Decimal:
         return ZERO
