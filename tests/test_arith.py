@@ -9,9 +9,11 @@ value the shading records, on every point problem file.
 from __future__ import annotations
 
 import json
+import math
 import random
 import subprocess
 import sys
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -246,7 +248,7 @@ def test_where_float64_strays_the_reference_is_settled_at_2d_plus_10_digits():
 
 
 def test_a_backend_reused_for_another_problem_gives_the_values_of_a_fresh_one():
-    # DecimalArith remembers each exact number's Decimal and each vector's norm: the values
+    # DecimalArith remembers denominators' reciprocals and each vector's norm: the values
     # must be those a fresh backend computes, whatever it shaded before.
     from phongcalc.model.arith.decimal import DecimalArith
 
@@ -291,3 +293,106 @@ def test_float64_settles_the_reference_only_where_it_agrees_in_every_value():
     tiny = with_value(shading, i, Decimal("1e-40"))
     assert not float_agrees(with_value(check, i, 2e-40), tiny)
     assert float_agrees(with_value(check, i, 1e-40), tiny)
+
+
+@pytest.mark.parametrize("digits", [28, 45, 61, 66, 74, 151, 400])
+def test_decimal_sqrt_is_decimals_own_root_near_1_and_elsewhere(digits):
+    # DecimalArith.sqrt takes √(1 + δ) as 1 + δ/2 rounded down where δ is tiny (‖R̂‖² of a
+    # reflected unit vector) and remembers an exact 1's root by its exponent: the very Decimal
+    # x.sqrt(ctx) gives, exponent and trailing zeros included, on seeded values (near 1 on
+    # either side and at the edge of the shortcut, exact 1s written with any zeros, squares,
+    # and the norms of unit vectors made in the backend).
+    from decimal import Decimal, localcontext
+
+    from phongcalc.model.arith.decimal import DecimalArith
+
+    rng = random.Random(digits)
+    ar = DecimalArith(digits)
+    ctx = ar.ctx
+    values = []
+    for _ in range(3000):
+        e = rng.randint(digits // 2, digits + 3)
+        k = rng.randint(-(10 ** rng.randint(0, 8)), 10 ** rng.randint(0, 8))
+        values.append(ctx.add(Decimal(1), Decimal(k).scaleb(-e)))
+    values += [Decimal("1." + "0" * z) for z in range(digits + 3)]
+    values += [Decimal(rng.randint(1, 10**digits)).scaleb(rng.randint(-80, 80), ctx)
+               for _ in range(500)]
+    values += [Decimal(m * m).scaleb(2 * rng.randint(-9, 9)) for m in range(1, 300)]
+    for _ in range(500):
+        v = [Decimal(rng.randint(-999999, 999999)).scaleb(-6) for _ in range(3)]
+        with localcontext(ctx):
+            n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(ctx)
+            u = [x / n for x in v]
+            values.append(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    values += [Decimal(0), Decimal("0.000"), Decimal("0.1"), Decimal("9.99")]
+    for x in values:
+        assert ar.sqrt(x).as_tuple() == x.sqrt(ctx).as_tuple(), x
+
+
+def test_decimal_scalars_are_the_quotients_divided_out():
+    # DecimalArith.scalar multiplies p by the exact Decimal 1/q of a decimal's denominator:
+    # the Decimal p/q divided gives, exponent included, rounded or exact, and divides where
+    # 1/q has no exact Decimal (a third).
+    from decimal import Decimal
+
+    from phongcalc.model.arith.decimal import DecimalArith
+
+    rng = random.Random(3)
+    for digits in (10, 30, 66):
+        ar = DecimalArith(digits)
+        for _ in range(3000):
+            q = Fraction(rng.randint(-10**rng.randint(0, 40), 10**rng.randint(0, 40)),
+                         rng.choice((1, 3, 7, 2**rng.randint(0, 80) * 5**rng.randint(0, 80))))
+            want = ar.ctx.divide(Decimal(q.numerator), Decimal(q.denominator))
+            assert ar.scalar(q).as_tuple() == want.as_tuple(), q
+
+
+def test_the_float64_check_gives_its_answer_as_written_at_15_digits_first():
+    # floats_agree tries the 15-digit shortcut first (within 0.99e-9 of each value rounded to
+    # 15 digits, every one a normal float): seeded lists of values within 0.98e-9 and at
+    # 1e-9 ± 3e-12 from their decimals, residues of an exact 0, zeros, NaN, infinities and
+    # values beyond float64's normal range get the answer of the check without it.
+    from decimal import Decimal
+
+    from phongcalc.model.reference import floats_agree
+
+    rng = random.Random(11)
+    kinds = ("close", "near", "far", "zero", "residue", "tiny", "huge", "subnormal", "nan", "inf")
+    seen = {True: 0, False: 0}
+    for _ in range(3000):
+        digits = rng.choice((61, 66, 74))
+        xs, values = [], []
+        for _ in range(rng.randint(1, 6)):
+            kind = rng.choices(kinds, (200, 20, 5, 10, 6, 4, 3, 3, 2, 2))[0]
+            y = Decimal(rng.randint(1, 10**30)).scaleb(-30 + rng.randint(-12, 12))
+            y = -y if rng.random() < 0.3 else y
+            x = float(y)
+            if kind == "close":
+                x = float(y) * (1 + rng.uniform(-0.98e-9, 0.98e-9))
+            elif kind == "near":
+                x = float(y) * (1 + rng.choice((1, -1)) * (1e-9 + rng.uniform(-3e-12, 3e-12)))
+            elif kind == "far":
+                x = float(y) * (1 + rng.uniform(-1e-6, 1e-6))
+            elif kind == "zero":
+                y, x = Decimal(0), rng.choice((0.0, 1e-300, -0.0))
+            elif kind == "residue":
+                y, x = Decimal(rng.randint(1, 9)).scaleb(-digits), rng.uniform(-2e-15, 2e-15)
+            elif kind == "tiny":
+                y = y.scaleb(-300)
+                x = float(y) * (1 + rng.uniform(-2e-9, 2e-9))
+            elif kind == "huge":
+                y = y.scaleb(rng.choice((295, 308, 320)))
+                x = float(y) * (1 + rng.uniform(-2e-9, 2e-9))
+            elif kind == "subnormal":
+                y = y.scaleb(-315)
+                x = float(y) + rng.choice((0.0, 5e-324))
+            elif kind == "nan":
+                x = float("nan")
+            else:
+                x = rng.choice((math.inf, -math.inf))
+            xs.append(x)
+            values.append(y)
+        want = floats_agree(xs, values, digits, quick=False)
+        assert floats_agree(xs, values, digits) == want, (xs, values)
+        seen[want] += 1
+    assert min(seen.values()) > 300
