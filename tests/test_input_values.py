@@ -83,16 +83,8 @@ def test_a_vector_reads_as_its_numbers_one_by_one(value, monkeypatch):
     """to_triple's shortcut for a list of three: the same vector, or the same refusal (which
     names the first number at fault, [0], [1] or [2])."""
     for vector in ([value, 1, Decimal("0.5")], [Decimal("-0.25"), value, 0], [0, 0, value]):
-        def triple(vector=vector):
-            try:
-                return values.to_vector(vector, PLACE, "light direction", nonzero=True)
-            except ProblemError as exc:
-                return str(exc)
-
-        fast = triple()
-        monkeypatch.setattr(values, "plain_fraction", lambda value: None)
-        general = triple()
-        monkeypatch.undo()
+        fast, general = read_both_ways(
+            monkeypatch, values.to_vector, vector, PLACE, "light direction", nonzero=True)
         assert fast == general
 
 
@@ -100,17 +92,25 @@ def test_a_vector_reads_as_its_numbers_one_by_one(value, monkeypatch):
 def test_a_colour_reads_as_the_general_path(value, monkeypatch):
     """to_color: a number for grey or three; a negative channel refused as before."""
     for colour in (value, [value, Decimal("0.5"), 0], [Decimal("0.5"), 0, value]):
-        def read_colour(colour=colour):
-            try:
-                return values.to_color(colour, PLACE, "a light intensity")
-            except ProblemError as exc:
-                return str(exc)
-
-        fast = read_colour()
-        monkeypatch.setattr(values, "plain_fraction", lambda value: None)
-        general = read_colour()
-        monkeypatch.undo()
+        fast, general = read_both_ways(
+            monkeypatch, values.to_color, colour, PLACE, "a light intensity")
         assert fast == general
+
+
+def read_both_ways(monkeypatch, read, *args, **kwargs):
+    """``read(*args, **kwargs)`` (its value, or its refusal's line) with the shortcut
+    (values.plain_fraction) and without it."""
+    def once():
+        try:
+            return read(*args, **kwargs)
+        except ProblemError as exc:
+            return str(exc)
+
+    fast = once()
+    monkeypatch.setattr(values, "plain_fraction", lambda value: None)
+    general = once()
+    monkeypatch.undo()
+    return fast, general
 
 
 def test_a_coprime_fraction_is_the_fraction_of_its_ratio():
