@@ -285,6 +285,8 @@ def test_float64_text_is_numpys():
     # where repr's own layout changes (1e16) and float64's ends (subnormals, the largest)
     values += [1e16, 9999999999999998.0, -1e16, 2.2250738585072014e-308, 1.5e-310, -5e-324]
     values += [rng.uniform(-1, 1) * 10.0 ** rng.randint(-320, 307) for _ in range(3000)]
+    values += [math.nan, math.inf, -math.inf]  # no digits to lay out: numpy's "nan", "inf"
+    assert float64_text(0.0) == float64_text(-0.0) == "0"  # 0 as a derivation writes it
     for x in values:
         if 1e-4 <= abs(x) < 1e6:
             want = np.format_float_positional(np.float64(x), unique=True, trim="-")

@@ -443,6 +443,8 @@ def float64_text(x: float) -> str:
             return "0"
         text = repr(float(x))
         return text[:-2] if text[-2:] == ".0" else text
+    if not math.isfinite(x):  # (no layout of digits: "nan", "inf", "-inf" as repr has them)
+        return repr(float(x))
     sign = "-" if x < 0 else ""
     digits, exponent = shortest_digits(abs(x))  # x = 0.d1d2… × 10^exponent
     e = exponent - 1
