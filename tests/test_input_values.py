@@ -15,8 +15,6 @@ import random
 from decimal import Decimal
 from fractions import Fraction
 
-import pytest
-
 from phongcalc.errors import ProblemError
 from phongcalc.input import values
 
@@ -67,34 +65,34 @@ def read(value, monkeypatch=None):
             monkeypatch.undo()
 
 
-@pytest.mark.parametrize("value", EDGES + seeded_numbers(23, 400), ids=repr)
-def test_the_shortcut_reads_as_the_general_path(value, monkeypatch):
-    fast, general = read(value), read(value, monkeypatch)
-    assert type(fast) is type(general)
-    assert fast == general
-    if isinstance(fast, Fraction):
-        assert (fast.numerator, fast.denominator) == (general.numerator, general.denominator)
-        assert hash(fast) == hash(general)
-        assert fast == Fraction(str(value))  # the text as written, read independently
+def test_the_shortcut_reads_as_the_general_path(monkeypatch):
+    for value in EDGES + seeded_numbers(23, 400):
+        fast, general = read(value), read(value, monkeypatch)
+        assert type(fast) is type(general), value
+        assert fast == general, value
+        if isinstance(fast, Fraction):
+            assert (fast.numerator, fast.denominator) == (general.numerator, general.denominator)
+            assert hash(fast) == hash(general)
+            assert fast == Fraction(str(value))  # the text as written, read independently
 
 
-@pytest.mark.parametrize("value", EDGES + seeded_numbers(5, 200), ids=repr)
-def test_a_vector_reads_as_its_numbers_one_by_one(value, monkeypatch):
+def test_a_vector_reads_as_its_numbers_one_by_one(monkeypatch):
     """to_triple's shortcut for a list of three: the same vector, or the same refusal (which
     names the first number at fault, [0], [1] or [2])."""
-    for vector in ([value, 1, Decimal("0.5")], [Decimal("-0.25"), value, 0], [0, 0, value]):
-        fast, general = read_both_ways(
-            monkeypatch, values.to_vector, vector, PLACE, "light direction", nonzero=True)
-        assert fast == general
+    for value in EDGES + seeded_numbers(5, 200):
+        for vector in ([value, 1, Decimal("0.5")], [Decimal("-0.25"), value, 0], [0, 0, value]):
+            fast, general = read_both_ways(
+                monkeypatch, values.to_vector, vector, PLACE, "light direction", nonzero=True)
+            assert fast == general, vector
 
 
-@pytest.mark.parametrize("value", EDGES + seeded_numbers(7, 100), ids=repr)
-def test_a_colour_reads_as_the_general_path(value, monkeypatch):
+def test_a_colour_reads_as_the_general_path(monkeypatch):
     """to_color: a number for grey or three; a negative channel refused as before."""
-    for colour in (value, [value, Decimal("0.5"), 0], [Decimal("0.5"), 0, value]):
-        fast, general = read_both_ways(
-            monkeypatch, values.to_color, colour, PLACE, "a light intensity")
-        assert fast == general
+    for value in EDGES + seeded_numbers(7, 100):
+        for colour in (value, [value, Decimal("0.5"), 0], [Decimal("0.5"), 0, value]):
+            fast, general = read_both_ways(
+                monkeypatch, values.to_color, colour, PLACE, "a light intensity")
+            assert fast == general, colour
 
 
 def read_both_ways(monkeypatch, read, *args, **kwargs):
