@@ -18,7 +18,7 @@ import pytest
 from phongcalc.api import solve_problem
 from phongcalc.input.toml import load_problem
 from phongcalc.printers import formulas
-from phongcalc.printers.formulas import FORMULAS, formula, inputs, text_line
+from phongcalc.printers.formulas import FORMULAS, formula, inputs
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -65,43 +65,6 @@ def test_kept_shapes_give_the_tables_formulas_and_fills(precision):
         for latex in (False, True):
             assert formula(step, latex) == table_formula(step, latex), (step.key, latex)
             assert inputs(step, latex) == table_inputs(step, latex), (step.key, latex)
-
-
-@pytest.mark.parametrize("precision", ["exact", "float64", "float32"])
-def test_text_line_is_the_tables_formula_and_fill(precision):
-    """A step's text line (its %-template kept per shape) is the table's formula, `` = ``, its
-    fill by name and a space (the formula and a space where nothing is filled in)."""
-    for step in bundled_steps(precision):
-        if step.skipped is None:
-            filled = table_inputs(step, False)
-            head = table_formula(step, False)
-            assert text_line(step) == (f"{head} = {filled} " if filled else f"{head} "), step.key
-
-
-def test_text_line_templates_keep_what_str_format_would_read():
-    """Percent signs and braces in a formula or fill stay as they are; a fill with fields out
-    of order or repeated, or of nothing but numbers, is put together as str.format puts it."""
-    from phongcalc.explain.steps import Step
-    from phongcalc.explain.values import Arg, Value
-
-    def arg(name, text):
-        return Arg(name, name, Value(0.5, text, text))
-
-    table = {"odd": (lambda s, latex: "100% {x}", lambda s, latex: "{{{b}}} % {a}·{b}"),
-             "bare": (lambda s, latex: "b", lambda s, latex: "{a}"),
-             "swap": (lambda s, latex: "s", lambda s, latex: "{b} % {a}·{b}"),
-             "sum": (lambda s, latex: "u", lambda s, latex: "{a} + {c}")}
-    for key, args in (("odd", (arg("a", "1%"), arg("b", "{2}"))), ("bare", (arg("a", ""),)),
-                      ("bare", (arg("a", "7"),)), ("swap", (arg("a", "%s"), arg("b", "2"))),
-                      ("sum", (arg("a", "1"), arg("c", "3")))):
-        step = Step(key, "t", Value(0.5, "0.5", "0.5"), args=args)
-        formulas.SHAPES[False].clear()
-        with pytest.MonkeyPatch.context() as mp:
-            mp.setitem(FORMULAS, key, table[key])
-            filled = table_inputs(step, False)
-            head = table_formula(step, False)
-            assert text_line(step) == (f"{head} = {filled} " if filled else f"{head} ")
-    formulas.SHAPES[False].clear()
 
 
 def test_rounded_inputs_say_so_where_they_are_put_in():

@@ -253,9 +253,10 @@ class Formatter:
         scalar = kind == "scalar"
         # A float64 value given to a float64 derivation (a pixel's point and normal) is shown
         # as every float64 value: its shortest decimal that reads back as it.
-        return record(Value, (floats[0] if scalar else floats, text, latex, exact,
-                              latex if exact else None, None, kind, codes[0] if scalar else codes,
-                              not all(shown), *beside, None))
+        return Value(floats[0] if scalar else floats, text, latex, exact,
+                     latex if exact else None, kind=kind,
+                     exact_code=codes[0] if scalar else codes, rounded=not all(shown),
+                     beside=beside[0], beside_latex=beside[1])
 
     def given_part(self, p) -> tuple:
         """(text, LaTeX, code, float64, shown as is, the decimal beside it in an exact
@@ -319,9 +320,9 @@ class Formatter:
             a, b = isqrt(num), isqrt(den)
             r = Fraction(a, b) if a * a == num and b * b == den else None
             beside = beside_join([beside_exact(r, root_approx(q))], "scalar")
-        return record(Value, (root_decimal(q), text, latex_number(latex), exact,
-                              latex if exact else None, None, "scalar", f"sqrt({ratio_text(q)})",
-                              rounded, *beside, None))
+        return Value(root_decimal(q), text, latex_number(latex), exact,
+                     latex if exact else None, exact_code=f"sqrt({ratio_text(q)})",
+                     rounded=rounded, beside=beside[0], beside_latex=beside[1])
 
 
 def grey(channels: tuple[float, ...], refs) -> bool:

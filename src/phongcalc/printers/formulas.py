@@ -16,7 +16,6 @@ lights has a dozen shapes), and the numbers put in by position.
 
 from __future__ import annotations
 
-import re
 from string import Formatter
 
 # The specular cosine of each model: (text, LaTeX).
@@ -185,10 +184,8 @@ FORMULAS.update({
 })
 
 
-# text, LaTeX: (key, form, *argument names) → [formula, fill] (and text's line: text_line)
-SHAPES: tuple[dict, dict] = ({}, {})
+SHAPES: tuple[dict, dict] = ({}, {})  # text, LaTeX: (key, form, *argument names) → [formula, fill]
 SHAPES_KEPT = 4096  # shapes kept at once (a long session of many problems starts again)
-FIELD = re.compile(r"\{(\w+)\}")  # a fill's field by name, nothing but the name
 UNMADE = object()  # a shape's fill not yet asked for (a skipped step has none to make)
 
 
@@ -231,62 +228,6 @@ def inputs(step, latex: bool = False) -> str:
     """The formula with the step's numbers put in; an input shown rounded says so where it is
     put in (``⟨1, 0, 1⟩ / ≈ 1.41421356237310``). Empty for a skipped step."""
     return "" if step.skipped is not None else written(step, latex)[1]
-
-
-def text_line(step) -> str:
-    """``formula = inputs `` (a space after), the start of a step's text line (the formula alone
-    where nothing is filled in): :func:`written` as one %-format of a template made once per
-    shape (:func:`line_template`)."""
-    key = [step.key, step.form]
-    numbers = []
-    for name, _, value in step.args:  # (an Arg: name, symbol, value)
-        key.append(name)
-        numbers.append("≈ " + value.text if value.rounded else value.text)
-    found = SHAPES[False].get(tuple(key))
-    if found is None or len(found) < 3:
-        found = shape(step, filled=False)
-        found[2:] = [line_template(found[0], FORMULAS[step.key][1](step, False), key[2:])]
-    template = found[2]
-    if template is None:
-        formula_, filled = written(step)
-        return formula_ + " = " + filled + " " if filled else formula_ + " "
-    if template[1] is None:  # each number once, in the arguments' order
-        return template[0] % tuple(numbers)
-    return template[0] % tuple([numbers[k] for k in template[1]])
-
-
-def line_template(formula_: str, fill: str, names: list) -> tuple | None:
-    """``formula = fill `` as a %-template and the places of the numbers it takes (of the
-    arguments ``names``, the last so named: :func:`by_place`), in order (None: each once, in
-    order); None for a fill that has nothing but numbers (empty where they are) or a field
-    str.format would read otherwise (:func:`text_line` then writes it as :func:`written`)."""
-    if not fill:
-        return formula_.replace("%", "%%") + " ", None
-    place = {name: k for k, name in enumerate(names)}
-    head = formula_.replace("%", "%%") + " = "
-    fields = FIELD.findall(fill)
-    if fill.count("{") == fill.count("}") == len(fields):  # each brace a field's: {name}
-        # (a sum of 20,001 terms: its fields found at once, not one by one)
-        if not FIELD.sub("", fill) or not all(name in place for name in fields):
-            return None
-        places = [place[name] for name in fields]
-        return (head + FIELD.sub("%s", fill.replace("%", "%%")) + " ",
-                None if places == list(range(len(names))) else tuple(places))
-    pieces = [head]
-    places = []
-    words = False  # whether the fill has characters of its own
-    for text, field, spec, conversion in Formatter().parse(fill):
-        pieces.append(text.replace("%", "%%"))
-        words = words or bool(text)
-        if field is not None:
-            if spec or conversion or field not in place:
-                return None
-            pieces.append("%s")
-            places.append(place[field])
-    if not words:
-        return None
-    pieces.append(" ")
-    return "".join(pieces), None if places == list(range(len(names))) else tuple(places)
 
 
 def written(step, latex: bool = False) -> tuple[str, str]:

@@ -462,7 +462,7 @@ def significant(x, digits: int = 6) -> str:
     >>> significant(0.70710678, 4), significant(200.0), significant(-0.0)
     ('0.7071', '200', '-0')
     """
-    return "%.*g" % (digits, x) if x.__class__ is float else f"{x:.{digits}g}"  # noqa: UP031
+    return format(x, f".{digits}g")
 
 
 def numbers_text(xs, digits: int = DIGITS) -> str:

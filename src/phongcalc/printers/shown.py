@@ -52,13 +52,7 @@ def shown(value, error: bool = True) -> str:
 
 
 def relation(value) -> str:
-    """``= value`` or ``≈ value``: what follows a formula (:func:`shown` with ``= `` before
-    it, a computed value's at once: ``= text   (error e)``)."""
-    if value.exact is None and not value.rounded:
-        text = value.text
-        if text[:2] != "≈ ":
-            error = value.error
-            return f"= {text}   (error {significant(error, 2)})" if error else "= " + text
+    """``= value`` or ``≈ value``: what follows a formula."""
     text = shown(value)
     return text if text.startswith("≈ ") else "= " + text
 

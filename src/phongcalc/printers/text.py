@@ -12,7 +12,7 @@ from itertools import chain, count
 
 from phongcalc.printers.base import Printer
 from phongcalc.printers.escape import terminal
-from phongcalc.printers.formulas import text_line
+from phongcalc.printers.formulas import written
 from phongcalc.printers.homework import HomeworkText
 from phongcalc.printers.numbers import (
     approx,
@@ -291,7 +291,9 @@ def step_parts(number: int, step) -> tuple:
         head = numbered(number) + step.title
     if step.skipped is not None:
         return ((0, ((head, "bold", f": skipped, since {step.skipped}.", "dim"),)),)
-    line = (text_line(step), None, relation(step.value), "bold green")
+    formula_, filled = written(step)
+    line = (formula_ + " = " + filled + " " if filled else formula_ + " ", None,
+            relation(step.value), "bold green")
     if step.notes:
         return (head, "bold"), (INDENT, (line, *((f"→ {note}", "yellow") for note in step.notes)))
     return (head, "bold"), (INDENT, (line,))
@@ -299,10 +301,7 @@ def step_parts(number: int, step) -> tuple:
 
 def answer_parts(out) -> list:
     """The colour on screen (a swatch, its value, its hex code) and the checks."""
-    # out.value("I"), the first step I's value, found without Derivation's table of every
-    # step's first value (a derivation of 10,000 lights has 70,000 steps): a tenth of the time
-    final = next((s.value for s in out.steps
-                  if s.key == "I" and s.light is None and s.value is not None), None)
+    final = out.value("I")
     r, g, b = swatch_rgb(final)
     swatch = ("Colour on screen: ", None, "      ", f"on rgb({r},{g},{b})",
               f"  I {relation(final)}  (#{hex_colour((r, g, b))})", "bold")
